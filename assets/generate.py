@@ -1,0 +1,837 @@
+"""Generate the example meshes and end poses shipped in ``assets/``.
+
+Every asset is built from the parameter constants at the top of this file:
+outline control points, limb pivots and rotation angles, and target edge
+lengths / triangle areas for Shewchuk's Triangle (``triangle`` package).
+The output is deterministic: no randomness is used and all coordinates are
+written with fixed ``%.6f`` formatting, so running the script twice writes
+the same bytes.
+
+Files written (all y up, 1-based OBJ indices, counter-clockwise faces):
+
+``man.obj`` / ``keyframe.txt``
+    Gingerbread man and its end pose: the arm on the +x side (the figure's
+    left arm when it faces the viewer) raised by ``RAISED_ARM_DEG`` about its
+    shoulder, the -x arm lowered, both legs swung toward the lowered arm.
+    Vertex 0 is the raised arm's shoulder pivot.
+``bar.obj`` / ``bar_bent.txt``
+    A 4 x 0.25 bar and the same bar wrapped onto a circular arc turning
+    through ``BAR_TURN_DEG`` degrees.
+``two_parts.obj`` / ``two_parts_pose.txt``
+    Two separate components (a letter L and a bean) moved independently.
+``large.obj`` / ``large_pose.txt``
+    The gingerbread man meshed finely (about 50,000 triangles), same pose.
+
+Usage::
+
+    python -m assets.generate            # write next to this script
+    python -m assets.generate --out DIR  # write somewhere else
+    python -m assets.generate --check    # exit 1 if committed files differ
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+import triangle
+
+# ---------------------------------------------------------------------------
+# Parameters
+# ---------------------------------------------------------------------------
+
+#: Control points of the right (+x) half of the gingerbread man outline, from
+#: the top of the head clockwise down to the crotch.  The left half is the
+#: mirror image.  A closed centripetal Catmull-Rom spline passes through them.
+MAN_HALF_OUTLINE = (
+    (0.000, 1.500),  # top of head
+    (0.175, 1.455),
+    (0.300, 1.335),
+    (0.345, 1.165),
+    (0.300, 0.995),
+    (0.200, 0.880),
+    (0.160, 0.815),  # neck
+    (0.260, 0.745),
+    (0.420, 0.712),  # top of shoulder (raised arm pivot)
+    (0.640, 0.690),
+    (0.840, 0.665),  # arm top near the hand
+    (0.935, 0.600),
+    (0.950, 0.500),  # hand tip
+    (0.900, 0.420),
+    (0.820, 0.400),  # arm bottom near the hand
+    (0.620, 0.425),
+    (0.440, 0.435),
+    (0.360, 0.380),  # armpit
+    (0.345, 0.150),
+    (0.355, -0.150),
+    (0.380, -0.420),  # hip
+    (0.430, -0.800),
+    (0.480, -1.150),
+    (0.540, -1.360),  # outer foot
+    (0.500, -1.480),
+    (0.380, -1.520),  # sole
+    (0.250, -1.460),  # inner foot
+    (0.205, -1.100),
+    (0.150, -0.750),
+    (0.090, -0.610),
+    (0.000, -0.560),  # crotch
+)
+
+#: Spline samples per control-point interval before arc-length resampling.
+SPLINE_SAMPLES = 64
+
+#: Boundary spacing and maximum triangle area of ``man.obj``.
+MAN_EDGE = 0.100
+MAN_MAX_AREA = 0.0052
+
+#: Boundary spacing and maximum triangle area of ``large.obj``.
+LARGE_EDGE = 0.0135
+LARGE_MAX_AREA = 0.0000700
+
+#: Minimum angle (degrees) requested from Triangle's quality refinement.
+MIN_ANGLE_DEG = 30.0
+
+
+class Limb(NamedTuple):
+    """Rigid rotation of one limb blended into the body near its joint.
+
+    Attributes
+    ----------
+    name : str
+        Human-readable name.
+    pivot : tuple of float
+        Joint position (x, y) about which the limb rotates.
+    axis_deg : float
+        Direction of the limb from the pivot towards its tip, in degrees.
+    rotation_deg : float
+        Rotation of the limb, counter-clockwise positive, in degrees.
+    ramp : float
+        Distance along the axis over which the weight rises from 0 to 1.
+    band : tuple of float
+        Allowed range of the signed offset from the axis (positive to the left
+        of the axis direction); vertices outside it do not move.
+    side : int
+        +1 or -1: only vertices with ``side * x > 0`` belong to the limb.
+    snap : bool
+        If true, the pivot is snapped onto the outline and becomes vertex 0.
+    """
+
+    name: str
+    pivot: tuple[float, float]
+    axis_deg: float
+    rotation_deg: float
+    ramp: float
+    band: tuple[float, float]
+    side: int
+    snap: bool
+
+
+#: Rotation of the raised (+x) arm in degrees.
+RAISED_ARM_DEG = 95.0
+
+#: Limbs of the gingerbread man and their end-pose rotations.  The raised arm
+#: pivots on its upper edge so the joint only stretches; the lowered arm and
+#: the legs rotate about points on their centre lines.
+MAN_LIMBS = (
+    Limb("raised arm (+x)", (0.42, 0.712), -3.0, RAISED_ARM_DEG, 0.32,
+         (-0.50, 0.10), +1, True),
+    Limb("lowered arm (-x)", (-0.42, 0.570), 180.0, 40.0, 0.30,
+         (-0.30, 0.30), -1, False),
+    Limb("right leg (+x)", (0.210, -0.560), -82.0, -20.0, 0.30,
+         (-0.40, 0.40), +1, False),
+    Limb("left leg (-x)", (-0.210, -0.560), -98.0, -20.0, 0.30,
+         (-0.40, 0.40), -1, False),
+)
+
+#: Bar length, width, boundary spacing, maximum triangle area, bend angle.
+BAR_LENGTH = 4.0
+BAR_WIDTH = 0.25
+BAR_EDGE = 0.05
+BAR_MAX_AREA = 0.0011
+BAR_TURN_DEG = 270.0
+
+#: Letter L (polygon corners, counter-clockwise) of ``two_parts.obj``.
+L_CORNERS = (
+    (-1.50, -0.60), (-0.50, -0.60), (-0.50, -0.30),
+    (-1.20, -0.30), (-1.20, 0.60), (-1.50, 0.60),
+)
+
+#: Control points of the bean (closed spline) of ``two_parts.obj``.
+BEAN_OUTLINE = (
+    (0.45, 0.20), (0.80, 0.55), (1.25, 0.50), (1.48, 0.10),
+    (1.30, -0.40), (0.90, -0.55), (0.50, -0.38), (0.72, -0.05),
+)
+
+#: Rigid motions (pivot, rotation in degrees, translation) of the L and the
+#: bean in ``two_parts_pose.txt``.
+TWO_PARTS_MOTIONS = (
+    ((-1.10, -0.20), 120.0, (0.00, 0.00)),
+    ((0.95, 0.00), -60.0, (0.40, -0.50)),
+)
+
+#: Boundary spacing and maximum triangle area of ``two_parts.obj``.
+TWO_PARTS_EDGE = 0.075
+TWO_PARTS_MAX_AREA = 0.0028
+
+# ---------------------------------------------------------------------------
+# Curves
+# ---------------------------------------------------------------------------
+
+
+def catmull_rom_closed(points, samples):
+    """Sample a closed centripetal Catmull-Rom spline.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 2)
+        Control points; the spline passes through each of them.
+    samples : int
+        Number of samples per control-point interval.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n * samples, 2)
+        Samples along the closed curve, starting at ``points[0]``; the start
+        point is not repeated at the end.
+    """
+    pts = np.asarray(points, dtype=float)
+    n = len(pts)
+    out = []
+    for i in range(n):
+        p0, p1, p2, p3 = (pts[(i + k) % n] for k in (-1, 0, 1, 2))
+        t0 = 0.0
+        t1 = t0 + np.linalg.norm(p1 - p0) ** 0.5
+        t2 = t1 + np.linalg.norm(p2 - p1) ** 0.5
+        t3 = t2 + np.linalg.norm(p3 - p2) ** 0.5
+        t = (t1 + (t2 - t1) * np.arange(samples) / samples)[:, None]
+        a1 = ((t1 - t) * p0 + (t - t0) * p1) / (t1 - t0)
+        a2 = ((t2 - t) * p1 + (t - t1) * p2) / (t2 - t1)
+        a3 = ((t3 - t) * p2 + (t - t2) * p3) / (t3 - t2)
+        b1 = ((t2 - t) * a1 + (t - t0) * a2) / (t2 - t0)
+        b2 = ((t3 - t) * a2 + (t - t1) * a3) / (t3 - t1)
+        out.append(((t2 - t) * b1 + (t - t1) * b2) / (t2 - t1))
+    return np.concatenate(out)
+
+
+def resample_closed(curve, spacing):
+    """Resample a closed polyline at equal arc-length steps.
+
+    Parameters
+    ----------
+    curve : numpy.ndarray, shape (n, 2)
+        Closed polyline (last point connects back to the first).
+    spacing : float
+        Target distance between samples.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, 2)
+        ``m = round(perimeter / spacing)`` samples, the first one being
+        ``curve[0]``.
+    """
+    loop = np.vstack([curve, curve[:1]])
+    cum = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(loop, axis=0), axis=1))])
+    m = max(3, int(round(cum[-1] / spacing)))
+    s = cum[-1] * np.arange(m) / m
+    return np.column_stack([np.interp(s, cum, loop[:, 0]), np.interp(s, cum, loop[:, 1])])
+
+
+def subdivide_polygon(corners, spacing):
+    """Split every edge of a polygon into pieces no longer than ``spacing``.
+
+    Parameters
+    ----------
+    corners : array_like, shape (n, 2)
+        Polygon corners in order.
+    spacing : float
+        Maximum piece length.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, 2)
+        Boundary points; all corners are kept.
+    """
+    pts = np.asarray(corners, dtype=float)
+    out = []
+    for a, b in zip(pts, np.roll(pts, -1, axis=0)):
+        k = max(1, int(np.ceil(np.linalg.norm(b - a) / spacing - 1e-9)))
+        out.append(a + (b - a) * (np.arange(k) / k)[:, None])
+    return np.concatenate(out)
+
+
+def signed_area(loop):
+    """Return the signed area of a closed polygon (positive if CCW).
+
+    Parameters
+    ----------
+    loop : numpy.ndarray, shape (n, 2)
+        Polygon vertices.
+
+    Returns
+    -------
+    float
+        Shoelace area.
+    """
+    x, y = loop[:, 0], loop[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def man_outline_dense():
+    """Return the densely sampled, counter-clockwise gingerbread man outline.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 2)
+        Spline samples of the mirrored control outline.
+    """
+    half = np.asarray(MAN_HALF_OUTLINE, dtype=float)
+    left = half[-2:0:-1] * [-1.0, 1.0]
+    ctrl = np.vstack([half, left])
+    if signed_area(ctrl) < 0:
+        ctrl = ctrl[::-1]
+    return catmull_rom_closed(ctrl, SPLINE_SAMPLES)
+
+
+def snapped_limbs(dense):
+    """Snap the pivots of limbs marked ``snap`` onto the outline.
+
+    Parameters
+    ----------
+    dense : numpy.ndarray, shape (n, 2)
+        Dense outline samples.
+
+    Returns
+    -------
+    tuple of Limb
+        ``MAN_LIMBS`` with snapped pivots.
+    """
+    limbs = []
+    for limb in MAN_LIMBS:
+        if limb.snap:
+            k = int(np.argmin(np.linalg.norm(dense - limb.pivot, axis=1)))
+            limb = limb._replace(pivot=(float(dense[k, 0]), float(dense[k, 1])))
+        limbs.append(limb)
+    return tuple(limbs)
+
+
+def man_boundary(spacing):
+    """Resample the man outline so that its first point is the snapped pivot.
+
+    Parameters
+    ----------
+    spacing : float
+        Target boundary edge length.
+
+    Returns
+    -------
+    boundary : numpy.ndarray, shape (m, 2)
+        Counter-clockwise boundary points, ``boundary[0]`` is the pivot.
+    limbs : tuple of Limb
+        Limbs with snapped pivots.
+    """
+    dense = man_outline_dense()
+    limbs = snapped_limbs(dense)
+    start = next(limb.pivot for limb in limbs if limb.snap)
+    k = int(np.argmin(np.linalg.norm(dense - start, axis=1)))
+    return resample_closed(np.roll(dense, -k, axis=0), spacing), limbs
+
+
+# ---------------------------------------------------------------------------
+# Meshing
+# ---------------------------------------------------------------------------
+
+
+def quality_mesh(boundary, max_area):
+    """Quality-triangulate the interior of one closed boundary.
+
+    Parameters
+    ----------
+    boundary : numpy.ndarray, shape (n, 2)
+        Counter-clockwise boundary points (simple polygon).
+    max_area : float
+        Maximum triangle area.
+
+    Returns
+    -------
+    vertices : numpy.ndarray, shape (m, 2)
+        Mesh vertices; the first ``n`` are the boundary points in order.
+    faces : numpy.ndarray, shape (k, 3)
+        Counter-clockwise triangles (0-based).
+    """
+    n = len(boundary)
+    segments = np.column_stack([np.arange(n), (np.arange(n) + 1) % n])
+    opts = "pq%.1fa%.8fQ" % (MIN_ANGLE_DEG, max_area)
+    mesh = triangle.triangulate({"vertices": boundary, "segments": segments}, opts)
+    vertices = np.asarray(mesh["vertices"], dtype=float)
+    faces = np.asarray(mesh["triangles"], dtype=np.int64)
+    return vertices, orient_ccw(vertices, faces)
+
+
+def triangle_areas(vertices, faces):
+    """Return the signed area of every triangle.
+
+    Parameters
+    ----------
+    vertices : numpy.ndarray, shape (n, 2)
+        Vertex positions.
+    faces : numpy.ndarray, shape (k, 3)
+        Triangles (0-based).
+
+    Returns
+    -------
+    numpy.ndarray, shape (k,)
+        Signed areas, positive for counter-clockwise triangles.
+    """
+    a, b, c = (vertices[faces[:, i]] for i in range(3))
+    e1, e2 = b - a, c - a
+    return 0.5 * (e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+
+
+def orient_ccw(vertices, faces):
+    """Flip clockwise triangles so that every face is counter-clockwise.
+
+    Parameters
+    ----------
+    vertices : numpy.ndarray, shape (n, 2)
+        Vertex positions.
+    faces : numpy.ndarray, shape (k, 3)
+        Triangles (0-based).
+
+    Returns
+    -------
+    numpy.ndarray, shape (k, 3)
+        Counter-clockwise triangles.
+    """
+    faces = faces.copy()
+    flip = triangle_areas(vertices, faces) < 0
+    faces[flip] = faces[flip][:, ::-1]
+    return faces
+
+
+def merge_meshes(parts):
+    """Concatenate several meshes into one with shifted face indices.
+
+    Parameters
+    ----------
+    parts : sequence of (vertices, faces)
+        Meshes to merge.
+
+    Returns
+    -------
+    vertices : numpy.ndarray
+        Stacked vertices.
+    faces : numpy.ndarray
+        Stacked faces, indices offset per part.
+    """
+    offsets = np.cumsum([0] + [len(v) for v, _ in parts])
+    vertices = np.vstack([v for v, _ in parts])
+    faces = np.vstack([f + off for (_, f), off in zip(parts, offsets)])
+    return vertices, faces
+
+
+# ---------------------------------------------------------------------------
+# Posing
+# ---------------------------------------------------------------------------
+
+
+def rotation(angle):
+    """Return the 2 x 2 counter-clockwise rotation matrix.
+
+    Parameters
+    ----------
+    angle : float
+        Angle in radians.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2, 2)
+        Rotation matrix.
+    """
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s], [s, c]])
+
+
+def smoothstep(x):
+    """Evaluate the cubic smoothstep ``3x^2 - 2x^3`` clamped to [0, 1].
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Arguments.
+
+    Returns
+    -------
+    numpy.ndarray
+        Values in [0, 1] with zero slope at both ends.
+    """
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+def limb_weights(vertices, limb):
+    """Blend weight of a limb for every vertex.
+
+    The weight is 0 at and behind the pivot, rises smoothly to 1 over
+    ``limb.ramp`` along the limb axis, and is 0 outside the limb's band and
+    side.
+
+    Parameters
+    ----------
+    vertices : numpy.ndarray, shape (n, 2)
+        Start-pose positions.
+    limb : Limb
+        Limb description.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        Weights in [0, 1].
+    """
+    a = np.radians(limb.axis_deg)
+    axis = np.array([np.cos(a), np.sin(a)])
+    normal = np.array([-axis[1], axis[0]])
+    rel = vertices - np.asarray(limb.pivot)
+    along, offset = rel @ axis, rel @ normal
+    inside = (limb.side * vertices[:, 0] > 0) & (offset >= limb.band[0]) & (offset <= limb.band[1])
+    return np.where(inside, smoothstep(along / limb.ramp), 0.0)
+
+
+def pose_limbs(vertices, limbs):
+    """Rotate every limb about its pivot by its blended angle.
+
+    Each vertex moves to ``pivot + R(w * angle) (v - pivot)``, so the limb is
+    rotated rigidly where ``w = 1`` and the joint bends smoothly.
+
+    Parameters
+    ----------
+    vertices : numpy.ndarray, shape (n, 2)
+        Start-pose positions.
+    limbs : sequence of Limb
+        Limbs to rotate; their supports must not overlap.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 2)
+        End-pose positions.
+    """
+    out = vertices.copy()
+    moved = np.zeros(len(vertices), dtype=bool)
+    for limb in limbs:
+        w = limb_weights(vertices, limb)
+        active = w > 0
+        if np.any(moved & active):
+            raise ValueError("limb %r overlaps another limb" % limb.name)
+        moved |= active
+        pivot = np.asarray(limb.pivot)
+        ang = np.radians(limb.rotation_deg) * w[active]
+        rel = vertices[active] - pivot
+        c, s = np.cos(ang), np.sin(ang)
+        out[active, 0] = pivot[0] + c * rel[:, 0] - s * rel[:, 1]
+        out[active, 1] = pivot[1] + s * rel[:, 0] + c * rel[:, 1]
+    return out
+
+
+def rigid_motion(vertices, pivot, angle_deg, translation):
+    """Rotate points about a pivot and translate them.
+
+    Parameters
+    ----------
+    vertices : numpy.ndarray, shape (n, 2)
+        Points.
+    pivot : tuple of float
+        Centre of rotation.
+    angle_deg : float
+        Counter-clockwise rotation in degrees.
+    translation : tuple of float
+        Translation applied after the rotation.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 2)
+        Moved points.
+    """
+    p = np.asarray(pivot, dtype=float)
+    return (vertices - p) @ rotation(np.radians(angle_deg)).T + p + np.asarray(translation)
+
+
+def bend_bar(vertices, length, turn_deg):
+    """Wrap a straight bar onto a circular arc.
+
+    The bar lies along x in ``[-length/2, length/2]``.  Its centre line is
+    mapped onto an arc of the same length that turns counter-clockwise by
+    ``turn_deg``; the offset y is mapped along the arc's left normal.  The
+    left end stays in place.
+
+    Parameters
+    ----------
+    vertices : numpy.ndarray, shape (n, 2)
+        Start-pose positions.
+    length : float
+        Bar length.
+    turn_deg : float
+        Total turning angle of the bar direction in degrees.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 2)
+        Bent positions.
+    """
+    turn = np.radians(turn_deg)
+    radius = length / turn
+    phi = (vertices[:, 0] + 0.5 * length) / radius
+    r = radius - vertices[:, 1]
+    centre = np.array([-0.5 * length, radius])
+    return np.column_stack([centre[0] + r * np.sin(phi), centre[1] - r * np.cos(phi)])
+
+
+# ---------------------------------------------------------------------------
+# Assets
+# ---------------------------------------------------------------------------
+
+
+def build_man(spacing, max_area):
+    """Mesh and pose the gingerbread man.
+
+    Parameters
+    ----------
+    spacing : float
+        Boundary edge length.
+    max_area : float
+        Maximum triangle area.
+
+    Returns
+    -------
+    vertices, faces, pose : numpy.ndarray
+        Start mesh and end-pose positions.
+    landmarks : dict
+        0-based indices ``shoulder`` (raised-arm pivot, on the outline) and
+        ``tip`` (outermost +x vertex, the raised arm's hand).
+    """
+    boundary, limbs = man_boundary(spacing)
+    vertices, faces = quality_mesh(boundary, max_area)
+    pose = pose_limbs(vertices, limbs)
+    tip = int(np.argmax(vertices[:, 0]))
+    raised = next(limb for limb in limbs if limb.snap)
+    if limb_weights(vertices[tip:tip + 1], raised)[0] < 1.0:
+        raise ValueError("the raised arm's tip must move rigidly")
+    return vertices, faces, pose, {"shoulder": 0, "tip": tip}
+
+
+def build_bar():
+    """Mesh the straight bar and bend it.
+
+    Returns
+    -------
+    vertices, faces, pose : numpy.ndarray
+        Start mesh and bent positions.
+    """
+    h, w = 0.5 * BAR_LENGTH, 0.5 * BAR_WIDTH
+    corners = ((-h, -w), (h, -w), (h, w), (-h, w))
+    vertices, faces = quality_mesh(subdivide_polygon(corners, BAR_EDGE), BAR_MAX_AREA)
+    return vertices, faces, bend_bar(vertices, BAR_LENGTH, BAR_TURN_DEG)
+
+
+def build_two_parts():
+    """Mesh the letter L and the bean and move them independently.
+
+    Returns
+    -------
+    vertices, faces, pose : numpy.ndarray
+        Start mesh (two components) and end-pose positions.
+    """
+    bean = resample_closed(catmull_rom_closed(BEAN_OUTLINE, SPLINE_SAMPLES), TWO_PARTS_EDGE)
+    if signed_area(bean) < 0:
+        bean = bean[::-1]
+    meshes = [quality_mesh(subdivide_polygon(L_CORNERS, TWO_PARTS_EDGE), TWO_PARTS_MAX_AREA),
+              quality_mesh(bean, TWO_PARTS_MAX_AREA)]
+    poses = [rigid_motion(v, *motion) for (v, _), motion in zip(meshes, TWO_PARTS_MOTIONS)]
+    vertices, faces = merge_meshes(meshes)
+    return vertices, faces, np.vstack(poses)
+
+
+def fmt(values):
+    """Format an (n, 2) array as ``x y`` lines with ``%.6f``.
+
+    Parameters
+    ----------
+    values : numpy.ndarray, shape (n, 2)
+        Coordinates.
+
+    Returns
+    -------
+    list of str
+        One ``"x y"`` string per row, without newline; ``-0.000000`` is
+        written as ``0.000000``.
+    """
+    rounded = np.round(values, 6) + 0.0
+    return ["%.6f %.6f" % (x, y) for x, y in rounded]
+
+
+def obj_text(vertices, faces, comments):
+    """Return the OBJ text of a 2D mesh.
+
+    Parameters
+    ----------
+    vertices : numpy.ndarray, shape (n, 2)
+        Vertex positions (written as ``v x y 0``).
+    faces : numpy.ndarray, shape (k, 3)
+        0-based triangles (written 1-based as ``f a b c``).
+    comments : sequence of str
+        Header lines, written after ``# ``.
+
+    Returns
+    -------
+    str
+        File text ending with a newline.
+    """
+    lines = ["# " + c for c in comments]
+    lines += ["# vertices: %d faces: %d" % (len(vertices), len(faces))]
+    lines += ["v %s 0" % xy for xy in fmt(vertices)]
+    lines += ["f %d %d %d" % tuple(f) for f in faces + 1]
+    return "\n".join(lines) + "\n"
+
+
+def pose_text(pose):
+    """Return a pose file: one ``x y`` line per vertex.
+
+    Parameters
+    ----------
+    pose : numpy.ndarray, shape (n, 2)
+        Positions.
+
+    Returns
+    -------
+    str
+        File text ending with a newline.
+    """
+    return "\n".join(fmt(pose)) + "\n"
+
+
+def man_comments(name, landmarks):
+    """Header comment lines of a gingerbread man OBJ.
+
+    Parameters
+    ----------
+    name : str
+        Asset description.
+    landmarks : dict
+        Output of :func:`build_man`.
+
+    Returns
+    -------
+    list of str
+        Comment lines.
+    """
+    return [
+        "shapeinterp asset: %s, generated by assets/generate.py (y up)" % name,
+        "raised arm: +x side, rotated %g deg; shoulder pivot vertex %d, arm tip vertex %d (0-based)"
+        % (RAISED_ARM_DEG, landmarks["shoulder"], landmarks["tip"]),
+    ]
+
+
+def generate_all():
+    """Build every asset in memory.
+
+    Returns
+    -------
+    dict of str to str
+        File name (relative to the assets directory) to file text.
+    """
+    files = {}
+    v, f, p, marks = build_man(MAN_EDGE, MAN_MAX_AREA)
+    files["man.obj"] = obj_text(v, f, man_comments("gingerbread man", marks))
+    files["keyframe.txt"] = pose_text(p)
+    v, f, p = build_bar()
+    files["bar.obj"] = obj_text(v, f, [
+        "shapeinterp asset: bar %g x %g, generated by assets/generate.py" % (BAR_LENGTH, BAR_WIDTH),
+        "end pose bar_bent.txt: wrapped on an arc turning %g deg" % BAR_TURN_DEG])
+    files["bar_bent.txt"] = pose_text(p)
+    v, f, p = build_two_parts()
+    files["two_parts.obj"] = obj_text(v, f, [
+        "shapeinterp asset: two components (letter L, bean), generated by assets/generate.py",
+        "end pose two_parts_pose.txt: L rotated %g deg, bean rotated %g deg and translated"
+        % (TWO_PARTS_MOTIONS[0][1], TWO_PARTS_MOTIONS[1][1])])
+    files["two_parts_pose.txt"] = pose_text(p)
+    v, f, p, marks = build_man(LARGE_EDGE, LARGE_MAX_AREA)
+    files["large.obj"] = obj_text(v, f, man_comments("finely meshed gingerbread man", marks))
+    files["large_pose.txt"] = pose_text(p)
+    return files
+
+
+def write_all(out_dir):
+    """Write every asset into a directory.
+
+    Parameters
+    ----------
+    out_dir : pathlib.Path
+        Target directory (created if missing).
+
+    Returns
+    -------
+    list of pathlib.Path
+        Written files.
+    """
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, text in generate_all().items():
+        path = out_dir / name
+        path.write_bytes(text.encode("ascii"))
+        written.append(path)
+    return written
+
+
+def stale_files(out_dir):
+    """List the assets whose file content differs from the generator output.
+
+    Parameters
+    ----------
+    out_dir : pathlib.Path
+        Directory holding the committed assets.
+
+    Returns
+    -------
+    list of str
+        Names of missing or differing files.
+    """
+    stale = []
+    for name, text in generate_all().items():
+        path = out_dir / name
+        if not path.is_file() or path.read_bytes() != text.encode("ascii"):
+            stale.append(name)
+    return stale
+
+
+def main(argv=None):
+    """Command-line entry point.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status: 0 on success, 1 if ``--check`` found differences.
+    """
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parent,
+                        help="output directory (default: next to this script)")
+    parser.add_argument("--check", action="store_true",
+                        help="do not write; exit 1 if any file differs")
+    args = parser.parse_args(argv)
+    if args.check:
+        stale = stale_files(args.out)
+        for name in stale:
+            print("out of date: %s" % (args.out / name), file=sys.stderr)
+        return 1 if stale else 0
+    for path in write_all(args.out):
+        print("wrote %s" % path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

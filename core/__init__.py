@@ -1,0 +1,40 @@
+"""shapeinterp core: 2D triangle-mesh shape interpolation.
+
+Mesh and pose I/O with clear errors, linear and as-rigid-as-possible
+interpolators (factor once, solve per frame) and per-triangle distortion.
+No GUI code lives here.
+
+>>> from core import read_mesh, read_pose, ARAPInterpolator   # doctest: +SKIP
+>>> mesh = read_mesh("man.obj")                               # doctest: +SKIP
+>>> Q = read_pose("keyframe.txt", mesh)                       # doctest: +SKIP
+>>> X = ARAPInterpolator(mesh.vertices, Q, mesh.faces).at(0.5)  # doctest: +SKIP
+"""
+
+from .distortion import MEASURES, Distortion, DistortionSummary
+from .errors import (
+    ArrayError,
+    BinaryFileError,
+    DegenerateTriangleError,
+    EmptyFileError,
+    FaceIndexError,
+    FaceMismatchError,
+    InputError,
+    InputWarning,
+    LimitError,
+    ParseError,
+    ShapeInterpError,
+    VertexCountError,
+)
+from .interpolate import WEIGHTS, ARAPInterpolator, IdealMaps, LinearInterpolator, interpolate
+from .mesh import Mesh
+from .obj import parse_obj, read_mesh
+from .pose import MIRROR_CHOICES, Pose, load_pose, parse_keyframe, read_pose
+
+__all__ = [
+    "read_mesh", "parse_obj", "read_pose", "load_pose", "parse_keyframe", "Mesh", "Pose",
+    "LinearInterpolator", "ARAPInterpolator", "IdealMaps", "interpolate",
+    "Distortion", "DistortionSummary", "MEASURES", "WEIGHTS", "MIRROR_CHOICES",
+    "ShapeInterpError", "InputError", "ParseError", "EmptyFileError", "BinaryFileError",
+    "FaceIndexError", "DegenerateTriangleError", "VertexCountError", "FaceMismatchError",
+    "LimitError", "ArrayError", "InputWarning",
+]

@@ -1,0 +1,77 @@
+"""Rotation angles made consistent across neighbouring triangles.
+
+``atan2`` gives each triangle's rotation only up to a multiple of 2*pi. A part
+of the shape that turns by more than 180 degrees then gets angles that jump
+by 2*pi between neighbours, and the interpolation folds there. We walk a
+spanning tree of the triangle adjacency and give each triangle the angle of
+its parent plus the (wrapped) difference between them, which removes every
+jump; the tree sums are computed by pointer jumping, so there is no Python
+loop over triangles.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import breadth_first_order
+
+from .geometry import face_adjacency, wrap_angle
+
+__all__ = ["consistent_angles"]
+
+
+def _spanning_forest(m, pairs):
+    """Parent of each face in a BFS forest of the face adjacency.
+
+    A virtual node ``m`` is joined to one face of every component, so one
+    breadth-first search covers them all; roots have parent ``m``.
+    """
+    graph = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(m, m))
+    _, labels = sp.csgraph.connected_components(graph, directed=False)
+    roots = np.unique(labels, return_index=True)[1]
+    rows = np.concatenate([pairs[:, 0], np.full(len(roots), m)])
+    cols = np.concatenate([pairs[:, 1], roots])
+    forest = sp.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(m + 1, m + 1)).tocsr()
+    _, parent = breadth_first_order(forest, m, directed=False, return_predecessors=True)
+    parent[m] = m
+    return parent.astype(np.int64), labels
+
+
+def consistent_angles(theta, F, weights=None, turns=0):
+    """Unwrap per-triangle angles so that neighbours differ by less than pi.
+
+    Parameters
+    ----------
+    theta : (m,) float64 array
+        Raw angles, each known only modulo 2*pi (e.g. from ``atan2``).
+    F : (m, 3) int64 array
+        Triangles; faces that share an edge are neighbours.
+    weights : (m,) float64 array, optional
+        Weights (e.g. start areas) of the per-component mean angle.
+    turns : int, optional
+        Extra whole turns added to every triangle.
+
+    Returns
+    -------
+    (m,) float64 array
+        Angles equal to ``theta`` modulo 2*pi, with the weighted mean over
+        each edge-connected component in (-pi, pi] plus ``2*pi*turns``.
+    """
+    m = len(theta)
+    if m == 0:
+        return theta.copy()
+    parent, labels = _spanning_forest(m, face_adjacency(F))
+    step = np.append(theta, 0.0)
+    inner = parent[:m] != m
+    step[:m][inner] = wrap_angle(theta[inner] - theta[parent[:m][inner]])
+    # Pointer jumping: after k rounds each face holds the sum of the steps
+    # on the 2**k nearest links of its path to the root.
+    total, up = step, parent
+    while np.any(up != m):
+        total = total + total[up]
+        up = up[up]
+    total = total[:m]
+    w = np.ones(m) if weights is None else np.abs(weights)
+    mean = np.bincount(labels, w * total) / np.maximum(np.bincount(labels, w), 1e-300)
+    shift = -2 * np.pi * np.ceil((mean - np.pi) / (2 * np.pi))
+    return total + shift[labels] + 2 * np.pi * turns

@@ -1,0 +1,93 @@
+"""Exceptions and warnings raised by :mod:`core`.
+
+Every error about an input file carries the file's path and, where one
+exists, the 1-based line number, and its message starts with ``path:line:``
+so that a command line or a dialog can show it as is.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "ShapeInterpError",
+    "InputError",
+    "ParseError",
+    "EmptyFileError",
+    "BinaryFileError",
+    "FaceIndexError",
+    "DegenerateTriangleError",
+    "VertexCountError",
+    "FaceMismatchError",
+    "LimitError",
+    "ArrayError",
+    "InputWarning",
+]
+
+
+class ShapeInterpError(Exception):
+    """Base class of every exception raised by :mod:`core`."""
+
+
+class InputError(ShapeInterpError):
+    """Bad input: a file or array that cannot be used as it is.
+
+    Parameters
+    ----------
+    message : str
+        What was expected and what was found.
+    path : str or None
+        The file the problem is in, if it came from a file.
+    line : int or None
+        The 1-based line number, if the problem is on one line.
+    """
+
+    def __init__(self, message: str, path: str | None = None, line: int | None = None):
+        self.path = None if path is None else str(path)
+        self.line = line
+        self.reason = message
+        super().__init__(self._format())
+
+    def _format(self) -> str:
+        if self.path is None:
+            return self.reason
+        where = self.path if self.line is None else f"{self.path}:{self.line}"
+        return f"{where}: {self.reason}"
+
+
+class ParseError(InputError):
+    """A line that does not follow the file format (bad number, too few values)."""
+
+
+class EmptyFileError(ParseError):
+    """A file with no data: empty, blank or only comments."""
+
+
+class BinaryFileError(ParseError):
+    """A file that is not text (NUL bytes or invalid UTF-8)."""
+
+
+class FaceIndexError(InputError):
+    """A face refers to vertex 0, to a vertex past the end, or has too few corners."""
+
+
+class DegenerateTriangleError(InputError):
+    """A triangle of the start pose has zero area, so its map is undefined."""
+
+
+class VertexCountError(InputError):
+    """A pose has a different number of vertices than its mesh."""
+
+
+class FaceMismatchError(InputError):
+    """A pose given as OBJ has faces that differ from the mesh's faces."""
+
+
+class LimitError(InputError):
+    """An input larger than the documented limits (see :mod:`core.limits`)."""
+
+
+class ArrayError(ShapeInterpError, ValueError):
+    """An array passed to the API has the wrong shape, type or values."""
+
+
+class InputWarning(UserWarning):
+    """Something in the input was odd but usable, and was handled (see message)."""

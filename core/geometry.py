@@ -1,0 +1,225 @@
+"""Vectorized per-triangle geometry: edge matrices, affine maps, 2x2 polar
+decomposition and singular values, triangle adjacency and components.
+
+Every function works on all triangles at once; none loops in Python.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
+
+__all__ = [
+    "edge_matrices",
+    "signed_areas",
+    "inverse_2x2",
+    "triangle_maps",
+    "polar_2x2",
+    "rotation_matrices",
+    "singular_values_2x2",
+    "face_adjacency",
+    "vertex_components",
+    "wrap_angle",
+]
+
+
+def edge_matrices(V, F):
+    """Edge matrices ``E = [v1 - v0, v2 - v0]`` (edges as columns).
+
+    Parameters
+    ----------
+    V : (n, 2) float64 array
+        Vertex positions.
+    F : (m, 3) int64 array
+        Triangles as vertex indices.
+
+    Returns
+    -------
+    E : (m, 2, 2) float64 array
+    """
+    v0 = V[F[:, 0]]
+    return np.stack([V[F[:, 1]] - v0, V[F[:, 2]] - v0], axis=2)
+
+
+def signed_areas(V, F):
+    """Signed triangle areas, positive for counter-clockwise corners.
+
+    Parameters
+    ----------
+    V : (n, 2) float64 array
+    F : (m, 3) int64 array
+
+    Returns
+    -------
+    areas : (m,) float64 array
+    """
+    E = edge_matrices(V, F)
+    return 0.5 * (E[:, 0, 0] * E[:, 1, 1] - E[:, 0, 1] * E[:, 1, 0])
+
+
+def inverse_2x2(M):
+    """Closed-form inverse of a stack of invertible 2x2 matrices.
+
+    Parameters
+    ----------
+    M : (m, 2, 2) float64 array
+
+    Returns
+    -------
+    inv : (m, 2, 2) float64 array
+    """
+    a, b, c, d = M[:, 0, 0], M[:, 0, 1], M[:, 1, 0], M[:, 1, 1]
+    det = a * d - b * c
+    return np.stack([np.stack([d, -b], -1), np.stack([-c, a], -1)], 1) / det[:, None, None]
+
+
+def triangle_maps(P, Q, F):
+    """Linear part ``A`` of the affine map taking each triangle of P onto Q.
+
+    ``A @ (p_j - p_0) = q_j - q_0`` for the corners j = 1, 2. The translation
+    part is dropped, as in Alexa et al. (2000).
+
+    Parameters
+    ----------
+    P : (n, 2) float64 array
+        Start pose; no triangle may have zero area.
+    Q : (n, 2) float64 array
+        End pose; any triangle may be degenerate or inverted.
+    F : (m, 3) int64 array
+
+    Returns
+    -------
+    A : (m, 2, 2) float64 array
+    """
+    return edge_matrices(Q, F) @ inverse_2x2(edge_matrices(P, F))
+
+
+def rotation_matrices(theta):
+    """Rotation matrices ``R(theta)``.
+
+    Parameters
+    ----------
+    theta : (m,) float64 array
+        Angles in radians, counter-clockwise.
+
+    Returns
+    -------
+    R : (m, 2, 2) float64 array
+    """
+    c, s = np.cos(theta), np.sin(theta)
+    return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], 1)
+
+
+def polar_2x2(A):
+    """Closed-form polar decomposition ``A = R(theta) S`` of 2x2 matrices.
+
+    ``theta = atan2(c - b, a + d)`` is the angle of the rotation closest to A
+    and ``S = R(theta)^T A``. S is symmetric whenever det A > 0; for an
+    inverted or degenerate map it is not, but ``R(theta) S == A`` holds
+    exactly for every A (unlike the SVD polar, which turns an inverted map into
+    a reflection).
+
+    Parameters
+    ----------
+    A : (m, 2, 2) float64 array
+
+    Returns
+    -------
+    theta : (m,) float64 array
+        Angles in (-pi, pi].
+    S : (m, 2, 2) float64 array
+    """
+    theta = np.arctan2(A[:, 1, 0] - A[:, 0, 1], A[:, 0, 0] + A[:, 1, 1])
+    S = np.swapaxes(rotation_matrices(theta), 1, 2) @ A
+    return theta, S
+
+
+def singular_values_2x2(J):
+    """Closed-form singular values of 2x2 matrices.
+
+    Parameters
+    ----------
+    J : (m, 2, 2) float64 array
+
+    Returns
+    -------
+    s1, s2 : (m,) float64 arrays
+        Largest and smallest singular value, ``s1 >= s2 >= 0``.
+    """
+    a, b, c, d = J[:, 0, 0], J[:, 0, 1], J[:, 1, 0], J[:, 1, 1]
+    q = np.hypot(a + d, c - b) / 2
+    r = np.hypot(a - d, c + b) / 2
+    return q + r, np.abs(q - r)
+
+
+def wrap_angle(x):
+    """Angles shifted by a multiple of 2*pi into [-pi, pi].
+
+    Parameters
+    ----------
+    x : float64 array
+
+    Returns
+    -------
+    float64 array of the same shape
+    """
+    return x - 2 * np.pi * np.round(x / (2 * np.pi))
+
+
+def face_adjacency(F):
+    """Pairs of triangles that share an edge.
+
+    Parameters
+    ----------
+    F : (m, 3) int64 array
+
+    Returns
+    -------
+    pairs : (k, 2) int64 array
+        Each row is two face indices; where more than two faces share an
+        edge (non-manifold), consecutive ones are paired.
+    """
+    m = len(F)
+    edges = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    owner = np.tile(np.arange(m, dtype=np.int64), 3)
+    order = np.lexsort((owner, edges[:, 1], edges[:, 0]))
+    edges, owner = edges[order], owner[order]
+    same = np.all(edges[1:] == edges[:-1], axis=1)
+    pairs = np.stack([owner[:-1][same], owner[1:][same]], axis=1)
+    return pairs[pairs[:, 0] != pairs[:, 1]]
+
+
+def vertex_components(n, F):
+    """Connected components of the vertices through the triangles.
+
+    Parameters
+    ----------
+    n : int
+        Number of vertices.
+    F : (m, 3) int64 array
+
+    Returns
+    -------
+    labels : (n,) int64 array
+        Component of each vertex, numbered 0..c-1 in order of first vertex;
+        -1 for vertices used by no triangle.
+    count : int
+        Number of components c.
+    """
+    rows = F[:, [0, 1, 2]].ravel()
+    cols = F[:, [1, 2, 0]].ravel()
+    graph = sp.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(n, n))
+    _, raw = connected_components(graph, directed=False)
+    used = np.zeros(n, bool)
+    used[F.ravel()] = True
+    # Renumber so that components are ordered by their smallest vertex and
+    # unused vertices (each a singleton component) get -1.
+    first = np.full(raw.max() + 1 if n else 0, n, dtype=np.int64)
+    np.minimum.at(first, raw[used], np.flatnonzero(used))
+    valid = np.flatnonzero(first < n)
+    rank = np.full(len(first), -1, dtype=np.int64)
+    rank[valid[np.argsort(first[valid])]] = np.arange(len(valid))
+    labels = rank[raw]
+    labels[~used] = -1
+    return labels.astype(np.int64), len(valid)

@@ -1,0 +1,360 @@
+"""Linear and as-rigid-as-possible (Alexa, Cohen-Or & Levin 2000) interpolation.
+
+Both interpolators precompute in their constructor and answer ``at(t)``
+for any number of times; they share one interface, so callers can switch
+between them freely. ``t`` outside [0, 1] extrapolates. The interface only
+asks for ``at(t)``, so a later sequence of several keyframes can chain
+interpolators without changing these calls.
+"""
+
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+import scipy.sparse as sp
+
+from .angles import consistent_angles
+from .distortion import frame_distortion, summarize
+from .errors import ArrayError
+from .geometry import edge_matrices, inverse_2x2, polar_2x2, rotation_matrices, signed_areas, triangle_maps
+from .geometry import vertex_components
+from .mesh import as_faces, as_vertices, check_start_triangles
+from .solvers import factor
+
+__all__ = ["IdealMaps", "LinearInterpolator", "ARAPInterpolator", "interpolate", "WEIGHTS"]
+
+WEIGHTS = ("uniform", "area")
+_GRAD = np.array([[-1.0, -1.0], [1.0, 0.0], [0.0, 1.0]])
+
+
+def _as_time(t):
+    try:
+        value = float(t)
+    except (TypeError, ValueError):
+        raise ArrayError(f"t must be a real number, got {t!r}") from None
+    if not np.isfinite(value):
+        raise ArrayError(f"t must be finite, got {value}")
+    return value
+
+
+class IdealMaps:
+    """Per-triangle ideal maps ``A(t) = R(t theta) ((1 - t) I + t S)``.
+
+    Parameters
+    ----------
+    P, Q : (n, 2) float64 arrays
+        Start and end pose (validated by the caller).
+    F : (m, 3) int64 array
+    turns : int
+        Extra whole turns added to every rotation angle.
+
+    Attributes
+    ----------
+    theta : (m,) float64 array
+        Rotation of each triangle, consistent across neighbours; the
+        area-weighted mean of each component lies in (-pi, pi] (plus turns).
+    S : (m, 2, 2) float64 array
+        ``R(theta)^T A``, so that ``R(theta) S == A`` exactly.
+    """
+
+    def __init__(self, P, Q, F, turns=0):
+        self.A = triangle_maps(P, Q, F)
+        raw, _ = polar_2x2(self.A)
+        self.theta = consistent_angles(raw, F, signed_areas(P, F), turns)
+        self.S = np.swapaxes(rotation_matrices(self.theta), 1, 2) @ self.A
+
+    def at(self, t):
+        """Ideal maps at time t.
+
+        Parameters
+        ----------
+        t : float
+
+        Returns
+        -------
+        (m, 2, 2) float64 array
+        """
+        M = t * self.S
+        M[:, 0, 0] += 1 - t
+        M[:, 1, 1] += 1 - t
+        c, s = np.cos(t * self.theta), np.sin(t * self.theta)
+        out = np.empty_like(M)
+        out[:, 0, :] = c[:, None] * M[:, 0, :] - s[:, None] * M[:, 1, :]
+        out[:, 1, :] = s[:, None] * M[:, 0, :] + c[:, None] * M[:, 1, :]
+        return out
+
+
+class _Interpolator:
+    """Shared part: validated poses, distortion measures and summaries."""
+
+    method = ""
+
+    def __init__(self, P, Q, F=None, turns=0):
+        self.P = as_vertices(P, "P")
+        self.Q = as_vertices(Q, "Q", n=len(self.P))
+        self.F = None if F is None else as_faces(F, len(self.P))
+        if self.F is not None:
+            check_start_triangles(self.P, self.F)
+        self.turns = int(turns)
+        self._ideal = None
+        self._last_t = None
+
+    @property
+    def ideal(self):
+        """IdealMaps : the ideal per-triangle maps (built on first use)."""
+        if self._ideal is None:
+            if self.F is None:
+                raise ArrayError("this interpolator has no faces F; pass F to measure distortion")
+            self._ideal = IdealMaps(self.P, self.Q, self.F, self.turns)
+        return self._ideal
+
+    def at(self, t):
+        """Vertex positions at time t.
+
+        Parameters
+        ----------
+        t : float
+            0 gives P, 1 gives Q; outside [0, 1] extrapolates.
+
+        Returns
+        -------
+        (n, 2) float64 array
+        """
+        t = _as_time(t)
+        self._last_t = t
+        return self._solve(t)
+
+    def distortion(self, X, t=None):
+        """Per-triangle distortion of frame X against the ideal maps A(t).
+
+        Parameters
+        ----------
+        X : (n, 2) float64 array
+            A frame, e.g. ``self.at(t)``.
+        t : float, optional
+            The frame's time; defaults to that of the last ``at`` call.
+
+        Returns
+        -------
+        Distortion
+        """
+        if t is None:
+            if self._last_t is None:
+                raise ArrayError("distortion(X) needs t: pass t, or call at(t) first")
+            t = self._last_t
+        t = _as_time(t)
+        X = as_vertices(X, "X", n=len(self.P))
+        ideal = self.ideal.at(t)
+        return frame_distortion(triangle_maps(self.P, X, self.F), ideal)
+
+    def distortion_summary(self, samples=101):
+        """Maximum and mean of each distortion measure over t in [0, 1].
+
+        Parameters
+        ----------
+        samples : int
+            Number of equally spaced times, at least 2.
+
+        Returns
+        -------
+        DistortionSummary
+        """
+        if int(samples) < 2:
+            raise ArrayError(f"samples must be at least 2, got {samples}")
+        ts = np.linspace(0.0, 1.0, int(samples))
+        self.ideal  # noqa: B018  (fail early without faces)
+        return summarize((t, self.distortion(self._solve(t), t)) for t in ts)
+
+
+class LinearInterpolator(_Interpolator):
+    """Straight-line vertex paths ``V(t) = P + t (Q - P)`` (report eqs. 1-2).
+
+    Parameters
+    ----------
+    P, Q : (n, 2) array_like
+        Start and end pose.
+    F : (m, 3) array_like, optional
+        Triangles; needed only for distortion measures.
+    turns : int, optional
+        Extra turns of the ideal maps the distortion is measured against.
+    """
+
+    method = "linear"
+
+    def __init__(self, P, Q, F=None, turns=0):
+        super().__init__(P, Q, F, turns)
+        self._delta = self.Q - self.P
+
+    def _solve(self, t):
+        return self.P + t * self._delta
+
+
+class ARAPInterpolator(_Interpolator):
+    """As-rigid-as-possible interpolation (Alexa et al. 2000; report sec. 4).
+
+    Each frame minimizes ``sum_f w_f |B_f(t) - A_f(t)|_F^2`` over the vertex
+    positions, where B_f is the frame's map of triangle f. The normal matrix
+    is factored once here; a frame costs one sparse right-hand side and one
+    two-column back-substitution. The energy is translation invariant, so
+    each connected component's translation comes from its anchor, and
+    changing the anchor costs O(n).
+
+    Parameters
+    ----------
+    P, Q : (n, 2) array_like
+        Start and end pose.
+    F : (m, 3) array_like
+        Triangles (0-based); no start triangle may have zero area.
+    anchor : int, "centroid" or sequence of int
+        ``k``: vertex k moves on the straight line from P[k] to Q[k]
+        (the report's choice); other components follow their centroid.
+        ``"centroid"``: each component's area-weighted centroid moves on a
+        straight line. A sequence pins one vertex in each of several
+        components.
+    weights : {"uniform", "area"}
+        ``"uniform"``: every triangle counts once (report eq. 9);
+        ``"area"``: weighted by start area, independent of the meshing
+        (Baxter et al. 2008).
+    turns : int
+        Extra whole turns of the rotation (default: angles in (-pi, pi]).
+    solver : {"cholespy", "splu"}
+        Sparse factorization used.
+
+    Examples
+    --------
+    >>> arap = ARAPInterpolator(P, Q, F, anchor=0)       # doctest: +SKIP
+    >>> X = arap.at(0.5)                                 # doctest: +SKIP
+    """
+
+    method = "arap"
+
+    def __init__(self, P, Q, F, anchor=0, weights="uniform", turns=0, solver="cholespy"):
+        if F is None:
+            raise ArrayError("ARAPInterpolator needs the faces F, got None")
+        if weights not in WEIGHTS:
+            raise ArrayError(f"weights must be one of {', '.join(WEIGHTS)}, got {weights!r}")
+        super().__init__(P, Q, F, turns)
+        self.weights = weights
+        self.solver = solver
+        n, F = len(self.P), self.F
+        self.labels, self.n_components = vertex_components(n, F)
+        self._used = self.labels >= 0
+        used_idx = np.flatnonzero(self._used)
+        # One reference vertex per component is held at the origin; the
+        # true translation is added afterwards from the anchor.
+        self._refs = used_idx[np.unique(self.labels[used_idx], return_index=True)[1]]
+        free = self._used.copy()
+        free[self._refs] = False
+        self._free = np.flatnonzero(free)
+        column = np.full(n, -1, dtype=np.int64)
+        column[self._free] = np.arange(len(self._free))
+
+        area = np.abs(signed_areas(self.P, F))
+        w = np.ones(len(F)) if weights == "uniform" else area
+        G = _GRAD @ inverse_2x2(edge_matrices(self.P, F))  # (m, 3, 2)
+        local = w[:, None, None] * (G @ np.swapaxes(G, 1, 2))  # (m, 3, 3)
+        rows = column[np.repeat(F, 3, axis=1).ravel()]
+        cols = column[np.tile(F, 3).ravel()]
+        keep = (rows >= 0) & (cols >= 0)
+        k = len(self._free)
+        L = sp.coo_matrix((local.ravel()[keep], (rows[keep], cols[keep])), shape=(k, k)).tocsr()
+        self._factor = factor(L, solver)
+        # Right-hand side operator: b = K @ vec(A(t)^T), two columns (x, y).
+        krow = column[np.repeat(F, 2, axis=1).ravel()]
+        kcol = np.tile(np.arange(2 * len(F)).reshape(-1, 2), (1, 3)).ravel()
+        kval = (w[:, None, None] * G).ravel()
+        kkeep = krow >= 0
+        self._K = sp.csr_matrix((kval[kkeep], (krow[kkeep], kcol[kkeep])), shape=(k, 2 * len(F)))
+        # Area weight of each vertex within its component, for the centroid.
+        vertex_area = np.bincount(F.ravel(), np.repeat(area, 3) / 3, minlength=n)
+        comp_area = np.bincount(self.labels[used_idx], vertex_area[used_idx], minlength=self.n_components)
+        self._centroid_w = np.zeros(n)
+        self._centroid_w[used_idx] = vertex_area[used_idx] / comp_area[self.labels[used_idx]]
+        self.set_anchor(anchor)
+
+    @property
+    def anchor(self):
+        """int, "centroid" or tuple of int : the current anchor choice."""
+        return self._anchor
+
+    def set_anchor(self, anchor):
+        """Choose what moves on a straight line; O(n), no new factorization.
+
+        Parameters
+        ----------
+        anchor : int, "centroid" or sequence of int
+            See the class docstring.
+        """
+        pinned = self._parse_anchor(anchor)
+        W = self._centroid_w.copy()
+        for vertex in pinned:
+            W[self.labels == self.labels[vertex]] = 0.0
+            W[vertex] = 1.0
+        self._anchor_w = W
+        self._start_anchor = self._component_sum(W[:, None] * self.P)
+        self._end_anchor = self._component_sum(W[:, None] * self.Q)
+        self._anchor = anchor if isinstance(anchor, str) else (
+            int(anchor) if isinstance(anchor, numbers.Integral) else tuple(pinned))
+
+    def _parse_anchor(self, anchor):
+        if isinstance(anchor, str):
+            if anchor != "centroid":
+                raise ArrayError(f"anchor must be a vertex index or 'centroid', got {anchor!r}")
+            return []
+        items = [anchor] if isinstance(anchor, numbers.Integral) else list(anchor)
+        pinned = []
+        for item in items:
+            if not isinstance(item, numbers.Integral) or isinstance(item, bool):
+                raise ArrayError(f"anchor must be a vertex index or 'centroid', got {item!r}")
+            k = int(item)
+            if not 0 <= k < len(self.P):
+                raise ArrayError(f"anchor vertex {k} is outside 0..{len(self.P) - 1}")
+            if not self._used[k]:
+                raise ArrayError(f"anchor vertex {k} is used by no triangle; pick a vertex of the mesh")
+            if any(self.labels[p] == self.labels[k] for p in pinned):
+                raise ArrayError(f"anchor vertex {k} is in the same component as another anchor")
+            pinned.append(k)
+        return pinned
+
+    def _component_sum(self, values):
+        out = np.zeros((self.n_components, 2))
+        out[:, 0] = np.bincount(self.labels[self._used], values[self._used, 0], minlength=self.n_components)
+        out[:, 1] = np.bincount(self.labels[self._used], values[self._used, 1], minlength=self.n_components)
+        return out
+
+    def _solve(self, t):
+        A = self.ideal.at(t)
+        b = self._K @ np.swapaxes(A, 1, 2).reshape(-1, 2)
+        X = np.empty_like(self.P)
+        X[self._free] = self._factor.solve(b)
+        X[self._refs] = 0.0
+        target = (1 - t) * self._start_anchor + t * self._end_anchor
+        offset = target - self._component_sum(self._anchor_w[:, None] * X)
+        X[self._used] += offset[self.labels[self._used]]
+        unused = ~self._used
+        X[unused] = self.P[unused] + t * (self.Q[unused] - self.P[unused])
+        return X
+
+
+def interpolate(P, Q, F, t, method="arap", **options):
+    """One-call interpolation at one time.
+
+    Parameters
+    ----------
+    P, Q : (n, 2) array_like
+    F : (m, 3) array_like
+    t : float
+    method : {"arap", "linear"}
+    **options
+        Passed to :class:`ARAPInterpolator`.
+
+    Returns
+    -------
+    (n, 2) float64 array
+    """
+    if method == "linear":
+        return LinearInterpolator(P, Q, F).at(t)
+    if method == "arap":
+        return ARAPInterpolator(P, Q, F, **options).at(t)
+    raise ArrayError(f"method must be 'arap' or 'linear', got {method!r}")

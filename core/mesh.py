@@ -1,0 +1,203 @@
+"""The :class:`Mesh` container and validation of arrays at the public API."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import ArrayError, DegenerateTriangleError
+from .geometry import signed_areas, vertex_components
+
+__all__ = ["Mesh", "as_vertices", "as_faces", "check_start_triangles", "mesh_scale"]
+
+
+def as_vertices(V, name="V", n=None):
+    """Validate and convert vertex positions.
+
+    Parameters
+    ----------
+    V : array_like, (n, 2)
+        Positions; converted to float64.
+    name : str
+        Name used in error messages.
+    n : int, optional
+        Required number of rows.
+
+    Returns
+    -------
+    (n, 2) float64 C-contiguous array
+
+    Raises
+    ------
+    ArrayError
+        Wrong shape, non-numeric or non-finite values.
+    """
+    try:
+        arr = np.ascontiguousarray(V, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ArrayError(f"{name} must be a numeric (n, 2) array: {exc}") from None
+    if arr.ndim != 2 or arr.shape[1] != 2:
+        raise ArrayError(f"{name} must have shape (n, 2), got {arr.shape}")
+    if n is not None and arr.shape[0] != n:
+        raise ArrayError(f"{name} must have shape ({n}, 2) to match the start pose, got {arr.shape}")
+    bad = ~np.isfinite(arr).all(axis=1)
+    if bad.any():
+        raise ArrayError(f"{name} has {bad.sum()} non-finite rows (first: row {np.flatnonzero(bad)[0]})")
+    return arr
+
+
+def as_faces(F, n):
+    """Validate and convert triangle indices.
+
+    Parameters
+    ----------
+    F : array_like, (m, 3)
+        0-based vertex indices of each triangle.
+    n : int
+        Number of vertices.
+
+    Returns
+    -------
+    (m, 3) int64 C-contiguous array
+
+    Raises
+    ------
+    ArrayError
+        Wrong shape, non-integer values, no faces, or an index outside 0..n-1.
+    """
+    arr = np.asarray(F)
+    if arr.dtype.kind not in "iu" and arr.size:
+        if arr.dtype.kind != "f" or not np.all(np.isfinite(arr)) or np.any(arr != np.round(arr)):
+            raise ArrayError(f"F must hold integer vertex indices, got dtype {arr.dtype}")
+    arr = np.ascontiguousarray(arr, dtype=np.int64)
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise ArrayError(f"F must have shape (m, 3), got {arr.shape}")
+    if arr.shape[0] == 0:
+        raise ArrayError("F has no faces, expected at least one triangle")
+    bad = (arr < 0) | (arr >= n)
+    if bad.any():
+        f = np.flatnonzero(bad.any(axis=1))[0]
+        raise ArrayError(f"F[{f}] = {arr[f].tolist()} refers to a vertex outside 0..{n - 1}")
+    return arr
+
+
+def mesh_scale(V):
+    """Length of the bounding-box diagonal (1.0 for an empty or point set).
+
+    Parameters
+    ----------
+    V : (n, 2) float64 array
+
+    Returns
+    -------
+    float
+    """
+    if len(V) == 0:
+        return 1.0
+    diag = float(np.hypot(*(V.max(axis=0) - V.min(axis=0))))
+    return diag if diag > 0 else 1.0
+
+
+def check_start_triangles(P, F, path=None, face_lines=None):
+    """Refuse start triangles with zero area (their map is undefined).
+
+    Parameters
+    ----------
+    P : (n, 2) float64 array
+    F : (m, 3) int64 array
+    path : str, optional
+        File the faces came from, for the message.
+    face_lines : (m,) int64 array, optional
+        Source line of each face, for the message.
+
+    Raises
+    ------
+    DegenerateTriangleError
+    """
+    areas = signed_areas(P, F)
+    tiny = np.abs(areas) <= 1e-14 * mesh_scale(P) ** 2
+    if tiny.any():
+        f = int(np.flatnonzero(tiny)[0])
+        line = None if face_lines is None else int(face_lines[f])
+        corners = ", ".join(str(i + 1) for i in F[f])
+        raise DegenerateTriangleError(
+            f"triangle {f + 1} (vertices {corners}) has zero area in the start pose "
+            f"({int(tiny.sum())} such triangles); expected a non-degenerate triangle",
+            path,
+            line,
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class Mesh:
+    """A 2D triangle mesh as read from a file.
+
+    Attributes
+    ----------
+    vertices : (n, 2) float64 array
+        Start pose (x, y), y up.
+    faces : (m, 3) int64 array
+        0-based triangle corners.
+    path : str or None
+        File it was read from.
+    face_lines : (m,) int64 array or None
+        1-based source line of each triangle (polygons give several).
+    warnings : tuple of str
+        What was odd but handled (also issued as :class:`InputWarning`).
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    path: str | None = None
+    face_lines: np.ndarray | None = None
+    warnings: tuple = ()
+    _components: tuple = field(default=(), repr=False)
+
+    @classmethod
+    def from_arrays(cls, V, F, path=None):
+        """Build a validated mesh from arrays.
+
+        Parameters
+        ----------
+        V : (n, 2) array_like
+        F : (m, 3) array_like
+            0-based indices.
+        path : str, optional
+
+        Returns
+        -------
+        Mesh
+        """
+        V = as_vertices(V)
+        F = as_faces(F, len(V))
+        check_start_triangles(V, F, path)
+        return cls(V, F, path)
+
+    @property
+    def n_vertices(self):
+        """int : number of vertices n."""
+        return len(self.vertices)
+
+    @property
+    def n_faces(self):
+        """int : number of triangles m."""
+        return len(self.faces)
+
+    def components(self):
+        """Vertex components through the triangles.
+
+        Returns
+        -------
+        labels : (n,) int64 array
+            Component per vertex, -1 for unused vertices.
+        count : int
+        """
+        if not self._components:
+            object.__setattr__(self, "_components", vertex_components(self.n_vertices, self.faces))
+        return self._components
+
+    @property
+    def unused_vertices(self):
+        """(k,) int64 array : vertices used by no triangle."""
+        return np.flatnonzero(self.components()[0] < 0)

@@ -1,0 +1,382 @@
+"""Wavefront OBJ reading for 2D triangle meshes.
+
+Only ``v`` and ``f`` lines carry data; every other line (``vn``, ``vt``,
+``o``, ``g``, ``s``, ``usemtl``, ``mtllib``, comments, blank lines, unknown
+keywords) is ignored, as in the report's section 2. ``#`` starts a comment
+anywhere on a line.
+
+Two parsers give the same result. The fast one classifies lines and
+converts numbers with numpy on the whole file at once; whenever it meets
+anything it does not handle (mixed polygon sizes, relative indices, a line
+it cannot convert), the exact line-by-line parser takes over, so every error
+still names its line.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import warnings
+
+import numpy as np
+
+from .errors import EmptyFileError, FaceIndexError, InputWarning, LimitError, ParseError
+from .mesh import Mesh, check_start_triangles, mesh_scale
+from .textio import MAX_FACES, MAX_VERTICES, read_bytes, to_lines
+
+__all__ = ["read_mesh", "parse_obj", "ObjData"]
+
+_SPACE, _TAB, _NL, _HASH, _SLASH = 32, 9, 10, 35, 47
+
+
+class ObjData:
+    """Raw content of an OBJ file before it becomes a :class:`Mesh`.
+
+    Attributes
+    ----------
+    coords : (n, 3) float64 array
+        x, y, z of every ``v`` line (z = 0 where absent).
+    vertex_lines : (n,) int64 array
+        1-based line of each vertex.
+    faces : (m, 3) int64 array
+        0-based, resolved and range-checked triangle corners.
+    face_lines : (m,) int64 array
+        1-based line of each triangle's ``f`` line.
+    n_polygons : int
+        How many ``f`` lines had more than three corners (fan-triangulated).
+    """
+
+    def __init__(self, coords, vertex_lines, faces, face_lines, n_polygons):
+        self.coords = coords
+        self.vertex_lines = vertex_lines
+        self.faces = faces
+        self.face_lines = face_lines
+        self.n_polygons = n_polygons
+
+
+def read_mesh(path):
+    """Read a triangle mesh from an OBJ file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+
+    Returns
+    -------
+    Mesh
+        ``vertices`` (n, 2) float64 (z dropped), ``faces`` (m, 3) int64.
+
+    Raises
+    ------
+    InputError
+        Any problem with the file; the message starts with ``path:line:``.
+
+    Warns
+    -----
+    InputWarning
+        Polygons triangulated, z not flat, vertices used by no face.
+    """
+    path = os.fspath(path)
+    return parse_obj(read_bytes(path), path)
+
+
+def parse_obj(data, path="<string>", require_faces=True):
+    """Parse OBJ text into a :class:`Mesh`.
+
+    Parameters
+    ----------
+    data : bytes or str
+        The file's content.
+    path : str
+        Name used in messages.
+    require_faces : bool
+        If False, a file with vertices only is accepted (for poses) and an
+        :class:`ObjData` is returned instead of a mesh.
+
+    Returns
+    -------
+    Mesh, or ObjData if ``require_faces`` is False
+    """
+    raw = parse_obj_data(data, path)
+    if not require_faces:
+        return raw
+    if len(raw.faces) == 0:
+        raise EmptyFileError(
+            f"no faces: expected 'f' lines with three or more vertex indices "
+            f"(found {len(raw.coords)} vertices and no faces)",
+            path,
+        )
+    notes = []
+    if raw.n_polygons:
+        notes.append(f"{path}: triangulated {raw.n_polygons} polygons with more than three corners")
+    V = np.ascontiguousarray(raw.coords[:, :2])
+    z = raw.coords[:, 2]
+    if np.ptp(z) > 1e-6 * mesh_scale(V):
+        notes.append(
+            f"{path}: z varies by {np.ptp(z):.3g} ({100 * np.ptp(z) / mesh_scale(V):.2g}% of the "
+            f"mesh size); the mesh is projected onto the xy plane"
+        )
+    check_start_triangles(V, raw.faces, path, raw.face_lines)
+    used = np.zeros(len(V), bool)
+    used[raw.faces.ravel()] = True
+    if not used.all():
+        first = int(np.flatnonzero(~used)[0])
+        notes.append(
+            f"{path}:{raw.vertex_lines[first]}: {int((~used).sum())} vertices are used by no face "
+            f"(first: vertex {first + 1}); they follow the linear path"
+        )
+    for note in notes:
+        warnings.warn(note, InputWarning, stacklevel=3)
+    return Mesh(V, raw.faces, path, raw.face_lines, tuple(notes))
+
+
+def parse_obj_data(data, path="<string>"):
+    """Parse the ``v`` and ``f`` lines of OBJ text.
+
+    Parameters
+    ----------
+    data : bytes or str
+    path : str
+
+    Returns
+    -------
+    ObjData
+
+    Raises
+    ------
+    InputError
+    """
+    lines = to_lines(data, path)
+    buf = b"\n".join(lines) + b"\n"
+    fast = _parse_fast(buf)
+    if fast is None:
+        coords, vlines, corners, counts, flines, nv_before = _parse_slow(lines, path)
+    else:
+        coords, vlines, corners, counts, flines, nv_before = fast
+    if len(coords) == 0:
+        raise EmptyFileError("no vertices: expected 'v x y [z]' lines", path)
+    if len(coords) > MAX_VERTICES:
+        raise LimitError(f"{len(coords)} vertices, more than the limit of {MAX_VERTICES}", path)
+    _check_finite(coords, vlines, path)
+    corners = _resolve(corners, counts, flines, nv_before, len(coords), path)
+    faces, face_lines = _triangulate(corners, counts, flines)
+    if len(faces) > MAX_FACES:
+        raise LimitError(f"{len(faces)} triangles, more than the limit of {MAX_FACES}", path)
+    return ObjData(coords, vlines, faces, face_lines, int(np.count_nonzero(counts > 3)))
+
+
+def _line_table(buf):
+    """Start, end and the first two bytes of every line of ``buf``."""
+    arr = np.frombuffer(buf, np.uint8)
+    ends = np.flatnonzero(arr == _NL)
+    starts = np.concatenate([[0], ends[:-1] + 1])
+    padded = np.append(arr, [_NL, _NL])
+    return arr, starts, ends, padded[starts], padded[starts + 1]
+
+
+def _parse_fast(buf):
+    """Whole-file numpy parser; None where the exact parser must decide."""
+    arr, starts, ends, first, second = _line_table(buf)
+    sep = (second == _SPACE) | (second == _TAB)
+    is_v = (first == ord("v")) & sep
+    is_f = (first == ord("f")) & sep
+    bare = ((first == ord("v")) | (first == ord("f"))) & ~sep & ~_is_word(second)
+    indented = ((first == _SPACE) | (first == _TAB)) & (ends - starts > 1)
+    if bare.any() or indented.any():
+        return None
+    line_no = np.arange(1, len(starts) + 1)
+    try:
+        coords = _load_block(arr, starts, ends, is_v, np.float64)
+        table = _load_block(arr, starts, ends, is_f, np.int64, slashes=True)
+    except ValueError:
+        return None
+    if coords is None or table is None:
+        return None
+    if coords.shape[1] < 2 or (table.size and table.shape[1] < 3):
+        return None
+    if table.size and table.min() < 0:
+        return None  # relative indices: resolved line by line
+    coords = _xyz(coords)
+    vlines = line_no[is_v]
+    flines = line_no[is_f]
+    counts = np.full(len(flines), table.shape[1] if table.size else 3, dtype=np.int64)
+    return coords, vlines, table.ravel(), counts, flines, None
+
+
+def _is_word(b):
+    return ((b >= ord("a")) & (b <= ord("z"))) | ((b >= ord("A")) & (b <= ord("Z"))) | (
+        (b >= ord("0")) & (b <= ord("9"))) | (b == ord("_"))
+
+
+def _load_block(arr, starts, ends, keep, dtype, slashes=False):
+    """Numbers of the selected lines (keyword blanked) as a 2D array."""
+    if not keep.any():
+        return np.zeros((0, 3), dtype)
+    block = arr[np.repeat(keep, ends - starts + 1)]
+    kw = np.cumsum(np.concatenate([[0], (ends - starts + 1)[keep][:-1]]))
+    block[kw] = _SPACE
+    if slashes:
+        _blank_after_slash(block)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        table = np.loadtxt(io.BytesIO(block.tobytes()), dtype=dtype, ndmin=2, comments="#")
+    if len(table) != int(keep.sum()):
+        return None  # a line that was only a comment after its keyword
+    return table
+
+
+def _blank_after_slash(block):
+    """Replace ``/b/c`` after each face index by spaces, in place."""
+    idx = np.arange(len(block), dtype=np.int32 if len(block) < 2**31 else np.int64)
+    ws = (block == _SPACE) | (block == _TAB) | (block == _NL) | (block == _HASH)
+    last_slash = np.maximum.accumulate(np.where(block == _SLASH, idx, -1))
+    last_ws = np.maximum.accumulate(np.where(ws, idx, -1))
+    block[last_slash > last_ws] = _SPACE
+
+
+def _xyz(table):
+    out = np.zeros((len(table), 3))
+    k = min(table.shape[1], 3)
+    out[:, :k] = table[:, :k]
+    return out
+
+
+def _parse_slow(lines, path):
+    """Exact line-by-line parser: every problem is reported with its line."""
+    coords, vlines = [], []
+    corners, counts, flines, nv_before = [], [], [], []
+    for number, line in enumerate(lines, 1):
+        parts = line.split(b"#", 1)[0].split()
+        if not parts:
+            continue
+        key = parts[0]
+        if key == b"v":
+            coords.append(_vertex(parts, path, number))
+            vlines.append(number)
+            if len(coords) > MAX_VERTICES:
+                raise LimitError(f"more than the limit of {MAX_VERTICES} vertices", path, number)
+        elif key == b"f":
+            if len(parts) < 4:
+                raise FaceIndexError(
+                    f"face has {len(parts) - 1} corners, expected at least 3 vertex indices", path, number
+                )
+            corners.extend(_corner(tok, path, number, i) for i, tok in enumerate(parts[1:], 1))
+            counts.append(len(parts) - 1)
+            flines.append(number)
+            nv_before.append(len(coords))
+            if len(corners) > 3 * MAX_FACES:
+                raise LimitError(f"more than the limit of {MAX_FACES} triangles", path, number)
+    return (
+        np.array(coords, dtype=np.float64).reshape(-1, 3),
+        np.array(vlines, dtype=np.int64),
+        np.array(corners, dtype=np.int64),
+        np.array(counts, dtype=np.int64),
+        np.array(flines, dtype=np.int64),
+        np.array(nv_before, dtype=np.int64),
+    )
+
+
+_AXES = ("x", "y", "z", "w")
+
+
+def _vertex(parts, path, number):
+    values = []
+    for i, tok in enumerate(parts[1:]):
+        axis = _AXES[i] if i < len(_AXES) else f"value {i + 1}"
+        values.append(_number(tok, path, number, f"a number for the {axis} coordinate"))
+    if len(values) < 2:
+        raise ParseError(
+            f"vertex has {len(values)} coordinate, expected at least 2 ('v x y [z]')", path, number
+        )
+    return (values + [0.0])[:3]
+
+
+def _number(tok, path, number, what):
+    try:
+        if b"_" in tok:
+            raise ValueError
+        return float(tok)
+    except ValueError:
+        raise ParseError(f"expected {what}, found {_show(tok)}", path, number) from None
+
+
+def _corner(tok, path, number, i):
+    head = tok.split(b"/", 1)[0]
+    try:
+        if b"_" in head:
+            raise ValueError
+        return int(head)
+    except ValueError:
+        raise ParseError(
+            f"expected an integer vertex index for corner {i} ('f a b c' or 'f a/t/n ...'), "
+            f"found {_show(tok)}",
+            path,
+            number,
+        ) from None
+
+
+def _show(tok):
+    text = tok.decode("utf-8", "replace")
+    return repr(text if len(text) <= 40 else text[:37] + "...")
+
+
+def _check_finite(coords, vlines, path):
+    bad = ~np.isfinite(coords).all(axis=1)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise ParseError(
+            f"vertex {i + 1} has a non-finite coordinate ({', '.join(map(str, coords[i]))}), "
+            f"expected finite numbers",
+            path,
+            int(vlines[i]),
+        )
+
+
+def _resolve(corners, counts, flines, nv_before, n, path):
+    """0-based vertex indices from OBJ's 1-based and negative (relative) ones."""
+    line_of = np.repeat(flines, counts)
+    corner_no = np.arange(len(corners)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
+    zero = corners == 0
+    if zero.any():
+        k = int(np.flatnonzero(zero)[0])
+        raise FaceIndexError(
+            f"corner {corner_no[k]} has vertex index 0; OBJ indices start at 1 (or are negative, "
+            f"counting back from the last vertex)",
+            path,
+            int(line_of[k]),
+        )
+    if nv_before is None:
+        resolved = corners - 1
+        limit = np.full(len(corners), n)
+    else:
+        before = np.repeat(nv_before, counts)
+        resolved = np.where(corners < 0, before + corners, corners - 1)
+        limit = np.where(corners < 0, before, n)
+    bad = (resolved < 0) | (resolved >= limit)
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        if corners[k] < 0:
+            msg = (
+                f"corner {corner_no[k]} has relative index {corners[k]}, but only {limit[k]} "
+                f"vertices precede this line"
+            )
+        else:
+            msg = (
+                f"corner {corner_no[k]} refers to vertex {corners[k]}, but the file has {n} "
+                f"vertices (expected 1..{n})"
+            )
+        raise FaceIndexError(msg, path, int(line_of[k]))
+    return resolved
+
+
+def _triangulate(corners, counts, flines):
+    """Fan-triangulate polygons; triangles keep the order of their lines."""
+    if len(counts) == 0:
+        return np.zeros((0, 3), np.int64), np.zeros(0, np.int64)
+    offsets = np.cumsum(counts) - counts
+    fans = counts - 2
+    owner = np.repeat(np.arange(len(counts)), fans)
+    k = np.arange(len(owner)) - np.repeat(np.cumsum(fans) - fans, fans)
+    base = offsets[owner]
+    faces = np.stack([corners[base], corners[base + k + 1], corners[base + k + 2]], axis=1)
+    return np.ascontiguousarray(faces), flines[owner]

@@ -1,0 +1,180 @@
+"""Reading text input safely: size limits, binary detection, line splitting,
+and fast vectorized conversion of whitespace-separated tokens.
+
+Limits (refused early with :class:`LimitError`, before memory is spent):
+
+- ``MAX_FILE_BYTES``: 1 GiB per file (a 1.3-million-triangle OBJ is 44 MB);
+- ``MAX_VERTICES``: 20 million vertices;
+- ``MAX_FACES``: 40 million triangles (after splitting polygons).
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from .errors import BinaryFileError, EmptyFileError, LimitError, ParseError
+
+__all__ = [
+    "MAX_FILE_BYTES",
+    "MAX_VERTICES",
+    "MAX_FACES",
+    "read_bytes",
+    "to_lines",
+    "line_tokens",
+    "parse_numbers",
+]
+
+MAX_FILE_BYTES = 1 << 30
+MAX_VERTICES = 20_000_000
+MAX_FACES = 40_000_000
+
+_BOM = b"\xef\xbb\xbf"
+
+
+def read_bytes(path):
+    """Read a whole file, refusing directories, missing and oversized files.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+
+    Returns
+    -------
+    bytes
+
+    Raises
+    ------
+    ParseError, LimitError
+    """
+    path = os.fspath(path)
+    try:
+        size = os.stat(path).st_size
+        if os.path.isdir(path):
+            raise ParseError("is a directory, expected a file", path)
+        if size > MAX_FILE_BYTES:
+            raise LimitError(
+                f"file is {size / 2**20:.0f} MiB, larger than the limit of "
+                f"{MAX_FILE_BYTES / 2**20:.0f} MiB",
+                path,
+            )
+        with open(path, "rb") as fh:
+            return fh.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise ParseError(f"cannot read file: {exc.strerror or exc}", path) from None
+
+
+def to_lines(data, path):
+    """Split text into lines (LF, CRLF or CR), checking that it is text.
+
+    Parameters
+    ----------
+    data : bytes or str
+    path : str
+        For messages.
+
+    Returns
+    -------
+    list of bytes
+        Line i (0-based) is line i + 1 of the file; a UTF-8 byte order mark
+        is removed.
+
+    Raises
+    ------
+    EmptyFileError, BinaryFileError
+    """
+    if isinstance(data, str):
+        data = data.encode("utf-8", "surrogateescape")
+    if data.startswith(_BOM):
+        data = data[len(_BOM):]
+    if not data.strip():
+        raise EmptyFileError("file is empty, expected text data", path)
+    nul = data.find(b"\0")
+    if nul >= 0:
+        raise BinaryFileError("file contains NUL bytes: it is binary, expected text", path, _line_of(data, nul))
+    try:
+        data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise BinaryFileError(
+            f"byte 0x{data[exc.start]:02x} is not valid UTF-8: expected a text file",
+            path,
+            _line_of(data, exc.start),
+        ) from None
+    return data.splitlines()
+
+
+def _line_of(data, offset):
+    return data.count(b"\n", 0, offset) + 1
+
+
+def line_tokens(lines, keep, path, what):
+    """Tokens of selected lines, and whether every line has the same count.
+
+    Parameters
+    ----------
+    lines : list of bytes
+    keep : (k,) int64 array
+        Indices of the lines to tokenize.
+    path, what : str
+        For messages.
+
+    Returns
+    -------
+    tokens : (t,) bytes array
+        All tokens of the kept lines, in order.
+    counts : (k,) int64 array
+        Number of tokens per kept line.
+    """
+    split = [lines[i].split() for i in keep]
+    counts = np.fromiter(map(len, split), dtype=np.int64, count=len(split))
+    flat = [tok for parts in split for tok in parts]
+    return np.array(flat, dtype=np.bytes_) if flat else np.zeros(0, "S1"), counts
+
+
+def parse_numbers(tokens, dtype, token_lines, path, what):
+    """Convert tokens to numbers, naming the line of the first bad token.
+
+    Parameters
+    ----------
+    tokens : (t,) bytes array
+    dtype : numpy dtype
+        float64 or int64.
+    token_lines : callable
+        Maps a token position to its 1-based line number (called only on error).
+    path : str
+    what : callable
+        Maps a token position to a description of what it should be.
+
+    Returns
+    -------
+    (t,) array of ``dtype``
+
+    Raises
+    ------
+    ParseError
+        A token that is not a number, or (for floats) NaN or infinity.
+    """
+    try:
+        values = tokens.astype(dtype)
+    except (ValueError, OverflowError):
+        values = None
+    if values is not None and (dtype != np.float64 or np.isfinite(values).all()):
+        return values
+    for pos, tok in enumerate(tokens):
+        try:
+            value = float(tok) if dtype == np.float64 else int(tok)
+        except (ValueError, OverflowError):
+            raise ParseError(
+                f"expected {what(pos)}, found {_show(tok)}", path, token_lines(pos)
+            ) from None
+        if dtype == np.float64 and not np.isfinite(value):
+            raise ParseError(
+                f"expected a finite number for {what(pos)}, found {_show(tok)}", path, token_lines(pos)
+            )
+    raise ParseError(f"could not convert numbers (expected {what(0)})", path)  # pragma: no cover
+
+
+def _show(tok):
+    text = tok.decode("utf-8", "replace")
+    return repr(text if len(text) <= 40 else text[:37] + "...")

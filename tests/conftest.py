@@ -1,0 +1,43 @@
+"""Shared test fixtures.
+
+Seed data (``../shared/seed-data`` beside the repository) and a display for
+GUI tests may be missing on a user's machine: those tests skip there. In CI
+(``CI`` set in the environment) a missing resource is a failure, not a skip.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SEED = ROOT.parent / "shared" / "seed-data"
+ASSETS = ROOT / "assets"
+
+
+def in_ci():
+    """True when running in CI, where nothing may be skipped for lack of a resource."""
+    return os.environ.get("CI", "").lower() not in ("", "0", "false", "no")
+
+
+def skip_or_fail(reason):
+    """Skip the test on a user's machine; fail it in CI."""
+    if in_ci():
+        pytest.fail(f"required in CI: {reason}", pytrace=False)
+    pytest.skip(reason)
+
+
+@pytest.fixture(scope="session")
+def seed_dir():
+    """Path of the report's seed data; skips (fails in CI) when absent."""
+    if not (SEED / "man.obj").is_file():
+        skip_or_fail(f"seed data not found at {SEED}")
+    return SEED
+
+
+@pytest.fixture(scope="session")
+def assets_dir():
+    """Path of the bundled assets."""
+    return ASSETS

@@ -1,0 +1,281 @@
+"""Tests of the shipped example meshes in ``assets/`` and of their generator.
+
+Only numpy, scipy and ``assets.generate`` are used (not ``core``).
+"""
+
+from __future__ import annotations
+
+import functools
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+
+from assets import generate
+
+ASSETS = Path(generate.__file__).resolve().parent
+
+#: (mesh file, pose file, number of connected components)
+PAIRS = (
+    ("man.obj", "keyframe.txt", 1),
+    ("bar.obj", "bar_bent.txt", 1),
+    ("two_parts.obj", "two_parts_pose.txt", 2),
+    ("large.obj", "large_pose.txt", 1),
+)
+
+
+@functools.lru_cache(maxsize=None)
+def load_obj(name):
+    """Parse an asset OBJ into (vertices (n, 3), 0-based faces, comment lines)."""
+    verts, faces, comments = [], [], []
+    for line in (ASSETS / name).read_text(encoding="ascii").splitlines():
+        if line.startswith("#"):
+            comments.append(line)
+        elif line.startswith("v "):
+            verts.append([float(t) for t in line.split()[1:]])
+        elif line.startswith("f "):
+            faces.append([int(t) for t in line.split()[1:]])
+        else:
+            raise AssertionError("unexpected OBJ line %r in %s" % (line, name))
+    return np.array(verts), np.array(faces) - 1, tuple(comments)
+
+
+@functools.lru_cache(maxsize=None)
+def load_pose(name):
+    """Parse a pose file into an (n, 2) array, checking its format."""
+    text = (ASSETS / name).read_text(encoding="ascii")
+    assert text.endswith("\n") and not text.endswith("\n\n")
+    rows = [line.split() for line in text.splitlines()]
+    assert all(len(r) == 2 for r in rows), "every pose line must be 'x y'"
+    return np.array(rows, dtype=float)
+
+
+def mesh_pair(obj, pose):
+    """Return (start xy, faces, end xy) of an asset pair."""
+    v, f, _ = load_obj(obj)
+    return v[:, :2], f, load_pose(pose)
+
+
+def signed_areas(xy, faces):
+    """Signed area of each triangle (positive = counter-clockwise)."""
+    a, b, c = (xy[faces[:, i]] for i in range(3))
+    u, w = b - a, c - a
+    return 0.5 * (u[:, 0] * w[:, 1] - u[:, 1] * w[:, 0])
+
+
+def min_angles(xy, faces):
+    """Smallest interior angle (degrees) of each triangle."""
+    p = [xy[faces[:, i]] for i in range(3)]
+    lens = [np.linalg.norm(p[(i + 2) % 3] - p[(i + 1) % 3], axis=1) for i in range(3)]
+    angs = []
+    for i in range(3):
+        a, b, c = lens[i], lens[(i + 1) % 3], lens[(i + 2) % 3]
+        angs.append(np.degrees(np.arccos(np.clip((b * b + c * c - a * a) / (2 * b * c), -1, 1))))
+    return np.min(angs, axis=0)
+
+
+def edges_of(faces):
+    """Unique undirected edges (sorted vertex pairs) and their multiplicity."""
+    e = np.sort(np.vstack([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
+    return np.unique(e, axis=0, return_counts=True)
+
+
+def n_components(n, faces):
+    """Number of connected components of the vertex graph."""
+    e, _ = edges_of(faces)
+    adj = coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(n, n))
+    return connected_components(adj, directed=False)[0]
+
+
+def angle_deg(vec):
+    """Polar angle of a 2D vector in degrees."""
+    return np.degrees(np.arctan2(vec[1], vec[0]))
+
+
+def turn_deg(before, after):
+    """Counter-clockwise turn from vector ``before`` to ``after`` in (-180, 180]."""
+    return -((180.0 - (angle_deg(after) - angle_deg(before))) % 360.0 - 180.0)
+
+
+def man_landmarks():
+    """(shoulder, tip) 0-based indices from the man.obj header."""
+    header = " ".join(load_obj("man.obj")[2])
+    m = re.search(r"shoulder pivot vertex (\d+), arm tip vertex (\d+)", header)
+    assert m, "man.obj header must name the shoulder and tip vertices"
+    return int(m.group(1)), int(m.group(2))
+
+
+# --------------------------------------------------------------------------
+# (a) committed files are exactly the generator output
+# --------------------------------------------------------------------------
+
+
+def test_committed_files_match_generator():
+    files = generate.generate_all()
+    assert set(files) == {name for pair in PAIRS for name in pair[:2]}
+    for name, text in files.items():
+        assert (ASSETS / name).read_bytes() == text.encode("ascii"), name
+
+
+def test_generator_is_deterministic():
+    assert generate.build_man(generate.MAN_EDGE, generate.MAN_MAX_AREA)[3] == {
+        "shoulder": man_landmarks()[0], "tip": man_landmarks()[1]}
+    first = generate.generate_all()["man.obj"]
+    assert generate.generate_all()["man.obj"] == first
+
+
+def test_check_mode(tmp_path):
+    assert generate.main(["--out", str(tmp_path), "--check"]) == 1
+    assert generate.main(["--out", str(tmp_path)]) == 0
+    assert generate.main(["--out", str(tmp_path), "--check"]) == 0
+    (tmp_path / "keyframe.txt").write_text("0 0\n")
+    assert generate.main(["--out", str(tmp_path), "--check"]) == 1
+
+
+# --------------------------------------------------------------------------
+# (b) validity of every pair
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("obj, pose, components", PAIRS)
+def test_pair_is_valid(obj, pose, components):
+    v, faces, comments = load_obj(obj)
+    xy, end = v[:, :2], load_pose(pose)
+    assert len(comments) >= 2
+    assert v.shape[1] == 3 and np.all(v[:, 2] == 0)
+    assert faces.shape[1] == 3 and faces.min() == 0 and faces.max() == len(v) - 1
+    assert len(np.unique(faces)) == len(v), "unused vertices"
+    assert np.all((faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2]))
+    assert end.shape == xy.shape
+    assert signed_areas(xy, faces).min() > 0, "start triangles must be counter-clockwise"
+    assert signed_areas(end, faces).min() > 0, "end-pose triangles must keep positive area"
+    assert min_angles(xy, faces).min() >= 25.0
+    _, counts = edges_of(faces)
+    assert counts.max() <= 2, "non-manifold edge"
+    assert n_components(len(v), faces) == components
+
+
+def test_asset_sizes():
+    sizes = {obj: (len(load_obj(obj)[0]), len(load_obj(obj)[1])) for obj, _, _ in PAIRS}
+    assert 250 <= sizes["man.obj"][0] <= 450
+    assert 300 <= sizes["bar.obj"][1] <= 2000
+    assert 45_000 <= sizes["large.obj"][1] <= 55_000
+    assert (ASSETS / "large.obj").stat().st_size < 3_000_000
+
+
+# --------------------------------------------------------------------------
+# (c) the gingerbread man and its end pose
+# --------------------------------------------------------------------------
+
+
+def test_man_proportions():
+    xy, _, _ = mesh_pair("man.obj", "keyframe.txt")
+    lo, hi = xy.min(axis=0), xy.max(axis=0)
+    assert 1.4 <= hi[0] - lo[0] <= 2.0
+    assert 2.7 <= hi[1] - lo[1] <= 3.2
+    assert np.all(np.abs(0.5 * (lo + hi)) < 0.1)
+
+
+def test_man_raised_arm():
+    xy, _, end = mesh_pair("man.obj", "keyframe.txt")
+    shoulder, tip = man_landmarks()
+    assert tip == int(np.argmax(xy[:, 0])), "tip is the outermost +x vertex"
+    assert 0.3 < xy[shoulder, 0] < 0.6 and xy[shoulder, 1] > xy[tip, 1]
+    start_vec, end_vec = xy[tip] - xy[shoulder], end[tip] - end[shoulder]
+    assert end_vec[1] > 0.9 * np.linalg.norm(end_vec), "raised arm points up"
+    turn = turn_deg(start_vec, end_vec)
+    assert 90.0 <= turn <= 110.0
+    assert abs(np.linalg.norm(end_vec) / np.linalg.norm(start_vec) - 1) < 0.05
+
+
+def test_man_lowered_arm_and_legs():
+    xy, _, end = mesh_pair("man.obj", "keyframe.txt")
+    hand = int(np.argmin(xy[:, 0]))
+    assert end[hand, 1] < xy[hand, 1] - 0.2, "-x arm moves down"
+    pivot = np.array(generate.MAN_LIMBS[1].pivot)
+    # counter-clockwise rotation of the -x arm = downward
+    assert 30.0 <= turn_deg(xy[hand] - pivot, end[hand] - pivot) <= 50.0
+    for side in (+1, -1):
+        leg = np.flatnonzero(side * xy[:, 0] > 0.1)
+        foot = leg[np.argmin(xy[leg, 1])]
+        assert end[foot, 0] < xy[foot, 0] - 0.3, "feet move toward the lowered arm"
+    body = np.abs(xy[:, 0]) < 0.3
+    body &= (xy[:, 1] > -0.4) & (xy[:, 1] < 1.5)
+    assert np.allclose(end[body], xy[body]), "torso and head stay still"
+
+
+def test_linear_interpolation_shortens_raised_arm():
+    xy, _, end = mesh_pair("man.obj", "keyframe.txt")
+    shoulder, tip = man_landmarks()
+    mid = 0.5 * (xy + end)
+    lengths = [np.linalg.norm(p[tip] - p[shoulder]) for p in (xy, mid, end)]
+    assert lengths[1] < 0.85 * lengths[0] and lengths[1] < 0.85 * lengths[2]
+
+
+# --------------------------------------------------------------------------
+# (d) the bent bar
+# --------------------------------------------------------------------------
+
+
+def test_bar_turns_270_degrees():
+    xy, faces, end = mesh_pair("bar.obj", "bar_bent.txt")
+    half_w = 0.5 * generate.BAR_WIDTH
+    assert np.allclose(xy.min(axis=0), [-2.0, -half_w]) and np.allclose(xy.max(axis=0), [2.0, half_w])
+    to_direction = np.array([[0.0, -1.0], [1.0, 0.0]])  # row vector turned by -90 deg
+    caps = []
+    for x in (-2.0, 2.0):
+        cap = np.flatnonzero(np.isclose(xy[:, 0], x))
+        lo, hi = cap[np.argmin(xy[cap, 1])], cap[np.argmax(xy[cap, 1])]
+        assert np.allclose((xy[hi] - xy[lo]) @ to_direction, [half_w * 2, 0.0])
+        caps.append((end[hi] - end[lo]) @ to_direction)
+    # accumulate the bar direction: left cap, bottom rim edges, right cap
+    bottom = np.flatnonzero(np.isclose(xy[:, 1], -half_w))
+    bottom = bottom[np.argsort(xy[bottom, 0])]
+    directions = [caps[0], *np.diff(end[bottom], axis=0), caps[1]]
+    total = sum(turn_deg(a, b) for a, b in zip(directions[:-1], directions[1:]))
+    assert abs(total - 270.0) < 1.0
+    assert abs(turn_deg([1.0, 0.0], caps[0])) < 1e-3, "left end keeps its direction"
+
+
+def test_bar_edge_lengths_preserved():
+    xy, faces, end = mesh_pair("bar.obj", "bar_bent.txt")
+    e, _ = edges_of(faces)
+    ratio = np.linalg.norm(end[e[:, 0]] - end[e[:, 1]], axis=1) / np.linalg.norm(xy[e[:, 0]] - xy[e[:, 1]], axis=1)
+    # The outer/inner rims of a bent strip stretch by +-(width/2)/radius
+    # (14.7 % here); edges elsewhere change much less.
+    assert np.abs(ratio - 1).max() < 0.15
+    assert np.abs(ratio - 1).mean() < 0.06
+    # the centre line keeps its length, so the rims lie on radii R -+ width/2
+    radius = generate.BAR_LENGTH / np.radians(270.0)
+    half_w = 0.5 * generate.BAR_WIDTH
+    for y, r in ((-half_w, radius + half_w), (half_w, radius - half_w)):
+        rim = np.flatnonzero(np.isclose(xy[:, 1], y))
+        rim = rim[np.argsort(xy[rim, 0])]
+        length = np.linalg.norm(np.diff(end[rim], axis=0), axis=1).sum()
+        assert abs(length / (r * np.radians(270.0)) - 1) < 1e-3
+
+
+# --------------------------------------------------------------------------
+# two parts
+# --------------------------------------------------------------------------
+
+
+def test_two_parts_move_rigidly_and_differently():
+    xy, faces, end = mesh_pair("two_parts.obj", "two_parts_pose.txt")
+    e, _ = edges_of(faces)
+    n = len(xy)
+    labels = connected_components(coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(n, n)),
+                                  directed=False)[1]
+    turns = []
+    for part in range(2):
+        idx = np.flatnonzero(labels == part)
+        a = xy[idx] - xy[idx].mean(axis=0)
+        b = end[idx] - end[idx].mean(axis=0)
+        ang = np.arctan2(np.sum(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]), np.sum(a * b))
+        c, s = np.cos(ang), np.sin(ang)
+        assert np.allclose(a @ np.array([[c, s], [-s, c]]), b, atol=2e-6), "rigid motion"
+        turns.append(round(float(np.degrees(ang))))
+    assert sorted(turns) == [-60, 120]
