@@ -1,0 +1,85 @@
+"""Loading a mesh and its end pose for the app and the command line alike.
+
+Both front ends call :func:`load_input`, so they accept the same files and
+show the same messages (the core's ``path:line: ...`` errors).
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import assets
+from core import InputWarning, Mesh, Pose, load_pose, read_mesh
+
+__all__ = ["LoadedInput", "default_files", "load_input", "load_pose_for"]
+
+
+@dataclass(frozen=True)
+class LoadedInput:
+    """A mesh, its end pose and every warning issued while reading them.
+
+    Attributes
+    ----------
+    mesh : core.Mesh
+    pose : core.Pose
+    warnings : tuple of str
+    """
+
+    mesh: Mesh
+    pose: Pose
+    warnings: tuple
+
+
+def default_files():
+    """The bundled gingerbread man: ``(mesh_path, pose_path)``."""
+    here = Path(assets.__file__).resolve().parent
+    return here / "man.obj", here / "keyframe.txt"
+
+
+def load_input(mesh_path, pose_path, mirror="auto"):
+    """Read a mesh and an end pose, collecting warnings instead of printing.
+
+    Parameters
+    ----------
+    mesh_path, pose_path : str or os.PathLike
+    mirror : {"auto", "never", "flip-y", "flip-x"}
+
+    Returns
+    -------
+    LoadedInput
+
+    Raises
+    ------
+    core.InputError
+        The first problem found, naming its file and line.
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", InputWarning)
+        mesh = read_mesh(mesh_path)
+        pose = load_pose(pose_path, mesh, mirror)
+    return LoadedInput(mesh, pose, _messages(caught))
+
+
+def load_pose_for(mesh, pose_path, mirror="auto"):
+    """Read only a new end pose for an already loaded mesh.
+
+    Parameters
+    ----------
+    mesh : core.Mesh
+    pose_path : str or os.PathLike
+    mirror : {"auto", "never", "flip-y", "flip-x"}
+
+    Returns
+    -------
+    LoadedInput
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", InputWarning)
+        pose = load_pose(pose_path, mesh, mirror)
+    return LoadedInput(mesh, pose, mesh.warnings + _messages(caught))
+
+
+def _messages(caught):
+    return tuple(str(w.message) for w in caught if issubclass(w.category, InputWarning))
