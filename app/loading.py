@@ -78,7 +78,7 @@ def load_pose_for(mesh, pose_path, mirror="auto"):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", InputWarning)
         pose = load_pose(pose_path, mesh, mirror)
-    return LoadedInput(mesh, pose, mesh.warnings + _messages(caught))
+    return LoadedInput(mesh, pose, _messages(caught))
 
 
 def _messages(caught):
