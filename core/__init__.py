@@ -25,14 +25,14 @@ from .errors import (
     ShapeInterpError,
     VertexCountError,
 )
-from .interpolate import WEIGHTS, ARAPInterpolator, IdealMaps, LinearInterpolator, interpolate
+from .interpolate import WEIGHTS, ARAPInterpolator, IdealMaps, LinearInterpolator, interpolate_frame
 from .mesh import Mesh
 from .obj import parse_obj, read_mesh
 from .pose import MIRROR_CHOICES, Pose, load_pose, parse_keyframe, read_pose
 
 __all__ = [
     "read_mesh", "parse_obj", "read_pose", "load_pose", "parse_keyframe", "Mesh", "Pose",
-    "LinearInterpolator", "ARAPInterpolator", "IdealMaps", "interpolate",
+    "LinearInterpolator", "ARAPInterpolator", "IdealMaps", "interpolate_frame",
     "Distortion", "DistortionSummary", "MEASURES", "WEIGHTS", "MIRROR_CHOICES",
     "ShapeInterpError", "InputError", "ParseError", "EmptyFileError", "BinaryFileError",
     "FaceIndexError", "DegenerateTriangleError", "VertexCountError", "FaceMismatchError",

@@ -22,7 +22,7 @@ from .geometry import vertex_components
 from .mesh import as_faces, as_vertices, check_start_triangles
 from .solvers import factor
 
-__all__ = ["IdealMaps", "LinearInterpolator", "ARAPInterpolator", "interpolate", "WEIGHTS"]
+__all__ = ["IdealMaps", "LinearInterpolator", "ARAPInterpolator", "interpolate_frame", "WEIGHTS"]
 
 WEIGHTS = ("uniform", "area")
 _GRAD = np.array([[-1.0, -1.0], [1.0, 0.0], [0.0, 1.0]])
@@ -337,7 +337,7 @@ class ARAPInterpolator(_Interpolator):
         return X
 
 
-def interpolate(P, Q, F, t, method="arap", **options):
+def interpolate_frame(P, Q, F, t, method="arap", **options):
     """One-call interpolation at one time.
 
     Parameters
