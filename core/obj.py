@@ -22,7 +22,7 @@ import numpy as np
 
 from .errors import EmptyFileError, FaceIndexError, InputWarning, LimitError, ParseError
 from .mesh import Mesh, check_start_triangles, mesh_scale
-from .textio import MAX_FACES, MAX_VERTICES, read_bytes, to_lines
+from .textio import MAX_FACES, MAX_VERTICES, read_bytes, to_text
 
 __all__ = ["read_mesh", "parse_obj", "ObjData"]
 
@@ -146,11 +146,10 @@ def parse_obj_data(data, path="<string>"):
     ------
     InputError
     """
-    lines = to_lines(data, path)
-    buf = b"\n".join(lines) + b"\n"
+    buf = to_text(data, path)
     fast = _parse_fast(buf)
     if fast is None:
-        coords, vlines, corners, counts, flines, nv_before = _parse_slow(lines, path)
+        coords, vlines, corners, counts, flines, nv_before = _parse_slow(buf[:-1].split(b"\n"), path)
     else:
         coords, vlines, corners, counts, flines, nv_before = fast
     if len(coords) == 0:
@@ -170,8 +169,7 @@ def _line_table(buf):
     arr = np.frombuffer(buf, np.uint8)
     ends = np.flatnonzero(arr == _NL)
     starts = np.concatenate([[0], ends[:-1] + 1])
-    padded = np.append(arr, [_NL, _NL])
-    return arr, starts, ends, padded[starts], padded[starts + 1]
+    return arr, starts, ends, arr[starts], arr[np.minimum(starts + 1, len(arr) - 1)]
 
 
 def _parse_fast(buf):
@@ -227,11 +225,15 @@ def _load_block(arr, starts, ends, keep, dtype, slashes=False):
 
 def _blank_after_slash(block):
     """Replace ``/b/c`` after each face index by spaces, in place."""
-    idx = np.arange(len(block), dtype=np.int32 if len(block) < 2**31 else np.int64)
-    ws = (block == _SPACE) | (block == _TAB) | (block == _NL) | (block == _HASH)
-    last_slash = np.maximum.accumulate(np.where(block == _SLASH, idx, -1))
-    last_ws = np.maximum.accumulate(np.where(ws, idx, -1))
-    block[last_slash > last_ws] = _SPACE
+    slash = np.flatnonzero(block == _SLASH)
+    if not len(slash):
+        return
+    ws = np.flatnonzero((block == _SPACE) | (block == _TAB) | (block == _NL) | (block == _HASH))
+    stop, first = np.unique(ws[np.searchsorted(ws, slash)], return_index=True)
+    edges = np.zeros(len(block), np.int8)  # +1 at a token's first slash, -1 at its end
+    edges[slash[first]] = 1
+    edges[stop] = -1
+    block[np.cumsum(edges, dtype=np.int8) > 0] = _SPACE
 
 
 def _xyz(table):

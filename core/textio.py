@@ -21,6 +21,7 @@ __all__ = [
     "MAX_VERTICES",
     "MAX_FACES",
     "read_bytes",
+    "to_text",
     "to_lines",
     "line_tokens",
     "parse_numbers",
@@ -65,8 +66,8 @@ def read_bytes(path):
         raise ParseError(f"cannot read file: {exc.strerror or exc}", path) from None
 
 
-def to_lines(data, path):
-    """Split text into lines (LF, CRLF or CR), checking that it is text.
+def to_text(data, path):
+    """Check that data is text and normalize it to LF line ends.
 
     Parameters
     ----------
@@ -76,9 +77,9 @@ def to_lines(data, path):
 
     Returns
     -------
-    list of bytes
-        Line i (0-based) is line i + 1 of the file; a UTF-8 byte order mark
-        is removed.
+    bytes
+        UTF-8 text without a byte order mark, lines ended by LF (CRLF and CR
+        are converted), with a final LF.
 
     Raises
     ------
@@ -101,7 +102,26 @@ def to_lines(data, path):
             path,
             _line_of(data, exc.start),
         ) from None
-    return data.splitlines()
+    if b"\r" in data:
+        data = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
+    return data if data.endswith(b"\n") else data + b"\n"
+
+
+def to_lines(data, path):
+    """Split text into lines (LF, CRLF or CR), checking that it is text.
+
+    Parameters
+    ----------
+    data : bytes or str
+    path : str
+        For messages.
+
+    Returns
+    -------
+    list of bytes
+        Line i (0-based) is line i + 1 of the file (see :func:`to_text`).
+    """
+    return to_text(data, path)[:-1].split(b"\n")
 
 
 def _line_of(data, offset):
