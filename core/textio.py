@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import os
 
-import numpy as np
 
 from .errors import BinaryFileError, EmptyFileError, LimitError, ParseError
 
@@ -23,8 +22,6 @@ __all__ = [
     "read_bytes",
     "to_text",
     "to_lines",
-    "line_tokens",
-    "parse_numbers",
 ]
 
 MAX_FILE_BYTES = 1 << 30
@@ -126,75 +123,3 @@ def to_lines(data, path):
 
 def _line_of(data, offset):
     return data.count(b"\n", 0, offset) + 1
-
-
-def line_tokens(lines, keep, path, what):
-    """Tokens of selected lines, and whether every line has the same count.
-
-    Parameters
-    ----------
-    lines : list of bytes
-    keep : (k,) int64 array
-        Indices of the lines to tokenize.
-    path, what : str
-        For messages.
-
-    Returns
-    -------
-    tokens : (t,) bytes array
-        All tokens of the kept lines, in order.
-    counts : (k,) int64 array
-        Number of tokens per kept line.
-    """
-    split = [lines[i].split() for i in keep]
-    counts = np.fromiter(map(len, split), dtype=np.int64, count=len(split))
-    flat = [tok for parts in split for tok in parts]
-    return np.array(flat, dtype=np.bytes_) if flat else np.zeros(0, "S1"), counts
-
-
-def parse_numbers(tokens, dtype, token_lines, path, what):
-    """Convert tokens to numbers, naming the line of the first bad token.
-
-    Parameters
-    ----------
-    tokens : (t,) bytes array
-    dtype : numpy dtype
-        float64 or int64.
-    token_lines : callable
-        Maps a token position to its 1-based line number (called only on error).
-    path : str
-    what : callable
-        Maps a token position to a description of what it should be.
-
-    Returns
-    -------
-    (t,) array of ``dtype``
-
-    Raises
-    ------
-    ParseError
-        A token that is not a number, or (for floats) NaN or infinity.
-    """
-    try:
-        values = tokens.astype(dtype)
-    except (ValueError, OverflowError):
-        values = None
-    if values is not None and (dtype != np.float64 or np.isfinite(values).all()):
-        return values
-    for pos, tok in enumerate(tokens):
-        try:
-            value = float(tok) if dtype == np.float64 else int(tok)
-        except (ValueError, OverflowError):
-            raise ParseError(
-                f"expected {what(pos)}, found {_show(tok)}", path, token_lines(pos)
-            ) from None
-        if dtype == np.float64 and not np.isfinite(value):
-            raise ParseError(
-                f"expected a finite number for {what(pos)}, found {_show(tok)}", path, token_lines(pos)
-            )
-    raise ParseError(f"could not convert numbers (expected {what(0)})", path)  # pragma: no cover
-
-
-def _show(tok):
-    text = tok.decode("utf-8", "replace")
-    return repr(text if len(text) <= 40 else text[:37] + "...")
