@@ -1,5 +1,4 @@
-"""Reading text input safely: size limits, binary detection, line splitting,
-and fast vectorized conversion of whitespace-separated tokens.
+"""Reading text input safely: size limits, binary detection and line ends.
 
 Limits (refused early with :class:`LimitError`, before memory is spent):
 
@@ -11,7 +10,6 @@ Limits (refused early with :class:`LimitError`, before memory is spent):
 from __future__ import annotations
 
 import os
-
 
 from .errors import BinaryFileError, EmptyFileError, LimitError, ParseError
 
