@@ -1,0 +1,426 @@
+"""Rasterizing animation frames with Pillow (no GUI toolkit, no display).
+
+A :class:`FrameRenderer` is set up once per animation with a fixed view
+(the bounding box of every frame, so the picture does not jump), a fixed
+colour scale and optional onion-skin outlines of the start and end poses,
+then draws each frame as one or more side-by-side :class:`Panel` s. Frames
+are drawn supersampled and reduced for anti-aliasing; y points up.
+
+Colourings (:data:`COLORS`):
+
+- ``plain``: one fill colour;
+- ``deviation``: ``|J - A(t)| / |A(t)|`` from :class:`core.Distortion`,
+  linear from 0 (pale yellow) to the animation's maximum (dark red);
+- ``conformal``: ``sigma1 / sigma2``, logarithmic from 1 to the maximum;
+- ``area``: area ratio ``det J``, logarithmic and diverging around 1
+  (brown: shrunk, teal: grown).
+
+Inverted triangles (``det J <= 0``) are drawn in :data:`INVERTED_COLOR`
+in every colouring.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from PIL import Image, ImageDraw, ImageFont
+
+__all__ = [
+    "COLORS",
+    "INVERTED_COLOR",
+    "ColorScale",
+    "Panel",
+    "FrameRenderer",
+    "bounds_of",
+    "boundary_edges",
+    "measure_extent",
+]
+
+COLORS = ("plain", "deviation", "conformal", "area")
+BACKGROUND = (255, 255, 255)
+PLAIN_COLOR = (176, 196, 222)
+EDGE_COLOR = (60, 66, 80)
+INVERTED_COLOR = (150, 0, 255)
+TEXT_COLOR = (20, 20, 20)
+SEPARATOR = (200, 200, 200)
+START_OUTLINE = (90, 140, 220)
+END_OUTLINE = (240, 140, 40)
+SUPERSAMPLE = 2
+_STOPS = {
+    # ColorBrewer YlOrRd (sequential) and BrBG (diverging).
+    "sequential": ["#ffffcc", "#ffeda0", "#fed976", "#feb24c", "#fd8d3c", "#fc4e2a", "#e31a1c", "#bd0026",
+                   "#800026"],
+    "diverging": ["#543005", "#8c510a", "#bf812d", "#dfc27d", "#f6e8c3", "#f5f5f5", "#c7eae5", "#80cdc1",
+                  "#35978f", "#01665e", "#003c30"],
+}
+_TITLES = {
+    "deviation": "deviation |J - A(t)| / |A(t)|",
+    "conformal": "conformal distortion s1/s2",
+    "area": "area ratio det J",
+}
+_MIN_EXTENT = 1e-6
+
+
+def _lut(kind, n=256):
+    """A (n, 3) uint8 colour table interpolated between the stops of ``kind``."""
+    stops = np.array([[int(c[i:i + 2], 16) for i in (1, 3, 5)] for c in _STOPS[kind]], dtype=np.float64)
+    x = np.linspace(0.0, 1.0, len(stops))
+    u = np.linspace(0.0, 1.0, n)
+    return np.stack([np.interp(u, x, stops[:, k]) for k in range(3)], axis=1).round().astype(np.uint8)
+
+
+def measure_extent(color, distortion, percentile=100.0):
+    """The range a colouring needs to show one frame.
+
+    Parameters
+    ----------
+    color : str
+        One of :data:`COLORS`.
+    distortion : core.Distortion
+    percentile : float
+        100 gives the largest value; less ignores a few outliers (they are
+        drawn in the end colour of the scale).
+
+    Returns
+    -------
+    float
+        ``plain``: 0; ``deviation``: the value; ``conformal``: finite
+        ``log(sigma1 / sigma2)``; ``area``: ``|log2 det J|`` of the
+        triangles that are not inverted.
+    """
+    values = _color_values(color, distortion)
+    if values is None:
+        return 0.0
+    values = np.abs(values[np.isfinite(values)])
+    return float(np.percentile(values, percentile)) if len(values) else 0.0
+
+
+def _color_values(color, distortion):
+    if color == "plain":
+        return None
+    if color == "deviation":
+        return distortion.deviation
+    if color == "conformal":
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.log(distortion.conformal)
+    if color == "area":
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(distortion.inverted, np.nan, np.log2(np.abs(distortion.area_ratio)))
+    raise ValueError(f"color must be one of {', '.join(COLORS)}, got {color!r}")
+
+
+@dataclass(frozen=True)
+class ColorScale:
+    """Maps a frame's per-triangle measure to colours, fixed over an animation.
+
+    Parameters
+    ----------
+    color : str
+        One of :data:`COLORS`.
+    extent : float
+        From :func:`measure_extent`, maximized over every frame drawn.
+    clipped : bool
+        Some values lie beyond ``extent`` (the end labels then read
+        ``>=`` / ``<=``).
+    """
+
+    color: str
+    extent: float = 0.0
+    clipped: bool = False
+
+    def __post_init__(self):
+        if self.color not in COLORS:
+            raise ValueError(f"color must be one of {', '.join(COLORS)}, got {self.color!r}")
+        object.__setattr__(self, "extent", max(float(self.extent), _MIN_EXTENT))
+        kind = "diverging" if self.color == "area" else "sequential"
+        object.__setattr__(self, "_table", _lut(kind))
+
+    @property
+    def title(self):
+        """str : what the colours show (empty for plain)."""
+        return _TITLES.get(self.color, "")
+
+    def normalize(self, distortion):
+        """Position of each triangle on the scale.
+
+        Parameters
+        ----------
+        distortion : core.Distortion
+
+        Returns
+        -------
+        (m,) float64 array in [0, 1]; NaN where the value is undefined.
+        """
+        values = _color_values(self.color, distortion)
+        if self.color == "area":
+            return np.clip(0.5 + 0.5 * values / self.extent, 0.0, 1.0)
+        return np.clip(np.nan_to_num(values, nan=np.inf) / self.extent, 0.0, 1.0)
+
+    def colors(self, distortion, n_faces):
+        """Fill colour of each triangle.
+
+        Parameters
+        ----------
+        distortion : core.Distortion or None
+            None draws every triangle plain.
+        n_faces : int
+
+        Returns
+        -------
+        (m, 3) uint8 array
+        """
+        out = np.empty((n_faces, 3), dtype=np.uint8)
+        if distortion is None:
+            out[:] = PLAIN_COLOR
+            return out
+        if self.color == "plain":
+            out[:] = PLAIN_COLOR
+        else:
+            u = self.normalize(distortion)
+            index = np.round(np.nan_to_num(u, nan=0.5) * (len(self._table) - 1)).astype(np.intp)
+            out[:] = self._table[index]
+        out[distortion.inverted] = INVERTED_COLOR
+        return out
+
+    def gradient(self, width, height):
+        """The colour bar as an RGB image, low values on the left."""
+        index = np.linspace(0, len(self._table) - 1, max(int(width), 1)).round().astype(np.intp)
+        row = self._table[index][None, :, :]
+        return Image.fromarray(np.repeat(row, max(int(height), 1), axis=0), "RGB")
+
+    def ticks(self):
+        """Labels along the colour bar.
+
+        Returns
+        -------
+        list of (float, str)
+            Position in [0, 1] and text.
+        """
+        e = self.extent
+        hi, lo = (">=", "<=") if self.clipped else ("", "")
+        if self.color == "deviation":
+            return [(0.0, "0"), (0.5, f"{e / 2:.3g}"), (1.0, f"{hi}{e:.3g}")]
+        if self.color == "conformal":
+            return [(0.0, "1"), (0.5, f"{np.exp(e / 2):.3g}"), (1.0, f"{hi}{np.exp(e):.3g}")]
+        if self.color == "area":
+            return [(0.0, f"{lo}{2.0 ** -e:.3g}x"), (0.5, "1x"), (1.0, f"{hi}{2.0 ** e:.3g}x")]
+        return []
+
+
+@dataclass(frozen=True)
+class Panel:
+    """One picture of a frame.
+
+    Attributes
+    ----------
+    vertices : (n, 2) float64 array
+    label : str
+        Shown at the top left, e.g. ``"ARAP"``.
+    distortion : core.Distortion or None
+        Per-triangle measures for the colouring and inverted triangles.
+    """
+
+    vertices: np.ndarray
+    label: str = ""
+    distortion: object = None
+
+
+def bounds_of(arrays):
+    """Joint bounding box of several (n, 2) arrays.
+
+    Parameters
+    ----------
+    arrays : iterable of (n, 2) array_like
+
+    Returns
+    -------
+    (4,) float64 array
+        ``xmin, ymin, xmax, ymax``.
+    """
+    box = np.array([np.inf, np.inf, -np.inf, -np.inf])
+    for X in arrays:
+        X = np.asarray(X, dtype=np.float64)
+        box[:2] = np.minimum(box[:2], X.min(axis=0))
+        box[2:] = np.maximum(box[2:], X.max(axis=0))
+    if not np.all(np.isfinite(box)):
+        raise ValueError("bounds_of needs at least one non-empty, finite array")
+    return box
+
+
+def boundary_edges(faces):
+    """Edges used by exactly one triangle (the outline of the mesh).
+
+    Parameters
+    ----------
+    faces : (m, 3) int array
+
+    Returns
+    -------
+    (k, 2) int64 array
+    """
+    F = np.asarray(faces, dtype=np.int64)
+    edges = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    unique, counts = np.unique(edges, axis=0, return_counts=True)
+    return unique[counts == 1]
+
+
+def _font(size):
+    try:
+        return ImageFont.load_default(size=max(int(size), 6))
+    except (TypeError, OSError, ImportError):  # Pillow without FreeType
+        return ImageFont.load_default()
+
+
+class FrameRenderer:
+    """Draws frames of one animation with a fixed view and colour scale.
+
+    Parameters
+    ----------
+    faces : (m, 3) int array
+    bounds : (4,) array_like
+        ``xmin, ymin, xmax, ymax`` to fit in every panel
+        (see :func:`bounds_of`).
+    size : (int, int)
+        Width and height of one panel in pixels; the image is
+        ``panels * width`` wide.
+    panels : int
+        Number of panels side by side.
+    scale : ColorScale, optional
+        Defaults to plain.
+    outlines : sequence of (n, 2) arrays, optional
+        Onion skin: poses whose outlines are drawn under each frame
+        (the first in blue, the second in orange).
+    legend : bool, optional
+        Draw the colour bar (and the inverted swatch); default: when the
+        scale is not plain.
+    supersample : int
+        Drawing scale before the reduction to ``size`` (anti-aliasing).
+    """
+
+    def __init__(self, faces, bounds, size, panels=1, scale=None, outlines=(), legend=None, supersample=SUPERSAMPLE):
+        self.faces = np.ascontiguousarray(faces, dtype=np.int64)
+        self.size = (int(size[0]), int(size[1]))
+        self.panels = int(panels)
+        self.scale = scale or ColorScale("plain")
+        self.ss = max(int(supersample), 1)
+        self.legend = self.scale.color != "plain" if legend is None else bool(legend)
+        w, h = self.size
+        ss = self.ss
+        big, small = max(11.0, min(w, h) / 32) * ss, max(10.0, min(w, h) / 42) * ss
+        self._font, self._small = _font(big), _font(small)
+        self._header = int(round(big * 1.8))
+        self._legend_h = int(round(small * 5.0)) if self.legend else 0
+        self._transform = self._fit(np.asarray(bounds, dtype=np.float64))
+        edges = boundary_edges(self.faces)
+        self._outlines = [self._edge_lines(np.asarray(X, dtype=np.float64), edges) for X in outlines]
+
+    @property
+    def image_size(self):
+        """(int, int) : width and height of the rendered image."""
+        return self.size[0] * self.panels, self.size[1]
+
+    def _fit(self, bounds):
+        """Scale and offsets mapping world (x, y) to supersampled panel pixels, y up."""
+        w, h = self.size[0] * self.ss, self.size[1] * self.ss
+        margin = 0.04 * min(w, h)
+        top, bottom = self._header + margin / 2, h - self._legend_h - margin
+        left, right = margin, w - margin
+        span = np.maximum(bounds[2:] - bounds[:2], 1e-12)
+        s = min((right - left) / span[0], max(bottom - top, 1.0) / span[1])
+        cx, cy = (bounds[:2] + bounds[2:]) / 2
+        return s, (left + right) / 2 - s * cx, (top + bottom) / 2 + s * cy
+
+    def _pixels(self, X):
+        s, ox, oy = self._transform
+        out = np.empty_like(X)
+        out[:, 0] = ox + s * X[:, 0]
+        out[:, 1] = oy - s * X[:, 1]
+        return out
+
+    def _edge_lines(self, X, edges):
+        return self._pixels(X)[edges].reshape(-1, 4)
+
+    def render(self, panels, t=None):
+        """Draw one frame.
+
+        Parameters
+        ----------
+        panels : sequence of Panel
+            At most ``self.panels``, left to right.
+        t : float, optional
+            Time shown at the top right of each panel.
+
+        Returns
+        -------
+        PIL.Image.Image
+            RGB, :attr:`image_size`.
+        """
+        w, h = self.size[0] * self.ss, self.size[1] * self.ss
+        image = Image.new("RGB", (w * self.panels, h), BACKGROUND)
+        draw = ImageDraw.Draw(image)
+        for i, panel in enumerate(panels[: self.panels]):
+            self._draw_panel(draw, panel, i * w, t)
+            if i:
+                draw.line([i * w, 0, i * w, h - self._legend_h], fill=SEPARATOR, width=self.ss)
+        if self.legend:
+            self._draw_legend(image, draw)
+        if self.ss > 1:
+            image = image.reduce(self.ss)
+        return image
+
+    def _draw_panel(self, draw, panel, x0, t):
+        ss = self.ss
+        width = max(1, int(round(1.5 * ss)))
+        shift = np.array([x0, 0, x0, 0], dtype=np.float64)
+        for color, lines in zip((START_OUTLINE, END_OUTLINE), self._outlines):
+            for line in (lines + shift).tolist():
+                draw.line(line, fill=color, width=width)
+        P = self._pixels(np.asarray(panel.vertices, dtype=np.float64))
+        P[:, 0] += x0
+        order = self._draw_order(panel.distortion)
+        triangles = P[self.faces[order]].reshape(-1, 6).tolist()
+        fills = list(map(tuple, self.scale.colors(panel.distortion, len(self.faces))[order].tolist()))
+        polygon = draw.polygon
+        for corners, fill in zip(triangles, fills):
+            polygon(corners, fill=fill, outline=EDGE_COLOR)
+        pad = int(round(0.5 * self._header / 1.8))
+        if panel.label:
+            draw.text((x0 + pad, pad), panel.label, font=self._font, fill=TEXT_COLOR)
+        if t is not None:
+            text = f"t = {t:.2f}"
+            tw = draw.textlength(text, font=self._font)
+            draw.text((x0 + self.size[0] * ss - pad - tw, pad), text, font=self._font, fill=TEXT_COLOR)
+
+    def _draw_order(self, distortion):
+        """Triangle indices in drawing order: inverted ones last, so that they stay visible."""
+        if distortion is None or not distortion.inverted.any():
+            return np.arange(len(self.faces))
+        return np.argsort(distortion.inverted, kind="stable")
+
+    def _draw_legend(self, image, draw):
+        ss = self.ss
+        W, h = image.size[0], self.size[1] * ss
+        u = self._small.size if hasattr(self._small, "size") else 10 * ss
+        top = h - self._legend_h
+        bar_h = int(round(0.9 * u))
+        y_bar = int(round(top + 1.7 * u))
+        thin = max(1, ss // 2)
+        if self.scale.color == "plain":
+            x_inv = W // 2 - 2 * bar_h
+        else:
+            bar_w = int(min(W * 0.55, 420 * ss))
+            x_bar = (W - bar_w) // 2 - 2 * bar_h
+            image.paste(self.scale.gradient(bar_w, bar_h), (x_bar, y_bar))
+            draw.rectangle([x_bar, y_bar, x_bar + bar_w, y_bar + bar_h], outline=EDGE_COLOR, width=thin)
+            draw.text((x_bar + bar_w / 2, y_bar - 0.3 * u), self.scale.title, font=self._small,
+                      fill=TEXT_COLOR, anchor="md")
+            for pos, text in self.scale.ticks():
+                x = x_bar + pos * bar_w
+                draw.line([x, y_bar + bar_h, x, y_bar + bar_h + 0.4 * u], fill=EDGE_COLOR, width=thin)
+                draw.text((x, y_bar + bar_h + 0.5 * u), text, font=self._small, fill=TEXT_COLOR, anchor="ma")
+            x_inv = x_bar + bar_w + 2 * bar_h
+        draw.rectangle([x_inv, y_bar, x_inv + bar_h, y_bar + bar_h], fill=INVERTED_COLOR, outline=EDGE_COLOR,
+                       width=thin)
+        draw.text((x_inv + bar_h * 1.5, y_bar + bar_h / 2), "inverted", font=self._small, fill=TEXT_COLOR,
+                  anchor="lm")
