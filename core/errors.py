@@ -82,7 +82,7 @@ class FaceMismatchError(InputError):
 
 
 class LimitError(InputError):
-    """An input larger than the documented limits (see :mod:`core.limits`)."""
+    """An input larger than the documented limits (``MAX_*`` in :mod:`core.textio`)."""
 
 
 class ArrayError(ShapeInterpError, ValueError):

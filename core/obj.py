@@ -22,11 +22,13 @@ import numpy as np
 
 from .errors import EmptyFileError, FaceIndexError, InputWarning, LimitError, ParseError
 from .mesh import Mesh, check_start_triangles, mesh_scale
-from .textio import MAX_FACES, MAX_VERTICES, read_bytes, to_text
+from . import textio
+from .textio import read_bytes, to_text
 
 __all__ = ["read_mesh", "parse_obj", "ObjData"]
 
 _SPACE, _TAB, _NL, _HASH, _SLASH = 32, 9, 10, 35, 47
+_VT, _FF = 11, 12  # vertical tab, form feed: whitespace to bytes.split() (9..12 are TAB, LF, VT, FF)
 
 
 class ObjData:
@@ -147,6 +149,7 @@ def parse_obj_data(data, path="<string>"):
     InputError
     """
     buf = to_text(data, path)
+    _check_counts(buf, path)
     fast = _parse_fast(buf)
     if fast is None:
         coords, vlines, corners, counts, flines, nv_before = _parse_slow(buf[:-1].split(b"\n"), path)
@@ -154,14 +157,35 @@ def parse_obj_data(data, path="<string>"):
         coords, vlines, corners, counts, flines, nv_before = fast
     if len(coords) == 0:
         raise EmptyFileError("no vertices: expected 'v x y [z]' lines", path)
-    if len(coords) > MAX_VERTICES:
-        raise LimitError(f"{len(coords)} vertices, more than the limit of {MAX_VERTICES}", path)
+    if len(coords) > textio.MAX_VERTICES:
+        raise LimitError(f"{len(coords)} vertices, more than the limit of {textio.MAX_VERTICES}", path)
     _check_finite(coords, vlines, path)
     corners = _resolve(corners, counts, flines, nv_before, len(coords), path)
     faces, face_lines = _triangulate(corners, counts, flines)
-    if len(faces) > MAX_FACES:
-        raise LimitError(f"{len(faces)} triangles, more than the limit of {MAX_FACES}", path)
+    if len(faces) > textio.MAX_FACES:
+        raise LimitError(f"{len(faces)} triangles, more than the limit of {textio.MAX_FACES}", path)
     return ObjData(coords, vlines, faces, face_lines, int(np.count_nonzero(counts > 3)))
+
+
+def _check_counts(buf, path):
+    """Refuse too many ``v`` or ``f`` lines before converting any number.
+
+    Counts the lines that start with the keyword and a blank (indented
+    ones are counted again, exactly, by the line-by-line parser); each
+    such ``f`` line gives at least one triangle.
+    """
+    lines = buf.count(b"\n")  # one fast pass; most files stop here
+    for key, limit, what in ((b"v", textio.MAX_VERTICES, "vertices"), (b"f", textio.MAX_FACES, "triangles")):
+        if lines <= limit:
+            continue
+        count = buf.count(b"\n" + key + b" ") + buf.count(b"\n" + key + b"\t") + buf.startswith(
+            (key + b" ", key + b"\t"))
+        if count > limit:
+            raise LimitError(
+                f"{count} '{key.decode()}' lines, more than the limit of {limit} {what}; "
+                f"refused before reading the numbers",
+                path,
+            )
 
 
 def _line_table(buf):
@@ -172,14 +196,22 @@ def _line_table(buf):
     return arr, starts, ends, arr[starts], arr[np.minimum(starts + 1, len(arr) - 1)]
 
 
+#: Bytes that np.loadtxt splits on but bytes.split() does not (file, group,
+#: record and unit separators); a file with any of them is left to the
+#: exact parser, which refuses them inside numbers.
+LOADTXT_ONLY_BLANKS = (b"\x1c", b"\x1d", b"\x1e", b"\x1f")
+
+
 def _parse_fast(buf):
     """Whole-file numpy parser; None where the exact parser must decide."""
+    if any(c in buf for c in LOADTXT_ONLY_BLANKS):
+        return None
     arr, starts, ends, first, second = _line_table(buf)
     sep = (second == _SPACE) | (second == _TAB)
     is_v = (first == ord("v")) & sep
     is_f = (first == ord("f")) & sep
     bare = ((first == ord("v")) | (first == ord("f"))) & ~sep & ~_is_word(second)
-    indented = ((first == _SPACE) | (first == _TAB)) & (ends - starts > 1)
+    indented = ((first == _SPACE) | (first == _TAB) | (first == _VT) | (first == _FF)) & (ends - starts > 1)
     if bare.any() or indented.any():
         return None
     line_no = np.arange(1, len(starts) + 1)
@@ -213,8 +245,8 @@ def _load_block(arr, starts, ends, keep, dtype, slashes=False):
     block = arr[np.repeat(keep, ends - starts + 1)]
     kw = np.cumsum(np.concatenate([[0], (ends - starts + 1)[keep][:-1]]))
     block[kw] = _SPACE
-    if slashes:
-        _blank_after_slash(block)
+    if slashes and not _blank_after_slash(block):
+        return None  # a corner without its vertex index ('f /1 ...'): an error
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         table = np.loadtxt(io.BytesIO(block.tobytes()), dtype=dtype, ndmin=2, comments="#")
@@ -224,16 +256,24 @@ def _load_block(arr, starts, ends, keep, dtype, slashes=False):
 
 
 def _blank_after_slash(block):
-    """Replace ``/b/c`` after each face index by spaces, in place."""
+    """Replace ``/b/c`` after each face index by spaces, in place.
+
+    Returns False, leaving the block as it is, if a token starts with a
+    slash (a corner without its vertex index).
+    """
     slash = np.flatnonzero(block == _SLASH)
     if not len(slash):
-        return
-    ws = np.flatnonzero((block == _SPACE) | (block == _TAB) | (block == _NL) | (block == _HASH))
+        return True
+    before = block[slash - 1]  # never negative: a keyword byte starts the block
+    if np.any(((before >= _TAB) & (before <= _FF)) | (before == _SPACE)):
+        return False
+    ws = np.flatnonzero(((block >= _TAB) & (block <= _FF)) | (block == _SPACE) | (block == _HASH))
     stop, first = np.unique(ws[np.searchsorted(ws, slash)], return_index=True)
     edges = np.zeros(len(block), np.int8)  # +1 at a token's first slash, -1 at its end
     edges[slash[first]] = 1
     edges[stop] = -1
     block[np.cumsum(edges, dtype=np.int8) > 0] = _SPACE
+    return True
 
 
 def _xyz(table):
@@ -255,8 +295,8 @@ def _parse_slow(lines, path):
         if key == b"v":
             coords.append(_vertex(parts, path, number))
             vlines.append(number)
-            if len(coords) > MAX_VERTICES:
-                raise LimitError(f"more than the limit of {MAX_VERTICES} vertices", path, number)
+            if len(coords) > textio.MAX_VERTICES:
+                raise LimitError(f"more than the limit of {textio.MAX_VERTICES} vertices", path, number)
         elif key == b"f":
             if len(parts) < 4:
                 raise FaceIndexError(
@@ -266,8 +306,8 @@ def _parse_slow(lines, path):
             counts.append(len(parts) - 1)
             flines.append(number)
             nv_before.append(len(coords))
-            if len(corners) > 3 * MAX_FACES:
-                raise LimitError(f"more than the limit of {MAX_FACES} triangles", path, number)
+            if len(corners) > 3 * textio.MAX_FACES:
+                raise LimitError(f"more than the limit of {textio.MAX_FACES} triangles", path, number)
     return (
         np.array(coords, dtype=np.float64).reshape(-1, 3),
         np.array(vlines, dtype=np.int64),
@@ -287,9 +327,8 @@ def _vertex(parts, path, number):
         axis = _AXES[i] if i < len(_AXES) else f"value {i + 1}"
         values.append(_number(tok, path, number, f"a number for the {axis} coordinate"))
     if len(values) < 2:
-        raise ParseError(
-            f"vertex has {len(values)} coordinate, expected at least 2 ('v x y [z]')", path, number
-        )
+        found = "only 1 coordinate" if values else "no coordinates"
+        raise ParseError(f"vertex has {found}, expected at least 2 numbers ('v x y [z]')", path, number)
     return (values + [0.0])[:3]
 
 
@@ -304,10 +343,17 @@ def _number(tok, path, number, what):
 
 def _corner(tok, path, number, i):
     head = tok.split(b"/", 1)[0]
+    if tok == b"\\":
+        raise ParseError(
+            f"found '\\' at corner {i}: line continuations are not supported, expected all the "
+            f"face's vertex indices on one line",
+            path,
+            number,
+        )
     try:
         if b"_" in head:
             raise ValueError
-        return int(head)
+        index = int(head)
     except ValueError:
         raise ParseError(
             f"expected an integer vertex index for corner {i} ('f a b c' or 'f a/t/n ...'), "
@@ -315,6 +361,14 @@ def _corner(tok, path, number, i):
             path,
             number,
         ) from None
+    if not -(2**63) < index < 2**63:  # smaller ones are range-checked with the others
+        raise FaceIndexError(
+            f"corner {i} refers to vertex {head.decode()}, beyond the limit of "
+            f"{textio.MAX_VERTICES} vertices (expected 1..n or -n..-1, n the number of vertices)",
+            path,
+            number,
+        )
+    return index
 
 
 def _show(tok):
@@ -338,15 +392,6 @@ def _resolve(corners, counts, flines, nv_before, n, path):
     """0-based vertex indices from OBJ's 1-based and negative (relative) ones."""
     line_of = np.repeat(flines, counts)
     corner_no = np.arange(len(corners)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
-    zero = corners == 0
-    if zero.any():
-        k = int(np.flatnonzero(zero)[0])
-        raise FaceIndexError(
-            f"corner {corner_no[k]} has vertex index 0; OBJ indices start at 1 (or are negative, "
-            f"counting back from the last vertex)",
-            path,
-            int(line_of[k]),
-        )
     if nv_before is None:
         resolved = corners - 1
         limit = np.full(len(corners), n)
@@ -354,13 +399,19 @@ def _resolve(corners, counts, flines, nv_before, n, path):
         before = np.repeat(nv_before, counts)
         resolved = np.where(corners < 0, before + corners, corners - 1)
         limit = np.where(corners < 0, before, n)
-    bad = (resolved < 0) | (resolved >= limit)
+    bad = (corners == 0) | (resolved < 0) | (resolved >= limit)
     if bad.any():
-        k = int(np.flatnonzero(bad)[0])
-        if corners[k] < 0:
+        k = int(np.flatnonzero(bad)[0])  # the first problem in the file
+        if corners[k] == 0:
+            msg = (
+                f"corner {corner_no[k]} has vertex index 0, expected 1..{n} (or -1 and below, "
+                f"counting back from the last vertex): OBJ indices start at 1"
+            )
+        elif corners[k] < 0:
+            expect = f"expected -1..-{limit[k]}" if limit[k] else "expected 'v' lines before it"
             msg = (
                 f"corner {corner_no[k]} has relative index {corners[k]}, but only {limit[k]} "
-                f"vertices precede this line"
+                f"vertices precede this line ({expect})"
             )
         else:
             msg = (

@@ -24,8 +24,9 @@ from .errors import (
     VertexCountError,
 )
 from .geometry import polar_2x2, signed_areas, triangle_maps
-from .obj import parse_obj_data
-from .textio import MAX_VERTICES, read_bytes, to_lines
+from .obj import LOADTXT_ONLY_BLANKS, parse_obj_data
+from . import textio
+from .textio import read_bytes, to_text
 
 __all__ = ["read_pose", "load_pose", "parse_keyframe", "Pose", "MIRROR_CHOICES", "detect_mirror"]
 
@@ -110,6 +111,8 @@ def load_pose(path, mesh, mirror="auto"):
 
 
 def _looks_like_obj(data):
+    if data.startswith(b"\xef\xbb\xbf"):
+        data = data[3:]
     for line in data[:65536].splitlines():
         parts = line.split(b"#", 1)[0].split()
         if parts:
@@ -135,31 +138,77 @@ def parse_keyframe(data, path="<string>"):
     ------
     ParseError, EmptyFileError, LimitError
     """
-    lines = to_lines(data, path)
-    keep = [i for i, line in enumerate(lines) if line.split(b"#", 1)[0].strip()]
-    if not keep:
+    buf = to_text(data, path)
+    _check_count_early(buf, path)
+    keep, lines = _data_lines(buf)
+    if not len(keep):
         raise EmptyFileError("no positions: expected lines 'x y' (only blank lines or comments)", path)
-    if len(keep) > MAX_VERTICES:
-        raise LimitError(f"{len(keep)} positions, more than the limit of {MAX_VERTICES}", path)
-    numbers = np.array(keep, dtype=np.int64) + 1
-    table = _load_fast(lines, keep)
+    if len(keep) > textio.MAX_VERTICES:
+        raise LimitError(
+            f"{len(keep)} positions, more than the limit of {textio.MAX_VERTICES}; refused before "
+            f"reading the numbers",
+            path,
+        )
+    numbers = keep + 1
+    table = _load_fast(buf, keep)
     if table is None:
-        table = _load_slow(lines, keep, path)
+        table = _load_slow(lines if lines is not None else buf[:-1].split(b"\n"), keep, path)
     bad = ~np.isfinite(table).all(axis=1)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
-        raise ParseError(
-            f"expected finite numbers 'x y', found {_text(lines[keep[i]])}", path, int(numbers[i])
-        )
+        line = (lines if lines is not None else buf[:-1].split(b"\n"))[keep[i]]
+        raise ParseError(f"expected finite numbers 'x y', found {_text(line)}", path, int(numbers[i]))
     return np.ascontiguousarray(table[:, :2]), numbers
 
 
-def _load_fast(lines, keep):
-    block = b"\n".join(lines[i] for i in keep)
+_WS = (32, 9, 11, 12)  # what bytes.split() and strip() treat as blanks within a line
+
+
+def _check_count_early(buf, path):
+    """Refuse a file with too many positions before any per-line work.
+
+    Lines that start with a digit, a sign or a point are certainly data
+    lines; counting them costs a few passes of ``bytes.count``.
+    """
+    limit = textio.MAX_VERTICES
+    if buf.count(b"\n") <= limit:
+        return
+    count = sum(buf.count(b"\n" + c) + buf.startswith(c) for c in (bytes([b]) for b in b"0123456789+-."))
+    if count > limit:
+        raise LimitError(
+            f"at least {count} positions, more than the limit of {limit}; refused before reading "
+            f"the numbers",
+            path,
+        )
+
+
+def _data_lines(buf):
+    """0-based indices of the lines with something before any ``#``.
+
+    Decided from each line's first byte; only lines that start with a
+    blank are looked at in Python (the list of lines is then returned too).
+    """
+    arr = np.frombuffer(buf, np.uint8)
+    ends = np.flatnonzero(arr == 10)
+    starts = np.concatenate([[0], ends[:-1] + 1])
+    first = arr[starts]
+    data = (first != 10) & (first != 35)
+    blank = np.isin(first, _WS)
+    lines = None
+    if blank.any():
+        lines = buf[:-1].split(b"\n")
+        for i in np.flatnonzero(blank):
+            data[i] = bool(lines[i].split(b"#", 1)[0].strip())
+    return np.flatnonzero(data), lines
+
+
+def _load_fast(buf, keep):
+    if any(c in buf for c in LOADTXT_ONLY_BLANKS):
+        return None  # np.loadtxt would take them for blanks
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            table = np.loadtxt(io.BytesIO(block), dtype=np.float64, ndmin=2, comments="#")
+            table = np.loadtxt(io.BytesIO(buf), dtype=np.float64, ndmin=2, comments="#")
     except ValueError:
         return None
     if len(table) != len(keep) or table.shape[1] not in (2, 3):
@@ -169,11 +218,12 @@ def _load_fast(lines, keep):
 
 def _load_slow(lines, keep, path):
     rows = []
-    for i in keep:
+    for i in keep.tolist():
         parts = lines[i].split(b"#", 1)[0].split()
         if len(parts) not in (2, 3):
             raise ParseError(
-                f"expected 2 numbers 'x y' (or 3, 'x y z'), found {len(parts)} values: "
+                f"expected 2 numbers 'x y' (or 3, 'x y z'), found {len(parts)} "
+                f"value{'s' if len(parts) != 1 else ''}: "
                 f"{_text(lines[i])}",
                 path,
                 i + 1,
@@ -208,9 +258,10 @@ def _check_count(k, lines, path, mesh):
             int(lines[-1]),
         )
     if k > n:
+        extra = "one too many" if k == n + 1 else f"the first of {k - n} extra"
         raise VertexCountError(
-            f"pose has {k} vertices but the mesh {where} has {n}: vertex {n + 1} on this line is "
-            f"one too many",
+            f"pose has {k} vertices but the mesh {where} has {n}: expected one 'x y' line per "
+            f"mesh vertex; vertex {n + 1} on this line is {extra}",
             path,
             int(lines[n]),
         )
@@ -226,10 +277,17 @@ def _pose_from_obj(data, path, mesh):
             diff = np.flatnonzero(np.any(raw.faces[:k] != mesh.faces[:k], axis=1))
             f = int(diff[0]) if len(diff) else k
             line = int(raw.face_lines[min(f, len(raw.faces) - 1)])
+            if f < k:
+                corners = (" ".join(str(i + 1) for i in F[f]) for F in (raw.faces, mesh.faces))
+                detail = "triangle {} is {} here but {} in the mesh".format(f + 1, *corners)
+            elif f >= len(raw.faces):
+                detail = f"the pose ends after triangle {f}"
+            else:
+                detail = f"triangle {f + 1} and those after it are not in the mesh"
             raise FaceMismatchError(
-                f"the pose's faces differ from those of the mesh {mesh.path or ''} "
-                f"({len(raw.faces)} vs {len(mesh.faces)} triangles, first difference at triangle "
-                f"{f + 1}); expected the same faces, or none",
+                f"the pose's faces differ from those of the mesh{' ' + mesh.path if mesh.path else ''} "
+                f"({len(raw.faces)} vs {len(mesh.faces)} triangles; {detail}); expected the same "
+                f"faces in the same order, or no faces",
                 path,
                 line,
             )

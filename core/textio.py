@@ -1,6 +1,8 @@
 """Reading text input safely: size limits, binary detection and line ends.
 
-Limits (refused early with :class:`LimitError`, before memory is spent):
+Limits (refused early with :class:`LimitError`, before memory is spent;
+the readers look them up here at call time, so setting e.g.
+``core.textio.MAX_VERTICES`` changes them everywhere):
 
 - ``MAX_FILE_BYTES``: 1 GiB per file (a 1.3-million-triangle OBJ is 44 MB);
 - ``MAX_VERTICES``: 20 million vertices;
@@ -51,14 +53,24 @@ def read_bytes(path):
             raise ParseError("is a directory, expected a file", path)
         if size > MAX_FILE_BYTES:
             raise LimitError(
-                f"file is {size / 2**20:.0f} MiB, larger than the limit of "
-                f"{MAX_FILE_BYTES / 2**20:.0f} MiB",
+                f"file is {_size(size)}, larger than the limit of {_size(MAX_FILE_BYTES)}; "
+                f"refused without reading it",
                 path,
             )
         with open(path, "rb") as fh:
-            return fh.read(MAX_FILE_BYTES + 1)
-    except OSError as exc:
-        raise ParseError(f"cannot read file: {exc.strerror or exc}", path) from None
+            data = fh.read(MAX_FILE_BYTES + 1)  # a pipe or device has no size: read one byte more
+    except (OSError, ValueError) as exc:  # ValueError: a NUL character in the name
+        raise ParseError(f"cannot read file: {getattr(exc, 'strerror', None) or exc}", path) from None
+    if len(data) > MAX_FILE_BYTES:
+        raise LimitError(f"file is larger than the limit of {_size(MAX_FILE_BYTES)}", path)
+    return data
+
+
+def _size(n):
+    for unit, step in (("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
+        if n >= step:
+            return f"{n / step:.3g} {unit}"
+    return f"{n} bytes"
 
 
 def to_text(data, path):
@@ -81,22 +93,39 @@ def to_text(data, path):
     EmptyFileError, BinaryFileError
     """
     if isinstance(data, str):
-        data = data.encode("utf-8", "surrogateescape")
+        try:
+            data = data.encode("utf-8", "surrogateescape")
+        except UnicodeEncodeError:  # a lone surrogate: not text from a file
+            data = data.encode("utf-8", "surrogatepass")
+    data = bytes(data)
     if data.startswith(_BOM):
         data = data[len(_BOM):]
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise BinaryFileError(
+            "file is UTF-16 text (it starts with a UTF-16 byte order mark); expected UTF-8 or ASCII text",
+            path,
+            1,
+        )
     if not data.strip():
         raise EmptyFileError("file is empty, expected text data", path)
+    # report the first byte that is not text: a NUL, or one that is not UTF-8
     nul = data.find(b"\0")
-    if nul >= 0:
-        raise BinaryFileError("file contains NUL bytes: it is binary, expected text", path, _line_of(data, nul))
     try:
         data.decode("utf-8")
+        bad = -1
     except UnicodeDecodeError as exc:
+        bad = exc.start
+    if 0 <= nul and (bad < 0 or nul < bad):
         raise BinaryFileError(
-            f"byte 0x{data[exc.start]:02x} is not valid UTF-8: expected a text file",
+            "byte 0x00 (NUL): the file is binary, expected text", path, _line_of(data, nul)
+        )
+    if bad >= 0:
+        raise BinaryFileError(
+            f"byte 0x{data[bad]:02x} is not valid UTF-8: the file is binary or in another "
+            f"encoding, expected UTF-8 or ASCII text",
             path,
-            _line_of(data, exc.start),
-        ) from None
+            _line_of(data, bad),
+        )
     if b"\r" in data:
         data = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
     return data if data.endswith(b"\n") else data + b"\n"
@@ -120,4 +149,6 @@ def to_lines(data, path):
 
 
 def _line_of(data, offset):
-    return data.count(b"\n", 0, offset) + 1
+    """1-based line of a byte offset, with LF, CRLF or CR line ends."""
+    crlf = data.count(b"\r\n", 0, offset)
+    return data.count(b"\n", 0, offset) + data.count(b"\r", 0, offset) - crlf + 1
