@@ -13,32 +13,55 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.csgraph import breadth_first_order
+from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from .geometry import face_adjacency, wrap_angle
 
 __all__ = ["consistent_angles"]
 
 
+def _links(F):
+    """Pairs of faces to walk: shared edges, plus shared vertices between pieces.
+
+    Faces that touch only at a vertex (a bow-tie) belong to one vertex
+    component and one anchor, so their angles must agree too; they are
+    linked at a shared vertex, but only where no edge path joins them.
+    """
+    m = len(F)
+    pairs = face_adjacency(F)
+    graph = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(m, m))
+    _, piece = connected_components(graph, directed=False)
+    vertex = F.ravel()
+    order = np.argsort(vertex, kind="stable")
+    face = np.repeat(np.arange(m), 3)[order]
+    starts = np.unique(vertex[order], return_index=True)[1]
+    first = np.repeat(face[starts], np.diff(np.append(starts, len(face))))
+    joint = piece[first] != piece[face]
+    return np.concatenate([pairs, np.stack([first[joint], face[joint]], axis=1)])
+
+
 def _spanning_forest(m, pairs):
-    """Parent of each face in a BFS forest of the face adjacency.
+    """Parent of each face in a BFS forest of the face links.
 
     A virtual node ``m`` is joined to one face of every component, so one
     breadth-first search covers them all; roots have parent ``m``.
     """
     graph = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(m, m))
-    _, labels = sp.csgraph.connected_components(graph, directed=False)
+    _, labels = connected_components(graph, directed=False)
     roots = np.unique(labels, return_index=True)[1]
     rows = np.concatenate([pairs[:, 0], np.full(len(roots), m)])
     cols = np.concatenate([pairs[:, 1], roots])
     forest = sp.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(m + 1, m + 1)).tocsr()
     _, parent = breadth_first_order(forest, m, directed=False, return_predecessors=True)
     parent[m] = m
-    return parent.astype(np.int64), labels
+    return parent.astype(np.int64), labels, roots
 
 
 def consistent_angles(theta, F, weights=None, turns=0):
     """Unwrap per-triangle angles so that neighbours differ by less than pi.
+
+    Neighbours are faces sharing an edge; pieces of one vertex component that
+    touch only at a vertex are linked there as well.
 
     Parameters
     ----------
@@ -55,12 +78,12 @@ def consistent_angles(theta, F, weights=None, turns=0):
     -------
     (m,) float64 array
         Angles equal to ``theta`` modulo 2*pi, with the weighted mean over
-        each edge-connected component in (-pi, pi] plus ``2*pi*turns``.
+        each component in (-pi, pi] plus ``2*pi*turns``.
     """
     m = len(theta)
     if m == 0:
         return theta.copy()
-    parent, labels = _spanning_forest(m, face_adjacency(F))
+    parent, labels, roots = _spanning_forest(m, _links(F))
     step = np.append(theta, 0.0)
     inner = parent[:m] != m
     step[:m][inner] = wrap_angle(theta[inner] - theta[parent[:m][inner]])
@@ -72,6 +95,10 @@ def consistent_angles(theta, F, weights=None, turns=0):
         up = up[up]
     total = total[:m]
     w = np.ones(m) if weights is None else np.abs(weights)
-    mean = np.bincount(labels, w * total) / np.maximum(np.bincount(labels, w), 1e-300)
-    shift = -2 * np.pi * np.ceil((mean - np.pi) / (2 * np.pi))
+    # The mean is taken about each root's own angle, which atan2 put in
+    # (-pi, pi]: a shape turned by exactly pi then stays at +pi.
+    root = total[roots]
+    spread = np.bincount(labels, w * (total - root[labels])) / np.maximum(np.bincount(labels, w), 1e-300)
+    mean = root + spread
+    shift = -2 * np.pi * np.ceil((mean - np.pi) / (2 * np.pi) - 1e-12)
     return total + shift[labels] + 2 * np.pi * turns

@@ -121,9 +121,11 @@ def check_start_triangles(P, F, path=None, face_lines=None):
         f = int(np.flatnonzero(tiny)[0])
         line = None if face_lines is None else int(face_lines[f])
         corners = ", ".join(str(i + 1) for i in F[f])
+        others = int(tiny.sum()) - 1
+        more = f" (and {others} more)" if others else ""
         raise DegenerateTriangleError(
-            f"triangle {f + 1} (vertices {corners}) has zero area in the start pose "
-            f"({int(tiny.sum())} such triangles); expected a non-degenerate triangle",
+            f"triangle {f + 1} (vertices {corners}) has zero area in the start pose{more}; "
+            f"expected a non-degenerate triangle",
             path,
             line,
         )
