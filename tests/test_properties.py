@@ -196,7 +196,7 @@ def test_frames_minimize_the_arap_energy(case, t, weights, pick):
     ref = dense_arap(P, F, A, weights, k, (1 - t) * P[k] + t * Q[k])
     close(arap.at(t), ref, mg.scale(P, Q))
 
-                   "(barycentric weights c / c.sum() overflow); reported to the lead")
+
 def test_subnormal_times_give_finite_frames():
     P = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
     F = np.array([[0, 1, 2]])
