@@ -1,0 +1,321 @@
+"""The mesh canvas: Dear PyGui draw items created once per mesh, updated per frame.
+
+The mesh lives in a world-space ``draw_node`` whose transform maps world
+(y up) to canvas pixels, so zooming and panning change one matrix and no
+item. Each triangle is one ``draw_triangle`` (fill plus wireframe
+outline); a frame resends its three corners, and its fill only when the
+triangle's colour level changed. Meshes with more triangles than
+``item_budget`` (too many items to update fluidly) degrade to their
+boundary outline over a fill painted with numpy: one small square per
+triangle centroid in a half-resolution texture (:class:`SplatFill`), with
+no wireframe; the fill shows gaps only when zoomed in far.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import dearpygui.dearpygui as dpg
+from dearpygui import _dearpygui as _dpg_internal
+
+from .gui_math import LEVELS, PLAIN_FILL, CanvasTransform, boundary_loops, colour_indices, colour_lut, packed, splat
+
+__all__ = ["MeshCanvas", "SplatFill", "ITEM_BUDGET"]
+
+#: Largest mesh drawn triangle by triangle (about 30 ms of updates at ~2.5 us each).
+ITEM_BUDGET = 12_000
+BACKGROUND = (250, 250, 247, 255)
+EDGE = (60, 50, 40, 200)
+OUTLINE = (40, 40, 40, 255)
+ONION_START = (40, 110, 230, 110)
+ONION_END = (230, 120, 20, 110)
+ANCHOR = (220, 20, 60, 255)
+ANCHOR_PATH = (220, 20, 60, 90)
+HOVER = (255, 255, 255, 255)
+
+_configure = _dpg_internal.configure_item
+
+
+def _areas(V, F):
+    a, b, c = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+    return 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
+
+
+def _rgba_lists(lut):
+    return [tuple(int(c) for c in row) for row in lut]
+
+
+class SplatFill:
+    """A numpy-painted fill of a large mesh, shown as a texture on the canvas.
+
+    Parameters
+    ----------
+    parent : int or str
+        Draw node the image is added to.
+    width, height : int
+        Canvas size in pixels.
+    downscale : int
+        Canvas pixels per texture pixel.
+    """
+
+    def __init__(self, parent, width, height, downscale=2):
+        self.parent, self.downscale = parent, int(downscale)
+        self._registry = dpg.add_texture_registry()
+        self._texture = self._image = None
+        self.resize(width, height)
+
+    def resize(self, width, height):
+        """Recreate the texture for a canvas of ``width`` x ``height``."""
+        for item in (self._image, self._texture):
+            if item is not None:
+                dpg.delete_item(item)
+        self.size = (int(width), int(height))
+        self.w, self.h = max(self.size[0] // self.downscale, 1), max(self.size[1] // self.downscale, 1)
+        self.pixels = np.zeros((self.h, self.w), dtype=np.uint32)
+        self.buffer = np.zeros(self.h * self.w * 4, dtype=np.float32)
+        self._texture = dpg.add_raw_texture(self.w, self.h, self.buffer, format=dpg.mvFormat_Float_rgba,
+                                            parent=self._registry)
+        self._image = dpg.draw_image(self._texture, (0, 0), self.size, parent=self.parent)
+
+    def update(self, screen_points, colours, spacing_px):
+        """Paint one square per point and upload.
+
+        Parameters
+        ----------
+        screen_points : (k, 2) float array
+            Canvas pixels (triangle centroids).
+        colours : (k,) uint32 array
+            Packed RGBA.
+        spacing_px : float
+            Typical distance between neighbouring points in canvas pixels.
+        """
+        radius = int(np.clip(np.ceil(0.6 * spacing_px / self.downscale), 1, 2))
+        self.pixels.fill(0)
+        splat(self.pixels, np.asarray(screen_points) / self.downscale, colours, radius)
+        np.multiply(self.pixels.view(np.uint8).reshape(-1), np.float32(1 / 255), out=self.buffer)
+
+    def show(self, on):
+        """Show or hide the fill."""
+        dpg.configure_item(self._image, show=bool(on))
+
+
+class MeshCanvas:
+    """A drawlist showing the current frame of an :class:`app.state.AppState`.
+
+    Parameters
+    ----------
+    parent : int or str
+        Container the drawlist is added to.
+    width, height : int
+        Canvas size in pixels.
+    item_budget : int
+        Meshes with more triangles are drawn as outlines.
+    """
+
+    def __init__(self, parent, width, height, item_budget=ITEM_BUDGET):
+        self.width, self.height = int(width), int(height)
+        self.item_budget = int(item_budget)
+        self.transform = CanvasTransform()
+        self.lut = colour_lut()
+        self._fills = _rgba_lists(self.lut)
+        self.drawlist = dpg.add_drawlist(self.width, self.height, parent=parent)
+        self._background = dpg.draw_rectangle((0, 0), (self.width, self.height), fill=BACKGROUND,
+                                              color=BACKGROUND, parent=self.drawlist)
+        self._fill_node = dpg.add_draw_node(parent=self.drawlist)
+        self._splat = None
+        self.world = dpg.add_draw_node(parent=self.drawlist)
+        self.screen = dpg.add_draw_node(parent=self.drawlist)
+        self._mesh_node = None
+        self._triangles = []
+        self._outline_items = []
+        self._levels = None
+        self._faces = None
+        self._loops = []
+        self._shown_key = None
+        self._anchor_path = dpg.draw_line((0, 0), (0, 0), color=ANCHOR_PATH, thickness=2, parent=self.world)
+        self._hover_tri = dpg.draw_triangle((0, 0), (0, 0), (0, 0), color=HOVER, thickness=3,
+                                            parent=self.world, show=False)
+        self._anchor_marker = dpg.draw_circle((0, 0), 6, color=ANCHOR, fill=(255, 255, 255, 200), thickness=3,
+                                              parent=self.screen)
+        self._hover_box = dpg.draw_rectangle((0, 0), (0, 0), fill=(255, 255, 240, 235), color=(90, 90, 90, 255),
+                                             parent=self.screen, show=False)
+        self._hover_text = dpg.draw_text((0, 0), "", color=(10, 10, 10, 255), size=14, parent=self.screen,
+                                         show=False)
+
+    # ------------------------------------------------------------------ building
+
+    @property
+    def outline_only(self):
+        """bool : the mesh is too large to draw triangle by triangle."""
+        return self._faces is not None and len(self._faces) > self.item_budget
+
+    def build(self, state):
+        """(Re)create the items of the state's mesh (once per loaded mesh).
+
+        Parameters
+        ----------
+        state : app.state.AppState
+        """
+        if self._mesh_node is not None:
+            dpg.delete_item(self._mesh_node)
+        self._faces = state.mesh.faces
+        self._loops = boundary_loops(self._faces)
+        self._mesh_node = dpg.add_draw_node(parent=self.world, before=self._anchor_path)
+        X = state.frame().X
+        if self.outline_only:
+            self._splat_setup(state)
+            self._triangles = []
+            self._outline_items = [dpg.draw_polyline(X[loop].tolist(), color=OUTLINE, thickness=2,
+                                                     parent=self._mesh_node) for loop in self._loops]
+        else:
+            corners = X[self._faces].tolist()
+            fill = self._fills[0]
+            self._triangles = [dpg.draw_triangle(c[0], c[1], c[2], color=EDGE, fill=fill, thickness=1,
+                                                 parent=self._mesh_node) for c in corners]
+            self._outline_items = []
+            if self._splat is not None:
+                self._splat.show(False)
+        self._onion = [self._polylines(state.mesh.vertices, ONION_START), self._polylines(state.Q, ONION_END)]
+        self._levels = None
+        self._shown_key = None
+
+    def _splat_setup(self, state):
+        if self._splat is None:
+            self._splat = SplatFill(self._fill_node, self.width, self.height)
+        self._splat.show(True)
+        self._packed = packed(self.lut)
+        self._plain_packed = packed(np.array([PLAIN_FILL]))[0]
+        self._spacing = float(np.sqrt(np.mean(np.abs(_areas(state.mesh.vertices, self._faces)))))
+
+    def _polylines(self, V, colour):
+        node = dpg.add_draw_node(parent=self._mesh_node, show=False)
+        for loop in self._loops:
+            dpg.draw_polyline(np.ascontiguousarray(V[loop]).tolist(), color=colour, thickness=2, parent=node)
+        return node
+
+    # ------------------------------------------------------------------ per frame
+
+    def resize(self, width, height):
+        """Change the canvas size (the caller refits)."""
+        self.width, self.height = int(width), int(height)
+        dpg.configure_item(self.drawlist, width=self.width, height=self.height)
+        if self._splat is not None:
+            self._splat.resize(self.width, self.height)
+            self._splat.show(self.outline_only)
+            self._shown_key = None
+        dpg.configure_item(self._background, pmax=(self.width, self.height))
+
+    def fit(self, lo, hi):
+        """Fit the world box ``[lo, hi]`` to the canvas."""
+        self.transform.fit(lo, hi, self.width, self.height)
+        self.apply_transform()
+
+    def apply_transform(self):
+        """Send the world-to-canvas matrix to the world node."""
+        tr = self.transform
+        matrix = dpg.create_translation_matrix([float(tr.offset[0]), float(tr.offset[1])]) * \
+            dpg.create_scale_matrix([tr.scale, -tr.scale])
+        dpg.apply_transform(self.world, matrix)
+
+    def update(self, state, frame, low, high):
+        """Show ``frame`` of ``state`` with colours on the scale ``[low, high]``.
+
+        Parameters
+        ----------
+        state : app.state.AppState
+        frame : app.state.Frame
+        low, high : float
+            Colour scale of the selected measure.
+
+        Returns
+        -------
+        int
+            Number of draw items updated.
+        """
+        for node in self._onion:
+            dpg.configure_item(node, show=state.onion)
+        self._update_anchor(state)
+        key = (frame.t, frame.mode, id(frame.X))
+        levels = self._levels_for(state, frame, low, high)
+        if self.outline_only:
+            return self._update_outline(frame, key, levels)
+        if key == self._shown_key and np.array_equal(levels, self._levels):
+            return 0
+        moved = key != self._shown_key
+        changed = np.ones(len(levels), dtype=bool) if self._levels is None else levels != self._levels
+        count = self._send_triangles(frame.X, levels, changed, moved)
+        self._levels, self._shown_key = levels, key
+        return count
+
+    def _levels_for(self, state, frame, low, high):
+        if state.colouring == "plain":
+            return np.full(len(self._faces), -1, dtype=np.int64)
+        d = frame.distortion
+        return colour_indices(d.measure(state.measure), d.inverted, low, high, LEVELS)
+
+    def _send_triangles(self, X, levels, changed, moved):
+        items, fills = self._triangles, self._fills
+        plain = PLAIN_FILL
+        if moved:
+            corners = X[self._faces].tolist()
+            level_list = levels.tolist()
+            changed_list = changed.tolist()
+            for item, c, level, ch in zip(items, corners, level_list, changed_list):
+                if ch:
+                    _configure(item, p1=c[0], p2=c[1], p3=c[2], fill=plain if level < 0 else fills[level])
+                else:
+                    _configure(item, p1=c[0], p2=c[1], p3=c[2])
+            return len(items)
+        idx = np.flatnonzero(changed)
+        for i, level in zip(idx.tolist(), levels[idx].tolist()):
+            _configure(items[i], fill=plain if level < 0 else fills[level])
+        return len(idx)
+
+    def _update_outline(self, frame, key, levels):
+        view = (key, self.transform.scale, tuple(self.transform.offset))
+        if view == self._shown_key and np.array_equal(levels, self._levels):
+            return 0
+        if key != (self._shown_key or (None,))[0]:
+            for item, loop in zip(self._outline_items, self._loops):
+                _configure(item, points=frame.X[loop].tolist())
+        X, F = frame.X, self._faces
+        centroids = self.transform.world_to_screen((X[F[:, 0]] + X[F[:, 1]] + X[F[:, 2]]) / 3.0)
+        colours = np.where(levels < 0, self._plain_packed, self._packed[np.maximum(levels, 0)])
+        self._splat.update(centroids, colours, self._spacing * self.transform.scale)
+        self._shown_key, self._levels = view, levels
+        return len(self._outline_items) + 1
+
+    def _update_anchor(self, state):
+        a, b = state.anchor_path()
+        dpg.configure_item(self._anchor_path, p1=a.tolist(), p2=b.tolist())
+        centre = self.transform.world_to_screen(state.anchor_position())
+        dpg.configure_item(self._anchor_marker, center=centre.tolist())
+
+    # ------------------------------------------------------------------ hover
+
+    def show_hover(self, X, face, screen_xy, lines):
+        """Outline triangle ``face`` of frame X and label it near the cursor.
+
+        Parameters
+        ----------
+        X : (n, 2) float array
+        face : int or None
+            None hides the label.
+        screen_xy : (2,) array_like
+            Cursor in canvas pixels.
+        lines : list of str
+        """
+        if face is None:
+            for item in (self._hover_tri, self._hover_box, self._hover_text):
+                dpg.configure_item(item, show=False)
+            return
+        c = X[self._faces[face]].tolist()
+        dpg.configure_item(self._hover_tri, p1=c[0], p2=c[1], p3=c[2], show=True)
+        text = "\n".join(lines)
+        size = 14
+        w = size * 0.6 * max(len(s) for s in lines) + 10
+        h = size * 1.15 * len(lines) + 8
+        x = min(float(screen_xy[0]) + 16, self.width - w - 2)
+        y = min(float(screen_xy[1]) + 16, self.height - h - 2)
+        dpg.configure_item(self._hover_box, pmin=(x, y), pmax=(x + w, y + h), show=True)
+        dpg.configure_item(self._hover_text, pos=(x + 5, y + 4), text=text, size=size, show=True)

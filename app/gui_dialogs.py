@@ -1,0 +1,282 @@
+"""Dialogs: open files, load errors, the shortcut overlay and the export window.
+
+Each dialog only shows state and calls :class:`app.state.AppState`
+methods; the export runs through :meth:`AppState.start_export` in a worker
+thread and the window polls its progress.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import dearpygui.dearpygui as dpg
+
+from .state import SHORTCUTS
+
+__all__ = ["FileDialogs", "ErrorDialog", "HelpOverlay", "ExportDialog", "export_color", "make_export_job"]
+
+ERROR_COLOUR = (255, 110, 110, 255)
+
+
+class FileDialogs:
+    """Open mesh (then its pose) and open pose, with .obj / .txt filters.
+
+    Parameters
+    ----------
+    state : app.state.AppState
+    width, height : int
+        Dialog size.
+    """
+
+    def __init__(self, state, width, height):
+        self.state = state
+        self._mesh_choice = None
+        self._pose_pending = 0
+        self.mesh_dialog = self._dialog("Open mesh (.obj)", self._mesh_chosen, width, height, (".obj", ".*"))
+        self.pose_dialog = self._dialog("Open end pose (.txt / .obj)", self._pose_chosen, width, height,
+                                        (".txt", ".obj", ".*"))
+
+    @staticmethod
+    def _dialog(label, callback, width, height, extensions):
+        with dpg.file_dialog(label=label, show=False, modal=True, callback=callback, width=width,
+                             height=height, cancel_callback=lambda *a: None) as tag:
+            for ext in extensions:
+                dpg.add_file_extension(ext)
+        return tag
+
+    def visible(self):
+        """bool : a file dialog is open."""
+        return any(dpg.is_item_shown(d) for d in (self.mesh_dialog, self.pose_dialog))
+
+    def _directory(self, path):
+        return str(Path(path).resolve().parent)
+
+    def open_mesh(self):
+        """Ask for a mesh, then for its end pose; both load together."""
+        self._mesh_choice = None
+        dpg.configure_item(self.mesh_dialog, default_path=self._directory(self.state.mesh_path))
+        dpg.show_item(self.mesh_dialog)
+
+    def open_pose(self):
+        """Ask for a new end pose of the current mesh."""
+        self._mesh_choice = None
+        dpg.configure_item(self.pose_dialog, default_path=self._directory(self.state.pose_path))
+        dpg.show_item(self.pose_dialog)
+
+    @staticmethod
+    def _selected(app_data):
+        selections = (app_data or {}).get("selections") or {}
+        if selections:
+            return next(iter(selections.values()))
+        return (app_data or {}).get("file_path_name")
+
+    def _mesh_chosen(self, sender, app_data):
+        path = self._selected(app_data)
+        if not path:
+            return
+        self._mesh_choice = path
+        self._pose_pending = 2  # open the pose dialog two frames later, once this one has closed
+        dpg.configure_item(self.pose_dialog, label=f"End pose for {Path(path).name} (.txt / .obj)",
+                           default_path=self._directory(path))
+
+    def poll(self):
+        """Per frame: open the pose dialog after a mesh was chosen."""
+        if self._pose_pending and not self.visible():
+            self._pose_pending -= 1
+            if not self._pose_pending:
+                dpg.show_item(self.pose_dialog)
+
+    def _pose_chosen(self, sender, app_data):
+        path = self._selected(app_data)
+        dpg.configure_item(self.pose_dialog, label="Open end pose (.txt / .obj)")
+        if not path:
+            return
+        if self._mesh_choice is not None:
+            self.state.load_files(self._mesh_choice, path)
+            self._mesh_choice = None
+        else:
+            self.state.load_pose(path)
+
+
+class ErrorDialog:
+    """A modal window showing :attr:`AppState.error` (the core's message).
+
+    Parameters
+    ----------
+    state : app.state.AppState
+    width : int
+    """
+
+    def __init__(self, state, width):
+        self.state = state
+        self._shown = None
+        with dpg.window(label="Could not load the file", modal=True, show=False, width=width, autosize=True,
+                        no_collapse=True, on_close=lambda *a: state.dismiss_error()) as self.window:
+            self.text = dpg.add_text("", wrap=width - 20, color=ERROR_COLOUR)
+            dpg.add_text("The previous mesh, pose, mode, time and anchor are kept.")
+            dpg.add_button(label="OK", width=80, callback=lambda *a: state.dismiss_error())
+
+    def update(self, viewport_w, viewport_h):
+        """Show or hide the window to match the state."""
+        error = self.state.error
+        if error == self._shown:
+            return
+        self._shown = error
+        if error is None:
+            dpg.configure_item(self.window, show=False)
+            return
+        dpg.set_value(self.text, error)
+        dpg.configure_item(self.window, show=True, pos=(viewport_w // 6, viewport_h // 3))
+
+    @property
+    def visible(self):
+        """bool : the dialog is open."""
+        return self._shown is not None
+
+
+class HelpOverlay:
+    """A window listing every keyboard shortcut (F1 or ?).
+
+    Parameters
+    ----------
+    state : app.state.AppState
+    """
+
+    def __init__(self, state):
+        self.state = state
+        self._shown = None
+        with dpg.window(label="Keyboard shortcuts (F1 / ? / Esc to close)", show=False, autosize=True,
+                        no_collapse=True, on_close=lambda *a: state.close_help()) as self.window:
+            with dpg.table(header_row=True, borders_innerH=True, borders_outerV=True):
+                dpg.add_table_column(label="key")
+                dpg.add_table_column(label="action")
+                for key, _, text in SHORTCUTS:
+                    with dpg.table_row():
+                        dpg.add_text(key, color=(255, 220, 120, 255))
+                        dpg.add_text(text)
+
+    def update(self, viewport_w, viewport_h):
+        """Show or hide the overlay to match the state."""
+        if self.state.help_visible == self._shown:
+            return
+        self._shown = self.state.help_visible
+        dpg.configure_item(self.window, show=self._shown, pos=(viewport_w // 4, viewport_h // 8))
+        if self._shown:
+            dpg.focus_item(self.window)
+
+
+def export_color(state):
+    """The export colouring matching the app's: "plain" or the measure's name in app.render."""
+    if state.colouring == "plain":
+        return "plain"
+    return {"area_ratio": "area"}.get(state.measure, state.measure)
+
+
+def make_export_job(job_type, state, out, fmt, method, fps, size, onion):
+    """An ``app.export.ExportJob`` of the state's mesh, pose, anchor and frame count.
+
+    Parameters
+    ----------
+    job_type : type
+        ``app.export.ExportJob``.
+    state : app.state.AppState
+    out : str
+    fmt : str
+    method : {"linear", "arap", "both"}
+        ``"both"`` exports linear and ARAP side by side.
+    fps : float
+    size : (int, int)
+    onion : bool
+
+    Returns
+    -------
+    ExportJob
+    """
+    values = dict(mesh=state.mesh, Q=state.Q, out=Path(out), format=fmt,
+                  method="arap" if method == "both" else method, anchor=state.anchor, weights="uniform",
+                  frames=state.frames, fps=float(fps), size=(int(size[0]), int(size[1])),
+                  color=export_color(state), onion=bool(onion), side_by_side=method == "both")
+    names = {f.name for f in dataclasses.fields(job_type)} if dataclasses.is_dataclass(job_type) else set(values)
+    return job_type(**{k: v for k, v in values.items() if k in names})
+
+
+class ExportDialog:
+    """Export window: format, output, options, progress bar and Cancel.
+
+    Parameters
+    ----------
+    state : app.state.AppState
+    width : int
+    """
+
+    FORMATS = ("gif", "mp4", "png", "obj", "txt", "json")
+
+    def __init__(self, state, width):
+        self.state = state
+        try:
+            from . import export
+        except ImportError as exc:  # pragma: no cover - export ships with the app
+            export, self.unavailable = None, str(exc)
+        else:
+            self.unavailable = None
+        self.export = export
+        with dpg.window(label="Export animation", show=False, width=width, autosize=True,
+                        no_collapse=True) as self.window:
+            self.format = dpg.add_combo(self.FORMATS, default_value="gif", label="format",
+                                        callback=self._format_changed)
+            self.out = dpg.add_input_text(label="output", default_value=str(Path.cwd() / "shapeinterp.gif"))
+            self.method = dpg.add_combo(("arap", "linear", "both"), default_value="both",
+                                        label="method (both: side by side)")
+            self.fps = dpg.add_input_float(label="fps", default_value=state.fps, min_value=1, min_clamped=True,
+                                           max_value=240, max_clamped=True, step=1, format="%.0f")
+            self.size = dpg.add_input_intx(label="size (w, h)", size=2, default_value=(640, 640, 0, 0),
+                                           min_value=16, min_clamped=True, max_value=8192, max_clamped=True)
+            self.onion = dpg.add_checkbox(label="onion skin", default_value=False)
+            dpg.add_text("frames, anchor and colouring are the app's current ones")
+            with dpg.group(horizontal=True):
+                self.start_button = dpg.add_button(label="Export", callback=self._start)
+                self.cancel_button = dpg.add_button(label="Cancel", callback=self._cancel, enabled=False)
+                dpg.add_button(label="Close", callback=lambda *a: dpg.configure_item(self.window, show=False))
+            self.progress = dpg.add_progress_bar(default_value=0.0, width=-1, overlay="")
+            self.message = dpg.add_text(self.unavailable or "", wrap=width - 20)
+        self._last_message = None
+        self.text_inputs = (self.out, self.fps, self.size)
+
+    def open(self):
+        """Show the window."""
+        dpg.configure_item(self.window, show=True)
+        dpg.focus_item(self.window)
+
+    def _format_changed(self, sender, fmt):
+        out = Path(dpg.get_value(self.out))
+        stem = out.with_suffix("") if out.suffix else out
+        dpg.set_value(self.out, str(stem.with_suffix("." + fmt)) if fmt in ("gif", "mp4", "json")
+                      else str(stem))
+
+    def _start(self, *args):
+        if self.export is None:
+            return
+        size = dpg.get_value(self.size)[:2]
+        job = make_export_job(self.export.ExportJob, self.state, dpg.get_value(self.out),
+                              dpg.get_value(self.format), dpg.get_value(self.method), dpg.get_value(self.fps),
+                              size, dpg.get_value(self.onion))
+        self.state.start_export(job, self.export.export_animation, self.export.ExportCancelled)
+
+    def _cancel(self, *args):
+        self.state.cancel_export()
+
+    def update(self):
+        """Poll the running export: progress bar, message and buttons."""
+        task = self.state.export_task
+        if task is None:
+            return
+        running = task.running
+        dpg.set_value(self.progress, task.fraction)
+        dpg.configure_item(self.progress, overlay=f"{task.done} / {task.total}" if task.total else "")
+        message = task.message()
+        if message != self._last_message:
+            self._last_message = message
+            dpg.set_value(self.message, message)
+            dpg.configure_item(self.start_button, enabled=not running)
+            dpg.configure_item(self.cancel_button, enabled=running)

@@ -1,0 +1,114 @@
+"""Hooks for driving the real app from tests and scripts (off unless asked for).
+
+Set ``SHAPEINTERP_TEST_DIR`` to a directory and the app
+
+- writes ``state.json`` there whenever the display changes: the canvas
+  rectangle in window pixels, the world-to-canvas transform, mode, t,
+  anchor, onion, colouring, error and more, so a test can compute where a
+  vertex is on screen;
+- executes the lines of a file ``commands`` put there (then deletes it
+  and writes the number of commands run so far to ``ack``):
+  ``screenshot PATH``, ``t VALUE``, ``mode linear|arap`` (t kept),
+  ``colouring plain|distortion``, ``measure NAME``, ``onion 0|1``,
+  ``open MESH POSE``, ``open_pose POSE``, ``resize W H``, ``anchor K|centroid``,
+  ``key NAME``.
+
+Screenshots use ``dpg.output_frame_buffer``, which writes the PNG a
+frame or two later.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import shlex
+from pathlib import Path
+
+import dearpygui.dearpygui as dpg
+
+__all__ = ["TestHooks", "ENV_VAR"]
+
+ENV_VAR = "SHAPEINTERP_TEST_DIR"
+LOG = logging.getLogger("shapeinterp")
+
+
+class TestHooks:
+    """Test hooks of one app window.
+
+    Parameters
+    ----------
+    directory : str or os.PathLike
+    """
+
+    __test__ = False  # not a pytest class
+
+    def __init__(self, directory):
+        self.dir = Path(directory)
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.commands = self.dir / "commands"
+        self.ack = self.dir / "ack"
+        self.count = 0
+        self._last = None
+
+    @classmethod
+    def from_env(cls, environ=None):
+        """Hooks for ``$SHAPEINTERP_TEST_DIR``, or None when it is not set."""
+        value = (os.environ if environ is None else environ).get(ENV_VAR)
+        return cls(value) if value else None
+
+    def after_frame(self, app):
+        """Write the state file if it changed and run pending commands.
+
+        Parameters
+        ----------
+        app : app.view.App
+        """
+        snapshot = app.snapshot()
+        if snapshot != self._last:
+            self._last = snapshot
+            tmp = self.dir / "state.json.tmp"
+            tmp.write_text(json.dumps(snapshot))
+            os.replace(tmp, self.dir / "state.json")
+        if self.commands.exists():
+            lines = self.commands.read_text().splitlines()
+            self.commands.unlink()
+            for line in lines:
+                if line.strip():
+                    self._run(app, line)
+            tmp = self.ack.with_suffix(".tmp")
+            tmp.write_text(str(self.count))
+            os.replace(tmp, self.ack)
+
+    def _run(self, app, line):
+        words = shlex.split(line)
+        name, args = words[0], words[1:]
+        LOG.info("test hook: %s", line.strip())
+        state = app.state
+        self.count += 1
+        if name == "screenshot":
+            dpg.output_frame_buffer(file=args[0])
+        elif name == "t":
+            state.set_t(float(args[0]))
+        elif name == "mode":
+            state.set_mode(args[0], reset=False)
+        elif name == "colouring":
+            state.set_colouring(args[0])
+        elif name == "measure":
+            state.set_measure(args[0])
+        elif name == "onion":
+            state.set_onion(args[0] not in ("0", "off", "false"))
+        elif name == "open":
+            state.load_files(args[0], args[1])
+        elif name == "open_pose":
+            state.load_pose(args[0])
+        elif name == "resize":
+            dpg.set_viewport_width(int(args[0]))
+            dpg.set_viewport_height(int(args[1]))
+        elif name == "anchor":
+            state.set_anchor(args[0] if args[0] == "centroid" else int(args[0]))
+        elif name == "key":
+            state.key_down(args[0])
+            state.key_up(args[0])
+        else:
+            LOG.warning("test hook: unknown command %r", name)

@@ -1,0 +1,297 @@
+"""Driving the real app under Xvfb with xdotool, for tests and scripts.
+
+:class:`VirtualDisplay` starts a private Xvfb (it picks a free display
+number itself); :class:`RunningApp` starts ``python -m app`` on it with
+the test hooks of :mod:`app.gui_testhooks` switched on, and offers key
+presses, clicks, commands, screenshots, the state file and the log, each
+bounded in time.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["missing_tools", "VirtualDisplay", "RunningApp", "HarnessError"]
+
+ROOT = Path(__file__).resolve().parents[1]
+TOOLS = ("Xvfb", "xdotool")
+
+
+class HarnessError(RuntimeError):
+    """The app or the display did not do what was waited for in time."""
+
+
+def missing_tools():
+    """str or None : what is missing to run GUI tests here."""
+    missing = [tool for tool in TOOLS if shutil.which(tool) is None]
+    return f"not installed: {', '.join(missing)}" if missing else None
+
+
+def wait_for(predicate, timeout, what, interval=0.02):
+    """Poll ``predicate`` until it returns a true value; raise after ``timeout`` s."""
+    deadline = time.monotonic() + timeout
+    while True:
+        value = predicate()
+        if value is not None and value is not False:
+            return value
+        if time.monotonic() > deadline:
+            raise HarnessError(f"timed out after {timeout:g} s waiting for {what}")
+        time.sleep(interval)
+
+
+class VirtualDisplay:
+    """A private Xvfb server, as a context manager yielding itself.
+
+    Parameters
+    ----------
+    width, height : int
+        Screen size.
+    """
+
+    def __init__(self, width=1600, height=1000):
+        self.size = (int(width), int(height))
+        self.proc = None
+        self.name = None
+
+    def __enter__(self):
+        read, write = os.pipe()
+        self.proc = subprocess.Popen(
+            ["Xvfb", "-displayfd", str(write), "-screen", "0", f"{self.size[0]}x{self.size[1]}x24",
+             "-nolisten", "tcp", "-noreset"],
+            pass_fds=(write,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        os.close(write)
+        try:
+            number = self._read_number(read)
+        finally:
+            os.close(read)
+        self.name = f":{number}"
+        return self
+
+    def _read_number(self, fd, timeout=10.0):
+        import select
+
+        data = b""
+        deadline = time.monotonic() + timeout
+        while not data.endswith(b"\n"):
+            left = deadline - time.monotonic()
+            if left <= 0 or self.proc.poll() is not None:
+                self.__exit__(None, None, None)
+                raise HarnessError("Xvfb did not start")
+            ready, _, _ = select.select([fd], [], [], left)
+            if ready:
+                chunk = os.read(fd, 64)
+                if not chunk:
+                    break
+                data += chunk
+        return int(data.strip())
+
+    def env(self):
+        """dict : os.environ with DISPLAY set to this server."""
+        env = dict(os.environ)
+        env["DISPLAY"] = self.name
+        return env
+
+    def __exit__(self, *exc):
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(5)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait(5)
+        return False
+
+
+class RunningApp:
+    """The real app started on a :class:`VirtualDisplay`.
+
+    Parameters
+    ----------
+    display : VirtualDisplay
+    args : list of str
+        Command-line arguments after ``python -m app`` (e.g. MESH POSE).
+    workdir : str or os.PathLike, optional
+        Directory for the hook files and the log; a temporary one if None.
+    startup_timeout : float
+    """
+
+    def __init__(self, display, args=(), workdir=None, startup_timeout=20.0):
+        self.display = display
+        self.dir = Path(workdir or tempfile.mkdtemp(prefix="shapeinterp-gui-"))
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.hooks = self.dir / "hooks"
+        self.log_path = self.dir / "app.log"
+        env = display.env()
+        env["SHAPEINTERP_TEST_DIR"] = str(self.hooks)
+        self._log = open(self.log_path, "w")
+        self.proc = subprocess.Popen([sys.executable, "-m", "app", "--log-level", "info", *map(str, args)],
+                                     cwd=ROOT, env=env, stdin=subprocess.DEVNULL, stdout=self._log,
+                                     stderr=subprocess.STDOUT)
+        self._acked = 0
+        try:
+            self.window = self._find_window(startup_timeout)
+            self.wait_state(lambda s: s["canvas_min"] != [0, 0], startup_timeout, "the first frame")
+        except Exception:
+            self.close()
+            raise
+        self.focus()
+
+    # ------------------------------------------------------------------ X
+
+    def _xdotool(self, *args, timeout=10.0):
+        return subprocess.run(["xdotool", *map(str, args)], env=self.display.env(), capture_output=True,
+                              text=True, timeout=timeout)
+
+    def _find_window(self, timeout):
+        def search():
+            self._check_alive()
+            out = self._xdotool("search", "--name", "^shapeinterp").stdout.split()
+            return out[0] if out else None
+
+        return wait_for(search, timeout, "the app window")
+
+    def focus(self):
+        """Give the window the keyboard focus and put the pointer in it."""
+        self._xdotool("windowfocus", self.window)
+        self._xdotool("mousemove", "--window", self.window, 5, 5)
+
+    def key(self, *names):
+        """Press and release keys (xdotool names: z, space, Left, F1, question ...)."""
+        self._xdotool("key", "--delay", 60, *names)
+
+    def hold(self, name, seconds):
+        """Hold a key down for ``seconds`` (key repeat happens meanwhile)."""
+        self._xdotool("keydown", name)
+        time.sleep(seconds)
+        self._xdotool("keyup", name)
+
+    def click(self, x, y, button=1):
+        """Click at window pixel (x, y)."""
+        self._xdotool("mousemove", "--window", self.window, int(round(x)), int(round(y)))
+        time.sleep(0.1)
+        self._xdotool("click", button)
+
+    def move(self, x, y):
+        """Move the pointer to window pixel (x, y)."""
+        self._xdotool("mousemove", "--window", self.window, int(round(x)), int(round(y)))
+
+    # ------------------------------------------------------------------ hooks
+
+    def state(self):
+        """dict : the app's last state file (see app.gui_testhooks), or {}."""
+        try:
+            return json.loads((self.hooks / "state.json").read_text())
+        except (OSError, ValueError):
+            return {}
+
+    def wait_state(self, predicate, timeout=5.0, what="a state"):
+        """Wait until ``predicate(state)`` holds; returns the state."""
+        def check():
+            self._check_alive()
+            s = self.state()
+            return s if s and predicate(s) else None
+
+        return wait_for(check, timeout, what)
+
+    def command(self, *lines, timeout=10.0):
+        """Run hook commands in the app and wait until they are done."""
+        self._check_alive()
+        tmp = self.hooks / "commands.tmp"
+        tmp.write_text("\n".join(lines) + "\n")
+        wait_for(lambda: not (self.hooks / "commands").exists(), timeout, "the previous commands")
+        os.replace(tmp, self.hooks / "commands")
+        self._acked += len(lines)
+
+        def acked():
+            self._check_alive()
+            try:
+                return int((self.hooks / "ack").read_text()) >= self._acked
+            except (OSError, ValueError):
+                return False
+
+        wait_for(acked, timeout, f"commands {lines}")
+
+    def screenshot(self, path, timeout=10.0):
+        """Save the window as PNG at ``path`` and return it as an (h, w, 3) uint8 array."""
+        from PIL import Image
+
+        path = Path(path)
+        if path.exists():
+            path.unlink()
+        time.sleep(0.15)  # let the last input be drawn
+        self.command(f"screenshot {path}")
+
+        def load():
+            try:
+                with Image.open(path) as image:
+                    image.load()
+                    return np.array(image.convert("RGB"))
+            except (OSError, ValueError):
+                return None
+
+        return wait_for(load, timeout, f"screenshot {path}")
+
+    def world_to_window(self, xy):
+        """Window pixel of a world point, from the state's canvas transform."""
+        s = self.state()
+        tr = s["transform"]
+        x = xy[0] * tr["scale"] + tr["offset"][0] + s["canvas_min"][0]
+        y = -xy[1] * tr["scale"] + tr["offset"][1] + s["canvas_min"][1]
+        return x, y
+
+    # ------------------------------------------------------------------ log and process
+
+    def log(self):
+        """str : everything the app wrote to stdout and stderr so far."""
+        self._log.flush()
+        return self.log_path.read_text(errors="replace")
+
+    def wait_log(self, pattern, timeout=5.0, count=1):
+        """Wait until ``pattern`` (a regex) matched ``count`` log lines; returns the matches."""
+        regex = re.compile(pattern, re.MULTILINE)
+
+        def check():
+            found = regex.findall(self.log())
+            if len(found) >= count:
+                return found
+            self._check_alive()
+            return None
+
+        return wait_for(check, timeout, f"log line {pattern!r} (log so far:\n{self.log()[-2000:]})")
+
+    def _check_alive(self):
+        if self.proc.poll() is not None:
+            raise HarnessError(f"the app exited with code {self.proc.returncode}:\n{self.log()[-3000:]}")
+
+    def wait_exit(self, timeout=5.0):
+        """Wait for the app to exit; returns its exit code."""
+        return self.proc.wait(timeout)
+
+    def close(self):
+        """End the app if it still runs (terminate, then kill)."""
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(5)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait(5)
+        self._log.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False

@@ -1,0 +1,294 @@
+"""End-to-end tests of the real app window under Xvfb, driven with xdotool.
+
+The app runs as ``python -m app --log-level info`` with the test hooks of
+:mod:`app.gui_testhooks`; effects are checked through its info log, its
+state file, screenshots and its exit code. Skipped without Xvfb or
+xdotool on a user's machine, failed in CI.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from app.loading import default_files, load_input
+from tests.conftest import skip_or_fail
+from tests.gui_harness import HarnessError, RunningApp, VirtualDisplay, missing_tools
+
+pytestmark = [pytest.mark.gui, pytest.mark.timeout(60)]
+
+
+@pytest.fixture(scope="module")
+def display():
+    missing = missing_tools()
+    if missing:
+        skip_or_fail(f"GUI tests need Xvfb and xdotool ({missing})")
+    with VirtualDisplay() as d:
+        yield d
+
+
+@pytest.fixture(scope="module")
+def app(display, tmp_path_factory):
+    with RunningApp(display, workdir=tmp_path_factory.mktemp("gui")) as running:
+        yield running
+
+
+@pytest.fixture(scope="module")
+def man():
+    return load_input(*default_files())
+
+
+@pytest.fixture
+def fresh(app):
+    """The shared app back at ARAP, t = 0, anchor 0, no onion, distortion colouring."""
+    app.command("mode arap", "t 0", "onion 0", "colouring distortion", "measure deviation", "anchor 0")
+    app.focus()
+    return app
+
+
+def canvas(app, image):
+    """The canvas part of a screenshot."""
+    s = app.state()
+    (x, y), (w, h) = s["canvas_min"], s["canvas_size"]
+    return image[y:y + h, x:x + w]
+
+
+def window_name(app):
+    out = subprocess.run(["xdotool", "getwindowname", app.window], env=app.display.env(), capture_output=True,
+                         text=True, timeout=5)
+    return out.stdout.strip()
+
+
+def test_title_shows_file_names_and_mode(fresh):
+    assert window_name(fresh) == "shapeinterp - man.obj + keyframe.txt - ARAP"
+    fresh.key("z")
+    fresh.wait_state(lambda s: s["mode"] == "linear")
+    time.sleep(0.1)
+    assert window_name(fresh).endswith("- linear")
+
+
+def test_z_x_r_set_mode_and_reset_t(fresh):
+    fresh.command("t 0.5")
+    fresh.key("z")
+    fresh.wait_log("mode linear, t reset to 0")
+    fresh.wait_state(lambda s: s["mode"] == "linear" and s["t"] == 0.0, what="linear at t=0")
+    fresh.command("t 0.5")
+    fresh.key("x")
+    fresh.wait_state(lambda s: s["mode"] == "arap" and s["t"] == 0.0, what="arap at t=0")
+    fresh.command("t 0.4")
+    fresh.key("r")
+    fresh.wait_log(r"INFO: t reset to 0")
+    fresh.wait_state(lambda s: s["mode"] == "arap" and s["t"] == 0.0, what="t reset")
+
+
+def test_held_key_acts_once(fresh):
+    fresh.hold("Right", 1.0)  # far longer than the key-repeat delay
+    time.sleep(0.2)
+    assert fresh.state()["frame"] == 1
+    fresh.key("Right")
+    fresh.wait_state(lambda s: s["frame"] == 2, what="a second step")
+    fresh.key("End")
+    fresh.wait_state(lambda s: s["t"] == 1.0, what="End")
+    fresh.key("Home")
+    fresh.wait_state(lambda s: s["t"] == 0.0, what="Home")
+
+
+def test_space_plays_and_pauses(fresh):
+    fresh.key("space")
+    fresh.wait_log(r"INFO: play$")
+    fresh.wait_state(lambda s: s["playing"] and s["t"] > 0.05, what="playback")
+    fresh.key("space")
+    fresh.wait_log(r"INFO: pause at t=")
+    t = fresh.wait_state(lambda s: not s["playing"], what="paused")["t"]
+    time.sleep(0.3)
+    assert fresh.state()["t"] == t
+
+
+def test_onion_key_draws_start_and_end_outlines(fresh, tmp_path):
+    fresh.command("t 0.5")
+    before = canvas(fresh, fresh.screenshot(tmp_path / "a.png")).astype(int)
+    fresh.key("o")
+    fresh.wait_log("onion on")
+    fresh.wait_state(lambda s: s["onion"], what="onion on")
+    after = canvas(fresh, fresh.screenshot(tmp_path / "b.png")).astype(int)
+
+    def bluish(img):  # the start pose's outline is blue
+        return int(np.sum((img[..., 2] - img[..., 0] > 60) & (img[..., 2] > 150)))
+
+    assert bluish(after) > bluish(before) + 200
+
+
+def test_mesh_is_drawn_with_distortion_colours(fresh, tmp_path):
+    fresh.command("mode linear", "t 0.5")
+    img = canvas(fresh, fresh.screenshot(tmp_path / "lin.png")).astype(int)
+    background = np.array([250, 250, 247])
+    mesh_pixels = np.abs(img - background).sum(axis=2) > 40
+    assert mesh_pixels.mean() > 0.1
+    # viridis greens / yellows appear where linear interpolation distorts the arm
+    assert np.sum((img[..., 1] > 150) & (img[..., 0] < 200) & (img[..., 2] < 150)) > 50
+
+
+def test_click_on_vertex_pins_anchor_and_far_click_does_not(fresh, man):
+    x, y = fresh.world_to_window(man.mesh.vertices[150])
+    fresh.click(x + 4, y - 3)
+    fresh.wait_log("anchor vertex 150")
+    fresh.wait_state(lambda s: s["anchor"] == 150, what="anchor 150")
+    s = fresh.state()
+    fresh.click(s["canvas_min"][0] + 3, s["canvas_min"][1] + 3)  # a canvas corner, far from the mesh
+    time.sleep(0.3)
+    assert fresh.state()["anchor"] == 150
+    fresh.key("u")
+    fresh.wait_state(lambda s: s["anchor"] == 0, what="undo of the anchor")
+
+
+def test_wheel_zooms_about_cursor_and_right_drag_pans(fresh, man):
+    p = man.mesh.vertices[200]
+    x, y = fresh.world_to_window(p)
+    scale = fresh.state()["transform"]["scale"]
+    fresh.move(x, y)
+    time.sleep(0.1)
+    fresh._xdotool("click", 4)
+    fresh.wait_state(lambda s: s["transform"]["scale"] > scale * 1.1, what="zoom in")
+    x2, y2 = fresh.world_to_window(p)
+    assert abs(x2 - x) < 1.5 and abs(y2 - y) < 1.5  # the point under the cursor stays
+    offset = fresh.state()["transform"]["offset"]
+    fresh._xdotool("mousedown", 3)
+    for step in range(1, 6):
+        fresh.move(x + 10 * step, y + 6 * step)
+        time.sleep(0.05)
+    fresh._xdotool("mouseup", 3)
+    fresh.wait_state(lambda s: s["transform"]["offset"][0] > offset[0] + 30, what="pan")
+    fresh.key("f")
+    fresh.wait_state(lambda s: abs(s["transform"]["scale"] - scale) < 1e-6, what="fit")
+
+
+def test_resize_refits_canvas(fresh):
+    before = fresh.state()["canvas_size"]
+    fresh.command("resize 1000 700")
+    s = fresh.wait_state(lambda s: s["canvas_size"] != before, what="a new canvas size")
+    assert s["canvas_size"][0] < before[0]
+    fresh.command("resize 1280 820")
+    fresh.wait_state(lambda s: s["canvas_size"] == before, what="the old canvas size")
+
+
+def test_help_overlay(fresh, tmp_path):
+    before = fresh.screenshot(tmp_path / "a.png").astype(int)
+    fresh.key("F1")
+    fresh.wait_state(lambda s: s["help"], what="help shown")
+    shown = fresh.screenshot(tmp_path / "b.png").astype(int)
+    assert np.mean(np.abs(shown - before).sum(axis=2) > 30) > 0.05
+    fresh.key("question")
+    fresh.wait_state(lambda s: not s["help"], what="help hidden")
+
+
+def test_broken_file_shows_error_and_keeps_previous_mesh(fresh, tmp_path):
+    fresh.command("mode linear", "t 0.25")
+    broken = tmp_path / "broken.obj"
+    broken.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 oops\n")
+    fresh.command(f"open {broken} {default_files()[1]}")
+    s = fresh.wait_state(lambda s: s["error"], what="the error")
+    assert f"{broken}:4:" in s["error"]
+    fresh.wait_log(f"ERROR: {broken}:4:")
+    assert (s["n_faces"], s["mode"], s["t"], s["anchor"]) == (642, "linear", 0.25, 0)
+    assert s["mesh"].endswith("man.obj")
+    img = fresh.screenshot(tmp_path / "error.png").astype(int)
+    # the dialog's message is drawn in its error colour (255, 110, 110)
+    red = (np.abs(img - [255, 110, 110]).sum(axis=2) < 60).sum()
+    assert red > 100
+    fresh.key("Escape")
+    fresh.wait_state(lambda s: s["error"] is None, what="the dialog closed")
+
+
+def type_into(app, widget, text, tries=3):
+    """Click a text field named in the state's widget list, replace its text and press Enter."""
+    for _ in range(tries):
+        x, y = app.wait_state(lambda s: widget in s["widgets"], what=f"widget {widget}")["widgets"][widget]
+        app.click(x, y)
+        time.sleep(0.2)
+        app._xdotool("keydown", "ctrl")
+        time.sleep(0.05)
+        app._xdotool("key", "a")
+        time.sleep(0.05)
+        app._xdotool("keyup", "ctrl")
+        app._xdotool("type", "--delay", 40, text)  # faster typing loses characters in ImGui's input queue
+        time.sleep(0.1)
+        app._xdotool("key", "Return")
+        try:
+            return app.wait_state(lambda s: s["texts"][widget] == text, 1.0, f"{widget} = {text!r}")
+        except HarnessError:
+            continue
+    raise HarnessError(f"could not type {text!r} into {widget}: {app.state()['texts'][widget]!r}")
+
+
+@pytest.fixture
+def short_tmp():
+    """A temporary directory with a short path (typed into a text field at 25 characters/s)."""
+    with tempfile.TemporaryDirectory(prefix="si", dir="/tmp") as path:
+        yield Path(path)
+
+
+def test_export_dialog_writes_gif_and_cancel_leaves_nothing(fresh, short_tmp):
+    tmp_path = short_tmp
+    fresh.key("e")
+    fresh.wait_log("export dialog")
+    type_into(fresh, "frames", "4")
+    fresh.wait_state(lambda s: s["frames"] == 4, what="4 frames")
+    out = tmp_path / "zxq.gif"  # typing z, x and q into a text field must not act
+    type_into(fresh, "export_out", str(out))
+    time.sleep(0.2)
+    s = fresh.state()
+    assert (s["mode"], s["t"]) == ("arap", 0.0) and fresh.proc.poll() is None
+    fresh.click(*s["widgets"]["export_start"])
+    fresh.wait_log("exported", timeout=20)
+    assert out.is_file() and out.stat().st_size > 0
+    type_into(fresh, "frames", "3000")
+    fresh.wait_state(lambda s: s["frames"] == 3000, what="3000 frames")
+    cancelled = tmp_path / "cancelled.gif"
+    type_into(fresh, "export_out", str(cancelled))
+    fresh.click(*fresh.state()["widgets"]["export_start"])
+    fresh.wait_log("export started.*cancelled.gif")
+    fresh.click(*fresh.state()["widgets"]["export_cancel"])
+    fresh.wait_log("export cancelled", timeout=20)
+    assert not cancelled.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["zxq.gif"]
+    type_into(fresh, "frames", "100")
+    fresh.wait_state(lambda s: s["frames"] == 100, what="100 frames")
+
+
+def test_large_mesh_is_filled_without_freezing(fresh, tmp_path, assets_dir):
+    fresh.command(f"open {assets_dir / 'large.obj'} {assets_dir / 'large_pose.txt'}", timeout=30)
+    fresh.wait_state(lambda s: s["n_faces"] == 49405, 20, "the large mesh")
+    fresh.command("mode linear", "t 0.5")
+    img = canvas(fresh, fresh.screenshot(tmp_path / "large.png")).astype(int)
+    assert fresh.state()["outline_only"]
+    mesh_pixels = np.abs(img - np.array([250, 250, 247])).sum(axis=2) > 40
+    assert mesh_pixels.mean() > 0.1  # filled, not only an outline
+    fresh.key("space")
+    fresh.wait_state(lambda s: s["t"] > 0.6 or s["t"] < 0.4, 10, "playback of the large mesh")
+    fresh.key("space")
+    mesh_path, pose_path = default_files()
+    fresh.command(f"open {mesh_path} {pose_path}")
+    fresh.wait_state(lambda s: s["n_faces"] == 642, 10, "the gingerbread man again")
+
+
+def test_frame_time_in_status(fresh):
+    fresh.key("space")
+    time.sleep(0.5)
+    fresh.key("space")
+    s = fresh.wait_state(lambda s: not s["playing"], what="paused")
+    assert 0 < s["frame_ms"] < 50
+
+
+def test_q_quits_with_exit_code_0_within_a_second(app):
+    app.focus()
+    start = time.monotonic()
+    app.key("q")
+    code = app.wait_exit(5)
+    assert code == 0
+    assert time.monotonic() - start < 1.0
+    assert "INFO: quit" in app.log()

@@ -1,0 +1,697 @@
+"""Unit tests of the app's state object and GUI math, without any display."""
+
+from __future__ import annotations
+
+import logging
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from app.gui_math import CanvasTransform, Layout, boundary_loops, colour_indices, colour_lut, colour_range
+from app.gui_math import packed, splat, triangle_at
+from app.loading import default_files, load_input
+from app.state import (
+    KEY_ACTIONS,
+    SHORTCUTS,
+    AnchorHistory,
+    AppState,
+    ExportTask,
+    FrameTimer,
+    KeyLatch,
+    loaded_from_arrays,
+    nearest_vertex,
+    summary_samples,
+)
+from core import MEASURES, Mesh
+
+
+@pytest.fixture(scope="module")
+def man():
+    mesh_path, pose_path = default_files()
+    return load_input(mesh_path, pose_path), mesh_path, pose_path
+
+
+@pytest.fixture
+def state(man):
+    loaded, mesh_path, pose_path = man
+    return AppState(loaded, mesh_path, pose_path)
+
+
+def square(n=3):
+    """A small n x n grid mesh and a rotated, stretched end pose."""
+    x, y = np.meshgrid(np.arange(n, dtype=float), np.arange(n, dtype=float))
+    V = np.column_stack([x.ravel(), y.ravel()])
+    idx = np.arange(n * n).reshape(n, n)
+    a, b, c, d = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()
+    F = np.concatenate([np.column_stack([a, b, c]), np.column_stack([a, c, d])])
+    angle = 0.8
+    R = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+    Q = (V * [1.5, 1.0]) @ R.T + [3.0, 1.0]
+    return Mesh.from_arrays(V, F), Q
+
+
+@pytest.fixture
+def small():
+    mesh, Q = square()
+    return AppState(loaded_from_arrays(mesh, Q), "grid.obj", "grid.txt")
+
+
+# ---------------------------------------------------------------------- start
+
+
+def test_starts_in_arap_at_t0_with_vertex0_anchor(state):
+    assert (state.mode, state.t, state.anchor, state.frames, state.playing) == ("arap", 0.0, 0, 100, False)
+    np.testing.assert_allclose(state.frame().X, state.mesh.vertices, atol=1e-9)
+
+
+def test_title_shows_file_names_and_mode(state):
+    assert state.title() == "shapeinterp - man.obj + keyframe.txt - ARAP"
+    state.set_linear()
+    assert state.title().endswith("- linear")
+
+
+def test_status_line_has_size_mode_t_anchor_and_frame_time(state):
+    line = state.status_line(frame_ms=1.25)
+    for part in ("379 vertices", "642 triangles", "ARAP", "t = 0.000", "anchor vertex 0", "1.2 ms"):
+        assert part in line
+
+
+# ---------------------------------------------------------------------- keys
+
+
+@pytest.mark.parametrize("key, mode", [("z", "linear"), ("x", "arap")])
+def test_mode_keys_set_mode_and_reset_t(state, key, mode):
+    state.set_mode("linear" if mode == "arap" else "arap", reset=False)
+    state.set_t(0.6)
+    assert state.key_down(key) is not None
+    assert (state.mode, state.t) == (mode, 0.0)
+
+
+def test_r_resets_t_only(state):
+    state.set_linear()
+    state.set_t(0.4)
+    state.key_down("r")
+    assert (state.mode, state.t) == ("linear", 0.0)
+
+
+def test_q_requests_quit(state):
+    state.key_down("q")
+    assert state.quit_requested
+
+
+def test_held_key_acts_once(state):
+    assert state.key_down("right") == "step"
+    for _ in range(10):  # key repeat while held
+        assert state.key_down("right") is None
+    assert state.frame_index == 1
+    state.key_up("right")
+    state.key_down("right")
+    assert state.frame_index == 2
+
+
+def test_keys_do_nothing_while_typing(state):
+    state.set_t(0.5)
+    assert state.key_down("r", typing=True) is None
+    assert state.t == 0.5
+    state.key_up("r")
+    state.key_down("r")
+    assert state.t == 0.0
+
+
+def test_shifted_keys(state):
+    state.key_down("shift+/")
+    assert state.help_visible
+    state.key_up("/")
+    state.key_down("f1")
+    assert not state.help_visible
+    state.key_down("shift+z")  # Shift does not stop an unshifted shortcut
+    assert state.mode == "linear"
+
+
+def test_space_plays_and_pauses(state):
+    state.key_down("space")
+    assert state.playing
+    state.key_up("space")
+    state.key_down("space")
+    assert not state.playing
+
+
+def test_home_end_and_unknown_keys(state):
+    state.key_down("end")
+    assert state.t == 1.0
+    state.key_down("home")
+    assert state.t == 0.0
+    assert state.key_down("k") is None
+
+
+def test_every_shortcut_key_maps_to_a_method(state):
+    for name, _args in KEY_ACTIONS.values():
+        assert callable(getattr(state, name))
+    assert all(method == "" or hasattr(state, method) for _, method, _ in SHORTCUTS)
+
+
+def test_escape_closes_help_and_error(state):
+    state.toggle_help()
+    state.error = "x"
+    state.key_down("escape")
+    assert not state.help_visible and state.error is None
+
+
+def test_key_latch():
+    latch = KeyLatch()
+    assert latch.press("a") and not latch.press("a")
+    assert latch.held == {"a"}
+    latch.release_all()
+    assert latch.press("a")
+
+
+# ---------------------------------------------------------------------- time and playback
+
+
+def test_step_moves_one_frame_and_clamps(state):
+    state.step(1)
+    assert state.t == pytest.approx(1 / 99)
+    state.step(-5)
+    assert state.t == 0.0
+    state.go_end()
+    state.step(1)
+    assert state.t == 1.0
+
+
+def test_step_pauses_playback(state):
+    state.play()
+    state.step(1)
+    assert not state.playing
+
+
+def test_set_frames_keeps_t_and_changes_step(state):
+    state.set_t(0.5)
+    state.set_frames(11)
+    assert (state.frames, state.t, state.frame_index) == (11, 0.5, 5)
+    state.step(1)
+    assert state.t == pytest.approx(0.6)
+    state.set_frames(1)
+    assert state.frames == 2
+
+
+def test_set_t_clamps(state):
+    state.set_t(3)
+    assert state.t == 1.0
+    state.set_t(-1)
+    assert state.t == 0.0
+
+
+def test_tick_advances_one_frame_per_frame_time(state):
+    state.play()
+    state.tick(1 / state.fps)
+    assert state.t == pytest.approx(1 / 99)
+    state.pause()
+    assert not state.tick(1.0)
+    assert state.t == pytest.approx(1 / 99)
+
+
+def test_speed_scales_playback(state):
+    state.set_speed(2)
+    state.play()
+    state.tick(1 / state.fps)
+    assert state.t == pytest.approx(2 / 99)
+    state.faster()
+    assert state.speed == 4
+    state.slower()
+    state.slower()
+    assert state.speed == 1
+    state.set_speed(1000)
+    assert state.speed == 20
+
+
+def test_loop_wraps(state):
+    state.set_loop_mode("loop")
+    state.set_t(0.9)
+    state.play()
+    state.tick(0.2 * 99 / state.fps)
+    assert state.t == pytest.approx(0.1)
+    assert state.playing
+
+
+def test_pingpong_reflects_and_reverses(state):
+    state.set_loop_mode("pingpong")
+    state.set_t(0.9)
+    state.play()
+    state.tick(0.2 * 99 / state.fps)
+    assert state.t == pytest.approx(0.9) and state.direction == -1
+    state.tick(0.5 * 99 / state.fps)
+    assert state.t == pytest.approx(0.4)
+    state.tick(0.5 * 99 / state.fps)
+    assert state.t == pytest.approx(0.1) and state.direction == 1
+
+
+def test_once_stops_at_end_and_restarts(state):
+    state.set_loop_mode("once")
+    state.set_t(0.95)
+    state.play()
+    state.tick(1.0)
+    assert state.t == 1.0 and not state.playing
+    state.play()
+    assert state.t == 0.0 and state.playing
+
+
+def test_l_cycles_loop_modes(state):
+    modes = []
+    for _ in range(3):
+        state.next_loop_mode()
+        modes.append(state.loop_mode)
+    assert modes == ["pingpong", "once", "loop"]
+
+
+def test_invalid_choices_raise(state):
+    for call in (lambda: state.set_mode("cubic"), lambda: state.set_loop_mode("x"),
+                 lambda: state.set_measure("x"), lambda: state.set_colouring("x")):
+        with pytest.raises(ValueError):
+            call()
+
+
+# ---------------------------------------------------------------------- anchor
+
+
+def test_anchor_change_moves_but_does_not_reshape(state):
+    state.set_t(0.5)
+    before = state.frame().X.copy()
+    arap = state.arap
+    assert state.set_anchor(120)
+    after = state.frame().X
+    assert state.arap is arap  # set_anchor, no new interpolator
+    shift = after - before
+    np.testing.assert_allclose(shift, np.broadcast_to(shift[0], shift.shape), atol=1e-9)
+    assert np.linalg.norm(shift[0]) > 1e-6
+    np.testing.assert_allclose(after[120], 0.5 * (state.mesh.vertices[120] + state.Q[120]), atol=1e-9)
+
+
+def test_anchor_position_and_path(state):
+    state.set_anchor(7)
+    state.set_t(0.25)
+    np.testing.assert_allclose(state.anchor_path(), [state.mesh.vertices[7], state.Q[7]])
+    np.testing.assert_allclose(state.anchor_position(), state.frame().X[7], atol=1e-9)
+
+
+def test_centroid_anchor(state):
+    state.set_t(0.5)
+    assert state.set_anchor_centroid()
+    assert state.anchor == "centroid" and state.anchor_label() == "centroid"
+    X = state.frame().X
+    w = state.arap._centroid_w
+    np.testing.assert_allclose(w @ X, state.anchor_position(), atol=1e-9)
+
+
+def test_invalid_anchor_keeps_previous(state):
+    assert not state.set_anchor(10_000)
+    assert state.anchor == 0
+    assert "outside" in state.warning_line()
+
+
+def test_anchor_undo_redo(state):
+    state.set_anchor(5)
+    state.set_anchor("centroid")
+    assert state.undo_anchor() and state.anchor == 5
+    assert state.undo_anchor() and state.anchor == 0
+    assert not state.undo_anchor()
+    assert state.redo_anchor() and state.anchor == 5
+    state.key_down("shift+u")
+    assert state.anchor == "centroid"
+    state.key_down("u")
+    assert state.anchor == 5
+
+
+def test_anchor_history_limit():
+    history = AnchorHistory(limit=2)
+    for a in (1, 2, 3):
+        history.record(a)
+    assert history.undo(4) == 3 and history.undo(3) == 2 and history.undo(2) is None
+    assert history.can_redo
+
+
+def test_pick_anchor_within_radius(state):
+    tr = CanvasTransform()
+    tr.fit(*state.bounds(), 800, 600)
+    target = tr.world_to_screen(state.mesh.vertices[42])
+    assert state.pick_anchor(target + [4.0, -3.0], tr.world_to_screen, 10.0) == 42
+    assert state.anchor == 42
+
+
+def test_pick_far_from_every_vertex_changes_nothing(state):
+    tr = CanvasTransform()
+    tr.fit(*state.bounds(), 800, 600)
+    version = state.version
+    assert state.pick_anchor([2.0, 2.0], tr.world_to_screen, 10.0) is None  # canvas corner
+    assert state.anchor == 0 and state.version == version
+
+
+def test_pick_uses_current_frame(state):
+    tr = CanvasTransform()
+    tr.fit(*state.bounds(), 800, 600)
+    state.set_t(1.0)
+    where = tr.world_to_screen(state.Q[300])
+    assert state.pick_anchor(where, tr.world_to_screen) == 300
+
+
+def test_nearest_vertex_mask():
+    pts = np.array([[0.0, 0.0], [5.0, 0.0]])
+    assert nearest_vertex(pts, [1, 0], 10) == 0
+    assert nearest_vertex(pts, [1, 0], 10, mask=np.array([False, True])) == 1
+    assert nearest_vertex(pts, [100, 0], 10) is None
+
+
+# ---------------------------------------------------------------------- files and errors
+
+
+def _snapshot(state):
+    return (state.mesh, state.Q.copy(), state.mode, state.t, state.anchor, state.mesh_path, state.pose_path)
+
+
+def _assert_same(state, snap):
+    mesh, Q, mode, t, anchor, mesh_path, pose_path = snap
+    assert state.mesh is mesh
+    np.testing.assert_array_equal(state.Q, Q)
+    assert (state.mode, state.t, state.anchor, state.mesh_path, state.pose_path) == (mode, t, anchor, mesh_path,
+                                                                                      pose_path)
+
+
+@pytest.mark.parametrize("text, where", [
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n", ":4:"),
+    ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", ":4:"),
+    ("", "empty"),
+])
+def test_bad_mesh_keeps_everything(state, tmp_path, text, where):
+    state.set_linear()
+    state.set_t(0.3)
+    state.set_anchor(9)
+    snap = _snapshot(state)
+    bad = tmp_path / "bad.obj"
+    bad.write_text(text)
+    assert not state.load_files(bad, default_files()[1])
+    assert str(bad) in state.error and where in state.error
+    _assert_same(state, snap)
+
+
+def test_bad_pose_keeps_everything(state, tmp_path):
+    state.set_t(0.7)
+    snap = _snapshot(state)
+    bad = tmp_path / "pose.txt"
+    bad.write_text("0 0\n1 1\n")
+    assert not state.load_pose(bad)
+    assert "pose.txt" in state.error and "vertices" in state.error
+    _assert_same(state, snap)
+    state.dismiss_error()
+    assert state.error is None
+
+
+def test_missing_file_keeps_everything(state, tmp_path):
+    snap = _snapshot(state)
+    assert not state.load_files(tmp_path / "nope.obj", tmp_path / "nope.txt")
+    assert "nope.obj" in state.error
+    _assert_same(state, snap)
+
+
+def test_load_error_is_logged(state, tmp_path, caplog):
+    with caplog.at_level(logging.ERROR, logger="shapeinterp"):
+        state.load_pose(tmp_path / "missing.txt")
+    assert "missing.txt" in caplog.text
+
+
+def test_load_new_files_replaces_mesh_and_resets_anchor(state, assets_dir):
+    state.set_anchor(12)
+    assert state.load_files(assets_dir / "bar.obj", assets_dir / "bar_bent.txt")
+    assert state.n_faces == 1368 and state.anchor == 0 and not state.history.can_undo
+    assert state.title().startswith("shapeinterp - bar.obj + bar_bent.txt")
+    assert state.fit_requested and state.error is None
+
+
+def test_load_pose_keeps_anchor_and_shows_mirror_warning(state, tmp_path):
+    state.set_anchor(12)
+    mirrored = state.Q.copy()
+    mirrored[:, 1] *= -1
+    path = tmp_path / "mirrored.txt"
+    np.savetxt(path, mirrored)
+    assert state.load_pose(path)
+    assert state.anchor == 12 and state.pose_path == str(path)
+    assert "mirrored" in state.warning_line()
+    np.testing.assert_allclose(state.Q, load_input(*default_files()).pose.positions, atol=1e-6)
+
+
+def test_unused_vertex_warning_in_status(tmp_path):
+    mesh_path, pose_path = default_files()
+    obj = tmp_path / "unused.obj"
+    obj.write_text(mesh_path.read_text() + "\nv 5 5 0\n")
+    pose = tmp_path / "pose.txt"
+    pose.write_text(pose_path.read_text() + "\n5 5\n")
+    st = AppState(load_input(obj, pose), obj, pose)
+    assert "unused" in st.warning_line() or "no triangle" in st.warning_line()
+
+
+# ---------------------------------------------------------------------- display options and frames
+
+
+def test_onion_colouring_measure_toggles(state):
+    state.key_down("o")
+    assert state.onion
+    state.key_down("c")
+    assert state.colouring == "plain"
+    seen = []
+    for _ in MEASURES:
+        state.next_measure()
+        seen.append(state.measure)
+    assert sorted(seen) == sorted(MEASURES)
+
+
+def test_frame_is_cached_until_something_changes(state):
+    first = state.frame()
+    assert state.frame() is first
+    state.set_t(0.5)
+    second = state.frame()
+    assert second is not first and second.t == 0.5
+    np.testing.assert_allclose(second.X, state.arap.at(0.5))
+    np.testing.assert_allclose(second.distortion.deviation, state.arap.distortion(second.X, 0.5).deviation)
+    state.set_linear()
+    np.testing.assert_allclose(state.frame().X, state.linear.at(0.0))
+
+
+def test_version_increases_on_every_change(state):
+    v = state.version
+    state.set_t(0.2)
+    state.toggle_onion()
+    assert state.version >= v + 2
+
+
+def test_summaries_for_both_methods(state):
+    s = state.summaries()
+    assert set(s) == {"linear", "arap"}
+    assert len(s["arap"].t) == 101
+    assert s["arap"].max["deviation"].max() < s["linear"].max["deviation"].max()
+
+
+def test_background_summaries(man):
+    loaded, mesh_path, pose_path = man
+    st = AppState(loaded, mesh_path, pose_path, background=True)
+    assert st.summaries(wait=30.0) is not None
+
+
+def test_summary_samples_shrink_for_large_meshes():
+    assert summary_samples(642) == 101
+    assert 11 <= summary_samples(50_000) < 101
+    assert summary_samples(10**9) == 11
+
+
+def test_bounds_hold_start_and_end(state):
+    lo, hi = state.bounds()
+    for V in (state.mesh.vertices, state.Q):
+        assert np.all(V.min(0) >= lo - 1e-12) and np.all(V.max(0) <= hi + 1e-12)
+
+
+def test_logs_one_line_per_change(state, caplog):
+    with caplog.at_level(logging.INFO, logger="shapeinterp"):
+        state.key_down("z")
+        state.set_anchor(3)
+        state.toggle_play()
+        state.quit()
+    messages = [r.getMessage() for r in caplog.records]
+    assert messages == ["mode linear, t reset to 0", "anchor vertex 3", "play", "quit"]
+
+
+def test_frame_timer_logs(caplog):
+    timer = FrameTimer(window=4, log_every=3)
+    with caplog.at_level(logging.INFO, logger="shapeinterp"):
+        for ms in (1, 2, 3):
+            timer.add(ms)
+    assert timer.mean == 2 and timer.worst == 3
+    assert "frame time: 2.0 ms mean, 3.0 ms max over 3 frames" in caplog.text
+
+
+# ---------------------------------------------------------------------- export
+
+
+class FakeExport:
+    """Stands in for app.export.export_animation."""
+
+    class Cancelled(Exception):
+        pass
+
+    def __init__(self, frames=50, fail=None):
+        self.frames, self.fail, self.started = frames, fail, threading.Event()
+        self.gate = threading.Event()
+
+    def __call__(self, job, progress=None, cancelled=None):
+        self.started.set()
+        for i in range(self.frames):
+            self.gate.wait(5)
+            if cancelled():
+                raise self.Cancelled()
+            if self.fail and i == 3:
+                raise OSError(self.fail)
+            progress(i + 1, self.frames)
+        return job
+
+
+def test_export_runs_in_a_thread_with_progress(state, tmp_path):
+    fake = FakeExport()
+    task = state.start_export(tmp_path / "a.gif", fake, FakeExport.Cancelled)
+    assert fake.started.wait(5) and task.running
+    assert state.start_export("other", fake) is None  # one export at a time
+    fake.gate.set()
+    assert task.wait(5)
+    assert (task.done, task.total, task.fraction) == (50, 50, 1.0)
+    assert task.result == tmp_path / "a.gif" and "exported" in task.message()
+    assert state.poll_export() is task
+
+
+def test_export_cancel(state, tmp_path):
+    fake = FakeExport()
+    task = state.start_export(tmp_path / "a.gif", fake, FakeExport.Cancelled)
+    fake.started.wait(5)
+    state.cancel_export()
+    fake.gate.set()
+    assert task.wait(5)
+    assert task.was_cancelled and task.result is None and "cancelled" in task.message()
+
+
+def test_export_failure_message(state, tmp_path):
+    fake = FakeExport(fail="disk full")
+    fake.gate.set()
+    task = state.start_export(tmp_path / "a.gif", fake, FakeExport.Cancelled)
+    assert task.wait(5)
+    assert task.error == "disk full" and "export failed: disk full" in task.message()
+
+
+def test_export_job_from_state_with_real_exporter(small, tmp_path):
+    export = pytest.importorskip("app.export")
+    from app.gui_dialogs import make_export_job
+
+    small.set_frames(4)
+    small.set_anchor(2)
+    job = make_export_job(export.ExportJob, small, tmp_path / "out.json", "json", "arap", 10, (64, 64), False)
+    assert job.anchor == 2 and job.frames == 4 and job.format == "json"
+    task = small.start_export(job, export.export_animation, export.ExportCancelled)
+    assert task.wait(30) and task.error is None, task.message()
+    assert (tmp_path / "out.json").is_file()
+
+
+def test_export_cancel_with_real_exporter_leaves_no_file(small, tmp_path):
+    export = pytest.importorskip("app.export")
+    from app.gui_dialogs import make_export_job
+
+    job = make_export_job(export.ExportJob, small, tmp_path / "out.gif", "gif", "both", 10, (64, 64), True)
+    assert job.side_by_side and job.onion
+    task = ExportTask(job, export.export_animation, export.ExportCancelled)
+    task.cancel()  # cancelled before the first frame
+    task.start().wait(30)
+    assert task.was_cancelled, task.message()
+    assert list(tmp_path.iterdir()) == []
+
+
+# ---------------------------------------------------------------------- GUI math
+
+
+def test_transform_fit_centres_and_flips_y():
+    tr = CanvasTransform()
+    tr.fit([0, 0], [2, 1], 400, 300, margin=0.0)
+    np.testing.assert_allclose(tr.world_to_screen([[0, 0], [2, 1]]), [[0, 250], [400, 50]])
+    np.testing.assert_allclose(tr.world_to_screen([1, 0.5]), [200, 150])
+
+
+def test_transform_roundtrip_zoom_and_pan():
+    tr = CanvasTransform()
+    tr.fit([-1, -1], [1, 1], 500, 400)
+    p = np.array([[0.3, -0.2], [1.0, 2.0]])
+    np.testing.assert_allclose(tr.screen_to_world(tr.world_to_screen(p)), p)
+    cursor = np.array([120.0, 80.0])
+    under = tr.screen_to_world(cursor)
+    tr.zoom_at(cursor, 1.5)
+    np.testing.assert_allclose(tr.world_to_screen(under), cursor)
+    before = tr.world_to_screen(p)
+    tr.pan(10, -5)
+    np.testing.assert_allclose(tr.world_to_screen(p), before + [10, -5])
+
+
+def test_layout_fits_the_viewport():
+    for w, h in ((1280, 820), (800, 600), (2560, 1440)):
+        lay = Layout.from_viewport(w, h, 23)
+        assert lay.canvas_w + lay.scale_w + lay.side_w < w and lay.canvas_h < h
+        assert min(lay.canvas_w, lay.canvas_h, lay.plot_h) > 0
+
+
+def test_colour_indices_and_inverted():
+    lut = colour_lut(8)
+    assert lut.shape == (9, 4)
+    idx = colour_indices([0.0, 0.5, 1.0, 5.0, np.inf, np.nan], [False] * 5 + [True], 0.0, 1.0, 8)
+    assert idx.tolist() == [0, 4, 7, 7, 7, 8]
+
+
+def test_colour_range_shared_by_both_methods(state):
+    low, high = colour_range("deviation", state.summaries())
+    assert low == 0 and high == pytest.approx(state.summaries()["linear"].max["deviation"].max())
+    assert colour_range("area_ratio") == (0.0, 2.0)
+    assert colour_range("conformal")[0] == 1.0
+
+
+def test_boundary_loops_of_grid():
+    mesh, _ = square(3)
+    loops = boundary_loops(mesh.faces)
+    assert len(loops) == 1 and loops[0][0] == loops[0][-1] and len(loops[0]) == 9
+
+
+def test_boundary_loops_two_parts(assets_dir):
+    loaded = load_input(assets_dir / "two_parts.obj", assets_dir / "two_parts_pose.txt")
+    assert len(boundary_loops(loaded.mesh.faces)) == 2
+
+
+def test_triangle_at():
+    mesh, _ = square(2)
+    assert triangle_at(mesh.vertices, mesh.faces, [0.8, 0.2]) == 0
+    assert triangle_at(mesh.vertices, mesh.faces, [0.2, 0.8]) == 1
+    assert triangle_at(mesh.vertices, mesh.faces, [3, 3]) is None
+
+
+def test_splat_paints_squares_inside_the_image():
+    image = np.zeros((6, 8), dtype=np.uint32)
+    colours = packed(np.array([[255, 0, 0, 255], [0, 0, 255, 255]], dtype=np.uint8))
+    splat(image, np.array([[1.2, 1.0], [7.4, 5.0]]), colours, 1)
+    assert (image[0:3, 0:3] == colours[0]).all()
+    assert (image[4:6, 6:8] == colours[1]).all()  # clipped at the border
+    assert np.count_nonzero(image) == 9 + 4
+    assert image.view(np.uint8).reshape(6, 8, 4)[1, 1].tolist() == [255, 0, 0, 255]
+
+
+def test_no_gui_toolkit_in_state():
+    import app.gui_math
+    import app.state
+
+    for module in (app.state, app.gui_math):
+        assert "dearpygui" not in open(module.__file__).read()
+
+
+def test_tick_is_cheap(state):
+    state.play()
+    start = time.perf_counter()
+    for _ in range(1000):
+        state.tick(0.016)
+    assert time.perf_counter() - start < 0.5
