@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from core.geometry import boundary_edges
+
 __all__ = [
     "CanvasTransform",
     "Layout",
@@ -235,11 +237,8 @@ def boundary_loops(F):
         Each loop's vertices; the first vertex is repeated at the end of a
         closed loop.
     """
-    E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
-    edges, counts = np.unique(E, axis=0, return_counts=True)
-    boundary = edges[counts == 1]
     neighbours = {}
-    for a, b in boundary.tolist():
+    for a, b in boundary_edges(F).tolist():
         neighbours.setdefault(a, []).append(b)
         neighbours.setdefault(b, []).append(a)
     loops, seen = [], set()

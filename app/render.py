@@ -26,6 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
+from core.geometry import boundary_edges
+
 __all__ = [
     "COLORS",
     "INVERTED_COLOR",
@@ -33,7 +35,6 @@ __all__ = [
     "Panel",
     "FrameRenderer",
     "bounds_of",
-    "boundary_edges",
     "measure_extent",
 ]
 
@@ -246,23 +247,6 @@ def bounds_of(arrays):
     if not np.all(np.isfinite(box)):
         raise ValueError("bounds_of needs at least one non-empty, finite array")
     return box
-
-
-def boundary_edges(faces):
-    """Edges used by exactly one triangle (the outline of the mesh).
-
-    Parameters
-    ----------
-    faces : (m, 3) int array
-
-    Returns
-    -------
-    (k, 2) int64 array
-    """
-    F = np.asarray(faces, dtype=np.int64)
-    edges = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
-    unique, counts = np.unique(edges, axis=0, return_counts=True)
-    return unique[counts == 1]
 
 
 def _font(size):

@@ -18,6 +18,8 @@ __all__ = [
     "polar_2x2",
     "rotation_matrices",
     "singular_values_2x2",
+    "triangle_edges",
+    "boundary_edges",
     "face_adjacency",
     "vertex_components",
     "wrap_angle",
@@ -167,6 +169,38 @@ def wrap_angle(x):
     return x - 2 * np.pi * np.round(x / (2 * np.pi))
 
 
+def triangle_edges(F):
+    """The three edges of every triangle, each as a sorted vertex pair.
+
+    Parameters
+    ----------
+    F : (m, 3) int64 array
+
+    Returns
+    -------
+    (3 m, 2) int64 array
+        Edges (0, 1) of all triangles, then (1, 2), then (2, 0).
+    """
+    F = np.asarray(F, dtype=np.int64)
+    return np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+
+
+def boundary_edges(F):
+    """Edges used by exactly one triangle: the outline of the mesh.
+
+    Parameters
+    ----------
+    F : (m, 3) int64 array
+
+    Returns
+    -------
+    (k, 2) int64 array
+        Sorted vertex pairs, in lexicographic order.
+    """
+    unique, counts = np.unique(triangle_edges(F), axis=0, return_counts=True)
+    return unique[counts == 1]
+
+
 def face_adjacency(F):
     """Pairs of triangles that share an edge.
 
@@ -181,7 +215,7 @@ def face_adjacency(F):
         edge (non-manifold), consecutive ones are paired.
     """
     m = len(F)
-    edges = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    edges = triangle_edges(F)
     owner = np.tile(np.arange(m, dtype=np.int64), 3)
     order = np.lexsort((owner, edges[:, 1], edges[:, 0]))
     edges, owner = edges[order], owner[order]

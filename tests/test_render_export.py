@@ -18,10 +18,10 @@ from app.render import (
     ColorScale,
     FrameRenderer,
     Panel,
-    boundary_edges,
     bounds_of,
 )
 from core import ARAPInterpolator, read_mesh, read_pose
+from core.geometry import boundary_edges
 
 SMALL = (160, 120)
 
