@@ -17,7 +17,7 @@ import scipy.sparse as sp
 from .angles import consistent_angles
 from .distortion import frame_distortion, summarize
 from .errors import ArrayError
-from .geometry import edge_matrices, inverse_2x2, polar_2x2, rotation_matrices, signed_areas, triangle_maps
+from .geometry import edge_matrices, inverse_2x2, polar_2x2, rotation_matrices, signed_areas
 from .geometry import vertex_components
 from .mesh import as_faces, as_vertices, check_start_triangles
 from .solvers import factor
@@ -51,6 +51,10 @@ class IdealMaps:
 
     Attributes
     ----------
+    A : (m, 2, 2) float64 array
+        Map of each start triangle onto its end triangle.
+    start_inverse : (m, 2, 2) float64 array
+        Inverse edge matrices of the start triangles, kept for ``maps_to``.
     theta : (m,) float64 array
         Rotation of each triangle, consistent across neighbours; the
         area-weighted mean of each component lies in (-pi, pi] (plus turns).
@@ -59,10 +63,25 @@ class IdealMaps:
     """
 
     def __init__(self, P, Q, F, turns=0):
-        self.A = triangle_maps(P, Q, F)
+        self.F = F
+        self.start_inverse = inverse_2x2(edge_matrices(P, F))
+        self.A = self.maps_to(Q)
         raw, _ = polar_2x2(self.A)
         self.theta = consistent_angles(raw, F, signed_areas(P, F), turns)
         self.S = np.swapaxes(rotation_matrices(self.theta), 1, 2) @ self.A
+
+    def maps_to(self, X):
+        """Linear maps from the start triangles to those of pose X.
+
+        Parameters
+        ----------
+        X : (n, 2) float64 array
+
+        Returns
+        -------
+        (m, 2, 2) float64 array
+        """
+        return edge_matrices(X, self.F) @ self.start_inverse
 
     def at(self, t):
         """Ideal maps at time t.
@@ -75,13 +94,21 @@ class IdealMaps:
         -------
         (m, 2, 2) float64 array
         """
-        M = t * self.S
-        M[:, 0, 0] += 1 - t
-        M[:, 1, 1] += 1 - t
-        c, s = np.cos(t * self.theta), np.sin(t * self.theta)
-        out = np.empty_like(M)
-        out[:, 0, :] = c[:, None] * M[:, 0, :] - s[:, None] * M[:, 1, :]
-        out[:, 1, :] = s[:, None] * M[:, 0, :] + c[:, None] * M[:, 1, :]
+        # Entry by entry: no (m, 2, 2) temporaries and no broadcast strides.
+        S, u = self.S, 1 - t
+        phi = t * self.theta
+        c, s = np.cos(phi), np.sin(phi)
+        m00 = t * S[:, 0, 0]
+        m00 += u
+        m01 = t * S[:, 0, 1]
+        m10 = t * S[:, 1, 0]
+        m11 = t * S[:, 1, 1]
+        m11 += u
+        out = np.empty_like(S)
+        out[:, 0, 0] = c * m00 - s * m10
+        out[:, 0, 1] = c * m01 - s * m11
+        out[:, 1, 0] = s * m00 + c * m10
+        out[:, 1, 1] = s * m01 + c * m11
         return out
 
 
@@ -145,8 +172,7 @@ class _Interpolator:
             t = self._last_t
         t = _as_time(t)
         X = as_vertices(X, "X", n=len(self.P))
-        ideal = self.ideal.at(t)
-        return frame_distortion(triangle_maps(self.P, X, self.F), ideal)
+        return frame_distortion(self.ideal.maps_to(X), self.ideal.at(t))
 
     def distortion_summary(self, samples=101):
         """Maximum and mean of each distortion measure over t in [0, 1].
@@ -218,8 +244,10 @@ class ARAPInterpolator(_Interpolator):
         (Baxter et al. 2008).
     turns : int
         Extra whole turns of the rotation (default: angles in (-pi, pi]).
-    solver : {"cholespy", "splu"}
-        Sparse factorization used.
+    solver : {"auto", "cholespy", "splu"}
+        Sparse factorization: ``"auto"`` takes SuperLU (symmetric mode)
+        for small meshes and cholespy for large ones (see
+        :mod:`core.solvers`).
 
     Examples
     --------
@@ -229,7 +257,7 @@ class ARAPInterpolator(_Interpolator):
 
     method = "arap"
 
-    def __init__(self, P, Q, F, anchor=0, weights="uniform", turns=0, solver="cholespy"):
+    def __init__(self, P, Q, F, anchor=0, weights="uniform", turns=0, solver="auto"):
         if F is None:
             raise ArrayError("ARAPInterpolator needs the faces F, got None")
         if weights not in WEIGHTS:
@@ -247,31 +275,59 @@ class ARAPInterpolator(_Interpolator):
         free = self._used.copy()
         free[self._refs] = False
         self._free = np.flatnonzero(free)
-        column = np.full(n, -1, dtype=np.int64)
-        column[self._free] = np.arange(len(self._free))
+        self._held = np.flatnonzero(~free)  # reference and unused vertices: solution 0
 
+        ideal = self.ideal
         area = np.abs(signed_areas(self.P, F))
         w = np.ones(len(F)) if weights == "uniform" else area
-        G = _GRAD @ inverse_2x2(edge_matrices(self.P, F))  # (m, 3, 2)
-        local = w[:, None, None] * (G @ np.swapaxes(G, 1, 2))  # (m, 3, 3)
-        rows = column[np.repeat(F, 3, axis=1).ravel()]
-        cols = column[np.tile(F, 3).ravel()]
-        keep = (rows >= 0) & (cols >= 0)
-        k = len(self._free)
-        L = sp.coo_matrix((local.ravel()[keep], (rows[keep], cols[keep])), shape=(k, k)).tocsr()
-        self._factor = factor(L, solver)
-        # Right-hand side operator: b = K @ vec(A(t)^T), two columns (x, y).
-        krow = column[np.repeat(F, 2, axis=1).ravel()]
-        kcol = np.tile(np.arange(2 * len(F)).reshape(-1, 2), (1, 3)).ravel()
-        kval = (w[:, None, None] * G).ravel()
-        kkeep = krow >= 0
-        self._K = sp.csr_matrix((kval[kkeep], (krow[kkeep], kcol[kkeep])), shape=(k, 2 * len(F)))
+        G = _GRAD @ ideal.start_inverse  # (m, 3, 2)
+        # Normal matrix over all n vertices, lower triangle, one entry per pair of
+        # corners; a held vertex's row and column are the identity's instead, so
+        # the right-hand side is used as it is and the held vertices come out 0.
+        # (Written into preallocated 32-bit arrays: fresh memory is slow to get.)
+        m, nh = len(F), len(self._held)
+        index = np.int32 if n < 2**31 - 1 else np.int64
+        Fi, Gx, Gy = F.T.astype(index), G[:, :, 0].T.copy(), G[:, :, 1].T.copy()  # (3, m) each
+        rows, cols, vals = np.empty(6 * m + nh, index), np.empty(6 * m + nh, index), np.empty(6 * m + nh)
+        for p, (a, b) in enumerate(((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
+            s = slice(p * m, (p + 1) * m)
+            np.maximum(Fi[a], Fi[b], out=rows[s])
+            np.minimum(Fi[a], Fi[b], out=cols[s])
+            np.multiply(Gx[a], Gx[b], out=vals[s])
+            vals[s] += Gy[a] * Gy[b]
+            vals[s] *= w
+        rows[6 * m:], cols[6 * m:], vals[6 * m:] = self._held, self._held, 1.0
+        drop = ~(free[rows] & free[cols])
+        drop[6 * m:] = False
+        vals[drop] = 0.0
+        L = sp.coo_matrix((vals, (rows, cols)), shape=(n, n)).tocsr()
+        L.eliminate_zeros()
+        del rows, cols, vals, drop, Fi, Gx, Gy
+        self._factor = factor(L, solver, lower=True)
+        del L
+        # Right-hand side, with the frame's x + iy as one complex number: corner c
+        # of triangle f adds w G_f[c] A_f(t)^T = exp(i t theta_f) ((1 - t) g + t h)
+        # with g = w G_f[c] and h = w G_f[c] S_f^T, so b = (1 - t) Kg z + t Kh z for
+        # z = exp(i t theta). [Kg; Kh] is one (2n, m) matrix, a column per triangle.
+        H = G @ np.swapaxes(ideal.S, 1, 2)
+        gh = np.empty((len(F), 6), dtype=np.complex128)
+        gh.real[:, :3], gh.imag[:, :3] = G[:, :, 0], G[:, :, 1]
+        gh.real[:, 3:], gh.imag[:, 3:] = H[:, :, 0], H[:, :, 1]
+        gh *= w[:, None]
+        corners = np.empty((m, 6), index)
+        corners[:, :3] = F
+        np.add(F, n, out=corners[:, 3:])
+        self._Kgh = sp.csc_matrix(
+            (gh.ravel(), corners.ravel(), np.arange(0, 6 * m + 1, 6, dtype=index)), shape=(2 * n, m)
+        )
+        del G, H, gh, corners
         # Area weight of each vertex within its component, for the centroid.
         vertex_area = np.bincount(F.ravel(), np.repeat(area, 3) / 3, minlength=n)
         comp_area = np.bincount(self.labels[used_idx], vertex_area[used_idx], minlength=self.n_components)
         self._centroid_w = np.zeros(n)
         self._centroid_w[used_idx] = vertex_area[used_idx] / comp_area[self.labels[used_idx]]
         self.set_anchor(anchor)
+        self._one_piece = self.n_components == 1 and bool(self._used.all())
 
     @property
     def anchor(self):
@@ -324,12 +380,22 @@ class ARAPInterpolator(_Interpolator):
         return out
 
     def _solve(self, t):
-        A = self.ideal.at(t)
-        b = self._K @ np.swapaxes(A, 1, 2).reshape(-1, 2)
-        X = np.empty_like(self.P)
-        X[self._free] = self._factor.solve(b)
-        X[self._refs] = 0.0
+        # One complex right-hand side (x + iy of every vertex), one two-column solve.
+        z = np.empty(len(self.F), dtype=np.complex128)
+        phi = t * self.ideal.theta
+        np.cos(phi, out=z.real)
+        np.sin(phi, out=z.imag)
+        y = self._Kgh @ z  # (2n,): the g and h halves
+        n = len(self.P)
+        b = y[:n]
+        b *= 1 - t
+        b += t * y[n:]
+        b[self._held] = 0.0
+        X = self._factor.solve(b.view(np.float64).reshape(n, 2))
         target = (1 - t) * self._start_anchor + t * self._end_anchor
+        if self._one_piece:
+            X += target[0] - self._anchor_w @ X
+            return X
         offset = target - self._component_sum(self._anchor_w[:, None] * X)
         X[self._used] += offset[self.labels[self._used]]
         unused = ~self._used

@@ -1,4 +1,20 @@
-"""Sparse symmetric positive definite solvers: factor once, solve many times."""
+"""Sparse symmetric positive definite solvers: factor once, solve many times.
+
+Solver choice, measured by ``benchmarks/bench_arap.py`` (table in the README):
+``cholespy`` (CHOLMOD's simplicial Cholesky, nested-dissection ordering)
+solves 3-4x faster than ``scipy.sparse.linalg.splu`` at every size from 1k
+to 1M triangles and factors faster at 1M, but factors up to 2x slower below
+about 100k triangles (its METIS ordering costs more than SuperLU's COLAMD
+there). SuperLU with ``permc_spec="MMD_AT_PLUS_A"`` (symmetric mode, no
+pivoting) factors fastest up to 100k and solves faster than its default
+there, but at 1M factors 2x slower than the default and solves no faster;
+without symmetric mode that ordering takes minutes at 100k triangles.
+
+So ``"auto"`` (the default) takes SuperLU in symmetric mode with the MMD
+ordering below ``AUTO_CHOLESPY_MIN`` unknowns, where factoring dominates and
+frames cost microseconds, and ``cholespy`` above, where the per-frame solve
+dominates. ``"cholespy"`` and ``"splu"`` (default options) force one.
+"""
 
 from __future__ import annotations
 
@@ -8,18 +24,24 @@ from scipy.sparse.linalg import splu
 
 from .errors import ArrayError
 
-__all__ = ["SOLVERS", "factor"]
+__all__ = ["SOLVERS", "AUTO_CHOLESPY_MIN", "factor"]
 
-SOLVERS = ("cholespy", "splu")
+SOLVERS = ("auto", "cholespy", "splu")
+#: Unknowns from which "auto" uses cholespy (about 40k triangles).
+AUTO_CHOLESPY_MIN = 20_000
 
 
 class _Cholespy:
-    """Sparse Cholesky from the self-contained ``cholespy`` wheel."""
+    """Sparse Cholesky from the self-contained ``cholespy`` wheel.
+
+    CHOLMOD reads only the lower triangle, so only that is handed over
+    (half the copying and sorting inside cholespy).
+    """
 
     def __init__(self, L):
         from cholespy import CholeskySolverD, MatrixType
 
-        L = L.tocsr()
+        L = sp.tril(L, format="csr")
         self.n = L.shape[0]
         self._solver = CholeskySolverD(
             self.n,
@@ -37,24 +59,32 @@ class _Cholespy:
 
 
 class _Splu:
-    """scipy's SuperLU with its default options (COLAMD ordering)."""
+    """scipy's SuperLU: default options (COLAMD ordering, partial pivoting), or
+    symmetric mode with the minimum-degree ordering of ``L + L^T``."""
 
-    def __init__(self, L):
+    def __init__(self, L, symmetric=False):
         self.n = L.shape[0]
-        self._lu = splu(L.tocsc())
+        if symmetric:
+            self._lu = splu(L.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                            options={"SymmetricMode": True})
+        else:
+            self._lu = splu(L.tocsc())
 
     def solve(self, b):
         return self._lu.solve(np.asarray(b, dtype=np.float64))
 
 
-def factor(L, solver="cholespy"):
+def factor(L, solver="auto", lower=False):
     """Factor a sparse SPD matrix once.
 
     Parameters
     ----------
     L : (k, k) scipy sparse matrix
         Symmetric positive definite.
-    solver : {"cholespy", "splu"}
+    solver : {"auto", "cholespy", "splu"}
+    lower : bool
+        True if ``L`` holds only the lower triangle (diagonal included) of
+        the symmetric matrix.
 
     Returns
     -------
@@ -65,4 +95,10 @@ def factor(L, solver="cholespy"):
     if solver not in SOLVERS:
         raise ArrayError(f"solver must be one of {', '.join(SOLVERS)}, got {solver!r}")
     L = sp.csr_matrix(L)
-    return _Cholespy(L) if solver == "cholespy" else _Splu(L)
+    if solver == "auto":
+        solver = "cholespy" if L.shape[0] >= AUTO_CHOLESPY_MIN else "splu-symmetric"
+    if solver == "cholespy":
+        return _Cholespy(L)
+    if lower:
+        L = (L + L.T - sp.diags(L.diagonal())).tocsr()
+    return _Splu(L, symmetric=solver == "splu-symmetric")

@@ -209,7 +209,7 @@ def test_unused_vertex_follows_linear_path():
 
 
 @pytest.mark.parametrize("weights", ["uniform", "area"])
-@pytest.mark.parametrize("solver", ["cholespy", "splu"])
+@pytest.mark.parametrize("solver", ["auto", "cholespy", "splu"])
 def test_endpoints_are_exact(weights, solver, assets_dir):
     mesh = read_mesh(assets_dir / "man.obj")
     Q = read_pose(assets_dir / "keyframe.txt", mesh)
@@ -242,7 +242,7 @@ def test_uniform_and_area_weights_differ_on_uneven_mesh():
         (dict(anchor=5), "outside 0..2"),
         (dict(anchor="middle"), "centroid"),
         (dict(weights="cot"), "uniform, area"),
-        (dict(solver="dense"), "cholespy, splu"),
+        (dict(solver="dense"), "auto, cholespy, splu"),
         (dict(Q=np.full((3, 2), np.nan)), "non-finite"),
     ],
 )
