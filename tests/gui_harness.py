@@ -21,8 +21,11 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 
-__all__ = ["missing_tools", "VirtualDisplay", "RunningApp", "HarnessError"]
+from tests.conftest import skip_or_fail
+
+__all__ = ["missing_tools", "VirtualDisplay", "RunningApp", "HarnessError", "display"]
 
 ROOT = Path(__file__).resolve().parents[1]
 TOOLS = ("Xvfb", "xdotool")
@@ -111,6 +114,16 @@ class VirtualDisplay:
                 self.proc.kill()
                 self.proc.wait(5)
         return False
+
+
+@pytest.fixture(scope="module")
+def display():
+    """A private Xvfb for one test module; skips without Xvfb/xdotool (fails in CI)."""
+    missing = missing_tools()
+    if missing:
+        skip_or_fail(f"GUI tests need Xvfb and xdotool ({missing})")
+    with VirtualDisplay() as d:
+        yield d
 
 
 class RunningApp:

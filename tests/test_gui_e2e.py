@@ -17,19 +17,9 @@ import numpy as np
 import pytest
 
 from app.loading import default_files, load_input
-from tests.conftest import skip_or_fail
-from tests.gui_harness import HarnessError, RunningApp, VirtualDisplay, missing_tools
+from tests.gui_harness import HarnessError, RunningApp, display  # noqa: F401  (display: a fixture)
 
 pytestmark = [pytest.mark.gui, pytest.mark.timeout(60)]
-
-
-@pytest.fixture(scope="module")
-def display():
-    missing = missing_tools()
-    if missing:
-        skip_or_fail(f"GUI tests need Xvfb and xdotool ({missing})")
-    with VirtualDisplay() as d:
-        yield d
 
 
 @pytest.fixture(scope="module")

@@ -30,8 +30,7 @@ from app.loading import default_files, load_input
 from app.state import COLOURINGS, LOOP_MODES, MAX_SPEED, MIN_SPEED, MODES
 from app.view import LINE_H
 from core import MEASURES
-from tests.conftest import skip_or_fail
-from tests.gui_harness import HarnessError, RunningApp, VirtualDisplay, missing_tools
+from tests.gui_harness import HarnessError, RunningApp, display  # noqa: F401  (display: a fixture)
 
 pytestmark = [pytest.mark.gui, pytest.mark.timeout(40)]
 
@@ -50,15 +49,6 @@ ITEM_SPACING_Y = 4
 FRAME_H = 13 + 2 * 3
 GRAB_PADDING = 2
 GRAB_MIN = 12
-
-
-@pytest.fixture(scope="module")
-def display():
-    missing = missing_tools()
-    if missing:
-        skip_or_fail(f"GUI tests need Xvfb and xdotool ({missing})")
-    with VirtualDisplay() as d:
-        yield d
 
 
 @pytest.fixture(scope="module")
