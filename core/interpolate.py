@@ -271,10 +271,9 @@ class ARAPInterpolator(_Interpolator):
         used_idx = np.flatnonzero(self._used)
         # One reference vertex per component is held at the origin; the
         # true translation is added afterwards from the anchor.
-        self._refs = used_idx[np.unique(self.labels[used_idx], return_index=True)[1]]
+        refs = used_idx[np.unique(self.labels[used_idx], return_index=True)[1]]
         free = self._used.copy()
-        free[self._refs] = False
-        self._free = np.flatnonzero(free)
+        free[refs] = False
         self._held = np.flatnonzero(~free)  # reference and unused vertices: solution 0
 
         ideal = self.ideal
