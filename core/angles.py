@@ -57,7 +57,7 @@ def _spanning_forest(m, pairs):
     return parent.astype(np.int64), labels, roots
 
 
-def consistent_angles(theta, F, weights=None, turns=0):
+def consistent_angles(theta, F, weights=None, turns=0, return_labels=False):
     """Unwrap per-triangle angles so that neighbours differ by less than pi.
 
     Neighbours are faces sharing an edge; pieces of one vertex component that
@@ -73,16 +73,22 @@ def consistent_angles(theta, F, weights=None, turns=0):
         Weights (e.g. start areas) of the per-component mean angle.
     turns : int, optional
         Extra whole turns added to every triangle.
+    return_labels : bool, optional
+        Also return the component of each face.
 
     Returns
     -------
-    (m,) float64 array
+    angles : (m,) float64 array
         Angles equal to ``theta`` modulo 2*pi, with the weighted mean over
         each component in (-pi, pi] plus ``2*pi*turns``.
+    labels : (m,) int64 array
+        Only with ``return_labels``: the component of each face, numbered
+        from 0. Faces are linked through shared edges and, between pieces,
+        shared vertices, so these are the mesh's vertex-connected components.
     """
     m = len(theta)
     if m == 0:
-        return theta.copy()
+        return (theta.copy(), np.zeros(0, np.int64)) if return_labels else theta.copy()
     parent, labels, roots = _spanning_forest(m, _links(F))
     step = np.append(theta, 0.0)
     inner = parent[:m] != m
@@ -101,4 +107,5 @@ def consistent_angles(theta, F, weights=None, turns=0):
     spread = np.bincount(labels, w * (total - root[labels])) / np.maximum(np.bincount(labels, w), 1e-300)
     mean = root + spread
     shift = -2 * np.pi * np.ceil((mean - np.pi) / (2 * np.pi) - 1e-12)
-    return total + shift[labels] + 2 * np.pi * turns
+    angles = total + shift[labels] + 2 * np.pi * turns
+    return (angles, labels.astype(np.int64)) if return_labels else angles

@@ -17,6 +17,7 @@ __all__ = [
     "triangle_maps",
     "polar_2x2",
     "rotation_matrices",
+    "unit_complex",
     "singular_values_2x2",
     "triangle_edges",
     "boundary_edges",
@@ -109,18 +110,50 @@ def rotation_matrices(theta):
     -------
     R : (m, 2, 2) float64 array
     """
-    c, s = np.cos(theta), np.sin(theta)
+    z = unit_complex(theta)
+    c, s = z.real, z.imag
     return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], 1)
+
+
+def unit_complex(theta, t=1.0):
+    """``exp(i t theta)``: cosine and sine of every angle, as complex numbers.
+
+    Computed from ``u = tan(t theta / 2)`` as ``cos = (1 - u^2) / (1 + u^2)``
+    and ``sin = 2 u / (1 + u^2)``: numpy vectorizes float64 ``tan`` but, on
+    many CPUs, not ``sin`` and ``cos``, so one tangent and a few products
+    cost less than a cosine and a sine (``benchmarks/bench_rotations.py``).
+    The result is within a few units in the last place of ``cos`` and ``sin``.
+
+    Parameters
+    ----------
+    theta : (m,) float64 array
+        Angles in radians.
+    t : float
+        Scale of every angle.
+
+    Returns
+    -------
+    (m,) complex128 array
+    """
+    u = np.multiply(theta, 0.5 * t)
+    np.tan(u, out=u)
+    d = np.multiply(u, u)
+    d += 1.0
+    np.divide(2.0, d, out=d)  # 2 / (1 + u^2) = 1 + cos
+    z = np.empty(u.shape, dtype=np.complex128)
+    np.subtract(d, 1.0, out=z.real)
+    np.multiply(u, d, out=z.imag)
+    return z
 
 
 def polar_2x2(A):
     """Closed-form polar decomposition ``A = R(theta) S`` of 2x2 matrices.
 
     ``theta = atan2(c - b, a + d)`` is the angle of the rotation closest to A
-    and ``S = R(theta)^T A``. S is symmetric whenever det A > 0; for an
-    inverted or degenerate map it is not, but ``R(theta) S == A`` holds
-    exactly for every A (unlike the SVD polar, which turns an inverted map into
-    a reflection).
+    and ``S = R(theta)^T A``, symmetric for every A (to rounding): positive
+    definite when det A > 0, indefinite for an inverted map. ``R(theta) S == A``
+    holds exactly for every A (unlike the SVD polar, which turns an inverted
+    map into a reflection).
 
     Parameters
     ----------
@@ -224,7 +257,7 @@ def face_adjacency(F):
     return pairs[pairs[:, 0] != pairs[:, 1]]
 
 
-def vertex_components(n, F):
+def vertex_components(n, F, face_labels=None):
     """Connected components of the vertices through the triangles.
 
     Parameters
@@ -232,6 +265,10 @@ def vertex_components(n, F):
     n : int
         Number of vertices.
     F : (m, 3) int64 array
+    face_labels : (m,) int64 array, optional
+        Component of each face, numbered from 0, where faces sharing a vertex
+        share a component (as ``consistent_angles`` returns them); saves
+        walking the mesh again.
 
     Returns
     -------
@@ -241,12 +278,16 @@ def vertex_components(n, F):
     count : int
         Number of components c.
     """
-    rows = F[:, [0, 1, 2]].ravel()
-    cols = F[:, [1, 2, 0]].ravel()
-    graph = sp.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(n, n))
-    _, raw = connected_components(graph, directed=False)
     used = np.zeros(n, bool)
     used[F.ravel()] = True
+    if face_labels is None:
+        rows = F[:, [0, 1, 2]].ravel()
+        cols = F[:, [1, 2, 0]].ravel()
+        graph = sp.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(n, n))
+        _, raw = connected_components(graph, directed=False)
+    else:
+        raw = np.zeros(n, np.int64)
+        raw[F.ravel()] = np.repeat(face_labels, 3)
     # Renumber so that components are ordered by their smallest vertex and
     # unused vertices (each a singleton component) get -1.
     first = np.full(raw.max() + 1 if n else 0, n, dtype=np.int64)

@@ -17,7 +17,7 @@ import scipy.sparse as sp
 from .angles import consistent_angles
 from .distortion import frame_distortion, summarize
 from .errors import ArrayError
-from .geometry import edge_matrices, inverse_2x2, polar_2x2, rotation_matrices, signed_areas
+from .geometry import edge_matrices, inverse_2x2, polar_2x2, rotation_matrices, signed_areas, unit_complex
 from .geometry import vertex_components
 from .mesh import as_faces, as_vertices, check_start_triangles
 from .solvers import factor
@@ -25,7 +25,6 @@ from .solvers import factor
 __all__ = ["IdealMaps", "LinearInterpolator", "ARAPInterpolator", "interpolate_frame", "WEIGHTS"]
 
 WEIGHTS = ("uniform", "area")
-_GRAD = np.array([[-1.0, -1.0], [1.0, 0.0], [0.0, 1.0]])
 
 
 def _as_time(t):
@@ -48,6 +47,8 @@ class IdealMaps:
     F : (m, 3) int64 array
     turns : int
         Extra whole turns added to every rotation angle.
+    areas : (m,) float64 array, optional
+        Signed areas of the start triangles, if the caller has them.
 
     Attributes
     ----------
@@ -58,16 +59,22 @@ class IdealMaps:
     theta : (m,) float64 array
         Rotation of each triangle, consistent across neighbours; the
         area-weighted mean of each component lies in (-pi, pi] (plus turns).
+    face_labels : (m,) int64 array
+        Connected component of each triangle (triangles sharing a vertex
+        share one), numbered from 0.
+    areas : (m,) float64 array
+        Signed areas of the start triangles.
     S : (m, 2, 2) float64 array
         ``R(theta)^T A``, so that ``R(theta) S == A`` exactly.
     """
 
-    def __init__(self, P, Q, F, turns=0):
+    def __init__(self, P, Q, F, turns=0, areas=None):
         self.F = F
         self.start_inverse = inverse_2x2(edge_matrices(P, F))
         self.A = self.maps_to(Q)
         raw, _ = polar_2x2(self.A)
-        self.theta = consistent_angles(raw, F, signed_areas(P, F), turns)
+        self.areas = signed_areas(P, F) if areas is None else areas
+        self.theta, self.face_labels = consistent_angles(raw, F, self.areas, turns, return_labels=True)
         self.S = np.swapaxes(rotation_matrices(self.theta), 1, 2) @ self.A
 
     def maps_to(self, X):
@@ -96,8 +103,8 @@ class IdealMaps:
         """
         # Entry by entry: no (m, 2, 2) temporaries and no broadcast strides.
         S, u = self.S, 1 - t
-        phi = t * self.theta
-        c, s = np.cos(phi), np.sin(phi)
+        z = unit_complex(self.theta, t)
+        c, s = z.real, z.imag
         m00 = t * S[:, 0, 0]
         m00 += u
         m01 = t * S[:, 0, 1]
@@ -121,8 +128,7 @@ class _Interpolator:
         self.P = as_vertices(P, "P")
         self.Q = as_vertices(Q, "Q", n=len(self.P))
         self.F = None if F is None else as_faces(F, len(self.P))
-        if self.F is not None:
-            check_start_triangles(self.P, self.F)
+        self._areas = None if self.F is None else check_start_triangles(self.P, self.F)
         self.turns = int(turns)
         self._ideal = None
         self._last_t = None
@@ -133,7 +139,7 @@ class _Interpolator:
         if self._ideal is None:
             if self.F is None:
                 raise ArrayError("this interpolator has no faces F; pass F to measure distortion")
-            self._ideal = IdealMaps(self.P, self.Q, self.F, self.turns)
+            self._ideal = IdealMaps(self.P, self.Q, self.F, self.turns, self._areas)
         return self._ideal
 
     def at(self, t):
@@ -266,7 +272,8 @@ class ARAPInterpolator(_Interpolator):
         self.weights = weights
         self.solver = solver
         n, F = len(self.P), self.F
-        self.labels, self.n_components = vertex_components(n, F)
+        ideal = self.ideal
+        self.labels, self.n_components = vertex_components(n, F, ideal.face_labels)
         self._used = self.labels >= 0
         used_idx = np.flatnonzero(self._used)
         # One reference vertex per component is held at the origin; the
@@ -276,57 +283,73 @@ class ARAPInterpolator(_Interpolator):
         free[refs] = False
         self._held = np.flatnonzero(~free)  # reference and unused vertices: solution 0
 
-        ideal = self.ideal
-        area = np.abs(signed_areas(self.P, F))
+        area = np.abs(ideal.areas)
         w = np.ones(len(F)) if weights == "uniform" else area
-        G = _GRAD @ ideal.start_inverse  # (m, 3, 2)
+        # Gradients of the corners' hat functions: B_f = sum_c x_c [Gx[c], Gy[c]]_f.
+        inv = ideal.start_inverse
+        Gx, Gy = np.empty((3, len(F))), np.empty((3, len(F)))
+        Gx[1], Gx[2], Gy[1], Gy[2] = inv[:, 0, 0], inv[:, 1, 0], inv[:, 0, 1], inv[:, 1, 1]
+        np.add(Gx[1], Gx[2], out=Gx[0])
+        np.negative(Gx[0], out=Gx[0])
+        np.add(Gy[1], Gy[2], out=Gy[0])
+        np.negative(Gy[0], out=Gy[0])
         # Normal matrix over all n vertices, lower triangle, one entry per pair of
-        # corners; a held vertex's row and column are the identity's instead, so
-        # the right-hand side is used as it is and the held vertices come out 0.
-        # (Written into preallocated 32-bit arrays: fresh memory is slow to get.)
-        m, nh = len(F), len(self._held)
+        # corners (duplicates add up); a held vertex's row and column are the
+        # identity's instead, so the right-hand side is used as it is and the
+        # held vertices come out 0.
+        m = len(F)
         index = np.int32 if n < 2**31 - 1 else np.int64
-        Fi, Gx, Gy = F.T.astype(index), G[:, :, 0].T.copy(), G[:, :, 1].T.copy()  # (3, m) each
-        rows, cols, vals = np.empty(6 * m + nh, index), np.empty(6 * m + nh, index), np.empty(6 * m + nh)
+        Fi = F.T.astype(index)
+        rows, cols, vals = np.empty(6 * m, index), np.empty(6 * m, index), np.empty(6 * m)
         for p, (a, b) in enumerate(((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
             s = slice(p * m, (p + 1) * m)
             np.maximum(Fi[a], Fi[b], out=rows[s])
             np.minimum(Fi[a], Fi[b], out=cols[s])
             np.multiply(Gx[a], Gx[b], out=vals[s])
             vals[s] += Gy[a] * Gy[b]
-            vals[s] *= w
-        rows[6 * m:], cols[6 * m:], vals[6 * m:] = self._held, self._held, 1.0
-        drop = ~(free[rows] & free[cols])
-        drop[6 * m:] = False
-        vals[drop] = 0.0
-        L = sp.coo_matrix((vals, (rows, cols)), shape=(n, n)).tocsr()
-        L.eliminate_zeros()
-        del rows, cols, vals, drop, Fi, Gx, Gy
+            if weights != "uniform":
+                vals[s] *= w
+        keep = free[rows]
+        keep &= free[cols]
+        held = self._held.astype(index)
+        L = sp.coo_matrix(
+            (np.concatenate((vals[keep], np.ones(len(held)))),
+             (np.concatenate((rows[keep], held)), np.concatenate((cols[keep], held)))),
+            shape=(n, n),
+        )
+        del rows, cols, vals, keep, Fi
         self._factor = factor(L, solver, lower=True)
         del L
         # Right-hand side, with the frame's x + iy as one complex number: corner c
-        # of triangle f adds w G_f[c] A_f(t)^T = exp(i t theta_f) ((1 - t) g + t h)
-        # with g = w G_f[c] and h = w G_f[c] S_f^T, so b = (1 - t) Kg z + t Kh z for
-        # z = exp(i t theta). [Kg; Kh] is one (2n, m) matrix, a column per triangle.
-        H = G @ np.swapaxes(ideal.S, 1, 2)
-        gh = np.empty((len(F), 6), dtype=np.complex128)
-        gh.real[:, :3], gh.imag[:, :3] = G[:, :, 0], G[:, :, 1]
-        gh.real[:, 3:], gh.imag[:, 3:] = H[:, :, 0], H[:, :, 1]
-        gh *= w[:, None]
+        # of triangle f adds w G_f[c] A_f(t)^T = exp(i t theta_f) (g + t (h - g))
+        # with g = w G_f[c] and h = w G_f[c] S_f^T, so b = Kg z + t Kd z for
+        # z = exp(i t theta). [Kg; Kd] is one (2n, m) matrix, a column per triangle.
+        S = ideal.S
+        s00, s01, s10, s11 = S[:, 0, 0] - 1.0, S[:, 0, 1].copy(), S[:, 1, 0].copy(), S[:, 1, 1] - 1.0
+        gh = np.empty((m, 6), dtype=np.complex128)
+        for c in range(3):  # entry by entry: no (m, 3, 2) temporaries
+            gh.real[:, c], gh.imag[:, c] = Gx[c], Gy[c]
+            hx, hy = gh.real[:, 3 + c], gh.imag[:, 3 + c]  # h - g
+            np.multiply(Gx[c], s00, out=hx)
+            hx += Gy[c] * s01
+            np.multiply(Gx[c], s10, out=hy)
+            hy += Gy[c] * s11
+        if weights != "uniform":
+            gh *= w[:, None]
         corners = np.empty((m, 6), index)
         corners[:, :3] = F
         np.add(F, n, out=corners[:, 3:])
         self._Kgh = sp.csc_matrix(
             (gh.ravel(), corners.ravel(), np.arange(0, 6 * m + 1, 6, dtype=index)), shape=(2 * n, m)
         )
-        del G, H, gh, corners
+        del Gx, Gy, s00, s01, s10, s11, gh, corners
         # Area weight of each vertex within its component, for the centroid.
         vertex_area = np.bincount(F.ravel(), np.repeat(area, 3) / 3, minlength=n)
         comp_area = np.bincount(self.labels[used_idx], vertex_area[used_idx], minlength=self.n_components)
         self._centroid_w = np.zeros(n)
         self._centroid_w[used_idx] = vertex_area[used_idx] / comp_area[self.labels[used_idx]]
-        self.set_anchor(anchor)
         self._one_piece = self.n_components == 1 and bool(self._used.all())
+        self.set_anchor(anchor)
 
     @property
     def anchor(self):
@@ -347,6 +370,7 @@ class ARAPInterpolator(_Interpolator):
             W[self.labels == self.labels[vertex]] = 0.0
             W[vertex] = 1.0
         self._anchor_w = W
+        self._pin = pinned[0] if self._one_piece and pinned else None
         self._start_anchor = self._component_sum(W[:, None] * self.P)
         self._end_anchor = self._component_sum(W[:, None] * self.Q)
         self._anchor = anchor if isinstance(anchor, str) else (
@@ -380,20 +404,16 @@ class ARAPInterpolator(_Interpolator):
 
     def _solve(self, t):
         # One complex right-hand side (x + iy of every vertex), one two-column solve.
-        z = np.empty(len(self.F), dtype=np.complex128)
-        phi = t * self.ideal.theta
-        np.cos(phi, out=z.real)
-        np.sin(phi, out=z.imag)
-        y = self._Kgh @ z  # (2n,): the g and h halves
+        y = self._Kgh @ unit_complex(self.ideal.theta, t)  # (2n,): the g and d halves
         n = len(self.P)
-        b = y[:n]
-        b *= 1 - t
-        b += t * y[n:]
+        b, d = y[:n], y[n:]
+        d *= t
+        b += d
         b[self._held] = 0.0
         X = self._factor.solve(b.view(np.float64).reshape(n, 2))
         target = (1 - t) * self._start_anchor + t * self._end_anchor
         if self._one_piece:
-            X += target[0] - self._anchor_w @ X
+            X += target[0] - (X[self._pin] if self._pin is not None else self._anchor_w @ X)
             return X
         offset = target - self._component_sum(self._anchor_w[:, None] * X)
         X[self._used] += offset[self.labels[self._used]]

@@ -111,6 +111,11 @@ def check_start_triangles(P, F, path=None, face_lines=None):
     face_lines : (m,) int64 array, optional
         Source line of each face, for the message.
 
+    Returns
+    -------
+    areas : (m,) float64 array
+        Signed areas of the triangles.
+
     Raises
     ------
     DegenerateTriangleError
@@ -129,6 +134,7 @@ def check_start_triangles(P, F, path=None, face_lines=None):
             path,
             line,
         )
+    return areas
 
 
 @dataclass(frozen=True, eq=False)

@@ -34,21 +34,20 @@ AUTO_CHOLESPY_MIN = 20_000
 class _Cholespy:
     """Sparse Cholesky from the self-contained ``cholespy`` wheel.
 
-    CHOLMOD reads only the lower triangle, so only that is handed over
-    (half the copying and sorting inside cholespy).
+    CHOLMOD reads only the lower triangle, so only that is handed over, as
+    coordinate triplets: cholespy sorts them and adds up duplicates itself.
     """
 
     def __init__(self, L):
         from cholespy import CholeskySolverD, MatrixType
 
-        L = sp.tril(L, format="csr")
         self.n = L.shape[0]
         self._solver = CholeskySolverD(
             self.n,
-            L.indptr.astype(np.int32),
-            L.indices.astype(np.int32),
-            L.data.astype(np.float64),
-            MatrixType.CSR,
+            np.ascontiguousarray(L.row, dtype=np.int32),
+            np.ascontiguousarray(L.col, dtype=np.int32),
+            np.ascontiguousarray(L.data, dtype=np.float64),
+            MatrixType.COO,
         )
 
     def solve(self, b):
@@ -65,10 +64,10 @@ class _Splu:
     def __init__(self, L, symmetric=False):
         self.n = L.shape[0]
         if symmetric:
-            self._lu = splu(L.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+            self._lu = splu(L, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
                             options={"SymmetricMode": True})
         else:
-            self._lu = splu(L.tocsc())
+            self._lu = splu(L)
 
     def solve(self, b):
         return self._lu.solve(np.asarray(b, dtype=np.float64))
@@ -94,11 +93,16 @@ def factor(L, solver="auto", lower=False):
     """
     if solver not in SOLVERS:
         raise ArrayError(f"solver must be one of {', '.join(SOLVERS)}, got {solver!r}")
-    L = sp.csr_matrix(L)
+    L = sp.coo_matrix(L)
     if solver == "auto":
         solver = "cholespy" if L.shape[0] >= AUTO_CHOLESPY_MIN else "splu-symmetric"
     if solver == "cholespy":
-        return _Cholespy(L)
-    if lower:
-        L = (L + L.T - sp.diags(L.diagonal())).tocsr()
-    return _Splu(L, symmetric=solver == "splu-symmetric")
+        return _Cholespy(L if lower else sp.tril(L, format="coo"))
+    if lower:  # mirror the strictly lower entries
+        off = L.row != L.col
+        L = sp.coo_matrix(
+            (np.concatenate((L.data, L.data[off])),
+             (np.concatenate((L.row, L.col[off])), np.concatenate((L.col, L.row[off])))),
+            shape=L.shape,
+        )
+    return _Splu(L.tocsc(), symmetric=solver == "splu-symmetric")

@@ -13,7 +13,7 @@ import pytest
 import core
 from core import ARAPInterpolator, ArrayError, LinearInterpolator, read_mesh, read_pose
 from core.angles import consistent_angles
-from core.geometry import polar_2x2, rotation_matrices, singular_values_2x2, triangle_maps
+from core.geometry import polar_2x2, rotation_matrices, singular_values_2x2, triangle_maps, unit_complex
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -44,8 +44,9 @@ def test_polar_is_exact_for_every_map_including_inverted():
     A[5] = 0.0  # collapsed triangle
     theta, S = polar_2x2(A)
     assert np.allclose(rotation_matrices(theta) @ S, A, atol=1e-13)
+    assert np.allclose(S, np.swapaxes(S, 1, 2), atol=1e-12)  # symmetric, inverted maps too
     good = np.linalg.det(A) > 0
-    assert np.allclose(S[good], np.swapaxes(S[good], 1, 2), atol=1e-12)
+    assert np.all(np.linalg.eigvalsh(S[good]) > 0) and np.all(np.linalg.eigvalsh(S[~good])[:, 0] <= 0)
     assert np.all(np.abs(theta) <= math.pi)
 
 
@@ -56,6 +57,17 @@ def test_polar_recovers_rotation_of_rotation_times_stretch():
     theta, S = polar_2x2(A)
     assert np.allclose(theta, theta0)
     assert np.allclose(S, stretch)
+
+
+def test_unit_complex_is_cos_and_sin_to_rounding():
+    # every quadrant, the half-turn points where tan(phi / 2) is huge, and many turns
+    special = np.pi * np.array([0.0, 0.5, 1.0, -1.0, 1.5, 2.0, 3.0, -7.0, 40.5])
+    theta = np.concatenate([special, np.random.default_rng(1).uniform(-30, 30, 10_000)])
+    for t in (1.0, 0.37, -1.25):
+        z = unit_complex(theta, t)
+        assert np.abs(z.real - np.cos(t * theta)).max() < 1e-14
+        assert np.abs(z.imag - np.sin(t * theta)).max() < 1e-14
+    assert unit_complex(np.zeros(0)).shape == (0,)
 
 
 def test_singular_values_match_numpy():

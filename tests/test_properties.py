@@ -320,10 +320,14 @@ def test_bar_bent_270_degrees_interpolates_without_folds(bar):
 def test_bar_check_discriminates_without_angle_consistency(bar, monkeypatch):
     """The same check fails when the 2*pi jumps of atan2 are left in."""
     P, Q, F = bar
-    monkeypatch.setattr(
-        core.interpolate, "consistent_angles",
-        lambda theta, F, weights=None, turns=0: theta + 2 * math.pi * turns,
-    )
+    real = core.interpolate.consistent_angles
+
+    def raw_angles(theta, F, weights=None, turns=0, return_labels=False):
+        _, labels = real(theta, F, weights, turns, return_labels=True)
+        angles = theta + 2 * math.pi * turns
+        return (angles, labels) if return_labels else angles
+
+    monkeypatch.setattr(core.interpolate, "consistent_angles", raw_angles)
     X = ARAPInterpolator(P, Q, F).at(0.5)
     folded, worst, off = result = bar_check(P, Q, F, X)
     assert not bar_ok(result)
@@ -376,6 +380,12 @@ def test_components_unused_vertices_and_bad_end_triangles(case, weights, pick):
     for anchor in anchors:
         arap = ARAPInterpolator(P, Q, F, anchor=anchor, weights=weights)
         assert arap.n_components == len(firsts)
+        # the same partition as a graph search over the vertices, numbered by first vertex
+        assert np.array_equal(arap.labels >= 0, labels >= 0)
+        used = labels >= 0
+        pairs = np.unique(np.stack([arap.labels[used], labels[used]], axis=1), axis=0)
+        assert len(pairs) == len(firsts) == len(np.unique(pairs[:, 1]))
+        assert [int(arap.labels[v]) for v in firsts] == list(range(len(firsts)))
         close(arap.at(0), P, size)
         close(arap.at(1), Q, size)
         for t in (-0.5, 0.3, 0.5, 0.99, 1.5):
