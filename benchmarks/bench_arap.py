@@ -39,6 +39,7 @@ sys.path.insert(1, str(HERE.parent))
 
 import numpy as np  # noqa: E402
 
+from core.interpolate import PARALLEL_MIN_TRIANGLES  # noqa: E402
 from core.solvers import AUTO_CHOLESPY_MIN  # noqa: E402
 
 from common import (  # noqa: E402
@@ -175,9 +176,11 @@ def bench_size(m, args, tmp):
     runs = {k: [] for k in kinds}
     script = Path(__file__).resolve()
     for r in range(args.rounds):
-        for kind in kinds:
-            if kind == "dense" and r > 0:
-                continue  # one run: minutes of dense algebra at 10k triangles
+        # ours and (b) back to back, first one then the other, so that their
+        # per-round ratio sees the same machine load
+        order = ["ours", "scipy"] if r % 2 == 0 else ["scipy", "ours"]
+        order += [k for k in kinds if k not in order and (k != "dense" or r == 0)]
+        for kind in order:  # (a): one run, minutes of dense algebra at 10k triangles
             out = tmp / f"frames_{m}_{kind}" if r == 0 else None
             print(f"  {size_label(m)} round {r + 1}: {kind}", file=sys.stderr, flush=True)
             reply = run_worker(script, ["--worker", kind, "--mesh", str(mesh), "--out", str(out or "")])
@@ -201,8 +204,13 @@ def bench_size(m, args, tmp):
             "rounds": len(rs),
             "runs": rs,
         }
+    pairs = list(zip(runs["ours"], runs["scipy"]))
+    ratios = {
+        "frame": median([median(b["frames_s"]) / median(o["frames_s"]) for o, b in pairs]),
+        "setup": median([b["setup_s"] / o["setup_s"] for o, b in pairs]),
+    }
     return {"triangles": len(F), "vertices": n, "size_label": size_label(m), "rows": rows,
-            "dense_note": dense_note, "solvers": solvers}
+            "ratios_b": ratios, "dense_note": dense_note, "solvers": solvers}
 
 
 def _ms(s):
@@ -221,12 +229,12 @@ def evaluate(results):
     """Targets as (text, met) pairs."""
     checks = []
     for res in results:
-        rows, label = res["rows"], res["size_label"]
-        ours, b = rows["ours"], rows["scipy"]
+        rows, label, ratios = res["rows"], res["size_label"], res["ratios_b"]
+        ours = rows["ours"]
         if res["triangles"] >= 90_000:
-            r = b["frame_s"] / ours["frame_s"]
+            r = ratios["frame"]
             checks.append((f"{label}: frame (b)/ours = {r:.1f}x, target >= 4x", r >= 4))
-        r = b["setup_s"] / ours["setup_s"]
+        r = ratios["setup"]
         checks.append((f"{label}: setup (b)/ours = {r:.2f}x, target >= 1x", r >= 1))
         if "dense" in rows:
             a = rows["dense"]
@@ -271,9 +279,9 @@ def markdown(results, info, command, rounds):
     ]
     for res in results:
         rows = res["rows"]
-        o, b, a = rows["ours"], rows["scipy"], rows.get("dense")
+        o, a, rb = rows["ours"], rows.get("dense"), res["ratios_b"]
         lines.append(
-            f"| {res['triangles']:,} | {_ratio(b['frame_s'], o['frame_s'])} | {_ratio(b['setup_s'], o['setup_s'])} "
+            f"| {res['triangles']:,} | {rb['frame']:.1f}x | {rb['setup']:.2f}x "
             f"| {_ratio(a['frame_s'], o['frame_s']) if a else 'n/a'} "
             f"| {_ratio(a['setup_s'], o['setup_s']) if a else 'n/a'} |"
         )
@@ -299,7 +307,9 @@ def markdown(results, info, command, rounds):
         f"components, the ideal maps with consistent angles, the sparse normal matrix and its "
         f"factorization (SuperLU in symmetric mode below {AUTO_CHOLESPY_MIN:,} unknowns, cholespy above). "
         f"*Frame* is the median over t = 0.05, 0.15, ..., 0.95 and -0.25, 1.25, 1.5; every method solves "
-        f"each frame (ours: one complex right-hand side, one two-column back-substitution). Both baselines take "
+        f"each frame (ours: one complex right-hand side, one two-column back-substitution; from "
+        f"{PARALLEL_MIN_TRIANGLES:,} triangles the right-hand side is shared with one helper thread, "
+        f"`benchmarks/bench_threads.py`, while the baselines run in one thread). Both baselines take "
         f"their rotation angles from `core.IdealMaps`, so all methods interpolate the same rotations. "
         f"(a) uses a dense 2(n-1) x 2(n-1) normal matrix (x and y interleaved, vertex 0 held) and "
         f"`np.linalg.pinv(hermitian=True)`; it is run only where its estimated memory fits. "
@@ -308,8 +318,9 @@ def markdown(results, info, command, rounds):
         f"imported numpy/scipy/core to the end of its last frame, so memory allocated inside C libraries "
         f"(CHOLMOD, SuperLU, LAPACK) counts. *Max difference* is the largest coordinate difference from "
         f"ours over all 13 frames, relative to the mesh size. Timings are medians of {rounds} runs per "
-        f"method, each in a fresh process, interleaved ((a): one run); the machine is shared, so compare "
-        f"ratios within one run.",
+        f"method, each in a fresh process, interleaved ((a): one run). The machine is shared and its speed "
+        f"drifts, so each ratio with (b) is the median over the {rounds} rounds of that round's ratio, ours "
+        f"and (b) having run back to back in alternating order; compare ratios, not absolute times.",
     ]
     return "\n".join(lines)
 
@@ -319,7 +330,7 @@ def main(argv=None):
     parser.add_argument("--sizes", default="1k,10k,100k,1m", help="triangle counts, e.g. 1k,10k,100k,1m")
     parser.add_argument("--quick", action="store_true", help="small sizes for CI (about half a minute)")
     parser.add_argument("--no-readme", action="store_true", help="print the table, leave README.md alone")
-    parser.add_argument("--rounds", type=int, default=None, help="runs per method (default 3; 1 with --quick)")
+    parser.add_argument("--rounds", type=int, default=None, help="runs per method (default 5; 1 with --quick)")
     parser.add_argument("--dense-max-vertices", type=int, default=None,
                         help="largest mesh for baseline (a) (default 6000, 1200 with --quick)")
     parser.add_argument("--json", default=None, help="also write the results as JSON here "
@@ -336,7 +347,7 @@ def main(argv=None):
         return 0
 
     sizes = parse_sizes("1k,10k") if args.quick else parse_sizes(args.sizes)
-    args.rounds = args.rounds or (1 if args.quick else 3)
+    args.rounds = args.rounds or (1 if args.quick else 5)
     if args.dense_max_vertices is None:
         args.dense_max_vertices = 1200 if args.quick else 6000
     command = command_line(__file__)

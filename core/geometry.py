@@ -115,7 +115,7 @@ def rotation_matrices(theta):
     return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], 1)
 
 
-def unit_complex(theta, t=1.0):
+def unit_complex(theta, t=1.0, out=None):
     """``exp(i t theta)``: cosine and sine of every angle, as complex numbers.
 
     Computed from ``u = tan(t theta / 2)`` as ``cos = (1 - u^2) / (1 + u^2)``
@@ -130,6 +130,8 @@ def unit_complex(theta, t=1.0):
         Angles in radians.
     t : float
         Scale of every angle.
+    out : (m,) complex128 array, optional
+        Where to write the result.
 
     Returns
     -------
@@ -140,7 +142,7 @@ def unit_complex(theta, t=1.0):
     d = np.multiply(u, u)
     d += 1.0
     np.divide(2.0, d, out=d)  # 2 / (1 + u^2) = 1 + cos
-    z = np.empty(u.shape, dtype=np.complex128)
+    z = np.empty(u.shape, dtype=np.complex128) if out is None else out
     np.subtract(d, 1.0, out=z.real)
     np.multiply(u, d, out=z.imag)
     return z

@@ -10,6 +10,8 @@ interpolators without changing these calls.
 from __future__ import annotations
 
 import numbers
+import os
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import scipy.sparse as sp
@@ -25,6 +27,16 @@ from .solvers import factor
 __all__ = ["IdealMaps", "LinearInterpolator", "ARAPInterpolator", "interpolate_frame", "WEIGHTS"]
 
 WEIGHTS = ("uniform", "area")
+#: Triangles from which ``ARAPInterpolator(threads=None)`` shares each frame's
+#: right-hand side with a helper thread (``benchmarks/bench_threads.py``).
+PARALLEL_MIN_TRIANGLES = 50_000
+
+
+def _free_cpus():
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
 
 
 def _as_time(t):
@@ -254,6 +266,11 @@ class ARAPInterpolator(_Interpolator):
         Sparse factorization: ``"auto"`` takes SuperLU (symmetric mode)
         for small meshes and cholespy for large ones (see
         :mod:`core.solvers`).
+    threads : {None, 1, 2}
+        Threads that compute a frame's right-hand side: 1, the calling
+        thread alone; 2, shared with one helper thread (numpy and scipy
+        release the GIL there). ``None`` (default) takes 2 for meshes of at
+        least ``PARALLEL_MIN_TRIANGLES`` triangles when two CPUs are free.
 
     Examples
     --------
@@ -263,11 +280,13 @@ class ARAPInterpolator(_Interpolator):
 
     method = "arap"
 
-    def __init__(self, P, Q, F, anchor=0, weights="uniform", turns=0, solver="auto"):
+    def __init__(self, P, Q, F, anchor=0, weights="uniform", turns=0, solver="auto", threads=None):
         if F is None:
             raise ArrayError("ARAPInterpolator needs the faces F, got None")
         if weights not in WEIGHTS:
             raise ArrayError(f"weights must be one of {', '.join(WEIGHTS)}, got {weights!r}")
+        if threads not in (None, 1, 2):
+            raise ArrayError(f"threads must be None, 1 or 2, got {threads!r}")
         super().__init__(P, Q, F, turns)
         self.weights = weights
         self.solver = solver
@@ -323,7 +342,7 @@ class ARAPInterpolator(_Interpolator):
         # Right-hand side, with the frame's x + iy as one complex number: corner c
         # of triangle f adds w G_f[c] A_f(t)^T = exp(i t theta_f) (g + t (h - g))
         # with g = w G_f[c] and h = w G_f[c] S_f^T, so b = Kg z + t Kd z for
-        # z = exp(i t theta). [Kg; Kd] is one (2n, m) matrix, a column per triangle.
+        # z = exp(i t theta); Kg and Kd are (n, m), a column per triangle.
         S = ideal.S
         s00, s01, s10, s11 = S[:, 0, 0] - 1.0, S[:, 0, 1].copy(), S[:, 1, 0].copy(), S[:, 1, 1] - 1.0
         gh = np.empty((m, 6), dtype=np.complex128)
@@ -336,13 +355,14 @@ class ARAPInterpolator(_Interpolator):
             hy += Gy[c] * s11
         if weights != "uniform":
             gh *= w[:, None]
-        corners = np.empty((m, 6), index)
-        corners[:, :3] = F
-        np.add(F, n, out=corners[:, 3:])
-        self._Kgh = sp.csc_matrix(
-            (gh.ravel(), corners.ravel(), np.arange(0, 6 * m + 1, 6, dtype=index)), shape=(2 * n, m)
-        )
-        del Gx, Gy, s00, s01, s10, s11, gh, corners
+        corners, starts = F.astype(index).ravel(), np.arange(0, 3 * m + 1, 3, dtype=index)
+        self._Kg, self._Kd = (sp.csc_matrix((np.ascontiguousarray(half).ravel(), corners, starts), shape=(n, m))
+                              for half in (gh[:, :3], gh[:, 3:]))
+        del Gx, Gy, s00, s01, s10, s11, gh, corners, starts
+        if threads is None:
+            threads = 2 if m >= PARALLEL_MIN_TRIANGLES and _free_cpus() >= 2 else 1
+        self.threads = threads
+        self._helper = ThreadPoolExecutor(1, thread_name_prefix="arap-rhs") if threads == 2 else None
         # Area weight of each vertex within its component, for the centroid.
         vertex_area = np.bincount(F.ravel(), np.repeat(area, 3) / 3, minlength=n)
         comp_area = np.bincount(self.labels[used_idx], vertex_area[used_idx], minlength=self.n_components)
@@ -402,13 +422,28 @@ class ARAPInterpolator(_Interpolator):
         out[:, 1] = np.bincount(self.labels[self._used], values[self._used, 1], minlength=self.n_components)
         return out
 
-    def _solve(self, t):
-        # One complex right-hand side (x + iy of every vertex), one two-column solve.
-        y = self._Kgh @ unit_complex(self.ideal.theta, t)  # (2n,): the g and d halves
-        n = len(self.P)
-        b, d = y[:n], y[n:]
+    def _rhs(self, t):
+        """(n,) complex128: the frame's right-hand side, x + iy per vertex."""
+        theta = self.ideal.theta
+        if self._helper is None:
+            z = unit_complex(theta, t)
+            b, d = self._Kg @ z, self._Kd @ z
+        else:  # each half of the angles, then each of the two products, in its own thread
+            z, h = np.empty(len(theta), np.complex128), len(theta) // 2
+            job = self._helper.submit(unit_complex, theta[h:], t, z[h:])
+            unit_complex(theta[:h], t, z[:h])
+            job.result()
+            job = self._helper.submit(self._Kd.__matmul__, z)
+            b = self._Kg @ z
+            d = job.result()
         d *= t
         b += d
+        return b
+
+    def _solve(self, t):
+        # One complex right-hand side (x + iy of every vertex), one two-column solve.
+        n = len(self.P)
+        b = self._rhs(t)
         b[self._held] = 0.0
         X = self._factor.solve(b.view(np.float64).reshape(n, 2))
         target = (1 - t) * self._start_anchor + t * self._end_anchor

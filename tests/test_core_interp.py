@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import ast
+import gc
 import math
+import threading
+import time
 import warnings
 from pathlib import Path
 
@@ -241,6 +244,28 @@ def test_uniform_and_area_weights_differ_on_uneven_mesh():
     assert np.abs(a - b).max() > 1e-4
 
 
+def test_helper_thread_gives_the_same_frames_and_does_not_outlive_its_interpolator():
+    V, F = square_mesh(12)
+    Q = V @ rot(200.0).T * [1.3, 0.7]
+    one = ARAPInterpolator(V, Q, F, anchor="centroid", weights="area", threads=1)
+    threads_before = threading.active_count()
+    for _ in range(5):
+        two = ARAPInterpolator(V, Q, F, anchor="centroid", weights="area", threads=2)
+        for t in (-0.5, 0.0, 0.3, 1.0, 1.7):
+            assert np.array_equal(one.at(t), two.at(t))
+        del two
+    gc.collect()
+    deadline = time.monotonic() + 5
+    while threading.active_count() > threads_before and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert threading.active_count() <= threads_before
+
+
+def test_threads_default_to_one_on_small_meshes():
+    V, F = square_mesh(4)
+    assert ARAPInterpolator(V, V, F).threads == 1
+
+
 # --- bad arguments ---------------------------------------------------------------
 
 @pytest.mark.parametrize(
@@ -255,6 +280,7 @@ def test_uniform_and_area_weights_differ_on_uneven_mesh():
         (dict(anchor="middle"), "centroid"),
         (dict(weights="cot"), "uniform, area"),
         (dict(solver="dense"), "auto, cholespy, splu"),
+        (dict(threads=4), "None, 1 or 2"),
         (dict(Q=np.full((3, 2), np.nan)), "non-finite"),
     ],
 )
