@@ -9,7 +9,35 @@ import numpy as np
 from .errors import ArrayError, DegenerateTriangleError
 from .geometry import signed_areas, vertex_components
 
-__all__ = ["Mesh", "as_vertices", "as_faces", "check_start_triangles", "mesh_scale"]
+__all__ = ["Mesh", "as_vertices", "as_faces", "check_start_triangles", "mesh_scale",
+           "MAX_COORDINATE", "first_bad_row", "coordinate_problem"]
+
+#: Largest coordinate magnitude accepted anywhere: products of two coordinate
+#: differences (areas, determinants) then stay far below float64's 1.8e308.
+MAX_COORDINATE = 1e150
+
+
+def first_bad_row(table):
+    """First row with a non-finite coordinate or one beyond ``MAX_COORDINATE``.
+
+    Parameters
+    ----------
+    table : (n, k) float64 array
+
+    Returns
+    -------
+    int or None
+        Its index, or None if every row is fine.
+    """
+    bad = ~(np.abs(table) <= MAX_COORDINATE).all(axis=1)  # NaN compares False too
+    return int(np.flatnonzero(bad)[0]) if bad.any() else None
+
+
+def coordinate_problem(row):
+    """What is wrong with a row that ``first_bad_row`` picked, as words."""
+    if not np.isfinite(row).all():
+        return "a non-finite coordinate"
+    return f"a coordinate beyond +-{MAX_COORDINATE:g}"
 
 
 def as_vertices(V, name="V", n=None):
@@ -31,7 +59,8 @@ def as_vertices(V, name="V", n=None):
     Raises
     ------
     ArrayError
-        Wrong shape, non-numeric or non-finite values.
+        Wrong shape, non-numeric or non-finite values, or values beyond
+        ``MAX_COORDINATE``.
     """
     try:
         arr = np.ascontiguousarray(V, dtype=np.float64)
@@ -41,9 +70,10 @@ def as_vertices(V, name="V", n=None):
         raise ArrayError(f"{name} must have shape (n, 2), got {arr.shape}")
     if n is not None and arr.shape[0] != n:
         raise ArrayError(f"{name} must have shape ({n}, 2) to match the start pose, got {arr.shape}")
-    bad = ~np.isfinite(arr).all(axis=1)
-    if bad.any():
-        raise ArrayError(f"{name} has {bad.sum()} non-finite rows (first: row {np.flatnonzero(bad)[0]})")
+    i = first_bad_row(arr)
+    if i is not None:
+        raise ArrayError(f"{name} row {i} has {coordinate_problem(arr[i])} ({arr[i, 0]:g}, {arr[i, 1]:g}); "
+                         f"expected finite numbers of magnitude at most {MAX_COORDINATE:g}")
     return arr
 
 

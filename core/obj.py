@@ -21,7 +21,7 @@ import warnings
 import numpy as np
 
 from .errors import EmptyFileError, FaceIndexError, InputWarning, LimitError, ParseError
-from .mesh import Mesh, check_start_triangles, mesh_scale
+from .mesh import MAX_COORDINATE, Mesh, check_start_triangles, coordinate_problem, first_bad_row, mesh_scale
 from . import textio
 from .textio import read_bytes, to_text
 
@@ -377,12 +377,11 @@ def _show(tok):
 
 
 def _check_finite(coords, vlines, path):
-    bad = ~np.isfinite(coords).all(axis=1)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
+    i = first_bad_row(coords)
+    if i is not None:
         raise ParseError(
-            f"vertex {i + 1} has a non-finite coordinate ({', '.join(map(str, coords[i]))}), "
-            f"expected finite numbers",
+            f"vertex {i + 1} has {coordinate_problem(coords[i])} ({', '.join(map(str, coords[i]))}), "
+            f"expected finite numbers of magnitude at most {MAX_COORDINATE:g}",
             path,
             int(vlines[i]),
         )

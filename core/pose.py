@@ -24,6 +24,7 @@ from .errors import (
     VertexCountError,
 )
 from .geometry import polar_2x2, signed_areas, triangle_maps
+from .mesh import MAX_COORDINATE, coordinate_problem, first_bad_row
 from .obj import LOADTXT_ONLY_BLANKS, parse_obj_data
 from . import textio
 from .textio import read_bytes, to_text
@@ -153,11 +154,11 @@ def parse_keyframe(data, path="<string>"):
     table = _load_fast(buf, keep)
     if table is None:
         table = _load_slow(lines if lines is not None else buf[:-1].split(b"\n"), keep, path)
-    bad = ~np.isfinite(table).all(axis=1)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
+    i = first_bad_row(table)
+    if i is not None:
         line = (lines if lines is not None else buf[:-1].split(b"\n"))[keep[i]]
-        raise ParseError(f"expected finite numbers 'x y', found {_text(line)}", path, int(numbers[i]))
+        raise ParseError(f"expected finite numbers 'x y' of magnitude at most {MAX_COORDINATE:g}, found "
+                         f"{_text(line)} ({coordinate_problem(table[i])})", path, int(numbers[i]))
     return np.ascontiguousarray(table[:, :2]), numbers
 
 

@@ -282,6 +282,7 @@ def test_threads_default_to_one_on_small_meshes():
         (dict(solver="dense"), "auto, cholespy, splu"),
         (dict(threads=4), "None, 1 or 2"),
         (dict(Q=np.full((3, 2), np.nan)), "non-finite"),
+        (dict(P=np.array([[0.0, 0.0], [1e200, 0.0], [0.0, 1.0]])), r"P row 1 has a coordinate beyond \+-1e\+150"),
     ],
 )
 def test_bad_arguments_raise_clear_errors(kwargs, match):

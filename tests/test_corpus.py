@@ -70,6 +70,8 @@ EXPECTED = {
     "mesh_nan.obj": (ParseError, 3, "non-finite coordinate (nan, 1.0, 0.0), expected finite"),
     "mesh_inf.obj": (ParseError, 4, "non-finite coordinate (1.0, -inf, 0.0), expected finite"),
     "mesh_overflow_float.obj": (ParseError, 2, "non-finite coordinate (inf, 0.0, 0.0), expected finite"),
+    "mesh_huge_coordinate.obj": (ParseError, 2, "vertex 2 has a coordinate beyond +-1e+150 (1e+200, 0.0, 0.0), "
+                                 "expected finite numbers of magnitude at most 1e+150"),
     "mesh_index_zero.obj": (FaceIndexError, 7, "corner 1 has vertex index 0, expected 1..5"),
     "mesh_index_past_end.obj": (FaceIndexError, 10, "refers to vertex 6, but the file has 5 vertices (expected 1..5)"),
     "mesh_index_out_of_range.obj": (FaceIndexError, 7, "refers to vertex 50, but the file has 5 vertices"),
@@ -115,8 +117,10 @@ EXPECTED = {
     "pose_one_value.txt": (ParseError, 3, "expected 2 numbers 'x y' (or 3, 'x y z'), found 1 value: '1'"),
     "pose_four_values.txt": (ParseError, 3, "expected 2 numbers 'x y' (or 3, 'x y z'), found 4 values"),
     "pose_truncated.txt": (ParseError, 5, "expected 2 numbers 'x y' (or 3, 'x y z'), found 1 value: '0.'"),
-    "pose_nan.txt": (ParseError, 4, "expected finite numbers 'x y', found 'nan 1'"),
-    "pose_inf.txt": (ParseError, 5, "expected finite numbers 'x y', found '0.5 1e999'"),
+    "pose_nan.txt": (ParseError, 4, "expected finite numbers 'x y' of magnitude at most 1e+150, found 'nan 1' "
+                     "(a non-finite coordinate)"),
+    "pose_inf.txt": (ParseError, 5, "found '0.5 1e999' (a non-finite coordinate)"),
+    "pose_huge_coordinate.txt": (ParseError, 4, "found '-3e160 1' (a coordinate beyond +-1e+150)"),
     "pose_obj_other_faces.obj": (FaceMismatchError, 9, "triangle 4 is 1 4 5 here but 4 1 5 in the mesh"),
     "pose_obj_fewer_faces.obj": (FaceMismatchError, 7, "(2 vs 4 triangles; the pose ends after triangle 2); "
                                  "expected the same faces"),
