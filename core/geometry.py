@@ -41,8 +41,15 @@ def edge_matrices(V, F):
     -------
     E : (m, 2, 2) float64 array
     """
-    v0 = V[F[:, 0]]
-    return np.stack([V[F[:, 1]] - v0, V[F[:, 2]] - v0], axis=2)
+    # Coordinate by coordinate: gathering from a column is several times faster
+    # than gathering (m, 2) rows through a strided index column.
+    E = np.empty((len(F), 2, 2))
+    for k in range(2):
+        col = V[:, k]
+        c0 = col[F[:, 0]]
+        np.subtract(col[F[:, 1]], c0, out=E[:, k, 0])
+        np.subtract(col[F[:, 2]], c0, out=E[:, k, 1])
+    return E
 
 
 def signed_areas(V, F):
@@ -57,8 +64,16 @@ def signed_areas(V, F):
     -------
     areas : (m,) float64 array
     """
-    E = edge_matrices(V, F)
-    return 0.5 * (E[:, 0, 0] * E[:, 1, 1] - E[:, 0, 1] * E[:, 1, 0])
+    x, y = V[:, 0], V[:, 1]
+    a, b, c = F[:, 0], F[:, 1], F[:, 2]
+    x0, y0 = x[a], y[a]
+    area = x[b] - x0
+    area *= y[c] - y0
+    other = x[c] - x0
+    other *= y[b] - y0
+    area -= other
+    area *= 0.5
+    return area
 
 
 def inverse_2x2(M):

@@ -314,12 +314,12 @@ class ARAPInterpolator(_Interpolator):
         np.negative(Gy[0], out=Gy[0])
         # Normal matrix over all n vertices, lower triangle, one entry per pair of
         # corners (duplicates add up); a held vertex's row and column are the
-        # identity's instead, so the right-hand side is used as it is and the
-        # held vertices come out 0.
-        m = len(F)
+        # identity's instead (its entries from triangles are zeroed), so the
+        # right-hand side is used as it is and the held vertices come out 0.
+        m, nh = len(F), len(self._held)
         index = np.int32 if n < 2**31 - 1 else np.int64
         Fi = F.T.astype(index)
-        rows, cols, vals = np.empty(6 * m, index), np.empty(6 * m, index), np.empty(6 * m)
+        rows, cols, vals = np.empty(6 * m + nh, index), np.empty(6 * m + nh, index), np.empty(6 * m + nh)
         for p, (a, b) in enumerate(((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
             s = slice(p * m, (p + 1) * m)
             np.maximum(Fi[a], Fi[b], out=rows[s])
@@ -328,15 +328,11 @@ class ARAPInterpolator(_Interpolator):
             vals[s] += Gy[a] * Gy[b]
             if weights != "uniform":
                 vals[s] *= w
-        keep = free[rows]
-        keep &= free[cols]
-        held = self._held.astype(index)
-        L = sp.coo_matrix(
-            (np.concatenate((vals[keep], np.ones(len(held)))),
-             (np.concatenate((rows[keep], held)), np.concatenate((cols[keep], held)))),
-            shape=(n, n),
-        )
-        del rows, cols, vals, keep, Fi
+        tri = slice(0, 6 * m)
+        vals[tri][~(free[rows[tri]] & free[cols[tri]])] = 0.0
+        rows[6 * m:], cols[6 * m:], vals[6 * m:] = self._held, self._held, 1.0
+        L = sp.coo_matrix((vals, (rows, cols)), shape=(n, n))
+        del rows, cols, vals, Fi
         self._factor = factor(L, solver, lower=True)
         del L
         # Right-hand side, with the frame's x + iy as one complex number: corner c
@@ -345,20 +341,20 @@ class ARAPInterpolator(_Interpolator):
         # z = exp(i t theta); Kg and Kd are (n, m), a column per triangle.
         S = ideal.S
         s00, s01, s10, s11 = S[:, 0, 0] - 1.0, S[:, 0, 1].copy(), S[:, 1, 0].copy(), S[:, 1, 1] - 1.0
-        gh = np.empty((m, 6), dtype=np.complex128)
+        g, d = np.empty((m, 3), dtype=np.complex128), np.empty((m, 3), dtype=np.complex128)
         for c in range(3):  # entry by entry: no (m, 3, 2) temporaries
-            gh.real[:, c], gh.imag[:, c] = Gx[c], Gy[c]
-            hx, hy = gh.real[:, 3 + c], gh.imag[:, 3 + c]  # h - g
-            np.multiply(Gx[c], s00, out=hx)
-            hx += Gy[c] * s01
-            np.multiply(Gx[c], s10, out=hy)
-            hy += Gy[c] * s11
+            g.real[:, c], g.imag[:, c] = Gx[c], Gy[c]
+            dx, dy = d.real[:, c], d.imag[:, c]  # h - g
+            np.multiply(Gx[c], s00, out=dx)
+            dx += Gy[c] * s01
+            np.multiply(Gx[c], s10, out=dy)
+            dy += Gy[c] * s11
         if weights != "uniform":
-            gh *= w[:, None]
+            g *= w[:, None]
+            d *= w[:, None]
         corners, starts = F.astype(index).ravel(), np.arange(0, 3 * m + 1, 3, dtype=index)
-        self._Kg, self._Kd = (sp.csc_matrix((np.ascontiguousarray(half).ravel(), corners, starts), shape=(n, m))
-                              for half in (gh[:, :3], gh[:, 3:]))
-        del Gx, Gy, s00, s01, s10, s11, gh, corners, starts
+        self._Kg, self._Kd = (sp.csc_matrix((K.ravel(), corners, starts), shape=(n, m)) for K in (g, d))
+        del Gx, Gy, s00, s01, s10, s11, g, d, corners, starts
         if threads is None:
             threads = 2 if m >= PARALLEL_MIN_TRIANGLES and _free_cpus() >= 2 else 1
         self.threads = threads
