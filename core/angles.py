@@ -26,28 +26,35 @@ def _links(F):
     Faces that touch only at a vertex (a bow-tie) belong to one vertex
     component and one anchor, so their angles must agree too; they are
     linked at a shared vertex, but only where no edge path joins them.
+
+    Returns the links, (k, 2) int64, and the component of each face under
+    them if it is already known (one edge-connected piece), else None.
     """
     m = len(F)
     pairs = face_adjacency(F)
     graph = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(m, m))
-    _, piece = connected_components(graph, directed=False)
+    count, piece = connected_components(graph, directed=False)
+    if count == 1:
+        return pairs, piece  # one edge-connected piece: nothing to join at vertices
     vertex = F.ravel()
     order = np.argsort(vertex, kind="stable")
     face = np.repeat(np.arange(m), 3)[order]
     starts = np.unique(vertex[order], return_index=True)[1]
     first = np.repeat(face[starts], np.diff(np.append(starts, len(face))))
     joint = piece[first] != piece[face]
-    return np.concatenate([pairs, np.stack([first[joint], face[joint]], axis=1)])
+    return np.concatenate([pairs, np.stack([first[joint], face[joint]], axis=1)]), None
 
 
-def _spanning_forest(m, pairs):
+def _spanning_forest(m, pairs, labels=None):
     """Parent of each face in a BFS forest of the face links.
 
     A virtual node ``m`` is joined to one face of every component, so one
     breadth-first search covers them all; roots have parent ``m``.
+    ``labels``, the components of the links, are computed if not given.
     """
-    graph = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(m, m))
-    _, labels = connected_components(graph, directed=False)
+    if labels is None:
+        graph = sp.coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(m, m))
+        _, labels = connected_components(graph, directed=False)
     roots = np.unique(labels, return_index=True)[1]
     rows = np.concatenate([pairs[:, 0], np.full(len(roots), m)])
     cols = np.concatenate([pairs[:, 1], roots])
@@ -89,7 +96,7 @@ def consistent_angles(theta, F, weights=None, turns=0, return_labels=False):
     m = len(theta)
     if m == 0:
         return (theta.copy(), np.zeros(0, np.int64)) if return_labels else theta.copy()
-    parent, labels, roots = _spanning_forest(m, _links(F))
+    parent, labels, roots = _spanning_forest(m, *_links(F))
     step = np.append(theta, 0.0)
     inner = parent[:m] != m
     step[:m][inner] = wrap_angle(theta[inner] - theta[parent[:m][inner]])

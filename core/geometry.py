@@ -232,7 +232,8 @@ def triangle_edges(F):
         Edges (0, 1) of all triangles, then (1, 2), then (2, 0).
     """
     F = np.asarray(F, dtype=np.int64)
-    return np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    a, b = F.T.ravel(), F[:, [1, 2, 0]].T.ravel()  # corner pairs (0, 1), (1, 2), (2, 0)
+    return np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1)
 
 
 def boundary_edges(F):
@@ -266,10 +267,10 @@ def face_adjacency(F):
     """
     m = len(F)
     edges = triangle_edges(F)
-    owner = np.tile(np.arange(m, dtype=np.int64), 3)
-    order = np.lexsort((owner, edges[:, 1], edges[:, 0]))
-    edges, owner = edges[order], owner[order]
-    same = np.all(edges[1:] == edges[:-1], axis=1)
+    key = edges[:, 0] * (int(edges.max()) + 1 if m else 1) + edges[:, 1]  # one integer per edge
+    order = np.argsort(key)  # the order among an edge's faces does not matter
+    key, owner = key[order], np.tile(np.arange(m, dtype=np.int64), 3)[order]
+    same = key[1:] == key[:-1]
     pairs = np.stack([owner[:-1][same], owner[1:][same]], axis=1)
     return pairs[pairs[:, 0] != pairs[:, 1]]
 
