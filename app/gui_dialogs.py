@@ -33,6 +33,7 @@ class FileDialogs:
         self.state = state
         self._mesh_choice = None
         self._pose_pending = 0
+        self._settle = 0  # frames since a file dialog was last open
         self.mesh_dialog = self._dialog("Open mesh (.obj)", self._mesh_chosen, width, height, (".obj", ".*"))
         self.pose_dialog = self._dialog("Open end pose (.txt / .obj)", self._pose_chosen, width, height,
                                         (".txt", ".obj", ".*"))
@@ -48,6 +49,14 @@ class FileDialogs:
     def visible(self):
         """bool : a file dialog is open."""
         return any(dpg.is_item_shown(d) for d in (self.mesh_dialog, self.pose_dialog))
+
+    def shown(self):
+        """dict or None : the open dialog ("mesh" or "pose"), its title and size in pixels."""
+        for name, dialog in (("mesh", self.mesh_dialog), ("pose", self.pose_dialog)):
+            if dpg.is_item_shown(dialog):
+                config = dpg.get_item_configuration(dialog)
+                return {"which": name, "label": config["label"], "size": [config["width"], config["height"]]}
+        return None
 
     def _directory(self, path):
         return str(Path(path).resolve().parent)
@@ -80,8 +89,17 @@ class FileDialogs:
         dpg.configure_item(self.pose_dialog, label=f"End pose for {Path(path).name} (.txt / .obj)",
                            default_path=self._directory(path))
 
+    def settled(self):
+        """bool : no file dialog is open or has closed in the last frames.
+
+        A modal window opened while a file dialog is still closing is closed
+        again at once by Dear PyGui, so an error message waits for this.
+        """
+        return self._settle == 0 and not self.visible()
+
     def poll(self):
         """Per frame: open the pose dialog after a mesh was chosen."""
+        self._settle = 2 if self.visible() else max(self._settle - 1, 0)
         if self._pose_pending and not self.visible():
             self._pose_pending -= 1
             if not self._pose_pending:

@@ -68,6 +68,8 @@ SHORTCUTS = (
     ("U / Shift+U", "undo_anchor", "undo / redo anchor change"),
     ("F", "fit", "fit the mesh to the canvas"),
     ("E", "open_export", "export an animation (GIF, MP4, PNG / OBJ frames)"),
+    ("Ctrl+O", "request_open", "open a mesh, then its end pose"),
+    ("Ctrl+P", "request_open", "open another end pose for this mesh"),
     ("F1 or ?", "toggle_help", "show / hide this list"),
     ("Esc", "close_help", "close this list"),
     ("Left click", "", "pin the nearest vertex (within 10 px) as anchor"),
@@ -96,6 +98,8 @@ KEY_ACTIONS = {
     "shift+u": ("redo_anchor", ()),
     "f": ("fit", ()),
     "e": ("open_export", ()),
+    "ctrl+o": ("request_open", ("mesh",)),
+    "ctrl+p": ("request_open", ("pose",)),
     "f1": ("toggle_help", ()),
     "shift+/": ("toggle_help", ()),
     "escape": ("close_help", ()),
@@ -401,6 +405,8 @@ class AppState:
         The view should refit the canvas (set by :meth:`fit`, loading).
     export_dialog_requested : bool
         The view should open the export dialog (set by :meth:`open_export`).
+    open_requested : {None, "mesh", "pose"}
+        The view should open that file dialog (set by :meth:`request_open`).
     version : int
         Increases whenever what is displayed may have changed.
     """
@@ -426,6 +432,7 @@ class AppState:
         self.quit_requested = False
         self.fit_requested = True
         self.export_dialog_requested = False
+        self.open_requested = None
         self.version = 0
         self.keys = KeyLatch()
         self.history = AnchorHistory()
@@ -856,6 +863,18 @@ class AppState:
         LOG.info("export dialog")
         self._changed()
 
+    def request_open(self, kind):
+        """Ctrl+O / Ctrl+P: ask the view for the file dialog of a mesh or a pose.
+
+        Parameters
+        ----------
+        kind : {"mesh", "pose"}
+        """
+        if kind not in ("mesh", "pose"):
+            raise ValueError(f"kind must be 'mesh' or 'pose', got {kind!r}")
+        self.open_requested = kind
+        self._changed()
+
     def quit(self):
         """Q: ask the view to close."""
         self.quit_requested = True
@@ -869,8 +888,10 @@ class AppState:
         Parameters
         ----------
         key : str
-            Key name, with a ``"shift+"`` prefix when Shift is held, e.g.
-            ``"z"``, ``"space"``, ``"shift+u"``.
+            Key name, with a ``"shift+"`` prefix when Shift is held or
+            ``"ctrl+"`` when Control is, e.g. ``"z"``, ``"space"``,
+            ``"shift+u"``, ``"ctrl+o"``. Control chords act only as listed
+            in ``KEY_ACTIONS``, never as the plain key.
         typing : bool
             A text field is being edited: the key is only recorded.
 
@@ -881,7 +902,9 @@ class AppState:
         """
         if not self.keys.press(key) or typing:
             return None
-        action = KEY_ACTIONS.get(key) or KEY_ACTIONS.get(key.removeprefix("shift+"))
+        action = KEY_ACTIONS.get(key)
+        if action is None and key.startswith("shift+"):
+            action = KEY_ACTIONS.get(key.removeprefix("shift+"))
         if action is None:
             return None
         name, args = action
@@ -890,11 +913,9 @@ class AppState:
 
     def key_up(self, key):
         """A key release: the key may act again."""
-        self.keys.release(key)
-        if key.startswith("shift+"):
-            self.keys.release(key.removeprefix("shift+"))
-        else:
-            self.keys.release("shift+" + key)
+        base = key.split("+", 1)[1] if key.startswith(("shift+", "ctrl+")) else key
+        for prefix in ("", "shift+", "ctrl+"):
+            self.keys.release(prefix + base)
 
     # ------------------------------------------------------------------ frames
 

@@ -179,8 +179,9 @@ class App:
         st = self.state
         with dpg.menu_bar():
             with dpg.menu(label="File"):
-                dpg.add_menu_item(label="Open mesh and pose...", callback=lambda *a: self.files.open_mesh())
-                dpg.add_menu_item(label="Open pose...", callback=lambda *a: self.files.open_pose())
+                dpg.add_menu_item(label="Open mesh and pose...", shortcut="Ctrl+O",
+                                  callback=lambda *a: self.files.open_mesh())
+                dpg.add_menu_item(label="Open pose...", shortcut="Ctrl+P", callback=lambda *a: self.files.open_pose())
                 dpg.add_menu_item(label="Export...", shortcut="E", callback=lambda *a: st.open_export())
                 dpg.add_separator()
                 dpg.add_menu_item(label="Quit", shortcut="Q", callback=lambda *a: st.quit())
@@ -258,11 +259,12 @@ class App:
         return name
 
     def _key_pressed(self, sender, code):
-        if dpg.is_key_down(dpg.mvKey_LControl) or dpg.is_key_down(dpg.mvKey_RControl):
-            return
         name = self._key_name(code)
-        if name is not None:
-            self.state.key_down(name, typing=self._typing())
+        if name is None:
+            return
+        if dpg.is_key_down(dpg.mvKey_LControl) or dpg.is_key_down(dpg.mvKey_RControl):
+            name = "ctrl+" + name.removeprefix("shift+")
+        self.state.key_down(name, typing=self._typing())
 
     def _typing(self):
         """True while a text field is being edited or a file dialog is open."""
@@ -374,6 +376,9 @@ class App:
         if st.export_dialog_requested:
             st.export_dialog_requested = False
             self.export.open()
+        if st.open_requested is not None:
+            kind, st.open_requested = st.open_requested, None
+            self.files.open_mesh() if kind == "mesh" else self.files.open_pose()
         if st.fit_requested:
             st.fit_requested = False
             self.canvas.fit(*st.bounds())
@@ -468,7 +473,7 @@ class App:
             "n_faces": st.n_faces, "title": st.title(), "warnings": st.warning_line(),
             "outline_only": self.canvas.outline_only,
             "summaries": st.summaries() is not None, "frame_ms": self.timer.mean,
-            "widgets": self._widget_rects(),
+            "widgets": self._widget_rects(), "file_dialog": self.files.shown(),
             "export": None if st.export_task is None else st.export_task.message(),
             "texts": {"frames": str(dpg.get_value(self.frames)), "anchor": str(dpg.get_value(self.anchor_input)),
                       "export_out": str(dpg.get_value(self.export.out))},
@@ -511,7 +516,8 @@ class App:
                 self._poll_dialogs()
                 st.poll_export()
                 self.export.update()
-                self.error_dialog.update(*self.size)
+                if self.files.settled():
+                    self.error_dialog.update(*self.size)
                 self.help.update(*self.size)
                 ms = self.update()
                 if ms is not None:

@@ -148,6 +148,7 @@ class RunningApp:
         env = display.env()
         env["SHAPEINTERP_TEST_DIR"] = str(self.hooks)
         self._log = open(self.log_path, "w")
+        self._others = set(self._windows())  # of apps already on this display
         self.proc = subprocess.Popen([sys.executable, "-m", "app", "--log-level", "info", *map(str, args)],
                                      cwd=ROOT, env=env, stdin=subprocess.DEVNULL, stdout=self._log,
                                      stderr=subprocess.STDOUT)
@@ -166,16 +167,20 @@ class RunningApp:
         return subprocess.run(["xdotool", *map(str, args)], env=self.display.env(), capture_output=True,
                               text=True, timeout=timeout)
 
+    def _windows(self):
+        return self._xdotool("search", "--name", "^shapeinterp").stdout.split()
+
     def _find_window(self, timeout):
         def search():
             self._check_alive()
-            out = self._xdotool("search", "--name", "^shapeinterp").stdout.split()
-            return out[0] if out else None
+            new = [w for w in self._windows() if w not in self._others]
+            return new[0] if new else None
 
         return wait_for(search, timeout, "the app window")
 
     def focus(self):
-        """Give the window the keyboard focus and put the pointer in it."""
+        """Raise the window, give it the keyboard focus and put the pointer in it."""
+        self._xdotool("windowraise", self.window)
         self._xdotool("windowfocus", self.window)
         self._xdotool("mousemove", "--window", self.window, 5, 5)
 

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from app.loading import default_files, load_input
+from tests.gui_harness import ROOT
 from tests.gui_harness import HarnessError, RunningApp, display  # noqa: F401  (display: a fixture)
 
 pytestmark = [pytest.mark.gui, pytest.mark.timeout(60)]
@@ -192,6 +193,59 @@ def test_broken_file_shows_error_and_keeps_previous_mesh(fresh, tmp_path):
     assert red > 100
     fresh.key("Escape")
     fresh.wait_state(lambda s: s["error"] is None, what="the dialog closed")
+
+
+def choose_in_file_dialog(app, which, name):
+    """Type a file name into the open file dialog ``which`` and click its OK button.
+
+    Dear PyGui centres the dialog in the viewport; its "File Name" field and
+    OK button sit at fixed offsets from its bottom-left corner.
+    """
+    s = app.wait_state(lambda s: (s["file_dialog"] or {}).get("which") == which, what=f"the {which} dialog")
+    (vw, vh), (w, h) = s["viewport"], s["file_dialog"]["size"]
+    left, bottom = (vw - w) / 2, (vh + h) / 2
+    time.sleep(0.3)
+    app.click(left + w / 3, bottom - 43)  # the File Name field
+    time.sleep(0.2)
+    app._xdotool("keydown", "ctrl")
+    app._xdotool("key", "a")
+    app._xdotool("keyup", "ctrl")
+    app._xdotool("type", "--delay", 40, name)
+    time.sleep(0.3)
+    app.click(left + 18, bottom - 17)  # OK
+
+
+def test_broken_file_opened_through_the_dialogs_shows_error_and_keeps_everything(display, tmp_path):
+    for name in ("man.obj", "keyframe.txt"):
+        (tmp_path / name).write_bytes((ROOT / "assets" / name).read_bytes())
+    (tmp_path / "broken.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 oops\n")
+    with RunningApp(display, args=[tmp_path / "man.obj", tmp_path / "keyframe.txt"],
+                    workdir=tmp_path / "run") as app:
+        app.command("mode linear", "t 0.25", "anchor 7")
+        app.focus()
+        for _ in range(3):  # a key sent just as the window gets the focus can be lost (GLFW)
+            time.sleep(0.3)
+            app.key("ctrl+o")  # the dialogs open in the current mesh's folder
+            try:
+                app.wait_state(lambda s: s["file_dialog"], 2.0, "the mesh dialog")
+                break
+            except HarnessError:
+                continue
+        choose_in_file_dialog(app, "mesh", "broken.obj")
+        s = app.wait_state(lambda s: (s["file_dialog"] or {}).get("which") == "pose", what="the pose dialog")
+        assert "broken.obj" in s["file_dialog"]["label"]
+        choose_in_file_dialog(app, "pose", "keyframe.txt")
+        s = app.wait_state(lambda s: s["error"], what="the error")
+        assert s["error"].startswith(f"{tmp_path / 'broken.obj'}:4: ")
+        time.sleep(0.5)  # the message stays up (it used to close itself behind the file dialog)
+        s = app.state()
+        assert s["error"] and s["file_dialog"] is None
+        assert (s["n_faces"], s["mode"], s["t"], s["anchor"]) == (642, "linear", 0.25, 7)
+        assert s["mesh"] == str(tmp_path / "man.obj")
+        img = app.screenshot(tmp_path / "error.png").astype(int)
+        assert (np.abs(img - [255, 110, 110]).sum(axis=2) < 60).sum() > 100  # the message, in red
+        app.key("Escape")
+        app.wait_state(lambda s: s["error"] is None, what="the message closed")
 
 
 def type_into(app, widget, text, tries=3):

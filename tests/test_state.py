@@ -130,6 +130,26 @@ def test_shifted_keys(state):
     assert state.mode == "linear"
 
 
+def test_control_chords_open_files_and_never_act_as_the_plain_key(state):
+    version = state.version
+    assert state.key_down("ctrl+o") == "request_open"
+    assert state.open_requested == "mesh" and state.version > version
+    state.open_requested = None
+    assert state.key_down("ctrl+o") is None  # held: once
+    state.key_up("o")
+    state.key_down("ctrl+p")
+    assert state.open_requested == "pose"
+    state.key_up("p")
+    state.key_down("ctrl+o")
+    assert state.open_requested == "mesh"  # released, so it acts again
+    assert state.key_down("ctrl+z") is None and state.mode == "arap"  # not Z
+    state.key_up("o")
+    state.open_requested = None
+    assert state.key_down("ctrl+o", typing=True) is None and state.open_requested is None
+    with pytest.raises(ValueError):
+        state.request_open("export")
+
+
 def test_space_plays_and_pauses(state):
     state.key_down("space")
     assert state.playing
