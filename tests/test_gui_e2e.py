@@ -246,6 +246,15 @@ def test_broken_file_opened_through_the_dialogs_shows_error_and_keeps_everything
         assert (np.abs(img - [255, 110, 110]).sum(axis=2) < 60).sum() > 100  # the message, in red
         app.key("Escape")
         app.wait_state(lambda s: s["error"] is None, what="the message closed")
+        # the same through Ctrl+P with a pose of the wrong length
+        (tmp_path / "short.txt").write_text("0 0\n1 0\n")
+        app.key("ctrl+p")
+        choose_in_file_dialog(app, "pose", "short.txt")
+        s = app.wait_state(lambda s: s["error"], what="the pose error")
+        assert s["error"].startswith(f"{tmp_path / 'short.txt'}:") and "379" in s["error"]
+        time.sleep(0.5)
+        s = app.state()
+        assert s["error"] and (s["pose"], s["n_faces"], s["t"]) == (str(tmp_path / "keyframe.txt"), 642, 0.25)
 
 
 def type_into(app, widget, text, tries=3):
