@@ -188,6 +188,16 @@ class RunningApp:
         """Press and release keys (xdotool names: z, space, Left, F1, question ...)."""
         self._xdotool("key", "--delay", 60, *names)
 
+    def chord(self, modifier, name):
+        """Press ``name`` while ``modifier`` is held, as a person does: the modifier
+        goes down a moment before (``xdotool key ctrl+p`` sends both at once, and
+        the app may see the P before the Ctrl)."""
+        self._xdotool("keydown", modifier)
+        time.sleep(0.1)
+        self._xdotool("key", name)
+        time.sleep(0.05)
+        self._xdotool("keyup", modifier)
+
     def hold(self, name, seconds):
         """Hold a key down for ``seconds`` (key repeat happens meanwhile)."""
         self._xdotool("keydown", name)

@@ -207,9 +207,7 @@ def choose_in_file_dialog(app, which, name):
     time.sleep(0.3)
     app.click(left + w / 3, bottom - 43)  # the File Name field
     time.sleep(0.2)
-    app._xdotool("keydown", "ctrl")
-    app._xdotool("key", "a")
-    app._xdotool("keyup", "ctrl")
+    app.chord("ctrl", "a")
     app._xdotool("type", "--delay", 40, name)
     time.sleep(0.3)
     app.click(left + 18, bottom - 17)  # OK
@@ -223,14 +221,8 @@ def test_broken_file_opened_through_the_dialogs_shows_error_and_keeps_everything
                     workdir=tmp_path / "run") as app:
         app.command("mode linear", "t 0.25", "anchor 7")
         app.focus()
-        for _ in range(3):  # a key sent just as the window gets the focus can be lost (GLFW)
-            time.sleep(0.3)
-            app.key("ctrl+o")  # the dialogs open in the current mesh's folder
-            try:
-                app.wait_state(lambda s: s["file_dialog"], 2.0, "the mesh dialog")
-                break
-            except HarnessError:
-                continue
+        time.sleep(0.5)  # a key sent just as the window gets the focus can be lost (GLFW)
+        app.chord("ctrl", "o")  # the dialogs open in the current mesh's folder
         choose_in_file_dialog(app, "mesh", "broken.obj")
         s = app.wait_state(lambda s: (s["file_dialog"] or {}).get("which") == "pose", what="the pose dialog")
         assert "broken.obj" in s["file_dialog"]["label"]
@@ -248,7 +240,7 @@ def test_broken_file_opened_through_the_dialogs_shows_error_and_keeps_everything
         app.wait_state(lambda s: s["error"] is None, what="the message closed")
         # the same through Ctrl+P with a pose of the wrong length
         (tmp_path / "short.txt").write_text("0 0\n1 0\n")
-        app.key("ctrl+p")
+        app.chord("ctrl", "p")
         choose_in_file_dialog(app, "pose", "short.txt")
         s = app.wait_state(lambda s: s["error"], what="the pose error")
         assert s["error"].startswith(f"{tmp_path / 'short.txt'}:") and "379" in s["error"]
