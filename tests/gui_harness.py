@@ -265,7 +265,7 @@ class RunningApp:
                 with Image.open(path) as image:
                     image.load()
                     return np.array(image.convert("RGB"))
-            except (OSError, ValueError):
+            except (OSError, ValueError, SyntaxError):  # not there yet, or still being written
                 return None
 
         return wait_for(load, timeout, f"screenshot {path}")
