@@ -311,7 +311,7 @@ class ARAPInterpolator(_Interpolator):
         if threads is None:
             threads = 2 if len(F) >= PARALLEL_MIN_TRIANGLES and _free_cpus() >= 2 else 1
         self.threads = threads
-        self._helper = ThreadPoolExecutor(1, thread_name_prefix="arap-rhs") if threads == 2 else None
+        self._helper, self._helper_pid = None, None
         # Area weight of each vertex within its component, for the centroid.
         vertex_area = np.bincount(F.ravel(), np.repeat(area, 3) / 3, minlength=n)
         comp_area = np.bincount(self.labels[used_idx], vertex_area[used_idx], minlength=self.n_components)
@@ -374,20 +374,28 @@ class ARAPInterpolator(_Interpolator):
     def _rhs(self, t):
         """(n,) complex128: the frame's right-hand side, x + iy per vertex."""
         theta = self.ideal.theta
-        if self._helper is None:
+        if self.threads == 1:
             z = unit_complex(theta, t)
             b, d = self._Kg @ z, self._Kd @ z
         else:  # each half of the angles, then each of the two products, in its own thread
+            helper = self._helper_thread()
             z, h = np.empty(len(theta), np.complex128), len(theta) // 2
-            job = self._helper.submit(unit_complex, theta[h:], t, z[h:])
+            job = helper.submit(unit_complex, theta[h:], t, z[h:])
             unit_complex(theta[:h], t, z[:h])
             job.result()
-            job = self._helper.submit(self._Kd.__matmul__, z)
+            job = helper.submit(self._Kd.__matmul__, z)
             b = self._Kg @ z
             d = job.result()
         d *= t
         b += d
         return b
+
+    def _helper_thread(self):
+        """The helper's executor, made in this process (a forked child has no thread of its parent's)."""
+        if self._helper_pid != os.getpid():
+            self._helper = ThreadPoolExecutor(1, thread_name_prefix="arap-rhs")
+            self._helper_pid = os.getpid()
+        return self._helper
 
     def _solve(self, t):
         # One complex right-hand side (x + iy of every vertex), one two-column solve.

@@ -261,6 +261,31 @@ def test_helper_thread_gives_the_same_frames_and_does_not_outlive_its_interpolat
     assert threading.active_count() <= threads_before
 
 
+def _frame_in_child(arap, t, queue):
+    queue.put(arap.at(t))
+
+
+@pytest.mark.timeout(60)
+def test_helper_thread_works_in_a_forked_child():
+    """multiprocessing's fork copies the interpolator but not its helper thread."""
+    import multiprocessing
+
+    V, F = square_mesh(8)
+    arap = ARAPInterpolator(V, V @ rot(120.0).T, F, threads=2)
+    expected = arap.at(0.4)  # the parent's helper thread now exists
+    ctx = multiprocessing.get_context("fork")
+    queue = ctx.Queue()
+    child = ctx.Process(target=_frame_in_child, args=(arap, 0.4, queue))
+    child.start()
+    try:
+        got = queue.get(timeout=30)
+    finally:
+        child.join(10)
+        if child.is_alive():
+            child.kill()
+    assert child.exitcode == 0 and np.array_equal(got, expected)
+
+
 def test_threads_default_to_one_on_small_meshes():
     V, F = square_mesh(4)
     assert ARAPInterpolator(V, V, F).threads == 1
