@@ -64,16 +64,8 @@ def signed_areas(V, F):
     -------
     areas : (m,) float64 array
     """
-    x, y = V[:, 0], V[:, 1]
-    a, b, c = F[:, 0], F[:, 1], F[:, 2]
-    x0, y0 = x[a], y[a]
-    area = x[b] - x0
-    area *= y[c] - y0
-    other = x[c] - x0
-    other *= y[b] - y0
-    area -= other
-    area *= 0.5
-    return area
+    E = edge_matrices(V, F)
+    return 0.5 * (E[:, 0, 0] * E[:, 1, 1] - E[:, 0, 1] * E[:, 1, 0])
 
 
 def inverse_2x2(M):
