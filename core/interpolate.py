@@ -414,6 +414,11 @@ class ARAPInterpolator(_Interpolator):
         return X
 
 
+def _index_dtype(n):
+    """32-bit sparse indices where they fit (half the memory, and what cholespy takes)."""
+    return np.int32 if n < 2**31 - 1 else np.int64
+
+
 def _hat_gradients(start_inverse):
     """Gradients of each triangle's three hat functions.
 
@@ -461,7 +466,7 @@ def _normal_matrix(n, F, Gx, Gy, w, held):
     (n, n) scipy.sparse.coo_matrix
     """
     m, nh = len(F), len(held)
-    index = np.int32 if n < 2**31 - 1 else np.int64
+    index = _index_dtype(n)
     Fi = F.T.astype(index)
     rows, cols, vals = np.empty(6 * m + nh, index), np.empty(6 * m + nh, index), np.empty(6 * m + nh)
     for p, (a, b) in enumerate(((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
@@ -517,7 +522,7 @@ def _rhs_matrices(n, F, Gx, Gy, S, w):
     if w is not None:
         g *= w[:, None]
         d *= w[:, None]
-    index = np.int32 if n < 2**31 - 1 else np.int64
+    index = _index_dtype(n)
     corners, starts = F.astype(index).ravel(), np.arange(0, 3 * m + 1, 3, dtype=index)
     return tuple(sp.csc_matrix((K.ravel(), corners, starts), shape=(n, m)) for K in (g, d))
 
