@@ -32,7 +32,7 @@ from scipy.sparse.linalg import splu
 
 from core import IdealMaps
 
-__all__ = ["ScipyARAP", "DensePinvARAP", "dense_bytes"]
+__all__ = ["ScipyARAP", "DensePinvARAP", "dense_bytes", "normal_blocks", "normal_matrix"]
 
 #: d(edge matrix)/d(corner positions): E = X_f^T D for the 3 corners X_f (3 x 2).
 _D = np.array([[-1.0, -1.0], [1.0, 0.0], [0.0, 1.0]])
@@ -51,7 +51,45 @@ def _ideal_maps(theta, S, t):
     return R @ ((1 - t) * np.eye(2) + t * S)
 
 
-class ScipyARAP:
+def normal_blocks(G, F):
+    """Each triangle's 3 x 3 block of the normal matrix (the same for x and y), with the
+    row and column vertex of every entry: (m * 9,) values, rows and columns."""
+    local = G @ np.swapaxes(G, 1, 2)  # (m, 3, 3)
+    return local.ravel(), np.repeat(F, 3, axis=1).ravel(), np.tile(F, 3).ravel()
+
+
+def normal_matrix(P, F, G=None):
+    """The (n, n) sparse normal matrix of the x (or y) coordinates, no vertex held."""
+    values, rows, cols = normal_blocks(_gradients(P, F) if G is None else G, F)
+    return sp.coo_matrix((values, (rows, cols)), shape=(len(P), len(P))).tocsr()
+
+
+class _Baseline:
+    """What both baselines share: the rotations from ``core.IdealMaps``, the
+    per-triangle blocks of the normal matrix, the per-corner terms of a
+    frame's right-hand side and the anchor's straight path."""
+
+    def __init__(self, P, Q, F, anchor):
+        self.P, self.Q, self.F, self.anchor = P, Q, F, anchor
+        ideal = IdealMaps(P, Q, F)
+        self.theta, self.S = ideal.theta, ideal.S
+        self.G = _gradients(P, F)
+
+    def normal_blocks(self):
+        """See :func:`normal_blocks`."""
+        return normal_blocks(self.G, self.F)
+
+    def corner_terms(self, t):
+        """(m, 3, 2): G_f A_f(t)^T, what corner c of triangle f adds to its vertex."""
+        A = _ideal_maps(self.theta, self.S, t)
+        return self.G @ np.swapaxes(A, 1, 2)
+
+    def translation(self, t):
+        """(2,): where the anchor vertex is at time t."""
+        return (1 - t) * self.P[self.anchor] + t * self.Q[self.anchor]
+
+
+class ScipyARAP(_Baseline):
     """Baseline (b): sparse normal matrix, ``splu`` with default options.
 
     Parameters
@@ -63,23 +101,16 @@ class ScipyARAP:
     """
 
     def __init__(self, P, Q, F, anchor=0):
-        self.P, self.Q, self.F, self.anchor = P, Q, F, anchor
+        super().__init__(P, Q, F, anchor)
         n = len(P)
-        ideal = IdealMaps(P, Q, F)
-        self.theta, self.S = ideal.theta, ideal.S
-        self.G = _gradients(P, F)
-        local = self.G @ np.swapaxes(self.G, 1, 2)  # (m, 3, 3)
-        rows = np.repeat(F, 3, axis=1).ravel()
-        cols = np.tile(F, 3).ravel()
-        L = sp.coo_matrix((local.ravel(), (rows, cols)), shape=(n, n)).tocsr()
+        L = normal_matrix(P, F, self.G)
         self.keep = np.flatnonzero(np.arange(n) != anchor)
         self.L = L[self.keep][:, self.keep].tocsc()
         self.lu = splu(self.L)
 
     def rhs(self, t):
         """(n, 2) right-hand side sum_f G_f A_f(t)^T scattered to the corners."""
-        A = _ideal_maps(self.theta, self.S, t)
-        C = self.G @ np.swapaxes(A, 1, 2)  # (m, 3, 2)
+        C = self.corner_terms(t)
         n, idx = len(self.P), self.F.ravel()
         return np.stack([np.bincount(idx, C[:, :, 0].ravel(), minlength=n),
                          np.bincount(idx, C[:, :, 1].ravel(), minlength=n)], axis=1)
@@ -88,7 +119,7 @@ class ScipyARAP:
         b = self.rhs(t)
         X = np.zeros_like(self.P)
         X[self.keep] = self.lu.solve(b[self.keep])
-        return X + ((1 - t) * self.P[self.anchor] + t * self.Q[self.anchor])
+        return X + self.translation(t)
 
 
 def dense_bytes(n):
@@ -102,7 +133,7 @@ def dense_bytes(n):
     return 6 * 8 * N * N
 
 
-class DensePinvARAP:
+class DensePinvARAP(_Baseline):
     """Baseline (a): dense normal matrix, pseudo-inverse precomputed, one dense product per frame.
 
     Parameters
@@ -113,27 +144,21 @@ class DensePinvARAP:
     """
 
     def __init__(self, P, Q, F, anchor=0):
-        self.P, self.Q, self.F, self.anchor = P, Q, F, anchor
+        super().__init__(P, Q, F, anchor)
         n = len(P)
-        ideal = IdealMaps(P, Q, F)
-        self.theta, self.S = ideal.theta, ideal.S
-        self.G = _gradients(P, F)
-        local = self.G @ np.swapaxes(self.G, 1, 2)  # (m, 3, 3), the same block for x and y
         H = np.zeros((2 * n, 2 * n))
-        rows = np.repeat(F, 3, axis=1).ravel()
-        cols = np.tile(F, 3).ravel()
+        values, rows, cols = self.normal_blocks()
         for d in (0, 1):  # unknowns interleaved: x_i at 2i, y_i at 2i + 1
-            np.add.at(H, (2 * rows + d, 2 * cols + d), local.ravel())
+            np.add.at(H, (2 * rows + d, 2 * cols + d), values)
         self.keep = np.flatnonzero(np.repeat(np.arange(n) != anchor, 2))
         H = H[np.ix_(self.keep, self.keep)]
         self.H_pinv = np.linalg.pinv(H, hermitian=True)
 
     def at(self, t):
-        A = _ideal_maps(self.theta, self.S, t)
-        C = self.G @ np.swapaxes(A, 1, 2)  # (m, 3, 2)
+        C = self.corner_terms(t)
         g = np.zeros(2 * len(self.P))
         np.add.at(g, 2 * self.F.ravel(), C[:, :, 0].ravel())
         np.add.at(g, 2 * self.F.ravel() + 1, C[:, :, 1].ravel())
         x = np.zeros(2 * len(self.P))
         x[self.keep] = self.H_pinv @ g[self.keep]
-        return x.reshape(-1, 2) + ((1 - t) * self.P[self.anchor] + t * self.Q[self.anchor])
+        return x.reshape(-1, 2) + self.translation(t)

@@ -108,20 +108,17 @@ def worker_method(kind, mesh, out):
 
 def worker_solvers(mesh):
     """Factor and two-column solve times of the same normal matrix, per solver."""
-    import scipy.sparse as sp
     from scipy.sparse.linalg import splu
 
-    from baselines import _gradients
+    from baselines import normal_matrix
     from core.solvers import factor
 
     data = np.load(mesh)
     P, F = data["P"], data["F"]
     n = len(P)
-    G = _gradients(P, F)
-    local = G @ np.swapaxes(G, 1, 2)
-    L = sp.coo_matrix((local.ravel(), (np.repeat(F, 3, axis=1).ravel(), np.tile(F, 3).ravel())), shape=(n, n))
+    L = normal_matrix(P, F)
     keep = np.arange(1, n)
-    L = L.tocsr()[keep][:, keep].tocsr()
+    L = L[keep][:, keep].tocsr()
     b = np.random.default_rng(0).normal(size=(n - 1, 2))
     makers = {
         "cholespy": lambda: factor(L, "cholespy").solve,
