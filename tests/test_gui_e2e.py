@@ -255,11 +255,7 @@ def type_into(app, widget, text, tries=3):
         x, y = app.wait_state(lambda s: widget in s["widgets"], what=f"widget {widget}")["widgets"][widget]
         app.click(x, y)
         time.sleep(0.2)
-        app._xdotool("keydown", "ctrl")
-        time.sleep(0.05)
-        app._xdotool("key", "a")
-        time.sleep(0.05)
-        app._xdotool("keyup", "ctrl")
+        app.chord("ctrl", "a")
         app._xdotool("type", "--delay", 40, text)  # faster typing loses characters in ImGui's input queue
         time.sleep(0.1)
         app._xdotool("key", "Return")
