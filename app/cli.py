@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from core import MEASURES, MIRROR_CHOICES, WEIGHTS, InputError, LinearInterpolator
+from ..core import MEASURES, MIRROR_CHOICES, WEIGHTS, InputError, LinearInterpolator
 
 from .atomic import OutputError
 from .export import (
@@ -419,7 +419,7 @@ def _run_app(args):
         raise UsageError(f"give both MESH and POSE, or neither for the bundled example (see '{PROG} --help')")
     mesh_path, pose_path = (args.mesh, args.pose) if args.mesh is not None else default_files()
     loaded = load_input(mesh_path, pose_path, args.mirror)
-    from .view import run  # Dear PyGui is imported only here
+    from .gui.view import run  # Dear PyGui is imported only here
 
     code = run(loaded, mesh_path, pose_path, log_level=args.log_level)
     return EXIT_OK if code is None else int(code)

@@ -34,8 +34,8 @@ from pathlib import Path
 
 import numpy as np
 
-from core import ARAPInterpolator, ArrayError, LinearInterpolator, Mesh
-from core.interpolate import WEIGHTS
+from ..core import ARAPInterpolator, ArrayError, LinearInterpolator, Mesh
+from ..core.interpolate import WEIGHTS
 
 from .atomic import atomic_dir, atomic_file, check_dir_target, check_file_target
 from .render import COLORS, ColorScale, FrameRenderer, Panel, bounds_of, measure_extent

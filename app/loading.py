@@ -10,8 +10,8 @@ import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
-import assets
-from core import InputWarning, Mesh, Pose, load_pose, read_mesh
+from .. import assets
+from ..core import InputWarning, Mesh, Pose, load_pose, read_mesh
 
 __all__ = ["LoadedInput", "default_files", "load_input", "load_pose_for"]
 

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
-from core.geometry import boundary_edges
+from ..core.geometry import boundary_edges
 
 __all__ = [
     "COLORS",

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from core import MEASURES, ARAPInterpolator, LinearInterpolator, ShapeInterpError
+from ..core import MEASURES, ARAPInterpolator, LinearInterpolator, ShapeInterpError
 
 from .loading import LoadedInput, load_input, load_pose_for
 
@@ -1102,7 +1102,7 @@ def loaded_from_arrays(mesh, Q, warnings=()):
     -------
     app.loading.LoadedInput
     """
-    from core import Pose
+    from ..core import Pose
 
     pose = Pose(np.ascontiguousarray(Q, dtype=np.float64), "<array>", None, 0, ())
     return LoadedInput(mesh, pose, tuple(warnings))

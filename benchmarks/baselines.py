@@ -30,7 +30,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
-from core import IdealMaps
+from shapeinterp.core import IdealMaps
 
 __all__ = ["ScipyARAP", "DensePinvARAP", "dense_bytes", "normal_blocks", "normal_matrix"]
 

@@ -34,15 +34,13 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(1, str(HERE.parent))
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from core.interpolate import PARALLEL_MIN_TRIANGLES  # noqa: E402
-from core.solvers import AUTO_CHOLESPY_MIN  # noqa: E402
+from shapeinterp.core.interpolate import PARALLEL_MIN_TRIANGLES
+from shapeinterp.core.solvers import AUTO_CHOLESPY_MIN
 
-from common import (  # noqa: E402
+from common import (
     PeakMemory,
     command_line,
     machine,
@@ -51,7 +49,7 @@ from common import (  # noqa: E402
     run_worker,
     write_readme_block,
 )
-from meshes import TURN_DEG, bent_bar, parse_sizes, size_label  # noqa: E402
+from meshes import TURN_DEG, bent_bar, parse_sizes, size_label
 
 T_IN = tuple(np.round(np.linspace(0.05, 0.95, 10), 6))
 T_OUT = (-0.25, 1.25, 1.5)
@@ -69,7 +67,7 @@ TOLERANCE = 1e-8  # frames must agree to this, relative to the mesh size
 
 def _make(kind, P, Q, F):
     from baselines import DensePinvARAP, ScipyARAP
-    from core import ARAPInterpolator
+    from shapeinterp.core import ARAPInterpolator
 
     if kind == "ours":
         return ARAPInterpolator(P, Q, F, anchor=0)
@@ -86,7 +84,7 @@ def worker_method(kind, mesh, out):
     data = np.load(mesh)
     P, Q, F = data["P"], data["Q"], data["F"]
     import baselines  # noqa: F401  (imports outside the measured span)
-    import core  # noqa: F401
+    from shapeinterp import core  # noqa: F401
 
     memory = PeakMemory()
     memory.start()
@@ -111,7 +109,7 @@ def worker_solvers(mesh):
     from scipy.sparse.linalg import splu
 
     from baselines import normal_matrix
-    from core.solvers import factor
+    from shapeinterp.core.solvers import factor
 
     data = np.load(mesh)
     P, F = data["P"], data["F"]

@@ -26,13 +26,11 @@ import warnings
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(1, str(HERE.parent))
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from common import PeakMemory, command_line, machine, machine_line, median, run_worker, write_readme_block  # noqa: E402
-from meshes import bent_bar, parse_sizes, size_label  # noqa: E402
+from common import PeakMemory, command_line, machine, machine_line, median, run_worker, write_readme_block
+from meshes import bent_bar, parse_sizes, size_label
 
 
 def line_by_line(path):
@@ -58,7 +56,7 @@ def line_by_line(path):
 
 def core_reader(path):
     """``core.read_mesh`` (validating: finite coordinates, index range, no zero-area triangle)."""
-    from core import read_mesh
+    from shapeinterp.core import read_mesh
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -77,7 +75,7 @@ def write_obj(path, P, F):
 
 
 def worker(kind, path):
-    import core  # noqa: F401  (import outside the measured span)
+    from shapeinterp import core  # noqa: F401  (import outside the measured span)
 
     memory = PeakMemory()
     memory.start()

@@ -16,16 +16,12 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(1, str(HERE.parent))
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from core.geometry import unit_complex  # noqa: E402
-from meshes import parse_sizes, size_label  # noqa: E402
+from shapeinterp.core.geometry import unit_complex
+from meshes import parse_sizes, size_label
 
 
 def cos_sin(theta, t):

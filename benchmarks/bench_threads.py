@@ -16,17 +16,13 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(1, str(HERE.parent))
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from core import ARAPInterpolator  # noqa: E402
-from core.interpolate import PARALLEL_MIN_TRIANGLES, _free_cpus  # noqa: E402
-from meshes import bent_bar, parse_sizes, size_label  # noqa: E402
+from shapeinterp.core import ARAPInterpolator
+from shapeinterp.core.interpolate import PARALLEL_MIN_TRIANGLES, _free_cpus
+from meshes import bent_bar, parse_sizes, size_label
 
 
 def bench(m, frames):

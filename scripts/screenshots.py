@@ -12,7 +12,7 @@ Files written (in ``docs/`` unless ``--out`` says otherwise):
 
 Usage::
 
-    python scripts/screenshots.py [--t 0.5] [--measure deviation] [--out docs]
+    .venv/bin/python scripts/screenshots.py [--t 0.5] [--measure deviation] [--out docs]
 
 Needs Xvfb and xdotool (Debian packages ``xvfb`` and ``xdotool``).
 """
@@ -27,12 +27,10 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from appdriver import ROOT, RunningApp, VirtualDisplay, missing_tools  # this script's neighbour
 
-from app.loading import default_files, load_input  # noqa: E402
-from core import ARAPInterpolator, LinearInterpolator  # noqa: E402
-from tests.gui_harness import RunningApp, VirtualDisplay, missing_tools  # noqa: E402
+from shapeinterp.app.loading import default_files, load_input
+from shapeinterp.core import ARAPInterpolator, LinearInterpolator
 
 
 def crop(image, left, top, width, height):

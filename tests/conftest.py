@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 
+from tests.support.gui import driver
+
 ROOT = Path(__file__).resolve().parents[1]
 SEED = ROOT.parent / "shared" / "seed-data"
 ASSETS = ROOT / "assets"
@@ -41,3 +43,13 @@ def seed_dir():
 def assets_dir():
     """Path of the bundled assets."""
     return ASSETS
+
+
+@pytest.fixture(scope="module")
+def display():
+    """A private Xvfb for one test module; skips without Xvfb/xdotool (fails in CI)."""
+    missing = driver.missing_tools()
+    if missing:
+        skip_or_fail(f"GUI tests need Xvfb and xdotool ({missing})")
+    with driver.VirtualDisplay() as d:
+        yield d

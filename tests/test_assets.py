@@ -1,22 +1,23 @@
 """Tests of the shipped example meshes in ``assets/`` and of their generator.
 
-Only numpy, scipy and ``assets.generate`` are used (not ``core``).
+Only numpy, scipy and the generator ``scripts/generate_assets.py`` are used
+(not ``core``).
 """
 
 from __future__ import annotations
 
 import functools
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from assets import generate
+from tests.support.scripts import load_script
 
-ASSETS = Path(generate.__file__).resolve().parent
+generate = load_script("generate_assets")
+ASSETS = generate.ASSETS_DIR
 
 #: (mesh file, pose file, number of connected components)
 PAIRS = (

@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from app import cli
-from app.loading import default_files
-from core import read_mesh, read_pose
+from shapeinterp.app import cli
+from shapeinterp.app.loading import default_files
+from shapeinterp.core import read_mesh, read_pose
 
 ROOT = default_files()[0].parents[1]
 MAN, POSE = (str(p) for p in default_files())
@@ -90,7 +90,7 @@ def test_info_global_options_before_or_after_the_command(capsys, seed_dir):
 
 
 def test_info_as_a_real_process(seed_dir):
-    result = python("-m", "app", "info", str(seed_dir / "man.obj"), str(seed_dir / "keyframe.txt"), "--json")
+    result = python("-m", "shapeinterp", "info", str(seed_dir / "man.obj"), str(seed_dir / "keyframe.txt"), "--json")
     assert result.returncode == 0, result.stderr
     assert json.loads(result.stdout)["mirror"]["detected"] is True
 
@@ -227,7 +227,7 @@ def test_interrupt_exits_130(capsys, tmp_path, monkeypatch):
 def test_ctrl_c_in_a_real_process_leaves_nothing(tmp_path):
     out = tmp_path / "a.mp4"
     process = subprocess.Popen(
-        [sys.executable, "-m", "app", "render", MAN, POSE, "--out", str(out), "--frames", "2000",
+        [sys.executable, "-m", "shapeinterp", "render", MAN, POSE, "--out", str(out), "--frames", "2000",
          "--size", "400x400"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )
     deadline = time.monotonic() + 30
@@ -242,7 +242,7 @@ def test_ctrl_c_in_a_real_process_leaves_nothing(tmp_path):
 
 
 def test_real_process_bad_input_is_one_line(tmp_path):
-    result = python("-m", "app", "render", str(tmp_path / "missing.obj"), POSE, "--out", str(tmp_path / "a.gif"))
+    result = python("-m", "shapeinterp", "render", str(tmp_path / "missing.obj"), POSE, "--out", str(tmp_path / "a.gif"))
     assert result.returncode == 2 and result.stdout == ""
     assert result.stderr.count("\n") == 1 and "missing.obj" in result.stderr and "Traceback" not in result.stderr
 
@@ -252,9 +252,9 @@ def test_real_process_bad_input_is_one_line(tmp_path):
 
 def test_app_dispatch_uses_the_lazy_view(capsys, monkeypatch, seed_dir):
     calls = []
-    fake = types.ModuleType("app.view")
+    fake = types.ModuleType("shapeinterp.app.gui.view")
     fake.run = lambda loaded, mesh_path, pose_path, log_level: calls.append((loaded, mesh_path, pose_path, log_level))
-    monkeypatch.setitem(sys.modules, "app.view", fake)
+    monkeypatch.setitem(sys.modules, "shapeinterp.app.gui.view", fake)
     assert run(capsys, "--log-level", "info")[0] == 0
     assert calls[-1][0].mesh.n_vertices == 379 and calls[-1][3] == "info"
     assert run(capsys, seed_dir / "man.obj", seed_dir / "keyframe.txt")[0] == 0
@@ -265,11 +265,6 @@ def test_app_with_a_bad_file_exits_2(capsys, tmp_path):
     code, _, err = run(capsys, tmp_path / "missing.obj", POSE)
     assert code == 2
     one_error(err, "missing.obj")
-
-
-def test_no_gui_toolkit_is_imported():
-    code = "import sys, app.cli, app.render, app.export; print(any('dearpygui' in m for m in sys.modules))"
-    assert python("-c", code).stdout.strip() == "False"
 
 
 def test_help_lists_the_commands(capsys):

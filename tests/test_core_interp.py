@@ -13,10 +13,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import core
-from core import ARAPInterpolator, ArrayError, LinearInterpolator, read_mesh, read_pose
-from core.angles import consistent_angles
-from core.geometry import polar_2x2, rotation_matrices, singular_values_2x2, triangle_maps, unit_complex
+from shapeinterp import core
+from shapeinterp.core import ARAPInterpolator, ArrayError, LinearInterpolator, read_mesh, read_pose
+from shapeinterp.core.angles import consistent_angles
+from shapeinterp.core.geometry import polar_2x2, rotation_matrices, singular_values_2x2, triangle_maps, unit_complex
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -144,7 +144,7 @@ def test_consistent_angles_remove_2pi_jumps_along_a_strip():
     out = consistent_angles(raw, F)
     assert np.allclose(np.exp(1j * out), np.exp(1j * smooth))
     # neighbours now differ by less than pi, and the mean lies in (-pi, pi]
-    from core.geometry import face_adjacency
+    from shapeinterp.core.geometry import face_adjacency
     pairs = face_adjacency(F)
     assert np.all(np.abs(out[pairs[:, 0]] - out[pairs[:, 1]]) < math.pi)
     assert -math.pi < out.mean() <= math.pi
@@ -172,7 +172,7 @@ def test_anchor_change_is_a_translation_and_needs_no_refactor(monkeypatch):
     Q[3] += 0.4
     arap = ARAPInterpolator(V, Q, F, anchor=0)
     X0 = arap.at(0.4)
-    import core.interpolate as ci
+    import shapeinterp.core.interpolate as ci
     monkeypatch.setattr(ci, "factor", lambda *a, **k: pytest.fail("refactored"))
     for anchor in (7, "centroid", 35):
         arap.set_anchor(anchor)
@@ -188,7 +188,7 @@ def test_centroid_anchor_moves_the_area_weighted_centroid_straight():
     V = V ** 1.3  # uneven areas
     Q = V @ rot(100.0).T + [1.0, 2.0]
     arap = ARAPInterpolator(V, Q, F, anchor="centroid")
-    from core.geometry import signed_areas
+    from shapeinterp.core.geometry import signed_areas
 
     def centroid(X):
         a = np.abs(signed_areas(V, F))

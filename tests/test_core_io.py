@@ -7,9 +7,9 @@ import warnings
 import numpy as np
 import pytest
 
-import core
-from core import obj as objmod
-from core import parse_keyframe, parse_obj, read_mesh, read_pose
+from shapeinterp import core
+from shapeinterp.core import obj as objmod
+from shapeinterp.core import parse_keyframe, parse_obj, read_mesh, read_pose
 
 SQUARE = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
 

@@ -17,11 +17,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import core
-import core.obj
-import core.pose
-import core.textio
-from core import (
+from shapeinterp import core
+import shapeinterp.core.obj  # noqa: F401  (loads core.obj)
+import shapeinterp.core.pose  # noqa: F401  (loads core.pose)
+import shapeinterp.core.textio  # noqa: F401  (loads core.textio)
+from shapeinterp.core import (
     BinaryFileError,
     DegenerateTriangleError,
     EmptyFileError,

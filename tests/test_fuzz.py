@@ -24,10 +24,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-import core
-import core.obj
-import core.pose
-import core.textio
+from shapeinterp import core
+import shapeinterp.core.obj  # noqa: F401  (loads core.obj)
+import shapeinterp.core.pose  # noqa: F401  (loads core.pose)
+import shapeinterp.core.textio  # noqa: F401  (loads core.textio)
 from tests import meshgen as mg
 
 pytestmark = pytest.mark.timeout(120)

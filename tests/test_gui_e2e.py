@@ -1,6 +1,6 @@
 """End-to-end tests of the real app window under Xvfb, driven with xdotool.
 
-The app runs as ``python -m app --log-level info`` with the test hooks of
+The app runs as ``python -m shapeinterp --log-level info`` with the test hooks of
 :mod:`app.gui_testhooks`; effects are checked through its info log, its
 state file, screenshots and its exit code. Skipped without Xvfb or
 xdotool on a user's machine, failed in CI.
@@ -16,9 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from app.loading import default_files, load_input
-from tests.gui_harness import ROOT
-from tests.gui_harness import HarnessError, RunningApp, display  # noqa: F401  (display: a fixture)
+from shapeinterp.app.loading import default_files, load_input
+from tests.support.gui import ROOT, HarnessError, RunningApp
 
 pytestmark = [pytest.mark.gui, pytest.mark.timeout(60)]
 

@@ -25,12 +25,12 @@ import time
 import numpy as np
 import pytest
 
-from app.gui_math import Layout
-from app.loading import default_files, load_input
-from app.state import COLOURINGS, LOOP_MODES, MAX_SPEED, MIN_SPEED, MODES
-from app.view import LINE_H
-from core import MEASURES
-from tests.gui_harness import HarnessError, RunningApp, display  # noqa: F401  (display: a fixture)
+from shapeinterp.app.gui.canvas_math import Layout
+from shapeinterp.app.loading import default_files, load_input
+from shapeinterp.app.state import COLOURINGS, LOOP_MODES, MAX_SPEED, MIN_SPEED, MODES
+from shapeinterp.app.gui.view import LINE_H
+from shapeinterp.core import MEASURES
+from tests.support.gui import HarnessError, RunningApp
 
 pytestmark = [pytest.mark.gui, pytest.mark.timeout(40)]
 

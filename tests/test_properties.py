@@ -16,10 +16,10 @@ from hypothesis import strategies as st
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-import core
-import core.interpolate
+from shapeinterp import core
+import shapeinterp.core.interpolate  # noqa: F401  (loads core.interpolate)
 from tests import meshgen as mg
-from core import WEIGHTS, ARAPInterpolator, LinearInterpolator
+from shapeinterp.core import WEIGHTS, ARAPInterpolator, LinearInterpolator
 
 pytestmark = pytest.mark.timeout(120)
 

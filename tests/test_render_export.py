@@ -9,19 +9,19 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from app import export as export_mod
-from app.atomic import OutputError, atomic_dir, atomic_file
-from app.export import ExportCancelled, ExportJob, ExportOptionError, export_animation, format_for_path, frame_times
-from app.loading import default_files, load_input
-from app.render import (
+from shapeinterp.app import export as export_mod
+from shapeinterp.app.atomic import OutputError, atomic_dir, atomic_file
+from shapeinterp.app.export import ExportCancelled, ExportJob, ExportOptionError, export_animation, format_for_path, frame_times
+from shapeinterp.app.loading import default_files, load_input
+from shapeinterp.app.render import (
     INVERTED_COLOR,
     ColorScale,
     FrameRenderer,
     Panel,
     bounds_of,
 )
-from core import ARAPInterpolator, read_mesh, read_pose
-from core.geometry import boundary_edges
+from shapeinterp.core import ARAPInterpolator, read_mesh, read_pose
+from shapeinterp.core.geometry import boundary_edges
 
 SMALL = (160, 120)
 

@@ -10,9 +10,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from app import cli
-from app.loading import default_files, load_input
-from app.state import AppState
+from shapeinterp.app import cli
+from shapeinterp.app.loading import default_files, load_input
+from shapeinterp.app.state import AppState
 from tests.test_corpus import CORPUS, EXPECTED, LOADS
 
 REFUSED = sorted(name for name, expected in EXPECTED.items() if expected[0] != LOADS)

@@ -3,16 +3,18 @@
 from __future__ import annotations
 
 import logging
+import subprocess
+import sys
 import threading
 import time
 
 import numpy as np
 import pytest
 
-from app.gui_math import CanvasTransform, Layout, boundary_loops, colour_indices, colour_lut, colour_range
-from app.gui_math import packed, splat, triangle_at
-from app.loading import default_files, load_input
-from app.state import (
+from shapeinterp.app.gui.canvas_math import CanvasTransform, Layout, boundary_loops, colour_indices, colour_lut, colour_range
+from shapeinterp.app.gui.canvas_math import packed, splat, triangle_at
+from shapeinterp.app.loading import default_files, load_input
+from shapeinterp.app.state import (
     KEY_ACTIONS,
     SHORTCUTS,
     AnchorHistory,
@@ -24,7 +26,7 @@ from app.state import (
     nearest_vertex,
     summary_samples,
 )
-from core import MEASURES, Mesh
+from shapeinterp.core import MEASURES, Mesh
 
 
 @pytest.fixture(scope="module")
@@ -603,8 +605,8 @@ def test_export_failure_message(state, tmp_path):
 
 
 def test_export_job_from_state_with_real_exporter(small, tmp_path):
-    export = pytest.importorskip("app.export")
-    from app.gui_dialogs import make_export_job
+    export = pytest.importorskip("shapeinterp.app.export")
+    from shapeinterp.app.gui.dialogs import make_export_job
 
     small.set_frames(4)
     small.set_anchor(2)
@@ -616,8 +618,8 @@ def test_export_job_from_state_with_real_exporter(small, tmp_path):
 
 
 def test_export_cancel_with_real_exporter_leaves_no_file(small, tmp_path):
-    export = pytest.importorskip("app.export")
-    from app.gui_dialogs import make_export_job
+    export = pytest.importorskip("shapeinterp.app.export")
+    from shapeinterp.app.gui.dialogs import make_export_job
 
     job = make_export_job(export.ExportJob, small, tmp_path / "out.gif", "gif", "both", 10, (64, 64), True)
     assert job.side_by_side and job.onion
@@ -701,12 +703,22 @@ def test_splat_paints_squares_inside_the_image():
     assert image.view(np.uint8).reshape(6, 8, 4)[1, 1].tolist() == [255, 0, 0, 255]
 
 
-def test_no_gui_toolkit_in_state():
-    import app.gui_math
-    import app.state
+def test_no_module_outside_the_gui_package_loads_dear_pygui():
+    """Import every module of the package but those of app/gui/ in a fresh interpreter."""
+    import importlib
+    import pkgutil
 
-    for module in (app.state, app.gui_math):
-        assert "dearpygui" not in open(module.__file__).read()
+    packages = [importlib.import_module(f"shapeinterp{p}") for p in ("", ".core", ".app", ".app.gui", ".assets")]
+    names = [p.__name__ for p in packages] + [m.name for p in packages[:3]
+                                              for m in pkgutil.iter_modules(p.__path__, p.__name__ + ".")]
+    names += ["shapeinterp.app.gui.canvas_math"]
+    assert "shapeinterp.app.state" in names and "shapeinterp.app.cli" in names
+    code = ("import importlib, sys\n"
+            f"for name in {names!r}:\n"
+            "    importlib.import_module(name)\n"
+            "print(sorted(m for m in sys.modules if m.split('.')[0] == 'dearpygui'))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
 
 
 def test_tick_is_cheap(state):

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from core.geometry import boundary_edges
+from ...core.geometry import boundary_edges
 
 __all__ = [
     "CanvasTransform",

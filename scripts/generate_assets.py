@@ -24,9 +24,11 @@ Files written (all y up, 1-based OBJ indices, counter-clockwise faces):
 
 Usage::
 
-    python -m assets.generate            # write next to this script
-    python -m assets.generate --out DIR  # write somewhere else
-    python -m assets.generate --check    # exit 1 if committed files differ
+    .venv/bin/python scripts/generate_assets.py            # write into assets/
+    .venv/bin/python scripts/generate_assets.py --out DIR  # write somewhere else
+    .venv/bin/python scripts/generate_assets.py --check    # exit 1 if committed files differ
+
+Needs the ``triangle`` package (a test dependency: ``pip install -e '.[test]'``).
 """
 
 from __future__ import annotations
@@ -38,6 +40,9 @@ from typing import NamedTuple
 
 import numpy as np
 import triangle
+
+#: The repository's assets folder, which this script writes by default.
+ASSETS_DIR = Path(__file__).resolve().parents[1] / "assets"
 
 # ---------------------------------------------------------------------------
 # Parameters
@@ -818,8 +823,8 @@ def main(argv=None):
         Exit status: 0 on success, 1 if ``--check`` found differences.
     """
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parent,
-                        help="output directory (default: next to this script)")
+    parser.add_argument("--out", type=Path, default=ASSETS_DIR,
+                        help="output directory (default: the repository's assets/)")
     parser.add_argument("--check", action="store_true",
                         help="do not write; exit 1 if any file differs")
     args = parser.parse_args(argv)

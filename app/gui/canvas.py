@@ -18,7 +18,7 @@ import numpy as np
 import dearpygui.dearpygui as dpg
 from dearpygui import _dearpygui as _dpg_internal
 
-from .gui_math import LEVELS, PLAIN_FILL, CanvasTransform, boundary_loops, colour_indices, colour_lut, packed, splat
+from .canvas_math import LEVELS, PLAIN_FILL, CanvasTransform, boundary_loops, colour_indices, colour_lut, packed, splat
 
 __all__ = ["MeshCanvas", "SplatFill", "ITEM_BUDGET"]
 

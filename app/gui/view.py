@@ -17,14 +17,14 @@ import numpy as np
 
 import dearpygui.dearpygui as dpg
 
-from core import MEASURES
+from ...core import MEASURES
 
-from .gui_canvas import MeshCanvas
-from .gui_dialogs import ErrorDialog, ExportDialog, FileDialogs, HelpOverlay
-from .gui_math import Layout, colour_lut, colour_range, triangle_at
-from .gui_plots import MEASURE_SHORT, DistortionPlots
-from .gui_testhooks import TestHooks
-from .state import COLOURINGS, LOOP_MODES, AppState, FrameTimer
+from .canvas import MeshCanvas
+from .dialogs import ErrorDialog, ExportDialog, FileDialogs, HelpOverlay
+from .canvas_math import Layout, colour_lut, colour_range, triangle_at
+from .plots import MEASURE_SHORT, DistortionPlots
+from .testhooks import TestHooks
+from ..state import COLOURINGS, LOOP_MODES, AppState, FrameTimer
 
 __all__ = ["run", "App", "KEY_NAMES", "configure_logging"]
 

@@ -1,7 +1,7 @@
-"""Driving the real app under Xvfb with xdotool, for tests and scripts.
+"""Driving the real app under Xvfb with xdotool: for ``scripts/screenshots.py`` and the GUI tests.
 
 :class:`VirtualDisplay` starts a private Xvfb (it picks a free display
-number itself); :class:`RunningApp` starts ``python -m app`` on it with
+number itself); :class:`RunningApp` starts ``python -m shapeinterp`` on it with
 the test hooks of :mod:`app.gui_testhooks` switched on, and offers key
 presses, clicks, commands, screenshots, the state file and the log, each
 bounded in time.
@@ -21,11 +21,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pytest
 
-from tests.conftest import skip_or_fail
-
-__all__ = ["missing_tools", "VirtualDisplay", "RunningApp", "HarnessError", "display"]
+__all__ = ["missing_tools", "wait_for", "VirtualDisplay", "RunningApp", "HarnessError"]
 
 ROOT = Path(__file__).resolve().parents[1]
 TOOLS = ("Xvfb", "xdotool")
@@ -116,16 +113,6 @@ class VirtualDisplay:
         return False
 
 
-@pytest.fixture(scope="module")
-def display():
-    """A private Xvfb for one test module; skips without Xvfb/xdotool (fails in CI)."""
-    missing = missing_tools()
-    if missing:
-        skip_or_fail(f"GUI tests need Xvfb and xdotool ({missing})")
-    with VirtualDisplay() as d:
-        yield d
-
-
 class RunningApp:
     """The real app started on a :class:`VirtualDisplay`.
 
@@ -133,7 +120,7 @@ class RunningApp:
     ----------
     display : VirtualDisplay
     args : list of str
-        Command-line arguments after ``python -m app`` (e.g. MESH POSE).
+        Command-line arguments after ``python -m shapeinterp`` (e.g. MESH POSE).
     workdir : str or os.PathLike, optional
         Directory for the hook files and the log; a temporary one if None.
     startup_timeout : float
@@ -149,7 +136,7 @@ class RunningApp:
         env["SHAPEINTERP_TEST_DIR"] = str(self.hooks)
         self._log = open(self.log_path, "w")
         self._others = set(self._windows())  # of apps already on this display
-        self.proc = subprocess.Popen([sys.executable, "-m", "app", "--log-level", "info", *map(str, args)],
+        self.proc = subprocess.Popen([sys.executable, "-m", "shapeinterp", "--log-level", "info", *map(str, args)],
                                      cwd=ROOT, env=env, stdin=subprocess.DEVNULL, stdout=self._log,
                                      stderr=subprocess.STDOUT)
         self._acked = 0

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import dearpygui.dearpygui as dpg
 
-from .state import SHORTCUTS
+from ..state import SHORTCUTS
 
 __all__ = ["FileDialogs", "ErrorDialog", "HelpOverlay", "ExportDialog", "export_color", "make_export_job"]
 
@@ -232,12 +232,8 @@ class ExportDialog:
 
     def __init__(self, state, width):
         self.state = state
-        try:
-            from . import export
-        except ImportError as exc:  # pragma: no cover - export ships with the app
-            export, self.unavailable = None, str(exc)
-        else:
-            self.unavailable = None
+        from .. import export
+
         self.export = export
         with dpg.window(label="Export animation", show=False, width=width, autosize=True,
                         no_collapse=True) as self.window:
@@ -257,7 +253,7 @@ class ExportDialog:
                 self.cancel_button = dpg.add_button(label="Cancel", callback=self._cancel, enabled=False)
                 dpg.add_button(label="Close", callback=lambda *a: dpg.configure_item(self.window, show=False))
             self.progress = dpg.add_progress_bar(default_value=0.0, width=-1, overlay="")
-            self.message = dpg.add_text(self.unavailable or "", wrap=width - 20)
+            self.message = dpg.add_text("", wrap=width - 20)
         self._last_message = None
         self.text_inputs = (self.out, self.fps, self.size)
 
@@ -273,8 +269,6 @@ class ExportDialog:
                       else str(stem))
 
     def _start(self, *args):
-        if self.export is None:
-            return
         size = dpg.get_value(self.size)[:2]
         job = make_export_job(self.export.ExportJob, self.state, dpg.get_value(self.out),
                               dpg.get_value(self.format), dpg.get_value(self.method), dpg.get_value(self.fps),
