@@ -191,7 +191,7 @@ def build_parsers():
     render.add_argument("--size", type=_size, default=(800, 800), metavar="WxH",
                         help="size of one picture (default: 800x800)")
     render.add_argument("--color", choices=COLORS, default="plain",
-                        help="triangle colours: plain, or a distortion measure (default: plain)")
+                        help="triangle colors: plain, or a distortion measure (default: plain)")
     render.add_argument("--onion", action="store_true", help="draw the start and end outlines")
     render.add_argument("--side-by-side", action="store_true", help="linear and ARAP next to each other")
 

@@ -64,7 +64,7 @@ MAX_FRAMES = 100_000
 MAX_SIDE = 8192
 MAX_FPS = 240.0
 JSON_NAME = "frames.json"
-#: The colour scale covers this percentile of each frame's values (outliers saturate).
+#: The color scale covers this percentile of each frame's values (outliers saturate).
 COLOR_PERCENTILE = 99.0
 
 
@@ -373,7 +373,7 @@ def _panels(interps, times):
 
 
 def _renderer(job, interps, steps):
-    """A renderer whose view and colour scale fit every frame of the job."""
+    """A renderer whose view and color scale fit every frame of the job."""
     P, Q = job.mesh.vertices, np.asarray(job.Q, dtype=np.float64)
     box = bounds_of([P, Q])
     extent, peak, inverted = 0.0, 0.0, False

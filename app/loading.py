@@ -10,10 +10,12 @@ import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from .. import assets
 from ..core import InputWarning, Mesh, Pose, load_pose, read_mesh
 
-__all__ = ["LoadedInput", "default_files", "load_input", "load_pose_for"]
+__all__ = ["LoadedInput", "default_files", "load_input", "load_pose_for", "loaded_from_arrays"]
 
 
 @dataclass(frozen=True)
@@ -83,3 +85,20 @@ def load_pose_for(mesh, pose_path, mirror="auto"):
 
 def _messages(caught):
     return tuple(str(w.message) for w in caught if issubclass(w.category, InputWarning))
+
+
+def loaded_from_arrays(mesh, Q, warnings=()):
+    """A :class:`~app.loading.LoadedInput` for arrays (tests, benchmarks).
+
+    Parameters
+    ----------
+    mesh : core.Mesh
+    Q : (n, 2) array_like
+    warnings : tuple of str
+
+    Returns
+    -------
+    app.loading.LoadedInput
+    """
+    pose = Pose(np.ascontiguousarray(Q, dtype=np.float64), "<array>", None, 0, ())
+    return LoadedInput(mesh, pose, tuple(warnings))

@@ -2,13 +2,13 @@
 
 A :class:`FrameRenderer` is set up once per animation with a fixed view
 (the bounding box of every frame, so the picture does not jump), a fixed
-colour scale and optional onion-skin outlines of the start and end poses,
+color scale and optional onion-skin outlines of the start and end poses,
 then draws each frame as one or more side-by-side :class:`Panel` s. Frames
 are drawn supersampled and reduced for anti-aliasing; y points up.
 
-Colourings (:data:`COLORS`):
+Color modes (:data:`COLORS`):
 
-- ``plain``: one fill colour;
+- ``plain``: one fill color;
 - ``deviation``: ``|J - A(t)| / |A(t)|`` from :class:`core.Distortion`,
   linear from 0 (pale yellow) to the animation's maximum (dark red);
 - ``conformal``: ``sigma1 / sigma2``, logarithmic from 1 to the maximum;
@@ -16,7 +16,7 @@ Colourings (:data:`COLORS`):
   (brown: shrunk, teal: grown).
 
 Inverted triangles (``det J <= 0``) are drawn in :data:`INVERTED_COLOR`
-in every colouring.
+in every color.
 """
 
 from __future__ import annotations
@@ -64,7 +64,7 @@ _MIN_EXTENT = 1e-6
 
 
 def _lut(kind, n=256):
-    """A (n, 3) uint8 colour table interpolated between the stops of ``kind``."""
+    """A (n, 3) uint8 color table interpolated between the stops of ``kind``."""
     stops = np.array([[int(c[i:i + 2], 16) for i in (1, 3, 5)] for c in _STOPS[kind]], dtype=np.float64)
     x = np.linspace(0.0, 1.0, len(stops))
     u = np.linspace(0.0, 1.0, n)
@@ -72,7 +72,7 @@ def _lut(kind, n=256):
 
 
 def measure_extent(color, distortion, percentile=100.0):
-    """The range a colouring needs to show one frame.
+    """The range a color needs to show one frame.
 
     Parameters
     ----------
@@ -81,7 +81,7 @@ def measure_extent(color, distortion, percentile=100.0):
     distortion : core.Distortion
     percentile : float
         100 gives the largest value; less ignores a few outliers (they are
-        drawn in the end colour of the scale).
+        drawn in the end color of the scale).
 
     Returns
     -------
@@ -113,7 +113,7 @@ def _color_values(color, distortion):
 
 @dataclass(frozen=True)
 class ColorScale:
-    """Maps a frame's per-triangle measure to colours, fixed over an animation.
+    """Maps a frame's per-triangle measure to colors, fixed over an animation.
 
     Parameters
     ----------
@@ -139,7 +139,7 @@ class ColorScale:
 
     @property
     def title(self):
-        """str : what the colours show (empty for plain)."""
+        """str : what the colors show (empty for plain)."""
         return _TITLES.get(self.color, "")
 
     def normalize(self, distortion):
@@ -159,7 +159,7 @@ class ColorScale:
         return np.clip(np.nan_to_num(values, nan=np.inf) / self.extent, 0.0, 1.0)
 
     def colors(self, distortion, n_faces):
-        """Fill colour of each triangle.
+        """Fill color of each triangle.
 
         Parameters
         ----------
@@ -185,13 +185,13 @@ class ColorScale:
         return out
 
     def gradient(self, width, height):
-        """The colour bar as an RGB image, low values on the left."""
+        """The color bar as an RGB image, low values on the left."""
         index = np.linspace(0, len(self._table) - 1, max(int(width), 1)).round().astype(np.intp)
         row = self._table[index][None, :, :]
         return Image.fromarray(np.repeat(row, max(int(height), 1), axis=0), "RGB")
 
     def ticks(self):
-        """Labels along the colour bar.
+        """Labels along the color bar.
 
         Returns
         -------
@@ -219,7 +219,7 @@ class Panel:
     label : str
         Shown at the top left, e.g. ``"ARAP"``.
     distortion : core.Distortion or None
-        Per-triangle measures for the colouring and inverted triangles.
+        Per-triangle measures for the color and inverted triangles.
     """
 
     vertices: np.ndarray
@@ -257,7 +257,7 @@ def _font(size):
 
 
 class FrameRenderer:
-    """Draws frames of one animation with a fixed view and colour scale.
+    """Draws frames of one animation with a fixed view and color scale.
 
     Parameters
     ----------
@@ -276,7 +276,7 @@ class FrameRenderer:
         Onion skin: poses whose outlines are drawn under each frame
         (the first in blue, the second in orange).
     legend : bool, optional
-        Draw the colour bar (and the inverted swatch); default: when the
+        Draw the color bar (and the inverted swatch); default: when the
         scale is not plain.
     supersample : int
         Drawing scale before the reduction to ``size`` (anti-aliasing).

@@ -1,109 +1,39 @@
 """Everything the app does, as a plain object with no GUI toolkit.
 
-:class:`AppState` holds the loaded files, both interpolators, the mode,
-time, playback, anchor (with undo), distortion measure and messages, and
-offers every user action as a method. The Dear PyGui view
-(:mod:`app.view`) only draws this state and forwards input to it, so all
+:class:`AppState` holds the loaded files, both interpolators, the mode, the
+anchor (with undo), the display options and the messages, and offers every
+user action as a method. Beside it, each in its own module, are the parts
+that change for their own reasons: the timeline (:class:`app.playback.Playback`,
+``state.playback``), the keyboard (:class:`app.keys.Keyboard`) and the work
+done in the background (:mod:`app.tasks`). The Dear PyGui view
+(:mod:`app.gui.view`) only draws this state and forwards input to it, so all
 behaviour is unit-tested without a display (``tests/test_state.py``).
-
-Keyboard input arrives as key names (``"z"``, ``"space"``, ...) through
-:meth:`AppState.key_down` / :meth:`AppState.key_up`; a held key acts once,
-and keys are ignored while a text field is being edited.
 """
 
 from __future__ import annotations
 
 import logging
-import threading
-import time
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..core import MEASURES, ARAPInterpolator, LinearInterpolator, ShapeInterpError
+from .export import ExportCancelled, ExportJob, export_animation
+from .keys import Keyboard
+from .limits import PICK_RADIUS_PX
+from .loading import load_input, load_pose_for
+from .picking import nearest_vertex
+from .playback import Playback
+from .tasks import ExportTask, SummaryTask, summary_samples
 
-from .loading import LoadedInput, load_input, load_pose_for
-
-__all__ = [
-    "MODES",
-    "LOOP_MODES",
-    "COLOURINGS",
-    "SHORTCUTS",
-    "AppState",
-    "Frame",
-    "KeyLatch",
-    "AnchorHistory",
-    "FrameTimer",
-    "ExportTask",
-    "default_anchor",
-    "summary_samples",
-]
+__all__ = ["MODES", "COLOR_MODES", "AppState", "Frame", "AnchorHistory", "default_anchor"]
 
 LOG = logging.getLogger("shapeinterp")
 
 MODES = ("linear", "arap")
-LOOP_MODES = ("once", "loop", "pingpong")
-COLOURINGS = ("plain", "distortion")
-MIN_FRAMES, MAX_FRAMES = 2, 100_000
-MIN_SPEED, MAX_SPEED = 0.05, 20.0
-#: Work budget (triangles x samples) for one distortion summary.
-SUMMARY_BUDGET = 3_000_000
-
-#: Every keyboard shortcut: (key as shown, action method, description).
-SHORTCUTS = (
-    ("Z", "set_linear", "linear mode, reset t to 0"),
-    ("X", "set_arap", "ARAP mode, reset t to 0"),
-    ("R", "reset_t", "reset t to 0"),
-    ("Q", "quit", "quit"),
-    ("Space", "toggle_play", "play / pause"),
-    ("Left / Right", "step", "step one frame back / forward"),
-    ("Home / End", "go_start", "jump to t = 0 / t = 1"),
-    ("O", "toggle_onion", "onion skin: start and end outlines"),
-    ("C", "toggle_colouring", "colouring: plain / distortion"),
-    ("M", "next_measure", "next distortion measure"),
-    ("L", "next_loop_mode", "playback: once / loop / ping-pong"),
-    ("[ / ]", "slower", "playback slower / faster"),
-    ("U / Shift+U", "undo_anchor", "undo / redo anchor change"),
-    ("F", "fit", "fit the mesh to the canvas"),
-    ("E", "open_export", "export an animation (GIF, MP4, PNG / OBJ frames)"),
-    ("Ctrl+O", "request_open", "open a mesh, then its end pose"),
-    ("Ctrl+P", "request_open", "open another end pose for this mesh"),
-    ("F1 or ?", "toggle_help", "show / hide this list"),
-    ("Esc", "close_help", "close this list"),
-    ("Left click", "", "pin the nearest vertex (within 10 px) as anchor"),
-    ("Wheel", "", "zoom about the cursor"),
-    ("Right / middle drag", "", "pan"),
-)
-
-#: Key name -> (method, args); "shift+" prefix for shifted keys.
-KEY_ACTIONS = {
-    "z": ("set_linear", ()),
-    "x": ("set_arap", ()),
-    "r": ("reset_t", ()),
-    "q": ("quit", ()),
-    "space": ("toggle_play", ()),
-    "left": ("step", (-1,)),
-    "right": ("step", (1,)),
-    "home": ("go_start", ()),
-    "end": ("go_end", ()),
-    "o": ("toggle_onion", ()),
-    "c": ("toggle_colouring", ()),
-    "m": ("next_measure", ()),
-    "l": ("next_loop_mode", ()),
-    "[": ("slower", ()),
-    "]": ("faster", ()),
-    "u": ("undo_anchor", ()),
-    "shift+u": ("redo_anchor", ()),
-    "f": ("fit", ()),
-    "e": ("open_export", ()),
-    "ctrl+o": ("request_open", ("mesh",)),
-    "ctrl+p": ("request_open", ("pose",)),
-    "f1": ("toggle_help", ()),
-    "shift+/": ("toggle_help", ()),
-    "escape": ("close_help", ()),
-}
+COLOR_MODES = ("plain", "distortion")
 
 
 def default_anchor(mesh):
@@ -121,66 +51,6 @@ def default_anchor(mesh):
     """
     labels, _ = mesh.components()
     return 0 if labels[0] >= 0 else "centroid"
-
-
-def summary_samples(n_faces, budget=SUMMARY_BUDGET):
-    """Number of times sampled for a distortion summary of a mesh.
-
-    Parameters
-    ----------
-    n_faces : int
-    budget : int
-        Triangles times samples allowed.
-
-    Returns
-    -------
-    int
-        101 for small meshes, fewer (at least 11) for large ones.
-    """
-    return int(np.clip(budget // max(int(n_faces), 1), 11, 101))
-
-
-class KeyLatch:
-    """Turns key-press events (which repeat while a key is held) into one action.
-
-    Examples
-    --------
-    >>> latch = KeyLatch()
-    >>> latch.press("z"), latch.press("z"), latch.release("z"), latch.press("z")
-    (True, False, None, True)
-    """
-
-    def __init__(self):
-        self._held = set()
-
-    def press(self, key):
-        """Record a press; True only if the key was not already held.
-
-        Parameters
-        ----------
-        key : str
-
-        Returns
-        -------
-        bool
-        """
-        if key in self._held:
-            return False
-        self._held.add(key)
-        return True
-
-    def release(self, key):
-        """Record a release of ``key``."""
-        self._held.discard(key)
-
-    def release_all(self):
-        """Forget every held key (e.g. when the window loses focus)."""
-        self._held.clear()
-
-    @property
-    def held(self):
-        """frozenset of str : keys currently held."""
-        return frozenset(self._held)
 
 
 class AnchorHistory:
@@ -231,120 +101,6 @@ class AnchorHistory:
         return bool(self._redo)
 
 
-class FrameTimer:
-    """Rolling statistics of the Python-side work per frame.
-
-    Parameters
-    ----------
-    window : int
-        Number of recent frames averaged.
-    log_every : int
-        Log the statistics at info level every this many frames (0: never).
-    """
-
-    def __init__(self, window=120, log_every=300):
-        self._ms = deque(maxlen=window)
-        self.log_every = int(log_every)
-        self.count = 0
-
-    def add(self, ms):
-        """Record one frame's work in milliseconds; logs every ``log_every`` frames."""
-        self._ms.append(float(ms))
-        self.count += 1
-        if self.log_every and self.count % self.log_every == 0:
-            LOG.info("frame time: %s", self.summary())
-
-    @property
-    def mean(self):
-        """float : mean milliseconds over the window (0 if empty)."""
-        return float(np.mean(self._ms)) if self._ms else 0.0
-
-    @property
-    def worst(self):
-        """float : largest milliseconds in the window (0 if empty)."""
-        return float(np.max(self._ms)) if self._ms else 0.0
-
-    def summary(self):
-        """str : e.g. ``"1.9 ms mean, 3.1 ms max over 120 frames"``."""
-        return f"{self.mean:.1f} ms mean, {self.worst:.1f} ms max over {len(self._ms)} frames"
-
-
-@dataclass
-class ExportTask:
-    """One export running in a worker thread, polled by the view.
-
-    Parameters
-    ----------
-    job : object
-        An ``app.export.ExportJob``.
-    exporter : callable
-        ``exporter(job, progress=None, cancelled=None) -> pathlib.Path``
-        (``app.export.export_animation``).
-    cancelled_type : type, optional
-        Exception the exporter raises when cancelled.
-    """
-
-    job: object
-    exporter: object
-    cancelled_type: type | None = None
-    done: int = 0
-    total: int = 0
-    result: Path | None = None
-    error: str | None = None
-    was_cancelled: bool = False
-    logged: bool = False
-    _cancel: threading.Event = field(default_factory=threading.Event, repr=False)
-    _thread: threading.Thread | None = field(default=None, repr=False)
-
-    def start(self):
-        """Start the worker thread."""
-        self._thread = threading.Thread(target=self._run, name="shapeinterp-export", daemon=True)
-        self._thread.start()
-        return self
-
-    def _progress(self, done, total):
-        self.done, self.total = int(done), int(total)
-
-    def _run(self):
-        try:
-            self.result = Path(self.exporter(self.job, progress=self._progress, cancelled=self._cancel.is_set))
-        except Exception as exc:  # noqa: BLE001  (any failure is shown to the user)
-            if self.cancelled_type is not None and isinstance(exc, self.cancelled_type):
-                self.was_cancelled = True
-            else:
-                self.error = str(exc) or type(exc).__name__
-
-    def cancel(self):
-        """Ask the exporter to stop at the next frame."""
-        self._cancel.set()
-
-    def wait(self, timeout=None):
-        """Wait for the worker; True if it finished."""
-        if self._thread is not None:
-            self._thread.join(timeout)
-        return not self.running
-
-    @property
-    def running(self):
-        """bool : the worker is still running."""
-        return self._thread is not None and self._thread.is_alive()
-
-    @property
-    def fraction(self):
-        """float : progress in [0, 1]."""
-        return self.done / self.total if self.total else 0.0
-
-    def message(self):
-        """str : one line for the dialog."""
-        if self.running:
-            return f"exporting frame {self.done} of {self.total or '?'}"
-        if self.was_cancelled:
-            return "export cancelled; no file written"
-        if self.error:
-            return f"export failed: {self.error}"
-        return f"exported {self.result}"
-
-
 @dataclass(frozen=True)
 class Frame:
     """One computed frame: positions and distortion at a time, in a mode.
@@ -378,21 +134,15 @@ class AppState:
     background : bool
         Compute distortion summaries in a worker thread (the app) or at
         once (tests).
-    clock : callable
-        Returns seconds; used for nothing but messages' time stamps.
 
     Attributes
     ----------
     mode : {"linear", "arap"}
-    t : float
-    playing : bool
-    loop_mode : {"once", "loop", "pingpong"}
-    direction : {1, -1}
-        Ping-pong direction.
-    speed : float
-        Playback speed multiplier.
+    playback : app.playback.Playback
+        t, frames, speed and loop mode.
+    keyboard : app.keys.Keyboard
     onion : bool
-    colouring : {"plain", "distortion"}
+    color : {"plain", "distortion"}
     measure : str
         One of :data:`core.MEASURES`.
     error : str or None
@@ -411,20 +161,12 @@ class AppState:
         Increases whenever what is displayed may have changed.
     """
 
-    def __init__(self, loaded, mesh_path, pose_path, frames=100, fps=30.0, background=False,
-                 clock=time.monotonic):
-        self.frames = int(frames)
-        self.fps = float(fps)
-        self.background = bool(background)
-        self.clock = clock
+    def __init__(self, loaded, mesh_path, pose_path, frames=100, fps=30.0, background=False):
+        self.playback = Playback(frames, fps, on_change=self._changed)
+        self.keyboard = Keyboard(self)
         self.mode = "arap"
-        self.t = 0.0
-        self.playing = False
-        self.loop_mode = "loop"
-        self.direction = 1
-        self.speed = 1.0
         self.onion = False
-        self.colouring = "distortion"
+        self.color = "distortion"
         self.measure = MEASURES[0]
         self.error = None
         self.status_message = ""
@@ -434,13 +176,10 @@ class AppState:
         self.export_dialog_requested = False
         self.open_requested = None
         self.version = 0
-        self.keys = KeyLatch()
         self.history = AnchorHistory()
         self.export_task = None
+        self.summary = SummaryTask(background, on_done=self._changed)
         self._frame = None
-        self._summaries = None
-        self._summary_generation = 0
-        self._lock = threading.Lock()
         self._install(loaded, mesh_path, pose_path, anchor=default_anchor(loaded.mesh))
         LOG.info("loaded %s", self.describe_files())
 
@@ -561,8 +300,7 @@ class AppState:
             raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
         self.mode = mode
         if reset:
-            self.t = 0.0
-            self.direction = 1
+            self.playback.t, self.playback.direction = 0.0, 1
         LOG.info("mode %s%s", mode, ", t reset to 0" if reset else "")
         self._changed()
 
@@ -573,141 +311,6 @@ class AppState:
     def set_arap(self):
         """X: ARAP mode and t = 0."""
         self.set_mode("arap")
-
-    def reset_t(self):
-        """R: t = 0."""
-        self.t = 0.0
-        self.direction = 1
-        LOG.info("t reset to 0")
-        self._changed()
-
-    def set_t(self, t):
-        """Set the time, clamped to [0, 1] (scrubbing).
-
-        Parameters
-        ----------
-        t : float
-        """
-        t = float(np.clip(float(t), 0.0, 1.0))
-        if t != self.t:
-            self.t = t
-            self._changed()
-
-    @property
-    def frame_index(self):
-        """int : the timeline frame nearest to t, in 0..frames-1."""
-        return int(round(self.t * (self.frames - 1)))
-
-    def set_frame(self, index):
-        """Jump to timeline frame ``index`` (clamped)."""
-        index = int(np.clip(int(index), 0, self.frames - 1))
-        self.set_t(index / (self.frames - 1))
-
-    def step(self, delta):
-        """Left / Right: move ``delta`` frames from the nearest frame; pauses playback."""
-        if self.playing:
-            self.pause()
-        self.set_frame(self.frame_index + int(delta))
-
-    def go_start(self):
-        """Home: t = 0."""
-        self.set_t(0.0)
-
-    def go_end(self):
-        """End: t = 1."""
-        self.set_t(1.0)
-
-    def set_frames(self, frames):
-        """Set the frame count (at least 2); t is kept.
-
-        Parameters
-        ----------
-        frames : int
-        """
-        self.frames = int(np.clip(int(frames), MIN_FRAMES, MAX_FRAMES))
-        self._changed()
-
-    # ------------------------------------------------------------------ playback
-
-    def play(self):
-        """Start playback (from 0 if a one-shot playback had ended at 1)."""
-        if self.loop_mode == "once" and self.t >= 1.0:
-            self.t = 0.0
-        self.playing = True
-        LOG.info("play")
-        self._changed()
-
-    def pause(self):
-        """Stop playback."""
-        self.playing = False
-        LOG.info("pause at t=%.3f", self.t)
-        self._changed()
-
-    def toggle_play(self):
-        """Space: play / pause."""
-        if self.playing:
-            self.pause()
-        else:
-            self.play()
-
-    def set_loop_mode(self, mode):
-        """Set the playback mode: "once", "loop" or "pingpong"."""
-        if mode not in LOOP_MODES:
-            raise ValueError(f"loop mode must be one of {LOOP_MODES}, got {mode!r}")
-        self.loop_mode = mode
-        if mode != "pingpong":
-            self.direction = 1
-        LOG.info("playback %s", mode)
-        self._changed()
-
-    def next_loop_mode(self):
-        """L: cycle once -> loop -> ping-pong."""
-        self.set_loop_mode(LOOP_MODES[(LOOP_MODES.index(self.loop_mode) + 1) % len(LOOP_MODES)])
-
-    def set_speed(self, speed):
-        """Set the playback speed multiplier (clamped to 0.05..20)."""
-        self.speed = float(np.clip(float(speed), MIN_SPEED, MAX_SPEED))
-        LOG.info("speed %.2gx", self.speed)
-        self._changed()
-
-    def faster(self):
-        """]: double the speed."""
-        self.set_speed(self.speed * 2)
-
-    def slower(self):
-        """[: halve the speed."""
-        self.set_speed(self.speed / 2)
-
-    def tick(self, dt):
-        """Advance playback by ``dt`` seconds of wall time.
-
-        At speed 1, one timeline frame lasts ``1 / fps`` seconds.
-
-        Parameters
-        ----------
-        dt : float
-
-        Returns
-        -------
-        bool
-            True if t changed.
-        """
-        if not self.playing or dt <= 0:
-            return False
-        t = self.t + self.direction * self.speed * self.fps * float(dt) / (self.frames - 1)
-        if self.loop_mode == "once":
-            if t >= 1.0:
-                t, self.playing = 1.0, False
-                LOG.info("playback ended")
-        elif self.loop_mode == "loop":
-            t = t % 1.0 if t > 1.0 else t
-        else:
-            while t > 1.0 or t < 0.0:
-                t = 2.0 - t if t > 1.0 else -t
-                self.direction = -self.direction
-        self.t = float(t)
-        self._changed()
-        return True
 
     # ------------------------------------------------------------------ anchor
 
@@ -766,7 +369,7 @@ class AppState:
         following = self.history.redo(self.anchor)
         return following is not None and self.set_anchor(following, record=False)
 
-    def pick_anchor(self, screen_xy, world_to_screen, radius_px=10.0):
+    def pick_anchor(self, screen_xy, world_to_screen, radius_px=PICK_RADIUS_PX):
         """Pin the vertex nearest a click if it is within ``radius_px``.
 
         Parameters
@@ -803,7 +406,7 @@ class AppState:
     def anchor_position(self):
         """Where the anchor is at the current t: (2,) float64 array."""
         a, b = self.anchor_path()
-        return (1 - self.t) * a + self.t * b
+        return (1 - self.playback.t) * a + self.playback.t * b
 
     # ------------------------------------------------------------------ display options
 
@@ -817,17 +420,17 @@ class AppState:
         """O: toggle the onion skin."""
         self.set_onion(not self.onion)
 
-    def set_colouring(self, colouring):
-        """Colour triangles "plain" or by "distortion"."""
-        if colouring not in COLOURINGS:
-            raise ValueError(f"colouring must be one of {COLOURINGS}, got {colouring!r}")
-        self.colouring = colouring
-        LOG.info("colouring %s", colouring)
+    def set_color(self, color):
+        """Color triangles "plain" or by "distortion"."""
+        if color not in COLOR_MODES:
+            raise ValueError(f"color must be one of {COLOR_MODES}, got {color!r}")
+        self.color = color
+        LOG.info("color %s", color)
         self._changed()
 
-    def toggle_colouring(self):
+    def toggle_color(self):
         """C: plain <-> distortion."""
-        self.set_colouring("plain" if self.colouring == "distortion" else "distortion")
+        self.set_color("plain" if self.color == "distortion" else "distortion")
 
     def set_measure(self, measure):
         """Select the distortion measure (one of core.MEASURES)."""
@@ -883,39 +486,12 @@ class AppState:
     # ------------------------------------------------------------------ keys
 
     def key_down(self, key, typing=False):
-        """A key-press event (repeats while held): act once per press.
-
-        Parameters
-        ----------
-        key : str
-            Key name, with a ``"shift+"`` prefix when Shift is held or
-            ``"ctrl+"`` when Control is, e.g. ``"z"``, ``"space"``,
-            ``"shift+u"``, ``"ctrl+o"``. Control chords act only as listed
-            in ``KEY_ACTIONS``, never as the plain key.
-        typing : bool
-            A text field is being edited: the key is only recorded.
-
-        Returns
-        -------
-        str or None
-            The action performed.
-        """
-        if not self.keys.press(key) or typing:
-            return None
-        action = KEY_ACTIONS.get(key)
-        if action is None and key.startswith("shift+"):
-            action = KEY_ACTIONS.get(key.removeprefix("shift+"))
-        if action is None:
-            return None
-        name, args = action
-        getattr(self, name)(*args)
-        return name
+        """A key-press event; see :meth:`app.keys.Keyboard.key_down`."""
+        return self.keyboard.key_down(key, typing)
 
     def key_up(self, key):
-        """A key release: the key may act again."""
-        base = key.split("+", 1)[1] if key.startswith(("shift+", "ctrl+")) else key
-        for prefix in ("", "shift+", "ctrl+"):
-            self.keys.release(prefix + base)
+        """A key release; see :meth:`app.keys.Keyboard.key_up`."""
+        self.keyboard.key_up(key)
 
     # ------------------------------------------------------------------ frames
 
@@ -930,11 +506,11 @@ class AppState:
         Frame
         """
         f = self._frame
-        key = (self.t, self.mode, self.anchor, id(self.interpolator))
+        key = (self.playback.t, self.mode, self.anchor, id(self.interpolator))
         if f is None or self._frame_key != key:
             interp = self.interpolator
-            X = interp.at(self.t)
-            f = Frame(self.t, self.mode, X, interp.distortion(X, self.t))
+            X = interp.at(self.playback.t)
+            f = Frame(self.playback.t, self.mode, X, interp.distortion(X, self.playback.t))
             self._frame, self._frame_key = f, key
         return f
 
@@ -958,28 +534,7 @@ class AppState:
 
     def _start_summaries(self):
         """(Re)compute both methods' distortion summaries, maybe in a thread."""
-        self._summary_generation += 1
-        generation = self._summary_generation
-        interps = {"linear": self.linear, "arap": self.arap}
-        samples = summary_samples(self.mesh.n_faces)
-        with self._lock:
-            self._summaries = None
-        if self.background:
-            threading.Thread(target=self._compute_summaries, args=(generation, interps, samples),
-                             name="shapeinterp-summary", daemon=True).start()
-        else:
-            self._compute_summaries(generation, interps, samples)
-
-    def _compute_summaries(self, generation, interps, samples):
-        try:
-            result = {mode: interp.distortion_summary(samples) for mode, interp in interps.items()}
-        except ShapeInterpError as exc:
-            LOG.error("distortion summary failed: %s", exc)
-            return
-        with self._lock:
-            if generation == self._summary_generation:
-                self._summaries = result
-                self.version += 1
+        self.summary.start({"linear": self.linear, "arap": self.arap}, summary_samples(self.mesh.n_faces))
 
     def summaries(self, wait=0.0):
         """Distortion summaries of both methods, or None while computing.
@@ -993,25 +548,49 @@ class AppState:
         -------
         dict of str to core.DistortionSummary or None
         """
-        deadline = time.monotonic() + wait
-        while True:
-            with self._lock:
-                if self._summaries is not None or time.monotonic() >= deadline:
-                    return self._summaries
-            time.sleep(0.005)
+        return self.summary.result(wait)
 
     # ------------------------------------------------------------------ export
 
-    def start_export(self, job, exporter, cancelled_type=None):
+    def export_color(self):
+        """str : the export's ``color`` matching the canvas: "plain" or the measure shown."""
+        if self.color == "plain":
+            return "plain"
+        return {"area_ratio": "area"}.get(self.measure, self.measure)
+
+    def export_job(self, out, fmt, method, fps, size, onion):
+        """An export of the state's mesh, pose, anchor, frame count and color.
+
+        Parameters
+        ----------
+        out : str or os.PathLike
+        fmt : str
+            One of :data:`app.export.FORMATS`.
+        method : {"linear", "arap", "both"}
+            ``"both"`` exports linear and ARAP side by side.
+        fps : float
+        size : (int, int)
+        onion : bool
+
+        Returns
+        -------
+        app.export.ExportJob
+        """
+        return ExportJob(mesh=self.mesh, Q=self.Q, out=Path(out), format=fmt,
+                         method="arap" if method == "both" else method, anchor=self.anchor,
+                         frames=self.playback.frames, fps=float(fps), size=(int(size[0]), int(size[1])),
+                         color=self.export_color(), onion=bool(onion), side_by_side=method == "both")
+
+    def start_export(self, job, exporter=export_animation, cancelled_type=ExportCancelled):
         """Run an export in a worker thread.
 
         Parameters
         ----------
         job : app.export.ExportJob
         exporter : callable
-            ``app.export.export_animation``.
-        cancelled_type : type, optional
-            ``app.export.ExportCancelled``.
+            ``exporter(job, progress=None, cancelled=None)``; tests pass a fake.
+        cancelled_type : type
+            The exception ``exporter`` raises when cancelled.
 
         Returns
         -------
@@ -1051,9 +630,10 @@ class AppState:
         parts = [
             f"{self.n_vertices} vertices, {self.n_faces} triangles",
             self.mode_label(),
-            f"t = {self.t:.3f} (frame {self.frame_index} / {self.frames - 1})",
+            f"t = {self.playback.t:.3f} (frame {self.playback.frame_index} / {self.playback.frames - 1})",
             f"anchor {self.anchor_label()}",
-            ("playing " + self.loop_mode + f" {self.speed:g}x") if self.playing else "paused",
+            (f"playing {self.playback.loop_mode} {self.playback.speed:g}x" if self.playback.playing
+             else "paused"),
         ]
         if frame_ms is not None:
             parts.append(f"frame {frame_ms:.1f} ms")
@@ -1067,42 +647,3 @@ class AppState:
         return "; ".join(items)
 
 
-def nearest_vertex(screen_points, xy, radius_px, mask=None):
-    """Index of the point nearest ``xy`` within ``radius_px``, or None.
-
-    Parameters
-    ----------
-    screen_points : (n, 2) float array
-    xy : (2,) array_like
-    radius_px : float
-    mask : (n,) bool array, optional
-        Only these points may be picked.
-
-    Returns
-    -------
-    int or None
-    """
-    d2 = np.sum((np.asarray(screen_points, dtype=np.float64) - np.asarray(xy, dtype=np.float64)) ** 2, axis=1)
-    if mask is not None:
-        d2 = np.where(mask, d2, np.inf)
-    k = int(np.argmin(d2))
-    return k if d2[k] <= radius_px ** 2 else None
-
-
-def loaded_from_arrays(mesh, Q, warnings=()):
-    """A :class:`~app.loading.LoadedInput` for arrays (tests, benchmarks).
-
-    Parameters
-    ----------
-    mesh : core.Mesh
-    Q : (n, 2) array_like
-    warnings : tuple of str
-
-    Returns
-    -------
-    app.loading.LoadedInput
-    """
-    from ..core import Pose
-
-    pose = Pose(np.ascontiguousarray(Q, dtype=np.float64), "<array>", None, 0, ())
-    return LoadedInput(mesh, pose, tuple(warnings))

@@ -55,14 +55,14 @@ def bend_grid(nx, ny, turn=np.pi):
     return Mesh.from_arrays(V, F, path="<grid>"), Q
 
 
-def measure_frames(state, frames=120, colouring="distortion"):
+def measure_frames(state, frames=120, color="distortion"):
     """Milliseconds of :meth:`App.update` per frame while t sweeps [0, 1].
 
     Parameters
     ----------
     state : app.state.AppState
     frames : int
-    colouring : {"plain", "distortion"}
+    color : {"plain", "distortion"}
 
     Returns
     -------
@@ -73,12 +73,12 @@ def measure_frames(state, frames=120, colouring="distortion"):
 
     app = App(state, hooks=None, headless=True)
     try:
-        state.set_colouring(colouring)
+        state.set_color(color)
         state.summaries(wait=60.0)
         app.update()  # builds the items (not timed)
         times = []
         for t in np.linspace(0.0, 1.0, int(frames)):
-            state.set_t(float(t))
+            state.playback.set_t(float(t))
             start = time.perf_counter()
             app.update()
             times.append((time.perf_counter() - start) * 1000.0)
@@ -88,7 +88,7 @@ def measure_frames(state, frames=120, colouring="distortion"):
     ms = np.array(times[1:])
     return {"triangles": state.n_faces, "frames": len(ms), "mean_ms": float(ms.mean()),
             "median_ms": float(np.median(ms)), "max_ms": float(ms.max()), "outline_only": bool(outline),
-            "colouring": colouring}
+            "color": color}
 
 
 def _cases():
@@ -111,15 +111,15 @@ def main(argv=None):
     for name, make in _cases():
         if args.skip_large and name == "large.obj":
             continue
-        for colouring in ("plain", "distortion"):
-            result = dict(case=name, **measure_frames(make(), args.frames, colouring))
+        for color in ("plain", "distortion"):
+            result = dict(case=name, **measure_frames(make(), args.frames, color))
             gc.unfreeze()  # App froze the garbage collector's view; let this case's objects go
             gc.collect()
             if args.json:
                 print(json.dumps(result))
             else:
                 mode = " (outline only)" if result["outline_only"] else ""
-                print(f"{name:40s} {colouring:10s} mean {result['mean_ms']:6.2f} ms  median "
+                print(f"{name:40s} {color:10s} mean {result['mean_ms']:6.2f} ms  median "
                       f"{result['median_ms']:6.2f} ms  max {result['max_ms']:6.2f} ms{mode}")
     return 0
 

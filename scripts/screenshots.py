@@ -4,7 +4,7 @@ Files written (in ``docs/`` unless ``--out`` says otherwise):
 
 ``linear_vs_arap.png``
     The gingerbread man at the same t (0.5 by default), linear on the
-    left and ARAP on the right, coloured by the same distortion scale
+    left and ARAP on the right, colored by the same distortion scale
     (deviation from the ideal per-triangle transform), with the scale.
 ``app.png``
     The whole window: ARAP at that t with onion skin and a hovered
@@ -90,7 +90,7 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as workdir, VirtualDisplay() as display, \
             RunningApp(display, workdir=workdir) as app:
         app.wait_state(lambda s: s["summaries"], 30, "distortion summaries")
-        common = ("colouring distortion", f"measure {args.measure}", "onion 0")
+        common = ("color distortion", f"measure {args.measure}", "onion 0")
         linear = capture(app, workdir, "linear", *common, "mode linear", f"t {args.t}")
         arap = capture(app, workdir, "arap", "mode arap", f"t {args.t}")
         state = app.state()

@@ -35,8 +35,8 @@ def man():
 
 @pytest.fixture
 def fresh(app):
-    """The shared app back at ARAP, t = 0, anchor 0, no onion, distortion colouring."""
-    app.command("mode arap", "t 0", "onion 0", "colouring distortion", "measure deviation", "anchor 0")
+    """The shared app back at ARAP, t = 0, anchor 0, no onion, distortion color."""
+    app.command("mode arap", "t 0", "onion 0", "color distortion", "measure deviation", "anchor 0")
     app.focus()
     return app
 

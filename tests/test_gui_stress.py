@@ -27,7 +27,9 @@ import pytest
 
 from shapeinterp.app.gui.canvas_math import Layout
 from shapeinterp.app.loading import default_files, load_input
-from shapeinterp.app.state import COLOURINGS, LOOP_MODES, MAX_SPEED, MIN_SPEED, MODES
+from shapeinterp.app.limits import SPEED
+from shapeinterp.app.playback import LOOP_MODES
+from shapeinterp.app.state import COLOR_MODES, MODES
 from shapeinterp.app.gui.view import LINE_H
 from shapeinterp.core import MEASURES
 from tests.support.gui import HarnessError, RunningApp
@@ -135,10 +137,10 @@ def violations(s, n_vertices):
     anchor = s.get("anchor")
     if not (anchor == "centroid" or (isinstance(anchor, int) and 0 <= anchor < n_vertices)):
         bad.append(f"anchor {anchor!r}")
-    if s.get("loop_mode") not in LOOP_MODES or s.get("colouring") not in COLOURINGS \
+    if s.get("loop_mode") not in LOOP_MODES or s.get("color") not in COLOR_MODES \
             or s.get("measure") not in MEASURES:
-        bad.append(f"loop {s.get('loop_mode')!r}, colouring {s.get('colouring')!r}, measure {s.get('measure')!r}")
-    if not (isinstance(s.get("speed"), float) and MIN_SPEED <= s["speed"] <= MAX_SPEED):
+        bad.append(f"loop {s.get('loop_mode')!r}, color {s.get('color')!r}, measure {s.get('measure')!r}")
+    if not (isinstance(s.get("speed"), float) and SPEED.low <= s["speed"] <= SPEED.high):
         bad.append(f"speed {s.get('speed')!r}")
     if s.get("error") is not None or s.get("export") is not None or s.get("help"):
         bad.append(f"error {s.get('error')!r}, export {s.get('export')!r}, help {s.get('help')!r}")
@@ -242,7 +244,7 @@ def loop_forever_at_about_1x(app):
         else:
             break
     assert 0.7 <= app.state()["speed"] <= 1.5
-    app.command("mode arap", "t 0", "onion 0", "colouring distortion", "measure deviation", "anchor 0")
+    app.command("mode arap", "t 0", "onion 0", "color distortion", "measure deviation", "anchor 0")
     app.focus()
 
 
@@ -288,7 +290,7 @@ def test_burst_of_200_keys_leaves_app_consistent_and_every_key_working(app, n_ve
     # what the log says last agrees with the state
     assert last(app, r"INFO: mode (linear|arap)") == s["mode"]
     assert last(app, r"INFO: onion (on|off)$") == ("on" if s["onion"] else "off")
-    assert last(app, r"INFO: colouring (\w+)$") in (None, s["colouring"])
+    assert last(app, r"INFO: color (\w+)$") in (None, s["color"])
     assert last(app, r"INFO: measure (\w+)$") in (None, s["measure"])
     assert last(app, r"INFO: playback (once|loop|pingpong)$") in (None, s["loop_mode"])
     speed = last(app, r"INFO: speed (\S+)x$")
@@ -303,14 +305,14 @@ def test_burst_of_200_keys_leaves_app_consistent_and_every_key_working(app, n_ve
     press(app, "Home", lambda s: s["t"] == 0.0, "t = 0")
     press(app, "Right", lambda s: s["frame"] == 1, "one frame forward")
     press(app, "Left", lambda s: s["frame"] == 0, "one frame back")
-    for key, field in (("o", "onion"), ("c", "colouring"), ("m", "measure"), ("l", "loop_mode")):
+    for key, field in (("o", "onion"), ("c", "color"), ("m", "measure"), ("l", "loop_mode")):
         value = app.state()[field]
         press(app, key, lambda s: s[field] != value, f"a new {field}")
     for key, factor in (("bracketright", 2.0), ("bracketleft", 0.5)):
         n, speed = count(app, r"INFO: speed "), app.state()["speed"]
         app.key(key)
         app.wait_log(r"INFO: speed ", KEY_TIMEOUT, count=n + 1)
-        expected = float(np.clip(speed * factor, MIN_SPEED, MAX_SPEED))
+        expected = float(np.clip(speed * factor, SPEED.low, SPEED.high))
         assert app.wait_state(lambda s: abs(s["speed"] - expected) < 1e-9, KEY_TIMEOUT, "the new speed")
     for key, mode in (("z", "linear"), ("x", "arap")):
         app.command("t 0.5")
@@ -431,7 +433,7 @@ def test_tiny_window_sizes_then_mesh_drawn_again(app, n_vertices, watch, tmp_pat
     assert done.returncode == 0, done.stderr
     app.wait_state(lambda s: s["viewport"] == [1000, 700], KEY_TIMEOUT, "the 1000x700 viewport")
     pause(app)
-    app.command("onion 0", "colouring distortion", "t 0.5")
+    app.command("onion 0", "color distortion", "t 0.5")
     s = assert_consistent(app, n_vertices)
     assert s["canvas_size"] == [494, 585]
     (x, y), (cw, ch) = s["canvas_min"], s["canvas_size"]

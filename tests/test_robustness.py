@@ -45,15 +45,15 @@ def test_there_are_many_refused_files():
 def test_app_shows_the_error_and_keeps_its_state(name, man):
     state = AppState(*man)
     state.set_arap()
-    state.set_t(0.37)
+    state.playback.set_t(0.37)
     state.set_anchor(17)
-    before = (state.mesh, state.Q.copy(), state.mode, state.t, state.anchor, state.mesh_path, state.pose_path)
+    before = (state.mesh, state.Q.copy(), state.mode, state.playback.t, state.anchor, state.mesh_path, state.pose_path)
     X_before = state.frame().X.copy()
     assert state.load_files(*inputs(name)) is False
     assert where(name) in state.error
     mesh, Q, mode, t, anchor, mesh_path, pose_path = before
     assert state.mesh is mesh and np.array_equal(state.Q, Q)
-    assert (state.mode, state.t, state.anchor) == (mode, t, anchor)
+    assert (state.mode, state.playback.t, state.anchor) == (mode, t, anchor)
     assert (state.mesh_path, state.pose_path) == (mesh_path, pose_path)
     assert np.array_equal(state.frame().X, X_before)
 

@@ -11,21 +11,13 @@ import time
 import numpy as np
 import pytest
 
-from shapeinterp.app.gui.canvas_math import CanvasTransform, Layout, boundary_loops, colour_indices, colour_lut, colour_range
-from shapeinterp.app.gui.canvas_math import packed, splat, triangle_at
-from shapeinterp.app.loading import default_files, load_input
-from shapeinterp.app.state import (
-    KEY_ACTIONS,
-    SHORTCUTS,
-    AnchorHistory,
-    AppState,
-    ExportTask,
-    FrameTimer,
-    KeyLatch,
-    loaded_from_arrays,
-    nearest_vertex,
-    summary_samples,
-)
+from shapeinterp.app.gui.canvas_math import CanvasTransform, Layout, boundary_loops, color_indices, color_lut, color_range
+from shapeinterp.app.gui.canvas_math import packed, splat
+from shapeinterp.app.keys import KEY_ACTIONS, SHORTCUTS, KeyLatch, resolve
+from shapeinterp.app.loading import default_files, load_input, loaded_from_arrays
+from shapeinterp.app.picking import nearest_vertex, triangle_at
+from shapeinterp.app.state import AnchorHistory, AppState
+from shapeinterp.app.tasks import ExportTask, summary_samples
 from shapeinterp.core import MEASURES, Mesh
 
 
@@ -64,7 +56,7 @@ def small():
 
 
 def test_starts_in_arap_at_t0_with_vertex0_anchor(state):
-    assert (state.mode, state.t, state.anchor, state.frames, state.playing) == ("arap", 0.0, 0, 100, False)
+    assert (state.mode, state.playback.t, state.anchor, state.playback.frames, state.playback.playing) == ("arap", 0.0, 0, 100, False)
     np.testing.assert_allclose(state.frame().X, state.mesh.vertices, atol=1e-9)
 
 
@@ -86,16 +78,16 @@ def test_status_line_has_size_mode_t_anchor_and_frame_time(state):
 @pytest.mark.parametrize("key, mode", [("z", "linear"), ("x", "arap")])
 def test_mode_keys_set_mode_and_reset_t(state, key, mode):
     state.set_mode("linear" if mode == "arap" else "arap", reset=False)
-    state.set_t(0.6)
+    state.playback.set_t(0.6)
     assert state.key_down(key) is not None
-    assert (state.mode, state.t) == (mode, 0.0)
+    assert (state.mode, state.playback.t) == (mode, 0.0)
 
 
 def test_r_resets_t_only(state):
     state.set_linear()
-    state.set_t(0.4)
+    state.playback.set_t(0.4)
     state.key_down("r")
-    assert (state.mode, state.t) == ("linear", 0.0)
+    assert (state.mode, state.playback.t) == ("linear", 0.0)
 
 
 def test_q_requests_quit(state):
@@ -104,22 +96,22 @@ def test_q_requests_quit(state):
 
 
 def test_held_key_acts_once(state):
-    assert state.key_down("right") == "step"
+    assert state.key_down("right") == "playback.step"
     for _ in range(10):  # key repeat while held
         assert state.key_down("right") is None
-    assert state.frame_index == 1
+    assert state.playback.frame_index == 1
     state.key_up("right")
     state.key_down("right")
-    assert state.frame_index == 2
+    assert state.playback.frame_index == 2
 
 
 def test_keys_do_nothing_while_typing(state):
-    state.set_t(0.5)
+    state.playback.set_t(0.5)
     assert state.key_down("r", typing=True) is None
-    assert state.t == 0.5
+    assert state.playback.t == 0.5
     state.key_up("r")
     state.key_down("r")
-    assert state.t == 0.0
+    assert state.playback.t == 0.0
 
 
 def test_shifted_keys(state):
@@ -154,24 +146,24 @@ def test_control_chords_open_files_and_never_act_as_the_plain_key(state):
 
 def test_space_plays_and_pauses(state):
     state.key_down("space")
-    assert state.playing
+    assert state.playback.playing
     state.key_up("space")
     state.key_down("space")
-    assert not state.playing
+    assert not state.playback.playing
 
 
 def test_home_end_and_unknown_keys(state):
     state.key_down("end")
-    assert state.t == 1.0
+    assert state.playback.t == 1.0
     state.key_down("home")
-    assert state.t == 0.0
+    assert state.playback.t == 0.0
     assert state.key_down("k") is None
 
 
 def test_every_shortcut_key_maps_to_a_method(state):
     for name, _args in KEY_ACTIONS.values():
-        assert callable(getattr(state, name))
-    assert all(method == "" or hasattr(state, method) for _, method, _ in SHORTCUTS)
+        assert callable(resolve(state, name))
+    assert all(method == "" or callable(resolve(state, method)) for _, method, _ in SHORTCUTS)
 
 
 def test_escape_closes_help_and_error(state):
@@ -193,103 +185,103 @@ def test_key_latch():
 
 
 def test_step_moves_one_frame_and_clamps(state):
-    state.step(1)
-    assert state.t == pytest.approx(1 / 99)
-    state.step(-5)
-    assert state.t == 0.0
-    state.go_end()
-    state.step(1)
-    assert state.t == 1.0
+    state.playback.step(1)
+    assert state.playback.t == pytest.approx(1 / 99)
+    state.playback.step(-5)
+    assert state.playback.t == 0.0
+    state.playback.go_end()
+    state.playback.step(1)
+    assert state.playback.t == 1.0
 
 
 def test_step_pauses_playback(state):
-    state.play()
-    state.step(1)
-    assert not state.playing
+    state.playback.play()
+    state.playback.step(1)
+    assert not state.playback.playing
 
 
 def test_set_frames_keeps_t_and_changes_step(state):
-    state.set_t(0.5)
-    state.set_frames(11)
-    assert (state.frames, state.t, state.frame_index) == (11, 0.5, 5)
-    state.step(1)
-    assert state.t == pytest.approx(0.6)
-    state.set_frames(1)
-    assert state.frames == 2
+    state.playback.set_t(0.5)
+    state.playback.set_frames(11)
+    assert (state.playback.frames, state.playback.t, state.playback.frame_index) == (11, 0.5, 5)
+    state.playback.step(1)
+    assert state.playback.t == pytest.approx(0.6)
+    state.playback.set_frames(1)
+    assert state.playback.frames == 2
 
 
 def test_set_t_clamps(state):
-    state.set_t(3)
-    assert state.t == 1.0
-    state.set_t(-1)
-    assert state.t == 0.0
+    state.playback.set_t(3)
+    assert state.playback.t == 1.0
+    state.playback.set_t(-1)
+    assert state.playback.t == 0.0
 
 
 def test_tick_advances_one_frame_per_frame_time(state):
-    state.play()
-    state.tick(1 / state.fps)
-    assert state.t == pytest.approx(1 / 99)
-    state.pause()
-    assert not state.tick(1.0)
-    assert state.t == pytest.approx(1 / 99)
+    state.playback.play()
+    state.playback.tick(1 / state.playback.fps)
+    assert state.playback.t == pytest.approx(1 / 99)
+    state.playback.pause()
+    assert not state.playback.tick(1.0)
+    assert state.playback.t == pytest.approx(1 / 99)
 
 
 def test_speed_scales_playback(state):
-    state.set_speed(2)
-    state.play()
-    state.tick(1 / state.fps)
-    assert state.t == pytest.approx(2 / 99)
-    state.faster()
-    assert state.speed == 4
-    state.slower()
-    state.slower()
-    assert state.speed == 1
-    state.set_speed(1000)
-    assert state.speed == 20
+    state.playback.set_speed(2)
+    state.playback.play()
+    state.playback.tick(1 / state.playback.fps)
+    assert state.playback.t == pytest.approx(2 / 99)
+    state.playback.faster()
+    assert state.playback.speed == 4
+    state.playback.slower()
+    state.playback.slower()
+    assert state.playback.speed == 1
+    state.playback.set_speed(1000)
+    assert state.playback.speed == 20
 
 
 def test_loop_wraps(state):
-    state.set_loop_mode("loop")
-    state.set_t(0.9)
-    state.play()
-    state.tick(0.2 * 99 / state.fps)
-    assert state.t == pytest.approx(0.1)
-    assert state.playing
+    state.playback.set_loop_mode("loop")
+    state.playback.set_t(0.9)
+    state.playback.play()
+    state.playback.tick(0.2 * 99 / state.playback.fps)
+    assert state.playback.t == pytest.approx(0.1)
+    assert state.playback.playing
 
 
 def test_pingpong_reflects_and_reverses(state):
-    state.set_loop_mode("pingpong")
-    state.set_t(0.9)
-    state.play()
-    state.tick(0.2 * 99 / state.fps)
-    assert state.t == pytest.approx(0.9) and state.direction == -1
-    state.tick(0.5 * 99 / state.fps)
-    assert state.t == pytest.approx(0.4)
-    state.tick(0.5 * 99 / state.fps)
-    assert state.t == pytest.approx(0.1) and state.direction == 1
+    state.playback.set_loop_mode("pingpong")
+    state.playback.set_t(0.9)
+    state.playback.play()
+    state.playback.tick(0.2 * 99 / state.playback.fps)
+    assert state.playback.t == pytest.approx(0.9) and state.playback.direction == -1
+    state.playback.tick(0.5 * 99 / state.playback.fps)
+    assert state.playback.t == pytest.approx(0.4)
+    state.playback.tick(0.5 * 99 / state.playback.fps)
+    assert state.playback.t == pytest.approx(0.1) and state.playback.direction == 1
 
 
 def test_once_stops_at_end_and_restarts(state):
-    state.set_loop_mode("once")
-    state.set_t(0.95)
-    state.play()
-    state.tick(1.0)
-    assert state.t == 1.0 and not state.playing
-    state.play()
-    assert state.t == 0.0 and state.playing
+    state.playback.set_loop_mode("once")
+    state.playback.set_t(0.95)
+    state.playback.play()
+    state.playback.tick(1.0)
+    assert state.playback.t == 1.0 and not state.playback.playing
+    state.playback.play()
+    assert state.playback.t == 0.0 and state.playback.playing
 
 
 def test_l_cycles_loop_modes(state):
     modes = []
     for _ in range(3):
-        state.next_loop_mode()
-        modes.append(state.loop_mode)
+        state.playback.next_loop_mode()
+        modes.append(state.playback.loop_mode)
     assert modes == ["pingpong", "once", "loop"]
 
 
 def test_invalid_choices_raise(state):
-    for call in (lambda: state.set_mode("cubic"), lambda: state.set_loop_mode("x"),
-                 lambda: state.set_measure("x"), lambda: state.set_colouring("x")):
+    for call in (lambda: state.set_mode("cubic"), lambda: state.playback.set_loop_mode("x"),
+                 lambda: state.set_measure("x"), lambda: state.set_color("x")):
         with pytest.raises(ValueError):
             call()
 
@@ -298,7 +290,7 @@ def test_invalid_choices_raise(state):
 
 
 def test_anchor_change_moves_but_does_not_reshape(state):
-    state.set_t(0.5)
+    state.playback.set_t(0.5)
     before = state.frame().X.copy()
     arap = state.arap
     assert state.set_anchor(120)
@@ -312,13 +304,13 @@ def test_anchor_change_moves_but_does_not_reshape(state):
 
 def test_anchor_position_and_path(state):
     state.set_anchor(7)
-    state.set_t(0.25)
+    state.playback.set_t(0.25)
     np.testing.assert_allclose(state.anchor_path(), [state.mesh.vertices[7], state.Q[7]])
     np.testing.assert_allclose(state.anchor_position(), state.frame().X[7], atol=1e-9)
 
 
 def test_centroid_anchor(state):
-    state.set_t(0.5)
+    state.playback.set_t(0.5)
     assert state.set_anchor_centroid()
     assert state.anchor == "centroid" and state.anchor_label() == "centroid"
     X = state.frame().X
@@ -372,7 +364,7 @@ def test_pick_far_from_every_vertex_changes_nothing(state):
 def test_pick_uses_current_frame(state):
     tr = CanvasTransform()
     tr.fit(*state.bounds(), 800, 600)
-    state.set_t(1.0)
+    state.playback.set_t(1.0)
     where = tr.world_to_screen(state.Q[300])
     assert state.pick_anchor(where, tr.world_to_screen) == 300
 
@@ -388,14 +380,14 @@ def test_nearest_vertex_mask():
 
 
 def _snapshot(state):
-    return (state.mesh, state.Q.copy(), state.mode, state.t, state.anchor, state.mesh_path, state.pose_path)
+    return (state.mesh, state.Q.copy(), state.mode, state.playback.t, state.anchor, state.mesh_path, state.pose_path)
 
 
 def _assert_same(state, snap):
     mesh, Q, mode, t, anchor, mesh_path, pose_path = snap
     assert state.mesh is mesh
     np.testing.assert_array_equal(state.Q, Q)
-    assert (state.mode, state.t, state.anchor, state.mesh_path, state.pose_path) == (mode, t, anchor, mesh_path,
+    assert (state.mode, state.playback.t, state.anchor, state.mesh_path, state.pose_path) == (mode, t, anchor, mesh_path,
                                                                                       pose_path)
 
 
@@ -406,7 +398,7 @@ def _assert_same(state, snap):
 ])
 def test_bad_mesh_keeps_everything(state, tmp_path, text, where):
     state.set_linear()
-    state.set_t(0.3)
+    state.playback.set_t(0.3)
     state.set_anchor(9)
     snap = _snapshot(state)
     bad = tmp_path / "bad.obj"
@@ -417,7 +409,7 @@ def test_bad_mesh_keeps_everything(state, tmp_path, text, where):
 
 
 def test_bad_pose_keeps_everything(state, tmp_path):
-    state.set_t(0.7)
+    state.playback.set_t(0.7)
     snap = _snapshot(state)
     bad = tmp_path / "pose.txt"
     bad.write_text("0 0\n1 1\n")
@@ -474,11 +466,11 @@ def test_unused_vertex_warning_in_status(tmp_path):
 # ---------------------------------------------------------------------- display options and frames
 
 
-def test_onion_colouring_measure_toggles(state):
+def test_onion_color_measure_toggles(state):
     state.key_down("o")
     assert state.onion
     state.key_down("c")
-    assert state.colouring == "plain"
+    assert state.color == "plain"
     seen = []
     for _ in MEASURES:
         state.next_measure()
@@ -489,7 +481,7 @@ def test_onion_colouring_measure_toggles(state):
 def test_frame_is_cached_until_something_changes(state):
     first = state.frame()
     assert state.frame() is first
-    state.set_t(0.5)
+    state.playback.set_t(0.5)
     second = state.frame()
     assert second is not first and second.t == 0.5
     np.testing.assert_allclose(second.X, state.arap.at(0.5))
@@ -500,7 +492,7 @@ def test_frame_is_cached_until_something_changes(state):
 
 def test_version_increases_on_every_change(state):
     v = state.version
-    state.set_t(0.2)
+    state.playback.set_t(0.2)
     state.toggle_onion()
     assert state.version >= v + 2
 
@@ -534,13 +526,14 @@ def test_logs_one_line_per_change(state, caplog):
     with caplog.at_level(logging.INFO, logger="shapeinterp"):
         state.key_down("z")
         state.set_anchor(3)
-        state.toggle_play()
+        state.playback.toggle_play()
         state.quit()
     messages = [r.getMessage() for r in caplog.records]
     assert messages == ["mode linear, t reset to 0", "anchor vertex 3", "play", "quit"]
 
 
 def test_frame_timer_logs(caplog):
+    FrameTimer = pytest.importorskip("shapeinterp.app.gui.view").FrameTimer
     timer = FrameTimer(window=4, log_every=3)
     with caplog.at_level(logging.INFO, logger="shapeinterp"):
         for ms in (1, 2, 3):
@@ -606,22 +599,18 @@ def test_export_failure_message(state, tmp_path):
 
 def test_export_job_from_state_with_real_exporter(small, tmp_path):
     export = pytest.importorskip("shapeinterp.app.export")
-    from shapeinterp.app.gui.dialogs import make_export_job
-
-    small.set_frames(4)
+    small.playback.set_frames(4)
     small.set_anchor(2)
-    job = make_export_job(export.ExportJob, small, tmp_path / "out.json", "json", "arap", 10, (64, 64), False)
+    job = small.export_job(tmp_path / "out.json", "json", "arap", 10, (64, 64), False)
     assert job.anchor == 2 and job.frames == 4 and job.format == "json"
-    task = small.start_export(job, export.export_animation, export.ExportCancelled)
+    task = small.start_export(job)
     assert task.wait(30) and task.error is None, task.message()
     assert (tmp_path / "out.json").is_file()
 
 
 def test_export_cancel_with_real_exporter_leaves_no_file(small, tmp_path):
     export = pytest.importorskip("shapeinterp.app.export")
-    from shapeinterp.app.gui.dialogs import make_export_job
-
-    job = make_export_job(export.ExportJob, small, tmp_path / "out.gif", "gif", "both", 10, (64, 64), True)
+    job = small.export_job(tmp_path / "out.gif", "gif", "both", 10, (64, 64), True)
     assert job.side_by_side and job.onion
     task = ExportTask(job, export.export_animation, export.ExportCancelled)
     task.cancel()  # cancelled before the first frame
@@ -661,18 +650,18 @@ def test_layout_fits_the_viewport():
         assert min(lay.canvas_w, lay.canvas_h, lay.plot_h) > 0
 
 
-def test_colour_indices_and_inverted():
-    lut = colour_lut(8)
+def test_color_indices_and_inverted():
+    lut = color_lut(8)
     assert lut.shape == (9, 4)
-    idx = colour_indices([0.0, 0.5, 1.0, 5.0, np.inf, np.nan], [False] * 5 + [True], 0.0, 1.0, 8)
+    idx = color_indices([0.0, 0.5, 1.0, 5.0, np.inf, np.nan], [False] * 5 + [True], 0.0, 1.0, 8)
     assert idx.tolist() == [0, 4, 7, 7, 7, 8]
 
 
-def test_colour_range_shared_by_both_methods(state):
-    low, high = colour_range("deviation", state.summaries())
+def test_color_range_shared_by_both_methods(state):
+    low, high = color_range("deviation", state.summaries())
     assert low == 0 and high == pytest.approx(state.summaries()["linear"].max["deviation"].max())
-    assert colour_range("area_ratio") == (0.0, 2.0)
-    assert colour_range("conformal")[0] == 1.0
+    assert color_range("area_ratio") == (0.0, 2.0)
+    assert color_range("conformal")[0] == 1.0
 
 
 def test_boundary_loops_of_grid():
@@ -695,10 +684,10 @@ def test_triangle_at():
 
 def test_splat_paints_squares_inside_the_image():
     image = np.zeros((6, 8), dtype=np.uint32)
-    colours = packed(np.array([[255, 0, 0, 255], [0, 0, 255, 255]], dtype=np.uint8))
-    splat(image, np.array([[1.2, 1.0], [7.4, 5.0]]), colours, 1)
-    assert (image[0:3, 0:3] == colours[0]).all()
-    assert (image[4:6, 6:8] == colours[1]).all()  # clipped at the border
+    colors = packed(np.array([[255, 0, 0, 255], [0, 0, 255, 255]], dtype=np.uint8))
+    splat(image, np.array([[1.2, 1.0], [7.4, 5.0]]), colors, 1)
+    assert (image[0:3, 0:3] == colors[0]).all()
+    assert (image[4:6, 6:8] == colors[1]).all()  # clipped at the border
     assert np.count_nonzero(image) == 9 + 4
     assert image.view(np.uint8).reshape(6, 8, 4)[1, 1].tolist() == [255, 0, 0, 255]
 
@@ -722,8 +711,8 @@ def test_no_module_outside_the_gui_package_loads_dear_pygui():
 
 
 def test_tick_is_cheap(state):
-    state.play()
+    state.playback.play()
     start = time.perf_counter()
     for _ in range(1000):
-        state.tick(0.016)
+        state.playback.tick(0.016)
     assert time.perf_counter() - start < 0.5

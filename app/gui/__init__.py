@@ -2,5 +2,5 @@
 
 Only the modules of this package import Dear PyGui, and this file imports
 none of them, so ``shapeinterp.app.gui.canvas_math`` (screen transforms and
-colour tables, no toolkit) can be used without a display.
+color tables, no toolkit) can be used without a display.
 """

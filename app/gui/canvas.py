@@ -4,7 +4,7 @@ The mesh lives in a world-space ``draw_node`` whose transform maps world
 (y up) to canvas pixels, so zooming and panning change one matrix and no
 item. Each triangle is one ``draw_triangle`` (fill plus wireframe
 outline); a frame resends its three corners, and its fill only when the
-triangle's colour level changed. Meshes with more triangles than
+triangle's color level changed. Meshes with more triangles than
 ``item_budget`` (too many items to update fluidly) degrade to their
 boundary outline over a fill painted with numpy: one small square per
 triangle centroid in a half-resolution texture (:class:`SplatFill`), with
@@ -18,7 +18,7 @@ import numpy as np
 import dearpygui.dearpygui as dpg
 from dearpygui import _dearpygui as _dpg_internal
 
-from .canvas_math import LEVELS, PLAIN_FILL, CanvasTransform, boundary_loops, colour_indices, colour_lut, packed, splat
+from .canvas_math import LEVELS, PLAIN_FILL, CanvasTransform, boundary_loops, color_indices, color_lut, packed, splat
 
 __all__ = ["MeshCanvas", "SplatFill", "ITEM_BUDGET"]
 
@@ -77,21 +77,21 @@ class SplatFill:
                                             parent=self._registry)
         self._image = dpg.draw_image(self._texture, (0, 0), self.size, parent=self.parent)
 
-    def update(self, screen_points, colours, spacing_px):
+    def update(self, screen_points, colors, spacing_px):
         """Paint one square per point and upload.
 
         Parameters
         ----------
         screen_points : (k, 2) float array
             Canvas pixels (triangle centroids).
-        colours : (k,) uint32 array
+        colors : (k,) uint32 array
             Packed RGBA.
         spacing_px : float
             Typical distance between neighbouring points in canvas pixels.
         """
         radius = int(np.clip(np.ceil(0.6 * spacing_px / self.downscale), 1, 2))
         self.pixels.fill(0)
-        splat(self.pixels, np.asarray(screen_points) / self.downscale, colours, radius)
+        splat(self.pixels, np.asarray(screen_points) / self.downscale, colors, radius)
         np.multiply(self.pixels.view(np.uint8).reshape(-1), np.float32(1 / 255), out=self.buffer)
 
     def show(self, on):
@@ -116,7 +116,7 @@ class MeshCanvas:
         self.width, self.height = int(width), int(height)
         self.item_budget = int(item_budget)
         self.transform = CanvasTransform()
-        self.lut = colour_lut()
+        self.lut = color_lut()
         self._fills = _rgba_lists(self.lut)
         self.drawlist = dpg.add_drawlist(self.width, self.height, parent=parent)
         self._background = dpg.draw_rectangle((0, 0), (self.width, self.height), fill=BACKGROUND,
@@ -187,10 +187,10 @@ class MeshCanvas:
         self._plain_packed = packed(np.array([PLAIN_FILL]))[0]
         self._spacing = float(np.sqrt(np.mean(np.abs(_areas(state.mesh.vertices, self._faces)))))
 
-    def _polylines(self, V, colour):
+    def _polylines(self, V, color):
         node = dpg.add_draw_node(parent=self._mesh_node, show=False)
         for loop in self._loops:
-            dpg.draw_polyline(np.ascontiguousarray(V[loop]).tolist(), color=colour, thickness=2, parent=node)
+            dpg.draw_polyline(np.ascontiguousarray(V[loop]).tolist(), color=color, thickness=2, parent=node)
         return node
 
     # ------------------------------------------------------------------ per frame
@@ -218,14 +218,14 @@ class MeshCanvas:
         dpg.apply_transform(self.world, matrix)
 
     def update(self, state, frame, low, high):
-        """Show ``frame`` of ``state`` with colours on the scale ``[low, high]``.
+        """Show ``frame`` of ``state`` with colors on the scale ``[low, high]``.
 
         Parameters
         ----------
         state : app.state.AppState
         frame : app.state.Frame
         low, high : float
-            Colour scale of the selected measure.
+            Color scale of the selected measure.
 
         Returns
         -------
@@ -248,10 +248,10 @@ class MeshCanvas:
         return count
 
     def _levels_for(self, state, frame, low, high):
-        if state.colouring == "plain":
+        if state.color == "plain":
             return np.full(len(self._faces), -1, dtype=np.int64)
         d = frame.distortion
-        return colour_indices(d.measure(state.measure), d.inverted, low, high, LEVELS)
+        return color_indices(d.measure(state.measure), d.inverted, low, high, LEVELS)
 
     def _send_triangles(self, X, levels, changed, moved):
         items, fills = self._triangles, self._fills
@@ -280,8 +280,8 @@ class MeshCanvas:
                 _configure(item, points=frame.X[loop].tolist())
         X, F = frame.X, self._faces
         centroids = self.transform.world_to_screen((X[F[:, 0]] + X[F[:, 1]] + X[F[:, 2]]) / 3.0)
-        colours = np.where(levels < 0, self._plain_packed, self._packed[np.maximum(levels, 0)])
-        self._splat.update(centroids, colours, self._spacing * self.transform.scale)
+        colors = np.where(levels < 0, self._plain_packed, self._packed[np.maximum(levels, 0)])
+        self._splat.update(centroids, colors, self._spacing * self.transform.scale)
         self._shown_key, self._levels = view, levels
         return len(self._outline_items) + 1
 

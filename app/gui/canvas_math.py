@@ -1,4 +1,4 @@
-"""Pure-numpy helpers of the GUI: canvas transform, colours, outlines, picking, layout.
+"""Pure-numpy helpers of the GUI: canvas transform, colors, outlines, layout.
 
 Nothing here imports Dear PyGui, so it is all unit-tested without a
 display. Screen coordinates are canvas pixels with y down; world
@@ -19,25 +19,24 @@ __all__ = [
     "VIRIDIS",
     "INVERTED_RGBA",
     "PLAIN_FILL",
-    "colour_lut",
-    "colour_range",
-    "colour_indices",
+    "color_lut",
+    "color_range",
+    "color_indices",
     "boundary_loops",
-    "triangle_at",
     "splat",
     "packed",
 ]
 
-#: Key colours of matplotlib's viridis (public domain), low to high.
+#: Key colors of matplotlib's viridis (public domain), low to high.
 VIRIDIS = (
     (68, 1, 84), (72, 35, 116), (64, 67, 135), (52, 94, 141), (41, 120, 142),
     (32, 144, 140), (34, 167, 132), (68, 190, 112), (121, 209, 81), (189, 222, 38), (253, 231, 36),
 )
 #: Fill of inverted triangles (det J <= 0): a red no viridis shade resembles.
 INVERTED_RGBA = (230, 30, 60, 255)
-#: Fill in plain colouring (gingerbread).
+#: Fill in plain color (gingerbread).
 PLAIN_FILL = (205, 150, 90, 255)
-#: Number of colour levels; a triangle's fill is only resent when its level changes.
+#: Number of color levels; a triangle's fill is only resent when its level changes.
 LEVELS = 64
 
 
@@ -112,7 +111,7 @@ class Layout:
     canvas_w, canvas_h : int
         Mesh canvas.
     scale_w : int
-        Colour scale beside the canvas.
+        Color scale beside the canvas.
     side_w : int
         Control and plot panel on the right.
     plot_h : int
@@ -150,8 +149,8 @@ class Layout:
         return cls(int(canvas_w), int(canvas_h), int(scale_w), int(side_w), int(plot_h))
 
 
-def colour_lut(levels=LEVELS):
-    """A (levels + 1, 4) uint8 table: viridis levels, then the inverted colour.
+def color_lut(levels=LEVELS):
+    """A (levels + 1, 4) uint8 table: viridis levels, then the inverted color.
 
     Parameters
     ----------
@@ -171,10 +170,10 @@ def colour_lut(levels=LEVELS):
     return lut
 
 
-def colour_range(measure, summaries=None):
-    """The fixed (low, high) of the colour scale of a measure.
+def color_range(measure, summaries=None):
+    """The fixed (low, high) of the color scale of a measure.
 
-    Both methods share one range (so their colours compare), taken from
+    Both methods share one range (so their colors compare), taken from
     the largest value over t of either method's distortion summary.
 
     Parameters
@@ -201,8 +200,8 @@ def colour_range(measure, summaries=None):
     return low, max(high, low + 1e-3)
 
 
-def colour_indices(values, inverted, low, high, levels=LEVELS):
-    """Colour level of each triangle: 0..levels-1, or ``levels`` if inverted.
+def color_indices(values, inverted, low, high, levels=LEVELS):
+    """Color level of each triangle: 0..levels-1, or ``levels`` if inverted.
 
     Parameters
     ----------
@@ -260,35 +259,8 @@ def boundary_loops(F):
     return loops
 
 
-def triangle_at(X, F, point):
-    """The triangle containing a world point, or None.
-
-    Parameters
-    ----------
-    X : (n, 2) float array
-        Vertex positions.
-    F : (m, 3) int array
-    point : (2,) array_like
-
-    Returns
-    -------
-    int or None
-        The first triangle (by index) containing the point.
-    """
-    p = np.asarray(point, dtype=np.float64)
-    a, b, c = X[F[:, 0]], X[F[:, 1]], X[F[:, 2]]
-
-    def side(u, v):
-        return (v[:, 0] - u[:, 0]) * (p[1] - u[:, 1]) - (v[:, 1] - u[:, 1]) * (p[0] - u[:, 0])
-
-    s1, s2, s3 = side(a, b), side(b, c), side(c, a)
-    inside = ((s1 >= 0) & (s2 >= 0) & (s3 >= 0)) | ((s1 <= 0) & (s2 <= 0) & (s3 <= 0))
-    hits = np.flatnonzero(inside)
-    return int(hits[0]) if len(hits) else None
-
-
-def splat(image, points, colours, radius):
-    """Paint a (2 radius + 1)-pixel square of colour at each point (later points on top).
+def splat(image, points, colors, radius):
+    """Paint a (2 radius + 1)-pixel square of color at each point (later points on top).
 
     Parameters
     ----------
@@ -296,8 +268,8 @@ def splat(image, points, colours, radius):
         Packed RGBA pixels, modified in place.
     points : (k, 2) float array
         Pixel positions (x right, y down).
-    colours : (k,) uint32 array
-        Packed RGBA colour of each point.
+    colors : (k,) uint32 array
+        Packed RGBA color of each point.
     radius : int
 
     Returns
@@ -314,7 +286,7 @@ def splat(image, points, colours, radius):
         for dx in range(-radius, radius + 1):
             x = p[:, 0] + dx
             ok = y_ok & (x >= 0) & (x < w)
-            flat[y[ok] * w + x[ok]] = colours[ok]
+            flat[y[ok] * w + x[ok]] = colors[ok]
     return image
 
 

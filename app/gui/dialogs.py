@@ -7,16 +7,15 @@ thread and the window polls its progress.
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
 import dearpygui.dearpygui as dpg
 
-from ..state import SHORTCUTS
+from ..keys import SHORTCUTS
 
-__all__ = ["FileDialogs", "ErrorDialog", "HelpOverlay", "ExportDialog", "export_color", "make_export_job"]
+__all__ = ["FileDialogs", "ErrorDialog", "HelpOverlay", "ExportDialog"]
 
-ERROR_COLOUR = (255, 110, 110, 255)
+ERROR_COLOR = (255, 110, 110, 255)
 
 
 class FileDialogs:
@@ -131,7 +130,7 @@ class ErrorDialog:
         self._shown = None
         with dpg.window(label="Could not load the file", modal=True, show=False, width=width, autosize=True,
                         no_collapse=True, on_close=lambda *a: state.dismiss_error()) as self.window:
-            self.text = dpg.add_text("", wrap=width - 20, color=ERROR_COLOUR)
+            self.text = dpg.add_text("", wrap=width - 20, color=ERROR_COLOR)
             dpg.add_text("The previous mesh, pose, mode, time and anchor are kept.")
             dpg.add_button(label="OK", width=80, callback=lambda *a: state.dismiss_error())
 
@@ -184,41 +183,6 @@ class HelpOverlay:
             dpg.focus_item(self.window)
 
 
-def export_color(state):
-    """The export colouring matching the app's: "plain" or the measure's name in app.render."""
-    if state.colouring == "plain":
-        return "plain"
-    return {"area_ratio": "area"}.get(state.measure, state.measure)
-
-
-def make_export_job(job_type, state, out, fmt, method, fps, size, onion):
-    """An ``app.export.ExportJob`` of the state's mesh, pose, anchor and frame count.
-
-    Parameters
-    ----------
-    job_type : type
-        ``app.export.ExportJob``.
-    state : app.state.AppState
-    out : str
-    fmt : str
-    method : {"linear", "arap", "both"}
-        ``"both"`` exports linear and ARAP side by side.
-    fps : float
-    size : (int, int)
-    onion : bool
-
-    Returns
-    -------
-    ExportJob
-    """
-    values = dict(mesh=state.mesh, Q=state.Q, out=Path(out), format=fmt,
-                  method="arap" if method == "both" else method, anchor=state.anchor, weights="uniform",
-                  frames=state.frames, fps=float(fps), size=(int(size[0]), int(size[1])),
-                  color=export_color(state), onion=bool(onion), side_by_side=method == "both")
-    names = {f.name for f in dataclasses.fields(job_type)} if dataclasses.is_dataclass(job_type) else set(values)
-    return job_type(**{k: v for k, v in values.items() if k in names})
-
-
 class ExportDialog:
     """Export window: format, output, options, progress bar and Cancel.
 
@@ -242,12 +206,12 @@ class ExportDialog:
             self.out = dpg.add_input_text(label="output", default_value=str(Path.cwd() / "shapeinterp.gif"))
             self.method = dpg.add_combo(("arap", "linear", "both"), default_value="both",
                                         label="method (both: side by side)")
-            self.fps = dpg.add_input_float(label="fps", default_value=state.fps, min_value=1, min_clamped=True,
+            self.fps = dpg.add_input_float(label="fps", default_value=state.playback.fps, min_value=1, min_clamped=True,
                                            max_value=240, max_clamped=True, step=1, format="%.0f")
             self.size = dpg.add_input_intx(label="size (w, h)", size=2, default_value=(640, 640, 0, 0),
                                            min_value=16, min_clamped=True, max_value=8192, max_clamped=True)
             self.onion = dpg.add_checkbox(label="onion skin", default_value=False)
-            dpg.add_text("frames, anchor and colouring are the app's current ones")
+            dpg.add_text("frames, anchor and color are the app's current ones")
             with dpg.group(horizontal=True):
                 self.start_button = dpg.add_button(label="Export", callback=self._start)
                 self.cancel_button = dpg.add_button(label="Cancel", callback=self._cancel, enabled=False)
@@ -270,10 +234,9 @@ class ExportDialog:
 
     def _start(self, *args):
         size = dpg.get_value(self.size)[:2]
-        job = make_export_job(self.export.ExportJob, self.state, dpg.get_value(self.out),
-                              dpg.get_value(self.format), dpg.get_value(self.method), dpg.get_value(self.fps),
-                              size, dpg.get_value(self.onion))
-        self.state.start_export(job, self.export.export_animation, self.export.ExportCancelled)
+        job = self.state.export_job(dpg.get_value(self.out), dpg.get_value(self.format), dpg.get_value(self.method),
+                                    dpg.get_value(self.fps), size, dpg.get_value(self.onion))
+        self.state.start_export(job)
 
     def _cancel(self, *args):
         self.state.cancel_export()

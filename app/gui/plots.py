@@ -109,10 +109,10 @@ class DistortionPlots:
         state : app.state.AppState
         frame : app.state.Frame
         low, high : float
-            Colour scale of the measure (the plots' value range).
+            Color scale of the measure (the plots' value range).
         """
-        if dpg.get_value(self.t_line) != state.t:
-            dpg.set_value(self.t_line, state.t)
+        if dpg.get_value(self.t_line) != state.playback.t:
+            dpg.set_value(self.t_line, state.playback.t)
         self._update_summary(state, high)
         self._set_limits(state, low, high)
         key = (frame.t, frame.mode, id(frame.X), state.measure)

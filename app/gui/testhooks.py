@@ -4,12 +4,12 @@ Set ``SHAPEINTERP_TEST_DIR`` to a directory and the app
 
 - writes ``state.json`` there whenever the display changes: the canvas
   rectangle in window pixels, the world-to-canvas transform, mode, t,
-  anchor, onion, colouring, error and more, so a test can compute where a
+  anchor, onion, color, error and more, so a test can compute where a
   vertex is on screen;
 - executes the lines of a file ``commands`` put there (then deletes it
   and writes the number of commands run so far to ``ack``):
   ``screenshot PATH``, ``t VALUE``, ``mode linear|arap`` (t kept),
-  ``colouring plain|distortion``, ``measure NAME``, ``onion 0|1``,
+  ``color plain|distortion``, ``measure NAME``, ``onion 0|1``,
   ``open MESH POSE``, ``open_pose POSE``, ``resize W H``, ``anchor K|centroid``,
   ``key NAME``.
 
@@ -89,11 +89,11 @@ class TestHooks:
         if name == "screenshot":
             dpg.output_frame_buffer(file=args[0])
         elif name == "t":
-            state.set_t(float(args[0]))
+            state.playback.set_t(float(args[0]))
         elif name == "mode":
             state.set_mode(args[0], reset=False)
-        elif name == "colouring":
-            state.set_colouring(args[0])
+        elif name == "color":
+            state.set_color(args[0])
         elif name == "measure":
             state.set_measure(args[0])
         elif name == "onion":

@@ -12,19 +12,22 @@ import gc
 import logging
 import sys
 import time
+from collections import deque
 
 import numpy as np
 
 import dearpygui.dearpygui as dpg
 
 from ...core import MEASURES
-
+from ..limits import FRAMES, PICK_RADIUS_PX, SPEED
+from ..picking import triangle_at
+from ..playback import LOOP_MODES
+from ..state import COLOR_MODES, AppState
 from .canvas import MeshCanvas
+from .canvas_math import Layout, color_lut, color_range
 from .dialogs import ErrorDialog, ExportDialog, FileDialogs, HelpOverlay
-from .canvas_math import Layout, colour_lut, colour_range, triangle_at
 from .plots import MEASURE_SHORT, DistortionPlots
 from .testhooks import TestHooks
-from ..state import COLOURINGS, LOOP_MODES, AppState, FrameTimer
 
 __all__ = ["run", "App", "KEY_NAMES", "configure_logging"]
 
@@ -34,10 +37,9 @@ DEFAULT_SIZE = (1280, 820)
 #: Height of one line of widgets for the default font (13 px + padding).
 LINE_H = 23
 ZOOM_STEP = 1.15
-PICK_RADIUS_PX = 10.0
 #: Seconds after a modal dialog closes during which canvas clicks are ignored (the closing click).
 DIALOG_GRACE_S = 0.3
-WARNING_COLOUR = (255, 200, 90, 255)
+WARNING_COLOR = (255, 200, 90, 255)
 LOOP_LABELS = {"once": "once", "loop": "loop", "pingpong": "ping-pong"}
 
 
@@ -64,6 +66,45 @@ def configure_logging(level):
     logger.addHandler(handler)
     logger.propagate = False
     return handler
+
+
+class FrameTimer:
+    """Rolling statistics of the Python-side work per frame.
+
+    Parameters
+    ----------
+    window : int
+        Number of recent frames averaged.
+    log_every : int
+        Log the statistics at info level every this many frames (0: never).
+    """
+
+    def __init__(self, window=120, log_every=300):
+        self._ms = deque(maxlen=window)
+        self.log_every = int(log_every)
+        self.count = 0
+
+    def add(self, ms):
+        """Record one frame's work in milliseconds; logs every ``log_every`` frames."""
+        self._ms.append(float(ms))
+        self.count += 1
+        if self.log_every and self.count % self.log_every == 0:
+            LOG.info("frame time: %s", self.summary())
+
+    @property
+    def mean(self):
+        """float : mean milliseconds over the window (0 if empty)."""
+        return float(np.mean(self._ms)) if self._ms else 0.0
+
+    @property
+    def worst(self):
+        """float : largest milliseconds in the window (0 if empty)."""
+        return float(np.max(self._ms)) if self._ms else 0.0
+
+    def summary(self):
+        """str : e.g. ``"1.9 ms mean, 3.1 ms max over 120 frames"``."""
+        return f"{self.mean:.1f} ms mean, {self.worst:.1f} ms max over {len(self._ms)} frames"
+
 
 
 def run(loaded, mesh_path, pose_path, log_level="warning", size=None):
@@ -149,7 +190,7 @@ class App:
     def _build(self):
         lay, st = self.layout, self.state
         with dpg.colormap_registry():
-            self.colormap = dpg.add_colormap([list(map(int, c)) for c in colour_lut()[:-1]], qualitative=False)
+            self.colormap = dpg.add_colormap([list(map(int, c)) for c in color_lut()[:-1]], qualitative=False)
         with dpg.window(no_title_bar=True, no_move=True, no_resize=True, no_scrollbar=True) as self.window:
             self._menu()
             with dpg.group(horizontal=True):
@@ -162,13 +203,13 @@ class App:
                     self.inverted_text = dpg.add_text("inverted", color=(230, 30, 60, 255))
                 with dpg.child_window(width=lay.side_w, height=lay.canvas_h, border=False) as self.side:
                     self._controls()
-                    self.plots = DistortionPlots(self.side, lay.plot_h, st.set_t)
+                    self.plots = DistortionPlots(self.side, lay.plot_h, st.playback.set_t)
             with dpg.group(horizontal=True):
-                self.timeline = dpg.add_slider_int(label="", min_value=0, max_value=st.frames - 1, width=-110,
-                                                   format="frame %d", callback=lambda s, v: st.set_frame(v))
+                self.timeline = dpg.add_slider_int(label="", min_value=0, max_value=st.playback.frames - 1, width=-110,
+                                                   format="frame %d", callback=lambda s, v: st.playback.set_frame(v))
                 self.t_text = dpg.add_text("t = 0.000")
             self.status = dpg.add_text("")
-            self.warning = dpg.add_text("", color=WARNING_COLOUR, wrap=0)
+            self.warning = dpg.add_text("", color=WARNING_COLOR, wrap=0)
         self.files = FileDialogs(st, int(self.size[0] * 0.7), int(self.size[1] * 0.7))
         self.error_dialog = ErrorDialog(st, int(self.size[0] * 0.6))
         self.help = HelpOverlay(st)
@@ -196,30 +237,30 @@ class App:
         with dpg.group(horizontal=True):
             dpg.add_button(label="Linear (Z)", callback=lambda *a: st.set_linear())
             dpg.add_button(label="ARAP (X)", callback=lambda *a: st.set_arap())
-            dpg.add_button(label="Reset t (R)", callback=lambda *a: st.reset_t())
+            dpg.add_button(label="Reset t (R)", callback=lambda *a: st.playback.reset_t())
             dpg.add_button(label="Quit (Q)", callback=lambda *a: st.quit())
         self.mode_text = dpg.add_text("")
         with dpg.group(horizontal=True):
-            dpg.add_button(label="|<", callback=lambda *a: st.go_start())
-            dpg.add_button(label="<", callback=lambda *a: st.step(-1))
+            dpg.add_button(label="|<", callback=lambda *a: st.playback.go_start())
+            dpg.add_button(label="<", callback=lambda *a: st.playback.step(-1))
             self.play_button = dpg.add_button(label="Play (Space)", width=6 * self.line_h,
-                                              callback=lambda *a: st.toggle_play())
-            dpg.add_button(label=">", callback=lambda *a: st.step(1))
-            dpg.add_button(label=">|", callback=lambda *a: st.go_end())
+                                              callback=lambda *a: st.playback.toggle_play())
+            dpg.add_button(label=">", callback=lambda *a: st.playback.step(1))
+            dpg.add_button(label=">|", callback=lambda *a: st.playback.go_end())
         self.loop_radio = dpg.add_radio_button([LOOP_LABELS[m] for m in LOOP_MODES], horizontal=True,
-                                               default_value=LOOP_LABELS[st.loop_mode],
+                                               default_value=LOOP_LABELS[st.playback.loop_mode],
                                                callback=self._loop_chosen)
         width = 8 * self.line_h
-        self.speed = dpg.add_slider_float(label="speed", min_value=0.05, max_value=20.0, default_value=st.speed,
+        self.speed = dpg.add_slider_float(label="speed", min_value=SPEED.low, max_value=SPEED.high, default_value=st.playback.speed,
                                           format="%.2fx", width=width,
-                                          callback=lambda s, v: st.set_speed(v))
-        self.frames = dpg.add_input_int(label="frames", default_value=st.frames, min_value=2, min_clamped=True,
-                                        width=width, on_enter=True, callback=lambda s, v: st.set_frames(v))
+                                          callback=lambda s, v: st.playback.set_speed(v))
+        self.frames = dpg.add_input_int(label="frames", default_value=st.playback.frames, min_value=FRAMES.low, min_clamped=True,
+                                        width=width, on_enter=True, callback=lambda s, v: st.playback.set_frames(v))
         with dpg.group(horizontal=True):
             self.onion = dpg.add_checkbox(label="onion skin (O)", default_value=st.onion,
                                           callback=lambda s, v: st.set_onion(v))
-            self.colouring = dpg.add_radio_button(COLOURINGS, horizontal=True, default_value=st.colouring,
-                                                  callback=lambda s, v: st.set_colouring(v))
+            self.color = dpg.add_radio_button(COLOR_MODES, horizontal=True, default_value=st.color,
+                                                  callback=lambda s, v: st.set_color(v))
         self.measure = dpg.add_combo(MEASURES, label="measure (M)", default_value=st.measure, width=width,
                                      callback=lambda s, v: st.set_measure(v))
         with dpg.group(horizontal=True):
@@ -231,7 +272,7 @@ class App:
         self.hover_text = dpg.add_text("hover a triangle for its values")
 
     def _loop_chosen(self, sender, label):
-        self.state.set_loop_mode({v: k for k, v in LOOP_LABELS.items()}[label])
+        self.state.playback.set_loop_mode({v: k for k, v in LOOP_LABELS.items()}[label])
 
     def _centroid_chosen(self, sender, on):
         st = self.state
@@ -383,7 +424,7 @@ class App:
             st.fit_requested = False
             self.canvas.fit(*st.bounds())
         frame = st.frame()
-        low, high = colour_range(st.measure, st.summaries())
+        low, high = color_range(st.measure, st.summaries())
         self.canvas.update(st, frame, low, high)
         self.plots.update(st, frame, low, high)
         self._update_scale(low, high)
@@ -396,11 +437,11 @@ class App:
 
     def _update_scale(self, low, high):
         st = self.state
-        key = (st.colouring, st.measure, low, high)
+        key = (st.color, st.measure, low, high)
         if key == self._scale_key:
             return
         self._scale_key = key
-        distortion = st.colouring == "distortion"
+        distortion = st.color == "distortion"
         dpg.configure_item(self.scale, min_scale=low, max_scale=high, show=distortion)
         dpg.configure_item(self.inverted_text, show=distortion)
         dpg.set_value(self.scale_title, MEASURE_SHORT[st.measure] if distortion else "plain")
@@ -415,16 +456,16 @@ class App:
         if title != self._title and not self.headless:
             self._title = title
             dpg.set_viewport_title(title)
-        dpg.configure_item(self.timeline, max_value=st.frames - 1)
-        self._set(self.timeline, st.frame_index)
-        dpg.set_value(self.t_text, f"t = {st.t:.3f}")
+        dpg.configure_item(self.timeline, max_value=st.playback.frames - 1)
+        self._set(self.timeline, st.playback.frame_index)
+        dpg.set_value(self.t_text, f"t = {st.playback.t:.3f}")
         dpg.set_value(self.mode_text, f"mode: {st.mode_label()}    anchor: {st.anchor_label()}")
-        dpg.configure_item(self.play_button, label="Pause (Space)" if st.playing else "Play (Space)")
-        self._set(self.loop_radio, LOOP_LABELS[st.loop_mode])
-        self._set(self.speed, st.speed)
-        self._set(self.frames, st.frames)
+        dpg.configure_item(self.play_button, label="Pause (Space)" if st.playback.playing else "Play (Space)")
+        self._set(self.loop_radio, LOOP_LABELS[st.playback.loop_mode])
+        self._set(self.speed, st.playback.speed)
+        self._set(self.frames, st.playback.frames)
         self._set(self.onion, st.onion)
-        self._set(self.colouring, st.colouring)
+        self._set(self.color, st.color)
         self._set(self.measure, st.measure)
         self._set(self.centroid, st.anchor == "centroid")
         if st.anchor != "centroid":
@@ -466,9 +507,9 @@ class App:
         return {
             "canvas_min": list(rect), "canvas_size": [self.canvas.width, self.canvas.height],
             "transform": self.canvas.transform.as_dict(), "viewport": list(self.size),
-            "mode": st.mode, "t": st.t, "frame": st.frame_index, "frames": st.frames,
-            "anchor": st.anchor, "onion": st.onion, "colouring": st.colouring, "measure": st.measure,
-            "playing": st.playing, "loop_mode": st.loop_mode, "speed": st.speed,
+            "mode": st.mode, "t": st.playback.t, "frame": st.playback.frame_index, "frames": st.playback.frames,
+            "anchor": st.anchor, "onion": st.onion, "color": st.color, "measure": st.measure,
+            "playing": st.playback.playing, "loop_mode": st.playback.loop_mode, "speed": st.playback.speed,
             "error": st.error, "help": st.help_visible, "mesh": st.mesh_path, "pose": st.pose_path,
             "n_faces": st.n_faces, "title": st.title(), "warnings": st.warning_line(),
             "outline_only": self.canvas.outline_only,
@@ -510,7 +551,7 @@ class App:
         try:
             while dpg.is_dearpygui_running() and not st.quit_requested:
                 now = time.perf_counter()
-                st.tick(min(now - last, 0.25))
+                st.playback.tick(min(now - last, 0.25))
                 last = now
                 self._poll_mouse()
                 self._poll_dialogs()

@@ -1,0 +1,75 @@
+"""The limits of the tool's options, defined once for the command line, export and the app.
+
+Each :class:`Range` checks or clamps a value and describes itself in
+messages, so a limit and its wording live in one place.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass
+
+__all__ = ["Range", "FRAMES", "SAMPLES", "SIDE", "FPS", "SPEED", "PICK_RADIUS_PX"]
+
+
+@dataclass(frozen=True)
+class Range:
+    """A closed range ``low..high`` (or ``(low, high]`` with ``open_low``).
+
+    Attributes
+    ----------
+    low, high : float
+    integer : bool
+        Only whole numbers are allowed.
+    open_low : bool
+        ``low`` itself is excluded.
+    """
+
+    low: float
+    high: float
+    integer: bool = False
+    open_low: bool = False
+
+    def __contains__(self, value):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            return False
+        if self.integer and not isinstance(value, numbers.Integral):
+            return False
+        value = float(value)
+        above = value > self.low if self.open_low else value >= self.low
+        return math.isfinite(value) and above and value <= self.high
+
+    def clamp(self, value):
+        """``value`` moved into the range (whole numbers for an integer range).
+
+        Parameters
+        ----------
+        value : float
+
+        Returns
+        -------
+        int or float
+        """
+        value = min(max(float(value), self.low), self.high)
+        return int(round(value)) if self.integer else value
+
+    def describe(self):
+        """str : e.g. ``"2..100000"`` or ``"(0, 240]"``."""
+        if self.open_low:
+            return f"({self.low:g}, {self.high:g}]"
+        return f"{self.low:g}..{self.high:g}"
+
+
+#: Frames of an animation or the timeline: t = 0 and t = 1 at least.
+FRAMES = Range(2, 100_000, integer=True)
+#: Times sampled for a distortion summary.
+SAMPLES = Range(2, 10_001, integer=True)
+#: Width and height of a rendered picture, in pixels.
+SIDE = Range(16, 8192, integer=True)
+#: Frames per second of an animation.
+FPS = Range(0, 240, open_low=True)
+#: Playback speed multiplier of the app.
+SPEED = Range(0.05, 20.0)
+#: How near a click must be to a vertex to pin it, in canvas pixels.
+PICK_RADIUS_PX = 10.0

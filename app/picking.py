@@ -1,0 +1,60 @@
+"""Picking: which vertex or triangle of a frame lies under a point.
+
+Used by the app state (a click pins the nearest vertex) and the view
+(hovering names the triangle under the cursor). Plain numpy.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["nearest_vertex", "triangle_at"]
+
+
+def nearest_vertex(screen_points, xy, radius_px, mask=None):
+    """Index of the point nearest ``xy`` within ``radius_px``, or None.
+
+    Parameters
+    ----------
+    screen_points : (n, 2) float array
+    xy : (2,) array_like
+    radius_px : float
+    mask : (n,) bool array, optional
+        Only these points may be picked.
+
+    Returns
+    -------
+    int or None
+    """
+    d2 = np.sum((np.asarray(screen_points, dtype=np.float64) - np.asarray(xy, dtype=np.float64)) ** 2, axis=1)
+    if mask is not None:
+        d2 = np.where(mask, d2, np.inf)
+    k = int(np.argmin(d2))
+    return k if d2[k] <= radius_px ** 2 else None
+
+
+def triangle_at(X, F, point):
+    """The triangle containing a world point, or None.
+
+    Parameters
+    ----------
+    X : (n, 2) float array
+        Vertex positions.
+    F : (m, 3) int array
+    point : (2,) array_like
+
+    Returns
+    -------
+    int or None
+        The first triangle (by index) containing the point.
+    """
+    p = np.asarray(point, dtype=np.float64)
+    a, b, c = X[F[:, 0]], X[F[:, 1]], X[F[:, 2]]
+
+    def side(u, v):
+        return (v[:, 0] - u[:, 0]) * (p[1] - u[:, 1]) - (v[:, 1] - u[:, 1]) * (p[0] - u[:, 0])
+
+    s1, s2, s3 = side(a, b), side(b, c), side(c, a)
+    inside = ((s1 >= 0) & (s2 >= 0) & (s3 >= 0)) | ((s1 <= 0) & (s2 <= 0) & (s3 <= 0))
+    hits = np.flatnonzero(inside)
+    return int(hits[0]) if len(hits) else None
