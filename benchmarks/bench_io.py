@@ -1,10 +1,10 @@
 """OBJ reading benchmark: ``core.read_mesh`` against a line-by-line parser.
 
 For each size a bent-bar mesh (``meshes.bent_bar``) is written as an OBJ file
-to a temporary folder (``v x y 0`` with 6 decimals, ``f a b c``); the
-1.3-million-triangle file is about 44 MB. Both readers run alternately in
-this one process (``--rounds`` times, medians reported) and must return the
-same vertices and faces; each one's peak memory is read in a fresh process.
+to a temporary folder by ``core.write_obj`` (``v x y 0`` with 6 decimals,
+``f a b c``); the 1.3-million-triangle file is about 44 MB. Both readers
+run alternately in this one process (``--rounds`` times, medians reported)
+and must return the same vertices and faces; each one's peak memory is read in a fresh process.
 The table goes into README.md between ``<!-- bench:io:start -->`` and
 ``<!-- bench:io:end -->``.
 
@@ -28,6 +28,8 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 
 import numpy as np
+
+from shapeinterp.core import write_obj
 
 from common import PeakMemory, command_line, machine, machine_line, median, run_worker, write_readme_block
 from meshes import bent_bar, parse_sizes, size_label
@@ -67,11 +69,8 @@ def core_reader(path):
 READERS = {"core": core_reader, "lines": line_by_line}
 
 
-def write_obj(path, P, F):
-    with open(path, "w") as fh:
-        fh.write("# shapeinterp benchmark mesh: bar bent through 240 degrees\n")
-        np.savetxt(fh, P, fmt="v %.6f %.6f 0")
-        np.savetxt(fh, F + 1, fmt="f %d %d %d")
+#: Header of every benchmark file; coordinates are written with 6 decimals.
+HEADER = "shapeinterp benchmark mesh: bar bent through 240 degrees"
 
 
 def worker(kind, path):
@@ -88,11 +87,11 @@ def worker(kind, path):
 def bench_size(m, rounds, tmp):
     P, Q, F = bent_bar(m)
     path = tmp / f"bar_{m}.obj"
-    write_obj(path, P, F)
+    write_obj(path, P, F, HEADER, precision=6)
     times = {kind: [] for kind in READERS}
     outputs = {}
     warm = tmp / "warm.obj"  # first calls (imports, caches) are not timed
-    write_obj(warm, np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]), np.array([[0, 1, 2]]))
+    write_obj(warm, np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]), np.array([[0, 1, 2]]), HEADER, precision=6)
     for read in READERS.values():
         read(warm)
     for r in range(rounds):

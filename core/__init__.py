@@ -29,6 +29,8 @@ from .interpolate import WEIGHTS, ARAPInterpolator, IdealMaps, LinearInterpolato
 from .mesh import Mesh
 from .obj import parse_obj, read_mesh
 from .pose import MIRROR_CHOICES, Pose, load_pose, parse_keyframe, read_pose
+from .obj import format_obj, write_obj
+from .pose import format_pose, write_pose
 
 __all__ = [
     "read_mesh", "parse_obj", "read_pose", "load_pose", "parse_keyframe", "Mesh", "Pose",
@@ -37,4 +39,5 @@ __all__ = [
     "ShapeInterpError", "InputError", "ParseError", "EmptyFileError", "BinaryFileError",
     "FaceIndexError", "DegenerateTriangleError", "VertexCountError", "FaceMismatchError",
     "LimitError", "ArrayError", "InputWarning",
+    "format_obj", "write_obj", "format_pose", "write_pose",
 ]

@@ -1,4 +1,4 @@
-"""Wavefront OBJ reading for 2D triangle meshes.
+"""Wavefront OBJ reading and writing for 2D triangle meshes.
 
 Only ``v`` and ``f`` lines carry data; every other line (``vn``, ``vt``,
 ``o``, ``g``, ``s``, ``usemtl``, ``mtllib``, comments, blank lines, unknown
@@ -10,6 +10,10 @@ converts numbers with numpy on the whole file at once; whenever it meets
 anything it does not handle (mixed polygon sizes, relative indices, a line
 it cannot convert), the exact line-by-line parser takes over, so every error
 still names its line.
+
+:func:`format_obj` / :func:`write_obj` write what :func:`read_mesh` reads:
+``#`` comment lines, then ``v x y 0`` per vertex, then ``f a b c``
+(1-based) per triangle.
 """
 
 from __future__ import annotations
@@ -17,15 +21,26 @@ from __future__ import annotations
 import io
 import os
 import warnings
+from collections.abc import Iterable
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import EmptyFileError, FaceIndexError, InputWarning, LimitError, ParseError
-from .mesh import MAX_COORDINATE, Mesh, check_start_triangles, coordinate_problem, first_bad_row, mesh_scale
+from .mesh import (
+    MAX_COORDINATE,
+    Mesh,
+    as_faces,
+    as_vertices,
+    check_start_triangles,
+    coordinate_problem,
+    first_bad_row,
+    mesh_scale,
+)
 from . import textio
-from .textio import read_bytes, to_text
+from .textio import comment_lines, join_lines, read_bytes, to_text, write_text, xy_lines
 
-__all__ = ["read_mesh", "parse_obj", "ObjData"]
+__all__ = ["read_mesh", "parse_obj", "format_obj", "write_obj", "ObjData"]
 
 _SPACE, _TAB, _NL, _HASH, _SLASH = 32, 9, 10, 35, 47
 _VT, _FF = 11, 12  # vertical tab, form feed: whitespace to bytes.split() (9..12 are TAB, LF, VT, FF)
@@ -56,7 +71,7 @@ class ObjData:
         self.n_polygons = n_polygons
 
 
-def read_mesh(path):
+def read_mesh(path: str | os.PathLike[str]) -> Mesh:
     """Read a triangle mesh from an OBJ file.
 
     Parameters
@@ -82,7 +97,7 @@ def read_mesh(path):
     return parse_obj(read_bytes(path), path)
 
 
-def parse_obj(data, path="<string>", require_faces=True):
+def parse_obj(data: bytes | str, path: str = "<string>", require_faces: bool = True) -> Mesh | ObjData:
     """Parse OBJ text into a :class:`Mesh`.
 
     Parameters
@@ -132,7 +147,7 @@ def parse_obj(data, path="<string>", require_faces=True):
     return Mesh(V, raw.faces, path, raw.face_lines, tuple(notes))
 
 
-def parse_obj_data(data, path="<string>"):
+def parse_obj_data(data: bytes | str, path: str = "<string>") -> ObjData:
     """Parse the ``v`` and ``f`` lines of OBJ text.
 
     Parameters
@@ -165,6 +180,72 @@ def parse_obj_data(data, path="<string>"):
     if len(faces) > textio.MAX_FACES:
         raise LimitError(f"{len(faces)} triangles, more than the limit of {textio.MAX_FACES}", path)
     return ObjData(coords, vlines, faces, face_lines, int(np.count_nonzero(counts > 3)))
+
+
+def format_obj(V: ArrayLike, F: ArrayLike, comments: str | Iterable[str] = (),
+               precision: int | None = None) -> str:
+    """The OBJ text of a 2D triangle mesh, as :func:`read_mesh` reads it.
+
+    Parameters
+    ----------
+    V : (n, 2) float64 array_like
+        Vertex positions, written as ``v x y 0``.
+    F : (m, 3) int array_like
+        0-based triangle corners, written 1-based as ``f a b c``.
+    comments : str or iterable of str
+        Header lines, written first as ``# text``.
+    precision : int, optional
+        None (default) writes the shortest text that reads back to the
+        same float, so reading the text gives ``V`` bit for bit; an int
+        writes that many decimals (``%.6f`` for 6, values rounded with
+        ``numpy.round``, zero unsigned).
+
+    Returns
+    -------
+    str
+        The file's text, every line ended by LF.
+
+    Raises
+    ------
+    ArrayError
+        ``V`` or ``F`` invalid (see :func:`core.mesh.as_vertices`,
+        :func:`core.mesh.as_faces`), a comment that is not text, or a bad
+        ``precision``.
+    """
+    V = as_vertices(V)
+    F = as_faces(F, len(V))
+    lines = comment_lines(comments)
+    lines += [f"v {xy} 0" for xy in xy_lines(V, precision)]
+    lines += [f"f {a} {b} {c}" for a, b, c in (F + 1).tolist()]
+    return join_lines(lines)
+
+
+def write_obj(path: str | os.PathLike[str], V: ArrayLike, F: ArrayLike,
+              comments: str | Iterable[str] = (), precision: int | None = None) -> None:
+    """Write a 2D triangle mesh as an OBJ file (UTF-8, LF line ends).
+
+    The file is written in place, not atomically: to replace a file others
+    may read, write to a temporary name and rename it (the app's
+    ``app/atomic.py`` does this).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    V : (n, 2) float64 array_like
+    F : (m, 3) int array_like
+        0-based.
+    comments : str or iterable of str
+    precision : int, optional
+        See :func:`format_obj`.
+
+    Raises
+    ------
+    ArrayError
+        As :func:`format_obj`; nothing is written then.
+    OSError
+        The file cannot be written.
+    """
+    write_text(path, format_obj(V, F, comments, precision))
 
 
 def _check_counts(buf, path):

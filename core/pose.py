@@ -1,8 +1,11 @@
 """End-pose reading: the report's ``keyframe.txt`` format or an OBJ file,
-checked against the mesh, with detection and correction of mirrored poses.
+checked against the mesh, with detection and correction of mirrored poses;
+and writing of the keyframe format.
 
 Keyframe format: one vertex per line in the mesh's vertex order, ``x y`` or
 ``x y z`` (z ignored); blank lines and ``#`` comments are ignored.
+:func:`format_pose` / :func:`write_pose` write ``#`` comment lines first,
+then one ``x y`` line per vertex.
 """
 
 from __future__ import annotations
@@ -10,9 +13,11 @@ from __future__ import annotations
 import io
 import os
 import warnings
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import (
     ArrayError,
@@ -24,12 +29,13 @@ from .errors import (
     VertexCountError,
 )
 from .geometry import polar_2x2, signed_areas, triangle_maps
-from .mesh import MAX_COORDINATE, coordinate_problem, first_bad_row
+from .mesh import MAX_COORDINATE, Mesh, as_vertices, coordinate_problem, first_bad_row
 from .obj import LOADTXT_ONLY_BLANKS, parse_obj_data
 from . import textio
-from .textio import read_bytes, to_text
+from .textio import comment_lines, join_lines, read_bytes, to_text, write_text, xy_lines
 
-__all__ = ["read_pose", "load_pose", "parse_keyframe", "Pose", "MIRROR_CHOICES", "detect_mirror"]
+__all__ = ["read_pose", "load_pose", "parse_keyframe", "format_pose", "write_pose", "Pose", "MIRROR_CHOICES",
+           "detect_mirror"]
 
 MIRROR_CHOICES = ("auto", "never", "flip-y", "flip-x")
 _FLIPS = {"flip-y": np.array([1.0, -1.0]), "flip-x": np.array([-1.0, 1.0])}
@@ -59,7 +65,7 @@ class Pose:
     warnings: tuple
 
 
-def read_pose(path, mesh, mirror="auto"):
+def read_pose(path: str | os.PathLike[str], mesh: Mesh, mirror: str = "auto") -> np.ndarray:
     """Read an end pose for ``mesh``.
 
     Parameters
@@ -86,7 +92,7 @@ def read_pose(path, mesh, mirror="auto"):
     return load_pose(path, mesh, mirror).positions
 
 
-def load_pose(path, mesh, mirror="auto"):
+def load_pose(path: str | os.PathLike[str], mesh: Mesh, mirror: str = "auto") -> Pose:
     """Like :func:`read_pose`, but returns a :class:`Pose` with what was done.
 
     Parameters
@@ -121,7 +127,7 @@ def _looks_like_obj(data):
     return False
 
 
-def parse_keyframe(data, path="<string>"):
+def parse_keyframe(data: bytes | str, path: str = "<string>") -> tuple[np.ndarray, np.ndarray]:
     """Parse keyframe text: ``x y [z]`` per line.
 
     Parameters
@@ -160,6 +166,64 @@ def parse_keyframe(data, path="<string>"):
         raise ParseError(f"expected finite numbers 'x y' of magnitude at most {MAX_COORDINATE:g}, found "
                          f"{_text(line)} ({coordinate_problem(table[i])})", path, int(numbers[i]))
     return np.ascontiguousarray(table[:, :2]), numbers
+
+
+def format_pose(X: ArrayLike, comments: str | Iterable[str] = (), precision: int | None = None) -> str:
+    """The keyframe text of a pose, as :func:`parse_keyframe` reads it.
+
+    Parameters
+    ----------
+    X : (n, 2) float64 array_like
+        Positions in the mesh's vertex order, one ``x y`` line each.
+    comments : str or iterable of str
+        Header lines, written first as ``# text``.
+    precision : int, optional
+        None (default) writes the shortest text that reads back to the
+        same float, so reading the text gives ``X`` bit for bit; an int
+        writes that many decimals (``%.6f`` for 6, values rounded with
+        ``numpy.round``, zero unsigned).
+
+    Returns
+    -------
+    str
+        The file's text, every line ended by LF.
+
+    Raises
+    ------
+    ArrayError
+        ``X`` invalid (see :func:`core.mesh.as_vertices`) or empty, a
+        comment that is not text, or a bad ``precision``.
+    """
+    X = as_vertices(X, "X")
+    if not len(X):
+        raise ArrayError("X has no rows, expected at least one position")
+    return join_lines(comment_lines(comments) + xy_lines(X, precision))
+
+
+def write_pose(path: str | os.PathLike[str], X: ArrayLike, comments: str | Iterable[str] = (),
+               precision: int | None = None) -> None:
+    """Write a pose as a keyframe text file (UTF-8, LF line ends).
+
+    The file is written in place, not atomically: to replace a file others
+    may read, write to a temporary name and rename it (the app's
+    ``app/atomic.py`` does this).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    X : (n, 2) float64 array_like
+    comments : str or iterable of str
+    precision : int, optional
+        See :func:`format_pose`.
+
+    Raises
+    ------
+    ArrayError
+        As :func:`format_pose`; nothing is written then.
+    OSError
+        The file cannot be written.
+    """
+    write_text(path, format_pose(X, comments, precision))
 
 
 _WS = (32, 9, 11, 12)  # what bytes.split() and strip() treat as blanks within a line
@@ -341,7 +405,7 @@ def _apply_mirror(Q, mesh, path, mirror):
         applied = mirror
     if applied:
         Q = Q * _FLIPS[applied]
-    inverted = int(np.count_nonzero(signed_areas(P, F) * signed_areas(Q, F) <= 0))
+    inverted = int(np.count_nonzero(np.sign(signed_areas(P, F)) * np.sign(signed_areas(Q, F)) <= 0))
     if inverted:
         notes.append(f"{path}: {inverted} of {len(F)} end-pose triangles are inverted or degenerate")
     for note in notes:

@@ -1,4 +1,5 @@
-"""Reading text input safely: size limits, binary detection and line ends.
+"""Reading text input safely (size limits, binary detection, line ends),
+and the pieces the writers share (comment lines, ``x y`` coordinate text).
 
 Limits (refused early with :class:`LimitError`, before memory is spent;
 the readers look them up here at call time, so setting e.g.
@@ -11,9 +12,13 @@ the readers look them up here at call time, so setting e.g.
 
 from __future__ import annotations
 
+import operator
 import os
+from collections.abc import Iterable
 
-from .errors import BinaryFileError, EmptyFileError, LimitError, ParseError
+import numpy as np
+
+from .errors import ArrayError, BinaryFileError, EmptyFileError, LimitError, ParseError
 
 __all__ = [
     "MAX_FILE_BYTES",
@@ -22,6 +27,10 @@ __all__ = [
     "read_bytes",
     "to_text",
     "to_lines",
+    "comment_lines",
+    "xy_lines",
+    "join_lines",
+    "write_text",
 ]
 
 MAX_FILE_BYTES = 1 << 30
@@ -152,3 +161,101 @@ def _line_of(data, offset):
     """1-based line of a byte offset, with LF, CRLF or CR line ends."""
     crlf = data.count(b"\r\n", 0, offset)
     return data.count(b"\n", 0, offset) + data.count(b"\r", 0, offset) - crlf + 1
+
+
+def comment_lines(comments: str | Iterable[str]) -> list[str]:
+    """``#`` lines for a file header.
+
+    Parameters
+    ----------
+    comments : str or iterable of str
+        One comment, or several; each line of each comment becomes a line
+        ``# text`` (``#`` alone for an empty line).
+
+    Returns
+    -------
+    list of str
+        Without line ends.
+
+    Raises
+    ------
+    ArrayError
+        A comment that is not a string, or holds a NUL character or one
+        that cannot be written as UTF-8 (the readers would refuse the file).
+    """
+    if isinstance(comments, str):
+        comments = (comments,)
+    lines = []
+    for comment in comments:
+        if not isinstance(comment, str):
+            raise ArrayError(f"comments must be strings, got {type(comment).__name__}")
+        try:
+            comment.encode("utf-8")
+        except UnicodeEncodeError:
+            raise ArrayError(f"comment {comment!r} cannot be written as UTF-8 text") from None
+        if "\0" in comment:
+            raise ArrayError(f"comment {comment!r} holds a NUL character, which makes the file binary")
+        lines.extend(f"# {line}" if line else "#" for line in comment.splitlines() or [""])
+    return lines
+
+
+def xy_lines(X: np.ndarray, precision: int | None = None) -> list[str]:
+    """``x y`` text of every row of an (n, 2) array.
+
+    Parameters
+    ----------
+    X : (n, 2) float64 array
+        Already validated (see :func:`core.mesh.as_vertices`).
+    precision : int, optional
+        None writes the shortest text that reads back to the same float
+        (``repr``: exact round trip, signed zeros kept). An int writes that
+        many decimals (``%.6f`` for 6) of the value rounded with
+        ``numpy.round``; a value that rounds to zero is written unsigned.
+
+    Returns
+    -------
+    list of str
+        One ``"x y"`` per row, without line ends.
+
+    Raises
+    ------
+    ArrayError
+        ``precision`` neither None nor an int >= 0.
+    """
+    if precision is None:
+        return [f"{x!r} {y!r}" for x, y in X.tolist()]
+    try:
+        if isinstance(precision, bool):
+            raise TypeError
+        digits = operator.index(precision)
+    except TypeError:
+        raise ArrayError(f"precision must be None or an int >= 0, got {precision!r}") from None
+    if digits < 0:
+        raise ArrayError(f"precision must be None or an int >= 0, got {digits}")
+    rounded = np.round(X, digits) + 0.0  # + 0.0 turns -0.0 into 0.0
+    return [f"{x:.{digits}f} {y:.{digits}f}" for x, y in rounded.tolist()]
+
+
+def write_text(path: str | os.PathLike[str], text: str) -> None:
+    """Write text as UTF-8, line ends as they are (LF), replacing the file.
+
+    Not atomic: a reader may see a partial file while it is written, and a
+    failure may leave one behind (the app writes into a temporary file or
+    folder and renames it, see ``app/atomic.py``).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    text : str
+
+    Raises
+    ------
+    OSError
+    """
+    with open(os.fspath(path), "w", encoding="utf-8", newline="\n") as fh:
+        fh.write(text)
+
+
+def join_lines(lines: list[str]) -> str:
+    """The text of lines, each ended by LF."""
+    return "\n".join(lines) + "\n"
