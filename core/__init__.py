@@ -31,6 +31,7 @@ from .obj import parse_obj, read_mesh
 from .pose import MIRROR_CHOICES, Pose, load_pose, parse_keyframe, read_pose
 from .obj import format_obj, write_obj
 from .pose import format_pose, write_pose
+from .distortion import MEASURE_INFO, Measure, measure_info
 
 __all__ = [
     "read_mesh", "parse_obj", "read_pose", "load_pose", "parse_keyframe", "Mesh", "Pose",
@@ -39,5 +40,5 @@ __all__ = [
     "ShapeInterpError", "InputError", "ParseError", "EmptyFileError", "BinaryFileError",
     "FaceIndexError", "DegenerateTriangleError", "VertexCountError", "FaceMismatchError",
     "LimitError", "ArrayError", "InputWarning",
-    "format_obj", "write_obj", "format_pose", "write_pose",
+    "format_obj", "write_obj", "format_pose", "write_pose", "Measure", "MEASURE_INFO", "measure_info",
 ]

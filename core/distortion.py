@@ -1,17 +1,103 @@
-"""Per-triangle distortion of a frame, measured against the ideal maps A(t)."""
+"""Per-triangle distortion of a frame, measured against the ideal maps A(t),
+and the one table (:data:`MEASURE_INFO`) that names, labels and scales the
+measures for every user interface.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
+from .errors import ArrayError
 from .geometry import singular_values_2x2
 
-__all__ = ["Distortion", "DistortionSummary", "MEASURES", "frame_distortion"]
+__all__ = ["Distortion", "DistortionSummary", "Measure", "MEASURE_INFO", "MEASURES", "SCALES", "measure_info",
+           "frame_distortion"]
+
+#: How a measure's values map onto a colour scale (:attr:`Measure.scale`).
+SCALES = ("linear", "log", "log-diverging")
+
+
+@dataclass(frozen=True)
+class Measure:
+    """What one per-triangle distortion measure is called and how it is shown.
+
+    Attributes
+    ----------
+    name : str
+        The identifier in code: a :class:`Distortion` field and the key of
+        :data:`MEASURE_INFO`.
+    label : str
+        What menus, hover lines, legends and the CLI's help show.
+    symbol : str
+        The formula, in plain text.
+    scale : {"linear", "log", "log-diverging"}
+        How values map onto a colour scale: ``"linear"`` from 0 up,
+        ``"log"`` logarithmic from 1 up, ``"log-diverging"`` logarithmic on
+        both sides of 1 (values <= 0, inverted triangles, are shown apart).
+    ideal : float
+        The value of an undistorted triangle (a rigid frame gives it).
+    description : str
+        One sentence on what the value means, for tooltips.
+    """
+
+    name: str
+    label: str
+    symbol: str
+    scale: Literal["linear", "log", "log-diverging"]
+    ideal: float
+    description: str
+
+    def __post_init__(self):
+        if self.scale not in SCALES:
+            raise ArrayError(f"scale must be one of {', '.join(SCALES)}, got {self.scale!r}")
+
+    @property
+    def title(self) -> str:
+        """str : label and symbol, e.g. ``"area ratio det J"`` (plot titles)."""
+        return f"{self.label} {self.symbol}"
+
+
+#: The per-triangle measures by name, in display order.
+MEASURE_INFO: dict[str, Measure] = {
+    m.name: m
+    for m in (
+        Measure("deviation", "deviation", "|J - A(t)| / |A(t)|", "linear", 0.0,
+                "How far the triangle's map is from the ideal map A(t), relative to |A(t)|; 0 is ideal."),
+        Measure("conformal", "conformal", "s1 / s2", "log", 1.0,
+                "Largest over smallest stretch of the triangle; 1 keeps its angles, inf is collapsed."),
+        Measure("area_ratio", "area ratio", "det J", "log-diverging", 1.0,
+                "Area relative to the start triangle; 1 keeps the area, 0 or less is collapsed or inverted."),
+    )
+}
 
 #: Names of the per-triangle measures, in display order.
-MEASURES = ("deviation", "conformal", "area_ratio")
+MEASURES: tuple[str, ...] = tuple(MEASURE_INFO)
+
+
+def measure_info(name: str) -> Measure:
+    """The :class:`Measure` called ``name``.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`MEASURES`.
+
+    Returns
+    -------
+    Measure
+
+    Raises
+    ------
+    ArrayError
+        An unknown name; the message lists the known ones.
+    """
+    try:
+        return MEASURE_INFO[name]
+    except (KeyError, TypeError):  # TypeError: an unhashable name
+        raise ArrayError(f"unknown measure {name!r}, expected one of {', '.join(MEASURES)}") from None
 
 
 @dataclass(frozen=True)
@@ -37,11 +123,15 @@ class Distortion:
     area_ratio: np.ndarray
     inverted: np.ndarray
 
-    def measure(self, name):
-        """The per-triangle array called ``name`` (one of :data:`MEASURES`)."""
-        if name not in MEASURES:
-            raise KeyError(f"unknown measure {name!r}, expected one of {', '.join(MEASURES)}")
-        return getattr(self, name)
+    def measure(self, name: str) -> np.ndarray:
+        """The per-triangle array called ``name`` (one of :data:`MEASURES`).
+
+        Raises
+        ------
+        ArrayError
+            An unknown name (see :func:`measure_info`).
+        """
+        return getattr(self, measure_info(name).name)
 
 
 @dataclass(frozen=True)
@@ -65,7 +155,7 @@ class DistortionSummary:
     inverted: np.ndarray
 
 
-def frame_distortion(J, A):
+def frame_distortion(J: np.ndarray, A: np.ndarray) -> Distortion:
     """Distortion of frame maps J against ideal maps A.
 
     Parameters
