@@ -153,12 +153,29 @@ def small_limits(vertices, faces):
 def check_obj(data):
     """parse_obj raises only ShapeInterpError, and the fast parser agrees with the exact one."""
     result = timed(core.parse_obj, data, "fuzz.obj")
+    check_mesh(result)
+    check_obj_parsers_agree(data)
+    return result
+
+
+def check_mesh(result):
+    """A Mesh that a reader returned is well formed."""
     if isinstance(result, core.Mesh):
         assert result.vertices.shape[1] == 2 and np.isfinite(result.vertices).all()
         assert result.faces.min() >= 0 and result.faces.max() < result.n_vertices
         assert len(result.face_lines) == result.n_faces
-    check_obj_parsers_agree(data)
-    return result
+
+
+def assert_same_outcome(got, expected, data):
+    """Two reader results are the same Mesh (bit for bit) or the same error (type and message)."""
+    if isinstance(expected, core.Mesh):
+        assert isinstance(got, core.Mesh), f"{got!r} instead of a mesh: {data!r}"
+        assert got.vertices.tobytes() == expected.vertices.tobytes(), f"vertices differ: {data!r}"
+        assert np.array_equal(got.faces, expected.faces), f"faces differ: {data!r}"
+        assert np.array_equal(got.face_lines, expected.face_lines), f"face lines differ: {data!r}"
+        assert (got.path, got.warnings) == (expected.path, expected.warnings), data
+    else:
+        assert (type(got), str(got)) == (type(expected), str(expected)), f"{got!r} instead of {expected!r}: {data!r}"
 
 
 def check_obj_parsers_agree(data):
@@ -219,8 +236,10 @@ def check_files(tmp, data, mesh):
         path = tmp / name
         path.write_bytes(data)
         if name.endswith(".obj"):
+            # reading the file gives what parsing its bytes gives, with errors naming the file
             result = timed(core.read_mesh, path)
-            assert isinstance(result, (core.Mesh, core.ShapeInterpError))
+            check_mesh(result)
+            assert_same_outcome(result, timed(core.parse_obj, data, str(path)), data)
         result = timed(core.read_pose, path, mesh)
         if not isinstance(result, core.ShapeInterpError):
             assert result.shape == (mesh.n_vertices, 2) and np.isfinite(result).all()
