@@ -178,10 +178,8 @@ def format_pose(X: ArrayLike, comments: str | Iterable[str] = (), precision: int
     comments : str or iterable of str
         Header lines, written first as ``# text``.
     precision : int, optional
-        None (default) writes the shortest text that reads back to the
-        same float, so reading the text gives ``X`` bit for bit; an int
-        writes that many decimals (``%.6f`` for 6, values rounded with
-        ``numpy.round``, zero unsigned).
+        None: reading the text gives ``X`` bit for bit; N: N fixed decimals
+        (see :func:`core.textio.xy_lines`).
 
     Returns
     -------
@@ -204,9 +202,8 @@ def write_pose(path: str | os.PathLike[str], X: ArrayLike, comments: str | Itera
                precision: int | None = None) -> None:
     """Write a pose as a keyframe text file (UTF-8, LF line ends).
 
-    The file is written in place, not atomically: to replace a file others
-    may read, write to a temporary name and rename it (the app's
-    ``app/atomic.py`` does this).
+    Not atomic (see :func:`core.textio.write_text`): replacing a file
+    safely is the caller's job (the app uses ``app/atomic.py``).
 
     Parameters
     ----------
