@@ -25,7 +25,8 @@ from .errors import (
     ShapeInterpError,
     VertexCountError,
 )
-from .interpolate import WEIGHTS, ARAPInterpolator, IdealMaps, LinearInterpolator, interpolate_frame
+from .ideal import IdealMaps
+from .interpolate import WEIGHTS, ARAPInterpolator, LinearInterpolator, interpolate_frame
 from .mesh import Mesh
 from .obj import parse_obj, read_mesh
 from .pose import MIRROR_CHOICES, Pose, load_pose, parse_keyframe, read_pose

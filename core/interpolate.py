@@ -14,17 +14,16 @@ import os
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
-import scipy.sparse as sp
 
-from .angles import consistent_angles
 from .distortion import frame_distortion, summarize
 from .errors import ArrayError
-from .geometry import edge_matrices, inverse_2x2, polar_2x2, rotation_matrices, signed_areas, unit_complex
-from .geometry import vertex_components
+from .geometry import unit_complex, vertex_components
+from .ideal import IdealMaps
 from .mesh import as_faces, as_vertices, check_start_triangles
 from .solvers import factor
+from .system import hat_gradients, normal_matrix, rhs_matrices
 
-__all__ = ["IdealMaps", "LinearInterpolator", "ARAPInterpolator", "interpolate_frame", "WEIGHTS"]
+__all__ = ["LinearInterpolator", "ARAPInterpolator", "interpolate_frame", "WEIGHTS"]
 
 WEIGHTS = ("uniform", "area")
 #: Triangles from which ``ARAPInterpolator(threads=None)`` shares each frame's
@@ -47,88 +46,6 @@ def _as_time(t):
     if not np.isfinite(value):
         raise ArrayError(f"t must be finite, got {value}")
     return value
-
-
-class IdealMaps:
-    """Per-triangle ideal maps ``A(t) = R(t theta) ((1 - t) I + t S)``.
-
-    Parameters
-    ----------
-    P, Q : (n, 2) float64 arrays
-        Start and end pose (validated by the caller).
-    F : (m, 3) int64 array
-    turns : int
-        Extra whole turns added to every rotation angle.
-    areas : (m,) float64 array, optional
-        Signed areas of the start triangles, if the caller has them.
-
-    Attributes
-    ----------
-    A : (m, 2, 2) float64 array
-        Map of each start triangle onto its end triangle.
-    start_inverse : (m, 2, 2) float64 array
-        Inverse edge matrices of the start triangles, kept for ``maps_to``.
-    theta : (m,) float64 array
-        Rotation of each triangle, consistent across neighbours; the
-        area-weighted mean of each component lies in (-pi, pi] (plus turns).
-    face_labels : (m,) int64 array
-        Connected component of each triangle (triangles sharing a vertex
-        share one), numbered from 0.
-    areas : (m,) float64 array
-        Signed areas of the start triangles.
-    S : (m, 2, 2) float64 array
-        ``R(theta)^T A``, so that ``R(theta) S == A`` exactly.
-    """
-
-    def __init__(self, P, Q, F, turns=0, areas=None):
-        self.F = F
-        self.start_inverse = inverse_2x2(edge_matrices(P, F))
-        self.A = self.maps_to(Q)
-        raw, _ = polar_2x2(self.A)
-        self.areas = signed_areas(P, F) if areas is None else areas
-        self.theta, self.face_labels = consistent_angles(raw, F, self.areas, turns, return_labels=True)
-        self.S = np.swapaxes(rotation_matrices(self.theta), 1, 2) @ self.A
-
-    def maps_to(self, X):
-        """Linear maps from the start triangles to those of pose X.
-
-        Parameters
-        ----------
-        X : (n, 2) float64 array
-
-        Returns
-        -------
-        (m, 2, 2) float64 array
-        """
-        return edge_matrices(X, self.F) @ self.start_inverse
-
-    def at(self, t):
-        """Ideal maps at time t.
-
-        Parameters
-        ----------
-        t : float
-
-        Returns
-        -------
-        (m, 2, 2) float64 array
-        """
-        # Entry by entry: no (m, 2, 2) temporaries and no broadcast strides.
-        S, u = self.S, 1 - t
-        z = unit_complex(self.theta, t)
-        c, s = z.real, z.imag
-        m00 = t * S[:, 0, 0]
-        m00 += u
-        m01 = t * S[:, 0, 1]
-        m10 = t * S[:, 1, 0]
-        m11 = t * S[:, 1, 1]
-        m11 += u
-        out = np.empty_like(S)
-        out[:, 0, 0] = c * m00 - s * m10
-        out[:, 0, 1] = c * m01 - s * m11
-        out[:, 1, 0] = s * m00 + c * m10
-        out[:, 1, 1] = s * m01 + c * m11
-        return out
 
 
 class _Interpolator:
@@ -304,9 +221,9 @@ class ARAPInterpolator(_Interpolator):
 
         area = np.abs(ideal.areas)
         w = None if weights == "uniform" else area
-        Gx, Gy = _hat_gradients(ideal.start_inverse)
-        self._factor = factor(_normal_matrix(n, F, Gx, Gy, w, self._held), solver, lower=True)
-        self._Kg, self._Kd = _rhs_matrices(n, F, Gx, Gy, ideal.S, w)
+        Gx, Gy = hat_gradients(ideal.start_inverse)
+        self._factor = factor(normal_matrix(n, F, Gx, Gy, w, self._held), solver, lower=True)
+        self._Kg, self._Kd = rhs_matrices(n, F, Gx, Gy, ideal.S, w)
         del Gx, Gy
         if threads is None:
             threads = 2 if len(F) >= PARALLEL_MIN_TRIANGLES and _free_cpus() >= 2 else 1
@@ -412,119 +329,6 @@ class ARAPInterpolator(_Interpolator):
         unused = ~self._used
         X[unused] = self.P[unused] + t * (self.Q[unused] - self.P[unused])
         return X
-
-
-def _index_dtype(n):
-    """32-bit sparse indices where they fit (half the memory, and what cholespy takes)."""
-    return np.int32 if n < 2**31 - 1 else np.int64
-
-
-def _hat_gradients(start_inverse):
-    """Gradients of each triangle's three hat functions.
-
-    Parameters
-    ----------
-    start_inverse : (m, 2, 2) float64 array
-        Inverse edge matrices of the start triangles.
-
-    Returns
-    -------
-    Gx, Gy : (3, m) float64 arrays
-        Corner c of triangle f contributes ``x_c [Gx[c, f], Gy[c, f]]`` to
-        the triangle's map B_f; the three corners' gradients sum to zero.
-    """
-    inv = start_inverse
-    Gx, Gy = np.empty((3, len(inv))), np.empty((3, len(inv)))
-    Gx[1], Gx[2], Gy[1], Gy[2] = inv[:, 0, 0], inv[:, 1, 0], inv[:, 0, 1], inv[:, 1, 1]
-    np.add(Gx[1], Gx[2], out=Gx[0])
-    np.negative(Gx[0], out=Gx[0])
-    np.add(Gy[1], Gy[2], out=Gy[0])
-    np.negative(Gy[0], out=Gy[0])
-    return Gx, Gy
-
-
-def _normal_matrix(n, F, Gx, Gy, w, held):
-    """Lower triangle of the ARAP normal matrix, as coordinate triplets.
-
-    One entry per pair of corners of every triangle (duplicates add up). A
-    held vertex's row and column are the identity's instead (its entries
-    from triangles are zeroed), so the right-hand side is used as it is and
-    the held vertices come out 0.
-
-    Parameters
-    ----------
-    n : int
-    F : (m, 3) int64 array
-    Gx, Gy : (3, m) float64 arrays
-        From ``_hat_gradients``.
-    w : (m,) float64 array or None
-        Triangle weights; None for uniform.
-    held : (h,) int64 array
-
-    Returns
-    -------
-    (n, n) scipy.sparse.coo_matrix
-    """
-    m, nh = len(F), len(held)
-    index = _index_dtype(n)
-    Fi = F.T.astype(index)
-    rows, cols, vals = np.empty(6 * m + nh, index), np.empty(6 * m + nh, index), np.empty(6 * m + nh)
-    for p, (a, b) in enumerate(((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
-        s = slice(p * m, (p + 1) * m)
-        if a == b:
-            rows[s] = cols[s] = Fi[a]
-        else:
-            np.maximum(Fi[a], Fi[b], out=rows[s])
-            np.minimum(Fi[a], Fi[b], out=cols[s])
-        np.multiply(Gx[a], Gx[b], out=vals[s])
-        vals[s] += Gy[a] * Gy[b]
-        if w is not None:
-            vals[s] *= w
-    is_held = np.zeros(n, bool)
-    is_held[held] = True
-    tri = slice(0, 6 * m)
-    vals[tri][is_held[rows[tri]] | is_held[cols[tri]]] = 0.0
-    rows[6 * m:], cols[6 * m:], vals[6 * m:] = held, held, 1.0
-    return sp.coo_matrix((vals, (rows, cols)), shape=(n, n))
-
-
-def _rhs_matrices(n, F, Gx, Gy, S, w):
-    """The two (n, m) complex matrices of a frame's right-hand side.
-
-    With the frame's x + iy as one complex number, corner c of triangle f
-    adds ``w G_f[c] A_f(t)^T = exp(i t theta_f) (g + t (h - g))`` with
-    ``g = w G_f[c]`` and ``h = w G_f[c] S_f^T``; so ``b = Kg z + t Kd z``
-    for ``z = exp(i t theta)``, one column per triangle.
-
-    Parameters
-    ----------
-    n : int
-    F : (m, 3) int64 array
-    Gx, Gy : (3, m) float64 arrays
-    S : (m, 2, 2) float64 array
-        Stretch of each ideal map.
-    w : (m,) float64 array or None
-
-    Returns
-    -------
-    Kg, Kd : (n, m) complex128 scipy.sparse.csc_matrix
-    """
-    m = len(F)
-    s00, s01, s10, s11 = S[:, 0, 0] - 1.0, S[:, 0, 1].copy(), S[:, 1, 0].copy(), S[:, 1, 1] - 1.0
-    g, d = np.empty((m, 3), dtype=np.complex128), np.empty((m, 3), dtype=np.complex128)
-    for c in range(3):  # entry by entry: no (m, 3, 2) temporaries
-        g.real[:, c], g.imag[:, c] = Gx[c], Gy[c]
-        dx, dy = d.real[:, c], d.imag[:, c]  # h - g
-        np.multiply(Gx[c], s00, out=dx)
-        dx += Gy[c] * s01
-        np.multiply(Gx[c], s10, out=dy)
-        dy += Gy[c] * s11
-    if w is not None:
-        g *= w[:, None]
-        d *= w[:, None]
-    index = _index_dtype(n)
-    corners, starts = F.astype(index).ravel(), np.arange(0, 3 * m + 1, 3, dtype=index)
-    return tuple(sp.csc_matrix((K.ravel(), corners, starts), shape=(n, m)) for K in (g, d))
 
 
 def interpolate_frame(P, Q, F, t, method="arap", **options):

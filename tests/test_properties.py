@@ -17,7 +17,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from shapeinterp import core
-import shapeinterp.core.interpolate  # noqa: F401  (loads core.interpolate)
+import shapeinterp.core.ideal  # noqa: F401  (loads core.ideal)
 from tests import meshgen as mg
 from shapeinterp.core import WEIGHTS, ARAPInterpolator, LinearInterpolator
 
@@ -192,7 +192,7 @@ def test_frames_minimize_the_arap_energy(case, t, weights, pick):
     assume(labels.max() == 0 and np.all(labels == 0))  # one component, no unused vertex
     k = pick_vertex(F, pick)
     arap = ARAPInterpolator(P, Q, F, anchor=k, weights=weights)
-    A = core.interpolate.IdealMaps(P, Q, F).at(t)
+    A = core.IdealMaps(P, Q, F).at(t)
     ref = dense_arap(P, F, A, weights, k, (1 - t) * P[k] + t * Q[k])
     close(arap.at(t), ref, mg.scale(P, Q))
 
@@ -320,14 +320,14 @@ def test_bar_bent_270_degrees_interpolates_without_folds(bar):
 def test_bar_check_discriminates_without_angle_consistency(bar, monkeypatch):
     """The same check fails when the 2*pi jumps of atan2 are left in."""
     P, Q, F = bar
-    real = core.interpolate.consistent_angles
+    real = core.ideal.consistent_angles
 
     def raw_angles(theta, F, weights=None, turns=0, return_labels=False):
         _, labels = real(theta, F, weights, turns, return_labels=True)
         angles = theta + 2 * math.pi * turns
         return (angles, labels) if return_labels else angles
 
-    monkeypatch.setattr(core.interpolate, "consistent_angles", raw_angles)
+    monkeypatch.setattr(core.ideal, "consistent_angles", raw_angles)
     X = ARAPInterpolator(P, Q, F).at(0.5)
     folded, worst, off = result = bar_check(P, Q, F, X)
     assert not bar_ok(result)

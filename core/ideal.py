@@ -1,0 +1,99 @@
+"""Per-triangle ideal maps of the interpolation (Alexa et al. 2000, sec. 3).
+
+Each start triangle's map onto its end triangle is split into a rotation
+and a symmetric stretch, and both are interpolated: the rotation angle
+linearly (made consistent across neighbours, :mod:`core.angles`), the
+stretch linearly from the identity. Both interpolators measure distortion
+against these maps, and the ARAP interpolator fits its frames to them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .angles import consistent_angles
+from .geometry import edge_matrices, inverse_2x2, polar_2x2, rotation_matrices, signed_areas, unit_complex
+
+__all__ = ["IdealMaps"]
+
+
+class IdealMaps:
+    """Per-triangle ideal maps ``A(t) = R(t theta) ((1 - t) I + t S)``.
+
+    Parameters
+    ----------
+    P, Q : (n, 2) float64 arrays
+        Start and end pose (validated by the caller).
+    F : (m, 3) int64 array
+    turns : int
+        Extra whole turns added to every rotation angle.
+    areas : (m,) float64 array, optional
+        Signed areas of the start triangles, if the caller has them.
+
+    Attributes
+    ----------
+    A : (m, 2, 2) float64 array
+        Map of each start triangle onto its end triangle.
+    start_inverse : (m, 2, 2) float64 array
+        Inverse edge matrices of the start triangles, kept for ``maps_to``.
+    theta : (m,) float64 array
+        Rotation of each triangle, consistent across neighbours; the
+        area-weighted mean of each component lies in (-pi, pi] (plus turns).
+    face_labels : (m,) int64 array
+        Connected component of each triangle (triangles sharing a vertex
+        share one), numbered from 0.
+    areas : (m,) float64 array
+        Signed areas of the start triangles.
+    S : (m, 2, 2) float64 array
+        ``R(theta)^T A``, so that ``R(theta) S == A`` exactly.
+    """
+
+    def __init__(self, P, Q, F, turns=0, areas=None):
+        self.F = F
+        self.start_inverse = inverse_2x2(edge_matrices(P, F))
+        self.A = self.maps_to(Q)
+        raw, _ = polar_2x2(self.A)
+        self.areas = signed_areas(P, F) if areas is None else areas
+        self.theta, self.face_labels = consistent_angles(raw, F, self.areas, turns, return_labels=True)
+        self.S = np.swapaxes(rotation_matrices(self.theta), 1, 2) @ self.A
+
+    def maps_to(self, X):
+        """Linear maps from the start triangles to those of pose X.
+
+        Parameters
+        ----------
+        X : (n, 2) float64 array
+
+        Returns
+        -------
+        (m, 2, 2) float64 array
+        """
+        return edge_matrices(X, self.F) @ self.start_inverse
+
+    def at(self, t):
+        """Ideal maps at time t.
+
+        Parameters
+        ----------
+        t : float
+
+        Returns
+        -------
+        (m, 2, 2) float64 array
+        """
+        # Entry by entry: no (m, 2, 2) temporaries and no broadcast strides.
+        S, u = self.S, 1 - t
+        z = unit_complex(self.theta, t)
+        c, s = z.real, z.imag
+        m00 = t * S[:, 0, 0]
+        m00 += u
+        m01 = t * S[:, 0, 1]
+        m10 = t * S[:, 1, 0]
+        m11 = t * S[:, 1, 1]
+        m11 += u
+        out = np.empty_like(S)
+        out[:, 0, 0] = c * m00 - s * m10
+        out[:, 0, 1] = c * m01 - s * m11
+        out[:, 1, 0] = s * m00 + c * m10
+        out[:, 1, 1] = s * m01 + c * m11
+        return out

@@ -1,0 +1,128 @@
+"""Sparse assembly of the ARAP least-squares system (factored once, solved per frame).
+
+The frame's map of triangle f is ``B_f = sum_c x_c G_f[c]`` over its three
+corners, with ``G_f`` the gradients of the hat functions of the start
+triangle; minimizing ``sum_f w_f |B_f - A_f(t)|_F^2`` gives one normal
+matrix, the same for x and y and for every t, and a right-hand side that
+depends on t only through ``exp(i t theta_f)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+__all__ = ["index_dtype", "hat_gradients", "normal_matrix", "rhs_matrices"]
+
+
+def index_dtype(n):
+    """32-bit sparse indices where they fit (half the memory, and what cholespy takes)."""
+    return np.int32 if n < 2**31 - 1 else np.int64
+
+
+def hat_gradients(start_inverse):
+    """Gradients of each triangle's three hat functions.
+
+    Parameters
+    ----------
+    start_inverse : (m, 2, 2) float64 array
+        Inverse edge matrices of the start triangles.
+
+    Returns
+    -------
+    Gx, Gy : (3, m) float64 arrays
+        Corner c of triangle f contributes ``x_c [Gx[c, f], Gy[c, f]]`` to
+        the triangle's map B_f; the three corners' gradients sum to zero.
+    """
+    inv = start_inverse
+    Gx, Gy = np.empty((3, len(inv))), np.empty((3, len(inv)))
+    Gx[1], Gx[2], Gy[1], Gy[2] = inv[:, 0, 0], inv[:, 1, 0], inv[:, 0, 1], inv[:, 1, 1]
+    np.add(Gx[1], Gx[2], out=Gx[0])
+    np.negative(Gx[0], out=Gx[0])
+    np.add(Gy[1], Gy[2], out=Gy[0])
+    np.negative(Gy[0], out=Gy[0])
+    return Gx, Gy
+
+
+def normal_matrix(n, F, Gx, Gy, w, held):
+    """Lower triangle of the ARAP normal matrix, as coordinate triplets.
+
+    One entry per pair of corners of every triangle (duplicates add up). A
+    held vertex's row and column are the identity's instead (its entries
+    from triangles are zeroed), so the right-hand side is used as it is and
+    the held vertices come out 0.
+
+    Parameters
+    ----------
+    n : int
+    F : (m, 3) int64 array
+    Gx, Gy : (3, m) float64 arrays
+        From ``hat_gradients``.
+    w : (m,) float64 array or None
+        Triangle weights; None for uniform.
+    held : (h,) int64 array
+
+    Returns
+    -------
+    (n, n) scipy.sparse.coo_matrix
+    """
+    m, nh = len(F), len(held)
+    index = index_dtype(n)
+    Fi = F.T.astype(index)
+    rows, cols, vals = np.empty(6 * m + nh, index), np.empty(6 * m + nh, index), np.empty(6 * m + nh)
+    for p, (a, b) in enumerate(((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
+        s = slice(p * m, (p + 1) * m)
+        if a == b:
+            rows[s] = cols[s] = Fi[a]
+        else:
+            np.maximum(Fi[a], Fi[b], out=rows[s])
+            np.minimum(Fi[a], Fi[b], out=cols[s])
+        np.multiply(Gx[a], Gx[b], out=vals[s])
+        vals[s] += Gy[a] * Gy[b]
+        if w is not None:
+            vals[s] *= w
+    is_held = np.zeros(n, bool)
+    is_held[held] = True
+    tri = slice(0, 6 * m)
+    vals[tri][is_held[rows[tri]] | is_held[cols[tri]]] = 0.0
+    rows[6 * m:], cols[6 * m:], vals[6 * m:] = held, held, 1.0
+    return sp.coo_matrix((vals, (rows, cols)), shape=(n, n))
+
+
+def rhs_matrices(n, F, Gx, Gy, S, w):
+    """The two (n, m) complex matrices of a frame's right-hand side.
+
+    With the frame's x + iy as one complex number, corner c of triangle f
+    adds ``w G_f[c] A_f(t)^T = exp(i t theta_f) (g + t (h - g))`` with
+    ``g = w G_f[c]`` and ``h = w G_f[c] S_f^T``; so ``b = Kg z + t Kd z``
+    for ``z = exp(i t theta)``, one column per triangle.
+
+    Parameters
+    ----------
+    n : int
+    F : (m, 3) int64 array
+    Gx, Gy : (3, m) float64 arrays
+    S : (m, 2, 2) float64 array
+        Stretch of each ideal map.
+    w : (m,) float64 array or None
+
+    Returns
+    -------
+    Kg, Kd : (n, m) complex128 scipy.sparse.csc_matrix
+    """
+    m = len(F)
+    s00, s01, s10, s11 = S[:, 0, 0] - 1.0, S[:, 0, 1].copy(), S[:, 1, 0].copy(), S[:, 1, 1] - 1.0
+    g, d = np.empty((m, 3), dtype=np.complex128), np.empty((m, 3), dtype=np.complex128)
+    for c in range(3):  # entry by entry: no (m, 3, 2) temporaries
+        g.real[:, c], g.imag[:, c] = Gx[c], Gy[c]
+        dx, dy = d.real[:, c], d.imag[:, c]  # h - g
+        np.multiply(Gx[c], s00, out=dx)
+        dx += Gy[c] * s01
+        np.multiply(Gx[c], s10, out=dy)
+        dy += Gy[c] * s11
+    if w is not None:
+        g *= w[:, None]
+        d *= w[:, None]
+    index = index_dtype(n)
+    corners, starts = F.astype(index).ravel(), np.arange(0, 3 * m + 1, 3, dtype=index)
+    return tuple(sp.csc_matrix((K.ravel(), corners, starts), shape=(n, m)) for K in (g, d))
