@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .errors import ArrayError, DegenerateTriangleError
 from .geometry import signed_areas, vertex_components
@@ -193,7 +194,7 @@ class Mesh:
     _components: tuple = field(default=(), repr=False)
 
     @classmethod
-    def from_arrays(cls, V, F, path=None):
+    def from_arrays(cls, V: ArrayLike, F: ArrayLike, path: str | None = None) -> Mesh:
         """Build a validated mesh from arrays.
 
         Parameters
@@ -213,16 +214,16 @@ class Mesh:
         return cls(V, F, path)
 
     @property
-    def n_vertices(self):
+    def n_vertices(self) -> int:
         """int : number of vertices n."""
         return len(self.vertices)
 
     @property
-    def n_faces(self):
+    def n_faces(self) -> int:
         """int : number of triangles m."""
         return len(self.faces)
 
-    def components(self):
+    def components(self) -> tuple[np.ndarray, int]:
         """Vertex components through the triangles.
 
         Returns
@@ -236,6 +237,11 @@ class Mesh:
         return self._components
 
     @property
-    def unused_vertices(self):
+    def used(self) -> np.ndarray:
+        """(n,) bool array : True where some triangle uses the vertex (from :meth:`components`)."""
+        return self.components()[0] >= 0
+
+    @property
+    def unused_vertices(self) -> np.ndarray:
         """(k,) int64 array : vertices used by no triangle."""
-        return np.flatnonzero(self.components()[0] < 0)
+        return np.flatnonzero(~self.used)

@@ -18,17 +18,46 @@ dominates. ``"cholespy"`` and ``"splu"`` (default options) force one.
 
 from __future__ import annotations
 
+import threading
+from typing import Protocol
+
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
 from .errors import ArrayError
 
-__all__ = ["SOLVERS", "AUTO_CHOLESPY_MIN", "factor"]
+__all__ = ["SOLVERS", "AUTO_CHOLESPY_MIN", "Factorization", "factor"]
 
 SOLVERS = ("auto", "cholespy", "splu")
 #: Unknowns from which "auto" uses cholespy (about 40k triangles).
 AUTO_CHOLESPY_MIN = 20_000
+
+
+class Factorization(Protocol):
+    """A factored sparse SPD matrix: what :func:`factor` returns.
+
+    Attributes
+    ----------
+    n : int
+        Size k of the (k, k) matrix.
+    """
+
+    n: int
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """Solve ``L x = b``; safe to call from several threads at once.
+
+        Parameters
+        ----------
+        b : (k,) or (k, r) float64 array
+
+        Returns
+        -------
+        (k,) or (k, r) float64 array
+            x, a new array.
+        """
+        ...
 
 
 class _Cholespy:
@@ -36,6 +65,9 @@ class _Cholespy:
 
     CHOLMOD reads only the lower triangle, so only that is handed over, as
     coordinate triplets: cholespy sorts them and adds up duplicates itself.
+    Its solve copies b into one work array kept in the solver, so solves
+    of one factorization take turns (a lock; uncontended, it costs well
+    under a microsecond against milliseconds of solve).
     """
 
     def __init__(self, L):
@@ -49,11 +81,13 @@ class _Cholespy:
             np.ascontiguousarray(L.data, dtype=np.float64),
             MatrixType.COO,
         )
+        self._lock = threading.Lock()
 
     def solve(self, b):
         b = np.ascontiguousarray(b, dtype=np.float64)
         x = np.empty_like(b)
-        self._solver.solve(b, x)
+        with self._lock:
+            self._solver.solve(b, x)
         return x
 
 
@@ -73,7 +107,7 @@ class _Splu:
         return self._lu.solve(np.asarray(b, dtype=np.float64))
 
 
-def factor(L, solver="auto", lower=False):
+def factor(L: sp.spmatrix | sp.sparray, solver: str = "auto", lower: bool = False) -> Factorization:
     """Factor a sparse SPD matrix once.
 
     Parameters
@@ -87,9 +121,9 @@ def factor(L, solver="auto", lower=False):
 
     Returns
     -------
-    object
+    Factorization
         Has ``solve(b)`` for b of shape (k,) or (k, r), returning x with
-        ``L @ x == b``.
+        ``L @ x == b``, and ``n == k``.
     """
     if solver not in SOLVERS:
         raise ArrayError(f"solver must be one of {', '.join(SOLVERS)}, got {solver!r}")
