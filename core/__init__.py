@@ -10,8 +10,10 @@ No GUI code lives here.
 >>> X = ARAPInterpolator(mesh.vertices, Q, mesh.faces).at(0.5)  # doctest: +SKIP
 """
 
+from .anchor import default_anchor, parse_anchor, resolve_anchor
 from .distortion import MEASURES, Distortion, DistortionSummary
 from .errors import (
+    AnchorError,
     ArrayError,
     BinaryFileError,
     DegenerateTriangleError,
@@ -34,8 +36,9 @@ from .pose import MIRROR_CHOICES, Pose, load_pose, parse_keyframe, read_pose
 __all__ = [
     "read_mesh", "parse_obj", "read_pose", "load_pose", "parse_keyframe", "Mesh", "Pose",
     "LinearInterpolator", "ARAPInterpolator", "IdealMaps", "interpolate_frame",
+    "parse_anchor", "default_anchor", "resolve_anchor",
     "Distortion", "DistortionSummary", "MEASURES", "WEIGHTS", "MIRROR_CHOICES",
     "ShapeInterpError", "InputError", "ParseError", "EmptyFileError", "BinaryFileError",
     "FaceIndexError", "DegenerateTriangleError", "VertexCountError", "FaceMismatchError",
-    "LimitError", "ArrayError", "InputWarning",
+    "LimitError", "ArrayError", "AnchorError", "InputWarning",
 ]

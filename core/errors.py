@@ -19,6 +19,7 @@ __all__ = [
     "FaceMismatchError",
     "LimitError",
     "ArrayError",
+    "AnchorError",
     "InputWarning",
 ]
 
@@ -87,6 +88,12 @@ class LimitError(InputError):
 
 class ArrayError(ShapeInterpError, ValueError):
     """An array passed to the API has the wrong shape, type or values."""
+
+
+class AnchorError(ArrayError):
+    """An ARAP anchor that is not a vertex of a triangle, ``"centroid"`` or
+    a sequence of such vertices, at most one per component (see
+    :mod:`core.anchor`)."""
 
 
 class InputWarning(UserWarning):

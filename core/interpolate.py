@@ -9,13 +9,16 @@ interpolators without changing these calls.
 
 from __future__ import annotations
 
-import numbers
 import os
+from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
+from typing import Literal
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .distortion import frame_distortion, summarize
+from .anchor import Anchor, AnchorSnapshot, resolve_anchor
+from .distortion import Distortion, DistortionSummary, frame_distortion, summarize
 from .errors import ArrayError
 from .geometry import unit_complex, vertex_components
 from .ideal import IdealMaps
@@ -60,10 +63,9 @@ class _Interpolator:
         self._areas = None if self.F is None else check_start_triangles(self.P, self.F)
         self.turns = int(turns)
         self._ideal = None
-        self._last_t = None
 
     @property
-    def ideal(self):
+    def ideal(self) -> IdealMaps:
         """IdealMaps : the ideal per-triangle maps (built on first use)."""
         if self._ideal is None:
             if self.F is None:
@@ -71,7 +73,7 @@ class _Interpolator:
             self._ideal = IdealMaps(self.P, self.Q, self.F, self.turns, self._areas)
         return self._ideal
 
-    def at(self, t):
+    def at(self, t: float) -> np.ndarray:
         """Vertex positions at time t.
 
         Parameters
@@ -82,34 +84,30 @@ class _Interpolator:
         Returns
         -------
         (n, 2) float64 array
+            A new array, the caller's to keep or change.
         """
-        t = _as_time(t)
-        self._last_t = t
-        return self._solve(t)
+        return self._solve(_as_time(t))
 
-    def distortion(self, X, t=None):
+    def distortion(self, X: ArrayLike, t: float) -> Distortion:
         """Per-triangle distortion of frame X against the ideal maps A(t).
 
         Parameters
         ----------
-        X : (n, 2) float64 array
+        X : (n, 2) array_like
             A frame, e.g. ``self.at(t)``.
-        t : float, optional
-            The frame's time; defaults to that of the last ``at`` call.
+        t : float
+            The frame's time.
 
         Returns
         -------
         Distortion
         """
-        if t is None:
-            if self._last_t is None:
-                raise ArrayError("distortion(X) needs t: pass t, or call at(t) first")
-            t = self._last_t
         t = _as_time(t)
         X = as_vertices(X, "X", n=len(self.P))
-        return frame_distortion(self.ideal.maps_to(X), self.ideal.at(t))
+        ideal = self.ideal
+        return frame_distortion(ideal.maps_to(X), ideal.at(t))
 
-    def distortion_summary(self, samples=101):
+    def distortion_summary(self, samples: int = 101) -> DistortionSummary:
         """Maximum and mean of each distortion measure over t in [0, 1].
 
         Parameters
@@ -143,7 +141,7 @@ class LinearInterpolator(_Interpolator):
 
     method = "linear"
 
-    def __init__(self, P, Q, F=None, turns=0):
+    def __init__(self, P: ArrayLike, Q: ArrayLike, F: ArrayLike | None = None, turns: int = 0):
         super().__init__(P, Q, F, turns)
         self._delta = self.Q - self.P
 
@@ -167,12 +165,13 @@ class ARAPInterpolator(_Interpolator):
         Start and end pose.
     F : (m, 3) array_like
         Triangles (0-based); no start triangle may have zero area.
-    anchor : int, "centroid" or sequence of int
-        ``k``: vertex k moves on the straight line from P[k] to Q[k]
-        (the report's choice); other components follow their centroid.
-        ``"centroid"``: each component's area-weighted centroid moves on a
-        straight line. A sequence pins one vertex in each of several
-        components.
+    anchor : int, "centroid", sequence of int, or None
+        What moves on a straight line (:mod:`core.anchor`). ``k``: vertex k
+        moves from P[k] to Q[k] (the report's choice); other components
+        follow their centroid. ``"centroid"``: each component's
+        area-weighted centroid moves straight. A sequence pins one vertex
+        in each of several components. None (default): vertex 0 if a
+        triangle uses it, else ``"centroid"`` (``default_anchor``).
     weights : {"uniform", "area"}
         ``"uniform"``: every triangle counts once (report eq. 9);
         ``"area"``: weighted by start area, independent of the meshing
@@ -189,6 +188,14 @@ class ARAPInterpolator(_Interpolator):
         release the GIL there). ``None`` (default) takes 2 for meshes of at
         least ``PARALLEL_MIN_TRIANGLES`` triangles when two CPUs are free.
 
+    Attributes
+    ----------
+    labels : (n,) int64 array
+        Connected component of each vertex, -1 for vertices used by no
+        triangle.
+    n_components : int
+        Number of components c.
+
     Examples
     --------
     >>> arap = ARAPInterpolator(P, Q, F, anchor=0)       # doctest: +SKIP
@@ -197,7 +204,10 @@ class ARAPInterpolator(_Interpolator):
 
     method = "arap"
 
-    def __init__(self, P, Q, F, anchor=0, weights="uniform", turns=0, solver="auto", threads=None):
+    def __init__(self, P: ArrayLike, Q: ArrayLike, F: ArrayLike,
+                 anchor: Anchor | Sequence[int] | None = None,
+                 weights: Literal["uniform", "area"] = "uniform", turns: int = 0,
+                 solver: Literal["auto", "cholespy", "splu"] = "auto", threads: Literal[1, 2] | None = None):
         if F is None:
             raise ArrayError("ARAPInterpolator needs the faces F, got None")
         if weights not in WEIGHTS:
@@ -234,53 +244,96 @@ class ARAPInterpolator(_Interpolator):
         comp_area = np.bincount(self.labels[used_idx], vertex_area[used_idx], minlength=self.n_components)
         self._centroid_w = np.zeros(n)
         self._centroid_w[used_idx] = vertex_area[used_idx] / comp_area[self.labels[used_idx]]
+        self._centroid_w.setflags(write=False)
         self._one_piece = self.n_components == 1 and bool(self._used.all())
-        self.set_anchor(anchor)
+        self._anchoring = self._snapshot(anchor)
 
     @property
-    def anchor(self):
-        """int, "centroid" or tuple of int : the current anchor choice."""
-        return self._anchor
+    def anchor(self) -> Anchor:
+        """int, "centroid" or tuple of int : the current anchor, in canonical form."""
+        return self._anchoring.anchor
 
-    def set_anchor(self, anchor):
+    def set_anchor(self, anchor: Anchor | Sequence[int] | None) -> None:
         """Choose what moves on a straight line; O(n), no new factorization.
+
+        The new anchor is checked and prepared whole, then swapped in as one
+        attribute: a frame computed meanwhile in another thread uses
+        wholly the old anchor or wholly the new one.
 
         Parameters
         ----------
-        anchor : int, "centroid" or sequence of int
-            See the class docstring.
-        """
-        pinned = self._parse_anchor(anchor)
-        W = self._centroid_w.copy()
-        for vertex in pinned:
-            W[self.labels == self.labels[vertex]] = 0.0
-            W[vertex] = 1.0
-        self._anchor_w = W
-        self._pin = pinned[0] if self._one_piece and pinned else None
-        self._start_anchor = self._component_sum(W[:, None] * self.P)
-        self._end_anchor = self._component_sum(W[:, None] * self.Q)
-        self._anchor = anchor if isinstance(anchor, str) else (
-            int(anchor) if isinstance(anchor, numbers.Integral) else tuple(pinned))
+        anchor : int, "centroid", sequence of int, or None
+            See the class docstring; None is the default anchor.
 
-    def _parse_anchor(self, anchor):
-        if isinstance(anchor, str):
-            if anchor != "centroid":
-                raise ArrayError(f"anchor must be a vertex index or 'centroid', got {anchor!r}")
-            return []
-        items = [anchor] if isinstance(anchor, numbers.Integral) else list(anchor)
-        pinned = []
-        for item in items:
-            if not isinstance(item, numbers.Integral) or isinstance(item, bool):
-                raise ArrayError(f"anchor must be a vertex index or 'centroid', got {item!r}")
-            k = int(item)
-            if not 0 <= k < len(self.P):
-                raise ArrayError(f"anchor vertex {k} is outside 0..{len(self.P) - 1}")
-            if not self._used[k]:
-                raise ArrayError(f"anchor vertex {k} is used by no triangle; pick a vertex of the mesh")
-            if any(self.labels[p] == self.labels[k] for p in pinned):
-                raise ArrayError(f"anchor vertex {k} is in the same component as another anchor")
-            pinned.append(k)
-        return pinned
+        Raises
+        ------
+        AnchorError
+            An anchor that :func:`core.anchor.resolve_anchor` refuses; the
+            current anchor is then kept.
+        """
+        self._anchoring = self._snapshot(anchor)
+
+    def _snapshot(self, anchor):
+        anchor, pinned = resolve_anchor(anchor, self.labels)
+        W = self._centroid_w.copy()
+        if pinned:
+            pinned_component = np.zeros(self.n_components, bool)
+            pinned_component[self.labels[list(pinned)]] = True
+            W[self._used & pinned_component[self.labels]] = 0.0  # labels of -1 are masked by _used
+            W[list(pinned)] = 1.0
+        return AnchorSnapshot(
+            anchor=anchor, pinned=pinned, weights=W,
+            pin=pinned[0] if self._one_piece and pinned else None,
+            start=self._component_sum(W[:, None] * self.P), end=self._component_sum(W[:, None] * self.Q))
+
+    def _anchoring_for(self, anchor):
+        return self._anchoring if anchor is None else self._snapshot(anchor)
+
+    def at(self, t: float, anchor: Anchor | Sequence[int] | None = None) -> np.ndarray:
+        """Vertex positions at time t.
+
+        Parameters
+        ----------
+        t : float
+            0 gives P, 1 gives Q; outside [0, 1] extrapolates.
+        anchor : int, "centroid", sequence of int, or None
+            The anchor of this frame alone (O(n) more work); the
+            interpolator's own anchor is left as it is. None: the
+            interpolator's anchor.
+
+        Returns
+        -------
+        (n, 2) float64 array
+            A new array, the caller's to keep or change.
+
+        Raises
+        ------
+        ArrayError
+            A t that is not a finite number; an anchor that
+            :func:`core.anchor.resolve_anchor` refuses (``AnchorError``).
+        """
+        t = _as_time(t)
+        return self._solve(t, self._anchoring_for(anchor))
+
+    def anchor_points(self, t: float, anchor: Anchor | Sequence[int] | None = None) -> np.ndarray:
+        """Where each component's anchor point is at time t (on its straight line).
+
+        Parameters
+        ----------
+        t : float
+        anchor : int, "centroid", sequence of int, or None
+            As in :meth:`at`; None: the interpolator's anchor.
+
+        Returns
+        -------
+        (c, 2) float64 array
+            Row j is component j's anchor point: its pinned vertex, or
+            its area-weighted centroid, in the frame ``at(t, anchor)``.
+            ``anchor_points(0)`` and ``anchor_points(1)`` are the ends of
+            the anchor's path.
+        """
+        t = _as_time(t)
+        return self._anchoring_for(anchor).points(t)
 
     def _component_sum(self, values):
         out = np.zeros((self.n_components, 2))
@@ -314,24 +367,26 @@ class ARAPInterpolator(_Interpolator):
             self._helper_pid = os.getpid()
         return self._helper
 
-    def _solve(self, t):
+    def _solve(self, t, anchoring=None):
         # One complex right-hand side (x + iy of every vertex), one two-column solve.
+        a = self._anchoring if anchoring is None else anchoring  # read once: one anchor per frame
         n = len(self.P)
         b = self._rhs(t)
         b[self._held] = 0.0
         X = self._factor.solve(b.view(np.float64).reshape(n, 2))
-        target = (1 - t) * self._start_anchor + t * self._end_anchor
+        target = a.points(t)
         if self._one_piece:
-            X += target[0] - (X[self._pin] if self._pin is not None else self._anchor_w @ X)
+            X += target[0] - (X[a.pin] if a.pin is not None else a.weights @ X)
             return X
-        offset = target - self._component_sum(self._anchor_w[:, None] * X)
+        offset = target - self._component_sum(a.weights[:, None] * X)
         X[self._used] += offset[self.labels[self._used]]
         unused = ~self._used
         X[unused] = self.P[unused] + t * (self.Q[unused] - self.P[unused])
         return X
 
 
-def interpolate_frame(P, Q, F, t, method="arap", **options):
+def interpolate_frame(P: ArrayLike, Q: ArrayLike, F: ArrayLike, t: float,
+                      method: Literal["arap", "linear"] = "arap", **options) -> np.ndarray:
     """One-call interpolation at one time.
 
     Parameters

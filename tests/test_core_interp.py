@@ -330,7 +330,7 @@ def test_distortion_of_arap_is_lower_than_linear_on_rotation():
     V, F = square_mesh(4)
     Q = V @ rot(120).T
     arap, lin = ARAPInterpolator(V, Q, F), LinearInterpolator(V, Q, F)
-    da, dl = arap.distortion(arap.at(0.5)), lin.distortion(lin.at(0.5), 0.5)
+    da, dl = arap.distortion(arap.at(0.5), 0.5), lin.distortion(lin.at(0.5), 0.5)
     assert np.allclose(da.deviation, 0, atol=1e-10) and np.allclose(da.conformal, 1)
     assert np.allclose(da.area_ratio, 1) and not da.inverted.any()
     # linear shrinks a 120-degree turn by cos(60 deg) = 0.5 along both axes
@@ -341,7 +341,7 @@ def test_distortion_of_arap_is_lower_than_linear_on_rotation():
 def test_distortion_flags_inverted_triangles():
     Q = TRI_P * [1.0, -1.0]
     lin = LinearInterpolator(TRI_P, Q, TRI_F)
-    d = lin.distortion(lin.at(0.75))
+    d = lin.distortion(lin.at(0.75), 0.75)
     assert d.inverted.all() and d.area_ratio[0] < 0
 
 
@@ -353,6 +353,15 @@ def test_distortion_summary_over_t():
     assert s_lin.t.shape == (11,) and s_lin.max["deviation"].shape == (11,)
     assert s_lin.max["deviation"][5] > 0.5 and s_arap.max["deviation"].max() < 1e-9
     assert s_lin.max["deviation"][0] < 1e-12 and s_lin.max["deviation"][-1] < 1e-12
+
+
+def test_distortion_needs_the_frames_time():
+    """No time is remembered from an earlier at(t) (another thread may have called it)."""
+    arap = ARAPInterpolator(TRI_P, TRI_P @ rot(40).T, TRI_F)
+    X = arap.at(0.5)
+    with pytest.raises(TypeError, match="t"):
+        arap.distortion(X)
+    assert not hasattr(arap, "_last_t")
 
 
 def test_distortion_needs_faces_for_linear():
