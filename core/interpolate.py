@@ -5,11 +5,17 @@ for any number of times; they share one interface, so callers can switch
 between them freely. ``t`` outside [0, 1] extrapolates. The interface only
 asks for ``at(t)``, so a later sequence of several keyframes can chain
 interpolators without changing these calls.
+
+Threads may share one interpolator: a frame depends only on its arguments
+and on state that is either fixed in the constructor or swapped whole
+(the anchor, :class:`~core.anchor.AnchorSnapshot`), and what is built on
+first use (the ideal maps, the helper thread) is built under a lock.
 """
 
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import Literal
@@ -63,15 +69,20 @@ class _Interpolator:
         self._areas = None if self.F is None else check_start_triangles(self.P, self.F)
         self.turns = int(turns)
         self._ideal = None
+        self._lazy_lock = threading.Lock()  # for what is built on first use
 
     @property
     def ideal(self) -> IdealMaps:
-        """IdealMaps : the ideal per-triangle maps (built on first use)."""
-        if self._ideal is None:
+        """IdealMaps : the ideal per-triangle maps (built once, on first use)."""
+        ideal = self._ideal
+        if ideal is None:
             if self.F is None:
                 raise ArrayError("this interpolator has no faces F; pass F to measure distortion")
-            self._ideal = IdealMaps(self.P, self.Q, self.F, self.turns, self._areas)
-        return self._ideal
+            with self._lazy_lock:
+                if self._ideal is None:
+                    self._ideal = IdealMaps(self.P, self.Q, self.F, self.turns, self._areas)
+                ideal = self._ideal
+        return ideal
 
     def at(self, t: float) -> np.ndarray:
         """Vertex positions at time t.
@@ -361,10 +372,13 @@ class ARAPInterpolator(_Interpolator):
         return b
 
     def _helper_thread(self):
-        """The helper's executor, made in this process (a forked child has no thread of its parent's)."""
-        if self._helper_pid != os.getpid():
-            self._helper = ThreadPoolExecutor(1, thread_name_prefix="arap-rhs")
-            self._helper_pid = os.getpid()
+        """The helper's executor, made once in this process (a forked child has no thread of its parent's)."""
+        pid = os.getpid()
+        if self._helper_pid != pid:
+            with self._lazy_lock:
+                if self._helper_pid != pid:
+                    self._helper = ThreadPoolExecutor(1, thread_name_prefix="arap-rhs")
+                    self._helper_pid = pid  # after _helper: whoever sees this pid sees that executor
         return self._helper
 
     def _solve(self, t, anchoring=None):
