@@ -145,32 +145,30 @@ def test_summary_in_one_thread_and_frames_in_another_give_the_single_threaded_re
 
 # --- lazily built parts are built once ---------------------------------------------------------
 
-def test_the_ideal_maps_of_a_shared_linear_interpolator_are_built_once(monkeypatch):
-    V, Q, F = bent_grid(12)
-    built = []
-    real = ci.IdealMaps
+def count_calls(monkeypatch, name):
+    """Replace ``core.interpolate.<name>`` by a wrapper; returns the list it appends a call to."""
+    calls, real = [], getattr(ci, name)
 
     def counting(*args, **kwargs):
-        built.append(threading.get_ident())
+        calls.append(threading.get_ident())
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(ci, "IdealMaps", counting)
+    monkeypatch.setattr(ci, name, counting)
+    return calls
+
+
+def test_the_ideal_maps_of_a_shared_linear_interpolator_are_built_once(monkeypatch):
+    V, Q, F = bent_grid(12)
+    built = count_calls(monkeypatch, "IdealMaps")
     lin = LinearInterpolator(V, Q, F)
     seen = []
     run_together(*[lambda: seen.append(lin.ideal) for _ in range(4)])
-    assert len(built) == 1 and all(ideal is seen[0] for ideal in seen)
+    assert len(built) == 1 and len(seen) == 4 and all(ideal is seen[0] for ideal in seen)
 
 
 def test_the_helper_thread_of_a_shared_interpolator_is_made_once(monkeypatch):
     V, Q, F = bent_grid()
-    made = []
-    real = ci.ThreadPoolExecutor
-
-    def counting(*args, **kwargs):
-        made.append(threading.get_ident())
-        return real(*args, **kwargs)
-
-    monkeypatch.setattr(ci, "ThreadPoolExecutor", counting)
+    made = count_calls(monkeypatch, "ThreadPoolExecutor")
     expected = ARAPInterpolator(V, Q, F, threads=1).at(0.5)
     for _ in range(10):  # each a fresh interpolator, whose first frames are drawn by six threads at once
         made.clear()
