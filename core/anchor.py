@@ -132,7 +132,8 @@ def resolve_anchor(anchor: Anchor | Sequence[int] | None, labels: np.ndarray) ->
     if _is_index(anchor):
         k = _check_vertex(anchor, labels)
         return k, (k,)
-    if not (isinstance(anchor, Sequence) or (isinstance(anchor, np.ndarray) and anchor.ndim == 1)):
+    is_sequence = isinstance(anchor, Sequence) and not isinstance(anchor, (bytes, bytearray))
+    if not (is_sequence or (isinstance(anchor, np.ndarray) and anchor.ndim == 1)):
         raise AnchorError(f"{_EXPECTED_VALUE}, got {anchor!r}")
     if len(anchor) == 0:
         raise AnchorError(f"{_EXPECTED_VALUE}, got an empty sequence; give at least one vertex or 'centroid'")

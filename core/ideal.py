@@ -48,7 +48,8 @@ class IdealMaps:
         ``R(theta)^T A``, so that ``R(theta) S == A`` exactly.
     """
 
-    def __init__(self, P, Q, F, turns=0, areas=None):
+    def __init__(self, P: np.ndarray, Q: np.ndarray, F: np.ndarray, turns: int = 0,
+                 areas: np.ndarray | None = None):
         self.F = F
         self.start_inverse = inverse_2x2(edge_matrices(P, F))
         self.A = self.maps_to(Q)
@@ -57,7 +58,7 @@ class IdealMaps:
         self.theta, self.face_labels = consistent_angles(raw, F, self.areas, turns, return_labels=True)
         self.S = np.swapaxes(rotation_matrices(self.theta), 1, 2) @ self.A
 
-    def maps_to(self, X):
+    def maps_to(self, X: np.ndarray) -> np.ndarray:
         """Linear maps from the start triangles to those of pose X.
 
         Parameters
@@ -70,7 +71,7 @@ class IdealMaps:
         """
         return edge_matrices(X, self.F) @ self.start_inverse
 
-    def at(self, t):
+    def at(self, t: float) -> np.ndarray:
         """Ideal maps at time t.
 
         Parameters

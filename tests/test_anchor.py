@@ -108,6 +108,7 @@ WHAT = "anchor must be a vertex index, a sequence of them, or 'centroid'"
     ((), f"{WHAT}, got an empty sequence; give at least one vertex or 'centroid'"),
     ([1, 4.0], f"{WHAT}, got 4.0 in [1, 4.0]"),
     ({1, 4}, f"{WHAT}, got {{1, 4}}"),
+    (b"\x01", WHAT + ", got b'\\x01'"),
 ])
 def test_resolve_anchor_refuses_with_one_message_per_problem(anchor, message):
     with pytest.raises(AnchorError) as info:
