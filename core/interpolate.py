@@ -250,7 +250,8 @@ class ARAPInterpolator(_Interpolator):
             threads = 2 if len(F) >= PARALLEL_MIN_TRIANGLES and _free_cpus() >= 2 else 1
         self.threads = threads
         self._helper, self._helper_pid = None, None
-        # Area weight of each vertex within its component, for the centroid.
+        # Area weight of each vertex within its component, for the centroid
+        # (app/state.py still reads it; anchor_points is the public path).
         vertex_area = np.bincount(F.ravel(), np.repeat(area, 3) / 3, minlength=n)
         comp_area = np.bincount(self.labels[used_idx], vertex_area[used_idx], minlength=self.n_components)
         self._centroid_w = np.zeros(n)
