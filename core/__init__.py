@@ -10,8 +10,10 @@ No GUI code lives here.
 >>> X = ARAPInterpolator(mesh.vertices, Q, mesh.faces).at(0.5)  # doctest: +SKIP
 """
 
+from .anchor import default_anchor, parse_anchor, resolve_anchor
 from .distortion import MEASURES, Distortion, DistortionSummary
 from .errors import (
+    AnchorError,
     ArrayError,
     BinaryFileError,
     DegenerateTriangleError,
@@ -25,7 +27,8 @@ from .errors import (
     ShapeInterpError,
     VertexCountError,
 )
-from .interpolate import WEIGHTS, ARAPInterpolator, IdealMaps, LinearInterpolator, interpolate_frame
+from .ideal import IdealMaps
+from .interpolate import WEIGHTS, ARAPInterpolator, LinearInterpolator, interpolate_frame
 from .mesh import Mesh
 from .obj import parse_obj, read_mesh
 from .pose import MIRROR_CHOICES, Pose, load_pose, parse_keyframe, read_pose
@@ -36,9 +39,10 @@ from .distortion import MEASURE_INFO, Measure, measure_info
 __all__ = [
     "read_mesh", "parse_obj", "read_pose", "load_pose", "parse_keyframe", "Mesh", "Pose",
     "LinearInterpolator", "ARAPInterpolator", "IdealMaps", "interpolate_frame",
+    "parse_anchor", "default_anchor", "resolve_anchor",
     "Distortion", "DistortionSummary", "MEASURES", "WEIGHTS", "MIRROR_CHOICES",
     "ShapeInterpError", "InputError", "ParseError", "EmptyFileError", "BinaryFileError",
     "FaceIndexError", "DegenerateTriangleError", "VertexCountError", "FaceMismatchError",
-    "LimitError", "ArrayError", "InputWarning",
+    "LimitError", "ArrayError", "AnchorError", "InputWarning",
     "format_obj", "write_obj", "format_pose", "write_pose", "Measure", "MEASURE_INFO", "measure_info",
 ]

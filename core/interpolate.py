@@ -5,26 +5,34 @@ for any number of times; they share one interface, so callers can switch
 between them freely. ``t`` outside [0, 1] extrapolates. The interface only
 asks for ``at(t)``, so a later sequence of several keyframes can chain
 interpolators without changing these calls.
+
+Threads may share one interpolator: a frame depends only on its arguments
+and on state that is either fixed in the constructor or swapped whole
+(the anchor, :class:`~core.anchor.AnchorSnapshot`), and what is built on
+first use (the ideal maps, the helper thread) is built under a lock.
 """
 
 from __future__ import annotations
 
-import numbers
 import os
+import threading
+from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
+from typing import Literal
 
 import numpy as np
-import scipy.sparse as sp
+from numpy.typing import ArrayLike
 
-from .angles import consistent_angles
-from .distortion import frame_distortion, summarize
+from .anchor import Anchor, AnchorSnapshot, resolve_anchor
+from .distortion import Distortion, DistortionSummary, frame_distortion, summarize
 from .errors import ArrayError
-from .geometry import edge_matrices, inverse_2x2, polar_2x2, rotation_matrices, signed_areas, unit_complex
-from .geometry import vertex_components
+from .geometry import unit_complex, vertex_components
+from .ideal import IdealMaps
 from .mesh import as_faces, as_vertices, check_start_triangles
 from .solvers import factor
+from .system import hat_gradients, normal_matrix, rhs_matrices
 
-__all__ = ["IdealMaps", "LinearInterpolator", "ARAPInterpolator", "interpolate_frame", "WEIGHTS"]
+__all__ = ["LinearInterpolator", "ARAPInterpolator", "interpolate_frame", "WEIGHTS"]
 
 WEIGHTS = ("uniform", "area")
 #: Triangles from which ``ARAPInterpolator(threads=None)`` shares each frame's
@@ -49,88 +57,6 @@ def _as_time(t):
     return value
 
 
-class IdealMaps:
-    """Per-triangle ideal maps ``A(t) = R(t theta) ((1 - t) I + t S)``.
-
-    Parameters
-    ----------
-    P, Q : (n, 2) float64 arrays
-        Start and end pose (validated by the caller).
-    F : (m, 3) int64 array
-    turns : int
-        Extra whole turns added to every rotation angle.
-    areas : (m,) float64 array, optional
-        Signed areas of the start triangles, if the caller has them.
-
-    Attributes
-    ----------
-    A : (m, 2, 2) float64 array
-        Map of each start triangle onto its end triangle.
-    start_inverse : (m, 2, 2) float64 array
-        Inverse edge matrices of the start triangles, kept for ``maps_to``.
-    theta : (m,) float64 array
-        Rotation of each triangle, consistent across neighbours; the
-        area-weighted mean of each component lies in (-pi, pi] (plus turns).
-    face_labels : (m,) int64 array
-        Connected component of each triangle (triangles sharing a vertex
-        share one), numbered from 0.
-    areas : (m,) float64 array
-        Signed areas of the start triangles.
-    S : (m, 2, 2) float64 array
-        ``R(theta)^T A``, so that ``R(theta) S == A`` exactly.
-    """
-
-    def __init__(self, P, Q, F, turns=0, areas=None):
-        self.F = F
-        self.start_inverse = inverse_2x2(edge_matrices(P, F))
-        self.A = self.maps_to(Q)
-        raw, _ = polar_2x2(self.A)
-        self.areas = signed_areas(P, F) if areas is None else areas
-        self.theta, self.face_labels = consistent_angles(raw, F, self.areas, turns, return_labels=True)
-        self.S = np.swapaxes(rotation_matrices(self.theta), 1, 2) @ self.A
-
-    def maps_to(self, X):
-        """Linear maps from the start triangles to those of pose X.
-
-        Parameters
-        ----------
-        X : (n, 2) float64 array
-
-        Returns
-        -------
-        (m, 2, 2) float64 array
-        """
-        return edge_matrices(X, self.F) @ self.start_inverse
-
-    def at(self, t):
-        """Ideal maps at time t.
-
-        Parameters
-        ----------
-        t : float
-
-        Returns
-        -------
-        (m, 2, 2) float64 array
-        """
-        # Entry by entry: no (m, 2, 2) temporaries and no broadcast strides.
-        S, u = self.S, 1 - t
-        z = unit_complex(self.theta, t)
-        c, s = z.real, z.imag
-        m00 = t * S[:, 0, 0]
-        m00 += u
-        m01 = t * S[:, 0, 1]
-        m10 = t * S[:, 1, 0]
-        m11 = t * S[:, 1, 1]
-        m11 += u
-        out = np.empty_like(S)
-        out[:, 0, 0] = c * m00 - s * m10
-        out[:, 0, 1] = c * m01 - s * m11
-        out[:, 1, 0] = s * m00 + c * m10
-        out[:, 1, 1] = s * m01 + c * m11
-        return out
-
-
 class _Interpolator:
     """Shared part: validated poses, distortion measures and summaries."""
 
@@ -143,18 +69,22 @@ class _Interpolator:
         self._areas = None if self.F is None else check_start_triangles(self.P, self.F)
         self.turns = int(turns)
         self._ideal = None
-        self._last_t = None
+        self._lazy_lock = threading.Lock()  # for what is built on first use
 
     @property
-    def ideal(self):
-        """IdealMaps : the ideal per-triangle maps (built on first use)."""
-        if self._ideal is None:
+    def ideal(self) -> IdealMaps:
+        """IdealMaps : the ideal per-triangle maps (built once, on first use)."""
+        ideal = self._ideal
+        if ideal is None:
             if self.F is None:
                 raise ArrayError("this interpolator has no faces F; pass F to measure distortion")
-            self._ideal = IdealMaps(self.P, self.Q, self.F, self.turns, self._areas)
-        return self._ideal
+            with self._lazy_lock:
+                if self._ideal is None:
+                    self._ideal = IdealMaps(self.P, self.Q, self.F, self.turns, self._areas)
+                ideal = self._ideal
+        return ideal
 
-    def at(self, t):
+    def at(self, t: float) -> np.ndarray:
         """Vertex positions at time t.
 
         Parameters
@@ -165,34 +95,30 @@ class _Interpolator:
         Returns
         -------
         (n, 2) float64 array
+            A new array, the caller's to keep or change.
         """
-        t = _as_time(t)
-        self._last_t = t
-        return self._solve(t)
+        return self._solve(_as_time(t))
 
-    def distortion(self, X, t=None):
+    def distortion(self, X: ArrayLike, t: float) -> Distortion:
         """Per-triangle distortion of frame X against the ideal maps A(t).
 
         Parameters
         ----------
-        X : (n, 2) float64 array
+        X : (n, 2) array_like
             A frame, e.g. ``self.at(t)``.
-        t : float, optional
-            The frame's time; defaults to that of the last ``at`` call.
+        t : float
+            The frame's time.
 
         Returns
         -------
         Distortion
         """
-        if t is None:
-            if self._last_t is None:
-                raise ArrayError("distortion(X) needs t: pass t, or call at(t) first")
-            t = self._last_t
         t = _as_time(t)
         X = as_vertices(X, "X", n=len(self.P))
-        return frame_distortion(self.ideal.maps_to(X), self.ideal.at(t))
+        ideal = self.ideal
+        return frame_distortion(ideal.maps_to(X), ideal.at(t))
 
-    def distortion_summary(self, samples=101):
+    def distortion_summary(self, samples: int = 101) -> DistortionSummary:
         """Maximum and mean of each distortion measure over t in [0, 1].
 
         Parameters
@@ -226,7 +152,7 @@ class LinearInterpolator(_Interpolator):
 
     method = "linear"
 
-    def __init__(self, P, Q, F=None, turns=0):
+    def __init__(self, P: ArrayLike, Q: ArrayLike, F: ArrayLike | None = None, turns: int = 0):
         super().__init__(P, Q, F, turns)
         self._delta = self.Q - self.P
 
@@ -250,12 +176,13 @@ class ARAPInterpolator(_Interpolator):
         Start and end pose.
     F : (m, 3) array_like
         Triangles (0-based); no start triangle may have zero area.
-    anchor : int, "centroid" or sequence of int
-        ``k``: vertex k moves on the straight line from P[k] to Q[k]
-        (the report's choice); other components follow their centroid.
-        ``"centroid"``: each component's area-weighted centroid moves on a
-        straight line. A sequence pins one vertex in each of several
-        components.
+    anchor : int, "centroid", sequence of int, or None
+        What moves on a straight line (:mod:`core.anchor`). ``k``: vertex k
+        moves from P[k] to Q[k] (the report's choice); other components
+        follow their centroid. ``"centroid"``: each component's
+        area-weighted centroid moves straight. A sequence pins one vertex
+        in each of several components. None (default): vertex 0 if a
+        triangle uses it, else ``"centroid"`` (``default_anchor``).
     weights : {"uniform", "area"}
         ``"uniform"``: every triangle counts once (report eq. 9);
         ``"area"``: weighted by start area, independent of the meshing
@@ -272,6 +199,14 @@ class ARAPInterpolator(_Interpolator):
         release the GIL there). ``None`` (default) takes 2 for meshes of at
         least ``PARALLEL_MIN_TRIANGLES`` triangles when two CPUs are free.
 
+    Attributes
+    ----------
+    labels : (n,) int64 array
+        Connected component of each vertex, -1 for vertices used by no
+        triangle.
+    n_components : int
+        Number of components c.
+
     Examples
     --------
     >>> arap = ARAPInterpolator(P, Q, F, anchor=0)       # doctest: +SKIP
@@ -280,7 +215,10 @@ class ARAPInterpolator(_Interpolator):
 
     method = "arap"
 
-    def __init__(self, P, Q, F, anchor=0, weights="uniform", turns=0, solver="auto", threads=None):
+    def __init__(self, P: ArrayLike, Q: ArrayLike, F: ArrayLike,
+                 anchor: Anchor | Sequence[int] | None = None,
+                 weights: Literal["uniform", "area"] = "uniform", turns: int = 0,
+                 solver: Literal["auto", "cholespy", "splu"] = "auto", threads: Literal[1, 2] | None = None):
         if F is None:
             raise ArrayError("ARAPInterpolator needs the faces F, got None")
         if weights not in WEIGHTS:
@@ -304,66 +242,110 @@ class ARAPInterpolator(_Interpolator):
 
         area = np.abs(ideal.areas)
         w = None if weights == "uniform" else area
-        Gx, Gy = _hat_gradients(ideal.start_inverse)
-        self._factor = factor(_normal_matrix(n, F, Gx, Gy, w, self._held), solver, lower=True)
-        self._Kg, self._Kd = _rhs_matrices(n, F, Gx, Gy, ideal.S, w)
+        Gx, Gy = hat_gradients(ideal.start_inverse)
+        self._factor = factor(normal_matrix(n, F, Gx, Gy, w, self._held), solver, lower=True)
+        self._Kg, self._Kd = rhs_matrices(n, F, Gx, Gy, ideal.S, w)
         del Gx, Gy
         if threads is None:
             threads = 2 if len(F) >= PARALLEL_MIN_TRIANGLES and _free_cpus() >= 2 else 1
         self.threads = threads
         self._helper, self._helper_pid = None, None
-        # Area weight of each vertex within its component, for the centroid.
+        # Area weight of each vertex within its component, for the centroid
+        # (app/state.py still reads it; anchor_points is the public path).
         vertex_area = np.bincount(F.ravel(), np.repeat(area, 3) / 3, minlength=n)
         comp_area = np.bincount(self.labels[used_idx], vertex_area[used_idx], minlength=self.n_components)
         self._centroid_w = np.zeros(n)
         self._centroid_w[used_idx] = vertex_area[used_idx] / comp_area[self.labels[used_idx]]
+        self._centroid_w.setflags(write=False)
         self._one_piece = self.n_components == 1 and bool(self._used.all())
-        self.set_anchor(anchor)
+        self._anchoring = self._snapshot(anchor)
 
     @property
-    def anchor(self):
-        """int, "centroid" or tuple of int : the current anchor choice."""
-        return self._anchor
+    def anchor(self) -> Anchor:
+        """int, "centroid" or tuple of int : the current anchor, in canonical form."""
+        return self._anchoring.anchor
 
-    def set_anchor(self, anchor):
+    def set_anchor(self, anchor: Anchor | Sequence[int] | None) -> None:
         """Choose what moves on a straight line; O(n), no new factorization.
+
+        The new anchor is checked and prepared whole, then swapped in as one
+        attribute: a frame computed meanwhile in another thread uses
+        wholly the old anchor or wholly the new one.
 
         Parameters
         ----------
-        anchor : int, "centroid" or sequence of int
-            See the class docstring.
-        """
-        pinned = self._parse_anchor(anchor)
-        W = self._centroid_w.copy()
-        for vertex in pinned:
-            W[self.labels == self.labels[vertex]] = 0.0
-            W[vertex] = 1.0
-        self._anchor_w = W
-        self._pin = pinned[0] if self._one_piece and pinned else None
-        self._start_anchor = self._component_sum(W[:, None] * self.P)
-        self._end_anchor = self._component_sum(W[:, None] * self.Q)
-        self._anchor = anchor if isinstance(anchor, str) else (
-            int(anchor) if isinstance(anchor, numbers.Integral) else tuple(pinned))
+        anchor : int, "centroid", sequence of int, or None
+            See the class docstring; None is the default anchor.
 
-    def _parse_anchor(self, anchor):
-        if isinstance(anchor, str):
-            if anchor != "centroid":
-                raise ArrayError(f"anchor must be a vertex index or 'centroid', got {anchor!r}")
-            return []
-        items = [anchor] if isinstance(anchor, numbers.Integral) else list(anchor)
-        pinned = []
-        for item in items:
-            if not isinstance(item, numbers.Integral) or isinstance(item, bool):
-                raise ArrayError(f"anchor must be a vertex index or 'centroid', got {item!r}")
-            k = int(item)
-            if not 0 <= k < len(self.P):
-                raise ArrayError(f"anchor vertex {k} is outside 0..{len(self.P) - 1}")
-            if not self._used[k]:
-                raise ArrayError(f"anchor vertex {k} is used by no triangle; pick a vertex of the mesh")
-            if any(self.labels[p] == self.labels[k] for p in pinned):
-                raise ArrayError(f"anchor vertex {k} is in the same component as another anchor")
-            pinned.append(k)
-        return pinned
+        Raises
+        ------
+        AnchorError
+            An anchor that :func:`core.anchor.resolve_anchor` refuses; the
+            current anchor is then kept.
+        """
+        self._anchoring = self._snapshot(anchor)
+
+    def _snapshot(self, anchor):
+        anchor, pinned = resolve_anchor(anchor, self.labels)
+        W = self._centroid_w.copy()
+        if pinned:
+            pinned_component = np.zeros(self.n_components, bool)
+            pinned_component[self.labels[list(pinned)]] = True
+            W[self._used & pinned_component[self.labels]] = 0.0  # labels of -1 are masked by _used
+            W[list(pinned)] = 1.0
+        return AnchorSnapshot(
+            anchor=anchor, pinned=pinned, weights=W,
+            pin=pinned[0] if self._one_piece and pinned else None,
+            start=self._component_sum(W[:, None] * self.P), end=self._component_sum(W[:, None] * self.Q))
+
+    def _anchoring_for(self, anchor):
+        return self._anchoring if anchor is None else self._snapshot(anchor)
+
+    def at(self, t: float, anchor: Anchor | Sequence[int] | None = None) -> np.ndarray:
+        """Vertex positions at time t.
+
+        Parameters
+        ----------
+        t : float
+            0 gives P, 1 gives Q; outside [0, 1] extrapolates.
+        anchor : int, "centroid", sequence of int, or None
+            The anchor of this frame alone (O(n) more work); the
+            interpolator's own anchor is left as it is. None: the
+            interpolator's anchor.
+
+        Returns
+        -------
+        (n, 2) float64 array
+            A new array, the caller's to keep or change.
+
+        Raises
+        ------
+        ArrayError
+            A t that is not a finite number; an anchor that
+            :func:`core.anchor.resolve_anchor` refuses (``AnchorError``).
+        """
+        t = _as_time(t)
+        return self._solve(t, self._anchoring_for(anchor))
+
+    def anchor_points(self, t: float, anchor: Anchor | Sequence[int] | None = None) -> np.ndarray:
+        """Where each component's anchor point is at time t (on its straight line).
+
+        Parameters
+        ----------
+        t : float
+        anchor : int, "centroid", sequence of int, or None
+            As in :meth:`at`; None: the interpolator's anchor.
+
+        Returns
+        -------
+        (c, 2) float64 array
+            Row j is component j's anchor point: its pinned vertex, or
+            its area-weighted centroid, in the frame ``at(t, anchor)``.
+            ``anchor_points(0)`` and ``anchor_points(1)`` are the ends of
+            the anchor's path.
+        """
+        t = _as_time(t)
+        return self._anchoring_for(anchor).points(t)
 
     def _component_sum(self, values):
         out = np.zeros((self.n_components, 2))
@@ -391,143 +373,35 @@ class ARAPInterpolator(_Interpolator):
         return b
 
     def _helper_thread(self):
-        """The helper's executor, made in this process (a forked child has no thread of its parent's)."""
-        if self._helper_pid != os.getpid():
-            self._helper = ThreadPoolExecutor(1, thread_name_prefix="arap-rhs")
-            self._helper_pid = os.getpid()
+        """The helper's executor, made once in this process (a forked child has no thread of its parent's)."""
+        pid = os.getpid()
+        if self._helper_pid != pid:
+            with self._lazy_lock:
+                if self._helper_pid != pid:
+                    self._helper = ThreadPoolExecutor(1, thread_name_prefix="arap-rhs")
+                    self._helper_pid = pid  # after _helper: whoever sees this pid sees that executor
         return self._helper
 
-    def _solve(self, t):
+    def _solve(self, t, anchoring=None):
         # One complex right-hand side (x + iy of every vertex), one two-column solve.
+        a = self._anchoring if anchoring is None else anchoring  # read once: one anchor per frame
         n = len(self.P)
         b = self._rhs(t)
         b[self._held] = 0.0
         X = self._factor.solve(b.view(np.float64).reshape(n, 2))
-        target = (1 - t) * self._start_anchor + t * self._end_anchor
+        target = a.points(t)
         if self._one_piece:
-            X += target[0] - (X[self._pin] if self._pin is not None else self._anchor_w @ X)
+            X += target[0] - (X[a.pin] if a.pin is not None else a.weights @ X)
             return X
-        offset = target - self._component_sum(self._anchor_w[:, None] * X)
+        offset = target - self._component_sum(a.weights[:, None] * X)
         X[self._used] += offset[self.labels[self._used]]
         unused = ~self._used
         X[unused] = self.P[unused] + t * (self.Q[unused] - self.P[unused])
         return X
 
 
-def _index_dtype(n):
-    """32-bit sparse indices where they fit (half the memory, and what cholespy takes)."""
-    return np.int32 if n < 2**31 - 1 else np.int64
-
-
-def _hat_gradients(start_inverse):
-    """Gradients of each triangle's three hat functions.
-
-    Parameters
-    ----------
-    start_inverse : (m, 2, 2) float64 array
-        Inverse edge matrices of the start triangles.
-
-    Returns
-    -------
-    Gx, Gy : (3, m) float64 arrays
-        Corner c of triangle f contributes ``x_c [Gx[c, f], Gy[c, f]]`` to
-        the triangle's map B_f; the three corners' gradients sum to zero.
-    """
-    inv = start_inverse
-    Gx, Gy = np.empty((3, len(inv))), np.empty((3, len(inv)))
-    Gx[1], Gx[2], Gy[1], Gy[2] = inv[:, 0, 0], inv[:, 1, 0], inv[:, 0, 1], inv[:, 1, 1]
-    np.add(Gx[1], Gx[2], out=Gx[0])
-    np.negative(Gx[0], out=Gx[0])
-    np.add(Gy[1], Gy[2], out=Gy[0])
-    np.negative(Gy[0], out=Gy[0])
-    return Gx, Gy
-
-
-def _normal_matrix(n, F, Gx, Gy, w, held):
-    """Lower triangle of the ARAP normal matrix, as coordinate triplets.
-
-    One entry per pair of corners of every triangle (duplicates add up). A
-    held vertex's row and column are the identity's instead (its entries
-    from triangles are zeroed), so the right-hand side is used as it is and
-    the held vertices come out 0.
-
-    Parameters
-    ----------
-    n : int
-    F : (m, 3) int64 array
-    Gx, Gy : (3, m) float64 arrays
-        From ``_hat_gradients``.
-    w : (m,) float64 array or None
-        Triangle weights; None for uniform.
-    held : (h,) int64 array
-
-    Returns
-    -------
-    (n, n) scipy.sparse.coo_matrix
-    """
-    m, nh = len(F), len(held)
-    index = _index_dtype(n)
-    Fi = F.T.astype(index)
-    rows, cols, vals = np.empty(6 * m + nh, index), np.empty(6 * m + nh, index), np.empty(6 * m + nh)
-    for p, (a, b) in enumerate(((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
-        s = slice(p * m, (p + 1) * m)
-        if a == b:
-            rows[s] = cols[s] = Fi[a]
-        else:
-            np.maximum(Fi[a], Fi[b], out=rows[s])
-            np.minimum(Fi[a], Fi[b], out=cols[s])
-        np.multiply(Gx[a], Gx[b], out=vals[s])
-        vals[s] += Gy[a] * Gy[b]
-        if w is not None:
-            vals[s] *= w
-    is_held = np.zeros(n, bool)
-    is_held[held] = True
-    tri = slice(0, 6 * m)
-    vals[tri][is_held[rows[tri]] | is_held[cols[tri]]] = 0.0
-    rows[6 * m:], cols[6 * m:], vals[6 * m:] = held, held, 1.0
-    return sp.coo_matrix((vals, (rows, cols)), shape=(n, n))
-
-
-def _rhs_matrices(n, F, Gx, Gy, S, w):
-    """The two (n, m) complex matrices of a frame's right-hand side.
-
-    With the frame's x + iy as one complex number, corner c of triangle f
-    adds ``w G_f[c] A_f(t)^T = exp(i t theta_f) (g + t (h - g))`` with
-    ``g = w G_f[c]`` and ``h = w G_f[c] S_f^T``; so ``b = Kg z + t Kd z``
-    for ``z = exp(i t theta)``, one column per triangle.
-
-    Parameters
-    ----------
-    n : int
-    F : (m, 3) int64 array
-    Gx, Gy : (3, m) float64 arrays
-    S : (m, 2, 2) float64 array
-        Stretch of each ideal map.
-    w : (m,) float64 array or None
-
-    Returns
-    -------
-    Kg, Kd : (n, m) complex128 scipy.sparse.csc_matrix
-    """
-    m = len(F)
-    s00, s01, s10, s11 = S[:, 0, 0] - 1.0, S[:, 0, 1].copy(), S[:, 1, 0].copy(), S[:, 1, 1] - 1.0
-    g, d = np.empty((m, 3), dtype=np.complex128), np.empty((m, 3), dtype=np.complex128)
-    for c in range(3):  # entry by entry: no (m, 3, 2) temporaries
-        g.real[:, c], g.imag[:, c] = Gx[c], Gy[c]
-        dx, dy = d.real[:, c], d.imag[:, c]  # h - g
-        np.multiply(Gx[c], s00, out=dx)
-        dx += Gy[c] * s01
-        np.multiply(Gx[c], s10, out=dy)
-        dy += Gy[c] * s11
-    if w is not None:
-        g *= w[:, None]
-        d *= w[:, None]
-    index = _index_dtype(n)
-    corners, starts = F.astype(index).ravel(), np.arange(0, 3 * m + 1, 3, dtype=index)
-    return tuple(sp.csc_matrix((K.ravel(), corners, starts), shape=(n, m)) for K in (g, d))
-
-
-def interpolate_frame(P, Q, F, t, method="arap", **options):
+def interpolate_frame(P: ArrayLike, Q: ArrayLike, F: ArrayLike, t: float,
+                      method: Literal["arap", "linear"] = "arap", **options) -> np.ndarray:
     """One-call interpolation at one time.
 
     Parameters
