@@ -30,32 +30,30 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
-from ..core import MEASURES, MIRROR_CHOICES, WEIGHTS, InputError, LinearInterpolator
+from ..core import METHODS, MIRROR_CHOICES, WEIGHTS, AnchorError, InputError, parse_anchor
 
 from .atomic import OutputError
 from .export import (
-    METHODS,
     ExportCancelled,
     ExportJob,
     ExportOptionError,
     export_animation,
     format_for_path,
-    make_interpolator,
 )
+from .info import format_info, info_report
+from .limits import FPS, FRAMES, SAMPLES, SIDE
 from .loading import default_files, load_input
+from .logs import LEVELS, PREFIX, logging_to_stderr
 from .render import COLORS
 
-__all__ = ["main", "info_report", "format_info", "SUBCOMMANDS"]
+__all__ = ["main", "SUBCOMMANDS"]
 
-PROG = "shapeinterp"
+PROG = PREFIX
 SUBCOMMANDS = ("info", "render", "export")
-LOG_LEVELS = ("debug", "info", "warning", "error")
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
 FRAME_FORMATS = ("obj", "txt", "json")
 _GLOBAL_WITH_VALUE = ("--log-level", "--mirror")
-_LOG = logging.getLogger("shapeinterp")
+_LOG = logging.getLogger(__name__)
 
 
 class UsageError(Exception):
@@ -72,25 +70,33 @@ class _Parser(argparse.ArgumentParser):
 # ----------------------------------------------------------------------------- option types
 
 
+def _whole(text, what, limits):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number of {what}, got {text!r}") from None
+    if value not in limits:
+        raise argparse.ArgumentTypeError(f"need {limits.describe()} {what}, got {value}")
+    return value
+
+
+def _frames(text):
+    return _whole(text, "frames", FRAMES)
+
+
+def _samples(text):
+    return _whole(text, "samples", SAMPLES)
+
+
 def _size(text):
     match = re.fullmatch(r"\s*(\d+)\s*(?:[xX*]\s*(\d+))?\s*", text)
     if not match:
         raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT in pixels, e.g. 800x800, got {text!r}")
     w = int(match.group(1))
     h = int(match.group(2) or w)
-    if not (16 <= w <= 8192 and 16 <= h <= 8192):
-        raise argparse.ArgumentTypeError(f"width and height must be 16..8192 pixels, got {text!r}")
+    if w not in SIDE or h not in SIDE:
+        raise argparse.ArgumentTypeError(f"width and height must be {SIDE.describe()} pixels, got {text!r}")
     return w, h
-
-
-def _frames(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number of frames, got {text!r}") from None
-    if not 2 <= value <= 100_000:
-        raise argparse.ArgumentTypeError(f"need 2..100000 frames (t = 0 and t = 1 at least), got {value}")
-    return value
 
 
 def _fps(text):
@@ -98,25 +104,20 @@ def _fps(text):
         value = float(text)
     except ValueError:
         value = float("nan")
-    if not 0 < value <= 240:
-        raise argparse.ArgumentTypeError(f"expected frames per second in (0, 240], got {text!r}")
+    if value not in FPS:
+        raise argparse.ArgumentTypeError(f"expected frames per second in {FPS.describe()}, got {text!r}")
     return value
+
+
+def _color(text):
+    return {"area": "area_ratio"}.get(text, text)
 
 
 def _anchor(text):
-    if text == "centroid":
-        return text
     try:
-        return int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a 0-based vertex index or 'centroid', got {text!r}") from None
-
-
-def _samples(text):
-    value = _frames(text)
-    if value > 10_001:
-        raise argparse.ArgumentTypeError(f"need 2..10001 samples, got {value}")
-    return value
+        return parse_anchor(text)
+    except AnchorError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 # ----------------------------------------------------------------------------- parsers
@@ -124,7 +125,7 @@ def _samples(text):
 
 def _add_globals(parser, suppress):
     """``--log-level`` and ``--mirror``; in subcommands they only override when given."""
-    parser.add_argument("--log-level", choices=LOG_LEVELS, default=argparse.SUPPRESS if suppress else "warning",
+    parser.add_argument("--log-level", choices=LEVELS, default=argparse.SUPPRESS if suppress else "warning",
                         help="messages to show on stderr (default: warning); debug also shows tracebacks")
     parser.add_argument("--mirror", choices=MIRROR_CHOICES, default=argparse.SUPPRESS if suppress else "auto",
                         help="end-pose reflection: auto detects a mirrored (y-down) pose and corrects it "
@@ -139,10 +140,21 @@ def _add_inputs(parser):
 def _add_interp(parser, method=True):
     if method:
         parser.add_argument("--method", choices=METHODS, default="arap", help="interpolation (default: arap)")
-    parser.add_argument("--anchor", type=_anchor, default=0, metavar="K|centroid",
-                        help="ARAP: 0-based vertex that moves on a straight line, or the centroid (default: 0)")
+    parser.add_argument("--anchor", type=_anchor, default=None, metavar="K|centroid",
+                        help="ARAP: 0-based vertex that moves on a straight line, or the centroid "
+                        "(default: vertex 0 if a triangle uses it, else the centroid)")
     parser.add_argument("--weights", choices=WEIGHTS, default="uniform",
                         help="ARAP triangle weights (default: uniform)")
+
+
+def _add_output(parser, what):
+    """The options that ``render`` and ``export`` share."""
+    _add_inputs(parser)
+    _add_globals(parser, suppress=True)
+    parser.add_argument("--out", type=Path, required=True, metavar=what)
+    _add_interp(parser)
+    parser.add_argument("--frames", type=_frames, default=100,
+                        help=f"number of frames N, {FRAMES.describe()} (default: 100)")
 
 
 def build_parsers():
@@ -176,39 +188,29 @@ def build_parsers():
     _add_inputs(info)
     _add_globals(info, suppress=True)
     _add_interp(info, method=False)
-    info.add_argument("--samples", type=_samples, default=101, help="times sampled in [0, 1] (default: 101)")
+    info.add_argument("--samples", type=_samples, default=101,
+                      help=f"times sampled in [0, 1], {SAMPLES.describe()} (default: 101)")
     info.add_argument("--json", action="store_true", help="print JSON instead of a table")
 
     render = sub.add_parser("render", help="render an animation", description="Render the interpolation as a "
                             "GIF, an MP4 or PNG frames (frame_0000.png ...) in a directory. An existing directory "
                             "is replaced only if it holds nothing but frame files.")
-    _add_inputs(render)
-    _add_globals(render, suppress=True)
-    render.add_argument("--out", type=Path, required=True, metavar="anim.gif|anim.mp4|DIR")
-    _add_interp(render)
-    _add_frames(render)
-    render.add_argument("--fps", type=_fps, default=30.0, help="frames per second (default: 30)")
+    _add_output(render, "anim.gif|anim.mp4|DIR")
+    render.add_argument("--fps", type=_fps, default=30.0, help=f"frames per second, {FPS.describe()} (default: 30)")
     render.add_argument("--size", type=_size, default=(800, 800), metavar="WxH",
-                        help="size of one picture (default: 800x800)")
-    render.add_argument("--color", choices=COLORS, default="plain",
-                        help="triangle colors: plain, or a distortion measure (default: plain)")
+                        help=f"size of one picture, each side {SIDE.describe()} pixels (default: 800x800)")
+    render.add_argument("--color", type=_color, choices=COLORS, default="plain",
+                        help="triangle colors: plain, or a distortion measure (default: plain; 'area' is "
+                        "accepted for area_ratio)")
     render.add_argument("--onion", action="store_true", help="draw the start and end outlines")
     render.add_argument("--side-by-side", action="store_true", help="linear and ARAP next to each other")
 
     export = sub.add_parser("export", help="write the frames as mesh files", description="Write frame_0000.obj "
                             "... or frame_0000.txt ... into DIR, or all frames into one JSON file (an existing "
                             "DIR means DIR/frames.json). Frame i is at t = i / (N - 1).")
-    _add_inputs(export)
-    _add_globals(export, suppress=True)
-    export.add_argument("--out", type=Path, required=True, metavar="DIR")
-    _add_interp(export)
-    _add_frames(export)
+    _add_output(export, "DIR")
     export.add_argument("--format", choices=FRAME_FORMATS, default="obj", help="(default: obj)")
     return commands, app
-
-
-def _add_frames(parser):
-    parser.add_argument("--frames", type=_frames, default=100, help="number of frames N >= 2 (default: 100)")
 
 
 def _is_command(argv):
@@ -225,110 +227,6 @@ def _is_command(argv):
             return word in SUBCOMMANDS
         i += 1
     return False
-
-
-# ----------------------------------------------------------------------------- info
-
-
-def info_report(loaded, mirror="auto", anchor=0, weights="uniform", samples=101):
-    """Everything ``shapeinterp info`` shows, as plain data.
-
-    Parameters
-    ----------
-    loaded : app.loading.LoadedInput
-    mirror : str
-        The ``--mirror`` choice the pose was read with.
-    anchor, weights
-        ARAP options.
-    samples : int
-        Times sampled in [0, 1] for the distortion summary.
-
-    Returns
-    -------
-    dict
-        JSON-ready; indices are 0-based; non-finite numbers are None.
-    """
-    mesh, pose = loaded.mesh, loaded.pose
-    labels, count = mesh.components()
-    arap = make_interpolator(mesh, pose.positions, "arap", anchor, weights)
-    theta = np.degrees(np.abs(arap.ideal.theta))
-    worst = int(np.argmax(theta))
-    linear = LinearInterpolator(mesh.vertices, pose.positions, mesh.faces)
-    return {
-        "mesh": str(mesh.path), "pose": str(pose.path),
-        "vertices": mesh.n_vertices, "triangles": mesh.n_faces, "components": int(count),
-        "unused_vertices": {"count": len(mesh.unused_vertices), "indices": mesh.unused_vertices.tolist()},
-        "mirror": {"option": mirror, "applied": pose.mirrored,
-                   "detected": bool(pose.mirrored) and mirror == "auto"},
-        "inverted_end_triangles": int(pose.inverted),
-        "max_rotation": {"degrees": float(theta[worst]), "triangle": worst},
-        "distortion": {"samples": int(samples), "anchor": anchor, "weights": weights,
-                       "linear": _summary(linear, samples), "arap": _summary(arap, samples)},
-        "warnings": list(loaded.warnings),
-    }
-
-
-def _summary(interp, samples):
-    summary = interp.distortion_summary(samples)
-    out = {name: {"max": _finite(np.max(summary.max[name])), "mean": _finite(np.mean(summary.mean[name]))}
-           for name in MEASURES}
-    out["inverted_max"] = int(summary.inverted.max())
-    return out
-
-
-def _finite(value):
-    value = float(value)
-    return value if np.isfinite(value) else None
-
-
-def format_info(report):
-    """The ``info`` report as a plain-text table.
-
-    Parameters
-    ----------
-    report : dict
-        From :func:`info_report`.
-
-    Returns
-    -------
-    str
-    """
-    unused = report["unused_vertices"]
-    indices = ", ".join(map(str, unused["indices"][:10])) + (", ..." if unused["count"] > 10 else "")
-    rows = [
-        ("mesh", report["mesh"]), ("pose", report["pose"]),
-        ("vertices", report["vertices"]), ("triangles", report["triangles"]),
-        ("components", report["components"]),
-        ("unused vertices", f"{unused['count']}" + (f" (index {indices})" if unused["count"] else "")),
-        ("mirrored pose", _mirror_text(report["mirror"])),
-        ("inverted end pose", f"{report['inverted_end_triangles']} of {report['triangles']} triangles"),
-        ("largest rotation", f"{report['max_rotation']['degrees']:.2f} degrees "
-                             f"(triangle index {report['max_rotation']['triangle']})"),
-    ]
-    lines = [f"{name:<19} {value}" for name, value in rows]
-    d = report["distortion"]
-    lines += ["", f"distortion over t in [0, 1] ({d['samples']} samples; max and mean over t of the per-frame "
-              "max and mean)", f"{'':<19} {'linear max':>12} {'linear mean':>12} {'ARAP max':>12} {'ARAP mean':>12}"]
-    for name in MEASURES:
-        cells = [_num(d[m][name][k]) for m in ("linear", "arap") for k in ("max", "mean")]
-        lines.append(f"{name:<19} " + " ".join(f"{c:>12}" for c in cells))
-    lines.append(f"{'inverted (max)':<19} {d['linear']['inverted_max']:>12} {'':>12} {d['arap']['inverted_max']:>12}")
-    if report["warnings"]:
-        lines += ["", "notes:"] + [f"  {w}" for w in report["warnings"]]
-    return "\n".join(lines)
-
-
-def _mirror_text(mirror):
-    axis = {"flip-y": "y -> -y", "flip-x": "x -> -x"}
-    if mirror["detected"]:
-        return f"yes: detected and corrected ({mirror['applied']}, {axis[mirror['applied']]})"
-    if mirror["applied"]:
-        return f"reflected by --mirror {mirror['applied']} ({axis[mirror['applied']]})"
-    return "not checked (--mirror never)" if mirror["option"] == "never" else "no"
-
-
-def _num(value):
-    return "inf" if value is None else f"{value:.4g}"
 
 
 # ----------------------------------------------------------------------------- commands
@@ -421,7 +319,7 @@ def _run_app(args):
     loaded = load_input(mesh_path, pose_path, args.mirror)
     from .gui.view import run  # Dear PyGui is imported only here
 
-    code = run(loaded, mesh_path, pose_path, log_level=args.log_level)
+    code = run(loaded, mesh_path, pose_path)
     return EXIT_OK if code is None else int(code)
 
 
@@ -457,16 +355,8 @@ def main(argv=None):
         return _fail(str(exc), EXIT_USAGE)
     except SystemExit as exc:  # --help
         return exc.code if isinstance(exc.code, int) else EXIT_OK
-    debug = args.log_level == "debug"
-    if handler is _run_app:
-        return _guarded(handler, args, debug)
-    root = logging.getLogger()
-    old_level, stream = root.level, _logging_to_stderr(args.log_level)
-    try:
-        return _guarded(handler, args, debug)
-    finally:
-        root.removeHandler(stream)
-        root.setLevel(old_level)
+    with logging_to_stderr(args.log_level):
+        return _guarded(handler, args, debug=args.log_level == "debug")
 
 
 def _guarded(handler, args, debug):
@@ -475,6 +365,8 @@ def _guarded(handler, args, debug):
         return handler(args)
     except InputError as exc:
         return _fail(str(exc), EXIT_USAGE)
+    except AnchorError as exc:
+        return _fail(f"--anchor: {exc}", EXIT_USAGE)
     except ExportOptionError as exc:
         flag = {"out": "--out", "Q": "POSE"}.get(exc.option, f"--{exc.option.replace('_', '-')}")
         return _fail(f"{flag}: {exc}", EXIT_USAGE)
@@ -505,24 +397,6 @@ def _silence_stdout():
 def _fail(message, code):
     print(f"{PROG}: error: {message}", file=sys.stderr)
     return code
-
-
-class _Formatter(logging.Formatter):
-    """Lower-case level names, like the ``error:`` lines."""
-
-    def format(self, record):
-        record.levelname = record.levelname.lower()
-        return super().format(record)
-
-
-def _logging_to_stderr(level):
-    """Send log records to the current stderr as ``shapeinterp: level: message``."""
-    handler = logging.StreamHandler(sys.stderr)
-    handler.setFormatter(_Formatter(f"{PROG}: %(levelname)s: %(message)s"))
-    root = logging.getLogger()
-    root.addHandler(handler)
-    root.setLevel(getattr(logging, level.upper()))
-    return handler
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -16,7 +16,7 @@ from .limits import FRAMES, SPEED
 
 __all__ = ["LOOP_MODES", "Playback"]
 
-LOG = logging.getLogger("shapeinterp")
+LOG = logging.getLogger(__name__)
 
 LOOP_MODES = ("once", "loop", "pingpong")
 

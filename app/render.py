@@ -6,13 +6,13 @@ color scale and optional onion-skin outlines of the start and end poses,
 then draws each frame as one or more side-by-side :class:`Panel` s. Frames
 are drawn supersampled and reduced for anti-aliasing; y points up.
 
-Color modes (:data:`COLORS`):
+Color modes (:data:`COLORS`): ``plain`` (one fill color), or one of the
+distortion measures of :data:`core.MEASURE_INFO`, drawn by its ``scale``:
 
-- ``plain``: one fill color;
-- ``deviation``: ``|J - A(t)| / |A(t)|`` from :class:`core.Distortion`,
-  linear from 0 (pale yellow) to the animation's maximum (dark red);
-- ``conformal``: ``sigma1 / sigma2``, logarithmic from 1 to the maximum;
-- ``area``: area ratio ``det J``, logarithmic and diverging around 1
+- ``linear`` (deviation): from 0 (pale yellow) to the animation's maximum
+  (dark red);
+- ``log`` (conformal): logarithmic from 1 to the maximum;
+- ``log-diverging`` (area ratio): logarithmic and diverging around 1
   (brown: shrunk, teal: grown).
 
 Inverted triangles (``det J <= 0``) are drawn in :data:`INVERTED_COLOR`
@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
+from ..core import MEASURE_INFO, MEASURES
 from ..core.geometry import boundary_edges
 
 __all__ = [
@@ -38,7 +39,7 @@ __all__ = [
     "measure_extent",
 ]
 
-COLORS = ("plain", "deviation", "conformal", "area")
+COLORS = ("plain", *MEASURES)
 BACKGROUND = (255, 255, 255)
 PLAIN_COLOR = (176, 196, 222)
 EDGE_COLOR = (60, 66, 80)
@@ -54,11 +55,6 @@ _STOPS = {
                    "#800026"],
     "diverging": ["#543005", "#8c510a", "#bf812d", "#dfc27d", "#f6e8c3", "#f5f5f5", "#c7eae5", "#80cdc1",
                   "#35978f", "#01665e", "#003c30"],
-}
-_TITLES = {
-    "deviation": "deviation |J - A(t)| / |A(t)|",
-    "conformal": "conformal distortion s1/s2",
-    "area": "area ratio det J",
 }
 _MIN_EXTENT = 1e-6
 
@@ -86,9 +82,9 @@ def measure_extent(color, distortion, percentile=100.0):
     Returns
     -------
     float
-        ``plain``: 0; ``deviation``: the value; ``conformal``: finite
-        ``log(sigma1 / sigma2)``; ``area``: ``|log2 det J|`` of the
-        triangles that are not inverted.
+        ``plain``: 0; a ``linear`` measure: its largest value; ``log``:
+        the finite ``log`` of it; ``log-diverging``: ``|log2|`` of it, over
+        the triangles that are not inverted.
     """
     values = _color_values(color, distortion)
     if values is None:
@@ -97,18 +93,26 @@ def measure_extent(color, distortion, percentile=100.0):
     return float(np.percentile(values, percentile)) if len(values) else 0.0
 
 
-def _color_values(color, distortion):
+def _scale(color):
+    """The scale kind of a color mode: None for plain, else the measure's ``scale``."""
     if color == "plain":
         return None
-    if color == "deviation":
-        return distortion.deviation
-    if color == "conformal":
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return np.log(distortion.conformal)
-    if color == "area":
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(distortion.inverted, np.nan, np.log2(np.abs(distortion.area_ratio)))
-    raise ValueError(f"color must be one of {', '.join(COLORS)}, got {color!r}")
+    if color not in MEASURE_INFO:
+        raise ValueError(f"color must be one of {', '.join(COLORS)}, got {color!r}")
+    return MEASURE_INFO[color].scale
+
+
+def _color_values(color, distortion):
+    scale = _scale(color)
+    if scale is None:
+        return None
+    values = distortion.measure(color)
+    if scale == "linear":
+        return values
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if scale == "log":
+            return np.log(values)
+        return np.where(distortion.inverted, np.nan, np.log2(np.abs(values)))
 
 
 @dataclass(frozen=True)
@@ -131,16 +135,15 @@ class ColorScale:
     clipped: bool = False
 
     def __post_init__(self):
-        if self.color not in COLORS:
-            raise ValueError(f"color must be one of {', '.join(COLORS)}, got {self.color!r}")
+        _scale(self.color)  # refuses an unknown color
         object.__setattr__(self, "extent", max(float(self.extent), _MIN_EXTENT))
-        kind = "diverging" if self.color == "area" else "sequential"
+        kind = "diverging" if _scale(self.color) == "log-diverging" else "sequential"
         object.__setattr__(self, "_table", _lut(kind))
 
     @property
     def title(self):
         """str : what the colors show (empty for plain)."""
-        return _TITLES.get(self.color, "")
+        return "" if self.color == "plain" else MEASURE_INFO[self.color].title
 
     def normalize(self, distortion):
         """Position of each triangle on the scale.
@@ -154,7 +157,7 @@ class ColorScale:
         (m,) float64 array in [0, 1]; NaN where the value is undefined.
         """
         values = _color_values(self.color, distortion)
-        if self.color == "area":
+        if _scale(self.color) == "log-diverging":
             return np.clip(0.5 + 0.5 * values / self.extent, 0.0, 1.0)
         return np.clip(np.nan_to_num(values, nan=np.inf) / self.extent, 0.0, 1.0)
 
@@ -200,11 +203,12 @@ class ColorScale:
         """
         e = self.extent
         hi, lo = (">=", "<=") if self.clipped else ("", "")
-        if self.color == "deviation":
+        scale = _scale(self.color)
+        if scale == "linear":
             return [(0.0, "0"), (0.5, f"{e / 2:.3g}"), (1.0, f"{hi}{e:.3g}")]
-        if self.color == "conformal":
+        if scale == "log":
             return [(0.0, "1"), (0.5, f"{np.exp(e / 2):.3g}"), (1.0, f"{hi}{np.exp(e):.3g}")]
-        if self.color == "area":
+        if scale == "log-diverging":
             return [(0.0, f"{lo}{2.0 ** -e:.3g}x"), (0.5, "1x"), (1.0, f"{hi}{2.0 ** e:.3g}x")]
         return []
 

@@ -13,14 +13,23 @@ behaviour is unit-tested without a display (``tests/test_state.py``).
 from __future__ import annotations
 
 import logging
-from collections import deque
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..core import MEASURES, ARAPInterpolator, LinearInterpolator, ShapeInterpError
+from ..core import (
+    MEASURES,
+    METHOD_LABELS,
+    METHODS,
+    ARAPInterpolator,
+    LinearInterpolator,
+    ShapeInterpError,
+    parse_anchor,
+    resolve_anchor,
+)
 from .export import ExportCancelled, ExportJob, export_animation
+from .history import History
 from .keys import Keyboard
 from .limits import PICK_RADIUS_PX
 from .loading import load_input, load_pose_for
@@ -28,77 +37,11 @@ from .picking import nearest_vertex
 from .playback import Playback
 from .tasks import ExportTask, SummaryTask, summary_samples
 
-__all__ = ["MODES", "COLOR_MODES", "AppState", "Frame", "AnchorHistory", "default_anchor"]
+__all__ = ["COLOR_MODES", "AppState", "Frame"]
 
-LOG = logging.getLogger("shapeinterp")
+LOG = logging.getLogger(__name__)
 
-MODES = ("linear", "arap")
 COLOR_MODES = ("plain", "distortion")
-
-
-def default_anchor(mesh):
-    """The anchor a newly loaded mesh starts with.
-
-    Parameters
-    ----------
-    mesh : core.Mesh
-
-    Returns
-    -------
-    int or str
-        Vertex 0 (the report's choice) if a triangle uses it, else
-        ``"centroid"``.
-    """
-    labels, _ = mesh.components()
-    return 0 if labels[0] >= 0 else "centroid"
-
-
-class AnchorHistory:
-    """Undo and redo of anchor choices.
-
-    Parameters
-    ----------
-    limit : int
-        Number of undo steps kept.
-    """
-
-    def __init__(self, limit=100):
-        self._undo = deque(maxlen=limit)
-        self._redo = []
-
-    def record(self, previous):
-        """Remember the anchor that a change replaces; clears the redo list."""
-        self._undo.append(previous)
-        self._redo.clear()
-
-    def undo(self, current):
-        """The anchor to go back to, or None; ``current`` becomes redoable."""
-        if not self._undo:
-            return None
-        self._redo.append(current)
-        return self._undo.pop()
-
-    def redo(self, current):
-        """The anchor to go forward to, or None; ``current`` becomes undoable."""
-        if not self._redo:
-            return None
-        self._undo.append(current)
-        return self._redo.pop()
-
-    def clear(self):
-        """Forget all history (a new mesh)."""
-        self._undo.clear()
-        self._redo.clear()
-
-    @property
-    def can_undo(self):
-        """bool : an undo step exists."""
-        return bool(self._undo)
-
-    @property
-    def can_redo(self):
-        """bool : a redo step exists."""
-        return bool(self._redo)
 
 
 @dataclass(frozen=True)
@@ -176,11 +119,11 @@ class AppState:
         self.export_dialog_requested = False
         self.open_requested = None
         self.version = 0
-        self.history = AnchorHistory()
+        self.history = History()
         self.export_task = None
         self.summary = SummaryTask(background, on_done=self._changed)
         self._frame = None
-        self._install(loaded, mesh_path, pose_path, anchor=default_anchor(loaded.mesh))
+        self._install(loaded, mesh_path, pose_path, anchor=None)
         LOG.info("loaded %s", self.describe_files())
 
     # ------------------------------------------------------------------ files
@@ -215,7 +158,7 @@ class AppState:
 
     def mode_label(self):
         """str : "linear" or "ARAP"."""
-        return "ARAP" if self.mode == "arap" else "linear"
+        return METHOD_LABELS[self.mode]
 
     def _install(self, loaded, mesh_path, pose_path, anchor):
         """Build both interpolators for ``loaded``; raises before changing anything."""
@@ -246,7 +189,7 @@ class AppState:
         """
         try:
             loaded = load_input(mesh_path, pose_path)
-            self._install(loaded, mesh_path, pose_path, anchor=default_anchor(loaded.mesh))
+            self._install(loaded, mesh_path, pose_path, anchor=None)
         except (ShapeInterpError, OSError) as exc:
             return self._fail(exc)
         self.history.clear()
@@ -296,8 +239,8 @@ class AppState:
         reset : bool
             Also reset t to 0 (what the Z and X keys do).
         """
-        if mode not in MODES:
-            raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
+        if mode not in METHODS:
+            raise ValueError(f"mode must be one of {METHODS}, got {mode!r}")
         self.mode = mode
         if reset:
             self.playback.t, self.playback.direction = 0.0, 1
@@ -324,40 +267,61 @@ class AppState:
 
         Parameters
         ----------
-        anchor : int or "centroid"
+        anchor : int, "centroid" or tuple of int
         record : bool
             Make the change undoable.
 
         Returns
         -------
         bool
-            False (and :attr:`status_message` says why) for an invalid vertex.
+            False (and :attr:`status_message` says why, in the core's words)
+            for an anchor :func:`core.resolve_anchor` refuses.
         """
-        if not isinstance(anchor, str):
-            anchor = int(anchor)
         previous = self.anchor
-        if anchor == previous:
-            return True
         try:
+            if resolve_anchor(anchor, self.arap.labels)[0] == previous:
+                return True
             self.arap.set_anchor(anchor)
         except ShapeInterpError as exc:
-            self.status_message = str(exc)
-            LOG.warning("%s", exc)
-            self._changed()
-            return False
+            return self._notice(exc)
         if record:
             self.history.record(previous)
         LOG.info("anchor %s", self.anchor_label())
         self._changed()
         return True
 
+    def set_anchor_text(self, text):
+        """Pin the anchor written as text (``"12"``, ``"centroid"``, ``"3,40"``; :func:`core.parse_anchor`).
+
+        Returns
+        -------
+        bool
+            False (and :attr:`status_message` says why) for text or an
+            anchor the core refuses.
+        """
+        try:
+            anchor = parse_anchor(text)
+        except ShapeInterpError as exc:
+            return self._notice(exc)
+        return self.set_anchor(anchor)
+
+    def _notice(self, exc):
+        """Show a refused action's reason in the status line; returns False."""
+        self.status_message = str(exc)
+        LOG.warning("%s", exc)
+        self._changed()
+        return False
+
     def set_anchor_centroid(self):
         """Pin the area-weighted centroid."""
         return self.set_anchor("centroid")
 
     def anchor_label(self):
-        """str : e.g. ``"vertex 12"`` or ``"centroid"``."""
-        return "centroid" if self.anchor == "centroid" else f"vertex {self.anchor}"
+        """str : e.g. ``"vertex 12"``, ``"vertices 3, 40"`` or ``"centroid"``."""
+        anchor = self.anchor
+        if anchor == "centroid":
+            return anchor
+        return f"vertex {anchor}" if isinstance(anchor, int) else "vertices " + ", ".join(map(str, anchor))
 
     def undo_anchor(self):
         """U: go back to the previous anchor."""
@@ -385,23 +349,27 @@ class AppState:
         int or None
             The vertex pinned, or None if every vertex is farther away.
         """
-        k = nearest_vertex(world_to_screen(self.frame().X), screen_xy, radius_px, self._used_mask())
+        k = nearest_vertex(world_to_screen(self.frame().X), screen_xy, radius_px, self.mesh.used)
         if k is None:
             LOG.debug("click at %s: no vertex within %g px", tuple(screen_xy), radius_px)
             return None
         self.set_anchor(k)
         return k
 
-    def _used_mask(self):
-        return self.mesh.components()[0] >= 0
-
     def anchor_path(self):
-        """Start and end position of the anchor: (2, 2) float64 array."""
-        if self.anchor == "centroid":
-            w = self.arap._centroid_w  # noqa: SLF001  (same weights as the solver)
-            return np.array([w @ self.mesh.vertices, w @ self.Q]) / max(float(w.sum()), 1e-300)
-        k = self.anchor
-        return np.array([self.mesh.vertices[k], self.Q[k]])
+        """Start and end of the anchor's straight path: (2, 2) float64 array.
+
+        The pinned vertex's (the first one's, if several are pinned), or
+        the area-weighted centroid of the whole mesh.
+        """
+        arap = self.arap
+        ends = np.stack([arap.anchor_points(0.0), arap.anchor_points(1.0)])  # (2, components, 2)
+        anchor = self.anchor
+        if anchor == "centroid":
+            weights = np.bincount(arap.ideal.face_labels, np.abs(arap.ideal.areas), minlength=arap.n_components)
+            return np.einsum("c,ecd->ed", weights / weights.sum(), ends)
+        pinned = anchor if isinstance(anchor, int) else anchor[0]
+        return ends[:, arap.labels[pinned]]
 
     def anchor_position(self):
         """Where the anchor is at the current t: (2,) float64 array."""
@@ -521,7 +489,7 @@ class AppState:
         -------
         lo, hi : (2,) float64 arrays
         """
-        used = self._used_mask()
+        used = self.mesh.used
         frames = [self.mesh.vertices[used], self.Q[used], self.arap.at(0.5)[used]]
         points = np.concatenate(frames)
         return points.min(axis=0), points.max(axis=0)
@@ -537,26 +505,14 @@ class AppState:
         self.summary.start({"linear": self.linear, "arap": self.arap}, summary_samples(self.mesh.n_faces))
 
     def summaries(self, wait=0.0):
-        """Distortion summaries of both methods, or None while computing.
-
-        Parameters
-        ----------
-        wait : float
-            Seconds to wait for a background computation.
-
-        Returns
-        -------
-        dict of str to core.DistortionSummary or None
-        """
+        """Both methods' distortion summaries, or None while computing (:meth:`SummaryTask.result`)."""
         return self.summary.result(wait)
 
     # ------------------------------------------------------------------ export
 
     def export_color(self):
         """str : the export's ``color`` matching the canvas: "plain" or the measure shown."""
-        if self.color == "plain":
-            return "plain"
-        return {"area_ratio": "area"}.get(self.measure, self.measure)
+        return "plain" if self.color == "plain" else self.measure
 
     def export_job(self, out, fmt, method, fps, size, onion):
         """An export of the state's mesh, pose, anchor, frame count and color.

@@ -17,7 +17,7 @@ from ..core import ShapeInterpError
 
 __all__ = ["ExportTask", "SummaryTask", "summary_samples", "SUMMARY_BUDGET"]
 
-LOG = logging.getLogger("shapeinterp")
+LOG = logging.getLogger(__name__)
 
 #: Work budget (triangles x samples) for one distortion summary.
 SUMMARY_BUDGET = 3_000_000

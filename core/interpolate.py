@@ -32,8 +32,12 @@ from .mesh import as_faces, as_vertices, check_start_triangles
 from .solvers import factor
 from .system import hat_gradients, normal_matrix, rhs_matrices
 
-__all__ = ["LinearInterpolator", "ARAPInterpolator", "interpolate_frame", "WEIGHTS"]
+__all__ = ["LinearInterpolator", "ARAPInterpolator", "interpolate_frame", "METHODS", "METHOD_LABELS", "WEIGHTS"]
 
+#: The interpolation methods, in display order.
+METHODS = ("linear", "arap")
+#: How each method is named in titles, legends and status lines.
+METHOD_LABELS = {"linear": "linear", "arap": "ARAP"}
 WEIGHTS = ("uniform", "area")
 #: Triangles from which ``ARAPInterpolator(threads=None)`` shares each frame's
 #: right-hand side with a helper thread (``benchmarks/bench_threads.py``).
@@ -250,8 +254,7 @@ class ARAPInterpolator(_Interpolator):
             threads = 2 if len(F) >= PARALLEL_MIN_TRIANGLES and _free_cpus() >= 2 else 1
         self.threads = threads
         self._helper, self._helper_pid = None, None
-        # Area weight of each vertex within its component, for the centroid
-        # (app/state.py still reads it; anchor_points is the public path).
+        # Area weight of each vertex within its component, for the centroid.
         vertex_area = np.bincount(F.ravel(), np.repeat(area, 3) / 3, minlength=n)
         comp_area = np.bincount(self.labels[used_idx], vertex_area[used_idx], minlength=self.n_components)
         self._centroid_w = np.zeros(n)
@@ -421,4 +424,4 @@ def interpolate_frame(P: ArrayLike, Q: ArrayLike, F: ArrayLike, t: float,
         return LinearInterpolator(P, Q, F).at(t)
     if method == "arap":
         return ARAPInterpolator(P, Q, F, **options).at(t)
-    raise ArrayError(f"method must be 'arap' or 'linear', got {method!r}")
+    raise ArrayError(f"method must be one of {', '.join(METHODS)}, got {method!r}")

@@ -40,7 +40,7 @@ from .mesh import (
 from . import textio
 from .textio import comment_lines, join_lines, read_bytes, to_text, write_text, xy_lines
 
-__all__ = ["read_mesh", "parse_obj", "format_obj", "write_obj", "ObjData"]
+__all__ = ["read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames", "ObjData"]
 
 _SPACE, _TAB, _NL, _HASH, _SLASH = 32, 9, 10, 35, 47
 _VT, _FF = 11, 12  # vertical tab, form feed: whitespace to bytes.split() (9..12 are TAB, LF, VT, FF)
@@ -182,6 +182,43 @@ def parse_obj_data(data: bytes | str, path: str = "<string>") -> ObjData:
     return ObjData(coords, vlines, faces, face_lines, int(np.count_nonzero(counts > 3)))
 
 
+class ObjFrames:
+    """OBJ text of many poses of one mesh: the faces are checked and formatted once.
+
+    Parameters
+    ----------
+    F : (m, 3) int array_like
+        0-based triangle corners, written 1-based as ``f a b c``.
+    n : int
+        Number of vertices of every pose.
+
+    Raises
+    ------
+    ArrayError
+        ``F`` invalid (see :func:`core.mesh.as_faces`).
+
+    Examples
+    --------
+    >>> frames = ObjFrames(mesh.faces, mesh.n_vertices)    # doctest: +SKIP
+    >>> text = frames.format(X, comments="frame 3")         # doctest: +SKIP
+    """
+
+    def __init__(self, F: ArrayLike, n: int):
+        self.n = int(n)
+        self._faces = join_lines([f"f {a} {b} {c}" for a, b, c in (as_faces(F, self.n) + 1).tolist()])
+
+    def format(self, V: ArrayLike, comments: str | Iterable[str] = (), precision: int | None = None) -> str:
+        """The OBJ text of pose V (see :func:`format_obj`)."""
+        V = as_vertices(V, n=self.n)
+        lines = comment_lines(comments) + [f"v {xy} 0" for xy in xy_lines(V, precision)]
+        return join_lines(lines) + self._faces
+
+    def write(self, path: str | os.PathLike[str], V: ArrayLike, comments: str | Iterable[str] = (),
+              precision: int | None = None) -> None:
+        """Write pose V as an OBJ file (see :func:`write_obj`)."""
+        write_text(path, self.format(V, comments, precision))
+
+
 def format_obj(V: ArrayLike, F: ArrayLike, comments: str | Iterable[str] = (),
                precision: int | None = None) -> str:
     """The OBJ text of a 2D triangle mesh, as :func:`read_mesh` reads it.
@@ -211,11 +248,7 @@ def format_obj(V: ArrayLike, F: ArrayLike, comments: str | Iterable[str] = (),
         ``precision``.
     """
     V = as_vertices(V)
-    F = as_faces(F, len(V))
-    lines = comment_lines(comments)
-    lines += [f"v {xy} 0" for xy in xy_lines(V, precision)]
-    lines += [f"f {a} {b} {c}" for a, b, c in (F + 1).tolist()]
-    return join_lines(lines)
+    return ObjFrames(F, len(V)).format(V, comments, precision)
 
 
 def write_obj(path: str | os.PathLike[str], V: ArrayLike, F: ArrayLike,

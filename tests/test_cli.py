@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import logging
 import os
 import signal
 import subprocess
@@ -173,7 +174,7 @@ def test_pose_with_the_wrong_vertex_count(capsys, tmp_path):
         (["render", MAN, POSE, "--out", "x.gif", "--size", "abc"], "--size"),
         (["render", MAN, POSE, "--out", "x.gif", "--frames", "1"], "--frames"),
         (["render", MAN, POSE, "--out", "x.gif", "--fps", "-3"], "--fps"),
-        (["render", MAN, POSE, "--out", "x.gif", "--anchor", "99999"], "--anchor: vertex 99999 is outside 0..378"),
+        (["render", MAN, POSE, "--out", "x.gif", "--anchor", "99999"], "--anchor: anchor vertex 99999 is outside 0..378 (the mesh has 379 vertices)"),
         (["render", MAN, POSE, "--out", "x.gif", "--anchor", "left"], "--anchor"),
         (["render", MAN, POSE, "--out", "x.avi"], "unsupported output type '.avi'"),
         (["render", MAN, POSE], "--out"),
@@ -253,10 +254,11 @@ def test_real_process_bad_input_is_one_line(tmp_path):
 def test_app_dispatch_uses_the_lazy_view(capsys, monkeypatch, seed_dir):
     calls = []
     fake = types.ModuleType("shapeinterp.app.gui.view")
-    fake.run = lambda loaded, mesh_path, pose_path, log_level: calls.append((loaded, mesh_path, pose_path, log_level))
+    logger = logging.getLogger("shapeinterp")
+    fake.run = lambda loaded, mesh_path, pose_path: calls.append((loaded, mesh_path, pose_path, logger.level))
     monkeypatch.setitem(sys.modules, "shapeinterp.app.gui.view", fake)
     assert run(capsys, "--log-level", "info")[0] == 0
-    assert calls[-1][0].mesh.n_vertices == 379 and calls[-1][3] == "info"
+    assert calls[-1][0].mesh.n_vertices == 379 and calls[-1][3] == logging.INFO  # the CLI set up logging
     assert run(capsys, seed_dir / "man.obj", seed_dir / "keyframe.txt")[0] == 0
     assert calls[-1][0].pose.mirrored == "flip-y" and calls[-1][1] == seed_dir / "man.obj"
 

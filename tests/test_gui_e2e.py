@@ -72,7 +72,7 @@ def test_z_x_r_set_mode_and_reset_t(fresh):
     fresh.wait_state(lambda s: s["mode"] == "arap" and s["t"] == 0.0, what="arap at t=0")
     fresh.command("t 0.4")
     fresh.key("r")
-    fresh.wait_log(r"INFO: t reset to 0")
+    fresh.wait_log(r"info: t reset to 0")
     fresh.wait_state(lambda s: s["mode"] == "arap" and s["t"] == 0.0, what="t reset")
 
 
@@ -90,10 +90,10 @@ def test_held_key_acts_once(fresh):
 
 def test_space_plays_and_pauses(fresh):
     fresh.key("space")
-    fresh.wait_log(r"INFO: play$")
+    fresh.wait_log(r"info: play$")
     fresh.wait_state(lambda s: s["playing"] and s["t"] > 0.05, what="playback")
     fresh.key("space")
-    fresh.wait_log(r"INFO: pause at t=")
+    fresh.wait_log(r"info: pause at t=")
     t = fresh.wait_state(lambda s: not s["playing"], what="paused")["t"]
     time.sleep(0.3)
     assert fresh.state()["t"] == t
@@ -183,7 +183,7 @@ def test_broken_file_shows_error_and_keeps_previous_mesh(fresh, tmp_path):
     fresh.command(f"open {broken} {default_files()[1]}")
     s = fresh.wait_state(lambda s: s["error"], what="the error")
     assert f"{broken}:4:" in s["error"]
-    fresh.wait_log(f"ERROR: {broken}:4:")
+    fresh.wait_log(f"error: {broken}:4:")
     assert (s["n_faces"], s["mode"], s["t"], s["anchor"]) == (642, "linear", 0.25, 0)
     assert s["mesh"].endswith("man.obj")
     img = fresh.screenshot(tmp_path / "error.png").astype(int)
@@ -331,4 +331,4 @@ def test_q_quits_with_exit_code_0_within_a_second(app):
     code = app.wait_exit(5)
     assert code == 0
     assert time.monotonic() - start < 1.0
-    assert "INFO: quit" in app.log()
+    assert "info: quit" in app.log()

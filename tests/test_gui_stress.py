@@ -29,7 +29,8 @@ from shapeinterp.app.gui.canvas_math import Layout
 from shapeinterp.app.loading import default_files, load_input
 from shapeinterp.app.limits import SPEED
 from shapeinterp.app.playback import LOOP_MODES
-from shapeinterp.app.state import COLOR_MODES, MODES
+from shapeinterp.app.state import COLOR_MODES
+from shapeinterp.core import METHODS as MODES
 from shapeinterp.app.gui.view import LINE_H
 from shapeinterp.core import MEASURES
 from tests.support.gui import HarnessError, RunningApp
@@ -112,7 +113,7 @@ def last(app, pattern):
 def action_lines(app):
     """Log lines of user actions (not the periodic frame-time lines nor the hooks)."""
     return [line for line in app.log().splitlines()
-            if "INFO: frame time:" not in line and "INFO: test hook:" not in line]
+            if "info: frame time:" not in line and "info: test hook:" not in line]
 
 
 def assert_healthy(app):
@@ -288,14 +289,14 @@ def test_burst_of_200_keys_leaves_app_consistent_and_every_key_working(app, n_ve
     s = assert_consistent(app, n_vertices)
 
     # what the log says last agrees with the state
-    assert last(app, r"INFO: mode (linear|arap)") == s["mode"]
-    assert last(app, r"INFO: onion (on|off)$") == ("on" if s["onion"] else "off")
-    assert last(app, r"INFO: color (\w+)$") in (None, s["color"])
-    assert last(app, r"INFO: measure (\w+)$") in (None, s["measure"])
-    assert last(app, r"INFO: playback (once|loop|pingpong)$") in (None, s["loop_mode"])
-    speed = last(app, r"INFO: speed (\S+)x$")
+    assert last(app, r"info: mode (linear|arap)") == s["mode"]
+    assert last(app, r"info: onion (on|off)$") == ("on" if s["onion"] else "off")
+    assert last(app, r"info: color (\w+)$") in (None, s["color"])
+    assert last(app, r"info: measure (\w+)$") in (None, s["measure"])
+    assert last(app, r"info: playback (once|loop|pingpong)$") in (None, s["loop_mode"])
+    speed = last(app, r"info: speed (\S+)x$")
     assert speed is None or float(speed) == float(f"{s['speed']:.2g}")
-    playing = last(app, r"INFO: (play$|pause at|playback ended)")
+    playing = last(app, r"info: (play$|pause at|playback ended)")
     assert s["playing"] == (playing == "play"), (playing, s)
 
     # no key is stuck: each one still acts, once per press
@@ -309,18 +310,18 @@ def test_burst_of_200_keys_leaves_app_consistent_and_every_key_working(app, n_ve
         value = app.state()[field]
         press(app, key, lambda s: s[field] != value, f"a new {field}")
     for key, factor in (("bracketright", 2.0), ("bracketleft", 0.5)):
-        n, speed = count(app, r"INFO: speed "), app.state()["speed"]
+        n, speed = count(app, r"info: speed "), app.state()["speed"]
         app.key(key)
-        app.wait_log(r"INFO: speed ", KEY_TIMEOUT, count=n + 1)
+        app.wait_log(r"info: speed ", KEY_TIMEOUT, count=n + 1)
         expected = float(np.clip(speed * factor, SPEED.low, SPEED.high))
         assert app.wait_state(lambda s: abs(s["speed"] - expected) < 1e-9, KEY_TIMEOUT, "the new speed")
     for key, mode in (("z", "linear"), ("x", "arap")):
         app.command("t 0.5")
         press(app, key, lambda s: s["mode"] == mode and s["t"] == 0.0, f"{mode} at t = 0")
     app.command("t 0.5")
-    n = count(app, r"INFO: t reset to 0$")
+    n = count(app, r"info: t reset to 0$")
     app.key("r")
-    app.wait_log(r"INFO: t reset to 0$", KEY_TIMEOUT, count=n + 1)
+    app.wait_log(r"info: t reset to 0$", KEY_TIMEOUT, count=n + 1)
     app.wait_state(lambda s: s["t"] == 0.0, KEY_TIMEOUT, "t reset")
     loop_forever_at_about_1x(app)
     play(app)
@@ -332,36 +333,36 @@ def test_burst_of_200_keys_leaves_app_consistent_and_every_key_working(app, n_ve
 def test_held_keys_act_once_during_playback(app, n_vertices, watch):
     loop_forever_at_about_1x(app)
     play(app)
-    pauses = count(app, r"INFO: pause at t=")
+    pauses = count(app, r"info: pause at t=")
     app.hold("Right", 1.0)  # ImGui repeats a held key every 50 ms after 275 ms
     time.sleep(0.3)
     first = assert_consistent(app, n_vertices)
     assert not first["playing"]
-    assert count(app, r"INFO: pause at t=") == pauses + 1
-    paused_at = int(round(float(last(app, r"INFO: pause at t=([\d.]+)")) * (first["frames"] - 1)))
+    assert count(app, r"info: pause at t=") == pauses + 1
+    paused_at = int(round(float(last(app, r"info: pause at t=([\d.]+)")) * (first["frames"] - 1)))
     # one step from the frame it paused at (the logged t has 3 decimals: +-1 frame)
     assert 0 <= first["frame"] - paused_at <= 2, (paused_at, first)
     time.sleep(0.4)
     assert app.state()["frame"] == first["frame"]
 
-    plays = count(app, r"INFO: play$")
+    plays = count(app, r"info: play$")
     app.hold("space", 1.0)
     time.sleep(0.3)
     s = assert_consistent(app, n_vertices)
-    assert s["playing"] and count(app, r"INFO: play$") == plays + 1
-    assert count(app, r"INFO: pause at t=") == pauses + 1
+    assert s["playing"] and count(app, r"info: play$") == plays + 1
+    assert count(app, r"info: pause at t=") == pauses + 1
     app.wait_state(lambda s: s["t"] != first["t"], KEY_TIMEOUT, "playback after holding Space")
     app.hold("space", 0.8)
     time.sleep(0.3)
     s = assert_consistent(app, n_vertices)
-    assert not s["playing"] and count(app, r"INFO: pause at t=") == pauses + 2
-    assert count(app, r"INFO: play$") == plays + 1
+    assert not s["playing"] and count(app, r"info: pause at t=") == pauses + 2
+    assert count(app, r"info: play$") == plays + 1
     time.sleep(0.3)
     assert app.state()["t"] == s["t"]
 
-    n = count(app, r"INFO: t reset to 0$")
+    n = count(app, r"info: t reset to 0$")
     press(app, "r", lambda s: s["t"] == 0.0, "t reset")
-    assert count(app, r"INFO: t reset to 0$") == n + 1
+    assert count(app, r"info: t reset to 0$") == n + 1
     watch.assert_clean()
 
 
@@ -459,5 +460,5 @@ def test_q_exits_with_code_0_and_no_traceback(app):
     assert code == 0
     assert elapsed < 2.0, f"quit took {elapsed:.2f} s"
     log = app.log()
-    assert "INFO: quit" in log and "INFO: closed" in log
+    assert "info: quit" in log and "info: closed" in log
     assert "Traceback" not in log and "Exception" not in log, log[-3000:]

@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from shapeinterp.app import export as export_mod
 from shapeinterp.app.atomic import OutputError, atomic_dir, atomic_file
 from shapeinterp.app.export import ExportCancelled, ExportJob, ExportOptionError, export_animation, format_for_path, frame_times
 from shapeinterp.app.loading import default_files, load_input
@@ -20,7 +19,8 @@ from shapeinterp.app.render import (
     Panel,
     bounds_of,
 )
-from shapeinterp.core import ARAPInterpolator, read_mesh, read_pose
+from shapeinterp.core import AnchorError, ARAPInterpolator, read_mesh, read_pose
+from shapeinterp.core import obj as core_obj
 from shapeinterp.core.geometry import boundary_edges
 
 SMALL = (160, 120)
@@ -62,11 +62,11 @@ def test_boundary_edges_and_bounds():
 def test_color_scale_maps_measures_and_marks_inverted(man):
     arap = ARAPInterpolator(man.mesh.vertices, man.pose.positions, man.mesh.faces)
     d = arap.distortion(arap.at(0.5), 0.5)
-    for color in ("plain", "deviation", "conformal", "area"):
+    for color in ("plain", "deviation", "conformal", "area_ratio"):
         colors = ColorScale(color, 1.0).colors(d, man.mesh.n_faces)
         assert colors.shape == (man.mesh.n_faces, 3) and colors.dtype == np.uint8
     flipped = type(d)(d.deviation, d.conformal, -d.area_ratio, np.ones_like(d.inverted))
-    assert (ColorScale("area", 1.0).colors(flipped, man.mesh.n_faces) == INVERTED_COLOR).all()
+    assert (ColorScale("area_ratio", 1.0).colors(flipped, man.mesh.n_faces) == INVERTED_COLOR).all()
     assert ColorScale("deviation", 2.0, clipped=True).ticks()[-1][1] == ">=2"
 
 
@@ -122,7 +122,7 @@ def test_mp4_has_every_frame(man, tmp_path):
 def test_png_dir_and_side_by_side(man, tmp_path):
     calls = []
     out = export_animation(
-        job_for(man, tmp_path / "frames", format="png", side_by_side=True, color="area"),
+        job_for(man, tmp_path / "frames", format="png", side_by_side=True, color="area_ratio"),
         progress=lambda done, total: calls.append((done, total)),
     )
     assert listing(out) == [f"frame_{i:04d}.png" for i in range(6)]
@@ -230,15 +230,15 @@ def test_failing_frame_writer_keeps_the_old_dir(man, tmp_path, monkeypatch):
     out.mkdir()
     (out / "frame_0000.obj").write_text("old")
     calls = []
-    real = export_mod.Path.write_text
+    real = core_obj.write_text
 
-    def flaky(self, *args, **kwargs):
-        calls.append(self)
+    def flaky(path, text):
+        calls.append(path)
         if len(calls) == 3:
             raise OSError("disk full")
-        return real(self, *args, **kwargs)
+        return real(path, text)
 
-    monkeypatch.setattr(export_mod.Path, "write_text", flaky)
+    monkeypatch.setattr(core_obj, "write_text", flaky)
     with pytest.raises(OSError, match="disk full"):
         export_animation(job_for(man, out, format="obj"))
     assert listing(tmp_path) == ["objs"] and listing(out) == ["frame_0000.obj"]
@@ -284,7 +284,7 @@ def test_atomic_helpers_clean_up(tmp_path):
 
 @pytest.mark.parametrize(
     "option,value",
-    [("format", "bmp"), ("frames", 1), ("frames", 2.5), ("anchor", 99999), ("anchor", "middle"), ("size", (10, 10)),
+    [("format", "bmp"), ("frames", 1), ("frames", 2.5), ("size", (10, 10)),
      ("size", "800x800"), ("fps", 0), ("color", "rainbow"), ("method", "cubic"), ("weights", "cotan")],
 )
 def test_bad_job_options(man, tmp_path, option, value):
@@ -292,4 +292,11 @@ def test_bad_job_options(man, tmp_path, option, value):
     with pytest.raises(ExportOptionError) as info:
         export_animation(job)
     assert info.value.option == option
+    assert listing(tmp_path) == []
+
+
+@pytest.mark.parametrize("anchor", [99999, "middle", 1.0])
+def test_bad_anchor_is_refused_by_the_core_before_anything_is_written(man, tmp_path, anchor):
+    with pytest.raises(AnchorError, match="anchor"):
+        export_animation(job_for(man, tmp_path / "a.gif", anchor=anchor))
     assert listing(tmp_path) == []

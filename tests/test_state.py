@@ -16,7 +16,8 @@ from shapeinterp.app.gui.canvas_math import packed, splat
 from shapeinterp.app.keys import KEY_ACTIONS, SHORTCUTS, KeyLatch, resolve
 from shapeinterp.app.loading import default_files, load_input, loaded_from_arrays
 from shapeinterp.app.picking import nearest_vertex, triangle_at
-from shapeinterp.app.state import AnchorHistory, AppState
+from shapeinterp.app.history import History
+from shapeinterp.app.state import AppState
 from shapeinterp.app.tasks import ExportTask, summary_samples
 from shapeinterp.core import MEASURES, Mesh
 
@@ -338,7 +339,7 @@ def test_anchor_undo_redo(state):
 
 
 def test_anchor_history_limit():
-    history = AnchorHistory(limit=2)
+    history = History(limit=2)
     for a in (1, 2, 3):
         history.record(a)
     assert history.undo(4) == 3 and history.undo(3) == 2 and history.undo(2) is None
@@ -697,8 +698,9 @@ def test_no_module_outside_the_gui_package_loads_dear_pygui():
     import importlib
     import pkgutil
 
-    packages = [importlib.import_module(f"shapeinterp{p}") for p in ("", ".core", ".app", ".app.gui", ".assets")]
-    names = [p.__name__ for p in packages] + [m.name for p in packages[:3]
+    packages = [importlib.import_module(f"shapeinterp{p}")
+                for p in ("", ".core", ".app", ".app.export", ".assets", ".app.gui")]
+    names = [p.__name__ for p in packages] + [m.name for p in packages[:-1]
                                               for m in pkgutil.iter_modules(p.__path__, p.__name__ + ".")]
     names += ["shapeinterp.app.gui.canvas_math"]
     assert "shapeinterp.app.state" in names and "shapeinterp.app.cli" in names

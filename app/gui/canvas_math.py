@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...core import MEASURE_INFO
 from ...core.geometry import boundary_edges
 
 __all__ = [
@@ -186,16 +187,17 @@ def color_range(measure, summaries=None):
     -------
     (float, float)
     """
-    if measure == "area_ratio":
+    scale = MEASURE_INFO[measure].scale
+    if scale == "log-diverging":
         return 0.0, 2.0
-    low = 1.0 if measure == "conformal" else 0.0
-    default = 3.0 if measure == "conformal" else 1.0
+    low = MEASURE_INFO[measure].ideal
+    default = 3.0 if scale == "log" else 1.0
     if not summaries:
         return low, default
     peaks = np.concatenate([np.asarray(s.max[measure], dtype=np.float64) for s in summaries.values()])
     peaks = peaks[np.isfinite(peaks)]
     high = float(peaks.max()) if len(peaks) else default
-    if measure == "conformal":
+    if scale == "log":
         high = min(high, 10.0)
     return low, max(high, low + 1e-3)
 

@@ -12,17 +12,13 @@ import numpy as np
 
 import dearpygui.dearpygui as dpg
 
+from ...core import MEASURE_INFO
+
 __all__ = ["DistortionPlots", "BAR_BUDGET", "finite_for_plot"]
 
 #: Largest mesh shown as one bar per triangle.
 BAR_BUDGET = 5_000
 HIST_BINS = 40
-MEASURE_TITLES = {
-    "deviation": "deviation |J - A(t)| / |A(t)|",
-    "conformal": "conformal distortion s1 / s2",
-    "area_ratio": "area ratio det J",
-}
-MEASURE_SHORT = {"deviation": "deviation", "conformal": "s1 / s2", "area_ratio": "det J"}
 
 
 def finite_for_plot(values, high):
@@ -132,8 +128,8 @@ class DistortionPlots:
         if key == self._limits_key:
             return
         self._limits_key = key
-        dpg.configure_item(self.tri_y, label=MEASURE_SHORT[state.measure] if self.uses_bars else "triangles")
-        dpg.configure_item(self.triangle_plot, label=f"{MEASURE_TITLES[state.measure]} per triangle at t")
+        dpg.configure_item(self.tri_y, label=MEASURE_INFO[state.measure].label if self.uses_bars else "triangles")
+        dpg.configure_item(self.triangle_plot, label=f"{MEASURE_INFO[state.measure].title} per triangle at t")
         if self.uses_bars:
             dpg.set_axis_limits(self.tri_y, min(0.0, low), self._mode_peak(state, high) * 1.1)
             dpg.set_axis_limits(self.tri_x, -1.0, float(self._n_faces))
@@ -162,6 +158,6 @@ class DistortionPlots:
             s = summaries[mode]
             series = s.max if stat == "max" else s.mean
             dpg.set_value(item, [s.t.tolist(), finite_for_plot(series[state.measure], high * 1.5)])
-        dpg.configure_item(self.sum_y, label=MEASURE_SHORT[state.measure])
-        dpg.configure_item(self.summary_plot, label=f"{MEASURE_SHORT[state.measure]} over t: max and mean")
+        dpg.configure_item(self.sum_y, label=MEASURE_INFO[state.measure].label)
+        dpg.configure_item(self.summary_plot, label=f"{MEASURE_INFO[state.measure].label} over t: max and mean")
         dpg.fit_axis_data(self.sum_y)

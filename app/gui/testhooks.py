@@ -30,7 +30,7 @@ import dearpygui.dearpygui as dpg
 __all__ = ["TestHooks", "ENV_VAR"]
 
 ENV_VAR = "SHAPEINTERP_TEST_DIR"
-LOG = logging.getLogger("shapeinterp")
+LOG = logging.getLogger(__name__)
 
 
 class TestHooks:
@@ -106,7 +106,7 @@ class TestHooks:
             dpg.set_viewport_width(int(args[0]))
             dpg.set_viewport_height(int(args[1]))
         elif name == "anchor":
-            state.set_anchor(args[0] if args[0] == "centroid" else int(args[0]))
+            state.set_anchor_text(args[0])
         elif name == "key":
             state.key_down(args[0])
             state.key_up(args[0])

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import gc
 import logging
-import sys
 import time
 from collections import deque
 
@@ -18,7 +17,7 @@ import numpy as np
 
 import dearpygui.dearpygui as dpg
 
-from ...core import MEASURES
+from ...core import MEASURE_INFO
 from ..limits import FRAMES, PICK_RADIUS_PX, SPEED
 from ..picking import triangle_at
 from ..playback import LOOP_MODES
@@ -26,12 +25,12 @@ from ..state import COLOR_MODES, AppState
 from .canvas import MeshCanvas
 from .canvas_math import Layout, color_lut, color_range
 from .dialogs import ErrorDialog, ExportDialog, FileDialogs, HelpOverlay
-from .plots import MEASURE_SHORT, DistortionPlots
+from .plots import DistortionPlots
 from .testhooks import TestHooks
 
-__all__ = ["run", "App", "KEY_NAMES", "configure_logging"]
+__all__ = ["run", "App", "KEY_NAMES", "FrameTimer"]
 
-LOG = logging.getLogger("shapeinterp")
+LOG = logging.getLogger(__name__)
 #: Initial viewport size (the layout follows the real size); run(size=...) overrides it.
 DEFAULT_SIZE = (1280, 820)
 #: Height of one line of widgets for the default font (13 px + padding).
@@ -55,17 +54,6 @@ def _key_names():
 
 #: Dear PyGui (ImGui) key code -> key name used by AppState.key_down.
 KEY_NAMES = _key_names()
-
-
-def configure_logging(level):
-    """Log the "shapeinterp" logger to stderr at ``level``; returns the handler added."""
-    logger = logging.getLogger("shapeinterp")
-    logger.setLevel(getattr(logging, str(level).upper(), logging.WARNING))
-    handler = logging.StreamHandler(sys.stderr)
-    handler.setFormatter(logging.Formatter("shapeinterp: %(levelname)s: %(message)s"))
-    logger.addHandler(handler)
-    logger.propagate = False
-    return handler
 
 
 class FrameTimer:
@@ -107,15 +95,16 @@ class FrameTimer:
 
 
 
-def run(loaded, mesh_path, pose_path, log_level="warning", size=None):
+def run(loaded, mesh_path, pose_path, size=None):
     """Open the app window and run until Q or the window is closed.
+
+    Logging is set up by the caller (:func:`app.logs.logging_to_stderr`):
+    at info level, one line per state change.
 
     Parameters
     ----------
     loaded : app.loading.LoadedInput
     mesh_path, pose_path : str or os.PathLike
-    log_level : str
-        "debug", "info", "warning" or "error"; one info line per state change.
     size : (int, int), optional
         Initial viewport size.
 
@@ -124,7 +113,6 @@ def run(loaded, mesh_path, pose_path, log_level="warning", size=None):
     int
         Exit code: 0.
     """
-    handler = configure_logging(log_level)
     try:
         state = AppState(loaded, mesh_path, pose_path, background=True)
         return App(state, TestHooks.from_env(), size or DEFAULT_SIZE).run()
@@ -132,9 +120,6 @@ def run(loaded, mesh_path, pose_path, log_level="warning", size=None):
         state = None
         gc.unfreeze()
         gc.collect()
-        logger = logging.getLogger("shapeinterp")
-        logger.removeHandler(handler)
-        logger.propagate = True
 
 
 def _freeze_garbage():
@@ -261,7 +246,7 @@ class App:
                                           callback=lambda s, v: st.set_onion(v))
             self.color = dpg.add_radio_button(COLOR_MODES, horizontal=True, default_value=st.color,
                                                   callback=lambda s, v: st.set_color(v))
-        self.measure = dpg.add_combo(MEASURES, label="measure (M)", default_value=st.measure, width=width,
+        self.measure = dpg.add_combo(list(MEASURE_INFO), label="measure (M)", default_value=st.measure, width=width,
                                      callback=lambda s, v: st.set_measure(v))
         with dpg.group(horizontal=True):
             self.anchor_input = dpg.add_input_int(label="anchor", default_value=0, width=5 * self.line_h,
@@ -444,7 +429,7 @@ class App:
         distortion = st.color == "distortion"
         dpg.configure_item(self.scale, min_scale=low, max_scale=high, show=distortion)
         dpg.configure_item(self.inverted_text, show=distortion)
-        dpg.set_value(self.scale_title, MEASURE_SHORT[st.measure] if distortion else "plain")
+        dpg.set_value(self.scale_title, MEASURE_INFO[st.measure].label if distortion else "plain")
 
     def _set(self, item, value):
         if not dpg.is_item_active(item) and dpg.get_value(item) != value:
@@ -468,8 +453,8 @@ class App:
         self._set(self.color, st.color)
         self._set(self.measure, st.measure)
         self._set(self.centroid, st.anchor == "centroid")
-        if st.anchor != "centroid":
-            self._set(self.anchor_input, int(st.anchor))
+        if isinstance(st.anchor, int):
+            self._set(self.anchor_input, st.anchor)
         dpg.configure_item(self.undo_button, enabled=st.history.can_undo)
         dpg.configure_item(self.redo_button, enabled=st.history.can_redo)
         dpg.set_value(self.status, st.status_line(self.timer.mean))
@@ -491,12 +476,9 @@ class App:
         lines = []
         if face is not None:
             d = frame.distortion
-            lines = [f"triangle {face}", f"deviation {d.deviation[face]:.3f}",
-                     f"conformal {d.conformal[face]:.3f}", f"area ratio {d.area_ratio[face]:.3f}"]
-            if d.inverted[face]:
-                lines.append("inverted")
-            dpg.set_value(self.hover_text, f"triangle {face}: dev {d.deviation[face]:.3f}, "
-                          f"s1/s2 {d.conformal[face]:.3f}, det {d.area_ratio[face]:.3f}")
+            values = [f"{m.label} {d.measure(m.name)[face]:.3f}" for m in MEASURE_INFO.values()]
+            lines = [f"triangle {face}", *values] + (["inverted"] if d.inverted[face] else [])
+            dpg.set_value(self.hover_text, f"triangle {face}: " + ", ".join(values))
         self._hover_face = face
         self.canvas.show_hover(frame.X, face, self._mouse, lines)
 

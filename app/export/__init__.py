@@ -1,0 +1,51 @@
+"""Exporting an interpolation: animations (GIF, MP4, PNG frames) and frame files.
+
+Shared by the command line and the GUI app: describe the export with an
+:class:`ExportJob` and call :func:`export_animation`. Frame ``i`` of ``N``
+is at ``t = i / (N - 1)``. Every output is written under a temporary name
+beside the target and moved into place only when complete (see
+:mod:`app.atomic`), so an error or a cancellation leaves nothing behind.
+
+
+Formats (:data:`FORMATS`):
+
+- ``gif``, ``mp4``: one file; MP4 is H.264 (yuv420p) written by the
+  ffmpeg that comes with the ``imageio-ffmpeg`` wheel;
+- ``png``: a directory of ``frame_0000.png`` ...;
+- ``obj``: a directory of ``frame_0000.obj`` ... (the mesh's faces, moved
+  vertices, z = 0);
+- ``txt``: a directory of keyframe files ``frame_0000.txt`` ... (``x y``
+  per line, in vertex order);
+- ``json``: one file ``{"faces": [[a, b, c], ...] (0-based), "frames":
+  [{"t": t, "vertices": [[x, y], ...]}, ...], ...}``; an ``out`` that
+  is a directory or has no ``.json`` suffix means ``out/frames.json``
+  (a missing directory is created).
+
+Only the image formats use ``fps``, ``size``, ``color``, ``onion`` and
+``side_by_side``; ``side_by_side`` draws linear (left) and ARAP (right)
+whatever ``method`` says.
+
+The job and its checks are in :mod:`.job`, the run in :mod:`.run`, the
+writers in :mod:`.writers`.
+"""
+
+from .job import (
+    DIR_FORMATS,
+    FORMATS,
+    FRAME_FORMATS,
+    IMAGE_FORMATS,
+    ExportCancelled,
+    ExportError,
+    ExportJob,
+    ExportOptionError,
+    format_for_path,
+    frame_times,
+    validate_job,
+)
+from .run import export_animation, make_interpolator
+
+__all__ = [
+    "FORMATS", "IMAGE_FORMATS", "FRAME_FORMATS", "DIR_FORMATS",
+    "ExportJob", "ExportError", "ExportOptionError", "ExportCancelled",
+    "export_animation", "format_for_path", "frame_times", "make_interpolator", "validate_job",
+]

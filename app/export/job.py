@@ -1,0 +1,202 @@
+"""What an export is: :class:`ExportJob`, its formats, its errors and its validation.
+
+:func:`validate_job` checks every field before anything is computed or
+written, so a bad job fails at once with the field it names.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ...core import METHODS, WEIGHTS, Mesh
+from ..atomic import check_dir_target, check_file_target
+from ..limits import FPS, FRAMES, SIDE
+from ..render import COLORS
+
+__all__ = [
+    "FORMATS", "IMAGE_FORMATS", "FRAME_FORMATS", "DIR_FORMATS", "JSON_NAME",
+    "ExportError", "ExportOptionError", "ExportCancelled", "ExportJob",
+    "format_for_path", "frame_times", "validate_job", "target_path",
+]
+
+FORMATS = ("gif", "mp4", "png", "obj", "txt", "json")
+IMAGE_FORMATS = ("gif", "mp4", "png")
+DIR_FORMATS = ("png", "obj", "txt")
+FRAME_FORMATS = tuple(f for f in FORMATS if f not in IMAGE_FORMATS)
+JSON_NAME = "frames.json"
+
+
+class ExportError(Exception):
+    """Base class of the errors :func:`export_animation` raises on purpose."""
+
+
+class ExportOptionError(ExportError, ValueError):
+    """An :class:`ExportJob` field with a value that cannot be used.
+
+    Parameters
+    ----------
+    option : str
+        The field's name, e.g. ``"anchor"``.
+    message : str
+    """
+
+    def __init__(self, option, message):
+        self.option = option
+        super().__init__(message)
+
+
+class ExportCancelled(ExportError):
+    """The export was cancelled; nothing was written."""
+
+
+@dataclass
+class ExportJob:
+    """What to export.
+
+    Attributes
+    ----------
+    mesh : core.Mesh
+        Start pose and faces.
+    Q : (n, 2) array_like
+        End positions.
+    out : pathlib.Path
+        Target file (gif, mp4, json) or directory (png, obj, txt).
+    format : str
+        One of :data:`FORMATS`; :func:`format_for_path` guesses it.
+    method : {"arap", "linear"}
+    anchor : int, "centroid", tuple of int or None
+        ARAP anchor (see :class:`core.ARAPInterpolator`); None: the default.
+    weights : {"uniform", "area"}
+    frames : int
+        Number of frames N >= 2, from t = 0 to t = 1.
+    fps : float
+        Frames per second (gif, mp4).
+    size : (int, int)
+        Width and height of one picture in pixels.
+    color : str
+        One of :data:`app.render.COLORS`.
+    onion : bool
+        Draw the start and end outlines under each frame.
+    side_by_side : bool
+        Linear and ARAP next to each other (the image is twice as wide).
+    """
+
+    mesh: Mesh
+    Q: np.ndarray
+    out: Path
+    format: str = "gif"
+    method: str = "arap"
+    anchor: object = None
+    weights: str = "uniform"
+    frames: int = 100
+    fps: float = 30.0
+    size: tuple = (800, 800)
+    color: str = "plain"
+    onion: bool = False
+    side_by_side: bool = False
+
+
+def format_for_path(path):
+    """Guess the image format from an output path.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+
+    Returns
+    -------
+    {"gif", "mp4", "png"}
+        ``.gif`` and ``.mp4`` files; a directory or a name without a
+        suffix means PNG frames in that directory.
+
+    Raises
+    ------
+    ExportOptionError
+        Any other suffix.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix in (".gif", ".mp4"):
+        return suffix[1:]
+    if path.is_dir() or not suffix:
+        return "png"
+    raise ExportOptionError(
+        "out", f"{path}: unsupported output type {suffix!r}; expected a .gif or .mp4 file, or a directory "
+        f"for PNG frames"
+    )
+
+
+def frame_times(frames):
+    """Times of the frames: ``t_i = i / (N - 1)``.
+
+    Parameters
+    ----------
+    frames : int
+        N >= 2.
+
+    Returns
+    -------
+    (N,) float64 array
+    """
+    return np.arange(int(frames)) / (int(frames) - 1)
+
+
+def validate_job(job):
+    """Check every field of a job before anything is computed or written.
+
+    Parameters
+    ----------
+    job : ExportJob
+
+    Raises
+    ------
+    ExportOptionError, app.atomic.OutputError
+    """
+    _choice("format", job.format, FORMATS)
+    _choice("method", job.method, METHODS)
+    _choice("weights", job.weights, WEIGHTS)
+    _choice("color", job.color, COLORS)
+    if job.frames not in FRAMES:
+        raise ExportOptionError("frames", f"expected a whole number of frames in {FRAMES.describe()}, "
+                                f"got {job.frames!r}")
+    if job.fps not in FPS:
+        raise ExportOptionError("fps", f"expected frames per second in {FPS.describe()}, got {job.fps!r}")
+    size = tuple(job.size) if isinstance(job.size, (tuple, list)) else ()
+    if len(size) != 2 or not all(v in SIDE for v in size):
+        raise ExportOptionError("size", f"expected (width, height) in pixels, each {SIDE.describe()}, "
+                                f"got {job.size!r}")
+    _check_positions(job.Q, job.mesh.n_vertices)
+    out = target_path(job)
+    if job.format in DIR_FORMATS:
+        check_dir_target(out)
+    elif job.format == "json" and not out.parent.exists():
+        check_dir_target(out.parent)
+    else:
+        check_file_target(out)
+
+
+def _check_positions(Q, n):
+    try:
+        Q = np.asarray(Q, dtype=np.float64)
+    except (TypeError, ValueError):
+        Q = None
+    if Q is None or Q.shape != (n, 2) or not np.isfinite(Q).all():
+        raise ExportOptionError("Q", f"expected finite ({n}, 2) end positions")
+
+
+def _choice(option, value, choices):
+    if value not in choices:
+        raise ExportOptionError(option, f"expected one of {', '.join(choices)}, got {value!r}")
+
+
+def target_path(job):
+    """The file or directory a job writes (``out/frames.json`` for a JSON job whose ``out`` is a folder)."""
+    out = Path(job.out)
+    if job.format == "json" and (out.is_dir() or out.suffix.lower() != ".json"):
+        return out / JSON_NAME
+    return out
+
+

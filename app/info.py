@@ -1,0 +1,115 @@
+"""The ``shapeinterp info`` report: counts, mirroring, rotation and distortion summary.
+
+:func:`info_report` collects it as JSON-ready data, :func:`format_info`
+lays it out as a table. Indices are 0-based.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..core import MEASURES, LinearInterpolator
+from .export import make_interpolator
+
+__all__ = ["info_report", "format_info"]
+
+
+def info_report(loaded, mirror="auto", anchor=0, weights="uniform", samples=101):
+    """Everything ``shapeinterp info`` shows, as plain data.
+
+    Parameters
+    ----------
+    loaded : app.loading.LoadedInput
+    mirror : str
+        The ``--mirror`` choice the pose was read with.
+    anchor, weights
+        ARAP options.
+    samples : int
+        Times sampled in [0, 1] for the distortion summary.
+
+    Returns
+    -------
+    dict
+        JSON-ready; indices are 0-based; non-finite numbers are None.
+    """
+    mesh, pose = loaded.mesh, loaded.pose
+    labels, count = mesh.components()
+    arap = make_interpolator(mesh, pose.positions, "arap", anchor, weights)
+    theta = np.degrees(np.abs(arap.ideal.theta))
+    worst = int(np.argmax(theta))
+    linear = LinearInterpolator(mesh.vertices, pose.positions, mesh.faces)
+    return {
+        "mesh": str(mesh.path), "pose": str(pose.path),
+        "vertices": mesh.n_vertices, "triangles": mesh.n_faces, "components": int(count),
+        "unused_vertices": {"count": len(mesh.unused_vertices), "indices": mesh.unused_vertices.tolist()},
+        "mirror": {"option": mirror, "applied": pose.mirrored,
+                   "detected": bool(pose.mirrored) and mirror == "auto"},
+        "inverted_end_triangles": int(pose.inverted),
+        "max_rotation": {"degrees": float(theta[worst]), "triangle": worst},
+        "distortion": {"samples": int(samples), "anchor": anchor, "weights": weights,
+                       "linear": _summary(linear, samples), "arap": _summary(arap, samples)},
+        "warnings": list(loaded.warnings),
+    }
+
+
+def _summary(interp, samples):
+    summary = interp.distortion_summary(samples)
+    out = {name: {"max": _finite(np.max(summary.max[name])), "mean": _finite(np.mean(summary.mean[name]))}
+           for name in MEASURES}
+    out["inverted_max"] = int(summary.inverted.max())
+    return out
+
+
+def _finite(value):
+    value = float(value)
+    return value if np.isfinite(value) else None
+
+
+def format_info(report):
+    """The ``info`` report as a plain-text table.
+
+    Parameters
+    ----------
+    report : dict
+        From :func:`info_report`.
+
+    Returns
+    -------
+    str
+    """
+    unused = report["unused_vertices"]
+    indices = ", ".join(map(str, unused["indices"][:10])) + (", ..." if unused["count"] > 10 else "")
+    rows = [
+        ("mesh", report["mesh"]), ("pose", report["pose"]),
+        ("vertices", report["vertices"]), ("triangles", report["triangles"]),
+        ("components", report["components"]),
+        ("unused vertices", f"{unused['count']}" + (f" (index {indices})" if unused["count"] else "")),
+        ("mirrored pose", _mirror_text(report["mirror"])),
+        ("inverted end pose", f"{report['inverted_end_triangles']} of {report['triangles']} triangles"),
+        ("largest rotation", f"{report['max_rotation']['degrees']:.2f} degrees "
+                             f"(triangle index {report['max_rotation']['triangle']})"),
+    ]
+    lines = [f"{name:<19} {value}" for name, value in rows]
+    d = report["distortion"]
+    lines += ["", f"distortion over t in [0, 1] ({d['samples']} samples; max and mean over t of the per-frame "
+              "max and mean)", f"{'':<19} {'linear max':>12} {'linear mean':>12} {'ARAP max':>12} {'ARAP mean':>12}"]
+    for name in MEASURES:
+        cells = [_num(d[m][name][k]) for m in ("linear", "arap") for k in ("max", "mean")]
+        lines.append(f"{name:<19} " + " ".join(f"{c:>12}" for c in cells))
+    lines.append(f"{'inverted (max)':<19} {d['linear']['inverted_max']:>12} {'':>12} {d['arap']['inverted_max']:>12}")
+    if report["warnings"]:
+        lines += ["", "notes:"] + [f"  {w}" for w in report["warnings"]]
+    return "\n".join(lines)
+
+
+def _mirror_text(mirror):
+    axis = {"flip-y": "y -> -y", "flip-x": "x -> -x"}
+    if mirror["detected"]:
+        return f"yes: detected and corrected ({mirror['applied']}, {axis[mirror['applied']]})"
+    if mirror["applied"]:
+        return f"reflected by --mirror {mirror['applied']} ({axis[mirror['applied']]})"
+    return "not checked (--mirror never)" if mirror["option"] == "never" else "no"
+
+
+def _num(value):
+    return "inf" if value is None else f"{value:.4g}"

@@ -1,0 +1,58 @@
+"""Logging of the command line and the app, configured in one place.
+
+Every module logs to a child of the ``shapeinterp`` logger
+(``logging.getLogger(__name__)``). :func:`logging_to_stderr` sends those
+records to stderr as ``shapeinterp: LEVEL: message`` with a lower-case
+level, the same style as the command line's ``shapeinterp: error: ...``
+lines, for as long as a command or the app runs.
+"""
+
+from __future__ import annotations
+
+import logging
+import sys
+from contextlib import contextmanager
+
+__all__ = ["LOGGER", "LEVELS", "PREFIX", "logging_to_stderr"]
+
+LOGGER = "shapeinterp"
+PREFIX = "shapeinterp"
+LEVELS = ("debug", "info", "warning", "error")
+
+
+class _Formatter(logging.Formatter):
+    """``shapeinterp: info: message``: lower-case level names."""
+
+    def format(self, record):
+        record = logging.makeLogRecord(record.__dict__)
+        record.levelname = record.levelname.lower()
+        return super().format(record)
+
+
+@contextmanager
+def logging_to_stderr(level="warning", stream=None):
+    """Log the ``shapeinterp`` records at ``level`` and above to stderr while in the block.
+
+    Parameters
+    ----------
+    level : {"debug", "info", "warning", "error"}
+    stream : file, optional
+        Default: the current ``sys.stderr``.
+
+    Yields
+    ------
+    logging.Handler
+    """
+    logger = logging.getLogger(LOGGER)
+    handler = logging.StreamHandler(stream or sys.stderr)
+    handler.setFormatter(_Formatter(f"{PREFIX}: %(levelname)s: %(message)s"))
+    saved = logger.level, logger.propagate
+    logger.addHandler(handler)
+    logger.setLevel(getattr(logging, str(level).upper(), logging.WARNING))
+    logger.propagate = False
+    try:
+        yield handler
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(saved[0])
+        logger.propagate = saved[1]
