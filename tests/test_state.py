@@ -16,6 +16,7 @@ from shapeinterp.app.gui.canvas_math import packed, splat
 from shapeinterp.app.keys import KEY_ACTIONS, SHORTCUTS, KeyLatch, resolve
 from shapeinterp.app.loading import default_files, load_input, loaded_from_arrays
 from shapeinterp.app.picking import nearest_vertex, triangle_at
+from shapeinterp.app.export import ExportCancelled, export_animation
 from shapeinterp.app.history import History
 from shapeinterp.app.state import AppState
 from shapeinterp.app.tasks import ExportTask, summary_samples
@@ -599,7 +600,6 @@ def test_export_failure_message(state, tmp_path):
 
 
 def test_export_job_from_state_with_real_exporter(small, tmp_path):
-    export = pytest.importorskip("shapeinterp.app.export")
     small.playback.set_frames(4)
     small.set_anchor(2)
     job = small.export_job(tmp_path / "out.json", "json", "arap", 10, (64, 64), False)
@@ -610,10 +610,9 @@ def test_export_job_from_state_with_real_exporter(small, tmp_path):
 
 
 def test_export_cancel_with_real_exporter_leaves_no_file(small, tmp_path):
-    export = pytest.importorskip("shapeinterp.app.export")
     job = small.export_job(tmp_path / "out.gif", "gif", "both", 10, (64, 64), True)
     assert job.side_by_side and job.onion
-    task = ExportTask(job, export.export_animation, export.ExportCancelled)
+    task = ExportTask(job, export_animation, ExportCancelled)
     task.cancel()  # cancelled before the first frame
     task.start().wait(30)
     assert task.was_cancelled, task.message()
