@@ -8,15 +8,12 @@ GUI tests may be missing on a user's machine: those tests skip there. In CI
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 import pytest
 
+from shapeinterp.app.loading import default_files, load_input
 from tests.support.gui import driver
-
-ROOT = Path(__file__).resolve().parents[1]
-SEED = ROOT.parent / "shared" / "seed-data"
-ASSETS = ROOT / "assets"
+from tests.support.paths import ASSETS, SEED
 
 
 def in_ci():
@@ -43,6 +40,12 @@ def seed_dir():
 def assets_dir():
     """Path of the bundled assets."""
     return ASSETS
+
+
+@pytest.fixture(scope="session")
+def man():
+    """The bundled gingerbread man (``default_files()``) as a :class:`LoadedInput`; do not modify it."""
+    return load_input(*default_files())
 
 
 @pytest.fixture(scope="module")

@@ -18,8 +18,8 @@ from PIL import Image
 from shapeinterp.app import cli
 from shapeinterp.app.loading import default_files
 from shapeinterp.core import read_mesh, read_pose
+from tests.support.paths import ROOT
 
-ROOT = default_files()[0].parents[1]
 MAN, POSE = (str(p) for p in default_files())
 FAST = ["--frames", "5", "--size", "120x100"]
 

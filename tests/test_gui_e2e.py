@@ -16,8 +16,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from shapeinterp.app.loading import default_files, load_input
-from tests.support.gui import ROOT, HarnessError, RunningApp
+from shapeinterp.app.loading import default_files
+from tests.support.gui import HarnessError, RunningApp, canvas, mesh_pixels
+from tests.support.paths import ASSETS
 
 pytestmark = [pytest.mark.gui, pytest.mark.timeout(60)]
 
@@ -28,24 +29,12 @@ def app(display, tmp_path_factory):
         yield running
 
 
-@pytest.fixture(scope="module")
-def man():
-    return load_input(*default_files())
-
-
 @pytest.fixture
 def fresh(app):
     """The shared app back at ARAP, t = 0, anchor 0, no onion, distortion colouring."""
     app.command("mode arap", "t 0", "onion 0", "colouring distortion", "measure deviation", "anchor 0")
     app.focus()
     return app
-
-
-def canvas(app, image):
-    """The canvas part of a screenshot."""
-    s = app.state()
-    (x, y), (w, h) = s["canvas_min"], s["canvas_size"]
-    return image[y:y + h, x:x + w]
 
 
 def window_name(app):
@@ -116,9 +105,7 @@ def test_onion_key_draws_start_and_end_outlines(fresh, tmp_path):
 def test_mesh_is_drawn_with_distortion_colours(fresh, tmp_path):
     fresh.command("mode linear", "t 0.5")
     img = canvas(fresh, fresh.screenshot(tmp_path / "lin.png")).astype(int)
-    background = np.array([250, 250, 247])
-    mesh_pixels = np.abs(img - background).sum(axis=2) > 40
-    assert mesh_pixels.mean() > 0.1
+    assert mesh_pixels(img).mean() > 0.1
     # viridis greens / yellows appear where linear interpolation distorts the arm
     assert np.sum((img[..., 1] > 150) & (img[..., 0] < 200) & (img[..., 2] < 150)) > 50
 
@@ -214,7 +201,7 @@ def choose_in_file_dialog(app, which, name):
 
 def test_broken_file_opened_through_the_dialogs_shows_error_and_keeps_everything(display, tmp_path):
     for name in ("man.obj", "keyframe.txt"):
-        (tmp_path / name).write_bytes((ROOT / "assets" / name).read_bytes())
+        (tmp_path / name).write_bytes((ASSETS / name).read_bytes())
     (tmp_path / "broken.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 oops\n")
     with RunningApp(display, args=[tmp_path / "man.obj", tmp_path / "keyframe.txt"],
                     workdir=tmp_path / "run") as app:
@@ -306,8 +293,7 @@ def test_large_mesh_is_filled_without_freezing(fresh, tmp_path, assets_dir):
     fresh.command("mode linear", "t 0.5")
     img = canvas(fresh, fresh.screenshot(tmp_path / "large.png")).astype(int)
     assert fresh.state()["outline_only"]
-    mesh_pixels = np.abs(img - np.array([250, 250, 247])).sum(axis=2) > 40
-    assert mesh_pixels.mean() > 0.1  # filled, not only an outline
+    assert mesh_pixels(img).mean() > 0.1  # filled, not only an outline
     fresh.key("space")
     fresh.wait_state(lambda s: s["t"] > 0.6 or s["t"] < 0.4, 10, "playback of the large mesh")
     fresh.key("space")

@@ -26,11 +26,10 @@ import numpy as np
 import pytest
 
 from shapeinterp.app.gui.canvas_math import Layout
-from shapeinterp.app.loading import default_files, load_input
 from shapeinterp.app.state import COLOURINGS, LOOP_MODES, MAX_SPEED, MIN_SPEED, MODES
-from shapeinterp.app.gui.view import LINE_H
 from shapeinterp.core import MEASURES
-from tests.support.gui import HarnessError, RunningApp
+from shapeinterp.app.gui.view import LINE_H
+from tests.support.gui import HarnessError, RunningApp, canvas, mesh_pixels
 
 pytestmark = [pytest.mark.gui, pytest.mark.timeout(40)]
 
@@ -39,7 +38,6 @@ BURST_KEYS = ("z x r space Left Right Home End o c m l bracketleft bracketright"
 BURST_LENGTH = 200
 #: Seconds a key's effect may take to show in the state file.
 KEY_TIMEOUT = 3.0
-BACKGROUND = np.array([250, 250, 247])  # app.gui_canvas.BACKGROUND
 
 # Where the timeline slider is: app.view builds it below the canvas row with
 # width=-110; ImGui's default style gives 4 px item spacing, 3 px frame
@@ -52,8 +50,8 @@ GRAB_MIN = 12
 
 
 @pytest.fixture(scope="module")
-def n_vertices():
-    return load_input(*default_files()).mesh.n_vertices
+def n_vertices(man):
+    return man.mesh.n_vertices
 
 
 @pytest.fixture(scope="module")
@@ -261,13 +259,6 @@ def timeline_x(app):
     return x_at, y
 
 
-def canvas(app, image):
-    """The canvas part of a screenshot."""
-    s = app.state()
-    (x, y), (w, h) = s["canvas_min"], s["canvas_size"]
-    return image[y:y + h, x:x + w]
-
-
 # ---------------------------------------------------------------------- tests
 
 
@@ -438,7 +429,7 @@ def test_tiny_window_sizes_then_mesh_drawn_again(app, n_vertices, watch, tmp_pat
     assert x >= 0 and y >= 0 and x + cw <= 1000 and y + ch <= 700, s
     image = app.screenshot(tmp_path / "restored.png")
     assert image.shape == (700, 1000, 3)
-    mesh = np.abs(canvas(app, image).astype(int) - BACKGROUND).sum(axis=2) > 40
+    mesh = mesh_pixels(canvas(app, image))
     assert mesh.mean() > 0.1, f"only {mesh.mean():.3f} of the canvas is drawn"
     rows, cols = np.flatnonzero(mesh.any(axis=1)), np.flatnonzero(mesh.any(axis=0))
     assert rows[-1] - rows[0] > 0.6 * ch and cols[-1] - cols[0] > 0.3 * cw  # refitted, not tiny

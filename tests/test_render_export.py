@@ -12,7 +12,7 @@ from PIL import Image
 from shapeinterp.app import export as export_mod
 from shapeinterp.app.atomic import OutputError, atomic_dir, atomic_file
 from shapeinterp.app.export import ExportCancelled, ExportJob, ExportOptionError, export_animation, format_for_path, frame_times
-from shapeinterp.app.loading import default_files, load_input
+from shapeinterp.app.loading import load_input
 from shapeinterp.app.render import (
     INVERTED_COLOR,
     ColorScale,
@@ -24,12 +24,6 @@ from shapeinterp.core import ARAPInterpolator, read_mesh, read_pose
 from shapeinterp.core.geometry import boundary_edges
 
 SMALL = (160, 120)
-
-
-@pytest.fixture(scope="module")
-def man():
-    """The bundled gingerbread man as a LoadedInput."""
-    return load_input(*default_files())
 
 
 @pytest.fixture(scope="module")

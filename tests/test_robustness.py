@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 from shapeinterp.app import cli
-from shapeinterp.app.loading import default_files, load_input
+from shapeinterp.app.loading import default_files
 from shapeinterp.app.state import AppState
-from tests.test_corpus import CORPUS, EXPECTED, LOADS
+from tests.support.corpus import CORPUS, EXPECTED, LOADS
 
 REFUSED = sorted(name for name, expected in EXPECTED.items() if expected[0] != LOADS)
 GOOD_MESH, GOOD_POSE = CORPUS / "mesh_good.obj", CORPUS / "pose_good.txt"
@@ -31,19 +31,13 @@ def where(name):
     return f"{name}:{line}:" if line else f"{name}:"
 
 
-@pytest.fixture(scope="module")
-def man():
-    mesh_path, pose_path = default_files()
-    return load_input(mesh_path, pose_path), mesh_path, pose_path
-
-
 def test_there_are_many_refused_files():
     assert len(REFUSED) >= 30
 
 
 @pytest.mark.parametrize("name", REFUSED)
 def test_app_shows_the_error_and_keeps_its_state(name, man):
-    state = AppState(*man)
+    state = AppState(man, *default_files())
     state.set_arap()
     state.set_t(0.37)
     state.set_anchor(17)

@@ -29,16 +29,9 @@ from shapeinterp.app.state import (
 from shapeinterp.core import MEASURES, Mesh
 
 
-@pytest.fixture(scope="module")
-def man():
-    mesh_path, pose_path = default_files()
-    return load_input(mesh_path, pose_path), mesh_path, pose_path
-
-
 @pytest.fixture
 def state(man):
-    loaded, mesh_path, pose_path = man
-    return AppState(loaded, mesh_path, pose_path)
+    return AppState(man, *default_files())
 
 
 def square(n=3):
@@ -513,8 +506,7 @@ def test_summaries_for_both_methods(state):
 
 
 def test_background_summaries(man):
-    loaded, mesh_path, pose_path = man
-    st = AppState(loaded, mesh_path, pose_path, background=True)
+    st = AppState(man, *default_files(), background=True)
     assert st.summaries(wait=30.0) is not None
 
 

@@ -1,12 +1,33 @@
-"""The app driver of ``scripts/appdriver.py`` (shared with ``scripts/screenshots.py``), for the GUI tests."""
+"""The app driver of ``scripts/appdriver.py`` (shared with ``scripts/screenshots.py``), for the GUI tests.
+
+Also what the GUI tests read off a screenshot: :func:`canvas` cuts out the
+canvas, :func:`mesh_pixels` tells which of its pixels the mesh covers.
+"""
 
 from __future__ import annotations
 
+import numpy as np
+
 from .scripts import load_script
 
-__all__ = ["driver", "ROOT", "HarnessError", "RunningApp", "VirtualDisplay", "wait_for"]
+__all__ = ["driver", "HarnessError", "RunningApp", "VirtualDisplay", "wait_for",
+           "BACKGROUND", "canvas", "mesh_pixels"]
 
 driver = load_script("appdriver")
-ROOT = driver.ROOT
 HarnessError, RunningApp, VirtualDisplay, wait_for = (
     driver.HarnessError, driver.RunningApp, driver.VirtualDisplay, driver.wait_for)
+
+#: The canvas background (``app/gui/canvas.py`` BACKGROUND, which needs Dear PyGui to import).
+BACKGROUND = np.array([250, 250, 247])
+
+
+def canvas(app, image):
+    """The canvas part of a screenshot of ``app`` (a :class:`RunningApp`), as laid out in its state."""
+    s = app.state()
+    (x, y), (w, h) = s["canvas_min"], s["canvas_size"]
+    return image[y:y + h, x:x + w]
+
+
+def mesh_pixels(image):
+    """Boolean mask of the pixels of ``image`` (H x W x 3) that differ clearly from the background."""
+    return np.abs(image.astype(int) - BACKGROUND).sum(axis=2) > 40
