@@ -21,6 +21,7 @@ from tests.support.gui import HarnessError, RunningApp, canvas, mesh_pixels
 from tests.support.paths import ASSETS
 
 pytestmark = [pytest.mark.gui, pytest.mark.timeout(60)]
+pytest.importorskip("dearpygui", reason="the app's window needs Dear PyGui")
 
 
 @pytest.fixture(scope="module")

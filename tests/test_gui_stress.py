@@ -28,8 +28,10 @@ import pytest
 from shapeinterp.app.gui.canvas_math import Layout
 from shapeinterp.app.state import COLOURINGS, LOOP_MODES, MAX_SPEED, MIN_SPEED, MODES
 from shapeinterp.core import MEASURES
-from shapeinterp.app.gui.view import LINE_H
 from tests.support.gui import HarnessError, RunningApp, canvas, mesh_pixels
+
+pytest.importorskip("dearpygui", reason="the GUI tests need Dear PyGui")  # app.gui.view imports it
+from shapeinterp.app.gui.view import LINE_H  # noqa: E402
 
 pytestmark = [pytest.mark.gui, pytest.mark.timeout(40)]
 
