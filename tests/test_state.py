@@ -310,13 +310,30 @@ def test_anchor_position_and_path(state):
     np.testing.assert_allclose(state.anchor_position(), state.frame().X[7], atol=1e-9)
 
 
-def test_centroid_anchor(state):
-    state.set_t(0.5)
+def test_centroid_anchor(state, small):
+    def area_centroid(X, F, areas):
+        """Centroid of the triangles ``F`` at positions ``X``, each weighted by its ``areas`` entry."""
+        return areas @ X[F].mean(axis=1) / areas.sum()
+
+    # the 3 x 3 grid: 8 triangles of equal area, centroid (1, 1); its end pose is an
+    # affine image of it (stretch by (1.5, 1), turn by 0.8 rad, shift by (3, 1))
+    turn = np.array([[np.cos(0.8), -np.sin(0.8)], [np.sin(0.8), np.cos(0.8)]])
+    middle = 0.5 * (np.array([1.0, 1.0]) + turn @ [1.5, 1.0] + [3.0, 1.0])
+    small.set_t(0.5)
+    assert small.set_anchor_centroid()
+    assert small.anchor == "centroid" and small.anchor_label() == "centroid"
+    np.testing.assert_allclose(small.anchor_position(), middle, atol=1e-12)
+    np.testing.assert_allclose(small.frame().X[small.mesh.faces].mean(axis=(0, 1)), middle, atol=1e-9)
+    # the man: the start-area-weighted centroid moves on the line between its start and end
+    F, P, Q = state.mesh.faces, state.mesh.vertices, state.Q
+    a, b = P[F[:, 1]] - P[F[:, 0]], P[F[:, 2]] - P[F[:, 0]]
+    areas = 0.5 * np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
+    start, end = area_centroid(P, F, areas), area_centroid(Q, F, areas)
     assert state.set_anchor_centroid()
-    assert state.anchor == "centroid" and state.anchor_label() == "centroid"
-    X = state.frame().X
-    w = state.arap._centroid_w
-    np.testing.assert_allclose(w @ X, state.anchor_position(), atol=1e-9)
+    for t in (0.25, 0.5, 0.9):
+        state.set_t(t)
+        np.testing.assert_allclose(state.anchor_position(), (1 - t) * start + t * end, atol=1e-9)
+        np.testing.assert_allclose(area_centroid(state.frame().X, F, areas), state.anchor_position(), atol=1e-9)
 
 
 def test_invalid_anchor_keeps_previous(state):
