@@ -38,8 +38,14 @@ pytestmark = [pytest.mark.gui, pytest.mark.timeout(40)]
 #: Keys of the burst (xdotool names); all act at once, none opens a dialog.
 BURST_KEYS = ("z x r space Left Right Home End o c m l bracketleft bracketright").split()
 BURST_LENGTH = 200
+#: Log lines of the burst's keys; the first group is what the state must show after it.
+BURST_LOG = (r"INFO: mode (linear|arap)", r"INFO: onion (on|off)$", r"INFO: colouring (\w+)$",
+             r"INFO: measure (\w+)$", r"INFO: playback (once|loop|pingpong)$", r"INFO: speed (\S+)x$",
+             r"INFO: (play$|pause at|playback ended)")
 #: Seconds a key's effect may take to show in the state file.
 KEY_TIMEOUT = 3.0
+#: Seconds the app may take to handle the whole burst (a slow, loaded machine).
+BURST_TIMEOUT = 30.0
 
 # Where the timeline slider is: app.view builds it below the canvas row with
 # width=-110; ImGui's default style gives 4 px item spacing, 3 px frame
@@ -196,20 +202,10 @@ class StateWatch:
         assert not self.bad, f"inconsistent states seen: {self.bad}"
 
 
-def settle(app, quiet=0.6, timeout=20.0):
-    """Wait until the app logs no new action for ``quiet`` seconds; returns the action lines."""
-    deadline = time.monotonic() + timeout
-    seen, since = None, time.monotonic()
-    while True:
-        assert_healthy(app)
-        lines = action_lines(app)
-        if len(lines) != seen:
-            seen, since = len(lines), time.monotonic()
-        elif time.monotonic() - since >= quiet:
-            return lines
-        if time.monotonic() > deadline:
-            raise HarnessError(f"the app was still acting on keys after {timeout:g} s")
-        time.sleep(0.05)
+def after_all_input(app, what, timeout=KEY_TIMEOUT):
+    """Press O and wait for its effect: the app handles input in order, so it has then handled all before it."""
+    onion = app.state()["onion"]
+    return press(app, "o", lambda s: s["onion"] != onion, f"O after {what}", timeout)
 
 
 def pause(app):
@@ -267,26 +263,29 @@ def timeline_x(app):
 def test_burst_of_200_keys_leaves_app_consistent_and_every_key_working(app, n_vertices, watch):
     rng = random.Random(20240611)
     burst = [rng.choice(BURST_KEYS) for _ in range(BURST_LENGTH)]
+    app.command("anchor 5")  # for U after the burst (which has no U) to undo
+    app.wait_state(lambda s: s["anchor"] == 5, KEY_TIMEOUT, "anchor 5")
     before = len(action_lines(app))
-    done = app._xdotool("key", "--delay", 0, *burst, timeout=20)
+    logged_before = {pattern: count(app, pattern) for pattern in BURST_LOG}
+    done = app._xdotool("key", "--delay", 0, *burst, "u", timeout=20)
     assert done.returncode == 0, done.stderr
-    lines = settle(app)
-    acted = len(lines) - before
+    # input is handled in order: once U has acted, so has every key of the burst
+    app.wait_state(lambda s: s["anchor"] == 0, BURST_TIMEOUT, "U after the burst")
+    assert_healthy(app)
+    acted = len(action_lines(app)) - before - 1
     # Presses of a key repeated within the same millisecond never reach the
     # app (GLFW's X11 backend drops a key press with the same timestamp as
     # that key's previous press), so not every key acts; but many must.
     assert acted >= 10, f"only {acted} actions logged for {BURST_LENGTH} keys"
     s = assert_consistent(app, n_vertices)
 
-    # what the log says last agrees with the state
-    assert last(app, r"INFO: mode (linear|arap)") == s["mode"]
-    assert last(app, r"INFO: onion (on|off)$") == ("on" if s["onion"] else "off")
-    assert last(app, r"INFO: colouring (\w+)$") in (None, s["colouring"])
-    assert last(app, r"INFO: measure (\w+)$") in (None, s["measure"])
-    assert last(app, r"INFO: playback (once|loop|pingpong)$") in (None, s["loop_mode"])
-    speed = last(app, r"INFO: speed (\S+)x$")
-    assert speed is None or float(speed) == float(f"{s['speed']:.2g}")
-    playing = last(app, r"INFO: (play$|pause at|playback ended)")
+    # each kind of key acted during the burst, and what the log says last agrees with the state
+    for pattern, n in logged_before.items():
+        assert count(app, pattern) > n, f"the burst logged no line matching {pattern!r}"
+    mode, onion, colouring, measure, loop_mode, speed, playing = (last(app, pattern) for pattern in BURST_LOG)
+    assert (mode, onion, colouring, measure, loop_mode) == (
+        s["mode"], "on" if s["onion"] else "off", s["colouring"], s["measure"], s["loop_mode"])
+    assert float(speed) == float(f"{s['speed']:.2g}")
     assert s["playing"] == (playing == "play"), (playing, s)
 
     # no key is stuck: each one still acts, once per press
@@ -325,29 +324,29 @@ def test_held_keys_act_once_during_playback(app, n_vertices, watch):
     play(app)
     pauses = count(app, r"INFO: pause at t=")
     app.hold("Right", 1.0)  # ImGui repeats a held key every 50 ms after 275 ms
-    time.sleep(0.3)
+    after_all_input(app, "holding Right")
     first = assert_consistent(app, n_vertices)
     assert not first["playing"]
     assert count(app, r"INFO: pause at t=") == pauses + 1
     paused_at = int(round(float(last(app, r"INFO: pause at t=([\d.]+)")) * (first["frames"] - 1)))
     # one step from the frame it paused at (the logged t has 3 decimals: +-1 frame)
     assert 0 <= first["frame"] - paused_at <= 2, (paused_at, first)
-    time.sleep(0.4)
+    after_all_input(app, "a check of the frame")
     assert app.state()["frame"] == first["frame"]
 
     plays = count(app, r"INFO: play$")
     app.hold("space", 1.0)
-    time.sleep(0.3)
+    after_all_input(app, "holding Space")
     s = assert_consistent(app, n_vertices)
     assert s["playing"] and count(app, r"INFO: play$") == plays + 1
     assert count(app, r"INFO: pause at t=") == pauses + 1
     app.wait_state(lambda s: s["t"] != first["t"], KEY_TIMEOUT, "playback after holding Space")
     app.hold("space", 0.8)
-    time.sleep(0.3)
+    after_all_input(app, "holding Space again")
     s = assert_consistent(app, n_vertices)
     assert not s["playing"] and count(app, r"INFO: pause at t=") == pauses + 2
     assert count(app, r"INFO: play$") == plays + 1
-    time.sleep(0.3)
+    after_all_input(app, "a check of t")  # some frames later: paused, so t has not moved
     assert app.state()["t"] == s["t"]
 
     n = count(app, r"INFO: t reset to 0$")
@@ -368,10 +367,21 @@ def test_dragging_the_timeline_during_playback(app, n_vertices, watch):
     play(app)
     checkpoints = []
 
-    def drag_to(f, hold=0.15):
+    def drag_to(f, path):
+        """Wait until t follows the pointer to f; on the way it stays within the pointer's path (lo, hi).
+
+        (Playback alone, always forward in loop mode, would have to wrap past 1 to go back.)
+        """
         app.move(x_at(f), y)
-        time.sleep(hold)
-        s = assert_consistent(app, n_vertices)
+        seen = []
+
+        def arrived(s):
+            seen.append(s["t"])
+            return f - 0.03 <= s["t"] <= f + 0.2  # plus a frame or two of playback
+
+        s = assert_consistent(app, n_vertices, app.wait_state(arrived, KEY_TIMEOUT, f"t following the pointer to {f}"))
+        lo, hi = path[0] - 0.03, path[1] + 0.2
+        assert all(lo <= t <= hi for t in seen), (f, path, seen)
         checkpoints.append((f, s["t"], s["playing"]))
 
     for _ in range(3):
@@ -382,18 +392,18 @@ def test_dragging_the_timeline_during_playback(app, n_vertices, watch):
             for f in np.linspace(0.1, 0.75, 8):  # sweep right, slowly
                 app.move(x_at(f), y)
                 time.sleep(0.02)
-            drag_to(0.75)
+            drag_to(0.75, (0.1, 0.75))
             for f in np.linspace(0.75, 0.15, 8):  # and back
                 app.move(x_at(f), y)
                 time.sleep(0.02)
-            drag_to(0.15)
+            drag_to(0.15, (0.15, 0.75))
             for f in np.concatenate([np.linspace(0, 1, 25), np.linspace(1, 0, 25)]):  # and fast
                 app.move(x_at(f), y)
-            drag_to(0.5)
+            drag_to(0.5, (0.0, 1.0))
         finally:
             app._xdotool("mouseup", 1)
         time.sleep(0.1)
-    # t follows the pointer (plus at most ~0.3 s of playback) and playback goes on
+    # t followed the pointer and playback went on
     for f, t, playing in checkpoints:
         assert f - 0.03 <= t <= f + 0.2 and playing, checkpoints
     t = app.state()["t"]
