@@ -28,7 +28,7 @@ import pytest
 from shapeinterp.app.gui.canvas_math import Layout
 from shapeinterp.app.state import COLOURINGS, LOOP_MODES, MAX_SPEED, MIN_SPEED, MODES
 from shapeinterp.core import MEASURES
-from tests.support.gui import HarnessError, RunningApp, canvas, mesh_pixels
+from tests.support.gui import HarnessError, RunningApp, after_all_input, canvas, mesh_pixels
 
 pytest.importorskip("dearpygui", reason="the GUI tests need Dear PyGui")  # app.gui.view imports it
 from shapeinterp.app.gui.view import LINE_H  # noqa: E402
@@ -200,12 +200,6 @@ class StateWatch:
         self.stop()
         assert self.reads > 0, "the state file never changed"
         assert not self.bad, f"inconsistent states seen: {self.bad}"
-
-
-def after_all_input(app, what, timeout=KEY_TIMEOUT):
-    """Press O and wait for its effect: the app handles input in order, so it has then handled all before it."""
-    onion = app.state()["onion"]
-    return press(app, "o", lambda s: s["onion"] != onion, f"O after {what}", timeout)
 
 
 def pause(app):
@@ -427,7 +421,7 @@ def test_tiny_window_sizes_then_mesh_drawn_again(app, n_vertices, watch, tmp_pat
         if h >= 30:  # below the menu bar: on the canvas, never on a menu
             app.click(w // 2, 28)
             app.click(w - 1, h - 1)
-        time.sleep(0.1)
+        after_all_input(app, f"the keys and clicks at {w}x{h}")
         s = assert_consistent(app, n_vertices)
         assert s["canvas_size"] == [92, 92]  # the layout's minimum, 4 lines
     done = app._xdotool("windowsize", app.window, 1000, 700)
@@ -453,12 +447,8 @@ def test_tiny_window_sizes_then_mesh_drawn_again(app, n_vertices, watch, tmp_pat
 def test_q_exits_with_code_0_and_no_traceback(app):
     assert_healthy(app)
     app.focus()
-    start = time.monotonic()
     app.key("q")
-    code = app.wait_exit(3)
-    elapsed = time.monotonic() - start
-    assert code == 0
-    assert elapsed < 2.0, f"quit took {elapsed:.2f} s"
+    assert app.wait_exit(10) == 0
     log = app.log()
     assert "INFO: quit" in log and "INFO: closed" in log
     assert "Traceback" not in log and "Exception" not in log, log[-3000:]

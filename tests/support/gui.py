@@ -1,7 +1,8 @@
 """The app driver of ``scripts/appdriver.py`` (shared with ``scripts/screenshots.py``), for the GUI tests.
 
-Also what the GUI tests read off a screenshot: :func:`canvas` cuts out the
-canvas, :func:`mesh_pixels` tells which of its pixels the mesh covers.
+Also what the GUI tests read off a screenshot (:func:`canvas` cuts out the
+canvas, :func:`mesh_pixels` tells which of its pixels the mesh covers), and
+:func:`after_all_input`, to wait until the app has handled all input sent.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ import numpy as np
 from .scripts import load_script
 
 __all__ = ["driver", "HarnessError", "RunningApp", "VirtualDisplay", "wait_for",
-           "BACKGROUND", "canvas", "mesh_pixels"]
+           "BACKGROUND", "after_all_input", "canvas", "mesh_pixels"]
 
 driver = load_script("appdriver")
 HarnessError, RunningApp, VirtualDisplay, wait_for = (
@@ -31,3 +32,15 @@ def canvas(app, image):
 def mesh_pixels(image):
     """Boolean mask of the pixels of ``image`` (H x W x 3) that differ clearly from the background."""
     return np.abs(image.astype(int) - BACKGROUND).sum(axis=2) > 40
+
+
+def after_all_input(app, what, timeout=3.0):
+    """Press O and wait until the onion flag flips; returns that state.
+
+    The app handles input in order, so it has then handled everything sent
+    before: a wait on state where a test would otherwise sleep before
+    checking that something did not happen. Toggles the onion skin.
+    """
+    onion = app.state()["onion"]
+    app.key("o")
+    return app.wait_state(lambda s: s["onion"] != onion, timeout, f"O after {what}")
