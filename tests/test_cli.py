@@ -230,10 +230,11 @@ def test_ctrl_c_in_a_real_process_leaves_nothing(tmp_path):
         [sys.executable, "-m", "shapeinterp", "render", MAN, POSE, "--out", str(out), "--frames", "2000",
          "--size", "400x400"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )
-    deadline = time.monotonic() + 30
-    while not os.listdir(tmp_path) and time.monotonic() < deadline and process.poll() is None:
+    deadline = time.monotonic() + 60
+    while not any(p.is_file() and p.stat().st_size > 0 for p in tmp_path.rglob("*")):  # frames being written
+        assert process.poll() is None, process.communicate()[1]
+        assert time.monotonic() < deadline, "no partial output after 60 s"
         time.sleep(0.05)
-    time.sleep(0.3)
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=30)
     assert process.returncode == 130, stderr
