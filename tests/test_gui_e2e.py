@@ -160,8 +160,12 @@ def test_help_overlay(fresh, tmp_path):
     before = fresh.screenshot(tmp_path / "a.png").astype(int)
     fresh.key("F1")
     fresh.wait_state(lambda s: s["help"], what="help shown")
-    shown = fresh.screenshot(tmp_path / "b.png").astype(int)
-    assert np.mean(np.abs(shown - before).sum(axis=2) > 30) > 0.05
+
+    def drawn():  # the overlay covers part of the window (from the frame after the state says shown)
+        shown = fresh.screenshot(tmp_path / "b.png").astype(int)
+        return np.mean(np.abs(shown - before).sum(axis=2) > 30) > 0.05
+
+    wait_for(drawn, 5, "the help overlay on screen")
     fresh.key("question")
     fresh.wait_state(lambda s: not s["help"], what="help hidden")
 

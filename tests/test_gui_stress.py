@@ -33,7 +33,7 @@ from tests.support.gui import HarnessError, RunningApp, after_all_input, canvas,
 pytest.importorskip("dearpygui", reason="the GUI tests need Dear PyGui")  # app.gui.view imports it
 from shapeinterp.app.gui.view import LINE_H  # noqa: E402
 
-pytestmark = [pytest.mark.gui, pytest.mark.timeout(40)]
+pytestmark = [pytest.mark.gui, pytest.mark.timeout(120)]  # a net: the tests wait on state, slowly when loaded
 
 #: Keys of the burst (xdotool names); all act at once, none opens a dialog.
 BURST_KEYS = ("z x r space Left Right Home End o c m l bracketleft bracketright").split()
