@@ -248,9 +248,10 @@ def type_into(app, widget, text, tries=3):
         app._xdotool("type", "--delay", 40, text)  # faster typing loses characters in ImGui's input queue
         time.sleep(0.1)
         app._xdotool("key", "Return")
-        s = after_all_input(app, f"typing into {widget}")
-        if s["texts"][widget] == text:
-            return s
+        try:  # (not after_all_input: if Return was lost, its O would be typed into the field)
+            return app.wait_state(lambda s: s["texts"][widget] == text, 5.0, f"{widget} = {text!r}")
+        except HarnessError:  # characters lost: type it again
+            continue
     raise HarnessError(f"could not type {text!r} into {widget}: {app.state()['texts'][widget]!r}")
 
 

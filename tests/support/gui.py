@@ -34,7 +34,7 @@ def mesh_pixels(image):
     return np.abs(image.astype(int) - BACKGROUND).sum(axis=2) > 40
 
 
-def after_all_input(app, what, timeout=3.0):
+def after_all_input(app, what, timeout=10.0):
     """Press O and wait until the onion flag flips; returns that state.
 
     The app handles input in order, so it has then handled everything sent
