@@ -138,9 +138,10 @@ def test_wheel_zooms_about_cursor_and_right_drag_pans(fresh, man):
     assert abs(x2 - x) < 1.5 and abs(y2 - y) < 1.5  # the point under the cursor stays
     offset = fresh.state()["transform"]["offset"]
     fresh._xdotool("mousedown", 3)
-    for step in range(1, 6):
+    for step in range(1, 6):  # each move pans before the next (a slow app would see one jump, then the release)
+        before = fresh.state()["transform"]["offset"][0]
         fresh.move(x + 10 * step, y + 6 * step)
-        time.sleep(0.05)
+        fresh.wait_state(lambda s: s["transform"]["offset"][0] > before, what=f"pan step {step}")
     fresh._xdotool("mouseup", 3)
     fresh.wait_state(lambda s: s["transform"]["offset"][0] > offset[0] + 30, what="pan")
     fresh.key("f")
