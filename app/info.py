@@ -14,7 +14,7 @@ from .export import make_interpolator
 __all__ = ["info_report", "format_info"]
 
 
-def info_report(loaded, mirror="auto", anchor=0, weights="uniform", samples=101):
+def info_report(loaded, mirror="auto", anchor=None, weights="uniform", samples=101):
     """Everything ``shapeinterp info`` shows, as plain data.
 
     Parameters
@@ -23,7 +23,7 @@ def info_report(loaded, mirror="auto", anchor=0, weights="uniform", samples=101)
     mirror : str
         The ``--mirror`` choice the pose was read with.
     anchor, weights
-        ARAP options.
+        ARAP options; anchor None is the core's default.
     samples : int
         Times sampled in [0, 1] for the distortion summary.
 
@@ -46,7 +46,7 @@ def info_report(loaded, mirror="auto", anchor=0, weights="uniform", samples=101)
                    "detected": bool(pose.mirrored) and mirror == "auto"},
         "inverted_end_triangles": int(pose.inverted),
         "max_rotation": {"degrees": float(theta[worst]), "triangle": worst},
-        "distortion": {"samples": int(samples), "anchor": anchor, "weights": weights,
+        "distortion": {"samples": int(samples), "anchor": arap.anchor, "weights": weights,
                        "linear": _summary(linear, samples), "arap": _summary(arap, samples)},
         "warnings": list(loaded.warnings),
     }

@@ -17,7 +17,8 @@ import pytest
 from PIL import Image
 
 from shapeinterp.app import cli
-from shapeinterp.app.loading import default_files
+from shapeinterp.app.loading import default_files, load_input
+from shapeinterp.app.state import AppState
 from shapeinterp.core import read_mesh, read_pose
 from tests.support.paths import ROOT
 
@@ -275,3 +276,20 @@ def test_help_lists_the_commands(capsys):
     assert code == 0 and all(word in out for word in ("info", "render", "export", "MESH POSE"))
     code, out, _ = run(capsys, "render", "--help")
     assert code == 0 and "--side-by-side" in out
+
+
+def test_info_on_a_mesh_whose_vertex_0_is_unused_takes_the_centroid(capsys, tmp_path):
+    """The default anchor is the core's: vertex 0 if a triangle uses it, else the centroid (the app's too)."""
+    mesh = tmp_path / "spare.obj"
+    mesh.write_text("v 9 9\nv 0 0\nv 1 0\nv 0 1\nf 2 3 4\n")
+    pose = tmp_path / "pose.txt"
+    pose.write_text("9 9\n0 0\n0 1\n-1 0\n")
+    code, out, err = run(capsys, "info", mesh, pose, "--json")
+    assert code == 0, err
+    assert json.loads(out)["distortion"]["anchor"] == "centroid"
+    code, _, err = run(capsys, "info", mesh, pose, "--anchor", "0")
+    message = "anchor vertex 0 is used by no triangle; pick a vertex of a triangle or 'centroid'"
+    assert code == 2 and err == [f"shapeinterp: error: --anchor: {message}"]
+    state = AppState(load_input(mesh, pose), mesh, pose)
+    assert state.anchor == "centroid"
+    assert not state.set_anchor_text("0") and state.status_message == message
