@@ -1,10 +1,11 @@
 """Everything the app does, as a plain object with no GUI toolkit.
 
 :class:`AppState` holds the loaded files, both interpolators, the mode, the
-anchor (with undo), the display options and the messages, and offers every
-user action as a method. Beside it, each in its own module, are the parts
-that change for their own reasons: the timeline (:class:`app.playback.Playback`,
-``state.playback``), the keyboard (:class:`app.keys.Keyboard`) and the work
+anchor (with undo) and the messages, and offers every user action as a
+method. Beside it, each in its own module, are the parts that change for
+their own reasons: the timeline (:class:`app.playback.Playback`,
+``state.playback``), what the canvas shows (:class:`app.display.Display`,
+``state.display``), the keyboard (:class:`app.keys.Keyboard`) and the work
 done in the background (:mod:`app.tasks`). The Dear PyGui view
 (:mod:`app.gui.view`) only draws this state and forwards input to it, so all
 behaviour is unit-tested without a display (``tests/test_state.py``).
@@ -19,7 +20,6 @@ from pathlib import Path
 import numpy as np
 
 from ..core import (
-    MEASURES,
     METHOD_LABELS,
     METHODS,
     ARAPInterpolator,
@@ -28,6 +28,7 @@ from ..core import (
     parse_anchor,
     resolve_anchor,
 )
+from .display import Display
 from .export import ExportCancelled, ExportJob, export_animation
 from .history import History
 from .keys import Keyboard
@@ -37,11 +38,10 @@ from .picking import nearest_vertex
 from .playback import Playback
 from .tasks import ExportTask, SummaryTask, summary_samples
 
-__all__ = ["COLOR_MODES", "AppState", "Frame"]
+__all__ = ["AppState", "Frame"]
 
 LOG = logging.getLogger(__name__)
 
-COLOR_MODES = ("plain", "distortion")
 
 
 @dataclass(frozen=True)
@@ -84,10 +84,8 @@ class AppState:
     playback : app.playback.Playback
         t, frames, speed and loop mode.
     keyboard : app.keys.Keyboard
-    onion : bool
-    color : {"plain", "distortion"}
-    measure : str
-        One of :data:`core.MEASURES`.
+    display : app.display.Display
+        Onion skin, color mode and distortion measure.
     error : str or None
         The last load error, until :meth:`dismiss_error`.
     warnings : tuple of str
@@ -108,9 +106,7 @@ class AppState:
         self.playback = Playback(frames, fps, on_change=self._changed)
         self.keyboard = Keyboard(self)
         self.mode = "arap"
-        self.onion = False
-        self.color = "distortion"
-        self.measure = MEASURES[0]
+        self.display = Display(on_change=self._changed)
         self.error = None
         self.status_message = ""
         self.help_visible = False
@@ -376,41 +372,7 @@ class AppState:
         a, b = self.anchor_path()
         return (1 - self.playback.t) * a + self.playback.t * b
 
-    # ------------------------------------------------------------------ display options
-
-    def set_onion(self, on):
-        """Show or hide start and end outlines."""
-        self.onion = bool(on)
-        LOG.info("onion %s", "on" if self.onion else "off")
-        self._changed()
-
-    def toggle_onion(self):
-        """O: toggle the onion skin."""
-        self.set_onion(not self.onion)
-
-    def set_color(self, color):
-        """Color triangles "plain" or by "distortion"."""
-        if color not in COLOR_MODES:
-            raise ValueError(f"color must be one of {COLOR_MODES}, got {color!r}")
-        self.color = color
-        LOG.info("color %s", color)
-        self._changed()
-
-    def toggle_color(self):
-        """C: plain <-> distortion."""
-        self.set_color("plain" if self.color == "distortion" else "distortion")
-
-    def set_measure(self, measure):
-        """Select the distortion measure (one of core.MEASURES)."""
-        if measure not in MEASURES:
-            raise ValueError(f"measure must be one of {MEASURES}, got {measure!r}")
-        self.measure = measure
-        LOG.info("measure %s", measure)
-        self._changed()
-
-    def next_measure(self):
-        """M: cycle the measures."""
-        self.set_measure(MEASURES[(MEASURES.index(self.measure) + 1) % len(MEASURES)])
+    # ------------------------------------------------------------------ overlays and requests to the view
 
     def toggle_help(self):
         """F1 / ?: show or hide the shortcut list."""
@@ -510,10 +472,6 @@ class AppState:
 
     # ------------------------------------------------------------------ export
 
-    def export_color(self):
-        """str : the export's ``color`` matching the canvas: "plain" or the measure shown."""
-        return "plain" if self.color == "plain" else self.measure
-
     def export_job(self, out, fmt, method, fps, size, onion):
         """An export of the state's mesh, pose, anchor, frame count and color.
 
@@ -535,7 +493,7 @@ class AppState:
         return ExportJob(mesh=self.mesh, Q=self.Q, out=Path(out), format=fmt,
                          method="arap" if method == "both" else method, anchor=self.anchor,
                          frames=self.playback.frames, fps=float(fps), size=(int(size[0]), int(size[1])),
-                         color=self.export_color(), onion=bool(onion), side_by_side=method == "both")
+                         color=self.display.export_color(), onion=bool(onion), side_by_side=method == "both")
 
     def start_export(self, job, exporter=export_animation, cancelled_type=ExportCancelled):
         """Run an export in a worker thread.

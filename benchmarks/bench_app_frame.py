@@ -73,7 +73,7 @@ def measure_frames(state, frames=120, color="distortion"):
 
     app = App(state, hooks=None, headless=True)
     try:
-        state.set_color(color)
+        state.display.set_color(color)
         state.summaries(wait=60.0)
         app.update()  # builds the items (not timed)
         times = []

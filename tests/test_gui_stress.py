@@ -28,7 +28,7 @@ import pytest
 from shapeinterp.app.gui.canvas_math import Layout
 from shapeinterp.app.limits import SPEED
 from shapeinterp.app.playback import LOOP_MODES
-from shapeinterp.app.state import COLOR_MODES
+from shapeinterp.app.display import COLOR_MODES
 from shapeinterp.core import MEASURES, METHODS
 from tests.support.gui import HarnessError, RunningApp, after_all_input, canvas, mesh_pixels
 

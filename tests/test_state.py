@@ -276,7 +276,7 @@ def test_l_cycles_loop_modes(state):
 
 def test_invalid_choices_raise(state):
     for call in (lambda: state.set_mode("cubic"), lambda: state.playback.set_loop_mode("x"),
-                 lambda: state.set_measure("x"), lambda: state.set_color("x")):
+                 lambda: state.display.set_measure("x"), lambda: state.display.set_color("x")):
         with pytest.raises(ValueError):
             call()
 
@@ -480,13 +480,13 @@ def test_unused_vertex_warning_in_status(tmp_path):
 
 def test_onion_color_measure_toggles(state):
     state.key_down("o")
-    assert state.onion
+    assert state.display.onion
     state.key_down("c")
-    assert state.color == "plain"
+    assert state.display.color == "plain"
     seen = []
     for _ in MEASURES:
-        state.next_measure()
-        seen.append(state.measure)
+        state.display.next_measure()
+        seen.append(state.display.measure)
     assert sorted(seen) == sorted(MEASURES)
 
 
@@ -505,7 +505,7 @@ def test_frame_is_cached_until_something_changes(state):
 def test_version_increases_on_every_change(state):
     v = state.version
     state.playback.set_t(0.2)
-    state.toggle_onion()
+    state.display.toggle_onion()
     assert state.version >= v + 2
 
 

@@ -233,7 +233,7 @@ class MeshCanvas:
             Number of draw items updated.
         """
         for node in self._onion:
-            dpg.configure_item(node, show=state.onion)
+            dpg.configure_item(node, show=state.display.onion)
         self._update_anchor(state)
         key = (frame.t, frame.mode, id(frame.X))
         levels = self._levels_for(state, frame, low, high)
@@ -248,10 +248,10 @@ class MeshCanvas:
         return count
 
     def _levels_for(self, state, frame, low, high):
-        if state.color == "plain":
+        if state.display.color == "plain":
             return np.full(len(self._faces), -1, dtype=np.int64)
         d = frame.distortion
-        return color_indices(d.measure(state.measure), d.inverted, low, high, LEVELS)
+        return color_indices(d.measure(state.display.measure), d.inverted, low, high, LEVELS)
 
     def _send_triangles(self, X, levels, changed, moved):
         items, fills = self._triangles, self._fills

@@ -111,11 +111,11 @@ class DistortionPlots:
             dpg.set_value(self.t_line, state.playback.t)
         self._update_summary(state, high)
         self._set_limits(state, low, high)
-        key = (frame.t, frame.mode, id(frame.X), state.measure)
+        key = (frame.t, frame.mode, id(frame.X), state.display.measure)
         if key == self._shown:
             return
         self._shown = key
-        values = finite_for_plot(frame.distortion.measure(state.measure), high * 1.5)
+        values = finite_for_plot(frame.distortion.measure(state.display.measure), high * 1.5)
         if self.uses_bars:
             dpg.set_value(self.bars, [self._x, values])
         else:
@@ -124,12 +124,12 @@ class DistortionPlots:
             dpg.set_value(self.hist, [values])
 
     def _set_limits(self, state, low, high):
-        key = (state.measure, low, high, self._n_faces, state.mode, state.summaries() is not None)
+        key = (state.display.measure, low, high, self._n_faces, state.mode, state.summaries() is not None)
         if key == self._limits_key:
             return
         self._limits_key = key
-        dpg.configure_item(self.tri_y, label=MEASURE_INFO[state.measure].label if self.uses_bars else "triangles")
-        dpg.configure_item(self.triangle_plot, label=f"{MEASURE_INFO[state.measure].title} per triangle at t")
+        dpg.configure_item(self.tri_y, label=MEASURE_INFO[state.display.measure].label if self.uses_bars else "triangles")
+        dpg.configure_item(self.triangle_plot, label=f"{MEASURE_INFO[state.display.measure].title} per triangle at t")
         if self.uses_bars:
             dpg.set_axis_limits(self.tri_y, min(0.0, low), self._mode_peak(state, high) * 1.1)
             dpg.set_axis_limits(self.tri_x, -1.0, float(self._n_faces))
@@ -144,20 +144,20 @@ class DistortionPlots:
         summaries = state.summaries()
         if summaries is None:
             return high
-        peaks = np.asarray(summaries[state.mode].max[state.measure], dtype=np.float64)
+        peaks = np.asarray(summaries[state.mode].max[state.display.measure], dtype=np.float64)
         peaks = peaks[np.isfinite(peaks)]
         return float(min(peaks.max(), high)) if len(peaks) and peaks.max() > 0 else high
 
     def _update_summary(self, state, high):
         summaries = state.summaries()
-        key = (id(summaries), state.measure)
+        key = (id(summaries), state.display.measure)
         if summaries is None or key == self._summary_key:
             return
         self._summary_key = key
         for (mode, stat), item in self.lines.items():
             s = summaries[mode]
             series = s.max if stat == "max" else s.mean
-            dpg.set_value(item, [s.t.tolist(), finite_for_plot(series[state.measure], high * 1.5)])
-        dpg.configure_item(self.sum_y, label=MEASURE_INFO[state.measure].label)
-        dpg.configure_item(self.summary_plot, label=f"{MEASURE_INFO[state.measure].label} over t: max and mean")
+            dpg.set_value(item, [s.t.tolist(), finite_for_plot(series[state.display.measure], high * 1.5)])
+        dpg.configure_item(self.sum_y, label=MEASURE_INFO[state.display.measure].label)
+        dpg.configure_item(self.summary_plot, label=f"{MEASURE_INFO[state.display.measure].label} over t: max and mean")
         dpg.fit_axis_data(self.sum_y)

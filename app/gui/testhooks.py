@@ -93,11 +93,11 @@ class TestHooks:
         elif name == "mode":
             state.set_mode(args[0], reset=False)
         elif name == "color":
-            state.set_color(args[0])
+            state.display.set_color(args[0])
         elif name == "measure":
-            state.set_measure(args[0])
+            state.display.set_measure(args[0])
         elif name == "onion":
-            state.set_onion(args[0] not in ("0", "off", "false"))
+            state.display.set_onion(args[0] not in ("0", "off", "false"))
         elif name == "open":
             state.load_files(args[0], args[1])
         elif name == "open_pose":

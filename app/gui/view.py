@@ -21,7 +21,8 @@ from ...core import MEASURE_INFO
 from ..limits import FRAMES, PICK_RADIUS_PX, SPEED
 from ..picking import triangle_at
 from ..playback import LOOP_MODES
-from ..state import COLOR_MODES, AppState
+from ..display import COLOR_MODES
+from ..state import AppState
 from .canvas import MeshCanvas
 from .canvas_math import Layout, color_lut, color_range
 from .dialogs import ErrorDialog, ExportDialog, FileDialogs, HelpOverlay
@@ -212,7 +213,7 @@ class App:
                 dpg.add_separator()
                 dpg.add_menu_item(label="Quit", shortcut="Q", callback=lambda *a: st.quit())
             with dpg.menu(label="View"):
-                dpg.add_menu_item(label="Onion skin", shortcut="O", callback=lambda *a: st.toggle_onion())
+                dpg.add_menu_item(label="Onion skin", shortcut="O", callback=lambda *a: st.display.toggle_onion())
                 dpg.add_menu_item(label="Fit to canvas", shortcut="F", callback=lambda *a: st.fit())
             with dpg.menu(label="Help"):
                 dpg.add_menu_item(label="Keyboard shortcuts", shortcut="F1", callback=lambda *a: st.toggle_help())
@@ -242,12 +243,12 @@ class App:
         self.frames = dpg.add_input_int(label="frames", default_value=st.playback.frames, min_value=FRAMES.low, min_clamped=True,
                                         width=width, on_enter=True, callback=lambda s, v: st.playback.set_frames(v))
         with dpg.group(horizontal=True):
-            self.onion = dpg.add_checkbox(label="onion skin (O)", default_value=st.onion,
-                                          callback=lambda s, v: st.set_onion(v))
-            self.color = dpg.add_radio_button(COLOR_MODES, horizontal=True, default_value=st.color,
-                                                  callback=lambda s, v: st.set_color(v))
-        self.measure = dpg.add_combo(list(MEASURE_INFO), label="measure (M)", default_value=st.measure, width=width,
-                                     callback=lambda s, v: st.set_measure(v))
+            self.onion = dpg.add_checkbox(label="onion skin (O)", default_value=st.display.onion,
+                                          callback=lambda s, v: st.display.set_onion(v))
+            self.color = dpg.add_radio_button(COLOR_MODES, horizontal=True, default_value=st.display.color,
+                                                  callback=lambda s, v: st.display.set_color(v))
+        self.measure = dpg.add_combo(list(MEASURE_INFO), label="measure (M)", default_value=st.display.measure, width=width,
+                                     callback=lambda s, v: st.display.set_measure(v))
         with dpg.group(horizontal=True):
             self.anchor_input = dpg.add_input_int(label="anchor", default_value=0, width=5 * self.line_h,
                                                   on_enter=True, callback=lambda s, v: st.set_anchor(v))
@@ -409,7 +410,7 @@ class App:
             st.fit_requested = False
             self.canvas.fit(*st.bounds())
         frame = st.frame()
-        low, high = color_range(st.measure, st.summaries())
+        low, high = color_range(st.display.measure, st.summaries())
         self.canvas.update(st, frame, low, high)
         self.plots.update(st, frame, low, high)
         self._update_scale(low, high)
@@ -422,14 +423,14 @@ class App:
 
     def _update_scale(self, low, high):
         st = self.state
-        key = (st.color, st.measure, low, high)
+        key = (st.display.color, st.display.measure, low, high)
         if key == self._scale_key:
             return
         self._scale_key = key
-        distortion = st.color == "distortion"
+        distortion = st.display.color == "distortion"
         dpg.configure_item(self.scale, min_scale=low, max_scale=high, show=distortion)
         dpg.configure_item(self.inverted_text, show=distortion)
-        dpg.set_value(self.scale_title, MEASURE_INFO[st.measure].label if distortion else "plain")
+        dpg.set_value(self.scale_title, MEASURE_INFO[st.display.measure].label if distortion else "plain")
 
     def _set(self, item, value):
         if not dpg.is_item_active(item) and dpg.get_value(item) != value:
@@ -449,9 +450,9 @@ class App:
         self._set(self.loop_radio, LOOP_LABELS[st.playback.loop_mode])
         self._set(self.speed, st.playback.speed)
         self._set(self.frames, st.playback.frames)
-        self._set(self.onion, st.onion)
-        self._set(self.color, st.color)
-        self._set(self.measure, st.measure)
+        self._set(self.onion, st.display.onion)
+        self._set(self.color, st.display.color)
+        self._set(self.measure, st.display.measure)
         self._set(self.centroid, st.anchor == "centroid")
         if isinstance(st.anchor, int):
             self._set(self.anchor_input, st.anchor)
@@ -490,7 +491,7 @@ class App:
             "canvas_min": list(rect), "canvas_size": [self.canvas.width, self.canvas.height],
             "transform": self.canvas.transform.as_dict(), "viewport": list(self.size),
             "mode": st.mode, "t": st.playback.t, "frame": st.playback.frame_index, "frames": st.playback.frames,
-            "anchor": st.anchor, "onion": st.onion, "color": st.color, "measure": st.measure,
+            "anchor": st.anchor, "onion": st.display.onion, "color": st.display.color, "measure": st.display.measure,
             "playing": st.playback.playing, "loop_mode": st.playback.loop_mode, "speed": st.playback.speed,
             "error": st.error, "help": st.help_visible, "mesh": st.mesh_path, "pose": st.pose_path,
             "n_faces": st.n_faces, "title": st.title(), "warnings": st.warning_line(),
