@@ -477,9 +477,10 @@ class App:
         lines = []
         if face is not None:
             d = frame.distortion
-            values = [f"{m.label} {d.measure(m.name)[face]:.3f}" for m in MEASURE_INFO.values()]
-            lines = [f"triangle {face}", *values] + (["inverted"] if d.inverted[face] else [])
-            dpg.set_value(self.hover_text, f"triangle {face}: " + ", ".join(values))
+            values = {m.name: f"{m.label} {d.measure(m.name)[face]:.3f}" for m in MEASURE_INFO.values()}
+            inverted = ["inverted"] if d.inverted[face] else []
+            lines = [f"triangle {face}", *values.values(), *inverted]  # the tooltip: every measure
+            dpg.set_value(self.hover_text, ", ".join([f"triangle {face}: {values[st.display.measure]}", *inverted]))
         self._hover_face = face
         self.canvas.show_hover(frame.X, face, self._mouse, lines)
 
