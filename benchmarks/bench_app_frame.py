@@ -22,7 +22,8 @@ import time
 import numpy as np
 
 from shapeinterp.app.loading import default_files, load_input
-from shapeinterp.app.state import AppState, loaded_from_arrays
+from shapeinterp.app.loading import loaded_from_arrays
+from shapeinterp.app.state import AppState
 from shapeinterp.core import Mesh
 
 __all__ = ["bend_grid", "measure_frames", "main"]
