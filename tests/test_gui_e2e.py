@@ -39,7 +39,7 @@ def fresh(app):
 
 
 def error_drawn(app, path):
-    """True once a screenshot shows the error dialog's message (its colour, (255, 110, 110))."""
+    """True once a screenshot shows the error dialog's message (its color, (255, 110, 110))."""
     img = app.screenshot(path).astype(int)
     return (np.abs(img - [255, 110, 110]).sum(axis=2) < 60).sum() > 100
 
@@ -106,7 +106,7 @@ def test_onion_key_draws_start_and_end_outlines(fresh, tmp_path):
     assert bluish(after) > bluish(before) + 200
 
 
-def test_mesh_is_drawn_with_distortion_colours(fresh, tmp_path):
+def test_mesh_is_drawn_with_distortion_colors(fresh, tmp_path):
     fresh.command("mode linear", "t 0.5")
     img = canvas(fresh, fresh.screenshot(tmp_path / "lin.png")).astype(int)
     assert mesh_pixels(img).mean() > 0.1

@@ -80,7 +80,7 @@ def test_renderer_draws_y_up_with_labels(man):
     assert head[1] > feet[1] and mesh_rows.min() < 60 and mesh_rows.max() > 150
 
 
-def test_inverted_end_triangle_is_drawn_in_its_colour(seed):
+def test_inverted_end_triangle_is_drawn_in_its_color(seed):
     P, F, Q = seed.mesh.vertices, seed.mesh.faces, seed.pose.positions
     arap = ARAPInterpolator(P, Q, F)
     X = arap.at(1.0)

@@ -11,7 +11,10 @@ from pathlib import Path
 
 import dearpygui.dearpygui as dpg
 
+from ...core import METHODS
+from ..export import FORMATS
 from ..keys import SHORTCUTS
+from ..limits import FPS, SIDE
 
 __all__ = ["FileDialogs", "ErrorDialog", "HelpOverlay", "ExportDialog"]
 
@@ -192,24 +195,19 @@ class ExportDialog:
     width : int
     """
 
-    FORMATS = ("gif", "mp4", "png", "obj", "txt", "json")
-
     def __init__(self, state, width):
         self.state = state
-        from .. import export
-
-        self.export = export
         with dpg.window(label="Export animation", show=False, width=width, autosize=True,
                         no_collapse=True) as self.window:
-            self.format = dpg.add_combo(self.FORMATS, default_value="gif", label="format",
+            self.format = dpg.add_combo(FORMATS, default_value="gif", label="format",
                                         callback=self._format_changed)
             self.out = dpg.add_input_text(label="output", default_value=str(Path.cwd() / "shapeinterp.gif"))
-            self.method = dpg.add_combo(("arap", "linear", "both"), default_value="both",
+            self.method = dpg.add_combo((*METHODS, "both"), default_value="both",
                                         label="method (both: side by side)")
             self.fps = dpg.add_input_float(label="fps", default_value=state.playback.fps, min_value=1, min_clamped=True,
-                                           max_value=240, max_clamped=True, step=1, format="%.0f")
+                                           max_value=FPS.high, max_clamped=True, step=1, format="%.0f")
             self.size = dpg.add_input_intx(label="size (w, h)", size=2, default_value=(640, 640, 0, 0),
-                                           min_value=16, min_clamped=True, max_value=8192, max_clamped=True)
+                                           min_value=SIDE.low, min_clamped=True, max_value=SIDE.high, max_clamped=True)
             self.onion = dpg.add_checkbox(label="onion skin", default_value=False)
             dpg.add_text("frames, anchor and color are the app's current ones")
             with dpg.group(horizontal=True):
