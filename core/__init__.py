@@ -26,6 +26,7 @@ from .errors import (
     ParseError,
     ShapeInterpError,
     VertexCountError,
+    display_path,
 )
 from .ideal import IdealMaps
 from .interpolate import METHOD_LABELS, METHODS, WEIGHTS, ARAPInterpolator, LinearInterpolator, interpolate_frame
@@ -41,5 +42,5 @@ __all__ = [
     "Distortion", "DistortionSummary", "Measure", "MEASURE_INFO", "MEASURES", "measure_info", "MIRROR_CHOICES",
     "ShapeInterpError", "InputError", "ParseError", "EmptyFileError", "BinaryFileError",
     "FaceIndexError", "DegenerateTriangleError", "VertexCountError", "FaceMismatchError",
-    "LimitError", "ArrayError", "AnchorError", "InputWarning",
+    "LimitError", "ArrayError", "AnchorError", "InputWarning", "display_path",
 ]

@@ -7,7 +7,10 @@ so that a command line or a dialog can show it as is.
 
 from __future__ import annotations
 
+import os
+
 __all__ = [
+    "display_path",
     "ShapeInterpError",
     "InputError",
     "ParseError",
@@ -22,6 +25,31 @@ __all__ = [
     "AnchorError",
     "InputWarning",
 ]
+
+
+def display_path(path: str | bytes | os.PathLike) -> str:
+    """A file name as one printable line, for messages.
+
+    Bytes that are not UTF-8 (kept by Python as surrogates in a ``str``
+    path) show as ``\\xNN``, control characters such as a newline as
+    ``\\n`` or ``\\x1b``, so an error about any file stays one line and
+    can be printed to any UTF-8 stream.
+
+    Parameters
+    ----------
+    path : str, bytes or os.PathLike
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> display_path("a\\nb.obj")
+    'a\\\\nb.obj'
+    """
+    text = os.fsencode(path).decode("utf-8", "backslashreplace")
+    return "".join(ch if ch.isprintable() else ch.encode("unicode_escape").decode("ascii") for ch in text)
 
 
 class ShapeInterpError(Exception):
@@ -50,7 +78,8 @@ class InputError(ShapeInterpError):
     def _format(self) -> str:
         if self.path is None:
             return self.reason
-        where = self.path if self.line is None else f"{self.path}:{self.line}"
+        path = display_path(self.path)
+        where = path if self.line is None else f"{path}:{self.line}"
         return f"{where}: {self.reason}"
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import warnings
 
 import numpy as np
@@ -168,3 +169,16 @@ def test_bundled_assets_load_without_warnings(assets_dir):
                                      ("two_parts.obj", "two_parts_pose.txt"), ("large.obj", "large_pose.txt")]:
             mesh = read_mesh(assets_dir / mesh_name)
             assert read_pose(assets_dir / pose_name, mesh).shape == mesh.vertices.shape
+
+
+@pytest.mark.parametrize("name", [b"two\nlines.obj", b"bad\xffbyte.obj", b"esc\x1b[31m.obj"])
+def test_error_about_an_oddly_named_file_is_one_printable_line(tmp_path, name):
+    path = os.path.join(os.fsencode(tmp_path), name)
+    with open(path, "wb") as fh:
+        fh.write(b"v 0 0\nv 1 x\n")
+    with pytest.raises(core.ParseError) as info:
+        read_mesh(os.fsdecode(path))
+    message = str(info.value)
+    assert len(message.splitlines()) == 1 and message.isprintable(), message
+    assert message.encode("utf-8").endswith(b":2: expected a number for the y coordinate, found 'x'")
+    assert core.errors.display_path(os.fsdecode(path)) in message
