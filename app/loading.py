@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import assets
-from ..core import InputWarning, Mesh, Pose, load_pose, read_mesh
+from ..core import InputWarning, Mesh, MirrorWarning, Pose, load_pose, read_mesh
 
 __all__ = ["LoadedInput", "default_files", "load_input", "load_pose_for", "loaded_from_arrays"]
 
@@ -40,13 +40,15 @@ def default_files():
     return here / "man.obj", here / "keyframe.txt"
 
 
-def load_input(mesh_path, pose_path, mirror="auto"):
+def load_input(mesh_path, pose_path, mirror="auto", interface="cli"):
     """Read a mesh and an end pose, collecting warnings instead of printing.
 
     Parameters
     ----------
     mesh_path, pose_path : str or os.PathLike
     mirror : {"auto", "never", "flip-y", "flip-x"}
+    interface : {"cli", "app"}
+        Whose words the warnings' advice uses (``core.MIRROR_OPTION_WORDS``).
 
     Returns
     -------
@@ -61,10 +63,10 @@ def load_input(mesh_path, pose_path, mirror="auto"):
         warnings.simplefilter("always", InputWarning)
         mesh = read_mesh(mesh_path)
         pose = load_pose(pose_path, mesh, mirror)
-    return LoadedInput(mesh, pose, _messages(caught))
+    return LoadedInput(mesh, pose, _messages(caught, interface))
 
 
-def load_pose_for(mesh, pose_path, mirror="auto"):
+def load_pose_for(mesh, pose_path, mirror="auto", interface="cli"):
     """Read only a new end pose for an already loaded mesh.
 
     Parameters
@@ -72,6 +74,7 @@ def load_pose_for(mesh, pose_path, mirror="auto"):
     mesh : core.Mesh
     pose_path : str or os.PathLike
     mirror : {"auto", "never", "flip-y", "flip-x"}
+    interface : {"cli", "app"}
 
     Returns
     -------
@@ -80,11 +83,13 @@ def load_pose_for(mesh, pose_path, mirror="auto"):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", InputWarning)
         pose = load_pose(pose_path, mesh, mirror)
-    return LoadedInput(mesh, pose, _messages(caught))
+    return LoadedInput(mesh, pose, _messages(caught, interface))
 
 
-def _messages(caught):
-    return tuple(str(w.message) for w in caught if issubclass(w.category, InputWarning))
+def _messages(caught, interface):
+    """The InputWarnings' texts, mirror advice worded for ``interface``."""
+    return tuple(w.message.worded(interface) if isinstance(w.message, MirrorWarning) else str(w.message)
+                 for w in caught if issubclass(w.category, InputWarning))
 
 
 def loaded_from_arrays(mesh, Q, warnings=()):

@@ -184,7 +184,7 @@ class AppState:
             True if loaded; otherwise :attr:`error` holds the message.
         """
         try:
-            loaded = load_input(mesh_path, pose_path)
+            loaded = load_input(mesh_path, pose_path, interface="app")
             self._install(loaded, mesh_path, pose_path, anchor=None)
         except (ShapeInterpError, OSError) as exc:
             return self._fail(exc)
@@ -205,7 +205,7 @@ class AppState:
         bool
         """
         try:
-            loaded = load_pose_for(self.mesh, pose_path)
+            loaded = load_pose_for(self.mesh, pose_path, interface="app")
             self._install(loaded, self.mesh_path, pose_path, anchor=self.anchor)
         except (ShapeInterpError, OSError) as exc:
             return self._fail(exc)

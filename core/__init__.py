@@ -23,6 +23,8 @@ from .errors import (
     InputError,
     InputWarning,
     LimitError,
+    MirrorWarning,
+    MIRROR_OPTION_WORDS,
     ParseError,
     ShapeInterpError,
     VertexCountError,
@@ -42,5 +44,6 @@ __all__ = [
     "Distortion", "DistortionSummary", "Measure", "MEASURE_INFO", "MEASURES", "measure_info", "MIRROR_CHOICES",
     "ShapeInterpError", "InputError", "ParseError", "EmptyFileError", "BinaryFileError",
     "FaceIndexError", "DegenerateTriangleError", "VertexCountError", "FaceMismatchError",
-    "LimitError", "ArrayError", "AnchorError", "InputWarning", "display_path",
+    "LimitError", "ArrayError", "AnchorError", "InputWarning", "MirrorWarning", "MIRROR_OPTION_WORDS",
+    "display_path",
 ]

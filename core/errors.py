@@ -24,6 +24,8 @@ __all__ = [
     "ArrayError",
     "AnchorError",
     "InputWarning",
+    "MirrorWarning",
+    "MIRROR_OPTION_WORDS",
 ]
 
 
@@ -127,3 +129,39 @@ class AnchorError(ArrayError):
 
 class InputWarning(UserWarning):
     """Something in the input was odd but usable, and was handled (see message)."""
+
+
+#: How each interface names a choice of the mirror option, for advice in messages.
+MIRROR_OPTION_WORDS = {"api": "mirror={!r}", "cli": "--mirror {}", "app": "--mirror {}"}
+
+
+class _OptionWords:
+    """Formats ``{mirror:never}`` in a template as one interface's words for that choice."""
+
+    def __init__(self, pattern):
+        self.pattern = pattern
+
+    def __format__(self, choice):
+        return self.pattern.format(choice)
+
+
+class MirrorWarning(InputWarning):
+    """A warning about a mirrored end pose whose advice names the mirror option.
+
+    The option is worded as the interface in use names it: ``mirror='never'``
+    in the API (the default message), ``--mirror never`` on the command line.
+
+    Parameters
+    ----------
+    template : str
+        The message, with ``{mirror:CHOICE}`` where the option set to CHOICE
+        is named, e.g. ``"... (use {mirror:never} to keep it)"``.
+    """
+
+    def __init__(self, template: str):
+        self.template = template
+        super().__init__(self.worded("api"))
+
+    def worded(self, interface: str = "api") -> str:
+        """The message in the words of ``interface``: a key of :data:`MIRROR_OPTION_WORDS`."""
+        return self.template.format(mirror=_OptionWords(MIRROR_OPTION_WORDS[interface]))

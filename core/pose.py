@@ -25,8 +25,10 @@ from .errors import (
     FaceMismatchError,
     InputWarning,
     LimitError,
+    MirrorWarning,
     ParseError,
     VertexCountError,
+    display_path,
 )
 from .geometry import polar_2x2, signed_areas, triangle_maps
 from .mesh import MAX_COORDINATE, Mesh, as_vertices, coordinate_problem, first_bad_row
@@ -392,19 +394,21 @@ def _apply_mirror(Q, mesh, path, mirror):
     if mirror == "auto":
         applied, fraction = detect_mirror(P, Q, F)
         if applied:
-            notes.append(
-                f"{path}: the end pose is mirrored relative to {mesh.path or 'the mesh'} "
+            notes.append(MirrorWarning(
+                f"{display_path(path)}: the end pose is mirrored relative to "
+                f"{display_path(mesh.path) if mesh.path else 'the mesh'} "
                 f"({100 * fraction:.0f}% of the area has a negative determinant, e.g. a y-down "
                 f"file); reflected {'y -> -y' if applied == 'flip-y' else 'x -> -x'} "
-                f"(use mirror='never' to keep it as it is)"
-            )
+                f"(use {{mirror:never}} to keep it as it is)"
+            ))
     elif mirror != "never":
         applied = mirror
     if applied:
         Q = Q * _FLIPS[applied]
     inverted = int(np.count_nonzero(np.sign(signed_areas(P, F)) * np.sign(signed_areas(Q, F)) <= 0))
     if inverted:
-        notes.append(f"{path}: {inverted} of {len(F)} end-pose triangles are inverted or degenerate")
+        notes.append(InputWarning(f"{display_path(path)}: {inverted} of {len(F)} end-pose triangles are inverted "
+                                  f"or degenerate"))
     for note in notes:
-        warnings.warn(note, InputWarning, stacklevel=4)
-    return Pose(np.ascontiguousarray(Q), path, applied, inverted, tuple(notes))
+        warnings.warn(note, stacklevel=4)
+    return Pose(np.ascontiguousarray(Q), path, applied, inverted, tuple(str(note) for note in notes))

@@ -293,3 +293,11 @@ def test_info_on_a_mesh_whose_vertex_0_is_unused_takes_the_centroid(capsys, tmp_
     state = AppState(load_input(mesh, pose), mesh, pose)
     assert state.anchor == "centroid"
     assert not state.set_anchor_text("0") and state.status_message == message
+
+
+def test_mirror_advice_is_worded_for_the_interface_in_use(capsys, seed_dir, recwarn):
+    code, out, _ = run(capsys, "info", seed_dir / "man.obj", seed_dir / "keyframe.txt", "--json")
+    notes = " ".join(json.loads(out)["warnings"])
+    assert code == 0 and "(use --mirror never to keep it as it is)" in notes and "mirror='never'" not in notes
+    read_pose(seed_dir / "keyframe.txt", read_mesh(seed_dir / "man.obj"))  # the API's own words
+    assert any("(use mirror='never' to keep it as it is)" in str(w.message) for w in recwarn)
