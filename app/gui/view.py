@@ -27,6 +27,7 @@ from .canvas import MeshCanvas
 from .canvas_math import Layout, color_lut, color_range
 from .dialogs import ErrorDialog, ExportDialog, FileDialogs, HelpOverlay
 from .plots import DistortionPlots
+from .screen import NoDisplayError, no_display_reason
 from .testhooks import TestHooks
 
 __all__ = ["run", "App", "KEY_NAMES", "FrameTimer"]
@@ -113,7 +114,16 @@ def run(loaded, mesh_path, pose_path, size=None):
     -------
     int
         Exit code: 0.
+
+    Raises
+    ------
+    NoDisplayError
+        No window can be opened here (checked first: without a display the
+        windowing library would abort the process).
     """
+    reason = no_display_reason()
+    if reason:
+        raise NoDisplayError(reason)
     try:
         state = AppState(loaded, mesh_path, pose_path, background=True)
         return App(state, TestHooks.from_env(), size or DEFAULT_SIZE).run()
