@@ -15,7 +15,8 @@ import numpy as np
 from .. import assets
 from ..core import InputWarning, Mesh, MirrorWarning, Pose, load_pose, read_mesh
 
-__all__ = ["LoadedInput", "default_files", "load_input", "load_pose_for", "loaded_from_arrays"]
+__all__ = ["LoadedInput", "default_files", "load_mesh", "load_input", "load_pose_for", "loaded_from_arrays",
+           "typed_path"]
 
 
 @dataclass(frozen=True)
@@ -59,14 +60,34 @@ def load_input(mesh_path, pose_path, mirror="auto", interface="cli"):
     core.InputError
         The first problem found, naming its file and line.
     """
+    mesh, notes = load_mesh(mesh_path, interface)
+    return load_pose_for(mesh, pose_path, mirror, interface, notes)
+
+
+def load_mesh(mesh_path, interface="cli"):
+    """Read and check a mesh alone (the app does, before it asks for the pose).
+
+    Parameters
+    ----------
+    mesh_path : str or os.PathLike
+    interface : {"cli", "app"}
+
+    Returns
+    -------
+    mesh : core.Mesh
+    warnings : tuple of str
+
+    Raises
+    ------
+    core.InputError
+    """
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", InputWarning)
         mesh = read_mesh(mesh_path)
-        pose = load_pose(pose_path, mesh, mirror)
-    return LoadedInput(mesh, pose, _messages(caught, interface))
+    return mesh, _messages(caught, interface)
 
 
-def load_pose_for(mesh, pose_path, mirror="auto", interface="cli"):
+def load_pose_for(mesh, pose_path, mirror="auto", interface="cli", mesh_warnings=()):
     """Read only a new end pose for an already loaded mesh.
 
     Parameters
@@ -75,6 +96,8 @@ def load_pose_for(mesh, pose_path, mirror="auto", interface="cli"):
     pose_path : str or os.PathLike
     mirror : {"auto", "never", "flip-y", "flip-x"}
     interface : {"cli", "app"}
+    mesh_warnings : tuple of str
+        The mesh's own warnings (from :func:`load_mesh`), kept first.
 
     Returns
     -------
@@ -83,7 +106,27 @@ def load_pose_for(mesh, pose_path, mirror="auto", interface="cli"):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", InputWarning)
         pose = load_pose(pose_path, mesh, mirror)
-    return LoadedInput(mesh, pose, _messages(caught, interface))
+    return LoadedInput(mesh, pose, tuple(mesh_warnings) + _messages(caught, interface))
+
+
+def typed_path(current_dir, typed):
+    """The file a name typed into a file dialog means.
+
+    An absolute path, or one starting with ``~``, is used as it is (after
+    expanding ``~``); anything else is relative to the dialog's folder.
+
+    Parameters
+    ----------
+    current_dir : str or os.PathLike
+        The folder the dialog shows.
+    typed : str
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    path = Path(typed).expanduser()
+    return path if path.is_absolute() else Path(current_dir) / path
 
 
 def _messages(caught, interface):

@@ -33,7 +33,7 @@ from .export import ExportCancelled, ExportJob, export_animation
 from .history import History
 from .keys import Keyboard
 from .limits import PICK_RADIUS_PX
-from .loading import load_input, load_pose_for
+from .loading import load_mesh, load_pose_for
 from .picking import nearest_vertex
 from .playback import Playback
 from .tasks import ExportTask, SummaryTask, summary_samples
@@ -171,12 +171,33 @@ class AppState:
         self._start_summaries()
         self._changed()
 
-    def load_files(self, mesh_path, pose_path):
+    def read_mesh(self, mesh_path):
+        """Read and check a mesh before its pose is asked for; shows the error if it fails.
+
+        Parameters
+        ----------
+        mesh_path : str or os.PathLike
+
+        Returns
+        -------
+        (core.Mesh, tuple of str) or None
+            The mesh and its warnings, for :meth:`load_files`; None (and
+            :attr:`error` holds the message) if it cannot be used.
+        """
+        try:
+            return load_mesh(mesh_path, interface="app")
+        except (ShapeInterpError, OSError) as exc:
+            self._fail(exc)
+            return None
+
+    def load_files(self, mesh_path, pose_path, mesh=None):
         """Load a new mesh and end pose; on any error keep everything as it was.
 
         Parameters
         ----------
         mesh_path, pose_path : str or os.PathLike
+        mesh : (core.Mesh, tuple of str), optional
+            The mesh already read by :meth:`read_mesh` from ``mesh_path``.
 
         Returns
         -------
@@ -184,7 +205,8 @@ class AppState:
             True if loaded; otherwise :attr:`error` holds the message.
         """
         try:
-            loaded = load_input(mesh_path, pose_path, interface="app")
+            mesh = load_mesh(mesh_path, interface="app") if mesh is None else mesh
+            loaded = load_pose_for(mesh[0], pose_path, interface="app", mesh_warnings=mesh[1])
             self._install(loaded, mesh_path, pose_path, anchor=None)
         except (ShapeInterpError, OSError) as exc:
             return self._fail(exc)

@@ -208,6 +208,9 @@ def test_broken_file_opened_through_the_dialogs_shows_error_and_keeps_everything
     for name in ("man.obj", "keyframe.txt"):
         (tmp_path / name).write_bytes((ASSETS / name).read_bytes())
     (tmp_path / "broken.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 oops\n")
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    (elsewhere / "badnum.obj").write_text("v 0 0\nv 1 O.5\n")
     with RunningApp(display, args=[tmp_path / "man.obj", tmp_path / "keyframe.txt"],
                     workdir=tmp_path / "run") as app:
         app.command("mode linear", "t 0.25", "anchor 7")
@@ -215,9 +218,7 @@ def test_broken_file_opened_through_the_dialogs_shows_error_and_keeps_everything
         time.sleep(0.5)  # a key sent just as the window gets the focus can be lost (GLFW)
         app.chord("ctrl", "o")  # the dialogs open in the current mesh's folder
         choose_in_file_dialog(app, "mesh", "broken.obj")
-        s = app.wait_state(lambda s: (s["file_dialog"] or {}).get("which") == "pose", what="the pose dialog")
-        assert "broken.obj" in s["file_dialog"]["label"]
-        choose_in_file_dialog(app, "pose", "keyframe.txt")
+        # the mesh is read before a pose is asked for: its error at once, and no pose dialog
         s = app.wait_state(lambda s: s["error"], what="the error")
         assert s["error"].startswith(f"{tmp_path / 'broken.obj'}:4: ")
         time.sleep(0.5)  # the message stays up (it used to close itself behind the file dialog)
@@ -228,6 +229,17 @@ def test_broken_file_opened_through_the_dialogs_shows_error_and_keeps_everything
         wait_for(lambda: error_drawn(app, tmp_path / "error.png"), 5, "the error message on screen")
         app.key("Escape")
         app.wait_state(lambda s: s["error"] is None, what="the message closed")
+        # a typed absolute path is used as it is, not glued onto the dialog's folder
+        for _ in range(3):  # typing a long path into ImGui can lose keys on a busy machine: try again
+            app.chord("ctrl", "o")
+            choose_in_file_dialog(app, "mesh", str(elsewhere / "badnum.obj"))
+            # a loaded machine can take seconds to work through 40 typed characters
+            error = app.wait_state(lambda s: s["error"], 30, "the error of the typed path")["error"]
+            app.key("Escape")
+            app.wait_state(lambda s: s["error"] is None, what="the message closed")
+            if "elsewhere" in error and "badnum" in error:
+                break
+        assert error.startswith(f"{elsewhere / 'badnum.obj'}:2: "), error
         # the same through Ctrl+P with a pose of the wrong length
         (tmp_path / "short.txt").write_text("0 0\n1 0\n")
         app.chord("ctrl", "p")
@@ -237,6 +249,22 @@ def test_broken_file_opened_through_the_dialogs_shows_error_and_keeps_everything
         time.sleep(0.5)
         s = app.state()
         assert s["error"] and (s["pose"], s["n_faces"], s["t"]) == (str(tmp_path / "keyframe.txt"), 642, 0.25)
+
+
+def test_a_good_mesh_then_its_pose_through_the_dialogs(display, tmp_path):
+    for name in ("man.obj", "keyframe.txt", "bar.obj", "bar_bent.txt"):
+        (tmp_path / name).write_bytes((ASSETS / name).read_bytes())
+    with RunningApp(display, args=[tmp_path / "man.obj", tmp_path / "keyframe.txt"],
+                    workdir=tmp_path / "run") as app:
+        app.focus()
+        time.sleep(0.5)
+        app.chord("ctrl", "o")
+        choose_in_file_dialog(app, "mesh", "bar.obj")
+        s = app.wait_state(lambda s: (s["file_dialog"] or {}).get("which") == "pose", what="the pose dialog")
+        assert "bar.obj" in s["file_dialog"]["label"]
+        choose_in_file_dialog(app, "pose", "bar_bent.txt")
+        s = app.wait_state(lambda s: s["mesh"] == str(tmp_path / "bar.obj"), what="the bar loaded")
+        assert s["pose"] == str(tmp_path / "bar_bent.txt") and s["error"] is None
 
 
 def type_into(app, widget, text, tries=3):

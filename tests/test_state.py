@@ -7,6 +7,7 @@ import subprocess
 import sys
 import threading
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -726,3 +727,21 @@ def test_tick_is_cheap(state):
     for _ in range(1000):
         state.playback.tick(0.016)
     assert time.perf_counter() - start < 0.5
+
+
+def test_typed_path_in_a_file_dialog(monkeypatch, tmp_path):
+    from shapeinterp.app.loading import typed_path
+
+    monkeypatch.setenv("HOME", str(tmp_path))
+    assert typed_path("/data/assets", "/home/me/art/badnum.obj") == Path("/home/me/art/badnum.obj")
+    assert typed_path("/data/assets", "~/art/a.obj") == tmp_path / "art" / "a.obj"
+    assert typed_path("/data/assets", "sub/a.obj") == Path("/data/assets/sub/a.obj")
+
+
+def test_a_bad_mesh_is_reported_before_a_pose_is_asked_for(state, tmp_path):
+    broken = tmp_path / "broken.obj"
+    broken.write_text("v 0 0\nv 1 x\n")
+    assert state.read_mesh(broken) is None and state.error.startswith(f"{broken}:2: ")
+    mesh, notes = state.read_mesh(default_files()[0])
+    assert mesh.n_vertices == 379 and notes == ()
+    assert state.load_files(*default_files(), mesh=(mesh, notes)) and state.mesh is mesh

@@ -15,6 +15,7 @@ from ...core import METHODS
 from ..export import FORMATS
 from ..keys import SHORTCUTS
 from ..limits import FPS, SIDE
+from ..loading import typed_path
 
 __all__ = ["FileDialogs", "ErrorDialog", "HelpOverlay", "ExportDialog"]
 
@@ -77,16 +78,22 @@ class FileDialogs:
 
     @staticmethod
     def _selected(app_data):
-        selections = (app_data or {}).get("selections") or {}
-        if selections:
-            return next(iter(selections.values()))
-        return (app_data or {}).get("file_path_name")
+        """The chosen file: a typed absolute or ~ path as it is, else within the dialog's folder."""
+        app_data = app_data or {}
+        name, folder = app_data.get("file_name"), app_data.get("current_path")
+        if name and folder:
+            return str(typed_path(folder, name))
+        selections = app_data.get("selections") or {}
+        return next(iter(selections.values()), None) or app_data.get("file_path_name")
 
     def _mesh_chosen(self, sender, app_data):
         path = self._selected(app_data)
         if not path:
             return
-        self._mesh_choice = path
+        mesh = self.state.read_mesh(path)  # a bad mesh is reported now, before a pose is asked for
+        if mesh is None:
+            return
+        self._mesh_choice = path, mesh
         self._pose_pending = 2  # open the pose dialog two frames later, once this one has closed
         dpg.configure_item(self.pose_dialog, label=f"End pose for {Path(path).name} (.txt / .obj)",
                            default_path=self._directory(path))
@@ -113,7 +120,8 @@ class FileDialogs:
         if not path:
             return
         if self._mesh_choice is not None:
-            self.state.load_files(self._mesh_choice, path)
+            mesh_path, mesh = self._mesh_choice
+            self.state.load_files(mesh_path, path, mesh=mesh)
             self._mesh_choice = None
         else:
             self.state.load_pose(path)
