@@ -346,3 +346,16 @@ def test_q_quits_with_exit_code_0(app):
     app.key("q")
     assert app.wait_exit(10) == 0
     assert "info: quit" in app.log()
+
+
+def test_plain_colors_do_not_move_the_layout(fresh, tmp_path):
+    before = fresh.wait_state(lambda s: s["color"] == "distortion" and "frames" in s["widgets"])["widgets"]
+    fresh.screenshot(tmp_path / "distortion.png")
+    fresh.key("c")
+    s = fresh.wait_state(lambda s: s["color"] == "plain", what="plain colors")
+    s = after_all_input(fresh, "C")  # a frame or more later, drawn in plain colors
+    assert s["widgets"] == before, (s["widgets"], before)
+    fresh.screenshot(tmp_path / "plain.png")
+    fresh.key("c")
+    s = fresh.wait_state(lambda s: s["color"] == "distortion", what="distortion colors again")
+    assert after_all_input(fresh, "C again")["widgets"] == before

@@ -193,6 +193,8 @@ class App:
                 self.canvas_group = dpg.add_group()
                 self.canvas = MeshCanvas(self.canvas_group, lay.canvas_w, lay.canvas_h)
                 with dpg.group() as self.scale_group:
+                    # keeps the column as wide when the scale is hidden (plain colors): nothing moves
+                    self.scale_spacer = dpg.add_spacer(width=lay.scale_w, height=0)
                     self.scale_title = dpg.add_text("", wrap=lay.scale_w)
                     self.scale = dpg.add_colormap_scale(colormap=self.colormap, width=lay.scale_w,
                                                         height=lay.canvas_h - 3 * self.line_h, format="%.2f")
@@ -438,9 +440,12 @@ class App:
             return
         self._scale_key = key
         distortion = st.display.color == "distortion"
+        width = dpg.get_item_rect_size(self.scale)[0] if dpg.is_item_shown(self.scale) else 0
+        if width > 0:  # the scale's drawn width, labels included, holds the column while it is hidden
+            dpg.configure_item(self.scale_spacer, width=int(width))
         dpg.configure_item(self.scale, min_scale=low, max_scale=high, show=distortion)
         dpg.configure_item(self.inverted_text, show=distortion)
-        dpg.set_value(self.scale_title, MEASURE_INFO[st.display.measure].label if distortion else "plain")
+        dpg.set_value(self.scale_title, MEASURE_INFO[st.display.measure].label if distortion else "plain colors")
 
     def _set(self, item, value):
         if not dpg.is_item_active(item) and dpg.get_value(item) != value:
