@@ -341,13 +341,6 @@ def test_frame_time_in_status(fresh):
     assert 0 < s["frame_ms"] < 1000  # milliseconds: a frame takes well under a second
 
 
-def test_q_quits_with_exit_code_0(app):
-    app.focus()
-    app.key("q")
-    assert app.wait_exit(10) == 0
-    assert "info: quit" in app.log()
-
-
 def test_plain_colors_do_not_move_the_layout(fresh, tmp_path):
     before = fresh.wait_state(lambda s: s["color"] == "distortion" and "frames" in s["widgets"])["widgets"]
     fresh.screenshot(tmp_path / "distortion.png")
@@ -359,3 +352,11 @@ def test_plain_colors_do_not_move_the_layout(fresh, tmp_path):
     fresh.key("c")
     s = fresh.wait_state(lambda s: s["color"] == "distortion", what="distortion colors again")
     assert after_all_input(fresh, "C again")["widgets"] == before
+
+
+def test_q_quits_with_exit_code_0(app):
+    app.focus()
+    app.key("q")
+    assert app.wait_exit(10) == 0
+    assert "info: quit" in app.log()
+
