@@ -33,7 +33,7 @@ SHORTCUTS = (
     ("Ctrl+O", "request_open", "open a mesh, then its end pose"),
     ("Ctrl+P", "request_open", "open another end pose for this mesh"),
     ("F1 or ?", "toggle_help", "show / hide this list"),
-    ("Esc", "close_help", "close this list"),
+    ("Esc", "close_help", "close this list or an error; else dismiss the warnings"),
     ("Left click", "", "pin the nearest vertex as anchor"),
     ("Wheel", "", "zoom about the cursor"),
     ("Right / middle drag", "", "pan"),

@@ -166,6 +166,7 @@ class AppState:
         self.mesh_path, self.pose_path = str(mesh_path), str(pose_path)
         self.linear, self.arap = linear, arap
         self.warnings = tuple(loaded.warnings)
+        self.status_message = ""  # a notice about the previous files is no longer true
         self._frame = None
         self.fit_requested = True
         self._start_summaries()
@@ -402,9 +403,17 @@ class AppState:
         self._changed()
 
     def close_help(self):
-        """Esc: hide the shortcut list (and dismiss an error)."""
+        """Esc: hide the shortcut list and dismiss an error; with neither shown, dismiss the warnings."""
+        if not (self.help_visible or self.error):
+            self.dismiss_warnings()
+            return
         self.help_visible = False
         self.error = None
+        self._changed()
+
+    def dismiss_warnings(self):
+        """Clear the warning line (the files' warnings and the last notice) until something new happens."""
+        self.warnings, self.status_message = (), ""
         self._changed()
 
     def fit(self):

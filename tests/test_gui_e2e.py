@@ -354,6 +354,26 @@ def test_plain_colors_do_not_move_the_layout(fresh, tmp_path):
     assert after_all_input(fresh, "C again")["widgets"] == before
 
 
+def test_hover_values_follow_t_and_clear_when_the_mouse_leaves(fresh, man):
+    from shapeinterp import ARAPInterpolator
+
+    P, Q, F = man.mesh.vertices, man.pose.positions, man.mesh.faces
+    arap = ARAPInterpolator(P, Q, F)
+    face = int(np.argmax(arap.distortion(arap.at(0.5), 0.5).deviation))  # one whose value changes with t
+    fresh.command("t 0.5")
+    fresh.wait_state(lambda s: s["t"] == 0.5, what="t = 0.5")
+    fresh.move(*fresh.world_to_window(arap.at(0.5)[F[face]].mean(axis=0)))
+    s = fresh.wait_state(lambda s: s["hover"] == face, what=f"hover on triangle {face}")
+    text = s["hover_text"]
+    assert text.startswith(f"triangle {face}: deviation ")
+    fresh.command("t 0.25")  # the mesh moves under the still pointer: the line shows the new values
+    s = fresh.wait_state(lambda s: s["t"] == 0.25 and s["hover_text"] != text, what="hover values at t = 0.25")
+    assert s["hover_text"] == "hover a triangle for its values" or s["hover_text"].startswith("triangle ")
+    fresh.move(2, 2)  # off the canvas (the menu bar)
+    fresh.wait_state(lambda s: s["hover"] is None and s["hover_text"] == "hover a triangle for its values",
+                     what="the hover line cleared")
+
+
 def test_q_quits_with_exit_code_0(app):
     app.focus()
     app.key("q")

@@ -745,3 +745,16 @@ def test_a_bad_mesh_is_reported_before_a_pose_is_asked_for(state, tmp_path):
     mesh, notes = state.read_mesh(default_files()[0])
     assert mesh.n_vertices == 379 and notes == ()
     assert state.load_files(*default_files(), mesh=(mesh, notes)) and state.mesh is mesh
+
+
+def test_warnings_can_be_dismissed_and_are_replaced_on_the_next_load(state):
+    assert not state.set_anchor(999999)
+    assert "anchor vertex 999999 is outside" in state.warning_line()
+    state.close_help()  # Esc with no help or error shown: the warnings go
+    assert state.warning_line() == ""
+    assert not state.set_anchor(999999)
+    assert state.load_pose(default_files()[1])  # a new load replaces the old notice
+    assert "999999" not in state.warning_line()
+    state.toggle_help()
+    state.close_help()  # Esc closes the help first, warnings stay
+    assert not state.help_visible

@@ -41,6 +41,7 @@ ZOOM_STEP = 1.15
 #: Seconds after a modal dialog closes during which canvas clicks are ignored (the closing click).
 DIALOG_GRACE_S = 0.3
 WARNING_COLOR = (255, 200, 90, 255)
+HOVER_PROMPT = "hover a triangle for its values"
 LOOP_LABELS = {"once": "once", "loop": "loop", "pingpong": "ping-pong"}
 
 
@@ -207,7 +208,10 @@ class App:
                                                    format="frame %d", callback=lambda s, v: st.playback.set_frame(v))
                 self.t_text = dpg.add_text("t = 0.000")
             self.status = dpg.add_text("")
-            self.warning = dpg.add_text("", color=WARNING_COLOR, wrap=0)
+            with dpg.group(horizontal=True):
+                self.dismiss_button = dpg.add_button(label="dismiss (Esc)", show=False,
+                                                     callback=lambda *a: st.dismiss_warnings())
+                self.warning = dpg.add_text("", color=WARNING_COLOR, wrap=0)
         self.files = FileDialogs(st, int(self.size[0] * 0.7), int(self.size[1] * 0.7))
         self.error_dialog = ErrorDialog(st, int(self.size[0] * 0.6))
         self.help = HelpOverlay(st)
@@ -267,7 +271,7 @@ class App:
             self.centroid = dpg.add_checkbox(label="centroid", callback=self._centroid_chosen)
             self.undo_button = dpg.add_button(label="undo", callback=lambda *a: st.undo_anchor())
             self.redo_button = dpg.add_button(label="redo", callback=lambda *a: st.redo_anchor())
-        self.hover_text = dpg.add_text("hover a triangle for its values")
+        self.hover_text = dpg.add_text(HOVER_PROMPT)
 
     def _loop_chosen(self, sender, label):
         self.state.playback.set_loop_mode({v: k for k, v in LOOP_LABELS.items()}[label])
@@ -478,6 +482,7 @@ class App:
         notes = [st.warning_line()] + ([f"{st.n_faces} triangles (over {self.canvas.item_budget}): "
                                          "fast fill without wireframe, no hover"] if outline else [])
         dpg.set_value(self.warning, "; ".join(n for n in notes if n))
+        dpg.configure_item(self.dismiss_button, show=bool(st.warning_line()))
 
     def _hover(self, hover_key):
         if hover_key == self._hover_key:
@@ -496,6 +501,8 @@ class App:
             inverted = ["inverted"] if d.inverted[face] else []
             lines = [f"triangle {face}", *values.values(), *inverted]  # the tooltip: every measure
             dpg.set_value(self.hover_text, ", ".join([f"triangle {face}: {values[st.display.measure]}", *inverted]))
+        else:  # nothing under the cursor: no stale values
+            dpg.set_value(self.hover_text, HOVER_PROMPT)
         self._hover_face = face
         self.canvas.show_hover(frame.X, face, self._mouse, lines)
 
@@ -517,7 +524,7 @@ class App:
             "export": None if st.export_task is None else st.export_task.message(),
             "texts": {"frames": str(dpg.get_value(self.frames)), "anchor": str(dpg.get_value(self.anchor_input)),
                       "export_out": str(dpg.get_value(self.export.out))},
-            "hover": self._hover_face, "mouse": None if self._mouse is None else self._mouse.tolist(),
+            "hover": self._hover_face, "hover_text": dpg.get_value(self.hover_text), "mouse": None if self._mouse is None else self._mouse.tolist(),
         }
 
     def _widget_rects(self):
