@@ -374,6 +374,42 @@ def test_hover_values_follow_t_and_clear_when_the_mouse_leaves(fresh, man):
                      what="the hover line cleared")
 
 
+def burst(app, modifier, key):
+    """Modifier down, then the key down with the modifier's release in one burst of events."""
+    w = ("--window", app.window)
+    app._xdotool("keydown", *w, modifier, "sleep", "0.2", "keydown", *w, key, "keyup", *w, modifier, "keyup", *w, key)
+
+
+def cancel_file_dialog(app, s, tries=5):
+    """Click the open file dialog's Cancel button until it has closed (a click as it opens can be lost)."""
+    (vw, vh), (w, h) = s["viewport"], s["file_dialog"]["size"]
+    for _ in range(tries):
+        app.click((vw - w) / 2 + 60, (vh + h) / 2 - 17)
+        try:
+            return app.wait_state(lambda s: s["file_dialog"] is None, 2.0, "the file dialog closed")
+        except HarnessError:
+            continue
+    raise HarnessError("the file dialog did not close")
+
+
+def test_a_chord_acts_as_a_chord_however_fast_its_keys_arrive(fresh):
+    for _ in range(4):  # the old code read the modifier a frame late: Ctrl+O toggled the onion skin
+        onion = fresh.state()["onion"]
+        burst(fresh, "ctrl", "o")
+        s = fresh.wait_state(lambda s: (s["file_dialog"] or {}).get("which") == "mesh", what="the mesh dialog")
+        assert s["onion"] == onion
+        cancel_file_dialog(fresh, s)
+    fresh.command("anchor 5", "anchor 9", "anchor 12")
+    fresh.wait_state(lambda s: s["anchor"] == 12, what="anchor 12")
+    fresh.key("u")
+    fresh.key("u")
+    fresh.wait_state(lambda s: s["anchor"] == 5, what="two undos")
+    burst(fresh, "shift", "u")  # redo, never undo
+    fresh.wait_state(lambda s: s["anchor"] == 9, what="Shift+U redoes")
+    burst(fresh, "shift", "u")
+    fresh.wait_state(lambda s: s["anchor"] == 12, what="Shift+U redoes again")
+
+
 def test_q_quits_with_exit_code_0(app):
     app.focus()
     app.key("q")

@@ -293,20 +293,23 @@ class App:
     # ------------------------------------------------------------------ input
 
     @staticmethod
-    def _key_name(code):
-        name = KEY_NAMES.get(code)
-        if name is None:
-            return None
-        if dpg.is_key_down(dpg.mvKey_LShift) or dpg.is_key_down(dpg.mvKey_RShift):
-            return "shift+" + name
-        return name
+    def _modifier(*keys):
+        """A modifier is part of this key's chord if it is down, or was released in this same frame.
+
+        ImGui applies a burst of events one frame at a time per key only, so
+        the modifier's release can arrive in the frame of the key's press
+        (``xdotool key ctrl+o``); it still belongs to the chord.
+        """
+        return any(dpg.is_key_down(k) or dpg.is_key_released(k) for k in keys)
 
     def _key_pressed(self, sender, code):
-        name = self._key_name(code)
+        name = KEY_NAMES.get(code)
         if name is None:
             return
-        if dpg.is_key_down(dpg.mvKey_LControl) or dpg.is_key_down(dpg.mvKey_RControl):
-            name = "ctrl+" + name.removeprefix("shift+")
+        if self._modifier(dpg.mvKey_LControl, dpg.mvKey_RControl):
+            name = "ctrl+" + name
+        elif self._modifier(dpg.mvKey_LShift, dpg.mvKey_RShift):
+            name = "shift+" + name
         self.state.key_down(name, typing=self._typing())
 
     def _typing(self):
