@@ -239,7 +239,27 @@ def evaluate(results):
     return checks
 
 
-def markdown(results, info, command, rounds):
+def targets_line(results, quick=False):
+    """The README's line on the targets.
+
+    Parameters
+    ----------
+    results : list of dict
+        From ``bench_size``.
+    quick : bool
+        A ``--quick`` run: its small sizes and single round cannot judge
+        the targets, so the line says they are judged on the full run only.
+
+    Returns
+    -------
+    str
+    """
+    if quick:
+        return "Targets: judged on the full run only (this is a --quick run: small sizes, one round)."
+    return "Targets: " + "; ".join(f"{text} ({'met' if ok else 'NOT met'})" for text, ok in evaluate(results)) + "."
+
+
+def markdown(results, info, command, rounds, quick=False):
     lines = [
         f"Command: `{command}`",
         "",
@@ -280,8 +300,7 @@ def markdown(results, info, command, rounds):
             f"| {_ratio(a['frame_s'], o['frame_s']) if a else 'n/a'} "
             f"| {_ratio(a['setup_s'], o['setup_s']) if a else 'n/a'} |"
         )
-    lines += ["", "Targets: " + "; ".join(f"{text} ({'met' if ok else 'NOT met'})"
-                                        for text, ok in evaluate(results)) + ".", ""]
+    lines += ["", targets_line(results, quick), ""]
     lines += [
         "Solvers on the same normal matrix ((n-1) x (n-1), vertex 0 held): factorization, "
         "then one solve of both right-hand-side columns:",
@@ -352,7 +371,7 @@ def main(argv=None):
         results = [bench_size(m, args, tmp) for m in sizes]
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    text = markdown(results, info, command, args.rounds)
+    text = markdown(results, info, command, args.rounds, quick=args.quick)
     print(text)
     json_path = args.json or (None if args.no_readme else str(HERE / "results" / "arap.json"))
     if json_path:
