@@ -6,11 +6,19 @@
     shapeinterp MESH POSE                # the app on these files
     shapeinterp info MESH POSE [--json]
     shapeinterp render MESH POSE --out anim.gif|anim.mp4|DIR [options]
+    shapeinterp render MESH POSE --t 0,0.5,1 --out sheet.png [options]
     shapeinterp export MESH POSE --out DIR [--format obj|txt|json] [options]
+    shapeinterp --version
 
 The first word that is not an option decides: ``info``, ``render`` or
-``export`` run that command; anything else is the mesh of the app (write
-``./info`` for a mesh file called ``info``).
+``export`` run that command; an existing file, or a word that looks like a
+path (it has a ``/`` or a ``.``), is the mesh of the app (write ``./info``
+for a mesh file called ``info``); any other word is an unknown command.
+
+Renders and exports that run longer than a second show a progress bar
+(tqdm) on a terminal's stderr: frames done, rate, time left, then the
+encoding of a GIF or MP4 as its own stage; nothing with ``--quiet`` or when
+stderr is not a terminal.
 
 Exit codes: 0 success; 2 bad input or bad option (one line on stderr,
 naming the file and line); 130 interrupted or cancelled; 1 anything else
@@ -22,6 +30,7 @@ PyGui: the app's module is imported only when the app is started.
 from __future__ import annotations
 
 import argparse
+import importlib.metadata
 import json
 import logging
 import os
@@ -29,6 +38,8 @@ import re
 import sys
 import time
 from pathlib import Path
+
+from tqdm import tqdm
 
 from ..core import METHODS, MIRROR_CHOICES, WEIGHTS, AnchorError, InputError, parse_anchor
 
@@ -41,7 +52,7 @@ from .export import (
     format_for_path,
 )
 from .info import format_info, info_report
-from .limits import FPS, FRAMES, SAMPLES, SIDE
+from .limits import FPS, FRAMES, PROGRESS_DELAY_S, SAMPLES, SIDE, TIME, TIMES, TURNS, WIREFRAME_MAX_TRIANGLES
 from .loading import default_files, load_input
 from .logs import LEVELS, PREFIX, logging_to_stderr
 from .render import COLORS
@@ -86,6 +97,25 @@ def _frames(text):
 
 def _samples(text):
     return _whole(text, "samples", SAMPLES)
+
+
+def _turns(text):
+    return _whole(text, "turns", TURNS)
+
+
+def _times(text):
+    """One or more comma-separated times for ``--t``."""
+    times = []
+    for part in text.split(","):
+        try:
+            t = float(part)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected times such as 0.5 or 0,0.25,0.5, got {text!r}") from None
+        if t not in TIME:
+            raise argparse.ArgumentTypeError(f"expected times in {TIME.describe()} (outside 0..1 extrapolates), "
+                                             f"got {part.strip()!r}")
+        times.append(t)
+    return times
 
 
 def _size(text):
@@ -145,16 +175,30 @@ def _add_interp(parser, method=True):
                         "(default: vertex 0 if a triangle uses it, else the centroid)")
     parser.add_argument("--weights", choices=WEIGHTS, default="uniform",
                         help="ARAP triangle weights (default: uniform)")
+    parser.add_argument("--turns", type=_turns, default=0, metavar="N",
+                        help=f"extra whole turns of every triangle's rotation, {TURNS.describe()} "
+                        "(default: 0, angles in (-180, 180] degrees)")
 
 
-def _add_output(parser, what):
+def _add_output(parser, what, out_help):
     """The options that ``render`` and ``export`` share."""
     _add_inputs(parser)
     _add_globals(parser, suppress=True)
-    parser.add_argument("--out", type=Path, required=True, metavar=what)
+    parser.add_argument("--out", type=Path, required=True, metavar=what, help=out_help)
     _add_interp(parser)
     parser.add_argument("--frames", type=_frames, default=100,
                         help=f"number of frames N, {FRAMES.describe()} (default: 100)")
+    parser.add_argument("--quiet", action="store_true",
+                        help="no progress bar (it is shown only on a terminal, for runs longer than a second)")
+
+
+def _add_version(parser):
+    try:
+        version = importlib.metadata.version("shapeinterp")
+    except importlib.metadata.PackageNotFoundError:  # run from a source tree that is not installed
+        version = "unknown (not installed)"
+    parser.add_argument("--version", action="version", version=f"{PROG} {version}",
+                        help="print the installed version and exit")
 
 
 def build_parsers():
@@ -175,11 +219,13 @@ def build_parsers():
                   "Without a command, opens the app on MESH and POSE (default: the bundled gingerbread man).",
                   epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_globals(app, suppress=False)
+    _add_version(app)
     app.add_argument("mesh", metavar="MESH", nargs="?", type=Path, help="start mesh (OBJ)")
     app.add_argument("pose", metavar="POSE", nargs="?", type=Path, help="end pose (keyframe .txt or OBJ)")
 
     commands = _Parser(prog=PROG, epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_globals(commands, suppress=False)
+    _add_version(commands)
     sub = commands.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
     info = sub.add_parser("info", help="describe a mesh and pose", description="Counts, mirroring, inverted "
@@ -192,10 +238,18 @@ def build_parsers():
                       help=f"times sampled in [0, 1], {SAMPLES.describe()} (default: 101)")
     info.add_argument("--json", action="store_true", help="print JSON instead of a table")
 
-    render = sub.add_parser("render", help="render an animation", description="Render the interpolation as a "
-                            "GIF, an MP4 or PNG frames (frame_0000.png ...) in a directory. An existing directory "
-                            "is replaced only if it holds nothing but frame files.")
-    _add_output(render, "anim.gif|anim.mp4|DIR")
+    render = sub.add_parser("render", help="render an animation or frames at chosen times",
+                            description="Render the interpolation as a GIF, an MP4 or PNG frames "
+                            "(frame_0000.png ...) in a directory; with --t, the frames at those times as one "
+                            "PNG contact sheet, each picture labelled with its method and t. An existing "
+                            "directory is replaced only if it holds nothing but frame files.")
+    _add_output(render, "anim.gif|anim.mp4|DIR|sheet.png",
+                "a .gif or .mp4 file; any other name without a suffix, or an existing directory, is a folder "
+                "of PNG frames; with --t, a .png file (the contact sheet)")
+    render.add_argument("--t", type=_times, action="extend", metavar="T[,T...]", dest="times",
+                        help=f"render only the frames at these times (repeat it or give a list; {TIMES.describe()} "
+                        f"times in {TIME.describe()}, outside 0..1 extrapolates) into one .png; --frames is "
+                        "then unused")
     render.add_argument("--fps", type=_fps, default=30.0, help=f"frames per second, {FPS.describe()} (default: 30)")
     render.add_argument("--size", type=_size, default=(800, 800), metavar="WxH",
                         help=f"size of one picture, each side {SIDE.describe()} pixels (default: 800x800)")
@@ -203,63 +257,119 @@ def build_parsers():
                         help="triangle colors: plain, or a distortion measure (default: plain; 'area' is "
                         "accepted for area_ratio)")
     render.add_argument("--onion", action="store_true", help="draw the start and end outlines")
-    render.add_argument("--side-by-side", action="store_true", help="linear and ARAP next to each other")
+    render.add_argument("--side-by-side", action="store_true",
+                        help="linear and ARAP next to each other (with --t, a row per method)")
+    render.add_argument("--wireframe", action=argparse.BooleanOptionalAction, default=None,
+                        help=f"draw the triangle edges (default: only for meshes of at most "
+                        f"{WIREFRAME_MAX_TRIANGLES:,} triangles)")
 
     export = sub.add_parser("export", help="write the frames as mesh files", description="Write frame_0000.obj "
                             "... or frame_0000.txt ... into DIR, or all frames into one JSON file (an existing "
                             "DIR means DIR/frames.json). Frame i is at t = i / (N - 1).")
-    _add_output(export, "DIR")
+    _add_output(export, "DIR", "a folder of frame files (obj, txt); for json, a .json file, or a folder that "
+                "gets frames.json")
     export.add_argument("--format", choices=FRAME_FORMATS, default="obj", help="(default: obj)")
     return commands, app
 
 
-def _is_command(argv):
-    """True if the first word that is not an option names a command."""
+def _first_word(argv):
+    """The first word that is not an option or an option's value, or None."""
     i = 0
     while i < len(argv):
         word = argv[i]
         if word == "--":
-            return False
+            return None
         if word in _GLOBAL_WITH_VALUE:
             i += 2
             continue
         if not word.startswith("-") or word == "-":
-            return word in SUBCOMMANDS
+            return word
         i += 1
-    return False
+    return None
+
+
+def _is_command(argv):
+    """True if the first word that is not an option names a command."""
+    return _first_word(argv) in SUBCOMMANDS
+
+
+def _unknown_command(word):
+    """``word`` if it is neither a command nor the app's mesh (an existing file, or path-like: a '/' or a '.')."""
+    if word is None or word in SUBCOMMANDS or Path(word).exists():
+        return None
+    return None if "/" in word or os.sep in word or "." in word else word
+
+
+def _parse_app(app, argv):
+    """The app's arguments; an unknown command word is refused, whether or not the rest parses."""
+    word = _unknown_command(_first_word(argv))
+    message = (f"unknown command {word!r}: the commands are {', '.join(SUBCOMMANDS)}, and the app's MESH must "
+               "be an existing file")
+    try:
+        args = app.parse_args(argv)
+    except UsageError as exc:
+        if word is None:
+            raise
+        raise UsageError(f"{message} (read as MESH POSE: {exc})") from None
+    if word is not None:
+        raise UsageError(f"{message} (see '{PROG} --help')")
+    return args
 
 
 # ----------------------------------------------------------------------------- commands
 
 
-class _ProgressBar:
-    """A one-line progress bar on a terminal's stderr; silent elsewhere, erased when done."""
+class _Progress:
+    """Progress of a render or export on a terminal's stderr, drawn by tqdm.
 
-    def __init__(self, label, stream=None, enabled=None):
-        self.stream = stream or sys.stderr
-        self.enabled = _isatty(self.stream) if enabled is None else enabled
-        self.label, self._shown, self._width = label, None, 0
+    The frames bar (frames done, rate, time left) appears once the run has
+    taken :data:`app.limits.PROGRESS_DELAY_S`; the encoding of a GIF or MP4
+    after the last frame is shown as its own stage. Nothing is drawn when
+    ``enabled`` is false, and the bars are erased when done.
+
+    Parameters
+    ----------
+    label : str
+        E.g. ``"render"``.
+    enabled : bool
+    """
+
+    def __init__(self, label, enabled):
+        self.label, self.enabled = label, enabled
+        self._start = time.monotonic()
+        self._bars = []
+
+    def _elapsed(self):
+        return time.monotonic() - self._start
 
     def __call__(self, done, total):
-        if not self.enabled or total <= 0:
+        """``progress(done, total)`` of :func:`app.export.export_animation`: frames done."""
+        if not self.enabled:
             return
-        percent = int(100 * done / total)
-        if percent == self._shown:
+        if not self._bars:
+            self._bars.append(tqdm(total=total, desc=self.label, unit="frame", file=sys.stderr, leave=False,
+                                   dynamic_ncols=True, delay=max(0.0, PROGRESS_DELAY_S - self._elapsed())))
+        bar = self._bars[0]
+        bar.update(done - bar.n)
+
+    def stage(self, name):
+        """``progress.stage(name)`` of :func:`app.export.export_animation`: a stage after the frames."""
+        if not self.enabled or self._elapsed() < PROGRESS_DELAY_S:
             return
-        self._shown = percent
-        filled = 30 * done // total
-        text = f"\r{self.label} [{'#' * filled}{'.' * (30 - filled)}] {done}/{total}"
-        self._width = max(self._width, len(text))
-        self.stream.write(text)
-        self.stream.flush()
+        self.close()
+        self._bars.append(tqdm(total=None, desc=f"{self.label}: {name}", file=sys.stderr, leave=False,
+                               bar_format="{desc} (frames done, writing the file) {elapsed}"))
+
+    def close(self):
+        """Erase the bars."""
+        for bar in self._bars:
+            bar.close()
 
     def __enter__(self):
         return self
 
     def __exit__(self, *exc):
-        if self.enabled and self._shown is not None:
-            self.stream.write("\r" + " " * self._width + "\r")
-            self.stream.flush()
+        self.close()
         return False
 
 
@@ -277,7 +387,7 @@ def _log_warnings(loaded):
 
 def _run_info(args):
     loaded = load_input(args.mesh, args.pose, args.mirror)
-    report = info_report(loaded, args.mirror, args.anchor, args.weights, args.samples)
+    report = info_report(loaded, args.mirror, args.anchor, args.weights, args.samples, args.turns)
     if args.json:
         print(json.dumps(report, indent=2))
     else:
@@ -293,19 +403,24 @@ def _run_job(args, fmt, label):
         anchor=args.anchor, weights=args.weights, frames=args.frames,
         fps=getattr(args, "fps", 30.0), size=getattr(args, "size", (800, 800)),
         color=getattr(args, "color", "plain"), onion=getattr(args, "onion", False),
-        side_by_side=getattr(args, "side_by_side", False),
+        side_by_side=getattr(args, "side_by_side", False), turns=args.turns,
+        wireframe=getattr(args, "wireframe", None), times=getattr(args, "times", None),
     )
+    count = job.frames if job.times is None else len(job.times)
     start = time.perf_counter()
-    with _ProgressBar(label) as bar:
+    with _Progress(label, enabled=not args.quiet and _isatty(sys.stderr)) as bar:
         path = export_animation(job, progress=bar)
     elapsed = time.perf_counter() - start
-    _LOG.info("%s %d frames in %.2f s (%.1f ms per frame)", label, job.frames, elapsed, 1000 * elapsed / job.frames)
-    print(f"{PROG}: wrote {path} ({job.frames} frames, {fmt})")
+    _LOG.info("%s %d frames in %.2f s (%.1f ms per frame)", label, count, elapsed, 1000 * elapsed / count)
+    what = f"{count} frames" if job.times is None else f"contact sheet of {count} time{'s' * (count > 1)}"
+    print(f"{PROG}: wrote {path} ({what}, {fmt})")
     return EXIT_OK
 
 
 def _run_render(args):
-    return _run_job(args, format_for_path(args.out), "render")
+    if args.times is not None and args.out.suffix.lower() != ".png":
+        raise UsageError(f"--out: with --t, give a .png file for the contact sheet, got {args.out}")
+    return _run_job(args, "png" if args.times is not None else format_for_path(args.out), "render")
 
 
 def _run_export(args):
@@ -349,7 +464,7 @@ def main(argv=None):
             args = commands.parse_args(argv)
             handler = _COMMANDS[args.command]
         else:
-            args = app.parse_args(argv)
+            args = _parse_app(app, argv)
             handler = _run_app
     except UsageError as exc:
         return _fail(str(exc), EXIT_USAGE)

@@ -8,13 +8,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core import MEASURES, LinearInterpolator
+from ..core import MEASURES
 from .export import make_interpolator
 
 __all__ = ["info_report", "format_info"]
 
 
-def info_report(loaded, mirror="auto", anchor=None, weights="uniform", samples=101):
+def info_report(loaded, mirror="auto", anchor=None, weights="uniform", samples=101, turns=0):
     """Everything ``shapeinterp info`` shows, as plain data.
 
     Parameters
@@ -26,6 +26,8 @@ def info_report(loaded, mirror="auto", anchor=None, weights="uniform", samples=1
         ARAP options; anchor None is the core's default.
     samples : int
         Times sampled in [0, 1] for the distortion summary.
+    turns : int
+        Extra whole turns of the rotation (the core's ``turns``).
 
     Returns
     -------
@@ -34,10 +36,10 @@ def info_report(loaded, mirror="auto", anchor=None, weights="uniform", samples=1
     """
     mesh, pose = loaded.mesh, loaded.pose
     labels, count = mesh.components()
-    arap = make_interpolator(mesh, pose.positions, "arap", anchor, weights)
+    arap = make_interpolator(mesh, pose.positions, "arap", anchor, weights, turns)
     theta = np.degrees(np.abs(arap.ideal.theta))
     worst = int(np.argmax(theta))
-    linear = LinearInterpolator(mesh.vertices, pose.positions, mesh.faces)
+    linear = make_interpolator(mesh, pose.positions, "linear", turns=turns)
     return {
         "mesh": str(mesh.path), "pose": str(pose.path),
         "vertices": mesh.n_vertices, "triangles": mesh.n_faces, "components": int(count),
@@ -46,6 +48,7 @@ def info_report(loaded, mirror="auto", anchor=None, weights="uniform", samples=1
                    "detected": bool(pose.mirrored) and mirror == "auto"},
         "inverted_end_triangles": int(pose.inverted),
         "max_rotation": {"degrees": float(theta[worst]), "triangle": worst},
+        "turns": int(turns),
         "distortion": {"samples": int(samples), "anchor": arap.anchor, "weights": weights,
                        "linear": _summary(linear, samples), "arap": _summary(arap, samples)},
         "warnings": list(loaded.warnings),

@@ -10,7 +10,10 @@ import math
 import numbers
 from dataclasses import dataclass
 
-__all__ = ["Range", "FRAMES", "SAMPLES", "SIDE", "FPS", "SPEED", "PICK_RADIUS_PX"]
+__all__ = [
+    "Range", "FRAMES", "SAMPLES", "SIDE", "FPS", "SPEED", "PICK_RADIUS_PX", "TIME", "TIMES", "TURNS",
+    "WIREFRAME_MAX_TRIANGLES", "PROGRESS_DELAY_S",
+]
 
 
 @dataclass(frozen=True)
@@ -73,3 +76,14 @@ FPS = Range(0, 240, open_low=True)
 SPEED = Range(0.05, 20.0)
 #: How near a click must be to a vertex to pin it, in canvas pixels.
 PICK_RADIUS_PX = 10.0
+#: A time t of a chosen frame (``render --t``); outside [0, 1] extrapolates.
+TIME = Range(-10, 10)
+#: Number of chosen times in one contact sheet (``render --t``).
+TIMES = Range(1, 64, integer=True)
+#: Extra whole turns of the rotation (``--turns``, the core's ``turns``).
+TURNS = Range(-100, 100, integer=True)
+#: Largest mesh drawn with its wireframe (the app draws it triangle by triangle up to
+#: this many, about 30 ms of updates; above it, and in renders, the edges would be noise).
+WIREFRAME_MAX_TRIANGLES = 12_000
+#: A render or export shows a progress bar on a terminal once it has run this long.
+PROGRESS_DELAY_S = 1.0

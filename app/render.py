@@ -16,7 +16,12 @@ distortion measures of :data:`core.MEASURE_INFO`, drawn by its ``scale``:
   (brown: shrunk, teal: grown).
 
 Inverted triangles (``det J <= 0``) are drawn in :data:`INVERTED_COLOR`
-in every color.
+in every color. The wireframe (triangle edges) is drawn for meshes of at
+most :data:`app.limits.WIREFRAME_MAX_TRIANGLES` triangles, where it is
+still readable, unless the caller says otherwise.
+
+:func:`contact_sheet` lays several pictures out in a grid with one color
+bar under them (``shapeinterp render --t``).
 """
 
 from __future__ import annotations
@@ -28,6 +33,7 @@ from PIL import Image, ImageDraw, ImageFont
 
 from ..core import MEASURE_INFO, MEASURES
 from ..core.geometry import boundary_edges
+from .limits import WIREFRAME_MAX_TRIANGLES
 
 __all__ = [
     "COLORS",
@@ -37,6 +43,8 @@ __all__ = [
     "FrameRenderer",
     "bounds_of",
     "measure_extent",
+    "contact_sheet",
+    "wireframe_default",
 ]
 
 COLORS = ("plain", *MEASURES)
@@ -231,6 +239,22 @@ class Panel:
     distortion: object = None
 
 
+def wireframe_default(n_faces):
+    """Whether a mesh's wireframe is drawn when the caller does not say.
+
+    Parameters
+    ----------
+    n_faces : int
+
+    Returns
+    -------
+    bool
+        True up to :data:`app.limits.WIREFRAME_MAX_TRIANGLES` triangles;
+        above, the edges would cover the fill with grey noise.
+    """
+    return int(n_faces) <= WIREFRAME_MAX_TRIANGLES
+
+
 def bounds_of(arrays):
     """Joint bounding box of several (n, 2) arrays.
 
@@ -284,10 +308,14 @@ class FrameRenderer:
         scale is not plain.
     supersample : int
         Drawing scale before the reduction to ``size`` (anti-aliasing).
+    wireframe : bool, optional
+        Draw the triangle edges; default: :func:`wireframe_default`.
     """
 
-    def __init__(self, faces, bounds, size, panels=1, scale=None, outlines=(), legend=None, supersample=SUPERSAMPLE):
+    def __init__(self, faces, bounds, size, panels=1, scale=None, outlines=(), legend=None, supersample=SUPERSAMPLE,
+                 wireframe=None):
         self.faces = np.ascontiguousarray(faces, dtype=np.int64)
+        self.wireframe = wireframe_default(len(self.faces)) if wireframe is None else bool(wireframe)
         self.size = (int(size[0]), int(size[1]))
         self.panels = int(panels)
         self.scale = scale or ColorScale("plain")
@@ -298,7 +326,8 @@ class FrameRenderer:
         big, small = max(11.0, min(w, h) / 32) * ss, max(10.0, min(w, h) / 42) * ss
         self._font, self._small = _font(big), _font(small)
         self._header = int(round(big * 1.8))
-        self._legend_h = int(round(small * 5.0)) if self.legend else 0
+        self._legend_full = int(round(small * 5.0))
+        self._legend_h = self._legend_full if self.legend else 0
         self._transform = self._fit(np.asarray(bounds, dtype=np.float64))
         edges = boundary_edges(self.faces)
         self._outlines = [self._edge_lines(np.asarray(X, dtype=np.float64), edges) for X in outlines]
@@ -352,10 +381,27 @@ class FrameRenderer:
             if i:
                 draw.line([i * w, 0, i * w, h - self._legend_h], fill=SEPARATOR, width=self.ss)
         if self.legend:
-            self._draw_legend(image, draw)
+            self._draw_legend(image, draw, h - self._legend_h)
         if self.ss > 1:
             image = image.reduce(self.ss)
         return image
+
+    def legend_strip(self, width):
+        """The color bar and the inverted swatch alone, to put under several pictures.
+
+        Parameters
+        ----------
+        width : int
+            Width of the strip in pixels.
+
+        Returns
+        -------
+        PIL.Image.Image
+            RGB, ``width`` wide, as tall as the legend of one panel.
+        """
+        image = Image.new("RGB", (int(width) * self.ss, self._legend_full), BACKGROUND)
+        self._draw_legend(image, ImageDraw.Draw(image), 0)
+        return image.reduce(self.ss) if self.ss > 1 else image
 
     def _draw_panel(self, draw, panel, x0, t):
         ss = self.ss
@@ -370,8 +416,12 @@ class FrameRenderer:
         triangles = P[self.faces[order]].reshape(-1, 6).tolist()
         fills = list(map(tuple, self.scale.colors(panel.distortion, len(self.faces))[order].tolist()))
         polygon = draw.polygon
-        for corners, fill in zip(triangles, fills):
-            polygon(corners, fill=fill, outline=EDGE_COLOR)
+        if self.wireframe:
+            for corners, fill in zip(triangles, fills):
+                polygon(corners, fill=fill, outline=EDGE_COLOR)
+        else:  # the outline in the fill color closes the seams between triangles
+            for corners, fill in zip(triangles, fills):
+                polygon(corners, fill=fill, outline=fill)
         pad = int(round(0.5 * self._header / 1.8))
         if panel.label:
             draw.text((x0 + pad, pad), panel.label, font=self._font, fill=TEXT_COLOR)
@@ -386,11 +436,10 @@ class FrameRenderer:
             return np.arange(len(self.faces))
         return np.argsort(distortion.inverted, kind="stable")
 
-    def _draw_legend(self, image, draw):
+    def _draw_legend(self, image, draw, top):
         ss = self.ss
-        W, h = image.size[0], self.size[1] * ss
+        W = image.size[0]
         u = self._small.size if hasattr(self._small, "size") else 10 * ss
-        top = h - self._legend_h
         bar_h = int(round(0.9 * u))
         y_bar = int(round(top + 1.7 * u))
         thin = max(1, ss // 2)
@@ -412,3 +461,38 @@ class FrameRenderer:
                        width=thin)
         draw.text((x_inv + bar_h * 1.5, y_bar + bar_h / 2), "inverted", font=self._small, fill=TEXT_COLOR,
                   anchor="lm")
+
+
+def contact_sheet(pictures, columns, legend=None):
+    """Pictures of equal size in a grid, row by row, with an optional strip under them.
+
+    Parameters
+    ----------
+    pictures : sequence of PIL.Image.Image
+        All of one size.
+    columns : int
+        Pictures per row.
+    legend : PIL.Image.Image, optional
+        Put under the grid (e.g. :meth:`FrameRenderer.legend_strip` of the
+        grid's width).
+
+    Returns
+    -------
+    PIL.Image.Image
+        RGB.
+    """
+    w, h = pictures[0].size
+    columns = max(1, min(int(columns), len(pictures)))
+    rows = -(-len(pictures) // columns)
+    extra = legend.size[1] if legend is not None else 0
+    sheet = Image.new("RGB", (columns * w, rows * h + extra), BACKGROUND)
+    draw = ImageDraw.Draw(sheet)
+    for i, picture in enumerate(pictures):
+        sheet.paste(picture, ((i % columns) * w, (i // columns) * h))
+    for c in range(1, columns):
+        draw.line([c * w, 0, c * w, rows * h], fill=SEPARATOR)
+    for r in range(1, rows):
+        draw.line([0, r * h, columns * w, r * h], fill=SEPARATOR)
+    if legend is not None:
+        sheet.paste(legend, (0, rows * h))
+    return sheet

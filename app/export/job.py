@@ -13,7 +13,7 @@ import numpy as np
 
 from ...core import METHODS, WEIGHTS, Mesh
 from ..atomic import check_dir_target, check_file_target
-from ..limits import FPS, FRAMES, SIDE
+from ..limits import FPS, FRAMES, SIDE, TIME, TIMES, TURNS
 from ..render import COLORS
 
 __all__ = [
@@ -81,7 +81,18 @@ class ExportJob:
     onion : bool
         Draw the start and end outlines under each frame.
     side_by_side : bool
-        Linear and ARAP next to each other (the image is twice as wide).
+        Linear and ARAP next to each other (the image is twice as wide;
+        in a contact sheet, a row per method).
+    turns : int
+        Extra whole turns of the rotation (the core's ``turns``).
+    wireframe : bool or None
+        Draw the triangle edges; None: only for meshes of at most
+        :data:`app.limits.WIREFRAME_MAX_TRIANGLES` triangles.
+    times : tuple of float or None
+        Chosen times instead of ``frames``: format ``png`` then writes one
+        contact sheet, ``out`` being a ``.png`` file, with a picture per
+        time (a row per method with ``side_by_side``). Times outside
+        [0, 1] extrapolate.
     """
 
     mesh: Mesh
@@ -97,6 +108,9 @@ class ExportJob:
     color: str = "plain"
     onion: bool = False
     side_by_side: bool = False
+    turns: int = 0
+    wireframe: bool | None = None
+    times: tuple | None = None
 
 
 def format_for_path(path):
@@ -168,14 +182,32 @@ def validate_job(job):
     if len(size) != 2 or not all(v in SIDE for v in size):
         raise ExportOptionError("size", f"expected (width, height) in pixels, each {SIDE.describe()}, "
                                 f"got {job.size!r}")
+    if isinstance(job.turns, bool) or job.turns not in TURNS:
+        raise ExportOptionError("turns", f"expected a whole number of turns in {TURNS.describe()}, "
+                                f"got {job.turns!r}")
     _check_positions(job.Q, job.mesh.n_vertices)
     out = target_path(job)
-    if job.format in DIR_FORMATS:
+    if job.times is not None:
+        _check_times(job.times)
+        if job.format != "png" or out.suffix.lower() != ".png":
+            raise ExportOptionError("out", f"{out}: frames at chosen times are one contact sheet; "
+                                    "expected a .png file")
+        check_file_target(out)
+    elif job.format in DIR_FORMATS:
         check_dir_target(out)
     elif job.format == "json" and not out.parent.exists():
         check_dir_target(out.parent)
     else:
         check_file_target(out)
+
+
+def _check_times(times):
+    times = tuple(times)
+    if len(times) not in TIMES:
+        raise ExportOptionError("t", f"expected {TIMES.describe()} times, got {len(times)}")
+    for t in times:
+        if t not in TIME:
+            raise ExportOptionError("t", f"expected times in {TIME.describe()}, got {t!r}")
 
 
 def _check_positions(Q, n):

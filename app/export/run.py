@@ -6,11 +6,13 @@ Shared by the command line and the app.
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 
 from ...core import METHOD_LABELS, METHODS, ARAPInterpolator, LinearInterpolator
-from ..render import ColorScale, FrameRenderer, Panel, bounds_of, measure_extent
+from ..atomic import atomic_file
+from ..render import ColorScale, FrameRenderer, Panel, bounds_of, contact_sheet, measure_extent
 from .job import IMAGE_FORMATS, ExportCancelled, ExportOptionError, frame_times, target_path, validate_job
 from .writers import WRITERS
 
@@ -20,7 +22,7 @@ __all__ = ["export_animation", "make_interpolator", "COLOR_PERCENTILE"]
 COLOR_PERCENTILE = 99.0
 
 
-def make_interpolator(mesh, Q, method="arap", anchor=None, weights="uniform"):
+def make_interpolator(mesh, Q, method="arap", anchor=None, weights="uniform", turns=0):
     """Build the interpolator of a method.
 
     Parameters
@@ -31,6 +33,8 @@ def make_interpolator(mesh, Q, method="arap", anchor=None, weights="uniform"):
     anchor : int, "centroid", tuple of int or None
         None: the core's default anchor.
     weights : {"uniform", "area"}
+    turns : int
+        Extra whole turns of the rotation (the core's ``turns``).
 
     Returns
     -------
@@ -45,18 +49,19 @@ def make_interpolator(mesh, Q, method="arap", anchor=None, weights="uniform"):
         An anchor that is not a vertex of a triangle or "centroid".
     """
     if method == "linear":
-        return LinearInterpolator(mesh.vertices, Q, mesh.faces)
+        return LinearInterpolator(mesh.vertices, Q, mesh.faces, turns=turns)
     if method != "arap":
         raise ExportOptionError("method", f"expected one of {', '.join(METHODS)}, got {method!r}")
-    return ARAPInterpolator(mesh.vertices, Q, mesh.faces, anchor=anchor, weights=weights)
+    return ARAPInterpolator(mesh.vertices, Q, mesh.faces, anchor=anchor, weights=weights, turns=turns)
 
 
 class _Steps:
     """Progress reports and cancellation checks between frames."""
 
-    def __init__(self, total, progress, cancelled):
+    def __init__(self, total, progress, cancelled, stage=None, encodes=False):
         self.total, self.done = total, 0
         self._progress, self._cancelled = progress, cancelled
+        self._stage = stage if encodes else None
 
     def check(self):
         """Raise :class:`ExportCancelled` if the caller asked to stop."""
@@ -69,6 +74,8 @@ class _Steps:
         if self._progress is not None:
             self._progress(self.done, self.total)
         self.check()
+        if self.done == self.total and self._stage is not None:
+            self._stage("encoding")
 
 
 def export_animation(job, progress=None, cancelled=None):
@@ -78,7 +85,10 @@ def export_animation(job, progress=None, cancelled=None):
     ----------
     job : ExportJob
     progress : callable, optional
-        ``progress(done, total)``, called after each frame.
+        ``progress(done, total)``, called after each frame. If it has a
+        ``stage`` method, ``progress.stage("encoding")`` is called after
+        the last frame of a GIF or an MP4, whose file is then encoded and
+        written.
     cancelled : callable, optional
         ``cancelled() -> bool``, polled between frames.
 
@@ -95,20 +105,24 @@ def export_animation(job, progress=None, cancelled=None):
         ``cancelled()`` returned True; nothing was written.
     """
     validate_job(job)
-    steps = _Steps(job.frames, progress, cancelled)
+    times = frame_times(job.frames) if job.times is None else np.asarray(job.times, dtype=np.float64)
+    stage = getattr(progress, "stage", None)
+    steps = _Steps(len(times), progress, cancelled, stage, encodes=job.times is None and job.format in ("gif", "mp4"))
     steps.check()
     methods = METHODS if job.side_by_side and job.format in IMAGE_FORMATS else (job.method,)
-    interps = [make_interpolator(job.mesh, job.Q, m, job.anchor, job.weights) for m in methods]
+    interps = [make_interpolator(job.mesh, job.Q, m, job.anchor, job.weights, job.turns) for m in methods]
     arap = [i for i in interps if i.method == "arap"]
     if arap:  # the anchor as run, for the files that record it
         job = dataclasses.replace(job, anchor=arap[0].anchor)
     target = target_path(job)
-    if job.format in IMAGE_FORMATS:
-        renderer = _renderer(job, interps, steps)
-        images = (renderer.render(panels, t) for t, panels in _panels(interps, frame_times(job.frames)))
+    if job.times is not None:
+        _write_sheet(target, job, interps, times, steps)
+    elif job.format in IMAGE_FORMATS:
+        renderer, _ = _renderer(job, interps, times, steps)
+        images = (renderer.render(panels, t) for t, panels in _panels(interps, times))
         WRITERS[job.format](target, images, job, steps)
     else:
-        frames = ((float(t), interps[0].at(t)) for t in frame_times(job.frames))
+        frames = ((float(t), interps[0].at(t)) for t in times)
         WRITERS[job.format](target, frames, job, steps)
     return target
 
@@ -123,12 +137,62 @@ def _panels(interps, times):
         yield float(t), panels
 
 
-def _renderer(job, interps, steps):
-    """A renderer whose view and color scale fit every frame of the job."""
+def sheet_columns(pictures, rows=1):
+    """Columns of a contact sheet.
+
+    Several methods take a row each (every time in it), except at a single
+    time, where they stand next to each other as in the side-by-side
+    animation; one method's pictures make one row up to 4, else a grid
+    about as wide as it is tall.
+
+    Parameters
+    ----------
+    pictures : int
+        Pictures of one method (the times).
+    rows : int
+        Methods.
+
+    Returns
+    -------
+    int
+    """
+    if pictures == 1:
+        return rows
+    if rows > 1 or pictures <= 4:
+        return pictures
+    return math.ceil(math.sqrt(pictures))
+
+
+def _write_sheet(target, job, interps, times, steps):
+    """One PNG of the frames at ``times``, each labelled with its method and t, one color bar under them."""
+    renderer, legend = _renderer(job, interps, times, steps, sheet=True)
+    cells = [[renderer.render([panel], t) for panel in panels] for t, panels in _steps_of(_panels(interps, times),
+                                                                                        steps)]
+    pictures = [cells[c][r] for r in range(len(interps)) for c in range(len(times))]
+    columns = sheet_columns(len(times), len(interps))
+    strip = renderer.legend_strip(columns * renderer.size[0]) if legend else None
+    sheet = contact_sheet(pictures, columns, strip)
+    with atomic_file(target) as tmp:
+        sheet.save(tmp, format="PNG")
+
+
+def _steps_of(items, steps):
+    """Yield each item, counting a step after it."""
+    for item in items:
+        yield item
+        steps.step()
+
+
+def _renderer(job, interps, times, steps, sheet=False):
+    """A renderer whose view and color scale fit every frame of the job, and whether a legend is wanted.
+
+    With ``sheet`` the renderer draws no legend itself (the contact sheet
+    puts one strip under all pictures).
+    """
     P, Q = job.mesh.vertices, np.asarray(job.Q, dtype=np.float64)
     box = bounds_of([P, Q])
     extent, peak, inverted = 0.0, 0.0, False
-    for _, panels in _panels(interps, frame_times(job.frames)):
+    for _, panels in _panels(interps, times):
         box = bounds_of([box[:2][None], box[2:][None]] + [p.vertices for p in panels])
         for p in panels:
             extent = max(extent, measure_extent(job.color, p.distortion, COLOR_PERCENTILE))
@@ -137,9 +201,11 @@ def _renderer(job, interps, steps):
         steps.check()
     size = tuple(int(v) for v in job.size)
     scale = ColorScale(job.color, extent, clipped=peak > extent * (1 + 1e-9))
-    return FrameRenderer(
-        job.mesh.faces, box, size, panels=len(interps), scale=scale,
-        outlines=(P, Q) if job.onion else (), legend=job.color != "plain" or inverted,
+    legend = job.color != "plain" or inverted
+    renderer = FrameRenderer(
+        job.mesh.faces, box, size, panels=1 if sheet else len(interps), scale=scale,
+        outlines=(P, Q) if job.onion else (), legend=legend and not sheet, wireframe=job.wireframe,
     )
+    return renderer, legend
 
 
