@@ -291,3 +291,41 @@ def test_samples_1_says_samples(capsys):
     assert code == 2
     one_error(err, "--samples", "2..10001 samples, got 1")
     assert "frames" not in err[0]
+
+
+# ----------------------------------------------------------------------------- item 18: the report's figures
+
+
+def test_report_figures_script_on_the_bundled_man(tmp_path, capsys):
+    from tests.support.scripts import load_script
+
+    script = load_script("report_figures")
+    assert script.main(["--bundled", "--out", str(tmp_path), "--size", "120"]) == 0
+    assert "assets" in capsys.readouterr().out  # the bundled man, not the seed data
+    names = [f"report_fig{i}.png" for i in (1, 2, 3)]
+    assert sorted(os.listdir(tmp_path)) == names
+    data = [(tmp_path / name).read_bytes() for name in names]
+    assert len(set(data)) == 3
+    assert size_of(tmp_path / names[0]) == (240, 120)
+    assert size_of(tmp_path / names[1])[0] == 120 * len(script.STEPS)
+    # figure 3: below the labels, the wrong angle's pictures differ from the correct ones at each time
+    wrong_half, wrong_end, right_half, right_end = cells(tmp_path / names[2], 2, 2)
+    for wrong, right in ((wrong_half, right_half), (wrong_end, right_end)):
+        body = slice(30, None)
+        assert np.abs(wrong[body].astype(int) - right[body].astype(int)).max(axis=2).astype(bool).mean() > 0.02
+
+
+def test_arccos_angle_is_only_in_the_script_and_turns_the_wrong_way():
+    from shapeinterp import core
+    from shapeinterp.app.loading import load_input
+    from tests.support.scripts import load_script
+
+    script = load_script("report_figures")
+    loaded = load_input(MAN, POSE)
+    mesh, Q = loaded.mesh, loaded.pose.positions
+    wrong = script.ArccosARAP(mesh.vertices, Q, mesh.faces)
+    right = core.ARAPInterpolator(mesh.vertices, Q, mesh.faces)
+    assert (wrong.ideal.theta >= 0).all() and (right.ideal.theta < 0).any()
+    np.testing.assert_allclose(np.abs(right.at(1.0) - Q).max(), 0, atol=1e-6)
+    assert np.abs(wrong.at(1.0) - Q).max() > 0.1 * np.ptp(Q, axis=0).max()
+    assert not hasattr(core, "ArccosARAP")
