@@ -214,7 +214,7 @@ def build_parsers():
         "  export MESH POSE    frames as OBJ, keyframe text or JSON\n"
         f"see '{PROG} COMMAND --help'. Exit codes: 0 ok, 2 bad input or option, 130 interrupted, 1 other error."
     )
-    app = _Parser(prog=PROG, usage=f"{PROG} [options] [MESH POSE]\n       {PROG} {{info,render,export}} ...",
+    app = _Parser(prog=PROG, usage=f"{PROG} [options] [MESH POSE]\n       {PROG} {{info,render,export}} ...\n       {PROG} --version",
                   description="2D shape interpolation of triangle meshes (linear and as-rigid-as-possible). "
                   "Without a command, opens the app on MESH and POSE (default: the bundled gingerbread man).",
                   epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -244,8 +244,8 @@ def build_parsers():
                             "PNG contact sheet, each picture labelled with its method and t. An existing "
                             "directory is replaced only if it holds nothing but frame files.")
     _add_output(render, "anim.gif|anim.mp4|DIR|sheet.png",
-                "a .gif or .mp4 file; any other name without a suffix, or an existing directory, is a folder "
-                "of PNG frames; with --t, a .png file (the contact sheet)")
+                "a .gif or .mp4 file, else a folder of PNG frames (a name without a suffix, or an existing "
+                "directory); with --t, a .png file (the contact sheet)")
     render.add_argument("--t", type=_times, action="extend", metavar="T[,T...]", dest="times",
                         help=f"render only the frames at these times (repeat it or give a list; {TIMES.describe()} "
                         f"times in {TIME.describe()}, outside 0..1 extrapolates) into one .png; --frames is "

@@ -24,23 +24,10 @@ from shapeinterp.app.limits import WIREFRAME_MAX_TRIANGLES
 from shapeinterp.app.loading import default_files
 from shapeinterp.app.render import EDGE_COLOR, wireframe_default
 from tests.support.paths import ASSETS, ROOT
+from tests.test_cli import one_error, run  # the same helpers as the CLI's own tests
 
 MAN, POSE = (str(p) for p in default_files())
 LARGE, LARGE_POSE = str(ASSETS / "large.obj"), str(ASSETS / "large_pose.txt")
-
-
-def run(capsys, *argv):
-    """main(argv) -> (exit code, stdout, stderr lines)."""
-    code = cli.main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err.splitlines()
-
-
-def one_error(err, *fragments):
-    assert len(err) == 1, err
-    assert err[0].startswith("shapeinterp: error: ") and "Traceback" not in err[0]
-    for fragment in fragments:
-        assert fragment in err[0], err[0]
 
 
 # ----------------------------------------------------------------------------- item 20: the quick benchmark
