@@ -92,6 +92,8 @@ def format_info(report):
         ("largest rotation", f"{report['max_rotation']['degrees']:.2f} degrees "
                              f"(triangle index {report['max_rotation']['triangle']})"),
     ]
+    if report.get("turns"):
+        rows.append(("extra turns", f"{report['turns']} (--turns)"))
     lines = [f"{name:<19} {value}" for name, value in rows]
     d = report["distortion"]
     lines += ["", f"distortion over t in [0, 1] ({d['samples']} samples; max and mean over t of the per-frame "

@@ -82,6 +82,11 @@ def test_side_by_side_sheet_has_a_row_per_method(capsys, tmp_path):
     assert code == 0 and size_of(tmp_path / "s.png") == (360, 200)
     linear0, linear5, linear1, arap0, arap5, arap1 = cells(tmp_path / "s.png", 3, 2)
     assert not np.array_equal(linear5, arap5)  # the methods differ in the middle
+    # at t = 0 both methods draw the start mesh: the pictures differ only in their labels, at the top
+    header = 22
+    assert np.array_equal(linear0[header:], arap0[header:]) and not np.array_equal(linear0[:header], arap0[:header])
+    # and the t label: t = 0 and t = 1 of one method differ in the top right corner
+    assert not np.array_equal(linear0[:header, 60:], linear1[:header, 60:])
     # one time: the two methods next to each other, as in the side-by-side animation, and one color bar under them
     code, *_ = run(capsys, "render", MAN, POSE, "--t", "0.5", "--side-by-side", "--color", "deviation",
                    "--size", "200x150", "--out", tmp_path / "one.png")
@@ -122,6 +127,8 @@ def test_turns_on_info_render_and_export(capsys, tmp_path):
         assert code == 0
         reports.append(json.loads(out))
     assert [r["turns"] for r in reports] == [0, 1]
+    code, out, _ = run(capsys, "info", MAN, POSE, "--samples", "3", "--turns", "1")
+    assert code == 0 and "extra turns         1 (--turns)" in out
     degrees = [r["max_rotation"]["degrees"] for r in reports]
     assert degrees[1] == pytest.approx(360 - degrees[0], abs=0.01) or degrees[1] == pytest.approx(360 + degrees[0])
     frames = []
