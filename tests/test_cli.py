@@ -20,24 +20,11 @@ from shapeinterp.app import cli
 from shapeinterp.app.loading import default_files, load_input
 from shapeinterp.app.state import AppState
 from shapeinterp.core import read_mesh, read_pose
+from tests.support.cli import one_error, run
 from tests.support.paths import ROOT
 
 MAN, POSE = (str(p) for p in default_files())
 FAST = ["--frames", "5", "--size", "120x100"]
-
-
-def run(capsys, *argv):
-    """main(argv) -> (exit code, stdout, stderr lines)."""
-    code = cli.main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err.splitlines()
-
-
-def one_error(err, *fragments):
-    assert len(err) == 1, err
-    assert err[0].startswith("shapeinterp: error: ") and "Traceback" not in err[0]
-    for fragment in fragments:
-        assert fragment in err[0], err[0]
 
 
 def python(*args, **kwargs):

@@ -24,7 +24,7 @@ from shapeinterp.app.limits import WIREFRAME_MAX_TRIANGLES
 from shapeinterp.app.loading import default_files
 from shapeinterp.app.render import EDGE_COLOR, wireframe_default
 from tests.support.paths import ASSETS, ROOT
-from tests.test_cli import one_error, run  # the same helpers as the CLI's own tests
+from tests.support.cli import one_error, run
 
 MAN, POSE = (str(p) for p in default_files())
 LARGE, LARGE_POSE = str(ASSETS / "large.obj"), str(ASSETS / "large_pose.txt")

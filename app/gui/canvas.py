@@ -18,12 +18,13 @@ import numpy as np
 import dearpygui.dearpygui as dpg
 from dearpygui import _dearpygui as _dpg_internal
 
+from ..limits import WIREFRAME_MAX_TRIANGLES
 from .canvas_math import LEVELS, PLAIN_FILL, CanvasTransform, boundary_loops, color_indices, color_lut, packed, splat
 
 __all__ = ["MeshCanvas", "SplatFill", "ITEM_BUDGET"]
 
 #: Largest mesh drawn triangle by triangle (about 30 ms of updates at ~2.5 us each).
-ITEM_BUDGET = 12_000
+ITEM_BUDGET = WIREFRAME_MAX_TRIANGLES  # above it: a texture fill, no per-triangle items
 BACKGROUND = (250, 250, 247, 255)
 EDGE = (60, 50, 40, 200)
 OUTLINE = (40, 40, 40, 255)
