@@ -13,8 +13,10 @@ The first word that is not an option decides: ``info``, ``render`` or
 ``./info`` for a mesh file called ``info``).
 
 Exit codes: 0 success; 2 bad input or bad option (one line on stderr,
-naming the file and line); 130 interrupted or cancelled; 1 anything else
-(one line; the traceback too with ``--log-level debug``). Outputs appear
+naming the file and line); 130 interrupted (SIGINT) or cancelled, 143
+SIGTERM, 129 SIGHUP (128 + the signal; see :mod:`app.signals`); 1 anything
+else, e.g. a full disk (one line; the traceback too with ``--log-level
+debug``). Outputs appear
 only when complete (see :mod:`app.atomic`). Nothing here imports Dear
 PyGui: the app's module is imported only when the app is started.
 """
@@ -32,7 +34,8 @@ from pathlib import Path
 
 from ..core import METHODS, MIRROR_CHOICES, WEIGHTS, AnchorError, InputError, parse_anchor
 
-from .atomic import OutputError
+from . import signals
+from .atomic import OutputError, WriteError, output_state
 from .export import (
     ExportCancelled,
     ExportJob,
@@ -356,7 +359,10 @@ def main(argv=None):
     except SystemExit as exc:  # --help
         return exc.code if isinstance(exc.code, int) else EXIT_OK
     with logging_to_stderr(args.log_level):
-        return _guarded(handler, args, debug=args.log_level == "debug")
+        if handler is _run_app:
+            return _guarded(handler, args, debug=args.log_level == "debug")
+        with signals.signals_as_exceptions():
+            return _guarded(handler, args, debug=args.log_level == "debug")
 
 
 def _guarded(handler, args, debug):
@@ -372,17 +378,30 @@ def _guarded(handler, args, debug):
         return _fail(f"{flag}: {exc}", EXIT_USAGE)
     except (OutputError, UsageError) as exc:
         return _fail(str(exc), EXIT_USAGE)
+    except WriteError as exc:  # a full disk, a failing encoder: nothing half-written is left
+        return _fail(f"{exc}; {_KEPT[output_state(exc)]}", EXIT_FAILURE)
     except BrokenPipeError:  # e.g. `shapeinterp info ... | head`
         _silence_stdout()
         return EXIT_FAILURE
-    except (ExportCancelled, KeyboardInterrupt):
-        return _fail("interrupted; no output was written", EXIT_INTERRUPTED)
+    except (ExportCancelled, KeyboardInterrupt) as exc:
+        return _fail(_interrupted(exc), signals.exit_code(exc))
     except Exception as exc:  # noqa: BLE001  (the last resort: one line, traceback only when debugging)
         if debug:
             _LOG.exception("unexpected error")
         message = str(exc).splitlines()[0] if str(exc) else ""
         hint = "" if debug else " (run with --log-level debug for the traceback)"
         return _fail(f"{type(exc).__name__}: {message}{hint}", EXIT_FAILURE)
+
+
+_KEPT = {"none": "no output was written", "old": "the old output is kept"}
+
+
+def _interrupted(exc):
+    """The message of an interrupted run: which output (none, the old, the new) is under the target's name."""
+    signum = getattr(exc, "signum", None)
+    said = "interrupted" if signum in (None, signals.signal.SIGINT) else f"interrupted by {signals.signal_name(signum)}"
+    state = output_state(exc)
+    return f"{said} after the new output was in place" if state == "new" else f"{said}; {_KEPT[state]}"
 
 
 def _silence_stdout():
