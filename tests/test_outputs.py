@@ -1,4 +1,4 @@
-"""Outputs stay all-or-nothing: leftovers of killed runs, interrupts during a swap, parallel runs."""
+"""Outputs stay all-or-nothing: leftovers of killed runs, interrupts during a swap, failing encoders, parallel runs."""
 
 from __future__ import annotations
 
@@ -145,6 +145,59 @@ def test_interrupt_while_a_file_is_moved_into_place(capsys, tmp_path, monkeypatc
         assert out.read_text() == "old"
 
 
+# ----------------------------------------------------------------------------- 12: a failing encoder
+
+
+def run_limited(script, *argv, limit):
+    """Run ``script`` in a child Python whose files may not grow beyond ``limit`` bytes (RLIMIT_FSIZE)."""
+    code = textwrap.dedent(f"""
+        import resource, sys
+        resource.setrlimit(resource.RLIMIT_FSIZE, ({limit}, {limit}))
+    """) + textwrap.dedent(script)
+    return subprocess.run([sys.executable, "-c", code, *map(str, argv)], cwd=ROOT, capture_output=True, text=True,
+                          timeout=120)
+
+
+MAIN = """
+    from shapeinterp.app.cli import main
+    sys.exit(main(sys.argv[1:]))
+"""
+
+
+@pytest.mark.parametrize("old", [False, True])
+def test_mp4_whose_encoder_fails_is_an_error_and_leaves_nothing(tmp_path, old):
+    out = tmp_path / "a.mp4"
+    if old:
+        out.write_bytes(b"old")
+    result = run_limited(MAIN, "render", MAN, POSE, "--out", out, "--frames", "30", "--size", "200x200", limit=20_000)
+    assert result.returncode == 1, result
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"shapeinterp: error: {out}: the MP4 encoder (ffmpeg) failed"), lines
+    assert lines[0].endswith("the old output is kept" if old else "no output was written")
+    assert "wrote" not in result.stdout
+    assert listing(tmp_path) == (["a.mp4"] if old else [])
+    if old:
+        assert out.read_bytes() == b"old"
+
+
+def test_an_mp4_is_checked_before_it_is_moved_into_place(tmp_path):
+    """A truncated file (no moov atom) or one with too few frames is refused."""
+    from shapeinterp.app.export.writers import check_mp4
+    from shapeinterp.app.atomic import WriteError
+
+    good = tmp_path / "good.mp4"
+    assert subprocess.run([sys.executable, "-m", "shapeinterp", "render", MAN, POSE, "--out", str(good), "--frames",
+                           "4", "--size", "64x64"], cwd=ROOT, capture_output=True, timeout=60).returncode == 0
+    check_mp4(good, 4, good)
+    with pytest.raises(WriteError, match="has 4 frames, expected 5"):
+        check_mp4(good, 5, good)
+    data = good.read_bytes()
+    cut = tmp_path / "cut.mp4"
+    cut.write_bytes(data[:-200])
+    with pytest.raises(WriteError, match="incomplete"):
+        check_mp4(cut, 4, cut)
+
+
 # ----------------------------------------------------------------------------- 13: parallel runs
 
 
@@ -188,3 +241,34 @@ def test_parallel_exports_to_one_directory_all_succeed(tmp_path):
         assert all(code == 0 for code, _ in results), results
         assert listing(tmp_path) == ["objs"]
         assert listing(out) == [f"frame_{i:04d}.obj" for i in range(60)]
+
+
+# ----------------------------------------------------------------------------- 14: no fork while threads run
+
+
+THREADED_MP4 = """
+    import os, sys, threading
+    forks = []
+    os.register_at_fork(before=lambda: forks.append(1))
+    stop = threading.Event()
+    workers = [threading.Thread(target=stop.wait) for _ in range(4)]
+    for w in workers:
+        w.start()
+    from shapeinterp.app.cli import main
+    code = main(sys.argv[1:])
+    stop.set()
+    for w in workers:
+        w.join()
+    print("forks", len(forks))
+    sys.exit(code)
+"""
+
+
+def test_mp4_export_with_threads_running_starts_ffmpeg_without_fork(tmp_path):
+    out = tmp_path / "a.mp4"
+    result = run_limited(THREADED_MP4, "render", MAN, POSE, "--out", out, "--frames", "6", "--size", "64x64",
+                         limit=-1)
+    assert result.returncode == 0, result.stderr
+    assert "Exception ignored" not in result.stderr and "Traceback" not in result.stderr, result.stderr
+    assert "forks 0" in result.stdout, result.stdout  # a Python-level fork (preexec_fn) runs the at-fork hooks
+    assert listing(tmp_path) == ["a.mp4"]

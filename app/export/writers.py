@@ -8,12 +8,22 @@ renamed into place only when complete (:mod:`app.atomic`).
 
 from __future__ import annotations
 
+import contextlib
 import json
+import os
+import struct
+import subprocess
+import tempfile
+from fractions import Fraction
 
-from ...core import ObjFrames, write_pose
-from ..atomic import atomic_dir, atomic_file
+from ...core import ObjFrames, display_path, write_pose
+from ..atomic import WriteError, atomic_dir, atomic_file
+from ..signals import signal_name
 
-__all__ = ["WRITERS", "frame_name"]
+__all__ = ["WRITERS", "MP4_CRF", "check_mp4", "frame_name"]
+
+#: x264's constant rate factor of MP4s (0 best to 51 worst; imageio-ffmpeg's quality 8 of 10).
+MP4_CRF = 10
 
 
 def _write_gif(target, images, job, steps):
@@ -29,24 +39,152 @@ def _write_gif(target, images, job, steps):
 
 
 def _write_mp4(target, images, job, steps):
-    import imageio_ffmpeg
-
-    writer = None
     with atomic_file(target) as tmp:
+        encoder = None
         try:
             for image in images:
                 image = _even(image)
-                if writer is None:
-                    writer = imageio_ffmpeg.write_frames(
-                        str(tmp), image.size, fps=float(job.fps), codec="libx264", pix_fmt_in="rgb24",
-                        pix_fmt_out="yuv420p", quality=8, macro_block_size=1, ffmpeg_log_level="error",
-                    )
-                    writer.send(None)
-                writer.send(image.tobytes())
+                if encoder is None:
+                    encoder = _Encoder(tmp, target, image.size, job.fps)
+                encoder.send(image.tobytes())
                 steps.step()
+            encoder.finish()
         finally:
-            if writer is not None:
-                writer.close()
+            if encoder is not None:
+                encoder.stop()
+        check_mp4(tmp, job.frames, target)
+
+
+class _Encoder:
+    """ffmpeg (from imageio-ffmpeg) encoding RGB frames from a pipe to H.264 in an MP4.
+
+    Started with :class:`subprocess.Popen` without ``preexec_fn``, so
+    CPython starts it with vfork/exec and runs no Python code in a forked
+    child (a fork while other threads run can deadlock or fail). Its exit
+    status is checked; its error output goes to a temporary file (no pipe
+    to drain) and the last line of it is the message of a failure.
+    """
+
+    def __init__(self, path, target, size, fps):
+        import imageio_ffmpeg
+
+        self.target = target
+        rate = Fraction(float(fps)).limit_denominator()
+        command = [
+            imageio_ffmpeg.get_ffmpeg_exe(), "-y", "-f", "rawvideo", "-vcodec", "rawvideo", "-s", f"{size[0]}x{size[1]}",
+            "-pix_fmt", "rgb24", "-r", str(rate), "-i", "-", "-an", "-vcodec", "libx264", "-pix_fmt", "yuv420p",
+            "-crf", str(MP4_CRF), "-v", "error", "-nostats", str(path),
+        ]
+        self._log = tempfile.TemporaryFile()
+        try:
+            self._process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL,
+                                             stderr=self._log, close_fds=True)
+        except BaseException:
+            self._log.close()
+            raise
+
+    def send(self, frame):
+        """Encode one frame (raw RGB bytes)."""
+        try:
+            self._process.stdin.write(frame)
+        except OSError:  # ffmpeg stopped reading: it failed
+            self._failed()
+
+    def finish(self):
+        """End the input and wait for ffmpeg; raise :class:`WriteError` unless it succeeded."""
+        try:
+            self._process.stdin.close()
+        except OSError:
+            self._failed()
+        if self._process.wait() != 0:
+            self._failed()
+
+    def _failed(self):
+        code = self._stop()
+        self._log.seek(0)
+        lines = [line.strip() for line in self._log.read().decode("utf-8", "replace").splitlines() if line.strip()]
+        if lines:
+            reason = lines[-1]
+        elif code < 0:
+            reason = f"killed by {signal_name(-code)}"
+        else:
+            reason = f"exit status {code}"
+        raise WriteError(f"{display_path(self.target)}: the MP4 encoder (ffmpeg) failed: {reason}")
+
+    def _stop(self):
+        process = self._process
+        if process.poll() is None:
+            with contextlib.suppress(OSError):
+                process.kill()
+        with contextlib.suppress(OSError):
+            process.stdin.close()
+        return process.wait()
+
+    def stop(self):
+        """Make sure ffmpeg has ended (killed if still running) and its files are closed."""
+        self._stop()
+        self._log.close()
+
+
+def check_mp4(path, frames, target):
+    """Check that an MP4 file is complete: its boxes fill the file, the ``moov`` index is there, every frame too.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file to check.
+    frames : int
+        The number of frames it must hold.
+    target : pathlib.Path
+        The name for the message.
+
+    Raises
+    ------
+    app.atomic.WriteError
+    """
+    boxes = _mp4_boxes(path)
+    if boxes is None or b"moov" not in boxes or b"mdat" not in boxes:
+        raise WriteError(f"{display_path(target)}: the MP4 written is incomplete (no moov atom or a cut-off box)")
+    count = _mp4_sample_count(path, boxes[b"moov"])
+    if count != frames:
+        raise WriteError(f"{display_path(target)}: the MP4 written has {count} frames, expected {frames}")
+
+
+def _mp4_boxes(path, start=0, end=None):
+    """``{type: (offset of the content, end)}`` of the boxes in ``path[start:end]``; None if they do not fill it."""
+    if end is None:
+        end = os.path.getsize(path)
+    boxes, position = {}, start
+    with open(path, "rb") as fh:
+        while position < end:
+            fh.seek(position)
+            header = fh.read(16)
+            if len(header) < 8:
+                return None
+            size, kind = struct.unpack(">I4s", header[:8])
+            content = position + 8
+            if size == 1 and len(header) == 16:
+                size, content = struct.unpack(">Q", header[8:16])[0], position + 16
+            elif size == 0:
+                size = end - position
+            if size < content - position or position + size > end:
+                return None
+            boxes.setdefault(kind, (content, position + size))
+            position += size
+    return boxes
+
+
+def _mp4_sample_count(path, box):
+    """The sample (frame) count of the first track of a ``moov`` box, or None."""
+    for kind in (b"trak", b"mdia", b"minf", b"stbl", b"stsz"):
+        inner = _mp4_boxes(path, *box)
+        if inner is None or kind not in inner:
+            return None
+        box = inner[kind]
+    with open(path, "rb") as fh:
+        fh.seek(box[0] + 8)  # version and flags, sample size
+        data = fh.read(4)
+    return struct.unpack(">I", data)[0] if len(data) == 4 else None
 
 
 def _even(image):
