@@ -227,9 +227,13 @@ def test_interrupt_exits_130(capsys, tmp_path, monkeypatch):
 
 
 def test_ctrl_c_in_a_real_process_leaves_nothing(tmp_path):
+    """The child's SIGINT is reset to Python's default: a test runner started as a background job of a shell
+    (``pytest & wait``) inherits it ignored, and the CLI keeps an inherited SIG_IGN."""
+    from tests.test_signals import CLI
+
     out = tmp_path / "a.mp4"
     process = subprocess.Popen(
-        [sys.executable, "-m", "shapeinterp", "render", MAN, POSE, "--out", str(out), "--frames", "2000",
+        [*CLI, "render", MAN, POSE, "--out", str(out), "--frames", "2000",
          "--size", "400x400"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )
     deadline = time.monotonic() + 60
