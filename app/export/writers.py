@@ -48,11 +48,13 @@ def _write_mp4(target, images, job, steps):
                     encoder = _Encoder(tmp, target, image.size, job.fps)
                 encoder.send(image.tobytes())
                 steps.step()
+            if encoder is None:
+                raise WriteError(f"{display_path(target)}: no frames to write")
             encoder.finish()
         finally:
             if encoder is not None:
                 encoder.stop()
-        check_mp4(tmp, job.frames, target)
+        check_mp4(tmp, encoder.frames, target)
 
 
 class _Encoder:
@@ -68,7 +70,7 @@ class _Encoder:
     def __init__(self, path, target, size, fps):
         import imageio_ffmpeg
 
-        self.target = target
+        self.target, self.frames = target, 0
         rate = Fraction(float(fps)).limit_denominator()
         command = [
             imageio_ffmpeg.get_ffmpeg_exe(), "-y", "-f", "rawvideo", "-vcodec", "rawvideo", "-s", f"{size[0]}x{size[1]}",
@@ -89,6 +91,7 @@ class _Encoder:
             self._process.stdin.write(frame)
         except OSError:  # ffmpeg stopped reading: it failed
             self._failed()
+        self.frames += 1
 
     def finish(self):
         """End the input and wait for ffmpeg; raise :class:`WriteError` unless it succeeded."""
