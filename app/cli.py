@@ -304,19 +304,12 @@ def _unknown_command(word):
 
 
 def _parse_app(app, argv):
-    """The app's arguments; an unknown command word is refused, whether or not the rest parses."""
+    """The app's arguments; an unknown command word is refused first, whatever follows it."""
     word = _unknown_command(_first_word(argv))
-    message = (f"unknown command {word!r}: the commands are {', '.join(SUBCOMMANDS)}, and the app's MESH must "
-               "be an existing file")
-    try:
-        args = app.parse_args(argv)
-    except UsageError as exc:
-        if word is None:
-            raise
-        raise UsageError(f"{message} (read as MESH POSE: {exc})") from None
     if word is not None:
-        raise UsageError(f"{message} (see '{PROG} --help')")
-    return args
+        raise UsageError(f"unknown command {word!r}: the commands are {', '.join(SUBCOMMANDS)}, and the app's "
+                         f"MESH must be an existing file (see '{PROG} --help')")
+    return app.parse_args(argv)
 
 
 # ----------------------------------------------------------------------------- commands

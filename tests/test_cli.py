@@ -171,7 +171,8 @@ def test_pose_with_the_wrong_vertex_count(capsys, tmp_path):
         (["info", MAN, POSE, "--bogus"], "--bogus"),
         (["--log-level", "loud", "info", MAN, POSE], "--log-level"),
         ([MAN], "give both MESH and POSE"),
-        (["a", "b", "c"], "unrecognized arguments"),
+        (["a", "b", "c"], "unknown command 'a'"),
+        (["a.obj", "b.txt", "c"], "unrecognized arguments"),
     ],
 )
 def test_bad_options_exit_2_with_one_line(capsys, tmp_path, monkeypatch, argv, fragment):
