@@ -32,6 +32,9 @@ class Playback:
         Frames per second at speed 1.
     on_change : callable, optional
         Called with no arguments after every change.
+    on_notice : callable, optional
+        Called with a message when a request was changed to fit the limits
+        (e.g. 1 frame became 2).
 
     Attributes
     ----------
@@ -47,7 +50,7 @@ class Playback:
         Playback speed multiplier.
     """
 
-    def __init__(self, frames=100, fps=30.0, on_change=None):
+    def __init__(self, frames=100, fps=30.0, on_change=None, on_notice=None):
         self.frames = FRAMES.clamp(frames)
         self.fps = float(fps)
         self.t = 0.0
@@ -56,6 +59,7 @@ class Playback:
         self.direction = 1
         self.speed = 1.0
         self._on_change = on_change or (lambda: None)
+        self._on_notice = on_notice or (lambda message: None)
 
     def _changed(self):
         self._on_change()
@@ -113,6 +117,8 @@ class Playback:
         frames : int
         """
         self.frames = FRAMES.clamp(frames)
+        if self.frames != frames:
+            self._on_notice(f"frames must be {FRAMES.describe()}: {frames} became {self.frames}")
         self._changed()
 
     # ------------------------------------------------------------------ playing
@@ -151,6 +157,11 @@ class Playback:
     def next_loop_mode(self):
         """L: cycle once -> loop -> ping-pong."""
         self.set_loop_mode(LOOP_MODES[(LOOP_MODES.index(self.loop_mode) + 1) % len(LOOP_MODES)])
+
+    @property
+    def effective_fps(self):
+        """float : timeline frames per second at the current speed."""
+        return self.speed * self.fps
 
     def set_speed(self, speed):
         """Set the playback speed multiplier (clamped to :data:`app.limits.SPEED`)."""

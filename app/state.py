@@ -103,7 +103,7 @@ class AppState:
     """
 
     def __init__(self, loaded, mesh_path, pose_path, frames=100, fps=30.0, background=False):
-        self.playback = Playback(frames, fps, on_change=self._changed)
+        self.playback = Playback(frames, fps, on_change=self._changed, on_notice=self._notice_text)
         self.keyboard = Keyboard(self)
         self.mode = "arap"
         self.display = Display(on_change=self._changed)
@@ -326,10 +326,14 @@ class AppState:
 
     def _notice(self, exc):
         """Show a refused action's reason in the status line; returns False."""
-        self.status_message = str(exc)
-        LOG.warning("%s", exc)
-        self._changed()
+        self._notice_text(str(exc))
         return False
+
+    def _notice_text(self, message):
+        """Show a notice in the status line (until dismissed or the next load)."""
+        self.status_message = message
+        LOG.warning("%s", message)
+        self._changed()
 
     def set_anchor_centroid(self):
         """Pin the area-weighted centroid."""

@@ -758,3 +758,10 @@ def test_warnings_can_be_dismissed_and_are_replaced_on_the_next_load(state):
     state.toggle_help()
     state.close_help()  # Esc closes the help first, warnings stay
     assert not state.help_visible
+
+
+def test_frames_below_the_limit_say_what_they_became_and_speed_has_fps(state):
+    state.playback.set_frames(1)
+    assert state.playback.frames == 2 and "frames must be 2..100000: 1 became 2" in state.warning_line()
+    state.playback.set_speed(2.0)
+    assert state.playback.effective_fps == 2.0 * state.playback.fps == 60.0

@@ -471,6 +471,7 @@ class App:
         dpg.configure_item(self.play_button, label="Pause (Space)" if st.playback.playing else "Play (Space)")
         self._set(self.loop_radio, LOOP_LABELS[st.playback.loop_mode])
         self._set(self.speed, st.playback.speed)
+        dpg.configure_item(self.speed, format=f"%.2fx, {st.playback.effective_fps:.3g} fps")
         self._set(self.frames, st.playback.frames)
         self._set(self.onion, st.display.onion)
         self._set(self.color, st.display.color)
