@@ -26,7 +26,7 @@ from collections.abc import Iterable
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .errors import EmptyFileError, FaceIndexError, InputWarning, LimitError, ParseError
+from .errors import EmptyFileError, FaceIndexError, InputWarning, LimitError, ParseError, display_path
 from .mesh import (
     MAX_COORDINATE,
     Mesh,
@@ -38,7 +38,7 @@ from .mesh import (
     mesh_scale,
 )
 from . import textio
-from .textio import comment_lines, join_lines, read_bytes, to_text, write_text, xy_lines
+from .textio import as_path, comment_lines, join_lines, read_bytes, to_text, write_text, xy_lines
 
 __all__ = ["read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames", "ObjData"]
 
@@ -93,7 +93,7 @@ def read_mesh(path: str | os.PathLike[str]) -> Mesh:
     InputWarning
         Polygons triangulated, z not flat, vertices used by no face.
     """
-    path = os.fspath(path)
+    path = as_path(path)
     return parse_obj(read_bytes(path), path)
 
 
@@ -124,13 +124,14 @@ def parse_obj(data: bytes | str, path: str = "<string>", require_faces: bool = T
             path,
         )
     notes = []
+    where = display_path(path)
     if raw.n_polygons:
-        notes.append(f"{path}: triangulated {raw.n_polygons} polygons with more than three corners")
+        notes.append(f"{where}: triangulated {raw.n_polygons} polygons with more than three corners")
     V = np.ascontiguousarray(raw.coords[:, :2])
     z = raw.coords[:, 2]
     if np.ptp(z) > 1e-6 * mesh_scale(V):
         notes.append(
-            f"{path}: z varies by {np.ptp(z):.3g} ({100 * np.ptp(z) / mesh_scale(V):.2g}% of the "
+            f"{where}: z varies by {np.ptp(z):.3g} ({100 * np.ptp(z) / mesh_scale(V):.2g}% of the "
             f"mesh size); the mesh is projected onto the xy plane"
         )
     check_start_triangles(V, raw.faces, path, raw.face_lines)
@@ -139,7 +140,7 @@ def parse_obj(data: bytes | str, path: str = "<string>", require_faces: bool = T
     if not used.all():
         first = int(np.flatnonzero(~used)[0])
         notes.append(
-            f"{path}:{raw.vertex_lines[first]}: {int((~used).sum())} vertices are used by no face "
+            f"{where}:{raw.vertex_lines[first]}: {int((~used).sum())} vertices are used by no face "
             f"(first: vertex {first + 1}); they follow the linear path"
         )
     for note in notes:
@@ -337,6 +338,8 @@ def _parse_fast(buf):
         return None
     if table.size and table.min() < 0:
         return None  # relative indices: resolved line by line
+    if coords.shape[1] > 3 and first_bad_row(coords) is not None:
+        return None  # a bad w or colour: named with its line by the exact parser
     coords = _xyz(coords)
     vlines = line_no[is_v]
     flines = line_no[is_f]
@@ -404,7 +407,7 @@ def _parse_slow(lines, path):
             continue
         key = parts[0]
         if key == b"v":
-            coords.append(_vertex(parts, path, number))
+            coords.append(_vertex(parts, path, number, len(coords) + 1))
             vlines.append(number)
             if len(coords) > textio.MAX_VERTICES:
                 raise LimitError(f"more than the limit of {textio.MAX_VERTICES} vertices", path, number)
@@ -432,7 +435,7 @@ def _parse_slow(lines, path):
 _AXES = ("x", "y", "z", "w")
 
 
-def _vertex(parts, path, number):
+def _vertex(parts, path, number, vertex):
     values = []
     for i, tok in enumerate(parts[1:]):
         axis = _AXES[i] if i < len(_AXES) else f"value {i + 1}"
@@ -440,7 +443,10 @@ def _vertex(parts, path, number):
     if len(values) < 2:
         found = "only 1 coordinate" if values else "no coordinates"
         raise ParseError(f"vertex has {found}, expected at least 2 numbers ('v x y [z]')", path, number)
-    return (values + [0.0])[:3]
+    row = values + [0.0] * (3 - len(values))
+    if not all(abs(value) <= MAX_COORDINATE for value in row):  # NaN compares False; w, colours too
+        _bad_vertex(row, vertex, path, number)
+    return row[:3]
 
 
 def _number(tok, path, number, what):
@@ -490,12 +496,16 @@ def _show(tok):
 def _check_finite(coords, vlines, path):
     i = first_bad_row(coords)
     if i is not None:
-        raise ParseError(
-            f"vertex {i + 1} has {coordinate_problem(coords[i])} ({', '.join(map(str, coords[i]))}), "
-            f"expected finite numbers of magnitude at most {MAX_COORDINATE:g}",
-            path,
-            int(vlines[i]),
-        )
+        _bad_vertex(coords[i].tolist(), i + 1, path, int(vlines[i]))
+
+
+def _bad_vertex(row, vertex, path, number):
+    raise ParseError(
+        f"vertex {vertex} has {coordinate_problem(row)} ({', '.join(map(str, row))}), "
+        f"expected finite numbers of magnitude at most {MAX_COORDINATE:g}",
+        path,
+        number,
+    )
 
 
 def _resolve(corners, counts, flines, nv_before, n, path):

@@ -34,7 +34,7 @@ from .geometry import polar_2x2, signed_areas, triangle_maps
 from .mesh import MAX_COORDINATE, Mesh, as_vertices, coordinate_problem, first_bad_row
 from .obj import LOADTXT_ONLY_BLANKS, parse_obj_data
 from . import textio
-from .textio import comment_lines, join_lines, read_bytes, to_text, write_text, xy_lines
+from .textio import as_path, comment_lines, join_lines, read_bytes, to_text, write_text, xy_lines
 
 __all__ = ["read_pose", "load_pose", "parse_keyframe", "format_pose", "write_pose", "Pose", "MIRROR_CHOICES",
            "detect_mirror"]
@@ -107,7 +107,7 @@ def load_pose(path: str | os.PathLike[str], mesh: Mesh, mirror: str = "auto") ->
     -------
     Pose
     """
-    path = os.fspath(path)
+    path = as_path(path)
     if mirror not in MIRROR_CHOICES:
         raise ArrayError(f"mirror must be one of {', '.join(MIRROR_CHOICES)}, got {mirror!r}")
     data = read_bytes(path)
@@ -302,7 +302,7 @@ def _load_slow(lines, keep, path):
                 raise ParseError(
                     f"expected a number for the {axis} coordinate, found {_text(tok)}", path, i + 1
                 ) from None
-        rows.append(row[:2])
+        rows.append((row + [0.0])[:3])  # z too: every value is checked, whatever the other lines hold
     return np.array(rows, dtype=np.float64)
 
 

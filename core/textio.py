@@ -24,6 +24,7 @@ __all__ = [
     "MAX_FILE_BYTES",
     "MAX_VERTICES",
     "MAX_FACES",
+    "as_path",
     "read_bytes",
     "to_text",
     "to_lines",
@@ -40,6 +41,31 @@ MAX_FACES = 40_000_000
 _BOM = b"\xef\xbb\xbf"
 
 
+def as_path(path) -> str:
+    """The file name of a path argument, as a ``str``.
+
+    Parameters
+    ----------
+    path : str, bytes or os.PathLike
+        Bytes that are not UTF-8 are kept as surrogates (``os.fsdecode``).
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    ArrayError
+        ``path`` is not a path (None, a number, a list, ...).
+    """
+    try:
+        return os.fsdecode(os.fspath(path))
+    except TypeError:
+        raise ArrayError(
+            f"path must be a str, bytes or os.PathLike naming a file, got {type(path).__name__}"
+        ) from None
+
+
 def read_bytes(path):
     """Read a whole file, refusing directories, missing and oversized files.
 
@@ -53,9 +79,11 @@ def read_bytes(path):
 
     Raises
     ------
+    ArrayError
+        ``path`` is not a path (see :func:`as_path`).
     ParseError, LimitError
     """
-    path = os.fspath(path)
+    path = as_path(path)
     try:
         size = os.stat(path).st_size
         if os.path.isdir(path):

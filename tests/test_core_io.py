@@ -182,3 +182,92 @@ def test_error_about_an_oddly_named_file_is_one_printable_line(tmp_path, name):
     assert len(message.splitlines()) == 1 and message.isprintable(), message
     assert message.encode("utf-8").endswith(b":2: expected a number for the y coordinate, found 'x'")
     assert core.errors.display_path(os.fsdecode(path)) in message
+
+
+# --- every value of every line is checked, whatever the other lines look like -----------
+
+MIXED_POSE = "0 0\n1.1 0.1 nan\n1 1.2\n-0.1 1\n0.5 0.6\n"
+
+
+@pytest.mark.parametrize("text, line, found", [
+    (MIXED_POSE, 2, "'1.1 0.1 nan' (a non-finite coordinate)"),
+    ("0 0\n1 0\n1 1 1e200\n0 1\n", 3, "'1 1 1e200' (a coordinate beyond +-1e+150)"),
+    ("0 0 0\n1 0\n1 1 inf\n", 3, "'1 1 inf' (a non-finite coordinate)"),
+])
+def test_pose_z_is_checked_when_lines_mix_two_and_three_values(text, line, found):
+    with pytest.raises(core.ParseError) as info:
+        parse_keyframe(text, "p.txt")
+    assert info.value.line == line
+    assert str(info.value) == (f"p.txt:{line}: expected finite numbers 'x y' of magnitude at most 1e+150, "
+                               f"found {found}")
+
+
+FACES_4 = "f 1 2 3\nf 1 3 4\n"
+
+
+@pytest.mark.parametrize("vertices, line, row", [
+    ("v 0 0\nv 1 0 nan\nv 1 1\nv 0 1\n", 2, "(1.0, 0.0, nan)"),
+    ("v 0 0 0 nan\nv 1 0 0 1\nv 1 1 0 1\nv 0 1 0 1\n", 1, "(0.0, 0.0, 0.0, nan)"),
+    ("v 0 0\nv 1 0 0\nv 1 1 0 1 1 inf\nv 0 1\n", 3, "(1.0, 1.0, 0.0, 1.0, 1.0, inf)"),
+    ("v 0 0 0 1 0 0\nv 1 0 0 1 0 0\nv 1 1 0 1 0 0\nv 0 1 0 1 0 -inf\n", 4, "(0.0, 1.0, 0.0, 1.0, 0.0, -inf)"),
+])
+def test_obj_checks_every_value_of_every_v_line(vertices, line, row):
+    for parse in (lambda text: parse_quiet(text, "m.obj"), _slow_only):
+        with pytest.raises(core.ParseError) as info:
+            parse(vertices + FACES_4)
+        assert info.value.line == line
+        assert f"has a non-finite coordinate {row}, expected finite numbers" in str(info.value)
+
+
+def _slow_only(text):
+    original = objmod._parse_fast
+    objmod._parse_fast = lambda buf: None
+    try:
+        return parse_quiet(text, "m.obj")
+    finally:
+        objmod._parse_fast = original
+
+
+def test_pose_file_mixing_columns_is_refused_by_read_pose(tmp_path):
+    mesh = parse_quiet("v 0 0\nv 1 0\nv 1 1\nv 0 1\nv 0.5 0.5\nf 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\n", "m.obj")
+    pose = write(tmp_path, "p.txt", MIXED_POSE)
+    with pytest.raises(core.ParseError, match=r":2: expected finite numbers"):
+        read_pose(pose, mesh)
+
+
+# --- a path that is not a path ----------------------------------------------------------
+
+@pytest.mark.parametrize("bad", [None, 3, 2.5, ["m.obj"]])
+def test_a_path_that_is_not_a_path_is_an_array_error(bad):
+    mesh = parse_quiet(SQUARE + FACES_4)
+    for call in (lambda: read_mesh(bad), lambda: read_pose(bad, mesh), lambda: core.load_pose(bad, mesh)):
+        with pytest.raises(core.ArrayError) as info:
+            call()
+        assert str(info.value) == (f"path must be a str, bytes or os.PathLike naming a file, "
+                                   f"got {type(bad).__name__}")
+
+
+def test_bytes_paths_are_read_and_named_as_text(tmp_path):
+    path = os.path.join(os.fsencode(tmp_path), b"m.obj")
+    with open(path, "wb") as fh:
+        fh.write(b"v 0 0\nv 1 x\n")
+    with pytest.raises(core.ParseError) as info:
+        read_mesh(path)
+    assert info.value.path == os.fsdecode(path)
+
+
+# --- warnings about oddly named files ---------------------------------------------------
+
+@pytest.mark.parametrize("name", [b"two\nlines.obj", b"bad\xffbyte.obj"])
+def test_warnings_about_an_oddly_named_file_are_one_printable_line(tmp_path, name):
+    path = os.fsdecode(os.path.join(os.fsencode(tmp_path), name))
+    with open(path, "wb") as fh:  # a polygon, z not flat, an unused vertex: three warnings
+        fh.write(b"v 0 0 0\nv 1 0 1\nv 1 1 0\nv 0 1 0\nv 5 5 0\nf 1 2 3 4\n")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        mesh = read_mesh(path)
+    messages = [str(w.message) for w in caught] + list(mesh.warnings)
+    assert len(messages) == 6
+    for message in messages:
+        assert len(message.splitlines()) == 1 and message.isprintable(), message
+        assert message.startswith(core.errors.display_path(path) + ":")

@@ -194,6 +194,12 @@ def check_obj_parsers_agree(data):
     try:
         slow = core.obj._parse_slow(lines, "fuzz.obj")
     except core.ShapeInterpError as exc:
+        # the exact parser checks each vertex as it reads it; the fast one checks them all after
+        try:
+            core.obj._check_finite(fast[0], fast[1], "fuzz.obj")
+        except core.ParseError as later:
+            assert str(later) == str(exc), f"fast and exact parsers differ: {data!r}"
+            return
         pytest.fail(f"the fast parser accepted what the exact one refuses ({exc}): {data!r}")
     for a, b, what in zip(fast, slow, ("coords", "vertex lines", "corners", "counts", "face lines")):
         assert np.array_equal(a, b, equal_nan=True), f"fast and exact parsers differ in {what}: {data!r}"
@@ -227,7 +233,10 @@ def check_keyframe_parsers_agree(data):
         slow = core.pose._load_slow(lines, keep, "fuzz.txt")
     except core.ShapeInterpError as exc:
         pytest.fail(f"the fast keyframe reader accepted what the exact one refuses ({exc}): {data!r}")
-    assert np.array_equal(fast[:, :2], slow, equal_nan=True), f"fast and exact keyframe readers differ: {data!r}"
+    # the exact reader keeps z (0 where a line has none): every value is checked
+    assert np.array_equal(fast, slow[:, :fast.shape[1]], equal_nan=True), (
+        f"fast and exact keyframe readers differ: {data!r}")
+    assert not slow[:, fast.shape[1]:].any(), data
 
 
 def check_files(tmp, data, mesh):
