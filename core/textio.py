@@ -5,15 +5,22 @@ Limits (refused early with :class:`LimitError`, before memory is spent;
 the readers look them up here at call time, so setting e.g.
 ``core.textio.MAX_VERTICES`` changes them everywhere):
 
-- ``MAX_FILE_BYTES``: 1 GiB per file (a 1.3-million-triangle OBJ is 44 MB);
-- ``MAX_VERTICES``: 20 million vertices;
+- ``MAX_FILE_BYTES``: 1 GiB per file (a 1.3-million-triangle OBJ is 44 MB),
+  checked from the file's size before it is read;
+- ``MAX_VERTICES``: 20 million vertices (or pose lines);
 - ``MAX_FACES``: 40 million triangles (after splitting polygons).
+
+Only regular files are read: a directory, a FIFO (named pipe), a device
+(``/dev/zero``) or a socket is refused from its ``os.stat`` before it is
+opened, and it is opened without blocking, so a FIFO put in the file's
+place cannot hang the reader.
 """
 
 from __future__ import annotations
 
 import operator
 import os
+import stat
 from collections.abc import Iterable
 
 import numpy as np
@@ -66,8 +73,32 @@ def as_path(path) -> str:
         ) from None
 
 
+#: What a file that is not a regular one is, by ``stat.S_IS*`` test.
+_KINDS = (
+    (stat.S_ISDIR, "a directory"),
+    (stat.S_ISFIFO, "a FIFO (named pipe)"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISSOCK, "a socket"),
+)
+
+
+def _refusal(info, path):
+    """Why a file of ``os.stat`` result ``info`` is not read, as an error; None if it is read."""
+    if not stat.S_ISREG(info.st_mode):
+        kind = next((words for test, words in _KINDS if test(info.st_mode)), "not a regular file")
+        return ParseError(f"is {kind}, not a regular file; expected a file to read", path)
+    if info.st_size > MAX_FILE_BYTES:
+        return LimitError(
+            f"file is {_size(info.st_size)}, larger than the limit of {_size(MAX_FILE_BYTES)}; "
+            f"refused without reading it",
+            path,
+        )
+    return None
+
+
 def read_bytes(path):
-    """Read a whole file, refusing directories, missing and oversized files.
+    """Read a whole regular file, refusing anything else and oversized files.
 
     Parameters
     ----------
@@ -81,23 +112,41 @@ def read_bytes(path):
     ------
     ArrayError
         ``path`` is not a path (see :func:`as_path`).
-    ParseError, LimitError
+    ParseError
+        The file is missing or unreadable, or is a directory, a FIFO, a
+        device or a socket (refused from its ``os.stat``, never opened: a
+        FIFO would block and ``/dev/zero`` never ends).
+    LimitError
+        The file is larger than ``MAX_FILE_BYTES`` (refused without reading it).
     """
     path = as_path(path)
     try:
-        size = os.stat(path).st_size
-        if os.path.isdir(path):
-            raise ParseError("is a directory, expected a file", path)
-        if size > MAX_FILE_BYTES:
-            raise LimitError(
-                f"file is {_size(size)}, larger than the limit of {_size(MAX_FILE_BYTES)}; "
-                f"refused without reading it",
-                path,
-            )
-        with open(path, "rb") as fh:
-            data = fh.read(MAX_FILE_BYTES + 1)  # a pipe or device has no size: read one byte more
+        problem = _refusal(os.stat(path), path)
+        if problem is None:
+            return _read_regular(path)
     except (OSError, ValueError) as exc:  # ValueError: a NUL character in the name
         raise ParseError(f"cannot read file: {getattr(exc, 'strerror', None) or exc}", path) from None
+    raise problem
+
+
+def _read_regular(path):
+    """Read a file that ``os.stat`` found regular; it may have been replaced since.
+
+    Opened without blocking (a FIFO put in its place then opens at once)
+    and checked again with ``os.fstat`` before anything is read.
+    """
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
+    with open(fd, "rb") as fh:
+        info = os.fstat(fd)
+        problem = _refusal(info, path)
+        if problem is not None:
+            raise problem
+        size = info.st_size
+        # its size and one byte more (not the limit: read(n) allocates n bytes first); a file
+        # that grew meanwhile is read on, up to one byte past the limit
+        data = fh.read(size + 1)
+        if len(data) > size:
+            data += fh.read(MAX_FILE_BYTES + 1 - len(data))
     if len(data) > MAX_FILE_BYTES:
         raise LimitError(f"file is larger than the limit of {_size(MAX_FILE_BYTES)}", path)
     return data

@@ -116,19 +116,6 @@ def test_file_size_limit_is_checked_before_reading(tmp_path, monkeypatch, square
         core.read_pose(big, square)
 
 
-def test_file_size_limit_holds_for_files_without_a_size():
-    if not os.path.exists("/dev/zero"):
-        pytest.skip("no /dev/zero")
-    # /dev/zero reports size 0 and never ends: read one byte past the limit, then refuse
-    old = core.textio.MAX_FILE_BYTES
-    try:
-        core.textio.MAX_FILE_BYTES = 4096
-        with pytest.raises(LimitError, match=r"^/dev/zero: file is larger than the limit of 4 KiB"):
-            core.read_mesh("/dev/zero")
-    finally:
-        core.textio.MAX_FILE_BYTES = old
-
-
 def _obj(n_vertices, n_faces, indent=""):
     v = "".join(f"{indent}v {i} {i * i % 7}\n" for i in range(n_vertices))
     f = "".join(f"{indent}f 1 2 3\n" for _ in range(n_faces))
