@@ -282,22 +282,28 @@ def write_obj(path: str | os.PathLike[str], V: ArrayLike, F: ArrayLike,
 def _check_counts(buf, path):
     """Refuse too many ``v`` or ``f`` lines before converting any number.
 
-    Counts the lines that start with the keyword and a blank (indented
-    ones are counted again, exactly, by the line-by-line parser); each
-    such ``f`` line gives at least one triangle.
+    Counts the lines that start with the keyword and a blank, indented or
+    not (see :func:`core.textio.dedent`); each such ``f`` line gives at
+    least one triangle.
     """
     lines = buf.count(b"\n")  # one fast pass; most files stop here
+    dedented = None
     for key, limit, what in ((b"v", textio.MAX_VERTICES, "vertices"), (b"f", textio.MAX_FACES, "triangles")):
         if lines <= limit:
             continue
-        count = buf.count(b"\n" + key + b" ") + buf.count(b"\n" + key + b"\t") + buf.startswith(
-            (key + b" ", key + b"\t"))
+        if dedented is None:
+            dedented = b"\n" + textio.dedent(buf)
+        count = sum(dedented.count(b"\n" + key + bytes([blank])) for blank in _BLANKS)
         if count > limit:
             raise LimitError(
                 f"{count} '{key.decode()}' lines, more than the limit of {limit} {what}; "
                 f"refused before reading the numbers",
                 path,
             )
+
+
+#: The bytes that end a keyword (what ``bytes.split`` takes for blanks within a line).
+_BLANKS = (_SPACE, _TAB, _VT, _FF)
 
 
 def _line_table(buf):

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import io
 import os
+import re
 import warnings
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -231,19 +232,24 @@ _WS = (32, 9, 11, 12)  # what bytes.split() and strip() treat as blanks within a
 def _check_count_early(buf, path):
     """Refuse a file with too many positions before any per-line work.
 
-    Lines that start with a digit, a sign or a point are certainly data
-    lines; counting them costs a few passes of ``bytes.count``.
+    Only when the file has more lines than the limit, its data lines are
+    counted exactly, indented or not: the lines left once the blanks that
+    start each line (:func:`core.textio.dedent`) and the empty lines are
+    removed, less those that start with ``#``.
     """
     limit = textio.MAX_VERTICES
     if buf.count(b"\n") <= limit:
         return
-    count = sum(buf.count(b"\n" + c) + buf.startswith(c) for c in (bytes([b]) for b in b"0123456789+-."))
+    lines = _EMPTY_LINES.sub(b"\n", b"\n" + textio.dedent(buf))  # "\n" + one "line\n" per non-empty line
+    count = lines.count(b"\n") - 1 - lines.count(b"\n#")
     if count > limit:
         raise LimitError(
-            f"at least {count} positions, more than the limit of {limit}; refused before reading "
-            f"the numbers",
+            f"{count} positions, more than the limit of {limit}; refused before reading the numbers",
             path,
         )
+
+
+_EMPTY_LINES = re.compile(rb"\n\n+")
 
 
 def _data_lines(buf):

@@ -7,8 +7,16 @@ the readers look them up here at call time, so setting e.g.
 
 - ``MAX_FILE_BYTES``: 1 GiB per file (a 1.3-million-triangle OBJ is 44 MB),
   checked from the file's size before it is read;
+- ``MAX_LINE_BYTES``: 1 MiB per line, checked before any line is split
+  into values. A ``v`` line with a few numbers is under 100 bytes; an ``f``
+  corner ``1234567/1234567/1234567`` takes 24 bytes, so a polygon of 40,000
+  such corners still fits (an OBJ exporter writes a disc's cap as one
+  polygon of a few thousand corners at most);
 - ``MAX_VERTICES``: 20 million vertices (or pose lines);
 - ``MAX_FACES``: 40 million triangles (after splitting polygons).
+
+The vertex and face limits are first checked by counting lines, indented or
+not, before any number is converted.
 
 Only regular files are read: a directory, a FIFO (named pipe), a device
 (``/dev/zero``) or a socket is refused from its ``os.stat`` before it is
@@ -20,6 +28,7 @@ from __future__ import annotations
 
 import operator
 import os
+import re
 import stat
 from collections.abc import Iterable
 
@@ -31,8 +40,10 @@ __all__ = [
     "MAX_FILE_BYTES",
     "MAX_VERTICES",
     "MAX_FACES",
+    "MAX_LINE_BYTES",
     "as_path",
     "read_bytes",
+    "dedent",
     "to_text",
     "to_lines",
     "comment_lines",
@@ -44,6 +55,7 @@ __all__ = [
 MAX_FILE_BYTES = 1 << 30
 MAX_VERTICES = 20_000_000
 MAX_FACES = 40_000_000
+MAX_LINE_BYTES = 1 << 20
 
 _BOM = b"\xef\xbb\xbf"
 
@@ -214,7 +226,48 @@ def to_text(data, path):
         )
     if b"\r" in data:
         data = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
-    return data if data.endswith(b"\n") else data + b"\n"
+    data = data if data.endswith(b"\n") else data + b"\n"
+    _check_line_lengths(data, path)
+    return data
+
+
+def _check_line_lengths(buf, path):
+    """Refuse a line longer than ``MAX_LINE_BYTES`` (without its LF) before any line is split.
+
+    Looks for an LF in each block of ``MAX_LINE_BYTES // 2 + 1`` bytes (one
+    ``bytes.find`` per block): every line over the limit holds a whole block,
+    so only a block without an LF is looked at more closely.
+    """
+    limit = MAX_LINE_BYTES
+    step = limit // 2 + 1
+    start = 0
+    while start < len(buf):
+        if buf.find(b"\n", start, start + step) >= 0:
+            start += step
+            continue
+        begin = buf.rfind(b"\n", 0, start) + 1
+        end = buf.find(b"\n", start)  # buf ends with LF
+        if end - begin > limit:
+            raise LimitError(
+                f"line is {end - begin:,} bytes long, more than the limit of {limit:,} bytes "
+                f"(MAX_LINE_BYTES); expected one vertex, face or position per line; refused "
+                f"before reading its values",
+                path,
+                buf.count(b"\n", 0, begin) + 1,
+            )
+        start = end + 1
+
+
+_INDENT = re.compile(rb"^[ \t\v\f]+", re.MULTILINE)
+
+
+def dedent(buf):
+    """``buf`` (LF line ends) with the blanks that start each line removed.
+
+    For counting lines by their first byte however they are indented: one
+    pass in C, a copy no larger than ``buf``.
+    """
+    return _INDENT.sub(b"", buf)
 
 
 def to_lines(data, path):

@@ -19,7 +19,9 @@ import shapeinterp.core.obj  # noqa: F401  (loads core.obj)
 import shapeinterp.core.pose  # noqa: F401  (loads core.pose)
 import shapeinterp.core.textio  # noqa: F401  (loads core.textio)
 from shapeinterp.core import LimitError, ParseError
-from tests.support.corpus import CONTENT, CORPUS, EXPECTED, LOADS
+from shapeinterp.app import cli
+from shapeinterp.core.errors import display_path
+from tests.support.corpus import CONTENT, CORPUS, EXPECTED, LIMITED, LIMITS_DIR, LOADS
 
 
 @pytest.fixture(scope="module")
@@ -44,8 +46,10 @@ def read(name, mesh):
 
 
 def test_corpus_and_table_agree():
-    files = {p.name for p in CORPUS.iterdir() if p.name != "README.md"}
+    files = {p.name for p in CORPUS.iterdir() if p.name != "README.md" and p != LIMITS_DIR}
     assert files == set(EXPECTED), (files ^ set(EXPECTED))
+    limited = {p.name for p in LIMITS_DIR.iterdir()}
+    assert limited == set(LIMITED), (limited ^ set(LIMITED))
     broken = [name for name, (result, _, _) in EXPECTED.items() if result != LOADS]
     assert len(broken) >= 30
     assert set(CONTENT) == {name for name, (result, _, _) in EXPECTED.items() if result == LOADS}
@@ -93,6 +97,111 @@ def test_exact_parser_agrees_with_the_fast_one(name, monkeypatch):
     fast = outcome()
     monkeypatch.setattr(core.obj, "_parse_fast", lambda buf: None)
     assert outcome() == fast
+
+
+# --- files refused under small limits (tests/corpus/limits) ------------------------------
+
+def _set_limits(monkeypatch, limits):
+    for name, value in limits.items():
+        assert hasattr(core.textio, name), name
+        monkeypatch.setattr(core.textio, name, value)
+
+
+@pytest.mark.parametrize("name", sorted(LIMITED))
+def test_limited_corpus_file(name, square, monkeypatch):
+    monkeypatch.chdir(LIMITS_DIR)
+    limits, result, line, reason = LIMITED[name]
+    try:
+        read(name, square)  # under the real limits: loads, or another error
+    except LimitError as exc:
+        raise AssertionError(f"refused under the real limits: {exc}") from None
+    except core.InputError:
+        pass
+    _set_limits(monkeypatch, limits)
+    with pytest.raises(core.ShapeInterpError) as info:
+        read(name, square)
+    err = info.value
+    assert type(err) is result, f"{type(err).__name__}: {err}"
+    assert (err.path, err.line, err.reason) == (name, line, reason)
+    assert str(err) == f"{name}:{line}: {reason}" if line is not None else f"{name}: {reason}"
+
+
+@pytest.mark.parametrize("name", sorted(LIMITED))
+def test_limited_corpus_file_on_the_command_line(name, capsys, monkeypatch):
+    limits, _, line, reason = LIMITED[name]
+    _set_limits(monkeypatch, limits)
+    path = LIMITS_DIR / name
+    mesh, pose = (path, CORPUS / "pose_good.txt") if name.startswith("mesh_") else (CORPUS / "mesh_good.obj", path)
+    assert cli.main(["info", str(mesh), str(pose)]) == 2
+    out, err = capsys.readouterr()
+    where = f"{path}:{line}:" if line is not None else f"{path}:"
+    assert err.strip() == f"shapeinterp: error: {where} {reason}" and out == ""
+
+
+# --- files with a newline or a byte that is not UTF-8 in their name --------------------------
+
+ODD_NAMES = [b"two\nlines", b"bad\xffbyte"]
+
+
+def _odd_copy(tmp_path, odd, source):
+    """A copy of ``source`` named ``odd`` + its name, as a str path (surrogates for non-UTF-8 bytes)."""
+    path = os.path.join(os.fsencode(tmp_path), odd + os.fsencode(source.name))
+    with open(path, "wb") as fh:
+        fh.write(source.read_bytes())
+    return os.fsdecode(path)
+
+
+def _assert_names_it_on_one_line(message, path, line):
+    assert len(message.splitlines()) == 1 and message.isprintable(), message
+    where = display_path(path) if line is None else f"{display_path(path)}:{line}"
+    assert message.startswith(where + ": "), message
+    message.encode("utf-8")  # printable to any UTF-8 stream
+
+
+@pytest.mark.parametrize("odd", ODD_NAMES)
+@pytest.mark.parametrize("name", sorted(n for n, e in EXPECTED.items() if e[0] != LOADS))
+def test_refused_corpus_file_with_an_odd_name(name, odd, tmp_path, square):
+    result, line, words = EXPECTED[name]
+    path = _odd_copy(tmp_path, odd, CORPUS / name)
+    with pytest.raises(core.ShapeInterpError) as info:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", core.InputWarning)
+            core.read_mesh(path) if name.startswith("mesh_") else core.read_pose(path, square)
+    assert type(info.value) is result and info.value.path == path and info.value.line == line
+    assert words in str(info.value)
+    _assert_names_it_on_one_line(str(info.value), path, line)
+
+
+@pytest.mark.parametrize("odd", ODD_NAMES)
+@pytest.mark.parametrize("name", sorted(LIMITED))
+def test_limited_corpus_file_with_an_odd_name(name, odd, tmp_path, square, monkeypatch):
+    limits, result, line, reason = LIMITED[name]
+    _set_limits(monkeypatch, limits)
+    path = _odd_copy(tmp_path, odd, LIMITS_DIR / name)
+    with pytest.raises(result) as info:
+        core.read_mesh(path) if name.startswith("mesh_") else core.read_pose(path, square)
+    assert info.value.reason == reason
+    _assert_names_it_on_one_line(str(info.value), path, line)
+
+
+@pytest.mark.timeout(20)
+@pytest.mark.parametrize("odd", ODD_NAMES)
+def test_unreadable_and_special_files_with_an_odd_name(odd, tmp_path, monkeypatch):
+    base = os.fsencode(tmp_path)
+    missing = os.fsdecode(os.path.join(base, odd + b".obj"))
+    folder = os.fsdecode(os.path.join(base, odd + b"-dir.obj"))
+    os.mkdir(folder)
+    fifo = os.fsdecode(os.path.join(base, odd + b"-fifo.obj"))
+    os.mkfifo(fifo)
+    big = _odd_copy(tmp_path, odd, CORPUS / "mesh_good.obj")
+    cases = [(missing, "cannot read file"), (folder, "is a directory, not a regular file"),
+             (fifo, "is a FIFO (named pipe), not a regular file"), (big, "larger than the limit of 100 bytes")]
+    monkeypatch.setattr(core.textio, "MAX_FILE_BYTES", 100)
+    for path, words in cases:
+        with pytest.raises(core.InputError) as info:
+            core.read_mesh(path)
+        assert words in str(info.value)
+        _assert_names_it_on_one_line(str(info.value), path, None)
 
 
 # --- limits --------------------------------------------------------------------------------
@@ -148,9 +257,10 @@ def test_limits_after_splitting_polygons_and_in_the_exact_parser(monkeypatch):
     with pytest.raises(LimitError, match="^m.obj: 8 triangles, more than the limit of 5"):
         core.parse_obj(hexagons, "m.obj")
     monkeypatch.setattr(core.textio, "MAX_VERTICES", 10)
-    # indented lines are left to the line-by-line parser, which stops at the first vertex too many
+    # the line-by-line parser stops at the first vertex too many
+    lines = _obj(50, 1).split(b"\n")
     with pytest.raises(LimitError) as info:
-        core.parse_obj(_obj(50, 1, indent=" "), "m.obj")
+        core.obj._parse_slow(lines, "m.obj")
     assert info.value.line == 11
     assert str(info.value).startswith("m.obj:11: more than the limit of 10 vertices")
 
@@ -161,7 +271,7 @@ def test_pose_limit_is_checked_before_any_per_line_work(monkeypatch):
     assert len(core.parse_keyframe(lines.split("\n", 1)[1], "ok.txt")[0]) == 10
     _forbid(monkeypatch, core.pose, "_data_lines")
     _forbid(monkeypatch, core.pose, "_load_fast")
-    with pytest.raises(LimitError, match=r"^k.txt: at least 11 positions, more than the limit of 10"):
+    with pytest.raises(LimitError, match=r"^k.txt: 11 positions, more than the limit of 10; refused before reading the numbers$"):
         core.parse_keyframe(lines, "k.txt")
 
 

@@ -7,6 +7,11 @@ message must contain, so that it says what was expected. ``mesh_*`` files
 are read with ``core.read_mesh``; ``pose_*`` files with ``core.read_pose``
 against ``mesh_good.obj`` (a unit square of 5 vertices and 4 triangles).
 :data:`CONTENT` holds what the files that load must give.
+
+:data:`LIMITED` lists the files of ``tests/corpus/limits``: each is refused
+only under the small limits of :mod:`core.textio` the table gives (so that
+the files stay small), e.g. a line just over ``MAX_LINE_BYTES = 4096``;
+under the real limits each loads or is refused for another reason.
 """
 
 from __future__ import annotations
@@ -17,13 +22,17 @@ from shapeinterp.core import (
     EmptyFileError,
     FaceIndexError,
     FaceMismatchError,
+    LimitError,
     ParseError,
     VertexCountError,
 )
 
 from .paths import CORPUS
 
-__all__ = ["CORPUS", "LOADS", "EXPECTED", "CONTENT"]
+__all__ = ["CORPUS", "LIMITS_DIR", "LOADS", "EXPECTED", "CONTENT", "LIMITED"]
+
+#: The files refused under small limits (see :data:`LIMITED`).
+LIMITS_DIR = CORPUS / "limits"
 
 #: The result of a file that must load.
 LOADS = "loads"
@@ -63,6 +72,10 @@ EXPECTED = {
     "mesh_nan.obj": (ParseError, 3, "non-finite coordinate (nan, 1.0, 0.0), expected finite"),
     "mesh_inf.obj": (ParseError, 4, "non-finite coordinate (1.0, -inf, 0.0), expected finite"),
     "mesh_overflow_float.obj": (ParseError, 2, "non-finite coordinate (inf, 0.0, 0.0), expected finite"),
+    "mesh_mixed_columns_nan_w.obj": (ParseError, 4, "vertex 3 has a non-finite coordinate (1.0, 1.0, 0.0, nan), "
+                                     "expected finite numbers"),
+    "mesh_colour_inf.obj": (ParseError, 5, "vertex 4 has a non-finite coordinate (0.0, 1.0, 0.0, 1.0, 1.0, inf), "
+                            "expected finite numbers"),
     "mesh_huge_coordinate.obj": (ParseError, 2, "vertex 2 has a coordinate beyond +-1e+150 (1e+200, 0.0, 0.0), "
                                  "expected finite numbers of magnitude at most 1e+150"),
     "mesh_index_zero.obj": (FaceIndexError, 7, "corner 1 has vertex index 0, expected 1..5"),
@@ -114,6 +127,9 @@ EXPECTED = {
                      "(a non-finite coordinate)"),
     "pose_inf.txt": (ParseError, 5, "found '0.5 1e999' (a non-finite coordinate)"),
     "pose_huge_coordinate.txt": (ParseError, 4, "found '-3e160 1' (a coordinate beyond +-1e+150)"),
+    "pose_mixed_columns_nan_z.txt": (ParseError, 2, "expected finite numbers 'x y' of magnitude at most 1e+150, "
+                                     "found '1.1 0.1 nan' (a non-finite coordinate)"),
+    "pose_mixed_columns_huge_z.txt": (ParseError, 4, "found '1 1 -2e200' (a coordinate beyond +-1e+150)"),
     "pose_obj_other_faces.obj": (FaceMismatchError, 9, "triangle 4 is 1 4 5 here but 4 1 5 in the mesh"),
     "pose_obj_fewer_faces.obj": (FaceMismatchError, 7, "(2 vs 4 triangles; the pose ends after triangle 2); "
                                  "expected the same faces"),
@@ -141,4 +157,26 @@ CONTENT = {
     "pose_inverted.txt": [[0, 0], [1, 0], [1, 1], [0, 1], [1.5, 1.5]],
     **{name: SQUARE_V[:4] + [[0.5, 0.6]] for name in (
         "pose_obj_vertices_only.obj", "pose_obj_same_faces.obj", "pose_obj_bom_named_txt.txt")},
+}
+
+_LINE = {"MAX_LINE_BYTES": 4096}
+_LONG = "(MAX_LINE_BYTES); expected one vertex, face or position per line; refused before reading its values"
+
+#: file of ``tests/corpus/limits`` -> (limits set in core.textio, error class, line, exact message after ``path:``)
+LIMITED = {
+    "mesh_long_v_line.obj": (_LINE, LimitError, 7,
+                             f"line is 4,097 bytes long, more than the limit of 4,096 bytes {_LONG}"),
+    "mesh_long_f_line.obj": (_LINE, LimitError, 302,
+                             f"line is 5,893 bytes long, more than the limit of 4,096 bytes {_LONG}"),
+    "pose_long_line.txt": (_LINE, LimitError, 4,
+                           f"line is 4,104 bytes long, more than the limit of 4,096 bytes {_LONG}"),
+    "mesh_indented_too_many_vertices.obj": (
+        {"MAX_VERTICES": 4}, LimitError, None,
+        "5 'v' lines, more than the limit of 4 vertices; refused before reading the numbers"),
+    "mesh_indented_too_many_faces.obj": (
+        {"MAX_FACES": 3}, LimitError, None,
+        "4 'f' lines, more than the limit of 3 triangles; refused before reading the numbers"),
+    "pose_indented_too_many_lines.txt": (
+        {"MAX_VERTICES": 5}, LimitError, None,
+        "6 positions, more than the limit of 5; refused before reading the numbers"),
 }
