@@ -175,11 +175,12 @@ def parse_obj_data(data: bytes | str, path: str = "<string>") -> ObjData:
         raise EmptyFileError("no vertices: expected 'v x y [z]' lines", path)
     if len(coords) > textio.MAX_VERTICES:
         raise LimitError(f"{len(coords)} vertices, more than the limit of {textio.MAX_VERTICES}", path)
+    triangles = int(np.sum(counts - 2))  # before the arrays of every corner and triangle are made
+    if triangles > textio.MAX_FACES:
+        raise LimitError(f"{triangles} triangles, more than the limit of {textio.MAX_FACES}", path)
     _check_finite(coords, vlines, path)
     corners = _resolve(corners, counts, flines, nv_before, len(coords), path)
     faces, face_lines = _triangulate(corners, counts, flines)
-    if len(faces) > textio.MAX_FACES:
-        raise LimitError(f"{len(faces)} triangles, more than the limit of {textio.MAX_FACES}", path)
     return ObjData(coords, vlines, faces, face_lines, int(np.count_nonzero(counts > 3)))
 
 
@@ -283,27 +284,24 @@ def _check_counts(buf, path):
     """Refuse too many ``v`` or ``f`` lines before converting any number.
 
     Counts the lines that start with the keyword and a blank, indented or
-    not (see :func:`core.textio.dedent`); each such ``f`` line gives at
-    least one triangle.
+    not (see :func:`core.textio.line_heads`), only if the file has more
+    lines than a limit; each such ``f`` line gives at least one triangle.
     """
     lines = buf.count(b"\n")  # one fast pass; most files stop here
-    dedented = None
+    if lines <= min(textio.MAX_VERTICES, textio.MAX_FACES):
+        return
+    counts = {b"v": 0, b"f": 0}
+    for head, after in textio.line_heads(buf):
+        keyword = textio.BLANK[after]
+        for key in counts:
+            counts[key] += int(np.count_nonzero((head == key[0]) & keyword))
     for key, limit, what in ((b"v", textio.MAX_VERTICES, "vertices"), (b"f", textio.MAX_FACES, "triangles")):
-        if lines <= limit:
-            continue
-        if dedented is None:
-            dedented = b"\n" + textio.dedent(buf)
-        count = sum(dedented.count(b"\n" + key + bytes([blank])) for blank in _BLANKS)
-        if count > limit:
+        if counts[key] > limit:
             raise LimitError(
-                f"{count} '{key.decode()}' lines, more than the limit of {limit} {what}; "
+                f"{counts[key]} '{key.decode()}' lines, more than the limit of {limit} {what}; "
                 f"refused before reading the numbers",
                 path,
             )
-
-
-#: The bytes that end a keyword (what ``bytes.split`` takes for blanks within a line).
-_BLANKS = (_SPACE, _TAB, _VT, _FF)
 
 
 def _line_table(buf):

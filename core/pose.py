@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import io
 import os
-import re
 import warnings
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -226,22 +225,18 @@ def write_pose(path: str | os.PathLike[str], X: ArrayLike, comments: str | Itera
     write_text(path, format_pose(X, comments, precision))
 
 
-_WS = (32, 9, 11, 12)  # what bytes.split() and strip() treat as blanks within a line
-
-
 def _check_count_early(buf, path):
     """Refuse a file with too many positions before any per-line work.
 
     Only when the file has more lines than the limit, its data lines are
-    counted exactly, indented or not: the lines left once the blanks that
-    start each line (:func:`core.textio.dedent`) and the empty lines are
-    removed, less those that start with ``#``.
+    counted exactly, indented or not: the lines whose first byte that is
+    not a blank is neither a line end nor ``#`` (see
+    :func:`core.textio.line_heads`).
     """
     limit = textio.MAX_VERTICES
     if buf.count(b"\n") <= limit:
         return
-    lines = _EMPTY_LINES.sub(b"\n", b"\n" + textio.dedent(buf))  # "\n" + one "line\n" per non-empty line
-    count = lines.count(b"\n") - 1 - lines.count(b"\n#")
+    count = sum(int(np.count_nonzero((head != 10) & (head != 35))) for head, _ in textio.line_heads(buf))
     if count > limit:
         raise LimitError(
             f"{count} positions, more than the limit of {limit}; refused before reading the numbers",
@@ -249,27 +244,25 @@ def _check_count_early(buf, path):
         )
 
 
-_EMPTY_LINES = re.compile(rb"\n\n+")
-
-
 def _data_lines(buf):
     """0-based indices of the lines with something before any ``#``.
 
-    Decided from each line's first byte; only lines that start with a
-    blank are looked at in Python (the list of lines is then returned too).
+    Decided from each line's first byte, or for indented lines from their
+    first byte that is not a blank (:func:`core.textio.line_heads`,
+    without splitting the text into lines).
+
+    Returns
+    -------
+    keep : int64 array
+    lines : None
+        The lines are not split here (kept for the callers' fallback).
     """
     arr = np.frombuffer(buf, np.uint8)
     ends = np.flatnonzero(arr == 10)
-    starts = np.concatenate([[0], ends[:-1] + 1])
-    first = arr[starts]
-    data = (first != 10) & (first != 35)
-    blank = np.isin(first, _WS)
-    lines = None
-    if blank.any():
-        lines = buf[:-1].split(b"\n")
-        for i in np.flatnonzero(blank):
-            data[i] = bool(lines[i].split(b"#", 1)[0].strip())
-    return np.flatnonzero(data), lines
+    first = arr[np.concatenate([[0], ends[:-1] + 1])]
+    if textio.BLANK[first].any():
+        first = np.concatenate([head for head, _ in textio.line_heads(buf)])
+    return np.flatnonzero((first != 10) & (first != 35)), None
 
 
 def _load_fast(buf, keep):

@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import operator
 import os
-import re
 import stat
 from collections.abc import Iterable
 
@@ -43,7 +42,7 @@ __all__ = [
     "MAX_LINE_BYTES",
     "as_path",
     "read_bytes",
-    "dedent",
+    "line_heads",
     "to_text",
     "to_lines",
     "comment_lines",
@@ -258,16 +257,52 @@ def _check_line_lengths(buf, path):
         start = end + 1
 
 
-_INDENT = re.compile(rb"^[ \t\v\f]+", re.MULTILINE)
+#: The bytes ``bytes.split`` and ``strip`` take for blanks within a line (space, TAB, VT, FF).
+BLANK = np.zeros(256, bool)
+BLANK[[32, 9, 11, 12]] = True
+
+#: Bytes of text looked at at once by :func:`line_heads` (its memory is a few times this).
+CHUNK_BYTES = 1 << 24
 
 
-def dedent(buf):
-    """``buf`` (LF line ends) with the blanks that start each line removed.
+def line_heads(buf):
+    """The first byte of every line that is not a blank, and the byte after it.
 
-    For counting lines by their first byte however they are indented: one
-    pass in C, a copy no larger than ``buf``.
+    For counting lines by their keyword however they are indented, without
+    splitting the text into lines: numpy on blocks of about ``CHUNK_BYTES``
+    whole lines, so memory stays a few times ``CHUNK_BYTES`` whatever the
+    size of ``buf``.
+
+    Parameters
+    ----------
+    buf : bytes
+        Text with LF line ends and a final LF (see :func:`to_text`).
+
+    Yields
+    ------
+    head, after : uint8 arrays
+        One entry per line of the block, in order; ``head`` is LF for a
+        line of blanks only (``after`` is then the next line's first byte).
     """
-    return _INDENT.sub(b"", buf)
+    arr = np.frombuffer(buf, np.uint8)
+    start = 0
+    while start < len(buf):
+        stop = buf.rfind(b"\n", start, start + CHUNK_BYTES) + 1
+        if stop <= start:  # one line longer than a block
+            stop = buf.find(b"\n", start) + 1
+        part = arr[start:stop]
+        first = np.concatenate(([0], np.flatnonzero(part[:-1] == 10) + 1))  # line starts
+        for _ in range(8):  # step over short indentation (an LF is not a blank: every line has one)
+            todo = np.flatnonzero(BLANK[part[first]])
+            if not len(todo):
+                break
+            first[todo] += 1
+        else:  # longer: the first byte that is not a blank after each of these lines' start
+            todo = np.flatnonzero(BLANK[part[first]])
+            solid = np.flatnonzero(~BLANK[part])
+            first[todo] = solid[np.searchsorted(solid, first[todo])]
+        yield part[first], part[np.minimum(first + 1, len(part) - 1)]
+        start = stop
 
 
 def to_lines(data, path):

@@ -147,3 +147,49 @@ def test_indented_pose_lines_are_counted_before_any_line_is_split(indent, monkey
     with pytest.raises(LimitError) as info:
         core.parse_keyframe(ten + f"{indent}10 10\n", "p.txt")
     assert str(info.value) == "p.txt: 11 positions, more than the limit of 10; refused before reading the numbers"
+
+
+@pytest.mark.parametrize("reader", ["mesh", "pose"])
+def test_counting_indented_lines_takes_memory_of_one_block(reader, monkeypatch):
+    """Counted by blocks of CHUNK_BYTES: memory does not grow with the number of lines."""
+    monkeypatch.setattr(core.textio, "MAX_VERTICES", 100_000)
+    monkeypatch.setattr(core.textio, "CHUNK_BYTES", 1 << 16)
+    data = (b" v 0 0\n" if reader == "mesh" else b"\t0 0\n") * 200_001
+    parse = core.parse_obj if reader == "mesh" else core.parse_keyframe
+    tracemalloc.start()
+    try:
+        with pytest.raises(LimitError, match="200001 .*more than the limit of 100000"):
+            parse(data, "m")
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 2 * len(data), (peak, len(data))
+
+
+def test_triangles_of_polygons_are_counted_before_their_arrays_are_made(monkeypatch):
+    monkeypatch.setattr(core.textio, "MAX_FACES", 5)
+    _forbid(monkeypatch, core.obj, "_resolve", "_triangulate")
+    hexagons = b"v 0 0\nv 1 0\nv 2 1\nv 1 2\nv 0 2\nv -1 1\nf 1 2 3 4 5 6\nf 1 2 3 4 5 6\n"
+    for parse in (core.parse_obj, lambda data, path: _slow(data, path, monkeypatch)):
+        with pytest.raises(LimitError) as info:
+            parse(hexagons, "m.obj")
+        assert str(info.value) == "m.obj: 8 triangles, more than the limit of 5"
+
+
+def _slow(data, path, monkeypatch):
+    monkeypatch.setattr(core.obj, "_parse_fast", lambda buf: None)
+    return core.parse_obj(data, path)
+
+
+@pytest.mark.parametrize("chunk", [4, 16, 1 << 24])
+def test_line_heads_are_the_first_byte_after_the_indentation(chunk, monkeypatch):
+    import random
+
+    monkeypatch.setattr(core.textio, "CHUNK_BYTES", chunk)
+    rng = random.Random(chunk)
+    for _ in range(200):
+        lines = [rng.choice([b"", b" ", b"\t" * rng.randint(0, 20), b" \x0b\x0c"])
+                 + rng.choice([b"", b"v 1", b"#", b"f\t2", b"x"]) for _ in range(rng.randint(1, 50))]
+        buf = b"\n".join(lines) + b"\n"
+        heads = [int(b) for head, _ in core.textio.line_heads(buf) for b in head]
+        assert heads == [(line.lstrip(b" \t\x0b\x0c") + b"\n")[0] for line in lines], buf
