@@ -33,7 +33,9 @@ from tests import meshgen as mg
 pytestmark = pytest.mark.timeout(120)
 
 CORPUS = Path(__file__).resolve().parent / "corpus"
-CALL_SECONDS = 2.0  # one call on these small inputs takes milliseconds; more means a hang
+#: CPU seconds of one call (process time: other processes running beside the tests do not count);
+#: one call on these small inputs takes milliseconds, more means runaway work (hangs: pytest-timeout)
+CALL_SECONDS = 2.0
 
 
 def _grid_obj():
@@ -113,7 +115,7 @@ def random_ops(rng):
 
 def timed(fn, *args):
     """Call fn; return its result or the ShapeInterpError it raised. Anything else fails."""
-    start = time.perf_counter()
+    start = time.process_time()
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", core.InputWarning)
@@ -124,8 +126,8 @@ def timed(fn, *args):
         assert exc.line is None or (isinstance(exc.line, int) and exc.line >= 1)
         if isinstance(exc, core.InputError) and exc.path is not None:
             assert str(exc).startswith(f"{exc.path}:")
-    elapsed = time.perf_counter() - start
-    assert elapsed < CALL_SECONDS, f"{fn.__name__} took {elapsed:.2f} s on {args[0][:200]!r}"
+    elapsed = time.process_time() - start
+    assert elapsed < CALL_SECONDS, f"{fn.__name__} took {elapsed:.2f} s of CPU on {args[0][:200]!r}"
     return result
 
 
