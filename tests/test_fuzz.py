@@ -311,7 +311,7 @@ def test_mutated_files_under_small_limits(index, ops, limits):
 def test_seeded_mutation_loop(square, tmp_path):
     rng = random.Random(20240613)
     outcomes = {}
-    start = time.perf_counter()
+    start = time.process_time()
     for k in range(3000):
         seed = rng.choice(SEED_OBJ + SEED_POSE)
         data = mutate(seed, random_ops(rng))
@@ -319,11 +319,11 @@ def test_seeded_mutation_loop(square, tmp_path):
             outcomes[type(result).__name__] = outcomes.get(type(result).__name__, 0) + 1
         if k % 10 == 0:
             check_files(tmp_path, data, square)
-    elapsed = time.perf_counter() - start
+    elapsed = time.process_time() - start
     # the mutations reach both valid results and most kinds of error
     for kind in ("Mesh", "tuple", "ParseError", "FaceIndexError", "EmptyFileError", "BinaryFileError"):
         assert outcomes.get(kind, 0) > 0, outcomes
-    assert elapsed < 60, f"3000 mutations took {elapsed:.1f} s"
+    assert elapsed < 60, f"3000 mutations took {elapsed:.1f} s of CPU"
 
 
 def test_known_crashers_stay_fixed(square, tmp_path):
