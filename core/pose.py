@@ -312,7 +312,7 @@ def _text(raw):
 
 def _check_count(k, lines, path, mesh):
     n = mesh.n_vertices
-    where = mesh.path or "the mesh"
+    where = display_path(mesh.path) if mesh.path else "the mesh"
     if k < n:
         raise VertexCountError(
             f"pose has {k} vertices but the mesh {where} has {n}: expected one 'x y' line per "
@@ -348,7 +348,7 @@ def _pose_from_obj(data, path, mesh):
             else:
                 detail = f"triangle {f + 1} and those after it are not in the mesh"
             raise FaceMismatchError(
-                f"the pose's faces differ from those of the mesh{' ' + mesh.path if mesh.path else ''} "
+                f"the pose's faces differ from those of the mesh{' ' + display_path(mesh.path) if mesh.path else ''} "
                 f"({len(raw.faces)} vs {len(mesh.faces)} triangles; {detail}); expected the same "
                 f"faces in the same order, or no faces",
                 path,

@@ -271,3 +271,19 @@ def test_warnings_about_an_oddly_named_file_are_one_printable_line(tmp_path, nam
     for message in messages:
         assert len(message.splitlines()) == 1 and message.isprintable(), message
         assert message.startswith(core.errors.display_path(path) + ":")
+
+
+@pytest.mark.parametrize("name", [b"two\nlines.obj", b"bad\xffbyte.obj"])
+@pytest.mark.parametrize("pose, error", [("0 0\n1 0\n1 1\n", core.VertexCountError),
+                                         ("v 0 0\nv 1 0\nv 1 1\nv 0 1\nf 1 3 2\n", core.FaceMismatchError)])
+def test_errors_naming_an_oddly_named_mesh_are_one_printable_line(tmp_path, name, pose, error):
+    mesh_path = os.fsdecode(os.path.join(os.fsencode(tmp_path), name))
+    with open(mesh_path, "wb") as fh:
+        fh.write((SQUARE + FACES_4).encode())
+    mesh = read_mesh(mesh_path)
+    pose_path = write(tmp_path, "p.obj" if pose.startswith("v") else "p.txt", pose)
+    with pytest.raises(error) as info:
+        read_pose(pose_path, mesh)
+    message = str(info.value)
+    assert len(message.splitlines()) == 1 and message.isprintable(), message
+    assert f"the mesh {core.errors.display_path(mesh_path)} " in message
