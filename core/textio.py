@@ -16,7 +16,8 @@ the readers look them up here at call time, so setting e.g.
 - ``MAX_FACES``: 40 million triangles (after splitting polygons).
 
 The vertex and face limits are first checked by counting lines, indented or
-not, before any number is converted.
+not, before any number is converted (:func:`line_heads`, by blocks of
+``CHUNK_BYTES`` = 16 MiB, so counting takes memory of one block).
 
 Only regular files are read: a directory, a FIFO (named pipe), a device
 (``/dev/zero``) or a socket is refused from its ``os.stat`` before it is
