@@ -34,7 +34,7 @@ from .geometry import polar_2x2, signed_areas, triangle_maps
 from .mesh import MAX_COORDINATE, Mesh, as_vertices, coordinate_problem, first_bad_row
 from .obj import LOADTXT_ONLY_BLANKS, parse_obj_data
 from . import textio
-from .textio import comment_lines, join_lines, read_bytes, to_text, write_text, xy_lines
+from .textio import as_path, comment_lines, join_lines, read_bytes, to_text, write_text, xy_lines
 
 __all__ = ["read_pose", "load_pose", "parse_keyframe", "format_pose", "write_pose", "Pose", "MIRROR_CHOICES",
            "detect_mirror"]
@@ -107,7 +107,7 @@ def load_pose(path: str | os.PathLike[str], mesh: Mesh, mirror: str = "auto") ->
     -------
     Pose
     """
-    path = os.fspath(path)
+    path = as_path(path)
     if mirror not in MIRROR_CHOICES:
         raise ArrayError(f"mirror must be one of {', '.join(MIRROR_CHOICES)}, got {mirror!r}")
     data = read_bytes(path)
@@ -225,23 +225,21 @@ def write_pose(path: str | os.PathLike[str], X: ArrayLike, comments: str | Itera
     write_text(path, format_pose(X, comments, precision))
 
 
-_WS = (32, 9, 11, 12)  # what bytes.split() and strip() treat as blanks within a line
-
-
 def _check_count_early(buf, path):
     """Refuse a file with too many positions before any per-line work.
 
-    Lines that start with a digit, a sign or a point are certainly data
-    lines; counting them costs a few passes of ``bytes.count``.
+    Only when the file has more lines than the limit, its data lines are
+    counted exactly, indented or not: the lines whose first byte that is
+    not a blank is neither a line end nor ``#`` (see
+    :func:`core.textio.line_heads`).
     """
     limit = textio.MAX_VERTICES
     if buf.count(b"\n") <= limit:
         return
-    count = sum(buf.count(b"\n" + c) + buf.startswith(c) for c in (bytes([b]) for b in b"0123456789+-."))
+    count = sum(int(np.count_nonzero((head != 10) & (head != 35))) for head, _ in textio.line_heads(buf))
     if count > limit:
         raise LimitError(
-            f"at least {count} positions, more than the limit of {limit}; refused before reading "
-            f"the numbers",
+            f"{count} positions, more than the limit of {limit}; refused before reading the numbers",
             path,
         )
 
@@ -249,21 +247,22 @@ def _check_count_early(buf, path):
 def _data_lines(buf):
     """0-based indices of the lines with something before any ``#``.
 
-    Decided from each line's first byte; only lines that start with a
-    blank are looked at in Python (the list of lines is then returned too).
+    Decided from each line's first byte, or for indented lines from their
+    first byte that is not a blank (:func:`core.textio.line_heads`,
+    without splitting the text into lines).
+
+    Returns
+    -------
+    keep : int64 array
+    lines : None
+        The lines are not split here (kept for the callers' fallback).
     """
     arr = np.frombuffer(buf, np.uint8)
     ends = np.flatnonzero(arr == 10)
-    starts = np.concatenate([[0], ends[:-1] + 1])
-    first = arr[starts]
-    data = (first != 10) & (first != 35)
-    blank = np.isin(first, _WS)
-    lines = None
-    if blank.any():
-        lines = buf[:-1].split(b"\n")
-        for i in np.flatnonzero(blank):
-            data[i] = bool(lines[i].split(b"#", 1)[0].strip())
-    return np.flatnonzero(data), lines
+    first = arr[np.concatenate([[0], ends[:-1] + 1])]
+    if textio.BLANK[first].any():
+        first = np.concatenate([head for head, _ in textio.line_heads(buf)])
+    return np.flatnonzero((first != 10) & (first != 35)), None
 
 
 def _load_fast(buf, keep):
@@ -302,7 +301,7 @@ def _load_slow(lines, keep, path):
                 raise ParseError(
                     f"expected a number for the {axis} coordinate, found {_text(tok)}", path, i + 1
                 ) from None
-        rows.append(row[:2])
+        rows.append((row + [0.0])[:3])  # z too: every value is checked, whatever the other lines hold
     return np.array(rows, dtype=np.float64)
 
 
@@ -313,7 +312,7 @@ def _text(raw):
 
 def _check_count(k, lines, path, mesh):
     n = mesh.n_vertices
-    where = mesh.path or "the mesh"
+    where = display_path(mesh.path) if mesh.path else "the mesh"
     if k < n:
         raise VertexCountError(
             f"pose has {k} vertices but the mesh {where} has {n}: expected one 'x y' line per "
@@ -349,7 +348,7 @@ def _pose_from_obj(data, path, mesh):
             else:
                 detail = f"triangle {f + 1} and those after it are not in the mesh"
             raise FaceMismatchError(
-                f"the pose's faces differ from those of the mesh{' ' + mesh.path if mesh.path else ''} "
+                f"the pose's faces differ from those of the mesh{' ' + display_path(mesh.path) if mesh.path else ''} "
                 f"({len(raw.faces)} vs {len(mesh.faces)} triangles; {detail}); expected the same "
                 f"faces in the same order, or no faces",
                 path,

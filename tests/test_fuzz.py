@@ -33,7 +33,9 @@ from tests import meshgen as mg
 pytestmark = pytest.mark.timeout(120)
 
 CORPUS = Path(__file__).resolve().parent / "corpus"
-CALL_SECONDS = 2.0  # one call on these small inputs takes milliseconds; more means a hang
+#: CPU seconds of one call (process time: other processes running beside the tests do not count);
+#: one call on these small inputs takes milliseconds, more means runaway work (hangs: pytest-timeout)
+CALL_SECONDS = 2.0
 
 
 def _grid_obj():
@@ -113,7 +115,7 @@ def random_ops(rng):
 
 def timed(fn, *args):
     """Call fn; return its result or the ShapeInterpError it raised. Anything else fails."""
-    start = time.perf_counter()
+    start = time.process_time()
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", core.InputWarning)
@@ -124,8 +126,8 @@ def timed(fn, *args):
         assert exc.line is None or (isinstance(exc.line, int) and exc.line >= 1)
         if isinstance(exc, core.InputError) and exc.path is not None:
             assert str(exc).startswith(f"{exc.path}:")
-    elapsed = time.perf_counter() - start
-    assert elapsed < CALL_SECONDS, f"{fn.__name__} took {elapsed:.2f} s on {args[0][:200]!r}"
+    elapsed = time.process_time() - start
+    assert elapsed < CALL_SECONDS, f"{fn.__name__} took {elapsed:.2f} s of CPU on {args[0][:200]!r}"
     return result
 
 
@@ -194,6 +196,12 @@ def check_obj_parsers_agree(data):
     try:
         slow = core.obj._parse_slow(lines, "fuzz.obj")
     except core.ShapeInterpError as exc:
+        # the exact parser checks each vertex as it reads it; the fast one checks them all after
+        try:
+            core.obj._check_finite(fast[0], fast[1], "fuzz.obj")
+        except core.ParseError as later:
+            assert str(later) == str(exc), f"fast and exact parsers differ: {data!r}"
+            return
         pytest.fail(f"the fast parser accepted what the exact one refuses ({exc}): {data!r}")
     for a, b, what in zip(fast, slow, ("coords", "vertex lines", "corners", "counts", "face lines")):
         assert np.array_equal(a, b, equal_nan=True), f"fast and exact parsers differ in {what}: {data!r}"
@@ -227,7 +235,10 @@ def check_keyframe_parsers_agree(data):
         slow = core.pose._load_slow(lines, keep, "fuzz.txt")
     except core.ShapeInterpError as exc:
         pytest.fail(f"the fast keyframe reader accepted what the exact one refuses ({exc}): {data!r}")
-    assert np.array_equal(fast[:, :2], slow, equal_nan=True), f"fast and exact keyframe readers differ: {data!r}"
+    # the exact reader keeps z (0 where a line has none): every value is checked
+    assert np.array_equal(fast, slow[:, :fast.shape[1]], equal_nan=True), (
+        f"fast and exact keyframe readers differ: {data!r}")
+    assert not slow[:, fast.shape[1]:].any(), data
 
 
 def check_files(tmp, data, mesh):
@@ -300,7 +311,7 @@ def test_mutated_files_under_small_limits(index, ops, limits):
 def test_seeded_mutation_loop(square, tmp_path):
     rng = random.Random(20240613)
     outcomes = {}
-    start = time.perf_counter()
+    start = time.process_time()
     for k in range(3000):
         seed = rng.choice(SEED_OBJ + SEED_POSE)
         data = mutate(seed, random_ops(rng))
@@ -308,11 +319,11 @@ def test_seeded_mutation_loop(square, tmp_path):
             outcomes[type(result).__name__] = outcomes.get(type(result).__name__, 0) + 1
         if k % 10 == 0:
             check_files(tmp_path, data, square)
-    elapsed = time.perf_counter() - start
+    elapsed = time.process_time() - start
     # the mutations reach both valid results and most kinds of error
     for kind in ("Mesh", "tuple", "ParseError", "FaceIndexError", "EmptyFileError", "BinaryFileError"):
         assert outcomes.get(kind, 0) > 0, outcomes
-    assert elapsed < 60, f"3000 mutations took {elapsed:.1f} s"
+    assert elapsed < 60, f"3000 mutations took {elapsed:.1f} s of CPU"
 
 
 def test_known_crashers_stay_fixed(square, tmp_path):
