@@ -333,6 +333,25 @@ def test_large_mesh_is_filled_without_freezing(fresh, tmp_path, assets_dir):
     fresh.wait_state(lambda s: s["n_faces"] == 642, 10, "the gingerbread man again")
 
 
+def test_over_t_plot_says_it_is_computing_until_its_curves_arrive(fresh, assets_dir):
+    """A large mesh's summary takes seconds: meanwhile the plot says so, and shows no flat 0 line."""
+    fresh.command(f"open {assets_dir / 'large.obj'} {assets_dir / 'large_pose.txt'}", timeout=30)
+    seen = []
+
+    def done(s):
+        if s["n_faces"] == 49405:
+            seen.append((s["summaries"], s["summary_title"]))
+        return seen and seen[-1][0]
+
+    fresh.wait_state(done, 60, "the large mesh's summaries")
+    assert all(title == ("deviation over t: max and mean" if ready else "deviation over t: computing...")
+               for ready, title in seen), seen
+    assert not seen[0][0], "the summaries came before the first frame: nothing was shown while computing"
+    mesh_path, pose_path = default_files()
+    fresh.command(f"open {mesh_path} {pose_path}")
+    fresh.wait_state(lambda s: s["n_faces"] == 642, 10, "the gingerbread man again")
+
+
 def test_frame_time_in_status(fresh):
     fresh.key("space")
     fresh.wait_state(lambda s: s["playing"] and s["t"] > 0.1, what="some frames of playback")

@@ -66,7 +66,7 @@ class DistortionPlots:
             self.bars = dpg.add_bar_series([0.0], [0.0], weight=1.0, parent=self.tri_y, label="bars")
             self.hist = dpg.add_histogram_series([0.0], bins=HIST_BINS, parent=self.tri_y, show=False,
                                                  label="histogram")
-        with dpg.plot(label="over t: max and mean", height=height, width=-1, parent=parent,
+        with dpg.plot(label="over t: computing...", height=height, width=-1, parent=parent,
                       no_menus=True) as self.summary_plot:
             dpg.add_plot_legend(location=dpg.mvPlot_Location_North, horizontal=True, outside=True)
             self.sum_x = dpg.add_plot_axis(dpg.mvXAxis, label="t")
@@ -151,13 +151,19 @@ class DistortionPlots:
     def _update_summary(self, state, high):
         summaries = state.summaries()
         key = (id(summaries), state.display.measure)
-        if summaries is None or key == self._summary_key:
+        if key == self._summary_key:
             return
         self._summary_key = key
+        label = MEASURE_INFO[state.display.measure].label
+        dpg.configure_item(self.sum_y, label=label)
+        for item in self.lines.values():  # no curve until there is one: a flat 0 would read as no distortion
+            dpg.configure_item(item, show=summaries is not None)
+        if summaries is None:
+            dpg.configure_item(self.summary_plot, label=f"{label} over t: computing...")
+            return
         for (mode, stat), item in self.lines.items():
             s = summaries[mode]
             series = s.max if stat == "max" else s.mean
             dpg.set_value(item, [s.t.tolist(), finite_for_plot(series[state.display.measure], high * 1.5)])
-        dpg.configure_item(self.sum_y, label=MEASURE_INFO[state.display.measure].label)
-        dpg.configure_item(self.summary_plot, label=f"{MEASURE_INFO[state.display.measure].label} over t: max and mean")
+        dpg.configure_item(self.summary_plot, label=f"{label} over t: max and mean")
         dpg.fit_axis_data(self.sum_y)

@@ -524,6 +524,7 @@ class App:
             "n_faces": st.n_faces, "title": st.title(), "warnings": st.warning_line(),
             "outline_only": self.canvas.outline_only,
             "summaries": st.summaries() is not None, "frame_ms": self.timer.mean,
+            "summary_title": dpg.get_item_configuration(self.plots.summary_plot)["label"],
             "widgets": self._widget_rects(), "file_dialog": self.files.shown(),
             "export": None if st.export_task is None else st.export_task.message(),
             "texts": {"frames": str(dpg.get_value(self.frames)), "anchor": str(dpg.get_value(self.anchor_input)),
