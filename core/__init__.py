@@ -16,6 +16,7 @@ from .errors import (
     AnchorError,
     ArrayError,
     BinaryFileError,
+    ConditionWarning,
     DegenerateTriangleError,
     EmptyFileError,
     FaceIndexError,
@@ -32,7 +33,7 @@ from .errors import (
 )
 from .ideal import IdealMaps
 from .interpolate import METHOD_LABELS, METHODS, WEIGHTS, ARAPInterpolator, LinearInterpolator, interpolate_frame
-from .mesh import Mesh
+from .mesh import MAX_COORDINATE, Mesh
 from .obj import ObjFrames, format_obj, parse_obj, read_mesh, write_obj
 from .pose import MIRROR_CHOICES, Pose, format_pose, load_pose, parse_keyframe, read_pose, write_pose
 
@@ -45,5 +46,6 @@ __all__ = [
     "ShapeInterpError", "InputError", "ParseError", "EmptyFileError", "BinaryFileError",
     "FaceIndexError", "DegenerateTriangleError", "VertexCountError", "FaceMismatchError",
     "LimitError", "ArrayError", "AnchorError", "InputWarning", "MirrorWarning", "MIRROR_OPTION_WORDS",
+    "ConditionWarning", "MAX_COORDINATE",
     "display_path",
 ]

@@ -20,7 +20,6 @@ same message wherever it is found.
 
 from __future__ import annotations
 
-import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Union
@@ -28,6 +27,7 @@ from typing import Union
 import numpy as np
 
 from .errors import AnchorError
+from .mesh import is_integer
 
 __all__ = ["Anchor", "CENTROID", "parse_anchor", "default_anchor", "resolve_anchor", "AnchorSnapshot"]
 
@@ -91,10 +91,6 @@ def default_anchor(used: np.ndarray) -> Anchor:
     return 0 if len(used) and bool(used[0]) else CENTROID
 
 
-def _is_index(value):
-    return isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))
-
-
 def resolve_anchor(anchor: Anchor | Sequence[int] | None, labels: np.ndarray) -> tuple[Anchor, tuple[int, ...]]:
     """Check an anchor against a mesh and give its canonical form.
 
@@ -129,7 +125,7 @@ def resolve_anchor(anchor: Anchor | Sequence[int] | None, labels: np.ndarray) ->
         if anchor != CENTROID:
             raise AnchorError(f"{_EXPECTED_VALUE}, got {anchor!r}")
         return CENTROID, ()
-    if _is_index(anchor):
+    if is_integer(anchor):
         k = _check_vertex(anchor, labels)
         return k, (k,)
     is_sequence = isinstance(anchor, Sequence) and not isinstance(anchor, (bytes, bytearray))
@@ -139,7 +135,7 @@ def resolve_anchor(anchor: Anchor | Sequence[int] | None, labels: np.ndarray) ->
         raise AnchorError(f"{_EXPECTED_VALUE}, got an empty sequence; give at least one vertex or 'centroid'")
     pinned, seen = [], {}
     for item in anchor:
-        if not _is_index(item):
+        if not is_integer(item):
             raise AnchorError(f"{_EXPECTED_VALUE}, got {item!r} in {anchor!r}")
         k = _check_vertex(item, labels)
         other = seen.setdefault(int(labels[k]), k)

@@ -26,6 +26,7 @@ __all__ = [
     "InputWarning",
     "MirrorWarning",
     "MIRROR_OPTION_WORDS",
+    "ConditionWarning",
 ]
 
 
@@ -165,3 +166,43 @@ class MirrorWarning(InputWarning):
     def worded(self, interface: str = "api") -> str:
         """The message in the words of ``interface``: a key of :data:`MIRROR_OPTION_WORDS`."""
         return self.template.format(mirror=_OptionWords(MIRROR_OPTION_WORDS[interface]))
+
+
+class ConditionWarning(InputWarning):
+    """The ARAP system of a mesh is ill-conditioned: frames may lose accuracy.
+
+    Issued by ``ARAPInterpolator`` on construction when its condition
+    estimate exceeds ``core.interpolate.CONDITION_WARN``; the usual cause is
+    sliver triangles (very thin ones), which the message names. Frames at
+    t = 0 and t = 1 stay exact (they are the input poses).
+
+    Parameters
+    ----------
+    condition : float
+        Estimated condition number of the system (``ARAPInterpolator.condition``).
+    triangles : sequence of int
+        0-based indices of the worst triangles, worst first.
+    aspect_ratios : sequence of float
+        Their aspect ratios (largest over smallest singular value of the
+        edge matrix: 1 for a right isosceles triangle, large for a sliver).
+
+    Attributes
+    ----------
+    condition : float
+    triangles : tuple of int
+        0-based, worst first; the message numbers them from 1, as in a file.
+    aspect_ratios : tuple of float
+    """
+
+    def __init__(self, condition: float, triangles, aspect_ratios):
+        self.condition = float(condition)
+        self.triangles = tuple(int(f) for f in triangles)
+        self.aspect_ratios = tuple(float(a) for a in aspect_ratios)
+        error = min(1.0, 2.2e-16 * self.condition)
+        names = ", ".join(str(f + 1) for f in self.triangles)
+        super().__init__(
+            f"the ARAP system is ill-conditioned (condition number about {self.condition:.1e}): frames "
+            f"between the ends may be off by up to about {error:.0e} of the mesh size (t = 0 and 1 are exact); "
+            f"the thinnest triangles are {names} (numbered from 1; aspect ratio up to "
+            f"{max(self.aspect_ratios, default=1.0):.1e}): remesh them to remove the slivers"
+        )

@@ -13,6 +13,7 @@ from scipy.sparse.csgraph import connected_components
 __all__ = [
     "edge_matrices",
     "signed_areas",
+    "edge_areas",
     "inverse_2x2",
     "triangle_maps",
     "polar_2x2",
@@ -64,7 +65,21 @@ def signed_areas(V, F):
     -------
     areas : (m,) float64 array
     """
-    E = edge_matrices(V, F)
+    return edge_areas(edge_matrices(V, F))
+
+
+def edge_areas(E):
+    """Signed areas of the triangles with edge matrices E (half their determinants).
+
+    Parameters
+    ----------
+    E : (m, 2, 2) float64 array
+        From ``edge_matrices``.
+
+    Returns
+    -------
+    areas : (m,) float64 array
+    """
     return 0.5 * (E[:, 0, 0] * E[:, 1, 1] - E[:, 0, 1] * E[:, 1, 0])
 
 

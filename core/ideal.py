@@ -12,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from .angles import consistent_angles
-from .geometry import edge_matrices, inverse_2x2, polar_2x2, rotation_matrices, signed_areas, unit_complex
+from .geometry import edge_areas, edge_matrices, inverse_2x2, polar_2x2, rotation_matrices, unit_complex
+from .mesh import unit_scale
 
 __all__ = ["IdealMaps"]
 
@@ -28,14 +29,21 @@ class IdealMaps:
     turns : int
         Extra whole turns added to every rotation angle.
     areas : (m,) float64 array, optional
-        Signed areas of the start triangles, if the caller has them.
+        Signed areas of the start triangles scaled by ``scale``, if the
+        caller has them (``check_start_triangles``).
+    scale : float, optional
+        A power of two by which the edge vectors are multiplied before
+        anything is computed from them (default ``unit_scale(P)``): the maps
+        do not depend on it, but no area or inverse under- or overflows.
 
     Attributes
     ----------
     A : (m, 2, 2) float64 array
         Map of each start triangle onto its end triangle.
     start_inverse : (m, 2, 2) float64 array
-        Inverse edge matrices of the start triangles, kept for ``maps_to``.
+        Inverse edge matrices of the start triangles scaled by ``scale``
+        (the unit box), kept for ``maps_to``.
+    scale : float
     theta : (m,) float64 array
         Rotation of each triangle, consistent across neighbours; the
         area-weighted mean of each component lies in (-pi, pi] (plus turns).
@@ -43,18 +51,21 @@ class IdealMaps:
         Connected component of each triangle (triangles sharing a vertex
         share one), numbered from 0.
     areas : (m,) float64 array
-        Signed areas of the start triangles.
+        Signed areas of the start triangles scaled by ``scale``.
     S : (m, 2, 2) float64 array
         ``R(theta)^T A``, so that ``R(theta) S == A`` exactly.
     """
 
     def __init__(self, P: np.ndarray, Q: np.ndarray, F: np.ndarray, turns: int = 0,
-                 areas: np.ndarray | None = None):
+                 areas: np.ndarray | None = None, scale: float | None = None):
         self.F = F
-        self.start_inverse = inverse_2x2(edge_matrices(P, F))
+        self.scale = unit_scale(P) if scale is None else float(scale)
+        E = edge_matrices(P, F)
+        E *= self.scale
+        self.start_inverse = inverse_2x2(E)
         self.A = self.maps_to(Q)
         raw, _ = polar_2x2(self.A)
-        self.areas = signed_areas(P, F) if areas is None else areas
+        self.areas = edge_areas(E) if areas is None else areas
         self.theta, self.face_labels = consistent_angles(raw, F, self.areas, turns, return_labels=True)
         self.S = np.swapaxes(rotation_matrices(self.theta), 1, 2) @ self.A
 
@@ -69,7 +80,9 @@ class IdealMaps:
         -------
         (m, 2, 2) float64 array
         """
-        return edge_matrices(X, self.F) @ self.start_inverse
+        E = edge_matrices(X, self.F)
+        E *= self.scale
+        return E @ self.start_inverse
 
     def at(self, t: float) -> np.ndarray:
         """Ideal maps at time t.

@@ -14,8 +14,10 @@ first use (the ideal maps, the helper thread) is built under a lock.
 
 from __future__ import annotations
 
+import numbers
 import os
 import threading
+import warnings
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import Literal
@@ -25,14 +27,16 @@ from numpy.typing import ArrayLike
 
 from .anchor import Anchor, AnchorSnapshot, resolve_anchor
 from .distortion import Distortion, DistortionSummary, frame_distortion, summarize
-from .errors import ArrayError
-from .geometry import unit_complex, vertex_components
+from .errors import ArrayError, ConditionWarning, MirrorWarning
+from .geometry import singular_values_2x2, unit_complex, vertex_components
 from .ideal import IdealMaps
-from .mesh import as_faces, as_vertices, check_start_triangles
+from .mesh import MAX_COORDINATE, as_faces, as_integer, as_vertices, check_start_triangles, is_integer, mesh_scale
+from .pose import detect_mirror
 from .solvers import factor
 from .system import hat_gradients, normal_matrix, rhs_matrices
 
-__all__ = ["LinearInterpolator", "ARAPInterpolator", "interpolate_frame", "METHODS", "METHOD_LABELS", "WEIGHTS"]
+__all__ = ["LinearInterpolator", "ARAPInterpolator", "interpolate_frame", "METHODS", "METHOD_LABELS", "WEIGHTS",
+           "MAX_TURNS", "MAX_SAMPLES", "CONDITION_WARN"]
 
 #: The interpolation methods, in display order.
 METHODS = ("linear", "arap")
@@ -42,6 +46,16 @@ WEIGHTS = ("uniform", "area")
 #: Triangles from which ``ARAPInterpolator(threads=None)`` shares each frame's
 #: right-hand side with a helper thread (``benchmarks/bench_threads.py``).
 PARALLEL_MIN_TRIANGLES = 50_000
+#: Largest number of extra whole turns (``turns``) either way.
+MAX_TURNS = 1_000_000
+#: Largest number of samples of ``distortion_summary``.
+MAX_SAMPLES = 1_000_000
+#: Condition estimate above which ``ARAPInterpolator`` issues a
+#: :class:`~core.errors.ConditionWarning`: frames may then be off by about
+#: 2e-16 times the estimate at most, relative to the mesh size (2e-5 here).
+CONDITION_WARN = 1e11
+#: Worst triangles a ConditionWarning names.
+CONDITION_NAMES = 3
 
 
 def _free_cpus():
@@ -52,10 +66,14 @@ def _free_cpus():
 
 
 def _as_time(t):
+    """t as a float: a real number (Python or numpy, or a 0-d real array), finite."""
+    real = isinstance(t, numbers.Real) and not isinstance(t, (bool, np.bool_))
+    if not (real or (isinstance(t, np.ndarray) and t.ndim == 0 and t.dtype.kind in "iuf")):
+        raise ArrayError(f"t must be a real number, got {t!r}")
     try:
         value = float(t)
-    except (TypeError, ValueError):
-        raise ArrayError(f"t must be a real number, got {t!r}") from None
+    except OverflowError:  # an int beyond float64
+        raise ArrayError(f"t must be finite, got an integer of {len(str(abs(int(t))))} digits") from None
     if not np.isfinite(value):
         raise ArrayError(f"t must be finite, got {value}")
     return value
@@ -67,13 +85,37 @@ class _Interpolator:
     method = ""
 
     def __init__(self, P, Q, F=None, turns=0):
-        self.P = as_vertices(P, "P")
+        self.turns = as_integer(turns, "turns", -MAX_TURNS, MAX_TURNS)
+        self.P = as_vertices(P, "P")  # copies: the caller's arrays may change later
         self.Q = as_vertices(Q, "Q", n=len(self.P))
         self.F = None if F is None else as_faces(F, len(self.P))
         self._areas = None if self.F is None else check_start_triangles(self.P, self.F)
-        self.turns = int(turns)
         self._ideal = None
         self._lazy_lock = threading.Lock()  # for what is built on first use
+        self.max_time = self._max_time(float(np.abs(self.Q - self.P).max(initial=0.0)))
+
+    @staticmethod
+    def _max_time(rate):
+        """Largest |t| whose frames stay within about MAX_COORDINATE, for frames
+        that move at most ``rate`` per unit of t (1e158 below float64's limit)."""
+        return MAX_COORDINATE / rate if rate > 0 else np.inf
+
+    def _time(self, t):
+        """t checked for this interpolator: finite, with finite frames."""
+        value = _as_time(t)
+        if abs(value) > self.max_time:
+            raise ArrayError(f"t = {value:g} is too far outside [0, 1] for this mesh: its frames would pass the "
+                             f"coordinate limit {MAX_COORDINATE:g}; use |t| <= {self.max_time:.6g}")
+        return value
+
+    def _frame(self, t, *args):
+        # The ends are the exact minimizers (zero energy, anchor at its input
+        # position): the input poses themselves, bit for bit.
+        if t == 0.0:
+            return self.P.copy()
+        if t == 1.0:
+            return self.Q.copy()
+        return self._solve(t, *args)
 
     @property
     def ideal(self) -> IdealMaps:
@@ -99,9 +141,15 @@ class _Interpolator:
         Returns
         -------
         (n, 2) float64 array
-            A new array, the caller's to keep or change.
+            A new array, the caller's to keep or change; at t = 0 and 1 a
+            copy of P and of Q.
+
+        Raises
+        ------
+        ArrayError
+            A t that is not a finite real number, or beyond ``max_time``.
         """
-        return self._solve(_as_time(t))
+        return self._frame(self._time(t))
 
     def distortion(self, X: ArrayLike, t: float) -> Distortion:
         """Per-triangle distortion of frame X against the ideal maps A(t).
@@ -117,7 +165,7 @@ class _Interpolator:
         -------
         Distortion
         """
-        t = _as_time(t)
+        t = self._time(t)
         X = as_vertices(X, "X", n=len(self.P))
         ideal = self.ideal
         return frame_distortion(ideal.maps_to(X), ideal.at(t))
@@ -128,17 +176,22 @@ class _Interpolator:
         Parameters
         ----------
         samples : int
-            Number of equally spaced times, at least 2.
+            Number of equally spaced times, 2 to ``MAX_SAMPLES`` (Python
+            or numpy integer).
 
         Returns
         -------
         DistortionSummary
+
+        Raises
+        ------
+        ArrayError
+            ``samples`` not an integer in that range; no faces.
         """
-        if int(samples) < 2:
-            raise ArrayError(f"samples must be at least 2, got {samples}")
-        ts = np.linspace(0.0, 1.0, int(samples))
+        samples = as_integer(samples, "samples", 2, MAX_SAMPLES)
+        ts = np.linspace(0.0, 1.0, samples)
         self.ideal  # noqa: B018  (fail early without faces)
-        return summarize((t, self.distortion(self._solve(t), t)) for t in ts)
+        return summarize((t, self.distortion(self._frame(t), t)) for t in ts)
 
 
 class LinearInterpolator(_Interpolator):
@@ -152,6 +205,12 @@ class LinearInterpolator(_Interpolator):
         Triangles; needed only for distortion measures.
     turns : int, optional
         Extra turns of the ideal maps the distortion is measured against.
+
+    Attributes
+    ----------
+    max_time : float
+        Largest usable |t|: frames beyond it would pass ``MAX_COORDINATE``
+        (inf when P == Q).
     """
 
     method = "linear"
@@ -192,7 +251,8 @@ class ARAPInterpolator(_Interpolator):
         ``"area"``: weighted by start area, independent of the meshing
         (Baxter et al. 2008).
     turns : int
-        Extra whole turns of the rotation (default: angles in (-pi, pi]).
+        Extra whole turns of the rotation (default: angles in (-pi, pi]);
+        a Python or numpy integer within +-``MAX_TURNS``.
     solver : {"auto", "cholespy", "splu"}
         Sparse factorization: ``"auto"`` takes SuperLU (symmetric mode)
         for small meshes and cholespy for large ones (see
@@ -210,6 +270,30 @@ class ARAPInterpolator(_Interpolator):
         triangle.
     n_components : int
         Number of components c.
+    condition : float
+        Estimated condition number of the system (at least 1): frames
+        between the ends may be off by about 1e-16 times it, relative to
+        the mesh size. Above ``CONDITION_WARN`` the constructor issues a
+        :class:`~core.errors.ConditionWarning` naming the thinnest triangles.
+    max_time : float
+        Largest usable |t|: frames beyond it would pass ``MAX_COORDINATE``.
+
+    Warns
+    -----
+    ConditionWarning
+        The system is ill-conditioned (sliver triangles).
+    MirrorWarning
+        The end pose is a mirror image of the start (more than half of the
+        start area maps with a negative determinant): ARAP is undefined for
+        a reflection; read the pose with ``mirror='auto'``.
+
+    Notes
+    -----
+    The system is built in the unit box: the start pose's edge vectors are
+    multiplied by ``core.mesh.unit_scale(P)``, a power of two, and the
+    right-hand side by its inverse, so frames do not depend on units and no
+    work is added per frame. Frames at t = 0 and t = 1 are copies of P and
+    Q (the exact minimizers).
 
     Examples
     --------
@@ -227,11 +311,12 @@ class ARAPInterpolator(_Interpolator):
             raise ArrayError("ARAPInterpolator needs the faces F, got None")
         if weights not in WEIGHTS:
             raise ArrayError(f"weights must be one of {', '.join(WEIGHTS)}, got {weights!r}")
-        if threads not in (None, 1, 2):
+        if not (threads is None or (is_integer(threads) and threads in (1, 2))):
             raise ArrayError(f"threads must be None, 1 or 2, got {threads!r}")
         super().__init__(P, Q, F, turns)
         self.weights = weights
         self.solver = solver
+        self._warn_if_mirrored()
         n, F = len(self.P), self.F
         ideal = self.ideal
         self.labels, self.n_components = vertex_components(n, F, ideal.face_labels)
@@ -247,12 +332,19 @@ class ARAPInterpolator(_Interpolator):
         area = np.abs(ideal.areas)
         w = None if weights == "uniform" else area
         Gx, Gy = hat_gradients(ideal.start_inverse)
-        self._factor = factor(normal_matrix(n, F, Gx, Gy, w, self._held), solver, lower=True)
-        self._Kg, self._Kd = rhs_matrices(n, F, Gx, Gy, ideal.S, w)
+        N = normal_matrix(n, F, Gx, Gy, w, self._held)
+        self._factor = factor(N, solver, lower=True)
+        # Built in the unit box; the right-hand side carries the length unit back.
+        self._Kg, self._Kd = rhs_matrices(n, F, Gx, Gy, ideal.S, w, length=1.0 / ideal.scale)
         del Gx, Gy
+        self.condition = self._estimate_condition(N)
+        del N
+        self._warn_if_ill_conditioned()
+        rate = (1.0 + float(np.sqrt(np.einsum("mij,mij->m", ideal.A, ideal.A).max()))) * mesh_scale(self.P)
+        self.max_time = self._max_time(max(rate, float(np.abs(self.Q - self.P).max())))
         if threads is None:
             threads = 2 if len(F) >= PARALLEL_MIN_TRIANGLES and _free_cpus() >= 2 else 1
-        self.threads = threads
+        self.threads = int(threads)
         self._helper, self._helper_pid = None, None
         # Area weight of each vertex within its component, for the centroid.
         vertex_area = np.bincount(F.ravel(), np.repeat(area, 3) / 3, minlength=n)
@@ -262,6 +354,53 @@ class ARAPInterpolator(_Interpolator):
         self._centroid_w.setflags(write=False)
         self._one_piece = self.n_components == 1 and bool(self._used.all())
         self._anchoring = self._snapshot(anchor)
+
+    def _warn_if_mirrored(self):
+        s = self.ideal.scale
+        flip, fraction = detect_mirror(self.P * s, self.Q * s, self.F)
+        if flip:
+            warnings.warn(MirrorWarning(
+                f"the end pose is a mirror image of the start ({100 * fraction:.0f}% of the start area maps "
+                f"with a negative determinant): the rotation of a reflection is undefined, so ARAP frames "
+                f"depend on where the poses are placed; read the pose with {{mirror:auto}} "
+                f"(read_pose / load_pose) to reflect it back"), stacklevel=3)
+
+    def _estimate_condition(self, N, steps=3):
+        """Condition estimate of the normal matrix N (lower triangle, coo), no dense matrix.
+
+        Its largest eigenvalue is bounded by Gershgorin's row sums, its
+        smallest estimated by a few steps of inverse iteration (one
+        two-column solve each) from a fixed random start; the held rows (the
+        identity, decoupled) are left out of both.
+        """
+        n = len(self.P)
+        free = np.ones(n, bool)
+        free[self._held] = False
+        if not free.any():
+            return 1.0
+        off = N.row != N.col
+        size = np.abs(N.data)
+        rows = np.bincount(N.row, size, minlength=n) + np.bincount(N.col[off], size[off], minlength=n)
+        largest = float(rows[free].max())
+        x = np.random.default_rng(0).standard_normal((n, 2))
+        x[~free] = 0.0
+        growth = 0.0
+        for _ in range(steps):
+            x /= np.linalg.norm(x, axis=0)
+            x = self._factor.solve(x)
+            growth = max(growth, float(np.linalg.norm(x, axis=0).max()))
+        return max(1.0, largest * growth) if np.isfinite(growth) and growth > 0 else np.inf
+
+    def _warn_if_ill_conditioned(self):
+        if not self.condition > CONDITION_WARN:
+            return
+        s1, s2 = singular_values_2x2(self.ideal.start_inverse)
+        with np.errstate(divide="ignore"):
+            aspect = s1 / s2
+        k = min(CONDITION_NAMES, len(aspect))
+        worst = np.argpartition(-aspect, k - 1)[:k]
+        worst = worst[np.argsort(-aspect[worst], kind="stable")]
+        warnings.warn(ConditionWarning(self.condition, worst, aspect[worst]), stacklevel=3)
 
     @property
     def anchor(self) -> Anchor:
@@ -319,16 +458,17 @@ class ARAPInterpolator(_Interpolator):
         Returns
         -------
         (n, 2) float64 array
-            A new array, the caller's to keep or change.
+            A new array, the caller's to keep or change; at t = 0 and 1 a
+            copy of P and of Q, whatever the anchor.
 
         Raises
         ------
         ArrayError
-            A t that is not a finite number; an anchor that
+            A t that is not a finite real number or is beyond ``max_time``; an anchor that
             :func:`core.anchor.resolve_anchor` refuses (``AnchorError``).
         """
-        t = _as_time(t)
-        return self._solve(t, self._anchoring_for(anchor))
+        t = self._time(t)
+        return self._frame(t, self._anchoring_for(anchor))
 
     def anchor_points(self, t: float, anchor: Anchor | Sequence[int] | None = None) -> np.ndarray:
         """Where each component's anchor point is at time t (on its straight line).
@@ -347,7 +487,7 @@ class ARAPInterpolator(_Interpolator):
             ``anchor_points(0)`` and ``anchor_points(1)`` are the ends of
             the anchor's path.
         """
-        t = _as_time(t)
+        t = self._time(t)
         return self._anchoring_for(anchor).points(t)
 
     def _component_sum(self, values):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numbers
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -10,12 +12,14 @@ from numpy.typing import ArrayLike
 from .errors import ArrayError, DegenerateTriangleError
 from .geometry import signed_areas, vertex_components
 
-__all__ = ["Mesh", "as_vertices", "as_faces", "check_start_triangles", "mesh_scale",
-           "MAX_COORDINATE", "first_bad_row", "coordinate_problem"]
+__all__ = ["Mesh", "as_vertices", "as_faces", "as_integer", "is_integer", "check_start_triangles", "mesh_scale",
+           "unit_scale", "MAX_COORDINATE", "first_bad_row", "coordinate_problem"]
 
 #: Largest coordinate magnitude accepted anywhere: products of two coordinate
 #: differences (areas, determinants) then stay far below float64's 1.8e308.
 MAX_COORDINATE = 1e150
+
+_ComplexWarning = getattr(np, "exceptions", np).ComplexWarning  # numpy < 1.25 has it at the top
 
 
 def first_bad_row(table):
@@ -56,17 +60,29 @@ def as_vertices(V, name="V", n=None):
     Returns
     -------
     (n, 2) float64 C-contiguous array
+        Always a new array: changing ``V`` later does not change it.
 
     Raises
     ------
     ArrayError
-        Wrong shape, non-numeric or non-finite values, or values beyond
-        ``MAX_COORDINATE``.
+        Wrong shape, a dtype that is not real numbers (complex, text,
+        bool), non-finite values, or values beyond ``MAX_COORDINATE``.
     """
+    kind = getattr(V, "dtype", None)
+    if kind is None:
+        try:
+            kind = np.asarray(V).dtype
+        except (TypeError, ValueError) as exc:
+            raise ArrayError(f"{name} must be a numeric (n, 2) array: {exc}") from None
+    if kind.kind not in "iufO":
+        what = "complex" if kind.kind == "c" else f"dtype {kind}"
+        raise ArrayError(f"{name} must be real numbers (an (n, 2) array of floats), got {what}")
     try:
-        arr = np.ascontiguousarray(V, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise ArrayError(f"{name} must be a numeric (n, 2) array: {exc}") from None
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", _ComplexWarning)  # complex objects in an object array
+            arr = np.array(V, dtype=np.float64, order="C", copy=True)
+    except (TypeError, ValueError, OverflowError, _ComplexWarning) as exc:
+        raise ArrayError(f"{name} must be a numeric (n, 2) array of real numbers: {exc}") from None
     if arr.ndim != 2 or arr.shape[1] != 2:
         raise ArrayError(f"{name} must have shape (n, 2), got {arr.shape}")
     if n is not None and arr.shape[0] != n:
@@ -91,6 +107,7 @@ def as_faces(F, n):
     Returns
     -------
     (m, 3) int64 C-contiguous array
+        Always a new array: changing ``F`` later does not change it.
 
     Raises
     ------
@@ -101,7 +118,7 @@ def as_faces(F, n):
     if arr.dtype.kind not in "iu" and arr.size:
         if arr.dtype.kind != "f" or not np.all(np.isfinite(arr)) or np.any(arr != np.round(arr)):
             raise ArrayError(f"F must hold integer vertex indices, got dtype {arr.dtype}")
-    arr = np.ascontiguousarray(arr, dtype=np.int64)
+    arr = np.array(arr, dtype=np.int64, order="C", copy=True)
     if arr.ndim != 2 or arr.shape[1] != 3:
         raise ArrayError(f"F must have shape (m, 3), got {arr.shape}")
     if arr.shape[0] == 0:
@@ -111,6 +128,68 @@ def as_faces(F, n):
         f = np.flatnonzero(bad.any(axis=1))[0]
         raise ArrayError(f"F[{f}] = {arr[f].tolist()} refers to a vertex outside 0..{n - 1}")
     return arr
+
+
+def is_integer(value) -> bool:
+    """True for a Python or numpy integer (not a bool, not an integer-valued float)."""
+    return isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))
+
+
+def as_integer(value, name, minimum=None, maximum=None):
+    """Validate an integer argument of the API.
+
+    Parameters
+    ----------
+    value : int or numpy integer
+        Floats are refused, even integer-valued ones, and so are bools.
+    name : str
+        Name used in error messages.
+    minimum, maximum : int, optional
+        Inclusive bounds.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ArrayError
+        Not an integer, or outside the bounds.
+    """
+    if not is_integer(value):
+        raise ArrayError(f"{name} must be an integer, got {value!r}")
+    value = int(value)
+    if minimum is not None and value < minimum:
+        raise ArrayError(f"{name} must be at least {minimum}, got {value}")
+    if maximum is not None and value > maximum:
+        raise ArrayError(f"{name} must be at most {maximum}, got {value}")
+    return value
+
+
+def unit_scale(V):
+    """A power of two s that brings V's extent into [0.5, 1): ``V * s`` is exact.
+
+    The interpolators build their systems on the start pose's edge vectors
+    times s, so that results do not depend on units: no triangle area or
+    normal-matrix entry under- or overflows at any scale, and scaling by a
+    power of two rounds nothing. Translations never enter (only edge
+    vectors do), so none is applied.
+
+    Parameters
+    ----------
+    V : (n, 2) float64 array
+
+    Returns
+    -------
+    float
+        1.0 for an empty or point set.
+    """
+    if len(V) == 0:
+        return 1.0
+    extent = float(np.max(V.max(axis=0) - V.min(axis=0)))
+    if not extent > 0:
+        return 1.0
+    return float(np.ldexp(1.0, -np.frexp(extent)[1]))
 
 
 def mesh_scale(V):
@@ -145,12 +224,14 @@ def check_start_triangles(P, F, path=None, face_lines=None):
     Returns
     -------
     areas : (m,) float64 array
-        Signed areas of the triangles.
+        Signed areas of the triangles of ``P * unit_scale(P)`` (so that no
+        area underflows, whatever the units).
 
     Raises
     ------
     DegenerateTriangleError
     """
+    P = P * unit_scale(P)
     areas = signed_areas(P, F)
     tiny = np.abs(areas) <= 1e-14 * mesh_scale(P) ** 2
     if tiny.any():

@@ -89,7 +89,7 @@ def normal_matrix(n, F, Gx, Gy, w, held):
     return sp.coo_matrix((vals, (rows, cols)), shape=(n, n))
 
 
-def rhs_matrices(n, F, Gx, Gy, S, w):
+def rhs_matrices(n, F, Gx, Gy, S, w, length=1.0):
     """The two (n, m) complex matrices of a frame's right-hand side.
 
     With the frame's x + iy as one complex number, corner c of triangle f
@@ -105,6 +105,11 @@ def rhs_matrices(n, F, Gx, Gy, S, w):
     S : (m, 2, 2) float64 array
         Stretch of each ideal map.
     w : (m,) float64 array or None
+    length : float
+        Unit of the solution: the matrices are multiplied by it, so a
+        system built in the unit box (``core.mesh.unit_scale``) gives
+        frames in the caller's units with no work per frame. A power of
+        two keeps this exact.
 
     Returns
     -------
@@ -120,9 +125,9 @@ def rhs_matrices(n, F, Gx, Gy, S, w):
         dx += Gy[c] * s01
         np.multiply(Gx[c], s10, out=dy)
         dy += Gy[c] * s11
-    if w is not None:
-        g *= w[:, None]
-        d *= w[:, None]
+    weight = np.full(m, float(length)) if w is None else w * length
+    g *= weight[:, None]
+    d *= weight[:, None]
     index = index_dtype(n)
     corners, starts = F.astype(index).ravel(), np.arange(0, 3 * m + 1, 3, dtype=index)
     return tuple(sp.csc_matrix((K.ravel(), corners, starts), shape=(n, m)) for K in (g, d))

@@ -369,6 +369,7 @@ def awkward_cases(draw):
     return P, Q, F
 
 
+@pytest.mark.filterwarnings("ignore::shapeinterp.core.MirrorWarning")  # some end poses are mostly inverted
 @mg.profile(250)
 @given(case=awkward_cases(), weights=st.sampled_from(WEIGHTS), pick=st.integers(0, 10**6))
 def test_components_unused_vertices_and_bad_end_triangles(case, weights, pick):
