@@ -365,11 +365,11 @@ class ARAPInterpolator(_Interpolator):
                 f"depend on where the poses are placed; read the pose with {{mirror:auto}} "
                 f"(read_pose / load_pose) to reflect it back"), stacklevel=3)
 
-    def _estimate_condition(self, N, steps=3):
+    def _estimate_condition(self, N, steps=2):
         """Condition estimate of the normal matrix N (lower triangle, coo), no dense matrix.
 
         Its largest eigenvalue is bounded by Gershgorin's row sums, its
-        smallest estimated by a few steps of inverse iteration (one
+        smallest estimated by two steps of inverse iteration (one
         two-column solve each) from a fixed random start; the held rows (the
         identity, decoupled) are left out of both.
         """
