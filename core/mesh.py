@@ -167,7 +167,7 @@ def as_integer(value, name, minimum=None, maximum=None):
 
 
 def unit_scale(V):
-    """A power of two s that brings V's extent into [0.5, 1): ``V * s`` is exact.
+    """A power of two s that brings V's bounding-box diagonal into [0.5, 1): ``V * s`` is exact.
 
     The interpolators build their systems on the start pose's edge vectors
     times s, so that results do not depend on units: no triangle area or
@@ -182,14 +182,9 @@ def unit_scale(V):
     Returns
     -------
     float
-        1.0 for an empty or point set.
+        0.5 for an empty or point set (``mesh_scale`` is 1 there).
     """
-    if len(V) == 0:
-        return 1.0
-    extent = float(np.max(V.max(axis=0) - V.min(axis=0)))
-    if not extent > 0:
-        return 1.0
-    return float(np.ldexp(1.0, -np.frexp(extent)[1]))
+    return float(np.ldexp(1.0, -np.frexp(mesh_scale(V))[1]))
 
 
 def mesh_scale(V):
