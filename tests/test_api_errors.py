@@ -78,7 +78,7 @@ def test_numpy_integers_are_accepted_wherever_an_int_is(one):
     interp = arap(anchor=one, turns=one, threads=one)
     assert interp.anchor == 1 and interp.turns == 1 and interp.threads == 1
     interp.set_anchor(one)
-    assert np.array_equal(interp.at(one), Q)
+    assert np.array_equal(interp.at(one), Q) and np.array_equal(interp.at(np.array(one)), Q)
     assert len(interp.distortion_summary(samples=one + 1).t) == 2
     assert np.array_equal(LinearInterpolator(P, Q, F, turns=one).at(one), Q)
 

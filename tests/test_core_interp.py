@@ -568,3 +568,18 @@ def test_normal_end_pose_does_not_warn_about_mirrors():
     with warnings.catch_warnings():
         warnings.simplefilter("error", core.MirrorWarning)
         ARAPInterpolator(V, Q, F)
+
+
+@pytest.mark.seed
+def test_seed_keyframe_read_with_mirror_never_warns_when_interpolated(seed_dir):
+    # Before: no warning, and frames that moved by 0.35-0.54 under a rigid motion of both poses.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", core.InputWarning)
+        mesh = read_mesh(seed_dir / "man.obj")
+        raw = core.load_pose(seed_dir / "keyframe.txt", mesh, mirror="never")
+        fixed = core.load_pose(seed_dir / "keyframe.txt", mesh)
+    with pytest.warns(core.MirrorWarning, match=r"mirror image.*mirror='auto'"):
+        ARAPInterpolator(mesh.vertices, raw.positions, mesh.faces)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", core.MirrorWarning)
+        ARAPInterpolator(mesh.vertices, fixed.positions, mesh.faces)
