@@ -365,13 +365,16 @@ class ARAPInterpolator(_Interpolator):
                 f"depend on where the poses are placed; read the pose with {{mirror:auto}} "
                 f"(read_pose / load_pose) to reflect it back"), stacklevel=3)
 
-    def _estimate_condition(self, N, steps=2):
+    def _estimate_condition(self, N):
         """Condition estimate of the normal matrix N (lower triangle, coo), no dense matrix.
 
-        Its largest eigenvalue is bounded by Gershgorin's row sums, its
-        smallest estimated by two steps of inverse iteration (one
-        two-column solve each) from a fixed random start; the held rows (the
-        identity, decoupled) are left out of both.
+        Its largest eigenvalue is bounded by Gershgorin's row sums; its
+        smallest is estimated by one step of inverse iteration (one
+        two-column solve) from the start pose's coordinates in the unit box,
+        shifted off the origin: N is a Laplacian-like operator whose lowest
+        modes are smooth, so that start is mostly made of them (within 5% of
+        twenty steps on slivers, grids and the benchmark's bar). The held
+        rows (the identity, decoupled) are left out of both.
         """
         n = len(self.P)
         free = np.ones(n, bool)
@@ -382,13 +385,11 @@ class ARAPInterpolator(_Interpolator):
         size = np.abs(N.data)
         rows = np.bincount(N.row, size, minlength=n) + np.bincount(N.col[off], size[off], minlength=n)
         largest = float(rows[free].max())
-        x = np.random.default_rng(0).standard_normal((n, 2))
+        x = self.P * self.ideal.scale
+        x -= x.min(axis=0) - [0.5, 0.25]
         x[~free] = 0.0
-        growth = 0.0
-        for _ in range(steps):
-            x /= np.linalg.norm(x, axis=0)
-            x = self._factor.solve(x)
-            growth = max(growth, float(np.linalg.norm(x, axis=0).max()))
+        x /= np.linalg.norm(x, axis=0)
+        growth = float(np.linalg.norm(self._factor.solve(x), axis=0).max())
         return max(1.0, largest * growth) if np.isfinite(growth) and growth > 0 else np.inf
 
     def _warn_if_ill_conditioned(self):
