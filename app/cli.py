@@ -376,8 +376,8 @@ def _isatty(stream):
         return False
 
 
-def _log_warnings(loaded):
-    for message in loaded.warnings:
+def _log_warnings(messages):
+    for message in messages:
         _LOG.warning("%s", message)
 
 
@@ -393,7 +393,7 @@ def _run_info(args):
 
 def _run_job(args, fmt, label):
     loaded = load_input(args.mesh, args.pose, args.mirror)
-    _log_warnings(loaded)
+    _log_warnings(loaded.warnings)
     job = ExportJob(
         mesh=loaded.mesh, Q=loaded.pose.positions, out=args.out, format=fmt, method=args.method,
         anchor=args.anchor, weights=args.weights, frames=args.frames,

@@ -10,6 +10,7 @@ import numpy as np
 
 from ..core import MEASURES
 from .export import make_interpolator
+from .loading import collected_warnings
 
 __all__ = ["info_report", "format_info"]
 
@@ -36,7 +37,8 @@ def info_report(loaded, mirror="auto", anchor=None, weights="uniform", samples=1
     """
     mesh, pose = loaded.mesh, loaded.pose
     labels, count = mesh.components()
-    arap = make_interpolator(mesh, pose.positions, "arap", anchor, weights, turns)
+    with collected_warnings("cli") as notes:  # an ill-conditioned system, a mirror-image pose
+        arap = make_interpolator(mesh, pose.positions, "arap", anchor, weights, turns)
     theta = np.degrees(np.abs(arap.ideal.theta))
     worst = int(np.argmax(theta))
     linear = make_interpolator(mesh, pose.positions, "linear", turns=turns)
@@ -51,7 +53,7 @@ def info_report(loaded, mirror="auto", anchor=None, weights="uniform", samples=1
         "turns": int(turns),
         "distortion": {"samples": int(samples), "anchor": arap.anchor, "weights": weights,
                        "linear": _summary(linear, samples), "arap": _summary(arap, samples)},
-        "warnings": list(loaded.warnings),
+        "warnings": list(loaded.warnings) + notes,
     }
 
 

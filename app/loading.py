@@ -7,6 +7,7 @@ show the same messages (the core's ``path:line: ...`` errors).
 from __future__ import annotations
 
 import warnings
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -15,7 +16,7 @@ import numpy as np
 from .. import assets
 from ..core import InputWarning, Mesh, MirrorWarning, Pose, load_pose, read_mesh
 
-__all__ = ["LoadedInput", "default_files", "load_mesh", "load_input", "load_pose_for", "loaded_from_arrays",
+__all__ = ["LoadedInput", "collected_warnings", "worded", "default_files", "load_mesh", "load_input", "load_pose_for", "loaded_from_arrays",
            "typed_path"]
 
 
@@ -81,10 +82,9 @@ def load_mesh(mesh_path, interface="cli"):
     ------
     core.InputError
     """
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", InputWarning)
+    with collected_warnings(interface) as notes:
         mesh = read_mesh(mesh_path)
-    return mesh, _messages(caught, interface)
+    return mesh, tuple(notes)
 
 
 def load_pose_for(mesh, pose_path, mirror="auto", interface="cli", mesh_warnings=()):
@@ -103,10 +103,9 @@ def load_pose_for(mesh, pose_path, mirror="auto", interface="cli", mesh_warnings
     -------
     LoadedInput
     """
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", InputWarning)
+    with collected_warnings(interface) as notes:
         pose = load_pose(pose_path, mesh, mirror)
-    return LoadedInput(mesh, pose, tuple(mesh_warnings) + _messages(caught, interface))
+    return LoadedInput(mesh, pose, tuple(mesh_warnings) + tuple(notes))
 
 
 def typed_path(current_dir, typed):
@@ -129,10 +128,33 @@ def typed_path(current_dir, typed):
     return path if path.is_absolute() else Path(current_dir) / path
 
 
-def _messages(caught, interface):
-    """The InputWarnings' texts, mirror advice worded for ``interface``."""
-    return tuple(w.message.worded(interface) if isinstance(w.message, MirrorWarning) else str(w.message)
-                 for w in caught if issubclass(w.category, InputWarning))
+@contextmanager
+def collected_warnings(interface="cli"):
+    """Collect the core's InputWarnings raised in the block instead of printing them.
+
+    Reading files, and building interpolators (an ill-conditioned system, a
+    mirror-image pose), warn this way; the front ends show the texts.
+
+    Parameters
+    ----------
+    interface : {"cli", "app"}
+        Whose words mirror advice uses (``core.MIRROR_OPTION_WORDS``).
+
+    Yields
+    ------
+    list of str
+        Filled with the warnings' texts when the block ends.
+    """
+    notes = []
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", InputWarning)
+        yield notes
+    notes.extend(worded(w.message, interface) for w in caught if issubclass(w.category, InputWarning))
+
+
+def worded(message, interface="cli"):
+    """A warning's text, mirror advice worded for ``interface``."""
+    return message.worded(interface) if isinstance(message, MirrorWarning) else str(message)
 
 
 def loaded_from_arrays(mesh, Q, warnings=()):

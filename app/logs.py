@@ -11,7 +11,11 @@ from __future__ import annotations
 
 import logging
 import sys
+import warnings
 from contextlib import contextmanager
+
+from ..core import InputWarning
+from .loading import worded
 
 __all__ = ["LOGGER", "LEVELS", "PREFIX", "logging_to_stderr"]
 
@@ -30,14 +34,21 @@ class _Formatter(logging.Formatter):
 
 
 @contextmanager
-def logging_to_stderr(level="warning", stream=None):
+def logging_to_stderr(level="warning", stream=None, interface="cli"):
     """Log the ``shapeinterp`` records at ``level`` and above to stderr while in the block.
+
+    The core's warnings (:class:`core.InputWarning`: an ill-conditioned
+    system, a mirror-image pose, ...) that nothing collects are logged the
+    same way, as ``shapeinterp: warning: ...``, instead of Python's
+    ``file:line: Warning`` lines.
 
     Parameters
     ----------
     level : {"debug", "info", "warning", "error"}
     stream : file, optional
         Default: the current ``sys.stderr``.
+    interface : {"cli", "app"}
+        Whose words mirror advice uses.
 
     Yields
     ------
@@ -50,9 +61,19 @@ def logging_to_stderr(level="warning", stream=None):
     logger.addHandler(handler)
     logger.setLevel(getattr(logging, str(level).upper(), logging.WARNING))
     logger.propagate = False
+    shown = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, InputWarning):
+            logger.warning("%s", worded(message, interface))
+        else:
+            shown(message, category, filename, lineno, file, line)
+
+    warnings.showwarning = show
     try:
         yield handler
     finally:
+        warnings.showwarning = shown
         logger.removeHandler(handler)
         logger.setLevel(saved[0])
         logger.propagate = saved[1]

@@ -33,7 +33,7 @@ from .export import ExportCancelled, ExportJob, export_animation
 from .history import History
 from .keys import Keyboard
 from .limits import PICK_RADIUS_PX
-from .loading import load_mesh, load_pose_for
+from .loading import collected_warnings, load_mesh, load_pose_for
 from .picking import nearest_vertex
 from .playback import Playback
 from .tasks import ExportTask, SummaryTask, summary_samples
@@ -160,12 +160,13 @@ class AppState:
         """Build both interpolators for ``loaded``; raises before changing anything."""
         mesh = loaded.mesh
         Q = loaded.pose.positions
-        linear = LinearInterpolator(mesh.vertices, Q, mesh.faces)
-        arap = ARAPInterpolator(mesh.vertices, Q, mesh.faces, anchor=anchor)
+        with collected_warnings("app") as notes:  # e.g. an ill-conditioned system or a mirror-image pose
+            linear = LinearInterpolator(mesh.vertices, Q, mesh.faces)
+            arap = ARAPInterpolator(mesh.vertices, Q, mesh.faces, anchor=anchor)
         self.loaded, self.mesh, self.Q = loaded, mesh, Q
         self.mesh_path, self.pose_path = str(mesh_path), str(pose_path)
         self.linear, self.arap = linear, arap
-        self.warnings = tuple(loaded.warnings)
+        self.warnings = tuple(loaded.warnings) + tuple(notes)
         self.status_message = ""  # a notice about the previous files is no longer true
         self._frame = None
         self.fit_requested = True

@@ -62,6 +62,11 @@ class ArccosARAP(ARAPInterpolator):
             self._arccos = maps
         return self._arccos
 
+    def at(self, t, anchor=None):
+        """The frame at t, solved at every t: at t = 0 and 1 the core returns the input poses,
+        which are the minimisers for the true angles only, not for these."""
+        return self._solve(float(t))
+
 
 def input_files(bundled=False):
     """The mesh and pose to draw: the report's seed data if present (and not ``bundled``), else the bundled man.

@@ -293,3 +293,35 @@ def test_mirror_advice_is_worded_for_the_interface_in_use(capsys, seed_dir, recw
     assert code == 0 and "(use --mirror never to keep it as it is)" in notes and "mirror='never'" not in notes
     read_pose(seed_dir / "keyframe.txt", read_mesh(seed_dir / "man.obj"))  # the API's own words
     assert any("(use mirror='never' to keep it as it is)" in str(w.message) for w in recwarn)
+
+
+def sliver_strip(tmp_path, n=20, aspect=1e7):
+    """A strip of slivers (ill-conditioned) and a turned copy, as files."""
+    from shapeinterp import write_obj, write_pose
+
+    x = np.linspace(0.0, 1.0, n)
+    V = np.r_[np.c_[x, np.zeros(n)], np.c_[x, np.full(n, 1.0 / aspect)]]
+    F = np.array([[i, i + 1, n + i + 1] for i in range(n - 1)] + [[i, n + i + 1, n + i] for i in range(n - 1)])
+    turn = np.array([[np.cos(0.5), -np.sin(0.5)], [np.sin(0.5), np.cos(0.5)]])
+    write_obj(tmp_path / "strip.obj", V, F)
+    write_pose(tmp_path / "turned.txt", V @ turn.T)
+    return tmp_path / "strip.obj", tmp_path / "turned.txt"
+
+
+def test_an_ill_conditioned_system_is_named_by_info_export_and_the_app(capsys, tmp_path):
+    mesh, pose = sliver_strip(tmp_path)
+    code, out, err = run(capsys, "info", mesh, pose, "--json")
+    notes = json.loads(out)["warnings"]
+    assert code == 0 and err == [] and any("ill-conditioned" in n and "thinnest triangles" in n for n in notes)
+    code, _, err = run(capsys, "export", mesh, pose, "--out", tmp_path / "frames", "--frames", "3")
+    assert code == 0 and [line for line in err if "ill-conditioned" in line] == [
+        line for line in err if line.startswith("shapeinterp: warning: the ARAP system is ill-conditioned")]
+    assert len([line for line in err if "ill-conditioned" in line]) == 1
+    state = AppState(load_input(mesh, pose, interface="app"), mesh, pose)
+    assert "ill-conditioned" in state.warning_line()
+
+
+def test_a_mirror_image_kept_with_mirror_never_is_named_in_the_words_of_the_command_line(capsys, seed_dir):
+    code, out, _ = run(capsys, "info", seed_dir / "man.obj", seed_dir / "keyframe.txt", "--mirror", "never", "--json")
+    notes = " ".join(json.loads(out)["warnings"])
+    assert code == 0 and "mirror image" in notes and "--mirror auto" in notes and "mirror='auto'" not in notes
