@@ -43,7 +43,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from ..core import METHODS, MIRROR_CHOICES, WEIGHTS, AnchorError, InputError, parse_anchor
+from ..core import METHODS, MIRROR_CHOICES, WEIGHTS, AnchorError, InputError, display_path, parse_anchor
 
 from . import signals
 from .atomic import OutputError, WriteError, output_state
@@ -409,7 +409,7 @@ def _run_job(args, fmt, label):
     elapsed = time.perf_counter() - start
     _LOG.info("%s %d frames in %.2f s (%.1f ms per frame)", label, count, elapsed, 1000 * elapsed / count)
     what = f"{count} frames" if job.times is None else f"contact sheet of {count} time{'s' * (count > 1)}"
-    print(f"{PROG}: wrote {path} ({what}, {fmt})")
+    print(f"{PROG}: wrote {display_path(path)} ({what}, {fmt})")
     return EXIT_OK
 
 

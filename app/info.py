@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core import MEASURES
+from ..core import MEASURES, display_path
 from .export import make_interpolator
 from .loading import collected_warnings
 
@@ -85,7 +85,7 @@ def format_info(report):
     unused = report["unused_vertices"]
     indices = ", ".join(map(str, unused["indices"][:10])) + (", ..." if unused["count"] > 10 else "")
     rows = [
-        ("mesh", report["mesh"]), ("pose", report["pose"]),
+        ("mesh", display_path(report["mesh"])), ("pose", display_path(report["pose"])),
         ("vertices", report["vertices"]), ("triangles", report["triangles"]),
         ("components", report["components"]),
         ("unused vertices", f"{unused['count']}" + (f" (index {indices})" if unused["count"] else "")),

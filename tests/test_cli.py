@@ -325,3 +325,22 @@ def test_a_mirror_image_kept_with_mirror_never_is_named_in_the_words_of_the_comm
     code, out, _ = run(capsys, "info", seed_dir / "man.obj", seed_dir / "keyframe.txt", "--mirror", "never", "--json")
     notes = " ".join(json.loads(out)["warnings"])
     assert code == 0 and "mirror image" in notes and "--mirror auto" in notes and "mirror='auto'" not in notes
+
+
+def test_odd_file_names_are_printed_escaped_and_never_fail_after_the_work(tmp_path):
+    """A name with a non-UTF-8 byte and a newline: info and export exit 0 on a UTF-8 stdout."""
+    folder = os.fsencode(tmp_path)
+    mesh, pose = os.path.join(folder, b"m\xff\n.obj"), os.path.join(folder, b"p\xff.txt")
+    for src, dst in ((MAN, mesh), (POSE, pose)):
+        with open(src, "rb") as fh, open(dst, "wb") as out:
+            out.write(fh.read())
+    env = {**os.environ, "PYTHONIOENCODING": "utf-8"}
+    out_dir = os.path.join(folder, b"o\xff")
+    for args in (["info", mesh, pose], ["export", mesh, pose, "--out", out_dir, "--frames", "2"]):
+        result = subprocess.run([sys.executable, "-m", "shapeinterp", *args], cwd=ROOT, env=env,
+                                capture_output=True, timeout=120)
+        assert result.returncode == 0, result.stderr
+        text = result.stdout.decode("utf-8")  # valid UTF-8: every name escaped
+        assert "m\\xff\\n.obj" in text or args[0] == "export"
+    assert sorted(os.listdir(out_dir)) == [b"frame_0000.obj", b"frame_0001.obj"]
+    assert b"o\\xff" in result.stdout
