@@ -26,7 +26,6 @@ from ..core import (
     LinearInterpolator,
     ShapeInterpError,
     parse_anchor,
-    resolve_anchor,
 )
 from .display import Display
 from .export import ExportCancelled, ExportJob, export_animation
@@ -119,6 +118,7 @@ class AppState:
         self.export_task = None
         self.summary = SummaryTask(background, on_done=self._changed)
         self._frame = None
+        self._anchor_path = None  # (interpolator, anchor, path) of the last anchor_path()
         self._install(loaded, mesh_path, pose_path, anchor=None)
         LOG.info("loaded %s", self.describe_files())
 
@@ -299,11 +299,11 @@ class AppState:
         """
         previous = self.anchor
         try:
-            if resolve_anchor(anchor, self.arap.labels)[0] == previous:
-                return True
-            self.arap.set_anchor(anchor)
+            self.arap.set_anchor(anchor)  # the core validates it and gives its canonical form
         except ShapeInterpError as exc:
             return self._notice(exc)
+        if self.anchor == previous:
+            return True
         if record:
             self.history.record(previous)
         LOG.info("anchor %s", self.anchor_label())
@@ -386,14 +386,19 @@ class AppState:
         The pinned vertex's (the first one's, if several are pinned), or
         the area-weighted centroid of the whole mesh.
         """
-        arap = self.arap
+        arap, anchor = self.arap, self.anchor
+        cached = self._anchor_path
+        if cached is not None and cached[0] is arap and cached[1] == anchor:  # drawn every frame: once per anchor
+            return cached[2]
         ends = np.stack([arap.anchor_points(0.0), arap.anchor_points(1.0)])  # (2, components, 2)
-        anchor = self.anchor
         if anchor == "centroid":
             weights = np.bincount(arap.ideal.face_labels, np.abs(arap.ideal.areas), minlength=arap.n_components)
-            return np.einsum("c,ecd->ed", weights / weights.sum(), ends)
-        pinned = anchor if isinstance(anchor, int) else anchor[0]
-        return ends[:, arap.labels[pinned]]
+            path = np.einsum("c,ecd->ed", weights / weights.sum(), ends)
+        else:
+            path = ends[:, arap.labels[anchor if isinstance(anchor, int) else anchor[0]]]
+        path.setflags(write=False)
+        self._anchor_path = (arap, anchor, path)
+        return path
 
     def anchor_position(self):
         """Where the anchor is at the current t: (2,) float64 array."""

@@ -765,3 +765,14 @@ def test_frames_below_the_limit_say_what_they_became_and_speed_has_fps(state):
     assert state.playback.frames == 2 and "frames must be 2..100000: 1 became 2" in state.warning_line()
     state.playback.set_speed(2.0)
     assert state.playback.effective_fps == 2.0 * state.playback.fps == 60.0
+
+
+def test_anchor_path_follows_every_anchor_change_and_new_pose(state):
+    state.set_anchor(7)
+    np.testing.assert_allclose(state.anchor_path(), [state.mesh.vertices[7], state.Q[7]])
+    state.set_anchor(12)
+    np.testing.assert_allclose(state.anchor_path(), [state.mesh.vertices[12], state.Q[12]])
+    state.undo_anchor()
+    np.testing.assert_allclose(state.anchor_path(), [state.mesh.vertices[7], state.Q[7]])
+    assert state.load_pose(default_files()[1])  # a new interpolator, the same anchor
+    np.testing.assert_allclose(state.anchor_path(), [state.mesh.vertices[7], state.Q[7]])
