@@ -182,12 +182,17 @@ def test_wireframe_threshold_is_the_one_limit():
 # ----------------------------------------------------------------------------- item 16: the progress bar
 
 
-def render_with_stderr(tmp_path, pty, *extra):
+def render_with_stderr(tmp_path, pty, *extra, delay=None):
     """Run a render of the large mesh (several seconds) as a real process.
 
+    ``delay`` replaces the progress bar's delay (``PROGRESS_DELAY_S``) in the child, so that a test
+    of the bar does not depend on how fast this machine renders.
     Returns (seconds, stdout, what reached stderr): stderr is a pseudo-terminal with ``pty``, else a pipe.
     """
-    argv = [sys.executable, "-m", "shapeinterp", "render", LARGE, LARGE_POSE, "--frames", "6", "--size", "160x160",
+    start_cli = ["-m", "shapeinterp"] if delay is None else [
+        "-c", f"import sys, shapeinterp.app.cli as c; c.PROGRESS_DELAY_S = {float(delay)!r}; "
+              "sys.exit(c.main(sys.argv[1:]))"]
+    argv = [sys.executable, *start_cli, "render", LARGE, LARGE_POSE, "--frames", "6", "--size", "160x160",
             "--out", str(tmp_path / "a.gif"), *extra]
     if not pty:
         start = time.monotonic()
@@ -225,8 +230,7 @@ def render_with_stderr(tmp_path, pty, *extra):
 
 @pytest.mark.slow
 def test_progress_bar_on_a_terminal_shows_frames_rate_and_encoding(tmp_path):
-    elapsed, stdout, terminal = render_with_stderr(tmp_path, True)
-    assert elapsed > 1.5, f"the render took {elapsed:.2f} s; the test needs one longer than a second"
+    _, stdout, terminal = render_with_stderr(tmp_path, True, delay=0.0)  # any run is "long" now
     assert re.search(r"render:.*\b[1-6]/6\b", terminal), terminal
     assert "frame/s" in terminal or "s/frame" in terminal, terminal
     assert "render: encoding" in terminal, terminal
