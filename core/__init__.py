@@ -10,7 +10,7 @@ anchor, and per-triangle distortion. No GUI code lives here.
 >>> X = ARAPInterpolator(mesh.vertices, Q, mesh.faces).at(0.5)           # doctest: +SKIP
 """
 
-from .anchor import default_anchor, parse_anchor, resolve_anchor
+from .anchor import default_anchor, format_anchor, parse_anchor, resolve_anchor
 from .distortion import MEASURE_INFO, MEASURES, Distortion, DistortionSummary, Measure, measure_info
 from .errors import (
     AnchorError,
@@ -41,7 +41,7 @@ __all__ = [
     "read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames",
     "read_pose", "load_pose", "parse_keyframe", "format_pose", "write_pose", "Mesh", "Pose",
     "LinearInterpolator", "ARAPInterpolator", "IdealMaps", "interpolate_frame", "METHODS", "METHOD_LABELS", "WEIGHTS",
-    "parse_anchor", "default_anchor", "resolve_anchor",
+    "parse_anchor", "format_anchor", "default_anchor", "resolve_anchor",
     "Distortion", "DistortionSummary", "Measure", "MEASURE_INFO", "MEASURES", "measure_info", "MIRROR_CHOICES",
     "ShapeInterpError", "InputError", "ParseError", "EmptyFileError", "BinaryFileError",
     "FaceIndexError", "DegenerateTriangleError", "VertexCountError", "FaceMismatchError",

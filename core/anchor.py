@@ -29,7 +29,7 @@ import numpy as np
 from .errors import AnchorError
 from .mesh import is_integer
 
-__all__ = ["Anchor", "CENTROID", "parse_anchor", "default_anchor", "resolve_anchor", "AnchorSnapshot"]
+__all__ = ["Anchor", "CENTROID", "parse_anchor", "format_anchor", "default_anchor", "resolve_anchor", "AnchorSnapshot"]
 
 #: The canonical anchor: a vertex index, ``"centroid"`` or a tuple of indices.
 Anchor = Union[int, str, tuple[int, ...]]
@@ -68,6 +68,30 @@ def parse_anchor(text: str) -> Anchor:
         raise AnchorError(f"{_EXPECTED_TEXT}, got {text!r}")
     indices = tuple(int(part) for part in parts)
     return indices[0] if len(indices) == 1 else indices
+
+
+def format_anchor(anchor: Anchor) -> str:
+    """The text of an anchor, as :func:`parse_anchor` reads it back.
+
+    Parameters
+    ----------
+    anchor : int, "centroid" or tuple of int
+
+    Returns
+    -------
+    str
+        ``"12"``, ``"centroid"`` or ``"3,17"``.
+
+    Examples
+    --------
+    >>> format_anchor((3, 17)), parse_anchor(format_anchor((3, 17)))
+    ('3,17', (3, 17))
+    """
+    if isinstance(anchor, str):
+        return anchor
+    if isinstance(anchor, tuple):
+        return ",".join(str(int(k)) for k in anchor)
+    return str(int(anchor))
 
 
 def _is_decimal(part):

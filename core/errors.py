@@ -133,7 +133,7 @@ class InputWarning(UserWarning):
 
 
 #: How each interface names a choice of the mirror option, for advice in messages.
-MIRROR_OPTION_WORDS = {"api": "mirror={!r}", "cli": "--mirror {}", "app": "--mirror {}"}
+MIRROR_OPTION_WORDS = {"api": "mirror={!r}", "cli": "--mirror {}", "app": "mirror: {} beside the anchor"}
 
 
 class _OptionWords:

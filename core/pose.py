@@ -386,6 +386,10 @@ def detect_mirror(P, Q, F):
     return min(turn, key=lambda k: (turn[k], k != "flip-y")), fraction
 
 
+#: Inverted end-pose triangles named in the warning; more are counted.
+_NAMED_INVERTED = 10
+
+
 def _apply_mirror(Q, mesh, path, mirror):
     P, F = mesh.vertices, mesh.faces
     notes = []
@@ -404,10 +408,12 @@ def _apply_mirror(Q, mesh, path, mirror):
         applied = mirror
     if applied:
         Q = Q * _FLIPS[applied]
-    inverted = int(np.count_nonzero(np.sign(signed_areas(P, F)) * np.sign(signed_areas(Q, F)) <= 0))
+    flipped = np.flatnonzero(np.sign(signed_areas(P, F)) * np.sign(signed_areas(Q, F)) <= 0)
+    inverted = len(flipped)
     if inverted:
+        shown = ", ".join(map(str, flipped[:_NAMED_INVERTED].tolist())) + (", ..." if inverted > _NAMED_INVERTED else "")
         notes.append(InputWarning(f"{display_path(path)}: {inverted} of {len(F)} end-pose triangles are inverted "
-                                  f"or degenerate"))
+                                  f"or degenerate (triangle{'s' if inverted > 1 else ''} {shown})"))
     for note in notes:
         warnings.warn(note, stacklevel=4)
     return Pose(np.ascontiguousarray(Q), path, applied, inverted, tuple(str(note) for note in notes))
