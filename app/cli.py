@@ -427,10 +427,10 @@ def _run_app(args):
     if (args.mesh is None) != (args.pose is None):
         raise UsageError(f"give both MESH and POSE, or neither for the bundled example (see '{PROG} --help')")
     mesh_path, pose_path = (args.mesh, args.pose) if args.mesh is not None else default_files()
-    loaded = load_input(mesh_path, pose_path, args.mirror)
+    loaded = load_input(mesh_path, pose_path, args.mirror, interface="app")
     from .gui.view import run  # Dear PyGui is imported only here
 
-    code = run(loaded, mesh_path, pose_path)
+    code = run(loaded, mesh_path, pose_path, mirror=args.mirror)
     return EXIT_OK if code is None else int(code)
 
 

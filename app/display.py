@@ -9,13 +9,16 @@ from __future__ import annotations
 import logging
 
 from ..core import MEASURES
+from .limits import GHOST_SPACING, GHOSTS
 
-__all__ = ["COLOR_MODES", "Display"]
+__all__ = ["COLOR_MODES", "PLOT_AXES", "Display"]
 
 LOG = logging.getLogger(__name__)
 
 #: Triangle fill: one plain color, or colored by the selected distortion measure.
 COLOR_MODES = ("plain", "distortion")
+#: The over-t plot's y axis: one linear axis, one log axis, or an axis per method.
+PLOT_AXES = ("linear", "log", "per method")
 
 
 class Display:
@@ -33,12 +36,25 @@ class Display:
     color : {"plain", "distortion"}
     measure : str
         One of :data:`core.MEASURES`: the one colored, plotted and exported.
+    plot_axis : str
+        One of :data:`PLOT_AXES`.
+    side_by_side : bool
+        Linear and ARAP next to each other at the same t.
+    ghosts : int
+        With the onion skin: outlines of this many neighbouring frames on
+        each side of t (:data:`GHOSTS` bounds it).
+    ghost_spacing : int
+        Frames between neighbouring ghosts (:data:`GHOST_SPACING`).
     """
 
     def __init__(self, on_change=None):
         self.onion = False
         self.color = "distortion"
         self.measure = MEASURES[0]
+        self.plot_axis = PLOT_AXES[0]
+        self.side_by_side = False
+        self.ghosts = 2
+        self.ghost_spacing = 5
         self._on_change = on_change or (lambda: None)
 
     def set_onion(self, on):
@@ -74,6 +90,32 @@ class Display:
     def next_measure(self):
         """M: cycle the measures."""
         self.set_measure(MEASURES[(MEASURES.index(self.measure) + 1) % len(MEASURES)])
+
+    def set_side_by_side(self, on):
+        """Show linear and ARAP side by side, or the current method alone."""
+        self.side_by_side = bool(on)
+        LOG.info("side by side %s", "on" if self.side_by_side else "off")
+        self._on_change()
+
+    def toggle_side_by_side(self):
+        """S: side by side on / off."""
+        self.set_side_by_side(not self.side_by_side)
+
+    def set_ghosts(self, count, spacing=None):
+        """Neighbouring-frame ghosts of the onion skin: ``count`` per side, ``spacing`` frames apart (clamped)."""
+        self.ghosts = GHOSTS.clamp(count)
+        if spacing is not None:
+            self.ghost_spacing = GHOST_SPACING.clamp(spacing)
+        LOG.info("ghosts %d, %d frames apart", self.ghosts, self.ghost_spacing)
+        self._on_change()
+
+    def set_plot_axis(self, axis):
+        """The over-t plot's y axis: one of :data:`PLOT_AXES`."""
+        if axis not in PLOT_AXES:
+            raise ValueError(f"plot axis must be one of {PLOT_AXES}, got {axis!r}")
+        self.plot_axis = axis
+        LOG.info("plot axis %s", axis)
+        self._on_change()
 
     def export_color(self):
         """str : the export's ``color`` matching the canvas: "plain" or the measure shown."""

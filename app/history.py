@@ -44,6 +44,14 @@ class History:
         self._undo.clear()
         self._redo.clear()
 
+    def peek_undo(self):
+        """The value an undo would go back to, or None."""
+        return self._undo[-1] if self._undo else None
+
+    def peek_redo(self):
+        """The value a redo would go forward to, or None."""
+        return self._redo[-1] if self._redo else None
+
     @property
     def can_undo(self):
         """bool : an undo step exists."""

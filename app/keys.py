@@ -9,7 +9,7 @@ playback). No GUI toolkit here.
 
 from __future__ import annotations
 
-__all__ = ["SHORTCUTS", "KEY_ACTIONS", "KeyLatch", "Keyboard"]
+__all__ = ["SHORTCUTS", "KEY_ACTIONS", "MENUS", "shortcut_for", "REPEATING", "HOLD_DELAY_S", "HOLD_RATE_HZ", "KeyLatch", "Keyboard"]
 
 #: Every keyboard and mouse shortcut, as the help overlay lists it:
 #: (key as shown, action, description). The action is the name of the
@@ -20,20 +20,22 @@ SHORTCUTS = (
     ("R", "playback.reset_t", "reset t to 0"),
     ("Q", "quit", "quit"),
     ("Space", "playback.toggle_play", "play / pause"),
-    ("Left / Right", "playback.step", "step one frame back / forward"),
+    ("Left / Right", "playback.step", "step one frame back / forward; hold to scrub"),
     ("Home / End", "playback.go_start", "jump to t = 0 / t = 1"),
-    ("O", "display.toggle_onion", "onion skin: start and end outlines"),
+    ("O", "display.toggle_onion", "onion skin: start and end outlines, nearby frames"),
     ("C", "display.toggle_color", "color: plain / distortion"),
+    ("S", "display.toggle_side_by_side", "linear and ARAP side by side"),
     ("M", "display.next_measure", "next distortion measure"),
     ("L", "playback.next_loop_mode", "playback: once / loop / ping-pong"),
     ("[ / ]", "playback.slower", "playback slower / faster"),
     ("U / Shift+U", "undo_anchor", "undo / redo anchor change"),
     ("F", "fit", "fit the mesh to the canvas"),
+    ("I", "focus_inverted", "zoom to the next inverted triangle"),
     ("E", "open_export", "export an animation (GIF, MP4, PNG / OBJ frames)"),
     ("Ctrl+O", "request_open", "open a mesh, then its end pose"),
     ("Ctrl+P", "request_open", "open another end pose for this mesh"),
     ("F1 or ?", "toggle_help", "show / hide this list"),
-    ("Esc", "close_help", "close this list or an error; else dismiss the warnings"),
+    ("Esc", "close_help", "close the export dialog, this list or an error; else dismiss the warnings"),
     ("Left click", "", "pin the nearest vertex as anchor"),
     ("Wheel", "", "zoom about the cursor"),
     ("Right / middle drag", "", "pan"),
@@ -52,6 +54,7 @@ KEY_ACTIONS = {
     "end": ("playback.go_end", ()),
     "o": ("display.toggle_onion", ()),
     "c": ("display.toggle_color", ()),
+    "s": ("display.toggle_side_by_side", ()),
     "m": ("display.next_measure", ()),
     "l": ("playback.next_loop_mode", ()),
     "[": ("playback.slower", ()),
@@ -59,6 +62,7 @@ KEY_ACTIONS = {
     "u": ("undo_anchor", ()),
     "shift+u": ("redo_anchor", ()),
     "f": ("fit", ()),
+    "i": ("focus_inverted", ()),
     "e": ("open_export", ()),
     "ctrl+o": ("request_open", ("mesh",)),
     "ctrl+p": ("request_open", ("pose",)),
@@ -67,7 +71,84 @@ KEY_ACTIONS = {
     "escape": ("close_help", ()),
 }
 
+#: The menu bar: (menu, entries), each entry (label, action, arguments) or
+#: "recent" (File's submenu of recent files) or "-" (a separator). Every
+#: key's action is in a menu too (tests/test_state.py checks it), so nothing
+#: needs a key; the shortcut shown beside an entry is :func:`shortcut_for`.
+MENUS = (
+    ("File", (
+        ("Open mesh and pose...", "request_open", ("mesh",)),
+        ("Open pose...", "request_open", ("pose",)),
+        "recent",
+        ("Export...", "open_export", ()),
+        "-",
+        ("Quit", "quit", ()),
+    )),
+    ("Method", (
+        ("Linear", "set_linear", ()),
+        ("ARAP", "set_arap", ()),
+    )),
+    ("Playback", (
+        ("Play / pause", "playback.toggle_play", ()),
+        ("Step back", "playback.step", (-1,)),
+        ("Step forward", "playback.step", (1,)),
+        ("Go to t = 0", "playback.go_start", ()),
+        ("Go to t = 1", "playback.go_end", ()),
+        ("Reset t", "playback.reset_t", ()),
+        ("Next loop mode", "playback.next_loop_mode", ()),
+        ("Slower", "playback.slower", ()),
+        ("Faster", "playback.faster", ()),
+    )),
+    ("View", (
+        ("Onion skin", "display.toggle_onion", ()),
+        ("Linear and ARAP side by side", "display.toggle_side_by_side", ()),
+        ("Plain / distortion colors", "display.toggle_color", ()),
+        ("Next measure", "display.next_measure", ()),
+        ("Fit to canvas", "fit", ()),
+        ("Next inverted triangle", "focus_inverted", ()),
+        ("Dismiss warnings", "dismiss_warnings", ()),
+    )),
+    ("Anchor", (
+        ("Undo anchor change", "undo_anchor", ()),
+        ("Redo anchor change", "redo_anchor", ()),
+        ("Pin the centroid", "set_anchor_centroid", ()),
+    )),
+    ("Help", (
+        ("Keyboard shortcuts", "toggle_help", ()),
+    )),
+)
+_KEY_WORDS = {"left": "Left", "right": "Right", "home": "Home", "end": "End", "space": "Space", "escape": "Esc",
+              "shift+/": "?"}
+
+
+def shortcut_for(action, args=()):
+    """The key shown beside a menu entry, e.g. ``"Ctrl+O"``, ``"Left"`` or ``"Z"``; '' if none.
+
+    Parameters
+    ----------
+    action : str
+    args : tuple
+
+    Returns
+    -------
+    str
+    """
+    for key, (name, arguments) in KEY_ACTIONS.items():
+        if (name, tuple(arguments)) == (action, tuple(args)):
+            if key in _KEY_WORDS:
+                return _KEY_WORDS[key]
+            parts = key.split("+")
+            return "+".join(p.capitalize() if len(p) > 1 else p.upper() for p in parts)
+    return ""
+
+
 _MODIFIERS = ("shift+", "ctrl+")
+#: Keys that act again while held: once on the press, then, after
+#: :data:`HOLD_DELAY_S`, at a steady :data:`HOLD_RATE_HZ` (whatever the
+#: system's key repeat). Every other key acts once per press.
+REPEATING = frozenset({"left", "right"})
+HOLD_DELAY_S = 0.35
+HOLD_RATE_HZ = 15.0
 
 
 class KeyLatch:
@@ -133,6 +214,7 @@ class Keyboard:
     def __init__(self, target):
         self.target = target
         self.latch = KeyLatch()
+        self._holding = {}  # repeating key -> [seconds held, repeats done]
 
     def key_down(self, key, typing=False):
         """A key-press event (repeats while held): act once per press.
@@ -159,12 +241,46 @@ class Keyboard:
             action = KEY_ACTIONS.get(key.removeprefix("shift+"))
         if action is None:
             return None
+        if key in REPEATING:
+            self._holding[key] = [0.0, 0]
+        return self._act(action)
+
+    def _act(self, action):
         name, args = action
         resolve(self.target, name)(*args)
         return name
+
+    def tick(self, dt):
+        """Time passes: held repeating keys act at their steady rate.
+
+        Parameters
+        ----------
+        dt : float
+            Seconds since the last tick.
+
+        Returns
+        -------
+        int
+            Number of repeated actions.
+        """
+        count = 0
+        for key, hold in list(self._holding.items()):
+            hold[0] += max(float(dt), 0.0)
+            due = int((hold[0] - HOLD_DELAY_S) * HOLD_RATE_HZ) + 1 if hold[0] >= HOLD_DELAY_S else 0
+            while hold[1] < due:
+                hold[1] += 1
+                count += 1
+                self._act(KEY_ACTIONS[key])
+        return count
+
+    def release_all(self):
+        """Forget every held key (the window lost focus)."""
+        self.latch.release_all()
+        self._holding.clear()
 
     def key_up(self, key):
         """A key release: the key may act again, with or without modifiers."""
         base = key.split("+", 1)[1] if key.startswith(_MODIFIERS) else key
         for prefix in ("", *_MODIFIERS):
             self.latch.release(prefix + base)
+        self._holding.pop(base, None)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 __all__ = [
     "Range", "FRAMES", "SAMPLES", "SIDE", "FPS", "SPEED", "PICK_RADIUS_PX", "TIME", "TIMES", "TURNS",
-    "WIREFRAME_MAX_TRIANGLES", "PROGRESS_DELAY_S",
+    "WIREFRAME_MAX_TRIANGLES", "PROGRESS_DELAY_S", "NOISE_FLOOR", "GHOSTS", "GHOST_SPACING",
 ]
 
 
@@ -87,3 +87,12 @@ TURNS = Range(-100, 100, integer=True)
 WIREFRAME_MAX_TRIANGLES = 12_000
 #: A render or export shows a progress bar on a terminal once it has run this long.
 PROGRESS_DELAY_S = 1.0
+
+#: Distortion within this of a measure's ideal value is round-off (an exact
+#: ARAP solve deviates by ~1e-11): the app's plots draw it as the ideal.
+NOISE_FLOOR = 1e-9
+
+#: Onion-skin ghosts of neighbouring frames on each side of t (the canvas
+#: keeps this many outlines ready), and the frames between two of them.
+GHOSTS = Range(0, 3, integer=True)
+GHOST_SPACING = Range(1, 50, integer=True)

@@ -33,7 +33,7 @@ def nearest_vertex(screen_points, xy, radius_px, mask=None):
     return k if d2[k] <= radius_px ** 2 else None
 
 
-def triangle_at(X, F, point):
+def triangle_at(X, F, point, inverted=None):
     """The triangle containing a world point, or None.
 
     Parameters
@@ -42,11 +42,15 @@ def triangle_at(X, F, point):
         Vertex positions.
     F : (m, 3) int array
     point : (2,) array_like
+    inverted : (m,) bool array, optional
+        The frame's inverted triangles (preferred where triangles overlap).
 
     Returns
     -------
     int or None
-        The first triangle (by index) containing the point.
+        The triangle containing the point; where several overlap (an
+        inverted triangle folds over its neighbours), an inverted one, and
+        among those the smallest, so a sliver can be picked.
     """
     p = np.asarray(point, dtype=np.float64)
     a, b, c = X[F[:, 0]], X[F[:, 1]], X[F[:, 2]]
@@ -57,4 +61,8 @@ def triangle_at(X, F, point):
     s1, s2, s3 = side(a, b), side(b, c), side(c, a)
     inside = ((s1 >= 0) & (s2 >= 0) & (s3 >= 0)) | ((s1 <= 0) & (s2 <= 0) & (s3 <= 0))
     hits = np.flatnonzero(inside)
-    return int(hits[0]) if len(hits) else None
+    if len(hits) <= 1:
+        return int(hits[0]) if len(hits) else None
+    area = np.abs((b - a)[hits, 0] * (c - a)[hits, 1] - (b - a)[hits, 1] * (c - a)[hits, 0])
+    flipped = np.zeros(len(hits), dtype=bool) if inverted is None else np.asarray(inverted, dtype=bool)[hits]
+    return int(hits[np.lexsort((area, ~flipped))[0]])

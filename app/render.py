@@ -7,10 +7,10 @@ then draws each frame as one or more side-by-side :class:`Panel` s. Frames
 are drawn supersampled and reduced for anti-aliasing; y points up.
 
 Color modes (:data:`COLORS`): ``plain`` (one fill color), or one of the
-distortion measures of :data:`core.MEASURE_INFO`, drawn by its ``scale``:
+distortion measures of :data:`core.MEASURE_INFO`, drawn on the one colour
+scale the app shares (:class:`app.colors.ColorScale`) by the measure's ``scale``:
 
-- ``linear`` (deviation): from 0 (pale yellow) to the animation's maximum
-  (dark red);
+- ``linear`` (deviation): from 0 to the animation's maximum;
 - ``log`` (conformal): logarithmic from 1 to the maximum;
 - ``log-diverging`` (area ratio): logarithmic and diverging around 1
   (brown: shrunk, teal: grown).
@@ -31,8 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
-from ..core import MEASURE_INFO, MEASURES
 from ..core.geometry import boundary_edges
+from .colors import COLORS, EDGE_RGB, END_RGB, INVERTED_RGB, START_RGB, ColorScale, measure_extent
 from .limits import WIREFRAME_MAX_TRIANGLES
 
 __all__ = [
@@ -47,178 +47,19 @@ __all__ = [
     "wireframe_default",
 ]
 
-COLORS = ("plain", *MEASURES)
 BACKGROUND = (255, 255, 255)
-PLAIN_COLOR = (176, 196, 222)
-EDGE_COLOR = (60, 66, 80)
-INVERTED_COLOR = (150, 0, 255)
+EDGE_COLOR = EDGE_RGB
+INVERTED_COLOR = INVERTED_RGB
 TEXT_COLOR = (20, 20, 20)
 SEPARATOR = (200, 200, 200)
-START_OUTLINE = (90, 140, 220)
-END_OUTLINE = (240, 140, 40)
 SUPERSAMPLE = 2
-_STOPS = {
-    # ColorBrewer YlOrRd (sequential) and BrBG (diverging).
-    "sequential": ["#ffffcc", "#ffeda0", "#fed976", "#feb24c", "#fd8d3c", "#fc4e2a", "#e31a1c", "#bd0026",
-                   "#800026"],
-    "diverging": ["#543005", "#8c510a", "#bf812d", "#dfc27d", "#f6e8c3", "#f5f5f5", "#c7eae5", "#80cdc1",
-                  "#35978f", "#01665e", "#003c30"],
-}
-_MIN_EXTENT = 1e-6
 
 
-def _lut(kind, n=256):
-    """A (n, 3) uint8 color table interpolated between the stops of ``kind``."""
-    stops = np.array([[int(c[i:i + 2], 16) for i in (1, 3, 5)] for c in _STOPS[kind]], dtype=np.float64)
-    x = np.linspace(0.0, 1.0, len(stops))
-    u = np.linspace(0.0, 1.0, n)
-    return np.stack([np.interp(u, x, stops[:, k]) for k in range(3)], axis=1).round().astype(np.uint8)
-
-
-def measure_extent(color, distortion, percentile=100.0):
-    """The range a color needs to show one frame.
-
-    Parameters
-    ----------
-    color : str
-        One of :data:`COLORS`.
-    distortion : core.Distortion
-    percentile : float
-        100 gives the largest value; less ignores a few outliers (they are
-        drawn in the end color of the scale).
-
-    Returns
-    -------
-    float
-        ``plain``: 0; a ``linear`` measure: its largest value; ``log``:
-        the finite ``log`` of it; ``log-diverging``: ``|log2|`` of it, over
-        the triangles that are not inverted.
-    """
-    values = _color_values(color, distortion)
-    if values is None:
-        return 0.0
-    values = np.abs(values[np.isfinite(values)])
-    return float(np.percentile(values, percentile)) if len(values) else 0.0
-
-
-def _scale(color):
-    """The scale kind of a color mode: None for plain, else the measure's ``scale``."""
-    if color == "plain":
-        return None
-    if color not in MEASURE_INFO:
-        raise ValueError(f"color must be one of {', '.join(COLORS)}, got {color!r}")
-    return MEASURE_INFO[color].scale
-
-
-def _color_values(color, distortion):
-    scale = _scale(color)
-    if scale is None:
-        return None
-    values = distortion.measure(color)
-    if scale == "linear":
-        return values
-    with np.errstate(divide="ignore", invalid="ignore"):
-        if scale == "log":
-            return np.log(values)
-        return np.where(distortion.inverted, np.nan, np.log2(np.abs(values)))
-
-
-@dataclass(frozen=True)
-class ColorScale:
-    """Maps a frame's per-triangle measure to colors, fixed over an animation.
-
-    Parameters
-    ----------
-    color : str
-        One of :data:`COLORS`.
-    extent : float
-        From :func:`measure_extent`, maximized over every frame drawn.
-    clipped : bool
-        Some values lie beyond ``extent`` (the end labels then read
-        ``>=`` / ``<=``).
-    """
-
-    color: str
-    extent: float = 0.0
-    clipped: bool = False
-
-    def __post_init__(self):
-        _scale(self.color)  # refuses an unknown color
-        object.__setattr__(self, "extent", max(float(self.extent), _MIN_EXTENT))
-        kind = "diverging" if _scale(self.color) == "log-diverging" else "sequential"
-        object.__setattr__(self, "_table", _lut(kind))
-
-    @property
-    def title(self):
-        """str : what the colors show (empty for plain)."""
-        return "" if self.color == "plain" else MEASURE_INFO[self.color].title
-
-    def normalize(self, distortion):
-        """Position of each triangle on the scale.
-
-        Parameters
-        ----------
-        distortion : core.Distortion
-
-        Returns
-        -------
-        (m,) float64 array in [0, 1]; NaN where the value is undefined.
-        """
-        values = _color_values(self.color, distortion)
-        if _scale(self.color) == "log-diverging":
-            return np.clip(0.5 + 0.5 * values / self.extent, 0.0, 1.0)
-        return np.clip(np.nan_to_num(values, nan=np.inf) / self.extent, 0.0, 1.0)
-
-    def colors(self, distortion, n_faces):
-        """Fill color of each triangle.
-
-        Parameters
-        ----------
-        distortion : core.Distortion or None
-            None draws every triangle plain.
-        n_faces : int
-
-        Returns
-        -------
-        (m, 3) uint8 array
-        """
-        out = np.empty((n_faces, 3), dtype=np.uint8)
-        if distortion is None:
-            out[:] = PLAIN_COLOR
-            return out
-        if self.color == "plain":
-            out[:] = PLAIN_COLOR
-        else:
-            u = self.normalize(distortion)
-            index = np.round(np.nan_to_num(u, nan=0.5) * (len(self._table) - 1)).astype(np.intp)
-            out[:] = self._table[index]
-        out[distortion.inverted] = INVERTED_COLOR
-        return out
-
-    def gradient(self, width, height):
-        """The color bar as an RGB image, low values on the left."""
-        index = np.linspace(0, len(self._table) - 1, max(int(width), 1)).round().astype(np.intp)
-        row = self._table[index][None, :, :]
-        return Image.fromarray(np.repeat(row, max(int(height), 1), axis=0), "RGB")
-
-    def ticks(self):
-        """Labels along the color bar.
-
-        Returns
-        -------
-        list of (float, str)
-            Position in [0, 1] and text.
-        """
-        e = self.extent
-        hi, lo = (">=", "<=") if self.clipped else ("", "")
-        scale = _scale(self.color)
-        if scale == "linear":
-            return [(0.0, "0"), (0.5, f"{e / 2:.3g}"), (1.0, f"{hi}{e:.3g}")]
-        if scale == "log":
-            return [(0.0, "1"), (0.5, f"{np.exp(e / 2):.3g}"), (1.0, f"{hi}{np.exp(e):.3g}")]
-        if scale == "log-diverging":
-            return [(0.0, f"{lo}{2.0 ** -e:.3g}x"), (0.5, "1x"), (1.0, f"{hi}{2.0 ** e:.3g}x")]
-        return []
+def _gradient(scale, width, height):
+    """The colour bar of ``scale`` as an RGB image, low values on the left."""
+    table = scale.table()[:-1, :3]
+    index = np.linspace(0, len(table) - 1, max(int(width), 1)).round().astype(np.intp)
+    return Image.fromarray(np.repeat(table[index][None, :, :], max(int(height), 1), axis=0), "RGB")
 
 
 @dataclass(frozen=True)
@@ -407,7 +248,7 @@ class FrameRenderer:
         ss = self.ss
         width = max(1, int(round(1.5 * ss)))
         shift = np.array([x0, 0, x0, 0], dtype=np.float64)
-        for color, lines in zip((START_OUTLINE, END_OUTLINE), self._outlines):
+        for color, lines in zip((START_RGB, END_RGB), self._outlines):
             for line in (lines + shift).tolist():
                 draw.line(line, fill=color, width=width)
         P = self._pixels(np.asarray(panel.vertices, dtype=np.float64))
@@ -448,7 +289,7 @@ class FrameRenderer:
         else:
             bar_w = int(min(W * 0.55, 420 * ss))
             x_bar = (W - bar_w) // 2 - 2 * bar_h
-            image.paste(self.scale.gradient(bar_w, bar_h), (x_bar, y_bar))
+            image.paste(_gradient(self.scale, bar_w, bar_h), (x_bar, y_bar))
             draw.rectangle([x_bar, y_bar, x_bar + bar_w, y_bar + bar_h], outline=EDGE_COLOR, width=thin)
             draw.text((x_bar + bar_w / 2, y_bar - 0.3 * u), self.scale.title, font=self._small,
                       fill=TEXT_COLOR, anchor="md")

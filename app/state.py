@@ -22,11 +22,13 @@ import numpy as np
 from ..core import (
     METHOD_LABELS,
     METHODS,
+    MIRROR_CHOICES,
     ARAPInterpolator,
     LinearInterpolator,
     ShapeInterpError,
     parse_anchor,
 )
+from .colors import ColorScale
 from .display import Display
 from .export import ExportCancelled, ExportJob, export_animation
 from .history import History
@@ -37,10 +39,34 @@ from .picking import nearest_vertex
 from .playback import Playback
 from .tasks import ExportTask, SummaryTask, summary_samples
 
-__all__ = ["AppState", "Frame"]
+__all__ = ["AppState", "Frame", "Twin"]
+
+#: Gap between the two methods side by side, as a share of the mesh's width.
+SIDE_GAP = 0.12
 
 LOG = logging.getLogger(__name__)
 
+
+
+@dataclass(frozen=True)
+class Twin:
+    """The other method's frame, drawn beside the current one (side by side).
+
+    Attributes
+    ----------
+    frame : Frame
+    offset : (2,) float64 array
+        World shift of the twin (to the right of the current method's box).
+    labels : (str, str)
+        Names of the current method and of the twin.
+    box : (lo, hi) pair of (2,) float64 arrays
+        The current method's world box (the twin's is shifted by ``offset``).
+    """
+
+    frame: "Frame"
+    offset: np.ndarray
+    labels: tuple
+    box: tuple
 
 
 @dataclass(frozen=True)
@@ -76,10 +102,17 @@ class AppState:
     background : bool
         Compute distortion summaries in a worker thread (the app) or at
         once (tests).
+    mirror : str
+        The mirror choice ``loaded`` was read with (:data:`core.MIRROR_CHOICES`).
+    recent : app.recent.RecentFiles, optional
+        Where opened files are remembered (the app's File > Open recent).
 
     Attributes
     ----------
     mode : {"linear", "arap"}
+    mirror : str
+        How the end pose's mirroring is handled (:data:`core.MIRROR_CHOICES`);
+        :meth:`set_mirror` changes it.
     playback : app.playback.Playback
         t, frames, speed and loop mode.
     keyboard : app.keys.Keyboard
@@ -93,32 +126,43 @@ class AppState:
     quit_requested : bool
     fit_requested : bool
         The view should refit the canvas (set by :meth:`fit`, loading).
-    export_dialog_requested : bool
-        The view should open the export dialog (set by :meth:`open_export`).
+    focus_face : int or None
+        The triangle outlined by :meth:`focus_inverted`.
+    focus_requested : bool
+        The view should zoom to :attr:`focus_face`.
+    export_open : bool
+        The export dialog is shown (:meth:`open_export`, :meth:`close_export`).
     open_requested : {None, "mesh", "pose"}
         The view should open that file dialog (set by :meth:`request_open`).
     version : int
         Increases whenever what is displayed may have changed.
     """
 
-    def __init__(self, loaded, mesh_path, pose_path, frames=100, fps=30.0, background=False):
+    def __init__(self, loaded, mesh_path, pose_path, frames=100, fps=30.0, background=False, mirror="auto",
+                 recent=None):
         self.playback = Playback(frames, fps, on_change=self._changed, on_notice=self._notice_text)
         self.keyboard = Keyboard(self)
         self.mode = "arap"
+        self.mirror = mirror
         self.display = Display(on_change=self._changed)
         self.error = None
         self.status_message = ""
         self.help_visible = False
         self.quit_requested = False
         self.fit_requested = True
-        self.export_dialog_requested = False
+        self.export_open = False
         self.open_requested = None
+        self.focus_face = None
+        self.focus_requested = False
         self.version = 0
         self.history = History()
         self.export_task = None
         self.summary = SummaryTask(background, on_done=self._changed)
         self._frame = None
+        self._twin_cache = None
+        self._ghosts = {}
         self._anchor_path = None  # (interpolator, anchor, path) of the last anchor_path()
+        self.recent = recent
         self._install(loaded, mesh_path, pose_path, anchor=None)
         LOG.info("loaded %s", self.describe_files())
 
@@ -168,8 +212,11 @@ class AppState:
         self.linear, self.arap = linear, arap
         self.warnings = tuple(loaded.warnings) + tuple(notes)
         self.status_message = ""  # a notice about the previous files is no longer true
+        self.focus_face = None
         self._frame = None
         self.fit_requested = True
+        if self.recent is not None:
+            self.recent.add(self.mesh_path, self.pose_path)
         self._start_summaries()
         self._changed()
 
@@ -208,7 +255,7 @@ class AppState:
         """
         try:
             mesh = load_mesh(mesh_path, interface="app") if mesh is None else mesh
-            loaded = load_pose_for(mesh[0], pose_path, interface="app", mesh_warnings=mesh[1])
+            loaded = load_pose_for(mesh[0], pose_path, self.mirror, interface="app", mesh_warnings=mesh[1])
             self._install(loaded, mesh_path, pose_path, anchor=None)
         except (ShapeInterpError, OSError) as exc:
             return self._fail(exc)
@@ -216,6 +263,39 @@ class AppState:
         self.error = None
         LOG.info("loaded %s", self.describe_files())
         return True
+
+    def open_recent(self, index):
+        """Load the ``index``-th pair of :attr:`recent` (File > Open recent).
+
+        Returns
+        -------
+        bool
+            As :meth:`load_files`.
+        """
+        return self.load_files(*self.recent.entries[int(index)])
+
+    def set_mirror(self, mirror):
+        """Choose how the end pose's mirroring is handled, and reload the pose with it.
+
+        Parameters
+        ----------
+        mirror : {"auto", "never", "flip-y", "flip-x"}
+            One of :data:`core.MIRROR_CHOICES`.
+
+        Returns
+        -------
+        bool
+            False (and :attr:`error` says why) if the pose cannot be reloaded;
+            the previous choice is kept then.
+        """
+        if mirror not in MIRROR_CHOICES:
+            raise ValueError(f"mirror must be one of {MIRROR_CHOICES}, got {mirror!r}")
+        previous, self.mirror = self.mirror, mirror
+        if self.load_pose(self.pose_path):
+            LOG.info("mirror %s", mirror)
+            return True
+        self.mirror = previous
+        return False
 
     def load_pose(self, pose_path):
         """Load a new end pose for the current mesh; on error keep everything.
@@ -229,7 +309,7 @@ class AppState:
         bool
         """
         try:
-            loaded = load_pose_for(self.mesh, pose_path, interface="app")
+            loaded = load_pose_for(self.mesh, pose_path, self.mirror, interface="app")
             self._install(loaded, self.mesh_path, pose_path, anchor=self.anchor)
         except (ShapeInterpError, OSError) as exc:
             return self._fail(exc)
@@ -342,7 +422,10 @@ class AppState:
 
     def anchor_label(self):
         """str : e.g. ``"vertex 12"``, ``"vertices 3, 40"`` or ``"centroid"``."""
-        anchor = self.anchor
+        return self._anchor_words(self.anchor)
+
+    @staticmethod
+    def _anchor_words(anchor):
         if anchor == "centroid":
             return anchor
         return f"vertex {anchor}" if isinstance(anchor, int) else "vertices " + ", ".join(map(str, anchor))
@@ -356,6 +439,16 @@ class AppState:
         """Shift+U: redo an undone anchor change."""
         following = self.history.redo(self.anchor)
         return following is not None and self.set_anchor(following, record=False)
+
+    def undo_hint(self):
+        """str : what undo would do, or that there is nothing to undo (the button's tooltip)."""
+        previous = self.history.peek_undo()
+        return "nothing to undo" if previous is None else f"undo: back to {self._anchor_words(previous)}"
+
+    def redo_hint(self):
+        """str : what redo would do, or that there is nothing to redo."""
+        following = self.history.peek_redo()
+        return "nothing to redo" if following is None else f"redo: {self._anchor_words(following)} again"
 
     def pick_anchor(self, screen_xy, world_to_screen, radius_px=PICK_RADIUS_PX):
         """Pin the vertex nearest a click if it is within ``radius_px``.
@@ -405,6 +498,41 @@ class AppState:
         a, b = self.anchor_path()
         return (1 - self.playback.t) * a + self.playback.t * b
 
+    # ------------------------------------------------------------------ inverted triangles
+
+    def inverted_faces(self):
+        """(k,) int64 array : triangles inverted in the current frame."""
+        return np.flatnonzero(self.frame().distortion.inverted)
+
+    def focus_inverted(self):
+        """I: outline the next inverted triangle of the frame, and ask the view to zoom to it.
+
+        With none at the current t, goes to the end pose (t = 1) if that
+        has some. Repeated presses cycle through them.
+
+        Returns
+        -------
+        int or None
+            The triangle focused, or None (the status line says why).
+        """
+        faces = self.inverted_faces()
+        if not len(faces) and self.playback.t != 1.0 and self.frame_at(self.mode, 1.0).distortion.inverted.any():
+            self.playback.set_t(1.0)
+            faces = self.inverted_faces()
+        if not len(faces):
+            self._notice_text(f"no inverted triangles in {self.mode_label()} at t = {self.playback.t:.3f} "
+                              "or in the end pose")
+            self.focus_face = None
+            return None
+        later = faces[faces > self.focus_face] if self.focus_face is not None else faces
+        self.focus_face = int(later[0] if len(later) else faces[0])
+        self.focus_requested = True
+        self.status_message = (f"inverted triangle {self.focus_face} ({int(np.searchsorted(faces, self.focus_face)) + 1}"
+                               f" of {len(faces)} at t = {self.playback.t:.3f}); I: next, F: fit")
+        LOG.info("focus on inverted triangle %d", self.focus_face)
+        self._changed()
+        return self.focus_face
+
     # ------------------------------------------------------------------ overlays and requests to the view
 
     def toggle_help(self):
@@ -413,7 +541,10 @@ class AppState:
         self._changed()
 
     def close_help(self):
-        """Esc: hide the shortcut list and dismiss an error; with neither shown, dismiss the warnings."""
+        """Esc: close the export dialog, else hide the shortcut list and dismiss an error; with none shown, dismiss the warnings."""
+        if self.export_open:
+            self.close_export()
+            return
         if not (self.help_visible or self.error):
             self.dismiss_warnings()
             return
@@ -427,15 +558,23 @@ class AppState:
         self._changed()
 
     def fit(self):
-        """F: ask the view to fit the mesh to the canvas."""
+        """F: ask the view to fit the mesh to the canvas (and end a focus on a triangle)."""
         self.fit_requested = True
+        self.focus_face = None
         self._changed()
 
     def open_export(self):
-        """E: ask the view to open the export dialog."""
-        self.export_dialog_requested = True
+        """E: open the export dialog."""
+        self.export_open = True
         LOG.info("export dialog")
         self._changed()
+
+    def close_export(self):
+        """Esc or Close: hide the export dialog (an export keeps running)."""
+        if self.export_open:
+            self.export_open = False
+            LOG.info("export dialog closed")
+            self._changed()
 
     def request_open(self, kind):
         """Ctrl+O / Ctrl+P: ask the view for the file dialog of a mesh or a pose.
@@ -485,17 +624,72 @@ class AppState:
             self._frame, self._frame_key = f, key
         return f
 
+    def _box(self):
+        used = self.mesh.used
+        frames = [self.mesh.vertices[used], self.Q[used], self.arap.at(0.5)[used], self.linear.at(0.5)[used]]
+        points = np.concatenate(frames)
+        return points.min(axis=0), points.max(axis=0)
+
     def bounds(self):
-        """World box holding the start, end and both methods' middle frames.
+        """World box to fit: the start, end and both methods' middle frames, twice as wide side by side.
 
         Returns
         -------
         lo, hi : (2,) float64 arrays
         """
-        used = self.mesh.used
-        frames = [self.mesh.vertices[used], self.Q[used], self.arap.at(0.5)[used]]
-        points = np.concatenate(frames)
-        return points.min(axis=0), points.max(axis=0)
+        lo, hi = self._box()
+        if self.display.side_by_side:
+            hi = hi + self._twin_offset(lo, hi)
+        return lo, hi
+
+    @staticmethod
+    def _twin_offset(lo, hi):
+        return np.array([(hi[0] - lo[0]) * (1 + SIDE_GAP), 0.0])
+
+    def twin(self):
+        """The other method at the current t, to draw beside, or None (side by side off).
+
+        Returns
+        -------
+        Twin or None
+        """
+        if not self.display.side_by_side:
+            return None
+        other = "linear" if self.mode == "arap" else "arap"
+        key = (self.playback.t, other, self.anchor, id(self.interpolator_for(other)))
+        if self._twin_cache is None or self._twin_cache[0] != key:
+            lo, hi = self._box()
+            self._twin_cache = (key, Twin(self.frame_at(other, self.playback.t), self._twin_offset(lo, hi),
+                                          (self.mode_label(), METHOD_LABELS[other]), (lo, hi)))
+        return self._twin_cache[1]
+
+    def ghost_frames(self):
+        """The onion skin's neighbouring frames: before t, then after, nearest first.
+
+        :attr:`Display.ghosts` on each side, :attr:`Display.ghost_spacing`
+        frames apart, in the current mode; those outside [0, 1] are left out.
+
+        Returns
+        -------
+        list of ((n, 2) float64 array, float)
+            Positions and opacity (1 nearest, fading with distance).
+        """
+        d, pb = self.display, self.playback
+        step = d.ghost_spacing / max(pb.frames - 1, 1)
+        out, cache = [], {}
+        for sign in (-1, 1):
+            for k in range(1, d.ghosts + 1):
+                t = round(pb.t + sign * k * step, 12)
+                if not 0.0 <= t <= 1.0:
+                    continue
+                key = (t, self.mode, self.anchor, id(self.interpolator))
+                X = self._ghosts.get(key)
+                if X is None:
+                    X = self.interpolator.at(t)
+                cache[key] = X
+                out.append((X, 1.0 - 0.6 * (k - 1) / max(d.ghosts, 1)))
+        self._ghosts = cache  # kept: the frames still shown (playback reuses them as t moves on)
+        return out
 
     def frame_at(self, mode, t):
         """A frame of ``mode`` at ``t`` without changing the state."""
@@ -508,8 +702,28 @@ class AppState:
         self.summary.start({"linear": self.linear, "arap": self.arap}, summary_samples(self.mesh.n_faces))
 
     def summaries(self, wait=0.0):
-        """Both methods' distortion summaries, or None while computing (:meth:`SummaryTask.result`)."""
+        """Both methods' complete distortion summaries, or None while computing (:meth:`SummaryTask.result`)."""
         return self.summary.result(wait)
+
+    def summary_progress(self):
+        """The summaries computed so far, or None (:meth:`app.tasks.SummaryTask.progress`)."""
+        return self.summary.progress()
+
+    def color_scale(self):
+        """The colour scale of the canvas, the plots and the app's exports.
+
+        The selected measure's (also while the canvas is plain), fitted to
+        both methods' frames over t (both share one scale, so their colours
+        compare), as far as the summaries have come; before the first
+        samples, a default extent of 1.
+
+        Returns
+        -------
+        app.colors.ColorScale
+        """
+        color = self.display.measure
+        progress = self.summary.progress()
+        return ColorScale(color, 1.0) if progress is None else progress.scale(color)
 
     # ------------------------------------------------------------------ export
 
@@ -534,7 +748,8 @@ class AppState:
         return ExportJob(mesh=self.mesh, Q=self.Q, out=Path(out), format=fmt,
                          method="arap" if method == "both" else method, anchor=self.anchor,
                          frames=self.playback.frames, fps=float(fps), size=(int(size[0]), int(size[1])),
-                         color=self.display.export_color(), onion=bool(onion), side_by_side=method == "both")
+                         color=self.display.export_color(), onion=bool(onion), side_by_side=method == "both",
+                         scale=self.color_scale())
 
     def start_export(self, job, exporter=export_animation, cancelled_type=ExportCancelled):
         """Run an export in a worker thread.
@@ -585,14 +800,14 @@ class AppState:
         parts = [
             f"{self.n_vertices} vertices, {self.n_faces} triangles",
             self.mode_label(),
-            f"t = {self.playback.t:.3f} (frame {self.playback.frame_index} / {self.playback.frames - 1})",
+            f"t = {self.playback.t:.3f} (frame {self.playback.frame_index}/{self.playback.frames - 1})",
             f"anchor {self.anchor_label()}",
             (f"playing {self.playback.loop_mode} {self.playback.speed:g}x" if self.playback.playing
              else "paused"),
         ]
         if frame_ms is not None:
-            parts.append(f"frame {frame_ms:.1f} ms")
-        return "  |  ".join(parts)
+            parts.append(f"{frame_ms:.1f} ms/frame")
+        return " | ".join(parts)
 
     def warning_line(self):
         """str : warnings of the files loaded and the last notice, or ''."""

@@ -13,9 +13,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core import ShapeInterpError
+from ..core import DistortionSummary, ShapeInterpError
+from ..core.distortion import summarize
+from .colors import COLORS, ColorScale, frame_extents
 
-__all__ = ["ExportTask", "SummaryTask", "summary_samples", "SUMMARY_BUDGET"]
+__all__ = ["ExportTask", "SummaryTask", "SummaryProgress", "coarse_to_fine", "summary_samples", "SUMMARY_BUDGET"]
 
 LOG = logging.getLogger(__name__)
 
@@ -60,6 +62,7 @@ class ExportTask:
     cancelled_type: type | None = None
     done: int = 0
     total: int = 0
+    stage: str = "drawing"
     result: Path | None = None
     error: str | None = None
     was_cancelled: bool = False
@@ -73,12 +76,9 @@ class ExportTask:
         self._thread.start()
         return self
 
-    def _progress(self, done, total):
-        self.done, self.total = int(done), int(total)
-
     def _run(self):
         try:
-            self.result = Path(self.exporter(self.job, progress=self._progress, cancelled=self._cancel.is_set))
+            self.result = Path(self.exporter(self.job, progress=_Progress(self), cancelled=self._cancel.is_set))
         except Exception as exc:  # noqa: BLE001  (any failure is shown to the user)
             if self.cancelled_type is not None and isinstance(exc, self.cancelled_type):
                 self.was_cancelled = True
@@ -107,8 +107,10 @@ class ExportTask:
 
     def message(self):
         """str : one line for the dialog."""
+        if self.running and self.stage == "encoding":
+            return f"encoding the {str(getattr(self.job, 'format', '')).upper()} ({self.total} frames drawn)..."
         if self.running:
-            return f"exporting frame {self.done} of {self.total or '?'}"
+            return f"drawing frame {self.done} of {self.total or '?'}"
         if self.was_cancelled:
             return "export cancelled; no file written"
         if self.error:
@@ -116,24 +118,108 @@ class ExportTask:
         return f"exported {self.result}"
 
 
+class _Progress:
+    """The exporter's progress callback for a task: ``(done, total)`` per frame, then ``stage("encoding")``."""
+
+    def __init__(self, task):
+        self._task = task
+
+    def __call__(self, done, total):
+        self._task.done, self._task.total = int(done), int(total)
+
+    def stage(self, name):
+        self._task.stage = str(name)
+
+
+def coarse_to_fine(n):
+    """Indices 0..n-1 in rounds that halve the spacing: the ends, the middle, the quarters, ...
+
+    Parameters
+    ----------
+    n : int
+
+    Returns
+    -------
+    list of list of int
+        The rounds; together every index once.
+
+    Examples
+    --------
+    >>> coarse_to_fine(5)
+    [[0, 4], [2], [1, 3]]
+    """
+    stride = 1
+    while stride * 2 <= max(n - 1, 1):
+        stride *= 2
+    rounds, seen = [], set()
+    while stride >= 1:
+        batch = [i for i in range(0, n, stride) if i not in seen]
+        if n - 1 not in seen and n - 1 not in batch:
+            batch.append(n - 1)
+        seen.update(batch)
+        if batch:
+            rounds.append(sorted(batch))
+        stride //= 2
+    return rounds
+
+
+@dataclass(frozen=True)
+class SummaryProgress:
+    """The distortion summaries computed so far.
+
+    Attributes
+    ----------
+    summaries : dict of str to core.DistortionSummary
+        Per method, over the times sampled so far (in order of t).
+    done, total : int
+        Times sampled so far and in all, per method.
+    extents, peaks : dict of str to (k,) float64 array
+        Per colour (:data:`app.colors.COLORS` but plain), each sample's
+        :func:`app.colors.measure_extent` at :data:`app.colors.COLOR_PERCENTILE`
+        and at 100, over both methods.
+    """
+
+    summaries: dict
+    done: int
+    total: int
+    extents: dict
+    peaks: dict
+
+    @property
+    def complete(self):
+        """bool : every time has been sampled."""
+        return self.done >= self.total
+
+    def scale(self, color):
+        """The colour scale fitted to every sample so far (:meth:`app.colors.ColorScale.fitted`)."""
+        if color == "plain":
+            return ColorScale("plain")
+        return ColorScale.fitted(color, self.extents[color], self.peaks[color])
+
+
 class SummaryTask:
     """Both methods' distortion summaries over t, computed in the background.
 
-    A new :meth:`start` supersedes a computation still running: its result
-    is dropped when it arrives.
+    The times are sampled coarse to fine (:func:`coarse_to_fine`), so the
+    curves cover all of t early and fill in; :meth:`progress` shows them
+    as they come. A new :meth:`start` supersedes a computation still
+    running: its results are dropped.
 
     Parameters
     ----------
     background : bool
         Compute in a worker thread (the app) or at once (tests).
     on_done : callable, optional
-        Called with no arguments when a current result arrives.
+        Called with no arguments after each round of samples.
     """
 
     def __init__(self, background=False, on_done=None):
         self.background = bool(background)
         self._on_done = on_done or (lambda: None)
-        self._result = None
+        self._samples = {}  # method -> {t index: (t, one-sample summary)}
+        self._extents = []  # (extent per colour, peak per colour) per sample and method
+        self._progress = None
+        self._total = 0
         self._generation = 0
         self._lock = threading.Lock()
         self._ready = threading.Condition(self._lock)
@@ -144,34 +230,70 @@ class SummaryTask:
         Parameters
         ----------
         interpolators : dict of str to interpolator
-            Method name -> interpolator with ``distortion_summary(samples)``.
+            Method name -> interpolator with ``at(t)`` and ``distortion(X, t)``.
         samples : int
+            Equally spaced times from 0 to 1.
         """
         with self._lock:
             self._generation += 1
-            self._result = None
+            self._samples = {method: {} for method in interpolators}
+            self._extents, self._progress, self._total = [], None, int(samples)
             generation = self._generation
         if self.background:
-            threading.Thread(target=self._compute, args=(generation, dict(interpolators), samples),
+            threading.Thread(target=self._compute, args=(generation, dict(interpolators), int(samples)),
                              name="shapeinterp-summary", daemon=True).start()
         else:
-            self._compute(generation, interpolators, samples)
+            self._compute(generation, interpolators, int(samples))
 
     def _compute(self, generation, interpolators, samples):
-        try:
-            result = {method: interp.distortion_summary(samples) for method, interp in interpolators.items()}
-        except ShapeInterpError as exc:
-            LOG.error("distortion summary failed: %s", exc)
-            return
-        with self._lock:
-            if generation != self._generation:
+        ts = np.linspace(0.0, 1.0, samples)
+        colors = [c for c in COLORS if c != "plain"]
+        for batch in coarse_to_fine(samples):
+            rows = []
+            try:
+                for i in batch:
+                    for method, interp in interpolators.items():
+                        t = float(ts[i])
+                        d = interp.distortion(interp.at(t), t)
+                        pairs = {c: frame_extents(c, d) for c in colors}
+                        rows.append((method, i, t, summarize([(t, d)]),
+                                     ({c: p[0] for c, p in pairs.items()}, {c: p[1] for c, p in pairs.items()})))
+            except ShapeInterpError as exc:
+                LOG.error("distortion summary failed: %s", exc)
                 return
-            self._result = result
-            self._ready.notify_all()
-        self._on_done()
+            with self._lock:
+                if generation != self._generation:
+                    return
+                for method, i, t, one, extents in rows:
+                    self._samples[method][i] = one
+                    self._extents.append(extents)
+                self._progress = None
+                self._ready.notify_all()
+            self._on_done()
+
+    def progress(self):
+        """The summaries so far, or None before the first round.
+
+        Returns
+        -------
+        SummaryProgress or None
+        """
+        with self._lock:
+            if self._progress is None and self._extents:
+                self._progress = self._snapshot()
+            return self._progress
+
+    def _snapshot(self):
+        summaries = {method: _joined([done[i] for i in sorted(done)]) for method, done in self._samples.items()}
+        colors = self._extents[0][0].keys()
+        return SummaryProgress(
+            summaries, min(len(done) for done in self._samples.values()), self._total,
+            {c: np.array([e[0][c] for e in self._extents]) for c in colors},
+            {c: np.array([e[1][c] for e in self._extents]) for c in colors},
+        )
 
     def result(self, wait=0.0):
-        """The summaries, or None while they are being computed.
+        """The complete summaries, or None while they are being computed.
 
         Parameters
         ----------
@@ -182,7 +304,24 @@ class SummaryTask:
         -------
         dict of str to core.DistortionSummary or None
         """
+        def complete():
+            return all(len(done) >= self._total for done in self._samples.values()) and bool(self._samples)
+
         with self._lock:
-            if self._result is None and wait > 0:
-                self._ready.wait_for(lambda: self._result is not None, timeout=wait)
-            return self._result
+            if not complete() and wait > 0:
+                self._ready.wait_for(complete, timeout=wait)
+            if not complete():
+                return None
+            if self._progress is None:
+                self._progress = self._snapshot()
+            return self._progress.summaries
+
+
+def _joined(parts):
+    """One DistortionSummary from one-sample summaries in order of t."""
+    return DistortionSummary(
+        np.concatenate([p.t for p in parts]),
+        {k: np.concatenate([p.max[k] for p in parts]) for k in parts[0].max},
+        {k: np.concatenate([p.mean[k] for p in parts]) for k in parts[0].mean},
+        np.concatenate([p.inverted for p in parts]),
+    )

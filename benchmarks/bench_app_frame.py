@@ -10,6 +10,10 @@ Usage::
 
     .venv/bin/python benchmarks/bench_app_frame.py                 # gingerbread man, ~5k grid, large.obj
     .venv/bin/python benchmarks/bench_app_frame.py --frames 200 --json
+
+Each case is measured in three views (:data:`VIEWS`): plain colours,
+distortion colours, and distortion with linear and ARAP side by side and
+the onion skin's ghosts (two frames before and after t).
 """
 
 from __future__ import annotations
@@ -56,7 +60,15 @@ def bend_grid(nx, ny, turn=np.pi):
     return Mesh.from_arrays(V, F, path="<grid>"), Q
 
 
-def measure_frames(state, frames=120, color="distortion"):
+#: The views measured: name -> (color, side by side, ghosts per side with the onion skin).
+VIEWS = {
+    "plain": ("plain", False, 0),
+    "distortion": ("distortion", False, 0),
+    "both+ghosts": ("distortion", True, 2),
+}
+
+
+def measure_frames(state, frames=120, color="distortion", side_by_side=False, ghosts=0):
     """Milliseconds of :meth:`App.update` per frame while t sweeps [0, 1].
 
     Parameters
@@ -64,6 +76,10 @@ def measure_frames(state, frames=120, color="distortion"):
     state : app.state.AppState
     frames : int
     color : {"plain", "distortion"}
+    side_by_side : bool
+        Linear and ARAP side by side (twice the triangles to update).
+    ghosts : int
+        Onion skin on, with this many neighbouring-frame ghosts on each side.
 
     Returns
     -------
@@ -75,6 +91,9 @@ def measure_frames(state, frames=120, color="distortion"):
     app = App(state, hooks=None, headless=True)
     try:
         state.display.set_color(color)
+        state.display.set_side_by_side(side_by_side)
+        state.display.set_onion(ghosts > 0)
+        state.display.set_ghosts(ghosts)
         state.summaries(wait=60.0)
         app.update()  # builds the items (not timed)
         times = []
@@ -89,7 +108,7 @@ def measure_frames(state, frames=120, color="distortion"):
     ms = np.array(times[1:])
     return {"triangles": state.n_faces, "frames": len(ms), "mean_ms": float(ms.mean()),
             "median_ms": float(np.median(ms)), "max_ms": float(ms.max()), "outline_only": bool(outline),
-            "color": color}
+            "color": color, "side_by_side": bool(side_by_side), "ghosts": int(ghosts)}
 
 
 def _cases():
@@ -112,15 +131,15 @@ def main(argv=None):
     for name, make in _cases():
         if args.skip_large and name == "large.obj":
             continue
-        for color in ("plain", "distortion"):
-            result = dict(case=name, **measure_frames(make(), args.frames, color))
+        for view, (color, both, ghosts) in VIEWS.items():
+            result = dict(case=name, view=view, **measure_frames(make(), args.frames, color, both, ghosts))
             gc.unfreeze()  # App froze the garbage collector's view; let this case's objects go
             gc.collect()
             if args.json:
                 print(json.dumps(result))
             else:
                 mode = " (outline only)" if result["outline_only"] else ""
-                print(f"{name:40s} {color:10s} mean {result['mean_ms']:6.2f} ms  median "
+                print(f"{name:40s} {view:12s} mean {result['mean_ms']:6.2f} ms  median "
                       f"{result['median_ms']:6.2f} ms  max {result['max_ms']:6.2f} ms{mode}")
     return 0
 

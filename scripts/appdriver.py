@@ -134,6 +134,7 @@ class RunningApp:
         self.log_path = self.dir / "app.log"
         env = display.env()
         env["SHAPEINTERP_TEST_DIR"] = str(self.hooks)
+        env["XDG_CONFIG_HOME"] = str(self.dir / "config")  # recent files: never the user's own
         self._log = open(self.log_path, "w")
         self._others = set(self._windows())  # of apps already on this display
         self.proc = subprocess.Popen([sys.executable, "-m", "shapeinterp", "--log-level", "info", *map(str, args)],

@@ -249,12 +249,15 @@ def test_app_dispatch_uses_the_lazy_view(capsys, monkeypatch, seed_dir):
     calls = []
     fake = types.ModuleType("shapeinterp.app.gui.view")
     logger = logging.getLogger("shapeinterp")
-    fake.run = lambda loaded, mesh_path, pose_path: calls.append((loaded, mesh_path, pose_path, logger.level))
+    fake.run = lambda loaded, mesh_path, pose_path, mirror: calls.append((loaded, mesh_path, pose_path, logger.level,
+                                                                            mirror))
     monkeypatch.setitem(sys.modules, "shapeinterp.app.gui.view", fake)
     assert run(capsys, "--log-level", "info")[0] == 0
     assert calls[-1][0].mesh.n_vertices == 379 and calls[-1][3] == logging.INFO  # the CLI set up logging
     assert run(capsys, seed_dir / "man.obj", seed_dir / "keyframe.txt")[0] == 0
     assert calls[-1][0].pose.mirrored == "flip-y" and calls[-1][1] == seed_dir / "man.obj"
+    assert run(capsys, "--mirror", "never", seed_dir / "man.obj", seed_dir / "keyframe.txt")[0] == 0
+    assert calls[-1][0].pose.mirrored is None and calls[-1][4] == "never"  # the app's mirror control starts there
 
 
 def test_app_with_a_bad_file_exits_2(capsys, tmp_path):

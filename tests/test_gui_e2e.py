@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from shapeinterp.app.loading import default_files
-from tests.support.gui import HarnessError, RunningApp, after_all_input, canvas, mesh_pixels, wait_for
+from tests.support.gui import HarnessError, RunningApp, after_all_input, canvas, mesh_pixels, type_into, wait_for
 from tests.support.paths import ASSETS
 
 pytestmark = [pytest.mark.gui, pytest.mark.timeout(60)]
@@ -71,11 +71,19 @@ def test_z_x_r_set_mode_and_reset_t(fresh):
     fresh.wait_state(lambda s: s["mode"] == "arap" and s["t"] == 0.0, what="t reset")
 
 
-def test_held_key_acts_once(fresh):
-    fresh.hold("Right", 1.0)  # far longer than the key-repeat delay
-    assert after_all_input(fresh, "holding Right")["frame"] == 1
+def test_press_steps_once_and_hold_scrubs(fresh):
     fresh.key("Right")
-    fresh.wait_state(lambda s: s["frame"] == 2, what="a second step")
+    assert after_all_input(fresh, "one press of Right")["frame"] == 1
+    fresh.hold("Right", 1.2)  # past the hold delay: steps at the steady rate until released
+    held = after_all_input(fresh, "holding Right")["frame"]
+    assert held >= 3, f"holding Right for 1.2 s reached frame {held} only"
+    assert after_all_input(fresh, "a check after the release")["frame"] == held, "kept scrubbing after the release"
+    fresh.key("x")  # Z, X, R, Q still act once per press however long held
+    fresh.wait_state(lambda s: s["mode"] == "arap", what="ARAP")
+    before = fresh.log().count("info: mode linear")
+    fresh.hold("z", 1.0)
+    after_all_input(fresh, "holding Z")
+    assert fresh.log().count("info: mode linear") == before + 1
     fresh.key("End")
     fresh.wait_state(lambda s: s["t"] == 1.0, what="End")
     fresh.key("Home")
@@ -108,6 +116,7 @@ def test_onion_key_draws_start_and_end_outlines(fresh, tmp_path):
 
 def test_mesh_is_drawn_with_distortion_colors(fresh, tmp_path):
     fresh.command("mode linear", "t 0.5")
+    fresh.wait_state(lambda s: s["summaries"], 30, "the colour scale fitted over t")
     img = canvas(fresh, fresh.screenshot(tmp_path / "lin.png")).astype(int)
     assert mesh_pixels(img).mean() > 0.1
     # viridis greens / yellows appear where linear interpolation distorts the arm
@@ -267,23 +276,6 @@ def test_a_good_mesh_then_its_pose_through_the_dialogs(display, tmp_path):
         assert s["pose"] == str(tmp_path / "bar_bent.txt") and s["error"] is None
 
 
-def type_into(app, widget, text, tries=3):
-    """Click a text field named in the state's widget list, replace its text and press Enter."""
-    for _ in range(tries):
-        x, y = app.wait_state(lambda s: widget in s["widgets"], what=f"widget {widget}")["widgets"][widget]
-        app.click(x, y)
-        time.sleep(0.2)
-        app.chord("ctrl", "a")
-        app._xdotool("type", "--delay", 40, text)  # faster typing loses characters in ImGui's input queue
-        time.sleep(0.1)
-        app._xdotool("key", "Return")
-        try:  # (not after_all_input: if Return was lost, its O would be typed into the field)
-            return app.wait_state(lambda s: s["texts"][widget] == text, 5.0, f"{widget} = {text!r}")
-        except HarnessError:  # characters lost: type it again
-            continue
-    raise HarnessError(f"could not type {text!r} into {widget}: {app.state()['texts'][widget]!r}")
-
-
 @pytest.fixture
 def short_tmp():
     """A temporary directory with a short path (typed into a text field at 25 characters/s)."""
@@ -318,6 +310,41 @@ def test_export_dialog_writes_gif_and_cancel_leaves_nothing(fresh, short_tmp):
     fresh.wait_state(lambda s: s["frames"] == 100, what="100 frames")
 
 
+def test_export_dialog_stays_put_closes_on_esc_and_follows_the_format(fresh, short_tmp, tmp_path):
+    fresh.key("e")
+    s = fresh.wait_state(lambda s: s["export_window"]["shown"], what="the export dialog")
+    box = s["export_window"]
+    assert box["pos"][1] >= s["canvas_min"][1] - 4, f"the dialog covers the menu bar: {box}"
+    fresh.screenshot(tmp_path / "export.png")
+    type_into(fresh, "frames", "12")
+    type_into(fresh, "export_out", str(short_tmp / "x.gif"))
+    fresh.click(*fresh.state()["widgets"]["export_start"])
+    sizes = []
+    fresh.wait_state(lambda s: sizes.append(s["export_window"]["size"]) or (s["export"] or "").startswith("exported"),
+                     30, "the export")
+    assert {tuple(size) for size in sizes} == {tuple(box["size"])}, f"the dialog changed size: {sizes}"
+    fresh.key("Escape")
+    fresh.wait_state(lambda s: not s["export_window"]["shown"], what="Esc closing the dialog")
+    fresh.key("e")
+    fresh.wait_state(lambda s: s["export_window"]["shown"], what="the dialog again")
+    fresh.command("export_format obj")
+    w = fresh.wait_state(lambda s: not s["export_window"]["image_options"], what="OBJ options")["export_window"]
+    assert w["methods"] == ["linear", "arap"] and not w["out"].endswith(".gif"), w  # no "both": one method per file
+    fresh.command("export_format gif")
+    type_into(fresh, "export_out", str(short_tmp / "y.xyz"))
+    fresh.click(*fresh.state()["widgets"]["export_start"])
+    s = fresh.wait_state(lambda s: "failed" in (s["export"] or ""), 10, "the refused name")
+    assert "y.xyz: a gif export is written as a .gif file" in s["export"] and not (short_tmp / "y.xyz").exists()
+    fresh.click(*fresh.state()["widgets"]["export_browse"])
+    fresh.wait_state(lambda s: s["export_window"]["browsing"], what="the Browse file dialog")
+    fresh.key("Escape")
+    fresh.wait_state(lambda s: not s["export_window"]["browsing"], what="the file dialog closing")
+    fresh.command("export_format gif")
+    type_into(fresh, "frames", "100")
+    fresh.key("Escape")
+    fresh.wait_state(lambda s: not s["export_window"]["shown"], what="Esc closing the dialog")
+
+
 def test_large_mesh_is_filled_without_freezing(fresh, tmp_path, assets_dir):
     fresh.command(f"open {assets_dir / 'large.obj'} {assets_dir / 'large_pose.txt'}", timeout=30)
     fresh.wait_state(lambda s: s["n_faces"] == 49405, 20, "the large mesh")
@@ -340,13 +367,21 @@ def test_over_t_plot_says_it_is_computing_until_its_curves_arrive(fresh, assets_
 
     def done(s):
         if s["n_faces"] == 49405:
-            seen.append((s["summaries"], s["summary_title"]))
+            seen.append((s["summaries"], s["summary_title"], s["summary_points"]))
         return seen and seen[-1][0]
 
     fresh.wait_state(done, 60, "the large mesh's summaries")
-    assert all(title == ("deviation over t: max and mean" if ready else "deviation over t: computing...")
-               for ready, title in seen), seen
+    total = seen[-1][2]
+    for ready, title, points in seen:
+        if ready:
+            assert title == "deviation over t (noise floor 1e-09)" and points == total
+        elif points == 0:
+            assert title == "deviation over t: computing...", title
+        else:  # filled in as the samples come: the title counts them
+            assert title == f"deviation over t (computing {points}/{total})", (title, points)
     assert not seen[0][0], "the summaries came before the first frame: nothing was shown while computing"
+    partial = sorted({points for ready, _, points in seen if not ready and points})
+    assert partial and partial[0] < total, f"no partial curve was shown before the full one: {seen}"
     mesh_path, pose_path = default_files()
     fresh.command(f"open {mesh_path} {pose_path}")
     fresh.wait_state(lambda s: s["n_faces"] == 642, 10, "the gingerbread man again")

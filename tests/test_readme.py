@@ -25,3 +25,10 @@ def test_benchmark_tables_come_from_the_scripts():
         block = README.split(f"<!-- bench:{name}:start -->")[1].split(f"<!-- bench:{name}:end -->")[0]
         assert "benchmarks/bench_" in block, f"no command in the {name} table"
         assert block.count("|") > 10, f"the {name} table is empty"
+
+
+def test_key_table_is_the_apps_shortcut_list():
+    from shapeinterp.app.keys import SHORTCUTS
+    table = README.split("| key | action |\n| --- | --- |\n")[1].split("\n\n")[0]
+    rows = table.splitlines()
+    assert rows == [f"| {key} | {text} |" for key, _, text in SHORTCUTS]

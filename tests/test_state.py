@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from shapeinterp.app.gui.canvas_math import CanvasTransform, Layout, boundary_loops, color_indices, color_lut, color_range
+from shapeinterp.app.gui.canvas_math import CanvasTransform, Layout, boundary_loops
 from shapeinterp.app.gui.canvas_math import packed, splat
 from shapeinterp.app.keys import KEY_ACTIONS, SHORTCUTS, KeyLatch, resolve
 from shapeinterp.app.loading import default_files, load_input, loaded_from_arrays
@@ -660,20 +660,6 @@ def test_layout_fits_the_viewport():
         assert min(lay.canvas_w, lay.canvas_h, lay.plot_h) > 0
 
 
-def test_color_indices_and_inverted():
-    lut = color_lut(8)
-    assert lut.shape == (9, 4)
-    idx = color_indices([0.0, 0.5, 1.0, 5.0, np.inf, np.nan], [False] * 5 + [True], 0.0, 1.0, 8)
-    assert idx.tolist() == [0, 4, 7, 7, 7, 8]
-
-
-def test_color_range_shared_by_both_methods(state):
-    low, high = color_range("deviation", state.summaries())
-    assert low == 0 and high == pytest.approx(state.summaries()["linear"].max["deviation"].max())
-    assert color_range("area_ratio") == (0.0, 2.0)
-    assert color_range("conformal")[0] == 1.0
-
-
 def test_boundary_loops_of_grid():
     mesh, _ = square(3)
     loops = boundary_loops(mesh.faces)
@@ -776,3 +762,176 @@ def test_anchor_path_follows_every_anchor_change_and_new_pose(state):
     np.testing.assert_allclose(state.anchor_path(), [state.mesh.vertices[7], state.Q[7]])
     assert state.load_pose(default_files()[1])  # a new interpolator, the same anchor
     np.testing.assert_allclose(state.anchor_path(), [state.mesh.vertices[7], state.Q[7]])
+
+
+def test_held_arrow_scrubs_at_a_steady_rate(state):
+    from shapeinterp.app.keys import HOLD_DELAY_S, HOLD_RATE_HZ
+    kb = state.keyboard
+    kb.key_down("right")
+    assert state.playback.frame_index == 1
+    for _ in range(10):  # the system's own repeats do nothing
+        kb.key_down("right")
+    kb.tick(HOLD_DELAY_S - 0.01)
+    assert state.playback.frame_index == 1, "acted again before the hold delay"
+    kb.tick(0.01)
+    assert state.playback.frame_index == 2
+    for _ in range(100):  # one second in 10 ms frames: HOLD_RATE_HZ more steps
+        kb.tick(0.01)
+    assert state.playback.frame_index == 2 + int(HOLD_RATE_HZ)
+    kb.key_up("right")
+    kb.tick(1.0)
+    assert state.playback.frame_index == 2 + int(HOLD_RATE_HZ)
+    state.set_mode("arap")
+    kb.key_down("z")
+    kb.tick(2.0)
+    kb.key_down("z")
+    assert state.mode == "linear" and state.playback.frame_index == 0  # Z: once per press
+
+
+def test_hover_prefers_the_inverted_sliver():
+    # a big triangle and an inverted sliver folded over it
+    X = np.array([[0, 0], [4, 0], [0, 4], [1, 1], [1.2, 1.1], [1.1, 1.3]], dtype=float)
+    F = np.array([[0, 1, 2], [3, 5, 4]])
+    assert triangle_at(X, F, (1.1, 1.12)) == 1, "the smaller triangle under the cursor"
+    assert triangle_at(X, F, (1.1, 1.12), inverted=[False, True]) == 1
+    assert triangle_at(X, F, (3.0, 0.5)) == 0 and triangle_at(X, F, (5.0, 5.0)) is None
+
+
+def test_focus_inverted_names_and_cycles(man, tmp_path):
+    from shapeinterp.core import write_pose
+    F = man.mesh.faces
+    Q = man.pose.positions.copy()
+    a, b, c = F[10]
+    Q[a] = Q[b] + Q[c] - Q[a]  # reflect vertex a across edge bc: triangle 10 (and maybe neighbours) inverted
+    write_pose(tmp_path / "q.txt", Q)
+    mesh_path = default_files()[0]
+    state = AppState(load_input(mesh_path, tmp_path / "q.txt"), mesh_path, tmp_path / "q.txt")
+    flipped = state.frame_at("linear", 1.0).distortion.inverted.nonzero()[0].tolist()
+    assert 10 in flipped
+    named = [w for w in state.warnings if "inverted" in w]
+    assert named and named[0].endswith(f"({'triangles' if len(flipped) > 1 else 'triangle'} {', '.join(map(str, flipped))})")
+    state.set_mode("linear")
+    assert not len(state.inverted_faces())
+    first = state.focus_inverted()
+    assert state.playback.t == 1.0 and first in state.inverted_faces() and state.focus_requested
+    faces = state.inverted_faces().tolist()
+    seen = [first] + [state.focus_inverted() for _ in range(len(faces))]
+    assert sorted(set(seen)) == faces and seen[-1] == seen[0], "cycles through every inverted triangle"
+    state.fit()
+    assert state.focus_face is None
+
+
+def test_every_key_action_has_a_menu_entry(state):
+    from shapeinterp.app.keys import MENUS
+    entries = {(e[1], tuple(e[2])) for _, items in MENUS for e in items if isinstance(e, tuple)}
+    for key, (action, args) in KEY_ACTIONS.items():
+        if action == "close_help":  # Esc: the overlay and the error have Close buttons, the warnings "dismiss"
+            continue
+        assert (action, tuple(args)) in entries, f"key {key!r} ({action}) has no menu entry"
+    for action, args in entries:
+        assert callable(resolve(state, action))
+
+
+def test_recent_files_kept_newest_first(man, tmp_path):
+    from shapeinterp.app.recent import RecentFiles
+    path = tmp_path / "cfg" / "recent.json"
+    recent = RecentFiles(path, limit=3)
+    st = AppState(man, *default_files(), recent=recent)
+    mesh, pose = (str(Path(p).resolve()) for p in default_files())
+    assert RecentFiles(path).entries == [(mesh, pose)], "saved at the first load"
+    for i in range(4):
+        recent.add(tmp_path / f"m{i}.obj", tmp_path / f"p{i}.txt")
+    recent.add(mesh, pose)  # opened again: moves to the front, no duplicate
+    again = RecentFiles(path, limit=3).entries
+    assert again[0] == (mesh, pose) and len(again) == 3 and len(set(again)) == 3
+    assert st.open_recent(0) and st.mesh_path == mesh
+    assert not st.open_recent(1) and "m3.obj" in st.error  # a file since deleted: a clear error, state kept
+
+
+def test_recent_files_tolerate_a_broken_file(tmp_path, caplog):
+    from shapeinterp.app.recent import RecentFiles
+    path = tmp_path / "recent.json"
+    for text in ("{not json", '{"recent": 3}', '[1, 2]', '{"recent": [["a", 1], "b"]}'):
+        path.write_text(text)
+        with caplog.at_level(logging.WARNING):
+            assert RecentFiles(path).entries == []
+    assert "recent files not read" in caplog.text
+    (tmp_path / "ro").mkdir()
+    (tmp_path / "ro").chmod(0o500)
+    try:
+        recent = RecentFiles(tmp_path / "ro" / "sub" / "recent.json")
+        assert recent.add("a.obj", "b.txt")  # cannot save: logged, kept in memory
+    finally:
+        (tmp_path / "ro").chmod(0o700)
+
+
+def test_mirror_choice_reloads_the_pose(tmp_path, man):
+    from shapeinterp.core import write_pose
+    flipped = man.pose.positions * [1.0, -1.0]
+    write_pose(tmp_path / "down.txt", flipped)
+    mesh_path = default_files()[0]
+    st = AppState(load_input(mesh_path, tmp_path / "down.txt", interface="app"), mesh_path, tmp_path / "down.txt")
+    np.testing.assert_allclose(st.Q, man.pose.positions)  # auto: corrected
+    assert any("mirrored" in w and "(use mirror: never beside the anchor" in w for w in st.warnings), st.warnings
+    assert st.set_mirror("never") and st.mirror == "never"
+    np.testing.assert_allclose(st.Q, flipped)
+    assert st.set_mirror("flip-x")
+    np.testing.assert_allclose(st.Q, flipped * [-1.0, 1.0])
+    (tmp_path / "down.txt").write_text("garbage\n")
+    assert not st.set_mirror("auto") and st.mirror == "flip-x" and st.error
+
+
+def test_anchor_text_round_trip_and_undo_hints(state):
+    from shapeinterp.core import format_anchor, parse_anchor
+    for anchor in (0, 12, "centroid", (3, 40)):
+        assert parse_anchor(format_anchor(anchor)) == anchor
+    assert state.undo_hint() == "nothing to undo" and state.redo_hint() == "nothing to redo"
+    state.set_anchor_text("centroid")
+    assert format_anchor(state.anchor) == "centroid"
+    assert state.undo_hint() == "undo: back to vertex 0"
+    state.undo_anchor()
+    assert state.redo_hint() == "redo: centroid again"
+
+
+def test_export_task_reports_the_encoding_stage(state, tmp_path):
+    release = threading.Event()
+
+    def exporter(job, progress=None, cancelled=None):
+        for i in range(3):
+            progress(i + 1, 3)
+        progress.stage("encoding")
+        release.wait(10)
+        return job.out
+
+    task = state.start_export(state.export_job(tmp_path / "a.gif", "gif", "arap", 30, (64, 64), False),
+                              exporter=exporter)
+    for _ in range(500):
+        if task.stage == "encoding":
+            break
+        time.sleep(0.01)
+    assert task.message() == "encoding the GIF (3 frames drawn)..."
+    release.set()
+    task.wait(10)
+    assert task.message().startswith("exported")
+
+
+def test_export_refuses_a_name_of_another_format_and_both_for_frames(state, tmp_path):
+    from shapeinterp.app.export import ExportOptionError, validate_job
+    with pytest.raises(ExportOptionError, match=r"a\.xyz: a gif export is written as a \.gif file, got '\.xyz'"):
+        validate_job(state.export_job(tmp_path / "a.xyz", "gif", "arap", 30, (64, 64), False))
+    with pytest.raises(ExportOptionError, match="side by side need an image format"):
+        validate_job(state.export_job(tmp_path / "frames", "obj", "both", 30, (64, 64), False))
+    with pytest.raises(ExportOptionError, match="written into a folder"):
+        validate_job(state.export_job(tmp_path / "frames.gif", "obj", "arap", 30, (64, 64), False))
+    validate_job(state.export_job(tmp_path / "frames", "obj", "arap", 30, (64, 64), False))
+    validate_job(state.export_job(tmp_path / "a.GIF", "gif", "both", 30, (64, 64), False))
+
+
+def test_esc_closes_the_export_dialog_first(state):
+    state.open_export()
+    state.toggle_help()
+    state.key_down("escape")
+    assert not state.export_open and state.help_visible
+    state.key_up("escape")
+    state.key_down("escape")
+    assert not state.help_visible

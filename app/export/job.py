@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ...core import METHODS, WEIGHTS, Mesh
+from ...core.errors import display_path
 from ..atomic import check_dir_target, check_file_target
 from ..limits import FPS, FRAMES, SIDE, TIME, TIMES, TURNS
 from ..render import COLORS
@@ -93,6 +94,9 @@ class ExportJob:
         contact sheet, ``out`` being a ``.png`` file, with a picture per
         time (a row per method with ``side_by_side``). Times outside
         [0, 1] extrapolate.
+    scale : app.colors.ColorScale or None
+        The colour scale to draw with (the app passes the one it shows);
+        None: fitted to the exported frames.
     """
 
     mesh: Mesh
@@ -111,6 +115,7 @@ class ExportJob:
     turns: int = 0
     wireframe: bool | None = None
     times: tuple | None = None
+    scale: object = None
 
 
 def format_for_path(path):
@@ -186,7 +191,12 @@ def validate_job(job):
         raise ExportOptionError("turns", f"expected a whole number of turns in {TURNS.describe()}, "
                                 f"got {job.turns!r}")
     _check_positions(job.Q, job.mesh.n_vertices)
+    if job.side_by_side and job.format not in IMAGE_FORMATS:
+        raise ExportOptionError("method", f"linear and ARAP side by side need an image format "
+                                f"({', '.join(IMAGE_FORMATS)}); {job.format} frames hold one method: "
+                                "export linear and ARAP separately")
     out = target_path(job)
+    _check_suffix(job.format, out, job.times is not None)
     if job.times is not None:
         _check_times(job.times)
         if job.format != "png" or out.suffix.lower() != ".png":
@@ -199,6 +209,22 @@ def validate_job(job):
         check_dir_target(out.parent)
     else:
         check_file_target(out)
+
+
+#: The file name ending each file format needs.
+FILE_SUFFIXES = {"gif": ".gif", "mp4": ".mp4", "json": ".json"}
+
+
+def _check_suffix(fmt, out, sheet):
+    """Refuse an output name that says another format than the one written (a GIF as ``out.xyz``)."""
+    suffix = out.suffix.lower()
+    wanted = FILE_SUFFIXES.get(fmt, ".png" if sheet else None)
+    if wanted is not None and suffix != wanted:
+        raise ExportOptionError("out", f"{display_path(out)}: a {fmt} export is written as a {wanted} file, "
+                                f"got {'no extension' if not suffix else repr(out.suffix)}")
+    if wanted is None and suffix in (*FILE_SUFFIXES.values(), *((".png",) if fmt != "png" else ())):
+        raise ExportOptionError("out", f"{display_path(out)}: {fmt} frames are written into a folder; "
+                                f"a name ending in {out.suffix} says another format")
 
 
 def _check_times(times):

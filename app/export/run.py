@@ -12,14 +12,13 @@ import numpy as np
 
 from ...core import METHOD_LABELS, METHODS, ARAPInterpolator, LinearInterpolator
 from ..atomic import atomic_file
-from ..render import ColorScale, FrameRenderer, Panel, bounds_of, contact_sheet, measure_extent
+from ..colors import ColorScale, frame_extents
+from ..render import FrameRenderer, Panel, bounds_of, contact_sheet
 from .job import IMAGE_FORMATS, ExportCancelled, ExportOptionError, frame_times, target_path, validate_job
 from .writers import WRITERS
 
-__all__ = ["export_animation", "make_interpolator", "COLOR_PERCENTILE"]
+__all__ = ["export_animation", "make_interpolator"]
 
-#: The color scale covers this percentile of each frame's values (outliers saturate).
-COLOR_PERCENTILE = 99.0
 
 
 def make_interpolator(mesh, Q, method="arap", anchor=None, weights="uniform", turns=0):
@@ -191,16 +190,18 @@ def _renderer(job, interps, times, steps, sheet=False):
     """
     P, Q = job.mesh.vertices, np.asarray(job.Q, dtype=np.float64)
     box = bounds_of([P, Q])
-    extent, peak, inverted = 0.0, 0.0, False
+    extents, peaks, inverted = [], [], False
     for _, panels in _panels(interps, times):
         box = bounds_of([box[:2][None], box[2:][None]] + [p.vertices for p in panels])
         for p in panels:
-            extent = max(extent, measure_extent(job.color, p.distortion, COLOR_PERCENTILE))
-            peak = max(peak, measure_extent(job.color, p.distortion))
+            extent, peak = frame_extents(job.color, p.distortion)
+            extents.append(extent)
+            peaks.append(peak)
             inverted = inverted or bool(p.distortion.inverted.any())
         steps.check()
     size = tuple(int(v) for v in job.size)
-    scale = ColorScale(job.color, extent, clipped=peak > extent * (1 + 1e-9))
+    scale = job.scale if job.scale is not None and job.scale.color == job.color else \
+        ColorScale.fitted(job.color, extents, peaks)
     legend = job.color != "plain" or inverted
     renderer = FrameRenderer(
         job.mesh.faces, box, size, panels=1 if sheet else len(interps), scale=scale,

@@ -18,8 +18,9 @@ import numpy as np
 import dearpygui.dearpygui as dpg
 from dearpygui import _dearpygui as _dpg_internal
 
-from ..limits import WIREFRAME_MAX_TRIANGLES
-from .canvas_math import LEVELS, PLAIN_FILL, CanvasTransform, boundary_loops, color_indices, color_lut, packed, splat
+from ..limits import GHOSTS, WIREFRAME_MAX_TRIANGLES
+from ..colors import END_RGB, GHOST_RGB, PLAIN_RGB, START_RGB, color_table
+from .canvas_math import LEVELS, CanvasTransform, boundary_loops, packed, splat
 
 __all__ = ["MeshCanvas", "SplatFill", "ITEM_BUDGET"]
 
@@ -28,11 +29,17 @@ ITEM_BUDGET = WIREFRAME_MAX_TRIANGLES  # above it: a texture fill, no per-triang
 BACKGROUND = (250, 250, 247, 255)
 EDGE = (60, 50, 40, 200)
 OUTLINE = (40, 40, 40, 255)
-ONION_START = (40, 110, 230, 110)
-ONION_END = (230, 120, 20, 110)
+ONION_START = (*START_RGB, 110)
+ONION_END = (*END_RGB, 110)
+GHOST = (*GHOST_RGB, 170)
+#: Ghosts of neighbouring frames on each side of t, at most.
+MAX_GHOSTS = int(GHOSTS.high)
 ANCHOR = (220, 20, 60, 255)
 ANCHOR_PATH = (220, 20, 60, 90)
 HOVER = (255, 255, 255, 255)
+#: A ring around the hovered or focused triangle, so that a sliver shows at any zoom.
+HOVER_RING = (20, 20, 20, 230)
+HOVER_RING_PX = 14
 
 _configure = _dpg_internal.configure_item
 
@@ -117,8 +124,8 @@ class MeshCanvas:
         self.width, self.height = int(width), int(height)
         self.item_budget = int(item_budget)
         self.transform = CanvasTransform()
-        self.lut = color_lut()
-        self._fills = _rgba_lists(self.lut)
+        self._table_color = None
+        self._set_table("deviation")
         self.drawlist = dpg.add_drawlist(self.width, self.height, parent=parent)
         self._background = dpg.draw_rectangle((0, 0), (self.width, self.height), fill=BACKGROUND,
                                               color=BACKGROUND, parent=self.drawlist)
@@ -138,6 +145,12 @@ class MeshCanvas:
                                             parent=self.world, show=False)
         self._anchor_marker = dpg.draw_circle((0, 0), 6, color=ANCHOR, fill=(255, 255, 255, 200), thickness=3,
                                               parent=self.screen)
+        self._hover_ring = dpg.draw_circle((0, 0), HOVER_RING_PX, color=HOVER_RING, thickness=2, parent=self.screen,
+                                           show=False)
+        self._twin_marker = dpg.draw_circle((0, 0), 6, color=ANCHOR, fill=(255, 255, 255, 200), thickness=3,
+                                            parent=self.screen, show=False)
+        self._panel_labels = [dpg.draw_text((0, 0), "", color=(30, 30, 30, 255), size=18, parent=self.screen,
+                                            show=False) for _ in range(2)]
         self._hover_box = dpg.draw_rectangle((0, 0), (0, 0), fill=(255, 255, 240, 235), color=(90, 90, 90, 255),
                                              parent=self.screen, show=False)
         self._hover_text = dpg.draw_text((0, 0), "", color=(10, 10, 10, 255), size=14, parent=self.screen,
@@ -177,22 +190,91 @@ class MeshCanvas:
             if self._splat is not None:
                 self._splat.show(False)
         self._onion = [self._polylines(state.mesh.vertices, ONION_START), self._polylines(state.Q, ONION_END)]
+        self._ghosts = [self._polylines(X, GHOST) for _ in range(2 * MAX_GHOSTS)]
+        self._ghost_key = None
+        self._twin = None  # the other method's triangles, made when side by side is first shown
+        self._twin_levels = self._twin_key = None
         self._levels = None
         self._shown_key = None
+
+    def _build_twin(self, X):
+        node = dpg.add_draw_node(parent=self._mesh_node)
+        if self.outline_only:  # too many triangles for a second set of items: the outline
+            items = [dpg.draw_polyline(X[loop].tolist(), color=OUTLINE, thickness=2, parent=node)
+                     for loop in self._loops]
+        else:
+            items = [dpg.draw_triangle(c[0], c[1], c[2], color=EDGE, fill=self._fills[0], thickness=1,
+                                       parent=node) for c in X[self._faces].tolist()]
+        self._twin = (node, items)
 
     def _splat_setup(self, state):
         if self._splat is None:
             self._splat = SplatFill(self._fill_node, self.width, self.height)
         self._splat.show(True)
-        self._packed = packed(self.lut)
-        self._plain_packed = packed(np.array([PLAIN_FILL]))[0]
+        self._plain_packed = packed(np.array([(*PLAIN_RGB, 255)]))[0]
         self._spacing = float(np.sqrt(np.mean(np.abs(_areas(state.mesh.vertices, self._faces)))))
+
+    def _set_table(self, color):
+        """Use the colour table of ``color`` (a measure); True if it changed."""
+        if color == self._table_color:
+            return False
+        self._table_color = color
+        self.lut = color_table(color, LEVELS)
+        self._fills = _rgba_lists(self.lut)
+        self._packed = packed(self.lut)
+        return True
 
     def _polylines(self, V, color):
         node = dpg.add_draw_node(parent=self._mesh_node, show=False)
         for loop in self._loops:
             dpg.draw_polyline(np.ascontiguousarray(V[loop]).tolist(), color=color, thickness=2, parent=node)
         return node
+
+    def _update_ghosts(self, state):
+        """Outlines of the neighbouring frames, fading with distance (onion skin on)."""
+        ghosts = state.ghost_frames() if state.display.onion else []
+        key = tuple((id(X), round(fade, 3)) for X, fade in ghosts)
+        if key == self._ghost_key:
+            return
+        self._ghost_key = key
+        for i, node in enumerate(self._ghosts):
+            if i >= len(ghosts):
+                dpg.configure_item(node, show=False)
+                continue
+            X, fade = ghosts[i]
+            color = (*GHOST[:3], int(GHOST[3] * fade))
+            for item, loop in zip(dpg.get_item_children(node, 2), self._loops):
+                _configure(item, points=X[loop].tolist(), color=color)
+            dpg.configure_item(node, show=True)
+
+    def ghosts_shown(self):
+        """int : ghost outlines drawn now."""
+        return sum(bool(dpg.get_item_configuration(node)["show"]) for node in getattr(self, "_ghosts", ()))
+
+    def _update_twin(self, state, twin, scale):
+        """The other method beside the current one (side by side), shifted by ``twin.offset``."""
+        if twin is None:
+            if self._twin is not None:
+                dpg.configure_item(self._twin[0], show=False)
+            return
+        X = twin.frame.X + twin.offset
+        if self._twin is None:
+            self._build_twin(X)
+        node, items = self._twin
+        dpg.configure_item(node, show=True)
+        key = (twin.frame.t, twin.frame.mode, id(twin.frame.X), tuple(twin.offset))
+        if self.outline_only:
+            if key != self._twin_key:
+                for item, loop in zip(items, self._loops):
+                    _configure(item, points=X[loop].tolist())
+            self._twin_key = key
+            return
+        levels = self._levels_for(state, twin.frame, scale)
+        if key == self._twin_key and np.array_equal(levels, self._twin_levels):
+            return
+        changed = np.ones(len(levels), dtype=bool) if self._twin_levels is None else levels != self._twin_levels
+        self._send(items, X, levels, changed, key != self._twin_key)
+        self._twin_levels, self._twin_key = levels, key
 
     # ------------------------------------------------------------------ per frame
 
@@ -218,15 +300,17 @@ class MeshCanvas:
             dpg.create_scale_matrix([tr.scale, -tr.scale])
         dpg.apply_transform(self.world, matrix)
 
-    def update(self, state, frame, low, high):
-        """Show ``frame`` of ``state`` with colors on the scale ``[low, high]``.
+    def update(self, state, frame, scale, twin=None):
+        """Show ``frame`` of ``state`` with colors on ``scale``.
 
         Parameters
         ----------
         state : app.state.AppState
         frame : app.state.Frame
-        low, high : float
-            Color scale of the selected measure.
+        scale : app.colors.ColorScale
+            Colour scale of the selected measure.
+        twin : app.state.Twin, optional
+            The other method's frame and its offset, drawn beside (side by side).
 
         Returns
         -------
@@ -235,28 +319,31 @@ class MeshCanvas:
         """
         for node in self._onion:
             dpg.configure_item(node, show=state.display.onion)
-        self._update_anchor(state)
+        self._update_ghosts(state)
+        self._update_anchor(state, twin)
+        if self._set_table(scale.color):
+            self._levels = self._twin_levels = None  # every fill is resent in the new colours
+        self._update_twin(state, twin, scale)
         key = (frame.t, frame.mode, id(frame.X))
-        levels = self._levels_for(state, frame, low, high)
+        levels = self._levels_for(state, frame, scale)
         if self.outline_only:
             return self._update_outline(frame, key, levels)
         if key == self._shown_key and np.array_equal(levels, self._levels):
             return 0
         moved = key != self._shown_key
         changed = np.ones(len(levels), dtype=bool) if self._levels is None else levels != self._levels
-        count = self._send_triangles(frame.X, levels, changed, moved)
+        count = self._send(self._triangles, frame.X, levels, changed, moved)
         self._levels, self._shown_key = levels, key
         return count
 
-    def _levels_for(self, state, frame, low, high):
-        if state.display.color == "plain":
-            return np.full(len(self._faces), -1, dtype=np.int64)
-        d = frame.distortion
-        return color_indices(d.measure(state.display.measure), d.inverted, low, high, LEVELS)
+    def _levels_for(self, state, frame, scale):
+        if state.display.color == "plain":  # plain fill; inverted triangles stay marked
+            return np.where(frame.distortion.inverted, LEVELS, -1).astype(np.int64)
+        return scale.levels(frame.distortion, LEVELS)
 
-    def _send_triangles(self, X, levels, changed, moved):
-        items, fills = self._triangles, self._fills
-        plain = PLAIN_FILL
+    def _send(self, items, X, levels, changed, moved):
+        fills = self._fills
+        plain = (*PLAIN_RGB, 255)
         if moved:
             corners = X[self._faces].tolist()
             level_list = levels.tolist()
@@ -286,11 +373,23 @@ class MeshCanvas:
         self._shown_key, self._levels = view, levels
         return len(self._outline_items) + 1
 
-    def _update_anchor(self, state):
+    def _update_anchor(self, state, twin=None):
         a, b = state.anchor_path()
         dpg.configure_item(self._anchor_path, p1=a.tolist(), p2=b.tolist())
-        centre = self.transform.world_to_screen(state.anchor_position())
+        position = state.anchor_position()
+        centre = self.transform.world_to_screen(position)
         dpg.configure_item(self._anchor_marker, center=centre.tolist())
+        if twin is not None:  # the twin's anchor is where the current one is: both move the same way
+            dpg.configure_item(self._twin_marker, center=self.transform.world_to_screen(position + twin.offset).tolist())
+        dpg.configure_item(self._twin_marker, show=twin is not None)
+        for label, item in zip(("" if twin is None else twin.labels[0], "" if twin is None else twin.labels[1]),
+                               self._panel_labels):
+            dpg.configure_item(item, text=label, show=bool(label))
+        if twin is not None:
+            lo, hi = twin.box
+            for x, item in zip((lo[0], lo[0] + twin.offset[0]), self._panel_labels):
+                screen = self.transform.world_to_screen(np.array([x, hi[1]]))
+                dpg.configure_item(item, pos=(float(screen[0]), max(float(screen[1]) - 24, 2.0)))
 
     # ------------------------------------------------------------------ hover
 
@@ -307,11 +406,13 @@ class MeshCanvas:
         lines : list of str
         """
         if face is None:
-            for item in (self._hover_tri, self._hover_box, self._hover_text):
+            for item in (self._hover_tri, self._hover_ring, self._hover_box, self._hover_text):
                 dpg.configure_item(item, show=False)
             return
         c = X[self._faces[face]].tolist()
         dpg.configure_item(self._hover_tri, p1=c[0], p2=c[1], p3=c[2], show=True)
+        centre = self.transform.world_to_screen(X[self._faces[face]].mean(axis=0))
+        dpg.configure_item(self._hover_ring, center=centre.tolist(), show=True)
         text = "\n".join(lines)
         size = 14
         w = size * 0.6 * max(len(s) for s in lines) + 10

@@ -11,32 +11,22 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...core import MEASURE_INFO
 from ...core.geometry import boundary_edges
 
 __all__ = [
     "CanvasTransform",
     "Layout",
-    "VIRIDIS",
-    "INVERTED_RGBA",
-    "PLAIN_FILL",
-    "color_lut",
-    "color_range",
-    "color_indices",
     "boundary_loops",
     "splat",
     "packed",
+    "denoised",
+    "focus_box",
 ]
 
-#: Key colors of matplotlib's viridis (public domain), low to high.
-VIRIDIS = (
-    (68, 1, 84), (72, 35, 116), (64, 67, 135), (52, 94, 141), (41, 120, 142),
-    (32, 144, 140), (34, 167, 132), (68, 190, 112), (121, 209, 81), (189, 222, 38), (253, 231, 36),
-)
-#: Fill of inverted triangles (det J <= 0): a red no viridis shade resembles.
-INVERTED_RGBA = (230, 30, 60, 255)
-#: Fill in plain color (gingerbread).
-PLAIN_FILL = (205, 150, 90, 255)
+#: Lines below the canvas: the timeline, the status line and two of warnings.
+BOTTOM_LINES = 4
+#: Smallest height of a plot, in lines.
+MIN_PLOT_LINES = 7
 #: Number of color levels; a triangle's fill is only resent when its level changes.
 LEVELS = 64
 
@@ -126,8 +116,13 @@ class Layout:
     plot_h: int
 
     @classmethod
-    def from_viewport(cls, width, height, line_h):
+    def from_viewport(cls, width, height, line_h, controls_h=None):
         """Split a viewport of ``width`` x ``height`` pixels.
+
+        The canvas takes what the side panel, the legend and the bottom
+        lines (timeline, status, two lines of warnings) leave; the two plots
+        share the side panel's height below its controls, each at least
+        :data:`MIN_PLOT_LINES` lines tall (the panel scrolls if they do not fit).
 
         Parameters
         ----------
@@ -135,94 +130,21 @@ class Layout:
             Client size of the viewport.
         line_h : int
             Height of one line of widgets (font size plus padding).
+        controls_h : int, optional
+            Measured height of the controls above the plots (default: an estimate).
 
         Returns
         -------
         Layout
         """
         side_w = int(np.clip(0.3 * width, 16 * line_h, 0.45 * width))
-        scale_w = 4 * line_h
-        menu_and_bottom = 5 * line_h  # menu bar, timeline, status and warning lines, paddings
+        scale_w = int(5.5 * line_h)
+        menu_and_bottom = int((BOTTOM_LINES + 1.5) * line_h)  # menu bar, bottom lines, paddings
         canvas_w = max(width - side_w - scale_w - 2 * line_h, 4 * line_h)
         canvas_h = max(height - menu_and_bottom, 4 * line_h)
-        controls = 11 * line_h
-        plot_h = max((canvas_h - controls) // 2, 5 * line_h)
+        controls = 12 * line_h if controls_h is None else int(controls_h) + 2 * line_h  # + the y-axis row, spacing
+        plot_h = max((canvas_h - controls) // 2, MIN_PLOT_LINES * line_h)
         return cls(int(canvas_w), int(canvas_h), int(scale_w), int(side_w), int(plot_h))
-
-
-def color_lut(levels=LEVELS):
-    """A (levels + 1, 4) uint8 table: viridis levels, then the inverted color.
-
-    Parameters
-    ----------
-    levels : int
-
-    Returns
-    -------
-    (levels + 1, 4) uint8 array
-    """
-    keys = np.array(VIRIDIS, dtype=np.float64)
-    x = np.linspace(0.0, 1.0, len(keys))
-    u = np.linspace(0.0, 1.0, levels)
-    rgb = np.stack([np.interp(u, x, keys[:, k]) for k in range(3)], axis=1).round()
-    lut = np.full((levels + 1, 4), 255, dtype=np.uint8)
-    lut[:levels, :3] = rgb
-    lut[levels] = INVERTED_RGBA
-    return lut
-
-
-def color_range(measure, summaries=None):
-    """The fixed (low, high) of the color scale of a measure.
-
-    Both methods share one range (so their colors compare), taken from
-    the largest value over t of either method's distortion summary.
-
-    Parameters
-    ----------
-    measure : str
-        One of core.MEASURES.
-    summaries : dict of str to core.DistortionSummary, optional
-
-    Returns
-    -------
-    (float, float)
-    """
-    scale = MEASURE_INFO[measure].scale
-    if scale == "log-diverging":
-        return 0.0, 2.0
-    low = MEASURE_INFO[measure].ideal
-    default = 3.0 if scale == "log" else 1.0
-    if not summaries:
-        return low, default
-    peaks = np.concatenate([np.asarray(s.max[measure], dtype=np.float64) for s in summaries.values()])
-    peaks = peaks[np.isfinite(peaks)]
-    high = float(peaks.max()) if len(peaks) else default
-    if scale == "log":
-        high = min(high, 10.0)
-    return low, max(high, low + 1e-3)
-
-
-def color_indices(values, inverted, low, high, levels=LEVELS):
-    """Color level of each triangle: 0..levels-1, or ``levels`` if inverted.
-
-    Parameters
-    ----------
-    values : (m,) float array
-    inverted : (m,) bool array
-    low, high : float
-        Values at the two ends of the scale (clipped beyond).
-    levels : int
-
-    Returns
-    -------
-    (m,) int64 array
-    """
-    with np.errstate(invalid="ignore"):
-        u = (np.asarray(values, dtype=np.float64) - low) / max(high - low, 1e-300)
-    u = np.nan_to_num(u, nan=1.0, posinf=1.0, neginf=0.0)
-    idx = np.clip((u * levels).astype(np.int64), 0, levels - 1)
-    idx[np.asarray(inverted, dtype=bool)] = levels
-    return idx
 
 
 def boundary_loops(F):
@@ -295,3 +217,53 @@ def splat(image, points, colors, radius):
 def packed(rgba):
     """(k, 4) uint8 RGBA rows packed into (k,) uint32 (memory order R, G, B, A)."""
     return np.ascontiguousarray(rgba, dtype=np.uint8).view(np.uint32).reshape(-1)
+
+
+def denoised(values, ideal, floor):
+    """Values within ``floor`` of ``ideal`` replaced by ``ideal`` (round-off shown as none).
+
+    Parameters
+    ----------
+    values : (k,) array_like
+    ideal : float
+        The measure's undistorted value (0 or 1).
+    floor : float
+        The noise floor (:data:`app.limits.NOISE_FLOOR`).
+
+    Returns
+    -------
+    (k,) float64 array
+        A new array.
+
+    Examples
+    --------
+    >>> denoised([8e-11, 0.5], 0.0, 1e-9).tolist()
+    [0.0, 0.5]
+    """
+    v = np.array(values, dtype=np.float64)
+    with np.errstate(invalid="ignore"):
+        v[np.abs(v - ideal) < floor] = ideal
+    return v
+
+
+def focus_box(X, F, face, bounds, share=0.12):
+    """World box to zoom to one triangle: centred on it, ``share`` of the mesh's size wide.
+
+    Parameters
+    ----------
+    X : (n, 2) float array
+    F : (m, 3) int array
+    face : int
+    bounds : (lo, hi) pair of (2,) arrays
+        The mesh's box (:meth:`app.state.AppState.bounds`).
+    share : float
+
+    Returns
+    -------
+    lo, hi : (2,) float64 arrays
+    """
+    corners = np.asarray(X, dtype=np.float64)[np.asarray(F)[face]]
+    lo, hi = corners.min(axis=0), corners.max(axis=0)
+    half = max(share * float(np.max(np.asarray(bounds[1]) - np.asarray(bounds[0]))), float(np.max(hi - lo))) / 2
+    centre = (lo + hi) / 2
+    return centre - half, centre + half

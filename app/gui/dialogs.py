@@ -12,10 +12,13 @@ from pathlib import Path
 import dearpygui.dearpygui as dpg
 
 from ...core import METHODS
-from ..export import FORMATS
+from ..export.job import DIR_FORMATS, FILE_SUFFIXES, FORMATS, IMAGE_FORMATS
 from ..keys import SHORTCUTS
 from ..limits import FPS, SIDE
 from ..loading import typed_path
+
+#: The export dialog's methods for images: one, or both side by side.
+EXPORT_METHODS = (*METHODS, "both")
 
 __all__ = ["FileDialogs", "ErrorDialog", "HelpOverlay", "ExportDialog"]
 
@@ -48,6 +51,12 @@ class FileDialogs:
             for ext in extensions:
                 dpg.add_file_extension(ext)
         return tag
+
+    def close(self):
+        """Cancel an open file dialog (Esc)."""
+        self._mesh_choice = None
+        for dialog in (self.mesh_dialog, self.pose_dialog):
+            dpg.configure_item(dialog, show=False)
 
     def visible(self):
         """bool : a file dialog is open."""
@@ -195,48 +204,122 @@ class HelpOverlay:
 
 
 class ExportDialog:
-    """Export window: format, output, options, progress bar and Cancel.
+    """Export window: format, output (typed or browsed), options, progress and Cancel.
+
+    Opens below the menu bar at a fixed width (it does not change size while
+    an export runs); Esc and Close hide it (:meth:`app.state.AppState.close_export`).
+    Options that the chosen format does not use are hidden: fps, size,
+    onion skin and "both" (side by side) exist for images only.
 
     Parameters
     ----------
     state : app.state.AppState
     width : int
+    line_h : int
+        Height of one widget line (the dialog sits this far below the top).
     """
 
-    def __init__(self, state, width):
+    def __init__(self, state, width, line_h=23):
         self.state = state
-        with dpg.window(label="Export animation", show=False, width=width, autosize=True,
-                        no_collapse=True) as self.window:
+        self.width, self.line_h = int(width), int(line_h)
+        with dpg.window(label="Export animation", show=False, width=self.width, autosize=False,
+                        height=12 * self.line_h, no_collapse=True, no_resize=True,
+                        on_close=lambda *a: state.close_export()) as self.window:
             self.format = dpg.add_combo(FORMATS, default_value="gif", label="format",
                                         callback=self._format_changed)
-            self.out = dpg.add_input_text(label="output", default_value=str(Path.cwd() / "shapeinterp.gif"))
-            self.method = dpg.add_combo((*METHODS, "both"), default_value="both",
-                                        label="method (both: side by side)")
-            self.fps = dpg.add_input_float(label="fps", default_value=state.playback.fps, min_value=1, min_clamped=True,
-                                           max_value=FPS.high, max_clamped=True, step=1, format="%.0f")
-            self.size = dpg.add_input_intx(label="size (w, h)", size=2, default_value=(640, 640, 0, 0),
-                                           min_value=SIDE.low, min_clamped=True, max_value=SIDE.high, max_clamped=True)
-            self.onion = dpg.add_checkbox(label="onion skin", default_value=False)
-            dpg.add_text("frames, anchor and color are the app's current ones")
+            with dpg.group(horizontal=True):
+                self.out = dpg.add_input_text(label="output", width=self.width - 11 * self.line_h,
+                                              default_value=str(Path.cwd() / "shapeinterp.gif"))
+                self.browse_button = dpg.add_button(label="Browse...", callback=self._browse)
+            self.method = dpg.add_combo(EXPORT_METHODS, default_value="both", label="method")
+            with dpg.group() as self.image_options:
+                self.fps = dpg.add_input_float(label="fps", default_value=state.playback.fps, min_value=1,
+                                               min_clamped=True, max_value=FPS.high, max_clamped=True, step=1,
+                                               format="%.0f")
+                self.size = dpg.add_input_intx(label="size (w, h)", size=2, default_value=(640, 640, 0, 0),
+                                               min_value=SIDE.low, min_clamped=True, max_value=SIDE.high,
+                                               max_clamped=True)
+                self.onion = dpg.add_checkbox(label="onion skin", default_value=False)
+            self.note = dpg.add_text("frames, anchor and colors are the app's current ones", wrap=self.width - 20)
             with dpg.group(horizontal=True):
                 self.start_button = dpg.add_button(label="Export", callback=self._start)
                 self.cancel_button = dpg.add_button(label="Cancel", callback=self._cancel, enabled=False)
-                dpg.add_button(label="Close", callback=lambda *a: dpg.configure_item(self.window, show=False))
+                dpg.add_button(label="Close (Esc)", callback=lambda *a: state.close_export())
             self.progress = dpg.add_progress_bar(default_value=0.0, width=-1, overlay="")
-            self.message = dpg.add_text("", wrap=width - 20)
+            self.message = dpg.add_text("", wrap=self.width - 20)
+        with dpg.file_dialog(label="Export to", show=False, modal=True, width=int(self.width * 1.4),
+                             height=int(self.width), callback=self._browsed, cancel_callback=lambda *a: None,
+                             directory_selector=False) as self.browser:
+            dpg.add_file_extension(".*")
+        with dpg.file_dialog(label="Export frames into folder", show=False, modal=True,
+                             width=int(self.width * 1.4), height=int(self.width), callback=self._browsed,
+                             cancel_callback=lambda *a: None, directory_selector=True) as self.folder_browser:
+            pass
         self._last_message = None
+        self._shown = False
         self.text_inputs = (self.out, self.fps, self.size)
 
-    def open(self):
-        """Show the window."""
-        dpg.configure_item(self.window, show=True)
-        dpg.focus_item(self.window)
+    def sync(self, viewport_w):
+        """Show or hide the window as the state says; placed below the menu bar when it opens."""
+        wanted = self.state.export_open
+        if wanted and not self._shown:
+            x = max((int(viewport_w) - self.width) // 2, 0)
+            dpg.configure_item(self.window, show=True, pos=(x, int(1.6 * self.line_h)))
+            dpg.focus_item(self.window)
+            self._apply_format(dpg.get_value(self.format))
+        elif not wanted and self._shown:
+            dpg.configure_item(self.window, show=False)
+        self._shown = wanted
+
+    def snapshot(self):
+        """dict : shown, position and size of the window, its progress overlay and the methods offered (tests)."""
+        return {"shown": dpg.is_item_shown(self.window), "pos": list(dpg.get_item_pos(self.window)),
+                "size": list(dpg.get_item_rect_size(self.window)),
+                "overlay": dpg.get_item_configuration(self.progress)["overlay"],
+                "methods": list(dpg.get_item_configuration(self.method)["items"]),
+                "image_options": dpg.is_item_shown(self.image_options), "out": dpg.get_value(self.out),
+                "browsing": self.browsing(), "message": dpg.get_value(self.message)}
+
+    def close_browser(self):
+        """Cancel the output file dialog (Esc)."""
+        for dialog in (self.browser, self.folder_browser):
+            dpg.configure_item(dialog, show=False)
+
+    def browsing(self):
+        """bool : the output file dialog is open."""
+        return dpg.is_item_shown(self.browser) or dpg.is_item_shown(self.folder_browser)
+
+    def _browse(self, *args):
+        out = Path(dpg.get_value(self.out)).expanduser()
+        folder = out if out.is_dir() else out.parent
+        fmt = dpg.get_value(self.format)
+        dialog = self.folder_browser if fmt in DIR_FORMATS else self.browser
+        dpg.configure_item(dialog, default_path=str(folder if folder.is_dir() else Path.cwd()),
+                           default_filename="" if fmt in DIR_FORMATS else (out.name or f"shapeinterp.{fmt}"))
+        dpg.show_item(dialog)
+
+    def _browsed(self, sender, app_data):
+        app_data = app_data or {}
+        name, folder = app_data.get("file_name"), app_data.get("current_path")
+        path = typed_path(folder, name) if name and folder else app_data.get("file_path_name")
+        if path:
+            dpg.set_value(self.out, str(path))
 
     def _format_changed(self, sender, fmt):
         out = Path(dpg.get_value(self.out))
         stem = out.with_suffix("") if out.suffix else out
-        dpg.set_value(self.out, str(stem.with_suffix("." + fmt)) if fmt in ("gif", "mp4", "json")
-                      else str(stem))
+        dpg.set_value(self.out, str(stem.with_suffix("." + fmt)) if fmt in FILE_SUFFIXES else str(stem))
+        self._apply_format(fmt)
+
+    def _apply_format(self, fmt):
+        image = fmt in IMAGE_FORMATS
+        dpg.configure_item(self.image_options, show=image)
+        methods = EXPORT_METHODS if image else METHODS
+        dpg.configure_item(self.method, items=methods)
+        if dpg.get_value(self.method) not in methods:
+            dpg.set_value(self.method, "arap")
+        dpg.set_value(self.note, "frames, anchor and colors are the app's current ones" if image else
+                      f"{fmt} frames hold one method's positions at the app's frame count")
 
     def _start(self, *args):
         size = dpg.get_value(self.size)[:2]
@@ -253,8 +336,10 @@ class ExportDialog:
         if task is None:
             return
         running = task.running
+        encoding = running and task.stage == "encoding"
         dpg.set_value(self.progress, task.fraction)
-        dpg.configure_item(self.progress, overlay=f"{task.done} / {task.total}" if task.total else "")
+        dpg.configure_item(self.progress, overlay="encoding..." if encoding else
+                           f"{task.done} / {task.total}" if task.total else "")
         message = task.message()
         if message != self._last_message:
             self._last_message = message

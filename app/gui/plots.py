@@ -1,9 +1,14 @@
 """Distortion plots: the selected measure per triangle now, and its max / mean over t.
 
 The per-triangle plot is a bar series by triangle index for meshes up to
-``bar_budget`` triangles and a histogram above. The summary plot shows the
-maximum and mean over t of linear and ARAP together, with a vertical line
-at the current t that can be dragged to scrub.
+``bar_budget`` triangles and a histogram above; hovering a bar names its
+triangle (:attr:`DistortionPlots.hovered_triangle`), which the canvas
+outlines. The summary plot shows the maximum and mean over t of linear and
+ARAP, filled in as the background summary comes (coarse to fine), on a
+linear, log or per-method y axis (:data:`app.display.PLOT_AXES`), with a
+dark line at the current t; clicking or dragging in it sets t. Values
+within :data:`app.limits.NOISE_FLOOR` of a measure's ideal are drawn as the
+ideal, so round-off does not fill a chart.
 """
 
 from __future__ import annotations
@@ -13,12 +18,23 @@ import numpy as np
 import dearpygui.dearpygui as dpg
 
 from ...core import MEASURE_INFO
+from ..limits import NOISE_FLOOR
+from .canvas_math import denoised
 
-__all__ = ["DistortionPlots", "BAR_BUDGET", "finite_for_plot"]
+__all__ = ["DistortionPlots", "BAR_BUDGET", "finite_for_plot", "SERIES_COLORS", "T_LINE_COLOR"]
 
 #: Largest mesh shown as one bar per triangle.
 BAR_BUDGET = 5_000
 HIST_BINS = 40
+#: (method, statistic) -> line colour: blue for linear, orange for ARAP, the mean lighter.
+SERIES_COLORS = {
+    ("linear", "max"): (40, 90, 200, 255), ("linear", "mean"): (120, 160, 235, 255),
+    ("arap", "max"): (215, 95, 0, 255), ("arap", "mean"): (245, 170, 90, 255),
+}
+#: The current-t line: white, unlike every series.
+T_LINE_COLOR = (250, 250, 250, 255)
+#: Room left and right of t in [0, 1], so the t line is not on the border at the ends.
+T_MARGIN = 0.03
 
 
 def finite_for_plot(values, high):
@@ -38,6 +54,14 @@ def finite_for_plot(values, high):
     return np.nan_to_num(v, nan=high, posinf=high, neginf=-high).tolist()
 
 
+def _line_theme(color):
+    with dpg.theme() as theme:
+        with dpg.theme_component(dpg.mvLineSeries):
+            dpg.add_theme_color(dpg.mvPlotCol_Line, color, category=dpg.mvThemeCat_Plots)
+            dpg.add_theme_style(dpg.mvPlotStyleVar_LineWeight, 2.0, category=dpg.mvThemeCat_Plots)
+    return theme
+
+
 class DistortionPlots:
     """Two plots of the selected distortion measure.
 
@@ -48,14 +72,19 @@ class DistortionPlots:
     height : int
         Height of each plot in pixels.
     on_scrub : callable
-        Called with a new t when the time line in the summary plot is dragged.
+        Called with a new t when the summary plot is clicked or its t line dragged.
     bar_budget : int
         Meshes with more triangles get a histogram.
+    axis_choice : (sequence of str, callable), optional
+        The y-axis choices of the over-t plot and what a choice calls;
+        shown as a radio row above it (:attr:`axis_radio`).
     """
 
-    def __init__(self, parent, height, on_scrub, bar_budget=BAR_BUDGET):
+    def __init__(self, parent, height, on_scrub, bar_budget=BAR_BUDGET, axis_choice=None):
         self.bar_budget = int(bar_budget)
         self._on_scrub = on_scrub
+        self._n_faces = 0
+        self._hovered_frames = 0
         self._shown = None
         self._summary_key = None
         self._limits_key = None
@@ -66,27 +95,65 @@ class DistortionPlots:
             self.bars = dpg.add_bar_series([0.0], [0.0], weight=1.0, parent=self.tri_y, label="bars")
             self.hist = dpg.add_histogram_series([0.0], bins=HIST_BINS, parent=self.tri_y, show=False,
                                                  label="histogram")
+        self.axis_radio = None
+        if axis_choice is not None:
+            choices, chosen = axis_choice
+            with dpg.group(horizontal=True, parent=parent):
+                dpg.add_text("y axis over t:")
+                self.axis_radio = dpg.add_radio_button(choices, horizontal=True, default_value=choices[0],
+                                                       callback=lambda s, v: chosen(v))
         with dpg.plot(label="over t: computing...", height=height, width=-1, parent=parent,
                       no_menus=True) as self.summary_plot:
             dpg.add_plot_legend(location=dpg.mvPlot_Location_North, horizontal=True, outside=True)
             self.sum_x = dpg.add_plot_axis(dpg.mvXAxis, label="t")
             self.sum_y = dpg.add_plot_axis(dpg.mvYAxis, label="")
-            self.lines = {
-                (mode, stat): dpg.add_line_series([0.0, 1.0], [0.0, 0.0], parent=self.sum_y,
-                                                  label=f"{'ARAP' if mode == 'arap' else 'linear'} {stat}")
-                for mode in ("linear", "arap") for stat in ("max", "mean")
-            }
+            self.sum_y2 = dpg.add_plot_axis(dpg.mvYAxis2, label="ARAP", opposite=True, show=False)
+            self.lines = {}
+            for mode in ("linear", "arap"):
+                for stat in ("max", "mean"):
+                    item = dpg.add_line_series([0.0, 1.0], [0.0, 0.0], parent=self.sum_y, show=False,
+                                               label=f"{'ARAP' if mode == 'arap' else 'linear'} {stat}")
+                    dpg.bind_item_theme(item, _line_theme(SERIES_COLORS[mode, stat]))
+                    self.lines[mode, stat] = item
             self.t_line = dpg.add_drag_line(parent=self.summary_plot, default_value=0.0, vertical=True,
-                                            color=(230, 40, 40, 255), thickness=1.5, callback=self._dragged)
-        dpg.set_axis_limits(self.sum_x, 0.0, 1.0)
+                                            color=T_LINE_COLOR, thickness=2.0, callback=self._dragged,
+                                            label="t")
+        dpg.set_axis_limits(self.sum_x, -T_MARGIN, 1.0 + T_MARGIN)
+        with dpg.item_handler_registry() as handlers:
+            dpg.add_item_clicked_handler(button=dpg.mvMouseButton_Left, callback=self._clicked)
+        dpg.bind_item_handler_registry(self.summary_plot, handlers)
 
     def _dragged(self, sender, app_data=None, user_data=None):
-        self._on_scrub(float(dpg.get_value(sender)))
+        self._on_scrub(float(np.clip(dpg.get_value(sender), 0.0, 1.0)))
+
+    def _clicked(self, *args):
+        x = float(dpg.get_plot_mouse_pos()[0])
+        self._on_scrub(float(np.clip(x, 0.0, 1.0)))
 
     @property
     def uses_bars(self):
         """bool : the per-triangle plot shows bars (else a histogram)."""
         return self._n_faces <= self.bar_budget
+
+    @property
+    def hovered_triangle(self):
+        """int or None : the triangle whose bar is under the mouse.
+
+        The plot library updates the plot mouse position while drawing the
+        hovered plot, so in the first frame over this plot it still holds the
+        other plot's: the position counts from the second frame on.
+        """
+        hovered = self.uses_bars and dpg.is_item_hovered(self.triangle_plot)
+        self._hovered_frames = self._hovered_frames + 1 if hovered else 0
+        if self._hovered_frames < 2:
+            return None
+        x = int(round(dpg.get_plot_mouse_pos()[0]))
+        return x if 0 <= x < self._n_faces else None
+
+    def points_shown(self):
+        """int : times drawn in the over-t plot's curves (0 while they are hidden)."""
+        item = self.lines["linear", "max"]
+        return len(dpg.get_value(item)[0]) if dpg.is_item_shown(item) else 0
 
     def build(self, state):
         """Prepare for the state's mesh (once per loaded mesh)."""
@@ -97,73 +164,103 @@ class DistortionPlots:
         dpg.configure_item(self.tri_x, label="triangle" if self.uses_bars else "value")
         self._shown = self._summary_key = self._limits_key = None
 
-    def update(self, state, frame, low, high):
+    def update(self, state, frame, scale):
         """Show ``frame`` of the selected measure and the current t.
 
         Parameters
         ----------
         state : app.state.AppState
         frame : app.state.Frame
-        low, high : float
-            Color scale of the measure (the plots' value range).
+        scale : app.colors.ColorScale
+            Colour scale of the measure (its value range bounds the plots).
         """
         if dpg.get_value(self.t_line) != state.playback.t:
             dpg.set_value(self.t_line, state.playback.t)
-        self._update_summary(state, high)
-        self._set_limits(state, low, high)
-        key = (frame.t, frame.mode, id(frame.X), state.display.measure)
+        measure = MEASURE_INFO[state.display.measure]
+        low, high = scale.value_range()
+        self._update_summary(state, measure, high)
+        values = denoised(frame.distortion.measure(measure.name), measure.ideal, NOISE_FLOOR)
+        self._set_limits(state, measure, values, low, high)
+        key = (frame.t, frame.mode, id(frame.X), measure.name)
         if key == self._shown:
             return
         self._shown = key
-        values = finite_for_plot(frame.distortion.measure(state.display.measure), high * 1.5)
+        plotted = finite_for_plot(values, high * 1.5)
         if self.uses_bars:
-            dpg.set_value(self.bars, [self._x, values])
+            dpg.set_value(self.bars, [self._x, plotted])
         else:
-            peak = self._mode_peak(state, high)
-            dpg.configure_item(self.hist, min_range=min(low, 0.0), max_range=peak * 1.1)
-            dpg.set_value(self.hist, [values])
+            lo, hi = self._extent(values, low, high)
+            dpg.configure_item(self.hist, min_range=lo, max_range=hi)
+            dpg.set_value(self.hist, [plotted])
 
-    def _set_limits(self, state, low, high):
-        key = (state.display.measure, low, high, self._n_faces, state.mode, state.summaries() is not None)
+    @staticmethod
+    def _extent(values, low, high):
+        """Axis range holding the frame's finite values (negative area ratios included) and the scale."""
+        finite = values[np.isfinite(values)]
+        lo = min(0.0, low, float(finite.min()) if len(finite) else 0.0)
+        hi = max(high, float(finite.max()) if len(finite) else high)
+        pad = 0.05 * max(hi - lo, 1e-9)
+        return lo - (pad if lo < 0 else 0.0), hi + pad
+
+    def _set_limits(self, state, measure, values, low, high):
+        lo, hi = self._extent(values, low, high)
+        key = (measure.name, lo, hi, self._n_faces)
         if key == self._limits_key:
             return
         self._limits_key = key
-        dpg.configure_item(self.tri_y, label=MEASURE_INFO[state.display.measure].label if self.uses_bars else "triangles")
-        dpg.configure_item(self.triangle_plot, label=f"{MEASURE_INFO[state.display.measure].title} per triangle at t")
+        dpg.configure_item(self.tri_y, label=measure.label if self.uses_bars else "triangles")
+        dpg.configure_item(self.triangle_plot, label=f"{measure.title} per triangle at t")
         if self.uses_bars:
-            dpg.set_axis_limits(self.tri_y, min(0.0, low), self._mode_peak(state, high) * 1.1)
+            dpg.set_axis_limits(self.tri_y, lo, hi)
             dpg.set_axis_limits(self.tri_x, -1.0, float(self._n_faces))
         else:
             dpg.set_axis_limits_auto(self.tri_y)
-            dpg.set_axis_limits(self.tri_x, min(low, 0.0), self._mode_peak(state, high) * 1.1)
+            dpg.set_axis_limits(self.tri_x, lo, hi)
             dpg.fit_axis_data(self.tri_y)
 
-    @staticmethod
-    def _mode_peak(state, high):
-        """Largest finite value of the measure over t in the current mode (else ``high``)."""
-        summaries = state.summaries()
-        if summaries is None:
-            return high
-        peaks = np.asarray(summaries[state.mode].max[state.display.measure], dtype=np.float64)
-        peaks = peaks[np.isfinite(peaks)]
-        return float(min(peaks.max(), high)) if len(peaks) and peaks.max() > 0 else high
-
-    def _update_summary(self, state, high):
-        summaries = state.summaries()
-        key = (id(summaries), state.display.measure)
+    def _update_summary(self, state, measure, high):
+        progress = state.summary_progress()
+        axis_mode = state.display.plot_axis
+        key = (id(progress), measure.name, axis_mode)
         if key == self._summary_key:
             return
         self._summary_key = key
-        label = MEASURE_INFO[state.display.measure].label
-        dpg.configure_item(self.sum_y, label=label)
+        log = axis_mode == "log"
+        per_method = axis_mode == "per method"
+        for axis in (self.sum_y, self.sum_y2):
+            dpg.configure_item(axis, scale=dpg.mvPlotScale_Log10 if log else dpg.mvPlotScale_Linear)
+        dpg.configure_item(self.sum_y, label=f"{measure.label} (linear)" if per_method else measure.label)
+        dpg.configure_item(self.sum_y2, show=per_method, label=f"{measure.label} (ARAP)")
         for item in self.lines.values():  # no curve until there is one: a flat 0 would read as no distortion
-            dpg.configure_item(item, show=summaries is not None)
-        if summaries is None:
-            dpg.configure_item(self.summary_plot, label=f"{label} over t: computing...")
+            dpg.configure_item(item, show=progress is not None)
+        if progress is None:
+            dpg.configure_item(self.summary_plot, label=f"{measure.label} over t: computing...")
             return
+        floor = NOISE_FLOOR if log else 0.0
+        tops = {}
         for (mode, stat), item in self.lines.items():
-            s = summaries[mode]
-            series = s.max if stat == "max" else s.mean
-            dpg.set_value(item, [s.t.tolist(), finite_for_plot(series[state.display.measure], high * 1.5)])
-        dpg.configure_item(self.summary_plot, label=f"{label} over t: max and mean")
-        dpg.fit_axis_data(self.sum_y)
+            s = progress.summaries[mode]
+            series = denoised((s.max if stat == "max" else s.mean)[measure.name], measure.ideal, NOISE_FLOOR)
+            if log:  # the ideal 0 of deviation has no log: it sits on the noise floor
+                series = np.maximum(series, floor)
+            dpg.configure_item(item, parent=self.sum_y2 if per_method and mode == "arap" else self.sum_y)
+            dpg.set_value(item, [s.t.tolist(), finite_for_plot(series, high * 1.5)])
+            finite = series[np.isfinite(series)]
+            tops[mode] = max(tops.get(mode, 0.0), float(finite.max()) if len(finite) else 0.0)
+        state_text = f"noise floor {NOISE_FLOOR:g}" if progress.complete else \
+            f"computing {progress.done}/{progress.total}"
+        dpg.configure_item(self.summary_plot, label=f"{measure.label} over t ({state_text})")
+        self._fit_y(self.sum_y, tops.get("linear", 0.0) if per_method else max(tops.values()), measure, log)
+        if per_method:
+            self._fit_y(self.sum_y2, tops.get("arap", 0.0), measure, log)
+
+    @staticmethod
+    def _fit_y(axis, top, measure, log):
+        """Y range from the ideal (or the noise floor on a log axis) to a little above ``top``."""
+        bottom = NOISE_FLOOR if log else min(measure.ideal, 0.0)
+        if log:
+            top = max(top, 10 * NOISE_FLOOR)
+            dpg.set_axis_limits(axis, bottom, top * 2.0)
+        else:
+            span = max(top - bottom, NOISE_FLOOR * 10)
+            dpg.set_axis_limits(axis, bottom, bottom + 1.08 * span)

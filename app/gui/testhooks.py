@@ -10,7 +10,7 @@ Set ``SHAPEINTERP_TEST_DIR`` to a directory and the app
   and writes the number of commands run so far to ``ack``):
   ``screenshot PATH``, ``t VALUE``, ``mode linear|arap`` (t kept),
   ``color plain|distortion``, ``measure NAME``, ``onion 0|1``,
-  ``open MESH POSE``, ``open_pose POSE``, ``resize W H``, ``anchor K|centroid``,
+  ``open MESH POSE``, ``open_pose POSE``, ``resize W H``, ``anchor K|centroid``, ``export_format FMT``,
   ``key NAME``.
 
 Screenshots use ``dpg.output_frame_buffer``, which writes the PNG a
@@ -107,6 +107,9 @@ class TestHooks:
             dpg.set_viewport_height(int(args[1]))
         elif name == "anchor":
             state.set_anchor_text(args[0])
+        elif name == "export_format":
+            dpg.set_value(app.export.format, args[0])
+            app.export._format_changed(None, args[0])
         elif name == "key":
             state.key_down(args[0])
             state.key_up(args[0])

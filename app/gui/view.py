@@ -12,19 +12,24 @@ import gc
 import logging
 import time
 from collections import deque
+from pathlib import Path
 
 import numpy as np
 
 import dearpygui.dearpygui as dpg
 
-from ...core import MEASURE_INFO
-from ..limits import FRAMES, PICK_RADIUS_PX, SPEED
+from ...core import MEASURE_INFO, METHOD_LABELS, MIRROR_CHOICES, format_anchor
+from ...core.errors import display_path
+from ..keys import MENUS, resolve, shortcut_for
+from ..limits import FRAMES, GHOSTS, PICK_RADIUS_PX, SPEED
 from ..picking import triangle_at
 from ..playback import LOOP_MODES
-from ..display import COLOR_MODES
+from ..display import COLOR_MODES, PLOT_AXES
+from ..recent import RecentFiles
 from ..state import AppState
 from .canvas import MeshCanvas
-from .canvas_math import Layout, color_lut, color_range
+from .canvas_math import Layout, focus_box
+from .legend import ColorLegend
 from .dialogs import ErrorDialog, ExportDialog, FileDialogs, HelpOverlay
 from .plots import DistortionPlots
 from .screen import NoDisplayError, no_display_reason
@@ -41,8 +46,20 @@ ZOOM_STEP = 1.15
 #: Seconds after a modal dialog closes during which canvas clicks are ignored (the closing click).
 DIALOG_GRACE_S = 0.3
 WARNING_COLOR = (255, 200, 90, 255)
+DISABLED_TEXT = (115, 115, 115, 255)
+#: Smallest window: at it, everything is on screen (the side panel scrolls).
+MIN_SIZE = (800, 560)
+#: Height of the warnings box, in lines (it scrolls when they are longer).
+WARNING_LINES = 2
+#: Width of the export dialog.
+EXPORT_WIDTH = 520
+ACTIVE_BUTTON = (40, 110, 190, 255)
+DISABLED_BUTTON = (45, 45, 48, 255)
 HOVER_PROMPT = "hover a triangle for its values"
 LOOP_LABELS = {"once": "once", "loop": "loop", "pingpong": "ping-pong"}
+MEASURE_BY_LABEL = {m.label: name for name, m in MEASURE_INFO.items()}
+MIRROR_LABELS = {"auto": "auto", "never": "never", "flip-y": "flip y", "flip-x": "flip x"}
+MIRROR_BY_LABEL = {v: k for k, v in MIRROR_LABELS.items()}
 
 
 def _key_names():
@@ -98,7 +115,7 @@ class FrameTimer:
 
 
 
-def run(loaded, mesh_path, pose_path, size=None):
+def run(loaded, mesh_path, pose_path, size=None, mirror="auto"):
     """Open the app window and run until Q or the window is closed.
 
     Logging is set up by the caller (:func:`app.logs.logging_to_stderr`):
@@ -110,6 +127,8 @@ def run(loaded, mesh_path, pose_path, size=None):
     mesh_path, pose_path : str or os.PathLike
     size : (int, int), optional
         Initial viewport size.
+    mirror : str
+        The mirror choice ``loaded`` was read with.
 
     Returns
     -------
@@ -126,7 +145,7 @@ def run(loaded, mesh_path, pose_path, size=None):
     if reason:
         raise NoDisplayError(reason)
     try:
-        state = AppState(loaded, mesh_path, pose_path, background=True)
+        state = AppState(loaded, mesh_path, pose_path, background=True, mirror=mirror, recent=RecentFiles())
         return App(state, TestHooks.from_env(), size or DEFAULT_SIZE).run()
     finally:
         state = None
@@ -170,7 +189,6 @@ class App:
         self.timer = FrameTimer()
         self._seen = None
         self._mesh_key = None
-        self._scale_key = None
         self._mouse = None
         self._drag_from = None
         self._hover_key = None
@@ -179,6 +197,8 @@ class App:
         self._dialog_until = 0.0
         self._resized = not headless  # lay out from the real client size on the first frame
         self._title = None
+        self._laid_out_controls = None
+        self._side_by_side = False
         dpg.create_context()
         self._build()
 
@@ -186,62 +206,91 @@ class App:
 
     def _build(self):
         lay, st = self.layout, self.state
-        with dpg.colormap_registry():
-            self.colormap = dpg.add_colormap([list(map(int, c)) for c in color_lut()[:-1]], qualitative=False)
         with dpg.window(no_title_bar=True, no_move=True, no_resize=True, no_scrollbar=True) as self.window:
             self._menu()
-            with dpg.group(horizontal=True):
+            with dpg.group(horizontal=True) as row:
                 self.canvas_group = dpg.add_group()
                 self.canvas = MeshCanvas(self.canvas_group, lay.canvas_w, lay.canvas_h)
-                with dpg.group() as self.scale_group:
-                    # keeps the column as wide when the scale is hidden (plain colors): nothing moves
-                    self.scale_spacer = dpg.add_spacer(width=lay.scale_w, height=0)
-                    self.scale_title = dpg.add_text("", wrap=lay.scale_w)
-                    self.scale = dpg.add_colormap_scale(colormap=self.colormap, width=lay.scale_w,
-                                                        height=lay.canvas_h - 3 * self.line_h, format="%.2f")
-                    self.inverted_text = dpg.add_text("inverted", color=(230, 30, 60, 255))
+                self.legend = ColorLegend(row, lay.scale_w, lay.canvas_h, self.line_h)
                 with dpg.child_window(width=lay.side_w, height=lay.canvas_h, border=False) as self.side:
-                    self._controls()
-                    self.plots = DistortionPlots(self.side, lay.plot_h, st.playback.set_t)
+                    with dpg.group() as self.controls_group:
+                        self._controls()
+                    self.plots = DistortionPlots(self.side, lay.plot_h, st.playback.set_t,
+                                                 axis_choice=(PLOT_AXES, st.display.set_plot_axis))
             with dpg.group(horizontal=True):
                 self.timeline = dpg.add_slider_int(label="", min_value=0, max_value=st.playback.frames - 1, width=-110,
                                                    format="frame %d", callback=lambda s, v: st.playback.set_frame(v))
                 self.t_text = dpg.add_text("t = 0.000")
             self.status = dpg.add_text("")
-            with dpg.group(horizontal=True):
+            with dpg.child_window(height=WARNING_LINES * self.line_h - 6, border=False) as self.warning_box, \
+                    dpg.group(horizontal=True):
                 self.dismiss_button = dpg.add_button(label="dismiss (Esc)", show=False,
                                                      callback=lambda *a: st.dismiss_warnings())
+                self.inverted_button = dpg.add_button(label="show inverted (I)", show=False,
+                                                      callback=lambda *a: st.focus_inverted())
                 self.warning = dpg.add_text("", color=WARNING_COLOR, wrap=0)
+        with dpg.theme() as self.theme:  # disabled buttons (undo with nothing to undo) look disabled
+            with dpg.theme_component(dpg.mvButton, enabled_state=False):
+                dpg.add_theme_color(dpg.mvThemeCol_Text, DISABLED_TEXT)
+                dpg.add_theme_color(dpg.mvThemeCol_Button, DISABLED_BUTTON)
+                dpg.add_theme_color(dpg.mvThemeCol_ButtonHovered, DISABLED_BUTTON)
+                dpg.add_theme_color(dpg.mvThemeCol_ButtonActive, DISABLED_BUTTON)
+        dpg.bind_theme(self.theme)
+        with dpg.theme() as self.active_theme:  # the method shown
+            with dpg.theme_component(dpg.mvButton):
+                dpg.add_theme_color(dpg.mvThemeCol_Button, ACTIVE_BUTTON)
         self.files = FileDialogs(st, int(self.size[0] * 0.7), int(self.size[1] * 0.7))
         self.error_dialog = ErrorDialog(st, int(self.size[0] * 0.6))
         self.help = HelpOverlay(st)
-        self.export = ExportDialog(st, int(self.size[0] * 0.45))
+        self.export = ExportDialog(st, EXPORT_WIDTH, self.line_h)
         self._handlers()
 
     def _menu(self):
-        st = self.state
         with dpg.menu_bar():
-            with dpg.menu(label="File"):
-                dpg.add_menu_item(label="Open mesh and pose...", shortcut="Ctrl+O",
-                                  callback=lambda *a: self.files.open_mesh())
-                dpg.add_menu_item(label="Open pose...", shortcut="Ctrl+P", callback=lambda *a: self.files.open_pose())
-                dpg.add_menu_item(label="Export...", shortcut="E", callback=lambda *a: st.open_export())
-                dpg.add_separator()
-                dpg.add_menu_item(label="Quit", shortcut="Q", callback=lambda *a: st.quit())
-            with dpg.menu(label="View"):
-                dpg.add_menu_item(label="Onion skin", shortcut="O", callback=lambda *a: st.display.toggle_onion())
-                dpg.add_menu_item(label="Fit to canvas", shortcut="F", callback=lambda *a: st.fit())
-            with dpg.menu(label="Help"):
-                dpg.add_menu_item(label="Keyboard shortcuts", shortcut="F1", callback=lambda *a: st.toggle_help())
+            for title, entries in MENUS:
+                with dpg.menu(label=title):
+                    for entry in entries:
+                        if entry == "-":
+                            dpg.add_separator()
+                        elif entry == "recent":
+                            self.recent_menu = dpg.add_menu(label="Open recent")
+                        else:
+                            label, action, args = entry
+                            dpg.add_menu_item(label=label, shortcut=shortcut_for(action, args),
+                                              callback=self._menu_action, user_data=(action, args))
+        self._recent_shown = None
+
+    def _menu_action(self, sender, app_data, user_data):
+        action, args = user_data
+        resolve(self.state, action)(*args)
+
+    def _update_recent(self):
+        """Rebuild File > Open recent when the list changed."""
+        recent = self.state.recent
+        entries = tuple(recent.entries) if recent is not None else ()
+        if entries == self._recent_shown:
+            return
+        self._recent_shown = entries
+        dpg.delete_item(self.recent_menu, children_only=True)
+        if not entries:
+            dpg.add_menu_item(label="(none yet)", enabled=False, parent=self.recent_menu)
+        for i, (mesh, pose) in enumerate(entries):
+            dpg.add_menu_item(label=f"{display_path(Path(mesh).name)} + {display_path(Path(pose).name)}",
+                              parent=self.recent_menu, user_data=i,
+                              callback=lambda s, a, i: self.state.open_recent(i))
 
     def _controls(self):
         st = self.state
         with dpg.group(horizontal=True):
-            dpg.add_button(label="Linear (Z)", callback=lambda *a: st.set_linear())
-            dpg.add_button(label="ARAP (X)", callback=lambda *a: st.set_arap())
+            self.mode_buttons = {"linear": dpg.add_button(label="Linear (Z)", callback=lambda *a: st.set_linear()),
+                                 "arap": dpg.add_button(label="ARAP (X)", callback=lambda *a: st.set_arap())}
             dpg.add_button(label="Reset t (R)", callback=lambda *a: st.playback.reset_t())
-            dpg.add_button(label="Quit (Q)", callback=lambda *a: st.quit())
-        self.mode_text = dpg.add_text("")
+            self.quit_button = dpg.add_button(label="Quit (Q)", callback=lambda *a: st.quit())
+        with dpg.group(horizontal=True):
+            dpg.add_button(label="Open...", callback=lambda *a: st.request_open("mesh"))
+            dpg.add_button(label="Export...", callback=lambda *a: st.open_export())
+            dpg.add_button(label="Fit (F)", callback=lambda *a: st.fit())
+            dpg.add_button(label="Help (F1)", callback=lambda *a: st.toggle_help())
         with dpg.group(horizontal=True):
             dpg.add_button(label="|<", callback=lambda *a: st.playback.go_start())
             dpg.add_button(label="<", callback=lambda *a: st.playback.step(-1))
@@ -253,35 +302,53 @@ class App:
                                                default_value=LOOP_LABELS[st.playback.loop_mode],
                                                callback=self._loop_chosen)
         width = 8 * self.line_h
-        self.speed = dpg.add_slider_float(label="speed", min_value=SPEED.low, max_value=SPEED.high, default_value=st.playback.speed,
-                                          format="%.2fx", width=width,
-                                          callback=lambda s, v: st.playback.set_speed(v))
-        self.frames = dpg.add_input_int(label="frames", default_value=st.playback.frames, min_value=FRAMES.low, min_clamped=True,
-                                        width=width, on_enter=True, callback=lambda s, v: st.playback.set_frames(v))
+        with dpg.group(horizontal=True):
+            self.speed = dpg.add_slider_float(label="speed", min_value=SPEED.low, max_value=SPEED.high,
+                                              default_value=st.playback.speed, format="%.2fx", width=6 * self.line_h,
+                                              callback=lambda s, v: st.playback.set_speed(v))
+            self.frames = dpg.add_input_int(label="frames", default_value=st.playback.frames, min_value=FRAMES.low,
+                                            min_clamped=True, width=4 * self.line_h, on_enter=True,
+                                            callback=lambda s, v: st.playback.set_frames(v))
         with dpg.group(horizontal=True):
             self.onion = dpg.add_checkbox(label="onion skin (O)", default_value=st.display.onion,
                                           callback=lambda s, v: st.display.set_onion(v))
-            self.color = dpg.add_radio_button(COLOR_MODES, horizontal=True, default_value=st.display.color,
-                                                  callback=lambda s, v: st.display.set_color(v))
-        self.measure = dpg.add_combo(list(MEASURE_INFO), label="measure (M)", default_value=st.display.measure, width=width,
-                                     callback=lambda s, v: st.display.set_measure(v))
+            self.ghosts = dpg.add_input_int(label="ghosts", default_value=st.display.ghosts, width=3 * self.line_h,
+                                            min_value=int(GHOSTS.low), max_value=int(GHOSTS.high), min_clamped=True,
+                                            max_clamped=True, callback=lambda s, v: st.display.set_ghosts(v))
+            with dpg.tooltip(self.ghosts):
+                dpg.add_text("outlines of the frames before and after t, with the onion skin on")
         with dpg.group(horizontal=True):
-            self.anchor_input = dpg.add_input_int(label="anchor", default_value=0, width=5 * self.line_h,
-                                                  on_enter=True, callback=lambda s, v: st.set_anchor(v))
-            self.centroid = dpg.add_checkbox(label="centroid", callback=self._centroid_chosen)
-            self.undo_button = dpg.add_button(label="undo", callback=lambda *a: st.undo_anchor())
+            self.color = dpg.add_radio_button(COLOR_MODES, horizontal=True, default_value=st.display.color,
+                                              callback=lambda s, v: st.display.set_color(v))
+            self.side_by_side = dpg.add_checkbox(label="side by side (S)", default_value=st.display.side_by_side,
+                                                 callback=lambda s, v: st.display.set_side_by_side(v))
+        self.measure = dpg.add_combo([m.label for m in MEASURE_INFO.values()], label="measure (M)",
+                                     default_value=MEASURE_INFO[st.display.measure].label, width=width,
+                                     callback=lambda s, v: st.display.set_measure(MEASURE_BY_LABEL[v]))
+        with dpg.group(horizontal=True):
+            self.anchor_input = dpg.add_input_text(label="anchor", default_value=format_anchor(st.anchor),
+                                                   width=4 * self.line_h, on_enter=True,
+                                                   callback=lambda s, v: st.set_anchor_text(v))
+            with dpg.tooltip(self.anchor_input):
+                dpg.add_text("a vertex (12), several (3,40: one per part) or centroid; Enter pins it")
+            dpg.add_button(label="centroid", callback=lambda *a: st.set_anchor_centroid())
+            self.undo_button = dpg.add_button(label="undo (U)", callback=lambda *a: st.undo_anchor())
+            with dpg.tooltip(self.undo_button):
+                self.undo_tip = dpg.add_text("")
             self.redo_button = dpg.add_button(label="redo", callback=lambda *a: st.redo_anchor())
+            with dpg.tooltip(self.redo_button):
+                self.redo_tip = dpg.add_text("")
+        with dpg.group(horizontal=True):
+            self.mirror = dpg.add_combo([MIRROR_LABELS[m] for m in MIRROR_CHOICES], label="mirror (end pose)",
+                                        default_value=MIRROR_LABELS[st.mirror], width=width,
+                                        callback=lambda s, v: st.set_mirror(MIRROR_BY_LABEL[v]))
+            with dpg.tooltip(self.mirror):
+                dpg.add_text("auto corrects a mirrored (y-down) end pose; never keeps it as it is; "
+                             "flip y / flip x always reflect it. Changing it reloads the pose.")
         self.hover_text = dpg.add_text(HOVER_PROMPT)
 
     def _loop_chosen(self, sender, label):
         self.state.playback.set_loop_mode({v: k for k, v in LOOP_LABELS.items()}[label])
-
-    def _centroid_chosen(self, sender, on):
-        st = self.state
-        if on:
-            st.set_anchor_centroid()
-        else:
-            st.set_anchor(int(dpg.get_value(self.anchor_input)))
 
     def _handlers(self):
         with dpg.handler_registry():
@@ -306,6 +373,10 @@ class App:
         name = KEY_NAMES.get(code)
         if name is None:
             return
+        if name == "escape" and (self.files.visible() or self.export.browsing()):  # Esc cancels a file dialog
+            self.files.close()
+            self.export.close_browser()
+            return
         if self._modifier(dpg.mvKey_LControl, dpg.mvKey_RControl):
             name = "ctrl+" + name
         elif self._modifier(dpg.mvKey_LShift, dpg.mvKey_RShift):
@@ -314,7 +385,8 @@ class App:
 
     def _typing(self):
         """True while a text field is being edited or a file dialog is open."""
-        return any(dpg.is_item_active(item) for item in self._text_inputs()) or self.files.visible()
+        return any(dpg.is_item_active(item) for item in self._text_inputs()) or self.files.visible() or \
+            self.export.browsing()
 
     def _text_inputs(self):
         return (self.frames, self.anchor_input, *self.export.text_inputs)
@@ -373,14 +445,25 @@ class App:
 
     # ------------------------------------------------------------------ per frame
 
+    def _controls_height(self):
+        """Drawn height of the controls above the plots (None before the first frame)."""
+        h = dpg.get_item_rect_size(self.controls_group)[1]
+        return int(h) if h > 0 else None
+
     def _relayout(self):
         w, h = dpg.get_viewport_client_width(), dpg.get_viewport_client_height()
         if w <= 0 or h <= 0:
             return
+        if not self.headless and (w < MIN_SIZE[0] or h < MIN_SIZE[1]):  # no window manager enforces the minimum
+            dpg.set_viewport_width(max(w, MIN_SIZE[0]))
+            dpg.set_viewport_height(max(h, MIN_SIZE[1]))
+            self._resized = True
+            return
         self.size = (w, h)
-        lay = self.layout = Layout.from_viewport(w, h, self.line_h)
+        self._laid_out_controls = self._controls_height()
+        lay = self.layout = Layout.from_viewport(w, h, self.line_h, self._laid_out_controls)
         self.canvas.resize(lay.canvas_w, lay.canvas_h)
-        dpg.configure_item(self.scale, width=lay.scale_w, height=lay.canvas_h - 3 * self.line_h)
+        self.legend.resize(lay.scale_w, lay.canvas_h)
         dpg.configure_item(self.side, width=lay.side_w, height=lay.canvas_h)
         for plot in (self.plots.triangle_plot, self.plots.summary_plot):
             dpg.configure_item(plot, height=lay.plot_h)
@@ -395,10 +478,17 @@ class App:
             Milliseconds of Python work, or None if nothing changed.
         """
         st = self.state
+        if not self.headless and self._controls_height() != self._laid_out_controls:
+            self._resized = True  # the controls' real height is known a frame after they are built
         if self._resized:
             self._resized = False
             self._relayout()
-        hover_key = None if self._mouse is None else (tuple(self._mouse), st.version)
+        if self._mouse is not None:
+            hover_key = (tuple(self._mouse), st.version)
+        else:  # no cursor on the canvas: the bar hovered in the plot, else the focused inverted triangle
+            face = self.plots.hovered_triangle
+            face = st.focus_face if face is None else face
+            hover_key = None if face is None else (None, face, st.version)
         if st.version == self._seen and hover_key == self._hover_key:
             return None
         start = time.perf_counter()
@@ -419,40 +509,30 @@ class App:
             self.canvas.build(st)
             self.plots.build(st)
             _freeze_garbage()
-        if st.export_dialog_requested:
-            st.export_dialog_requested = False
-            self.export.open()
         if st.open_requested is not None:
             kind, st.open_requested = st.open_requested, None
             self.files.open_mesh() if kind == "mesh" else self.files.open_pose()
         if st.fit_requested:
             st.fit_requested = False
             self.canvas.fit(*st.bounds())
+        if st.focus_requested and st.focus_face is not None:
+            st.focus_requested = False
+            self.canvas.fit(*focus_box(st.frame().X, st.mesh.faces, st.focus_face, st.bounds()))
         frame = st.frame()
-        low, high = color_range(st.display.measure, st.summaries())
-        self.canvas.update(st, frame, low, high)
-        self.plots.update(st, frame, low, high)
-        self._update_scale(low, high)
+        if st.display.side_by_side != self._side_by_side:  # twice as wide, or back: refit
+            self._side_by_side = st.display.side_by_side
+            self.canvas.fit(*st.bounds())
+        scale = st.color_scale()
+        self.canvas.update(st, frame, scale, st.twin())
+        self.plots.update(st, frame, scale)
+        self.legend.update(scale, plain=st.display.color == "plain")
         if self._transform_dirty:
             self._transform_dirty = False
             self.canvas.apply_transform()
         self._sync_widgets()
+        self._update_recent()
         self._seen = version
         return built
-
-    def _update_scale(self, low, high):
-        st = self.state
-        key = (st.display.color, st.display.measure, low, high)
-        if key == self._scale_key:
-            return
-        self._scale_key = key
-        distortion = st.display.color == "distortion"
-        width = dpg.get_item_rect_size(self.scale)[0] if dpg.is_item_shown(self.scale) else 0
-        if width > 0:  # the scale's drawn width, labels included, holds the column while it is hidden
-            dpg.configure_item(self.scale_spacer, width=int(width))
-        dpg.configure_item(self.scale, min_scale=low, max_scale=high, show=distortion)
-        dpg.configure_item(self.inverted_text, show=distortion)
-        dpg.set_value(self.scale_title, MEASURE_INFO[st.display.measure].label if distortion else "plain colors")
 
     def _set(self, item, value):
         if not dpg.is_item_active(item) and dpg.get_value(item) != value:
@@ -467,26 +547,36 @@ class App:
         dpg.configure_item(self.timeline, max_value=st.playback.frames - 1)
         self._set(self.timeline, st.playback.frame_index)
         dpg.set_value(self.t_text, f"t = {st.playback.t:.3f}")
-        dpg.set_value(self.mode_text, f"mode: {st.mode_label()}    anchor: {st.anchor_label()}")
+        for mode, button in self.mode_buttons.items():
+            dpg.bind_item_theme(button, self.active_theme if mode == st.mode else 0)
         dpg.configure_item(self.play_button, label="Pause (Space)" if st.playback.playing else "Play (Space)")
         self._set(self.loop_radio, LOOP_LABELS[st.playback.loop_mode])
         self._set(self.speed, st.playback.speed)
         dpg.configure_item(self.speed, format=f"%.2fx, {st.playback.effective_fps:.3g} fps")
         self._set(self.frames, st.playback.frames)
         self._set(self.onion, st.display.onion)
+        self._set(self.ghosts, st.display.ghosts)
+        self._set(self.side_by_side, st.display.side_by_side)
         self._set(self.color, st.display.color)
-        self._set(self.measure, st.display.measure)
-        self._set(self.centroid, st.anchor == "centroid")
-        if isinstance(st.anchor, int):
-            self._set(self.anchor_input, st.anchor)
+        self._set(self.measure, MEASURE_INFO[st.display.measure].label)
+        self._set(self.plots.axis_radio, st.display.plot_axis)
+        self._set(self.anchor_input, format_anchor(st.anchor))
+        self._set(self.mirror, MIRROR_LABELS[st.mirror])
         dpg.configure_item(self.undo_button, enabled=st.history.can_undo)
         dpg.configure_item(self.redo_button, enabled=st.history.can_redo)
+        dpg.set_value(self.undo_tip, st.undo_hint())
+        dpg.set_value(self.redo_tip, st.redo_hint())
         dpg.set_value(self.status, st.status_line(self.timer.mean))
         outline = self.canvas.outline_only
         notes = [st.warning_line()] + ([f"{st.n_faces} triangles (over {self.canvas.item_budget}): "
                                          "fast fill without wireframe, no hover"] if outline else [])
         dpg.set_value(self.warning, "; ".join(n for n in notes if n))
         dpg.configure_item(self.dismiss_button, show=bool(st.warning_line()))
+        inverted = len(st.inverted_faces())
+        end_inverted = st.loaded.pose.inverted
+        dpg.configure_item(self.inverted_button, show=bool(inverted or end_inverted),
+                           label=f"show inverted (I): {inverted} at this t" if inverted else
+                           f"show inverted (I): {end_inverted} in the end pose")
 
     def _hover(self, hover_key):
         if hover_key == self._hover_key:
@@ -494,21 +584,29 @@ class App:
         self._hover_key = hover_key
         st = self.state
         frame = st.frame()
-        face = None
+        face, at, shift = None, self._mouse, 0.0
         if self._mouse is not None and not self.canvas.outline_only:
             world = self.canvas.transform.screen_to_world(self._mouse)
-            face = triangle_at(frame.X, st.mesh.faces, world)
+            face = triangle_at(frame.X, st.mesh.faces, world, frame.distortion.inverted)
+            twin = st.twin()
+            if face is None and twin is not None:  # the other method, beside
+                face = triangle_at(twin.frame.X, st.mesh.faces, world - twin.offset, twin.frame.distortion.inverted)
+                frame, shift = (twin.frame, twin.offset) if face is not None else (frame, 0.0)
+        elif hover_key is not None and hover_key[0] is None:  # a bar of the per-triangle plot, or the focus
+            face = hover_key[1]
+        if face is not None and at is None:  # label it beside the triangle itself
+            at = self.canvas.transform.world_to_screen(frame.X[st.mesh.faces[face]].mean(axis=0))
         lines = []
         if face is not None:
             d = frame.distortion
             values = {m.name: f"{m.label} {d.measure(m.name)[face]:.3f}" for m in MEASURE_INFO.values()}
             inverted = ["inverted"] if d.inverted[face] else []
-            lines = [f"triangle {face}", *values.values(), *inverted]  # the tooltip: every measure
+            lines = [f"triangle {face} ({METHOD_LABELS[frame.mode]})", *values.values(), *inverted]  # every measure
             dpg.set_value(self.hover_text, ", ".join([f"triangle {face}: {values[st.display.measure]}", *inverted]))
         else:  # nothing under the cursor: no stale values
             dpg.set_value(self.hover_text, HOVER_PROMPT)
         self._hover_face = face
-        self.canvas.show_hover(frame.X, face, self._mouse, lines)
+        self.canvas.show_hover(frame.X + shift, face, at, lines)
 
     def snapshot(self):
         """dict : what tests read: canvas rectangle and transform, and the state."""
@@ -525,24 +623,49 @@ class App:
             "outline_only": self.canvas.outline_only,
             "summaries": st.summaries() is not None, "frame_ms": self.timer.mean,
             "summary_title": dpg.get_item_configuration(self.plots.summary_plot)["label"],
-            "widgets": self._widget_rects(), "file_dialog": self.files.shown(),
+            "summary_points": self.plots.points_shown(),
+            "widgets": self._widget_rects(), "boxes": self._boxes(), "file_dialog": self.files.shown(),
             "export": None if st.export_task is None else st.export_task.message(),
+            "export_window": self.export.snapshot(),
             "texts": {"frames": str(dpg.get_value(self.frames)), "anchor": str(dpg.get_value(self.anchor_input)),
                       "export_out": str(dpg.get_value(self.export.out))},
+            "undo_enabled": st.history.can_undo, "undo_tip": st.undo_hint(), "mirror": st.mirror,
+            "recent": [list(e) for e in st.recent.entries] if st.recent is not None else [],
+            "side_by_side": st.display.side_by_side, "ghosts_shown": self.canvas.ghosts_shown(),
+            "focus": st.focus_face, "plot_axis": st.display.plot_axis,
             "hover": self._hover_face, "hover_text": dpg.get_value(self.hover_text), "mouse": None if self._mouse is None else self._mouse.tolist(),
         }
 
     def _widget_rects(self):
         """Window-pixel centres of the widgets tests click or type into."""
         items = {"frames": self.frames, "anchor": self.anchor_input, "export_out": self.export.out,
+                 "export_format": self.export.format, "export_fps": self.export.fps,
+                 "export_browse": self.export.browse_button, "quit": self.quit_button,
                  "export_start": self.export.start_button, "export_cancel": self.export.cancel_button,
                  "export_frames_note": self.export.message}
         rects = {}
         for name, item in items.items():
             if dpg.is_item_visible(item):
                 (x, y), (w, h) = dpg.get_item_rect_min(item), dpg.get_item_rect_size(item)
-                rects[name] = [x + w / 2, y + h / 2]
+                field = dpg.get_item_configuration(item).get("width", 0)  # the text box, not its label
+                field = min(field, w) if field and field > 0 else w
+                if dpg.get_item_type(item).endswith(("InputInt", "InputFloat")):
+                    field -= 2 * h  # nor its - and + buttons (square, as tall as the field)
+                rects[name] = [x + field / 2, y + h / 2]
         return rects
+
+    def _boxes(self):
+        """Window-pixel boxes (x0, y0, x1, y1) of the parts a small window could cut off."""
+        items = {"quit": self.quit_button, "status": self.status, "warning_box": self.warning_box,
+                 "canvas": self.canvas.drawlist, "legend": self.legend.drawlist,
+                 "triangle_plot": self.plots.triangle_plot, "summary_plot": self.plots.summary_plot}
+        boxes = {}
+        for name, item in items.items():
+            state = dpg.get_item_state(item)
+            if "rect_min" in state and "rect_size" in state:
+                (x, y), (w, h) = state["rect_min"], state["rect_size"]
+                boxes[name] = [x, y, x + w, y + h]
+        return boxes
 
     # ------------------------------------------------------------------ main loop
 
@@ -553,7 +676,8 @@ class App:
     def run(self):
         """Show the viewport and loop until quit; returns the exit code 0."""
         st = self.state
-        dpg.create_viewport(title=st.title(), width=self.size[0], height=self.size[1])
+        dpg.create_viewport(title=st.title(), width=max(self.size[0], MIN_SIZE[0]), height=max(self.size[1], MIN_SIZE[1]),
+                            min_width=MIN_SIZE[0], min_height=MIN_SIZE[1])
         dpg.set_viewport_resize_callback(self._on_resize)
         dpg.setup_dearpygui()
         dpg.show_viewport()
@@ -563,10 +687,12 @@ class App:
             while dpg.is_dearpygui_running() and not st.quit_requested:
                 now = time.perf_counter()
                 st.playback.tick(min(now - last, 0.25))
+                st.keyboard.tick(min(now - last, 0.25))
                 last = now
                 self._poll_mouse()
                 self._poll_dialogs()
                 st.poll_export()
+                self.export.sync(self.size[0])
                 self.export.update()
                 if self.files.settled():
                     self.error_dialog.update(*self.size)

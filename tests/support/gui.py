@@ -7,11 +7,13 @@ canvas, :func:`mesh_pixels` tells which of its pixels the mesh covers), and
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from .scripts import load_script
 
-__all__ = ["driver", "HarnessError", "RunningApp", "VirtualDisplay", "wait_for",
+__all__ = ["driver", "HarnessError", "RunningApp", "VirtualDisplay", "wait_for", "type_into",
            "BACKGROUND", "after_all_input", "canvas", "mesh_pixels"]
 
 driver = load_script("appdriver")
@@ -44,3 +46,20 @@ def after_all_input(app, what, timeout=10.0):
     onion = app.state()["onion"]
     app.key("o")
     return app.wait_state(lambda s: s["onion"] != onion, timeout, f"O after {what}")
+
+
+def type_into(app, widget, text, tries=3):
+    """Click a text field named in the state's widget list, replace its text and press Enter."""
+    for _ in range(tries):
+        x, y = app.wait_state(lambda s: widget in s["widgets"], what=f"widget {widget}")["widgets"][widget]
+        app.click(x, y)
+        time.sleep(0.2)
+        app.chord("ctrl", "a")
+        app._xdotool("type", "--delay", 40, text)  # faster typing loses characters in ImGui's input queue
+        time.sleep(0.1)
+        app._xdotool("key", "Return")
+        try:  # (not after_all_input: if Return was lost, its O would be typed into the field)
+            return app.wait_state(lambda s: s["texts"][widget] == text, 5.0, f"{widget} = {text!r}")
+        except HarnessError:  # characters lost: type it again
+            continue
+    raise HarnessError(f"could not type {text!r} into {widget}: {app.state()['texts'][widget]!r}")

@@ -1,0 +1,150 @@
+"""End-to-end tests of the app's views under Xvfb: side by side, ghosts, the plots, inverted triangles, sizes.
+
+Each test drives the real window (keys and clicks with xdotool, hook
+commands for exact values) and checks the state file and screenshots.
+Skipped without Xvfb or xdotool on a user's machine, failed in CI.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from shapeinterp.app.gui.canvas_math import MIN_PLOT_LINES
+from shapeinterp.app.gui.view import LINE_H, MIN_SIZE
+from tests.support.gui import RunningApp, after_all_input, canvas, mesh_pixels, type_into
+
+pytestmark = [pytest.mark.gui, pytest.mark.timeout(90)]
+pytest.importorskip("dearpygui", reason="the app's window needs Dear PyGui")
+
+
+@pytest.fixture(scope="module")
+def app(display, tmp_path_factory):
+    with RunningApp(display, workdir=tmp_path_factory.mktemp("views")) as running:
+        running.wait_state(lambda s: s["summaries"], 60, "the summaries")
+        yield running
+
+
+@pytest.fixture
+def fresh(app):
+    app.command("resize 1280 820", "mode arap", "t 0", "onion 0", "color distortion", "measure deviation",
+                "anchor 0")
+    if app.state()["side_by_side"]:
+        app.key("s")
+    app.wait_state(lambda s: not s["side_by_side"] and s["viewport"] == [1280, 820], what="the default view")
+    app.focus()
+    return app
+
+
+def _columns_with_mesh(img):
+    return np.flatnonzero(mesh_pixels(img).any(axis=0))
+
+
+def test_side_by_side_shows_both_methods_at_one_t(fresh, tmp_path):
+    fresh.command("t 0.5")
+    alone = _columns_with_mesh(canvas(fresh, fresh.screenshot(tmp_path / "alone.png")).astype(int))
+    fresh.key("s")
+    s = fresh.wait_state(lambda s: s["side_by_side"], what="side by side")
+    img = canvas(fresh, fresh.screenshot(tmp_path / "both.png")).astype(int)
+    cols = _columns_with_mesh(img)
+    gaps = np.flatnonzero(np.diff(cols) > 5)
+    assert len(gaps) >= 1, "no second mesh beside the first"
+    left, right = cols[: gaps[0] + 1], cols[gaps[0] + 1:]
+    assert len(left) > 0.3 * len(alone) and len(right) > 0.3 * len(alone)
+    # hover the right-hand mesh: it is the other method (linear), at the same t
+    x0, y0 = s["canvas_min"]
+    ys = np.flatnonzero(mesh_pixels(img)[:, right[len(right) // 2]])
+    fresh.move(x0 + right[len(right) // 2], y0 + ys[len(ys) // 2])
+    hovered = fresh.wait_state(lambda s: s["hover"] is not None, what="a hovered triangle of the twin")
+    assert hovered["t"] == 0.5 and hovered["mode"] == "arap"
+    fresh.key("s")
+    fresh.wait_state(lambda s: not s["side_by_side"], what="one method again")
+
+
+def test_onion_ghosts_of_neighbouring_frames(fresh, tmp_path):
+    fresh.command("onion 1")
+    s = fresh.wait_state(lambda s: s["onion"], what="onion on")
+    assert s["ghosts_shown"] == 2, "at t = 0 only the frames after t have ghosts"
+    fresh.command("t 0.5")
+    s = fresh.wait_state(lambda s: s["t"] == 0.5 and s["ghosts_shown"] == 4, what="two ghosts on each side")
+    img = canvas(fresh, fresh.screenshot(tmp_path / "ghosts.png")).astype(int)
+    grey = (np.abs(img - [120, 120, 130]).max(axis=2) < 40) | (np.abs(img - [180, 180, 185]).max(axis=2) < 25)
+    assert grey.sum() > 100, "no ghost outline drawn"
+    fresh.command("onion 0")
+    fresh.wait_state(lambda s: s["ghosts_shown"] == 0, what="ghosts hidden with the onion skin")
+
+
+def test_clicking_the_plot_over_t_sets_t(fresh):
+    box = fresh.state()["boxes"]["summary_plot"]
+    x = box[0] + 0.55 * (box[2] - box[0])
+    fresh.click(x, (box[1] + box[3]) / 2)
+    s = fresh.wait_state(lambda s: s["t"] > 0.2, what="t set by the click")
+    assert 0.3 < s["t"] < 0.8, s["t"]
+
+
+def test_hovering_a_bar_outlines_its_triangle(fresh):
+    box = fresh.state()["boxes"]["triangle_plot"]
+    fresh.move(box[0] + 0.5 * (box[2] - box[0]), (box[1] + box[3]) / 2)
+    s = fresh.wait_state(lambda s: s["hover"] is not None, what="the bar's triangle")
+    assert 0 < s["hover"] < s["n_faces"]
+    fresh.move(5, 5)
+    fresh.wait_state(lambda s: s["hover"] is None, what="no triangle once the mouse left")
+
+
+def test_layout_fits_small_and_large_windows(fresh, tmp_path):
+    for w, h in ((1920, 1080), (1280, 800), (800, 560), (640, 420)):
+        fresh.command(f"resize {w} {h}")
+        want = [max(w, MIN_SIZE[0]), max(h, MIN_SIZE[1])]  # the window never gets smaller than the minimum
+        s = fresh.wait_state(lambda s: s["viewport"] == want, 10, f"a {w}x{h} window")
+        s = after_all_input(fresh, "the relayout")
+        fresh.screenshot(tmp_path / f"window_{w}x{h}.png")
+        boxes = s["boxes"]
+        for name in ("quit", "status", "canvas", "legend"):
+            x0, y0, x1, y1 = boxes[name]
+            assert 0 <= x0 and x1 <= want[0] + 1 and 0 <= y0 and y1 <= want[1] + 1, (w, h, name, boxes[name])
+        for plot in ("triangle_plot", "summary_plot"):
+            assert boxes[plot][3] - boxes[plot][1] >= MIN_PLOT_LINES * LINE_H - 2, (w, h, plot)
+        if want[1] >= 800:  # there the side panel holds both plots without scrolling
+            assert boxes["summary_plot"][3] <= boxes["canvas"][3] + 1, (w, h, boxes)  # the side panel is as tall
+
+
+@pytest.fixture(scope="module")
+def seed_app(display, seed_dir, tmp_path_factory):
+    with RunningApp(display, args=(seed_dir / "man.obj", seed_dir / "keyframe.txt"),
+                    workdir=tmp_path_factory.mktemp("seed")) as running:
+        yield running
+
+
+@pytest.mark.seed
+def test_seed_inverted_triangle_274(seed_app, tmp_path):
+    s = seed_app.wait_state(lambda s: "inverted" in s["warnings"], 20, "the inverted warning")
+    assert "(triangle 274)" in s["warnings"]
+    seed_app.command("measure area_ratio", "t 1")
+    img = canvas(seed_app, seed_app.screenshot(tmp_path / "before.png")).astype(int)
+    red_before = (np.abs(img - [230, 30, 60]).max(axis=2) < 6).sum()  # not the anchor's (220, 20, 60)
+    seed_app.key("i")
+    s = seed_app.wait_state(lambda s: s["focus"] == 274, what="the focus on triangle 274")
+    assert s["t"] == 1.0 and s["hover"] == 274 and "area ratio -0.348" in s["hover_text"]
+    img = canvas(seed_app, seed_app.screenshot(tmp_path / "inverted.png")).astype(int)
+    red = (np.abs(img - [230, 30, 60]).max(axis=2) < 6).sum()  # not the anchor's (220, 20, 60)
+    assert red > 100 and red > 4 * red_before, f"zoomed in, the inverted triangle shows in red ({red_before} -> {red} px)"
+    seed_app.key("f")
+    seed_app.wait_state(lambda s: s["focus"] is None, what="fit ends the focus")
+
+
+def test_anchor_field_undo_greyed_and_the_menus(fresh, tmp_path):
+    s = fresh.state()
+    assert s["texts"]["anchor"] == "0" and not s["undo_enabled"] and s["undo_tip"] == "nothing to undo"
+    type_into(fresh, "anchor", "centroid")
+    s = fresh.wait_state(lambda s: s["anchor"] == "centroid", what="the centroid pinned")
+    assert s["texts"]["anchor"] == "centroid" and s["undo_enabled"] and s["undo_tip"] == "undo: back to vertex 0"
+    fresh.key("u")
+    s = fresh.wait_state(lambda s: s["anchor"] == 0, what="undo")
+    assert s["texts"]["anchor"] == "0"
+    assert s["recent"] and s["recent"][0][0].endswith("man.obj"), "the opened files are in File > Open recent"
+    fresh.click(140, 10)  # the Playback menu ...
+    fresh.screenshot(tmp_path / "menu.png")
+    fresh.click(170, 37)  # ... its first entry, Play / pause
+    fresh.wait_state(lambda s: s["playing"], what="Play from the menu")
+    fresh.key("space")
+    fresh.wait_state(lambda s: not s["playing"], what="paused")
