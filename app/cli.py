@@ -428,6 +428,11 @@ def _run_app(args):
         raise UsageError(f"give both MESH and POSE, or neither for the bundled example (see '{PROG} --help')")
     mesh_path, pose_path = (args.mesh, args.pose) if args.mesh is not None else default_files()
     loaded = load_input(mesh_path, pose_path, args.mirror, interface="app")
+    from .gui.screen import no_display_reason
+
+    reason = no_display_reason()
+    if reason:  # checked before Dear PyGui, whose window library would abort the process
+        return _fail(reason, EXIT_FAILURE)
     from .gui.view import run  # Dear PyGui is imported only here
 
     code = run(loaded, mesh_path, pose_path, mirror=args.mirror)

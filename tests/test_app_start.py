@@ -33,3 +33,4 @@ def test_the_app_without_a_display_exits_1_with_one_line(display):
     assert result.returncode == 1, result.stderr
     assert len(lines) == 1 and lines[0].startswith("shapeinterp: error: ") and "there is no" in lines[0], lines
     assert "shapeinterp render" in lines[0] and "Traceback" not in result.stderr
+    assert "NoDisplayError" not in lines[0] and "--log-level debug" not in lines[0], "worded as an expected case"

@@ -33,7 +33,7 @@ from shapeinterp.core import MEASURES, METHODS
 from tests.support.gui import HarnessError, RunningApp, after_all_input, canvas, mesh_pixels
 
 pytest.importorskip("dearpygui", reason="the GUI tests need Dear PyGui")  # app.gui.view imports it
-from shapeinterp.app.gui.view import LINE_H  # noqa: E402
+from shapeinterp.app.gui.view import LINE_H, MIN_SIZE  # noqa: E402
 
 pytestmark = [pytest.mark.gui, pytest.mark.timeout(120)]  # a net: the tests wait on state, slowly when loaded
 
@@ -413,26 +413,28 @@ def test_dragging_the_timeline_during_playback(app, n_vertices, watch):
 def test_tiny_window_sizes_then_mesh_drawn_again(app, n_vertices, watch, tmp_path):
     loop_forever_at_about_1x(app)
     play(app)
+    smallest = Layout.from_viewport(*MIN_SIZE, LINE_H)
     for w, h in ((120, 90), (40, 30), (1, 1), (120, 90), (40, 30)):
         done = app._xdotool("windowsize", app.window, w, h)
         assert done.returncode == 0, done.stderr
-        app.wait_state(lambda s: s["viewport"] == [w, h], KEY_TIMEOUT, f"a {w}x{h} viewport")
+        # the app puts the window back to its minimum size (there is no window manager to do it)
+        app.wait_state(lambda s: s["viewport"] == list(MIN_SIZE), KEY_TIMEOUT, f"the minimum after {w}x{h}")
         onion = app.state()["onion"]
-        press(app, "o", lambda s: s["onion"] != onion, f"onion toggled at {w}x{h}")
+        press(app, "o", lambda s: s["onion"] != onion, f"onion toggled after {w}x{h}")
         app.key("Right", "space", "c", "End", "m", "Home", "space")
-        if h >= 30:  # below the menu bar: on the canvas, never on a menu
-            app.click(w // 2, 28)
-            app.click(w - 1, h - 1)
-        after_all_input(app, f"the keys and clicks at {w}x{h}")
+        app.click(MIN_SIZE[0] // 4, 60)  # on the canvas, never on a menu
+        app.click(MIN_SIZE[0] - 1, MIN_SIZE[1] - 1)
+        after_all_input(app, f"the keys and clicks after {w}x{h}")
         s = assert_consistent(app, n_vertices)
-        assert s["canvas_size"] == [92, 92]  # the layout's minimum, 4 lines
+        assert s["canvas_size"] == [smallest.canvas_w, smallest.canvas_h]
     done = app._xdotool("windowsize", app.window, 1000, 700)
     assert done.returncode == 0, done.stderr
     app.wait_state(lambda s: s["viewport"] == [1000, 700], KEY_TIMEOUT, "the 1000x700 viewport")
     pause(app)
     app.command("onion 0", "color distortion", "t 0.5")
     s = assert_consistent(app, n_vertices)
-    assert s["canvas_size"] == [494, 585]
+    restored = Layout.from_viewport(1000, 700, LINE_H)
+    assert s["canvas_size"] == [restored.canvas_w, restored.canvas_h]
     (x, y), (cw, ch) = s["canvas_min"], s["canvas_size"]
     assert x >= 0 and y >= 0 and x + cw <= 1000 and y + ch <= 700, s
     image = app.screenshot(tmp_path / "restored.png")
