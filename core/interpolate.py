@@ -223,7 +223,192 @@ class LinearInterpolator(_Interpolator):
         return self.P + t * self._delta
 
 
-class ARAPInterpolator(_Interpolator):
+def check_arap_options(who, F, weights, threads):
+    """Refuse what an ARAP interpolator cannot take: no faces, unknown weights or threads."""
+    if F is None:
+        raise ArrayError(f"{who} needs the faces F, got None")
+    if weights not in WEIGHTS:
+        raise ArrayError(f"weights must be one of {', '.join(WEIGHTS)}, got {weights!r}")
+    if not (threads is None or (is_integer(threads) and threads in (1, 2))):
+        raise ArrayError(f"threads must be None, 1 or 2, got {threads!r}")
+
+
+class _ARAPSystem:
+    """What an ARAP interpolator builds from the rest mesh alone, shared by
+    :class:`ARAPInterpolator` and :class:`core.keyframes.KeyframeInterpolator`.
+
+    The connected components, the held vertices, the normal matrix
+    (factored once), its condition estimate, the anchor's weights and the
+    translation that puts a solved frame's anchor points where they belong.
+    A subclass has ``P`` and ``F``, calls :meth:`_build_system` once and
+    implements ``_snapshot(anchor)``.
+    """
+
+    def _build_system(self, ideal, weights, solver, threads):
+        """Components, held vertices, the factored system and the centroid weights.
+
+        Parameters
+        ----------
+        ideal : IdealMaps
+            Maps from the rest pose ``self.P`` (its start triangles, scale,
+            areas and face components are used).
+        weights, solver, threads
+            As checked by :func:`check_arap_options`.
+
+        Returns
+        -------
+        Gx, Gy : (3, m) float64 arrays
+            The hat gradients (:func:`core.system.hat_gradients`), for the
+            subclass's right-hand side.
+        w : (m,) float64 array or None
+            Triangle weights (None: uniform).
+        """
+        self.weights = weights
+        self.solver = solver
+        n, F = len(self.P), self.F
+        self.labels, self.n_components = vertex_components(n, F, ideal.face_labels)
+        self._used = self.labels >= 0
+        used_idx = np.flatnonzero(self._used)
+        # One reference vertex per component is held at the origin; the
+        # true translation is added afterwards from the anchor.
+        refs = used_idx[np.unique(self.labels[used_idx], return_index=True)[1]]
+        free = self._used.copy()
+        free[refs] = False
+        self._held = np.flatnonzero(~free)  # reference and unused vertices: solution 0
+
+        area = np.abs(ideal.areas)
+        w = None if weights == "uniform" else area
+        Gx, Gy = hat_gradients(ideal.start_inverse)
+        N = normal_matrix(n, F, Gx, Gy, w, self._held)
+        self._factor = factor(N, solver, lower=True)
+        self.condition = self._estimate_condition(N, ideal.scale)
+        del N
+        self._warn_if_ill_conditioned(ideal.start_inverse)
+        if threads is None:
+            threads = 2 if len(F) >= PARALLEL_MIN_TRIANGLES and _free_cpus() >= 2 else 1
+        self.threads = int(threads)
+        self._helper, self._helper_pid = None, None
+        # Area weight of each vertex within its component, for the centroid.
+        vertex_area = np.bincount(F.ravel(), np.repeat(area, 3) / 3, minlength=n)
+        comp_area = np.bincount(self.labels[used_idx], vertex_area[used_idx], minlength=self.n_components)
+        self._centroid_w = np.zeros(n)
+        self._centroid_w[used_idx] = vertex_area[used_idx] / comp_area[self.labels[used_idx]]
+        self._centroid_w.setflags(write=False)
+        self._one_piece = self.n_components == 1 and bool(self._used.all())
+        return Gx, Gy, w
+
+    def _estimate_condition(self, N, scale):
+        """Condition estimate of the normal matrix N (lower triangle, coo), no dense matrix.
+
+        Its largest eigenvalue is bounded by Gershgorin's row sums; its
+        smallest is estimated by one step of inverse iteration (one
+        two-column solve) from the start pose's coordinates in the unit box,
+        shifted off the origin: N is a Laplacian-like operator whose lowest
+        modes are smooth, so that start is mostly made of them (within 5% of
+        twenty steps on slivers, grids and the benchmark's bar). The held
+        rows (the identity, decoupled) are left out of both.
+        """
+        n = len(self.P)
+        free = np.ones(n, bool)
+        free[self._held] = False
+        if not free.any():
+            return 1.0
+        off = N.row != N.col
+        size = np.abs(N.data)
+        rows = np.bincount(N.row, size, minlength=n) + np.bincount(N.col[off], size[off], minlength=n)
+        largest = float(rows[free].max())
+        x = self.P * scale
+        x -= x.min(axis=0) - [0.5, 0.25]
+        x[~free] = 0.0
+        x /= np.linalg.norm(x, axis=0)
+        growth = float(np.linalg.norm(self._factor.solve(x), axis=0).max())
+        return max(1.0, largest * growth) if np.isfinite(growth) and growth > 0 else np.inf
+
+    def _warn_if_ill_conditioned(self, start_inverse):
+        if not self.condition > CONDITION_WARN:
+            return
+        s1, s2 = singular_values_2x2(start_inverse)
+        with np.errstate(divide="ignore"):
+            aspect = s1 / s2
+        k = min(CONDITION_NAMES, len(aspect))
+        worst = np.argpartition(-aspect, k - 1)[:k]
+        worst = worst[np.argsort(-aspect[worst], kind="stable")]
+        warnings.warn(ConditionWarning(self.condition, worst, aspect[worst]), stacklevel=4)
+
+    @property
+    def anchor(self) -> Anchor:
+        """int, "centroid" or tuple of int : the current anchor, in canonical form."""
+        return self._anchoring.anchor
+
+    def set_anchor(self, anchor: Anchor | Sequence[int] | None) -> None:
+        """Choose what moves on a straight line; O(n), no new factorization.
+
+        The new anchor is checked and prepared whole, then swapped in as one
+        attribute: a frame computed meanwhile in another thread uses
+        wholly the old anchor or wholly the new one.
+
+        Parameters
+        ----------
+        anchor : int, "centroid", sequence of int, or None
+            See the class docstring; None is the default anchor.
+
+        Raises
+        ------
+        AnchorError
+            An anchor that :func:`core.anchor.resolve_anchor` refuses; the
+            current anchor is then kept.
+        """
+        self._anchoring = self._snapshot(anchor)
+
+    def _anchor_weights(self, anchor):
+        """The canonical anchor, its pinned vertices, each vertex's weight in its
+        component's anchor point (:class:`~core.anchor.AnchorSnapshot`) and the one pin."""
+        anchor, pinned = resolve_anchor(anchor, self.labels)
+        W = self._centroid_w.copy()
+        if pinned:
+            pinned_component = np.zeros(self.n_components, bool)
+            pinned_component[self.labels[list(pinned)]] = True
+            W[self._used & pinned_component[self.labels]] = 0.0  # labels of -1 are masked by _used
+            W[list(pinned)] = 1.0
+        return anchor, pinned, W, pinned[0] if self._one_piece and pinned else None
+
+    def _anchoring_for(self, anchor):
+        return self._anchoring if anchor is None else self._snapshot(anchor)
+
+    def _component_sum(self, values):
+        out = np.zeros((self.n_components, 2))
+        out[:, 0] = np.bincount(self.labels[self._used], values[self._used, 0], minlength=self.n_components)
+        out[:, 1] = np.bincount(self.labels[self._used], values[self._used, 1], minlength=self.n_components)
+        return out
+
+    def _solve_system(self, b):
+        """(n, 2) float64: the solution of one complex right-hand side, held vertices at 0 (b is changed)."""
+        b[self._held] = 0.0
+        return self._factor.solve(b.view(np.float64).reshape(len(self.P), 2))
+
+    def _translate(self, X, a, target):
+        """Move each component of a solved frame X so that its anchor point (by
+        the weights of snapshot ``a``) is at ``target[c]``; unused vertices are
+        left to the caller. X is changed and returned."""
+        if self._one_piece:
+            X += target[0] - (X[a.pin] if a.pin is not None else a.weights @ X)
+            return X
+        offset = target - self._component_sum(a.weights[:, None] * X)
+        X[self._used] += offset[self.labels[self._used]]
+        return X
+
+    def _helper_thread(self):
+        """The helper's executor, made once in this process (a forked child has no thread of its parent's)."""
+        pid = os.getpid()
+        if self._helper_pid != pid:
+            with self._lazy_lock:
+                if self._helper_pid != pid:
+                    self._helper = ThreadPoolExecutor(1, thread_name_prefix="arap-rhs")
+                    self._helper_pid = pid  # after _helper: whoever sees this pid sees that executor
+        return self._helper
+
+
+class ARAPInterpolator(_ARAPSystem, _Interpolator):
     """As-rigid-as-possible interpolation (Alexa et al. 2000; report sec. 4).
 
     Each frame minimizes ``sum_f w_f |B_f(t) - A_f(t)|_F^2`` over the vertex
@@ -307,52 +492,16 @@ class ARAPInterpolator(_Interpolator):
                  anchor: Anchor | Sequence[int] | None = None,
                  weights: Literal["uniform", "area"] = "uniform", turns: int = 0,
                  solver: Literal["auto", "cholespy", "splu"] = "auto", threads: Literal[1, 2] | None = None):
-        if F is None:
-            raise ArrayError("ARAPInterpolator needs the faces F, got None")
-        if weights not in WEIGHTS:
-            raise ArrayError(f"weights must be one of {', '.join(WEIGHTS)}, got {weights!r}")
-        if not (threads is None or (is_integer(threads) and threads in (1, 2))):
-            raise ArrayError(f"threads must be None, 1 or 2, got {threads!r}")
+        check_arap_options("ARAPInterpolator", F, weights, threads)
         super().__init__(P, Q, F, turns)
-        self.weights = weights
-        self.solver = solver
         self._warn_if_mirrored()
-        n, F = len(self.P), self.F
         ideal = self.ideal
-        self.labels, self.n_components = vertex_components(n, F, ideal.face_labels)
-        self._used = self.labels >= 0
-        used_idx = np.flatnonzero(self._used)
-        # One reference vertex per component is held at the origin; the
-        # true translation is added afterwards from the anchor.
-        refs = used_idx[np.unique(self.labels[used_idx], return_index=True)[1]]
-        free = self._used.copy()
-        free[refs] = False
-        self._held = np.flatnonzero(~free)  # reference and unused vertices: solution 0
-
-        area = np.abs(ideal.areas)
-        w = None if weights == "uniform" else area
-        Gx, Gy = hat_gradients(ideal.start_inverse)
-        N = normal_matrix(n, F, Gx, Gy, w, self._held)
-        self._factor = factor(N, solver, lower=True)
+        Gx, Gy, w = self._build_system(ideal, weights, solver, threads)
         # Built in the unit box; the right-hand side carries the length unit back.
-        self._Kg, self._Kd = rhs_matrices(n, F, Gx, Gy, ideal.S, w, length=1.0 / ideal.scale)
+        self._Kg, self._Kd = rhs_matrices(len(self.P), self.F, Gx, Gy, ideal.S, w, length=1.0 / ideal.scale)
         del Gx, Gy
-        self.condition = self._estimate_condition(N)
-        del N
-        self._warn_if_ill_conditioned()
         rate = (1.0 + float(np.sqrt(np.einsum("mij,mij->m", ideal.A, ideal.A).max()))) * mesh_scale(self.P)
         self.max_time = self._max_time(max(rate, float(np.abs(self.Q - self.P).max())))
-        if threads is None:
-            threads = 2 if len(F) >= PARALLEL_MIN_TRIANGLES and _free_cpus() >= 2 else 1
-        self.threads = int(threads)
-        self._helper, self._helper_pid = None, None
-        # Area weight of each vertex within its component, for the centroid.
-        vertex_area = np.bincount(F.ravel(), np.repeat(area, 3) / 3, minlength=n)
-        comp_area = np.bincount(self.labels[used_idx], vertex_area[used_idx], minlength=self.n_components)
-        self._centroid_w = np.zeros(n)
-        self._centroid_w[used_idx] = vertex_area[used_idx] / comp_area[self.labels[used_idx]]
-        self._centroid_w.setflags(write=False)
-        self._one_piece = self.n_components == 1 and bool(self._used.all())
         self._anchoring = self._snapshot(anchor)
 
     def _warn_if_mirrored(self):
@@ -365,84 +514,11 @@ class ARAPInterpolator(_Interpolator):
                 f"depend on where the poses are placed; read the pose with {{mirror:auto}} "
                 f"(read_pose / load_pose) to reflect it back"), stacklevel=3)
 
-    def _estimate_condition(self, N):
-        """Condition estimate of the normal matrix N (lower triangle, coo), no dense matrix.
-
-        Its largest eigenvalue is bounded by Gershgorin's row sums; its
-        smallest is estimated by one step of inverse iteration (one
-        two-column solve) from the start pose's coordinates in the unit box,
-        shifted off the origin: N is a Laplacian-like operator whose lowest
-        modes are smooth, so that start is mostly made of them (within 5% of
-        twenty steps on slivers, grids and the benchmark's bar). The held
-        rows (the identity, decoupled) are left out of both.
-        """
-        n = len(self.P)
-        free = np.ones(n, bool)
-        free[self._held] = False
-        if not free.any():
-            return 1.0
-        off = N.row != N.col
-        size = np.abs(N.data)
-        rows = np.bincount(N.row, size, minlength=n) + np.bincount(N.col[off], size[off], minlength=n)
-        largest = float(rows[free].max())
-        x = self.P * self.ideal.scale
-        x -= x.min(axis=0) - [0.5, 0.25]
-        x[~free] = 0.0
-        x /= np.linalg.norm(x, axis=0)
-        growth = float(np.linalg.norm(self._factor.solve(x), axis=0).max())
-        return max(1.0, largest * growth) if np.isfinite(growth) and growth > 0 else np.inf
-
-    def _warn_if_ill_conditioned(self):
-        if not self.condition > CONDITION_WARN:
-            return
-        s1, s2 = singular_values_2x2(self.ideal.start_inverse)
-        with np.errstate(divide="ignore"):
-            aspect = s1 / s2
-        k = min(CONDITION_NAMES, len(aspect))
-        worst = np.argpartition(-aspect, k - 1)[:k]
-        worst = worst[np.argsort(-aspect[worst], kind="stable")]
-        warnings.warn(ConditionWarning(self.condition, worst, aspect[worst]), stacklevel=3)
-
-    @property
-    def anchor(self) -> Anchor:
-        """int, "centroid" or tuple of int : the current anchor, in canonical form."""
-        return self._anchoring.anchor
-
-    def set_anchor(self, anchor: Anchor | Sequence[int] | None) -> None:
-        """Choose what moves on a straight line; O(n), no new factorization.
-
-        The new anchor is checked and prepared whole, then swapped in as one
-        attribute: a frame computed meanwhile in another thread uses
-        wholly the old anchor or wholly the new one.
-
-        Parameters
-        ----------
-        anchor : int, "centroid", sequence of int, or None
-            See the class docstring; None is the default anchor.
-
-        Raises
-        ------
-        AnchorError
-            An anchor that :func:`core.anchor.resolve_anchor` refuses; the
-            current anchor is then kept.
-        """
-        self._anchoring = self._snapshot(anchor)
-
     def _snapshot(self, anchor):
-        anchor, pinned = resolve_anchor(anchor, self.labels)
-        W = self._centroid_w.copy()
-        if pinned:
-            pinned_component = np.zeros(self.n_components, bool)
-            pinned_component[self.labels[list(pinned)]] = True
-            W[self._used & pinned_component[self.labels]] = 0.0  # labels of -1 are masked by _used
-            W[list(pinned)] = 1.0
+        anchor, pinned, W, pin = self._anchor_weights(anchor)
         return AnchorSnapshot(
-            anchor=anchor, pinned=pinned, weights=W,
-            pin=pinned[0] if self._one_piece and pinned else None,
+            anchor=anchor, pinned=pinned, weights=W, pin=pin,
             start=self._component_sum(W[:, None] * self.P), end=self._component_sum(W[:, None] * self.Q))
-
-    def _anchoring_for(self, anchor):
-        return self._anchoring if anchor is None else self._snapshot(anchor)
 
     def at(self, t: float, anchor: Anchor | Sequence[int] | None = None) -> np.ndarray:
         """Vertex positions at time t.
@@ -491,12 +567,6 @@ class ARAPInterpolator(_Interpolator):
         t = self._time(t)
         return self._anchoring_for(anchor).points(t)
 
-    def _component_sum(self, values):
-        out = np.zeros((self.n_components, 2))
-        out[:, 0] = np.bincount(self.labels[self._used], values[self._used, 0], minlength=self.n_components)
-        out[:, 1] = np.bincount(self.labels[self._used], values[self._used, 1], minlength=self.n_components)
-        return out
-
     def _rhs(self, t):
         """(n,) complex128: the frame's right-hand side, x + iy per vertex."""
         theta = self.ideal.theta
@@ -516,31 +586,13 @@ class ARAPInterpolator(_Interpolator):
         b += d
         return b
 
-    def _helper_thread(self):
-        """The helper's executor, made once in this process (a forked child has no thread of its parent's)."""
-        pid = os.getpid()
-        if self._helper_pid != pid:
-            with self._lazy_lock:
-                if self._helper_pid != pid:
-                    self._helper = ThreadPoolExecutor(1, thread_name_prefix="arap-rhs")
-                    self._helper_pid = pid  # after _helper: whoever sees this pid sees that executor
-        return self._helper
-
     def _solve(self, t, anchoring=None):
         # One complex right-hand side (x + iy of every vertex), one two-column solve.
         a = self._anchoring if anchoring is None else anchoring  # read once: one anchor per frame
-        n = len(self.P)
-        b = self._rhs(t)
-        b[self._held] = 0.0
-        X = self._factor.solve(b.view(np.float64).reshape(n, 2))
-        target = a.points(t)
-        if self._one_piece:
-            X += target[0] - (X[a.pin] if a.pin is not None else a.weights @ X)
-            return X
-        offset = target - self._component_sum(a.weights[:, None] * X)
-        X[self._used] += offset[self.labels[self._used]]
-        unused = ~self._used
-        X[unused] = self.P[unused] + t * (self.Q[unused] - self.P[unused])
+        X = self._translate(self._solve_system(self._rhs(t)), a, a.points(t))
+        if not self._one_piece:
+            unused = ~self._used
+            X[unused] = self.P[unused] + t * (self.Q[unused] - self.P[unused])
         return X
 
 
