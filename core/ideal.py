@@ -15,10 +15,59 @@ from .angles import consistent_angles
 from .geometry import edge_areas, edge_matrices, inverse_2x2, polar_2x2, rotation_matrices, unit_complex
 from .mesh import unit_scale
 
-__all__ = ["IdealMaps"]
+__all__ = ["RestTriangles", "IdealMaps"]
 
 
-class IdealMaps:
+class RestTriangles:
+    """The start triangles of a rest pose, from which every map is measured.
+
+    Parameters
+    ----------
+    P : (n, 2) float64 array
+        Rest (start) pose, validated by the caller.
+    F : (m, 3) int64 array
+    areas : (m,) float64 array, optional
+        Signed areas of the start triangles scaled by ``scale``, if the
+        caller has them (``check_start_triangles``).
+    scale : float, optional
+        A power of two by which the edge vectors are multiplied before
+        anything is computed from them (default ``unit_scale(P)``).
+
+    Attributes
+    ----------
+    F : (m, 3) int64 array
+    scale : float
+    start_inverse : (m, 2, 2) float64 array
+        Inverse edge matrices of the start triangles scaled by ``scale``.
+    areas : (m,) float64 array
+        Signed areas of the start triangles scaled by ``scale``.
+    """
+
+    def __init__(self, P: np.ndarray, F: np.ndarray, areas: np.ndarray | None = None, scale: float | None = None):
+        self.F = F
+        self.scale = unit_scale(P) if scale is None else float(scale)
+        E = edge_matrices(P, F)
+        E *= self.scale
+        self.start_inverse = inverse_2x2(E)
+        self.areas = edge_areas(E) if areas is None else areas
+
+    def maps_to(self, X: np.ndarray) -> np.ndarray:
+        """Linear maps from the start triangles to those of pose X.
+
+        Parameters
+        ----------
+        X : (n, 2) float64 array
+
+        Returns
+        -------
+        (m, 2, 2) float64 array
+        """
+        E = edge_matrices(X, self.F)
+        E *= self.scale
+        return E @ self.start_inverse
+
+
+class IdealMaps(RestTriangles):
     """Per-triangle ideal maps ``A(t) = R(t theta) ((1 - t) I + t S)``.
 
     Parameters
@@ -35,6 +84,9 @@ class IdealMaps:
         A power of two by which the edge vectors are multiplied before
         anything is computed from them (default ``unit_scale(P)``): the maps
         do not depend on it, but no area or inverse under- or overflows.
+    rest : RestTriangles, optional
+        Start triangles already computed from P (then ``areas`` and
+        ``scale`` are taken from it).
 
     Attributes
     ----------
@@ -57,32 +109,15 @@ class IdealMaps:
     """
 
     def __init__(self, P: np.ndarray, Q: np.ndarray, F: np.ndarray, turns: int = 0,
-                 areas: np.ndarray | None = None, scale: float | None = None):
-        self.F = F
-        self.scale = unit_scale(P) if scale is None else float(scale)
-        E = edge_matrices(P, F)
-        E *= self.scale
-        self.start_inverse = inverse_2x2(E)
+                 areas: np.ndarray | None = None, scale: float | None = None, rest: RestTriangles | None = None):
+        if rest is None:
+            super().__init__(P, F, areas, scale)
+        else:  # the start triangles are shared, e.g. by every key of a sequence
+            self.F, self.scale, self.start_inverse, self.areas = rest.F, rest.scale, rest.start_inverse, rest.areas
         self.A = self.maps_to(Q)
         raw, _ = polar_2x2(self.A)
-        self.areas = edge_areas(E) if areas is None else areas
         self.theta, self.face_labels = consistent_angles(raw, F, self.areas, turns, return_labels=True)
         self.S = np.swapaxes(rotation_matrices(self.theta), 1, 2) @ self.A
-
-    def maps_to(self, X: np.ndarray) -> np.ndarray:
-        """Linear maps from the start triangles to those of pose X.
-
-        Parameters
-        ----------
-        X : (n, 2) float64 array
-
-        Returns
-        -------
-        (m, 2, 2) float64 array
-        """
-        E = edge_matrices(X, self.F)
-        E *= self.scale
-        return E @ self.start_inverse
 
     def at(self, t: float) -> np.ndarray:
         """Ideal maps at time t.

@@ -244,14 +244,16 @@ class _ARAPSystem:
     implements ``_snapshot(anchor)``.
     """
 
-    def _build_system(self, ideal, weights, solver, threads):
+    def _build_system(self, rest, face_labels, weights, solver, threads):
         """Components, held vertices, the factored system and the centroid weights.
 
         Parameters
         ----------
-        ideal : IdealMaps
-            Maps from the rest pose ``self.P`` (its start triangles, scale,
-            areas and face components are used).
+        rest : RestTriangles
+            The start triangles of the rest pose ``self.P`` (e.g. its
+            ``IdealMaps``).
+        face_labels : (m,) int64 array or None
+            Component of each triangle if known (``IdealMaps.face_labels``).
         weights, solver, threads
             As checked by :func:`check_arap_options`.
 
@@ -266,7 +268,7 @@ class _ARAPSystem:
         self.weights = weights
         self.solver = solver
         n, F = len(self.P), self.F
-        self.labels, self.n_components = vertex_components(n, F, ideal.face_labels)
+        self.labels, self.n_components = vertex_components(n, F, face_labels)
         self._used = self.labels >= 0
         used_idx = np.flatnonzero(self._used)
         # One reference vertex per component is held at the origin; the
@@ -276,14 +278,14 @@ class _ARAPSystem:
         free[refs] = False
         self._held = np.flatnonzero(~free)  # reference and unused vertices: solution 0
 
-        area = np.abs(ideal.areas)
+        area = np.abs(rest.areas)
         w = None if weights == "uniform" else area
-        Gx, Gy = hat_gradients(ideal.start_inverse)
+        Gx, Gy = hat_gradients(rest.start_inverse)
         N = normal_matrix(n, F, Gx, Gy, w, self._held)
         self._factor = factor(N, solver, lower=True)
-        self.condition = self._estimate_condition(N, ideal.scale)
+        self.condition = self._estimate_condition(N, rest.scale)
         del N
-        self._warn_if_ill_conditioned(ideal.start_inverse)
+        self._warn_if_ill_conditioned(rest.start_inverse)
         if threads is None:
             threads = 2 if len(F) >= PARALLEL_MIN_TRIANGLES and _free_cpus() >= 2 else 1
         self.threads = int(threads)
@@ -496,7 +498,7 @@ class ARAPInterpolator(_ARAPSystem, _Interpolator):
         super().__init__(P, Q, F, turns)
         self._warn_if_mirrored()
         ideal = self.ideal
-        Gx, Gy, w = self._build_system(ideal, weights, solver, threads)
+        Gx, Gy, w = self._build_system(ideal, ideal.face_labels, weights, solver, threads)
         # Built in the unit box; the right-hand side carries the length unit back.
         self._Kg, self._Kd = rhs_matrices(len(self.P), self.F, Gx, Gy, ideal.S, w, length=1.0 / ideal.scale)
         del Gx, Gy

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["index_dtype", "hat_gradients", "normal_matrix", "rhs_matrices"]
+__all__ = ["index_dtype", "hat_gradients", "normal_matrix", "rhs_matrices", "gradient_matrix"]
 
 
 def index_dtype(n):
@@ -125,9 +125,49 @@ def rhs_matrices(n, F, Gx, Gy, S, w, length=1.0):
         dx += Gy[c] * s01
         np.multiply(Gx[c], s10, out=dy)
         dy += Gy[c] * s11
-    weight = np.full(m, float(length)) if w is None else w * length
+    weight = _weight(m, w, length)
     g *= weight[:, None]
     d *= weight[:, None]
+    return tuple(_corner_matrix(n, F, K) for K in (g, d))
+
+
+def gradient_matrix(n, F, Gx, Gy, w, length=1.0):
+    """The (n, m) complex matrix of the weighted hat gradients, ``Kg`` of :func:`rhs_matrices`.
+
+    Column f holds ``w_f (Gx[c, f] + i Gy[c, f])`` at the rows of the
+    triangle's corners c. With the stretch of triangle f written as
+    ``S = p I + [[Re rho, Im rho], [Im rho, -Re rho]]`` and ``z`` its rotation
+    ``exp(i theta)``, the right-hand side of maps ``A = R(theta) S`` is
+    ``Kg (p z) + conj(Kg) (rho z)`` (:mod:`core.keyframes`).
+
+    Parameters
+    ----------
+    n : int
+    F : (m, 3) int64 array
+    Gx, Gy : (3, m) float64 arrays
+    w : (m,) float64 array or None
+    length : float
+        As in :func:`rhs_matrices`.
+
+    Returns
+    -------
+    (n, m) complex128 scipy.sparse.csc_matrix
+    """
+    m = len(F)
+    g = np.empty((m, 3), dtype=np.complex128)
+    for c in range(3):
+        g.real[:, c], g.imag[:, c] = Gx[c], Gy[c]
+    g *= _weight(m, w, length)[:, None]
+    return _corner_matrix(n, F, g)
+
+
+def _weight(m, w, length):
+    return np.full(m, float(length)) if w is None else w * length
+
+
+def _corner_matrix(n, F, K):
+    """(n, m) csc matrix with K[f, c] at row F[f, c] of column f."""
+    m = len(F)
     index = index_dtype(n)
     corners, starts = F.astype(index).ravel(), np.arange(0, 3 * m + 1, 3, dtype=index)
-    return tuple(sp.csc_matrix((K.ravel(), corners, starts), shape=(n, m)) for K in (g, d))
+    return sp.csc_matrix((K.ravel(), corners, starts), shape=(n, m))
