@@ -31,11 +31,14 @@ from .errors import (
     VertexCountError,
     display_path,
 )
+from .easing import EASINGS, Easing, ease, parse_easing
 from .ideal import IdealMaps
 from .interpolate import METHOD_LABELS, METHODS, WEIGHTS, ARAPInterpolator, LinearInterpolator, interpolate_frame
+from .keyframes import INTERPOLATIONS, STRETCHES, KeyframeInterpolator
 from .mesh import MAX_COORDINATE, Mesh
 from .obj import ObjFrames, format_obj, parse_obj, read_mesh, write_obj
 from .pose import MIRROR_CHOICES, Pose, format_pose, load_pose, parse_keyframe, read_pose, write_pose
+from .scene import LoadedScene, Scene, SceneError, SceneKey, format_scene, load_scene, read_scene, scene_of, write_scene
 
 __all__ = [
     "read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames",
@@ -48,4 +51,7 @@ __all__ = [
     "LimitError", "ArrayError", "AnchorError", "InputWarning", "MirrorWarning", "MIRROR_OPTION_WORDS",
     "ConditionWarning", "MAX_COORDINATE",
     "display_path",
+    "KeyframeInterpolator", "INTERPOLATIONS", "STRETCHES", "EASINGS", "Easing", "ease", "parse_easing",
+    "Scene", "SceneKey", "LoadedScene", "SceneError", "read_scene", "write_scene", "format_scene", "load_scene",
+    "scene_of",
 ]
