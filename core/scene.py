@@ -35,16 +35,18 @@ then reads the mesh and the poses and :meth:`Scene.interpolator` builds the
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import numbers
 import os
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from .anchor import CENTROID, resolve_anchor
 from .easing import Easing, parse_easing
-from .errors import AnchorError, ArrayError, InputError
+from .errors import AnchorError, ArrayError, InputError, display_path
 from .interpolate import MAX_TURNS, METHODS, WEIGHTS
 from .keyframes import INTERPOLATIONS, STRETCHES, KeyframeInterpolator, check_key_times
 from .mesh import Mesh, is_integer
@@ -464,14 +466,16 @@ def load_scene(scene: Scene | str | os.PathLike) -> LoadedScene:
     """
     if not isinstance(scene, Scene):
         scene = read_scene(scene)
-    mesh = read_mesh(scene.mesh)
+    with _naming(scene, "mesh"):
+        mesh = read_mesh(scene.mesh)
     poses, mirrored = [], []
-    for key in scene.keys:
+    for k, key in enumerate(scene.keys):
         if key.pose is None:
             poses.append(mesh.vertices)
             mirrored.append(None)
             continue
-        pose = load_pose(key.pose, mesh, key.mirror)
+        with _naming(scene, f"keys[{k}].pose"):
+            pose = load_pose(key.pose, mesh, key.mirror)
         poses.append(pose.positions)
         mirrored.append(pose.mirrored)
     if scene.anchor is not None:
@@ -480,6 +484,20 @@ def load_scene(scene: Scene | str | os.PathLike) -> LoadedScene:
         except AnchorError as exc:
             raise SceneError(str(exc), None if scene.path is None else str(scene.path), "anchor") from None
     return LoadedScene(scene, mesh, tuple(poses), tuple(mirrored))
+
+
+@contextmanager
+def _naming(scene, location):
+    """Add to a reader's error (which names its own file and line) where the scene refers to that file."""
+    try:
+        yield
+    except InputError as exc:
+        if scene.path is None:
+            raise
+        error = copy.copy(exc)
+        error.reason = f"{exc.reason} ({location} of {display_path(scene.path)})"
+        error.args = (error._format(),)
+        raise error from None
 
 
 def scene_of(mesh_path: str | os.PathLike, poses, times=None, easing="linear", **fields) -> Scene:

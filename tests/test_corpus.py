@@ -46,7 +46,7 @@ def read(name, mesh):
 
 
 def test_corpus_and_table_agree():
-    files = {p.name for p in CORPUS.iterdir() if p.name != "README.md" and p != LIMITS_DIR}
+    files = {p.name for p in CORPUS.iterdir() if p.name != "README.md" and p not in (LIMITS_DIR, CORPUS / "scenes")}
     assert files == set(EXPECTED), (files ^ set(EXPECTED))
     limited = {p.name for p in LIMITS_DIR.iterdir()}
     assert limited == set(LIMITED), (limited ^ set(LIMITED))

@@ -1,0 +1,196 @@
+"""Scene files: the corpus of bad scenes (exact messages), round trips, paths and loading.
+
+``tests/corpus/scenes`` holds one scene file per problem; :data:`EXPECTED`
+gives what reading it (``read_scene`` then ``load_scene``, run in that
+folder so that messages name files as given) must raise, with the exact
+message, or :data:`LOADS`. The scenes use the corpus's ``mesh_good.obj``
+(a unit square of 5 vertices) and its pose files.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from shapeinterp.core import (
+    ArrayError,
+    BinaryFileError,
+    EmptyFileError,
+    KeyframeInterpolator,
+    ParseError,
+    SceneError,
+    VertexCountError,
+    read_mesh,
+    read_pose,
+)
+from shapeinterp.core.easing import Easing
+from shapeinterp.core.scene import Scene, SceneKey, format_scene, load_scene, parse_scene, read_scene, scene_of, write_scene
+
+from .support.paths import CORPUS
+
+SCENES = CORPUS / "scenes"
+LOADS = "loads"
+
+#: file -> LOADS or (exception class, exact message)
+EXPECTED = {
+    'scene_anchor_float.json': (SceneError, "scene_anchor_float.json: anchor: expected a 0-based vertex index, a non-empty list of them, 'centroid' or null, got 1.5"),
+    'scene_anchor_range.json': (SceneError, 'scene_anchor_range.json: anchor: anchor vertex 99 is outside 0..4 (the mesh has 5 vertices)'),
+    'scene_bezier_short.json': (SceneError, 'scene_bezier_short.json: keys[0].easing: expected an easing name (linear, hold, easeInSine, easeOutSine, ..., see core.easing.EASINGS) or a cubic Bezier [x1, y1, x2, y2] with x1 and x2 in [0, 1], got [0.5, 0, 0.5]'),
+    'scene_bezier_x.json': (SceneError, 'scene_bezier_x.json: keys[0].easing: a cubic Bezier easing needs x1 and x2 in [0, 1] (so that it is a function of time), got [1.5, 0, 0.5, 1]'),
+    'scene_binary.json': (BinaryFileError, 'scene_binary.json:2: byte 0x00 (NUL): the file is binary, expected text'),
+    'scene_duplicate_field.json': (SceneError, "scene_duplicate_field.json: field 'time' appears twice in one object; give each field once"),
+    'scene_easing_case.json': (SceneError, "scene_easing_case.json: keys[0].easing: unknown easing 'easeoutback' (did you mean 'easeOutBack'?); expected an easing name (linear, hold, easeInSine, easeOutSine, ..., see core.easing.EASINGS) or a cubic Bezier [x1, y1, x2, y2] with x1 and x2 in [0, 1]"),
+    'scene_easing_unknown.json': (SceneError, "scene_easing_unknown.json: keys[0].easing: unknown easing 'easeInOutSin'; expected an easing name (linear, hold, easeInSine, easeOutSine, ..., see core.easing.EASINGS) or a cubic Bezier [x1, y1, x2, y2] with x1 and x2 in [0, 1]"),
+    'scene_empty.json': (EmptyFileError, 'scene_empty.json: file is empty, expected text data'),
+    'scene_fps_zero.json': (SceneError, 'scene_fps_zero.json: fps: expected a positive number of frames per second, got 0'),
+    'scene_good.json': LOADS,
+    'scene_interpolation.json': (SceneError, 'scene_interpolation.json: interpolation: expected one of piecewise, smooth, got "cubic"'),
+    'scene_key_not_object.json': (SceneError, 'scene_key_not_object.json: keys[0]: expected an object with a time and a pose, got 0'),
+    'scene_key_unknown_field.json': (SceneError, 'scene_key_unknown_field.json: keys[1].tme: unknown field; expected one of time, pose, easing, mirror, turns'),
+    'scene_keys_object.json': (SceneError, 'scene_keys_object.json: keys: expected a list of at least 2 keys, got an object'),
+    'scene_list.json': (SceneError, 'scene_list.json: expected a JSON object (the scene), got a list of 2'),
+    'scene_mesh_number.json': (SceneError, 'scene_mesh_number.json: mesh: expected the mesh file (OBJ) (a path relative to the scene file), got 3'),
+    'scene_method.json': (SceneError, 'scene_method.json: method: expected one of linear, arap, got "spline"'),
+    'scene_minimal.json': LOADS,
+    'scene_mirror.json': (SceneError, 'scene_mirror.json: keys[1].mirror: expected one of auto, never, flip-y, flip-x, got "flip"'),
+    'scene_missing_mesh.json': (ParseError, 'nowhere.obj: cannot read file: No such file or directory (mesh of scene_missing_mesh.json)'),
+    'scene_missing_pose.json': (ParseError, 'arm_up.txt: cannot read file: No such file or directory (keys[1].pose of scene_missing_pose.json)'),
+    'scene_no_format.json': (SceneError, "scene_no_format.json: format: expected 'shapeinterp-scene', got nothing"),
+    'scene_no_mesh.json': (SceneError, 'scene_no_mesh.json: mesh: missing; expected the mesh file (OBJ)'),
+    'scene_not_json.json': (SceneError, 'scene_not_json.json:1: not valid JSON: Expecting property name enclosed in double quotes (column 2)'),
+    'scene_one_key.json': (SceneError, 'scene_one_key.json: keys: expected a list of at least 2 keys, got a list of 1'),
+    'scene_pose_count.json': (VertexCountError, "../pose_one_too_few.txt:4: pose has 4 vertices but the mesh ../mesh_good.obj has 5: expected one 'x y' line per mesh vertex (the file ends after vertex 4) (keys[1].pose of scene_pose_count.json)"),
+    'scene_pose_number.json': (SceneError, 'scene_pose_number.json: keys[1].pose: expected a pose file or null (a path relative to the scene file), got 7'),
+    'scene_time_equal.json': (SceneError, 'scene_time_equal.json: keys[1].time: must be greater than keys[0].time (0.0), got 0.0'),
+    'scene_time_huge.json': (SceneError, 'scene_time_huge.json: keys[1].time: must be finite, got inf'),
+    'scene_time_missing.json': (SceneError, "scene_time_missing.json: keys[1].time: missing; expected the key's time in seconds"),
+    'scene_time_nan.json': (SceneError, 'scene_time_nan.json: NaN is not a JSON number; expected finite numbers'),
+    'scene_time_order.json': (SceneError, 'scene_time_order.json: keys[2].time: must be greater than keys[1].time (1.0), got 0.5'),
+    'scene_time_string.json': (SceneError, 'scene_time_string.json: keys[1].time: expected a number of seconds, got "1"'),
+    'scene_trailing_comma.json': (SceneError, 'scene_trailing_comma.json:3: not valid JSON: Expecting value (column 29)'),
+    'scene_turns_float.json': (SceneError, 'scene_turns_float.json: keys[0].turns: expected a whole number of turns within +-1,000,000, got 0.5'),
+    'scene_turns_last.json': (SceneError, 'scene_turns_last.json: keys[2].turns: the last key starts no segment, so it takes no turns, got 1'),
+    'scene_unknown_field.json': (SceneError, 'scene_unknown_field.json: fsp: unknown field; expected one of format, version, mesh, fps, method, interpolation, anchor, weights, stretch, keys'),
+    'scene_version_2.json': (SceneError, 'scene_version_2.json: version: expected 1 (the version this reader knows), got 2'),
+    'scene_version_float.json': (SceneError, 'scene_version_float.json: version: expected 1 (the version this reader knows), got 1.0'),
+    'scene_wrong_format.json': (SceneError, 'scene_wrong_format.json: format: expected \'shapeinterp-scene\', got "shapeinterp"'),
+}
+
+
+def test_the_corpus_and_the_table_agree():
+    files = {p.name for p in SCENES.iterdir() if p.suffix == ".json"}
+    assert files == set(EXPECTED), files ^ set(EXPECTED)
+    assert sum(result != LOADS for result in EXPECTED.values()) >= 15
+
+
+@pytest.mark.parametrize("name", sorted(EXPECTED))
+def test_corpus_scene(name, monkeypatch):
+    monkeypatch.chdir(SCENES)
+    expected = EXPECTED[name]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        if expected == LOADS:
+            loaded = load_scene(read_scene(name))
+            assert len(loaded.poses) == len(loaded.scene.keys)
+            loaded.interpolator().at(0.5)
+            return
+        kind, message = expected
+        with pytest.raises(kind) as info:
+            load_scene(read_scene(name))
+    assert type(info.value) is kind
+    assert str(info.value) == message
+
+
+def test_the_good_scene_reads_as_written(monkeypatch):
+    monkeypatch.chdir(SCENES)
+    scene = read_scene("scene_good.json")
+    assert scene.mesh == Path("../mesh_good.obj")
+    assert scene.times == (0.0, 1.0, 2.5) and scene.duration == 2.5
+    assert (scene.fps, scene.method, scene.interpolation, scene.anchor, scene.weights, scene.stretch) == (
+        24.0, "arap", "smooth", 4, "area", "log")
+    assert scene.keys[0] == SceneKey(0.0, None, Easing("linear"), "auto", 1)
+    assert scene.keys[1] == SceneKey(1.0, Path("../pose_good.txt"), Easing("easeInOutSine"), "never", 0)
+    assert scene.keys[2].easing == Easing("bezier", (0.42, 0.0, 0.58, 1.0))
+    loaded = load_scene(scene)
+    mesh = read_mesh("../mesh_good.obj")
+    assert np.array_equal(loaded.poses[0], mesh.vertices)
+    assert np.array_equal(loaded.poses[1], read_pose("../pose_good.txt", mesh, "never"))
+    seq = loaded.interpolator()
+    assert isinstance(seq, KeyframeInterpolator)
+    assert seq.turns == (1, 0) and seq.interpolation == "smooth" and seq.stretch == "log" and seq.anchor == 4
+    assert np.array_equal(seq.at(1.0), loaded.poses[1])
+
+
+def test_defaults_of_a_minimal_scene(monkeypatch):
+    monkeypatch.chdir(SCENES)
+    scene = read_scene("scene_minimal.json")
+    assert (scene.fps, scene.method, scene.interpolation, scene.anchor, scene.weights, scene.stretch) == (
+        30.0, "arap", "piecewise", None, "uniform", "linear")
+    assert [key.easing for key in scene.keys] == [Easing("linear")] * 2
+
+
+def _resolved(scene):
+    """The scene with every path made absolute, to compare scenes read from different folders."""
+    keys = tuple(dataclasses.replace(k, pose=None if k.pose is None else k.pose.resolve()) for k in scene.keys)
+    return dataclasses.replace(scene, mesh=scene.mesh.resolve(), keys=keys)
+
+
+def test_round_trip_into_another_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(SCENES)
+    scene = read_scene("scene_good.json")
+    same = tmp_path / "a" / "copy.json"
+    same.parent.mkdir()
+    write_scene(same, scene)
+    again = read_scene(same)
+    assert _resolved(again) == _resolved(scene)  # the same files, written relative to the new folder
+    text = json.loads(same.read_text())
+    assert text["mesh"] == os.path.relpath(SCENES.parent / "mesh_good.obj", same.parent)
+    assert text["keys"][1] == {"time": 1.0, "pose": os.path.relpath(SCENES.parent / "pose_good.txt", same.parent),
+                               "easing": "easeInOutSine", "mirror": "never"}
+    assert format_scene(again, same) == same.read_text()  # writing what was read gives the same text
+    loaded, reloaded = load_scene(scene), load_scene(again)
+    for a, b in zip(loaded.poses, reloaded.poses):
+        assert np.array_equal(a, b)
+
+
+def test_paths_are_relative_to_the_scene_file_not_the_working_folder(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    scene = read_scene(SCENES / "scene_minimal.json")
+    assert scene.mesh.resolve() == (CORPUS / "mesh_good.obj").resolve()
+    assert load_scene(scene).mesh.n_vertices == 5
+
+
+def test_absolute_paths_are_kept(tmp_path):
+    mesh = (CORPUS / "mesh_good.obj").resolve()
+    text = json.dumps({"format": "shapeinterp-scene", "version": 1, "mesh": str(mesh),
+                       "keys": [{"time": 0, "pose": None}, {"time": 1, "pose": None}]})
+    scene = parse_scene(text, tmp_path / "s.json")
+    assert scene.mesh == mesh
+
+
+def test_scene_of_builds_the_command_line_scene():
+    scene = scene_of("m.obj", ["a.txt", "b.txt"], times=[0, 1, 2.5], easing="easeInOutSine", fps=12, turns=1)
+    assert scene.times == (0.0, 1.0, 2.5)
+    assert [k.pose for k in scene.keys] == [None, Path("a.txt"), Path("b.txt")]
+    assert [k.turns for k in scene.keys] == [1, 1, 0]
+    assert scene.fps == 12 and scene.keys[0].easing == Easing("easeInOutSine")
+    assert scene_of("m.obj", ["a.txt"]).times == (0.0, 1.0)
+    with pytest.raises(ArrayError, match=r"keys\[2\].time: must be greater than keys\[1\].time \(1.0\), got 0.5"):
+        scene_of("m.obj", ["a", "b"], times=[0, 1, 0.5])
+    with pytest.raises(ArrayError, match="expected 3 times"):
+        scene_of("m.obj", ["a", "b"], times=[0, 1])
+
+
+def test_a_scene_written_from_a_scene_object(tmp_path):
+    scene = Scene(mesh=CORPUS / "mesh_good.obj", keys=(SceneKey(0.0), SceneKey(0.5, CORPUS / "pose_good.txt",
+                                                                               Easing("hold"))), anchor=(2,))
+    path = tmp_path / "new.json"
+    write_scene(path, scene)
+    assert read_scene(path) == scene
+    assert json.loads(path.read_text())["anchor"] == [2]
