@@ -35,6 +35,7 @@ import argparse
 import importlib.metadata
 import json
 import logging
+import math
 import os
 import re
 import sys
@@ -43,7 +44,8 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from ..core import METHODS, MIRROR_CHOICES, WEIGHTS, AnchorError, InputError, display_path, parse_anchor
+from ..core import (INTERPOLATIONS, METHODS, MIRROR_CHOICES, WEIGHTS, AnchorError, ArrayError, InputError,
+                    display_path, parse_anchor)
 
 from . import signals
 from .atomic import OutputError, WriteError, output_state
@@ -55,10 +57,11 @@ from .export import (
     format_for_path,
 )
 from .info import format_info, info_report
-from .limits import FPS, FRAMES, PROGRESS_DELAY_S, SAMPLES, SIDE, TIME, TIMES, TURNS, WIREFRAME_MAX_TRIANGLES
+from .limits import FPS, FRAMES, PROGRESS_DELAY_S, SAMPLES, SIDE, TIME, TIMES, TURNS, WIREFRAME_MAX_TRIANGLES, Range
 from .loading import default_files, load_input
 from .logs import LEVELS, PREFIX, logging_to_stderr
 from .render import COLORS
+from .scenes import scene_info_input, scene_job_input, wants_scene
 
 __all__ = ["main", "SUBCOMMANDS"]
 
@@ -67,6 +70,7 @@ SUBCOMMANDS = ("info", "render", "export")
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
 FRAME_FORMATS = ("obj", "txt", "json")
 _GLOBAL_WITH_VALUE = ("--log-level", "--mirror")
+FINITE = Range(-math.inf, math.inf)
 _LOG = logging.getLogger(__name__)
 
 
@@ -107,18 +111,27 @@ def _turns(text):
 
 
 def _times(text):
-    """One or more comma-separated times for ``--t``."""
+    """One or more comma-separated times for ``--t`` (their range is checked with the inputs, :func:`_check_t`)."""
     times = []
     for part in text.split(","):
         try:
             t = float(part)
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected times such as 0.5 or 0,0.25,0.5, got {text!r}") from None
-        if t not in TIME:
-            raise argparse.ArgumentTypeError(f"expected times in {TIME.describe()} (outside 0..1 extrapolates), "
-                                             f"got {part.strip()!r}")
+        if t not in FINITE:
+            raise argparse.ArgumentTypeError(f"expected finite times, got {part.strip()!r}")
         times.append(t)
     return times
+
+
+def _key_time(text):
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if value not in FINITE:
+        raise argparse.ArgumentTypeError(f"expected a time in seconds, got {text!r}")
+    return value
 
 
 def _size(text):
@@ -166,18 +179,27 @@ def _add_globals(parser, suppress):
 
 
 def _add_inputs(parser):
-    parser.add_argument("mesh", metavar="MESH", type=Path, help="start mesh (OBJ)")
-    parser.add_argument("pose", metavar="POSE", type=Path, help="end pose (keyframe .txt 'x y' per line, or OBJ)")
+    parser.add_argument("inputs", metavar="MESH POSE [POSE ...] | SCENE", type=Path, nargs="+",
+                        help="start mesh (OBJ) and end pose (keyframe .txt 'x y' per line, or OBJ); more poses, "
+                        "--times or --easing make a sequence whose key 0 is the mesh; or a scene file (.json)")
+    parser.add_argument("--times", type=_key_time, nargs="+", default=None, metavar="T", dest="key_times",
+                        help="the keys' times in seconds, the mesh's first (default 0, 1, 2, ...)")
+    parser.add_argument("--easing", default=None, metavar="NAME",
+                        help="easing of every segment of a sequence: linear, hold, a Penner name such as "
+                        "easeInOutSine, or x1,y1,x2,y2 (a CSS cubic Bezier) (default: linear)")
+    parser.add_argument("--interpolation", choices=INTERPOLATIONS, default=None,
+                        help="how a sequence joins its keys (default: the scene's, else piecewise)")
 
 
 def _add_interp(parser, method=True):
     if method:
-        parser.add_argument("--method", choices=METHODS, default="arap", help="interpolation (default: arap)")
+        parser.add_argument("--method", choices=METHODS, default=None,
+                            help="interpolation (default: the scene's, else arap)")
     parser.add_argument("--anchor", type=_anchor, default=None, metavar="K|centroid",
                         help="ARAP: 0-based vertex that moves on a straight line, or the centroid "
                         "(default: vertex 0 if a triangle uses it, else the centroid)")
-    parser.add_argument("--weights", choices=WEIGHTS, default="uniform",
-                        help="ARAP triangle weights (default: uniform)")
+    parser.add_argument("--weights", choices=WEIGHTS, default=None,
+                        help="ARAP triangle weights (default: the scene's, else uniform)")
     parser.add_argument("--turns", type=_turns, default=0, metavar="N",
                         help=f"extra whole turns of every triangle's rotation, {TURNS.describe()} "
                         "(default: 0, angles in (-180, 180] degrees)")
@@ -189,8 +211,9 @@ def _add_output(parser, what, out_help):
     _add_globals(parser, suppress=True)
     parser.add_argument("--out", type=Path, required=True, metavar=what, help=out_help)
     _add_interp(parser)
-    parser.add_argument("--frames", type=_frames, default=100,
-                        help=f"number of frames N, {FRAMES.describe()} (default: 100)")
+    parser.add_argument("--frames", type=_frames, default=None,
+                        help=f"number of frames N, {FRAMES.describe()} (default: 100; for a sequence, duration x "
+                        "fps + 1)")
     parser.add_argument("--quiet", action="store_true",
                         help="no progress bar (it is shown only on a terminal, for runs longer than a second)")
 
@@ -253,7 +276,8 @@ def build_parsers():
                         help=f"render only the frames at these times (repeat it or give a list; {TIMES.describe()} "
                         f"times in {TIME.describe()}, outside 0..1 extrapolates) into one .png; --frames is "
                         "then unused")
-    render.add_argument("--fps", type=_fps, default=30.0, help=f"frames per second, {FPS.describe()} (default: 30)")
+    render.add_argument("--fps", type=_fps, default=None,
+                        help=f"frames per second, {FPS.describe()} (default: the scene's, else 30)")
     render.add_argument("--size", type=_size, default=(800, 800), metavar="WxH",
                         help=f"size of one picture, each side {SIDE.describe()} pixels (default: 800x800)")
     render.add_argument("--color", type=_color, choices=COLORS, default="plain",
@@ -382,6 +406,10 @@ def _log_warnings(messages):
 
 
 def _run_info(args):
+    if args.mesh is None:  # a scene
+        report, text = scene_info_input(args)
+        print(json.dumps(report, indent=2) if args.json else text)
+        return EXIT_OK
     loaded = load_input(args.mesh, args.pose, args.mirror)
     report = info_report(loaded, args.mirror, args.anchor, args.weights, args.samples, args.turns)
     if args.json:
@@ -392,16 +420,20 @@ def _run_info(args):
 
 
 def _run_job(args, fmt, label):
-    loaded = load_input(args.mesh, args.pose, args.mirror)
-    _log_warnings(loaded.warnings)
-    job = ExportJob(
-        mesh=loaded.mesh, Q=loaded.pose.positions, out=args.out, format=fmt, method=args.method,
-        anchor=args.anchor, weights=args.weights, frames=args.frames,
-        fps=getattr(args, "fps", 30.0), size=getattr(args, "size", (800, 800)),
-        color=getattr(args, "color", "plain"), onion=getattr(args, "onion", False),
-        side_by_side=getattr(args, "side_by_side", False), turns=args.turns,
-        wireframe=getattr(args, "wireframe", None), times=getattr(args, "times", None),
-    )
+    if args.mesh is None:  # a scene
+        job, notes = scene_job_input(args, fmt)
+        _log_warnings(notes)
+    else:
+        loaded = load_input(args.mesh, args.pose, args.mirror)
+        _log_warnings(loaded.warnings)
+        job = ExportJob(
+            mesh=loaded.mesh, Q=loaded.pose.positions, out=args.out, format=fmt, method=args.method,
+            anchor=args.anchor, weights=args.weights, frames=args.frames,
+            fps=getattr(args, "fps", 30.0), size=getattr(args, "size", (800, 800)),
+            color=getattr(args, "color", "plain"), onion=getattr(args, "onion", False),
+            side_by_side=getattr(args, "side_by_side", False), turns=args.turns,
+            wireframe=getattr(args, "wireframe", None), times=getattr(args, "times", None),
+        )
     count = job.frames if job.times is None else len(job.times)
     start = time.perf_counter()
     with _Progress(label, enabled=not args.quiet and _isatty(sys.stderr)) as bar:
@@ -435,6 +467,39 @@ def _run_app(args):
 
 
 _COMMANDS = {"info": _run_info, "render": _run_render, "export": _run_export}
+#: The two-pose defaults of the options whose default is a scene's field.
+_TWO_POSE_DEFAULTS = {"method": "arap", "weights": "uniform", "frames": 100, "fps": 30.0}
+
+
+def _inputs(args):
+    """Sort the positional words: ``MESH POSE`` (today's two poses), or a sequence (``args.mesh`` None).
+
+    For two poses ``args.mesh`` and ``args.pose`` are set, the options take
+    their two-pose defaults and ``--t`` its range (-10..10); a sequence is
+    read by the command (:mod:`app.scenes`), its options defaulting to the
+    scene's.
+    """
+    inputs = args.inputs
+    times, easing = args.key_times, args.easing
+    if wants_scene(inputs, times, easing):
+        if len(inputs) == 1 and (times is not None or easing is not None):
+            raise UsageError("--times and --easing make a sequence from MESH and POSEs; a scene file has its own")
+        args.mesh = args.pose = None
+        return args
+    if len(inputs) != 2:
+        raise UsageError(f"give MESH and POSE, MESH and several POSEs, or a scene file (.json) (see '{PROG} "
+                         f"{args.command} --help')")
+    if args.interpolation is not None:
+        raise UsageError("--interpolation needs a sequence: more than one POSE, --times, or a scene file")
+    args.mesh, args.pose = inputs
+    for name, value in _TWO_POSE_DEFAULTS.items():
+        if getattr(args, name, value) is None:
+            setattr(args, name, value)
+    for t in getattr(args, "times", None) or ():
+        if t not in TIME:
+            raise UsageError(f"argument --t: expected times in {TIME.describe()} (outside 0..1 extrapolates), got "
+                             f"'{t:g}' (see '{PROG} {args.command} --help')")
+    return args
 
 
 # ----------------------------------------------------------------------------- main
@@ -457,7 +522,7 @@ def main(argv=None):
     commands, app = build_parsers()
     try:
         if _is_command(argv):
-            args = commands.parse_args(argv)
+            args = _inputs(commands.parse_args(argv))
             handler = _COMMANDS[args.command]
         else:
             args = _parse_app(app, argv)
@@ -481,6 +546,8 @@ def _guarded(handler, args, debug):
         return _fail(str(exc), EXIT_USAGE)
     except AnchorError as exc:
         return _fail(f"--anchor: {exc}", EXIT_USAGE)
+    except ArrayError as exc:  # a sequence's times or easing from the command line
+        return _fail(str(exc), EXIT_USAGE)
     except ExportOptionError as exc:
         flag = {"out": "--out", "Q": "POSE"}.get(exc.option, f"--{exc.option.replace('_', '-')}")
         return _fail(f"{flag}: {exc}", EXIT_USAGE)

@@ -302,7 +302,7 @@ class FrameRenderer:
         Defaults to plain.
     outlines : sequence of (n, 2) arrays, optional
         Onion skin: poses whose outlines are drawn under each frame
-        (the first in blue, the second in orange).
+        (the first in blue, the others in orange).
     legend : bool, optional
         Draw the color bar (and the inverted swatch); default: when the
         scale is not plain.
@@ -407,7 +407,8 @@ class FrameRenderer:
         ss = self.ss
         width = max(1, int(round(1.5 * ss)))
         shift = np.array([x0, 0, x0, 0], dtype=np.float64)
-        for color, lines in zip((START_OUTLINE, END_OUTLINE), self._outlines):
+        for i, lines in enumerate(self._outlines):  # the first pose, then the end (or every other key)
+            color = START_OUTLINE if i == 0 else END_OUTLINE
             for line in (lines + shift).tolist():
                 draw.line(line, fill=color, width=width)
         P = self._pixels(np.asarray(panel.vertices, dtype=np.float64))

@@ -61,7 +61,7 @@ from .mesh import MAX_COORDINATE, as_faces, as_integer, as_vertices, check_start
 from .pose import detect_mirror
 from .system import gradient_matrix
 
-__all__ = ["KeyframeInterpolator", "Key", "INTERPOLATIONS", "STRETCHES", "check_key_times"]
+__all__ = ["KeyframeInterpolator", "Key", "INTERPOLATIONS", "STRETCHES", "check_key_times", "frame_count"]
 
 #: How keys are joined, in display order.
 INTERPOLATIONS = ("piecewise", "smooth")
@@ -602,13 +602,18 @@ class KeyframeInterpolator(_ARAPSystem):
             The first is the first key's time, the last the last key's.
         """
         if frames is None:
-            if fps is None or not fps > 0:
-                raise ArrayError(f"give frames or a positive fps, got frames={frames!r}, fps={fps!r}")
-            frames = max(2, int(round(self.duration * float(fps))) + 1)
+            frames = frame_count(self.duration, fps)
         frames = as_integer(frames, "frames", 2, MAX_SAMPLES)
         times = self.start_time + np.arange(frames) * (self.duration / (frames - 1))
         times[-1] = self.end_time
         return times
+
+
+def frame_count(duration: float, fps: float) -> int:
+    """Frames of an animation of ``duration`` seconds at ``fps``: ``duration * fps + 1`` (rounded), at least 2."""
+    if fps is None or not fps > 0:
+        raise ArrayError(f"fps must be a positive number, got {fps!r}")
+    return max(2, int(round(duration * float(fps))) + 1)
 
 
 # --- helpers -----------------------------------------------------------------------

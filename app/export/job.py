@@ -13,13 +13,13 @@ import numpy as np
 
 from ...core import METHODS, WEIGHTS, Mesh
 from ..atomic import check_dir_target, check_file_target
-from ..limits import FPS, FRAMES, SIDE, TIME, TIMES, TURNS
+from ..limits import FPS, FRAMES, SIDE, TIME, TIMES, TURNS, Range
 from ..render import COLORS
 
 __all__ = [
     "FORMATS", "IMAGE_FORMATS", "FRAME_FORMATS", "DIR_FORMATS", "JSON_NAME",
     "ExportError", "ExportOptionError", "ExportCancelled", "ExportJob",
-    "format_for_path", "frame_times", "validate_job", "target_path",
+    "format_for_path", "frame_times", "validate_job", "target_path", "time_range",
 ]
 
 FORMATS = ("gif", "mp4", "png", "obj", "txt", "json")
@@ -93,6 +93,13 @@ class ExportJob:
         contact sheet, ``out`` being a ``.png`` file, with a picture per
         time (a row per method with ``side_by_side``). Times outside
         [0, 1] extrapolate.
+    scene : core.LoadedScene or None
+        A sequence of keys instead of ``Q`` alone (``Q`` is then its last
+        key): the frames run from its first key's time to its last, and
+        ``frames`` None means ``duration * fps + 1`` of them; ``times``
+        are scene times, within ``TIME``'s margin around the keys; the
+        onion skin outlines every key. ``method``, ``anchor``, ``weights``
+        and ``turns`` (added to each segment's) apply to it.
     """
 
     mesh: Mesh
@@ -111,6 +118,7 @@ class ExportJob:
     turns: int = 0
     wireframe: bool | None = None
     times: tuple | None = None
+    scene: object = None
 
 
 def format_for_path(path):
@@ -173,7 +181,7 @@ def validate_job(job):
     _choice("method", job.method, METHODS)
     _choice("weights", job.weights, WEIGHTS)
     _choice("color", job.color, COLORS)
-    if job.frames not in FRAMES:
+    if job.frames not in FRAMES and not (job.frames is None and job.scene is not None):
         raise ExportOptionError("frames", f"expected a whole number of frames in {FRAMES.describe()}, "
                                 f"got {job.frames!r}")
     if job.fps not in FPS:
@@ -188,7 +196,7 @@ def validate_job(job):
     _check_positions(job.Q, job.mesh.n_vertices)
     out = target_path(job)
     if job.times is not None:
-        _check_times(job.times)
+        _check_times(job.times, time_range(job))
         if job.format != "png" or out.suffix.lower() != ".png":
             raise ExportOptionError("out", f"{out}: frames at chosen times are one contact sheet; "
                                     "expected a .png file")
@@ -201,13 +209,21 @@ def validate_job(job):
         check_file_target(out)
 
 
-def _check_times(times):
+def time_range(job):
+    """The times a job may ask for: ``TIME``, or for a scene ``TIME``'s margin around its keys' times."""
+    if job.scene is None:
+        return TIME
+    times = job.scene.scene.times
+    return Range(times[0] + TIME.low, times[-1] + TIME.high)
+
+
+def _check_times(times, allowed=TIME):
     times = tuple(times)
     if len(times) not in TIMES:
         raise ExportOptionError("t", f"expected {TIMES.describe()} times, got {len(times)}")
     for t in times:
-        if t not in TIME:
-            raise ExportOptionError("t", f"expected times in {TIME.describe()}, got {t!r}")
+        if t not in allowed:
+            raise ExportOptionError("t", f"expected times in {allowed.describe()}, got {t!r}")
 
 
 def _check_positions(Q, n):

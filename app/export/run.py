@@ -13,6 +13,7 @@ import numpy as np
 from ...core import METHOD_LABELS, METHODS, ARAPInterpolator, LinearInterpolator
 from ..atomic import atomic_file
 from ..render import ColorScale, FrameRenderer, Panel, bounds_of, contact_sheet, measure_extent
+from ..limits import FRAMES
 from .job import IMAGE_FORMATS, ExportCancelled, ExportOptionError, frame_times, target_path, validate_job
 from .writers import WRITERS
 
@@ -105,12 +106,17 @@ def export_animation(job, progress=None, cancelled=None):
         ``cancelled()`` returned True; nothing was written.
     """
     validate_job(job)
-    times = frame_times(job.frames) if job.times is None else np.asarray(job.times, dtype=np.float64)
+    methods = METHODS if job.side_by_side and job.format in IMAGE_FORMATS else (job.method,)
+    if job.scene is not None:  # the sequence first: its frame times come from its keys
+        interps = [_sequence(job, m) for m in methods]
+        if job.times is None:
+            job = dataclasses.replace(job, frames=_scene_frames(job, interps[0]))
+    times = _frame_times(job, interps[0] if job.scene is not None else None)
     stage = getattr(progress, "stage", None)
     steps = _Steps(len(times), progress, cancelled, stage, encodes=job.times is None and job.format in ("gif", "mp4"))
     steps.check()
-    methods = METHODS if job.side_by_side and job.format in IMAGE_FORMATS else (job.method,)
-    interps = [make_interpolator(job.mesh, job.Q, m, job.anchor, job.weights, job.turns) for m in methods]
+    if job.scene is None:
+        interps = [make_interpolator(job.mesh, job.Q, m, job.anchor, job.weights, job.turns) for m in methods]
     arap = [i for i in interps if i.method == "arap"]
     if arap:  # the anchor as run, for the files that record it
         job = dataclasses.replace(job, anchor=arap[0].anchor)
@@ -125,6 +131,35 @@ def export_animation(job, progress=None, cancelled=None):
         frames = ((float(t), interps[0].at(t)) for t in times)
         WRITERS[job.format](target, frames, job, steps)
     return target
+
+
+def _sequence(job, method):
+    """The KeyframeInterpolator of a scene job for one method."""
+    turns = [key.turns + job.turns for key in job.scene.scene.keys[:-1]]
+    return job.scene.interpolator(method, anchor=job.anchor, weights=job.weights, turns=turns)
+
+
+def _scene_frames(job, sequence):
+    """The number of frames of a scene job: ``job.frames``, or ``duration * fps + 1``."""
+    count = len(sequence.frame_times(job.frames, job.fps)) if job.frames is None else job.frames
+    if count not in FRAMES:
+        raise ExportOptionError("frames", f"{sequence.duration:g} s at {job.fps:g} fps make {count:,} frames, "
+                                f"more than {FRAMES.describe()}; give --frames or a lower --fps")
+    return count
+
+
+def _frame_times(job, sequence=None):
+    """The times of a job's frames: chosen times, the sequence's frame times, or t_i = i / (N - 1)."""
+    if job.times is not None:
+        return np.asarray(job.times, dtype=np.float64)
+    return frame_times(job.frames) if sequence is None else sequence.frame_times(job.frames)
+
+
+def _key_poses(job):
+    """The poses that bound the view and make the onion skin: start and end, or every key."""
+    if job.scene is not None:
+        return list(job.scene.poses)
+    return [job.mesh.vertices, np.asarray(job.Q, dtype=np.float64)]
 
 
 def _panels(interps, times):
@@ -189,8 +224,8 @@ def _renderer(job, interps, times, steps, sheet=False):
     With ``sheet`` the renderer draws no legend itself (the contact sheet
     puts one strip under all pictures).
     """
-    P, Q = job.mesh.vertices, np.asarray(job.Q, dtype=np.float64)
-    box = bounds_of([P, Q])
+    poses = _key_poses(job)
+    box = bounds_of(poses)
     extent, peak, inverted = 0.0, 0.0, False
     for _, panels in _panels(interps, times):
         box = bounds_of([box[:2][None], box[2:][None]] + [p.vertices for p in panels])
@@ -204,7 +239,7 @@ def _renderer(job, interps, times, steps, sheet=False):
     legend = job.color != "plain" or inverted
     renderer = FrameRenderer(
         job.mesh.faces, box, size, panels=1 if sheet else len(interps), scale=scale,
-        outlines=(P, Q) if job.onion else (), legend=legend and not sheet, wireframe=job.wireframe,
+        outlines=poses if job.onion else (), legend=legend and not sheet, wireframe=job.wireframe,
     )
     return renderer, legend
 
