@@ -194,3 +194,146 @@ def test_a_scene_written_from_a_scene_object(tmp_path):
     write_scene(path, scene)
     assert read_scene(path) == scene
     assert json.loads(path.read_text())["anchor"] == [2]
+
+
+# --- the bundled scene -----------------------------------------------------------------
+
+ASSET_SCENE = Path(__file__).resolve().parents[1] / "assets" / "wave.json"
+
+
+def test_the_bundled_waving_scene():
+    from shapeinterp.core.geometry import signed_areas
+
+    loaded = load_scene(ASSET_SCENE)
+    scene = loaded.scene
+    assert len(scene.keys) >= 4 and scene.interpolation == "smooth"
+    assert scene.keys[0].pose is None and scene.keys[-1].pose is None  # rest, ..., rest
+    up, down = (ASSET_SCENE.parent / "wave_up.txt"), (ASSET_SCENE.parent / "wave_down.txt")
+    assert [k.pose for k in scene.keys[1:4]] == [up, down, up]
+    mesh = loaded.mesh
+    tip = int(np.argmax(mesh.vertices[:, 0]))
+    heights = [pose[tip, 1] for pose in loaded.poses]
+    assert heights[1] > heights[2] > heights[0] == heights[4]  # the hand goes up, down a little, up, back
+    for method in ("arap", "linear"):
+        seq = loaded.interpolator(method)
+        for t in seq.frame_times(fps=scene.fps):
+            assert signed_areas(seq.at(t), mesh.faces).min() > 0
+
+
+def test_the_bundled_scene_is_package_data():
+    from importlib.resources import files
+
+    assert (files("shapeinterp.assets") / "wave.json").is_file()
+
+
+# --- the command line ------------------------------------------------------------------
+
+def _frames_json(path):
+    document = json.loads(Path(path).read_text())
+    return [f["t"] for f in document["frames"]], [np.array(f["vertices"]) for f in document["frames"]]
+
+
+def test_render_a_scene_has_duration_times_fps_plus_one_frames(capsys, tmp_path):
+    from PIL import Image
+
+    from tests.support.cli import run
+
+    code, out, err = run(capsys, "render", ASSET_SCENE, "--out", tmp_path / "w.gif", "--size", "80x80", "--fps", "10")
+    assert code == 0, err
+    assert out.strip().endswith("(29 frames, gif)")  # 2.8 s at 10 fps, and the last key
+    with Image.open(tmp_path / "w.gif") as gif:
+        assert gif.n_frames == 29
+
+
+def test_export_a_scene_with_frames_spans_its_keys(capsys, tmp_path):
+    from tests.support.cli import run
+
+    code, _, err = run(capsys, "export", ASSET_SCENE, "--out", tmp_path / "f.json", "--format", "json",
+                       "--frames", "15")
+    assert code == 0, err
+    times, frames = _frames_json(tmp_path / "f.json")
+    np.testing.assert_allclose(times, np.linspace(0.0, 2.8, 15), atol=1e-12)
+    assert times[-1] == 2.8
+    loaded = load_scene(ASSET_SCENE)
+    np.testing.assert_allclose(frames[0], loaded.poses[0], atol=1e-9)   # JSON keeps 17 digits
+    np.testing.assert_allclose(frames[-1], loaded.poses[-1], atol=1e-9)
+
+
+def test_render_mesh_and_poses_makes_a_scene_on_the_fly(capsys, tmp_path):
+    from shapeinterp.app.loading import default_files
+    from tests.support.cli import run
+
+    man, pose = default_files()
+    code, _, err = run(capsys, "export", man, pose, man, "--times", "0", "1", "2.5", "--out", tmp_path / "f.json",
+                       "--format", "json")
+    assert code == 0, err
+    times, frames = _frames_json(tmp_path / "f.json")
+    assert len(times) == 76 and times[0] == 0.0 and times[-1] == 2.5  # 2.5 s x 30 fps + 1
+    mesh = read_mesh(man)
+    k = times.index(1.0) if 1.0 in times else None
+    assert k == 30
+    np.testing.assert_allclose(frames[k], read_pose(pose, mesh), atol=1e-9)  # POSE1 at its time
+
+
+def test_easing_on_two_poses_reparametrizes_the_two_pose_frames(capsys, tmp_path):
+    from shapeinterp.app.loading import default_files
+    from shapeinterp.core import ARAPInterpolator, ease
+    from tests.support.cli import run
+
+    man, pose = default_files()
+    code, _, err = run(capsys, "export", man, pose, "--easing", "easeInOutCubic", "--frames", "5",
+                       "--out", tmp_path / "f.json", "--format", "json")
+    assert code == 0, err
+    times, frames = _frames_json(tmp_path / "f.json")
+    mesh = read_mesh(man)
+    arap = ARAPInterpolator(mesh.vertices, read_pose(pose, mesh), mesh.faces)
+    for t, X in zip(times, frames):
+        np.testing.assert_allclose(X, arap.at(ease("easeInOutCubic", t)), atol=1e-9)
+
+
+def test_t_takes_scene_times(capsys, tmp_path):
+    from tests.support.cli import run
+
+    scene = tmp_path / "long.json"
+    scene.write_text(json.dumps({"format": "shapeinterp-scene", "version": 1, "mesh": str(CORPUS / "mesh_good.obj"),
+                                 "keys": [{"time": 0, "pose": None},
+                                          {"time": 20, "pose": str(CORPUS / "pose_good.txt")}]}))
+    code, out, err = run(capsys, "render", scene, "--t", "15,20", "--size", "60x60", "--out", tmp_path / "s.png")
+    assert code == 0, err
+    code, _, err = run(capsys, "render", scene, "--t", "31", "--size", "60x60", "--out", tmp_path / "s.png")
+    assert code == 2 and err == ["shapeinterp: error: --t: expected times in -10..30, got 31.0"]
+
+
+def test_info_on_a_scene(capsys):
+    from tests.support.cli import run
+
+    code, out, err = run(capsys, "info", ASSET_SCENE, "--json", "--samples", "11")
+    assert code == 0, err
+    report = json.loads(out)
+    assert [k["time"] for k in report["keys"]] == [0.0, 0.8, 1.3, 1.8, 2.8]
+    assert report["interpolation"] == "smooth" and report["distortion"]["samples"] == 11
+    assert report["distortion"]["arap"]["deviation"]["max"] < report["distortion"]["linear"]["deviation"]["max"]
+    code, out, _ = run(capsys, "info", ASSET_SCENE, "--interpolation", "piecewise", "--samples", "3")
+    assert code == 0 and "5 keys over 2.8 s at 30 fps, piecewise" in out
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["info", CORPUS / "scenes" / "scene_time_order.json"],
+     "scene_time_order.json: keys[2].time: must be greater than keys[1].time (1.0), got 0.5"),
+    (["info", CORPUS / "mesh_good.obj"], "give MESH and POSE, MESH and several POSEs, or a scene file (.json)"),
+    (["info", CORPUS / "mesh_good.obj", CORPUS / "pose_good.txt", CORPUS / "pose_good.txt", "--times", "0", "1"],
+     "--times: expected 3 times (the mesh's and one per pose), got 2"),
+    (["info", CORPUS / "mesh_good.obj", CORPUS / "pose_good.txt", "--times", "0", "0"],
+     "--times: keys[1].time: must be greater than keys[0].time (0.0), got 0.0"),
+    (["info", CORPUS / "mesh_good.obj", CORPUS / "pose_good.txt", "--easing", "bounce"],
+     "--easing: unknown easing 'bounce'"),
+    (["info", CORPUS / "mesh_good.obj", CORPUS / "pose_good.txt", "--interpolation", "smooth"],
+     "--interpolation needs a sequence"),
+    (["info", ASSET_SCENE, "--times", "0", "1"], "--times and --easing make a sequence from MESH and POSEs"),
+])
+def test_command_line_errors_on_sequences(capsys, argv, message):
+    from tests.support.cli import one_error, run
+
+    code, _, err = run(capsys, *argv)
+    assert code == 2
+    one_error(err, message)
