@@ -116,7 +116,8 @@ def man_landmarks():
 
 def test_committed_files_match_generator():
     files = generate.generate_all()
-    assert set(files) == {name for pair in PAIRS for name in pair[:2]}
+    scene = {"wave.json", "wave_up.txt", "wave_down.txt"}  # the waving scene (tested in test_scene.py)
+    assert set(files) == {name for pair in PAIRS for name in pair[:2]} | scene
     for name, text in files.items():
         assert (ASSETS / name).read_bytes() == text.encode("ascii"), name
 
