@@ -17,7 +17,7 @@ from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from .geometry import face_adjacency, wrap_angle
 
-__all__ = ["consistent_angles"]
+__all__ = ["consistent_angles", "angle_forest"]
 
 
 def _links(F):
@@ -64,7 +64,22 @@ def _spanning_forest(m, pairs, labels=None):
     return parent.astype(np.int64), labels, roots
 
 
-def consistent_angles(theta, F, weights=None, turns=0, return_labels=False):
+def angle_forest(F):
+    """The spanning forest :func:`consistent_angles` walks, to reuse for many angle sets of one mesh.
+
+    Parameters
+    ----------
+    F : (m, 3) int64 array
+
+    Returns
+    -------
+    tuple
+        Pass it as ``forest`` (e.g. for every key of a sequence).
+    """
+    return _spanning_forest(len(F), *_links(F))
+
+
+def consistent_angles(theta, F, weights=None, turns=0, return_labels=False, forest=None):
     """Unwrap per-triangle angles so that neighbours differ by less than pi.
 
     Neighbours are faces sharing an edge; pieces of one vertex component that
@@ -82,6 +97,8 @@ def consistent_angles(theta, F, weights=None, turns=0, return_labels=False):
         Extra whole turns added to every triangle.
     return_labels : bool, optional
         Also return the component of each face.
+    forest : tuple, optional
+        ``angle_forest(F)``, if it is already known.
 
     Returns
     -------
@@ -96,7 +113,7 @@ def consistent_angles(theta, F, weights=None, turns=0, return_labels=False):
     m = len(theta)
     if m == 0:
         return (theta.copy(), np.zeros(0, np.int64)) if return_labels else theta.copy()
-    parent, labels, roots = _spanning_forest(m, *_links(F))
+    parent, labels, roots = _spanning_forest(m, *_links(F)) if forest is None else forest
     step = np.append(theta, 0.0)
     inner = parent[:m] != m
     step[:m][inner] = wrap_angle(theta[inner] - theta[parent[:m][inner]])

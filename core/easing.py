@@ -204,6 +204,11 @@ class Easing:
         float or float64 array of u's shape
             0 at u = 0 and 1 at u = 1, exactly.
         """
+        if isinstance(u, float):  # one segment's parameter, per frame: the cheap path
+            u = min(max(u, 0.0), 1.0)
+            if u in (0.0, 1.0):
+                return u
+            return float(self(np.array([u]))[0])
         scalar = np.ndim(u) == 0
         u = np.clip(np.asarray(u, dtype=np.float64), 0.0, 1.0)
         flat = u.reshape(-1)

@@ -87,6 +87,8 @@ class IdealMaps(RestTriangles):
     rest : RestTriangles, optional
         Start triangles already computed from P (then ``areas`` and
         ``scale`` are taken from it).
+    forest : tuple, optional
+        ``core.angles.angle_forest(F)``, shared by the maps of many poses.
 
     Attributes
     ----------
@@ -109,14 +111,16 @@ class IdealMaps(RestTriangles):
     """
 
     def __init__(self, P: np.ndarray, Q: np.ndarray, F: np.ndarray, turns: int = 0,
-                 areas: np.ndarray | None = None, scale: float | None = None, rest: RestTriangles | None = None):
+                 areas: np.ndarray | None = None, scale: float | None = None, rest: RestTriangles | None = None,
+                 forest: tuple | None = None):
         if rest is None:
             super().__init__(P, F, areas, scale)
         else:  # the start triangles are shared, e.g. by every key of a sequence
             self.F, self.scale, self.start_inverse, self.areas = rest.F, rest.scale, rest.start_inverse, rest.areas
         self.A = self.maps_to(Q)
         raw, _ = polar_2x2(self.A)
-        self.theta, self.face_labels = consistent_angles(raw, F, self.areas, turns, return_labels=True)
+        shared = {} if forest is None else {"forest": forest}
+        self.theta, self.face_labels = consistent_angles(raw, F, self.areas, turns, return_labels=True, **shared)
         self.S = np.swapaxes(rotation_matrices(self.theta), 1, 2) @ self.A
 
     def at(self, t: float) -> np.ndarray:

@@ -40,6 +40,7 @@ stretch), O(m) memory per key.
 
 from __future__ import annotations
 
+import bisect
 import copy
 import threading
 import warnings
@@ -54,6 +55,7 @@ from .anchor import Anchor
 from .distortion import Distortion, DistortionSummary, frame_distortion, summarize
 from .easing import Easing, parse_easing
 from .errors import ArrayError, MirrorWarning
+from .angles import angle_forest
 from .geometry import unit_complex, vertex_components
 from .ideal import IdealMaps, RestTriangles
 from .interpolate import MAX_SAMPLES, MAX_TURNS, METHODS, _ARAPSystem, _as_time, check_arap_options
@@ -139,7 +141,8 @@ class SequenceAnchor:
 
     def points(self, first: int, w: np.ndarray) -> np.ndarray:
         """(c, 2): the anchor points blended by weights ``w`` of keys ``first, first + 1, ...``."""
-        return np.tensordot(w, self.keys[first:first + len(w)], axes=1)
+        keys = self.keys[first:first + len(w)]
+        return (w @ keys.reshape(len(w), -1)).reshape(keys.shape[1:])
 
 
 class KeyframeInterpolator(_ARAPSystem):
@@ -262,6 +265,7 @@ class KeyframeInterpolator(_ARAPSystem):
         self.keys = tuple(Key(t, pose, easing) for t, (_, pose, easing) in zip(times, checked))
         self.times = np.array(times)
         self.times.setflags(write=False)
+        self._key_times = times
         self.start_time, self.end_time = times[0], times[-1]
         self.duration = times[-1] - times[0]
         self.interpolation, self.stretch = interpolation, stretch
@@ -328,9 +332,10 @@ class KeyframeInterpolator(_ARAPSystem):
         K, m = len(self.keys), len(self.F)
         values = np.empty((K, 4 * m))
         w = np.abs(self._areas)
-        face_labels, mean = None, None
+        face_labels = None
+        forest = self._forest()
         for k, key in enumerate(self.keys):
-            maps = IdealMaps(self.P, key.pose, self.F, rest=self._rest)
+            maps = IdealMaps(self.P, key.pose, self.F, rest=self._rest, forest=forest)
             theta = maps.theta
             if face_labels is None:
                 face_labels = maps.face_labels
@@ -352,6 +357,16 @@ class KeyframeInterpolator(_ARAPSystem):
         values.setflags(write=False)
         return values
 
+    def _forest(self):
+        """The spanning forest of the angles, one for every key (and every ``with_keys``)."""
+        forest = getattr(self, "_angle_forest", None)
+        if forest is None:
+            with self._lazy_lock:
+                if getattr(self, "_angle_forest", None) is None:
+                    self._angle_forest = angle_forest(self.F)
+                forest = self._angle_forest
+        return forest
+
     def _max_rate(self):
         """Largest movement of a frame per unit of local time, for the extrapolation limit."""
         if len(self.keys) < 2:
@@ -368,8 +383,10 @@ class KeyframeInterpolator(_ARAPSystem):
 
     def _time(self, time):
         value = _as_time(time)
+        if self.start_time <= value <= self.end_time:
+            return value
         span = self.times[1] - self.times[0] if value < self.start_time else self.times[-1] - self.times[-2]
-        outside = max(self.start_time - value, value - self.end_time, 0.0)
+        outside = max(self.start_time - value, value - self.end_time)
         if self._rate > 0 and outside / span * self._rate > MAX_COORDINATE:
             limit = MAX_COORDINATE / self._rate * span
             raise ArrayError(f"time = {value:g} is too far outside the keys' times [{self.start_time:g}, "
@@ -379,8 +396,8 @@ class KeyframeInterpolator(_ARAPSystem):
 
     def key_index(self, time: float) -> int | None:
         """The index of the key at exactly this time, or None."""
-        k = int(np.searchsorted(self.times, time))
-        return k if k < len(self.times) and self.times[k] == time else None
+        k = bisect.bisect_left(self._key_times, time)
+        return k if k < len(self._key_times) and self._key_times[k] == time else None
 
     def segment(self, time: float) -> tuple[int, float]:
         """The segment of a time and its local time.
@@ -398,16 +415,20 @@ class KeyframeInterpolator(_ARAPSystem):
             ``(time - t_k) / (t_{k+1} - t_k)``: in [0, 1] within the
             keys' times, outside it before and after them.
         """
-        time = self._time(time)
-        k = int(np.clip(np.searchsorted(self.times, time, side="right") - 1, 0, len(self.times) - 2))
-        return k, (time - self.times[k]) / (self.times[k + 1] - self.times[k])
+        return self._segment(self._time(time))
+
+    def _segment(self, time):
+        times = self._key_times
+        k = min(max(bisect.bisect_right(times, time) - 1, 0), len(times) - 2)
+        return k, (time - times[k]) / (times[k + 1] - times[k])
 
     def _basis(self, time):
-        """(first, w): the frame at ``time`` is ``sum_j w[j] v[first + j]`` over the keys' values v."""
-        k, u = self.segment(time)
+        """(first, w): the frame at a checked ``time`` is ``sum_j w[j] v[first + j]`` over the keys' values v."""
+        k, u = self._segment(time)
         if not 0.0 <= u <= 1.0:  # the end segments' straight lines
             return k, np.array([1.0 - u, u])
-        s = float(self.keys[k].easing(u))
+        easing = self.keys[k].easing
+        s = u if easing.name == "linear" else float(easing(u))
         if self._tangents is None:
             return k, np.array([1.0 - s, s])
         h = self.times[k + 1] - self.times[k]
@@ -545,7 +566,7 @@ class KeyframeInterpolator(_ARAPSystem):
         with self._lazy_lock:
             if getattr(self, "_linear_values", None) is None:
                 arap_like = copy.copy(self)
-                arap_like.method = "arap"
+                arap_like.method, arap_like._lazy_lock = "arap", threading.Lock()
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", MirrorWarning)
                     self._linear_values = KeyframeInterpolator._key_values(arap_like)
@@ -636,6 +657,8 @@ def _blend(w, V, lo, hi):
     (``benchmarks/bench_keyframes.py``); the loop is over blocks of
     thousands of triangles.
     """
+    if hi - lo <= BLEND_COLUMNS:
+        return w @ V[:, lo:hi]
     out = np.empty(hi - lo)
     for a in range(lo, hi, BLEND_COLUMNS):
         b = min(a + BLEND_COLUMNS, hi)
