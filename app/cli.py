@@ -125,13 +125,7 @@ def _times(text):
 
 
 def _key_time(text):
-    try:
-        value = float(text)
-    except ValueError:
-        value = float("nan")
-    if value not in FINITE:
-        raise argparse.ArgumentTypeError(f"expected a time in seconds, got {text!r}")
-    return value
+    return _number(text, FINITE, "a time in seconds")
 
 
 def _size(text):
@@ -146,12 +140,16 @@ def _size(text):
 
 
 def _fps(text):
+    return _number(text, FPS, f"frames per second in {FPS.describe()}")
+
+
+def _number(text, allowed, what):
     try:
         value = float(text)
     except ValueError:
         value = float("nan")
-    if value not in FPS:
-        raise argparse.ArgumentTypeError(f"expected frames per second in {FPS.describe()}, got {text!r}")
+    if value not in allowed:
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}")
     return value
 
 

@@ -12,7 +12,7 @@ from ..core import MEASURES, display_path
 from .export import make_interpolator
 from .loading import collected_warnings
 
-__all__ = ["info_report", "format_info"]
+__all__ = ["info_report", "format_info", "distortion_lines"]
 
 
 def info_report(loaded, mirror="auto", anchor=None, weights="uniform", samples=101, turns=0):
@@ -97,16 +97,34 @@ def format_info(report):
     if report.get("turns"):
         rows.append(("extra turns", f"{report['turns']} (--turns)"))
     lines = [f"{name:<19} {value}" for name, value in rows]
+    return "\n".join(lines + distortion_lines(report, "t in [0, 1]", "t"))
+
+
+def distortion_lines(report, span, over):
+    """The distortion table and the notes of a report, as lines.
+
+    Parameters
+    ----------
+    report : dict
+        With ``distortion`` (both methods' summaries) and ``warnings``.
+    span, over : str
+        What the samples cover and what the max and mean are over, e.g.
+        ``"t in [0, 1]"`` and ``"t"``.
+
+    Returns
+    -------
+    list of str
+    """
     d = report["distortion"]
-    lines += ["", f"distortion over t in [0, 1] ({d['samples']} samples; max and mean over t of the per-frame "
-              "max and mean)", f"{'':<19} {'linear max':>12} {'linear mean':>12} {'ARAP max':>12} {'ARAP mean':>12}"]
+    lines = ["", f"distortion over {span} ({d['samples']} samples; max and mean over {over} of the per-frame "
+             "max and mean)", f"{'':<19} {'linear max':>12} {'linear mean':>12} {'ARAP max':>12} {'ARAP mean':>12}"]
     for name in MEASURES:
         cells = [_num(d[m][name][k]) for m in ("linear", "arap") for k in ("max", "mean")]
         lines.append(f"{name:<19} " + " ".join(f"{c:>12}" for c in cells))
     lines.append(f"{'inverted (max)':<19} {d['linear']['inverted_max']:>12} {'':>12} {d['arap']['inverted_max']:>12}")
     if report["warnings"]:
         lines += ["", "notes:"] + [f"  {w}" for w in report["warnings"]]
-    return "\n".join(lines)
+    return lines
 
 
 def _mirror_text(mirror):

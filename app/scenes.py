@@ -16,9 +16,9 @@ from pathlib import Path
 
 from ..core.keyframes import frame_count
 from ..core import ArrayError, parse_easing
-from ..core import MEASURES, LoadedScene, Scene, display_path, format_scene, load_scene, read_scene, scene_of
+from ..core import LoadedScene, Scene, display_path, format_scene, load_scene, read_scene, scene_of
 from .atomic import atomic_file
-from .info import _num, _summary
+from .info import _summary, distortion_lines
 from .loading import collected_warnings
 
 __all__ = ["SCENE_SUFFIX", "is_scene_file", "wants_scene", "scene_from_inputs", "load_scene_input",
@@ -222,17 +222,7 @@ def format_scene_info(report: dict) -> str:
         easing = key["easing"] if isinstance(key["easing"], str) else "bezier " + ",".join(f"{v:g}" for v in key["easing"])
         mirrored = f" (mirrored: {key['mirrored']})" if key["mirrored"] else ""
         lines.append(f"  {k:>3}  {key['time']:>9g}  {name(key['pose']) + mirrored:<26} {easing:<17} {key['turns']:>5}")
-    d = report["distortion"]
-    lines += ["", f"distortion from the first key to the last ({d['samples']} samples; max and mean over time of "
-              "the per-frame max and mean)",
-              f"{'':<19} {'linear max':>12} {'linear mean':>12} {'ARAP max':>12} {'ARAP mean':>12}"]
-    for name in MEASURES:
-        cells = [_num(d[m][name][k]) for m in ("linear", "arap") for k in ("max", "mean")]
-        lines.append(f"{name:<19} " + " ".join(f"{c:>12}" for c in cells))
-    lines.append(f"{'inverted (max)':<19} {d['linear']['inverted_max']:>12} {'':>12} {d['arap']['inverted_max']:>12}")
-    if report["warnings"]:
-        lines += ["", "notes:"] + [f"  {w}" for w in report["warnings"]]
-    return "\n".join(lines)
+    return "\n".join(lines + distortion_lines(report, "the keys' times", "time"))
 
 
 def save_scene(path, scene: Scene) -> Path:
