@@ -304,7 +304,7 @@ class KeyframeInterpolator(_ARAPSystem):
             factorization. Its anchor is this one's, checked again.
         """
         new = copy.copy(self)
-        new._lazy_lock = threading.Lock()
+        new._lazy_lock, new._linear_values = threading.Lock(), None
         keys = self.keys if keys is None else keys
         if turns is None:
             turns = self.turns if len(keys) == len(self.keys) else 0

@@ -277,6 +277,17 @@ def test_with_keys_shares_the_factorization(grid):
         np.testing.assert_allclose(other.at(t), fresh.at(t), atol=1e-13)
 
 
+def test_with_keys_of_a_linear_sequence_measures_against_its_own_keys(grid):
+    P, F, keys = grid
+    seq = KeyframeInterpolator(P, F, [(0, P), (1, keys[0])], method="linear")
+    seq.distortion(seq.at(0.5), 0.5)  # builds the ideal maps of the first keys
+    other = seq.with_keys([(0, P), (1, keys[1])])
+    fresh = KeyframeInterpolator(P, F, [(0, P), (1, keys[1])], method="linear")
+    X = other.at(0.5)
+    np.testing.assert_allclose(other.distortion(X, 0.5).measure("deviation"),
+                               fresh.distortion(X, 0.5).measure("deviation"), atol=1e-12)
+
+
 def test_frame_times():
     P, F = grid_mesh(2, 2)
     seq = KeyframeInterpolator(P, F, [(0.5, P), (1.0, P), (2.5, P)], method="linear")
