@@ -520,6 +520,25 @@ class KeyframeInterpolator(_ARAPSystem):
 
     # --- the anchor --------------------------------------------------------------
 
+    @property
+    def anchor(self) -> Anchor | None:
+        """int, "centroid", tuple of int, or None : the anchor (None for ``method="linear"``)."""
+        return None if self._anchoring is None else self._anchoring.anchor
+
+    def set_anchor(self, anchor: Anchor | Sequence[int] | None) -> None:
+        """Choose what follows the keys' anchor points; O(K n), no new factorization (ARAP).
+
+        Raises
+        ------
+        AnchorError
+            An anchor :func:`core.anchor.resolve_anchor` refuses (the old one is kept).
+        ArrayError
+            ``method="linear"``, which has no anchor.
+        """
+        if self.method != "arap":
+            raise ArrayError("set_anchor needs method='arap'; linear frames have no anchor")
+        super().set_anchor(anchor)
+
     def _snapshot(self, anchor):
         anchor, pinned, W, pin = self._anchor_weights(anchor)
         poses = self._poses.reshape(len(self.keys), -1, 2)

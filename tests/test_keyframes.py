@@ -288,6 +288,16 @@ def test_with_keys_of_a_linear_sequence_measures_against_its_own_keys(grid):
                                fresh.distortion(X, 0.5).measure("deviation"), atol=1e-12)
 
 
+def test_a_linear_sequence_has_no_anchor(grid):
+    P, F, keys = grid
+    seq = KeyframeInterpolator(P, F, [(0, P), (1, keys[0])], method="linear")
+    assert seq.anchor is None
+    with pytest.raises(ArrayError, match="set_anchor needs method='arap'"):
+        seq.set_anchor(0)
+    with pytest.raises(ArrayError, match="anchor_points needs method='arap'"):
+        seq.anchor_points(0.5)
+
+
 def test_frame_times():
     P, F = grid_mesh(2, 2)
     seq = KeyframeInterpolator(P, F, [(0.5, P), (1.0, P), (2.5, P)], method="linear")
