@@ -337,3 +337,15 @@ def test_command_line_errors_on_sequences(capsys, argv, message):
     code, _, err = run(capsys, *argv)
     assert code == 2
     one_error(err, message)
+
+
+def test_save_scene_writes_whole_files_that_read_back(tmp_path, monkeypatch):
+    from shapeinterp.app.scenes import save_scene
+
+    monkeypatch.chdir(SCENES)
+    scene = read_scene("scene_good.json")
+    target = tmp_path / "saved.json"
+    target.write_text("old")
+    assert save_scene(target, scene) == target
+    assert _resolved(read_scene(target)) == _resolved(scene)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["saved.json"]  # no temporary file left
