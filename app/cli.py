@@ -45,7 +45,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from ..core import (INTERPOLATIONS, METHODS, MIRROR_CHOICES, WEIGHTS, AnchorError, ArrayError, InputError,
-                    display_path, parse_anchor)
+                    display_path, parse_anchor, read_scene)
 
 from . import signals
 from .atomic import OutputError, WriteError, output_state
@@ -61,7 +61,7 @@ from .limits import FPS, FRAMES, PROGRESS_DELAY_S, SAMPLES, SIDE, TIME, TIMES, T
 from .loading import default_files, load_input
 from .logs import LEVELS, PREFIX, logging_to_stderr
 from .render import COLORS
-from .scenes import scene_info_input, scene_job_input, wants_scene
+from .scenes import is_scene_file, load_scene_input, scene_info_input, scene_job_input, wants_scene
 
 __all__ = ["main", "SUBCOMMANDS"]
 
@@ -244,7 +244,7 @@ def build_parsers():
                   epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_globals(app, suppress=False)
     _add_version(app)
-    app.add_argument("mesh", metavar="MESH", nargs="?", type=Path, help="start mesh (OBJ)")
+    app.add_argument("mesh", metavar="MESH", nargs="?", type=Path, help="start mesh (OBJ), or a scene file (SCENE.json) alone")
     app.add_argument("pose", metavar="POSE", nargs="?", type=Path, help="end pose (keyframe .txt or OBJ)")
 
     commands = _Parser(prog=PROG, epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -454,9 +454,13 @@ def _run_export(args):
 
 
 def _run_app(args):
-    if (args.mesh is None) != (args.pose is None):
-        raise UsageError(f"give both MESH and POSE, or neither for the bundled example (see '{PROG} --help')")
-    mesh_path, pose_path = (args.mesh, args.pose) if args.mesh is not None else default_files()
+    scene = args.mesh if args.mesh is not None and args.pose is None and is_scene_file(args.mesh) else None
+    if scene is None and (args.mesh is None) != (args.pose is None):
+        raise UsageError(f"give both MESH and POSE, a SCENE.json, or nothing for the bundled example "
+                         f"(see '{PROG} --help')")
+    if scene is not None:  # refused here, with its file and JSON location, before a window opens
+        load_scene_input(read_scene(scene), interface="app")
+    mesh_path, pose_path = (args.mesh, args.pose) if scene is None and args.mesh is not None else default_files()
     loaded = load_input(mesh_path, pose_path, args.mirror, interface="app")
     from .gui.screen import no_display_reason
 
@@ -465,7 +469,7 @@ def _run_app(args):
         return _fail(reason, EXIT_FAILURE)
     from .gui.view import run  # Dear PyGui is imported only here
 
-    code = run(loaded, mesh_path, pose_path, mirror=args.mirror)
+    code = run(loaded, mesh_path, pose_path, mirror=args.mirror, scene=scene)
     return EXIT_OK if code is None else int(code)
 
 

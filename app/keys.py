@@ -21,7 +21,8 @@ SHORTCUTS = (
     ("Q", "quit", "quit"),
     ("Space", "playback.toggle_play", "play / pause"),
     ("Left / Right", "playback.step", "step one frame back / forward; hold to scrub"),
-    ("Home / End", "playback.go_start", "jump to t = 0 / t = 1"),
+    ("Home / End", "playback.go_start", "jump to t = 0 / t = 1 (the first / last key)"),
+    ("Page Up / Page Down", "next_key", "previous / next key"),
     ("O", "display.toggle_onion", "onion skin: start and end outlines, nearby frames"),
     ("C", "display.toggle_color", "color: plain / distortion"),
     ("S", "display.toggle_side_by_side", "linear and ARAP side by side"),
@@ -34,6 +35,7 @@ SHORTCUTS = (
     ("E", "open_export", "export an animation (GIF, MP4, PNG / OBJ frames)"),
     ("Ctrl+O", "request_open", "open a mesh, then its end pose"),
     ("Ctrl+P", "request_open", "open another end pose for this mesh"),
+    ("Ctrl+S", "save_scene", "save the scene: keys, times, easings"),
     ("F1 or ?", "toggle_help", "show / hide this list"),
     ("Esc", "close_help", "close the export dialog, this list or an error; else dismiss the warnings"),
     ("Left click", "", "pin the nearest vertex as anchor"),
@@ -51,6 +53,8 @@ KEY_ACTIONS = {
     "left": ("playback.step", (-1,)),
     "right": ("playback.step", (1,)),
     "home": ("playback.go_start", ()),
+    "pageup": ("next_key", (-1,)),
+    "pagedown": ("next_key", (1,)),
     "end": ("playback.go_end", ()),
     "o": ("display.toggle_onion", ()),
     "c": ("display.toggle_color", ()),
@@ -66,6 +70,7 @@ KEY_ACTIONS = {
     "e": ("open_export", ()),
     "ctrl+o": ("request_open", ("mesh",)),
     "ctrl+p": ("request_open", ("pose",)),
+    "ctrl+s": ("save_scene", ()),
     "f1": ("toggle_help", ()),
     "shift+/": ("toggle_help", ()),
     "escape": ("close_help", ()),
@@ -79,10 +84,20 @@ MENUS = (
     ("File", (
         ("Open mesh and pose...", "request_open", ("mesh",)),
         ("Open pose...", "request_open", ("pose",)),
+        ("Open scene...", "request_open", ("scene",)),
         "recent",
+        ("Save scene", "save_scene", ()),
+        ("Save scene as...", "request_open", ("save_scene",)),
         ("Export...", "open_export", ()),
         "-",
         ("Quit", "quit", ()),
+    )),
+    ("Keys", (
+        ("Previous key", "next_key", (-1,)),
+        ("Next key", "next_key", (1,)),
+        ("Add key from pose file...", "request_open", ("key_pose",)),
+        ("Add key from this frame", "add_key_from_frame", ()),
+        ("Delete selected key", "delete_key", ()),
     )),
     ("Method", (
         ("Linear", "set_linear", ()),
@@ -118,6 +133,7 @@ MENUS = (
     )),
 )
 _KEY_WORDS = {"left": "Left", "right": "Right", "home": "Home", "end": "End", "space": "Space", "escape": "Esc",
+              "pageup": "Page Up", "pagedown": "Page Down",
               "shift+/": "?"}
 
 

@@ -1,4 +1,4 @@
-"""The recently opened mesh and pose pairs, kept between sessions.
+"""The recently opened files (mesh and pose pairs, scene files), kept between sessions.
 
 Stored as JSON in the user's configuration folder
 (``$XDG_CONFIG_HOME/shapeinterp/recent.json``, else
@@ -69,13 +69,15 @@ class RecentFiles:
         Parameters
         ----------
         mesh_path, pose_path : str or os.PathLike
+            A mesh and its end pose, or a scene file and ``""``.
 
         Returns
         -------
         list of (str, str)
             The entries.
         """
-        pair = (os.path.abspath(os.fspath(mesh_path)), os.path.abspath(os.fspath(pose_path)))
+        pose = os.fspath(pose_path)
+        pair = (os.path.abspath(os.fspath(mesh_path)), os.path.abspath(pose) if pose else "")
         self.entries = [pair] + [e for e in self.entries if e != pair][: self.limit - 1]
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)

@@ -19,27 +19,38 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.geometry import signed_areas
 from ..core import (
     METHOD_LABELS,
     METHODS,
     MIRROR_CHOICES,
-    ARAPInterpolator,
-    LinearInterpolator,
     ShapeInterpError,
+    format_scene,
+    load_scene,
+    read_scene,
+    write_pose,
     parse_anchor,
 )
 from .colors import ColorScale
+from .sequence import Sequence
 from .display import Display
 from .export import ExportCancelled, ExportJob, export_animation
 from .history import History
 from .keys import Keyboard
 from .limits import PICK_RADIUS_PX
+from .atomic import OutputError, atomic_file
 from .loading import collected_warnings, load_mesh, load_pose_for
 from .picking import nearest_vertex
 from .playback import Playback
 from .tasks import ExportTask, SummaryTask, summary_samples
 
 __all__ = ["AppState", "Frame", "Twin"]
+
+#: File dialogs the state can ask the view for: open a mesh (then its pose), another
+#: end pose, a scene, a pose to add as a key; save the scene under a name.
+OPEN_KINDS = ("mesh", "pose", "scene", "key_pose", "save_scene")
+#: Samples per segment of the anchor's drawn path.
+PATH_SAMPLES = 24
 
 #: Gap between the two methods side by side, as a share of the mesh's width.
 SIDE_GAP = 0.12
@@ -158,6 +169,8 @@ class AppState:
         self.history = History()
         self.export_task = None
         self.summary = SummaryTask(background, on_done=self._changed)
+        self.selected_key = 0
+        self._end_inverted = None
         self._frame = None
         self._twin_cache = None
         self._ghosts = {}
@@ -177,6 +190,26 @@ class AppState:
     def n_faces(self):
         """int : triangles of the current mesh."""
         return self.mesh.n_faces
+
+    @property
+    def linear(self):
+        """core.KeyframeInterpolator : the sequence's linear method."""
+        return self.seq.linear
+
+    @property
+    def arap(self):
+        """core.KeyframeInterpolator : the sequence's ARAP method."""
+        return self.seq.arap
+
+    @property
+    def Q(self):
+        """(n, 2) float64 array : the last key's pose (the end pose of two)."""
+        return self.seq.keys[-1].pose
+
+    @property
+    def time(self):
+        """float : the scene time at the timeline's t, in seconds (t itself for two poses)."""
+        return self.seq.time_of(self.playback.t)
 
     @property
     def interpolator(self):
@@ -201,24 +234,190 @@ class AppState:
         return METHOD_LABELS[self.mode]
 
     def _install(self, loaded, mesh_path, pose_path, anchor):
-        """Build both interpolators for ``loaded``; raises before changing anything."""
-        mesh = loaded.mesh
-        Q = loaded.pose.positions
+        """Build the two-key sequence of ``loaded`` (mesh at 0 s, pose at 1 s); raises before changing anything."""
         with collected_warnings("app") as notes:  # e.g. an ill-conditioned system or a mirror-image pose
-            linear = LinearInterpolator(mesh.vertices, Q, mesh.faces)
-            arap = ARAPInterpolator(mesh.vertices, Q, mesh.faces, anchor=anchor)
-        self.loaded, self.mesh, self.Q = loaded, mesh, Q
+            seq = Sequence.two_pose(loaded.mesh, loaded.pose.positions, pose_path, anchor, self.mirror)
+        self.loaded = loaded
+        self._install_sequence(seq, mesh_path, pose_path, tuple(loaded.warnings) + tuple(notes))
+
+    def _install_sequence(self, seq, mesh_path, pose_path, warnings, frames=None):
+        """Show the sequence ``seq`` (built already); ``frames`` sets the timeline's frame count."""
+        self.seq, self.mesh = seq, seq.mesh
         self.mesh_path, self.pose_path = str(mesh_path), str(pose_path)
-        self.linear, self.arap = linear, arap
-        self.warnings = tuple(loaded.warnings) + tuple(notes)
+        self.warnings = tuple(warnings)
+        if frames is not None:
+            self.playback.frames = frames
+        self.selected_key = min(self.selected_key, len(seq.keys) - 1)
         self.status_message = ""  # a notice about the previous files is no longer true
         self.focus_face = None
         self._frame = None
         self.fit_requested = True
         if self.recent is not None:
-            self.recent.add(self.mesh_path, self.pose_path)
+            self.recent.add(*((seq.path, "") if seq.path else (self.mesh_path, self.pose_path)))
         self._start_summaries()
         self._changed()
+
+    def seq_is_two_pose(self):
+        """bool : the sequence is a mesh and one pose as opened (0 s and 1 s, linear, piecewise)."""
+        seq = self.seq
+        return (len(seq.keys) == 2 and seq.times == (0.0, 1.0) and seq.keys[0].is_rest
+                and seq.interpolation == "piecewise" and all(k.easing.name == "linear" for k in seq.keys))
+
+    def end_inverted(self):
+        """int : triangles of the last key inverted against the mesh."""
+        cached = self._end_inverted
+        if cached is None or cached[0] is not self.Q:  # asked every drawn frame: once per end pose
+            P, F = self.mesh.vertices, self.mesh.faces
+            count = int(np.count_nonzero(np.sign(signed_areas(P, F)) * np.sign(signed_areas(self.Q, F)) <= 0))
+            self._end_inverted = cached = (self.Q, count)
+        return cached[1]
+
+    # ------------------------------------------------------------------ scenes and keys
+
+    def open_scene(self, path):
+        """Open a scene file (its mesh, keys, fps and interpolation); on error keep everything.
+
+        Returns
+        -------
+        bool
+            True if opened; otherwise :attr:`error` holds the message.
+        """
+        try:
+            scene = read_scene(path)
+            with collected_warnings("app") as notes:
+                loaded = load_scene(scene)
+                seq = Sequence.from_scene(loaded)
+        except (ShapeInterpError, OSError) as exc:
+            return self._fail(exc)
+        self.loaded = None
+        self.playback.t = 0.0
+        self._install_sequence(seq, scene.mesh, path, notes, frames=seq.frame_count())
+        self.history.clear()
+        self.error = None
+        LOG.info("opened scene %s (%d keys, %g s)", Path(path).name, len(seq.keys), seq.duration)
+        return True
+
+    def save_scene(self, path=None):
+        """Ctrl+S: write the scene file (atomically), and a pose file for each key made in the app.
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            Default: the file the scene was opened from or saved to last.
+
+        Returns
+        -------
+        bool
+            False (and the status line says why) if it could not be written.
+        """
+        path = path or self.seq.path
+        if path is None:
+            self.request_open("save_scene")
+            return False
+        path = Path(path)
+        if path.suffix.lower() != ".json":  # a name typed without its extension
+            path = path.with_name(path.name + ".json")
+        try:
+            written = {}
+            for k in self.seq.unsaved_keys():
+                pose_path = path.with_name(f"{path.stem}.key{k}.txt")
+                with atomic_file(pose_path) as tmp:
+                    write_pose(tmp, self.seq.keys[k].pose, comments=f"key {k} of {path.name}")
+                written[k] = pose_path
+            scene = self.seq.scene(self.mesh_path, path, written)
+            with atomic_file(path) as tmp:
+                tmp.write_text(format_scene(scene, path), encoding="utf-8")  # paths relative to the real name
+        except (ShapeInterpError, OSError, OutputError) as exc:
+            return self._notice(exc)
+        self.seq = self.seq.saved_as(str(path), written)
+        self.pose_path = str(path)
+        if self.recent is not None:
+            self.recent.add(str(path), "")
+        self.status_message = f"saved {path.name}" + (f" and {len(written)} pose file(s) beside it" if written else "")
+        LOG.info("%s", self.status_message)
+        self._changed()
+        return True
+
+    def _edit(self, make):
+        """Apply one edit of the keys (``make(seq)`` returns the new sequence), keeping the scene time."""
+        time = self.time
+        try:
+            with collected_warnings("app") as notes:
+                seq = make(self.seq)
+        except ShapeInterpError as exc:
+            return self._notice(exc)
+        self.seq = seq
+        self.warnings = tuple(dict.fromkeys((*self.warnings, *notes)))
+        self.playback.frames = max(self.playback.frames, 2)
+        self.playback.t = seq.fraction_of(time)
+        self.selected_key = min(self.selected_key, len(seq.keys) - 1)
+        self._frame = self._twin_cache = None
+        self._ghosts = {}
+        self._start_summaries()
+        self._changed()
+        return True
+
+    def set_time(self, time):
+        """Go to a scene time (clipped to the first and last key); the plots' clicks and drags."""
+        self.playback.set_t(self.seq.fraction_of(time))
+
+    def select_key(self, k):
+        """Select key ``k`` and go to its time."""
+        k = int(np.clip(int(k), 0, len(self.seq.keys) - 1))
+        self.selected_key = k
+        self.playback.playing = False
+        self.playback.set_t(self.seq.fraction_of(self.seq.keys[k].time))
+        self._changed()
+
+    def next_key(self, direction=1):
+        """Page Down / Page Up: go to the next (previous) key after (before) the current time."""
+        k = self.seq.neighbour_key(self.time, direction)
+        if k is None:
+            k = len(self.seq.keys) - 1 if direction > 0 else 0
+        self.select_key(k)
+
+    def set_key_time(self, time, k=None):
+        """Move the selected key (or key ``k``) to ``time`` seconds, between its neighbours."""
+        k = self.selected_key if k is None else k
+        if self._edit(lambda seq: seq.with_key_time(k, time)):
+            self.select_key(k)
+            return True
+        return False
+
+    def set_key_easing(self, easing, k=None):
+        """The easing of the segment that starts at the selected key (or key ``k``)."""
+        k = self.selected_key if k is None else k
+        return self._edit(lambda seq: seq.with_easing(k, easing))
+
+    def set_interpolation(self, interpolation):
+        """``"piecewise"`` or ``"smooth"`` (C1 through the keys)."""
+        return self._edit(lambda seq: seq.with_interpolation(interpolation))
+
+    def add_key_from_frame(self):
+        """A new key at the current time, with the current frame's pose (of the current method)."""
+        time, X = self.time, self.frame().X.copy()
+        if self._edit(lambda seq: seq.with_key(time, X)):
+            self.selected_key = self.seq.key_at(time)
+            return True
+        return False
+
+    def add_key_from_file(self, pose_path, time=None):
+        """A new key at the current time (or ``time``) with the pose read from a file."""
+        time = self.time if time is None else float(time)
+        try:
+            loaded = load_pose_for(self.mesh, pose_path, self.mirror, interface="app")
+        except (ShapeInterpError, OSError) as exc:
+            return self._fail(exc)
+        if self._edit(lambda seq: seq.with_key(time, loaded.pose.positions, str(pose_path), self.mirror)):
+            self.selected_key = self.seq.key_at(time)
+            self.warnings = tuple(dict.fromkeys((*self.warnings, *loaded.warnings)))
+            return True
+        return False
+
+    def delete_key(self, k=None):
+        """Delete the selected key (or key ``k``); two keys at least remain."""
+        k = self.selected_key if k is None else k
+        return self._edit(lambda seq: seq.without_key(k))
 
     def read_mesh(self, mesh_path):
         """Read and check a mesh before its pose is asked for; shows the error if it fails.
@@ -265,14 +464,15 @@ class AppState:
         return True
 
     def open_recent(self, index):
-        """Load the ``index``-th pair of :attr:`recent` (File > Open recent).
+        """Load the ``index``-th entry of :attr:`recent` (File > Open recent): a mesh and pose, or a scene.
 
         Returns
         -------
         bool
             As :meth:`load_files`.
         """
-        return self.load_files(*self.recent.entries[int(index)])
+        first, pose = self.recent.entries[int(index)]
+        return self.open_scene(first) if not pose else self.load_files(first, pose)
 
     def set_mirror(self, mirror):
         """Choose how the end pose's mirroring is handled, and reload the pose with it.
@@ -290,6 +490,9 @@ class AppState:
         """
         if mirror not in MIRROR_CHOICES:
             raise ValueError(f"mirror must be one of {MIRROR_CHOICES}, got {mirror!r}")
+        if not self.seq_is_two_pose():
+            return self._notice_text("a scene's keys keep the mirror choice they were read with "
+                                     "(\"mirror\" per key in the scene file)") or False
         previous, self.mirror = self.mirror, mirror
         if self.load_pose(self.pose_path):
             LOG.info("mirror %s", mirror)
@@ -310,7 +513,11 @@ class AppState:
         """
         try:
             loaded = load_pose_for(self.mesh, pose_path, self.mirror, interface="app")
-            self._install(loaded, self.mesh_path, pose_path, anchor=self.anchor)
+            if self.seq_is_two_pose():
+                self._install(loaded, self.mesh_path, pose_path, anchor=self.anchor)
+            elif not self._edit(lambda seq: seq.with_pose(len(seq.keys) - 1, loaded.pose.positions, str(pose_path),
+                                                          self.mirror)):
+                return False  # a sequence's other keys are kept: the pose replaces its last key's
         except (ShapeInterpError, OSError) as exc:
             return self._fail(exc)
         self.error = None
@@ -483,20 +690,26 @@ class AppState:
         cached = self._anchor_path
         if cached is not None and cached[0] is arap and cached[1] == anchor:  # drawn every frame: once per anchor
             return cached[2]
-        ends = np.stack([arap.anchor_points(0.0), arap.anchor_points(1.0)])  # (2, components, 2)
-        if anchor == "centroid":
-            weights = np.bincount(arap.ideal.face_labels, np.abs(arap.ideal.areas), minlength=arap.n_components)
-            path = np.einsum("c,ecd->ed", weights / weights.sum(), ends)
-        else:
-            path = ends[:, arap.labels[anchor if isinstance(anchor, int) else anchor[0]]]
+        seq = self.seq
+        samples = np.unique(np.concatenate([np.linspace(seq.start, seq.end, PATH_SAMPLES * (len(seq.keys) - 1) + 1),
+                                            seq.times]))
+        path = np.stack([self._anchor_point(arap, anchor, t) for t in samples])
         path.setflags(write=False)
         self._anchor_path = (arap, anchor, path)
         return path
 
+    def _anchor_point(self, arap, anchor, time):
+        points = arap.anchor_points(time)  # (components, 2)
+        if anchor == "centroid":
+            F = self.mesh.faces
+            weights = np.bincount(arap.labels[F[:, 0]], np.abs(signed_areas(self.mesh.vertices, F)),
+                                  minlength=arap.n_components)
+            return weights @ points / weights.sum()
+        return points[arap.labels[anchor if isinstance(anchor, int) else anchor[0]]]
+
     def anchor_position(self):
         """Where the anchor is at the current t: (2,) float64 array."""
-        a, b = self.anchor_path()
-        return (1 - self.playback.t) * a + self.playback.t * b
+        return self._anchor_point(self.arap, self.anchor, self.time)
 
     # ------------------------------------------------------------------ inverted triangles
 
@@ -577,14 +790,15 @@ class AppState:
             self._changed()
 
     def request_open(self, kind):
-        """Ctrl+O / Ctrl+P: ask the view for the file dialog of a mesh or a pose.
+        """Ctrl+O / Ctrl+P / ...: ask the view for a file dialog.
 
         Parameters
         ----------
-        kind : {"mesh", "pose"}
+        kind : str
+            One of :data:`OPEN_KINDS`.
         """
-        if kind not in ("mesh", "pose"):
-            raise ValueError(f"kind must be 'mesh' or 'pose', got {kind!r}")
+        if kind not in OPEN_KINDS:
+            raise ValueError(f"kind must be one of {OPEN_KINDS}, got {kind!r}")
         self.open_requested = kind
         self._changed()
 
@@ -618,16 +832,18 @@ class AppState:
         f = self._frame
         key = (self.playback.t, self.mode, self.anchor, id(self.interpolator))
         if f is None or self._frame_key != key:
-            interp = self.interpolator
-            X = interp.at(self.playback.t)
-            f = Frame(self.playback.t, self.mode, X, interp.distortion(X, self.playback.t))
+            f = self.frame_at(self.mode, self.playback.t)
             self._frame, self._frame_key = f, key
         return f
 
     def _box(self):
-        used = self.mesh.used
-        frames = [self.mesh.vertices[used], self.Q[used], self.arap.at(0.5)[used], self.linear.at(0.5)[used]]
-        points = np.concatenate(frames)
+        """The box of the mesh, every key and both methods' frames halfway between keys."""
+        seq, used = self.seq, self.mesh.used
+        times = np.asarray(seq.times)
+        middles = (times[:-1] + times[1:]) / 2
+        frames = [self.mesh.vertices, *(k.pose for k in seq.keys),
+                  *(interp.at(t) for t in middles for interp in (seq.arap, seq.linear))]
+        points = np.concatenate([X[used] for X in frames])
         return points.min(axis=0), points.max(axis=0)
 
     def bounds(self):
@@ -685,21 +901,22 @@ class AppState:
                 key = (t, self.mode, self.anchor, id(self.interpolator))
                 X = self._ghosts.get(key)
                 if X is None:
-                    X = self.interpolator.at(t)
+                    X = self.interpolator.at(self.seq.time_of(t))
                 cache[key] = X
                 out.append((X, 1.0 - 0.6 * (k - 1) / max(d.ghosts, 1)))
         self._ghosts = cache  # kept: the frames still shown (playback reuses them as t moves on)
         return out
 
     def frame_at(self, mode, t):
-        """A frame of ``mode`` at ``t`` without changing the state."""
-        interp = self.interpolator_for(mode)
-        X = interp.at(t)
-        return Frame(float(t), mode, X, interp.distortion(X, t))
+        """A frame of ``mode`` at the timeline's ``t`` (0..1) without changing the state."""
+        interp, time = self.interpolator_for(mode), self.seq.time_of(t)
+        X = interp.at(time)
+        return Frame(float(t), mode, X, interp.distortion(X, time))
 
     def _start_summaries(self):
         """(Re)compute both methods' distortion summaries, maybe in a thread."""
-        self.summary.start({"linear": self.linear, "arap": self.arap}, summary_samples(self.mesh.n_faces))
+        self.summary.start({"linear": self.linear, "arap": self.arap}, summary_samples(self.mesh.n_faces),
+                           span=(self.seq.start, self.seq.end))
 
     def summaries(self, wait=0.0):
         """Both methods' complete distortion summaries, or None while computing (:meth:`SummaryTask.result`)."""
@@ -745,7 +962,8 @@ class AppState:
         -------
         app.export.ExportJob
         """
-        return ExportJob(mesh=self.mesh, Q=self.Q, out=Path(out), format=fmt,
+        scene = None if self.seq_is_two_pose() else self.seq.loaded_scene(self.mesh_path)
+        return ExportJob(mesh=self.mesh, Q=self.Q, out=Path(out), format=fmt, scene=scene,
                          method="arap" if method == "both" else method, anchor=self.anchor,
                          frames=self.playback.frames, fps=float(fps), size=(int(size[0]), int(size[1])),
                          color=self.display.export_color(), onion=bool(onion), side_by_side=method == "both",
@@ -800,7 +1018,7 @@ class AppState:
         parts = [
             f"{self.n_vertices} vertices, {self.n_faces} triangles",
             self.mode_label(),
-            f"t = {self.playback.t:.3f} (frame {self.playback.frame_index}/{self.playback.frames - 1})",
+            f"{self.time_text()} (frame {self.playback.frame_index}/{self.playback.frames - 1})",
             f"anchor {self.anchor_label()}",
             (f"playing {self.playback.loop_mode} {self.playback.speed:g}x" if self.playback.playing
              else "paused"),
@@ -808,6 +1026,10 @@ class AppState:
         if frame_ms is not None:
             parts.append(f"{frame_ms:.1f} ms/frame")
         return " | ".join(parts)
+
+    def time_text(self):
+        """str : ``"t = 0.500"`` for two poses, ``"t = 1.250 s"`` on a scene's clock."""
+        return f"t = {self.time:.3f}" + ("" if self.seq_is_two_pose() else " s")
 
     def warning_line(self):
         """str : warnings of the files loaded and the last notice, or ''."""

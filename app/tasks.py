@@ -224,7 +224,7 @@ class SummaryTask:
         self._lock = threading.Lock()
         self._ready = threading.Condition(self._lock)
 
-    def start(self, interpolators, samples):
+    def start(self, interpolators, samples, span=(0.0, 1.0)):
         """(Re)compute the summaries.
 
         Parameters
@@ -232,7 +232,9 @@ class SummaryTask:
         interpolators : dict of str to interpolator
             Method name -> interpolator with ``at(t)`` and ``distortion(X, t)``.
         samples : int
-            Equally spaced times from 0 to 1.
+            Equally spaced times over ``span``.
+        span : (float, float)
+            The first and last time (a sequence's first and last key).
         """
         with self._lock:
             self._generation += 1
@@ -240,13 +242,13 @@ class SummaryTask:
             self._extents, self._progress, self._total = [], None, int(samples)
             generation = self._generation
         if self.background:
-            threading.Thread(target=self._compute, args=(generation, dict(interpolators), int(samples)),
+            threading.Thread(target=self._compute, args=(generation, dict(interpolators), int(samples), span),
                              name="shapeinterp-summary", daemon=True).start()
         else:
-            self._compute(generation, interpolators, int(samples))
+            self._compute(generation, interpolators, int(samples), span)
 
-    def _compute(self, generation, interpolators, samples):
-        ts = np.linspace(0.0, 1.0, samples)
+    def _compute(self, generation, interpolators, samples, span):
+        ts = np.linspace(float(span[0]), float(span[1]), samples)
         colors = [c for c in COLORS if c != "plain"]
         for batch in coarse_to_fine(samples):
             rows = []

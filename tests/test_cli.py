@@ -249,9 +249,10 @@ def test_app_dispatch_uses_the_lazy_view(capsys, monkeypatch, seed_dir):
     calls = []
     fake = types.ModuleType("shapeinterp.app.gui.view")
     logger = logging.getLogger("shapeinterp")
-    fake.run = lambda loaded, mesh_path, pose_path, mirror: calls.append((loaded, mesh_path, pose_path, logger.level,
-                                                                            mirror))
+    fake.run = lambda loaded, mesh_path, pose_path, mirror, scene=None: calls.append(
+        (loaded, mesh_path, pose_path, logger.level, mirror, scene))
     monkeypatch.setitem(sys.modules, "shapeinterp.app.gui.view", fake)
+    monkeypatch.setattr("shapeinterp.app.gui.screen.no_display_reason", lambda: None)  # as if a display were there
     assert run(capsys, "--log-level", "info")[0] == 0
     assert calls[-1][0].mesh.n_vertices == 379 and calls[-1][3] == logging.INFO  # the CLI set up logging
     assert run(capsys, seed_dir / "man.obj", seed_dir / "keyframe.txt")[0] == 0

@@ -63,7 +63,10 @@ def test_the_apps_scale_is_the_exports_scale(man, tmp_path, monkeypatch):
     assert job.scale == app_scale
     export_animation(job)
     export_animation(dataclasses.replace(job, scale=None, out=tmp_path / "b.gif"))  # the CLI's way: fitted to its frames
-    assert used == [app_scale, app_scale]
+    assert used[0] == app_scale
+    # the CLI's frames come from the two-pose interpolators, the app's from its two-key sequence (equal to 1e-12)
+    assert used[1].color == app_scale.color and used[1].clipped == app_scale.clipped
+    assert used[1].extent == pytest.approx(app_scale.extent, rel=1e-12)
     assert app_scale.extent > 0.3 and app_scale.clipped  # the 99th percentile, the outliers above it
 
 

@@ -13,6 +13,7 @@ import pytest
 from shapeinterp.app.gui.canvas_math import MIN_PLOT_LINES
 from shapeinterp.app.gui.view import LINE_H, MIN_SIZE
 from tests.support.gui import RunningApp, after_all_input, canvas, mesh_pixels, type_into
+from tests.support.paths import ASSETS
 
 pytestmark = [pytest.mark.gui, pytest.mark.timeout(90)]
 pytest.importorskip("dearpygui", reason="the app's window needs Dear PyGui")
@@ -148,3 +149,41 @@ def test_anchor_field_undo_greyed_and_the_menus(fresh, tmp_path):
     fresh.wait_state(lambda s: s["playing"], what="Play from the menu")
     fresh.key("space")
     fresh.wait_state(lambda s: not s["playing"], what="paused")
+
+
+def test_scene_keys_edit_play_save_and_reopen(fresh, tmp_path):
+    """Issue 12's round trip in the real app: open the bundled scene, add a key, change an easing, play, save, reopen."""
+    fresh.command(f"open_scene {ASSETS / 'wave.json'}")
+    s = fresh.wait_state(lambda s: len(s["keys"]) == 5 and s["scene"], 20, "the bundled scene")
+    fresh.screenshot(tmp_path / "scene.png")
+    fresh.key("Next")  # Page Down: the next key
+    s = fresh.wait_state(lambda s: s["selected_key"] == 1, what="Page Down to key 2")
+    assert s["t"] == pytest.approx((s["keys"][1][0] - s["keys"][0][0]) / (s["keys"][-1][0] - s["keys"][0][0]))
+    fresh.command("t 0.1", f"key_file {ASSETS / 'keyframe.txt'}")
+    s = fresh.wait_state(lambda s: len(s["keys"]) == 6, what="a key added from a pose file")
+    assert s["selected_key"] == 1 and "keyframe.txt" not in s["warnings"]
+    fresh.command("easing easeOutBack")
+    s = fresh.wait_state(lambda s: s["keys"][1][1] == "easeOutBack", what="the new key's easing")
+    fresh.key("space")
+    fresh.wait_state(lambda s: s["playing"] and s["t"] > 0.15, 20, "playback of the scene")
+    fresh.key("space")
+    digests = {}
+    for t in (0.05, 0.13, 0.5, 0.77):
+        fresh.command(f"t {t}")
+        digests[t] = fresh.wait_state(lambda s: s["t"] == t, what=f"t = {t}")["x_digest"]
+    saved = tmp_path / "edited.json"
+    fresh.command(f"save_scene {saved}")
+    fresh.wait_state(lambda s: s["scene"] == str(saved), what="the saved scene")
+    assert saved.is_file() and not list(tmp_path.glob("*.tmp*"))
+    fresh.command(f"open_scene {ASSETS / 'wave.json'}")
+    fresh.wait_state(lambda s: len(s["keys"]) == 5, what="the bundled scene again")
+    fresh.command(f"open_scene {saved}")
+    s = fresh.wait_state(lambda s: len(s["keys"]) == 6 and s["scene"] == str(saved), what="the edited scene reopened")
+    assert s["keys"][1][1] == "easeOutBack"
+    for t, digest in digests.items():
+        fresh.command(f"t {t}")
+        assert fresh.wait_state(lambda s: s["t"] == t, what=f"t = {t}")["x_digest"] == digest, f"frame at t = {t}"
+    fresh.screenshot(tmp_path / "reopened.png")
+    mesh, pose = ASSETS / "man.obj", ASSETS / "keyframe.txt"
+    fresh.command(f"open {mesh} {pose}")
+    fresh.wait_state(lambda s: len(s["keys"]) == 2 and not s["scene"], what="two poses again")

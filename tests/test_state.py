@@ -298,10 +298,22 @@ def test_anchor_change_moves_but_does_not_reshape(state):
     np.testing.assert_allclose(after[120], 0.5 * (state.mesh.vertices[120] + state.Q[120]), atol=1e-9)
 
 
+def assert_straight_path(path, a, b):
+    """A two-pose anchor path: from ``a`` to ``b`` along the segment between them (drawn as a polyline)."""
+    np.testing.assert_allclose(path[[0, -1]], [a, b], atol=1e-12)
+    length = np.linalg.norm(b - a)
+    if length == 0:  # a vertex that does not move
+        np.testing.assert_allclose(path, np.broadcast_to(a, path.shape), atol=1e-12)
+        return
+    d = (b - a) / length
+    off = (path - a) @ np.array([-d[1], d[0]])
+    assert np.abs(off).max() < 1e-9 * max(1.0, length) and len(path) > 2
+
+
 def test_anchor_position_and_path(state):
     state.set_anchor(7)
     state.playback.set_t(0.25)
-    np.testing.assert_allclose(state.anchor_path(), [state.mesh.vertices[7], state.Q[7]])
+    assert_straight_path(state.anchor_path(), state.mesh.vertices[7], state.Q[7])
     np.testing.assert_allclose(state.anchor_position(), state.frame().X[7], atol=1e-9)
 
 
@@ -755,13 +767,13 @@ def test_frames_below_the_limit_say_what_they_became_and_speed_has_fps(state):
 
 def test_anchor_path_follows_every_anchor_change_and_new_pose(state):
     state.set_anchor(7)
-    np.testing.assert_allclose(state.anchor_path(), [state.mesh.vertices[7], state.Q[7]])
+    assert_straight_path(state.anchor_path(), state.mesh.vertices[7], state.Q[7])
     state.set_anchor(12)
-    np.testing.assert_allclose(state.anchor_path(), [state.mesh.vertices[12], state.Q[12]])
+    assert_straight_path(state.anchor_path(), state.mesh.vertices[12], state.Q[12])
     state.undo_anchor()
-    np.testing.assert_allclose(state.anchor_path(), [state.mesh.vertices[7], state.Q[7]])
+    assert_straight_path(state.anchor_path(), state.mesh.vertices[7], state.Q[7])
     assert state.load_pose(default_files()[1])  # a new interpolator, the same anchor
-    np.testing.assert_allclose(state.anchor_path(), [state.mesh.vertices[7], state.Q[7]])
+    assert_straight_path(state.anchor_path(), state.mesh.vertices[7], state.Q[7])
 
 
 def test_held_arrow_scrubs_at_a_steady_rate(state):

@@ -140,7 +140,8 @@ class MeshCanvas:
         self._faces = None
         self._loops = []
         self._shown_key = None
-        self._anchor_path = dpg.draw_line((0, 0), (0, 0), color=ANCHOR_PATH, thickness=2, parent=self.world)
+        self._anchor_path = dpg.draw_polyline([(0, 0), (0, 0)], color=ANCHOR_PATH, thickness=2, parent=self.world)
+        self._path_shown = None
         self._hover_tri = dpg.draw_triangle((0, 0), (0, 0), (0, 0), color=HOVER, thickness=3,
                                             parent=self.world, show=False)
         self._anchor_marker = dpg.draw_circle((0, 0), 6, color=ANCHOR, fill=(255, 255, 255, 200), thickness=3,
@@ -374,8 +375,10 @@ class MeshCanvas:
         return len(self._outline_items) + 1
 
     def _update_anchor(self, state, twin=None):
-        a, b = state.anchor_path()
-        dpg.configure_item(self._anchor_path, p1=a.tolist(), p2=b.tolist())
+        path = state.anchor_path()
+        if path is not self._path_shown:  # a new path only when the anchor or the keys change
+            self._path_shown = path
+            _configure(self._anchor_path, points=path.tolist())
         position = state.anchor_position()
         centre = self.transform.world_to_screen(position)
         dpg.configure_item(self._anchor_marker, center=centre.tolist())

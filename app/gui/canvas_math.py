@@ -23,8 +23,8 @@ __all__ = [
     "focus_box",
 ]
 
-#: Lines below the canvas: the timeline, the status line and two of warnings.
-BOTTOM_LINES = 4
+#: Lines below the canvas: the key strip, the timeline, the status line and two of warnings.
+BOTTOM_LINES = 5
 #: Smallest height of a plot, in lines.
 MIN_PLOT_LINES = 7
 #: Number of color levels; a triangle's fill is only resent when its level changes.

@@ -43,6 +43,14 @@ class FileDialogs:
         self.mesh_dialog = self._dialog("Open mesh (.obj)", self._mesh_chosen, width, height, (".obj", ".*"))
         self.pose_dialog = self._dialog("Open end pose (.txt / .obj)", self._pose_chosen, width, height,
                                         (".txt", ".obj", ".*"))
+        self.scene_dialog = self._dialog("Open scene (.json)", self._chosen(state.open_scene), width, height,
+                                         (".json", ".*"))
+        self.key_dialog = self._dialog("Add a key from a pose file (.txt / .obj)",
+                                       self._chosen(state.add_key_from_file), width, height, (".txt", ".obj", ".*"))
+        self.save_dialog = self._dialog("Save scene as (.json)", self._chosen(state.save_scene), width, height,
+                                        (".json",))
+        self._dialogs = {"mesh": self.mesh_dialog, "pose": self.pose_dialog, "scene": self.scene_dialog,
+                         "key_pose": self.key_dialog, "save_scene": self.save_dialog}
 
     @staticmethod
     def _dialog(label, callback, width, height, extensions):
@@ -52,19 +60,41 @@ class FileDialogs:
                 dpg.add_file_extension(ext)
         return tag
 
+    def _chosen(self, action):
+        """A dialog callback that calls ``action(path)`` with the chosen file."""
+        def chosen(sender, app_data):
+            path = self._selected(app_data)
+            if path:
+                action(path)
+        return chosen
+
+    def open(self, kind):
+        """Show the file dialog of ``kind`` (one of :data:`app.state.OPEN_KINDS`)."""
+        if kind == "mesh":
+            return self.open_mesh()
+        if kind == "pose":
+            return self.open_pose()
+        self._mesh_choice = None
+        dialog = self._dialogs[kind]
+        near = self.state.seq.path or self.state.mesh_path
+        dpg.configure_item(dialog, default_path=self._directory(near))
+        if kind == "save_scene":
+            dpg.configure_item(dialog, default_filename=Path(self.state.seq.path or "scene.json").stem)
+        dpg.show_item(dialog)
+
     def close(self):
         """Cancel an open file dialog (Esc)."""
         self._mesh_choice = None
-        for dialog in (self.mesh_dialog, self.pose_dialog):
+        for dialog in self._dialogs.values():
             dpg.configure_item(dialog, show=False)
 
     def visible(self):
         """bool : a file dialog is open."""
-        return any(dpg.is_item_shown(d) for d in (self.mesh_dialog, self.pose_dialog))
+        return any(dpg.is_item_shown(d) for d in self._dialogs.values())
 
     def shown(self):
-        """dict or None : the open dialog ("mesh" or "pose"), its title and size in pixels."""
-        for name, dialog in (("mesh", self.mesh_dialog), ("pose", self.pose_dialog)):
+        """dict or None : the open dialog (its kind), its title and size in pixels."""
+        for name, dialog in self._dialogs.items():
             if dpg.is_item_shown(dialog):
                 config = dpg.get_item_configuration(dialog)
                 return {"which": name, "label": config["label"], "size": [config["width"], config["height"]]}

@@ -33,7 +33,9 @@ SERIES_COLORS = {
 }
 #: The current-t line: white, unlike every series.
 T_LINE_COLOR = (250, 250, 250, 255)
-#: Room left and right of t in [0, 1], so the t line is not on the border at the ends.
+#: The keys' vertical lines in the over-t plot.
+KEY_LINE_COLOR = (235, 190, 60, 120)
+#: Room left and right of the keys' span (a share of it), so the t line is not on the border at the ends.
 T_MARGIN = 0.03
 
 
@@ -115,20 +117,21 @@ class DistortionPlots:
                                                label=f"{'ARAP' if mode == 'arap' else 'linear'} {stat}")
                     dpg.bind_item_theme(item, _line_theme(SERIES_COLORS[mode, stat]))
                     self.lines[mode, stat] = item
+            self.key_lines = dpg.add_inf_line_series([0.0, 1.0], parent=self.sum_y, label="keys")
+            dpg.bind_item_theme(self.key_lines, _line_theme(KEY_LINE_COLOR))
             self.t_line = dpg.add_drag_line(parent=self.summary_plot, default_value=0.0, vertical=True,
                                             color=T_LINE_COLOR, thickness=2.0, callback=self._dragged,
                                             label="t")
-        dpg.set_axis_limits(self.sum_x, -T_MARGIN, 1.0 + T_MARGIN)
+        self._span = None
         with dpg.item_handler_registry() as handlers:
             dpg.add_item_clicked_handler(button=dpg.mvMouseButton_Left, callback=self._clicked)
         dpg.bind_item_handler_registry(self.summary_plot, handlers)
 
     def _dragged(self, sender, app_data=None, user_data=None):
-        self._on_scrub(float(np.clip(dpg.get_value(sender), 0.0, 1.0)))
+        self._on_scrub(float(dpg.get_value(sender)))  # the state clips to the keys' span
 
     def _clicked(self, *args):
-        x = float(dpg.get_plot_mouse_pos()[0])
-        self._on_scrub(float(np.clip(x, 0.0, 1.0)))
+        self._on_scrub(float(dpg.get_plot_mouse_pos()[0]))
 
     @property
     def uses_bars(self):
@@ -174,8 +177,9 @@ class DistortionPlots:
         scale : app.colors.ColorScale
             Colour scale of the measure (its value range bounds the plots).
         """
-        if dpg.get_value(self.t_line) != state.playback.t:
-            dpg.set_value(self.t_line, state.playback.t)
+        if dpg.get_value(self.t_line) != state.time:
+            dpg.set_value(self.t_line, state.time)
+        self._set_span(state.seq)
         measure = MEASURE_INFO[state.display.measure]
         low, high = scale.value_range()
         self._update_summary(state, measure, high)
@@ -192,6 +196,17 @@ class DistortionPlots:
             lo, hi = self._extent(values, low, high)
             dpg.configure_item(self.hist, min_range=lo, max_range=hi)
             dpg.set_value(self.hist, [plotted])
+
+    def _set_span(self, seq):
+        """The over-t plot spans the sequence, with a line at every key."""
+        span = (seq.start, seq.end, seq.times)
+        if span == self._span:
+            return
+        self._span = span
+        margin = T_MARGIN * seq.duration
+        dpg.set_axis_limits(self.sum_x, seq.start - margin, seq.end + margin)
+        dpg.configure_item(self.sum_x, label="t" if seq.times == (0.0, 1.0) else "t (s)")
+        dpg.set_value(self.key_lines, [list(seq.times)])
 
     @staticmethod
     def _extent(values, low, high):

@@ -11,6 +11,7 @@ Set ``SHAPEINTERP_TEST_DIR`` to a directory and the app
   ``screenshot PATH``, ``t VALUE``, ``mode linear|arap`` (t kept),
   ``color plain|distortion``, ``measure NAME``, ``onion 0|1``,
   ``open MESH POSE``, ``open_pose POSE``, ``resize W H``, ``anchor K|centroid``, ``export_format FMT``,
+  ``open_scene PATH``, ``key_file POSE``, ``easing NAME``, ``save_scene PATH``,
   ``key NAME``.
 
 Screenshots use ``dpg.output_frame_buffer``, which writes the PNG a
@@ -30,6 +31,8 @@ import dearpygui.dearpygui as dpg
 __all__ = ["TestHooks", "ENV_VAR"]
 
 ENV_VAR = "SHAPEINTERP_TEST_DIR"
+#: Frames drawn after a screenshot command before the frame buffer is read.
+SHOT_DELAY_FRAMES = 3
 LOG = logging.getLogger(__name__)
 
 
@@ -50,6 +53,7 @@ class TestHooks:
         self.ack = self.dir / "ack"
         self.count = 0
         self._last = None
+        self._shots = []  # [path, frames still to draw] of screenshots asked for
 
     @classmethod
     def from_env(cls, environ=None):
@@ -64,6 +68,11 @@ class TestHooks:
         ----------
         app : app.view.App
         """
+        for shot in list(self._shots):
+            shot[1] -= 1
+            if shot[1] <= 0:
+                self._shots.remove(shot)
+                dpg.output_frame_buffer(file=shot[0])
         snapshot = app.snapshot()
         if snapshot != self._last:
             self._last = snapshot
@@ -87,7 +96,9 @@ class TestHooks:
         state = app.state
         self.count += 1
         if name == "screenshot":
-            dpg.output_frame_buffer(file=args[0])
+            # output_frame_buffer reads the frame buffer before the next frame is drawn, which after a
+            # buffer swap can hold a frame from two frames back: capture once two more frames are drawn
+            self._shots.append([args[0], SHOT_DELAY_FRAMES])
         elif name == "t":
             state.playback.set_t(float(args[0]))
         elif name == "mode":
@@ -107,6 +118,14 @@ class TestHooks:
             dpg.set_viewport_height(int(args[1]))
         elif name == "anchor":
             state.set_anchor_text(args[0])
+        elif name == "open_scene":
+            state.open_scene(args[0])
+        elif name == "key_file":
+            state.add_key_from_file(args[0])
+        elif name == "easing":
+            state.set_key_easing(args[0])
+        elif name == "save_scene":
+            state.save_scene(args[0])
         elif name == "export_format":
             dpg.set_value(app.export.format, args[0])
             app.export._format_changed(None, args[0])

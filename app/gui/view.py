@@ -9,6 +9,7 @@ each frame the view updates its existing draw items from the state (see
 from __future__ import annotations
 
 import gc
+import hashlib
 import logging
 import time
 from collections import deque
@@ -30,6 +31,7 @@ from ..state import AppState
 from .canvas import MeshCanvas
 from .canvas_math import Layout, focus_box
 from .legend import ColorLegend
+from .timeline import KeyPanel, KeyStrip
 from .dialogs import ErrorDialog, ExportDialog, FileDialogs, HelpOverlay
 from .plots import DistortionPlots
 from .screen import NoDisplayError, no_display_reason
@@ -51,6 +53,9 @@ DISABLED_TEXT = (115, 115, 115, 255)
 MIN_SIZE = (800, 560)
 #: Height of the warnings box, in lines (it scrolls when they are longer).
 WARNING_LINES = 2
+#: Room right of the timeline for the time text; height of the key strip above it.
+TIME_TEXT_W = 130
+KEY_STRIP_H = 14
 #: Width of the export dialog.
 EXPORT_WIDTH = 520
 ACTIVE_BUTTON = (40, 110, 190, 255)
@@ -68,6 +73,9 @@ def _key_names():
         dpg.mvKey_Spacebar: "space", dpg.mvKey_Left: "left", dpg.mvKey_Right: "right",
         dpg.mvKey_Home: "home", dpg.mvKey_End: "end", dpg.mvKey_F1: "f1", dpg.mvKey_Slash: "/",
         dpg.mvKey_Escape: "escape", dpg.mvKey_Open_Brace: "[", dpg.mvKey_Close_Brace: "]",
+        # Dear PyGui 2 has no constants for ImGui's PageUp / PageDown (its mvKey_Prior / mvKey_Next are
+        # the old Win32 codes); in ImGuiKey they come just before Home.
+        dpg.mvKey_Home - 2: "pageup", dpg.mvKey_Home - 1: "pagedown",
     })
     return names
 
@@ -115,7 +123,7 @@ class FrameTimer:
 
 
 
-def run(loaded, mesh_path, pose_path, size=None, mirror="auto"):
+def run(loaded, mesh_path, pose_path, size=None, mirror="auto", scene=None):
     """Open the app window and run until Q or the window is closed.
 
     Logging is set up by the caller (:func:`app.logs.logging_to_stderr`):
@@ -129,6 +137,8 @@ def run(loaded, mesh_path, pose_path, size=None, mirror="auto"):
         Initial viewport size.
     mirror : str
         The mirror choice ``loaded`` was read with.
+    scene : str or os.PathLike, optional
+        A scene file to open instead (checked by the caller).
 
     Returns
     -------
@@ -146,6 +156,8 @@ def run(loaded, mesh_path, pose_path, size=None, mirror="auto"):
         raise NoDisplayError(reason)
     try:
         state = AppState(loaded, mesh_path, pose_path, background=True, mirror=mirror, recent=RecentFiles())
+        if scene is not None:
+            state.open_scene(scene)
         return App(state, TestHooks.from_env(), size or DEFAULT_SIZE).run()
     finally:
         state = None
@@ -215,11 +227,14 @@ class App:
                 with dpg.child_window(width=lay.side_w, height=lay.canvas_h, border=False) as self.side:
                     with dpg.group() as self.controls_group:
                         self._controls()
-                    self.plots = DistortionPlots(self.side, lay.plot_h, st.playback.set_t,
+                        self.key_panel = KeyPanel(st, self.line_h)
+                    self.plots = DistortionPlots(self.side, lay.plot_h, st.set_time,
                                                  axis_choice=(PLOT_AXES, st.display.set_plot_axis))
+            self.key_strip = KeyStrip(self.window, self.size[0] - TIME_TEXT_W, KEY_STRIP_H)
             with dpg.group(horizontal=True):
-                self.timeline = dpg.add_slider_int(label="", min_value=0, max_value=st.playback.frames - 1, width=-110,
-                                                   format="frame %d", callback=lambda s, v: st.playback.set_frame(v))
+                self.timeline = dpg.add_slider_int(label="", min_value=0, max_value=st.playback.frames - 1,
+                                                   width=-TIME_TEXT_W + 10, format="frame %d",
+                                                   callback=lambda s, v: st.playback.set_frame(v))
                 self.t_text = dpg.add_text("t = 0.000")
             self.status = dpg.add_text("")
             with dpg.child_window(height=WARNING_LINES * self.line_h - 6, border=False) as self.warning_box, \
@@ -372,6 +387,7 @@ class App:
     def _key_pressed(self, sender, code):
         name = KEY_NAMES.get(code)
         if name is None:
+            LOG.debug("key code %s: no action", code)
             return
         if name == "escape" and (self.files.visible() or self.export.browsing()):  # Esc cancels a file dialog
             self.files.close()
@@ -389,7 +405,7 @@ class App:
             self.export.browsing()
 
     def _text_inputs(self):
-        return (self.frames, self.anchor_input, *self.export.text_inputs)
+        return (self.frames, self.anchor_input, self.key_panel.time, *self.export.text_inputs)
 
     def _key_released(self, sender, code):
         name = KEY_NAMES.get(code)
@@ -409,6 +425,12 @@ class App:
             self._view_changed()
 
     def _clicked(self, sender, button):
+        if dpg.is_item_hovered(self.key_strip.drawlist):  # a key marker: select that key
+            x = dpg.get_mouse_pos(local=False)[0] - dpg.get_item_rect_min(self.key_strip.drawlist)[0]
+            k = self.key_strip.key_under(self.state, x)
+            if k is not None:
+                self.state.select_key(k)
+            return
         local, hovered = self._canvas_mouse()
         if hovered and time.perf_counter() > self._dialog_until:
             self.state.pick_anchor(local, self.canvas.transform.world_to_screen, PICK_RADIUS_PX)
@@ -464,6 +486,7 @@ class App:
         lay = self.layout = Layout.from_viewport(w, h, self.line_h, self._laid_out_controls)
         self.canvas.resize(lay.canvas_w, lay.canvas_h)
         self.legend.resize(lay.scale_w, lay.canvas_h)
+        self.key_strip.resize(w - TIME_TEXT_W)
         dpg.configure_item(self.side, width=lay.side_w, height=lay.canvas_h)
         for plot in (self.plots.triangle_plot, self.plots.summary_plot):
             dpg.configure_item(plot, height=lay.plot_h)
@@ -511,7 +534,7 @@ class App:
             _freeze_garbage()
         if st.open_requested is not None:
             kind, st.open_requested = st.open_requested, None
-            self.files.open_mesh() if kind == "mesh" else self.files.open_pose()
+            self.files.open(kind)
         if st.fit_requested:
             st.fit_requested = False
             self.canvas.fit(*st.bounds())
@@ -546,7 +569,9 @@ class App:
             dpg.set_viewport_title(title)
         dpg.configure_item(self.timeline, max_value=st.playback.frames - 1)
         self._set(self.timeline, st.playback.frame_index)
-        dpg.set_value(self.t_text, f"t = {st.playback.t:.3f}")
+        dpg.set_value(self.t_text, st.time_text())
+        self.key_strip.update(st)
+        self.key_panel.update()
         for mode, button in self.mode_buttons.items():
             dpg.bind_item_theme(button, self.active_theme if mode == st.mode else 0)
         dpg.configure_item(self.play_button, label="Pause (Space)" if st.playback.playing else "Play (Space)")
@@ -573,7 +598,7 @@ class App:
         dpg.set_value(self.warning, "; ".join(n for n in notes if n))
         dpg.configure_item(self.dismiss_button, show=bool(st.warning_line()))
         inverted = len(st.inverted_faces())
-        end_inverted = st.loaded.pose.inverted
+        end_inverted = st.end_inverted()
         dpg.configure_item(self.inverted_button, show=bool(inverted or end_inverted),
                            label=f"show inverted (I): {inverted} at this t" if inverted else
                            f"show inverted (I): {end_inverted} in the end pose")
@@ -631,6 +656,9 @@ class App:
                       "export_out": str(dpg.get_value(self.export.out))},
             "undo_enabled": st.history.can_undo, "undo_tip": st.undo_hint(), "mirror": st.mirror,
             "recent": [list(e) for e in st.recent.entries] if st.recent is not None else [],
+            "keys": [[k.time, k.easing.name] for k in st.seq.keys], "selected_key": st.selected_key,
+            "scene": st.seq.path, "interpolation": st.seq.interpolation,
+            "x_digest": hashlib.sha1(np.ascontiguousarray(st.frame().X).tobytes()).hexdigest(),
             "side_by_side": st.display.side_by_side, "ghosts_shown": self.canvas.ghosts_shown(),
             "focus": st.focus_face, "plot_axis": st.display.plot_axis,
             "hover": self._hover_face, "hover_text": dpg.get_value(self.hover_text), "mouse": None if self._mouse is None else self._mouse.tolist(),

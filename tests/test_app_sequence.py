@@ -1,0 +1,109 @@
+"""The app's sequence of keys (app/sequence.py and the state's scene and key actions), without a window."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from shapeinterp.app.loading import default_files
+from shapeinterp.app.state import AppState
+from shapeinterp.core import ARAPInterpolator, LinearInterpolator, read_scene
+from tests.support.paths import ASSETS
+
+WAVE = ASSETS / "wave.json"
+
+
+@pytest.fixture
+def state(man):
+    return AppState(man, *default_files())
+
+
+def test_two_poses_are_the_two_pose_interpolators(state, man):
+    P, Q, F = man.mesh.vertices, man.pose.positions, man.mesh.faces
+    arap, linear = ARAPInterpolator(P, Q, F), LinearInterpolator(P, Q, F)
+    assert state.seq_is_two_pose() and state.time_text() == "t = 0.000"
+    for t in (0.0, 0.3, 0.5, 1.0):
+        state.playback.set_t(t)
+        for mode, ref in (("arap", arap), ("linear", linear)):
+            state.set_mode(mode, reset=False)
+            np.testing.assert_allclose(state.frame().X, ref.at(t), rtol=0, atol=1e-12)
+    state.playback.set_t(1.0)
+    np.testing.assert_array_equal(state.frame().X, Q)  # the key itself, bit for bit
+
+
+def test_open_scene_edit_keys_and_refusals(state):
+    assert state.open_scene(WAVE)
+    seq = state.seq
+    assert len(seq.keys) == 5 and not state.seq_is_two_pose() and state.time_text().endswith(" s")
+    assert state.playback.frames == seq.frame_count()
+    state.next_key(1)
+    assert state.selected_key == 1 and state.time == pytest.approx(seq.times[1])
+    # a key's time stays between its neighbours; the message says so and nothing changes
+    assert not state.set_key_time(seq.times[2] + 0.1)
+    assert "between its neighbours" in state.status_message and state.seq is seq
+    assert state.set_key_time((seq.times[0] + seq.times[2]) / 2)
+    assert state.seq.times[1] == pytest.approx((seq.times[0] + seq.times[2]) / 2)
+    assert state.set_key_easing("easeOutBack") and state.seq.keys[1].easing.name == "easeOutBack"
+    assert not state.set_key_easing("wobbly") and "wobbly" in state.status_message
+    assert state.set_interpolation("piecewise") and state.seq.interpolation == "piecewise"
+    # a key from the current frame, at the current time; none where a key is already
+    state.set_time((state.seq.times[2] + state.seq.times[3]) / 2)
+    X = state.frame().X.copy()
+    assert state.add_key_from_frame() and len(state.seq.keys) == 6
+    np.testing.assert_array_equal(state.frame().X, X)  # the new key is the frame it was made from
+    assert not state.add_key_from_frame() and "already at" in state.status_message
+    while len(state.seq.keys) > 2:
+        assert state.delete_key(0)
+    assert not state.delete_key(0) and "at least two keys" in state.status_message
+    assert not state.set_mirror("never") and "per key" in state.status_message
+
+
+def test_save_scene_writes_frame_keys_and_reopens_the_same_frames(state, tmp_path):
+    assert state.open_scene(WAVE)
+    state.set_time(0.5)
+    assert state.add_key_from_frame()
+    assert state.add_key_from_file(default_files()[1], time=0.25)
+    times = np.linspace(0.0, 1.0, 7)
+    before = [state.frame_at("arap", t).X for t in times]
+    out = tmp_path / "scenes" / "mine"  # no extension typed: .json is added
+    out.parent.mkdir()
+    assert state.save_scene(out)
+    saved = out.with_name("mine.json")
+    assert saved.is_file() and state.seq.path == str(saved)
+    doc = json.loads(saved.read_text())
+    frame_keys = [k for k in doc["keys"] if k["pose"] and k["pose"].startswith("mine.key")]
+    assert len(frame_keys) == 1 and (saved.parent / frame_keys[0]["pose"]).is_file()
+    assert read_scene(saved).keys[0].pose is None  # the rest pose stays "pose": null
+    assert state.open_scene(saved)
+    after = [state.frame_at("arap", t).X for t in times]
+    for a, b in zip(before, after):
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-9)  # the frame key went through a text file: 17 digits
+    assert not state.save_scene(tmp_path / "missing" / "x.json") and "x.json" in state.status_message
+
+
+def test_recent_lists_scenes(man, tmp_path):
+    from shapeinterp.app.recent import RecentFiles
+    recent = RecentFiles(tmp_path / "recent.json")
+    state = AppState(man, *default_files(), recent=recent)
+    assert state.open_scene(WAVE)
+    assert recent.entries[0] == (str(WAVE), "")
+    assert state.load_files(*default_files()) and state.seq_is_two_pose()
+    assert state.open_recent(1) and state.seq.path == str(WAVE)
+
+
+def test_export_of_an_edited_scene(state, tmp_path):
+    from shapeinterp.app.export import export_animation
+    assert state.open_scene(WAVE)
+    state.set_time(0.5)
+    assert state.add_key_from_frame()
+    state.playback.set_frames(9)
+    out = export_animation(state.export_job(tmp_path / "wave", "txt", "arap", 30, (64, 64), False))
+    frames = sorted(out.glob("*.txt"))
+    assert len(frames) == 9
+    from shapeinterp.core import read_pose
+    last = read_pose(frames[-1], state.mesh, "never")
+    np.testing.assert_allclose(last, state.seq.keys[-1].pose, atol=1e-9)
+    gif = export_animation(state.export_job(tmp_path / "wave.gif", "gif", "both", 30, (64, 64), True))
+    assert gif.stat().st_size > 0
