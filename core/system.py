@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["index_dtype", "hat_gradients", "normal_matrix", "rhs_matrices"]
+__all__ = ["index_dtype", "hat_gradients", "normal_matrix", "rhs_matrices", "corner_matrix"]
 
 
 def index_dtype(n):
@@ -128,6 +128,24 @@ def rhs_matrices(n, F, Gx, Gy, S, w, length=1.0):
     weight = np.full(m, float(length)) if w is None else w * length
     g *= weight[:, None]
     d *= weight[:, None]
+    return corner_matrix(n, F, g), corner_matrix(n, F, d)
+
+
+def corner_matrix(n, F, K):
+    """The (n, m) sparse matrix with ``K[f, c]`` at row ``F[f, c]``, column f.
+
+    Parameters
+    ----------
+    n : int
+    F : (m, 3) int64 array
+    K : (m, 3) array
+        One value per corner of every triangle (duplicates add up).
+
+    Returns
+    -------
+    (n, m) scipy.sparse.csc_matrix of K's dtype
+    """
+    m = len(F)
     index = index_dtype(n)
     corners, starts = F.astype(index).ravel(), np.arange(0, 3 * m + 1, 3, dtype=index)
-    return tuple(sp.csc_matrix((K.ravel(), corners, starts), shape=(n, m)) for K in (g, d))
+    return sp.csc_matrix((K.ravel(), corners, starts), shape=(n, m))

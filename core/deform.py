@@ -1,0 +1,497 @@
+"""Posing by handles: as-rigid-as-possible deformation (local/global).
+
+:class:`ARAPDeformer` minimises the per-triangle ARAP energy of the
+interpolators, ``sum_f w_f |J_f(X) - R_f|_F^2`` (J_f the map of triangle f
+from the rest pose P to the pose X, R_f a rotation), with some vertices,
+the handles, held at target positions. It alternates, after Sorkine &
+Alexa (2007) and Liu et al. (2008):
+
+- the local step: each triangle's best rotation, the closed-form 2x2 polar
+  ``theta = atan2(c - b, a + d)`` of ``J_f = [[a, b], [c, d]]``, all at once;
+- the global step: one solve of the normal matrix (the one the interpolators
+  factor), with the handle rows eliminated; it is factored once per set of
+  handles, in the constructor, and every :meth:`ARAPDeformer.solve` reuses it.
+
+Each step minimises the energy over its own unknowns, so the energy never
+increases from one iteration to the next. With ``weights="area"`` this is
+the "elements" energy of libigl's ``arap_solve`` in 2D, iteration for
+iteration (``tests/test_deform.py`` checks it).
+
+Handles
+-------
+A handle is a vertex index (a pin: the vertex goes to its target) or a
+sequence of vertex indices, a *region* (a starch pin): its vertices are held
+rigid, one rotation plus a translation, exactly, not by a large weight. The
+region's anchor point, the mean of its rest positions, goes to its target;
+its rotation is a further unknown of the optimisation, fitted in closed form
+in the local step (so a dragged region turns with the shape, and the energy
+still never increases). A large weight would only approximate rigidity and
+would make the system worse conditioned the stiffer it is made; the exact
+constraint costs nothing in the factorization (its vertices are eliminated
+like a pin's) and O(region) per iteration.
+
+Components
+----------
+The energy does not see how separate pieces lie relative to each other, so
+each connected component is treated on its own:
+
+- two or more handles: solved;
+- one handle: only a translation is determined; the component is its rest
+  shape, translated so that the handle's anchor point is at its target
+  (zero energy), and an :class:`~core.errors.InputWarning` says so;
+- no handle: left where it is (as in ``x0``, or at rest), also with an
+  :class:`~core.errors.InputWarning`.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Sequence
+from typing import Literal, NamedTuple
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import ArrayLike
+
+from .errors import ArrayError, InputWarning
+from .geometry import edge_matrices, inverse_2x2, vertex_components
+from .interpolate import WEIGHTS
+from .mesh import (MAX_COORDINATE, as_faces, as_integer, as_vertices, check_start_triangles, coordinate_problem,
+                   first_bad_row, is_integer, mesh_scale, unit_scale)
+from .solvers import factor
+from .system import corner_matrix, hat_gradients, normal_matrix
+
+__all__ = ["ARAPDeformer", "DeformResult", "arap_deform", "DEFAULT_TOL", "DEFAULT_ITERATIONS", "MAX_ITERATIONS"]
+
+#: Convergence tolerance of :meth:`ARAPDeformer.solve`: the largest vertex
+#: move of the last iteration, relative to the rest mesh's diagonal.
+DEFAULT_TOL = 1e-8
+#: Iterations of :meth:`ARAPDeformer.solve` at the most when none are given.
+DEFAULT_ITERATIONS = 1000
+#: Largest ``iterations`` accepted.
+MAX_ITERATIONS = 1_000_000
+
+
+class DeformResult(NamedTuple):
+    """What :meth:`ARAPDeformer.solve` returns.
+
+    Attributes
+    ----------
+    X : (n, 2) float64 array
+        The pose.
+    iterations : int
+        Local/global iterations done (0 when the start was already the answer).
+    change : float
+        Largest vertex move of the last iteration, relative to the rest
+        mesh's diagonal (0.0 after no iteration).
+    converged : bool
+        ``change <= tol``.
+    """
+
+    X: np.ndarray
+    iterations: int
+    change: float
+    converged: bool
+
+
+def _rotation_fit(src, dst, labels, count):
+    """Unit complex u per group minimising ``sum |u (src - mean) - (dst - mean)|^2`` (1 where undetermined).
+
+    src, dst : (k,) complex arrays; labels : (k,) int array of groups 0..count-1.
+    """
+    size = np.bincount(labels, minlength=count)
+    ms, md = _group_sum(src, labels, count) / size, _group_sum(dst, labels, count) / size
+    s = _group_sum(np.conj(src - ms[labels]) * (dst - md[labels]), labels, count)
+    return _unit(s), ms, md
+
+
+def _group_sum(values, labels, count):
+    """Sums of complex values per group."""
+    return (np.bincount(labels, values.real, minlength=count)
+            + 1j * np.bincount(labels, values.imag, minlength=count))
+
+
+def _unit(q, fallback=None):
+    """q / |q|, with ``fallback`` (default 1) where q is 0: any rotation is as good there."""
+    r = np.abs(q)
+    zero = r == 0
+    r[zero] = 1.0
+    u = q / r
+    u[zero] = 1.0 if fallback is None else fallback[zero]
+    return u
+
+
+class ARAPDeformer:
+    """As-rigid-as-possible posing of a mesh by handles; factors once per handle set.
+
+    Parameters
+    ----------
+    P : (n, 2) array_like
+        Rest pose.
+    F : (m, 3) array_like
+        Triangles (0-based); none may have zero area at rest.
+    handles : sequence of int or of sequences of int
+        Each entry a vertex (a pin) or a set of vertices held rigid (a
+        region, see the module docstring). A vertex may be in one handle
+        only; every handle vertex must be used by a triangle; a region
+        must lie in one component, and two regions may not share a triangle.
+    weights : {"uniform", "area"}
+        Triangle weights, as in :class:`~core.interpolate.ARAPInterpolator`
+        (``core.interpolate.WEIGHTS``).
+    solver : {"cholespy", "auto", "splu"}
+        Sparse factorization (:func:`core.solvers.factor`): cholespy by
+        default, whose solves are the fastest; each iteration is one solve.
+
+    Attributes
+    ----------
+    P : (n, 2) float64 array
+    F : (m, 3) int64 array
+    handles : tuple of (int or tuple of int)
+        The handles, as given (regions as tuples).
+    anchors : (h, 2) float64 array
+        Rest position of each handle's anchor point: the vertex, or the
+        mean of the region's vertices. ``solve(anchors)`` is the rest pose.
+    labels : (n,) int64 array
+        Component of each vertex (-1: used by no triangle).
+    n_components : int
+    translated_components, still_components : tuple of int
+        Components with one handle (translated) and with none (left where they are).
+
+    Warns
+    -----
+    InputWarning
+        A component with one handle, or with none (see the module docstring).
+
+    Examples
+    --------
+    >>> deformer = ARAPDeformer(P, F, handles=[0, 17, (40, 41, 42)])   # doctest: +SKIP
+    >>> result = deformer.solve(targets)                               # doctest: +SKIP
+    >>> result = deformer.solve(new_targets, x0=result.X, iterations=8)  # a drag step  # doctest: +SKIP
+    """
+
+    def __init__(self, P: ArrayLike, F: ArrayLike, handles: Sequence[int | Sequence[int]],
+                 weights: Literal["uniform", "area"] = "uniform",
+                 solver: Literal["cholespy", "auto", "splu"] = "cholespy"):
+        if weights not in WEIGHTS:
+            raise ArrayError(f"weights must be one of {', '.join(WEIGHTS)}, got {weights!r}")
+        self.P = as_vertices(P, "P")
+        n = len(self.P)
+        self.F = as_faces(F, n)
+        areas = check_start_triangles(self.P, self.F)
+        self.weights = weights
+        self.labels, self.n_components = vertex_components(n, self.F)
+        self.handles, members = self._parse_handles(handles)
+        self._size = mesh_scale(self.P)
+        self._classify(members)
+        self._build(areas, solver)
+
+    # -- construction ---------------------------------------------------------------------------------
+
+    def _parse_handles(self, handles):
+        if isinstance(handles, (str, bytes)) or not isinstance(handles, (Sequence, np.ndarray)):
+            raise ArrayError(f"handles must be a sequence of vertex indices or of vertex sets, got {handles!r}")
+        n, used = len(self.P), self.labels >= 0
+        parsed, members, owner = [], [], np.full(n, -1, np.int64)
+        if len(handles) == 0:
+            raise ArrayError("handles is empty: expected at least one handle (a vertex index, or a sequence of "
+                             "vertex indices held rigid)")
+        for k, handle in enumerate(handles):
+            region = not is_integer(handle)
+            if region and (isinstance(handle, (str, bytes)) or not isinstance(handle, (Sequence, np.ndarray))):
+                raise ArrayError(f"handles[{k}] must be a vertex index (an integer) or a sequence of them, "
+                                 f"got {handle!r}")
+            items = list(handle) if region else [handle]
+            if region and not items:
+                raise ArrayError(f"handles[{k}] is an empty region: expected at least one vertex index")
+            verts = []
+            for j, v in enumerate(items):
+                where = f"handles[{k}][{j}]" if region else f"handles[{k}]"
+                if not is_integer(v):
+                    raise ArrayError(f"{where} must be a vertex index (an integer), got {v!r}")
+                v = int(v)
+                if not 0 <= v < n:
+                    raise ArrayError(f"{where} = {v} is not a vertex: expected 0..{n - 1}")
+                if not used[v]:
+                    raise ArrayError(f"{where} = {v} is a vertex that no triangle uses: it cannot hold the mesh")
+                if owner[v] >= 0:
+                    first = "an earlier entry of the same region" if owner[v] == k else f"handles[{owner[v]}]"
+                    raise ArrayError(f"{where} = {v} repeats vertex {v} of {first}: each vertex may be in "
+                                     f"one handle, once")
+                owner[v] = k
+                verts.append(v)
+            pieces = np.unique(self.labels[verts])
+            if len(pieces) > 1:
+                raise ArrayError(f"handles[{k}] is a region across {len(pieces)} components (vertices "
+                                 f"{verts[0]} and {verts[int(np.argmax(self.labels[verts] != self.labels[verts[0]]))]}"
+                                 f"): a region must lie in one component")
+            parsed.append(tuple(verts) if region else verts[0])
+            members.append(np.array(verts, np.int64))
+        return tuple(parsed), members
+
+    def _classify(self, members):
+        """Components by number of handles; handle vertices, anchor points and offsets."""
+        P, nc = self.P, self.n_components
+        self.anchors = np.array([P[v].mean(axis=0) for v in members]).reshape(-1, 2)
+        self._handle_comp = np.array([self.labels[v[0]] for v in members], np.int64)
+        per_comp = np.bincount(self._handle_comp, minlength=nc)
+        self.translated_components = tuple(int(c) for c in np.flatnonzero(per_comp == 1))
+        self.still_components = tuple(int(c) for c in np.flatnonzero(per_comp == 0))
+        self._solved = per_comp >= 2
+        for comps, what in ((self.translated_components, "has one handle: only a translation is determined, "
+                             "so it keeps its rest shape, translated with the handle"),
+                            (self.still_components, "has no handle: it is left where it is")):
+            if comps:
+                names = ", ".join(str(c) for c in comps[:5]) + (", ..." if len(comps) > 5 else "")
+                word = "component" if len(comps) == 1 else "components"
+                warnings.warn(InputWarning(f"{word} {names} (of {nc}, numbered from 0) {what}; "
+                                           f"add a handle to pose it"), stacklevel=4)
+        # Handle vertices of solved components, each with its handle and offset from the anchor.
+        hv = np.concatenate(members)
+        hk = np.repeat(np.arange(len(members)), [len(v) for v in members])
+        keep = self._solved[self._handle_comp[hk]]
+        self._hv, self._hk = hv[keep], hk[keep]
+        self._hoff = self._complex(P[self._hv] - self.anchors[self._hk])
+        is_region = np.array([not is_integer(h) and len(h) > 1 for h in self.handles])
+        self._regions = np.flatnonzero(is_region & self._solved[self._handle_comp])
+        self._region_vertex = is_region[self._hk]  # which of _hv are region vertices
+
+    def _build(self, areas, solver):
+        n, F, P = len(self.P), self.F, self.P
+        s = unit_scale(P)
+        E = edge_matrices(P, F)
+        E *= s
+        Gx, Gy = hat_gradients(inverse_2x2(E))
+        self._w = np.ones(len(F)) if self.weights == "uniform" else np.abs(areas)
+        w = None if self.weights == "uniform" else self._w
+        g = (Gx + 1j * Gy).T  # (m, 3): the gradient of each corner's hat function, as x + iy
+        # Local step: the rotation of J_f is the angle of sum_c conj(g_c) x_c = (a + d) + i (c - b).
+        self._D = corner_matrix(n, F, np.conj(g) * s).T.tocsr()
+        self._Dg = corner_matrix(n, F, g * s).T.tocsr()  # sum_c g_c x_c = (a - d) + i (c + b), for the energy
+        # Global step: N x = K z with z = exp(i theta) per triangle (built in the unit box, x in P's units).
+        self._K = corner_matrix(n, F, g * (self._w / s)[:, None]).tocsr()
+        # Held: handle vertices of solved components, every vertex of the others, unused vertices.
+        free = self._solved[self.labels] & (self.labels >= 0)
+        free[self._hv] = False
+        self._free = np.flatnonzero(free)
+        self._held = np.flatnonzero(~free)
+        lower = normal_matrix(n, F, Gx, Gy, w, np.empty(0, np.int64))
+        N = (lower + lower.T - sp.diags(lower.diagonal())).tocsr()  # lower is coo: diagonal() sums duplicates
+        self._factor = factor(normal_matrix(n, F, Gx, Gy, w, self._held), solver, lower=True)
+        self._coupling = N[self._free][:, self._hv].tocsr()  # free rows' entries at handle vertices
+        self._rv = np.flatnonzero(self._region_vertex)  # positions in _hv of region vertices
+        if len(self._regions):
+            self._check_regions_apart()
+            rows = self._hv[self._rv]
+            self._region_rows = N[rows].tocsr()
+            block = N[rows][:, rows].tocoo()
+            rk = self._hk[self._rv]
+            same = rk[block.row] == rk[block.col]
+            off = self._hoff[self._rv]
+            kappa = np.conj(off[block.row[same]]) * block.data[same] * off[block.col[same]]
+            self._kappa = np.bincount(rk[block.row[same]], kappa.real, minlength=len(self.handles))
+
+    def _check_regions_apart(self):
+        rid = np.full(len(self.P), -1, np.int64)
+        region = np.isin(self._hk, self._regions)
+        rid[self._hv[region]] = self._hk[region]
+        r = rid[self.F]
+        for a, b in ((0, 1), (1, 2), (0, 2)):
+            clash = (r[:, a] >= 0) & (r[:, b] >= 0) & (r[:, a] != r[:, b])
+            if clash.any():
+                f = int(np.flatnonzero(clash)[0])
+                j, k = sorted((int(r[f, a]), int(r[f, b])))
+                raise ArrayError(f"handles[{j}] and handles[{k}] are regions that share triangle {f} (0-based): "
+                                 f"merge them into one region, or leave a vertex between them")
+
+    @staticmethod
+    def _complex(XY):
+        return np.ascontiguousarray(XY, dtype=np.float64).view(np.complex128).ravel()
+
+    # -- queries --------------------------------------------------------------------------------------
+
+    def energy(self, X: ArrayLike) -> float:
+        """ARAP energy of a pose, each triangle with its best rotation.
+
+        Parameters
+        ----------
+        X : (n, 2) array_like
+
+        Returns
+        -------
+        float
+            ``sum_f w_f min_R |J_f(X) - R|_F^2``, with the area weights
+            measured in the rest pose scaled into the unit box (so the
+            value does not depend on units); 0 for a rigid motion of P.
+        """
+        x = self._complex(as_vertices(X, "X", n=len(self.P)))
+        q, r = np.abs(self._D @ x), np.abs(self._Dg @ x)
+        # |J|^2 = (|q|^2 + |r|^2) / 2 and max_R tr(R^T J) = |q|.
+        return float(self._w @ (0.5 * (q - 2.0) ** 2 + 0.5 * r * r))
+
+    def handle_points(self, X: ArrayLike) -> np.ndarray:
+        """Where each handle's anchor point is in pose X (a vertex, or the mean of a region's vertices).
+
+        Parameters
+        ----------
+        X : (n, 2) array_like
+
+        Returns
+        -------
+        (h, 2) float64 array
+            ``solve(handle_points(X))`` keeps the handles where X has them.
+        """
+        X = as_vertices(X, "X", n=len(self.P))
+        out = np.zeros((len(self.handles), 2))
+        idx = np.repeat(np.arange(len(self.handles)), [1 if is_integer(h) else len(h) for h in self.handles])
+        verts = np.fromiter((v for h in self.handles for v in ((h,) if is_integer(h) else h)), np.int64)
+        np.add.at(out, idx, X[verts])
+        return out / np.bincount(idx)[:, None]
+
+    # -- solving --------------------------------------------------------------------------------------
+
+    def _targets(self, targets):
+        h = len(self.handles)
+        try:
+            T = np.array(targets, dtype=np.float64, order="C")
+        except (TypeError, ValueError) as exc:
+            raise ArrayError(f"targets must be an ({h}, 2) array of numbers, one row per handle: {exc}") from None
+        if T.shape != (h, 2):
+            raise ArrayError(f"targets must have shape ({h}, 2), one row per handle, got {T.shape}")
+        i = first_bad_row(T)
+        if i is not None:
+            raise ArrayError(f"targets[{i}] has {coordinate_problem(T[i])} ({T[i, 0]:g}, {T[i, 1]:g}); expected "
+                             f"finite numbers of magnitude at most {MAX_COORDINATE:g}")
+        return T
+
+    def solve(self, targets: ArrayLike, x0: ArrayLike | None = None, iterations: int | None = None,
+              tol: float = DEFAULT_TOL) -> DeformResult:
+        """Pose the mesh with each handle's anchor point at its target.
+
+        Parameters
+        ----------
+        targets : (h, 2) array_like
+            One row per handle, in the order of ``handles``.
+        x0 : (n, 2) array_like, optional
+            Start (warm start): e.g. the previous drag step's pose. Its
+            handles are first moved onto their targets (a region rigidly,
+            with the rotation that fits it best), as libigl does. Default:
+            the rest pose moved by the rigid motion that fits the handles
+            best (per component), so a rigid motion of every handle gives
+            that motion at once.
+        iterations : int, optional
+            Most local/global iterations (0 to ``MAX_ITERATIONS``);
+            default ``DEFAULT_ITERATIONS``.
+        tol : float
+            Stop once an iteration moves no vertex by more than ``tol``
+            times the rest mesh's diagonal; 0 runs every iteration.
+
+        Returns
+        -------
+        DeformResult
+            ``(X, iterations, change, converged)``. Targets at the rest
+            anchor points give P itself, bit for bit, with 0 iterations.
+
+        Raises
+        ------
+        ArrayError
+            Targets of the wrong shape or not finite; a bad x0, iterations or tol.
+        """
+        T = self._targets(targets)
+        n = len(self.P)
+        iterations = DEFAULT_ITERATIONS if iterations is None else as_integer(iterations, "iterations", 0,
+                                                                                  MAX_ITERATIONS)
+        if not (isinstance(tol, (int, float, np.floating, np.integer)) and not isinstance(tol, bool)
+                and np.isfinite(tol) and tol >= 0):
+            raise ArrayError(f"tol must be a finite number >= 0, got {tol!r}")
+        X = self.P.copy() if x0 is None else as_vertices(x0, "x0", n=n)
+        at_rest = bool(np.array_equal(T, self.anchors))
+        moved = self.labels >= 0
+        moved &= ~np.isin(self.labels, self.still_components)
+        if at_rest:  # the exact minimiser (zero energy)
+            X[moved] = self.P[moved]
+            return DeformResult(X, 0, 0.0, True)
+        self._translate(X, T)
+        x, t = self._complex(X), self._complex(T)
+        if x0 is None:
+            self._rigid_start(x, t)
+        u = self._region_rotations(x)
+        x[self._hv] = t[self._hk] + u[self._hk] * self._hoff
+        change, done = 0.0, 0
+        while done < iterations:
+            x_new = self._iterate(x, t, u)
+            change = float(np.abs(x_new - x).max(initial=0.0)) / self._size
+            x, done = x_new, done + 1
+            if change <= tol:
+                break
+        X = x.view(np.float64).reshape(n, 2)
+        return DeformResult(X, done, change, change <= tol)
+
+    def _translate(self, X, T):
+        """Components with one handle: the rest shape, translated onto the handle's target."""
+        for c in self.translated_components:
+            k = int(np.flatnonzero(self._handle_comp == c)[0])
+            part = self.labels == c
+            X[part] = self.P[part] + (T[k] - self.anchors[k])
+
+    def _rigid_start(self, x, t):
+        """The rest pose moved, per solved component, by the rigid motion best fitting its handles."""
+        solved = np.flatnonzero(self._solved[self._handle_comp])
+        if not len(solved):
+            return
+        comp = self._handle_comp[solved]
+        u, ms, md = _rotation_fit(self._complex(self.anchors)[solved], t[solved], comp, self.n_components)
+        part = np.flatnonzero(self._solved[self.labels] & (self.labels >= 0))
+        c = self.labels[part]
+        x[part] = md[c] + u[c] * (self._complex(self.P)[part] - ms[c])
+
+    def _region_rotations(self, x):
+        """Rotation of each region (unit complex, per handle; 1 for pins) best fitting its vertices in x."""
+        u = np.ones(len(self.handles), np.complex128)
+        if len(self._regions):
+            rv = self._rv
+            fit, _, _ = _rotation_fit(self._hoff[rv], x[self._hv[rv]], self._hk[rv], len(self.handles))
+            u[self._regions] = fit[self._regions]
+        return u
+
+    def _iterate(self, x, t, u):
+        """One local/global iteration from x (handles at their targets); u, the regions' rotations, is updated."""
+        z = _unit(self._D @ x)  # local step: each triangle's rotation
+        b = self._K @ z
+        if len(self._regions):  # each region's rotation, the other unknowns held
+            rv, rk = self._rv, self._hk[self._rv]
+            off = self._hoff[rv]
+            grad = np.conj(off) * (self._region_rows @ x - b[self._hv[rv]])
+            h = _group_sum(grad, rk, len(self.handles)) - u * self._kappa
+            fit = _unit(-h, fallback=u)
+            u[self._regions] = fit[self._regions]
+            x = x.copy()
+            x[self._hv] = t[self._hk] + u[self._hk] * self._hoff
+        b[self._free] -= self._coupling @ x[self._hv]  # global step, handles eliminated
+        b[self._held] = x[self._held]
+        n = len(x)
+        out = self._factor.solve(b.view(np.float64).reshape(n, 2)).view(np.complex128).ravel()
+        out[self._held] = x[self._held]
+        return out
+
+
+def arap_deform(P: ArrayLike, F: ArrayLike, handles: Sequence[int | Sequence[int]], targets: ArrayLike,
+                weights: Literal["uniform", "area"] = "uniform", x0: ArrayLike | None = None,
+                iterations: int | None = None, tol: float = DEFAULT_TOL) -> np.ndarray:
+    """One-call ARAP posing: ``ARAPDeformer(P, F, handles, weights).solve(targets, x0, iterations, tol).X``.
+
+    Parameters
+    ----------
+    P : (n, 2) array_like
+    F : (m, 3) array_like
+    handles : sequence of int or of sequences of int
+    targets : (h, 2) array_like
+    weights : {"uniform", "area"}
+    x0 : (n, 2) array_like, optional
+    iterations : int, optional
+    tol : float
+
+    Returns
+    -------
+    (n, 2) float64 array
+    """
+    return ARAPDeformer(P, F, handles, weights).solve(targets, x0, iterations, tol).X
