@@ -1,7 +1,8 @@
 """shapeinterp core: 2D triangle-mesh shape interpolation.
 
 Mesh and pose I/O with clear errors (readers and writers), linear and
-as-rigid-as-possible interpolators (factor once, solve per frame), the
+as-rigid-as-possible interpolators (factor once, solve per frame), ARAP
+posing by handles (``ARAPDeformer``), the
 anchor, and per-triangle distortion. No GUI code lives here.
 
 >>> from shapeinterp.core import read_mesh, read_pose, ARAPInterpolator   # doctest: +SKIP
@@ -11,6 +12,7 @@ anchor, and per-triangle distortion. No GUI code lives here.
 """
 
 from .anchor import default_anchor, parse_anchor, resolve_anchor
+from .deform import ARAPDeformer, DeformResult, arap_deform
 from .distortion import MEASURE_INFO, MEASURES, Distortion, DistortionSummary, Measure, measure_info
 from .errors import (
     AnchorError,
@@ -40,6 +42,7 @@ from .pose import MIRROR_CHOICES, Pose, format_pose, load_pose, parse_keyframe, 
 __all__ = [
     "read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames",
     "read_pose", "load_pose", "parse_keyframe", "format_pose", "write_pose", "Mesh", "Pose",
+    "ARAPDeformer", "DeformResult", "arap_deform",
     "LinearInterpolator", "ARAPInterpolator", "IdealMaps", "interpolate_frame", "METHODS", "METHOD_LABELS", "WEIGHTS",
     "parse_anchor", "default_anchor", "resolve_anchor",
     "Distortion", "DistortionSummary", "Measure", "MEASURE_INFO", "MEASURES", "measure_info", "MIRROR_CHOICES",

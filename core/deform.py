@@ -99,7 +99,7 @@ def _rotation_fit(src, dst, labels, count):
 
     src, dst : (k,) complex arrays; labels : (k,) int array of groups 0..count-1.
     """
-    size = np.bincount(labels, minlength=count)
+    size = np.maximum(np.bincount(labels, minlength=count), 1)
     ms, md = _group_sum(src, labels, count) / size, _group_sum(dst, labels, count) / size
     s = _group_sum(np.conj(src - ms[labels]) * (dst - md[labels]), labels, count)
     return _unit(s), ms, md
