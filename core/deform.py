@@ -59,7 +59,7 @@ from .interpolate import WEIGHTS
 from .mesh import (MAX_COORDINATE, as_faces, as_integer, as_vertices, check_start_triangles, coordinate_problem,
                    first_bad_row, is_integer, mesh_scale, unit_scale)
 from .solvers import factor
-from .system import corner_matrix, hat_gradients, normal_matrix
+from .system import corner_matrix, hat_gradients, held_matrix, normal_matrix
 
 __all__ = ["ARAPDeformer", "DeformResult", "arap_deform", "DEFAULT_TOL", "DEFAULT_ITERATIONS", "MAX_ITERATIONS"]
 
@@ -178,14 +178,43 @@ class ARAPDeformer:
         n = len(self.P)
         self.F = as_faces(F, n)
         areas = check_start_triangles(self.P, self.F)
-        self.weights = weights
+        self.weights, self.solver = weights, solver
         self.labels, self.n_components = vertex_components(n, self.F)
-        self.handles, members = self._parse_handles(handles)
         self._size = mesh_scale(self.P)
-        self._classify(members)
-        self._build(areas, solver)
+        self._build_rest(areas)
+        self._set_handles(handles)
+
+    def with_handles(self, handles: Sequence[int | Sequence[int]]) -> ARAPDeformer:
+        """A deformer of the same rest mesh and weights with other handles.
+
+        Shares everything that depends on the rest mesh alone (and is never
+        changed) with this one; only the handles' system is factored anew.
+        This deformer is left as it is.
+
+        Parameters
+        ----------
+        handles : sequence of int or of sequences of int
+            As in the constructor.
+
+        Returns
+        -------
+        ARAPDeformer
+        """
+        other = object.__new__(ARAPDeformer)
+        other.__dict__.update({k: v for k, v in self.__dict__.items() if k in self._REST})
+        other._set_handles(handles)
+        return other
+
+    #: Attributes that depend on the rest mesh and weights only (shared by ``with_handles``).
+    _REST = frozenset(("P", "F", "weights", "solver", "labels", "n_components", "_size", "_w", "_D", "_Dg", "_K",
+                       "_N", "_lower"))
 
     # -- construction ---------------------------------------------------------------------------------
+
+    def _set_handles(self, handles):
+        self.handles, members = self._parse_handles(handles)
+        self._classify(members)
+        self._build_handles()
 
     def _parse_handles(self, handles):
         if isinstance(handles, (str, bytes)) or not isinstance(handles, (Sequence, np.ndarray)):
@@ -255,28 +284,32 @@ class ARAPDeformer:
         self._regions = np.flatnonzero(is_region & self._solved[self._handle_comp])
         self._region_vertex = is_region[self._hk]  # which of _hv are region vertices
 
-    def _build(self, areas, solver):
+    def _build_rest(self, areas):
         n, F, P = len(self.P), self.F, self.P
         s = unit_scale(P)
         E = edge_matrices(P, F)
         E *= s
         Gx, Gy = hat_gradients(inverse_2x2(E))
         self._w = np.ones(len(F)) if self.weights == "uniform" else np.abs(areas)
-        w = None if self.weights == "uniform" else self._w
         g = (Gx + 1j * Gy).T  # (m, 3): the gradient of each corner's hat function, as x + iy
         # Local step: the rotation of J_f is the angle of sum_c conj(g_c) x_c = (a + d) + i (c - b).
         self._D = corner_matrix(n, F, np.conj(g) * s).T.tocsr()
         self._Dg = corner_matrix(n, F, g * s).T.tocsr()  # sum_c g_c x_c = (a - d) + i (c + b), for the energy
         # Global step: N x = K z with z = exp(i theta) per triangle (built in the unit box, x in P's units).
         self._K = corner_matrix(n, F, g * (self._w / s)[:, None]).tocsr()
+        self._lower = normal_matrix(n, F, Gx, Gy, None if self.weights == "uniform" else self._w,
+                                    np.empty(0, np.int64))
+        lower = self._lower
+        self._N = (lower + lower.T - sp.diags(lower.diagonal())).tocsr()  # coo: diagonal() sums duplicates
+
+    def _build_handles(self):
+        n, N, lower = len(self.P), self._N, self._lower
         # Held: handle vertices of solved components, every vertex of the others, unused vertices.
         free = self._solved[self.labels] & (self.labels >= 0)
         free[self._hv] = False
         self._free = np.flatnonzero(free)
         self._held = np.flatnonzero(~free)
-        lower = normal_matrix(n, F, Gx, Gy, w, np.empty(0, np.int64))
-        N = (lower + lower.T - sp.diags(lower.diagonal())).tocsr()  # lower is coo: diagonal() sums duplicates
-        self._factor = factor(normal_matrix(n, F, Gx, Gy, w, self._held), solver, lower=True)
+        self._factor = factor(held_matrix(n, lower.row, lower.col, lower.data, self._held), self.solver, lower=True)
         self._coupling = N[self._free][:, self._hv].tocsr()  # free rows' entries at handle vertices
         self._rv = np.flatnonzero(self._region_vertex)  # positions in _hv of region vertices
         if len(self._regions):

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["index_dtype", "hat_gradients", "normal_matrix", "rhs_matrices", "corner_matrix"]
+__all__ = ["index_dtype", "hat_gradients", "normal_matrix", "rhs_matrices", "corner_matrix", "held_matrix"]
 
 
 def index_dtype(n):
@@ -66,10 +66,10 @@ def normal_matrix(n, F, Gx, Gy, w, held):
     -------
     (n, n) scipy.sparse.coo_matrix
     """
-    m, nh = len(F), len(held)
+    m = len(F)
     index = index_dtype(n)
     Fi = F.T.astype(index)
-    rows, cols, vals = np.empty(6 * m + nh, index), np.empty(6 * m + nh, index), np.empty(6 * m + nh)
+    rows, cols, vals = np.empty(6 * m, index), np.empty(6 * m, index), np.empty(6 * m)
     for p, (a, b) in enumerate(((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
         s = slice(p * m, (p + 1) * m)
         if a == b:
@@ -81,12 +81,34 @@ def normal_matrix(n, F, Gx, Gy, w, held):
         vals[s] += Gy[a] * Gy[b]
         if w is not None:
             vals[s] *= w
+    return held_matrix(n, rows, cols, vals, held)
+
+
+def held_matrix(n, rows, cols, vals, held):
+    """A matrix's coordinate triplets with the held rows and columns made the identity's.
+
+    Parameters
+    ----------
+    n : int
+    rows, cols : (k,) integer arrays
+    vals : (k,) float64 array
+        Not changed: the result has its own copy.
+    held : (h,) int64 array
+
+    Returns
+    -------
+    (n, n) scipy.sparse.coo_matrix
+        The entries in a held row or column are 0, and each held vertex has
+        a 1 on the diagonal (the triplets then the h diagonal entries).
+    """
+    nh = len(held)
     is_held = np.zeros(n, bool)
     is_held[held] = True
-    tri = slice(0, 6 * m)
-    vals[tri][is_held[rows[tri]] | is_held[cols[tri]]] = 0.0
-    rows[6 * m:], cols[6 * m:], vals[6 * m:] = held, held, 1.0
-    return sp.coo_matrix((vals, (rows, cols)), shape=(n, n))
+    out_rows, out_cols, out_vals = (np.concatenate((a, np.empty(nh, a.dtype))) for a in (rows, cols, vals))
+    k = len(vals)
+    out_vals[:k][is_held[rows] | is_held[cols]] = 0.0
+    out_rows[k:], out_cols[k:], out_vals[k:] = held, held, 1.0
+    return sp.coo_matrix((out_vals, (out_rows, out_cols)), shape=(n, n))
 
 
 def rhs_matrices(n, F, Gx, Gy, S, w, length=1.0):

@@ -252,3 +252,18 @@ def test_bad_options(small):
             deformer.solve(T, tol=tol)
     with pytest.raises(ArrayError, match=r"x0 must have shape \(15, 2\)"):
         deformer.solve(T, x0=P[:3])
+
+
+def test_with_handles_is_a_fresh_deformer_with_those_handles():
+    P, F, left, right = bar()
+    first = quiet(P, F, [int(left[0]), int(right[0])], weights="area")
+    handles = [tuple(left), int(right[0]), int(right[-1])]
+    T = np.array([[0.5, 0.5], [3.0, 2.0], [3.0, 3.0]])
+    other = first.with_handles(handles)
+    assert other.handles == (tuple(int(v) for v in left), int(right[0]), int(right[-1]))
+    expected = quiet(P, F, handles, weights="area").solve(T, iterations=6, tol=0).X
+    assert np.array_equal(other.solve(T, iterations=6, tol=0).X, expected)
+    assert first.handles == (int(left[0]), int(right[0]))  # unchanged, and still solves as before
+    T2 = np.array([P[left[0]], [4.0, 2.0]])
+    assert np.array_equal(first.solve(T2, iterations=3, tol=0).X,
+                          quiet(P, F, first.handles, weights="area").solve(T2, iterations=3, tol=0).X)
