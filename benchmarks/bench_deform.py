@@ -1,0 +1,245 @@
+"""Posing benchmark: ``core.ARAPDeformer`` against libigl's ``arap_solve``, same run.
+
+Three measurements, on bars meshed by ``meshes.bent_bar`` (Triangle, 4 x 1):
+
+1. **Per iteration**, at about 13k and 130k triangles: both ends held
+   (every vertex on x = 0 and x = 4 a handle), the right end placed on the
+   bent pose, the same start (rest, handles at their targets), the same
+   iteration count; ours with ``weights="area"`` (libigl's "elements"
+   energy), so the poses must agree (the largest difference is reported).
+2. **A drag** at 10k triangles: the left end held, the right end a region
+   handle dragged in steps along the arc a quarter-circle bend would take,
+   each step warm-started from the last one's pose with a fixed iteration
+   budget. The budget is set by measurement: as many iterations as fit in
+   ``SOLVE_SHARE_MS`` (half of a 16 ms frame; the other half is left for
+   the redraw). Each step's energy is compared with 200 iterations from the
+   same start (``E_budget / E_200``).
+3. **Re-factoring** at 100k triangles when a handle is added or removed:
+   ``with_handles`` against a fresh ``ARAPDeformer`` and libigl's
+   ``arap_precomputation`` for the same handles.
+
+Times are medians over ``--rounds`` interleaved rounds; ratios are within
+the run. The table goes into README.md between ``<!-- bench:deform:start -->``
+and ``<!-- bench:deform:end -->`` (unless ``--no-readme``).
+
+Usage (from the repository root)::
+
+    .venv/bin/python benchmarks/bench_deform.py
+    .venv/bin/python benchmarks/bench_deform.py --quick --no-readme   # CI: smaller, one round
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+from common import command_line, machine, machine_line, median, write_readme_block  # noqa: E402
+from meshes import bent_bar, size_label  # noqa: E402
+
+from shapeinterp.core.deform import ARAPDeformer  # noqa: E402
+
+FRAME_MS = 16.0
+#: Share of a frame the drag's solve may take; the rest is the redraw's.
+SOLVE_SHARE_MS = 8.0
+REFERENCE_ITERATIONS = 200
+TOLERANCE = 1e-6  # ours and libigl must agree to this, relative to the bar's length
+
+
+def _ends(P):
+    return np.flatnonzero(P[:, 0] < 1e-9), np.flatnonzero(P[:, 0] > 4.0 - 1e-9)
+
+
+def _igl():
+    try:
+        import igl
+    except ImportError:
+        raise SystemExit("bench_deform needs libigl, the baseline: pip install -e '.[test]'") from None
+    return igl
+
+
+def _timed(fn):
+    start = time.perf_counter()
+    out = fn()
+    return time.perf_counter() - start, out
+
+
+# --- 1. per iteration ---------------------------------------------------------------------------------
+
+def bench_iterations(triangles, iterations, rounds):
+    igl = _igl()
+    P, Q, F = bent_bar(triangles)
+    left, right = _ends(P)
+    handles = np.concatenate([left, right])
+    T = np.concatenate([P[left], Q[right]])
+    U0 = P.copy()
+    U0[handles] = T
+    setup_ours, ours = _timed(lambda: ARAPDeformer(P, F, list(handles), weights="area"))
+    data = igl.ARAPData()
+    data.energy = igl.ARAP_ENERGY_TYPE_ELEMENTS
+    data.max_iter = iterations
+    setup_igl, _ = _timed(lambda: igl.arap_precomputation(P, F, 2, handles.astype(np.int32), data))
+    ours.solve(T, x0=U0, iterations=2, tol=0)  # warm-up
+    t_ours, t_igl = [], []
+    for _ in range(rounds):
+        t, X = _timed(lambda: ours.solve(T, x0=U0, iterations=iterations, tol=0).X)
+        t_ours.append(t / iterations)
+        t, U = _timed(lambda: igl.arap_solve(T, data, U0))
+        t_igl.append(t / iterations)
+    return {"triangles": len(F), "vertices": len(P), "handles": len(handles), "iterations": iterations,
+            "ours_ms": 1e3 * median(t_ours), "igl_ms": 1e3 * median(t_igl),
+            "ratio": median(t_igl) / median(t_ours), "setup_ours_s": setup_ours, "setup_igl_s": setup_igl,
+            "max_diff": float(np.abs(X - U).max()) / 4.0}
+
+
+# --- 2. a drag ----------------------------------------------------------------------------------------
+
+def drag_path(steps, degrees=90.0):
+    """Where the right end's centre goes when the bar bends into an arc turning by up to ``degrees``."""
+    phi = np.radians(np.linspace(degrees / steps, degrees, steps))
+    radius = 4.0 / phi
+    return np.stack([radius * np.sin(phi), 0.5 + radius * (1 - np.cos(phi))], axis=1)
+
+
+def bench_drag(triangles, steps, rounds):
+    P, _, F = bent_bar(triangles)
+    left, right = _ends(P)
+    deformer = ARAPDeformer(P, F, [*map(int, left), tuple(right)])
+    fixed = deformer.anchors[:-1]
+    path = drag_path(steps)
+    # The budget, by measurement: the cost of one iteration on this mesh.
+    T = np.vstack([fixed, path[0]])
+    X = deformer.solve(T, iterations=5, tol=0).X
+    per = []
+    for _ in range(max(rounds, 3)):
+        per.append(_timed(lambda: deformer.solve(T, x0=X, iterations=20, tol=0))[0] / 20)
+    budget = max(1, int(SOLVE_SHARE_MS / 1e3 / median(per)))
+    step_ms, ratios = [], []
+    for r in range(rounds):
+        X = P.copy()
+        for target in path:
+            T = np.vstack([fixed, target])
+            t, result = _timed(lambda: deformer.solve(T, x0=X, iterations=budget, tol=0))
+            step_ms.append(1e3 * t)
+            if r == 0:
+                best = deformer.solve(T, x0=X, iterations=REFERENCE_ITERATIONS, tol=0).X
+                ratios.append(deformer.energy(result.X) / deformer.energy(best))
+            X = result.X
+    return {"triangles": len(F), "steps": steps, "budget": budget, "per_iteration_ms": 1e3 * median(per),
+            "step_median_ms": median(step_ms), "step_max_ms": max(step_ms),
+            "energy_ratio_last": ratios[-1], "energy_ratio_max": max(ratios)}
+
+
+# --- 3. re-factoring ----------------------------------------------------------------------------------
+
+def bench_refactor(triangles, rounds):
+    igl = _igl()
+    P, _, F = bent_bar(triangles)
+    left, right = _ends(P)
+    base = [*map(int, left), *map(int, right)]
+    extra = int(np.argmin(np.abs(P - [2.0, 0.5]).sum(axis=1)))
+    deformer = ARAPDeformer(P, F, base)
+    t_add, t_remove, t_fresh, t_igl = [], [], [], []
+    for _ in range(rounds):
+        t, added = _timed(lambda: deformer.with_handles(base + [extra]))
+        t_add.append(t)
+        t_remove.append(_timed(lambda: added.with_handles(base))[0])
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            t_fresh.append(_timed(lambda: ARAPDeformer(P, F, base + [extra]))[0])
+        data = igl.ARAPData()
+        data.energy = igl.ARAP_ENERGY_TYPE_ELEMENTS
+        b = np.array(base + [extra], np.int32)
+        t_igl.append(_timed(lambda: igl.arap_precomputation(P, F, 2, b, data))[0])
+    return {"triangles": len(F), "add_s": median(t_add), "remove_s": median(t_remove),
+            "fresh_s": median(t_fresh), "igl_s": median(t_igl)}
+
+
+# --- report -------------------------------------------------------------------------------------------
+
+def targets(results, quick):
+    out = []
+    for row in results["iterations"]:
+        need = 2.0 if row["triangles"] < 50_000 else 3.0
+        out.append((f"per iteration at {size_label(round(row['triangles'], -3))} triangles at least {need:g}x "
+                    f"faster than libigl: {row['ratio']:.1f}x", row["ratio"] >= need))
+    d = results["drag"]
+    out.append((f"drag step's solve within its {SOLVE_SHARE_MS:g} ms share of {FRAME_MS:g} ms: median "
+                f"{d['step_median_ms']:.1f} ms ({d['budget']} iterations)", d["step_median_ms"] <= SOLVE_SHARE_MS))
+    r = results["refactor"]
+    worst = max(r["add_s"], r["remove_s"])
+    out.append((f"re-factor on adding/removing a handle at {size_label(round(r['triangles'], -3))} triangles "
+                f"within 0.5 s: {worst:.2f} s", worst <= 0.5))
+    if quick:
+        out = [(text + " (quick sizes)", ok) for text, ok in out]
+    return out
+
+
+def markdown(results, info, command):
+    lines = [f"`{command}`", "", machine_line(info), "",
+             "| bar | handles | ours per iteration | libigl per iteration | ratio | ours setup | libigl setup "
+             "| max difference |",
+             "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    for row in results["iterations"]:
+        lines.append(f"| {row['triangles']:,} triangles | {row['handles']} | {row['ours_ms']:.2f} ms | "
+                     f"{row['igl_ms']:.2f} ms | **{row['ratio']:.1f}x** | {row['setup_ours_s']:.2f} s | "
+                     f"{row['setup_igl_s']:.2f} s | {row['max_diff']:.1e} |")
+    d, r = results["drag"], results["refactor"]
+    lines += ["",
+              f"Drag at {d['triangles']:,} triangles ({d['steps']} steps through a 90° bend, warm-started): one "
+              f"iteration {d['per_iteration_ms']:.2f} ms, so a budget of **{d['budget']} iterations** "
+              f"({SOLVE_SHARE_MS:g} ms of the {FRAME_MS:g} ms frame); a step takes {d['step_median_ms']:.1f} ms "
+              f"(median; max {d['step_max_ms']:.1f} ms). Energy against {REFERENCE_ITERATIONS} iterations from "
+              f"the same start: {d['energy_ratio_last']:.3f} at the last step, {d['energy_ratio_max']:.3f} at "
+              f"the worst.",
+              "",
+              f"Re-factoring at {r['triangles']:,} triangles: adding a handle {r['add_s']:.2f} s, removing it "
+              f"{r['remove_s']:.2f} s (`with_handles`); a fresh `ARAPDeformer` {r['fresh_s']:.2f} s, libigl's "
+              f"`arap_precomputation` {r['igl_s']:.2f} s.",
+              "",
+              "Targets: " + "; ".join(f"{text} ({'met' if ok else 'NOT met'})"
+                                      for text, ok in targets(results, False)) + "."]
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--quick", action="store_true", help="smaller sizes, one round (CI)")
+    parser.add_argument("--no-readme", action="store_true", help="print the table, leave README.md alone")
+    parser.add_argument("--rounds", type=int, default=None, help="rounds (default 5; 1 with --quick)")
+    parser.add_argument("--json", default=None, help="also write the results as JSON here "
+                        "(default benchmarks/results/deform.json unless --no-readme)")
+    args = parser.parse_args(argv)
+    rounds = args.rounds or (1 if args.quick else 5)
+    sizes = (13_000,) if args.quick else (13_000, 130_000)
+    results = {
+        "iterations": [bench_iterations(m, 10 if args.quick else 20, rounds) for m in sizes],
+        "drag": bench_drag(10_000, 10 if args.quick else 30, rounds),
+        "refactor": bench_refactor(20_000 if args.quick else 100_000, rounds),
+    }
+    info, command = machine(), command_line(__file__)
+    text = markdown(results, info, command)
+    print(text)
+    json_path = args.json or (None if args.no_readme else str(HERE / "results" / "deform.json"))
+    if json_path:
+        Path(json_path).write_text(json.dumps({"command": command, "machine": info, "results": results}, indent=1))
+    if not args.no_readme:
+        write_readme_block("deform", text)
+    bad = [row for row in results["iterations"] if not row["max_diff"] <= TOLERANCE]
+    if bad:
+        print(f"ours and libigl disagree beyond {TOLERANCE:g}: {bad}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())
