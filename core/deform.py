@@ -36,9 +36,10 @@ The energy does not see how separate pieces lie relative to each other, so
 each connected component is treated on its own:
 
 - two or more handles: solved;
-- one handle: only a translation is determined; the component is its rest
-  shape, translated so that the handle's anchor point is at its target
-  (zero energy), and an :class:`~core.errors.InputWarning` says so;
+- one handle: only a translation is determined; the component is
+  translated as it is in ``x0`` (by default the rest pose, then the exact
+  minimiser: zero energy) so that the handle's anchor point is at its
+  target, and an :class:`~core.errors.InputWarning` says so;
 - no handle: left where it is (as in ``x0``, or at rest), also with an
   :class:`~core.errors.InputWarning`.
 """
@@ -267,7 +268,7 @@ class ARAPDeformer:
         self.still_components = tuple(int(c) for c in np.flatnonzero(per_comp == 0))
         self._solved = per_comp >= 2
         for comps, what in ((self.translated_components, "has one handle: only a translation is determined, "
-                             "so it keeps its rest shape, translated with the handle"),
+                             "so it moves with the handle, unrotated and unbent"),
                             (self.still_components, "has no handle: it is left where it is")):
             if comps:
                 names = ", ".join(str(c) for c in comps[:5]) + (", ..." if len(comps) > 5 else "")
@@ -375,8 +376,8 @@ class ARAPDeformer:
         """
         X = as_vertices(X, "X", n=len(self.P))
         out = np.zeros((len(self.handles), 2))
-        idx = np.repeat(np.arange(len(self.handles)), [1 if is_integer(h) else len(h) for h in self.handles])
-        verts = np.fromiter((v for h in self.handles for v in ((h,) if is_integer(h) else h)), np.int64)
+        idx = np.repeat(np.arange(len(self.handles)), [len(self._members(k)) for k in range(len(self.handles))])
+        verts = np.fromiter((v for k in range(len(self.handles)) for v in self._members(k)), np.int64)
         np.add.at(out, idx, X[verts])
         return out / np.bincount(idx)[:, None]
 
@@ -422,7 +423,8 @@ class ARAPDeformer:
         -------
         DeformResult
             ``(X, iterations, change, converged)``. Targets at the rest
-            anchor points give P itself, bit for bit, with 0 iterations.
+            anchor points give P itself, bit for bit, with 0 iterations
+            (components with fewer than two handles as described above).
 
         Raises
         ------
@@ -437,13 +439,11 @@ class ARAPDeformer:
                 and np.isfinite(tol) and tol >= 0):
             raise ArrayError(f"tol must be a finite number >= 0, got {tol!r}")
         X = self.P.copy() if x0 is None else as_vertices(x0, "x0", n=n)
-        at_rest = bool(np.array_equal(T, self.anchors))
-        moved = self.labels >= 0
-        moved &= ~np.isin(self.labels, self.still_components)
-        if at_rest:  # the exact minimiser (zero energy)
-            X[moved] = self.P[moved]
-            return DeformResult(X, 0, 0.0, True)
         self._translate(X, T)
+        if np.array_equal(T, self.anchors):  # the exact minimiser (zero energy)
+            solved = self._solved[self.labels] & (self.labels >= 0)
+            X[solved] = self.P[solved]
+            return DeformResult(X, 0, 0.0, True)
         x, t = self._complex(X), self._complex(T)
         if x0 is None:
             self._rigid_start(x, t)
@@ -460,11 +460,15 @@ class ARAPDeformer:
         return DeformResult(X, done, change, change <= tol)
 
     def _translate(self, X, T):
-        """Components with one handle: the rest shape, translated onto the handle's target."""
+        """Components with one handle: translated as they are in X, the handle's anchor point onto its target."""
         for c in self.translated_components:
             k = int(np.flatnonzero(self._handle_comp == c)[0])
             part = self.labels == c
-            X[part] = self.P[part] + (T[k] - self.anchors[k])
+            X[part] += T[k] - X[list(self._members(k))].mean(axis=0)
+
+    def _members(self, k):
+        h = self.handles[k]
+        return (h,) if is_integer(h) else h
 
     def _rigid_start(self, x, t):
         """The rest pose moved, per solved component, by the rigid motion best fitting its handles."""
