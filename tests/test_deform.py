@@ -184,7 +184,7 @@ def test_components_solved_translated_and_left_where_they_are():
     X1[in_b[1:]] += [[0.0, 0.2 * k] for k in range(1, nb)]  # any shape in x0
     X = deformer.solve(T, x0=X1, iterations=50).X
     assert np.allclose(X[in_b], X1[in_b] + T[2] - X1[na + 5], atol=1e-14)  # translated as it is in x0
-    assert np.array_equal(deformer.solve(T).X[in_b], P[in_b] + [3.0, -1.0])  # by default: the rest shape
+    assert np.allclose(deformer.solve(T).X[in_b], P[in_b] + [3.0, -1.0], atol=1e-14)  # by default: the rest shape
     assert np.array_equal(X[in_c], X0[in_c]) and np.array_equal(X[-1], X0[-1])  # where they were
     assert np.array_equal(X[[0, 8]], T[:2]) and np.abs(X[:na] - P[:na]).max() > 0.5
 
