@@ -46,6 +46,7 @@ sys.path.insert(0, str(HERE))
 from common import command_line, machine, machine_line, median, write_readme_block  # noqa: E402
 from meshes import bent_bar, size_label  # noqa: E402
 
+from shapeinterp.app.posing import drag_budget  # noqa: E402
 from shapeinterp.core.deform import ARAPDeformer  # noqa: E402
 
 FRAME_MS = 16.0
@@ -116,27 +117,35 @@ def bench_drag(triangles, steps, rounds):
     deformer = ARAPDeformer(P, F, [*map(int, left), tuple(right)])
     fixed = deformer.anchors[:-1]
     path = drag_path(steps)
-    # The budget, by measurement: the cost of one iteration on this mesh.
+    # The budget, by measurement: the cost of one iteration and of a solve's fixed part, on this mesh.
     T = np.vstack([fixed, path[0]])
     X = deformer.solve(T, iterations=5, tol=0).X
-    per = []
+    short, long = [], []
     for _ in range(max(rounds, 3)):
-        per.append(_timed(lambda: deformer.solve(T, x0=X, iterations=20, tol=0))[0] / 20)
-    budget = max(1, int(SOLVE_SHARE_MS / 1e3 / median(per)))
-    step_ms, ratios = [], []
-    for r in range(rounds):
-        X = P.copy()
-        for target in path:
-            T = np.vstack([fixed, target])
-            t, result = _timed(lambda: deformer.solve(T, x0=X, iterations=budget, tol=0))
-            step_ms.append(1e3 * t)
-            if r == 0:
-                best = deformer.solve(T, x0=X, iterations=REFERENCE_ITERATIONS, tol=0).X
-                ratios.append(deformer.energy(result.X) / deformer.energy(best))
-            X = result.X
-    return {"triangles": len(F), "steps": steps, "budget": budget, "per_iteration_ms": 1e3 * median(per),
-            "step_median_ms": median(step_ms), "step_max_ms": max(step_ms),
-            "energy_ratio_last": ratios[-1], "energy_ratio_max": max(ratios)}
+        short.append(_timed(lambda: deformer.solve(T, x0=X, iterations=10, tol=0))[0])
+        long.append(_timed(lambda: deformer.solve(T, x0=X, iterations=30, tol=0))[0])
+    per = (median(long) - median(short)) / 20
+    fixed_cost = max(median(short) - 10 * per, 0.0)
+    budget = max(1, int((SOLVE_SHARE_MS / 1e3 - fixed_cost) / per))
+    out = {"triangles": len(F), "steps": steps, "per_iteration_ms": 1e3 * per, "fixed_ms": 1e3 * fixed_cost,
+           "runs": []}
+    for iterations in sorted({budget, drag_budget(len(F))}, reverse=True):
+        step_ms, ratios = [], []
+        for r in range(rounds):
+            X = P.copy()
+            for target in path:
+                T = np.vstack([fixed, target])
+                t, result = _timed(lambda: deformer.solve(T, x0=X, iterations=iterations, tol=0))
+                step_ms.append(1e3 * t)
+                if r == 0:
+                    best = deformer.solve(T, x0=X, iterations=REFERENCE_ITERATIONS, tol=0).X
+                    ratios.append(deformer.energy(result.X) / deformer.energy(best))
+                X = result.X
+        out["runs"].append({"iterations": iterations, "measured": iterations == budget,
+                            "app": iterations == drag_budget(len(F)), "step_median_ms": median(step_ms),
+                            "step_max_ms": max(step_ms), "energy_ratio_last": ratios[-1],
+                            "energy_ratio_max": max(ratios)})
+    return out
 
 
 # --- 3. re-factoring ----------------------------------------------------------------------------------
@@ -173,8 +182,11 @@ def targets(results, quick):
         out.append((f"per iteration at {size_label(round(row['triangles'], -3))} triangles at least {need:g}x "
                     f"faster than libigl: {row['ratio']:.1f}x", row["ratio"] >= need))
     d = results["drag"]
-    out.append((f"drag step's solve within its {SOLVE_SHARE_MS:g} ms share of {FRAME_MS:g} ms: median "
-                f"{d['step_median_ms']:.1f} ms ({d['budget']} iterations)", d["step_median_ms"] <= SOLVE_SHARE_MS))
+    for run in d["runs"]:
+        who = "measured budget" if run["measured"] else "the app's budget (`app.posing.drag_budget`)"
+        out.append((f"drag step at {size_label(round(d['triangles'], -3))} triangles, {who} of {run['iterations']} "
+                    f"iterations, within {SOLVE_SHARE_MS:g} ms of {FRAME_MS:g}: median {run['step_median_ms']:.1f} ms",
+                    run["step_median_ms"] <= SOLVE_SHARE_MS))
     r = results["refactor"]
     worst = max(r["add_s"], r["remove_s"])
     out.append((f"re-factor on adding/removing a handle at {size_label(round(r['triangles'], -3))} triangles "
@@ -195,13 +207,19 @@ def markdown(results, info, command):
                      f"{row['setup_igl_s']:.2f} s | {row['max_diff']:.1e} |")
     d, r = results["drag"], results["refactor"]
     lines += ["",
-              f"Drag at {d['triangles']:,} triangles ({d['steps']} steps through a 90° bend, warm-started): one "
-              f"iteration {d['per_iteration_ms']:.2f} ms, so a budget of **{d['budget']} iterations** "
-              f"({SOLVE_SHARE_MS:g} ms of the {FRAME_MS:g} ms frame); a step takes {d['step_median_ms']:.1f} ms "
-              f"(median; max {d['step_max_ms']:.1f} ms). Energy against {REFERENCE_ITERATIONS} iterations from "
-              f"the same start: {d['energy_ratio_last']:.3f} at the last step, {d['energy_ratio_max']:.3f} at "
-              f"the worst.",
+              f"Drag at {d['triangles']:,} triangles ({d['steps']} steps through a 90° bend, each warm-started "
+              f"from the last): one iteration {d['per_iteration_ms']:.2f} ms plus {d['fixed_ms']:.2f} ms a solve, "
+              f"so {SOLVE_SHARE_MS:g} ms (half of the {FRAME_MS:g} ms frame, the rest for the redraw) holds "
+              f"{max(run['iterations'] for run in d['runs'] if run['measured'])} iterations. Energy is against "
+              f"{REFERENCE_ITERATIONS} iterations from the same start:",
               "",
+              "| iterations a step | | step median | step max | energy at the last step | worst step |",
+              "| ---: | --- | ---: | ---: | ---: | ---: |"]
+    for run in d["runs"]:
+        who = ", ".join(w for w, on in (("measured", run["measured"]), ("the app's", run["app"])) if on)
+        lines.append(f"| {run['iterations']} | {who} | {run['step_median_ms']:.1f} ms | {run['step_max_ms']:.1f} ms "
+                     f"| {run['energy_ratio_last']:.3f} | {run['energy_ratio_max']:.3f} |")
+    lines += ["",
               f"Re-factoring at {r['triangles']:,} triangles: adding a handle {r['add_s']:.2f} s, removing it "
               f"{r['remove_s']:.2f} s (`with_handles`); a fresh `ARAPDeformer` {r['fresh_s']:.2f} s, libigl's "
               f"`arap_precomputation` {r['igl_s']:.2f} s.",

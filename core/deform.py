@@ -57,8 +57,7 @@ from numpy.typing import ArrayLike
 from .errors import ArrayError, InputWarning
 from .geometry import edge_matrices, inverse_2x2, vertex_components
 from .interpolate import WEIGHTS
-from .mesh import (MAX_COORDINATE, as_faces, as_integer, as_vertices, check_start_triangles, coordinate_problem,
-                   first_bad_row, is_integer, mesh_scale, unit_scale)
+from .mesh import as_faces, as_integer, as_vertices, check_start_triangles, is_integer, mesh_scale, unit_scale
 from .solvers import factor
 from .system import corner_matrix, hat_gradients, held_matrix, normal_matrix
 
@@ -385,16 +384,9 @@ class ARAPDeformer:
 
     def _targets(self, targets):
         h = len(self.handles)
-        try:
-            T = np.array(targets, dtype=np.float64, order="C")
-        except (TypeError, ValueError) as exc:
-            raise ArrayError(f"targets must be an ({h}, 2) array of numbers, one row per handle: {exc}") from None
-        if T.shape != (h, 2):
+        T = as_vertices(targets, "targets")
+        if len(T) != h:
             raise ArrayError(f"targets must have shape ({h}, 2), one row per handle, got {T.shape}")
-        i = first_bad_row(T)
-        if i is not None:
-            raise ArrayError(f"targets[{i}] has {coordinate_problem(T[i])} ({T[i, 0]:g}, {T[i, 1]:g}); expected "
-                             f"finite numbers of magnitude at most {MAX_COORDINATE:g}")
         return T
 
     def solve(self, targets: ArrayLike, x0: ArrayLike | None = None, iterations: int | None = None,

@@ -227,12 +227,13 @@ def test_handle_on_an_unused_vertex_or_a_region_across_components(small):
 
 
 @pytest.mark.parametrize("targets, match", [
-    ([[0.0, 0.0], [np.nan, 1.0]], r"targets\[1\] has a non-finite coordinate"),
-    ([[np.inf, 0.0], [1.0, 1.0]], r"targets\[0\] has a non-finite coordinate"),
-    ([[0.0, 0.0]], r"targets must have shape \(2, 2\)"),
-    ([[0.0, 0.0, 0.0], [1.0, 1.0, 1.0]], r"targets must have shape \(2, 2\)"),
-    ([["a", 0.0], [1.0, 1.0]], r"targets must be an \(2, 2\) array of numbers"),
-    ([[1e300, 0.0], [1.0, 1.0]], r"targets\[0\] has a coordinate beyond"),
+    ([[0.0, 0.0], [np.nan, 1.0]], r"targets row 1 has a non-finite coordinate"),
+    ([[np.inf, 0.0], [1.0, 1.0]], r"targets row 0 has a non-finite coordinate"),
+    ([[0.0, 0.0]], r"targets must have shape \(2, 2\), one row per handle, got \(1, 2\)"),
+    ([[0.0, 0.0, 0.0], [1.0, 1.0, 1.0]], r"targets must have shape \(n, 2\)"),
+    ([["a", 0.0], [1.0, 1.0]], r"targets must be real numbers"),
+    ([[1e300, 0.0], [1.0, 1.0]], r"targets row 0 has a coordinate beyond"),
+    ([[1j, 0.0], [1.0, 1.0]], r"targets must be real numbers"),
 ])
 def test_bad_targets(small, targets, match):
     P, F, _, _ = small
