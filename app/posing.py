@@ -27,7 +27,8 @@ import numpy as np
 
 from ..core import Mesh, ShapeInterpError, write_obj, write_pose
 from ..core.deform import ARAPDeformer
-from ..core.geometry import signed_areas
+from ..core.distortion import Distortion, frame_distortion
+from ..core.geometry import polar_2x2, rotation_matrices, signed_areas, triangle_maps
 from ..core.mesh import as_vertices, is_integer
 from .atomic import atomic_file
 from .history import History
@@ -157,6 +158,18 @@ class PoseEditor:
         rest = signed_areas(self.mesh.vertices, self.mesh.faces)
         now = signed_areas(self._state.pose, self.mesh.faces)
         return np.flatnonzero(np.sign(rest) * now <= 0)
+
+    def distortion(self) -> Distortion:
+        """Per-triangle distortion of the current pose against the rest pose, for the live colouring.
+
+        The deviation is measured from each triangle's nearest rotation
+        (``|J - R| / |R|``, the root of its ARAP energy), so turning is no
+        distortion; the conformal measure and the determinant are those of
+        the map J from the rest triangle.
+        """
+        J = triangle_maps(self.mesh.vertices, self._state.pose, self.mesh.faces)
+        theta, _ = polar_2x2(J)
+        return frame_distortion(J, rotation_matrices(theta))
 
     def handle_vertices(self) -> np.ndarray:
         """(k,) int64 array : every vertex in a handle."""

@@ -194,3 +194,15 @@ def test_drag_budget_scales_with_the_mesh_and_refine_settles_a_paused_drag(bar):
     assert settled and strain(bar, editor.pose) < first
     editor.end_drag()
     assert editor.undo() and np.array_equal(editor.pose, bar.vertices)
+
+
+def test_distortion_against_the_rest_pose_ignores_rotation(bar):
+    editor = PoseEditor(bar)
+    d = editor.distortion()
+    assert np.abs(d.deviation).max() < 1e-12 and np.allclose(d.area_ratio, 1.0) and not d.inverted.any()
+    c, s = math.cos(1.0), math.sin(1.0)
+    turned = PoseEditor(bar, start=bar.vertices @ np.array([[c, -s], [s, c]]).T + 3.0).distortion()
+    assert np.abs(turned.deviation).max() < 1e-12
+    stretched = PoseEditor(bar, start=bar.vertices * [1.1, 1.0]).distortion()
+    assert np.allclose(stretched.deviation, np.sqrt(0.01 / 2), atol=1e-12)  # |diag(1.1, 1) - I| / |I|
+    assert np.allclose(stretched.area_ratio, 1.1)
