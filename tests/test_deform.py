@@ -7,10 +7,13 @@ import warnings
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from shapeinterp.core import ArrayError, InputWarning
 from shapeinterp.core.deform import ARAPDeformer, arap_deform
 from tests.conftest import skip_or_fail
+from tests import meshgen as mg
 from tests.meshgen import grid_mesh, rotation, union
 
 
@@ -272,3 +275,30 @@ def test_with_handles_is_a_fresh_deformer_with_those_handles():
     T2 = np.array([P[left[0]], [4.0, 2.0]])
     assert np.array_equal(first.solve(T2, iterations=3, tol=0).X,
                           quiet(P, F, first.handles, weights="area").solve(T2, iterations=3, tol=0).X)
+
+
+# --- random meshes ------------------------------------------------------------------------------------
+
+@mg.profile(40)
+@given(mesh=mg.meshes(), data=st.data())
+def test_random_handles_reach_their_targets_and_the_energy_never_rises(mesh, data):
+    P, F = mesh
+    used = np.unique(F)
+    rng = np.random.default_rng(data.draw(st.integers(0, 2**32 - 1)))
+    count = data.draw(st.integers(2, min(5, len(used))))
+    chosen = rng.choice(used, size=count, replace=False)
+    weights = data.draw(st.sampled_from(["uniform", "area"]))
+    size = mg.scale(P)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", InputWarning)  # a Delaunay mesh may come in pieces
+        deformer = ARAPDeformer(P, F, list(chosen), weights=weights)
+    T = P[chosen] + rng.normal(scale=0.3 * size, size=(count, 2))
+    X = deformer.solve(T, iterations=1, tol=0).X
+    energies = [deformer.energy(X)]
+    for _ in range(10):
+        X = deformer.solve(T, x0=X, iterations=1, tol=0).X
+        energies.append(deformer.energy(X))
+    solved = np.isin(deformer.labels[chosen], np.flatnonzero(np.bincount(deformer.labels[chosen]) >= 2))
+    assert np.array_equal(X[chosen[solved]], T[solved])  # held exactly
+    assert np.allclose(X[chosen], T, atol=1e-12 * size)  # translated pieces too, to rounding
+    assert np.diff(energies).max(initial=0.0) <= 1e-9 * max(energies[0], 1e-300), energies
