@@ -264,6 +264,7 @@ class PoseEditor:
 
     def _set_handles(self, handles, targets=None, record=True):
         """Switch to a handle set (factoring it unless cached); targets default to where the pose has them."""
+        self.end_drag(settle=False)  # a drag in progress becomes its own undo step first
         try:
             deformer, notes = self._deformer(handles)
         except ShapeInterpError as exc:
@@ -377,17 +378,18 @@ class PoseEditor:
     # -- undo, redo ---------------------------------------------------------------------------------------
 
     def undo(self) -> bool:
-        """Go back one step (a handle added or removed, a drag)."""
+        """Go back one step (a handle added or removed, a drag; a drag in progress ends first)."""
+        self.end_drag(settle=False)
         return self._restore(self.history.undo(self._state))
 
     def redo(self) -> bool:
         """Redo an undone step."""
+        self.end_drag(settle=False)
         return self._restore(self.history.redo(self._state))
 
     def _restore(self, snapshot):
         if snapshot is None:
             return False
-        self._drag = None
         _, self.notes = self._deformer(snapshot.handles)
         self._state = snapshot
         return True

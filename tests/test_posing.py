@@ -206,3 +206,19 @@ def test_distortion_against_the_rest_pose_ignores_rotation(bar):
     stretched = PoseEditor(bar, start=bar.vertices * [1.1, 1.0]).distortion()
     assert np.allclose(stretched.deviation, np.sqrt(0.01 / 2), atol=1e-12)  # |diag(1.1, 1) - I| / |I|
     assert np.allclose(stretched.area_ratio, 1.1)
+
+
+def test_undo_or_a_new_handle_during_a_drag_ends_the_drag_first(bar):
+    editor = PoseEditor(bar)
+    editor.add_vertex_handle(int(np.argmin(bar.vertices[:, 0])))
+    editor.add_vertex_handle(int(np.argmax(bar.vertices[:, 0])))
+    editor.begin_drag(1)
+    editor.drag_to(editor.targets[1] + [-0.5, 1.0])
+    assert editor.undo() and editor.dragging is None  # the drag, ended and undone
+    assert np.array_equal(editor.pose, bar.vertices) and len(editor.handles) == 2
+    editor.begin_drag(1)
+    moved = editor.drag_to(editor.targets[1] + [-0.5, 1.0])
+    assert editor.add_vertex_handle(5) == 2 and editor.dragging is None
+    assert np.array_equal(editor.pose, moved)
+    assert editor.undo() and len(editor.handles) == 2 and np.array_equal(editor.pose, moved)
+    assert editor.undo() and np.array_equal(editor.pose, bar.vertices)
