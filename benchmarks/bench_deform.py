@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
+import os
 import sys
 import time
 import warnings
@@ -129,22 +129,24 @@ def bench_drag(triangles, steps, rounds):
     budget = max(1, int((SOLVE_SHARE_MS / 1e3 - fixed_cost) / per))
     out = {"triangles": len(F), "steps": steps, "per_iteration_ms": 1e3 * per, "fixed_ms": 1e3 * fixed_cost,
            "runs": []}
-    for iterations in sorted({budget, drag_budget(len(F))}, reverse=True):
-        step_ms, ratios = [], []
-        for r in range(rounds):
+    budgets = sorted({budget, drag_budget(len(F))}, reverse=True)
+    step_ms, ratios = {k: [] for k in budgets}, {k: [] for k in budgets}
+    for r in range(rounds):  # rounds outside, budgets inside: both see the same machine
+        for iterations in budgets:
             X = P.copy()
             for target in path:
                 T = np.vstack([fixed, target])
                 t, result = _timed(lambda: deformer.solve(T, x0=X, iterations=iterations, tol=0))
-                step_ms.append(1e3 * t)
+                step_ms[iterations].append(1e3 * t)
                 if r == 0:
                     best = deformer.solve(T, x0=X, iterations=REFERENCE_ITERATIONS, tol=0).X
-                    ratios.append(deformer.energy(result.X) / deformer.energy(best))
+                    ratios[iterations].append(deformer.energy(result.X) / deformer.energy(best))
                 X = result.X
+    for iterations in budgets:
         out["runs"].append({"iterations": iterations, "measured": iterations == budget,
-                            "app": iterations == drag_budget(len(F)), "step_median_ms": median(step_ms),
-                            "step_max_ms": max(step_ms), "energy_ratio_last": ratios[-1],
-                            "energy_ratio_max": max(ratios)})
+                            "app": iterations == drag_budget(len(F)), "step_median_ms": median(step_ms[iterations]),
+                            "step_max_ms": max(step_ms[iterations]), "energy_ratio_last": ratios[iterations][-1],
+                            "energy_ratio_max": max(ratios[iterations])})
     return out
 
 
@@ -197,7 +199,9 @@ def targets(results, quick):
 
 
 def markdown(results, info, command):
-    lines = [f"`{command}`", "", machine_line(info), "",
+    load = f" Load average when it started: {results['load']:.1f} (other processes slow absolute times; ratios hold)." \
+        if results.get("load") is not None else ""
+    lines = [f"`{command}`", "", machine_line(info) + load, "",
              "| bar | handles | ours per iteration | libigl per iteration | ratio | ours setup | libigl setup "
              "| max difference |",
              "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
@@ -240,6 +244,7 @@ def main(argv=None):
     rounds = args.rounds or (1 if args.quick else 5)
     sizes = (13_000,) if args.quick else (13_000, 130_000)
     results = {
+        "load": os.getloadavg()[0] if hasattr(os, "getloadavg") else None,
         "iterations": [bench_iterations(m, 10 if args.quick else 20, rounds) for m in sizes],
         "drag": bench_drag(10_000, 10 if args.quick else 30, rounds),
         "refactor": bench_refactor(20_000 if args.quick else 100_000, rounds),
