@@ -11,7 +11,7 @@ anchor, and per-triangle distortion. No GUI code lives here.
 >>> X = ARAPInterpolator(mesh.vertices, Q, mesh.faces).at(0.5)           # doctest: +SKIP
 """
 
-from .anchor import default_anchor, parse_anchor, resolve_anchor
+from .anchor import default_anchor, format_anchor, parse_anchor, resolve_anchor
 from .deform import ARAPDeformer, DeformResult, arap_deform
 from .distortion import MEASURE_INFO, MEASURES, Distortion, DistortionSummary, Measure, measure_info
 from .errors import (
@@ -33,22 +33,28 @@ from .errors import (
     VertexCountError,
     display_path,
 )
+from .easing import EASINGS, Easing, ease, parse_easing
 from .ideal import IdealMaps
 from .interpolate import METHOD_LABELS, METHODS, WEIGHTS, ARAPInterpolator, LinearInterpolator, interpolate_frame
+from .keyframes import INTERPOLATIONS, STRETCHES, KeyframeInterpolator
 from .mesh import MAX_COORDINATE, Mesh
 from .obj import ObjFrames, format_obj, parse_obj, read_mesh, write_obj
 from .pose import MIRROR_CHOICES, Pose, format_pose, load_pose, parse_keyframe, read_pose, write_pose
+from .scene import LoadedScene, Scene, SceneError, SceneKey, format_scene, load_scene, read_scene, scene_of, write_scene
 
 __all__ = [
     "read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames",
     "read_pose", "load_pose", "parse_keyframe", "format_pose", "write_pose", "Mesh", "Pose",
     "ARAPDeformer", "DeformResult", "arap_deform",
     "LinearInterpolator", "ARAPInterpolator", "IdealMaps", "interpolate_frame", "METHODS", "METHOD_LABELS", "WEIGHTS",
-    "parse_anchor", "default_anchor", "resolve_anchor",
+    "parse_anchor", "format_anchor", "default_anchor", "resolve_anchor",
     "Distortion", "DistortionSummary", "Measure", "MEASURE_INFO", "MEASURES", "measure_info", "MIRROR_CHOICES",
     "ShapeInterpError", "InputError", "ParseError", "EmptyFileError", "BinaryFileError",
     "FaceIndexError", "DegenerateTriangleError", "VertexCountError", "FaceMismatchError",
     "LimitError", "ArrayError", "AnchorError", "InputWarning", "MirrorWarning", "MIRROR_OPTION_WORDS",
     "ConditionWarning", "MAX_COORDINATE",
     "display_path",
+    "KeyframeInterpolator", "INTERPOLATIONS", "STRETCHES", "EASINGS", "Easing", "ease", "parse_easing",
+    "Scene", "SceneKey", "LoadedScene", "SceneError", "read_scene", "write_scene", "format_scene", "load_scene",
+    "scene_of",
 ]

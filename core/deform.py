@@ -55,11 +55,12 @@ import scipy.sparse as sp
 from numpy.typing import ArrayLike
 
 from .errors import ArrayError, InputWarning
-from .geometry import edge_matrices, inverse_2x2, vertex_components
-from .interpolate import WEIGHTS
-from .mesh import as_faces, as_integer, as_vertices, check_start_triangles, is_integer, mesh_scale, unit_scale
+from .geometry import vertex_components
+from .ideal import RestTriangles
+from .interpolate import check_arap_options
+from .mesh import as_faces, as_integer, as_vertices, check_start_triangles, is_integer, mesh_scale
 from .solvers import factor
-from .system import corner_matrix, hat_gradients, held_matrix, normal_matrix
+from .system import gradient_matrix, hat_gradients, held_matrix, normal_matrix
 
 __all__ = ["ARAPDeformer", "DeformResult", "arap_deform", "DEFAULT_TOL", "DEFAULT_ITERATIONS", "MAX_ITERATIONS"]
 
@@ -172,8 +173,7 @@ class ARAPDeformer:
     def __init__(self, P: ArrayLike, F: ArrayLike, handles: Sequence[int | Sequence[int]],
                  weights: Literal["uniform", "area"] = "uniform",
                  solver: Literal["cholespy", "auto", "splu"] = "cholespy"):
-        if weights not in WEIGHTS:
-            raise ArrayError(f"weights must be one of {', '.join(WEIGHTS)}, got {weights!r}")
+        check_arap_options("ARAPDeformer", F, weights, None)
         self.P = as_vertices(P, "P")
         n = len(self.P)
         self.F = as_faces(F, n)
@@ -286,17 +286,17 @@ class ARAPDeformer:
 
     def _build_rest(self, areas):
         n, F, P = len(self.P), self.F, self.P
-        s = unit_scale(P)
-        E = edge_matrices(P, F)
-        E *= s
-        Gx, Gy = hat_gradients(inverse_2x2(E))
+        rest = RestTriangles(P, F, areas)
+        s = rest.scale
+        Gx, Gy = hat_gradients(rest.start_inverse)
         self._w = np.ones(len(F)) if self.weights == "uniform" else np.abs(areas)
-        g = (Gx + 1j * Gy).T  # (m, 3): the gradient of each corner's hat function, as x + iy
-        # Local step: the rotation of J_f is the angle of sum_c conj(g_c) x_c = (a + d) + i (c - b).
-        self._D = corner_matrix(n, F, np.conj(g) * s).T.tocsr()
-        self._Dg = corner_matrix(n, F, g * s).T.tocsr()  # sum_c g_c x_c = (a - d) + i (c + b), for the energy
+        # With g_c = Gx[c] + i Gy[c], the gradient of corner c's hat function (in P's units: times s):
+        # sum_c conj(g_c) x_c = (a + d) + i (c - b), whose angle is the local step's rotation of
+        # J_f = [[a, b], [c, d]], and sum_c g_c x_c = (a - d) + i (c + b), for the energy.
+        G = gradient_matrix(n, F, Gx, Gy, None, length=s).T  # (m, n)
+        self._D, self._Dg = G.conj().tocsr(), G.tocsr()
         # Global step: N x = K z with z = exp(i theta) per triangle (built in the unit box, x in P's units).
-        self._K = corner_matrix(n, F, g * (self._w / s)[:, None]).tocsr()
+        self._K = gradient_matrix(n, F, Gx, Gy, self._w, length=1.0 / s).tocsr()
         self._lower = normal_matrix(n, F, Gx, Gy, None if self.weights == "uniform" else self._w,
                                     np.empty(0, np.int64))
         lower = self._lower
