@@ -86,7 +86,8 @@ class DeformResult(NamedTuple):
         Largest vertex move of the last iteration, relative to the rest
         mesh's diagonal (0.0 after no iteration).
     converged : bool
-        ``change <= tol``.
+        ``change <= tol`` after at least one iteration (or no iteration
+        needed: the start was the answer).
     """
 
     X: np.ndarray
@@ -266,6 +267,7 @@ class ARAPDeformer:
         self.translated_components = tuple(int(c) for c in np.flatnonzero(per_comp == 1))
         self.still_components = tuple(int(c) for c in np.flatnonzero(per_comp == 0))
         self._solved = per_comp >= 2
+        self._translated_handles = np.flatnonzero(per_comp[self._handle_comp] == 1)
         for comps, what in ((self.translated_components, "has one handle: only a translation is determined, "
                              "so it moves with the handle, unrotated and unbent"),
                             (self.still_components, "has no handle: it is left where it is")):
@@ -432,6 +434,8 @@ class ARAPDeformer:
             raise ArrayError(f"tol must be a finite number >= 0, got {tol!r}")
         X = self.P.copy() if x0 is None else as_vertices(x0, "x0", n=n)
         self._translate(X, T)
+        if not self._solved.any():
+            return DeformResult(X, 0, 0.0, True)
         if np.array_equal(T, self.anchors):  # the exact minimiser (zero energy)
             solved = self._solved[self.labels] & (self.labels >= 0)
             X[solved] = self.P[solved]
@@ -449,14 +453,17 @@ class ARAPDeformer:
             if change <= tol:
                 break
         X = x.view(np.float64).reshape(n, 2)
-        return DeformResult(X, done, change, change <= tol)
+        return DeformResult(X, done, change, done > 0 and change <= tol)
 
     def _translate(self, X, T):
         """Components with one handle: translated as they are in X, the handle's anchor point onto its target."""
-        for c in self.translated_components:
-            k = int(np.flatnonzero(self._handle_comp == c)[0])
-            part = self.labels == c
-            X[part] += T[k] - X[list(self._members(k))].mean(axis=0)
+        if not self.translated_components:
+            return
+        k = self._translated_handles
+        shift = np.zeros((self.n_components, 2))
+        shift[self._handle_comp[k]] = T[k] - self.handle_points(X)[k]
+        part = np.isin(self.labels, self.translated_components)
+        X[part] += shift[self.labels[part]]
 
     def _members(self, k):
         h = self.handles[k]

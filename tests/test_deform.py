@@ -151,7 +151,8 @@ def test_iterations_are_a_budget_and_tol_zero_runs_them_all():
     P, F, left, right = bar()
     deformer = quiet(P, F, list(np.concatenate([left, right])))
     T = np.concatenate([P[left], bend_targets(P, right)])
-    assert deformer.solve(T, iterations=0).iterations == 0
+    r = deformer.solve(T, iterations=0)
+    assert r.iterations == 0 and not r.converged
     r = deformer.solve(T, iterations=7, tol=0)
     assert r.iterations == 7 and not r.converged
 
@@ -302,3 +303,17 @@ def test_random_handles_reach_their_targets_and_the_energy_never_rises(mesh, dat
     assert np.array_equal(X[chosen[solved]], T[solved])  # held exactly
     assert np.allclose(X[chosen], T, atol=1e-12 * size)  # translated pieces too, to rounding
     assert np.diff(energies).max(initial=0.0) <= 1e-9 * max(energies[0], 1e-300), energies
+
+
+def test_several_pieces_with_one_handle_each_move_by_their_own_handle():
+    parts = [grid_mesh(2, 2, origin=(3.0 * k, 0.0)) for k in range(3)]
+    P, F = union(*parts)
+    size = len(parts[0][0])
+    handles = [0, size + 4, (2 * size, 2 * size + 1)]  # a pin, a pin, a two-vertex region
+    with pytest.warns(InputWarning, match="components 0, 1, 2"):
+        deformer = ARAPDeformer(P, F, handles)
+    shifts = np.array([[1.0, 0.0], [0.0, -2.0], [5.0, 5.0]])
+    result = deformer.solve(deformer.anchors + shifts)
+    assert result.iterations == 0 and result.converged
+    expected = P + np.repeat(shifts, size, axis=0)
+    assert np.allclose(result.X, expected, atol=1e-14)
