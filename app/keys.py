@@ -29,7 +29,10 @@ SHORTCUTS = (
     ("M", "display.next_measure", "next distortion measure"),
     ("L", "playback.next_loop_mode", "playback: once / loop / ping-pong"),
     ("[ / ]", "playback.slower", "playback slower / faster"),
-    ("U / Shift+U", "undo_anchor", "undo / redo anchor change"),
+    ("U / Shift+U", "undo", "undo / redo anchor change (in Pose mode: handle change)"),
+    ("P", "toggle_pose_mode", "Pose mode: click to pin handles, drag them to pose, Shift-drag a box for a region"),
+    ("K", "set_key_from_pose", "Pose mode: set the pose as the key at this time"),
+    ("Delete", "delete_handle", "Pose mode: remove the last handle (or right-click a handle)"),
     ("F", "fit", "fit the mesh to the canvas"),
     ("I", "focus_inverted", "zoom to the next inverted triangle"),
     ("E", "open_export", "export an animation (GIF, MP4, PNG / OBJ frames)"),
@@ -63,8 +66,11 @@ KEY_ACTIONS = {
     "l": ("playback.next_loop_mode", ()),
     "[": ("playback.slower", ()),
     "]": ("playback.faster", ()),
-    "u": ("undo_anchor", ()),
-    "shift+u": ("redo_anchor", ()),
+    "u": ("undo", ()),
+    "shift+u": ("redo", ()),
+    "p": ("toggle_pose_mode", ()),
+    "k": ("set_key_from_pose", ()),
+    "delete": ("delete_handle", ()),
     "f": ("fit", ()),
     "i": ("focus_inverted", ()),
     "e": ("open_export", ()),
@@ -92,13 +98,6 @@ MENUS = (
         "-",
         ("Quit", "quit", ()),
     )),
-    ("Keys", (
-        ("Previous key", "next_key", (-1,)),
-        ("Next key", "next_key", (1,)),
-        ("Add key from pose file...", "request_open", ("key_pose",)),
-        ("Add key from this frame", "add_key_from_frame", ()),
-        ("Delete selected key", "delete_key", ()),
-    )),
     ("Method", (
         ("Linear", "set_linear", ()),
         ("ARAP", "set_arap", ()),
@@ -123,9 +122,22 @@ MENUS = (
         ("Next inverted triangle", "focus_inverted", ()),
         ("Dismiss warnings", "dismiss_warnings", ()),
     )),
+    ("Keys", (
+        ("Previous key", "next_key", (-1,)),
+        ("Next key", "next_key", (1,)),
+        ("Add key from pose file...", "request_open", ("key_pose",)),
+        ("Add key from this frame", "add_key_from_frame", ()),
+        ("Delete selected key", "delete_key", ()),
+    )),
+    ("Pose", (
+        ("Pose mode", "toggle_pose_mode", ()),
+        ("Set key from the pose", "set_key_from_pose", ()),
+        ("Remove the last handle", "delete_handle", ()),
+        ("Save pose...", "request_open", ("save_pose",)),
+    )),
     ("Anchor", (
-        ("Undo anchor change", "undo_anchor", ()),
-        ("Redo anchor change", "redo_anchor", ()),
+        ("Undo", "undo", ()),
+        ("Redo", "redo", ()),
         ("Pin the centroid", "set_anchor_centroid", ()),
     )),
     ("Help", (
@@ -133,7 +145,7 @@ MENUS = (
     )),
 )
 _KEY_WORDS = {"left": "Left", "right": "Right", "home": "Home", "end": "End", "space": "Space", "escape": "Esc",
-              "pageup": "Page Up", "pagedown": "Page Down",
+              "pageup": "Page Up", "pagedown": "Page Down", "delete": "Delete",
               "shift+/": "?"}
 
 

@@ -41,6 +41,7 @@ from .limits import PICK_RADIUS_PX
 from .atomic import OutputError, atomic_file
 from .loading import collected_warnings, load_mesh, load_pose_for
 from .picking import nearest_vertex
+from .posing import PoseEditor
 from .playback import Playback
 from .tasks import ExportTask, SummaryTask, summary_samples
 
@@ -48,7 +49,7 @@ __all__ = ["AppState", "Frame", "Twin"]
 
 #: File dialogs the state can ask the view for: open a mesh (then its pose), another
 #: end pose, a scene, a pose to add as a key; save the scene under a name.
-OPEN_KINDS = ("mesh", "pose", "scene", "key_pose", "save_scene")
+OPEN_KINDS = ("mesh", "pose", "scene", "key_pose", "save_scene", "save_pose")
 #: Samples per segment of the anchor's drawn path.
 PATH_SAMPLES = 24
 
@@ -170,6 +171,7 @@ class AppState:
         self.export_task = None
         self.summary = SummaryTask(background, on_done=self._changed)
         self.selected_key = 0
+        self.posing = None
         self._end_inverted = None
         self._frame = None
         self._twin_cache = None
@@ -243,6 +245,7 @@ class AppState:
     def _install_sequence(self, seq, mesh_path, pose_path, warnings, frames=None):
         """Show the sequence ``seq`` (built already); ``frames`` sets the timeline's frame count."""
         self.seq, self.mesh = seq, seq.mesh
+        self.posing = None
         self.mesh_path, self.pose_path = str(mesh_path), str(pose_path)
         self.warnings = tuple(warnings)
         if frames is not None:
@@ -354,6 +357,66 @@ class AppState:
         self._frame = self._twin_cache = None
         self._ghosts = {}
         self._start_summaries()
+        self._changed()
+        return True
+
+    # ------------------------------------------------------------------ pose mode
+
+    def toggle_pose_mode(self):
+        """P: pose the current shape by dragging handles, or go back to playback."""
+        if self.posing is None:
+            self.enter_pose_mode()
+        else:
+            self.leave_pose_mode()
+
+    def enter_pose_mode(self):
+        """Edit from the current frame (paused): handles pin vertices; dragging them poses the mesh."""
+        self.playback.playing = False
+        self.posing = PoseEditor(self.mesh, start=self.frame().X)
+        self._frame = None
+        LOG.info("pose mode at t=%.3f", self.time)
+        self._changed()
+
+    def leave_pose_mode(self):
+        """Back to playback (keys set in Pose mode stay)."""
+        if self.posing is not None:
+            self.posing = None
+            self._frame = None
+            LOG.info("pose mode off")
+            self._changed()
+
+    def pose_changed(self):
+        """The pose editor changed the pose or its handles: redraw."""
+        self._frame = None
+        if self.posing is not None and self.posing.message:
+            self._notice_text(self.posing.message)
+            self.posing.message = ""
+        self._changed()
+
+    def set_key_from_pose(self):
+        """Set key: the pose being edited becomes the key at the current time (replacing one there)."""
+        if self.posing is None:
+            return self._notice_text("Set key works in Pose mode (P)") or False
+        pose, time = self.posing.pose.copy(), self.time
+        k = self.seq.key_at(time)
+        make = (lambda seq: seq.with_pose(k, pose)) if k is not None else (lambda seq: seq.with_key(time, pose))
+        if not self._edit(make):
+            return False
+        self.selected_key = self.seq.key_at(time)
+        self.status_message = f"key {self.selected_key + 1} set at {time:.3f} s"
+        LOG.info("%s", self.status_message)
+        return True
+
+    def save_pose(self, path):
+        """Save the pose being edited as a keyframe file (.txt) or an OBJ (atomic)."""
+        if self.posing is None:
+            return self._notice_text("Save pose works in Pose mode (P)") or False
+        try:
+            self.posing.save(path)
+        except (ShapeInterpError, OSError, OutputError) as exc:
+            return self._notice(exc)
+        self.status_message = f"saved pose {Path(path).name}"
+        LOG.info("%s", self.status_message)
         self._changed()
         return True
 
@@ -637,6 +700,30 @@ class AppState:
             return anchor
         return f"vertex {anchor}" if isinstance(anchor, int) else "vertices " + ", ".join(map(str, anchor))
 
+    def undo(self):
+        """U: undo the last handle change in Pose mode, else the last anchor change."""
+        if self.posing is not None:
+            done = self.posing.undo()
+            self.pose_changed()
+            return done
+        return self.undo_anchor()
+
+    def redo(self):
+        """Shift+U: redo in Pose mode, else redo an anchor change."""
+        if self.posing is not None:
+            done = self.posing.redo()
+            self.pose_changed()
+            return done
+        return self.redo_anchor()
+
+    def delete_handle(self):
+        """Delete: remove the last handle added (Pose mode)."""
+        if self.posing is None or not self.posing.handles:
+            return False
+        done = self.posing.remove_handle(len(self.posing.handles) - 1)
+        self.pose_changed()
+        return done
+
     def undo_anchor(self):
         """U: go back to the previous anchor."""
         previous = self.history.undo(self.anchor)
@@ -831,6 +918,12 @@ class AppState:
         """
         f = self._frame
         key = (self.playback.t, self.mode, self.anchor, id(self.interpolator))
+        if self.posing is not None:  # the pose being edited, measured against the rest shape
+            if f is None or self._frame_key != ("pose", id(self.posing.pose)):
+                X = self.posing.pose
+                f = Frame(self.playback.t, self.mode, X, self.posing.distortion())
+                self._frame, self._frame_key = f, ("pose", id(X))
+            return f
         if f is None or self._frame_key != key:
             f = self.frame_at(self.mode, self.playback.t)
             self._frame, self._frame_key = f, key
@@ -1023,6 +1116,9 @@ class AppState:
             (f"playing {self.playback.loop_mode} {self.playback.speed:g}x" if self.playback.playing
              else "paused"),
         ]
+        if self.posing is not None:
+            parts[1] = f"POSE MODE ({len(self.posing.handles)} handles, "\
+                f"{len(self.posing.inverted_triangles())} inverted)"
         if frame_ms is not None:
             parts.append(f"{frame_ms:.1f} ms/frame")
         return " | ".join(parts)

@@ -107,3 +107,32 @@ def test_export_of_an_edited_scene(state, tmp_path):
     np.testing.assert_allclose(last, state.seq.keys[-1].pose, atol=1e-9)
     gif = export_animation(state.export_job(tmp_path / "wave.gif", "gif", "both", 30, (64, 64), True))
     assert gif.stat().st_size > 0
+
+
+def test_pose_mode_sets_and_replaces_keys(man):
+    from shapeinterp.app.loading import load_input
+    bar = load_input(ASSETS / "bar.obj", ASSETS / "bar_bent.txt")
+    state = AppState(bar, ASSETS / "bar.obj", ASSETS / "bar_bent.txt")
+    V = bar.mesh.vertices
+    left, right = int(np.argmin(V[:, 0])), int(np.argmax(V[:, 0]))
+    state.playback.set_t(0.5)
+    state.toggle_pose_mode()
+    assert state.posing is not None and not state.playback.playing
+    np.testing.assert_array_equal(state.frame().X, state.frame_at("arap", 0.5).X)  # edits from the frame shown
+    editor = state.posing
+    assert editor.add_vertex_handle(left) == 0 and editor.add_vertex_handle(right) == 1
+    before = editor.pose.copy()
+    editor.move_handle(1, editor.targets[1] + [0.0, 1.0])
+    state.pose_changed()
+    moved = state.frame().X.copy()
+    assert not np.array_equal(moved, before)
+    assert state.undo() and np.array_equal(state.frame().X, before)  # U undoes the drag in Pose mode
+    assert state.redo() and np.array_equal(state.frame().X, moved)
+    assert state.set_key_from_pose() and len(state.seq.keys) == 3 and state.seq.times[1] == 0.5
+    np.testing.assert_array_equal(state.seq.keys[1].pose, moved)
+    editor.move_handle(1, editor.targets[1] + [0.0, 0.5])
+    assert state.set_key_from_pose() and len(state.seq.keys) == 3, "a key at this time is replaced"
+    assert state.delete_handle() and len(state.posing.handles) == 1
+    state.toggle_pose_mode()
+    assert state.posing is None
+    np.testing.assert_array_equal(state.frame().X, state.seq.keys[1].pose)  # the key is in place at t = 0.5

@@ -49,12 +49,8 @@ KEY_TIMEOUT = 3.0
 #: Seconds the app may take to handle the whole burst (a slow, loaded machine).
 BURST_TIMEOUT = 30.0
 
-# Where the timeline slider is: app.view builds it below the canvas row with
-# width=-110; ImGui's default style gives 4 px item spacing, 3 px frame
-# padding around the 13 px font and 2 px grab padding.
-TIMELINE_RIGHT = 110
-ITEM_SPACING_Y = 4
-FRAME_H = 13 + 2 * 3
+# Where a frame sits on the timeline slider (its box is in the state): ImGui's
+# default style gives 2 px grab padding and a 12 px minimum grab.
 GRAB_PADDING = 2
 GRAB_MIN = 12
 
@@ -240,10 +236,9 @@ def loop_forever_at_about_1x(app):
 
 def timeline_x(app):
     """Window x of timeline fraction f (0: frame 0, 1: the last frame), and the slider's y."""
+    x0, y0, x1, y1 = app.state()["boxes"]["timeline"]
+    y = (y0 + y1) / 2
     s = app.state()
-    x0 = s["canvas_min"][0]
-    x1 = s["viewport"][0] - x0 - TIMELINE_RIGHT
-    y = s["canvas_min"][1] + s["canvas_size"][1] + ITEM_SPACING_Y + FRAME_H / 2
     inner = x1 - x0 - 2 * GRAB_PADDING
     grab = max(inner / s["frames"], GRAB_MIN)  # ImGui's grab of an integer slider
 

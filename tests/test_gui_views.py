@@ -34,6 +34,8 @@ def fresh(app):
         app.key("s")
     app.wait_state(lambda s: not s["side_by_side"] and s["viewport"] == [1280, 820], what="the default view")
     app.focus()
+    after_all_input(app, "the fixture's commands")  # the layout has settled (widget boxes are where drawn)
+    after_all_input(app, "the onion back")
     return app
 
 
@@ -187,3 +189,59 @@ def test_scene_keys_edit_play_save_and_reopen(fresh, tmp_path):
     mesh, pose = ASSETS / "man.obj", ASSETS / "keyframe.txt"
     fresh.command(f"open {mesh} {pose}")
     fresh.wait_state(lambda s: len(s["keys"]) == 2 and not s["scene"], what="two poses again")
+
+
+def test_pose_mode_bends_the_bar_sets_a_key_and_undoes(fresh, tmp_path):
+    """Issue 13's test: handles at both ends of the bar, one dragged through 90 degrees, set as a key, played."""
+    from shapeinterp.core import read_mesh
+    bar = read_mesh(ASSETS / "bar.obj")
+    V = bar.vertices
+    fresh.command(f"open {ASSETS / 'bar.obj'} {ASSETS / 'bar_bent.txt'}", "t 0")
+    fresh.wait_state(lambda s: s["n_faces"] == bar.n_faces and s["t"] == 0, 20, "the straight bar at t = 0")
+    fresh.key("p")
+    fresh.wait_state(lambda s: s["posing"], what="Pose mode")
+    s = fresh.state()
+    pose0 = s["x_digest"]
+    mid = (V[:, 1].min() + V[:, 1].max()) / 2
+    left = int(np.argmin(V[:, 0] + np.abs(V[:, 1] - mid)))
+    right = int(np.argmax(V[:, 0] - np.abs(V[:, 1] - mid)))
+    for vertex in (left, right):  # at t = 0 the frame is the rest bar
+        fresh.click(*fresh.world_to_window(V[vertex]))
+    s = fresh.wait_state(lambda s: len(s["handles"]) == 2, what="two handles")
+    pin = np.array(s["pins"][1]) + s["canvas_min"]
+    centre = np.array(s["pins"][0]) + s["canvas_min"]
+    radius, start = pin - centre, np.arctan2(*(pin - centre)[::-1])
+    fresh._xdotool("mousemove", "--window", fresh.window, int(pin[0]), int(pin[1]))
+    fresh._xdotool("mousedown", "1")
+    for step in range(1, 31):  # a quarter turn about the other end, counter-clockwise, in 3-degree steps
+        a = start - np.radians(3 * step)  # (window y points down)
+        x, y = centre + np.linalg.norm(radius) * np.array([np.cos(a), np.sin(a)])
+        fresh._xdotool("mousemove", "--window", fresh.window, int(round(x)), int(round(y)))
+        fresh.wait_state(lambda s: s["pins"] and np.hypot(*(np.array(s["pins"][1]) + s["canvas_min"] - [x, y])) < 3,
+                         10, f"the pin at step {step}")
+    fresh._xdotool("mouseup", "1")
+    s = after_all_input(fresh, "the drag")
+    fresh.screenshot(tmp_path / "posed.png")
+    assert s["edge_error"] < 0.02, f"the posed bar's edges changed by {s['edge_error']:.1%}"
+    bent = s["x_digest"]
+    assert bent != pose0
+    fresh.key("u")  # undo the drag: the pose before it comes back
+    s = fresh.wait_state(lambda s: s["x_digest"] != bent, what="undo")
+    fresh.chord("shift", "u")
+    fresh.wait_state(lambda s: s["x_digest"] == bent, what="redo")
+    keys = len(s["keys"])
+    fresh.command("t 0.5")  # the pose becomes a new key halfway
+    fresh.wait_state(lambda s: s["t"] == 0.5, what="t = 0.5 in Pose mode")
+    fresh.key("k")
+    s = fresh.wait_state(lambda s: len(s["keys"]) == keys + 1, what="the key set")
+    fresh.key("p")
+    s = fresh.wait_state(lambda s: not s["posing"], what="playback again")
+    assert s["x_digest"] == bent and s["edge_error"] < 0.02, "the new key is the posed bar"
+    for t in (0.1, 0.2, 0.3, 0.4):  # from the straight bar to the new key: the bar turns, keeping its edges
+        fresh.command(f"t {t}")
+        s = fresh.wait_state(lambda s: s["t"] == t, what=f"t = {t}")
+        assert s["edge_error"] < 0.02, (t, s["edge_error"])
+    fresh.screenshot(tmp_path / "played.png")
+    mesh, pose = ASSETS / "man.obj", ASSETS / "keyframe.txt"
+    fresh.command(f"open {mesh} {pose}")
+    fresh.wait_state(lambda s: s["n_faces"] == 642, 20, "the man again")

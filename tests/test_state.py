@@ -153,7 +153,7 @@ def test_home_end_and_unknown_keys(state):
     assert state.playback.t == 1.0
     state.key_down("home")
     assert state.playback.t == 0.0
-    assert state.key_down("k") is None
+    assert state.key_down("j") is None  # no action
 
 
 def test_every_shortcut_key_maps_to_a_method(state):

@@ -40,6 +40,8 @@ HOVER = (255, 255, 255, 255)
 #: A ring around the hovered or focused triangle, so that a sliver shows at any zoom.
 HOVER_RING = (20, 20, 20, 230)
 HOVER_RING_PX = 14
+#: Pose mode's handle pins.
+PIN, PIN_DRAGGED, PIN_EDGE, PIN_PX = (40, 200, 120, 230), (250, 220, 40, 255), (20, 60, 30, 255), 7
 
 _configure = _dpg_internal.configure_item
 
@@ -148,6 +150,9 @@ class MeshCanvas:
                                               parent=self.screen)
         self._hover_ring = dpg.draw_circle((0, 0), HOVER_RING_PX, color=HOVER_RING, thickness=2, parent=self.screen,
                                            show=False)
+        self._pins = []
+        self._box = dpg.draw_rectangle((0, 0), (0, 0), color=(30, 120, 220, 255), fill=(30, 120, 220, 40),
+                                       parent=self.screen, show=False)
         self._twin_marker = dpg.draw_circle((0, 0), 6, color=ANCHOR, fill=(255, 255, 255, 200), thickness=3,
                                             parent=self.screen, show=False)
         self._panel_labels = [dpg.draw_text((0, 0), "", color=(30, 30, 30, 255), size=18, parent=self.screen,
@@ -247,6 +252,26 @@ class MeshCanvas:
             for item, loop in zip(dpg.get_item_children(node, 2), self._loops):
                 _configure(item, points=X[loop].tolist(), color=color)
             dpg.configure_item(node, show=True)
+
+    def update_pins(self, editor):
+        """Pose mode: a pin at each handle's target (a region's at its first vertex), hidden otherwise."""
+        targets = [] if editor is None else self.transform.world_to_screen(editor.targets).tolist()
+        dragging = None if editor is None else editor.dragging
+        while len(self._pins) < len(targets):
+            self._pins.append(dpg.draw_circle((0, 0), PIN_PX, color=PIN_EDGE, fill=PIN, thickness=2,
+                                              parent=self.screen))
+        for i, item in enumerate(self._pins):
+            if i < len(targets):
+                _configure(item, center=targets[i], show=True, fill=PIN_DRAGGED if i == dragging else PIN)
+            else:
+                _configure(item, show=False)
+
+    def show_box(self, a, b):
+        """The box of a Shift-drag selection (None hides it)."""
+        if a is None:
+            dpg.configure_item(self._box, show=False)
+        else:
+            dpg.configure_item(self._box, pmin=np.minimum(a, b).tolist(), pmax=np.maximum(a, b).tolist(), show=True)
 
     def ghosts_shown(self):
         """int : ghost outlines drawn now."""

@@ -26,7 +26,7 @@ __all__ = [
 #: Lines below the canvas: the key strip, the timeline, the status line and two of warnings.
 BOTTOM_LINES = 5
 #: Smallest height of a plot, in lines.
-MIN_PLOT_LINES = 7
+MIN_PLOT_LINES = 6
 #: Number of color levels; a triangle's fill is only resent when its level changes.
 LEVELS = 64
 

@@ -49,7 +49,9 @@ class FileDialogs:
                                        self._chosen(state.add_key_from_file), width, height, (".txt", ".obj", ".*"))
         self.save_dialog = self._dialog("Save scene as (.json)", self._chosen(state.save_scene), width, height,
                                         (".json",))
-        self._dialogs = {"mesh": self.mesh_dialog, "pose": self.pose_dialog, "scene": self.scene_dialog,
+        self.pose_save_dialog = self._dialog("Save pose as (.txt keyframe / .obj)", self._chosen(state.save_pose),
+                                             width, height, (".txt", ".obj"))
+        self._dialogs = {"save_pose": self.pose_save_dialog, "mesh": self.mesh_dialog, "pose": self.pose_dialog, "scene": self.scene_dialog,
                          "key_pose": self.key_dialog, "save_scene": self.save_dialog}
 
     @staticmethod
@@ -80,6 +82,8 @@ class FileDialogs:
         dpg.configure_item(dialog, default_path=self._directory(near))
         if kind == "save_scene":
             dpg.configure_item(dialog, default_filename=Path(self.state.seq.path or "scene.json").stem)
+        if kind == "save_pose":
+            dpg.configure_item(dialog, default_filename="pose")
         dpg.show_item(dialog)
 
     def close(self):

@@ -92,7 +92,8 @@ class KeyPanel:
     def __init__(self, state, line_h):
         self.state = state
         st = state
-        with dpg.collapsing_header(label="Keys", default_open=True) as self.header:
+        self._path = None
+        with dpg.collapsing_header(label="Keys", default_open=False) as self.header:
             with dpg.group(horizontal=True):
                 self.label = dpg.add_text("key 1 of 2 at")
                 self.time = dpg.add_input_float(width=4 * line_h, step=0, format="%.3f", on_enter=True,
@@ -124,6 +125,9 @@ class KeyPanel:
         shown = (id(seq), k)
         if shown == self._shown:
             return
+        if self._shown is None or seq.path != self._path:  # open for a scene, closed for two poses
+            self._path = seq.path
+            dpg.set_value(self.header, not st.seq_is_two_pose())
         self._shown = shown
         dpg.set_value(self.label, f"key {k + 1} of {len(seq.keys)} at")
         if not dpg.is_item_active(self.time):

@@ -75,7 +75,7 @@ def _key_names():
         dpg.mvKey_Escape: "escape", dpg.mvKey_Open_Brace: "[", dpg.mvKey_Close_Brace: "]",
         # Dear PyGui 2 has no constants for ImGui's PageUp / PageDown (its mvKey_Prior / mvKey_Next are
         # the old Win32 codes); in ImGuiKey they come just before Home.
-        dpg.mvKey_Home - 2: "pageup", dpg.mvKey_Home - 1: "pagedown",
+        dpg.mvKey_Home - 2: "pageup", dpg.mvKey_Home - 1: "pagedown", dpg.mvKey_Delete: "delete",
     })
     return names
 
@@ -165,6 +165,14 @@ def run(loaded, mesh_path, pose_path, size=None, mirror="auto", scene=None):
         gc.collect()
 
 
+def edge_error(mesh, X):
+    """float : largest relative change of an edge's length from the rest mesh (tests read it)."""
+    E = np.unique(np.sort(mesh.faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1), axis=0)
+    rest = np.linalg.norm(mesh.vertices[E[:, 0]] - mesh.vertices[E[:, 1]], axis=1)
+    now = np.linalg.norm(X[E[:, 0]] - X[E[:, 1]], axis=1)
+    return float(np.max(np.abs(now / rest - 1.0)))
+
+
 def _freeze_garbage():
     """Move everything alive now out of the garbage collector's sight.
 
@@ -211,6 +219,8 @@ class App:
         self._title = None
         self._laid_out_controls = None
         self._side_by_side = False
+        self._pose_drag = self._pose_last = self._box_from = None
+        self._edge_cache = None
         dpg.create_context()
         self._build()
 
@@ -302,6 +312,13 @@ class App:
             dpg.add_button(label="Reset t (R)", callback=lambda *a: st.playback.reset_t())
             self.quit_button = dpg.add_button(label="Quit (Q)", callback=lambda *a: st.quit())
         with dpg.group(horizontal=True):
+            self.pose_button = dpg.add_button(label="Pose (P)", callback=lambda *a: st.toggle_pose_mode())
+            with dpg.tooltip(self.pose_button):
+                dpg.add_text("click a vertex to pin it, drag pins to pose, Shift-drag a box for a rigid region, "
+                             "right-click a pin to remove it")
+            dpg.add_button(label="Set key (K)", callback=lambda *a: st.set_key_from_pose())
+            dpg.add_button(label="Save pose...", callback=lambda *a: st.request_open("save_pose"))
+        with dpg.group(horizontal=True):
             dpg.add_button(label="Open...", callback=lambda *a: st.request_open("mesh"))
             dpg.add_button(label="Export...", callback=lambda *a: st.open_export())
             dpg.add_button(label="Fit (F)", callback=lambda *a: st.fit())
@@ -371,6 +388,7 @@ class App:
             dpg.add_key_release_handler(dpg.mvKey_None, callback=self._key_released)
             dpg.add_mouse_wheel_handler(callback=self._wheel)
             dpg.add_mouse_click_handler(button=dpg.mvMouseButton_Left, callback=self._clicked)
+            dpg.add_mouse_click_handler(button=dpg.mvMouseButton_Right, callback=self._right_clicked)
 
     # ------------------------------------------------------------------ input
 
@@ -432,8 +450,60 @@ class App:
                 self.state.select_key(k)
             return
         local, hovered = self._canvas_mouse()
-        if hovered and time.perf_counter() > self._dialog_until:
-            self.state.pick_anchor(local, self.canvas.transform.world_to_screen, PICK_RADIUS_PX)
+        if not hovered or time.perf_counter() <= self._dialog_until:
+            return
+        editor, w2s = self.state.posing, self.canvas.transform.world_to_screen
+        if editor is None:
+            self.state.pick_anchor(local, w2s, PICK_RADIUS_PX)
+            return
+        k = editor.handle_at(local, w2s)
+        if k is not None:  # a pin: drag it (followed in _poll_pose)
+            editor.begin_drag(k)
+            self._pose_drag = k
+        elif self._modifier(dpg.mvKey_LShift, dpg.mvKey_RShift):  # a box of vertices: one region handle
+            self._box_from = local
+        else:
+            editor.add_handle(local, w2s)
+        self.state.pose_changed()
+
+    def _right_clicked(self, sender, button):
+        """Pose mode: a right click on a pin removes its handle."""
+        editor = self.state.posing
+        local, hovered = self._canvas_mouse()
+        if editor is not None and hovered:
+            k = editor.handle_at(local, self.canvas.transform.world_to_screen)
+            if k is not None:
+                editor.remove_handle(k)
+                self.state.pose_changed()
+
+    def _poll_pose(self):
+        """Pose mode: follow a dragged pin or a Shift box while the left button is down; finish on release."""
+        editor = self.state.posing
+        if editor is None:
+            self._pose_drag = self._box_from = None
+            self.canvas.show_box(None, None)
+            return
+        local, _ = self._canvas_mouse()
+        down = dpg.is_mouse_button_down(dpg.mvMouseButton_Left)
+        if self._pose_drag is not None:
+            if down:
+                world = self.canvas.transform.screen_to_world(local)
+                if self._pose_last is None or np.any(world != self._pose_last):
+                    editor.drag_to(world)
+                    self._pose_last = world
+                    self.state.pose_changed()
+            else:
+                editor.end_drag()
+                self._pose_drag = self._pose_last = None
+                self.state.pose_changed()
+        if self._box_from is not None:
+            if down:
+                self.canvas.show_box(self._box_from, local)
+            else:
+                editor.add_region_in_box(self._box_from, local, self.canvas.transform.world_to_screen)
+                self._box_from = None
+                self.canvas.show_box(None, None)
+                self.state.pose_changed()
 
     def _poll_mouse(self):
         """Pan with right or middle drag; hover a triangle."""
@@ -546,7 +616,8 @@ class App:
             self._side_by_side = st.display.side_by_side
             self.canvas.fit(*st.bounds())
         scale = st.color_scale()
-        self.canvas.update(st, frame, scale, st.twin())
+        self.canvas.update(st, frame, scale, None if st.posing is not None else st.twin())
+        self.canvas.update_pins(st.posing)
         self.plots.update(st, frame, scale)
         self.legend.update(scale, plain=st.display.color == "plain")
         if self._transform_dirty:
@@ -574,6 +645,7 @@ class App:
         self.key_panel.update()
         for mode, button in self.mode_buttons.items():
             dpg.bind_item_theme(button, self.active_theme if mode == st.mode else 0)
+        dpg.bind_item_theme(self.pose_button, self.active_theme if st.posing is not None else 0)
         dpg.configure_item(self.play_button, label="Pause (Space)" if st.playback.playing else "Play (Space)")
         self._set(self.loop_radio, LOOP_LABELS[st.playback.loop_mode])
         self._set(self.speed, st.playback.speed)
@@ -659,10 +731,19 @@ class App:
             "keys": [[k.time, k.easing.name] for k in st.seq.keys], "selected_key": st.selected_key,
             "scene": st.seq.path, "interpolation": st.seq.interpolation,
             "x_digest": hashlib.sha1(np.ascontiguousarray(st.frame().X).tobytes()).hexdigest(),
+            "posing": st.posing is not None, "handles": [] if st.posing is None else list(map(str, st.posing.handles)),
+            "pins": [] if st.posing is None else self.canvas.transform.world_to_screen(st.posing.targets).tolist(),
+            "edge_error": self._edge_error(),
             "side_by_side": st.display.side_by_side, "ghosts_shown": self.canvas.ghosts_shown(),
             "focus": st.focus_face, "plot_axis": st.display.plot_axis,
             "hover": self._hover_face, "hover_text": dpg.get_value(self.hover_text), "mouse": None if self._mouse is None else self._mouse.tolist(),
         }
+
+    def _edge_error(self):
+        X = self.state.frame().X
+        if self._edge_cache is None or self._edge_cache[0] is not X:  # the snapshot is taken every frame
+            self._edge_cache = (X, edge_error(self.state.mesh, X))
+        return self._edge_cache[1]
 
     def _widget_rects(self):
         """Window-pixel centres of the widgets tests click or type into."""
@@ -685,6 +766,7 @@ class App:
     def _boxes(self):
         """Window-pixel boxes (x0, y0, x1, y1) of the parts a small window could cut off."""
         items = {"quit": self.quit_button, "status": self.status, "warning_box": self.warning_box,
+                 "timeline": self.timeline, "key_strip": self.key_strip.drawlist,
                  "canvas": self.canvas.drawlist, "legend": self.legend.drawlist,
                  "triangle_plot": self.plots.triangle_plot, "summary_plot": self.plots.summary_plot}
         boxes = {}
@@ -718,6 +800,7 @@ class App:
                 st.keyboard.tick(min(now - last, 0.25))
                 last = now
                 self._poll_mouse()
+                self._poll_pose()
                 self._poll_dialogs()
                 st.poll_export()
                 self.export.sync(self.size[0])
