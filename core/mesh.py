@@ -260,6 +260,13 @@ class Mesh:
         1-based source line of each triangle (polygons give several).
     warnings : tuple of str
         What was odd but handled (also issued as :class:`InputWarning`).
+    uv : (n, 2) float64 array or None
+        Texture coordinates of each vertex (OBJ ``vt``: u right, v up, the
+        image spanning 0..1 on both), or None for a mesh without them.
+        Vertices no triangle uses get (0, 0).
+    image : str or None
+        The image the texture coordinates refer to (an OBJ's ``map_Kd``,
+        resolved against its ``.mtl`` file's folder), or None.
     """
 
     vertices: np.ndarray
@@ -268,9 +275,12 @@ class Mesh:
     face_lines: np.ndarray | None = None
     warnings: tuple = ()
     _components: tuple = field(default=(), repr=False)
+    uv: np.ndarray | None = None
+    image: str | None = None
 
     @classmethod
-    def from_arrays(cls, V: ArrayLike, F: ArrayLike, path: str | None = None) -> Mesh:
+    def from_arrays(cls, V: ArrayLike, F: ArrayLike, path: str | None = None, uv: ArrayLike | None = None,
+                    image: str | None = None) -> Mesh:
         """Build a validated mesh from arrays.
 
         Parameters
@@ -279,6 +289,10 @@ class Mesh:
         F : (m, 3) array_like
             0-based indices.
         path : str, optional
+        uv : (n, 2) array_like, optional
+            Texture coordinates per vertex.
+        image : str, optional
+            The image ``uv`` refers to.
 
         Returns
         -------
@@ -287,7 +301,8 @@ class Mesh:
         V = as_vertices(V)
         F = as_faces(F, len(V))
         check_start_triangles(V, F, path)
-        return cls(V, F, path)
+        uv = None if uv is None else as_vertices(uv, "uv", n=len(V))
+        return cls(V, F, path, uv=uv, image=None if image is None else str(image))
 
     @property
     def n_vertices(self) -> int:

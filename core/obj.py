@@ -1,9 +1,22 @@
 """Wavefront OBJ reading and writing for 2D triangle meshes.
 
-Only ``v`` and ``f`` lines carry data; every other line (``vn``, ``vt``,
-``o``, ``g``, ``s``, ``usemtl``, ``mtllib``, comments, blank lines, unknown
-keywords) is ignored, as in the report's section 2. ``#`` starts a comment
-anywhere on a line.
+``v`` and ``f`` lines carry the mesh; ``vt`` lines and the texture index of
+``f v/vt`` and ``f v/vt/vn`` corners carry texture coordinates; ``mtllib``
+and ``usemtl`` name the image (the material's ``map_Kd`` in the ``.mtl``
+file, see :mod:`core.mtl`). Every other line (``vn``, ``o``, ``g``, ``s``,
+comments, blank lines, unknown keywords) is ignored, as in the report's
+section 2. ``#`` starts a comment anywhere on a line.
+
+Texture coordinates are optional and never stop a mesh from loading: the
+mesh keeps one texture coordinate per vertex (``Mesh.uv``), taken from the
+corners that use the vertex (the position index is the vertex; the texture
+index may differ). Anything that makes them unusable, a vertex given two
+different ``vt`` (a texture seam), a texture index that is missing on some
+corners, out of range or not a number, a ``vt`` that is not two finite
+numbers, drops them all with an :class:`InputWarning` naming ``path:line``
+and what was wrong; the geometry is read as always. A seam cannot be kept
+because poses and animations give one position per vertex: splitting the
+vertex would change the mesh that the poses refer to.
 
 Two parsers give the same result. The fast one classifies lines and
 converts numbers with numpy on the whole file at once; whenever it meets
@@ -26,7 +39,7 @@ from collections.abc import Iterable
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .errors import EmptyFileError, FaceIndexError, InputWarning, LimitError, ParseError, display_path
+from .errors import ArrayError, EmptyFileError, FaceIndexError, InputWarning, LimitError, ParseError, display_path
 from .mesh import (
     MAX_COORDINATE,
     Mesh,
@@ -38,6 +51,7 @@ from .mesh import (
     mesh_scale,
 )
 from . import textio
+from .mtl import MATERIAL, format_mtl, image_of, material_refs, mtl_path_for
 from .textio import as_path, comment_lines, join_lines, read_bytes, to_text, write_text, xy_lines
 
 __all__ = ["read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames", "ObjData"]
@@ -61,14 +75,24 @@ class ObjData:
         1-based line of each triangle's ``f`` line.
     n_polygons : int
         How many ``f`` lines had more than three corners (fan-triangulated).
+    uv : (n, 2) float64 array or None
+        Texture coordinates per vertex, None without usable ones.
+    uv_note : str or None
+        Why the file's texture coordinates were dropped (``path:line: ...``).
+    materials : MaterialRefs or None
+        The file's ``mtllib`` and ``usemtl`` lines.
     """
 
-    def __init__(self, coords, vertex_lines, faces, face_lines, n_polygons):
+    def __init__(self, coords, vertex_lines, faces, face_lines, n_polygons, uv=None, uv_note=None,
+                 materials=None):
         self.coords = coords
         self.vertex_lines = vertex_lines
         self.faces = faces
         self.face_lines = face_lines
         self.n_polygons = n_polygons
+        self.uv = uv
+        self.uv_note = uv_note
+        self.materials = materials
 
 
 def read_mesh(path: str | os.PathLike[str]) -> Mesh:
@@ -81,7 +105,10 @@ def read_mesh(path: str | os.PathLike[str]) -> Mesh:
     Returns
     -------
     Mesh
-        ``vertices`` (n, 2) float64 (z dropped), ``faces`` (m, 3) int64.
+        ``vertices`` (n, 2) float64 (z dropped), ``faces`` (m, 3) int64;
+        ``uv`` (n, 2) float64 or None, ``image`` (the ``map_Kd`` of the
+        material the faces use, resolved against the ``.mtl`` file's folder)
+        or None.
 
     Raises
     ------
@@ -91,7 +118,9 @@ def read_mesh(path: str | os.PathLike[str]) -> Mesh:
     Warns
     -----
     InputWarning
-        Polygons triangulated, z not flat, vertices used by no face.
+        Polygons triangulated, z not flat, vertices used by no face,
+        texture coordinates dropped (see the module's text), a material or
+        image of a textured mesh that cannot be found.
     """
     path = as_path(path)
     return parse_obj(read_bytes(path), path)
@@ -113,6 +142,7 @@ def parse_obj(data: bytes | str, path: str = "<string>", require_faces: bool = T
     Returns
     -------
     Mesh, or ObjData if ``require_faces`` is False
+        ``.mtl`` files are looked for beside ``path``.
     """
     raw = parse_obj_data(data, path)
     if not require_faces:
@@ -143,9 +173,16 @@ def parse_obj(data: bytes | str, path: str = "<string>", require_faces: bool = T
             f"{where}:{raw.vertex_lines[first]}: {int((~used).sum())} vertices are used by no face "
             f"(first: vertex {first + 1}); they follow the linear path"
         )
+    if raw.uv_note is not None:
+        notes.append(raw.uv_note)
+    image = None
+    if raw.uv is not None and raw.materials is not None:
+        image, note = image_of(raw.materials, path)
+        if note is not None:
+            notes.append(note)
     for note in notes:
         warnings.warn(note, InputWarning, stacklevel=3)
-    return Mesh(V, raw.faces, path, raw.face_lines, tuple(notes))
+    return Mesh(V, raw.faces, path, raw.face_lines, tuple(notes), uv=raw.uv, image=image)
 
 
 def parse_obj_data(data: bytes | str, path: str = "<string>") -> ObjData:
@@ -168,9 +205,8 @@ def parse_obj_data(data: bytes | str, path: str = "<string>") -> ObjData:
     _check_counts(buf, path)
     fast = _parse_fast(buf)
     if fast is None:
-        coords, vlines, corners, counts, flines, nv_before = _parse_slow(buf[:-1].split(b"\n"), path)
-    else:
-        coords, vlines, corners, counts, flines, nv_before = fast
+        fast = _parse_slow(buf[:-1].split(b"\n"), path)
+    coords, vlines, corners, counts, flines, nv_before, texture = fast
     if len(coords) == 0:
         raise EmptyFileError("no vertices: expected 'v x y [z]' lines", path)
     if len(coords) > textio.MAX_VERTICES:
@@ -181,7 +217,10 @@ def parse_obj_data(data: bytes | str, path: str = "<string>") -> ObjData:
     _check_finite(coords, vlines, path)
     corners = _resolve(corners, counts, flines, nv_before, len(coords), path)
     faces, face_lines = _triangulate(corners, counts, flines)
-    return ObjData(coords, vlines, faces, face_lines, int(np.count_nonzero(counts > 3)))
+    uv, uv_note = (None, None) if texture is None else _vertex_uv(texture, faces, face_lines, counts, flines,
+                                                                              len(coords), path)
+    return ObjData(coords, vlines, faces, face_lines, int(np.count_nonzero(counts > 3)), uv, uv_note,
+                   material_refs(buf))
 
 
 class ObjFrames:
@@ -193,11 +232,18 @@ class ObjFrames:
         0-based triangle corners, written 1-based as ``f a b c``.
     n : int
         Number of vertices of every pose.
+    uv : (n, 2) float64 array_like, optional
+        Texture coordinates per vertex, written as ``vt u v`` (one per
+        vertex, in vertex order) with faces ``f a/a b/b c/c``.
+    mtllib : str, optional
+        An MTL file name (see :mod:`core.mtl`) written as ``mtllib NAME``,
+        with ``usemtl`` of its material before the faces.
 
     Raises
     ------
     ArrayError
-        ``F`` invalid (see :func:`core.mesh.as_faces`).
+        ``F`` or ``uv`` invalid (see :func:`core.mesh.as_faces`,
+        :func:`core.mesh.as_vertices`), an ``mtllib`` that is not one line.
 
     Examples
     --------
@@ -205,14 +251,27 @@ class ObjFrames:
     >>> text = frames.format(X, comments="frame 3")         # doctest: +SKIP
     """
 
-    def __init__(self, F: ArrayLike, n: int):
+    def __init__(self, F: ArrayLike, n: int, uv: ArrayLike | None = None, mtllib: str | None = None):
         self.n = int(n)
-        self._faces = join_lines([f"f {a} {b} {c}" for a, b, c in (as_faces(F, self.n) + 1).tolist()])
+        F1 = (as_faces(F, self.n) + 1).tolist()
+        self.uv = None if uv is None else as_vertices(uv, "uv", n=self.n)
+        if mtllib is not None and (not isinstance(mtllib, str) or not mtllib.strip()
+                                   or any(c in mtllib for c in "#\n\r\0")):
+            raise ArrayError(f"mtllib must be a file name on one line without '#', got {mtllib!r}")
+        self._head = [] if mtllib is None else [f"mtllib {mtllib}"]
+        self._use = [] if mtllib is None else [f"usemtl {MATERIAL}"]
+        if self.uv is None:
+            faces = [f"f {a} {b} {c}" for a, b, c in F1]
+        else:
+            faces = [f"f {a}/{a} {b}/{b} {c}/{c}" for a, b, c in F1]
+        self._faces = join_lines(self._use + faces)
 
     def format(self, V: ArrayLike, comments: str | Iterable[str] = (), precision: int | None = None) -> str:
         """The OBJ text of pose V (see :func:`format_obj`)."""
         V = as_vertices(V, n=self.n)
-        lines = comment_lines(comments) + [f"v {xy} 0" for xy in xy_lines(V, precision)]
+        lines = comment_lines(comments) + self._head + [f"v {xy} 0" for xy in xy_lines(V, precision)]
+        if self.uv is not None:
+            lines += [f"vt {uv}" for uv in xy_lines(self.uv, precision)]
         return join_lines(lines) + self._faces
 
     def write(self, path: str | os.PathLike[str], V: ArrayLike, comments: str | Iterable[str] = (),
@@ -222,7 +281,7 @@ class ObjFrames:
 
 
 def format_obj(V: ArrayLike, F: ArrayLike, comments: str | Iterable[str] = (),
-               precision: int | None = None) -> str:
+               precision: int | None = None, uv: ArrayLike | None = None, mtllib: str | None = None) -> str:
     """The OBJ text of a 2D triangle mesh, as :func:`read_mesh` reads it.
 
     Parameters
@@ -234,8 +293,14 @@ def format_obj(V: ArrayLike, F: ArrayLike, comments: str | Iterable[str] = (),
     comments : str or iterable of str
         Header lines, written first as ``# text``.
     precision : int, optional
-        None: reading the text gives ``V`` bit for bit; N: N fixed decimals
-        (see :func:`core.textio.xy_lines`).
+        None: reading the text gives ``V`` (and ``uv``) bit for bit; N: N
+        fixed decimals (see :func:`core.textio.xy_lines`).
+    uv : (n, 2) float64 array_like, optional
+        Texture coordinates per vertex: ``vt u v`` lines (the i-th is vertex
+        i's) and faces ``f a/a b/b c/c``.
+    mtllib : str, optional
+        Material library to name (``mtllib NAME`` and ``usemtl image``); the
+        file itself is :func:`core.mtl.format_mtl`'s.
 
     Returns
     -------
@@ -245,16 +310,17 @@ def format_obj(V: ArrayLike, F: ArrayLike, comments: str | Iterable[str] = (),
     Raises
     ------
     ArrayError
-        ``V`` or ``F`` invalid (see :func:`core.mesh.as_vertices`,
+        ``V``, ``F`` or ``uv`` invalid (see :func:`core.mesh.as_vertices`,
         :func:`core.mesh.as_faces`), a comment that is not text, or a bad
-        ``precision``.
+        ``precision`` or ``mtllib``.
     """
     V = as_vertices(V)
-    return ObjFrames(F, len(V)).format(V, comments, precision)
+    return ObjFrames(F, len(V), uv, mtllib).format(V, comments, precision)
 
 
 def write_obj(path: str | os.PathLike[str], V: ArrayLike, F: ArrayLike,
-              comments: str | Iterable[str] = (), precision: int | None = None) -> None:
+              comments: str | Iterable[str] = (), precision: int | None = None, uv: ArrayLike | None = None,
+              image: str | os.PathLike[str] | None = None) -> None:
     """Write a 2D triangle mesh as an OBJ file (UTF-8, LF line ends).
 
     Not atomic (see :func:`core.textio.write_text`): replacing a file
@@ -269,15 +335,28 @@ def write_obj(path: str | os.PathLike[str], V: ArrayLike, F: ArrayLike,
     comments : str or iterable of str
     precision : int, optional
         See :func:`format_obj`.
+    uv : (n, 2) float64 array_like, optional
+        Texture coordinates per vertex (see :func:`format_obj`).
+    image : str or os.PathLike, optional
+        The image ``uv`` refers to: an MTL file naming it is written beside
+        (``path`` with suffix ``.mtl``, see :func:`core.mtl.mtl_path_for`)
+        and named by the OBJ. Needs ``uv``.
 
     Raises
     ------
     ArrayError
-        As :func:`format_obj`; nothing is written then.
+        As :func:`format_obj`, or ``image`` without ``uv``; nothing is
+        written then.
     OSError
         The file cannot be written.
     """
-    write_text(path, format_obj(V, F, comments, precision))
+    if image is not None and uv is None:
+        raise ArrayError("an image needs texture coordinates: give uv too")
+    mtl = None if image is None else mtl_path_for(path)
+    text = format_obj(V, F, comments, precision, uv, None if mtl is None else mtl.name)
+    if mtl is not None:
+        write_text(mtl, format_mtl(image, mtl))
+    write_text(path, text)
 
 
 def _check_counts(buf, path):
@@ -344,11 +423,42 @@ def _parse_fast(buf):
         return None  # relative indices: resolved line by line
     if coords.shape[1] > 3 and first_bad_row(coords) is not None:
         return None  # a bad w or colour: named with its line by the exact parser
+    texture = None
+    is_vt = (first == ord("v")) & (second == ord("t"))
+    if is_vt.any():  # files without texture coordinates pay for this test only
+        texture = _texture_fast(arr, starts, ends, is_vt, is_f, line_no, table.shape)
+        if texture is None:
+            return None
     coords = _xyz(coords)
     vlines = line_no[is_v]
     flines = line_no[is_f]
     counts = np.full(len(flines), table.shape[1] if table.size else 3, dtype=np.int64)
-    return coords, vlines, table.ravel(), counts, flines, None
+    return coords, vlines, table.ravel(), counts, flines, None, texture
+
+
+def _texture_fast(arr, starts, ends, is_vt, is_f, line_no, shape):
+    """``(uvt, vt lines, texture corners, None, None)`` of whole-file numpy parsing, or None.
+
+    None (the exact parser decides) for anything but ``vt u v [w]`` lines
+    and faces whose every corner has a positive texture index.
+    """
+    third = arr[np.minimum(starts + 2, len(arr) - 1)]
+    sep = (third == _SPACE) | (third == _TAB)
+    if np.any(is_vt & ~sep & ~_is_word(third)):
+        return None  # 'vt' alone, or followed by another blank
+    is_vt = is_vt & sep
+    if int(is_vt.sum()) > textio.MAX_VERTICES:
+        return None
+    try:
+        uvt = _load_block(arr, starts, ends, is_vt, np.float64, keyword=2)
+        tex = _load_block(arr, starts, ends, is_f, np.int64, texture=True)
+    except (ValueError, OverflowError):
+        return None
+    if uvt is None or tex is None or uvt.shape[1] < 2 or tex.shape != shape:
+        return None
+    if tex.size and tex.min() <= 0:
+        return None  # relative indices or 0: line by line
+    return uvt[:, :2].copy(), line_no[is_vt], tex.ravel(), None, None
 
 
 def _is_word(b):
@@ -356,14 +466,21 @@ def _is_word(b):
         (b >= ord("0")) & (b <= ord("9"))) | (b == ord("_"))
 
 
-def _load_block(arr, starts, ends, keep, dtype, slashes=False):
-    """Numbers of the selected lines (keyword blanked) as a 2D array."""
+def _load_block(arr, starts, ends, keep, dtype, slashes=False, keyword=1, texture=False):
+    """Numbers of the selected lines (keyword of ``keyword`` bytes blanked) as a 2D array.
+
+    ``slashes``: each corner's vertex index (``a`` of ``a/b/c``);
+    ``texture``: each corner's texture index (``b``) instead.
+    """
     if not keep.any():
         return np.zeros((0, 3), dtype)
     block = arr[np.repeat(keep, ends - starts + 1)]
     kw = np.cumsum(np.concatenate([[0], (ends - starts + 1)[keep][:-1]]))
-    block[kw] = _SPACE
-    if slashes and not _blank_after_slash(block):
+    for k in range(keyword):
+        block[kw + k] = _SPACE
+    if texture:
+        _keep_texture_index(block)
+    elif slashes and not _blank_after_slash(block):
         return None  # a corner without its vertex index ('f /1 ...'): an error
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -394,6 +511,30 @@ def _blank_after_slash(block):
     return True
 
 
+def _keep_texture_index(block):
+    """Blank everything of each corner but its texture index (``b`` of ``a/b`` or ``a/b/c``), in place.
+
+    A corner without one (``a``, ``a//c``) is left empty, so its line has
+    fewer numbers than corners.
+    """
+    sep = ((block >= _TAB) & (block <= _FF)) | (block == _SPACE) | (block == _HASH)
+    slash = np.flatnonzero(block == _SLASH)
+    if len(slash):
+        ws = np.flatnonzero(sep)
+        end = ws[np.searchsorted(ws, slash)]  # the blank after each slash's corner (every line ends with LF)
+        stop, first = np.unique(end, return_index=True)  # per corner with a slash: its end, its first slash
+        upto = stop.copy()
+        nxt = first + 1
+        second = nxt < len(slash)
+        second[second] = end[nxt[second]] == stop[second]
+        upto[second] = slash[nxt[second]]
+        edges = np.zeros(len(block) + 1, np.int8)  # +1 after the first slash, -1 at the second or the end
+        edges[slash[first] + 1] += 1
+        edges[upto] -= 1
+        sep |= np.cumsum(edges[:-1], dtype=np.int8) > 0
+    block[~sep] = _SPACE
+
+
 def _xyz(table):
     out = np.zeros((len(table), 3))
     k = min(table.shape[1], 3)
@@ -405,12 +546,15 @@ def _parse_slow(lines, path):
     """Exact line-by-line parser: every problem is reported with its line."""
     coords, vlines = [], []
     corners, counts, flines, nv_before = [], [], [], []
+    tex = _SlowTexture(path)
     for number, line in enumerate(lines, 1):
         parts = line.split(b"#", 1)[0].split()
         if not parts:
             continue
         key = parts[0]
-        if key == b"v":
+        if key == b"vt":
+            tex.add_vt(parts, number)
+        elif key == b"v":
             coords.append(_vertex(parts, path, number, len(coords) + 1))
             vlines.append(number)
             if len(coords) > textio.MAX_VERTICES:
@@ -421,6 +565,7 @@ def _parse_slow(lines, path):
                     f"face has {len(parts) - 1} corners, expected at least 3 vertex indices", path, number
                 )
             corners.extend(_corner(tok, path, number, i) for i, tok in enumerate(parts[1:], 1))
+            tex.add_face(parts, number)
             counts.append(len(parts) - 1)
             flines.append(number)
             nv_before.append(len(coords))
@@ -433,7 +578,147 @@ def _parse_slow(lines, path):
         np.array(counts, dtype=np.int64),
         np.array(flines, dtype=np.int64),
         np.array(nv_before, dtype=np.int64),
+        tex.result(),
     )
+
+
+class _SlowTexture:
+    """The texture coordinates that the exact parser collects line by line.
+
+    Problems are not errors: the first one is kept as a note, and the
+    texture coordinates are then dropped (see the module's text).
+    """
+
+    def __init__(self, path):
+        self.path = path
+        self.uvt, self.lines, self.corners, self.before = [], [], [], []
+        self.note = None
+
+    def _problem(self, number, what):
+        if self.note is None:
+            self.note = f"{display_path(self.path)}:{number}: {what}; {_DROPPED}"
+
+    def add_vt(self, parts, number):
+        row = [float("nan"), float("nan")]
+        values = []
+        for tok in parts[1:3]:
+            try:
+                if b"_" in tok:
+                    raise ValueError
+                values.append(float(tok))
+            except ValueError:
+                self._problem(number, f"expected a number in 'vt u v', found {_show(tok)}")
+                break
+        else:
+            if values:
+                row = values + [0.0] * (2 - len(values))  # 'vt u': v is 0
+            else:
+                self._problem(number, "'vt' without coordinates, expected 'vt u v'")
+        self.uvt.append(row)
+        self.lines.append(number)
+        if len(self.uvt) > textio.MAX_VERTICES:
+            raise LimitError(f"more than the limit of {textio.MAX_VERTICES} texture coordinates", self.path,
+                             number)
+
+    def add_face(self, parts, number):
+        self.before.append(len(self.uvt))
+        for i, tok in enumerate(parts[1:], 1):
+            fields = tok.split(b"/")
+            index = 0  # none
+            if len(fields) > 1 and fields[1]:
+                try:
+                    if b"_" in fields[1]:
+                        raise ValueError
+                    index = int(fields[1])
+                except ValueError:
+                    self._problem(number, f"expected an integer texture index for corner {i} ('f a/t ...'), "
+                                          f"found {_show(tok)}")
+                if index == 0 or not -(2**62) < index < 2**62:
+                    self._problem(number, f"corner {i} has texture index {fields[1].decode(errors='replace')}, "
+                                          f"expected 1..{max(1, len(self.uvt))} (a 'vt' line) or a negative "
+                                          f"index counting back")
+                    index = 0
+            self.corners.append(index)
+
+    def result(self):
+        """``(uvt, vt lines, texture corners, texture coordinates before each face, note)``, or None."""
+        if not self.uvt:
+            return None
+        return (np.array(self.uvt, dtype=np.float64).reshape(-1, 2), np.array(self.lines, dtype=np.int64),
+                np.array(self.corners, dtype=np.int64), np.array(self.before, dtype=np.int64), self.note)
+
+
+_DROPPED = "the texture coordinates are dropped (the mesh is read without them)"
+
+
+def _vertex_uv(texture, faces, face_lines, counts, flines, n, path):
+    """One texture coordinate per vertex from the corners' texture indices.
+
+    Parameters
+    ----------
+    texture : tuple
+        ``(uvt (k, 2), vt lines (k,), texture index per corner (0: none),
+        vt count before each face line or None, note or None)``.
+    faces : (m, 3) int64 array
+        The resolved, fan-triangulated vertex corners.
+    face_lines : (m,) int64 array
+        Line of each triangle.
+    counts, flines : (p,) int64 arrays
+        Corners and line of each ``f`` line.
+    n : int
+        Number of vertices.
+    path : str
+
+    Returns
+    -------
+    uv : (n, 2) float64 array or None
+        (0, 0) for vertices that no face uses.
+    note : str or None
+        Why there are none, if the file has texture coordinates.
+    """
+    uvt, vt_lines, tex, before, note = texture
+    if note is not None:
+        return None, note
+    if not tex.any():
+        return None, None  # 'vt' lines that no face uses: nothing to keep, nothing lost
+    where = display_path(path)
+    line_of = np.repeat(flines, counts)
+    corner_no = np.arange(len(tex)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
+    if not tex.all():
+        k = int(np.flatnonzero(tex == 0)[0])
+        return None, (f"{where}:{line_of[k]}: corner {corner_no[k]} has no texture index ('f a/t ...') while "
+                      f"other corners have one; {_DROPPED}")
+    limit = np.full(len(tex), len(uvt)) if before is None else np.where(tex < 0, np.repeat(before, counts),
+                                                                         len(uvt))
+    resolved = np.where(tex < 0, limit + tex, tex - 1)
+    bad = (resolved < 0) | (resolved >= limit)
+    if bad.any():
+        k = int(np.flatnonzero(bad)[0])
+        return None, (f"{where}:{line_of[k]}: corner {corner_no[k]} refers to texture coordinate {tex[k]}, "
+                      f"but {'only ' * bool(tex[k] < 0)}{limit[k]} 'vt' lines "
+                      f"{'precede it' if tex[k] < 0 else 'are in the file'}; {_DROPPED}")
+    tex_faces, _ = _triangulate(resolved, counts, flines)
+    values = uvt[tex_faces.ravel()]
+    finite = np.isfinite(values).all(axis=1) & (np.abs(values) <= MAX_COORDINATE).all(axis=1)
+    if not finite.all():
+        t = int(tex_faces.ravel()[np.flatnonzero(~finite)[0]])
+        return None, (f"{where}:{vt_lines[t]}: texture coordinate {t + 1} is ({uvt[t, 0]:g}, {uvt[t, 1]:g}), "
+                      f"expected finite numbers; {_DROPPED}")
+    vertex = faces.ravel()
+    used, first = np.unique(vertex, return_index=True)
+    uv = np.zeros((n, 2))
+    uv[used] = values[first]
+    seam = np.flatnonzero((uv[vertex] != values).any(axis=1))
+    if len(seam):
+        k = int(seam[0])  # the first corner, in the file's order, that disagrees with an earlier one
+        v = int(vertex[k])
+        j = int(first[np.searchsorted(used, v)])
+        a, b = tex_faces.ravel()[j], tex_faces.ravel()[k]
+        return None, (f"{where}:{face_lines[k // 3]}: vertex {v + 1} has texture coordinate {b + 1} "
+                      f"({uvt[b, 0]:g}, {uvt[b, 1]:g}) here but {a + 1} ({uvt[a, 0]:g}, {uvt[a, 1]:g}) at line "
+                      f"{face_lines[j // 3]} (a texture seam): one texture coordinate per vertex is needed, since "
+                      f"poses move vertices; {_DROPPED}")
+    return uv, None
 
 
 _AXES = ("x", "y", "z", "w")
