@@ -1,0 +1,115 @@
+"""Meshes made from drawings: outline, quality triangulation, texture coordinates.
+
+:class:`DrawingMesher` traces a drawing's outline once (:mod:`core.image_outline`
+for PNG and other images, :mod:`core.svg_outline` for SVG) and meshes it at
+any density (:mod:`core.triangulate`); :func:`mesh_drawing` is the one call.
+The mesh is in the picture's units (pixels), y up, its bottom-left corner at
+(0, 0); each vertex's texture coordinate is where it lies in the picture,
+``(x / width, y / height)``, and the mesh remembers the picture as its image.
+
+Needs the optional ``mesh`` extra (scikit-image, svgelements, triangle).
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+
+from .errors import InputWarning
+from .image_outline import ALPHA_THRESHOLD, KEY_TOLERANCE, MIN_PART_PX, SIMPLIFY_PX, image_outline
+from .mesh import Mesh, as_faces, as_vertices
+from .svg_outline import FLATTEN_TOLERANCE, svg_outline
+from .textio import as_path
+from .triangulate import MIN_ANGLE_DEG, triangulate_outline
+
+__all__ = ["DrawingMesher", "mesh_drawing", "is_vector_drawing"]
+
+
+def is_vector_drawing(path) -> bool:
+    """True for an SVG file name (``.svg``, any case): meshed from its paths, not its pixels."""
+    return os.fspath(path).lower().endswith(".svg")
+
+
+class DrawingMesher:
+    """A drawing's outline, traced once, to be meshed at any density.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A PNG (or another image Pillow reads) or an SVG file.
+    alpha_threshold : float
+        Images: the opacity (0..1] at which a pixel belongs to the drawing.
+    simplify : float
+        Images: outline tolerance in pixels (it never cuts into the drawing).
+    min_part : float
+        Images: parts and holes below this area (square pixels) are dropped.
+    background : str
+        Images: ``"auto"`` or a colour ``"#rrggbb"`` to key out.
+    flatten : float
+        SVG: largest distance between a curve and its straight pieces.
+
+    Attributes
+    ----------
+    outline : Outline
+    path : str
+
+    Warns
+    -----
+    InputWarning
+        The outline's notes (specks dropped, no alpha channel, ...).
+
+    Raises
+    ------
+    InputError
+        An unreadable file (named), or nothing to mesh (:class:`EmptyDrawingError`).
+    MissingDependencyError
+        A package of the ``mesh`` extra is missing.
+    """
+
+    def __init__(self, path, alpha_threshold=ALPHA_THRESHOLD, simplify=SIMPLIFY_PX, min_part=MIN_PART_PX,
+                 background="auto", flatten=FLATTEN_TOLERANCE, key_tolerance=KEY_TOLERANCE):
+        self.path = as_path(path)
+        if is_vector_drawing(self.path):
+            self.outline = svg_outline(self.path, flatten)
+        else:
+            self.outline = image_outline(self.path, alpha_threshold, simplify, min_part, background, key_tolerance)
+        for note in self.outline.notes:
+            warnings.warn(note, InputWarning, stacklevel=2)
+
+    def mesh(self, triangles=None, max_area=None, min_angle=MIN_ANGLE_DEG) -> Mesh:
+        """The quality mesh of the drawing, with texture coordinates and the drawing as its image.
+
+        Parameters
+        ----------
+        triangles : int, optional
+            Aim at this many triangles; exclusive with ``max_area``.
+        max_area : float, optional
+            Largest triangle area in square pixels (or SVG units).
+        min_angle : float
+            Smallest angle in degrees.
+
+        Returns
+        -------
+        Mesh
+            ``uv`` and ``image`` set; ``warnings`` holds the outline's and
+            the triangulation's notes (the latter issued here as
+            :class:`InputWarning`, the former when the outline was traced).
+        """
+        result = triangulate_outline(self.outline, triangles, max_area, min_angle)
+        V = as_vertices(result.vertices)
+        F = as_faces(result.faces, len(V))
+        for note in result.notes:
+            warnings.warn(note, InputWarning, stacklevel=2)
+        return Mesh(V, F, None, None, self.outline.notes + result.notes, uv=self.outline.uv(V), image=self.path)
+
+
+def mesh_drawing(path, triangles=None, max_area=None, min_angle=MIN_ANGLE_DEG, **outline_options) -> Mesh:
+    """Mesh a drawing in one call: ``DrawingMesher(path, **outline_options).mesh(...)``.
+
+    Examples
+    --------
+    >>> mesh = mesh_drawing("man.png", triangles=2000)        # doctest: +SKIP
+    >>> mesh.uv.shape, mesh.image                             # doctest: +SKIP
+    ((1042, 2), 'man.png')
+    """
+    return DrawingMesher(path, **outline_options).mesh(triangles, max_area, min_angle)

@@ -1,0 +1,52 @@
+"""Optional dependencies: imported when first needed, with a one-line message when missing.
+
+Meshing drawings (``shapeinterp mesh``) needs packages that the rest of the
+tool does not: scikit-image (outlines of PNG images), svgelements (SVG
+paths) and triangle (the quality mesher). They come with the ``mesh``
+extra, ``pip install 'shapeinterp[mesh]'``.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from .errors import ShapeInterpError
+
+__all__ = ["EXTRA", "MissingDependencyError", "require"]
+
+#: The extra of the package that installs every optional dependency of meshing.
+EXTRA = "mesh"
+
+
+class MissingDependencyError(ShapeInterpError, ImportError):
+    """An optional package that a feature needs is not installed; the message says how to install it."""
+
+
+def require(module: str, package: str, purpose: str):
+    """Import an optional module.
+
+    Parameters
+    ----------
+    module : str
+        Module name, e.g. ``"skimage.measure"``.
+    package : str
+        Its package on PyPI, e.g. ``"scikit-image"``.
+    purpose : str
+        What needs it, e.g. ``"outlines of PNG images"``.
+
+    Returns
+    -------
+    module
+
+    Raises
+    ------
+    MissingDependencyError
+        One line: what needs which package and the pip command.
+    """
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise MissingDependencyError(
+            f"{purpose} needs the {package} package, which is not installed: "
+            f"pip install 'shapeinterp[{EXTRA}]' (or pip install {package})"
+        ) from None

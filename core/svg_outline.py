@@ -1,0 +1,132 @@
+"""The outline of a vector drawing: the filled paths and shapes of an SVG file.
+
+The file is parsed by svgelements (transforms, the viewBox, units and
+shapes such as ``rect`` and ``circle`` are applied there, never by a parser
+of our own). Every shape with a fill (not ``fill="none"``) contributes its
+sub-paths as closed rings, filled by its ``fill-rule`` (nonzero or
+evenodd); strokes are not outlines and are ignored. Curves and arcs are
+flattened into straight pieces that stay within ``tolerance`` of the curve.
+
+Coordinates are the SVG's viewport units (CSS pixels), y up, the picture's
+bottom-left corner at (0, 0); ``width`` and ``height`` are the viewport's.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from .errors import ParseError
+from .optional import require
+from .outline import EmptyDrawingError, Outline, RingGroup, signed_area
+from .textio import as_path
+
+__all__ = ["svg_outline", "FLATTEN_TOLERANCE", "flatten_segment"]
+
+#: Default flattening tolerance of curves, in viewport units.
+FLATTEN_TOLERANCE = 0.25
+#: Most straight pieces for one curve segment.
+MAX_PIECES = 4096
+
+
+def flatten_segment(segment, tolerance):
+    """Points along one curve segment, its end included and its start left out.
+
+    The number of pieces doubles until the curve's point halfway along
+    each piece is within ``tolerance`` of the piece's chord.
+
+    Parameters
+    ----------
+    segment : svgelements segment (Line, QuadraticBezier, CubicBezier, Arc)
+    tolerance : float
+
+    Returns
+    -------
+    (k, 2) float64 array
+    """
+    import svgelements
+
+    if isinstance(segment, svgelements.Line):
+        return np.array([[segment.end.x, segment.end.y]], dtype=np.float64)
+    pieces = 4
+    while True:
+        t = np.linspace(0.0, 1.0, 2 * pieces + 1)
+        pts = np.asarray(segment.npoint(t), dtype=np.float64)
+        ends, mids = pts[::2], pts[1::2]
+        a, b = ends[:-1], ends[1:]
+        d = b - a
+        length = np.hypot(d[:, 0], d[:, 1])
+        off = mids - a
+        cross = np.abs(d[:, 0] * off[:, 1] - d[:, 1] * off[:, 0])
+        dist = np.where(length > 0, cross / np.maximum(length, 1e-300), np.hypot(off[:, 0], off[:, 1]))
+        if dist.max() <= tolerance or pieces >= MAX_PIECES:
+            return ends[1:]
+        pieces *= 2
+
+
+def svg_outline(path, tolerance=FLATTEN_TOLERANCE):
+    """The outline of an SVG file's filled shapes (see the module's text).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    tolerance : float
+        Largest distance between a curve and its straight pieces, in
+        viewport units.
+
+    Returns
+    -------
+    Outline
+        One ring group per filled shape, by its fill rule.
+
+    Raises
+    ------
+    ParseError
+        The file is not an SVG svgelements can read (named with its path).
+    EmptyDrawingError
+        No filled shape with an area.
+    MissingDependencyError
+        svgelements is not installed.
+    """
+    svgelements = require("svgelements", "svgelements", "outlines of SVG drawings")
+    path = as_path(path)
+    try:
+        svg = svgelements.SVG.parse(path)
+        width, height = float(svg.width), float(svg.height)
+    except Exception as exc:  # noqa: BLE001  (an XML or SVG error of any kind: named with the file)
+        raise ParseError(f"cannot read the SVG: {type(exc).__name__}: {exc}; expected an SVG file", path) from None
+    groups, skipped = [], 0
+    for element in svg.elements():
+        if not isinstance(element, svgelements.Shape):
+            continue
+        if element.fill is None or element.fill.value is None:
+            if element.stroke is not None and element.stroke.value is not None:
+                skipped += 1  # a visible stroke that is not meshed
+            continue
+        rule = "evenodd" if str(element.values.get("fill-rule", "nonzero")).strip() == "evenodd" else "nonzero"
+        shape = abs(svgelements.Path(element))  # transforms applied
+        rings = []
+        for sub in shape.as_subpaths():
+            ring = [np.zeros((0, 2))]
+            for segment in svgelements.Path(sub):
+                if isinstance(segment, svgelements.Move):
+                    ring.append(np.array([[segment.end.x, segment.end.y]], dtype=np.float64))
+                elif not isinstance(segment, svgelements.Close) and segment.end is not None:
+                    ring.append(flatten_segment(segment, tolerance))
+            pts = np.vstack(ring)
+            if len(pts) > 1 and np.allclose(pts[0], pts[-1]):
+                pts = pts[:-1]
+            if len(pts) < 3:
+                continue
+            pts = np.column_stack([pts[:, 0], height - pts[:, 1]])
+            if abs(signed_area(pts)) > 0:
+                rings.append(pts)
+        if rings:
+            groups.append(RingGroup(tuple(rings), rule))
+    if not groups:
+        raise EmptyDrawingError("the SVG has no filled shape to mesh (strokes and fill=\"none\" are not "
+                                "outlines)", path)
+    notes = (f"{path}: {skipped} stroked shapes without a fill are ignored (only filled areas are meshed)",) if skipped \
+        else ()
+    return Outline(tuple(groups), width, height, os.fspath(path), notes)

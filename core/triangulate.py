@@ -1,0 +1,194 @@
+"""Quality triangulation of a filled outline: the only module that uses Shewchuk's Triangle.
+
+Constrained Delaunay triangulation of the outline's rings with Delaunay
+refinement (Ruppert / Shewchuk): every triangle has angles of at least
+``min_angle`` degrees, except where the outline itself has a sharper corner,
+and an area of at most ``max_area``. Triangle keeps one scale for x and y,
+so the mesh is isotropic.
+
+Licence: the ``triangle`` package wraps Jonathan Shewchuk's Triangle, which
+may be used freely for research and non-commercial purposes but not sold or
+built into a commercial product without the author's permission. That is
+why it stays in this one module behind :func:`triangulate_outline`, is
+imported only when a drawing is meshed, and comes with the optional
+``mesh`` extra: replacing it means replacing this file.
+
+How the filled region is found: the rings are first triangulated without
+refinement; each region of triangles bounded by ring edges is inside or
+outside, which one point of it decides (``Outline.inside``); the outside
+regions then become Triangle's holes for the refined triangulation.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import ArrayError
+from .geometry import signed_areas
+from .optional import require
+
+__all__ = ["triangulate_outline", "MIN_ANGLE_DEG", "MAX_MIN_ANGLE_DEG", "COUNT_TOLERANCE", "Triangulation"]
+
+#: Default smallest angle of a triangle, in degrees.
+MIN_ANGLE_DEG = 28.0
+#: Largest minimum angle accepted: Triangle's refinement is proven to finish up to about 33.8 degrees.
+MAX_MIN_ANGLE_DEG = 33.8
+#: ``triangles=N`` is met within this fraction (unless the outline alone needs more).
+COUNT_TOLERANCE = 0.1
+#: Tries of the area bound when aiming at a triangle count.
+COUNT_TRIES = 8
+
+
+class Triangulation:
+    """The result of :func:`triangulate_outline`.
+
+    Attributes
+    ----------
+    vertices : (n, 2) float64 array
+    faces : (m, 3) int64 array
+        Counter-clockwise.
+    max_area : float or None
+        The area bound used (None: none).
+    notes : tuple of str
+    """
+
+    def __init__(self, vertices, faces, max_area, notes=()):
+        self.vertices = vertices
+        self.faces = faces
+        self.max_area = max_area
+        self.notes = tuple(notes)
+
+
+def _triangle():
+    return require("triangle", "triangle", "meshing drawings (quality triangulation)")
+
+
+def _pslg(rings):
+    """Vertices and segments of closed rings."""
+    vertices = np.vstack(rings)
+    sizes = np.array([len(r) for r in rings])
+    start = np.repeat(np.cumsum(sizes) - sizes, sizes)
+    local = np.arange(len(vertices)) - start
+    nxt = start + (local + 1) % np.repeat(sizes, sizes)
+    return vertices, np.column_stack([np.arange(len(vertices)), nxt])
+
+
+def _hole_points(tri, vertices, segments, inside):
+    """One point in each region outside the filled outline (of a triangulation without refinement)."""
+    result = tri.triangulate({"vertices": vertices, "segments": segments}, "pQ")
+    T = np.asarray(result["triangles"], np.int64)
+    if len(T) == 0:
+        return np.zeros((0, 2))
+    V = np.asarray(result["vertices"], np.float64)
+    seg = np.sort(np.asarray(result.get("segments", segments), np.int64), axis=1)
+    edges = np.sort(np.concatenate([T[:, [0, 1]], T[:, [1, 2]], T[:, [2, 0]]]), axis=1)
+    owner = np.tile(np.arange(len(T)), 3)
+    n = len(V)
+    key = edges[:, 0] * n + edges[:, 1]
+    blocked = np.isin(key, seg[:, 0] * n + seg[:, 1])
+    order = np.argsort(key, kind="stable")
+    k = key[order]
+    pair = np.flatnonzero((k[1:] == k[:-1]) & ~blocked[order][1:])
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    a, b = owner[order][pair], owner[order][pair + 1]
+    graph = coo_matrix((np.ones(len(a)), (a, b)), shape=(len(T), len(T)))
+    count, label = connected_components(graph, directed=False)
+    first = np.unique(label, return_index=True)[1]
+    centroids = V[T[first]].mean(axis=1)
+    return centroids[~inside(centroids)]
+
+
+def _refine(tri, vertices, segments, holes, min_angle, max_area):
+    opts = f"pq{min_angle:.6g}jQ" + ("" if max_area is None else f"a{max_area:.17g}")
+    data = {"vertices": vertices, "segments": segments}
+    if len(holes):
+        data["holes"] = holes
+    result = tri.triangulate(data, opts)
+    V = np.ascontiguousarray(result["vertices"], dtype=np.float64)
+    F = np.ascontiguousarray(result.get("triangles", np.zeros((0, 3))), dtype=np.int64)
+    flip = signed_areas(V, F) < 0
+    F[flip] = F[flip][:, ::-1]
+    return V, F
+
+
+def triangulate_outline(outline, triangles=None, max_area=None, min_angle=MIN_ANGLE_DEG):
+    """Quality-triangulate the filled region of an outline.
+
+    Parameters
+    ----------
+    outline : Outline
+        See :mod:`core.outline`.
+    triangles : int, optional
+        Aim at this many triangles (within ``COUNT_TOLERANCE``) by choosing
+        the area bound; exclusive with ``max_area``.
+    max_area : float, optional
+        Largest triangle area, in the outline's units squared.
+    min_angle : float
+        Smallest angle in degrees, 0..``MAX_MIN_ANGLE_DEG``.
+
+    Returns
+    -------
+    Triangulation
+
+    Raises
+    ------
+    ArrayError
+        Bad or conflicting targets.
+    MissingDependencyError
+        The triangle package is not installed.
+    """
+    if triangles is not None and max_area is not None:
+        raise ArrayError("give a triangle count or a largest triangle area, not both")
+    if not (isinstance(min_angle, (int, float)) and 0 <= min_angle <= MAX_MIN_ANGLE_DEG):
+        raise ArrayError(f"min_angle must be 0..{MAX_MIN_ANGLE_DEG} degrees (Triangle's refinement is proven "
+                         f"to finish up to about 33.8), got {min_angle!r}")
+    if max_area is not None and not (isinstance(max_area, (int, float)) and math.isfinite(max_area)
+                                     and max_area > 0):
+        raise ArrayError(f"max_area must be a positive number, got {max_area!r}")
+    if triangles is not None and not (isinstance(triangles, int) and triangles >= 1):
+        raise ArrayError(f"triangles must be a positive whole number, got {triangles!r}")
+    tri = _triangle()
+    vertices, segments = _pslg(outline.rings)
+    holes = _hole_points(tri, vertices, segments, outline.inside)
+    if triangles is None:
+        V, F = _refine(tri, vertices, segments, holes, min_angle, max_area)
+        return Triangulation(V, F, max_area)
+    return _aim_at_count(tri, vertices, segments, holes, min_angle, triangles)
+
+
+def _aim_at_count(tri, vertices, segments, holes, min_angle, target):
+    """Refine with area bounds chosen so that the count comes within ``COUNT_TOLERANCE`` of ``target``."""
+    V, F = _refine(tri, vertices, segments, holes, min_angle, None)
+    coarsest = len(F)
+    if coarsest >= target * (1 - COUNT_TOLERANCE):
+        note = () if coarsest <= target * (1 + COUNT_TOLERANCE) else (
+            f"asked for {target} triangles, but the outline alone needs {coarsest}: simplify it more "
+            f"for fewer",)
+        return Triangulation(V, F, None, note)
+    total = float(np.abs(signed_areas(V, F)).sum())
+    area = total / target * 1.6  # refined triangles average about 0.6 of the bound
+    best = (abs(len(F) - target), V, F, None)
+    low, high = None, None  # area bounds known to give too many / too few triangles
+    for _ in range(COUNT_TRIES):
+        V, F = _refine(tri, vertices, segments, holes, min_angle, area)
+        miss = abs(len(F) - target)
+        if miss < best[0]:
+            best = (miss, V, F, area)
+        if miss <= COUNT_TOLERANCE * target:
+            break
+        if len(F) > target:
+            low = area
+        else:
+            high = area
+        guess = area * len(F) / target
+        if low is not None and high is not None:  # keep inside the bracket
+            guess = min(max(guess, low), high)
+            if not low < guess < high:
+                guess = math.sqrt(low * high)
+        area = guess
+    _, V, F, area = best
+    return Triangulation(V, F, area)
