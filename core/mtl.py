@@ -50,6 +50,13 @@ class MaterialRefs:
     libraries: tuple
     used: tuple
 
+    @classmethod
+    def from_lines(cls, found):
+        """From ``(keyword, line, value)`` triples; None if there are none with a value."""
+        libraries = tuple((line, value) for key, line, value in found if key == "mtllib" and value)
+        used = tuple((line, value) for key, line, value in found if key == "usemtl" and value)
+        return cls(libraries, used) if libraries or used else None
+
 
 def _lines(buf, pattern):
     """``(keyword, line, value)`` of the lines of ``buf`` that ``pattern`` matches."""
@@ -77,10 +84,7 @@ def material_refs(buf: bytes) -> MaterialRefs | None:
     """
     if b"mtllib" not in buf and b"usemtl" not in buf:
         return None
-    found = _lines(buf, _REF)
-    libraries = tuple((line, value) for key, line, value in found if key == "mtllib")
-    used = tuple((line, value) for key, line, value in found if key == "usemtl")
-    return MaterialRefs(libraries, used) if libraries or used else None
+    return MaterialRefs.from_lines(_lines(buf, _REF))
 
 
 def read_mtl(path: str | os.PathLike[str]) -> dict[str, str | None]:

@@ -51,7 +51,7 @@ from .mesh import (
     mesh_scale,
 )
 from . import textio
-from .mtl import MATERIAL, format_mtl, image_of, material_refs, mtl_path_for
+from .mtl import MATERIAL, MaterialRefs, format_mtl, image_of, material_refs, mtl_path_for
 from .textio import as_path, comment_lines, join_lines, read_bytes, to_text, write_text, xy_lines
 
 __all__ = ["read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames", "ObjData"]
@@ -206,7 +206,7 @@ def parse_obj_data(data: bytes | str, path: str = "<string>") -> ObjData:
     fast = _parse_fast(buf)
     if fast is None:
         fast = _parse_slow(buf[:-1].split(b"\n"), path)
-    coords, vlines, corners, counts, flines, nv_before, texture = fast
+    coords, vlines, corners, counts, flines, nv_before, texture, materials = fast
     if len(coords) == 0:
         raise EmptyFileError("no vertices: expected 'v x y [z]' lines", path)
     if len(coords) > textio.MAX_VERTICES:
@@ -219,8 +219,7 @@ def parse_obj_data(data: bytes | str, path: str = "<string>") -> ObjData:
     faces, face_lines = _triangulate(corners, counts, flines)
     uv, uv_note = (None, None) if texture is None else _vertex_uv(texture, faces, face_lines, counts, flines,
                                                                               len(coords), path)
-    return ObjData(coords, vlines, faces, face_lines, int(np.count_nonzero(counts > 3)), uv, uv_note,
-                   material_refs(buf))
+    return ObjData(coords, vlines, faces, face_lines, int(np.count_nonzero(counts > 3)), uv, uv_note, materials)
 
 
 class ObjFrames:
@@ -433,7 +432,9 @@ def _parse_fast(buf):
     vlines = line_no[is_v]
     flines = line_no[is_f]
     counts = np.full(len(flines), table.shape[1] if table.size else 3, dtype=np.int64)
-    return coords, vlines, table.ravel(), counts, flines, None, texture
+    # mtllib and usemtl lines: looked for only if some line starts with their first letter
+    materials = material_refs(buf) if np.any((first == ord("m")) | (first == ord("u"))) else None
+    return coords, vlines, table.ravel(), counts, flines, None, texture, materials
 
 
 def _texture_fast(arr, starts, ends, is_vt, is_f, line_no, shape):
@@ -503,12 +504,18 @@ def _blank_after_slash(block):
     if np.any(((before >= _TAB) & (before <= _FF)) | (before == _SPACE)):
         return False
     ws = np.flatnonzero(((block >= _TAB) & (block <= _FF)) | (block == _SPACE) | (block == _HASH))
-    stop, first = np.unique(ws[np.searchsorted(ws, slash)], return_index=True)
+    stop, first = _runs(ws[np.searchsorted(ws, slash)])
     edges = np.zeros(len(block), np.int8)  # +1 at a token's first slash, -1 at its end
     edges[slash[first]] = 1
     edges[stop] = -1
     block[np.cumsum(edges, dtype=np.int8) > 0] = _SPACE
     return True
+
+
+def _runs(values):
+    """The distinct values of a sorted array and where each first occurs (``np.unique`` without its sort)."""
+    first = np.flatnonzero(np.concatenate([[True], values[1:] != values[:-1]]))
+    return values[first], first
 
 
 def _keep_texture_index(block):
@@ -522,7 +529,7 @@ def _keep_texture_index(block):
     if len(slash):
         ws = np.flatnonzero(sep)
         end = ws[np.searchsorted(ws, slash)]  # the blank after each slash's corner (every line ends with LF)
-        stop, first = np.unique(end, return_index=True)  # per corner with a slash: its end, its first slash
+        stop, first = _runs(end)  # per corner with a slash: its end, its first slash
         upto = stop.copy()
         nxt = first + 1
         second = nxt < len(slash)
@@ -547,6 +554,7 @@ def _parse_slow(lines, path):
     coords, vlines = [], []
     corners, counts, flines, nv_before = [], [], [], []
     tex = _SlowTexture(path)
+    materials = []
     for number, line in enumerate(lines, 1):
         parts = line.split(b"#", 1)[0].split()
         if not parts:
@@ -554,6 +562,9 @@ def _parse_slow(lines, path):
         key = parts[0]
         if key == b"vt":
             tex.add_vt(parts, number)
+        elif key in (b"mtllib", b"usemtl"):
+            value = line.split(b"#", 1)[0].strip()[len(key):].strip()
+            materials.append((key.decode(), number, value.decode("utf-8", "replace")))
         elif key == b"v":
             coords.append(_vertex(parts, path, number, len(coords) + 1))
             vlines.append(number)
@@ -579,6 +590,7 @@ def _parse_slow(lines, path):
         np.array(flines, dtype=np.int64),
         np.array(nv_before, dtype=np.int64),
         tex.result(),
+        MaterialRefs.from_lines(materials),
     )
 
 
@@ -705,11 +717,12 @@ def _vertex_uv(texture, faces, face_lines, counts, flines, n, path):
         return None, (f"{where}:{vt_lines[t]}: texture coordinate {t + 1} is ({uvt[t, 0]:g}, {uvt[t, 1]:g}), "
                       f"expected finite numbers; {_DROPPED}")
     vertex = faces.ravel()
-    used, first = np.unique(vertex, return_index=True)
     uv = np.zeros((n, 2))
-    uv[used] = values[first]
-    seam = np.flatnonzero((uv[vertex] != values).any(axis=1))
-    if len(seam):
+    uv[vertex] = values  # one of each vertex's corners: all agree unless there is a seam
+    if (uv[vertex] != values).any():
+        used, first = np.unique(vertex, return_index=True)
+        uv[used] = values[first]
+        seam = np.flatnonzero((uv[vertex] != values).any(axis=1))
         k = int(seam[0])  # the first corner, in the file's order, that disagrees with an earlier one
         v = int(vertex[k])
         j = int(first[np.searchsorted(used, v)])

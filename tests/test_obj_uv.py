@@ -42,7 +42,7 @@ def parse(text, path="t.obj"):
         assert fast.uv is None and slow.uv is None
     else:
         assert fast.uv.tobytes() == slow.uv.tobytes()
-    assert fast_notes == slow_notes and fast.warnings == slow.warnings
+    assert fast_notes == slow_notes and fast.warnings == slow.warnings and fast.image == slow.image
     return fast, fast_notes
 
 
@@ -192,6 +192,19 @@ def test_write_obj_with_an_image_writes_the_mtl_beside_and_read_mesh_finds_the_i
         mesh = read_mesh(out)
     assert mesh.image is not None and (tmp_path / "out" / mesh.image).resolve() == image.resolve()
     assert np.array_equal(mesh.uv, uv)
+
+
+def test_both_parsers_find_the_material_lines(tmp_path):
+    (tmp_path / "a.png").write_bytes(b"")
+    (tmp_path / "m.mtl").write_text(f"newmtl {MATERIAL}\nmap_Kd a.png\n")
+    V, F, uv = quad_with_uv()
+    body = format_obj(V, F, uv=uv)
+    for head in ("mtllib m.mtl\nusemtl image\n", "mtllib   m.mtl  # the library\nusemtl\timage\n"):
+        mesh, notes = parse(head + body, str(tmp_path / "q.obj"))
+        assert mesh.image == str(tmp_path / "a.png") and not notes
+    mesh, notes = parse("usemtl image\n" + body, str(tmp_path / "q.obj"))
+    assert mesh.image is None and notes == [f"{tmp_path / 'q.obj'}:1: material 'image' is used but no 'mtllib' "
+                                            f"names its file: no image"]
 
 
 def test_image_needs_uv():
