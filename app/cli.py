@@ -8,10 +8,11 @@
     shapeinterp render MESH POSE --out anim.gif|anim.mp4|DIR [options]
     shapeinterp render MESH POSE --t 0,0.5,1 --out sheet.png [options]
     shapeinterp export MESH POSE --out DIR [--format obj|txt|json] [options]
+    shapeinterp mesh IMAGE --out mesh.obj [options]   # see app/mesh_cli.py
     shapeinterp --version
 
-The first word that is not an option decides: ``info``, ``render`` or
-``export`` run that command; an existing file, or a word that looks like a
+The first word that is not an option decides: ``info``, ``render``,
+``export`` or ``mesh`` run that command; an existing file, or a word that looks like a
 path (it has a ``/`` or a ``.``), is the mesh of the app (write ``./info``
 for a mesh file called ``info``); any other word is an unknown command.
 
@@ -44,8 +45,9 @@ from pathlib import Path
 from tqdm import tqdm
 
 from ..core import METHODS, MIRROR_CHOICES, WEIGHTS, AnchorError, InputError, display_path, parse_anchor
+from ..core.optional import MissingDependencyError
 
-from . import signals
+from . import mesh_cli, signals
 from .atomic import OutputError, WriteError, output_state
 from .export import (
     ExportCancelled,
@@ -63,7 +65,7 @@ from .render import COLORS
 __all__ = ["main", "SUBCOMMANDS"]
 
 PROG = PREFIX
-SUBCOMMANDS = ("info", "render", "export")
+SUBCOMMANDS = ("info", "render", "export", "mesh")
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
 FRAME_FORMATS = ("obj", "txt", "json")
 _GLOBAL_WITH_VALUE = ("--log-level", "--mirror")
@@ -215,9 +217,10 @@ def build_parsers():
         "commands:\n  info MESH POSE      counts, mirroring, rotation and distortion summary\n"
         "  render MESH POSE    animation as GIF, MP4 or PNG frames\n"
         "  export MESH POSE    frames as OBJ, keyframe text or JSON\n"
+        "  mesh IMAGE          a textured mesh of a drawing (PNG or SVG)\n"
         f"see '{PROG} COMMAND --help'. Exit codes: 0 ok, 2 bad input or option, 130 interrupted, 1 other error."
     )
-    app = _Parser(prog=PROG, usage=f"{PROG} [options] [MESH POSE]\n       {PROG} {{info,render,export}} ...\n       {PROG} --version",
+    app = _Parser(prog=PROG, usage=f"{PROG} [options] [MESH POSE]\n       {PROG} {{info,render,export,mesh}} ...\n       {PROG} --version",
                   description="2D shape interpolation of triangle meshes (linear and as-rigid-as-possible). "
                   "Without a command, opens the app on MESH and POSE (default: the bundled gingerbread man).",
                   epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -272,6 +275,7 @@ def build_parsers():
     _add_output(export, "DIR", "a folder of frame files (obj, txt); for json, a .json file, or a folder that "
                 "gets frames.json")
     export.add_argument("--format", choices=FRAME_FORMATS, default="obj", help="(default: obj)")
+    _add_globals(mesh_cli.add_parser(sub), suppress=True)
     return commands, app
 
 
@@ -434,7 +438,7 @@ def _run_app(args):
     return EXIT_OK if code is None else int(code)
 
 
-_COMMANDS = {"info": _run_info, "render": _run_render, "export": _run_export}
+_COMMANDS = {"info": _run_info, "render": _run_render, "export": _run_export, "mesh": mesh_cli.run}
 
 
 # ----------------------------------------------------------------------------- main
@@ -486,6 +490,8 @@ def _guarded(handler, args, debug):
         return _fail(f"{flag}: {exc}", EXIT_USAGE)
     except (OutputError, UsageError) as exc:
         return _fail(str(exc), EXIT_USAGE)
+    except MissingDependencyError as exc:  # an optional package (the mesh extra): how to install it
+        return _fail(str(exc), EXIT_FAILURE)
     except WriteError as exc:  # a full disk, a failing encoder: nothing half-written is left
         return _fail(f"{exc}; {_KEPT[output_state(exc)]}", EXIT_FAILURE)
     except BrokenPipeError:  # e.g. `shapeinterp info ... | head`

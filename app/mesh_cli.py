@@ -1,0 +1,179 @@
+"""``shapeinterp mesh``: a quality triangle mesh of a drawing, with texture coordinates.
+
+::
+
+    shapeinterp mesh IMAGE --out mesh.obj [--triangles N | --max-area A] [--min-angle DEG]
+                     [--alpha-threshold V] [--simplify PX] [--min-part PX2] [--background auto|#rrggbb]
+                     [--flatten TOL]
+
+IMAGE is a PNG (or another image Pillow reads; its alpha channel, else a
+colour key, says what is drawing) or an SVG (its filled shapes). The OBJ
+gets one ``vt`` per vertex and names its image through ``mesh.mtl``
+(``map_Kd``), written beside it: both appear only when complete (see
+:mod:`app.atomic`). Mesh coordinates are the picture's pixels, y up, its
+bottom-left corner at (0, 0). What was dropped (specks, pinholes) is said
+on stderr as a warning.
+
+Needs the ``mesh`` extra: ``pip install 'shapeinterp[mesh]'``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import math
+from pathlib import Path
+
+from ..core import display_path, textio
+from ..core.drawing import DrawingMesher
+from ..core.image_outline import ALPHA_THRESHOLD, MIN_PART_PX, SIMPLIFY_PX
+from ..core.mtl import format_mtl, mtl_path_for
+from ..core.obj import format_obj
+from ..core.svg_outline import FLATTEN_TOLERANCE
+from ..core.triangulate import MAX_MIN_ANGLE_DEG, MIN_ANGLE_DEG
+from .atomic import OutputError, atomic_file, check_file_target
+from .limits import Range
+from .loading import collected_warnings
+from .logs import PREFIX
+
+__all__ = ["add_parser", "run", "TRIANGLES", "DEFAULT_TRIANGLES"]
+
+_LOG = logging.getLogger(__name__)
+
+#: Triangle counts that ``--triangles`` accepts, and the count without ``--triangles`` or ``--max-area``.
+TRIANGLES = Range(1, 5_000_000, integer=True)
+DEFAULT_TRIANGLES = 2000
+#: ``--min-angle`` in degrees.
+MIN_ANGLE = Range(0, MAX_MIN_ANGLE_DEG)
+#: ``--alpha-threshold``: a fraction of full opacity.
+ALPHA = Range(0, 1, open_low=True)
+#: ``--simplify`` and ``--flatten`` tolerances (pixels, SVG units).
+TOLERANCE = Range(0, 1000)
+#: ``--min-part`` in square pixels.
+MIN_PART = Range(0, 1e12)
+
+
+def _number(text, what, limits):
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if value not in limits:
+        raise argparse.ArgumentTypeError(f"expected {what} in {limits.describe()}, got {text!r}")
+    return value
+
+
+def _triangles(text):
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number of triangles, got {text!r}") from None
+    if value not in TRIANGLES:
+        raise argparse.ArgumentTypeError(f"need {TRIANGLES.describe()} triangles, got {value}")
+    return value
+
+
+def _area(text):
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected a positive area in square pixels, got {text!r}")
+    return value
+
+
+def add_parser(sub):
+    """Add the ``mesh`` command to the command line's subparsers.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+
+    Returns
+    -------
+    argparse.ArgumentParser
+    """
+    parser = sub.add_parser(
+        "mesh", help="mesh a drawing (PNG or SVG) into an OBJ with texture coordinates",
+        description="A quality triangle mesh (constrained Delaunay, every angle at least --min-angle) of the "
+        "drawing in a PNG (pixels at or above --alpha-threshold; without alpha, those unlike the border's "
+        "colour) or of the filled shapes of an SVG. Holes stay holes, separate parts separate components. "
+        "The OBJ has one texture coordinate (vt) per vertex and names the image in an .mtl file written "
+        "beside it. Coordinates are the picture's pixels, y up. Needs: pip install 'shapeinterp[mesh]'. "
+        "The mesher, Shewchuk's Triangle, is free for non-commercial use only.")
+    parser.add_argument("image", metavar="IMAGE", type=Path, help="a PNG (or other image) or an SVG file")
+    parser.add_argument("--out", type=Path, required=True, metavar="MESH.obj",
+                        help="the OBJ to write (and MESH.mtl beside it)")
+    target = parser.add_mutually_exclusive_group()
+    target.add_argument("--triangles", type=_triangles, metavar="N",
+                        help=f"aim at about N triangles (default: {DEFAULT_TRIANGLES}; the outline alone may "
+                        "need more)")
+    target.add_argument("--max-area", type=_area, metavar="A", help="largest triangle area in square pixels")
+    parser.add_argument("--min-angle", type=lambda t: _number(t, "degrees", MIN_ANGLE), default=MIN_ANGLE_DEG,
+                        metavar="DEG", help=f"smallest triangle angle (default: {MIN_ANGLE_DEG:g})")
+    parser.add_argument("--alpha-threshold", type=lambda t: _number(t, "an opacity", ALPHA),
+                        default=ALPHA_THRESHOLD, metavar="V",
+                        help=f"opacity from which a pixel is drawing, 0..1 (default: {ALPHA_THRESHOLD:g}, "
+                        "alpha 128 of 255)")
+    parser.add_argument("--simplify", type=lambda t: _number(t, "pixels", TOLERANCE), default=SIMPLIFY_PX,
+                        metavar="PX", help=f"outline tolerance in pixels; the outline never cuts into the "
+                        f"drawing, and up to 0.5 covers no background pixel's centre (default: {SIMPLIFY_PX:g})")
+    parser.add_argument("--min-part", type=lambda t: _number(t, "square pixels", MIN_PART), default=MIN_PART_PX,
+                        metavar="PX2", help=f"drop parts and fill holes smaller than this (default: "
+                        f"{MIN_PART_PX:g} square pixels)")
+    parser.add_argument("--background", default="auto", metavar="auto|#rrggbb",
+                        help="auto: the alpha channel, or the border's colour for an image without alpha; "
+                        "or a colour to key out (default: auto)")
+    parser.add_argument("--flatten", type=lambda t: _number(t, "SVG units", TOLERANCE), default=FLATTEN_TOLERANCE,
+                        metavar="TOL", help=f"SVG: largest distance between a curve and its straight pieces "
+                        f"(default: {FLATTEN_TOLERANCE:g})")
+    return parser
+
+
+def run(args):
+    """Run ``shapeinterp mesh``: trace, mesh, write the OBJ and its MTL.
+
+    Returns
+    -------
+    int
+        0; failures are raised (the command line turns them into one line and an exit code).
+
+    Raises
+    ------
+    InputError
+        An unreadable or empty drawing (named with its path).
+    OutputError
+        ``--out`` is not a ``.obj`` file name that can be written.
+    MissingDependencyError
+        A package of the ``mesh`` extra is missing.
+    """
+    out = args.out
+    if out.suffix.lower() != ".obj":
+        raise OutputError(f"--out: expected a .obj file name, got {display_path(out)}")
+    mtl = mtl_path_for(out)
+    check_file_target(out)
+    check_file_target(mtl)
+    triangles = args.triangles if args.triangles is not None or args.max_area is not None else DEFAULT_TRIANGLES
+    with collected_warnings() as notes:
+        mesher = DrawingMesher(args.image, args.alpha_threshold, args.simplify, args.min_part, args.background,
+                               args.flatten)
+        mesh = mesher.mesh(triangles, args.max_area, args.min_angle)
+    for note in notes:
+        _LOG.warning("%s", note)
+    if mesh.n_faces > textio.MAX_FACES:
+        raise OutputError(f"{mesh.n_faces} triangles, more than the readers' limit of {textio.MAX_FACES}")
+    outline = mesher.outline
+    comments = [f"shapeinterp mesh of {display_path(args.image.name)}: {mesh.n_vertices} vertices, "
+                f"{mesh.n_faces} triangles, min angle {args.min_angle:g} deg",
+                f"coordinates: pixels of the {outline.width:g} x {outline.height:g} picture, y up; "
+                f"vt = (x / {outline.width:g}, y / {outline.height:g})"]
+    with atomic_file(mtl) as tmp:
+        tmp.write_text(format_mtl(args.image, mtl), encoding="utf-8", newline="\n")
+    with atomic_file(out) as tmp:
+        tmp.write_text(format_obj(mesh.vertices, mesh.faces, comments, uv=mesh.uv, mtllib=mtl.name),
+                       encoding="utf-8", newline="\n")
+    print(f"{PREFIX}: wrote {display_path(out)} ({mesh.n_vertices} vertices, {mesh.n_faces} triangles, "
+          f"{mesh.components()[1]} part{'s' * (mesh.components()[1] > 1)}) and {display_path(mtl.name)} "
+          f"(image {display_path(args.image)})")
+    return 0
