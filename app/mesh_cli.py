@@ -3,7 +3,7 @@
 ::
 
     shapeinterp mesh IMAGE --out mesh.obj [--triangles N | --max-area A] [--min-angle DEG]
-                     [--alpha-threshold V] [--simplify PX] [--min-part PX2] [--background auto|#rrggbb]
+                     [--alpha-threshold V] [--simplify PX|auto] [--min-part PX2] [--background auto|#rrggbb]
                      [--flatten TOL]
 
 IMAGE is a PNG (or another image Pillow reads; its alpha channel, else a
@@ -25,7 +25,7 @@ import math
 from pathlib import Path
 
 from ..core import display_path, textio
-from ..core.drawing import DrawingMesher
+from ..core.drawing import AUTO_SIMPLIFY_MAX_PX, DrawingMesher
 from ..core.image_outline import ALPHA_THRESHOLD, MIN_PART_PX, SIMPLIFY_PX
 from ..core.mtl import format_mtl, mtl_path_for
 from ..core.obj import format_obj
@@ -61,6 +61,11 @@ def _number(text, what, limits):
     if value not in limits:
         raise argparse.ArgumentTypeError(f"expected {what} in {limits.describe()}, got {text!r}")
     return value
+
+
+def _simplify(text):
+    """``--simplify``: pixels, or ``auto`` (None)."""
+    return None if text.strip().lower() == "auto" else _number(text, "pixels or 'auto'", TOLERANCE)
 
 
 def _triangles(text):
@@ -116,9 +121,10 @@ def add_parser(sub):
                         default=ALPHA_THRESHOLD, metavar="V",
                         help=f"opacity from which a pixel is drawing, 0..1 (default: {ALPHA_THRESHOLD:g}, "
                         "alpha 128 of 255)")
-    parser.add_argument("--simplify", type=lambda t: _number(t, "pixels", TOLERANCE), default=SIMPLIFY_PX,
-                        metavar="PX", help=f"outline tolerance in pixels; the outline never cuts into the "
-                        f"drawing, and up to 0.5 covers no background pixel's centre (default: {SIMPLIFY_PX:g})")
+    parser.add_argument("--simplify", type=_simplify, default=None, metavar="PX|auto",
+                        help=f"outline tolerance in pixels; the outline never cuts into the drawing, and up to "
+                        f"0.5 covers no background pixel's centre (default: auto, {SIMPLIFY_PX:g} doubled up to "
+                        f"{AUTO_SIMPLIFY_MAX_PX:g} while the outline alone needs more than --triangles)")
     parser.add_argument("--min-part", type=lambda t: _number(t, "square pixels", MIN_PART), default=MIN_PART_PX,
                         metavar="PX2", help=f"drop parts and fill holes smaller than this (default: "
                         f"{MIN_PART_PX:g} square pixels)")

@@ -16,13 +16,16 @@ import os
 import warnings
 
 from .errors import InputWarning
-from .image_outline import ALPHA_THRESHOLD, KEY_TOLERANCE, MIN_PART_PX, SIMPLIFY_PX, image_outline
+from .image_outline import ALPHA_THRESHOLD, KEY_TOLERANCE, MIN_PART_PX, SIMPLIFY_PX, trace_image
 from .mesh import Mesh, as_faces, as_vertices
 from .svg_outline import FLATTEN_TOLERANCE, svg_outline
 from .textio import as_path
-from .triangulate import MIN_ANGLE_DEG, triangulate_outline
+from .triangulate import COUNT_TOLERANCE, MIN_ANGLE_DEG, triangulate_outline
 
-__all__ = ["DrawingMesher", "mesh_drawing", "is_vector_drawing"]
+__all__ = ["DrawingMesher", "mesh_drawing", "is_vector_drawing", "AUTO_SIMPLIFY_MAX_PX"]
+
+#: The coarsest tolerance that the automatic simplification goes to (doubling from ``SIMPLIFY_PX``).
+AUTO_SIMPLIFY_MAX_PX = 8.0
 
 
 def is_vector_drawing(path) -> bool:
@@ -39,8 +42,11 @@ class DrawingMesher:
         A PNG (or another image Pillow reads) or an SVG file.
     alpha_threshold : float
         Images: the opacity (0..1] at which a pixel belongs to the drawing.
-    simplify : float
-        Images: outline tolerance in pixels (it never cuts into the drawing).
+    simplify : float or None
+        Images: outline tolerance in pixels (it never cuts into the drawing);
+        None (automatic): ``SIMPLIFY_PX``, doubled (up to
+        ``AUTO_SIMPLIFY_MAX_PX``) as long as the outline alone needs more
+        triangles than a ``triangles`` target, with a note saying so.
     min_part : float
         Images: parts and holes below this area (square pixels) are dropped.
     background : str
@@ -66,13 +72,16 @@ class DrawingMesher:
         A package of the ``mesh`` extra is missing.
     """
 
-    def __init__(self, path, alpha_threshold=ALPHA_THRESHOLD, simplify=SIMPLIFY_PX, min_part=MIN_PART_PX,
+    def __init__(self, path, alpha_threshold=ALPHA_THRESHOLD, simplify=None, min_part=MIN_PART_PX,
                  background="auto", flatten=FLATTEN_TOLERANCE, key_tolerance=KEY_TOLERANCE):
         self.path = as_path(path)
+        self.simplify = simplify
+        self._traced = None
         if is_vector_drawing(self.path):
             self.outline = svg_outline(self.path, flatten)
         else:
-            self.outline = image_outline(self.path, alpha_threshold, simplify, min_part, background, key_tolerance)
+            self._traced = trace_image(self.path, alpha_threshold, min_part, background, key_tolerance)
+            self.outline = self._traced.outline(SIMPLIFY_PX if simplify is None else simplify)
         for note in self.outline.notes:
             warnings.warn(note, InputWarning, stacklevel=2)
 
@@ -95,12 +104,22 @@ class DrawingMesher:
             the triangulation's notes (the latter issued here as
             :class:`InputWarning`, the former when the outline was traced).
         """
-        result = triangulate_outline(self.outline, triangles, max_area, min_angle)
+        outline, tolerance = self.outline, SIMPLIFY_PX
+        result = triangulate_outline(outline, triangles, max_area, min_angle)
+        notes = result.notes
+        auto = self._traced is not None and self.simplify is None and triangles is not None
+        while auto and len(result.faces) > triangles * (1 + COUNT_TOLERANCE) and tolerance < AUTO_SIMPLIFY_MAX_PX:
+            tolerance *= 2
+            outline = self._traced.outline(tolerance)
+            result = triangulate_outline(outline, triangles, max_area, min_angle)
+            notes = (f"{self.path}: the outline was simplified to {tolerance:g} pixel{'s' * (tolerance != 1)} "
+                     f"(from {SIMPLIFY_PX:g}) to come near {triangles} triangles; give a tolerance to keep "
+                     f"another",) + result.notes
         V = as_vertices(result.vertices)
         F = as_faces(result.faces, len(V))
-        for note in result.notes:
+        for note in notes:
             warnings.warn(note, InputWarning, stacklevel=2)
-        return Mesh(V, F, None, None, self.outline.notes + result.notes, uv=self.outline.uv(V), image=self.path)
+        return Mesh(V, F, None, None, self.outline.notes + notes, uv=outline.uv(V), image=self.path)
 
 
 def mesh_drawing(path, triangles=None, max_area=None, min_angle=MIN_ANGLE_DEG, **outline_options) -> Mesh:

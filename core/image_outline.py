@@ -35,7 +35,8 @@ from .optional import require
 from .outline import EmptyDrawingError, Outline, RingGroup, signed_area
 from .textio import as_path
 
-__all__ = ["image_outline", "load_mask", "mask_outline", "simplify_ring", "ALPHA_THRESHOLD", "SIMPLIFY_PX",
+__all__ = ["image_outline", "trace_image", "trace_mask", "TracedImage", "load_mask", "mask_outline", "simplify_ring",
+           "ALPHA_THRESHOLD", "SIMPLIFY_PX",
            "MIN_PART_PX", "KEY_TOLERANCE", "INSIDE_MARGIN_PX"]
 
 #: Default alpha threshold, a fraction of full opacity.
@@ -130,15 +131,46 @@ def _border_colour(rgb):
     return tuple(int(c) for c in colours[np.argmax(counts)])
 
 
-def mask_outline(mask, simplify=SIMPLIFY_PX, min_part=MIN_PART_PX, source=None):
-    """The outline of the True pixels of a mask.
+class TracedImage:
+    """The traced boundary of a mask's True pixels, to be simplified at any tolerance.
+
+    Attributes
+    ----------
+    rings : list of (xy, inner, outer)
+        Each ring's corners (k, 2), filled side on the left (outer
+        boundaries counter-clockwise, holes clockwise), and the drawing and
+        background pixel centres next to each corner (see
+        :func:`simplify_ring`); pixels, y up.
+    width, height : float
+    source : str or None
+    notes : tuple of str
+    """
+
+    def __init__(self, rings, width, height, source, notes):
+        self.rings = rings
+        self.width, self.height = width, height
+        self.source = source
+        self.notes = tuple(notes)
+        self._outlines = {}
+
+    def outline(self, simplify=SIMPLIFY_PX):
+        """The :class:`Outline` simplified to ``simplify`` pixels (0: as traced); computed once per tolerance."""
+        simplify = float(simplify)
+        if simplify not in self._outlines:
+            rings = tuple(simplify_ring(xy, inner, outer, simplify) if simplify > 0 else xy
+                          for xy, inner, outer in self.rings)
+            self._outlines[simplify] = Outline((RingGroup(rings, "nonzero"),), self.width, self.height,
+                                               self.source, self.notes)
+        return self._outlines[simplify]
+
+
+def trace_mask(mask, min_part=MIN_PART_PX, source=None):
+    """Trace the boundary of the True pixels of a mask.
 
     Parameters
     ----------
     mask : (h, w) bool array
         Row 0 is the top of the picture.
-    simplify : float
-        Tolerance in pixels (0: the traced outline as it is).
     min_part : float
         Parts and holes of a smaller area (square pixels) are dropped.
     source : str, optional
@@ -146,14 +178,14 @@ def mask_outline(mask, simplify=SIMPLIFY_PX, min_part=MIN_PART_PX, source=None):
 
     Returns
     -------
-    Outline
-        One ring group (nonzero rule): outer boundaries counter-clockwise,
-        holes clockwise.
+    TracedImage
 
     Raises
     ------
     EmptyDrawingError
         No True pixel, or only parts smaller than ``min_part``.
+    MissingDependencyError
+        scikit-image is not installed.
     """
     measure = require("skimage.measure", "scikit-image", "outlines of images")
     h, w = mask.shape
@@ -176,8 +208,7 @@ def mask_outline(mask, simplify=SIMPLIFY_PX, min_part=MIN_PART_PX, source=None):
             else:
                 dropped_holes += 1
             continue
-        inner, outer = _neighbour_centres(ring_rc, padded, h)
-        rings.append(simplify_ring(xy, inner, outer, simplify) if simplify > 0 else xy)
+        rings.append((xy, *_neighbour_centres(ring_rc, padded, h)))
     if dropped_parts or dropped_holes:
         what = []
         if dropped_parts:
@@ -186,10 +217,22 @@ def mask_outline(mask, simplify=SIMPLIFY_PX, min_part=MIN_PART_PX, source=None):
             what.append(f"filled {dropped_holes} pinhole{'s' * (dropped_holes > 1)}")
         notes.append(f"{where}: {' and '.join(what)} smaller than {min_part:g} square pixels "
                      f"(the largest {largest:.3g}); a smaller minimum part size keeps them")
-    if not any(signed_area(r) > 0 for r in rings):
+    if not any(signed_area(xy) > 0 for xy, _, _ in rings):
         raise EmptyDrawingError(f"the image has no part of at least {min_part:g} square pixels to mesh "
                                 f"(the largest is {largest:.3g})", source)
-    return Outline((RingGroup(tuple(rings), "nonzero"),), float(w), float(h), source, tuple(notes))
+    return TracedImage(rings, float(w), float(h), source, notes)
+
+
+def mask_outline(mask, simplify=SIMPLIFY_PX, min_part=MIN_PART_PX, source=None):
+    """The outline of the True pixels of a mask: ``trace_mask(mask, min_part, source).outline(simplify)``.
+
+    Returns
+    -------
+    Outline
+        One ring group (nonzero rule): outer boundaries counter-clockwise,
+        holes clockwise.
+    """
+    return trace_mask(mask, min_part, source).outline(simplify)
 
 
 def _neighbour_centres(ring_rc, padded, h):
@@ -281,21 +324,13 @@ def simplify_ring(ring, inner, outer, tolerance, margin=INSIDE_MARGIN_PX):
     return ring[keep[:n]]
 
 
-def image_outline(path, alpha_threshold=ALPHA_THRESHOLD, simplify=SIMPLIFY_PX, min_part=MIN_PART_PX,
-                  background="auto", key_tolerance=KEY_TOLERANCE):
-    """The outline of a raster drawing (see the module's text).
-
-    Parameters
-    ----------
-    path : str or os.PathLike
-    alpha_threshold, background, key_tolerance
-        See :func:`load_mask`.
-    simplify, min_part
-        See :func:`mask_outline`.
+def trace_image(path, alpha_threshold=ALPHA_THRESHOLD, min_part=MIN_PART_PX, background="auto",
+                key_tolerance=KEY_TOLERANCE):
+    """Trace a raster drawing's boundary (see the module's text and :func:`load_mask`).
 
     Returns
     -------
-    Outline
+    TracedImage
         In pixels, y up; ``width`` and ``height`` are the image's.
 
     Raises
@@ -307,5 +342,16 @@ def image_outline(path, alpha_threshold=ALPHA_THRESHOLD, simplify=SIMPLIFY_PX, m
     """
     path = as_path(path)
     mask, notes = load_mask(path, alpha_threshold, background, key_tolerance)
-    outline = mask_outline(mask, simplify, min_part, os.fspath(path))
-    return Outline(outline.groups, outline.width, outline.height, outline.source, tuple(notes) + outline.notes)
+    traced = trace_mask(mask, min_part, os.fspath(path))
+    return TracedImage(traced.rings, traced.width, traced.height, traced.source, tuple(notes) + traced.notes)
+
+
+def image_outline(path, alpha_threshold=ALPHA_THRESHOLD, simplify=SIMPLIFY_PX, min_part=MIN_PART_PX,
+                  background="auto", key_tolerance=KEY_TOLERANCE):
+    """The outline of a raster drawing: :func:`trace_image` simplified to ``simplify`` pixels.
+
+    Returns
+    -------
+    Outline
+    """
+    return trace_image(path, alpha_threshold, min_part, background, key_tolerance).outline(simplify)

@@ -284,8 +284,23 @@ def test_area_and_angle_targets(tmp_path):
 def test_too_few_triangles_for_the_outline_is_a_note(tmp_path):
     path = save(star(), tmp_path)
     with pytest.warns(core.InputWarning, match=r"asked for 5 triangles, but the outline alone needs \d+"):
-        mesh = mesh_drawing(path, triangles=5)
+        mesh = mesh_drawing(path, triangles=5, simplify=SIMPLIFY_PX)
     assert mesh.n_faces > 5
+
+
+def test_automatic_simplification_coarsens_the_outline_only_as_far_as_a_triangle_count_needs(tmp_path):
+    image = disc_with_hole()
+    path = save(image, tmp_path)
+    fixed = mesh_quietly(path, triangles=300, simplify=SIMPLIFY_PX)
+    assert fixed.n_faces > 300 * (1 + COUNT_TOLERANCE)  # the finest outline alone needs more
+    with pytest.warns(core.InputWarning, match=r"drawing.png: the outline was simplified to \d+ pixels? "
+                      r"\(from 0.5\) to come near 300 triangles"):
+        auto = mesh_drawing(path, triangles=300)
+    assert abs(auto.n_faces - 300) <= COUNT_TOLERANCE * 300
+    assert uncovered_pixels(auto, opaque(image)) == 0 and holes(auto) == 1
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a count the finest outline can meet: no coarsening, no note
+        assert abs(mesh_drawing(path, triangles=3000).n_faces - 3000) <= COUNT_TOLERANCE * 3000
 
 
 def test_mask_outline_orients_outer_rings_counter_clockwise_and_holes_clockwise():
