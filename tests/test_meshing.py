@@ -442,3 +442,44 @@ def test_mesh_command_without_the_mesh_extra_says_how_to_install_it(tmp_path, ca
     assert code == 1
     one_error(err, "needs the triangle package", "pip install 'shapeinterp[mesh]'")
     assert not (tmp_path / "m.obj").exists() and not (tmp_path / "m.mtl").exists()
+
+
+# --- the bundled drawing ----------------------------------------------------------------------
+
+def test_the_bundled_drawing_is_what_the_generator_makes():
+    from tests.support.scripts import load_script
+
+    generate = load_script("generate_assets")
+    assert generate.stale_textured(generate.ASSETS_DIR) == []
+
+
+def test_the_bundled_textured_man_covers_its_drawing_and_has_key_poses():
+    from shapeinterp.core import read_pose
+    from shapeinterp.core.geometry import signed_areas
+    from tests.support.paths import ASSETS
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        mesh = read_mesh(ASSETS / "man_textured.obj")
+    assert mesh.uv is not None and mesh.image is not None
+    assert (ASSETS / mesh.image).resolve() == (ASSETS / "man_textured.png").resolve()
+    with Image.open(ASSETS / "man_textured.png") as image:
+        assert image.mode == "RGBA"
+        rgba = np.asarray(image)
+    h, w = rgba.shape[:2]
+    assert np.allclose(mesh.uv, mesh.vertices / [w, h])
+    mask = rgba[..., 3] >= 128
+    assert rgba[0, 0, 3] == 0 and 0.3 < mask.mean() < 0.7  # transparent around the man
+    colours = {tuple(c) for c in rgba[mask][:, :3].reshape(-1, 3)[::7]}
+    for colour in ((214, 40, 52), (46, 160, 74), (40, 96, 200), (40, 22, 12), (255, 250, 240)):
+        assert colour in colours, colour  # buttons, pupils, icing
+    assert uncovered_pixels(mesh, mask) == 0 and area_over_background(mesh, mask, sub=2) <= 0.05
+    assert min_angles(mesh.vertices, mesh.faces).min() >= MIN_ANGLE_DEG - 1e-9
+    assert mesh.components()[1] == 1 and holes(mesh) == 0
+    keys = sorted(ASSETS.glob("man_textured_key*.txt"))
+    assert len(keys) >= 3
+    rest = signed_areas(mesh.vertices, mesh.faces)
+    for key in keys:
+        Q = read_pose(key, mesh)
+        assert (signed_areas(Q, mesh.faces) > 0.2 * rest).all()  # no triangle inverted or crushed
+        assert np.abs(Q - mesh.vertices).max() > 50  # a limb moved by more than 50 pixels
