@@ -1,8 +1,10 @@
 """shapeinterp core: 2D triangle-mesh shape interpolation.
 
-Mesh and pose I/O with clear errors (readers and writers), linear and
-as-rigid-as-possible interpolators (factor once, solve per frame), the
-anchor, and per-triangle distortion. No GUI code lives here.
+Mesh and pose I/O with clear errors (readers and writers, OBJ texture
+coordinates and their image), linear and as-rigid-as-possible
+interpolators (factor once, solve per frame), the anchor, per-triangle
+distortion, and meshes made from drawings (``mesh_drawing``; needs the
+optional ``mesh`` extra). No GUI code lives here.
 
 >>> from shapeinterp.core import read_mesh, read_pose, ARAPInterpolator   # doctest: +SKIP
 >>> mesh = read_mesh("man.obj")                                          # doctest: +SKIP
@@ -11,6 +13,7 @@ anchor, and per-triangle distortion. No GUI code lives here.
 """
 
 from .anchor import default_anchor, parse_anchor, resolve_anchor
+from .drawing import DrawingMesher, mesh_drawing
 from .distortion import MEASURE_INFO, MEASURES, Distortion, DistortionSummary, Measure, measure_info
 from .errors import (
     AnchorError,
@@ -34,11 +37,15 @@ from .errors import (
 from .ideal import IdealMaps
 from .interpolate import METHOD_LABELS, METHODS, WEIGHTS, ARAPInterpolator, LinearInterpolator, interpolate_frame
 from .mesh import MAX_COORDINATE, Mesh
+from .mtl import format_mtl
 from .obj import ObjFrames, format_obj, parse_obj, read_mesh, write_obj
+from .optional import MissingDependencyError
+from .outline import EmptyDrawingError
 from .pose import MIRROR_CHOICES, Pose, format_pose, load_pose, parse_keyframe, read_pose, write_pose
 
 __all__ = [
-    "read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames",
+    "read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames", "format_mtl",
+    "mesh_drawing", "DrawingMesher", "EmptyDrawingError", "MissingDependencyError",
     "read_pose", "load_pose", "parse_keyframe", "format_pose", "write_pose", "Mesh", "Pose",
     "LinearInterpolator", "ARAPInterpolator", "IdealMaps", "interpolate_frame", "METHODS", "METHOD_LABELS", "WEIGHTS",
     "parse_anchor", "default_anchor", "resolve_anchor",

@@ -19,7 +19,7 @@ import numpy as np
 
 from .errors import ParseError
 from .optional import require
-from .outline import EmptyDrawingError, Outline, RingGroup, signed_area
+from .outline import EmptyDrawingError, Outline, RingGroup
 from .textio import as_path
 
 __all__ = ["svg_outline", "FLATTEN_TOLERANCE", "flatten_segment"]
@@ -120,8 +120,9 @@ def svg_outline(path, tolerance=FLATTEN_TOLERANCE):
             if len(pts) < 3:
                 continue
             pts = np.column_stack([pts[:, 0], height - pts[:, 1]])
-            if abs(signed_area(pts)) > 0:
-                rings.append(pts)
+            rel = pts[1:] - pts[0]
+            if np.any(rel[:-1, 0] * rel[1:, 1] - rel[:-1, 1] * rel[1:, 0]):  # not all on one line
+                rings.append(pts)  # (a self-crossing ring may have a signed area of 0 and still fill)
         if rings:
             groups.append(RingGroup(tuple(rings), rule))
     if not groups:

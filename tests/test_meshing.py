@@ -483,3 +483,19 @@ def test_the_bundled_textured_man_covers_its_drawing_and_has_key_poses():
         Q = read_pose(key, mesh)
         assert (signed_areas(Q, mesh.faces) > 0.2 * rest).all()  # no triangle inverted or crushed
         assert np.abs(Q - mesh.vertices).max() > 50  # a limb moved by more than 50 pixels
+
+
+def test_svg_overlapping_shapes_and_a_self_crossing_path_fill_their_union(tmp_path):
+    path = tmp_path / "overlap.svg"
+    path.write_text('<svg xmlns="http://www.w3.org/2000/svg" width="200" height="120">'
+                    '<circle cx="60" cy="60" r="50" fill="red"/><circle cx="120" cy="60" r="50" fill="blue"/>'
+                    '<path d="M 150 10 L 190 110 L 150 110 L 190 10 Z" fill="green"/></svg>')
+    mesh = mesh_quietly(path, max_area=20.0, flatten=0.05)
+    assert mesh.components()[1] == 1 and holes(mesh) == 0
+    # the union on a fine grid (y down, as in the SVG): two discs and the bow tie's two triangles
+    x, y = np.meshgrid(np.arange(0, 200, 0.25) + 0.125, np.arange(0, 120, 0.25) + 0.125)
+    discs = ((x - 60) ** 2 + (y - 60) ** 2 < 2500) | ((x - 120) ** 2 + (y - 60) ** 2 < 2500)
+    bow = (np.abs(x - 170) < 20 * np.abs(y - 60) / 50) & (np.abs(y - 60) < 50)
+    expected = (discs | bow).sum() * 0.0625
+    area = core.geometry.signed_areas(mesh.vertices, mesh.faces).sum()
+    assert abs(area - expected) < 0.005 * expected
