@@ -69,13 +69,9 @@ def _simplify(text):
 
 
 def _triangles(text):
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number of triangles, got {text!r}") from None
-    if value not in TRIANGLES:
-        raise argparse.ArgumentTypeError(f"need {TRIANGLES.describe()} triangles, got {value}")
-    return value
+    from .cli import _whole  # the command line's whole-number option type (cli imports this module)
+
+    return _whole(text, "triangles", TRIANGLES)
 
 
 def _area(text):
