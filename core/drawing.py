@@ -15,7 +15,7 @@ from __future__ import annotations
 import os
 import warnings
 
-from .errors import InputWarning
+from .errors import InputWarning, display_path
 from .image_outline import ALPHA_THRESHOLD, KEY_TOLERANCE, MIN_PART_PX, SIMPLIFY_PX, trace_image
 from .mesh import Mesh, as_faces, as_vertices
 from .svg_outline import FLATTEN_TOLERANCE, svg_outline
@@ -112,7 +112,7 @@ class DrawingMesher:
             tolerance *= 2
             outline = self._traced.outline(tolerance)
             result = triangulate_outline(outline, triangles, max_area, min_angle)
-            notes = (f"{self.path}: the outline was simplified to {tolerance:g} pixel{'s' * (tolerance != 1)} "
+            notes = (f"{display_path(self.path)}: the outline was simplified to {tolerance:g} pixel{'s' * (tolerance != 1)} "
                      f"(from {SIMPLIFY_PX:g}) to come near {triangles} triangles; give a tolerance to keep "
                      f"another",) + result.notes
         V = as_vertices(result.vertices)

@@ -30,7 +30,7 @@ import os
 
 import numpy as np
 
-from .errors import InputError, ParseError
+from .errors import InputError, ParseError, display_path
 from .optional import require
 from .outline import EmptyDrawingError, Outline, RingGroup, signed_area
 from .textio import as_path
@@ -93,7 +93,7 @@ def load_mask(path, alpha_threshold=ALPHA_THRESHOLD, background="auto", key_tole
         raise ParseError(f"cannot read the image: {reason}; expected a PNG (or another image Pillow reads)",
                          path) from None
     notes = []
-    where = path
+    where = display_path(path)
     alpha = rgba[..., 3].astype(np.float64) / 255.0
     key = None
     if background != "auto":
@@ -189,7 +189,7 @@ def trace_mask(mask, min_part=MIN_PART_PX, source=None):
     """
     measure = require("skimage.measure", "scikit-image", "outlines of images")
     h, w = mask.shape
-    where = source or "<mask>"
+    where = display_path(source or "<mask>")
     if not mask.any():
         raise EmptyDrawingError("the image has no drawing to mesh: no pixel is at or above the alpha "
                                 "threshold (or differs from the background colour)", source)

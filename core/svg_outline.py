@@ -17,7 +17,7 @@ import os
 
 import numpy as np
 
-from .errors import ParseError
+from .errors import ParseError, display_path
 from .optional import require
 from .outline import EmptyDrawingError, Outline, RingGroup
 from .textio import as_path
@@ -128,6 +128,6 @@ def svg_outline(path, tolerance=FLATTEN_TOLERANCE):
     if not groups:
         raise EmptyDrawingError("the SVG has no filled shape to mesh (strokes and fill=\"none\" are not "
                                 "outlines)", path)
-    notes = (f"{path}: {skipped} stroked shapes without a fill are ignored (only filled areas are meshed)",) if skipped \
+    notes = (f"{display_path(path)}: {skipped} stroked shapes without a fill are ignored (only filled areas are meshed)",) if skipped \
         else ()
     return Outline(tuple(groups), width, height, os.fspath(path), notes)

@@ -24,6 +24,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 
 from .errors import ArrayError
 from .geometry import signed_areas
@@ -91,9 +93,6 @@ def _hole_points(tri, vertices, segments, inside):
     order = np.argsort(key, kind="stable")
     k = key[order]
     pair = np.flatnonzero((k[1:] == k[:-1]) & ~blocked[order][1:])
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
     a, b = owner[order][pair], owner[order][pair + 1]
     graph = coo_matrix((np.ones(len(a)), (a, b)), shape=(len(T), len(T)))
     count, label = connected_components(graph, directed=False)

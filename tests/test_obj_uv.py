@@ -274,3 +274,48 @@ def test_obj_frames_with_uv_write_the_same_texture_coordinates_each_frame():
         assert np.array_equal(mesh.vertices, X) and np.array_equal(mesh.uv, uv)
     with pytest.raises(core.ArrayError, match="mtllib must be a file name"):
         objmod.ObjFrames(F, 4, uv=uv, mtllib="a\nb")
+
+
+def test_fast_and_exact_parsers_agree_on_mutated_textured_files():
+    """Random small edits of a textured file: where either parser reads a mesh, both read the same mesh,
+    texture coordinates and notes."""
+    import random
+
+    from tests.test_fuzz import mutate, random_ops
+
+    rng = np.random.default_rng(5)
+    V = np.array([[x, y] for y in range(4) for x in range(4)], dtype=float)
+    F = np.array([[a, a + 1, a + 5] for a in (0, 1, 2, 4, 5, 6, 8, 9, 10)]
+                 + [[a, a + 5, a + 4] for a in (0, 1, 2, 4, 5, 6, 8, 9, 10)])
+    text = format_obj(V, F, uv=rng.random((16, 2)).round(3))
+    # a second vt with the value of vertex 1's, used by one more face: no seam
+    first = text.split("vt ", 1)[1].split("\n", 1)[0]
+    seed = (text + f"vt {first}\nf 1/17 2/2 6/6\n").encode()
+    tokens = [b"/", b"//", b"vt ", b"-1", b"0", b"7", b" ", b"\n", b"#", b"1/1", b"2/-2/2", b"nan", b"f 1/1 2/2 6/6",
+              b"/17", b"/3/"]
+    rng = random.Random(14)
+    kept = 0
+    for trial in range(400):
+        ops = random_ops(rng)[:2]
+        ops = [(kind, where, rng.choice(tokens) if rng.random() < 0.7 else payload) for kind, where, payload in ops]
+        data = mutate(seed, ops)
+        outcomes = []
+        for fast in (True, False):
+            original = objmod._parse_fast
+            if not fast:
+                objmod._parse_fast = lambda buf: None
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    mesh = parse_obj(data, "m.obj")
+                outcomes.append((mesh.vertices.tobytes(), mesh.faces.tobytes(),
+                                 None if mesh.uv is None else mesh.uv.tobytes(), mesh.warnings))
+            except core.ShapeInterpError as exc:
+                outcomes.append((type(exc), str(exc)))
+            finally:
+                objmod._parse_fast = original
+        if isinstance(outcomes[0][0], type) and isinstance(outcomes[1][0], type):
+            continue  # both refuse the file (which problem is named first may differ: see test_fuzz)
+        assert outcomes[0] == outcomes[1], (trial, data)
+        kept += outcomes[0][2] is not None
+    assert kept >= 50  # many of the edited files keep their texture coordinates (67 with this seed)
