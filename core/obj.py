@@ -409,9 +409,12 @@ def _parse_fast(buf):
     if bare.any() or indented.any():
         return None
     line_no = np.arange(1, len(starts) + 1)
+    is_vt = (first == ord("v")) & (second == ord("t"))
+    has_vt = bool(is_vt.any())  # files without texture coordinates pay for this test only
     try:
         coords = _load_block(arr, starts, ends, is_v, np.float64)
-        table = _load_block(arr, starts, ends, is_f, np.int64, slashes=True)
+        both = _faces_with_texture(arr, starts, ends, is_f) if has_vt else None
+        table = both[0] if both is not None else _load_block(arr, starts, ends, is_f, np.int64, slashes=True)
     except ValueError:
         return None
     if coords is None or table is None:
@@ -423,9 +426,9 @@ def _parse_fast(buf):
     if coords.shape[1] > 3 and first_bad_row(coords) is not None:
         return None  # a bad w or colour: named with its line by the exact parser
     texture = None
-    is_vt = (first == ord("v")) & (second == ord("t"))
-    if is_vt.any():  # files without texture coordinates pay for this test only
-        texture = _texture_fast(arr, starts, ends, is_vt, is_f, line_no, table.shape)
+    if has_vt:
+        texture = _texture_fast(arr, starts, ends, is_vt, is_f, line_no, table.shape,
+                                None if both is None else both[1])
         if texture is None:
             return None
     coords = _xyz(coords)
@@ -437,11 +440,59 @@ def _parse_fast(buf):
     return coords, vlines, table.ravel(), counts, flines, None, texture, materials
 
 
-def _texture_fast(arr, starts, ends, is_vt, is_f, line_no, shape):
+#: Bytes that separate corners: TAB, LF, VT, FF and space.
+_BLANK_OR_LF = np.zeros(256, bool)
+_BLANK_OR_LF[[_TAB, _NL, _VT, _FF, _SPACE]] = True
+
+
+def _faces_with_texture(arr, starts, ends, keep):
+    """Vertex and texture indices of face lines whose every corner is ``a/b`` (or every one ``a/b/c``).
+
+    One pass for both: the slashes become blanks and the lines are read as
+    one table, once the layout is checked (no comment, no empty field,
+    the same number of slashes in every corner, a slash in every corner).
+
+    Returns
+    -------
+    (positions, texture) : two (m, k) int64 arrays, or None
+        None for any other layout (each field is then read on its own).
+    """
+    if not keep.any():
+        return None
+    block = arr[np.repeat(keep, ends - starts + 1)]
+    block[np.cumsum(np.concatenate([[0], (ends - starts + 1)[keep][:-1]]))] = _SPACE
+    slash = np.flatnonzero(block == _SLASH)
+    if not len(slash) or np.any(block == _HASH):
+        return None
+    blank = _BLANK_OR_LF[block]
+    around = np.concatenate([slash - 1, slash + 1])  # inside the block: it starts with a blank, ends with LF
+    if np.any(blank[around] | (block[around] == _SLASH)):
+        return None  # an empty field: 'a//c', 'a/', '/b'
+    ws = np.flatnonzero(blank)
+    _, first = _runs(np.searchsorted(ws, slash))  # the blank after a slash names its corner
+    per = np.diff(np.append(first, len(slash)))
+    k = int(per[0])
+    if k not in (1, 2) or np.any(per != k):
+        return None
+    block[slash] = _SPACE
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            table = np.loadtxt(io.BytesIO(block.tobytes()), dtype=np.int64, ndmin=2)
+    except (ValueError, OverflowError):
+        return None
+    rows = int(keep.sum())
+    if len(table) != rows or table.shape[1] % (k + 1) or len(first) != rows * (table.shape[1] // (k + 1)):
+        return None  # a corner without a slash
+    return np.ascontiguousarray(table[:, 0::k + 1]), np.ascontiguousarray(table[:, 1::k + 1])
+
+
+def _texture_fast(arr, starts, ends, is_vt, is_f, line_no, shape, tex=None):
     """``(uvt, vt lines, texture corners, None, None)`` of whole-file numpy parsing, or None.
 
     None (the exact parser decides) for anything but ``vt u v [w]`` lines
-    and faces whose every corner has a positive texture index.
+    and faces whose every corner has a positive texture index. ``tex``:
+    the texture indices if already read (:func:`_faces_with_texture`).
     """
     third = arr[np.minimum(starts + 2, len(arr) - 1)]
     sep = (third == _SPACE) | (third == _TAB)
@@ -452,7 +503,8 @@ def _texture_fast(arr, starts, ends, is_vt, is_f, line_no, shape):
         return None
     try:
         uvt = _load_block(arr, starts, ends, is_vt, np.float64, keyword=2)
-        tex = _load_block(arr, starts, ends, is_f, np.int64, texture=True)
+        if tex is None:
+            tex = _load_block(arr, starts, ends, is_f, np.int64, texture=True)
     except (ValueError, OverflowError):
         return None
     if uvt is None or tex is None or uvt.shape[1] < 2 or tex.shape != shape:

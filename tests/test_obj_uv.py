@@ -319,3 +319,22 @@ def test_fast_and_exact_parsers_agree_on_mutated_textured_files():
         assert outcomes[0] == outcomes[1], (trial, data)
         kept += outcomes[0][2] is not None
     assert kept >= 50  # many of the edited files keep their texture coordinates (67 with this seed)
+
+
+@pytest.mark.parametrize("faces, one_pass", [
+    ("f 1/2 2/4 3/3\nf 1/2 3/3 4/1\n", True),
+    ("f 1/2/1 2/4/1 3/3/1\nf 1/2/1 3/3/1 4/1/1\n", True),
+    ("f 1/2 2/4/1 3/3\nf 1/2 3/3 4/1\n", False),  # corners with 1 and 2 slashes
+    ("f 1 2/4/1 3/3\nf 1/2 3/3 4/1\n", False),  # 3 slashes for 3 corners, but not one each
+    ("f 1//1 2//1 3//1\nf 1//1 3//1 4//1\n", False),
+    ("f 1/2 2/4 3/3 # c/d\nf 1/2 3/3 4/1\n", False),
+])
+def test_one_pass_over_textured_faces_only_for_a_regular_layout(faces, one_pass):
+    buf = core.textio.to_text(SQUARE + VT + faces, "t.obj")
+    arr, starts, ends, first, second = objmod._line_table(buf)
+    is_f = (first == ord("f")) & ((second == 32) | (second == 9))
+    both = objmod._faces_with_texture(arr, starts, ends, is_f)
+    assert (both is not None) == one_pass
+    if one_pass:
+        assert both[0].tolist() == [[1, 2, 3], [1, 3, 4]] and both[1].tolist() == [[2, 4, 3], [2, 3, 1]]
+    parse(SQUARE + VT + faces)  # and whichever way is taken, both parsers agree
