@@ -1,9 +1,11 @@
 """shapeinterp core: 2D triangle-mesh shape interpolation.
 
-Mesh and pose I/O with clear errors (readers and writers), linear and
-as-rigid-as-possible interpolators (factor once, solve per frame), ARAP
-posing by handles (``ARAPDeformer``), the
-anchor, and per-triangle distortion. No GUI code lives here.
+Mesh and pose I/O with clear errors (readers and writers, OBJ texture
+coordinates and their image), linear and as-rigid-as-possible
+interpolators (factor once, solve per frame), ARAP posing by handles
+(``ARAPDeformer``), the anchor, per-triangle distortion, and meshes made
+from drawings (``mesh_drawing``; needs the optional ``mesh`` extra). No GUI
+code lives here.
 
 >>> from shapeinterp.core import read_mesh, read_pose, ARAPInterpolator   # doctest: +SKIP
 >>> mesh = read_mesh("man.obj")                                          # doctest: +SKIP
@@ -13,6 +15,7 @@ anchor, and per-triangle distortion. No GUI code lives here.
 
 from .anchor import default_anchor, format_anchor, parse_anchor, resolve_anchor
 from .deform import ARAPDeformer, DeformResult, arap_deform
+from .drawing import DrawingMesher, mesh_drawing
 from .distortion import MEASURE_INFO, MEASURES, Distortion, DistortionSummary, Measure, measure_info
 from .errors import (
     AnchorError,
@@ -38,12 +41,16 @@ from .ideal import IdealMaps
 from .interpolate import METHOD_LABELS, METHODS, WEIGHTS, ARAPInterpolator, LinearInterpolator, interpolate_frame
 from .keyframes import INTERPOLATIONS, STRETCHES, KeyframeInterpolator
 from .mesh import MAX_COORDINATE, Mesh
+from .mtl import format_mtl
 from .obj import ObjFrames, format_obj, parse_obj, read_mesh, write_obj
+from .optional import MissingDependencyError
+from .outline import EmptyDrawingError
 from .pose import MIRROR_CHOICES, Pose, format_pose, load_pose, parse_keyframe, read_pose, write_pose
 from .scene import LoadedScene, Scene, SceneError, SceneKey, format_scene, load_scene, read_scene, scene_of, write_scene
 
 __all__ = [
-    "read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames",
+    "read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames", "format_mtl",
+    "mesh_drawing", "DrawingMesher", "EmptyDrawingError", "MissingDependencyError",
     "read_pose", "load_pose", "parse_keyframe", "format_pose", "write_pose", "Mesh", "Pose",
     "ARAPDeformer", "DeformResult", "arap_deform",
     "LinearInterpolator", "ARAPInterpolator", "IdealMaps", "interpolate_frame", "METHODS", "METHOD_LABELS", "WEIGHTS",
