@@ -47,13 +47,15 @@ __all__ = ["Raster", "Fringe", "Boundary", "rasterize", "fill_faces", "sample_bi
            "render_texture", "CanvasFill"]
 
 def _first_centre(v, limit):
-    """Smallest integer k with ``k + 0.5 >= v``, clipped to ``0..limit`` (int64).
+    """Smallest integer k with ``k + 0.5 >= v``, clipped to ``0..limit`` (int64; v not NaN).
 
     ``v - 0.5`` is exact for ``v > 0.5`` (same binade, or Sterbenz), so the
     ceiling is exact wherever the result is not clipped to 0.
     """
-    k = np.ceil(np.clip(v, -1.0, limit + 1.0) - 0.5)
-    return np.clip(k, 0, limit, out=k).astype(np.int64)
+    k = np.subtract(v, 0.5)
+    np.ceil(k, out=k)
+    np.clip(k, 0, limit, out=k)
+    return k.astype(np.int64)
 
 
 def _points(P):
@@ -287,32 +289,11 @@ class Raster:
         Fringe
         """
         rows, cols = self.grid_shape
-        P = self.points
-        a, b = P[boundary.edges[:, 0]], P[boundary.edges[:, 1]]
-        along = b - a
-        length = np.hypot(along[:, 0], along[:, 1])
-        ok = np.isfinite(length) & (length > 0)
-        a, b, along, length, edge_face = a[ok], b[ok], along[ok], length[ok], boundary.face[ok]
-        third = P[boundary.third[ok]]
-        u = along / length[:, None]
+        a, u, length, kept = _segments(self.points, boundary.edges)
+        third = self.points[boundary.third[kept]]
         n = np.column_stack([u[:, 1], -u[:, 0]])
         n *= np.where(((third - a) * n).sum(axis=1) > 0, -1.0, 1.0)[:, None]  # pointing out of the face
-        r = 0.5
-        corners = np.stack([a - r * (u + n), b + r * (u - n), b + r * (u + n), a + r * (n - u)])  # (4, e, 2)
-        quads = np.concatenate([corners[[0, 1, 2]], corners[[0, 2, 3]]], axis=1)  # (3, 2e, 2): two triangles each
-        index, rank, _ = _pairs(quads[..., 0], quads[..., 1], cols, rows)
-        if len(index) == 0:
-            return Fringe(np.empty(0, np.int64), np.empty(0, np.int64), np.empty(0, np.float32), np.empty(0, bool))
-        edge = rank % len(a)
-        p = _xy(index, cols)
-        q = p - a[edge]
-        t = np.clip((q * u[edge]).sum(axis=1), 0.0, length[edge])
-        d = np.hypot(q[:, 0] - t * u[edge, 0], q[:, 1] - t * u[edge, 1])
-        order = np.lexsort((d, index))  # nearest segment first for each sample
-        index, edge, d, p = index[order], edge[order], d[order], p[order]
-        first = np.ones(len(index), dtype=bool)
-        first[1:] = index[1:] != index[:-1]
-        index, edge, d, p = index[first], edge[first], d[first], p[first]
+        index, edge, d, p = _nearest_segment(a, u, length, 0.5, cols, rows)
         rank = self._ranks[index]
         inside = rank >= 0
         probe = np.floor(p + n[edge]).astype(np.int64)
@@ -321,8 +302,79 @@ class Raster:
         alpha = np.where(inside, np.where(beyond >= 0, 1.0, 0.5 + d), 0.5 - d)
         alpha = np.clip(alpha, 0.0, 1.0).astype(np.float32)
         keep = np.where(inside, alpha < 1, alpha > 0)
-        face = np.where(inside, self._drawn[np.maximum(rank, 0)], edge_face[edge])
+        covering = self._drawn[np.maximum(rank, 0)] if len(self._drawn) else np.zeros_like(rank)
+        face = np.where(inside, covering, boundary.face[kept][edge])
         return Fringe(index[keep], face[keep], alpha[keep], inside[keep])
+
+    def outline(self, boundary, width):
+        """An anti-aliased line of ``width`` samples along the mesh's outline, centred on it.
+
+        Parameters
+        ----------
+        boundary : Boundary
+        width : float
+
+        Returns
+        -------
+        index : (e,) int64 array
+            Flat sample indices, each once.
+        alpha : (e,) float32 array
+            Coverage by the line in (0, 1]: 1 within ``width / 2`` of the
+            outline, fading to 0 half a sample further.
+        """
+        rows, cols = self.grid_shape
+        a, u, length, _ = _segments(self.points, boundary.edges)
+        reach = 0.5 * float(width) + 0.5
+        index, _, d, _ = _nearest_segment(a, u, length, reach, cols, rows)
+        alpha = np.clip(reach - d, 0.0, 1.0).astype(np.float32)
+        keep = alpha > 0
+        return index[keep], alpha[keep]
+
+
+def _segments(P, edges):
+    """Segments ``P[edges[:, 0]] -> P[edges[:, 1]]``: start, unit direction, length, and which edges were kept
+    (not of zero length nor with a non-finite end)."""
+    a, b = P[edges[:, 0]], P[edges[:, 1]]
+    along = b - a
+    length = np.hypot(along[:, 0], along[:, 1])
+    keep = np.isfinite(length) & (length > 0)
+    return a[keep], along[keep] / length[keep, None], length[keep], keep
+
+
+def _nearest_segment(a, u, length, radius, cols, rows):
+    """The samples within ``radius`` of a segment, each once with its nearest segment.
+
+    Each segment is widened to a rectangle ``radius`` beyond it on every
+    side, rasterised as two triangles; the distance to the segment then
+    decides.
+
+    Returns
+    -------
+    index, segment : (e,) int64 arrays
+    distance : (e,) float64 array
+    xy : (e, 2) float64 array
+        Sample centres.
+    """
+    if len(a) == 0:
+        return np.empty(0, np.int64), np.empty(0, np.int64), np.empty(0), np.empty((0, 2))
+    b = a + u * length[:, None]
+    n = np.column_stack([u[:, 1], -u[:, 0]])
+    r = float(radius)
+    corners = np.stack([a - r * (u + n), b + r * (u - n), b + r * (u + n), a + r * (n - u)])  # (4, e, 2)
+    quads = np.concatenate([corners[[0, 1, 2]], corners[[0, 2, 3]]], axis=1)  # two triangles each
+    index, rank, _ = _pairs(quads[..., 0], quads[..., 1], cols, rows)
+    segment = rank % len(a)
+    p = _xy(index, cols)
+    q = p - a[segment]
+    t = np.clip((q * u[segment]).sum(axis=1), 0.0, length[segment])
+    d = np.hypot(q[:, 0] - t * u[segment, 0], q[:, 1] - t * u[segment, 1])
+    nearest = np.full(cols * rows, np.inf)
+    np.minimum.at(nearest, index, d)
+    pick = np.flatnonzero((d == nearest[index]) & (d < r))  # the nearest segment of each sample (ties: any one)
+    owner = np.full(cols * rows, -1, dtype=np.int64)
+    owner[index[pick]] = pick
+    pick = pick[owner[index[pick]] == pick]
+    return index[pick], segment[pick], d[pick], p[pick]
 
 
 class Fringe:
@@ -533,6 +585,19 @@ def _compose(out, raster, shade, boundary):
     return np.concatenate([raster.index, rows])
 
 
+def _over(pixels, index, rgba, coverage):
+    """Composite the color ``rgba`` ((4,) floats) with ``coverage`` over straight-alpha float ``pixels[index]``."""
+    below = pixels[index]
+    top = rgba[3] * coverage
+    under = below[:, 3] * (1 - top)
+    alpha = top + under
+    out = np.empty_like(below)
+    out[:, :3] = top[:, None] * rgba[:3] + under[:, None] * below[:, :3]
+    np.divide(out[:, :3], alpha[:, None], out=out[:, :3], where=alpha[:, None] > 0)
+    out[:, 3] = alpha
+    pixels[index] = out
+
+
 def _items(rgba):
     """A C-contiguous (k, 4) uint8 or float32 array as (k,) items of 4 or 16 bytes (fast 1-D take and put)."""
     return rgba.view(np.uint32 if rgba.dtype == np.uint8 else np.complex128).reshape(-1)
@@ -709,8 +774,9 @@ class CanvasFill:
     """The pixels of a canvas covered by a mesh, kept as a float RGBA buffer for a GPU texture.
 
     The app's fill of large meshes: flat colors per face or a texture,
-    rasterised at pixel centres so that the fill lines up with outlines
-    drawn by the toolkit, with an anti-aliased outline. The buffer has
+    rasterised at pixel centres, with an anti-aliased edge and optionally
+    the mesh's outline drawn over it in the same pixels (so that fill and
+    outline always show the same frame). The buffer has
     ``(height // downscale, width // downscale)`` texels, shown stretched
     over the canvas.
 
@@ -721,12 +787,18 @@ class CanvasFill:
     downscale : int
         Canvas pixels per buffer pixel along each axis.
     antialias : bool
-        Smooth the outline (:meth:`Raster.fringe`).
+        Smooth the fill's edge (:meth:`Raster.fringe`).
+    outline : (4,) float array, optional
+        Straight-alpha RGBA in [0, 1] of a line along the outline (:meth:`Raster.outline`).
+    outline_width : float
+        Its width in canvas pixels.
     """
 
-    def __init__(self, width, height, downscale=1, antialias=True):
+    def __init__(self, width, height, downscale=1, antialias=True, outline=None, outline_width=2.0):
         self.downscale = max(int(downscale), 1)
         self.antialias = bool(antialias)
+        self.outline = None if outline is None else np.asarray(outline, dtype=np.float32).reshape(4)
+        self.outline_width = float(outline_width) / self.downscale
         self.size = (int(width), int(height))
         self.w = max(self.size[0] // self.downscale, 1)
         self.h = max(self.size[1] // self.downscale, 1)
@@ -740,7 +812,7 @@ class CanvasFill:
         if F is not self._faces:  # validated once per mesh, not per frame
             self._faces = F
             self._checked_faces = as_faces(F, n)
-            self._boundary = Boundary.of(self._checked_faces) if self.antialias else None
+            self._boundary = Boundary.of(self._checked_faces)
         return self._checked_faces
 
     def _paint(self, screen_points, F, shader):
@@ -751,7 +823,12 @@ class CanvasFill:
         raster = _rasterize(S, F, self.w, self.h, 1, np.arange(len(F)))
         pixels = self.buffer.reshape(-1, 4)
         _items(pixels)[self._painted] = 0  # clear what the last paint covered, not the whole buffer
-        self._painted = _compose(pixels, raster, shader(raster), self._boundary)
+        painted = _compose(pixels, raster, shader(raster), self._boundary if self.antialias else None)
+        if self.outline is not None:
+            index, alpha = raster.outline(self._boundary, self.outline_width)
+            _over(pixels, index, self.outline, alpha)
+            painted = np.concatenate([painted, index])
+        self._painted = painted
 
     def paint_faces(self, screen_points, F, face_rgba):
         """Paint each face in its color.

@@ -322,9 +322,12 @@ def test_large_mesh_is_filled_without_freezing(fresh, tmp_path, assets_dir):
     fresh.command(f"open {assets_dir / 'large.obj'} {assets_dir / 'large_pose.txt'}", timeout=30)
     fresh.wait_state(lambda s: s["n_faces"] == 49405, 20, "the large mesh")
     fresh.command("mode linear", "t 0.5")
-    img = canvas(fresh, fresh.screenshot(tmp_path / "large.png")).astype(int)
     assert fresh.state()["outline_only"]
-    assert mesh_pixels(img).mean() > 0.1  # filled, not only an outline
+
+    def filled():  # the texture shows a new fill a frame after it is painted, and a large mesh's frame is slow
+        return mesh_pixels(canvas(fresh, fresh.screenshot(tmp_path / "large.png")).astype(int)).mean() > 0.1
+
+    wait_for(filled, 20, "the large mesh filled, not only outlined")
     fresh.key("space")
     fresh.wait_state(lambda s: s["t"] > 0.6 or s["t"] < 0.4, 10, "playback of the large mesh")
     fresh.key("space")

@@ -313,3 +313,20 @@ def test_a_bad_texture_or_uv_is_refused_clearly():
         render_texture(SQUARE, HALVES, np.zeros((4, 2)), np.zeros((4, 4, 3), np.uint8), (8, 8))
     with pytest.raises(ArrayError, match="uv must have shape"):
         render_texture(SQUARE, HALVES, np.zeros((3, 2)), np.zeros((4, 4, 4), np.uint8), (8, 8))
+
+
+def test_the_canvas_fill_draws_the_outline_over_the_fill():
+    fill = CanvasFill(12, 9, antialias=False, outline=[0, 0, 0, 1], outline_width=1.0)
+    fill.paint_faces(SQUARE * 2, HALVES, np.array([[1, 0, 0, 1], [1, 0, 0, 1]], np.float32))
+    pixels = fill.buffer.reshape(9, 12, 4)
+    # the square [2, 8] x [2, 6]: a 1 px line centred on its edges covers half of the pixels along them
+    assert np.allclose(pixels[4, 1], [0, 0, 0, 0.5])  # outside: the line alone, half covered
+    assert np.allclose(pixels[4, 2], [0.5, 0, 0, 1])  # inside: half line over the red fill
+    assert np.allclose(pixels[4, 4], [1, 0, 0, 1])  # the fill, away from the edge
+    assert (pixels[4, 0] == 0).all()
+
+
+def test_a_mesh_of_only_degenerate_triangles_has_no_fringe():
+    V = np.array([[0.5, 0.5], [4.5, 4.5], [2.5, 2.5]])
+    out = fill_faces(rasterize(V, [[0, 1, 2]], 6, 6), [[255, 255, 255, 255]], Boundary.of([[0, 1, 2]]))
+    assert out[..., 3].max() <= 128  # at most the outside fringe of the zero-area sliver

@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 
 from shapeinterp.app.gui.canvas_math import CanvasTransform, Layout, boundary_loops, color_indices, color_lut, color_range
-from shapeinterp.app.gui.canvas_math import packed, splat
 from shapeinterp.app.keys import KEY_ACTIONS, SHORTCUTS, KeyLatch, resolve
 from shapeinterp.app.loading import default_files, load_input, loaded_from_arrays
 from shapeinterp.app.picking import nearest_vertex, triangle_at
@@ -690,16 +689,6 @@ def test_triangle_at():
     assert triangle_at(mesh.vertices, mesh.faces, [0.8, 0.2]) == 0
     assert triangle_at(mesh.vertices, mesh.faces, [0.2, 0.8]) == 1
     assert triangle_at(mesh.vertices, mesh.faces, [3, 3]) is None
-
-
-def test_splat_paints_squares_inside_the_image():
-    image = np.zeros((6, 8), dtype=np.uint32)
-    colors = packed(np.array([[255, 0, 0, 255], [0, 0, 255, 255]], dtype=np.uint8))
-    splat(image, np.array([[1.2, 1.0], [7.4, 5.0]]), colors, 1)
-    assert (image[0:3, 0:3] == colors[0]).all()
-    assert (image[4:6, 6:8] == colors[1]).all()  # clipped at the border
-    assert np.count_nonzero(image) == 9 + 4
-    assert image.view(np.uint8).reshape(6, 8, 4)[1, 1].tolist() == [255, 0, 0, 255]
 
 
 def test_no_module_outside_the_gui_package_loads_dear_pygui():

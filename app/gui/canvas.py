@@ -5,10 +5,9 @@ The mesh lives in a world-space ``draw_node`` whose transform maps world
 item. Each triangle is one ``draw_triangle`` (fill plus wireframe
 outline); a frame resends its three corners, and its fill only when the
 triangle's color level changed. Meshes with more triangles than
-``item_budget`` (too many items to update fluidly) degrade to their
-boundary outline over a fill painted with numpy: one small square per
-triangle centroid in a half-resolution texture (:class:`SplatFill`), with
-no wireframe; the fill shows gaps only when zoomed in far.
+``item_budget`` (too many items to update fluidly) degrade to one
+texture, their fill and boundary outline rasterised with numpy at full
+resolution (:class:`RasterFill`), with no wireframe.
 """
 
 from __future__ import annotations
@@ -19,15 +18,17 @@ import dearpygui.dearpygui as dpg
 from dearpygui import _dearpygui as _dpg_internal
 
 from ..limits import WIREFRAME_MAX_TRIANGLES
-from .canvas_math import LEVELS, PLAIN_FILL, CanvasTransform, boundary_loops, color_indices, color_lut, packed, splat
+from ..raster import CanvasFill
+from .canvas_math import LEVELS, PLAIN_FILL, CanvasTransform, boundary_loops, color_indices, color_lut
 
-__all__ = ["MeshCanvas", "SplatFill", "ITEM_BUDGET"]
+__all__ = ["MeshCanvas", "RasterFill", "ITEM_BUDGET"]
 
 #: Largest mesh drawn triangle by triangle (about 30 ms of updates at ~2.5 us each).
 ITEM_BUDGET = WIREFRAME_MAX_TRIANGLES  # above it: a texture fill, no per-triangle items
 BACKGROUND = (250, 250, 247, 255)
 EDGE = (60, 50, 40, 200)
 OUTLINE = (40, 40, 40, 255)
+OUTLINE_WIDTH = 2
 ONION_START = (40, 110, 230, 110)
 ONION_END = (230, 120, 20, 110)
 ANCHOR = (220, 20, 60, 255)
@@ -37,17 +38,19 @@ HOVER = (255, 255, 255, 255)
 _configure = _dpg_internal.configure_item
 
 
-def _areas(V, F):
-    a, b, c = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
-    return 0.5 * ((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
-
-
 def _rgba_lists(lut):
     return [tuple(int(c) for c in row) for row in lut]
 
 
-class SplatFill:
-    """A numpy-painted fill of a large mesh, shown as a texture on the canvas.
+class RasterFill:
+    """A large mesh's fill and outline, rasterised with numpy (:class:`app.raster.CanvasFill`), shown as a texture.
+
+    Pixel-centre rasterisation puts the fill where the mesh is, with
+    anti-aliased edges. The outline is drawn into the same texture rather
+    than as draw items: a texture's new pixels reach the screen one frame
+    after draw items do (measured under Xvfb, raw and dynamic textures
+    alike), so separate items would run a frame ahead of the fill while
+    playing.
 
     Parameters
     ----------
@@ -57,12 +60,16 @@ class SplatFill:
         Canvas size in pixels.
     downscale : int
         Canvas pixels per texture pixel.
+    outline : (4,) int, optional
+        RGBA of the outline (0-255); None draws none.
     """
 
-    def __init__(self, parent, width, height, downscale=2):
+    def __init__(self, parent, width, height, downscale=1, outline=OUTLINE):
         self.parent, self.downscale = parent, int(downscale)
+        self.outline = None if outline is None else np.asarray(outline, dtype=np.float32) / 255
         self._registry = dpg.add_texture_registry()
         self._texture = self._image = None
+        self._picture = None
         self.resize(width, height)
 
     def resize(self, width, height):
@@ -70,30 +77,36 @@ class SplatFill:
         for item in (self._image, self._texture):
             if item is not None:
                 dpg.delete_item(item)
-        self.size = (int(width), int(height))
-        self.w, self.h = max(self.size[0] // self.downscale, 1), max(self.size[1] // self.downscale, 1)
-        self.pixels = np.zeros((self.h, self.w), dtype=np.uint32)
-        self.buffer = np.zeros(self.h * self.w * 4, dtype=np.float32)
-        self._texture = dpg.add_raw_texture(self.w, self.h, self.buffer, format=dpg.mvFormat_Float_rgba,
+        self.fill = CanvasFill(width, height, self.downscale, outline=self.outline, outline_width=OUTLINE_WIDTH)
+        if self._picture is not None:
+            self.fill.set_texture(self._picture)
+        w, h, d = self.fill.w, self.fill.h, self.fill.downscale
+        self._texture = dpg.add_raw_texture(w, h, self.fill.buffer, format=dpg.mvFormat_Float_rgba,
                                             parent=self._registry)
-        self._image = dpg.draw_image(self._texture, (0, 0), self.size, parent=self.parent)
+        self._image = dpg.draw_image(self._texture, (0, 0), (w * d, h * d), parent=self.parent)
 
-    def update(self, screen_points, colors, spacing_px):
-        """Paint one square per point and upload.
+    def update(self, screen_points, faces, colors):
+        """Paint each face in its color; the texture shows it from the next frame on.
 
         Parameters
         ----------
-        screen_points : (k, 2) float array
-            Canvas pixels (triangle centroids).
-        colors : (k,) uint32 array
-            Packed RGBA.
-        spacing_px : float
-            Typical distance between neighbouring points in canvas pixels.
+        screen_points : (n, 2) float array
+            Canvas pixels of the vertices.
+        faces : (m, 3) int array
+            The same array from frame to frame.
+        colors : (m, 4) float32 array
+            Straight-alpha RGBA in [0, 1] of each face.
         """
-        radius = int(np.clip(np.ceil(0.6 * spacing_px / self.downscale), 1, 2))
-        self.pixels.fill(0)
-        splat(self.pixels, np.asarray(screen_points) / self.downscale, colors, radius)
-        np.multiply(self.pixels.view(np.uint8).reshape(-1), np.float32(1 / 255), out=self.buffer)
+        self.fill.paint_faces(screen_points, faces, colors)
+
+    def set_texture(self, rgba):
+        """Use the (H, W, 4) uint8 RGBA image ``rgba`` for :meth:`update_texture`."""
+        self._picture = rgba
+        self.fill.set_texture(rgba)
+
+    def update_texture(self, screen_points, faces, uv):
+        """Paint the texture of :meth:`set_texture` mapped by per-vertex ``uv`` (n, 2), OBJ convention."""
+        self.fill.paint_texture(screen_points, faces, uv)
 
     def show(self, on):
         """Show or hide the fill."""
@@ -166,8 +179,7 @@ class MeshCanvas:
         if self.outline_only:
             self._splat_setup(state)
             self._triangles = []
-            self._outline_items = [dpg.draw_polyline(X[loop].tolist(), color=OUTLINE, thickness=2,
-                                                     parent=self._mesh_node) for loop in self._loops]
+            self._outline_items = []  # the fill draws the outline (RasterFill)
         else:
             corners = X[self._faces].tolist()
             fill = self._fills[0]
@@ -182,11 +194,10 @@ class MeshCanvas:
 
     def _splat_setup(self, state):
         if self._splat is None:
-            self._splat = SplatFill(self._fill_node, self.width, self.height)
+            self._splat = RasterFill(self._fill_node, self.width, self.height)
         self._splat.show(True)
-        self._packed = packed(self.lut)
-        self._plain_packed = packed(np.array([PLAIN_FILL]))[0]
-        self._spacing = float(np.sqrt(np.mean(np.abs(_areas(state.mesh.vertices, self._faces)))))
+        # the levels' colors, then the plain one (level -1), as floats for the texture
+        self._fill_rgba = np.vstack([self.lut, [PLAIN_FILL]]).astype(np.float32) / np.float32(255)
 
     def _polylines(self, V, color):
         node = dpg.add_draw_node(parent=self._mesh_node, show=False)
@@ -276,15 +287,10 @@ class MeshCanvas:
         view = (key, self.transform.scale, tuple(self.transform.offset))
         if view == self._shown_key and np.array_equal(levels, self._levels):
             return 0
-        if key != (self._shown_key or (None,))[0]:
-            for item, loop in zip(self._outline_items, self._loops):
-                _configure(item, points=frame.X[loop].tolist())
-        X, F = frame.X, self._faces
-        centroids = self.transform.world_to_screen((X[F[:, 0]] + X[F[:, 1]] + X[F[:, 2]]) / 3.0)
-        colors = np.where(levels < 0, self._plain_packed, self._packed[np.maximum(levels, 0)])
-        self._splat.update(centroids, colors, self._spacing * self.transform.scale)
+        colors = self._fill_rgba[np.where(levels < 0, len(self._fill_rgba) - 1, levels)]
+        self._splat.update(self.transform.world_to_screen(frame.X), self._faces, colors)
         self._shown_key, self._levels = view, levels
-        return len(self._outline_items) + 1
+        return 1
 
     def _update_anchor(self, state):
         a, b = state.anchor_path()

@@ -24,8 +24,6 @@ __all__ = [
     "color_range",
     "color_indices",
     "boundary_loops",
-    "splat",
-    "packed",
 ]
 
 #: Key colors of matplotlib's viridis (public domain), low to high.
@@ -259,39 +257,3 @@ def boundary_loops(F):
             seen.add(current)
         loops.append(np.array(loop, dtype=np.int64))
     return loops
-
-
-def splat(image, points, colors, radius):
-    """Paint a (2 radius + 1)-pixel square of color at each point (later points on top).
-
-    Parameters
-    ----------
-    image : (h, w) uint32 array
-        Packed RGBA pixels, modified in place.
-    points : (k, 2) float array
-        Pixel positions (x right, y down).
-    colors : (k,) uint32 array
-        Packed RGBA color of each point.
-    radius : int
-
-    Returns
-    -------
-    (h, w) uint32 array
-        ``image``.
-    """
-    h, w = image.shape
-    flat = image.reshape(-1)
-    p = np.rint(np.asarray(points, dtype=np.float64)).astype(np.int64)
-    for dy in range(-radius, radius + 1):
-        y = p[:, 1] + dy
-        y_ok = (y >= 0) & (y < h)
-        for dx in range(-radius, radius + 1):
-            x = p[:, 0] + dx
-            ok = y_ok & (x >= 0) & (x < w)
-            flat[y[ok] * w + x[ok]] = colors[ok]
-    return image
-
-
-def packed(rgba):
-    """(k, 4) uint8 RGBA rows packed into (k,) uint32 (memory order R, G, B, A)."""
-    return np.ascontiguousarray(rgba, dtype=np.uint8).view(np.uint32).reshape(-1)
