@@ -58,7 +58,7 @@ from .info import format_info, info_report
 from .limits import FPS, FRAMES, PROGRESS_DELAY_S, SAMPLES, SIDE, TIME, TIMES, TURNS, WIREFRAME_MAX_TRIANGLES
 from .loading import default_files, load_input
 from .logs import LEVELS, PREFIX, logging_to_stderr
-from .render import COLORS
+from .render import COLORS, Texture
 
 __all__ = ["main", "SUBCOMMANDS"]
 
@@ -265,6 +265,9 @@ def build_parsers():
     render.add_argument("--wireframe", action=argparse.BooleanOptionalAction, default=None,
                         help=f"draw the triangle edges (default: only for meshes of at most "
                         f"{WIREFRAME_MAX_TRIANGLES:,} triangles)")
+    render.add_argument("--texture", type=Path, metavar="IMAGE", default=None,
+                        help="draw IMAGE on the mesh through its texture coordinates (OBJ 'vt', u right, v up), "
+                        "on a transparent background in PNG and GIF (MP4: white)")
 
     export = sub.add_parser("export", help="write the frames as mesh files", description="Write frame_0000.obj "
                             "... or frame_0000.txt ... into DIR, or all frames into one JSON file (an existing "
@@ -401,6 +404,7 @@ def _run_job(args, fmt, label):
         color=getattr(args, "color", "plain"), onion=getattr(args, "onion", False),
         side_by_side=getattr(args, "side_by_side", False), turns=args.turns,
         wireframe=getattr(args, "wireframe", None), times=getattr(args, "times", None),
+        texture=_texture(args, loaded.mesh),
     )
     count = job.frames if job.times is None else len(job.times)
     start = time.perf_counter()
@@ -411,6 +415,18 @@ def _run_job(args, fmt, label):
     what = f"{count} frames" if job.times is None else f"contact sheet of {count} time{'s' * (count > 1)}"
     print(f"{PROG}: wrote {display_path(path)} ({what}, {fmt})")
     return EXIT_OK
+
+
+def _texture(args, mesh):
+    """The ``--texture`` image with the mesh's texture coordinates, or None without the option."""
+    path = getattr(args, "texture", None)
+    if path is None:
+        return None
+    uv = getattr(mesh, "uv", None)
+    if uv is None:
+        raise UsageError(f"--texture: {display_path(args.mesh)} has no texture coordinates "
+                         "(OBJ 'vt' lines, faces 'f v/vt'); mesh the image with texture coordinates first")
+    return Texture.read(path, uv)
 
 
 def _run_render(args):

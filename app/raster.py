@@ -44,7 +44,7 @@ from ..core.geometry import triangle_edges
 from ..core.mesh import as_faces
 
 __all__ = ["Raster", "Fringe", "Boundary", "rasterize", "fill_faces", "sample_bilinear", "premultiplied",
-           "render_texture", "CanvasFill"]
+           "TexturePainter", "render_texture", "CanvasFill"]
 
 def _first_centre(v, limit):
     """Smallest integer k with ``k + 0.5 >= v``, clipped to ``0..limit`` (int64; v not NaN).
@@ -687,8 +687,57 @@ def sample_bilinear(texture, uv):
     return lerp(top, lerp(at(i), at(i + dx), fx), fy).reshape(-1, 4)
 
 
+class TexturePainter:
+    """Textured pictures of one mesh: the texture, its coordinates and the outline prepared once.
+
+    Parameters
+    ----------
+    F : (m, 3) int array
+    uv : (n, 2) array_like
+        Texture coordinates of each vertex (see the module's conventions).
+    texture : (H, W, 4) uint8 array_like
+        RGBA image, straight alpha (as Pillow gives it).
+    antialias : bool
+        Smooth the outline (:meth:`Raster.fringe`).
+    """
+
+    def __init__(self, F, uv, texture, antialias=True):
+        uv = np.asarray(uv, dtype=np.float64)
+        self.faces = as_faces(F, len(uv))
+        self.uv = _uv(uv, len(uv))
+        self.texture = premultiplied(_texture(texture))
+        self.boundary = Boundary.of(self.faces) if antialias else None
+
+    def render(self, P, size, order=None, samples=1):
+        """The mesh at screen positions ``P`` on a transparent ``size`` (width, height) picture.
+
+        Parameters
+        ----------
+        P : (n, 2) array_like
+            Screen positions in pixels (x right, y down).
+        size : (int, int)
+        order : (m,) int array, optional
+            Drawing order where triangles overlap (see :func:`rasterize`).
+        samples : int
+            Samples per pixel along each axis; more than 1 supersamples
+            (slow, exact coverage) instead of the outline fringe.
+
+        Returns
+        -------
+        (height, width, 4) uint8 array
+            Straight-alpha RGBA.
+        """
+        P = _points(P)
+        if len(P) != len(self.uv):
+            raise ArrayError(f"uv must have shape ({len(P)}, 2), one (u, v) per point, got {self.uv.shape}")
+        raster = rasterize(P, self.faces, size[0], size[1], samples=samples, order=order)
+        return _picture(raster, _texture_shader(raster, self.texture, self.uv, np.uint8), self.boundary)
+
+
 def render_texture(P, F, uv, texture, size, samples=1, order=None, antialias=True):
     """A picture of the triangles with a texture mapped onto them, on a transparent background.
+
+    One call of :class:`TexturePainter`; keep a painter to draw many frames.
 
     Parameters
     ----------
@@ -714,10 +763,7 @@ def render_texture(P, F, uv, texture, size, samples=1, order=None, antialias=Tru
     (height, width, 4) uint8 array
         Straight-alpha RGBA.
     """
-    texture = premultiplied(_texture(texture))
-    raster = rasterize(P, F, size[0], size[1], samples=samples, order=order)
-    return _picture(raster, _texture_shader(raster, texture, uv, np.uint8),
-                    Boundary.of(raster.faces) if antialias else None)
+    return TexturePainter(F, uv, texture, antialias).render(P, size, order, samples)
 
 
 def _texture_shader(raster, texture, uv, dtype, nearest=False):

@@ -16,7 +16,9 @@ distortion measures of :data:`core.MEASURE_INFO`, drawn by its ``scale``:
   (brown: shrunk, teal: grown).
 
 Inverted triangles (``det J <= 0``) are drawn in :data:`INVERTED_COLOR`
-in every color. The wireframe (triangle edges) is drawn for meshes of at
+in every color. With a :class:`Texture` the triangles show an image
+instead (:class:`app.raster.TexturePainter`: bilinear, anti-aliased edges),
+on a transparent background. The wireframe (triangle edges) is drawn for meshes of at
 most :data:`app.limits.WIREFRAME_MAX_TRIANGLES` triangles, where it is
 still readable, unless the caller says otherwise.
 
@@ -31,15 +33,17 @@ from dataclasses import dataclass
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
-from ..core import MEASURE_INFO, MEASURES
+from ..core import MEASURE_INFO, MEASURES, InputError, display_path
 from ..core.geometry import boundary_edges
 from .limits import WIREFRAME_MAX_TRIANGLES
+from .raster import TexturePainter
 
 __all__ = [
     "COLORS",
     "INVERTED_COLOR",
     "ColorScale",
     "Panel",
+    "Texture",
     "FrameRenderer",
     "bounds_of",
     "measure_extent",
@@ -239,6 +243,41 @@ class Panel:
     distortion: object = None
 
 
+@dataclass(frozen=True)
+class Texture:
+    """An image mapped onto the mesh through per-vertex texture coordinates.
+
+    Attributes
+    ----------
+    image : (H, W, 4) uint8 array
+        RGBA, straight alpha.
+    uv : (n, 2) float64 array
+        Texture coordinates of each vertex, as OBJ's ``vt``: u from the
+        image's left (0) to its right edge (1), v from its bottom (0) to its
+        top edge (1).
+    """
+
+    image: np.ndarray
+    uv: np.ndarray
+
+    @classmethod
+    def read(cls, path, uv):
+        """Read the image at ``path`` (any format Pillow reads) for coordinates ``uv``.
+
+        Raises
+        ------
+        core.InputError
+            The file cannot be read as an image (one line naming it).
+        """
+        try:
+            with Image.open(path) as picture:
+                image = np.asarray(picture.convert("RGBA"))
+        except (OSError, ValueError, Image.DecompressionBombError) as exc:
+            reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            raise InputError(f"cannot read the texture image: {reason}", display_path(path)) from None
+        return cls(image, np.asarray(uv, dtype=np.float64))
+
+
 def wireframe_default(n_faces):
     """Whether a mesh's wireframe is drawn when the caller does not say.
 
@@ -309,13 +348,20 @@ class FrameRenderer:
     supersample : int
         Drawing scale before the reduction to ``size`` (anti-aliasing).
     wireframe : bool, optional
-        Draw the triangle edges; default: :func:`wireframe_default`.
+        Draw the triangle edges; default: :func:`wireframe_default`; never
+        over a texture.
+    texture : Texture, optional
+        Draw the triangles textured (the color scale then only labels the
+        legend, if any), on a transparent background: :meth:`render`
+        returns RGBA.
     """
 
     def __init__(self, faces, bounds, size, panels=1, scale=None, outlines=(), legend=None, supersample=SUPERSAMPLE,
-                 wireframe=None):
+                 wireframe=None, texture=None):
         self.faces = np.ascontiguousarray(faces, dtype=np.int64)
-        self.wireframe = wireframe_default(len(self.faces)) if wireframe is None else bool(wireframe)
+        self._painter = None if texture is None else TexturePainter(self.faces, texture.uv, texture.image)
+        wireframe = wireframe_default(len(self.faces)) if wireframe is None else wireframe
+        self.wireframe = texture is None and bool(wireframe)
         self.size = (int(size[0]), int(size[1]))
         self.panels = int(panels)
         self.scale = scale or ColorScale("plain")
@@ -371,10 +417,13 @@ class FrameRenderer:
         Returns
         -------
         PIL.Image.Image
-            RGB, :attr:`image_size`.
+            RGB, :attr:`image_size`; RGBA with a transparent background
+            when textured.
         """
         w, h = self.size[0] * self.ss, self.size[1] * self.ss
-        image = Image.new("RGB", (w * self.panels, h), BACKGROUND)
+        textured = self._painter is not None
+        image = Image.new("RGBA", (w * self.panels, h), (0, 0, 0, 0)) if textured else \
+            Image.new("RGB", (w * self.panels, h), BACKGROUND)
         draw = ImageDraw.Draw(image)
         for i, panel in enumerate(panels[: self.panels]):
             self._draw_panel(draw, panel, i * w, t)
@@ -384,7 +433,18 @@ class FrameRenderer:
             self._draw_legend(image, draw, h - self._legend_h)
         if self.ss > 1:
             image = image.reduce(self.ss)
+        if textured:
+            for i, panel in enumerate(panels[: self.panels]):
+                self._paste_textured(image, panel, i)
         return image
+
+    def _paste_textured(self, image, panel, i):
+        """Draw panel ``i`` textured over ``image`` (final size), at the pixels of the supersampled view."""
+        w, h = self.size
+        P = self._pixels(np.asarray(panel.vertices, dtype=np.float64)) / self.ss
+        layer = self._painter.render(P, (w, h), order=self._draw_order(panel.distortion))
+        box = (i * w, 0, (i + 1) * w, h)
+        image.paste(Image.alpha_composite(image.crop(box), Image.fromarray(layer, "RGBA")), box)
 
     def legend_strip(self, width):
         """The color bar and the inverted swatch alone, to put under several pictures.
@@ -410,6 +470,17 @@ class FrameRenderer:
         for color, lines in zip((START_OUTLINE, END_OUTLINE), self._outlines):
             for line in (lines + shift).tolist():
                 draw.line(line, fill=color, width=width)
+        pad = int(round(0.5 * self._header / 1.8))
+        if self._painter is None:
+            self._draw_triangles(draw, panel, x0)
+        if panel.label:
+            draw.text((x0 + pad, pad), panel.label, font=self._font, fill=TEXT_COLOR)
+        if t is not None:
+            text = f"t = {t:.2f}"
+            tw = draw.textlength(text, font=self._font)
+            draw.text((x0 + self.size[0] * ss - pad - tw, pad), text, font=self._font, fill=TEXT_COLOR)
+
+    def _draw_triangles(self, draw, panel, x0):
         P = self._pixels(np.asarray(panel.vertices, dtype=np.float64))
         P[:, 0] += x0
         order = self._draw_order(panel.distortion)
@@ -422,13 +493,6 @@ class FrameRenderer:
         else:  # the outline in the fill color closes the seams between triangles
             for corners, fill in zip(triangles, fills):
                 polygon(corners, fill=fill, outline=fill)
-        pad = int(round(0.5 * self._header / 1.8))
-        if panel.label:
-            draw.text((x0 + pad, pad), panel.label, font=self._font, fill=TEXT_COLOR)
-        if t is not None:
-            text = f"t = {t:.2f}"
-            tw = draw.textlength(text, font=self._font)
-            draw.text((x0 + self.size[0] * ss - pad - tw, pad), text, font=self._font, fill=TEXT_COLOR)
 
     def _draw_order(self, distortion):
         """Triangle indices in drawing order: inverted ones last, so that they stay visible."""
@@ -479,13 +543,15 @@ def contact_sheet(pictures, columns, legend=None):
     Returns
     -------
     PIL.Image.Image
-        RGB.
+        RGB; RGBA on a transparent background if the pictures are RGBA
+        (textured).
     """
     w, h = pictures[0].size
     columns = max(1, min(int(columns), len(pictures)))
     rows = -(-len(pictures) // columns)
     extra = legend.size[1] if legend is not None else 0
-    sheet = Image.new("RGB", (columns * w, rows * h + extra), BACKGROUND)
+    mode = pictures[0].mode
+    sheet = Image.new(mode, (columns * w, rows * h + extra), (0, 0, 0, 0) if mode == "RGBA" else BACKGROUND)
     draw = ImageDraw.Draw(sheet)
     for i, picture in enumerate(pictures):
         sheet.paste(picture, ((i % columns) * w, (i // columns) * h))

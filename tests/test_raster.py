@@ -312,7 +312,9 @@ def test_a_bad_texture_or_uv_is_refused_clearly():
     with pytest.raises(ArrayError, match="uint8 RGBA"):
         render_texture(SQUARE, HALVES, np.zeros((4, 2)), np.zeros((4, 4, 3), np.uint8), (8, 8))
     with pytest.raises(ArrayError, match="uv must have shape"):
-        render_texture(SQUARE, HALVES, np.zeros((3, 2)), np.zeros((4, 4, 4), np.uint8), (8, 8))
+        render_texture(SQUARE, [[0, 1, 2]], np.zeros((3, 2)), np.zeros((4, 4, 4), np.uint8), (8, 8))
+    with pytest.raises(ArrayError, match="uv row 1 is not finite"):
+        render_texture(SQUARE, HALVES, [[0, 0], [np.nan, 0], [0, 0], [0, 0]], np.zeros((4, 4, 4), np.uint8), (8, 8))
 
 
 def test_the_canvas_fill_draws_the_outline_over_the_fill():

@@ -93,6 +93,10 @@ class ExportJob:
         contact sheet, ``out`` being a ``.png`` file, with a picture per
         time (a row per method with ``side_by_side``). Times outside
         [0, 1] extrapolate.
+    texture : app.render.Texture or None
+        Draw the image on the mesh instead of colors (gif, mp4, png; with
+        color ``plain``), on a transparent background where the format
+        has one.
     """
 
     mesh: Mesh
@@ -111,6 +115,7 @@ class ExportJob:
     turns: int = 0
     wireframe: bool | None = None
     times: tuple | None = None
+    texture: object = None
 
 
 def format_for_path(path):
@@ -186,6 +191,9 @@ def validate_job(job):
         raise ExportOptionError("turns", f"expected a whole number of turns in {TURNS.describe()}, "
                                 f"got {job.turns!r}")
     _check_positions(job.Q, job.mesh.n_vertices)
+    if job.texture is not None and (job.format not in IMAGE_FORMATS or job.color != "plain"):
+        raise ExportOptionError("texture", f"draws the image on the mesh in {', '.join(IMAGE_FORMATS)} pictures, "
+                                f"instead of colors: not with format {job.format} and color {job.color}")
     out = target_path(job)
     if job.times is not None:
         _check_times(job.times)

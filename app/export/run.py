@@ -201,10 +201,11 @@ def _renderer(job, interps, times, steps, sheet=False):
         steps.check()
     size = tuple(int(v) for v in job.size)
     scale = ColorScale(job.color, extent, clipped=peak > extent * (1 + 1e-9))
-    legend = job.color != "plain" or inverted
+    legend = (job.color != "plain" or inverted) and job.texture is None  # a texture shows no colors to explain
     renderer = FrameRenderer(
         job.mesh.faces, box, size, panels=1 if sheet else len(interps), scale=scale,
         outlines=(P, Q) if job.onion else (), legend=legend and not sheet, wireframe=job.wireframe,
+        texture=job.texture,
     )
     return renderer, legend
 

@@ -16,6 +16,8 @@ import subprocess
 import tempfile
 from fractions import Fraction
 
+import numpy as np
+
 from ...core import ObjFrames, display_path, write_pose
 from ..atomic import WriteError, atomic_dir, atomic_file
 from ..signals import signal_name
@@ -27,15 +29,46 @@ MP4_CRF = 10
 
 
 def _write_gif(target, images, job, steps):
-    from PIL import Image
-
     frames = []
     for image in images:
-        frames.append(image.quantize(256, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE))
+        frames.append(_gif_frame(image))
         steps.step()
     duration = max(int(round(1000.0 / float(job.fps))), 10)
+    extra = {"transparency": GIF_CLEAR, "disposal": 2} if "transparency" in frames[0].info else {}
     with atomic_file(target) as tmp:
-        frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:], duration=duration, loop=0)
+        frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:], duration=duration, loop=0,
+                       **extra)
+
+
+#: Palette index of the transparent pixels of a GIF made from RGBA frames.
+GIF_CLEAR = 255
+
+
+def _gif_frame(image):
+    """A palette frame: RGB quantized to 256 colors; RGBA to 255 over white, pixels under half alpha clear
+    (a GIF pixel is opaque or transparent)."""
+    from PIL import Image
+
+    if image.mode != "RGBA":
+        return image.quantize(256, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE)
+    frame = _opaque(image).quantize(GIF_CLEAR, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE)
+    index = np.asarray(frame).copy()
+    index[np.asarray(image)[..., 3] < 128] = GIF_CLEAR
+    clear = Image.fromarray(index, "P")
+    palette = frame.getpalette()[: 3 * GIF_CLEAR]
+    clear.putpalette(palette + [255, 255, 255] * (256 - len(palette) // 3))
+    clear.info["transparency"] = GIF_CLEAR
+    return clear
+
+
+def _opaque(image):
+    """An RGBA picture over white, as RGB (formats without transparency); other pictures as they are."""
+    if image.mode != "RGBA":
+        return image
+    from PIL import Image
+
+    white = Image.new("RGBA", image.size, (255, 255, 255, 255))
+    return Image.alpha_composite(white, image).convert("RGB")
 
 
 def _write_mp4(target, images, job, steps):
@@ -43,7 +76,7 @@ def _write_mp4(target, images, job, steps):
         encoder = None
         try:
             for image in images:
-                image = _even(image)
+                image = _even(_opaque(image))
                 if encoder is None:
                     encoder = _Encoder(tmp, target, image.size, job.fps)
                 encoder.send(image.tobytes())
