@@ -368,13 +368,15 @@ def _nearest_segment(a, u, length, radius, cols, rows):
     q = p - a[segment]
     t = np.clip((q * u[segment]).sum(axis=1), 0.0, length[segment])
     d = np.hypot(q[:, 0] - t * u[segment, 0], q[:, 1] - t * u[segment, 1])
-    nearest = np.full(cols * rows, np.inf)
-    np.minimum.at(nearest, index, d)
-    pick = np.flatnonzero((d == nearest[index]) & (d < r))  # the nearest segment of each sample (ties: any one)
-    owner = np.full(cols * rows, -1, dtype=np.int64)
-    owner[index[pick]] = pick
-    pick = pick[owner[index[pick]] == pick]
-    return index[pick], segment[pick], d[pick], p[pick]
+    nearest = np.full(cols * rows, np.inf, dtype=np.float32)
+    np.minimum.at(nearest, index, d.astype(np.float32))
+    owner = np.empty(cols * rows, dtype=np.int32)  # read only where written
+    tie = d.astype(np.float32) == nearest[index]
+    owner[index[tie]] = segment[tie]  # of equally near segments, any one
+    index = np.flatnonzero(nearest < r)
+    segment = owner[index].astype(np.int64)
+    p = _xy(index, cols)
+    return index, segment, nearest[index].astype(np.float64), p
 
 
 class Fringe:
@@ -869,7 +871,9 @@ class CanvasFill:
         raster = _rasterize(S, F, self.w, self.h, 1, np.arange(len(F)))
         pixels = self.buffer.reshape(-1, 4)
         _items(pixels)[self._painted] = 0  # clear what the last paint covered, not the whole buffer
-        painted = _compose(pixels, raster, shader(raster), self._boundary if self.antialias else None)
+        # an opaque outline at least a pixel wide covers the fill's edge, whose fringe is then not needed
+        hidden = self.outline is not None and self.outline[3] >= 1 and self.outline_width >= 1
+        painted = _compose(pixels, raster, shader(raster), self._boundary if self.antialias and not hidden else None)
         if self.outline is not None:
             index, alpha = raster.outline(self._boundary, self.outline_width)
             _over(pixels, index, self.outline, alpha)

@@ -422,7 +422,8 @@ class FrameRenderer:
         """
         w, h = self.size[0] * self.ss, self.size[1] * self.ss
         textured = self._painter is not None
-        image = Image.new("RGBA", (w * self.panels, h), (0, 0, 0, 0)) if textured else \
+        # textured: transparent, premultiplied ("RGBa": Pillow reduces it without two conversions of RGBA)
+        image = Image.new("RGBa", (w * self.panels, h), (0, 0, 0, 0)) if textured else \
             Image.new("RGB", (w * self.panels, h), BACKGROUND)
         draw = ImageDraw.Draw(image)
         for i, panel in enumerate(panels[: self.panels]):
@@ -434,6 +435,7 @@ class FrameRenderer:
         if self.ss > 1:
             image = image.reduce(self.ss)
         if textured:
+            image = image.convert("RGBA")
             for i, panel in enumerate(panels[: self.panels]):
                 self._paste_textured(image, panel, i)
         return image

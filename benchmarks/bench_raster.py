@@ -12,6 +12,10 @@ Cases, each beside its baseline in the same run (interleaved rounds, medians):
   the same triangles flat with Pillow polygons into an 800x800 image and converting it to
   that buffer; target: at most 16 ms (issue 14), with the texel under each pixel (the
   app's default); bilinear filtering is measured beside it.
+- **app textured fill vs image quads**: the same fill against the other way to show a texture
+  in Dear PyGui, one degenerate ``draw_image_quad`` per triangle (fourth corner on the third;
+  texture coordinates fixed), moved each frame with ``configure_item`` (headless context: the
+  Python-side cost only, as in ``bench_app_frame.py``).
 - **app flat fill**: ``CanvasFill.paint_faces`` (the large-mesh fill of issue 11) on the
   5k grid and on ``assets/large.obj`` (49k triangles, the app's default canvas of
   758x705), against the same Pillow baseline.
@@ -75,6 +79,30 @@ def polygons_into_buffer(S, F, colors, width, height):
     return np.asarray(image, dtype=np.float32).reshape(-1) * np.float32(1 / 255)
 
 
+def image_quads(S, F, uv):
+    """The Dear PyGui alternative: one degenerate draw_image_quad per triangle, moved each frame."""
+    import dearpygui.dearpygui as dpg
+    from dearpygui import _dearpygui as internal
+
+    dpg.create_context()
+    with dpg.texture_registry():
+        texture = dpg.add_raw_texture(64, 64, np.zeros(64 * 64 * 4, np.float32), format=dpg.mvFormat_Float_rgba)
+    with dpg.window():
+        drawlist = dpg.add_drawlist(800, 800)
+    corners, coords = S[F].tolist(), uv[F].tolist()
+    items = [dpg.draw_image_quad(texture, p[0], p[1], p[2], p[2], uv1=u[0], uv2=u[1], uv3=u[2], uv4=u[2],
+                                 parent=drawlist) for p, u in zip(corners, coords)]
+    configure = internal.configure_item
+    shift = [0.0]
+
+    def move():
+        shift[0] = 0.5 - shift[0]  # a new pose every frame, as while playing
+        for item, p in zip(items, (S[F] + shift[0]).tolist()):
+            configure(item, p1=p[0], p2=p[1], p3=p[2], p4=p[2])
+
+    return move
+
+
 def cases():
     """(name, triangles, ours, baseline) of each case; ours and baseline are zero-argument callables."""
     mesh, Q = bend_grid(71, 37)
@@ -97,6 +125,7 @@ def cases():
     flat_list = list(map(tuple, flat.tolist()))
     yield ("app textured fill", len(F), lambda: fill.paint_texture(S, F, uv),
            lambda: polygons_into_buffer(S, F, flat_list, *size))
+    yield ("app textured fill vs image quads", len(F), lambda: fill.paint_texture(S, F, uv), image_quads(S, F, uv))
     yield ("app textured fill, bilinear", len(F), lambda: fill.paint_texture(S, F, uv, "bilinear"),
            lambda: polygons_into_buffer(S, F, flat_list, *size))
     floats = flat.astype(np.float32) / 255
@@ -138,7 +167,7 @@ def main(argv=None):
     rounds = args.rounds or (3 if args.quick else 15)
     if not args.json:
         print(machine_line(machine()))
-        print(f"{'case':30s} {'triangles':>9s} {'ours ms':>9s} {'baseline ms':>12s} {'ratio':>6s}  target")
+        print(f"{'case':34s} {'triangles':>9s} {'ours ms':>9s} {'baseline ms':>12s} {'ratio':>6s}  target")
     for name, triangles, ours, baseline in cases():
         med, best = measure(ours, baseline, rounds)
         target = TARGETS.get(name)
@@ -149,7 +178,7 @@ def main(argv=None):
             print(json.dumps(row))
             continue
         verdict = "" if target is None else f"<= {target:g} ms: {'met' if row['met'] else 'MISSED'}"
-        print(f"{name:30s} {triangles:9d} {med['ours']:9.1f} {med['baseline']:12.1f} "
+        print(f"{name:34s} {triangles:9d} {med['ours']:9.1f} {med['baseline']:12.1f} "
               f"{med['baseline'] / med['ours']:5.1f}x  {verdict}")
     return 0
 
