@@ -46,6 +46,7 @@ from ..core.mesh import as_faces
 __all__ = ["Raster", "Fringe", "Boundary", "rasterize", "fill_faces", "sample_bilinear", "premultiplied",
            "TexturePainter", "render_texture", "CanvasFill"]
 
+
 def _first_centre(v, limit):
     """Smallest integer k with ``k + 0.5 >= v``, clipped to ``0..limit`` (int64; v not NaN).
 
@@ -71,7 +72,7 @@ def _sorted_by_y(x, y):
     for a, b in ((0, 1), (1, 2), (0, 1)):
         swap = y[a] > y[b]
         x[a], x[b] = np.where(swap, x[b], x[a]), np.where(swap, x[a], x[b])
-        y[a], y[b] = np.where(swap, y[b], y[a]), np.where(swap, y[a], y[b])
+        y[a], y[b] = np.minimum(y[a], y[b]), np.maximum(y[a], y[b])
     return x, y
 
 
@@ -82,7 +83,7 @@ def _slope(xa, ya, xb, yb):
 
 
 def _spans(x, y, width, height):
-    """Non-empty pixel spans of triangles with corners ``x[k], y[k]`` (three (m,) arrays each).
+    """Pixel spans of triangles with corners ``x[k], y[k]`` (three (m,) arrays each).
 
     A triangle with corners sorted by y is cut at its middle corner into a
     top half (rows with ``y0 <= yc < y1``) and a bottom half
