@@ -534,7 +534,14 @@ def _rasterize(S, F, width, height, samples, drawn):
         index = np.flatnonzero(image >= 0)
         return Raster(width, height, samples, index, drawn[image[index]], S, F, image, drawn)
     face, row, i0, length = spans
-    return Raster(width, height, samples, index, drawn[rank], S, F, image, drawn, spans=(drawn[face], row, i0, length))
+    if len(drawn) < len(F) or not _is_identity(drawn):  # ranks are face indices already in face order
+        rank, face = drawn[rank], drawn[face]
+    return Raster(width, height, samples, index, rank, S, F, image, drawn, spans=(face, row, i0, length))
+
+
+def _is_identity(order):
+    """True if ``order`` is 0, 1, 2, ... (cheaper to check than to apply)."""
+    return len(order) == 0 or (order[0] == 0 and order[-1] == len(order) - 1 and bool((np.diff(order) == 1).all()))
 
 
 def fill_faces(raster, face_rgba, boundary=None):
