@@ -104,6 +104,10 @@ class ExportJob:
         are scene times, within ``TIME``'s margin around the keys; the
         onion skin outlines every key. ``method``, ``anchor``, ``weights``
         and ``turns`` (added to each segment's) apply to it.
+    texture : app.render.Texture or None
+        Draw the image on the mesh instead of colors (gif, mp4, png; with
+        color ``plain``), on a transparent background where the format
+        has one.
     """
 
     mesh: Mesh
@@ -124,6 +128,7 @@ class ExportJob:
     times: tuple | None = None
     scale: object = None
     scene: object = None
+    texture: object = None
 
 
 def format_for_path(path):
@@ -203,6 +208,9 @@ def validate_job(job):
         raise ExportOptionError("method", f"linear and ARAP side by side need an image format "
                                 f"({', '.join(IMAGE_FORMATS)}); {job.format} frames hold one method: "
                                 "export linear and ARAP separately")
+    if job.texture is not None and (job.format not in IMAGE_FORMATS or job.color != "plain"):
+        raise ExportOptionError("texture", f"draws the image on the mesh in {', '.join(IMAGE_FORMATS)} pictures, "
+                                f"instead of colors: not with format {job.format} and color {job.color}")
     out = target_path(job)
     _check_suffix(job.format, out, job.times is not None)
     if job.times is not None:

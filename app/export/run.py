@@ -237,10 +237,11 @@ def _renderer(job, interps, times, steps, sheet=False):
     size = tuple(int(v) for v in job.size)
     scale = job.scale if job.scale is not None and job.scale.color == job.color else \
         ColorScale.fitted(job.color, extents, peaks)
-    legend = job.color != "plain" or inverted
+    legend = (job.color != "plain" or inverted) and job.texture is None  # a texture shows no colors to explain
     renderer = FrameRenderer(
         job.mesh.faces, box, size, panels=1 if sheet else len(interps), scale=scale,
         outlines=poses if job.onion else (), legend=legend and not sheet, wireframe=job.wireframe,
+        texture=job.texture,
     )
     return renderer, legend
 
