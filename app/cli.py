@@ -8,6 +8,8 @@
     shapeinterp render MESH POSE --out anim.gif|anim.mp4|DIR [options]
     shapeinterp render MESH POSE --t 0,0.5,1 --out sheet.png [options]
     shapeinterp export MESH POSE --out DIR [--format obj|txt|json] [options]
+    shapeinterp info|render|export SCENE.json ...               # a scene (app.scenes)
+    shapeinterp info|render|export MESH POSE1 POSE2 ... [--times T ...] [--easing NAME]
     shapeinterp --version
 
 The first word that is not an option decides: ``info``, ``render`` or
@@ -177,8 +179,8 @@ def _add_globals(parser, suppress):
 
 
 def _add_inputs(parser):
-    parser.add_argument("inputs", metavar="MESH POSE [POSE ...] | SCENE", type=Path, nargs="+",
-                        help="start mesh (OBJ) and end pose (keyframe .txt 'x y' per line, or OBJ); more poses, "
+    parser.add_argument("inputs", metavar="FILE", type=Path, nargs="+",
+                        help="MESH POSE: start mesh (OBJ) and end pose (keyframe .txt 'x y' per line, or OBJ); more poses, "
                         "--times or --easing make a sequence whose key 0 is the mesh; or a scene file (.json)")
     parser.add_argument("--times", type=_key_time, nargs="+", default=None, metavar="T", dest="key_times",
                         help="the keys' times in seconds, the mesh's first (default 0, 1, 2, ...)")
@@ -236,6 +238,7 @@ def build_parsers():
         "commands:\n  info MESH POSE      counts, mirroring, rotation and distortion summary\n"
         "  render MESH POSE    animation as GIF, MP4 or PNG frames\n"
         "  export MESH POSE    frames as OBJ, keyframe text or JSON\n"
+        "  each also takes a scene file (SCENE.json) or MESH POSE1 POSE2 ... (a sequence of keys)\n"
         f"see '{PROG} COMMAND --help'. Exit codes: 0 ok, 2 bad input or option, 130 interrupted, 1 other error."
     )
     app = _Parser(prog=PROG, usage=f"{PROG} [options] [MESH POSE]\n       {PROG} {{info,render,export}} ...\n       {PROG} --version",
