@@ -101,7 +101,8 @@ def check_fill_follows_outline(image, expected=None):
     if expected is not None:  # pixel i covers [i, i + 1): the line's box is the mesh's, 1 px wider each side
         centre = np.array(outline_box) + [0.5, 0.5, 0.5, 0.5]
         grown = np.array(expected) + [-1, 1, -1, 1]
-        assert np.abs(centre - grown).max() <= 1.0, f"outline off the mesh's box {np.round(expected, 1)}: {summary}"
+        # (an anti-aliased edge row half covered may fall either side of the mask's darkness threshold)
+        assert np.abs(centre - grown).max() <= 1.25, f"outline off the mesh's box {np.round(expected, 1)}: {summary}"
     # nowhere does the fill reach more than 1 px beyond the outline (also between the legs, under the arms)
     beyond = fill & outside_of(outline, grow=1)
     assert beyond.sum() == 0, f"{beyond.sum()} fill pixels outside the outline; {summary}"

@@ -184,7 +184,7 @@ def test_write_obj_with_an_image_writes_the_mtl_beside_and_read_mesh_finds_the_i
     write_obj(out, V, F, "textured", uv=uv, image=image)
     mtl = mtl_path_for(out)
     assert mtl == tmp_path / "out" / "quad.mtl"
-    assert f"map_Kd ../art/drawing.png" in mtl.read_text()
+    assert "map_Kd ../art/drawing.png" in mtl.read_text()
     text = out.read_text()
     assert "mtllib quad.mtl\n" in text and f"usemtl {MATERIAL}\n" in text
     with warnings.catch_warnings():
