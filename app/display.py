@@ -15,8 +15,9 @@ __all__ = ["COLOR_MODES", "PLOT_AXES", "Display"]
 
 LOG = logging.getLogger(__name__)
 
-#: Triangle fill: one plain color, or colored by the selected distortion measure.
-COLOR_MODES = ("plain", "distortion")
+#: Triangle fill: one plain color, colored by the selected distortion measure, or the mesh's
+#: texture image (a mesh with texture coordinates and an image, e.g. from ``shapeinterp mesh``).
+COLOR_MODES = ("plain", "distortion", "texture")
 #: The over-t plot's y axis: one linear axis, one log axis, or an axis per method.
 PLOT_AXES = ("linear", "log", "per method")
 
@@ -40,6 +41,8 @@ class Display:
         One of :data:`PLOT_AXES`.
     side_by_side : bool
         Linear and ARAP next to each other at the same t.
+    wireframe : bool
+        Triangle edges drawn over the fill (meshes small enough for items).
     ghosts : int
         With the onion skin: outlines of this many neighbouring frames on
         each side of t (:data:`GHOSTS` bounds it).
@@ -53,6 +56,7 @@ class Display:
         self.measure = MEASURES[0]
         self.plot_axis = PLOT_AXES[0]
         self.side_by_side = False
+        self.wireframe = True
         self.ghosts = 2
         self.ghost_spacing = 5
         self._on_change = on_change or (lambda: None)
@@ -76,8 +80,18 @@ class Display:
         self._on_change()
 
     def toggle_color(self):
-        """C: plain <-> distortion."""
+        """C: plain <-> distortion (from the texture: distortion)."""
         self.set_color("plain" if self.color == "distortion" else "distortion")
+
+    def set_wireframe(self, on):
+        """Draw the triangle edges over the fill, or not."""
+        self.wireframe = bool(on)
+        LOG.info("wireframe %s", "on" if self.wireframe else "off")
+        self._on_change()
+
+    def toggle_wireframe(self):
+        """W: wireframe on / off."""
+        self.set_wireframe(not self.wireframe)
 
     def set_measure(self, measure):
         """Select the distortion measure (one of core.MEASURES)."""
@@ -118,5 +132,5 @@ class Display:
         self._on_change()
 
     def export_color(self):
-        """str : the export's ``color`` matching the canvas: "plain" or the measure shown."""
-        return "plain" if self.color == "plain" else self.measure
+        """str : the export's ``color`` matching the canvas: "plain" (also under a texture) or the measure shown."""
+        return self.measure if self.color == "distortion" else "plain"

@@ -133,6 +133,51 @@ def add_parser(sub):
     return parser
 
 
+def mesh_to_files(image, out, triangles=DEFAULT_TRIANGLES, max_area=None, min_angle=MIN_ANGLE_DEG, **outline):
+    """Mesh a drawing and write the OBJ (with ``vt``) and its ``.mtl`` beside it, each atomically.
+
+    Parameters
+    ----------
+    image : pathlib.Path
+        The drawing (PNG or SVG).
+    out : pathlib.Path
+        The ``.obj`` to write; the ``.mtl`` gets its name (:func:`core.mtl.mtl_path_for`).
+    triangles, max_area, min_angle
+        As in :meth:`core.drawing.DrawingMesher.mesh`.
+    **outline
+        ``alpha_threshold``, ``simplify``, ``min_part``, ``background``, ``flatten`` of
+        :class:`core.drawing.DrawingMesher` (default: its own).
+
+    Returns
+    -------
+    mesh : core.Mesh
+    mtl : pathlib.Path
+
+    Raises
+    ------
+    InputError, OutputError, MissingDependencyError
+    """
+    out, image = Path(out), Path(image)
+    mtl = mtl_path_for(out)
+    check_file_target(out)
+    check_file_target(mtl)
+    mesher = DrawingMesher(image, **outline)
+    mesh = mesher.mesh(triangles, max_area, min_angle)
+    if mesh.n_faces > textio.MAX_FACES:
+        raise OutputError(f"{mesh.n_faces} triangles, more than the readers' limit of {textio.MAX_FACES}")
+    size = mesher.outline
+    comments = [f"shapeinterp mesh of {display_path(image.name)}: {mesh.n_vertices} vertices, "
+                f"{mesh.n_faces} triangles, min angle {min_angle:g} deg",
+                f"coordinates: pixels of the {size.width:g} x {size.height:g} picture, y up; "
+                f"vt = (x / {size.width:g}, y / {size.height:g})"]
+    with atomic_file(mtl) as tmp:
+        tmp.write_text(format_mtl(image, mtl), encoding="utf-8", newline="\n")
+    with atomic_file(out) as tmp:
+        tmp.write_text(format_obj(mesh.vertices, mesh.faces, comments, uv=mesh.uv, mtllib=mtl.name),
+                       encoding="utf-8", newline="\n")
+    return mesh, mtl
+
+
 def run(args):
     """Run ``shapeinterp mesh``: trace, mesh, write the OBJ and its MTL.
 
@@ -153,28 +198,13 @@ def run(args):
     out = args.out
     if out.suffix.lower() != ".obj":
         raise OutputError(f"--out: expected a .obj file name, got {display_path(out)}")
-    mtl = mtl_path_for(out)
-    check_file_target(out)
-    check_file_target(mtl)
     triangles = args.triangles if args.triangles is not None or args.max_area is not None else DEFAULT_TRIANGLES
     with collected_warnings() as notes:
-        mesher = DrawingMesher(args.image, args.alpha_threshold, args.simplify, args.min_part, args.background,
-                               args.flatten)
-        mesh = mesher.mesh(triangles, args.max_area, args.min_angle)
+        mesh, mtl = mesh_to_files(args.image, out, triangles, args.max_area, args.min_angle,
+                                  alpha_threshold=args.alpha_threshold, simplify=args.simplify,
+                                  min_part=args.min_part, background=args.background, flatten=args.flatten)
     for note in notes:
         _LOG.warning("%s", note)
-    if mesh.n_faces > textio.MAX_FACES:
-        raise OutputError(f"{mesh.n_faces} triangles, more than the readers' limit of {textio.MAX_FACES}")
-    outline = mesher.outline
-    comments = [f"shapeinterp mesh of {display_path(args.image.name)}: {mesh.n_vertices} vertices, "
-                f"{mesh.n_faces} triangles, min angle {args.min_angle:g} deg",
-                f"coordinates: pixels of the {outline.width:g} x {outline.height:g} picture, y up; "
-                f"vt = (x / {outline.width:g}, y / {outline.height:g})"]
-    with atomic_file(mtl) as tmp:
-        tmp.write_text(format_mtl(args.image, mtl), encoding="utf-8", newline="\n")
-    with atomic_file(out) as tmp:
-        tmp.write_text(format_obj(mesh.vertices, mesh.faces, comments, uv=mesh.uv, mtllib=mtl.name),
-                       encoding="utf-8", newline="\n")
     print(f"{PREFIX}: wrote {display_path(out)} ({mesh.n_vertices} vertices, {mesh.n_faces} triangles, "
           f"{mesh.components()[1]} part{'s' * (mesh.components()[1] > 1)}) and {display_path(mtl.name)} "
           f"(image {display_path(args.image)})")

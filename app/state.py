@@ -42,6 +42,9 @@ from .atomic import OutputError, atomic_file
 from .loading import collected_warnings, load_mesh, load_pose_for
 from .picking import nearest_vertex
 from .posing import PoseEditor
+from .mesh_cli import mesh_to_files
+from .render import Texture
+from ..core.mtl import mtl_path_for
 from .playback import Playback
 from .tasks import ExportTask, SummaryTask, summary_samples
 
@@ -49,7 +52,7 @@ __all__ = ["AppState", "Frame", "Twin"]
 
 #: File dialogs the state can ask the view for: open a mesh (then its pose), another
 #: end pose, a scene, a pose to add as a key; save the scene under a name.
-OPEN_KINDS = ("mesh", "pose", "scene", "key_pose", "save_scene", "save_pose")
+OPEN_KINDS = ("mesh", "pose", "scene", "key_pose", "save_scene", "save_pose", "image")
 #: Samples per segment of the anchor's drawn path.
 PATH_SAMPLES = 24
 
@@ -172,6 +175,7 @@ class AppState:
         self.summary = SummaryTask(background, on_done=self._changed)
         self.selected_key = 0
         self.posing = None
+        self._texture = None
         self._end_inverted = None
         self._frame = None
         self._twin_cache = None
@@ -358,6 +362,66 @@ class AppState:
         self._ghosts = {}
         self._start_summaries()
         self._changed()
+        return True
+
+    # ------------------------------------------------------------------ texture
+
+    def texture(self):
+        """The mesh's texture (its image through its texture coordinates), or None without one.
+
+        Read once per mesh; an image that cannot be read is said once in
+        the status line and the mesh has no texture.
+
+        Returns
+        -------
+        app.render.Texture or None
+        """
+        mesh = self.mesh
+        if self._texture is not None and self._texture[0] is mesh:
+            return self._texture[1]
+        texture = None
+        if mesh.uv is not None and mesh.image:
+            try:
+                texture = Texture.read(mesh.image, mesh.uv)
+            except ShapeInterpError as exc:
+                self._notice(exc)
+        self._texture = (mesh, texture)
+        return texture
+
+    def new_mesh_from_image(self, image):
+        """File > New mesh from image: mesh a drawing, write it beside the image, open it textured.
+
+        The OBJ (with texture coordinates) and its ``.mtl`` go next to the
+        image as ``NAME_mesh.obj`` (``NAME_mesh2.obj``, ... if taken), so a
+        scene can refer to them; the end pose is the mesh itself, ready for
+        Pose mode. On any error everything stays as it was.
+
+        Returns
+        -------
+        bool
+        """
+        image = Path(image)
+        out = next(p for p in (image.with_name(f"{image.stem}_mesh{k or ''}.obj") for k in range(1000))
+                   if not p.exists() and not mtl_path_for(p).exists())
+        try:
+            with collected_warnings("app") as notes:
+                mesh_to_files(image, out)
+        except (ShapeInterpError, OSError, OutputError) as exc:
+            return self._fail(exc)
+        if not self.load_files(out, out):
+            return False
+        self.warnings = tuple(dict.fromkeys((*self.warnings, *notes)))
+        self.show_texture()
+        self.status_message = f"meshed {image.name}: {self.n_faces} triangles, written to {out.name}"
+        LOG.info("%s", self.status_message)
+        return True
+
+    def show_texture(self):
+        """T: draw the mesh's texture image on it; refused (in words) for a mesh without one."""
+        if self.texture() is None:
+            return self._notice_text(f"{Path(self.mesh_path).name} has no texture: mesh a drawing with "
+                                     "'shapeinterp mesh IMAGE' (or File > New mesh from image)") or False
+        self.display.set_color("texture")
         return True
 
     # ------------------------------------------------------------------ pose mode
@@ -1056,7 +1120,8 @@ class AppState:
         app.export.ExportJob
         """
         scene = None if self.seq_is_two_pose() else self.seq.loaded_scene(self.mesh_path)
-        return ExportJob(mesh=self.mesh, Q=self.Q, out=Path(out), format=fmt, scene=scene,
+        texture = self.texture() if self.display.color == "texture" else None
+        return ExportJob(mesh=self.mesh, Q=self.Q, out=Path(out), format=fmt, scene=scene, texture=texture,
                          method="arap" if method == "both" else method, anchor=self.anchor,
                          frames=self.playback.frames, fps=float(fps), size=(int(size[0]), int(size[1])),
                          color=self.display.export_color(), onion=bool(onion), side_by_side=method == "both",

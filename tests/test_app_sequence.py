@@ -136,3 +136,32 @@ def test_pose_mode_sets_and_replaces_keys(man):
     state.toggle_pose_mode()
     assert state.posing is None
     np.testing.assert_array_equal(state.frame().X, state.seq.keys[1].pose)  # the key is in place at t = 0.5
+
+
+def _drawing(path):
+    """A red disc with a blue half, on transparency: a drawing to mesh."""
+    from PIL import Image, ImageDraw
+    image = Image.new("RGBA", (240, 160), (0, 0, 0, 0))
+    draw = ImageDraw.Draw(image)
+    draw.ellipse((20, 20, 140, 140), fill=(220, 40, 40, 255))
+    draw.rectangle((80, 20, 220, 80), fill=(40, 60, 220, 255))
+    image.save(path)
+    return path
+
+
+def test_new_mesh_from_image_opens_it_textured(state, tmp_path):
+    image = _drawing(tmp_path / "art.png")
+    (tmp_path / "art_mesh.obj").write_text("# someone's file\n")  # taken: the next free name is used
+    assert state.new_mesh_from_image(image)
+    assert state.mesh_path == str(tmp_path / "art_mesh1.obj") and (tmp_path / "art_mesh1.mtl").is_file()
+    assert (tmp_path / "art_mesh.obj").read_text() == "# someone's file\n"
+    assert state.display.color == "texture" and state.texture() is not None
+    assert state.n_faces > 100 and state.mesh.uv is not None
+    np.testing.assert_array_equal(state.Q, state.mesh.vertices)  # ready to pose
+    assert not state.new_mesh_from_image(tmp_path / "missing.png") and "missing.png" in state.error
+    assert state.mesh_path == str(tmp_path / "art_mesh1.obj"), "a failed meshing keeps the mesh"
+
+
+def test_texture_is_refused_without_one(state):
+    assert not state.show_texture() and "has no texture" in state.status_message
+    assert state.display.color == "distortion"

@@ -245,3 +245,58 @@ def test_pose_mode_bends_the_bar_sets_a_key_and_undoes(fresh, tmp_path):
     mesh, pose = ASSETS / "man.obj", ASSETS / "keyframe.txt"
     fresh.command(f"open {mesh} {pose}")
     fresh.wait_state(lambda s: s["n_faces"] == 642, 20, "the man again")
+
+
+def test_new_mesh_from_image_posed_played_and_exported(fresh, tmp_path):
+    """Issue 14's test: a PNG made here, meshed in the app, shown textured, posed into a key, exported as a GIF."""
+    from PIL import Image, ImageDraw
+    art = tmp_path / "art.png"
+    picture = Image.new("RGBA", (300, 120), (0, 0, 0, 0))
+    draw = ImageDraw.Draw(picture)
+    draw.rectangle((10, 40, 290, 80), fill=(230, 60, 40, 255))  # a red bar
+    draw.rectangle((150, 40, 290, 80), fill=(40, 80, 230, 255))  # its right half blue
+    picture.save(art)
+    fresh.command(f"new_mesh {art}")
+    s = fresh.wait_state(lambda s: s["mesh"].endswith("art_mesh.obj") and s["texture_shown"], 60, "the meshed drawing")
+    img = canvas(fresh, fresh.screenshot(tmp_path / "textured.png")).astype(int)
+    red = (np.abs(img - [230, 60, 40]).max(axis=2) < 25).sum()
+    blue = (np.abs(img - [40, 80, 230]).max(axis=2) < 25).sum()
+    assert red > 2000 and blue > 2000, "the picture is drawn on the mesh"
+    # pose: pin the left end, drag the right end up, make that the end key
+    from shapeinterp.core import read_mesh
+    V = read_mesh(tmp_path / "art_mesh.obj").vertices
+    left, right = int(np.argmin(V[:, 0])), int(np.argmax(V[:, 0]))
+    fresh.command("t 1")
+    fresh.key("p")
+    fresh.wait_state(lambda s: s["posing"], what="Pose mode")
+    for vertex in (left, right):
+        fresh.click(*fresh.world_to_window(V[vertex]))
+    s = fresh.wait_state(lambda s: len(s["handles"]) == 2, what="two pins")
+    x, y = np.array(s["pins"][1]) + s["canvas_min"]
+    fresh._xdotool("mousemove", "--window", fresh.window, int(x), int(y))
+    fresh._xdotool("mousedown", "1")
+    for step in range(1, 11):
+        fresh._xdotool("mousemove", "--window", fresh.window, int(x - 4 * step), int(y - 12 * step))
+        fresh.wait_state(lambda s: s["pins"] and abs(s["pins"][1][1] + s["canvas_min"][1] - (y - 12 * step)) < 3,
+                         10, f"the pin at step {step}")
+    fresh._xdotool("mouseup", "1")
+    after_all_input(fresh, "the drag")
+    fresh.key("k")
+    fresh.key("p")
+    s = fresh.wait_state(lambda s: not s["posing"] and "set at" in s["warnings"], what="the key set")
+    gif = tmp_path / "art.gif"
+    fresh.command(f"export {gif} gif arap")
+    fresh.wait_state(lambda s: (s["export"] or "").startswith("exported"), 60, "the GIF")
+    frames = []
+    with Image.open(gif) as movie:
+        for k in range(movie.n_frames):
+            movie.seek(k)
+            frames.append(np.asarray(movie.convert("RGB")).astype(int))
+    assert len(frames) == s["frames"]
+    for frame in (frames[0], frames[-1]):
+        assert (np.abs(frame - [230, 60, 40]).max(axis=2) < 30).sum() > 300, "red texture in the GIF"
+        assert (np.abs(frame - [40, 80, 230]).max(axis=2) < 30).sum() > 300, "blue texture in the GIF"
+    assert not np.array_equal(frames[0], frames[-1]), "the picture moves"
+    mesh, pose = ASSETS / "man.obj", ASSETS / "keyframe.txt"
+    fresh.command(f"open {mesh} {pose}", "color distortion")
+    fresh.wait_state(lambda s: s["n_faces"] == 642 and s["color"] == "distortion", 20, "the man again")

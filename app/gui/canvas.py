@@ -41,6 +41,8 @@ HOVER = (255, 255, 255, 255)
 #: A ring around the hovered or focused triangle, so that a sliver shows at any zoom.
 HOVER_RING = (20, 20, 20, 230)
 HOVER_RING_PX = 14
+#: A triangle's fill in texture mode: clear, so the painted image under it shows.
+CLEAR = (0, 0, 0, 0)
 #: Pose mode's handle pins.
 PIN, PIN_DRAGGED, PIN_EDGE, PIN_PX = (40, 200, 120, 230), (250, 220, 40, 255), (20, 60, 30, 255), 7
 
@@ -214,6 +216,8 @@ class MeshCanvas:
         self._twin_levels = self._twin_key = None
         self._levels = None
         self._shown_key = None
+        self._texture_shown = self._texture_image = None
+        self._wire_shown = True
 
     def _build_twin(self, X):
         node = dpg.add_draw_node(parent=self._mesh_node)
@@ -359,10 +363,13 @@ class MeshCanvas:
         if self._set_table(scale.color):
             self._levels = self._twin_levels = None  # every fill is resent in the new colours
         self._update_twin(state, twin, scale)
+        self._update_wireframe(state.display.wireframe)
         key = (frame.t, frame.mode, id(frame.X))
         levels = self._levels_for(state, frame, scale)
+        texture = state.texture() if state.display.color == "texture" else None
+        self._update_texture(frame, texture, key)
         if self.outline_only:
-            return self._update_outline(frame, key, levels)
+            return 1 if texture is not None else self._update_outline(frame, key, levels)
         if key == self._shown_key and np.array_equal(levels, self._levels):
             return 0
         moved = key != self._shown_key
@@ -372,26 +379,55 @@ class MeshCanvas:
         return count
 
     def _levels_for(self, state, frame, scale):
-        if state.display.color == "plain":  # plain fill; inverted triangles stay marked
-            return np.where(frame.distortion.inverted, LEVELS, -1).astype(np.int64)
+        if state.display.color in ("plain", "texture"):  # plain fill or none; inverted triangles stay marked
+            unmarked = -2 if state.display.color == "texture" and state.texture() is not None else -1
+            return np.where(frame.distortion.inverted, LEVELS, unmarked).astype(np.int64)
         return scale.levels(frame.distortion, LEVELS)
 
+    def _update_texture(self, frame, texture, key):
+        """Texture mode: the image painted through the texture coordinates under the items (their fill clear)."""
+        if texture is None:
+            if self._texture_shown is not None:
+                self._texture_shown = None
+                if self._splat is not None:
+                    self._splat.show(self.outline_only)
+                    self._shown_key = None  # the colour fill is painted again
+            return
+        if self._splat is None:
+            self._splat = RasterFill(self._fill_node, self.width, self.height)
+        if self._texture_image is not texture.image:
+            self._texture_image = texture.image
+            self._splat.set_texture(np.ascontiguousarray(texture.image))
+        view = (key, self.transform.scale, tuple(self.transform.offset), self.width, self.height)
+        if view != self._texture_shown:
+            self._texture_shown = view
+            self._splat.show(True)
+            self._splat.update_texture(self.transform.world_to_screen(frame.X), self._faces, texture.uv)
+
+    def _update_wireframe(self, on):
+        """Show or hide the triangle edges (one pass over the items when it changes)."""
+        if on == self._wire_shown or self.outline_only:
+            return
+        self._wire_shown = on
+        color = EDGE if on else (0, 0, 0, 0)
+        for item in self._triangles + (self._twin[1] if self._twin is not None and not self.outline_only else []):
+            _configure(item, color=color)
+
     def _send(self, items, X, levels, changed, moved):
-        fills = self._fills
-        plain = (*PLAIN_RGB, 255)
+        fills = [*self._fills, CLEAR, (*PLAIN_RGB, 255)]  # level -2: clear (the texture shows), -1: plain
         if moved:
             corners = X[self._faces].tolist()
             level_list = levels.tolist()
             changed_list = changed.tolist()
             for item, c, level, ch in zip(items, corners, level_list, changed_list):
                 if ch:
-                    _configure(item, p1=c[0], p2=c[1], p3=c[2], fill=plain if level < 0 else fills[level])
+                    _configure(item, p1=c[0], p2=c[1], p3=c[2], fill=fills[level])
                 else:
                     _configure(item, p1=c[0], p2=c[1], p3=c[2])
             return len(items)
         idx = np.flatnonzero(changed)
         for i, level in zip(idx.tolist(), levels[idx].tolist()):
-            _configure(items[i], fill=plain if level < 0 else fills[level])
+            _configure(items[i], fill=fills[level])
         return len(idx)
 
     def _update_outline(self, frame, key, levels):

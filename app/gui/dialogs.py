@@ -51,7 +51,9 @@ class FileDialogs:
                                         (".json",))
         self.pose_save_dialog = self._dialog("Save pose as (.txt keyframe / .obj)", self._chosen(state.save_pose),
                                              width, height, (".txt", ".obj"))
-        self._dialogs = {"save_pose": self.pose_save_dialog, "mesh": self.mesh_dialog, "pose": self.pose_dialog, "scene": self.scene_dialog,
+        self.image_dialog = self._dialog("New mesh from image (.png / .svg)", self._chosen(state.new_mesh_from_image),
+                                         width, height, (".png", ".svg", ".*"))
+        self._dialogs = {"image": self.image_dialog, "save_pose": self.pose_save_dialog, "mesh": self.mesh_dialog, "pose": self.pose_dialog, "scene": self.scene_dialog,
                          "key_pose": self.key_dialog, "save_scene": self.save_dialog}
 
     @staticmethod

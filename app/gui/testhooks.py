@@ -11,7 +11,7 @@ Set ``SHAPEINTERP_TEST_DIR`` to a directory and the app
   ``screenshot PATH``, ``t VALUE``, ``mode linear|arap`` (t kept),
   ``color plain|distortion``, ``measure NAME``, ``onion 0|1``,
   ``open MESH POSE``, ``open_pose POSE``, ``resize W H``, ``anchor K|centroid``, ``export_format FMT``,
-  ``open_scene PATH``, ``key_file POSE``, ``easing NAME``, ``save_scene PATH``,
+  ``open_scene PATH``, ``new_mesh IMAGE``, ``export OUT FORMAT METHOD``, ``key_file POSE``, ``easing NAME``, ``save_scene PATH``,
   ``key NAME``.
 
 Screenshots use ``dpg.output_frame_buffer``, which writes the PNG a
@@ -118,6 +118,10 @@ class TestHooks:
             dpg.set_viewport_height(int(args[1]))
         elif name == "anchor":
             state.set_anchor_text(args[0])
+        elif name == "new_mesh":
+            state.new_mesh_from_image(args[0])
+        elif name == "export":  # export OUT FORMAT METHOD: the dialog's job with the app's colours
+            state.start_export(state.export_job(args[0], args[1], args[2], state.playback.fps, (200, 200), False))
         elif name == "open_scene":
             state.open_scene(args[0])
         elif name == "key_file":

@@ -349,9 +349,12 @@ class App:
                                             max_clamped=True, callback=lambda s, v: st.display.set_ghosts(v))
             with dpg.tooltip(self.ghosts):
                 dpg.add_text("outlines of the frames before and after t, with the onion skin on")
+            self.wireframe = dpg.add_checkbox(label="wireframe (W)", default_value=st.display.wireframe,
+                                              callback=lambda s, v: st.display.set_wireframe(v))
         with dpg.group(horizontal=True):
             self.color = dpg.add_radio_button(COLOR_MODES, horizontal=True, default_value=st.display.color,
-                                              callback=lambda s, v: st.display.set_color(v))
+                                              callback=lambda s, v: st.show_texture() if v == "texture"
+                                              else st.display.set_color(v))
             self.side_by_side = dpg.add_checkbox(label="side by side (S)", default_value=st.display.side_by_side,
                                                  callback=lambda s, v: st.display.set_side_by_side(v))
         self.measure = dpg.add_combo([m.label for m in MEASURE_INFO.values()], label="measure (M)",
@@ -654,6 +657,7 @@ class App:
         self._set(self.onion, st.display.onion)
         self._set(self.ghosts, st.display.ghosts)
         self._set(self.side_by_side, st.display.side_by_side)
+        self._set(self.wireframe, st.display.wireframe)
         self._set(self.color, st.display.color)
         self._set(self.measure, MEASURE_INFO[st.display.measure].label)
         self._set(self.plots.axis_radio, st.display.plot_axis)
@@ -734,6 +738,7 @@ class App:
             "posing": st.posing is not None, "handles": [] if st.posing is None else list(map(str, st.posing.handles)),
             "pins": [] if st.posing is None else self.canvas.transform.world_to_screen(st.posing.targets).tolist(),
             "edge_error": self._edge_error(),
+            "texture_shown": self.canvas._texture_shown is not None, "wireframe": st.display.wireframe,
             "side_by_side": st.display.side_by_side, "ghosts_shown": self.canvas.ghosts_shown(),
             "focus": st.focus_face, "plot_axis": st.display.plot_axis,
             "hover": self._hover_face, "hover_text": dpg.get_value(self.hover_text), "mouse": None if self._mouse is None else self._mouse.tolist(),
