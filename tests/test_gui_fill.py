@@ -82,7 +82,8 @@ def outside_of(outline, grow):
 def check_fill_follows_outline(image, expected=None):
     """The numbers of the issue (bounding boxes), and the pixel-exact conditions; returns a summary.
 
-    ``expected`` is the mesh's box from :func:`expected_box`: the 2 px outline is centred on it.
+    ``expected`` is the mesh's box from :func:`expected_box`: the 2 px outline is centred on the
+    mesh's edge, and its dark core (``OUTLINE_MAX``) lies within about 0.8 px of it.
     """
     fill, outline = fill_and_outline(image)
     assert fill.sum() > 50_000 and outline.sum() > 1_000, "the mesh is not on the canvas"
@@ -98,10 +99,9 @@ def check_fill_follows_outline(image, expected=None):
                       fill_box[2] - outline_box[2], outline_box[3] - fill_box[3]])
     assert ((inset >= 0) & (inset <= 3)).all(), summary
     assert abs(inset[0] - inset[1]) <= 2 and abs(inset[2] - inset[3]) <= 2, f"off centre by more than 1 px: {summary}"
-    if expected is not None:  # pixel i covers [i, i + 1): the line's box is the mesh's, 1 px wider each side
-        centre = np.array(outline_box) + [0.5, 0.5, 0.5, 0.5]
-        grown = np.array(expected) + [-1, 1, -1, 1]
-        assert np.abs(centre - grown).max() <= 1.0, f"outline off the mesh's box {np.round(expected, 1)}: {summary}"
+    if expected is not None:  # the outermost dark pixels' centres (pixel i covers [i, i + 1)) are on the mesh's box
+        centre = np.array(outline_box) + 0.5
+        assert np.abs(centre - expected).max() <= 1.0, f"outline off the mesh's box {np.round(expected, 1)}: {summary}"
     # nowhere does the fill reach more than 1 px beyond the outline (also between the legs, under the arms)
     beyond = fill & outside_of(outline, grow=1)
     assert beyond.sum() == 0, f"{beyond.sum()} fill pixels outside the outline; {summary}"
