@@ -13,7 +13,6 @@ from shapeinterp.app import cli
 from shapeinterp.app.export import ExportJob, ExportOptionError, export_animation
 from shapeinterp.app.loading import default_files, load_input
 from shapeinterp.app.render import FrameRenderer, Panel, Texture
-from shapeinterp.core import Mesh
 from tests.support.cli import one_error, run
 from tests.test_raster import jittered_grid
 
@@ -126,14 +125,9 @@ def test_render_texture_needs_texture_coordinates(capsys, tmp_path):
     assert not (tmp_path / "a.png").exists()
 
 
-@dataclasses.dataclass(frozen=True)
-class _MeshWithUV(Mesh):
-    uv: np.ndarray = None
-
-
 def test_render_texture_writes_a_transparent_picture(capsys, tmp_path, monkeypatch, textured_man):
     man, uv, image = textured_man
-    mesh = _MeshWithUV(**{f.name: getattr(man.mesh, f.name) for f in dataclasses.fields(Mesh)}, uv=uv)
+    mesh = dataclasses.replace(man.mesh, uv=uv)  # the man with texture coordinates
     monkeypatch.setattr(cli, "load_input", lambda *args: dataclasses.replace(load_input(*args), mesh=mesh))
     mesh_path, pose = default_files()
     code, out, err = run(capsys, "render", mesh_path, pose, "--texture", image, "--t", "0,1",
