@@ -149,8 +149,11 @@ def test_anchor_field_undo_greyed_and_the_menus(fresh, tmp_path):
     fresh.screenshot(tmp_path / "menu.png")
     fresh.click(170, 37)  # ... its first entry, Play / pause
     fresh.wait_state(lambda s: s["playing"], what="Play from the menu")
+    x0, y0, x1, y1 = fresh.state()["boxes"]["status"]
+    fresh.click(x1 + 40, (y0 + y1) / 2)  # empty window space: the menu bar lets go of the keyboard
     fresh.key("space")
     fresh.wait_state(lambda s: not s["playing"], what="paused")
+    after_all_input(fresh, "keys after the menu")  # the shortcut keys act again
 
 
 def test_scene_keys_edit_play_save_and_reopen(fresh, tmp_path):
