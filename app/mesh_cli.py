@@ -24,13 +24,13 @@ import logging
 import math
 from pathlib import Path
 
-from ..core import display_path, textio
+from ..core import display_path
 from ..core.drawing import AUTO_SIMPLIFY_MAX_PX, DrawingMesher
 from ..core.image_outline import ALPHA_THRESHOLD, MIN_PART_PX, SIMPLIFY_PX
 from ..core.mtl import format_mtl, mtl_path_for
 from ..core.obj import format_obj
 from ..core.svg_outline import FLATTEN_TOLERANCE
-from ..core.triangulate import MAX_MIN_ANGLE_DEG, MIN_ANGLE_DEG
+from ..core.triangulate import MAX_MIN_ANGLE_DEG, MAX_TRIANGLES, MIN_ANGLE_DEG
 from .atomic import OutputError, atomic_file, check_file_target
 from .limits import Range
 from .loading import collected_warnings
@@ -41,7 +41,7 @@ __all__ = ["add_parser", "run", "TRIANGLES", "DEFAULT_TRIANGLES"]
 _LOG = logging.getLogger(__name__)
 
 #: Triangle counts that ``--triangles`` accepts, and the count without ``--triangles`` or ``--max-area``.
-TRIANGLES = Range(1, 5_000_000, integer=True)
+TRIANGLES = Range(1, MAX_TRIANGLES, integer=True)
 DEFAULT_TRIANGLES = 2000
 #: ``--min-angle`` in degrees.
 MIN_ANGLE = Range(0, MAX_MIN_ANGLE_DEG)
@@ -163,8 +163,6 @@ def run(args):
         mesh = mesher.mesh(triangles, args.max_area, args.min_angle)
     for note in notes:
         _LOG.warning("%s", note)
-    if mesh.n_faces > textio.MAX_FACES:
-        raise OutputError(f"{mesh.n_faces} triangles, more than the readers' limit of {textio.MAX_FACES}")
     outline = mesher.outline
     comments = [f"shapeinterp mesh of {display_path(args.image.name)}: {mesh.n_vertices} vertices, "
                 f"{mesh.n_faces} triangles, min angle {args.min_angle:g} deg",

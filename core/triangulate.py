@@ -31,7 +31,8 @@ from .errors import ArrayError
 from .geometry import signed_areas
 from .optional import require
 
-__all__ = ["triangulate_outline", "MIN_ANGLE_DEG", "MAX_MIN_ANGLE_DEG", "COUNT_TOLERANCE", "Triangulation"]
+__all__ = ["triangulate_outline", "MIN_ANGLE_DEG", "MAX_MIN_ANGLE_DEG", "COUNT_TOLERANCE", "MAX_TRIANGLES",
+           "Triangulation"]
 
 #: Default smallest angle of a triangle, in degrees.
 MIN_ANGLE_DEG = 28.0
@@ -39,6 +40,8 @@ MIN_ANGLE_DEG = 28.0
 MAX_MIN_ANGLE_DEG = 33.8
 #: ``triangles=N`` is met within this fraction (unless the outline alone needs more).
 COUNT_TOLERANCE = 0.1
+#: Most triangles a target may ask for: ``triangles``, or the filled area over ``max_area``.
+MAX_TRIANGLES = 5_000_000
 #: Tries of the area bound when aiming at a triangle count.
 COUNT_TRIES = 8
 
@@ -78,11 +81,15 @@ def _pslg(rings):
 
 
 def _hole_points(tri, vertices, segments, inside):
-    """One point in each region outside the filled outline (of a triangulation without refinement)."""
+    """One point in each region outside the filled outline, and the filled area.
+
+    From a triangulation of the rings without refinement: its triangles
+    fall into regions bounded by ring edges, each inside or outside.
+    """
     result = tri.triangulate({"vertices": vertices, "segments": segments}, "pQ")
     T = np.asarray(result["triangles"], np.int64)
     if len(T) == 0:
-        return np.zeros((0, 2))
+        return np.zeros((0, 2)), 0.0
     V = np.asarray(result["vertices"], np.float64)
     seg = np.sort(np.asarray(result.get("segments", segments), np.int64), axis=1)
     edges = np.sort(np.concatenate([T[:, [0, 1]], T[:, [1, 2]], T[:, [2, 0]]]), axis=1)
@@ -98,7 +105,9 @@ def _hole_points(tri, vertices, segments, inside):
     count, label = connected_components(graph, directed=False)
     first = np.unique(label, return_index=True)[1]
     centroids = V[T[first]].mean(axis=1)
-    return centroids[~inside(centroids)]
+    filled = inside(centroids)
+    area = float(np.abs(signed_areas(V, T))[filled[label]].sum())
+    return centroids[~filled], area
 
 
 def _refine(tri, vertices, segments, holes, min_angle, max_area):
@@ -148,11 +157,15 @@ def triangulate_outline(outline, triangles=None, max_area=None, min_angle=MIN_AN
     if max_area is not None and not (isinstance(max_area, (int, float)) and math.isfinite(max_area)
                                      and max_area > 0):
         raise ArrayError(f"max_area must be a positive number, got {max_area!r}")
-    if triangles is not None and not (isinstance(triangles, int) and triangles >= 1):
-        raise ArrayError(f"triangles must be a positive whole number, got {triangles!r}")
+    if triangles is not None and not (isinstance(triangles, int) and 1 <= triangles <= MAX_TRIANGLES):
+        raise ArrayError(f"triangles must be a whole number 1..{MAX_TRIANGLES:,}, got {triangles!r}")
     tri = _triangle()
     vertices, segments = _pslg(outline.rings)
-    holes = _hole_points(tri, vertices, segments, outline.inside)
+    holes, area = _hole_points(tri, vertices, segments, outline.inside)
+    if max_area is not None and area / max_area > MAX_TRIANGLES:
+        raise ArrayError(f"a largest triangle area of {max_area:g} gives about {area / max_area:,.0f} triangles "
+                         f"for the {area:,.0f} square units of the drawing, more than the limit of "
+                         f"{MAX_TRIANGLES:,}: give a larger area")
     if triangles is None:
         V, F = _refine(tri, vertices, segments, holes, min_angle, max_area)
         return Triangulation(V, F, max_area)

@@ -279,6 +279,9 @@ def test_area_and_angle_targets(tmp_path):
         mesher.mesh(min_angle=40.0)
     with pytest.raises(core.ArrayError, match="not both"):
         mesher.mesh(triangles=100, max_area=5.0)
+    with pytest.raises(core.ArrayError, match=r"a largest triangle area of 1e-06 gives about [\d,]+ triangles for "
+                       r"the [\d,]+ square units of the drawing, more than the limit of 5,000,000"):
+        mesher.mesh(max_area=1e-6)  # refused at once, before Triangle would make 10^10 triangles
 
 
 def test_too_few_triangles_for_the_outline_is_a_note(tmp_path):
@@ -405,6 +408,7 @@ def test_mesh_command_writes_a_textured_obj_and_its_mtl(tmp_path, capsys):
     (["--alpha-threshold", "0"], 2, ["--alpha-threshold", "expected an opacity in (0, 1]"]),
     (["--min-angle", "40"], 2, ["expected degrees in 0..33.8"]),
     (["--triangles", "many"], 2, ["expected a whole number of triangles"]),
+    (["--max-area", "1e-9"], 2, ["a largest triangle area of 1e-09 gives about", "more than the limit"]),
 ])
 def test_mesh_command_refuses_bad_options_in_one_line(args, code, fragments, tmp_path, capsys):
     from tests.support.cli import one_error, run
