@@ -762,16 +762,24 @@ def _vertex_uv(texture, faces, face_lines, counts, flines, n, path):
                       f"but {'only ' * bool(tex[k] < 0)}{limit[k]} 'vt' lines "
                       f"{'precede it' if tex[k] < 0 else 'are in the file'}; {_DROPPED}")
     tex_faces, _ = _triangulate(resolved, counts, flines)
-    values = uvt[tex_faces.ravel()]
-    finite = np.isfinite(values).all(axis=1) & (np.abs(values) <= MAX_COORDINATE).all(axis=1)
-    if not finite.all():
-        t = int(tex_faces.ravel()[np.flatnonzero(~finite)[0]])
+    tex = tex_faces.ravel()
+    used_vt = np.zeros(len(uvt), bool)
+    used_vt[tex] = True
+    bad = used_vt & ~(np.abs(uvt) <= MAX_COORDINATE).all(axis=1)  # NaN compares False
+    if bad.any():
+        t = int(np.flatnonzero(bad)[0])
         return None, (f"{where}:{vt_lines[t]}: texture coordinate {t + 1} is ({uvt[t, 0]:g}, {uvt[t, 1]:g}), "
                       f"expected finite numbers; {_DROPPED}")
     vertex = faces.ravel()
+    chosen = np.zeros(n, np.int64)
+    chosen[vertex] = tex  # one of each vertex's texture indices: their values agree unless there is a seam
+    differ = np.flatnonzero(chosen[vertex] != tex)
+    used = np.zeros(n, bool)
+    used[vertex] = True
     uv = np.zeros((n, 2))
-    uv[vertex] = values  # one of each vertex's corners: all agree unless there is a seam
-    if (uv[vertex] != values).any():
+    uv[used] = uvt[chosen[used]]
+    if len(differ) and (uvt[chosen[vertex[differ]]] != uvt[tex[differ]]).any():
+        values = uvt[tex]
         used, first = np.unique(vertex, return_index=True)
         uv[used] = values[first]
         seam = np.flatnonzero((uv[vertex] != values).any(axis=1))
