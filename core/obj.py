@@ -529,8 +529,9 @@ def _load_block(arr, starts, ends, keep, dtype, slashes=False, keyword=1, textur
         return np.zeros((0, 3), dtype)
     block = arr[np.repeat(keep, ends - starts + 1)]
     kw = np.cumsum(np.concatenate([[0], (ends - starts + 1)[keep][:-1]]))
-    for k in range(keyword):
-        block[kw + k] = _SPACE
+    block[kw] = _SPACE
+    if keyword == 2:
+        block[kw + 1] = _SPACE
     if texture:
         _keep_texture_index(block)
     elif slashes and not _blank_after_slash(block):
