@@ -2,9 +2,10 @@
 
 Mesh and pose I/O with clear errors (readers and writers, OBJ texture
 coordinates and their image), linear and as-rigid-as-possible
-interpolators (factor once, solve per frame), the anchor, per-triangle
-distortion, and meshes made from drawings (``mesh_drawing``; needs the
-optional ``mesh`` extra). No GUI code lives here.
+interpolators (factor once, solve per frame), ARAP posing by handles
+(``ARAPDeformer``), the anchor, per-triangle distortion, and meshes made
+from drawings (``mesh_drawing``; needs the optional ``mesh`` extra). No
+GUI code lives here.
 
 >>> from shapeinterp.core import read_mesh, read_pose, ARAPInterpolator   # doctest: +SKIP
 >>> mesh = read_mesh("man.obj")                                          # doctest: +SKIP
@@ -13,6 +14,7 @@ optional ``mesh`` extra). No GUI code lives here.
 """
 
 from .anchor import default_anchor, format_anchor, parse_anchor, resolve_anchor
+from .deform import ARAPDeformer, DeformResult, arap_deform
 from .drawing import DrawingMesher, mesh_drawing
 from .distortion import MEASURE_INFO, MEASURES, Distortion, DistortionSummary, Measure, measure_info
 from .errors import (
@@ -50,6 +52,7 @@ __all__ = [
     "read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames", "format_mtl",
     "mesh_drawing", "DrawingMesher", "EmptyDrawingError", "MissingDependencyError",
     "read_pose", "load_pose", "parse_keyframe", "format_pose", "write_pose", "Mesh", "Pose",
+    "ARAPDeformer", "DeformResult", "arap_deform",
     "LinearInterpolator", "ARAPInterpolator", "IdealMaps", "interpolate_frame", "METHODS", "METHOD_LABELS", "WEIGHTS",
     "parse_anchor", "format_anchor", "default_anchor", "resolve_anchor",
     "Distortion", "DistortionSummary", "Measure", "MEASURE_INFO", "MEASURES", "measure_info", "MIRROR_CHOICES",
