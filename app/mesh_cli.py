@@ -24,7 +24,7 @@ import logging
 import math
 from pathlib import Path
 
-from ..core import display_path
+from ..core import display_path, textio
 from ..core.drawing import AUTO_SIMPLIFY_MAX_PX, DrawingMesher
 from ..core.image_outline import ALPHA_THRESHOLD, MIN_PART_PX, SIMPLIFY_PX
 from ..core.mtl import format_mtl, mtl_path_for
