@@ -47,7 +47,7 @@ from common import (
     machine_line,
     median,
     run_worker,
-    write_readme_block,
+    publish,
 )
 from meshes import TURN_DEG, bent_bar, parse_sizes, size_label
 
@@ -373,12 +373,7 @@ def main(argv=None):
         shutil.rmtree(tmp, ignore_errors=True)
     text = markdown(results, info, command, args.rounds, quick=args.quick)
     print(text)
-    json_path = args.json or (None if args.no_readme else str(HERE / "results" / "arap.json"))
-    if json_path:
-        Path(json_path).parent.mkdir(parents=True, exist_ok=True)
-        Path(json_path).write_text(json.dumps({"command": command, "machine": info, "results": results}, indent=1))
-    if not args.no_readme:
-        write_readme_block("arap", text)
+    publish("arap", text, command, info, results, args.json, args.no_readme)
     bad = [(kind, res["size_label"], row["max_diff"]) for res in results
            for kind, row in res["rows"].items() if row["max_diff"] > TOLERANCE]
     if bad:

@@ -31,7 +31,6 @@ Usage (from the repository root)::
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import time
@@ -43,7 +42,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-from common import command_line, machine, machine_line, median, write_readme_block  # noqa: E402
+from common import command_line, machine, machine_line, median, publish  # noqa: E402
 from meshes import bent_bar, size_label  # noqa: E402
 
 from shapeinterp.app.posing import drag_budget  # noqa: E402
@@ -252,11 +251,7 @@ def main(argv=None):
     info, command = machine(), command_line(__file__)
     text = markdown(results, info, command)
     print(text)
-    json_path = args.json or (None if args.no_readme else str(HERE / "results" / "deform.json"))
-    if json_path:
-        Path(json_path).write_text(json.dumps({"command": command, "machine": info, "results": results}, indent=1))
-    if not args.no_readme:
-        write_readme_block("deform", text)
+    publish("deform", text, command, info, results, args.json, args.no_readme)
     bad = [row for row in results["iterations"] if not row["max_diff"] <= TOLERANCE]
     if bad:
         print(f"ours and libigl disagree beyond {TOLERANCE:g}: {bad}", file=sys.stderr)

@@ -31,7 +31,7 @@ import numpy as np
 
 from shapeinterp.core import write_obj
 
-from common import PeakMemory, command_line, machine, machine_line, median, run_worker, write_readme_block
+from common import PeakMemory, command_line, machine, machine_line, median, run_worker, publish
 from meshes import bent_bar, parse_sizes, size_label
 
 
@@ -167,12 +167,7 @@ def main(argv=None):
         shutil.rmtree(tmp, ignore_errors=True)
     text = markdown(results, info, command, rounds)
     print(text)
-    json_path = args.json or (None if args.no_readme else str(HERE / "results" / "io.json"))
-    if json_path:
-        Path(json_path).parent.mkdir(parents=True, exist_ok=True)
-        Path(json_path).write_text(json.dumps({"command": command, "machine": info, "results": results}, indent=1))
-    if not args.no_readme:
-        write_readme_block("io", text)
+    publish("io", text, command, info, results, args.json, args.no_readme)
     if not all(r["same_result"] for r in results):
         print("read_mesh and the line-by-line parser disagree", file=sys.stderr)
         return 1

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from common import PeakMemory, command_line, machine, machine_line, median, run_worker, write_readme_block
+from common import PeakMemory, command_line, machine, machine_line, median, run_worker, publish
 from meshes import bent_bar, parse_sizes, size_label
 
 HERE = Path(__file__).resolve().parent
@@ -254,12 +254,7 @@ def main(argv=None):
         shutil.rmtree(tmp, ignore_errors=True)
     text = markdown(results, info, command, args.rounds, quick=args.quick)
     print(text)
-    json_path = args.json or (None if args.no_readme else str(HERE / "results" / "keyframes.json"))
-    if json_path:
-        Path(json_path).parent.mkdir(parents=True, exist_ok=True)
-        Path(json_path).write_text(json.dumps({"command": command, "machine": info, "results": results}, indent=1))
-    if not args.no_readme:
-        write_readme_block("keyframes", text)
+    publish("keyframes", text, command, info, results, args.json, args.no_readme)
     bad = [res["size_label"] for res in results if res["two_key_max_diff"] > TOLERANCE]
     if bad:
         print(f"two-key sequences differ from ARAPInterpolator by more than {TOLERANCE:g}: {bad}", file=sys.stderr)

@@ -25,7 +25,6 @@ Usage (from the repository root)::
 from __future__ import annotations
 
 import argparse
-import json
 import shutil
 import sys
 import tempfile
@@ -36,7 +35,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw
 
-from common import command_line, machine, machine_line, median, write_readme_block
+from common import command_line, machine, machine_line, median, publish
 
 HERE = Path(__file__).resolve().parent
 
@@ -166,12 +165,7 @@ def main(argv=None):
         shutil.rmtree(tmp, ignore_errors=True)
     text = markdown(results, info, command, rounds, args.quick)
     print(text)
-    json_path = args.json or (None if args.no_readme else str(HERE / "results" / "mesh.json"))
-    if json_path:
-        Path(json_path).parent.mkdir(parents=True, exist_ok=True)
-        Path(json_path).write_text(json.dumps({"command": command, "machine": info, "results": results}, indent=1))
-    if not args.no_readme:
-        write_readme_block("mesh", text)
+    publish("mesh", text, command, info, results, args.json, args.no_readme)
     return 0
 
 

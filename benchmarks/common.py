@@ -159,3 +159,16 @@ def write_readme_block(name, text, readme=README):
     pattern = re.compile(re.escape(start) + r".*?" + re.escape(end), re.S)
     content = pattern.sub(lambda _: f"{start}\n{text.strip()}\n{end}", content, count=1)
     readme.write_text(content)
+
+
+def publish(name, text, command, info, results, json_path=None, no_readme=False):
+    """Write a benchmark's results: JSON (``json_path``, else ``results/NAME.json``) and the README block.
+
+    With ``no_readme`` (and no ``json_path``) nothing is written: quick runs only print.
+    """
+    path = json_path or (None if no_readme else str(Path(__file__).resolve().parent / "results" / f"{name}.json"))
+    if path:
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        Path(path).write_text(json.dumps({"command": command, "machine": info, "results": results}, indent=1))
+    if not no_readme:
+        write_readme_block(name, text)
