@@ -294,9 +294,10 @@ def build_parsers():
     render.add_argument("--wireframe", action=argparse.BooleanOptionalAction, default=None,
                         help=f"draw the triangle edges (default: only for meshes of at most "
                         f"{WIREFRAME_MAX_TRIANGLES:,} triangles)")
-    render.add_argument("--texture", type=Path, metavar="IMAGE", default=None,
+    render.add_argument("--texture", type=Path, metavar="IMAGE", default=None, nargs="?", const=MESH_IMAGE,
                         help="draw IMAGE on the mesh through its texture coordinates (OBJ 'vt', u right, v up), "
-                        "on a transparent background in PNG and GIF (MP4: white)")
+                        "on a transparent background in PNG and GIF (MP4: white); without IMAGE, the mesh's own "
+                        "image (its .mtl map_Kd, as 'shapeinterp mesh' writes it)")
 
     export = sub.add_parser("export", help="write the frames as mesh files", description="Write frame_0000.obj "
                             "... or frame_0000.txt ... into DIR, or all frames into one JSON file (an existing "
@@ -457,16 +458,25 @@ def _run_job(args, fmt, label):
     return EXIT_OK
 
 
+#: ``--texture`` given without an image: use the one the mesh names.
+MESH_IMAGE = Path("<the mesh's image>")
+
+
 def _texture(args, mesh):
     """The ``--texture`` image with the mesh's texture coordinates, or None without the option."""
     path = getattr(args, "texture", None)
     if path is None:
         return None
     uv = getattr(mesh, "uv", None)
+    name = mesh.path or args.mesh
     if uv is None:
-        name = mesh.path or args.mesh
         raise UsageError(f"--texture: {display_path(name) if name else 'the mesh'} has no texture coordinates "
                          "(OBJ 'vt' lines, faces 'f v/vt'); mesh the image with texture coordinates first")
+    if path == MESH_IMAGE:
+        if not mesh.image:
+            raise UsageError(f"--texture: {display_path(name) if name else 'the mesh'} names no image (an .mtl "
+                             "with map_Kd); give the image: --texture IMAGE")
+        path = mesh.image
     return Texture.read(path, uv)
 
 

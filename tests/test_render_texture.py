@@ -141,3 +141,18 @@ def test_render_texture_writes_a_transparent_picture(capsys, tmp_path, monkeypat
                        "--out", tmp_path / "b.png")
     assert code == 2
     one_error(err, "missing.png", "cannot read the texture image")
+
+
+def test_texture_without_an_image_uses_the_meshs_own(capsys, tmp_path):
+    from tests.support.paths import ASSETS
+    out = tmp_path / "own.png"
+    code, _, err = run(capsys, "render", ASSETS / "man_textured.obj", ASSETS / "man_textured_key1.txt",
+                       "--texture", "--t", "0", "--size", "80x80", "--out", out)
+    assert code == 0, err
+    with Image.open(out) as sheet:
+        pixels = np.asarray(sheet.convert("RGBA"))
+    brown = (np.abs(pixels[..., :3].astype(int) - [190, 120, 60]).max(axis=2) < 60) & (pixels[..., 3] > 200)
+    assert brown.sum() > 300, "the gingerbread texture is drawn"
+    mesh, pose = default_files()
+    code, _, err = run(capsys, "render", mesh, pose, "--texture", "--t", "0", "--out", tmp_path / "b.png")
+    assert code == 2 and "no texture coordinates" in err[0]
