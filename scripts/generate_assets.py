@@ -29,7 +29,8 @@ Files written (all y up, 1-based OBJ indices, counter-clockwise faces):
     The gingerbread man drawn in colour (icing, eyes, smile, buttons) as a
     PNG with alpha, meshed by ``shapeinterp mesh`` (texture coordinates,
     the image named in the ``.mtl``; pixels, y up), and key poses of its
-    limbs (:func:`generate_textured`). Needs the ``mesh`` extra.
+    limbs with ``man_textured.json``, their scene (:func:`generate_textured`).
+    Needs the ``mesh`` extra.
 
 Usage::
 
@@ -854,8 +855,10 @@ TEXTURED_KEYS = (
     (95.0, 40.0, -20.0, -20.0),  # the keyframe.txt pose: one arm up, the other down, legs swung
     (-30.0, -45.0, 15.0, 15.0),  # the other way round
 )
+#: Times (seconds) of the textured scene's keys: the rest pose, each key pose in turn, the rest pose again.
+TEXTURED_TIMES = (0.0, 0.8, 1.6, 2.6, 3.4)
 TEXTURED_FILES = ("man_textured.png", "man_textured.obj", "man_textured.mtl",
-                  *("man_textured_key%d.txt" % (i + 1) for i in range(len(TEXTURED_KEYS))))
+                  *("man_textured_key%d.txt" % (i + 1) for i in range(len(TEXTURED_KEYS))), "man_textured.json")
 
 
 def drawing_frame():
@@ -956,7 +959,7 @@ def _icing_bands(loop, inset=0.05):
 
 
 def generate_textured():
-    """Draw the textured man, mesh it with ``shapeinterp mesh`` and pose it into key poses.
+    """Draw the textured man, mesh it with ``shapeinterp mesh``, pose it into key poses and a scene.
 
     The key poses rotate the limbs of ``MAN_LIMBS`` (about the same pivots
     as ``keyframe.txt``) by the angles of ``TEXTURED_KEYS``, in the mesh's
@@ -965,8 +968,9 @@ def generate_textured():
     Returns
     -------
     dict of str to bytes
-        File name to content: the PNG, the OBJ (with vt), its MTL, and one
-        pose file per key.
+        File name to content: the PNG, the OBJ (with vt), its MTL, one
+        pose file per key, and ``man_textured.json``, the scene of the
+        rest pose, the keys in turn and the rest pose again.
     """
     import tempfile
 
@@ -990,6 +994,11 @@ def generate_textured():
         posed = [limb._replace(rotation_deg=a) for limb, a in zip(limbs, angles)]
         pose = pose_limbs(model, posed) * DRAWING_SCALE + origin
         files["man_textured_key%d.txt" % (i + 1)] = format_pose(pose, precision=PRECISION).encode("ascii")
+    poses = (None, *("man_textured_key%d.txt" % (i + 1) for i in range(len(TEXTURED_KEYS))), None)
+    keys = tuple(SceneKey(t, None if name is None else Path(name), parse_easing("easeInOutSine"))
+                 for t, name in zip(TEXTURED_TIMES, poses))
+    scene = Scene(mesh=Path("man_textured.obj"), keys=keys, fps=30.0, interpolation="smooth")
+    files["man_textured.json"] = format_scene(scene, "man_textured.json").encode("ascii")
     return files
 
 

@@ -503,3 +503,19 @@ def test_svg_overlapping_shapes_and_a_self_crossing_path_fill_their_union(tmp_pa
     expected = (discs | bow).sum() * 0.0625
     area = core.geometry.signed_areas(mesh.vertices, mesh.faces).sum()
     assert abs(area - expected) < 0.005 * expected
+
+
+def test_the_bundled_textured_scene_loads_with_its_texture():
+    from shapeinterp.core import load_scene
+    from shapeinterp.core.geometry import signed_areas
+    from tests.support.paths import ASSETS
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        loaded = load_scene(ASSETS / "man_textured.json")
+    assert loaded.mesh.uv is not None and loaded.mesh.image is not None
+    assert len(loaded.scene.keys) >= 5 and len(loaded.poses) == len(loaded.scene.keys)
+    arap = loaded.interpolator()
+    rest = signed_areas(loaded.mesh.vertices, loaded.mesh.faces)
+    for t in np.linspace(0, loaded.scene.keys[-1].time, 9):
+        assert (signed_areas(arap.at(t), loaded.mesh.faces) > 0.2 * rest).all(), t
