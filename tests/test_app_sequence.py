@@ -165,3 +165,15 @@ def test_new_mesh_from_image_opens_it_textured(state, tmp_path):
 def test_texture_is_refused_without_one(state):
     assert not state.show_texture() and "has no texture" in state.status_message
     assert state.display.color == "distortion"
+
+
+def test_obj_frames_keep_texture_coordinates(tmp_path):
+    from shapeinterp.app.export import export_animation
+    from shapeinterp.app.loading import load_input
+    from shapeinterp.core import read_mesh
+    loaded = load_input(ASSETS / "man_textured.obj", ASSETS / "man_textured_key1.txt")
+    state = AppState(loaded, ASSETS / "man_textured.obj", ASSETS / "man_textured_key1.txt")
+    state.playback.set_frames(3)
+    out = export_animation(state.export_job(tmp_path / "frames", "obj", "arap", 30, (64, 64), False))
+    frame = read_mesh(sorted(out.glob("*.obj"))[1])
+    np.testing.assert_allclose(frame.uv, loaded.mesh.uv, atol=1e-9)

@@ -247,7 +247,7 @@ def _write_pngs(target, images, job, steps):
 
 
 def _write_objs(target, frames, job, steps):
-    objs = ObjFrames(job.mesh.faces, job.mesh.n_vertices)
+    objs = ObjFrames(job.mesh.faces, job.mesh.n_vertices, uv=job.mesh.uv)  # frames keep the texture coordinates
     with atomic_dir(target) as tmp:
         for i, (t, X) in enumerate(frames):
             objs.write(tmp / frame_name(i, job.frames, "obj"), X,

@@ -56,6 +56,9 @@ WARNING_LINES = 2
 #: Room right of the timeline for the time text; height of the key strip above it.
 TIME_TEXT_W = 130
 KEY_STRIP_H = 14
+#: Modifier keys, and the frames after its release that a modifier still makes a chord.
+MODIFIER_KEYS = (dpg.mvKey_LControl, dpg.mvKey_RControl, dpg.mvKey_LShift, dpg.mvKey_RShift)
+CHORD_FRAMES = 2
 #: Width of the export dialog.
 EXPORT_WIDTH = 520
 ACTIVE_BUTTON = (40, 110, 190, 255)
@@ -221,6 +224,7 @@ class App:
         self._side_by_side = False
         self._pose_drag = self._pose_last = self._box_from = None
         self._edge_cache = None
+        self._modifier_seen = {}
         dpg.create_context()
         self._build()
 
@@ -395,15 +399,23 @@ class App:
 
     # ------------------------------------------------------------------ input
 
-    @staticmethod
-    def _modifier(*keys):
-        """A modifier is part of this key's chord if it is down, or was released in this same frame.
+    def _modifier(self, *keys):
+        """A modifier is part of this key's chord if it is down, or was down in the last frame or two.
 
         ImGui applies a burst of events one frame at a time per key only, so
-        the modifier's release can arrive in the frame of the key's press
-        (``xdotool key ctrl+o``); it still belongs to the chord.
+        the modifier's release can arrive in the frame of the key's press, or
+        before it (``xdotool key ctrl+o``); it still belongs to the chord.
         """
-        return any(dpg.is_key_down(k) or dpg.is_key_released(k) for k in keys)
+        frame = dpg.get_frame_count()
+        return any(dpg.is_key_down(k) or dpg.is_key_released(k) or frame - self._modifier_seen.get(k, -99) <= CHORD_FRAMES
+                   for k in keys)
+
+    def _poll_modifiers(self):
+        """Per frame: remember the last frame each modifier was down (see :meth:`_modifier`)."""
+        frame = dpg.get_frame_count()
+        for k in MODIFIER_KEYS:
+            if dpg.is_key_down(k) or dpg.is_key_released(k):
+                self._modifier_seen[k] = frame
 
     def _key_pressed(self, sender, code):
         name = KEY_NAMES.get(code)
@@ -804,6 +816,7 @@ class App:
                 st.playback.tick(min(now - last, 0.25))
                 st.keyboard.tick(min(now - last, 0.25))
                 last = now
+                self._poll_modifiers()
                 self._poll_mouse()
                 self._poll_pose()
                 self._poll_dialogs()
