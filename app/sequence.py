@@ -47,6 +47,9 @@ class AppKey:
         The pose is the mesh's own vertices (a scene's ``"pose": null``).
     mirror : str
         How ``source`` was read.
+    handles : tuple
+        The Pose mode handles the key was posed with (vertices, or tuples of
+        them for rigid regions); Pose mode on this key starts with them.
     """
 
     time: float
@@ -55,6 +58,7 @@ class AppKey:
     source: str | None = None
     is_rest: bool = False
     mirror: str = "auto"
+    handles: tuple = ()
 
 
 class Sequence:
@@ -191,20 +195,22 @@ class Sequence:
         keys[k] = replace(keys[k], easing=parsed)
         return self._with(keys)
 
-    def with_key(self, time, pose, source=None, mirror="auto"):
+    def with_key(self, time, pose, source=None, mirror="auto", handles=()):
         """A new key at ``time`` (not at an existing key's time), with linear easing."""
         time = float(time)
         at = self.key_at(time)
         if at is not None:
             raise SequenceEditError(f"key {at} is already at {time:g} s: move or delete it first")
-        key = AppKey(time, np.array(pose, dtype=np.float64), parse_easing("linear"), source, False, mirror)
+        key = AppKey(time, np.array(pose, dtype=np.float64), parse_easing("linear"), source, False, mirror,
+                     tuple(handles))
         keys = sorted([*self.keys, key], key=lambda k: k.time)
         return self._with(keys)
 
-    def with_pose(self, k, pose, source=None, mirror="auto"):
-        """Key ``k`` with another pose (read from ``source``)."""
+    def with_pose(self, k, pose, source=None, mirror="auto", handles=()):
+        """Key ``k`` with another pose (read from ``source``, or posed with ``handles``)."""
         keys = list(self.keys)
-        keys[k] = replace(keys[k], pose=np.array(pose, dtype=np.float64), source=source, is_rest=False, mirror=mirror)
+        keys[k] = replace(keys[k], pose=np.array(pose, dtype=np.float64), source=source, is_rest=False, mirror=mirror,
+                          handles=tuple(handles))
         return self._with(keys)
 
     def without_key(self, k):

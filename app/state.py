@@ -436,7 +436,12 @@ class AppState:
     def enter_pose_mode(self):
         """Edit from the current frame (paused): handles pin vertices; dragging them poses the mesh."""
         self.playback.playing = False
-        self.posing = PoseEditor(self.mesh, start=self.frame().X)
+        k = self.seq.key_at(self.time)  # on a key posed before: its handles again
+        handles = self.seq.keys[k].handles if k is not None else ()
+        try:
+            self.posing = PoseEditor(self.mesh, start=self.frame().X, handles=handles)
+        except ShapeInterpError:  # handles the solver no longer takes: start without
+            self.posing = PoseEditor(self.mesh, start=self.frame().X)
         self._frame = None
         LOG.info("pose mode at t=%.3f", self.time)
         self._changed()
@@ -461,9 +466,10 @@ class AppState:
         """Set key: the pose being edited becomes the key at the current time (replacing one there)."""
         if self.posing is None:
             return self._notice_text("Set key works in Pose mode (P)") or False
-        pose, time = self.posing.pose.copy(), self.time
+        pose, time, handles = self.posing.pose.copy(), self.time, self.posing.handles
         k = self.seq.key_at(time)
-        make = (lambda seq: seq.with_pose(k, pose)) if k is not None else (lambda seq: seq.with_key(time, pose))
+        make = (lambda seq: seq.with_pose(k, pose, handles=handles)) if k is not None else \
+            (lambda seq: seq.with_key(time, pose, handles=handles))
         if not self._edit(make):
             return False
         self.selected_key = self.seq.key_at(time)

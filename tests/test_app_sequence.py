@@ -132,10 +132,18 @@ def test_pose_mode_sets_and_replaces_keys(man):
     np.testing.assert_array_equal(state.seq.keys[1].pose, moved)
     editor.move_handle(1, editor.targets[1] + [0.0, 0.5])
     assert state.set_key_from_pose() and len(state.seq.keys) == 3, "a key at this time is replaced"
+    assert state.seq.keys[1].handles == (left, right), "the key keeps the handles it was posed with"
     assert state.delete_handle() and len(state.posing.handles) == 1
     state.toggle_pose_mode()
     assert state.posing is None
     np.testing.assert_array_equal(state.frame().X, state.seq.keys[1].pose)  # the key is in place at t = 0.5
+    state.toggle_pose_mode()  # Pose mode on that key again: its handles are back, the pose unmoved
+    assert state.posing.handles == (left, right)
+    np.testing.assert_array_equal(state.posing.pose, state.seq.keys[1].pose)
+    state.leave_pose_mode()
+    state.playback.set_t(0.25)
+    state.toggle_pose_mode()
+    assert state.posing.handles == (), "between keys Pose mode starts without handles"
 
 
 def _drawing(path):
