@@ -9,6 +9,10 @@ playback). No GUI toolkit here.
 
 from __future__ import annotations
 
+import logging
+
+LOG = logging.getLogger(__name__)
+
 __all__ = ["SHORTCUTS", "KEY_ACTIONS", "MENUS", "shortcut_for", "REPEATING", "HOLD_DELAY_S", "HOLD_RATE_HZ", "KeyLatch", "Keyboard"]
 
 #: Every keyboard and mouse shortcut, as the help overlay lists it:
@@ -270,6 +274,7 @@ class Keyboard:
             The action performed.
         """
         if not self.latch.press(key) or typing:
+            LOG.debug("key %s: %s", key, "typing" if typing else "held")
             return None
         action = KEY_ACTIONS.get(key)
         if action is None and key.startswith("shift+"):

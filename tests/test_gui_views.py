@@ -35,7 +35,8 @@ def fresh(app):
     app.wait_state(lambda s: not s["side_by_side"] and s["viewport"] == [1280, 820], what="the default view")
     app.focus()
     after_all_input(app, "the fixture's commands")  # the layout has settled (widget boxes are where drawn)
-    after_all_input(app, "the onion back")
+    app.command("onion 0")
+    app.wait_state(lambda s: not s["onion"], what="the onion skin off again")
     return app
 
 
@@ -111,15 +112,10 @@ def test_layout_fits_small_and_large_windows(fresh, tmp_path):
             assert boxes["summary_plot"][3] <= boxes["canvas"][3] + 1, (w, h, boxes)  # the side panel is as tall
 
 
-@pytest.fixture(scope="module")
-def seed_app(display, seed_dir, tmp_path_factory):
-    with RunningApp(display, args=(seed_dir / "man.obj", seed_dir / "keyframe.txt"),
-                    workdir=tmp_path_factory.mktemp("seed")) as running:
-        yield running
-
-
 @pytest.mark.seed
-def test_seed_inverted_triangle_274(seed_app, tmp_path):
+def test_seed_inverted_triangle_274(fresh, seed_dir, tmp_path):
+    seed_app = fresh  # the one app of this module (a second window would take the keyboard focus)
+    seed_app.command(f"open {seed_dir / 'man.obj'} {seed_dir / 'keyframe.txt'}")
     s = seed_app.wait_state(lambda s: "inverted" in s["warnings"], 20, "the inverted warning")
     assert "(triangle 274)" in s["warnings"]
     seed_app.command("measure area_ratio", "t 1")
@@ -133,6 +129,9 @@ def test_seed_inverted_triangle_274(seed_app, tmp_path):
     assert red > 100 and red > 4 * red_before, f"zoomed in, the inverted triangle shows in red ({red_before} -> {red} px)"
     seed_app.key("f")
     seed_app.wait_state(lambda s: s["focus"] is None, what="fit ends the focus")
+    mesh, pose = ASSETS / "man.obj", ASSETS / "keyframe.txt"
+    seed_app.command(f"open {mesh} {pose}", "measure deviation")
+    seed_app.wait_state(lambda s: s["n_faces"] == 642, 20, "the man again")
 
 
 def test_anchor_field_undo_greyed_and_the_menus(fresh, tmp_path):

@@ -44,8 +44,13 @@ def after_all_input(app, what, timeout=10.0):
     checking that something did not happen. Toggles the onion skin.
     """
     onion = app.state()["onion"]
-    app.key("o")
-    return app.wait_state(lambda s: s["onion"] != onion, timeout, f"O after {what}")
+    # held until the app has seen it: a press and release inside one slow frame (a large mesh loading,
+    # the machine busy) can reach Dear PyGui as no press at all
+    app._xdotool("keydown", "o")
+    try:
+        return app.wait_state(lambda s: s["onion"] != onion, timeout, f"O after {what}")
+    finally:
+        app._xdotool("keyup", "o")
 
 
 def type_into(app, widget, text, tries=3):
