@@ -1046,7 +1046,9 @@ class AppState:
         """The onion skin's neighbouring frames: before t, then after, nearest first.
 
         :attr:`Display.ghosts` on each side, :attr:`Display.ghost_spacing`
-        frames apart, in the current mode; those outside [0, 1] are left out.
+        frames apart, on the timeline's frames (from the frame nearest t), in
+        the current mode; those outside the timeline are left out. As t moves
+        on by a frame, all but one of them are the frames shown before (kept).
 
         Returns
         -------
@@ -1054,14 +1056,15 @@ class AppState:
             Positions and opacity (1 nearest, fading with distance).
         """
         d, pb = self.display, self.playback
-        step = d.ghost_spacing / max(pb.frames - 1, 1)
+        last = max(pb.frames - 1, 1)
         out, cache = [], {}
         for sign in (-1, 1):
             for k in range(1, d.ghosts + 1):
-                t = round(pb.t + sign * k * step, 12)
-                if not 0.0 <= t <= 1.0:
+                index = pb.frame_index + sign * k * d.ghost_spacing
+                if not 0 <= index <= last:
                     continue
-                key = (t, self.mode, self.anchor, id(self.interpolator))
+                t = index / last
+                key = (index, last, self.mode, self.anchor, id(self.interpolator))
                 X = self._ghosts.get(key)
                 if X is None:
                     X = self.interpolator.at(self.seq.time_of(t))
