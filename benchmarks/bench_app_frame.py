@@ -65,7 +65,9 @@ VIEWS = {
     "plain": ("plain", False, 0),
     "distortion": ("distortion", False, 0),
     "both+ghosts": ("distortion", True, 2),
+    "texture": ("texture", False, 0),
 }
+#: (The texture view is measured on the meshes that have one: the grid gets a striped picture.)
 
 
 def measure_frames(state, frames=120, color="distortion", side_by_side=False, ghosts=0):
@@ -90,6 +92,10 @@ def measure_frames(state, frames=120, color="distortion", side_by_side=False, gh
 
     app = App(state, hooks=None, headless=True)
     try:
+        if color == "texture":  # the image alone, without the wireframe
+            if state.texture() is None:
+                return None
+            state.display.set_wireframe(False)
         state.display.set_color(color)
         state.display.set_side_by_side(side_by_side)
         state.display.set_onion(ghosts > 0)
@@ -111,12 +117,27 @@ def measure_frames(state, frames=120, color="distortion", side_by_side=False, gh
             "color": color, "side_by_side": bool(side_by_side), "ghosts": int(ghosts)}
 
 
+def _grid_picture(size=(512, 256)):
+    """A striped RGBA picture for the grid's texture, written once to a temporary file; its path."""
+    import tempfile
+    from PIL import Image
+    y, x = np.mgrid[0:size[1], 0:size[0]]
+    rgba = np.stack([(x * 255 // size[0]), (y * 255 // size[1]), ((x // 32 + y // 32) % 2) * 255,
+                     np.full_like(x, 255)], axis=-1).astype(np.uint8)
+    path = tempfile.NamedTemporaryFile(suffix=".png", delete=False).name
+    Image.fromarray(rgba, "RGBA").save(path)
+    return path
+
+
 def _cases():
     mesh_path, pose_path = default_files()
     yield "gingerbread man (assets/man.obj)", lambda: AppState(load_input(mesh_path, pose_path), mesh_path,
                                                                pose_path)
     mesh, Q = bend_grid(71, 37)
-    yield f"bent grid ({mesh.n_faces} triangles)", lambda: AppState(loaded_from_arrays(mesh, Q), "grid", "bent")
+    image = _grid_picture()
+    lo, hi = mesh.vertices.min(axis=0), mesh.vertices.max(axis=0)
+    textured = Mesh.from_arrays(mesh.vertices, mesh.faces, "<grid>", uv=(mesh.vertices - lo) / (hi - lo), image=image)
+    yield f"bent grid ({mesh.n_faces} triangles)", lambda: AppState(loaded_from_arrays(textured, Q), "grid", "bent")
     large = mesh_path.parent / "large.obj", mesh_path.parent / "large_pose.txt"
     yield "large.obj", lambda: AppState(load_input(*large), *large)
 
@@ -132,7 +153,10 @@ def main(argv=None):
         if args.skip_large and name == "large.obj":
             continue
         for view, (color, both, ghosts) in VIEWS.items():
-            result = dict(case=name, view=view, **measure_frames(make(), args.frames, color, both, ghosts))
+            measured = measure_frames(make(), args.frames, color, both, ghosts)
+            if measured is None:  # a view the mesh has not (no texture)
+                continue
+            result = dict(case=name, view=view, **measured)
             gc.unfreeze()  # App froze the garbage collector's view; let this case's objects go
             gc.collect()
             if args.json:

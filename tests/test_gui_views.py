@@ -264,6 +264,12 @@ def test_new_mesh_from_image_posed_played_and_exported(fresh, tmp_path):
     red = (np.abs(img - [230, 60, 40]).max(axis=2) < 25).sum()
     blue = (np.abs(img - [40, 80, 230]).max(axis=2) < 25).sum()
     assert red > 2000 and blue > 2000, "the picture is drawn on the mesh"
+    fresh.key("w")  # without the wireframe: the picture alone (no triangle items drawn)
+    fresh.wait_state(lambda s: not s["wireframe"], what="wireframe off")
+    img = canvas(fresh, fresh.screenshot(tmp_path / "texture_only.png")).astype(int)
+    assert (np.abs(img - [230, 60, 40]).max(axis=2) < 25).sum() > red, "more of the picture shows without edges"
+    fresh.key("w")
+    fresh.wait_state(lambda s: s["wireframe"], what="wireframe on")
     # pose: pin the left end, drag the right end up, make that the end key
     from shapeinterp.core import read_mesh
     V = read_mesh(tmp_path / "art_mesh.obj").vertices

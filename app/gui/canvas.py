@@ -204,8 +204,9 @@ class MeshCanvas:
         else:
             corners = X[self._faces].tolist()
             fill = self._fills[0]
+            self._tri_node = dpg.add_draw_node(parent=self._mesh_node)
             self._triangles = [dpg.draw_triangle(c[0], c[1], c[2], color=EDGE, fill=fill, thickness=1,
-                                                 parent=self._mesh_node) for c in corners]
+                                                 parent=self._tri_node) for c in corners]
             self._outline_items = []
             if self._splat is not None:
                 self._splat.show(False)
@@ -218,6 +219,7 @@ class MeshCanvas:
         self._shown_key = None
         self._texture_shown = self._texture_image = None
         self._wire_shown = True
+        self._items_shown = True
 
     def _build_twin(self, X):
         node = dpg.add_draw_node(parent=self._mesh_node)
@@ -370,6 +372,13 @@ class MeshCanvas:
         self._update_texture(frame, texture, key)
         if self.outline_only:
             return 1 if texture is not None else self._update_outline(frame, key, levels)
+        items_shown = texture is None or state.display.wireframe  # the texture alone needs no triangle items
+        if items_shown != self._items_shown:
+            self._items_shown = items_shown
+            dpg.configure_item(self._tri_node, show=items_shown)
+            self._shown_key = None  # positions are sent again when they show
+        if not items_shown:
+            return 1
         if key == self._shown_key and np.array_equal(levels, self._levels):
             return 0
         moved = key != self._shown_key
