@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core.geometry import signed_areas
+from ..core.geometry import flipped_triangles, signed_areas
 from ..core import (
     METHOD_LABELS,
     METHODS,
@@ -177,6 +177,7 @@ class AppState:
         self.posing = None
         self._texture = None
         self._end_inverted = None
+        self._areas_of = self._box_of = None
         self._frame = None
         self._twin_cache = None
         self._ghosts = {}
@@ -274,8 +275,7 @@ class AppState:
         """int : triangles of the last key inverted against the mesh."""
         cached = self._end_inverted
         if cached is None or cached[0] is not self.Q:  # asked every drawn frame: once per end pose
-            P, F = self.mesh.vertices, self.mesh.faces
-            count = int(np.count_nonzero(np.sign(signed_areas(P, F)) * np.sign(signed_areas(self.Q, F)) <= 0))
+            count = len(flipped_triangles(self.mesh.vertices, self.Q, self.mesh.faces))
             self._end_inverted = cached = (self.Q, count)
         return cached[1]
 
@@ -858,11 +858,19 @@ class AppState:
     def _anchor_point(self, arap, anchor, time):
         points = arap.anchor_points(time)  # (components, 2)
         if anchor == "centroid":
-            F = self.mesh.faces
-            weights = np.bincount(arap.labels[F[:, 0]], np.abs(signed_areas(self.mesh.vertices, F)),
-                                  minlength=arap.n_components)
+            weights = self._component_areas(arap)
             return weights @ points / weights.sum()
         return points[arap.labels[anchor if isinstance(anchor, int) else anchor[0]]]
+
+    def _component_areas(self, arap):
+        """(c,) float64 array : each component's rest area (the centroid's weights), once per mesh."""
+        cached = self._areas_of
+        if cached is None or cached[0] is not self.mesh:  # the anchor marker asks every drawn frame
+            F = self.mesh.faces
+            areas = np.bincount(arap.labels[F[:, 0]], np.abs(signed_areas(self.mesh.vertices, F)),
+                                minlength=arap.n_components)
+            self._areas_of = cached = (self.mesh, areas)
+        return cached[1]
 
     def anchor_position(self):
         """Where the anchor is at the current t: (2,) float64 array."""
@@ -1000,7 +1008,13 @@ class AppState:
         return f
 
     def _box(self):
-        """The box of the mesh, every key and both methods' frames halfway between keys."""
+        """The box of the mesh, every key and both methods' frames halfway between keys (once per sequence and anchor)."""
+        key = (self.seq, self.anchor)
+        if self._box_of is None or self._box_of[0] != key:  # side by side asks at every new t
+            self._box_of = (key, self._solve_box())
+        return self._box_of[1]
+
+    def _solve_box(self):
         seq, used = self.seq, self.mesh.used
         times = np.asarray(seq.times)
         middles = (times[:-1] + times[1:]) / 2

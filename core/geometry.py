@@ -13,6 +13,7 @@ from scipy.sparse.csgraph import connected_components
 __all__ = [
     "edge_matrices",
     "signed_areas",
+    "flipped_triangles",
     "edge_areas",
     "inverse_2x2",
     "triangle_maps",
@@ -66,6 +67,22 @@ def signed_areas(V, F):
     areas : (m,) float64 array
     """
     return edge_areas(edge_matrices(V, F))
+
+
+def flipped_triangles(P, Q, F):
+    """Triangles of pose Q inverted or degenerate against pose P (their areas' signs differ, or one is 0).
+
+    Parameters
+    ----------
+    P, Q : (n, 2) float64 arrays
+    F : (m, 3) int64 array
+
+    Returns
+    -------
+    (k,) int64 array
+        Their indices, ascending.
+    """
+    return np.flatnonzero(np.sign(signed_areas(P, F)) * np.sign(signed_areas(Q, F)) <= 0)
 
 
 def edge_areas(E):

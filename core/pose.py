@@ -30,7 +30,7 @@ from .errors import (
     VertexCountError,
     display_path,
 )
-from .geometry import polar_2x2, signed_areas, triangle_maps
+from .geometry import flipped_triangles, polar_2x2, signed_areas, triangle_maps
 from .mesh import MAX_COORDINATE, Mesh, as_vertices, coordinate_problem, first_bad_row
 from .obj import LOADTXT_ONLY_BLANKS, parse_obj_data
 from . import textio
@@ -408,7 +408,7 @@ def _apply_mirror(Q, mesh, path, mirror):
         applied = mirror
     if applied:
         Q = Q * _FLIPS[applied]
-    flipped = np.flatnonzero(np.sign(signed_areas(P, F)) * np.sign(signed_areas(Q, F)) <= 0)
+    flipped = flipped_triangles(P, Q, F)
     inverted = len(flipped)
     if inverted:
         shown = ", ".join(map(str, flipped[:_NAMED_INVERTED].tolist())) + (", ..." if inverted > _NAMED_INVERTED else "")

@@ -202,11 +202,8 @@ class MeshCanvas:
             self._triangles = []
             self._outline_items = []  # the fill draws the outline (RasterFill)
         else:
-            corners = X[self._faces].tolist()
-            fill = self._fills[0]
             self._tri_node = dpg.add_draw_node(parent=self._mesh_node)
-            self._triangles = [dpg.draw_triangle(c[0], c[1], c[2], color=EDGE, fill=fill, thickness=1,
-                                                 parent=self._tri_node) for c in corners]
+            self._triangles = self._triangle_items(X, self._tri_node)
             self._outline_items = []
             if self._splat is not None:
                 self._splat.show(False)
@@ -227,9 +224,14 @@ class MeshCanvas:
             items = [dpg.draw_polyline(X[loop].tolist(), color=OUTLINE, thickness=2, parent=node)
                      for loop in self._loops]
         else:
-            items = [dpg.draw_triangle(c[0], c[1], c[2], color=EDGE, fill=self._fills[0], thickness=1,
-                                       parent=node) for c in X[self._faces].tolist()]
+            items = self._triangle_items(X, node)
         self._twin = (node, items)
+
+    def _triangle_items(self, X, parent):
+        """One draw_triangle per face of pose X (wireframe edge, the lowest level's fill) under ``parent``."""
+        fill = self._fills[0]
+        return [dpg.draw_triangle(c[0], c[1], c[2], color=EDGE, fill=fill, thickness=1, parent=parent)
+                for c in X[self._faces].tolist()]
 
     def _splat_setup(self, state):
         if self._splat is None:
