@@ -1061,8 +1061,9 @@ class AppState:
 
         :attr:`Display.ghosts` on each side, :attr:`Display.ghost_spacing`
         frames apart, on the timeline's frames (from the frame nearest t), in
-        the current mode; those outside the timeline are left out. As t moves
-        on by a frame, all but one of them are the frames shown before (kept).
+        the current mode; those outside the timeline are left out. Every frame
+        within their reach of t is kept, so that stepping on by one frame
+        solves one new frame (the farthest ghost ahead).
 
         Returns
         -------
@@ -1071,20 +1072,24 @@ class AppState:
         """
         d, pb = self.display, self.playback
         last = max(pb.frames - 1, 1)
-        out, cache = [], {}
+        reach = d.ghosts * d.ghost_spacing
+        context = (last, self.mode, self.anchor, id(self.interpolator))
+        # every frame within reach of t is kept, not only those shown: stepping on by one frame then
+        # needs one new solve (the farthest ghost ahead), whatever the spacing
+        cache = {key: X for key, X in self._ghosts.items()
+                 if key[1:] == context and abs(key[0] - pb.frame_index) <= reach}
+        out = []
         for sign in (-1, 1):
             for k in range(1, d.ghosts + 1):
                 index = pb.frame_index + sign * k * d.ghost_spacing
                 if not 0 <= index <= last:
                     continue
-                t = index / last
-                key = (index, last, self.mode, self.anchor, id(self.interpolator))
-                X = self._ghosts.get(key)
+                key = (index, *context)
+                X = cache.get(key)
                 if X is None:
-                    X = self.interpolator.at(self.seq.time_of(t))
-                cache[key] = X
+                    X = cache[key] = self.interpolator.at(self.seq.time_of(index / last))
                 out.append((X, 1.0 - 0.6 * (k - 1) / max(d.ghosts, 1)))
-        self._ghosts = cache  # kept: the frames still shown (playback reuses them as t moves on)
+        self._ghosts = cache
         return out
 
     def frame_at(self, mode, t):

@@ -936,3 +936,25 @@ def test_esc_closes_the_export_dialog_first(state):
     state.key_up("escape")
     state.key_down("escape")
     assert not state.help_visible
+
+
+def test_ghost_frames_are_the_timeline_frames_around_t_and_one_is_solved_per_step(small):
+    small.display.set_onion(True)
+    pb, d, calls = small.playback, small.display, []
+    solve = small.interpolator.at
+    small.interpolator.at = lambda time: calls.append(time) or solve(time)  # counts the solves
+    last = pb.frames - 1
+    small.playback.set_t(30 / last)
+    ghosts = small.ghost_frames()
+    wanted = [30 - 5, 30 - 10, 30 + 5, 30 + 10]
+    assert [round(fade, 6) for _, fade in ghosts] == [1.0, 0.7, 1.0, 0.7]
+    for (X, _), index in zip(ghosts, wanted):
+        np.testing.assert_array_equal(X, solve(small.seq.time_of(index / last)))
+    for step in range(1, 30):  # one frame on at a time: once the window is filled only the farthest ghost is new
+        calls.clear()
+        small.playback.set_t((30 + step) / last)
+        assert pb.frame_index == 30 + step
+        small.ghost_frames()
+        if step > 20:
+            assert calls == [small.seq.time_of((30 + step + 10) / last)]
+    assert d.ghosts == 2 and d.ghost_spacing == 5
