@@ -369,15 +369,14 @@ def _nearest_segment(a, u, length, radius, cols, rows):
     q = p - a[segment]
     t = np.clip((q * u[segment]).sum(axis=1), 0.0, length[segment])
     d = np.hypot(q[:, 0] - t * u[segment, 0], q[:, 1] - t * u[segment, 1])
-    nearest = np.full(cols * rows, np.inf, dtype=np.float32)
-    np.minimum.at(nearest, index, d.astype(np.float32))
-    owner = np.empty(cols * rows, dtype=np.int32)  # read only where written
-    tie = d.astype(np.float32) == nearest[index]
-    owner[index[tie]] = segment[tie]  # of equally near segments, any one
-    index = np.flatnonzero(nearest < r)
-    segment = owner[index].astype(np.int64)
-    p = _xy(index, cols)
-    return index, segment, nearest[index].astype(np.float64), p
+    near = d < r
+    index, segment, d = index[near], segment[near], d[near]
+    order = np.lexsort((d, index))  # by sample, nearest first: no pass over the whole grid
+    first = np.ones(len(order), dtype=bool)
+    first[1:] = index[order[1:]] != index[order[:-1]]
+    pick = order[first]  # of equally near segments, any one
+    index = index[pick]
+    return index, segment[pick], d[pick], _xy(index, cols)
 
 
 class Fringe:
