@@ -28,7 +28,7 @@ import numpy as np
 from ..core import Mesh, ShapeInterpError, write_obj, write_pose
 from ..core.deform import ARAPDeformer
 from ..core.distortion import Distortion, frame_distortion
-from ..core.geometry import polar_2x2, rotation_matrices, signed_areas, triangle_maps
+from ..core.geometry import polar_2x2, rotation_matrices, triangle_maps
 from ..core.mesh import as_vertices, is_integer
 from .atomic import atomic_file
 from .history import History
@@ -115,6 +115,7 @@ class PoseEditor:
         self.message, self.notes = "", ()
         self._drag = None  # (handle index, snapshot before the drag) while dragging
         self._converged = True  # the last solve settled
+        self._measured = None  # (snapshot, its distortion)
         if len(handles):
             handles = tuple(int(h) if is_integer(h) else tuple(int(v) for v in h) for h in handles)
             self._deformer(handles)  # refused handles raise the solver's error here
@@ -126,6 +127,12 @@ class PoseEditor:
     def pose(self) -> np.ndarray:
         """(n, 2) float64 array : the current pose (a copy: the caller's to keep, set as a key or save)."""
         return self._state.pose.copy()
+
+    @property
+    def snapshot(self) -> PoseSnapshot:
+        """The current handles, targets and pose: one object per change (compare it by identity; its arrays
+        are not to be modified)."""
+        return self._state
 
     @property
     def handles(self) -> tuple:
@@ -155,9 +162,7 @@ class PoseEditor:
 
         They would become inverted triangles of a key made from this pose.
         """
-        rest = signed_areas(self.mesh.vertices, self.mesh.faces)
-        now = signed_areas(self._state.pose, self.mesh.faces)
-        return np.flatnonzero(np.sign(rest) * now <= 0)
+        return np.flatnonzero(self.distortion().inverted)  # det J <= 0
 
     def distortion(self) -> Distortion:
         """Per-triangle distortion of the current pose against the rest pose, for the live colouring.
@@ -167,9 +172,11 @@ class PoseEditor:
         distortion; the conformal measure and the determinant are those of
         the map J from the rest triangle.
         """
-        J = triangle_maps(self.mesh.vertices, self._state.pose, self.mesh.faces)
-        theta, _ = polar_2x2(J)
-        return frame_distortion(J, rotation_matrices(theta))
+        if self._measured is None or self._measured[0] is not self._state:  # once per pose
+            J = triangle_maps(self.mesh.vertices, self._state.pose, self.mesh.faces)
+            theta, _ = polar_2x2(J)
+            self._measured = (self._state, frame_distortion(J, rotation_matrices(theta)))
+        return self._measured[1]
 
     def handle_vertices(self) -> np.ndarray:
         """(k,) int64 array : every vertex in a handle."""

@@ -997,10 +997,10 @@ class AppState:
         f = self._frame
         key = (self.playback.t, self.mode, self.anchor, id(self.interpolator))
         if self.posing is not None:  # the pose being edited, measured against the rest shape
-            if f is None or self._frame_key != ("pose", id(self.posing.pose)):
-                X = self.posing.pose
-                f = Frame(self.playback.t, self.mode, X, self.posing.distortion())
-                self._frame, self._frame_key = f, ("pose", id(X))
+            snapshot = self.posing.snapshot
+            if f is None or self._frame_key != ("pose", id(snapshot)):  # the pose itself, not a copy
+                f = Frame(self.playback.t, self.mode, snapshot.pose, self.posing.distortion())
+                self._frame, self._frame_key = f, ("pose", id(snapshot))
             return f
         if f is None or self._frame_key != key:
             f = self.frame_at(self.mode, self.playback.t)
