@@ -10,10 +10,20 @@ Usage::
 
     .venv/bin/python benchmarks/bench_app_frame.py                 # gingerbread man, ~5k grid, large.obj
     .venv/bin/python benchmarks/bench_app_frame.py --frames 200 --json
+    .venv/bin/python benchmarks/bench_app_frame.py --calibrate     # fit the canvas's cost model
 
-Each case is measured in three views (:data:`VIEWS`): plain colours,
-distortion colours, and distortion with linear and ARAP side by side and
-the onion skin's ghosts (two frames before and after t).
+Each case is measured in the views of :data:`VIEWS`: plain colours,
+distortion colours, distortion with linear and ARAP side by side and the
+onion skin's ghosts (two frames before and after t), and the texture; on
+an 800 x 800 canvas (``--canvas``). A last case drags a handle of a 10k
+triangle bar in Pose mode: each frame is the warm-started solve and the
+redraw (:func:`measure_drag`).
+
+``--calibrate`` draws every case and view both ways the canvas can
+(``app/gui/canvas.py``: an item per triangle, or rasterised) at three
+zooms, fits the model of :func:`canvas.raster_saves` to the differences,
+and prints the fitted constants beside the canvas's and how often each
+picks the faster way.
 """
 
 from __future__ import annotations
@@ -70,7 +80,17 @@ VIEWS = {
 #: (The texture view is measured on the meshes that have one: the grid gets a striped picture.)
 
 
-def measure_frames(state, frames=120, color="distortion", side_by_side=False, ghosts=0):
+def _app(state, canvas):
+    from shapeinterp.app.gui.view import App  # Dear PyGui is imported only when measuring
+
+    app = App(state, hooks=None, headless=True)
+    app.canvas.resize(*canvas)
+    state.fit()
+    return app
+
+
+def measure_frames(state, frames=120, color="distortion", side_by_side=False, ghosts=0, canvas=(800, 800),
+                   drawing="auto", zoom=1.0):
     """Milliseconds of :meth:`App.update` per frame while t sweeps [0, 1].
 
     Parameters
@@ -82,15 +102,20 @@ def measure_frames(state, frames=120, color="distortion", side_by_side=False, gh
         Linear and ARAP side by side (twice the triangles to update).
     ghosts : int
         Onion skin on, with this many neighbouring-frame ghosts on each side.
+    canvas : (int, int)
+        Canvas size in pixels.
+    drawing : {"auto", "items", "raster"}
+        The canvas's way of drawing (``MeshCanvas.drawing``).
+    zoom : float
+        Zoom in by this factor after fitting the mesh.
 
     Returns
     -------
     dict
-        ``{"mean_ms", "median_ms", "max_ms", "frames", "triangles", "outline_only"}``.
+        ``{"mean_ms", "median_ms", "max_ms", "frames", "triangles", "outline_only", "rastered", "pixels"}``.
     """
-    from shapeinterp.app.gui.view import App  # Dear PyGui is imported only when measuring
-
-    app = App(state, hooks=None, headless=True)
+    app = _app(state, canvas)
+    app.canvas.drawing = drawing
     try:
         if color == "texture":  # the image alone, without the wireframe
             if state.texture() is None:
@@ -102,19 +127,75 @@ def measure_frames(state, frames=120, color="distortion", side_by_side=False, gh
         state.display.set_ghosts(ghosts)
         state.summaries(wait=60.0)
         app.update()  # builds the items (not timed)
+        if zoom != 1.0:
+            app.canvas.transform.zoom_at((canvas[0] / 2, canvas[1] / 2), zoom)
+            app.canvas.apply_transform()
+            state.playback.set_t(0.5)
+            app.update()
+        pixels = app.canvas.covered_pixels(2 if side_by_side else 1)
         times = []
         for t in np.linspace(0.0, 1.0, int(frames)):
             state.playback.set_t(float(t))
             start = time.perf_counter()
             app.update()
             times.append((time.perf_counter() - start) * 1000.0)
-        outline = app.canvas.outline_only
+        outline, rastered = app.canvas.outline_only, app.canvas.rastered
     finally:
         app.close()
     ms = np.array(times[1:])
     return {"triangles": state.n_faces, "frames": len(ms), "mean_ms": float(ms.mean()),
-            "median_ms": float(np.median(ms)), "max_ms": float(ms.max()), "outline_only": bool(outline),
-            "color": color, "side_by_side": bool(side_by_side), "ghosts": int(ghosts)}
+            "median_ms": float(np.median(ms)), "max_ms": float(ms.max()), "outline_only": bool(outline), "rastered": bool(rastered),
+            "color": color, "side_by_side": bool(side_by_side), "ghosts": int(ghosts), "pixels": pixels,
+            "drawing": drawing, "zoom": zoom}
+
+
+def measure_drag(frames=60, triangles=10_000, canvas=(800, 800)):
+    """Milliseconds per frame of a Pose-mode drag: the warm-started solve and the redraw.
+
+    A bar of about ``triangles`` triangles (``meshes.bent_bar``) with its
+    left end and its right end held as region handles; the right end is
+    dragged through a quarter-circle bend, one step per frame (the
+    editor's drag budget of iterations), as :meth:`App._poll_pose` does.
+
+    Returns
+    -------
+    dict
+    """
+    from meshes import bent_bar  # beside this script
+
+    P, Q, F = bent_bar(triangles)
+    state = AppState(loaded_from_arrays(Mesh.from_arrays(P, F, path="<bar>"), Q), "bar", "bent")
+    app = _app(state, canvas)
+    try:
+        state.enter_pose_mode()
+        editor = state.posing
+        left, right = np.flatnonzero(P[:, 0] < 1e-9), np.flatnonzero(P[:, 0] > P[:, 0].max() - 1e-9)
+        editor.add_region(left)
+        k = editor.add_region(right)
+        state.pose_changed()
+        app.update()
+        phi = np.radians(np.linspace(90.0 / frames, 90.0, frames))
+        radius = P[:, 0].max() / phi
+        start = P[right].mean(axis=0)
+        path = np.stack([radius * np.sin(phi), start[1] + radius * (1 - np.cos(phi))], axis=1)
+        editor.begin_drag(k)
+        times, solves = [], []
+        for target in path:
+            begin = time.perf_counter()
+            editor.drag_to(target)
+            solved = time.perf_counter()
+            state.pose_changed()
+            app.update()
+            times.append((time.perf_counter() - begin) * 1000.0)
+            solves.append((solved - begin) * 1000.0)
+        editor.end_drag(settle=False)
+        rastered = app.canvas.rastered
+    finally:
+        app.close()
+    ms = np.array(times)
+    return {"triangles": len(F), "frames": len(ms), "mean_ms": float(ms.mean()), "median_ms": float(np.median(ms)),
+            "max_ms": float(ms.max()), "solve_median_ms": float(np.median(solves)),
+            "iterations": editor.drag_iterations, "rastered": bool(rastered), "outline_only": False}
 
 
 def _grid_picture(size=(512, 256)):
@@ -142,29 +223,72 @@ def _cases():
     yield "large.obj", lambda: AppState(load_input(*large), *large)
 
 
+def calibrate(frames, canvas, skip_large=True, zooms=(0.5, 1.0, 2.0)):
+    """Fit :func:`canvas.raster_saves` to both ways of drawing every case, view and zoom; print the result."""
+    from shapeinterp.app.gui import canvas as canvas_module
+
+    rows = []
+    for name, make in _cases():
+        if skip_large and name == "large.obj":
+            continue
+        for view, (color, both, ghosts) in VIEWS.items():
+            for zoom in zooms:
+                items, raster = (measure_frames(make(), frames, color, both, ghosts, canvas, drawing, zoom)
+                                 for drawing in ("items", "raster"))
+                if items is None or items["outline_only"]:
+                    continue
+                drawn = items["triangles"] * (2 if both else 1)
+                saved = (items["median_ms"] - raster["median_ms"]) * 1000.0
+                rows.append((drawn, items["pixels"], saved))
+                print(f"{name:40s} {view:12s} zoom {zoom:3.1f}: items {items['median_ms']:6.2f} ms, rastered "
+                      f"{raster['median_ms']:6.2f} ms ({drawn} triangles, {items['pixels']:,.0f} pixels)")
+    R = np.array(rows)
+    A = np.column_stack([R[:, 0], -np.ones(len(R)), -R[:, 1]])
+    fit, *_ = np.linalg.lstsq(A, R[:, 2], rcond=None)
+    current = np.array([canvas_module.ITEM_US, canvas_module.RASTER_FIXED_US, canvas_module.RASTER_PIXEL_US])
+    for label, coef in (("fitted", fit), ("canvas", current)):
+        picks = (A @ coef > 0) == (R[:, 2] > 0)
+        print(f"{label}: ITEM_US, RASTER_FIXED_US, RASTER_PIXEL_US = {coef[0]:.3g}, {coef[1]:.4g}, {coef[2]:.3g}; "
+              f"picks the faster way in {picks.sum()} of {len(R)} cases")
+    return fit
+
+
+def _print(result, name, view, as_json):
+    if as_json:
+        print(json.dumps(dict(case=name, view=view, **result)))
+        return
+    mode = " (outline only)" if result["outline_only"] else " (rastered)" if result["rastered"] else ""
+    print(f"{name:40s} {view:12s} mean {result['mean_ms']:6.2f} ms  median "
+          f"{result['median_ms']:6.2f} ms  max {result['max_ms']:6.2f} ms{mode}")
+
+
 def main(argv=None):
     """Print per-frame times of each benchmark case; returns 0."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=120)
     parser.add_argument("--json", action="store_true", help="print one JSON object per case")
     parser.add_argument("--skip-large", action="store_true", help="leave out assets/large.obj")
+    parser.add_argument("--canvas", type=int, nargs=2, default=(800, 800), metavar=("W", "H"),
+                        help="canvas size in pixels (default 800 800)")
+    parser.add_argument("--calibrate", action="store_true", help="fit the canvas's cost model of drawing")
     args = parser.parse_args(argv)
+    if args.calibrate:
+        calibrate(min(args.frames, 40), tuple(args.canvas), args.skip_large)
+        return 0
     for name, make in _cases():
         if args.skip_large and name == "large.obj":
             continue
         for view, (color, both, ghosts) in VIEWS.items():
-            measured = measure_frames(make(), args.frames, color, both, ghosts)
+            measured = measure_frames(make(), args.frames, color, both, ghosts, tuple(args.canvas))
             if measured is None:  # a view the mesh has not (no texture)
                 continue
-            result = dict(case=name, view=view, **measured)
+            _print(measured, name, view, args.json)
             gc.unfreeze()  # App froze the garbage collector's view; let this case's objects go
             gc.collect()
-            if args.json:
-                print(json.dumps(result))
-            else:
-                mode = " (outline only)" if result["outline_only"] else ""
-                print(f"{name:40s} {view:12s} mean {result['mean_ms']:6.2f} ms  median "
-                      f"{result['median_ms']:6.2f} ms  max {result['max_ms']:6.2f} ms{mode}")
+    drag = measure_drag(min(args.frames, 60), canvas=tuple(args.canvas))
+    _print(drag, f"pose drag, bar ({drag['triangles']} triangles)", f"{drag['iterations']} it/frame", args.json)
+    if not args.json:
+        print(f"{'':40s} {'':12s} of which the solve: median {drag['solve_median_ms']:.2f} ms")
     return 0
 
 

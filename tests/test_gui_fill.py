@@ -140,3 +140,65 @@ def test_the_fill_follows_the_outline_while_playing(large, tmp_path):
     finally:
         large.key("space")
         large.wait_state(lambda s: not s["playing"], 10, "paused")
+
+
+# ---------------------------------------------------------------------- a rasterised mesh's wireframe
+
+#: A dark pixel: the wireframe's lines or the outline (the fill, the background and the red anchor marker
+#: have a brighter channel).
+DARK_MAX = 120
+#: Most connected dark pixels off the fill: a joint of lines at the outline, not a line.
+MISPLACED_MAX = 4
+
+
+@pytest.fixture(scope="module")
+def bar(display, tmp_path_factory):
+    """A 4 x 1 bar of 800 triangles bending through 90 degrees, drawn rasterised with its wireframe."""
+    from shapeinterp.core import write_obj, write_pose
+    from tests.meshgen import grid_mesh
+
+    folder = tmp_path_factory.mktemp("wire")
+    V, F = grid_mesh(40, 10, width=4.0, height=1.0, jitter=0.2, rng=3)
+    turn = np.pi / 2
+    radius = 4.0 / turn
+    angle = V[:, 0] / radius
+    Q = np.column_stack([(radius - V[:, 1]) * np.sin(angle), radius - (radius - V[:, 1]) * np.cos(angle)])
+    write_obj(folder / "bar.obj", V, F)
+    write_pose(folder / "bar_pose.txt", Q)
+    with RunningApp(display, [folder / "bar.obj", folder / "bar_pose.txt"], workdir=folder) as app:
+        app.wait_state(lambda s: s["n_faces"] == len(F), 30, "the bar")
+        app.command("color plain", "onion 0", "drawing raster", "frames 12", "mode linear", "t 0")
+        app.wait_state(lambda s: s["rastered"] and s["wireframe"], 20, "the rasterised bar")
+        yield app
+
+
+def misplaced_lines(image):
+    """The longest run of dark pixels (lines) off the filled shape grown by 4 px (the outline over its edge and
+    the lines' rims): a wireframe drawn where the fill is not. Where lines meet at the outline their
+    joint may stick out by a pixel or two, never a run of pixels as a misplaced line would."""
+    rgb = image.astype(int)
+    fill = np.abs(rgb - PLAIN_FILL).sum(axis=2) < 60
+    dark = rgb.max(axis=2) < DARK_MAX
+    assert fill.sum() > 20_000 and dark.sum() > 2_000, "the bar and its wireframe are not on the canvas"
+    shape = ndimage.binary_fill_holes(ndimage.binary_dilation(fill, iterations=4))  # the lines inside it too
+    labels, count = ndimage.label(dark & ~shape, structure=np.ones((3, 3)))
+    return int(np.bincount(labels.ravel())[1:].max(initial=0))
+
+
+def test_a_rasterised_wireframe_shows_the_frame_its_fill_shows(bar, tmp_path):
+    """The fill's texture reaches the screen a frame after draw items: the lines wait for it, also while playing.
+
+    With 12 frames the bar's free end moves tens of pixels a frame, so lines a frame ahead of (or
+    behind) the fill would lie well outside it.
+    """
+    at_rest = misplaced_lines(settled(bar, tmp_path / "rest.png"))
+    assert at_rest <= MISPLACED_MAX, f"a line of {at_rest} pixels off the fill at rest"
+    bar.key("space")
+    try:
+        for k in range(3):
+            bar.wait_state(lambda s: s["playing"] and 0.2 < s["t"] < 0.8, 20, "playback in mid-bend")
+            off = misplaced_lines(canvas(bar, bar.screenshot(tmp_path / f"playing{k}.png")))
+            assert off <= MISPLACED_MAX, f"a line of {off} pixels off the fill while playing (screenshot {k})"
+    finally:
+        bar.key("space")
+        bar.wait_state(lambda s: not s["playing"], 10, "paused")

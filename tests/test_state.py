@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from shapeinterp.app.gui.canvas_math import CanvasTransform, Layout, boundary_loops
+from shapeinterp.app.gui.canvas_math import CanvasTransform, Layout, boundary_loops, edge_trails
 from shapeinterp.app.keys import KEY_ACTIONS, SHORTCUTS, KeyLatch, resolve
 from shapeinterp.app.loading import default_files, load_input, loaded_from_arrays
 from shapeinterp.app.picking import nearest_vertex, triangle_at
@@ -21,6 +21,7 @@ from shapeinterp.app.history import History
 from shapeinterp.app.state import AppState
 from shapeinterp.app.tasks import ExportTask, summary_samples
 from shapeinterp.core import MEASURES, Mesh
+from shapeinterp.core.geometry import triangle_edges
 
 
 @pytest.fixture
@@ -680,6 +681,55 @@ def test_boundary_loops_of_grid():
 def test_boundary_loops_two_parts(assets_dir):
     loaded = load_input(assets_dir / "two_parts.obj", assets_dir / "two_parts_pose.txt")
     assert len(boundary_loops(loaded.mesh.faces)) == 2
+
+
+def _walked(trails):
+    """The edges the paths walk, as sorted vertex pairs with their counts."""
+    pairs = np.sort(np.concatenate([np.stack([t[:-1], t[1:]], axis=1) for t in trails]), axis=1)
+    return np.unique(pairs, axis=0, return_counts=True)
+
+
+def _turn_cosines(P, trail):
+    a, b = P[trail[:-2]] - P[trail[1:-1]], P[trail[2:]] - P[trail[1:-1]]
+    return (a * b).sum(axis=1) / (np.hypot(*a.T) * np.hypot(*b.T)), trail[:-2] == trail[2:]
+
+
+@pytest.mark.parametrize("name", ["one triangle", "grid", "man", "two_parts"])
+def test_edge_trails_walk_every_edge_once_or_twice_in_few_paths(name, man, assets_dir):
+    if name == "one triangle":
+        P, F = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]), np.array([[0, 1, 2]])
+    elif name == "grid":
+        mesh, _ = square(6)
+        P, F = mesh.vertices, mesh.faces
+    elif name == "man":
+        P, F = man.mesh.vertices, man.mesh.faces
+    else:
+        loaded = load_input(assets_dir / "two_parts.obj", assets_dir / "two_parts_pose.txt")
+        P, F = loaded.mesh.vertices, loaded.mesh.faces
+    trails = edge_trails(F, P)
+    edges = np.unique(triangle_edges(F), axis=0)
+    walked, counts = _walked(trails)
+    assert np.array_equal(walked, edges)  # every edge, and nothing else
+    assert set(counts.tolist()) <= {1, 2}
+    odd = int((np.bincount(edges.ravel()) % 2).sum())
+    assert (counts == 2).sum() <= odd // 2  # an edge twice only to pair two odd vertices
+    assert all(len(t) >= 2 and len(t) <= 4096 for t in trails)
+    for t in trails:  # no sharp joint but straight back along an edge drawn twice
+        cos, back = _turn_cosines(P, t)
+        assert np.all((cos <= np.cos(np.radians(35.0)) + 1e-12) | back)
+    if name == "one triangle":
+        assert len(trails) == 1 and trails[0][0] == trails[0][-1]
+    if name == "man":  # far fewer draw items than triangles (642)
+        assert len(trails) < 60
+
+
+def test_edge_trails_split_long_paths_and_the_empty_mesh():
+    mesh, _ = square(12)
+    trails = edge_trails(mesh.faces, mesh.vertices, max_points=10)
+    assert max(len(t) for t in trails) == 10
+    walked, counts = _walked(trails)
+    assert np.array_equal(walked, np.unique(triangle_edges(mesh.faces), axis=0))
+    assert edge_trails(np.zeros((0, 3), np.int64)) == []
 
 
 def test_triangle_at():

@@ -2,12 +2,24 @@
 
 The mesh lives in a world-space ``draw_node`` whose transform maps world
 (y up) to canvas pixels, so zooming and panning change one matrix and no
-item. Each triangle is one ``draw_triangle`` (fill plus wireframe
-outline); a frame resends its three corners, and its fill only when the
-triangle's color level changed. Meshes with more triangles than
-``item_budget`` (too many items to update fluidly) degrade to one
-texture, their fill and boundary outline rasterised with numpy at full
-resolution (:class:`RasterFill`), with no wireframe.
+item. Two ways to draw a frame, chosen by the triangles it shows (both
+meshes counted side by side):
+
+* as items: one ``draw_triangle`` per triangle (fill plus wireframe
+  edge); a frame resends its three corners, and its fill only when the
+  triangle's color level changed. An item update costs about 2 us,
+  whatever it changes;
+* rasterised: the fill (flat colors or the texture) and the outline are
+  rasterised with numpy into one texture (:class:`RasterFill`), and the
+  wireframe is a few long polylines along the mesh's edges
+  (:class:`WireLines`), for meshes of at most ``wire_budget`` triangles;
+  larger ones show no wireframe (``outline_only``). Its cost grows with
+  the pixels covered.
+
+:func:`raster_saves` compares the two from the triangle count and the
+covered pixels (a cost model fitted by ``benchmarks/bench_app_frame.py
+--calibrate``), so a small or zoomed-in mesh is drawn as items and a large
+or side-by-side one rasterised.
 """
 
 from __future__ import annotations
@@ -20,14 +32,35 @@ from dearpygui import _dearpygui as _dpg_internal
 from ..colors import END_RGB, GHOST_RGB, PLAIN_RGB, START_RGB, color_table
 from ..limits import GHOSTS, WIREFRAME_MAX_TRIANGLES
 from ..raster import CanvasFill
-from .canvas_math import LEVELS, CanvasTransform, boundary_loops
+from ...core.geometry import signed_areas
+from .canvas_math import LEVELS, CanvasTransform, boundary_loops, edge_trails
 
-__all__ = ["MeshCanvas", "RasterFill", "ITEM_BUDGET"]
+__all__ = ["MeshCanvas", "RasterFill", "WireLines", "DRAWINGS", "raster_saves"]
 
-#: Largest mesh drawn triangle by triangle (about 30 ms of updates at ~2.5 us each).
-ITEM_BUDGET = WIREFRAME_MAX_TRIANGLES  # above it: a texture fill, no per-triangle items
+#: How a frame is drawn: chosen by :func:`raster_saves`, or always one way.
+DRAWINGS = ("auto", "items", "raster")
+#: The cost model of :func:`raster_saves`, in microseconds, fitted by ``benchmarks/bench_app_frame.py
+#: --calibrate`` (which prints the fit and how often it picks the faster way): what a triangle costs more as an
+#: item than rasterised, and the raster's extra cost, fixed and per covered pixel.
+ITEM_US, RASTER_FIXED_US, RASTER_PIXEL_US = 2.6, 2200.0, 0.046
+
+
+def raster_saves(triangles, pixels):
+    """Microseconds a frame saves by being rasterised instead of drawn as items (negative: items are cheaper).
+
+    Parameters
+    ----------
+    triangles : int
+        Triangles drawn (both meshes side by side).
+    pixels : float
+        Canvas pixels they cover.
+    """
+    return ITEM_US * triangles - RASTER_FIXED_US - RASTER_PIXEL_US * pixels
 BACKGROUND = (250, 250, 247, 255)
 EDGE = (60, 50, 40, 200)
+#: The wireframe lines' color: an item per triangle draws an inner edge twice (once per side), so a line
+#: drawn once has the opacity of EDGE twice over.
+EDGE_LINE = (*EDGE[:3], round(255 * (1 - (1 - EDGE[3] / 255) ** 2)))
 OUTLINE = (40, 40, 40, 255)
 OUTLINE_WIDTH = 2
 ONION_START = (*START_RGB, 110)
@@ -124,6 +157,51 @@ class RasterFill:
         dpg.configure_item(self._image, show=bool(on))
 
 
+class WireLines:
+    """A mesh's wireframe as a few long polylines (:func:`canvas_math.edge_trails`), not an item per triangle.
+
+    Drawn with the raster fill, whose texture reaches the screen one frame
+    after draw items do (see :class:`RasterFill`): :meth:`set` keeps a
+    frame's points and :meth:`flush`, called at the start of the next
+    frame, sends them, so that lines and fill show the same frame.
+
+    Parameters
+    ----------
+    parent : int or str
+        Draw node (world coordinates) the lines are added to.
+    trails : list of (k,) int arrays
+        Vertex paths covering every edge once.
+    color : (4,) int
+    """
+
+    def __init__(self, parent, trails, color=EDGE_LINE):
+        self.node = dpg.add_draw_node(parent=parent)
+        self._order = np.concatenate(trails) if trails else np.zeros(0, np.int64)
+        ends = np.cumsum([len(t) for t in trails]).tolist()
+        self._spans = list(zip([0, *ends[:-1]], ends))
+        self.items = [dpg.draw_polyline([(0, 0), (0, 0)], color=color, thickness=1, parent=self.node)
+                      for _ in trails]
+        self._pending = None
+
+    def set(self, X):
+        """Show pose X ((n, 2) world coordinates) from the next :meth:`flush` on."""
+        points = X[self._order].tolist()
+        self._pending = [points[a:b] for a, b in self._spans]
+
+    def flush(self):
+        """Send the points of the last :meth:`set`, if any; the number of items updated."""
+        pending, self._pending = self._pending, None
+        if pending is None:
+            return 0
+        for item, points in zip(self.items, pending):
+            _configure(item, points=points)
+        return len(pending)
+
+    def show(self, on):
+        """Show or hide the lines."""
+        _configure(self.node, show=bool(on))
+
+
 class MeshCanvas:
     """A drawlist showing the current frame of an :class:`app.state.AppState`.
 
@@ -133,13 +211,18 @@ class MeshCanvas:
         Container the drawlist is added to.
     width, height : int
         Canvas size in pixels.
-    item_budget : int
-        Meshes with more triangles are drawn as outlines.
+    wire_budget : int
+        Largest mesh drawn with its wireframe (and hover); larger ones as the outline only.
+    drawing : {"auto", "items", "raster"}
+        How frames are drawn (:data:`DRAWINGS`): the cheaper way by :func:`raster_saves`, or always one
+        way (the attribute may be changed).
     """
 
-    def __init__(self, parent, width, height, item_budget=ITEM_BUDGET):
+    def __init__(self, parent, width, height, wire_budget=WIREFRAME_MAX_TRIANGLES, drawing="auto"):
+        if drawing not in DRAWINGS:
+            raise ValueError(f"drawing must be one of {DRAWINGS}, got {drawing!r}")
         self.width, self.height = int(width), int(height)
-        self.item_budget = int(item_budget)
+        self.wire_budget, self.drawing = int(wire_budget), drawing
         self.transform = CanvasTransform()
         self._table_color = None
         self._set_table("deviation")
@@ -151,12 +234,10 @@ class MeshCanvas:
         self.world = dpg.add_draw_node(parent=self.drawlist)
         self.screen = dpg.add_draw_node(parent=self.drawlist)
         self._mesh_node = None
-        self._triangles = []
-        self._outline_items = []
-        self._levels = None
         self._faces = None
         self._loops = []
-        self._shown_key = None
+        self._wires = None
+        self._mode = None
         self._anchor_path = dpg.draw_polyline([(0, 0), (0, 0)], color=ANCHOR_PATH, thickness=2, parent=self.world)
         self._path_shown = None
         self._hover_tri = dpg.draw_triangle((0, 0), (0, 0), (0, 0), color=HOVER, thickness=3,
@@ -181,8 +262,18 @@ class MeshCanvas:
 
     @property
     def outline_only(self):
-        """bool : the mesh is too large to draw triangle by triangle."""
-        return self._faces is not None and len(self._faces) > self.item_budget
+        """bool : the mesh is too large for a wireframe or hover: its fill and outline are drawn."""
+        return self._faces is not None and len(self._faces) > self.wire_budget
+
+    @property
+    def rastered(self):
+        """bool : the last frame was rasterised (:class:`RasterFill`), not drawn as an item per triangle."""
+        return self._mode is not None and self._mode[0] == "raster"
+
+    @property
+    def texture_shown(self):
+        """bool : the last frame showed the mesh's texture."""
+        return self._mode is not None and self._mode[2]
 
     def build(self, state):
         """(Re)create the items of the state's mesh (once per loaded mesh).
@@ -194,49 +285,33 @@ class MeshCanvas:
         if self._mesh_node is not None:
             dpg.delete_item(self._mesh_node)
         self._faces = state.mesh.faces
+        n = len(state.mesh.vertices)
+        self._pair_faces = np.concatenate([self._faces, self._faces + n])  # side by side: the twin's vertices follow
+        self._area = float(np.abs(signed_areas(state.mesh.vertices, self._faces)).sum())  # world units
         self._loops = boundary_loops(self._faces)
         self._mesh_node = dpg.add_draw_node(parent=self.world, before=self._anchor_path)
-        X = state.frame().X
-        if self.outline_only:
-            self._splat_setup(state)
-            self._triangles = []
-            self._outline_items = []  # the fill draws the outline (RasterFill)
-        else:
-            self._tri_node = dpg.add_draw_node(parent=self._mesh_node)
-            self._triangles = self._triangle_items(X, self._tri_node)
-            self._outline_items = []
-            if self._splat is not None:
-                self._splat.show(False)
         self._onion = [self._polylines(state.mesh.vertices, ONION_START), self._polylines(state.Q, ONION_END)]
-        self._ghosts = [self._polylines(X, GHOST) for _ in range(2 * MAX_GHOSTS)]
+        self._ghosts = [self._polylines(state.mesh.vertices, GHOST) for _ in range(2 * MAX_GHOSTS)]
         self._ghost_key = None
-        self._twin = None  # the other method's triangles, made when side by side is first shown
-        self._twin_levels = self._twin_key = None
-        self._levels = None
-        self._shown_key = None
-        self._texture_shown = self._texture_image = None
+        self._items = [None, None]  # (node, draw_triangle items) of the current method and of the twin, when needed
+        self._wires = None  # WireLines of both, when needed
+        self._mode = None
+        self._shown = [None, None]  # what each item set shows: (key, levels)
+        self._raster_key = self._wire_key = None
+        self._texture_image = None
         self._wire_shown = True
-        self._items_shown = True
+        if self._splat is not None:
+            self._splat.show(False)
 
-    def _build_twin(self, X):
-        node = dpg.add_draw_node(parent=self._mesh_node)
-        if self.outline_only:  # too many triangles for a second set of items: the outline
-            items = [dpg.draw_polyline(X[loop].tolist(), color=OUTLINE, thickness=2, parent=node)
-                     for loop in self._loops]
-        else:
-            items = self._triangle_items(X, node)
-        self._twin = (node, items)
-
-    def _triangle_items(self, X, parent):
-        """One draw_triangle per face of pose X (wireframe edge, the lowest level's fill) under ``parent``."""
-        fill = self._fills[0]
-        return [dpg.draw_triangle(c[0], c[1], c[2], color=EDGE, fill=fill, thickness=1, parent=parent)
-                for c in X[self._faces].tolist()]
-
-    def _splat_setup(self, state):
-        if self._splat is None:
-            self._splat = RasterFill(self._fill_node, self.width, self.height)
-        self._splat.show(True)
+    def _item_set(self, which, X):
+        """The draw_triangle items of the current method (0) or the twin (1), made when first needed."""
+        if self._items[which] is None:
+            node = dpg.add_draw_node(parent=self._mesh_node)
+            fill, color = self._fills[0], EDGE if self._wire_shown else (0, 0, 0, 0)
+            items = [dpg.draw_triangle(c[0], c[1], c[2], color=color, fill=fill, thickness=1, parent=node)
+                     for c in X[self._faces].tolist()]
+            self._items[which] = (node, items)
+        return self._items[which]
 
     def _set_table(self, color):
         """Use the colour table of ``color`` (a measure); True if it changed."""
@@ -244,7 +319,8 @@ class MeshCanvas:
             return False
         self._table_color = color
         self.lut = color_table(color, LEVELS)
-        self._fills = _rgba_lists(self.lut)
+        self._fills = [*_rgba_lists(self.lut), CLEAR, (*PLAIN_RGB, 255)]  # level -2: clear (texture), -1: plain
+        self._colors = np.vstack([self.lut, [CLEAR, (*PLAIN_RGB, 255)]]).astype(np.float32) / np.float32(255)
         return True
 
     def _polylines(self, V, color):
@@ -294,31 +370,6 @@ class MeshCanvas:
         """int : ghost outlines drawn now."""
         return sum(bool(dpg.get_item_configuration(node)["show"]) for node in getattr(self, "_ghosts", ()))
 
-    def _update_twin(self, state, twin, scale):
-        """The other method beside the current one (side by side), shifted by ``twin.offset``."""
-        if twin is None:
-            if self._twin is not None:
-                dpg.configure_item(self._twin[0], show=False)
-            return
-        X = twin.frame.X + twin.offset
-        if self._twin is None:
-            self._build_twin(X)
-        node, items = self._twin
-        dpg.configure_item(node, show=True)
-        key = (twin.frame.t, twin.frame.mode, id(twin.frame.X), tuple(twin.offset))
-        if self.outline_only:
-            if key != self._twin_key:
-                for item, loop in zip(items, self._loops):
-                    _configure(item, points=X[loop].tolist())
-            self._twin_key = key
-            return
-        levels = self._levels_for(state, twin.frame, scale)
-        if key == self._twin_key and np.array_equal(levels, self._twin_levels):
-            return
-        changed = np.ones(len(levels), dtype=bool) if self._twin_levels is None else levels != self._twin_levels
-        self._send(items, X, levels, changed, key != self._twin_key)
-        self._twin_levels, self._twin_key = levels, key
-
     # ------------------------------------------------------------------ per frame
 
     def resize(self, width, height):
@@ -327,8 +378,8 @@ class MeshCanvas:
         dpg.configure_item(self.drawlist, width=self.width, height=self.height)
         if self._splat is not None:
             self._splat.resize(self.width, self.height)
-            self._splat.show(self.outline_only)
-            self._shown_key = None
+            self._splat.show(False)
+            self._mode = self._raster_key = None  # shown and painted again at the next frame
         dpg.configure_item(self._background, pmax=(self.width, self.height))
 
     def fit(self, lo, hi):
@@ -342,6 +393,10 @@ class MeshCanvas:
         matrix = dpg.create_translation_matrix([float(tr.offset[0]), float(tr.offset[1])]) * \
             dpg.create_scale_matrix([tr.scale, -tr.scale])
         dpg.apply_transform(self.world, matrix)
+
+    def flush(self):
+        """Start of a frame: send what the last one deferred (the wireframe lines of a rasterised frame)."""
+        return 0 if self._wires is None else sum(w.flush() for w in self._wires)
 
     def update(self, state, frame, scale, twin=None):
         """Show ``frame`` of ``state`` with colors on ``scale``.
@@ -358,36 +413,61 @@ class MeshCanvas:
         Returns
         -------
         int
-            Number of draw items updated.
+            Number of draw items or textures updated.
         """
         for node in self._onion:
             dpg.configure_item(node, show=state.display.onion)
         self._update_ghosts(state)
         self._update_anchor(state, twin)
         if self._set_table(scale.color):
-            self._levels = self._twin_levels = None  # every fill is resent in the new colours
-        self._update_twin(state, twin, scale)
-        self._update_wireframe(state.display.wireframe)
-        key = (frame.t, frame.mode, id(frame.X))
-        levels = self._levels_for(state, frame, scale)
+            self._shown = [None, None]  # every fill is resent in the new colours
+            self._raster_key = None
+        frames = [frame] if twin is None else [frame, twin.frame]
+        shifts = [0.0] if twin is None else [0.0, twin.offset]
+        levels = [self._levels_for(state, f, scale) for f in frames]
+        keys = [(f.t, f.mode, id(f.X), tuple(np.atleast_1d(d))) for f, d in zip(frames, shifts)]
         texture = state.texture() if state.display.color == "texture" else None
-        self._update_texture(frame, texture, key)
-        if self.outline_only:
-            return 1 if texture is not None else self._update_outline(frame, key, levels)
-        items_shown = texture is None or state.display.wireframe  # the texture alone needs no triangle items
-        if items_shown != self._items_shown:
-            self._items_shown = items_shown
-            dpg.configure_item(self._tri_node, show=items_shown)
-            self._shown_key = None  # positions are sent again when they show
-        if not items_shown:
-            return 1
-        if key == self._shown_key and np.array_equal(levels, self._levels):
-            return 0
-        moved = key != self._shown_key
-        changed = np.ones(len(levels), dtype=bool) if self._levels is None else levels != self._levels
-        count = self._send(self._triangles, frame.X, levels, changed, moved)
-        self._levels, self._shown_key = levels, key
+        raster = self._rasterise(len(frames))
+        self._set_mode("raster" if raster else "items", len(frames), texture is not None, state.display.wireframe)
+        if raster:
+            return self._update_raster(frames, shifts, levels, keys, texture, state.display.wireframe)
+        count = self._update_texture(frames, shifts, keys, texture)
+        for which, (f, d, lv, key) in enumerate(zip(frames, shifts, levels, keys)):
+            count += self._update_items(which, f.X + d, lv, key, shown=texture is None or state.display.wireframe)
         return count
+
+    def _rasterise(self, count):
+        """Whether to rasterise ``count`` copies of the mesh at the current zoom (:attr:`drawing`)."""
+        if self.drawing not in DRAWINGS:
+            raise ValueError(f"drawing must be one of {DRAWINGS}, got {self.drawing!r}")
+        if self.outline_only or self.drawing != "auto":
+            return self.outline_only or self.drawing == "raster"
+        return raster_saves(len(self._faces) * count, self.covered_pixels(count)) > 0
+
+    def covered_pixels(self, count=1):
+        """float : canvas pixels ``count`` copies of the rest mesh cover at the current zoom (at most the canvas)."""
+        return min(self._area * self.transform.scale ** 2 * count, float(self.width * self.height))
+
+    def _set_mode(self, mode, count, textured, wireframe):
+        """Show the items (or the raster and the lines) of the frame's drawing mode, hide the rest."""
+        state = (mode, count, textured, wireframe)
+        if state == self._mode:
+            return
+        self._mode = state
+        raster = mode == "raster"
+        if self._splat is not None:
+            self._splat.show(raster or textured)
+        for which, item_set in enumerate(self._items):
+            if item_set is not None:
+                on = not raster and which < count and (wireframe or not textured)
+                dpg.configure_item(item_set[0], show=on)
+                if not on:
+                    self._shown[which] = None  # positions are sent again when they show
+        self._set_wireframe(wireframe)
+        if self._wires is not None:
+            for which, wire in enumerate(self._wires):
+                wire.show(raster and wireframe and which < count)
+        self._raster_key = self._wire_key = None
 
     def _levels_for(self, state, frame, scale):
         if state.display.color in ("plain", "texture"):  # plain fill or none; inverted triangles stay marked
@@ -395,61 +475,91 @@ class MeshCanvas:
             return np.where(frame.distortion.inverted, LEVELS, unmarked).astype(np.int64)
         return scale.levels(frame.distortion, LEVELS)
 
-    def _update_texture(self, frame, texture, key):
-        """Texture mode: the image painted through the texture coordinates under the items (their fill clear)."""
-        if texture is None:
-            if self._texture_shown is not None:
-                self._texture_shown = None
-                if self._splat is not None:
-                    self._splat.show(self.outline_only)
-                    self._shown_key = None  # the colour fill is painted again
-            return
+    def _fill(self):
         if self._splat is None:
             self._splat = RasterFill(self._fill_node, self.width, self.height)
+        return self._splat
+
+    def _scene(self, frames, shifts):
+        """Screen points and faces of every mesh shown (the twin's vertices after the current one's)."""
+        X = frames[0].X if len(frames) == 1 else np.concatenate([f.X + d for f, d in zip(frames, shifts)])
+        return self.transform.world_to_screen(X), self._faces if len(frames) == 1 else self._pair_faces
+
+    def _view_key(self, keys):
+        return (tuple(keys), self.transform.scale, tuple(self.transform.offset), self.width, self.height)
+
+    def _paint_texture(self, frames, shifts, texture):
+        fill = self._fill()
         if self._texture_image is not texture.image:
             self._texture_image = texture.image
-            self._splat.set_texture(np.ascontiguousarray(texture.image))
-        view = (key, self.transform.scale, tuple(self.transform.offset), self.width, self.height)
-        if view != self._texture_shown:
-            self._texture_shown = view
-            self._splat.show(True)
-            self._splat.update_texture(self.transform.world_to_screen(frame.X), self._faces, texture.uv)
+            fill.set_texture(np.ascontiguousarray(texture.image))
+        P, F = self._scene(frames, shifts)
+        fill.update_texture(P, F, texture.uv if len(frames) == 1 else np.concatenate([texture.uv] * len(frames)))
 
-    def _update_wireframe(self, on):
-        """Show or hide the triangle edges (one pass over the items when it changes)."""
-        if on == self._wire_shown or self.outline_only:
+    def _update_texture(self, frames, shifts, keys, texture):
+        """Items drawn: the texture (if shown) painted under them, their fill clear."""
+        if texture is None:
+            return 0
+        view = ("texture", self._view_key(keys))
+        if view == self._raster_key:
+            return 0
+        self._raster_key = view
+        self._paint_texture(frames, shifts, texture)
+        return 1
+
+    def _update_raster(self, frames, shifts, levels, keys, texture, wireframe):
+        """Too many triangles for items: the fill and outline rasterised, the wireframe as lines."""
+        view = ("raster", texture is not None, self._view_key(keys))
+        if view == self._raster_key and all(np.array_equal(a, b) for a, b in zip(levels, self._raster_levels)):
+            return 0
+        self._raster_key, self._raster_levels = view, levels
+        if texture is not None:
+            self._paint_texture(frames, shifts, texture)
+        else:
+            P, F = self._scene(frames, shifts)
+            self._fill().update(P, F, self._colors[np.concatenate(levels)])
+        if wireframe and not self.outline_only:
+            if self._wires is None:
+                trails = edge_trails(self._faces, frames[0].X)
+                self._wires = [WireLines(self._mesh_node, trails) for _ in range(2)]
+                for which, wire in enumerate(self._wires):
+                    wire.show(which < len(frames))
+            for wire, f, d in zip(self._wires, frames, shifts):
+                wire.set(f.X + d)
+        return 1
+
+    def _set_wireframe(self, on):
+        """Show or hide the triangle items' edges (one pass over the items when it changes)."""
+        if on == self._wire_shown:
             return
         self._wire_shown = on
         color = EDGE if on else (0, 0, 0, 0)
-        for item in self._triangles + (self._twin[1] if self._twin is not None and not self.outline_only else []):
-            _configure(item, color=color)
+        for item_set in self._items:
+            for item in (() if item_set is None else item_set[1]):
+                _configure(item, color=color)
 
-    def _send(self, items, X, levels, changed, moved):
-        fills = [*self._fills, CLEAR, (*PLAIN_RGB, 255)]  # level -2: clear (the texture shows), -1: plain
-        if moved:
-            corners = X[self._faces].tolist()
-            level_list = levels.tolist()
-            changed_list = changed.tolist()
-            for item, c, level, ch in zip(items, corners, level_list, changed_list):
+    def _update_items(self, which, X, levels, key, shown):
+        """Send the corners of pose X and the fills whose level changed to item set ``which``."""
+        if not shown:
+            return 0
+        node, items = self._item_set(which, X)
+        last = self._shown[which]
+        if last is not None and last[0] == key and np.array_equal(levels, last[1]):
+            return 0
+        self._shown[which] = (key, levels)
+        fills = self._fills
+        if last is None or last[0] != key:  # moved: every triangle's corners, and the fills that changed
+            changed = (np.ones(len(levels), dtype=bool) if last is None else levels != last[1]).tolist()
+            for item, c, level, ch in zip(items, X[self._faces].tolist(), levels.tolist(), changed):
                 if ch:
                     _configure(item, p1=c[0], p2=c[1], p3=c[2], fill=fills[level])
                 else:
                     _configure(item, p1=c[0], p2=c[1], p3=c[2])
             return len(items)
-        idx = np.flatnonzero(changed)
+        idx = np.flatnonzero(levels != last[1])
         for i, level in zip(idx.tolist(), levels[idx].tolist()):
             _configure(items[i], fill=fills[level])
         return len(idx)
-
-    def _update_outline(self, frame, key, levels):
-        view = (key, self.transform.scale, tuple(self.transform.offset))
-        if view == self._shown_key and np.array_equal(levels, self._levels):
-            return 0
-        table = np.vstack([self.lut, [(*PLAIN_RGB, 255)]]).astype(np.float32) / np.float32(255)  # plain: -1
-        colors = table[np.where(levels < 0, len(table) - 1, levels)]
-        self._splat.update(self.transform.world_to_screen(frame.X), self._faces, colors)
-        self._shown_key, self._levels = view, levels
-        return 1
 
     def _update_anchor(self, state, twin=None):
         path = state.anchor_path()

@@ -11,13 +11,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...core.geometry import boundary_edges
+from ...core.geometry import boundary_edges, triangle_edges
 
 __all__ = [
     "CanvasTransform",
     "Layout",
     "boundary_loops",
     "denoised",
+    "edge_trails",
     "focus_box",
 ]
 
@@ -27,6 +28,11 @@ BOTTOM_LINES = 5
 MIN_PLOT_LINES = 6
 #: Number of color levels; a triangle's fill is only resent when its level changes.
 LEVELS = 64
+#: Longest wireframe polyline, in points (one draw item each: few and long, but bounded).
+TRAIL_POINTS = 4096
+#: A wireframe polyline is split where it turns back sharper than this (a thin line's joint there
+#: would be drawn as a long spike): the angle between the two edges at the joint, in degrees.
+TRAIL_MIN_ANGLE = 35.0
 
 
 @dataclass
@@ -179,6 +185,93 @@ def boundary_loops(F):
             seen.add(current)
         loops.append(np.array(loop, dtype=np.int64))
     return loops
+
+
+def edge_trails(F, P=None, max_points=TRAIL_POINTS, min_angle=TRAIL_MIN_ANGLE):
+    """Every edge of a triangle mesh chained into few vertex paths (wireframe polylines).
+
+    An Euler decomposition (Hierholzer's algorithm) of the edge graph
+    made even: edges between two odd-degree vertices, greedily matched,
+    are walked twice (drawn over themselves), the odd vertices left are
+    paired by virtual edges, where paths end. Paths are split further at
+    joints sharper than ``min_angle`` in the rest positions ``P`` (also
+    straight back along an edge walked twice, which a thin line draws
+    fading out) and into pieces of at most ``max_points``.
+
+    Parameters
+    ----------
+    F : (m, 3) int array
+    P : (n, 2) float array, optional
+        Rest positions; None splits at no joint.
+    max_points : int
+    min_angle : float
+        Degrees.
+
+    Returns
+    -------
+    list of (k,) int64 arrays
+        Vertex indices of each path, k >= 2; consecutive vertices share an
+        edge. Every edge is in them once, or twice where it was matched.
+    """
+    edges = np.unique(triangle_edges(F), axis=0) if len(F) else np.zeros((0, 2), np.int64)
+    if not len(edges):
+        return []
+    n = int(edges.max()) + 1
+    odd = np.bincount(edges.ravel(), minlength=n) % 2 == 1
+    # an edge between two odd vertices, drawn twice, makes both even: a greedy matching of such edges
+    matched, twice = np.zeros(n, dtype=bool), []
+    for a, b in edges[odd[edges[:, 0]] & odd[edges[:, 1]]].tolist():
+        if not (matched[a] or matched[b]):
+            matched[a] = matched[b] = True
+            twice.append((a, b))
+    unmatched = np.flatnonzero(odd & ~matched)
+    links = np.concatenate([edges, np.array(twice, np.int64).reshape(-1, 2), unmatched.reshape(-1, 2)])
+    real = len(links) - len(unmatched) // 2  # the rows after are virtual: a path ends there
+    ends = np.concatenate([links, links[:, ::-1]])
+    order = np.argsort(ends[:, 0], kind="stable")
+    start = np.searchsorted(ends[order, 0], np.arange(n + 1)).tolist()
+    incident = (order % len(links)).tolist()  # edge ids around each vertex, in CSR order
+    other = ends[order, 1].tolist()
+    used, cursor = bytearray(len(links)), start[:-1]
+    paths = []
+    for first in range(n):
+        if cursor[first] == start[first + 1]:
+            continue
+        stack, circuit = [(first, -1)], []
+        while stack:  # Hierholzer: walk until stuck, back up while emitting the circuit
+            v, arrived = stack[-1]
+            k = cursor[v]
+            while k < start[v + 1] and used[incident[k]]:
+                k += 1
+            cursor[v] = k
+            if k == start[v + 1]:
+                circuit.append((v, arrived))
+                stack.pop()
+                continue
+            used[incident[k]] = 1
+            stack.append((other[k], incident[k]))
+        path = [circuit[0][0]]
+        for (_, edge), (w, _) in zip(circuit[:-1], circuit[1:]):
+            if edge >= real:  # a virtual edge: the path ends here, the next begins at w
+                paths.append(path)
+                path = [w]
+            else:
+                path.append(w)
+        paths.append(path)
+    out = []
+    for path in paths:
+        if len(path) < 2:
+            continue
+        path = np.array(path, dtype=np.int64)
+        cuts = [0, len(path) - 1]
+        if P is not None and len(path) > 2:
+            a, b = P[path[:-2]] - P[path[1:-1]], P[path[2:]] - P[path[1:-1]]
+            cos = (a * b).sum(axis=1) / np.maximum(np.hypot(*a.T) * np.hypot(*b.T), 1e-300)
+            cuts[1:1] = (np.flatnonzero(cos > np.cos(np.radians(min_angle))) + 1).tolist()
+        for lo, hi in zip(cuts[:-1], cuts[1:]):
+            for piece in range(lo, hi, max_points - 1):
+                out.append(path[piece:min(piece + max_points, hi + 1)])
+    return out
 
 
 def denoised(values, ideal, floor):

@@ -12,7 +12,7 @@ Set ``SHAPEINTERP_TEST_DIR`` to a directory and the app
   ``color plain|distortion``, ``measure NAME``, ``onion 0|1``,
   ``open MESH POSE``, ``open_pose POSE``, ``resize W H``, ``anchor K|centroid``, ``export_format FMT``,
   ``open_scene PATH``, ``new_mesh IMAGE``, ``export OUT FORMAT METHOD``, ``key_file POSE``, ``easing NAME``, ``save_scene PATH``,
-  ``key NAME``.
+  ``key NAME``, ``drawing auto|items|raster``, ``zoom FACTOR``, ``frames N``.
 
 Screenshots use ``dpg.output_frame_buffer``, which writes the PNG a
 frame or two later.
@@ -27,6 +27,8 @@ import shlex
 from pathlib import Path
 
 import dearpygui.dearpygui as dpg
+
+from .canvas import DRAWINGS
 
 __all__ = ["TestHooks", "ENV_VAR"]
 
@@ -136,5 +138,13 @@ class TestHooks:
         elif name == "key":
             state.key_down(args[0])
             state.key_up(args[0])
+        elif name == "frames":
+            state.playback.set_frames(int(args[0]))
+        elif name == "drawing" and args[0] in DRAWINGS:  # how the canvas draws frames: auto, items or raster
+            app.canvas.drawing = args[0]
+            app.view_changed()
+        elif name == "zoom":  # zoom FACTOR about the canvas's centre, as the mouse wheel does about the cursor
+            app.canvas.transform.zoom_at((app.canvas.width / 2, app.canvas.height / 2), float(args[0]))
+            app.view_changed()
         else:
             LOG.warning("test hook: unknown command %r", name)

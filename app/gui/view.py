@@ -455,7 +455,7 @@ class App:
         local, hovered = self._canvas_mouse()
         if hovered:
             self.canvas.transform.zoom_at(local, ZOOM_STEP ** float(delta))
-            self._view_changed()
+            self.view_changed()
 
     def _clicked(self, sender, button):
         if dpg.is_item_hovered(self.key_strip.drawlist):  # a key marker: select that key
@@ -530,7 +530,7 @@ class App:
                 delta = local - self._drag_from
                 if np.any(delta):
                     self.canvas.transform.pan(*delta)
-                    self._view_changed()
+                    self.view_changed()
             self._drag_from = local
         else:
             self._drag_from = None
@@ -542,7 +542,7 @@ class App:
         if self.files.visible() or self.error_dialog.visible:
             self._dialog_until = time.perf_counter() + DIALOG_GRACE_S
 
-    def _view_changed(self):
+    def view_changed(self):
         """Zoom or pan: apply the transform with the next update (with any fill repaint)."""
         self._transform_dirty = True
         self._seen = None
@@ -586,6 +586,7 @@ class App:
             Milliseconds of Python work, or None if nothing changed.
         """
         st = self.state
+        self.canvas.flush()  # what the last frame deferred, whether or not this one changes
         if not self.headless and self._controls_height() != self._laid_out_controls:
             self._resized = True  # the controls' real height is known a frame after they are built
         if self._resized:
@@ -681,7 +682,7 @@ class App:
         dpg.set_value(self.redo_tip, st.redo_hint())
         dpg.set_value(self.status, st.status_line(self.timer.mean))
         outline = self.canvas.outline_only
-        notes = [st.warning_line()] + ([f"{st.n_faces} triangles (over {self.canvas.item_budget}): "
+        notes = [st.warning_line()] + ([f"{st.n_faces} triangles (over {self.canvas.wire_budget}): "
                                          "fast fill without wireframe, no hover"] if outline else [])
         dpg.set_value(self.warning, "; ".join(n for n in notes if n))
         dpg.configure_item(self.dismiss_button, show=bool(st.warning_line()))
@@ -733,7 +734,7 @@ class App:
             "playing": st.playback.playing, "loop_mode": st.playback.loop_mode, "speed": st.playback.speed,
             "error": st.error, "help": st.help_visible, "mesh": st.mesh_path, "pose": st.pose_path,
             "n_faces": st.n_faces, "title": st.title(), "warnings": st.warning_line(),
-            "outline_only": self.canvas.outline_only,
+            "outline_only": self.canvas.outline_only, "rastered": self.canvas.rastered,
             "summaries": st.summaries() is not None, "frame_ms": self.timer.mean,
             "summary_title": dpg.get_item_configuration(self.plots.summary_plot)["label"],
             "summary_points": self.plots.points_shown(),
@@ -750,7 +751,7 @@ class App:
             "posing": st.posing is not None, "handles": [] if st.posing is None else list(map(str, st.posing.handles)),
             "pins": [] if st.posing is None else self.canvas.transform.world_to_screen(st.posing.targets).tolist(),
             "edge_error": self._edge_error(),
-            "texture_shown": self.canvas._texture_shown is not None, "wireframe": st.display.wireframe,
+            "texture_shown": self.canvas.texture_shown, "wireframe": st.display.wireframe,
             "side_by_side": st.display.side_by_side, "ghosts_shown": self.canvas.ghosts_shown(),
             "focus": st.focus_face, "plot_axis": st.display.plot_axis,
             "hover": self._hover_face, "hover_text": dpg.get_value(self.hover_text), "mouse": None if self._mouse is None else self._mouse.tolist(),
