@@ -248,8 +248,9 @@ class Sequence:
         for k, key in enumerate(self.keys):
             pose = None if key.is_rest else Path(pose_paths.get(k, key.source))
             keys.append(SceneKey(key.time, pose, key.easing, key.mirror if key.source else "never"))
+        image = None if not self.mesh.image else Path(self.mesh.image).resolve()  # the texture, named as well
         return Scene(Path(mesh_path).resolve(), tuple(keys), self.fps, "arap", self.interpolation,
-                     self.arap.anchor, path=Path(path))
+                     self.arap.anchor, image=image, path=Path(path))
 
     def loaded_scene(self, mesh_path):
         """A :class:`core.LoadedScene` of this sequence (for exports), poses as they are now."""

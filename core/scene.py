@@ -2,7 +2,7 @@
 
 ::
 
-    {"format": "shapeinterp-scene", "version": 1, "mesh": "man.obj", "fps": 30,
+    {"format": "shapeinterp-scene", "version": 1, "mesh": "man.obj", "image": "man.png", "fps": 30,
      "method": "arap", "interpolation": "smooth", "anchor": 0, "weights": "uniform",
      "keys": [{"time": 0.0, "pose": null},
               {"time": 1.0, "pose": "arm_up.txt", "easing": "easeInOutSine"},
@@ -13,6 +13,9 @@ others have the defaults of :data:`DEFAULTS`):
 
 - ``mesh``: the rest mesh (OBJ); paths are relative to the scene file's
   folder (absolute ones are kept);
+- ``image`` (optional): the picture the mesh's texture coordinates (OBJ
+  ``vt``) map onto it, instead of the one its ``.mtl`` names (``shapeinterp
+  mesh`` writes both); only for a mesh with texture coordinates;
 - ``fps`` (a positive number), ``method`` (``core.METHODS``),
   ``interpolation`` (``core.keyframes.INTERPOLATIONS``), ``anchor`` (a
   vertex index, a list of them, ``"centroid"``, or null for the default),
@@ -36,6 +39,7 @@ then reads the mesh and the poses and :meth:`Scene.interpolator` builds the
 from __future__ import annotations
 
 import copy
+import dataclasses
 import json
 import math
 import numbers
@@ -62,7 +66,7 @@ VERSION = 1
 #: The optional top-level fields and their defaults.
 DEFAULTS = {"fps": 30.0, "method": "arap", "interpolation": "piecewise", "anchor": None,
             "weights": "uniform", "stretch": "linear"}
-_TOP = ("format", "version", "mesh", *DEFAULTS, "keys")
+_TOP = ("format", "version", "mesh", "image", *DEFAULTS, "keys")
 _KEY = ("time", "pose", "easing", "mirror", "turns")
 
 
@@ -123,6 +127,8 @@ class Scene:
     fps : float
     method, interpolation, weights, stretch : str
     anchor : int, "centroid", tuple of int or None
+    image : pathlib.Path or None
+        The mesh's texture image, if the scene names one.
     path : pathlib.Path or None
         The file it was read from, if any (for messages).
     """
@@ -135,6 +141,7 @@ class Scene:
     anchor: object = DEFAULTS["anchor"]
     weights: str = DEFAULTS["weights"]
     stretch: str = DEFAULTS["stretch"]
+    image: Path | None = None
     path: Path | None = field(default=None, compare=False)
 
     @property
@@ -325,13 +332,15 @@ class _Checker:
         if "mesh" not in doc:
             self.fail("mesh", "missing; expected the mesh file (OBJ)")
         mesh = self.file(doc["mesh"], "mesh", "the mesh file (OBJ)")
+        image = doc.get("image")
+        image = None if image is None else self.file(image, "image", "the mesh's texture image (PNG) or null")
         fps = doc.get("fps", DEFAULTS["fps"])
         if not (_number(fps) and math.isfinite(fps) and fps > 0):
             self.fail("fps", f"expected a positive number of frames per second, got {_what(fps)}")
         scene = dict(mesh=mesh, fps=float(fps), method=self.choice(doc, "method", METHODS),
                      interpolation=self.choice(doc, "interpolation", INTERPOLATIONS),
                      weights=self.choice(doc, "weights", WEIGHTS), stretch=self.choice(doc, "stretch", STRETCHES),
-                     anchor=self.anchor(doc.get("anchor")))
+                     anchor=self.anchor(doc.get("anchor")), image=image)
         keys = doc.get("keys")
         if not isinstance(keys, list) or len(keys) < 2:
             got = "nothing" if "keys" not in doc else _what(keys)
@@ -397,8 +406,8 @@ def format_scene(scene: Scene, path: str | os.PathLike) -> str:
     -------
     str
         JSON with a field per line and a key per line, LF line ends, a
-        final LF. Defaults are written too, except a key's linear easing, auto
-        mirror and 0 turns.
+        final LF. Defaults are written too, except no image, and a key's
+        linear easing, auto mirror and 0 turns.
     """
     folder = os.path.dirname(os.path.abspath(os.fspath(path)))
 
@@ -409,7 +418,8 @@ def format_scene(scene: Scene, path: str | os.PathLike) -> str:
             return Path(os.path.abspath(p)).as_posix()
 
     anchor = list(scene.anchor) if isinstance(scene.anchor, tuple) else scene.anchor
-    head = {"format": FORMAT, "version": VERSION, "mesh": rel(scene.mesh), "fps": scene.fps,
+    head = {"format": FORMAT, "version": VERSION, "mesh": rel(scene.mesh),
+            **({} if scene.image is None else {"image": rel(scene.image)}), "fps": scene.fps,
             "method": scene.method, "interpolation": scene.interpolation, "anchor": anchor,
             "weights": scene.weights, "stretch": scene.stretch}
     lines = ["{"] + [f"  {json.dumps(name)}: {json.dumps(value)}," for name, value in head.items()]
@@ -462,12 +472,19 @@ def load_scene(scene: Scene | str | os.PathLike) -> LoadedScene:
     ------
     InputError
         The reader's error for a bad mesh or pose file (naming that file
-        and line); a ``SceneError`` for an anchor the mesh does not have.
+        and line); a ``SceneError`` for an anchor the mesh does not have,
+        or an image for a mesh without texture coordinates.
     """
     if not isinstance(scene, Scene):
         scene = read_scene(scene)
     with _naming(scene, "mesh"):
         mesh = read_mesh(scene.mesh)
+    if scene.image is not None:  # the scene's picture instead of the one the mesh's .mtl names
+        if mesh.uv is None:
+            raise SceneError(f"{display_path(scene.mesh)} has no texture coordinates (OBJ 'vt' lines, faces "
+                             "'f v/vt') to map the image with; give a mesh made by 'shapeinterp mesh', or no image",
+                             None if scene.path is None else str(scene.path), "image")
+        mesh = dataclasses.replace(mesh, image=str(scene.image))
     poses, mirrored = [], []
     for k, key in enumerate(scene.keys):
         if key.pose is None:

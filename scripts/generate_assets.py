@@ -997,7 +997,8 @@ def generate_textured():
     poses = (None, *("man_textured_key%d.txt" % (i + 1) for i in range(len(TEXTURED_KEYS))), None)
     keys = tuple(SceneKey(t, None if name is None else Path(name), parse_easing("easeInOutSine"))
                  for t, name in zip(TEXTURED_TIMES, poses))
-    scene = Scene(mesh=Path("man_textured.obj"), keys=keys, fps=30.0, interpolation="smooth")
+    scene = Scene(mesh=Path("man_textured.obj"), keys=keys, fps=30.0, interpolation="smooth",
+                  image=Path("man_textured.png"))
     files["man_textured.json"] = format_scene(scene, "man_textured.json").encode("ascii")
     return files
 

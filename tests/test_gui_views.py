@@ -7,6 +7,8 @@ Skipped without Xvfb or xdotool on a user's machine, failed in CI.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -292,6 +294,10 @@ def test_new_mesh_from_image_posed_played_and_exported(fresh, tmp_path):
     fresh.key("k")
     fresh.key("p")
     s = fresh.wait_state(lambda s: not s["posing"] and "set at" in s["warnings"], what="the key set")
+    from shapeinterp.core import read_scene
+    fresh.command(f"save_scene {tmp_path / 'art.json'}")  # the scene names the picture as the mesh does
+    fresh.wait_state(lambda s: (tmp_path / "art.json").exists(), what="the scene saved")
+    assert read_scene(tmp_path / "art.json").image == Path(read_mesh(tmp_path / "art_mesh.obj").image).resolve()
     gif = tmp_path / "art.gif"
     fresh.command(f"export {gif} gif arap")
     fresh.wait_state(lambda s: (s["export"] or "").startswith("exported"), 60, "the GIF")

@@ -156,3 +156,36 @@ def test_texture_without_an_image_uses_the_meshs_own(capsys, tmp_path):
     mesh, pose = default_files()
     code, _, err = run(capsys, "render", mesh, pose, "--texture", "--t", "0", "--out", tmp_path / "b.png")
     assert code == 2 and "no texture coordinates" in err[0]
+
+
+def test_a_scene_names_the_image_and_render_texture_uses_it(capsys, tmp_path, assets_dir):
+    """The scene's ``image`` replaces the one the mesh's .mtl names, through a round trip of the file."""
+    from shapeinterp.core.scene import format_scene, load_scene, read_scene, write_scene
+
+    bundled = read_scene(assets_dir / "man_textured.json")
+    assert bundled.image == assets_dir / "man_textured.png"  # the bundled scene names its picture
+    red = tmp_path / "pictures" / "red.png"
+    red.parent.mkdir()
+    with Image.open(assets_dir / "man_textured.png") as picture:
+        alpha = np.asarray(picture.convert("RGBA"))[..., 3]
+    Image.fromarray(np.dstack([np.full_like(alpha, 230), np.zeros_like(alpha), np.zeros_like(alpha), alpha]),
+                    "RGBA").save(red)
+    scene = dataclasses.replace(bundled, image=red)
+    path = tmp_path / "scene.json"
+    write_scene(path, scene)
+    assert '"image": "pictures/red.png"' in path.read_text()  # relative to the scene file
+    again = read_scene(path)
+    assert again.image == red and again == scene
+    assert format_scene(again, path) == path.read_text()
+    assert load_scene(again).mesh.image == str(red)
+    for image, name in ((None, "own"), (red, "red")):  # --texture without IMAGE: the scene's, else the .mtl's
+        write_scene(path, dataclasses.replace(bundled, image=image))
+        code, _, err = run(capsys, "render", path, "--texture", "--t", "0", "--size", "120x160",
+                           "--out", tmp_path / f"{name}.png")
+        assert code == 0, err
+    with Image.open(tmp_path / "own.png") as own, Image.open(tmp_path / "red.png") as redone:
+        own, redone = np.asarray(own.convert("RGBA")).astype(int), np.asarray(redone.convert("RGBA")).astype(int)
+    covered = redone[..., 3] == 255
+    assert covered.mean() > 0.1 and np.array_equal(covered, own[..., 3] == 255)  # the same mesh, the same pixels
+    assert (redone[covered][:, :3] == [230, 0, 0]).all(axis=1).mean() > 0.95  # painted with the scene's image
+    assert (np.abs(own[covered][:, :3] - [230, 0, 0]).sum(axis=1) > 60).mean() > 0.8  # not with the .mtl's
