@@ -19,7 +19,7 @@ an 800 x 800 canvas (``--canvas``). A last case drags a handle of a 10k
 triangle bar in Pose mode: each frame is the warm-started solve and the
 redraw (:func:`measure_drag`).
 
-``--calibrate`` draws every case and view both ways the canvas can
+``--calibrate`` draws every case and view (but the texture) both ways the canvas can
 (``app/gui/canvas.py``: an item per triangle, or rasterised) at three
 zooms, fits the model of :func:`canvas.raster_saves` to the differences,
 and prints the fitted constants beside the canvas's and how often each
@@ -232,6 +232,8 @@ def calibrate(frames, canvas, skip_large=True, zooms=(0.5, 1.0, 2.0)):
         if skip_large and name == "large.obj":
             continue
         for view, (color, both, ghosts) in VIEWS.items():
+            if color == "texture":  # without the wireframe both ways paint the same texture
+                continue
             for zoom in zooms:
                 items, raster = (measure_frames(make(), frames, color, both, ghosts, canvas, drawing, zoom)
                                  for drawing in ("items", "raster"))

@@ -42,7 +42,7 @@ DRAWINGS = ("auto", "items", "raster")
 #: The cost model of :func:`raster_saves`, in microseconds, fitted by ``benchmarks/bench_app_frame.py
 #: --calibrate`` (which prints the fit and how often it picks the faster way): what a triangle costs more as an
 #: item than rasterised, and the raster's extra cost, fixed and per covered pixel.
-ITEM_US, RASTER_FIXED_US, RASTER_PIXEL_US = 2.6, 2200.0, 0.046
+ITEM_US, RASTER_FIXED_US, RASTER_PIXEL_US = 2.87, 3750.0, 0.0196
 
 
 def raster_saves(triangles, pixels):
