@@ -514,8 +514,13 @@ def rasterize(P, F, width, height, samples=1, order=None):
     return _rasterize(P * samples if samples > 1 else P, F, width, height, samples, drawn)
 
 
-def _rasterize(S, F, width, height, samples, drawn):
-    """:func:`rasterize` on checked arrays: ``S`` in sample units, ``drawn`` the drawing order."""
+def _rasterize(S, F, width, height, samples, drawn, scratch=None):
+    """:func:`rasterize` on checked arrays: ``S`` in sample units, ``drawn`` the drawing order.
+
+    ``scratch``, a flat int32 array of -1 covering the sample grid, is used
+    for the image of ranks instead of a new one (the caller resets the
+    returned raster's ``index`` samples to -1: those are the ones written).
+    """
     W, H = width * samples, height * samples
     corners = np.ascontiguousarray(F[drawn].T)
     x, y = (np.take(np.ascontiguousarray(S[:, k]), corners) for k in (0, 1))  # (3, m) each
@@ -525,7 +530,10 @@ def _rasterize(S, F, width, height, samples, drawn):
     if not ok.all():
         drawn, x, y = drawn[ok], x[:, ok], y[:, ok]
     index, rank, spans = _pairs(x, y, W, H)
-    image = np.full(W * H, -1, dtype=np.int32 if len(drawn) < 2**31 else np.int64)
+    if scratch is not None and len(drawn) < 2**31:
+        image = scratch
+    else:
+        image = np.full(W * H, -1, dtype=np.int32 if len(drawn) < 2**31 else np.int64)
     image[index] = rank
     lost = image[index] != rank  # overlapping triangles: the last in drawing order (highest rank) wins
     if lost.any():
@@ -860,6 +868,7 @@ class CanvasFill:
         #: (h * w * 4,) float32 : straight-alpha RGBA in [0, 1], rows top to bottom.
         self.buffer = np.zeros(self.h * self.w * 4, dtype=np.float32)
         self._painted = np.empty(0, np.int64)
+        self._ranks = np.full(self.h * self.w, -1, dtype=np.int32)  # scratch of _rasterize, kept all -1
         self._texture = None
         self._faces = self._boundary = None
 
@@ -875,7 +884,7 @@ class CanvasFill:
         F = self._checked(F, len(P))
         # buffer pixel (i, j) covers canvas [i d, (i + 1) d) x [j d, (j + 1) d): its centre is canvas (i + 0.5) d
         S = P / self.downscale if self.downscale > 1 else P
-        raster = _rasterize(S, F, self.w, self.h, 1, np.arange(len(F)))
+        raster = _rasterize(S, F, self.w, self.h, 1, np.arange(len(F)), self._ranks)
         pixels = self.buffer.reshape(-1, 4)
         _items(pixels)[self._painted] = 0  # clear what the last paint covered, not the whole buffer
         # an opaque outline at least a pixel wide covers the fill's edge, whose fringe is then not needed
@@ -886,6 +895,7 @@ class CanvasFill:
             _over(pixels, index, self.outline, alpha)
             painted = np.concatenate([painted, index])
         self._painted = painted
+        self._ranks[raster.index] = -1  # the scratch image is all -1 again for the next paint
 
     def paint_faces(self, screen_points, F, face_rgba):
         """Paint each face in its color.

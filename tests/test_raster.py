@@ -274,6 +274,21 @@ def test_the_canvas_fill_paints_each_frame_without_leftovers():
     assert np.array_equal(pixels[..., 3] > 0, centres_inside(7, 10, 5, 7, 12, 9))
 
 
+@pytest.mark.parametrize("outline", [None, [0.1, 0.1, 0.1, 1.0]])
+def test_a_canvas_fill_repainted_equals_a_fresh_one(outline):
+    """One fill painting frame after frame (its buffers reused) gives what a new fill paints, bit for bit."""
+    V, F = jittered_grid(12, 8, (3, 2, 57, 31), 0.3)
+    colors = np.random.default_rng(1).uniform(0.2, 1, (len(F), 4)).astype(np.float32)
+    reused = CanvasFill(64, 40, outline=outline)
+    for k, (shift, turn) in enumerate([((0, 0), 0.0), ((2.3, 1.7), 0.2), ((-1.1, 3.2), -0.3), ((0.4, 0.2), 0.1)]):
+        c, s = np.cos(turn), np.sin(turn)
+        P = (V - [30, 16]) @ np.array([[c, -s], [s, c]]).T * 0.9 + [30, 18] + shift
+        reused.paint_faces(P, F, colors)
+        fresh = CanvasFill(64, 40, outline=outline)
+        fresh.paint_faces(P, F, colors)
+        assert np.array_equal(reused.buffer, fresh.buffer), f"frame {k}"
+
+
 def test_the_canvas_fill_downscaled_covers_the_same_area():
     fill = CanvasFill(24, 18, downscale=2, antialias=False)
     fill.paint_faces(SQUARE * 2, HALVES, np.ones((2, 4), np.float32))

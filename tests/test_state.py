@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from shapeinterp.app.gui.canvas_math import CanvasTransform, Layout, boundary_loops, edge_trails
+from shapeinterp.app.gui.canvas_math import TRAIL_MIN_ANGLE, CanvasTransform, Layout, boundary_loops, edge_trails
 from shapeinterp.app.keys import KEY_ACTIONS, SHORTCUTS, KeyLatch, resolve
 from shapeinterp.app.loading import default_files, load_input, loaded_from_arrays
 from shapeinterp.app.picking import nearest_vertex, triangle_at
@@ -691,7 +691,7 @@ def _walked(trails):
 
 def _turn_cosines(P, trail):
     a, b = P[trail[:-2]] - P[trail[1:-1]], P[trail[2:]] - P[trail[1:-1]]
-    return (a * b).sum(axis=1) / (np.hypot(*a.T) * np.hypot(*b.T)), trail[:-2] == trail[2:]
+    return (a * b).sum(axis=1) / (np.hypot(*a.T) * np.hypot(*b.T))
 
 
 @pytest.mark.parametrize("name", ["one triangle", "grid", "man", "two_parts"])
@@ -714,9 +714,9 @@ def test_edge_trails_walk_every_edge_once_or_twice_in_few_paths(name, man, asset
     odd = int((np.bincount(edges.ravel()) % 2).sum())
     assert (counts == 2).sum() <= odd // 2  # an edge twice only to pair two odd vertices
     assert all(len(t) >= 2 and len(t) <= 4096 for t in trails)
-    for t in trails:  # no sharp joint but straight back along an edge drawn twice
-        cos, back = _turn_cosines(P, t)
-        assert np.all((cos <= np.cos(np.radians(35.0)) + 1e-12) | back)
+    for t in trails:  # no joint going (nearly) straight back
+        cos = _turn_cosines(P, t)
+        assert np.all(cos <= np.cos(np.radians(TRAIL_MIN_ANGLE)) + 1e-12)
     if name == "one triangle":
         assert len(trails) == 1 and trails[0][0] == trails[0][-1]
     if name == "man":  # far fewer draw items than triangles (642)

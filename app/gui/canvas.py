@@ -24,6 +24,9 @@ or side-by-side one rasterised.
 
 from __future__ import annotations
 
+import gc
+from contextlib import contextmanager
+
 import numpy as np
 
 import dearpygui.dearpygui as dpg
@@ -80,6 +83,24 @@ CLEAR = (0, 0, 0, 0)
 PIN, PIN_DRAGGED, PIN_EDGE, PIN_PX = (40, 200, 120, 230), (250, 220, 40, 255), (20, 60, 30, 255), 7
 
 _configure = _dpg_internal.configure_item
+
+
+@contextmanager
+def _lists_untracked():
+    """Build many small point lists without the garbage collector running over them.
+
+    ``tolist()`` of an (n, 2) array makes n lists that the collector tracks:
+    its young-generation passes then cost more than the lists (2.8 ms
+    against 1.3 ms for 16k points). They hold floats only, so no cycle is
+    missed.
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def _rgba_lists(lut):
@@ -185,8 +206,9 @@ class WireLines:
 
     def set(self, X):
         """Show pose X ((n, 2) world coordinates) from the next :meth:`flush` on."""
-        points = X[self._order].tolist()
-        self._pending = [points[a:b] for a, b in self._spans]
+        with _lists_untracked():
+            points = X[self._order].tolist()
+            self._pending = [points[a:b] for a, b in self._spans]
 
     def flush(self):
         """Send the points of the last :meth:`set`, if any; the number of items updated."""
@@ -550,7 +572,9 @@ class MeshCanvas:
         fills = self._fills
         if last is None or last[0] != key:  # moved: every triangle's corners, and the fills that changed
             changed = (np.ones(len(levels), dtype=bool) if last is None else levels != last[1]).tolist()
-            for item, c, level, ch in zip(items, X[self._faces].tolist(), levels.tolist(), changed):
+            with _lists_untracked():
+                corners = X[self._faces].tolist()
+            for item, c, level, ch in zip(items, corners, levels.tolist(), changed):
                 if ch:
                     _configure(item, p1=c[0], p2=c[1], p3=c[2], fill=fills[level])
                 else:

@@ -30,9 +30,10 @@ MIN_PLOT_LINES = 6
 LEVELS = 64
 #: Longest wireframe polyline, in points (one draw item each: few and long, but bounded).
 TRAIL_POINTS = 4096
-#: A wireframe polyline is split where it turns back sharper than this (a thin line's joint there
-#: would be drawn as a long spike): the angle between the two edges at the joint, in degrees.
-TRAIL_MIN_ANGLE = 35.0
+#: A wireframe polyline is split where it turns back sharper than this, the angle between the two edges
+#: at the joint in degrees: Dear PyGui draws a thin line going straight back fading out towards the
+#: joint (seen under Xvfb), while joints of 20 degrees and more look like two lines.
+TRAIL_MIN_ANGLE = 15.0
 
 
 @dataclass
