@@ -14,7 +14,7 @@ from .errors import ArrayError
 from .geometry import singular_values_2x2
 
 __all__ = ["Distortion", "DistortionSummary", "Measure", "MEASURE_INFO", "MEASURES", "SCALES", "measure_info",
-           "frame_distortion"]
+           "frame_distortion", "rigidity_distortion"]
 
 #: How a measure's values map onto a colour scale (:attr:`Measure.scale`).
 SCALES = ("linear", "log", "log-diverging")
@@ -176,6 +176,41 @@ def frame_distortion(J: np.ndarray, A: np.ndarray) -> Distortion:
     with np.errstate(divide="ignore", invalid="ignore"):
         conformal = np.where(s2 > 1e-12 * np.maximum(s1, 1e-300), s1 / s2, np.inf)
     det = J[:, 0, 0] * J[:, 1, 1] - J[:, 0, 1] * J[:, 1, 0]
+    return Distortion(deviation, conformal, det, det <= 0)
+
+
+def rigidity_distortion(J: np.ndarray) -> Distortion:
+    """Distortion of maps J against each one's nearest rotation (as the ARAP energy measures it).
+
+    ``frame_distortion(J, R)`` with ``R`` the rotation of the closed-form
+    polar decomposition (:func:`core.geometry.polar_2x2`), computed without
+    trigonometry: for ``J = [[a, b], [c, d]]`` the rotation's cosine and sine
+    are ``(a + d, c - b) / q`` with ``q = hypot(a + d, c - b)`` (the identity
+    where ``q = 0``), and ``|J - R| = |R^T J - I|``, so the deviation of an
+    exact rotation is 0 to rounding.
+
+    Parameters
+    ----------
+    J : (m, 2, 2) float64 array
+
+    Returns
+    -------
+    Distortion
+    """
+    a, b, c, d = J[:, 0, 0], J[:, 0, 1], J[:, 1, 0], J[:, 1, 1]
+    p, r = a + d, c - b
+    q = np.hypot(p, r)
+    turned = q > 0
+    cos = np.divide(p, q, out=np.ones_like(q), where=turned)
+    sin = np.divide(r, q, out=np.zeros_like(q), where=turned)
+    s11, s12 = cos * a + sin * c - 1.0, cos * b + sin * d  # R^T J - I
+    s21, s22 = cos * c - sin * a, cos * d - sin * b - 1.0
+    deviation = np.sqrt(s11 * s11 + s12 * s12 + s21 * s21 + s22 * s22) / np.sqrt(2.0)
+    spread = np.hypot(a - d, c + b)  # singular values (q + spread) / 2 and |q - spread| / 2
+    s1, s2 = (q + spread) / 2, np.abs(q - spread) / 2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        conformal = np.where(s2 > 1e-12 * np.maximum(s1, 1e-300), s1 / s2, np.inf)
+    det = a * d - b * c
     return Distortion(deviation, conformal, det, det <= 0)
 
 

@@ -251,6 +251,37 @@ def test_pose_mode_bends_the_bar_sets_a_key_and_undoes(fresh, tmp_path):
     fresh.wait_state(lambda s: s["n_faces"] == 642, 20, "the man again")
 
 
+def test_a_pose_goes_on_converging_while_the_dragged_pin_rests(fresh, tmp_path):
+    """A drag step runs a budget of iterations; with the pin held still the next frames run more, until settled."""
+    from shapeinterp.core import write_obj, write_pose
+    from tests.meshgen import grid_mesh
+
+    V, F = grid_mesh(60, 20, width=6.0, height=1.0)  # 2,400 triangles: a drag step of 33 iterations
+    write_obj(tmp_path / "long.obj", V, F)
+    write_pose(tmp_path / "long_pose.txt", V + [0.0, 1.0])
+    fresh.command(f"open {tmp_path / 'long.obj'} {tmp_path / 'long_pose.txt'}", "t 0")
+    fresh.wait_state(lambda s: s["n_faces"] == len(F) and s["t"] == 0, 20, "the long bar")
+    fresh.key("p")
+    fresh.wait_state(lambda s: s["posing"], what="Pose mode")
+    for vertex in (0, 60):  # both bottom corners
+        fresh.click(*fresh.world_to_window(V[vertex]))
+    s = fresh.wait_state(lambda s: len(s["handles"]) == 2, what="two handles")
+    pin = np.array(s["pins"][1]) + s["canvas_min"]
+    fresh._xdotool("mousemove", "--window", fresh.window, int(pin[0]), int(pin[1]))
+    fresh._xdotool("mousedown", "1")
+    try:
+        fresh._xdotool("mousemove", "--window", fresh.window, int(pin[0] - 150), int(pin[1] - 250))
+        s = fresh.wait_state(lambda s: s["pins"][1][1] + s["canvas_min"][1] < pin[1] - 200, 10, "the pin moved")
+        seen = {s["x_digest"]}
+        # no more motion: the pose still changes, frame after frame (each one a refinement)
+        fresh.wait_state(lambda s: seen.add(s["x_digest"]) or len(seen) >= 4, 20, "the resting drag refined")
+    finally:
+        fresh._xdotool("mouseup", "1")
+    after_all_input(fresh, "the release")
+    fresh.key("p")
+    fresh.wait_state(lambda s: not s["posing"], what="playback again")
+
+
 def test_new_mesh_from_image_posed_played_and_exported(fresh, tmp_path):
     """Issue 14's test: a PNG made here, meshed in the app, shown textured, posed into a key, exported as a GIF."""
     from PIL import Image, ImageDraw

@@ -86,3 +86,22 @@ def test_unknown_names_raise(name):
 def test_unknown_scale_raises():
     with pytest.raises(ArrayError, match="scale"):
         Measure("x", "x", "x", "logarithmic", 1.0, "x")
+
+
+def test_rigidity_distortion_is_the_distortion_against_the_polar_rotation():
+    from shapeinterp.core.distortion import frame_distortion, rigidity_distortion
+    from shapeinterp.core.geometry import polar_2x2, rotation_matrices
+
+    rng = np.random.default_rng(7)
+    J = rng.normal(size=(500, 2, 2))
+    J[:3] = 0.0  # no rotation at all: the identity is taken
+    J[3] = [[0.0, 1.0], [-1.0, 0.0]]  # a quarter turn
+    J[4] = [[-1.0, 0.0], [0.0, 1.0]]  # a reflection (inverted)
+    theta, _ = polar_2x2(J)
+    want, got = frame_distortion(J, rotation_matrices(theta)), rigidity_distortion(J)
+    for name in ("deviation", "conformal", "area_ratio"):
+        np.testing.assert_allclose(getattr(got, name), getattr(want, name), rtol=1e-12, atol=1e-14)
+    assert np.array_equal(got.inverted, want.inverted) and got.inverted[4]
+    turns = rotation_matrices(rng.uniform(-np.pi, np.pi, 200))
+    assert rigidity_distortion(turns).deviation.max() < 1e-15  # a rotation is no distortion
+    assert np.allclose(rigidity_distortion(2.0 * turns).deviation, 1.0)  # |2R - R| / |R|

@@ -223,6 +223,7 @@ class App:
         self._laid_out_controls = None
         self._side_by_side = False
         self._pose_drag = self._pose_last = self._box_from = None
+        self._pose_settled = True
         self._edge_cache = None
         self._modifier_seen = {}
         dpg.create_context()
@@ -505,7 +506,10 @@ class App:
                 world = self.canvas.transform.screen_to_world(local)
                 if self._pose_last is None or np.any(world != self._pose_last):
                     editor.drag_to(world)
-                    self._pose_last = world
+                    self._pose_last, self._pose_settled = world, False
+                    self.state.pose_changed()
+                elif not self._pose_settled:  # the pin rests: the pose goes on converging, a step a frame
+                    self._pose_settled = editor.refine()
                     self.state.pose_changed()
             else:
                 editor.end_drag()
