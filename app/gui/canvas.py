@@ -173,6 +173,15 @@ class RasterFill:
         """Paint the texture of :meth:`set_texture` mapped by per-vertex ``uv`` (n, 2), OBJ convention."""
         self.fill.paint_texture(screen_points, faces, uv)
 
+    def lined(self, on):
+        """Whether the wireframe's lines are drawn over the fill, outline included (:class:`WireLines`).
+
+        They cover its edge, so the texture then needs neither its outline
+        nor an anti-aliased edge (the most of a frame after the triangles).
+        """
+        self.fill.outline = None if on else self.outline
+        self.fill.antialias = not on
+
     def show(self, on):
         """Show or hide the fill."""
         dpg.configure_item(self._image, show=bool(on))
@@ -453,7 +462,7 @@ class MeshCanvas:
         self._set_mode("raster" if raster else "items", len(frames), texture is not None, state.display.wireframe)
         if raster:
             return self._update_raster(frames, shifts, levels, keys, texture, state.display.wireframe)
-        count = self._update_texture(frames, shifts, keys, texture)
+        count = self._update_texture(frames, shifts, keys, texture, state.display.wireframe)
         for which, (f, d, lv, key) in enumerate(zip(frames, shifts, levels, keys)):
             count += self._update_items(which, f.X + d, lv, key, shown=texture is None or state.display.wireframe)
         return count
@@ -518,7 +527,7 @@ class MeshCanvas:
         P, F = self._scene(frames, shifts)
         fill.update_texture(P, F, texture.uv if len(frames) == 1 else np.concatenate([texture.uv] * len(frames)))
 
-    def _update_texture(self, frames, shifts, keys, texture):
+    def _update_texture(self, frames, shifts, keys, texture, wireframe):
         """Items drawn: the texture (if shown) painted under them, their fill clear."""
         if texture is None:
             return 0
@@ -526,6 +535,7 @@ class MeshCanvas:
         if view == self._raster_key:
             return 0
         self._raster_key = view
+        self._fill().lined(wireframe)  # the items' edges, outline included, are drawn over it
         self._paint_texture(frames, shifts, texture)
         return 1
 
@@ -535,12 +545,14 @@ class MeshCanvas:
         if view == self._raster_key and all(np.array_equal(a, b) for a, b in zip(levels, self._raster_levels)):
             return 0
         self._raster_key, self._raster_levels = view, levels
+        lined = wireframe and not self.outline_only
+        self._fill().lined(lined)
         if texture is not None:
             self._paint_texture(frames, shifts, texture)
         else:
             P, F = self._scene(frames, shifts)
             self._fill().update(P, F, self._colors[np.concatenate(levels)])
-        if wireframe and not self.outline_only:
+        if lined:
             if self._wires is None:
                 trails = edge_trails(self._faces, frames[0].X)
                 self._wires = [WireLines(self._mesh_node, trails) for _ in range(2)]
