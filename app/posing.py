@@ -39,11 +39,12 @@ from .picking import nearest_vertex
 __all__ = ["PoseEditor", "PoseSnapshot", "drag_budget", "DRAG_WORK", "MAX_DRAG_ITERATIONS",
            "SETTLE_ITERATIONS", "SETTLE_TOL"]
 
-#: Triangles times iterations of one drag step: about what fits in 8 ms,
-#: half of a 16 ms frame, on a 2-core machine (``benchmarks/bench_deform.py``
-#: measures 0.65 to 1.0 ms per iteration at 10k triangles: 8 to 12
-#: iterations there).
-DRAG_WORK = 80_000
+#: Triangles times iterations of one drag step: what fits in a 16 ms frame
+#: beside its redraw on a 2-core machine. ``benchmarks/bench_app_frame.py``
+#: measures a whole drag frame at 10k triangles (about 11 ms of redraw and
+#: 0.5 ms an iteration there: 6 iterations leave a margin for a busy
+#: machine); a pin held still goes on converging, a step a frame.
+DRAG_WORK = 60_000
 #: Most iterations of a drag step, however small the mesh.
 MAX_DRAG_ITERATIONS = 64
 #: Iterations at the most, and the tolerance, of the settling solve when a handle is released.
