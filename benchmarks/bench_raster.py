@@ -31,17 +31,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 from PIL import Image, ImageDraw
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from bench_app_frame import bend_grid  # noqa: E402
-from common import machine, machine_line, median  # noqa: E402
+from bench_app_frame import bend_grid  # beside this script, on sys.path as the script's folder
+from common import machine, machine_line, median
 
 from shapeinterp import LinearInterpolator, read_mesh  # noqa: E402
 from shapeinterp.app.gui.canvas_math import CanvasTransform  # noqa: E402
