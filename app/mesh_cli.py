@@ -9,7 +9,9 @@
 IMAGE is a PNG (or another image Pillow reads; its alpha channel, else a
 colour key, says what is drawing) or an SVG (its filled shapes). The OBJ
 gets one ``vt`` per vertex and names its image through ``mesh.mtl``
-(``map_Kd``), written beside it: both appear only when complete (see
+(``map_Kd``), written beside it; an SVG's picture is painted into
+``mesh.png`` beside them (:func:`core.svg_outline.svg_picture`), which the
+``.mtl`` names instead. Each appears only when complete (see
 :mod:`app.atomic`). Mesh coordinates are the picture's pixels, y up, its
 bottom-left corner at (0, 0). What was dropped (specks, pinholes) is said
 on stderr as a warning.
@@ -20,16 +22,18 @@ Needs the ``mesh`` extra: ``pip install 'shapeinterp[mesh]'``.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import logging
 import math
+import os
 from pathlib import Path
 
 from ..core import display_path, textio
-from ..core.drawing import AUTO_SIMPLIFY_MAX_PX, DrawingMesher
+from ..core.drawing import AUTO_SIMPLIFY_MAX_PX, DrawingMesher, is_vector_drawing
 from ..core.image_outline import ALPHA_THRESHOLD, MIN_PART_PX, SIMPLIFY_PX
 from ..core.mtl import format_mtl, mtl_path_for
 from ..core.obj import format_obj
-from ..core.svg_outline import FLATTEN_TOLERANCE
+from ..core.svg_outline import FLATTEN_TOLERANCE, svg_picture
 from ..core.triangulate import MAX_MIN_ANGLE_DEG, MAX_TRIANGLES, MIN_ANGLE_DEG
 from .atomic import OutputError, atomic_file, check_file_target
 from .limits import Range
@@ -136,6 +140,9 @@ def add_parser(sub):
 def mesh_to_files(image, out, triangles=DEFAULT_TRIANGLES, max_area=None, min_angle=MIN_ANGLE_DEG, **outline):
     """Mesh a drawing and write the OBJ (with ``vt``) and its ``.mtl`` beside it, each atomically.
 
+    An SVG drawing's picture is painted into a PNG of the OBJ's name
+    (:func:`core.svg_outline.svg_picture`), the texture the ``.mtl`` names.
+
     Parameters
     ----------
     image : pathlib.Path
@@ -151,6 +158,7 @@ def mesh_to_files(image, out, triangles=DEFAULT_TRIANGLES, max_area=None, min_an
     Returns
     -------
     mesh : core.Mesh
+        Its ``image`` is the texture the ``.mtl`` names.
     mtl : pathlib.Path
 
     Raises
@@ -159,8 +167,9 @@ def mesh_to_files(image, out, triangles=DEFAULT_TRIANGLES, max_area=None, min_an
     """
     out, image = Path(out), Path(image)
     mtl = mtl_path_for(out)
-    check_file_target(out)
-    check_file_target(mtl)
+    picture = out.with_suffix(".png") if is_vector_drawing(image) else image  # an SVG is not a texture: its painting is
+    for target in (out, mtl, *([picture] if picture != image else [])):
+        check_file_target(target)
     mesher = DrawingMesher(image, **outline)
     mesh = mesher.mesh(triangles, max_area, min_angle)
     if mesh.n_faces > textio.MAX_FACES:
@@ -170,12 +179,17 @@ def mesh_to_files(image, out, triangles=DEFAULT_TRIANGLES, max_area=None, min_an
                 f"{mesh.n_faces} triangles, min angle {min_angle:g} deg",
                 f"coordinates: pixels of the {size.width:g} x {size.height:g} picture, y up; "
                 f"vt = (x / {size.width:g}, y / {size.height:g})"]
+    if picture != image:
+        from PIL import Image
+
+        with atomic_file(picture) as tmp:
+            Image.fromarray(svg_picture(image), "RGBA").save(tmp, format="PNG")
     with atomic_file(mtl) as tmp:
-        tmp.write_text(format_mtl(image, mtl), encoding="utf-8", newline="\n")
+        tmp.write_text(format_mtl(picture, mtl), encoding="utf-8", newline="\n")
     with atomic_file(out) as tmp:
         tmp.write_text(format_obj(mesh.vertices, mesh.faces, comments, uv=mesh.uv, mtllib=mtl.name),
                        encoding="utf-8", newline="\n")
-    return mesh, mtl
+    return dataclasses.replace(mesh, image=str(picture)), mtl
 
 
 def run(args):
@@ -207,5 +221,6 @@ def run(args):
         _LOG.warning("%s", note)
     print(f"{PREFIX}: wrote {display_path(out)} ({mesh.n_vertices} vertices, {mesh.n_faces} triangles, "
           f"{mesh.components()[1]} part{'s' * (mesh.components()[1] > 1)}) and {display_path(mtl.name)} "
-          f"(image {display_path(args.image)})")
+          f"(image {display_path(mesh.image)}"
+          f"{', painted from the SVG' if os.fspath(mesh.image) != os.fspath(args.image) else ''})")
     return 0

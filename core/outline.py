@@ -84,10 +84,13 @@ class RingGroup:
     rings : tuple of (k, 2) float64 arrays
     rule : str
         One of :data:`FILL_RULES`.
+    rgba : tuple of 4 int, optional
+        The fill's color, straight alpha 0-255 (an SVG path's), if known.
     """
 
     rings: tuple
     rule: str = "nonzero"
+    rgba: tuple | None = None
 
     def inside(self, points):
         """(p,) bool array: which points the group fills."""

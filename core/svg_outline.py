@@ -19,10 +19,10 @@ import numpy as np
 
 from .errors import ParseError, display_path
 from .optional import require
-from .outline import EmptyDrawingError, Outline, RingGroup
+from .outline import EmptyDrawingError, Outline, RingGroup, signed_area
 from .textio import as_path
 
-__all__ = ["svg_outline", "FLATTEN_TOLERANCE", "flatten_segment"]
+__all__ = ["svg_outline", "svg_picture", "FLATTEN_TOLERANCE", "PICTURE_SIDE", "flatten_segment"]
 
 #: Default flattening tolerance of curves, in viewport units.
 FLATTEN_TOLERANCE = 0.25
@@ -124,10 +124,85 @@ def svg_outline(path, tolerance=FLATTEN_TOLERANCE):
             if np.any(rel[:-1, 0] * rel[1:, 1] - rel[:-1, 1] * rel[1:, 0]):  # not all on one line
                 rings.append(pts)  # (a self-crossing ring may have a signed area of 0 and still fill)
         if rings:
-            groups.append(RingGroup(tuple(rings), rule))
+            opacity = float(element.values.get("opacity") or 1.0)  # fill-opacity is in the color's alpha
+            rgba = (element.fill.red, element.fill.green, element.fill.blue,
+                    int(round(element.fill.alpha * min(max(opacity, 0.0), 1.0))))
+            groups.append(RingGroup(tuple(rings), rule, rgba))
     if not groups:
         raise EmptyDrawingError("the SVG has no filled shape to mesh (strokes and fill=\"none\" are not "
                                 "outlines)", path)
     notes = (f"{display_path(path)}: {skipped} stroked shapes without a fill are ignored (only filled areas are meshed)",) if skipped \
         else ()
     return Outline(tuple(groups), width, height, os.fspath(path), notes)
+
+
+#: Longest side, in pixels, of the picture :func:`svg_picture` paints.
+PICTURE_SIDE = 1024
+#: Samples per pixel along each axis of that picture (its edges' anti-aliasing).
+PICTURE_SUPERSAMPLE = 4
+
+
+def svg_picture(path, longest_side=PICTURE_SIDE, supersample=PICTURE_SUPERSAMPLE):
+    """A raster picture of an SVG's filled shapes, each in its fill color, later ones over earlier ones.
+
+    The texture of a mesh made from the SVG: it spans the viewport as the
+    texture coordinates do. Curves are flattened to a quarter of a pixel,
+    each shape's rings filled by its rule (for ``nonzero``, each ring adds
+    its orientation's sign where it covers) at ``supersample`` x
+    ``supersample`` samples a pixel, and composited over the shapes before
+    ("source over"; the element's ``opacity`` and ``fill-opacity`` count).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    longest_side : int
+        Pixels of the picture's longer side; the other keeps the viewport's aspect.
+    supersample : int
+
+    Returns
+    -------
+    (H, W, 4) uint8 array
+        RGBA, straight alpha, rows top to bottom; clear where no shape is.
+
+    Raises
+    ------
+    As :func:`svg_outline`.
+    """
+    from PIL import Image, ImageDraw
+
+    size = svg_outline(path)  # the viewport (the cheap way: flattened coarsely)
+    scale = float(longest_side) / max(size.width, size.height)
+    outline = svg_outline(path, tolerance=0.25 / scale)
+    W, H = max(int(round(outline.width * scale)), 1), max(int(round(outline.height * scale)), 1)
+    ss = int(supersample)
+    color = np.zeros((H, W, 3), np.float32)  # premultiplied
+    alpha = np.zeros((H, W), np.float32)
+    for group in outline.groups:
+        rgba = np.array(group.rgba if group.rgba is not None else (0, 0, 0, 255), np.float32) / 255
+        rings = [np.column_stack([r[:, 0] * scale, (outline.height - r[:, 1]) * scale]) for r in group.rings]
+        lo = np.floor(np.min([r.min(axis=0) for r in rings], axis=0)).astype(int).clip(0, [W, H])
+        hi = np.ceil(np.max([r.max(axis=0) for r in rings], axis=0)).astype(int).clip(0, [W, H])
+        if (hi <= lo).any():
+            continue
+        size = (hi - lo) * ss
+        winding = np.zeros((size[1], size[0]), np.int16)
+        for ring in rings:  # each ring's inside, in samples of the group's box
+            mask = Image.new("1", (int(size[0]), int(size[1])))
+            points = [tuple(p) for p in ((ring - lo) * ss - 0.5).tolist()]
+            ImageDraw.Draw(mask).polygon(points, fill=1)
+            inside = np.asarray(mask, dtype=bool)
+            if group.rule == "evenodd":
+                winding ^= inside
+            else:
+                winding += np.int16(1 if signed_area(ring * [1, -1]) > 0 else -1) * inside
+        filled = (winding != 0) if group.rule == "nonzero" else (winding & 1).astype(bool)
+        cover = filled.reshape(size[1] // ss, ss, size[0] // ss, ss).mean(axis=(1, 3), dtype=np.float32)
+        top = cover * rgba[3]
+        box = (slice(lo[1], hi[1]), slice(lo[0], hi[0]))
+        color[box] = color[box] * (1 - top[..., None]) + top[..., None] * rgba[:3]
+        alpha[box] = alpha[box] * (1 - top) + top
+    out = np.zeros((H, W, 4), np.uint8)
+    seen = alpha > 0
+    out[seen, :3] = np.clip(color[seen] / alpha[seen, None] * 255 + 0.5, 0, 255).astype(np.uint8)
+    out[..., 3] = np.clip(alpha * 255 + 0.5, 0, 255).astype(np.uint8)
+    return out

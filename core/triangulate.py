@@ -71,13 +71,59 @@ def _triangle():
 
 
 def _pslg(rings):
-    """Vertices and segments of closed rings."""
+    """Vertices and segments of closed rings, cleaned for Triangle (:func:`_cleaned`)."""
     vertices = np.vstack(rings)
     sizes = np.array([len(r) for r in rings])
     start = np.repeat(np.cumsum(sizes) - sizes, sizes)
     local = np.arange(len(vertices)) - start
     nxt = start + (local + 1) % np.repeat(sizes, sizes)
-    return vertices, np.column_stack([np.arange(len(vertices)), nxt])
+    return _cleaned(vertices, np.column_stack([np.arange(len(vertices)), nxt]))
+
+
+def _cleaned(vertices, segments):
+    """A planar straight-line graph without repeated vertices or overlapping segments.
+
+    Rings of different shapes (SVG paths side by side) share corners and
+    run along each other's edges; Triangle crashes the process on such
+    input (a segmentation fault, seen with two abutting rectangles). Here
+    equal vertices become one, each segment is cut at every vertex lying
+    on it (within 1e-9 of the drawing's size), so that overlapping pieces
+    become equal, and equal or zero-length segments are dropped. Crossing
+    segments are left to Triangle, which cuts them itself.
+    """
+    given = vertices, segments
+    vertices, inverse = np.unique(vertices, axis=0, return_inverse=True)  # sorted by x, then y
+    segments = inverse.reshape(-1)[segments]
+    clean = len(vertices) == len(given[0])
+    segments = segments[segments[:, 0] != segments[:, 1]]
+    eps = 1e-9 * max(float(np.ptp(vertices, axis=0).max(initial=0.0)), 1e-300)
+    a, b = vertices[segments[:, 0]], vertices[segments[:, 1]]
+    # candidates: the vertices within each segment's x range (vertices are sorted by x)
+    first = np.searchsorted(vertices[:, 0], np.minimum(a[:, 0], b[:, 0]) - eps, "left")
+    count = np.searchsorted(vertices[:, 0], np.maximum(a[:, 0], b[:, 0]) + eps, "right") - first
+    seg = np.repeat(np.arange(len(segments)), count)
+    vert = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count - first, count)
+    d = (b - a)[seg]
+    rel = vertices[vert] - a[seg]
+    length2 = (d * d).sum(axis=1)
+    t = (rel * d).sum(axis=1) / length2
+    off = np.abs(rel[:, 0] * d[:, 1] - rel[:, 1] * d[:, 0]) / np.sqrt(length2)
+    on = (off <= eps) & (t > 0) & (t < 1)
+    seg, vert, t = seg[on], vert[on], t[on]
+    if clean and not len(seg):
+        return given  # nothing to clean: the rings as they are (the meshes made from them stay the same)
+    cut = np.zeros(len(segments), dtype=bool)
+    cut[seg] = True
+    pieces = [segments[~cut]]
+    order = np.lexsort((t, seg))
+    seg, vert = seg[order], vert[order]
+    starts = np.flatnonzero(np.r_[True, seg[1:] != seg[:-1]]) if len(seg) else np.zeros(0, np.int64)
+    for lo, hi in zip(starts.tolist(), [*starts[1:].tolist(), len(seg)]):
+        k = int(seg[lo])
+        path = [segments[k, 0], *vert[lo:hi].tolist(), segments[k, 1]]
+        pieces.append(np.column_stack([path[:-1], path[1:]]))
+    segments = np.unique(np.sort(np.concatenate(pieces), axis=1), axis=0)
+    return vertices, segments
 
 
 def _hole_points(tri, vertices, segments, inside):

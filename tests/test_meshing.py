@@ -519,3 +519,67 @@ def test_the_bundled_textured_scene_loads_with_its_texture():
     rest = signed_areas(loaded.mesh.vertices, loaded.mesh.faces)
     for t in np.linspace(0, loaded.scene.keys[-1].time, 9):
         assert (signed_areas(arap.at(t), loaded.mesh.faces) > 0.2 * rest).all(), t
+
+
+ABUTTING = ('<svg xmlns="http://www.w3.org/2000/svg" width="200" height="100">'
+            '<rect x="10" y="30" width="90" height="40" fill="#e63c28"/>'
+            '<rect x="100" y="30" width="90" height="40" fill="#2850e6"/>'
+            '<rect x="40" y="30" width="30" height="40" fill="#28c850" opacity="0.5"/></svg>')
+
+
+def test_svg_shapes_sharing_edges_are_meshed_not_a_crash(tmp_path):
+    """Abutting and stacked shapes share corners and edges: Triangle crashed the process on them."""
+    import subprocess
+
+    path = tmp_path / "abutting.svg"
+    path.write_text(ABUTTING)
+    out = tmp_path / "abutting_mesh.obj"
+    run = subprocess.run([sys.executable, "-m", "shapeinterp", "mesh", str(path), "--out", str(out)],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr[-2000:]
+    mesh = read_mesh(out)
+    assert mesh.components()[1] == 1 and holes(mesh) == 0
+    area = core.geometry.signed_areas(mesh.vertices, mesh.faces).sum()
+    assert abs(area - 180 * 40) < 1e-6 * area  # the union of the three rectangles, exactly
+
+
+def test_the_pslg_has_no_repeated_vertex_nor_overlapping_segment():
+    from shapeinterp.core.triangulate import _pslg
+
+    left = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    right = np.array([[1.0, 0.0], [2.0, 0.0], [2.0, 2.0], [1.0, 2.0]])  # shares (1, 0) and runs along x = 1
+    V, S = _pslg([left, right])
+    assert len(np.unique(V, axis=0)) == len(V) == 7
+    pieces = {tuple(sorted(map(tuple, V[s].tolist()))) for s in S}
+    assert len(pieces) == len(S) == 8  # 4 + 4 edges, the shared one once: x = 1 from y 0 to 1, then 1 to 2
+    assert ((1.0, 0.0), (1.0, 1.0)) in pieces and ((1.0, 1.0), (1.0, 2.0)) in pieces
+    assert ((1.0, 0.0), (1.0, 2.0)) not in pieces
+
+
+def test_an_svg_mesh_is_textured_with_its_painting(tmp_path, capsys):
+    """The .mtl names a PNG painted from the SVG's shapes in their colors (Pillow cannot read an SVG)."""
+    from shapeinterp.app.mesh_cli import mesh_to_files
+    from shapeinterp.core.svg_outline import PICTURE_SIDE, svg_picture
+
+    path = tmp_path / "abutting.svg"
+    path.write_text(ABUTTING)
+    picture = svg_picture(path)
+    assert picture.shape == (PICTURE_SIDE // 2, PICTURE_SIDE, 4)  # the viewport's aspect, 200 x 100
+    px = PICTURE_SIDE / 200  # pixels per SVG unit
+
+    def at(x, y):  # the pixel at SVG point (x, y), y down
+        return picture[int(y * px), int(x * px)].astype(int)
+
+    assert (at(20, 50) == [230, 60, 40, 255]).all() and (at(150, 50) == [40, 80, 230, 255]).all()
+    assert np.abs(at(55, 50)[:3] - (np.array([230, 60, 40]) + np.array([40, 200, 80])) / 2).max() <= 1  # 50% over
+    assert at(20, 10)[3] == 0 and at(195, 50)[3] == 0  # clear outside the shapes
+    edge = picture[int(50 * px), int(10 * px) - 2:int(10 * px) + 2, 3]  # the left edge, anti-aliased
+    assert edge[0] == 0 and edge[-1] == 255
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        mesh, mtl = mesh_to_files(path, tmp_path / "art.obj", triangles=500)
+    texture = tmp_path / "art.png"
+    assert mesh.image == str(texture) and "map_Kd art.png" in mtl.read_text()
+    with Image.open(texture) as saved:
+        assert np.array_equal(np.asarray(saved.convert("RGBA")), picture)
+    assert read_mesh(tmp_path / "art.obj").image == str(texture)
