@@ -107,6 +107,25 @@ def _rotation_fit(src, dst, labels, count):
     return _unit(s), ms, md
 
 
+def _valid_region(handle, items, used, owner):
+    """A region's vertices as an int64 array, checked all at once, if every one is valid; else None.
+
+    Valid: integers (not bools), vertices that a triangle uses (``used``),
+    in no earlier handle (``owner`` -1) and not repeated. None leaves it to
+    the per-vertex checks, which name the first bad entry. Equivalent to
+    those checks, without a Python step per vertex of a large region.
+    """
+    if isinstance(handle, np.ndarray):
+        if handle.ndim != 1 or handle.dtype.kind not in "iu":
+            return None
+    elif not all(type(v) is int for v in items):  # bools (an int subclass), floats, numpy scalars: checked one by one
+        return None
+    verts = handle.astype(np.int64) if isinstance(handle, np.ndarray) else np.array(items, dtype=np.int64)
+    if verts.min() < 0 or verts.max() >= len(used) or not used[verts].all() or (owner[verts] >= 0).any():
+        return None
+    return verts if len(np.unique(verts)) == len(verts) else None
+
+
 def _group_sum(values, labels, count):
     """Sums of complex values per group."""
     return (np.bincount(labels, values.real, minlength=count)
@@ -233,30 +252,38 @@ class ARAPDeformer:
             items = list(handle) if region else [handle]
             if region and not items:
                 raise ArrayError(f"handles[{k}] is an empty region: expected at least one vertex index")
-            verts = []
-            for j, v in enumerate(items):
-                where = f"handles[{k}][{j}]" if region else f"handles[{k}]"
-                if not is_integer(v):
-                    raise ArrayError(f"{where} must be a vertex index (an integer), got {v!r}")
-                v = int(v)
-                if not 0 <= v < n:
-                    raise ArrayError(f"{where} = {v} is not a vertex: expected 0..{n - 1}")
-                if not used[v]:
-                    raise ArrayError(f"{where} = {v} is a vertex that no triangle uses: it cannot hold the mesh")
-                if owner[v] >= 0:
-                    first = "an earlier entry of the same region" if owner[v] == k else f"handles[{owner[v]}]"
-                    raise ArrayError(f"{where} = {v} repeats vertex {v} of {first}: each vertex may be in "
-                                     f"one handle, once")
-                owner[v] = k
-                verts.append(v)
+            verts = _valid_region(handle, items, used, owner) if region else None
+            if verts is None:  # a pin, or a region with a bad entry to name
+                verts = self._checked_vertices(k, items, region, used, owner)
+            owner[verts] = k
             pieces = np.unique(self.labels[verts])
             if len(pieces) > 1:
                 raise ArrayError(f"handles[{k}] is a region across {len(pieces)} components (vertices "
                                  f"{verts[0]} and {verts[int(np.argmax(self.labels[verts] != self.labels[verts[0]]))]}"
                                  f"): a region must lie in one component")
-            parsed.append(tuple(verts) if region else verts[0])
-            members.append(np.array(verts, np.int64))
+            parsed.append(tuple(verts.tolist()) if region else int(verts[0]))
+            members.append(verts)
         return tuple(parsed), members
+
+    def _checked_vertices(self, k, items, region, used, owner):
+        """handles[k]'s vertices, checked one by one: the first bad one raises, by name."""
+        n, verts = len(self.P), []
+        for j, v in enumerate(items):
+            where = f"handles[{k}][{j}]" if region else f"handles[{k}]"
+            if not is_integer(v):
+                raise ArrayError(f"{where} must be a vertex index (an integer), got {v!r}")
+            v = int(v)
+            if not 0 <= v < n:
+                raise ArrayError(f"{where} = {v} is not a vertex: expected 0..{n - 1}")
+            if not used[v]:
+                raise ArrayError(f"{where} = {v} is a vertex that no triangle uses: it cannot hold the mesh")
+            if owner[v] >= 0:
+                first = "an earlier entry of the same region" if owner[v] == k else f"handles[{owner[v]}]"
+                raise ArrayError(f"{where} = {v} repeats vertex {v} of {first}: each vertex may be in "
+                                 f"one handle, once")
+            owner[v] = k
+            verts.append(v)
+        return np.array(verts, np.int64)
 
     def _classify(self, members):
         """Components by number of handles; handle vertices, anchor points and offsets."""
@@ -299,10 +326,12 @@ class ARAPDeformer:
         self._D, self._Dg = G.conj().tocsr(), G.tocsr()
         # Global step: N x = K z with z = exp(i theta) per triangle (built in the unit box, x in P's units).
         self._K = gradient_matrix(n, F, Gx, Gy, self._w, length=1.0 / s).tocsr()
-        self._lower = normal_matrix(n, F, Gx, Gy, None if self.weights == "uniform" else self._w,
-                                    np.empty(0, np.int64))
-        lower = self._lower
-        self._N = (lower + lower.T - sp.diags(lower.diagonal())).tocsr()  # coo: diagonal() sums duplicates
+        # The lower triangle with its duplicates (one entry per pair of corners of every triangle) added
+        # up once here: each handle set's matrix is then a third as many triplets for cholespy to sort.
+        lower = normal_matrix(n, F, Gx, Gy, None if self.weights == "uniform" else self._w, np.empty(0, np.int64))
+        lower.sum_duplicates()
+        self._lower = lower
+        self._N = (lower + lower.T - sp.diags(lower.diagonal())).tocsr()
 
     def _build_handles(self):
         n, N, lower = len(self.P), self._N, self._lower

@@ -317,3 +317,33 @@ def test_several_pieces_with_one_handle_each_move_by_their_own_handle():
     assert result.iterations == 0 and result.converged
     expected = P + np.repeat(shifts, size, axis=0)
     assert np.allclose(result.X, expected, atol=1e-14)
+
+
+# --- large regions: checked at once -------------------------------------------------------------------
+
+def test_a_region_as_a_list_a_tuple_or_an_array_is_the_same_handle():
+    P, F, left, right = bar()
+    region = [int(v) for v in right[::-1]]  # not sorted: the order is kept
+    T = np.array([[0.0, 0.0], [3.5, 2.0]])
+    results = []
+    for given in (region, tuple(region), np.array(region), np.array(region, np.int32), [np.int64(v) for v in region]):
+        deformer = quiet(P, F, [int(left[0]), given])
+        assert deformer.handles == (int(left[0]), tuple(region))
+        assert all(type(v) is int for v in deformer.handles[1])
+        results.append(deformer.solve(T, iterations=4, tol=0).X)
+    assert all(np.array_equal(X, results[0]) for X in results)
+
+
+@pytest.mark.parametrize("region, match", [
+    ([5, 6, 99], r"handles\[1\]\[2\] = 99 is not a vertex"),
+    (np.array([5, -1]), r"handles\[1\]\[1\] = -1 is not a vertex"),
+    ([5, True], r"handles\[1\]\[1\] must be a vertex index \(an integer\), got True"),
+    (np.array([5.0, 6.0]), r"handles\[1\]\[0\] must be a vertex index"),
+    (np.array([6, 7, 6]), r"handles\[1\]\[2\] = 6 repeats vertex 6 of an earlier entry of the same region"),
+    ([6, 0], r"handles\[1\]\[1\] = 0 repeats vertex 0 of handles\[0\]"),
+    (np.array([[6, 7]]), r"handles\[1\]\[0\] must be a vertex index"),
+])
+def test_a_bad_entry_of_a_large_region_is_named(region, match):
+    P, F, _, _ = bar(nx=4, ny=2)
+    with pytest.raises(ArrayError, match=match):
+        ARAPDeformer(P, F, [0, region])
