@@ -53,6 +53,7 @@ from typing import Literal, NamedTuple
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike
+from scipy.linalg import cho_factor, cho_solve
 
 from .errors import ArrayError, InputWarning
 from .geometry import vertex_components
@@ -62,7 +63,8 @@ from .mesh import as_faces, as_integer, as_vertices, check_start_triangles, is_i
 from .solvers import factor
 from .system import gradient_matrix, hat_gradients, held_matrix, normal_matrix
 
-__all__ = ["ARAPDeformer", "DeformResult", "arap_deform", "DEFAULT_TOL", "DEFAULT_ITERATIONS", "MAX_ITERATIONS"]
+__all__ = ["ARAPDeformer", "DeformResult", "arap_deform", "DEFAULT_TOL", "DEFAULT_ITERATIONS", "MAX_ITERATIONS",
+           "UPDATE_MAX_VERTICES"]
 
 #: Convergence tolerance of :meth:`ARAPDeformer.solve`: the largest vertex
 #: move of the last iteration, relative to the rest mesh's diagonal.
@@ -71,6 +73,11 @@ DEFAULT_TOL = 1e-8
 DEFAULT_ITERATIONS = 1000
 #: Largest ``iterations`` accepted.
 MAX_ITERATIONS = 1_000_000
+#: ``with_handles(..., update=True)`` corrects the factorization it started from
+#: while at most this many vertices have changed from held to free or back
+#: since (each costs a solve or two once and O(vertices) every solve after);
+#: beyond, it factors anew. Measured by ``benchmarks/bench_deform.py``.
+UPDATE_MAX_VERTICES = 8
 
 
 class DeformResult(NamedTuple):
@@ -142,6 +149,75 @@ def _unit(q, fallback=None):
     return u
 
 
+def _times_transposed(a, Bt):
+    """``Bt.T @ a`` for a (k,) or (k, c) and Bt (k, n) C-contiguous: as ``(a.T @ Bt).T``, which measured
+    2x faster than the (n, k) product for tall, thin B."""
+    return (a.T @ Bt).T
+
+
+class _Corrected:
+    """Solves of one held set's matrix with the factorization of another's (a ``core.solvers.Factorization``).
+
+    ``held_matrix`` M1 of held set H1 from a factorization of M0, of H0:
+    the two agree outside the rows and columns of the few vertices U whose
+    held state differs; O are the others, A the block O x O of both.
+
+    - ``A^-1 r`` (r zero on U): ``z - W C^-1 z_U`` with ``z = M0^-1 r``,
+      ``W = M0^-1 E_U`` and ``C = W_U`` (the multipliers that hold z at 0
+      on U);
+    - the vertices R of U that M1 frees join through their Schur complement
+      ``S = M1_RR - B^T A^-1 B``, with ``B = M1_OR``;
+    - those that M1 holds are the identity's rows.
+
+    Exact but for rounding: the same solutions as a factorization of M1 to
+    about 1e-15 relative, not bit for bit.
+
+    Parameters
+    ----------
+    base : Factorization
+        Of M0.
+    N : (n, n) scipy.sparse.csr_matrix
+        The normal matrix without held rows.
+    held0, held1 : (n,) bool arrays
+        H0 and H1.
+    """
+
+    def __init__(self, base, N, held0, held1):
+        self.n, self._base = base.n, base
+        U = np.flatnonzero(held0 != held1)
+        E = np.zeros((self.n, len(U)))
+        E[U, np.arange(len(U))] = 1.0
+        W = base.solve(E)
+        self._U, self._Wt, self._C = U, np.ascontiguousarray(W.T), cho_factor(W[U])
+        self._R, self._S_new = U[~held1[U]], U[held1[U]]
+        if len(self._R):
+            rows = N[self._R]
+            outside = ~held1
+            outside[U] = False  # O's free vertices: B's rows
+            self._Bt = sp.csr_matrix(rows.multiply(outside[None, :]))
+            Z = self._solve_outside(self._Bt.T.toarray())
+            self._Zt, self._S = np.ascontiguousarray(Z.T), cho_factor(rows[:, self._R].toarray() - self._Bt @ Z)
+
+    def _solve_outside(self, r):
+        """``A^-1 r`` for r (n, c) zero on U; zero on U."""
+        z = self._base.solve(r)
+        z -= _times_transposed(cho_solve(self._C, z[self._U], check_finite=False), self._Wt)
+        z[self._U] = 0.0
+        return z
+
+    def solve(self, b):
+        b = np.asarray(b, dtype=np.float64)
+        r = b.copy()
+        r[self._U] = 0.0
+        y = self._solve_outside(r)
+        if len(self._R):
+            y_R = cho_solve(self._S, b[self._R] - self._Bt @ y, check_finite=False)
+            y -= _times_transposed(y_R, self._Zt)
+            y[self._R] = y_R
+        y[self._S_new] = b[self._S_new]
+        return y
+
+
 class ARAPDeformer:
     """As-rigid-as-possible posing of a mesh by handles; factors once per handle set.
 
@@ -204,17 +280,26 @@ class ARAPDeformer:
         self._build_rest(areas)
         self._set_handles(handles)
 
-    def with_handles(self, handles: Sequence[int | Sequence[int]]) -> ARAPDeformer:
+    def with_handles(self, handles: Sequence[int | Sequence[int]], update: bool = False) -> ARAPDeformer:
         """A deformer of the same rest mesh and weights with other handles.
 
         Shares everything that depends on the rest mesh alone (and is never
-        changed) with this one; only the handles' system is factored anew.
-        This deformer is left as it is.
+        changed) with this one. This deformer is left as it is.
 
         Parameters
         ----------
         handles : sequence of int or of sequences of int
             As in the constructor.
+        update : bool
+            False: the handles' system is factored anew, and the result is
+            bit for bit a fresh ``ARAPDeformer`` with these handles. True:
+            while at most ``UPDATE_MAX_VERTICES`` vertices are held where
+            the factorization this deformer rests on frees them, or the
+            other way round (adding or removing a pin changes one), that
+            factorization is reused with a small dense correction, in
+            milliseconds instead of a factorization: the same poses to
+            rounding (about 1e-15 relative per solve), not bit for bit.
+            Beyond, it factors anew, and later updates rest on that.
 
         Returns
         -------
@@ -222,7 +307,7 @@ class ARAPDeformer:
         """
         other = object.__new__(ARAPDeformer)
         other.__dict__.update({k: v for k, v in self.__dict__.items() if k in self._REST})
-        other._set_handles(handles)
+        other._set_handles(handles, self._base if update else None)
         return other
 
     #: Attributes that depend on the rest mesh and weights only (shared by ``with_handles``).
@@ -231,10 +316,10 @@ class ARAPDeformer:
 
     # -- construction ---------------------------------------------------------------------------------
 
-    def _set_handles(self, handles):
+    def _set_handles(self, handles, base=None):
         self.handles, members = self._parse_handles(handles)
         self._classify(members)
-        self._build_handles()
+        self._build_handles(base)
 
     def _parse_handles(self, handles):
         if isinstance(handles, (str, bytes)) or not isinstance(handles, (Sequence, np.ndarray)):
@@ -333,14 +418,22 @@ class ARAPDeformer:
         self._lower = lower
         self._N = (lower + lower.T - sp.diags(lower.diagonal())).tocsr()
 
-    def _build_handles(self):
+    def _build_handles(self, base=None):
+        """The global step's system; ``base`` (factorization, held mask): correct that one if it is near."""
         n, N, lower = len(self.P), self._N, self._lower
         # Held: handle vertices of solved components, every vertex of the others, unused vertices.
         free = self._solved[self.labels] & (self.labels >= 0)
         free[self._hv] = False
         self._free = np.flatnonzero(free)
         self._held = np.flatnonzero(~free)
-        self._factor = factor(held_matrix(n, lower.row, lower.col, lower.data, self._held), self.solver, lower=True)
+        changed = None if base is None else int(np.count_nonzero(base[1] == free))
+        if changed is not None and changed <= UPDATE_MAX_VERTICES:
+            self._base = base
+            self._factor = base[0] if changed == 0 else _Corrected(base[0], N, base[1], ~free)
+        else:
+            self._factor = factor(held_matrix(n, lower.row, lower.col, lower.data, self._held), self.solver,
+                                  lower=True)
+            self._base = (self._factor, ~free)  # what updates from this deformer correct
         self._coupling = N[self._free][:, self._hv].tocsr()  # free rows' entries at handle vertices
         self._rv = np.flatnonzero(self._region_vertex)  # positions in _hv of region vertices
         if len(self._regions):

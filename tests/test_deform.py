@@ -347,3 +347,86 @@ def test_a_bad_entry_of_a_large_region_is_named(region, match):
     P, F, _, _ = bar(nx=4, ny=2)
     with pytest.raises(ArrayError, match=match):
         ARAPDeformer(P, F, [0, region])
+
+
+# --- with_handles(update=True): the factorization it rests on, corrected ------------------------------
+
+def near(P, *points):
+    """The vertex nearest each point."""
+    return [int(np.argmin(np.abs(P - p).sum(axis=1))) for p in points]
+
+
+def corrected_cases(P, left, right):
+    """(from, to) handle sets a few held vertices apart: a pin added, removed, moved; a small region added;
+    a region shrunk and a pin added."""
+    two = [int(left[0]), int(right[0])]
+    a, b, c, d, e = near(P, (2.0, 0.5), (1.0, 0.8), (2.5, 0.2), (2.7, 0.2), (2.6, 0.4))
+    return [(two, two + [a]), (two + [a], two), (two + [a], two + [b]),
+            (two, [*two, (c, d, e)]), ([tuple(left), int(right[0])], [tuple(left[:-1]), int(right[0]), a])]
+
+
+@pytest.mark.parametrize("case", range(5))
+def test_with_handles_update_solves_as_a_fresh_deformer_to_rounding(case):
+    from shapeinterp.core.deform import _Corrected
+    P, F, left, right = bar()
+    before, after = corrected_cases(P, left, right)[case]
+    first = quiet(P, F, before, weights="area")
+    other = first.with_handles(after, update=True)
+    fresh = quiet(P, F, after, weights="area")
+    assert isinstance(other._factor, _Corrected)  # the correction, not a factorization
+    assert other.handles == fresh.handles and np.array_equal(other.anchors, fresh.anchors)
+    rng = np.random.default_rng(case)
+    T = fresh.anchors + rng.normal(scale=0.4, size=fresh.anchors.shape)
+    X, Y = other.solve(T, iterations=1, tol=0).X, fresh.solve(T, iterations=1, tol=0).X
+    energies = [other.energy(X)]
+    for _ in range(8):
+        X, Y = other.solve(T, x0=X, iterations=1, tol=0).X, fresh.solve(T, x0=Y, iterations=1, tol=0).X
+        energies.append(other.energy(X))
+    assert np.abs(X - Y).max() <= 1e-12 * 4.0
+    assert np.diff(energies).max() <= 1e-12 * energies[0]
+    assert np.array_equal(other.solve(other.anchors).X, P)  # targets at rest: the rest pose, bit for bit
+
+
+def test_with_handles_update_back_to_the_factored_set_is_that_factorization_and_far_sets_factor_anew():
+    from shapeinterp.core.deform import UPDATE_MAX_VERTICES
+    P, F, left, right = bar()
+    two = [int(left[0]), int(right[0])]
+    first = quiet(P, F, two)
+    back = first.with_handles(two + near(P, (2.0, 0.5)), update=True).with_handles(two, update=True)
+    assert back._factor is first._factor  # no held vertex differs from the factorization it rests on
+    T = np.array([[0.0, 0.2], [3.0, 2.5]])
+    assert np.array_equal(back.solve(T, iterations=5, tol=0).X, first.solve(T, iterations=5, tol=0).X)
+    region = tuple(int(v) for v in np.flatnonzero(np.abs(P[:, 0] - 2.0) < 0.6))
+    assert len(region) > UPDATE_MAX_VERTICES
+    far = first.with_handles([*two, region], update=True)  # too many changed: factored anew, as a fresh one
+    T3 = np.vstack([T, [[2.0, 1.5]]])
+    fresh = quiet(P, F, [*two, region])
+    assert np.array_equal(far.solve(T3, iterations=5, tol=0).X, fresh.solve(T3, iterations=5, tol=0).X)
+    assert far.with_handles(two, update=True)._factor is not first._factor  # later updates rest on the new one
+
+
+def test_corrected_solves_are_the_held_matrix_solves():
+    from shapeinterp.core.deform import _Corrected
+    from shapeinterp.core.solvers import factor
+    from shapeinterp.core.system import held_matrix
+    P, F, left, right = bar()
+    deformer = quiet(P, F, [int(left[0]), int(right[0])])
+    N, lower, n = deformer._N, deformer._lower, len(P)
+    rng = np.random.default_rng(11)
+
+    def matrix(held):
+        return held_matrix(n, lower.row, lower.col, lower.data, np.flatnonzero(held))
+
+    held0 = np.zeros(n, bool)
+    held0[rng.choice(n, 12, replace=False)] = True
+    base = factor(matrix(held0), "cholespy", lower=True)
+    for freed, held in ((0, 3), (3, 0), (2, 4)):
+        held1 = held0.copy()
+        held1[rng.choice(np.flatnonzero(held0), freed, replace=False)] = False
+        held1[rng.choice(np.flatnonzero(~held0), held, replace=False)] = True
+        direct = factor(matrix(held1), "cholespy", lower=True)
+        corrected = _Corrected(base, N, held0, held1)
+        for b in (rng.normal(size=n), rng.normal(size=(n, 2))):
+            x = corrected.solve(b)
+            assert x.shape == b.shape
+            assert np.abs(x - direct.solve(b)).max() <= 1e-11 * np.abs(direct.solve(b)).max()
