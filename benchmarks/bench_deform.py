@@ -15,8 +15,11 @@ Three measurements, on bars meshed by ``meshes.bent_bar`` (Triangle, 4 x 1):
    the redraw). Each step's energy is compared with 200 iterations from the
    same start (``E_budget / E_200``).
 3. **Re-factoring** at 100k triangles when a handle is added or removed:
-   ``with_handles`` against a fresh ``ARAPDeformer`` and libigl's
-   ``arap_precomputation`` for the same handles.
+   ``with_handles`` (factoring anew) and ``with_handles(..., update=True)``
+   (correcting the factorization it rests on) against a fresh
+   ``ARAPDeformer`` and libigl's ``arap_precomputation`` for the same
+   handles; and the updated deformer's iterations against those of the one
+   factored anew (time, and how far apart the poses end).
 
 Times are medians over ``--rounds`` interleaved rounds; ratios are within
 the run. The table goes into README.md between ``<!-- bench:deform:start -->``
@@ -151,27 +154,42 @@ def bench_drag(triangles, steps, rounds):
 
 # --- 3. re-factoring ----------------------------------------------------------------------------------
 
-def bench_refactor(triangles, rounds):
+def bench_refactor(triangles, rounds, iterations=20):
     igl = _igl()
-    P, _, F = bent_bar(triangles)
+    P, Q, F = bent_bar(triangles)
     left, right = _ends(P)
     base = [*map(int, left), *map(int, right)]
     extra = int(np.argmin(np.abs(P - [2.0, 0.5]).sum(axis=1)))
     deformer = ARAPDeformer(P, F, base)
-    t_add, t_remove, t_fresh, t_igl = [], [], [], []
+    times = {k: [] for k in ("add", "remove", "fresh", "igl", "add_update", "remove_update", "drop_update")}
     for _ in range(rounds):
         t, added = _timed(lambda: deformer.with_handles(base + [extra]))
-        t_add.append(t)
-        t_remove.append(_timed(lambda: added.with_handles(base))[0])
+        times["add"].append(t)
+        times["remove"].append(_timed(lambda: added.with_handles(base))[0])
+        t, updated = _timed(lambda: deformer.with_handles(base + [extra], update=True))
+        times["add_update"].append(t)
+        times["remove_update"].append(_timed(lambda: updated.with_handles(base, update=True))[0])
+        times["drop_update"].append(_timed(lambda: deformer.with_handles(base[:-1], update=True))[0])
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            t_fresh.append(_timed(lambda: ARAPDeformer(P, F, base + [extra]))[0])
+            times["fresh"].append(_timed(lambda: ARAPDeformer(P, F, base + [extra]))[0])
         data = igl.ARAPData()
         data.energy = igl.ARAP_ENERGY_TYPE_ELEMENTS
         b = np.array(base + [extra], np.int32)
-        t_igl.append(_timed(lambda: igl.arap_precomputation(P, F, 2, b, data))[0])
-    return {"triangles": len(F), "add_s": median(t_add), "remove_s": median(t_remove),
-            "fresh_s": median(t_fresh), "igl_s": median(t_igl)}
+        times["igl"].append(_timed(lambda: igl.arap_precomputation(P, F, 2, b, data))[0])
+    # The updated deformer against the one factored anew: the cost of an iteration, and the poses.
+    T = np.vstack([P[left], Q[right], P[extra] + [0.3, 0.6]])
+    X0 = added.solve(T, iterations=2, tol=0).X
+    per_factored, per_updated = [], []
+    for _ in range(rounds):
+        per_factored.append(_timed(lambda: added.solve(T, x0=X0, iterations=iterations, tol=0))[0] / iterations)
+        per_updated.append(_timed(lambda: updated.solve(T, x0=X0, iterations=iterations, tol=0))[0] / iterations)
+    poses = [d.solve(T, x0=X0, iterations=iterations, tol=0).X for d in (added, updated)]
+    out = {"triangles": len(F), "handles": len(base), "iterations": iterations,
+           "iteration_factored_ms": 1e3 * median(per_factored), "iteration_updated_ms": 1e3 * median(per_updated),
+           "max_diff": float(np.abs(poses[0] - poses[1]).max()) / 4.0}
+    out.update({f"{k}_s": median(v) for k, v in times.items()})
+    return out
 
 
 # --- report -------------------------------------------------------------------------------------------
@@ -189,9 +207,11 @@ def targets(results, quick):
                     f"iterations, within {SOLVE_SHARE_MS:g} ms of {FRAME_MS:g}: median {run['step_median_ms']:.1f} ms",
                     run["step_median_ms"] <= SOLVE_SHARE_MS))
     r = results["refactor"]
-    worst = max(r["add_s"], r["remove_s"])
-    out.append((f"re-factor on adding/removing a handle at {size_label(round(r['triangles'], -3))} triangles "
-                f"within 0.5 s: {worst:.2f} s", worst <= 0.5))
+    for how, keys in (("factored anew", ("add_s", "remove_s")),
+                      ("updated (`update=True`)", ("add_update_s", "remove_update_s", "drop_update_s"))):
+        worst = max(r[k] for k in keys)
+        out.append((f"re-factor on adding/removing a handle at {size_label(round(r['triangles'], -3))} triangles "
+                    f"within 0.5 s, {how}: {worst:.3f} s", worst <= 0.5))
     if quick:
         out = [(text + " (quick sizes)", ok) for text, ok in out]
     return out
@@ -222,10 +242,18 @@ def markdown(results, info, command):
         who = ", ".join(w for w, on in (("measured", run["measured"]), ("the app's", run["app"])) if on)
         lines.append(f"| {run['iterations']} | {who} | {run['step_median_ms']:.1f} ms | {run['step_max_ms']:.1f} ms "
                      f"| {run['energy_ratio_last']:.3f} | {run['energy_ratio_max']:.3f} |")
+    anew = max(r["add_s"], r["remove_s"])
     lines += ["",
-              f"Re-factoring at {r['triangles']:,} triangles: adding a handle {r['add_s']:.2f} s, removing it "
-              f"{r['remove_s']:.2f} s (`with_handles`); a fresh `ARAPDeformer` {r['fresh_s']:.2f} s, libigl's "
-              f"`arap_precomputation` {r['igl_s']:.2f} s.",
+              f"Re-factoring at {r['triangles']:,} triangles ({r['handles']} pins, and one more added): factored "
+              f"anew (`with_handles(h)`, bit for bit a fresh deformer) adding the pin {r['add_s']:.3f} s, removing "
+              f"it {r['remove_s']:.3f} s, {anew / r['igl_s']:.2f}x libigl's `arap_precomputation` "
+              f"({r['igl_s']:.3f} s); a fresh `ARAPDeformer` {r['fresh_s']:.3f} s. Updated "
+              f"(`with_handles(h, update=True)`, the caller's choice: the factorization it rests on corrected, "
+              f"the same poses to rounding, not bit for bit): adding the pin "
+              f"{r['add_update_s']:.3f} s, removing it again {r['remove_update_s']:.3f} s (back to the factored "
+              f"set), removing one of the factored pins instead {r['drop_update_s']:.3f} s; its iterations "
+              f"{r['iteration_updated_ms']:.2f} ms against {r['iteration_factored_ms']:.2f} ms factored anew, the "
+              f"poses after {r['iterations']} within {r['max_diff']:.1e} of the bar's length.",
               "",
               "Targets: " + "; ".join(f"{text} ({'met' if ok else 'NOT met'})"
                                       for text, ok in targets(results, False)) + "."]

@@ -11,6 +11,9 @@ Alexa (2007) and Liu et al. (2008):
 - the global step: one solve of the normal matrix (the one the interpolators
   factor), with the handle rows eliminated; it is factored once per set of
   handles, in the constructor, and every :meth:`ARAPDeformer.solve` reuses it.
+  ``with_handles(h, update=True)`` instead corrects the factorization of a
+  set a few held vertices away (a pin added or removed): milliseconds, not a
+  factorization, and the same solves but for rounding.
 
 Each step minimises the energy over its own unknowns, so the energy never
 increases from one iteration to the next. With ``weights="area"`` this is
