@@ -191,7 +191,8 @@ class _Corrected:
         E = np.zeros((self.n, len(U)))
         E[U, np.arange(len(U))] = 1.0
         W = base.solve(E)
-        self._U, self._Wt, self._C = U, np.ascontiguousarray(W.T), cho_factor(W[U])
+        # The multipliers' correction W C^-1 z_U as one product with (C^-1 W^T), C^-1 applied once here.
+        self._U, self._Gt = U, np.ascontiguousarray(cho_solve(cho_factor(W[U]), W.T))
         self._R, self._S_new = U[~held1[U]], U[held1[U]]
         if len(self._R):
             rows = N[self._R]
@@ -199,12 +200,13 @@ class _Corrected:
             outside[U] = False  # O's free vertices: B's rows
             self._Bt = sp.csr_matrix(rows.multiply(outside[None, :]))
             Z = self._solve_outside(self._Bt.T.toarray())
-            self._Zt, self._S = np.ascontiguousarray(Z.T), cho_factor(rows[:, self._R].toarray() - self._Bt @ Z)
+            S = rows[:, self._R].toarray() - self._Bt @ Z
+            self._Zt, self._S_inv = np.ascontiguousarray(Z.T), cho_solve(cho_factor(S), np.eye(len(S)))
 
     def _solve_outside(self, r):
         """``A^-1 r`` for r (n, c) zero on U; zero on U."""
         z = self._base.solve(r)
-        z -= _times_transposed(cho_solve(self._C, z[self._U], check_finite=False), self._Wt)
+        z -= _times_transposed(z[self._U], self._Gt)
         z[self._U] = 0.0
         return z
 
@@ -214,7 +216,7 @@ class _Corrected:
         r[self._U] = 0.0
         y = self._solve_outside(r)
         if len(self._R):
-            y_R = cho_solve(self._S, b[self._R] - self._Bt @ y, check_finite=False)
+            y_R = self._S_inv @ (b[self._R] - self._Bt @ y)
             y -= _times_transposed(y_R, self._Zt)
             y[self._R] = y_R
         y[self._S_new] = b[self._S_new]
