@@ -49,7 +49,7 @@ from common import command_line, machine, machine_line, median, publish  # noqa:
 from meshes import bent_bar, size_label  # noqa: E402
 
 from shapeinterp.app.posing import drag_budget  # noqa: E402
-from shapeinterp.core.deform import ARAPDeformer  # noqa: E402
+from shapeinterp.core.deform import UPDATE_MAX_VERTICES, ARAPDeformer  # noqa: E402
 
 FRAME_MS = 16.0
 #: Share of a frame the drag's solve may take; the rest is the redraw's.
@@ -177,18 +177,28 @@ def bench_refactor(triangles, rounds, iterations=20):
         data.energy = igl.ARAP_ENERGY_TYPE_ELEMENTS
         b = np.array(base + [extra], np.int32)
         times["igl"].append(_timed(lambda: igl.arap_precomputation(P, F, 2, b, data))[0])
-    # The updated deformer against the one factored anew: the cost of an iteration, and the poses.
-    T = np.vstack([P[left], Q[right], P[extra] + [0.3, 0.6]])
-    X0 = added.solve(T, iterations=2, tol=0).X
-    per_factored, per_updated = [], []
-    for _ in range(rounds):
-        per_factored.append(_timed(lambda: added.solve(T, x0=X0, iterations=iterations, tol=0))[0] / iterations)
-        per_updated.append(_timed(lambda: updated.solve(T, x0=X0, iterations=iterations, tol=0))[0] / iterations)
-    poses = [d.solve(T, x0=X0, iterations=iterations, tol=0).X for d in (added, updated)]
-    out = {"triangles": len(F), "handles": len(base), "iterations": iterations,
-           "iteration_factored_ms": 1e3 * median(per_factored), "iteration_updated_ms": 1e3 * median(per_updated),
-           "max_diff": float(np.abs(poses[0] - poses[1]).max()) / 4.0}
+    out = {"triangles": len(F), "handles": len(base), "iterations": iterations}
     out.update({f"{k}_s": median(v) for k, v in times.items()})
+    # Updated deformers against those factored anew: the cost of an iteration, and the poses. One pin added;
+    # and as many vertices changed as an update may have (pins of the right end moved to the middle).
+    half = UPDATE_MAX_VERTICES // 2
+    middle = [int(np.argmin(np.abs(P - [x, 0.5]).sum(axis=1))) for x in np.linspace(1.0, 3.0, half)]
+    most = [*map(int, left), *map(int, right[half:]), *middle]
+    out["most_changed"] = len(set(most) ^ set(base))
+    bent = dict(zip(right.tolist(), Q[right]))
+    pairs = {"one": (added, updated), "most": (deformer.with_handles(most), deformer.with_handles(most, update=True))}
+    for key, (factored, corrected) in pairs.items():
+        # The left end at rest, the right end bent, the other pins lifted.
+        T = np.array([bent.get(v, P[v] if P[v, 0] < 1e-9 else P[v] + [0.3, 0.6]) for v in factored.handles])
+        X0 = factored.solve(T, iterations=2, tol=0).X
+        per_factored, per_updated = [], []
+        for _ in range(rounds):
+            per_factored.append(_timed(lambda: factored.solve(T, x0=X0, iterations=iterations, tol=0))[0])
+            per_updated.append(_timed(lambda: corrected.solve(T, x0=X0, iterations=iterations, tol=0))[0])
+        poses = [d.solve(T, x0=X0, iterations=iterations, tol=0).X for d in (factored, corrected)]
+        out[f"iteration_factored_{key}_ms"] = 1e3 * median(per_factored) / iterations
+        out[f"iteration_updated_{key}_ms"] = 1e3 * median(per_updated) / iterations
+        out[f"max_diff_{key}"] = float(np.abs(poses[0] - poses[1]).max()) / 4.0
     return out
 
 
@@ -251,9 +261,12 @@ def markdown(results, info, command):
               f"(`with_handles(h, update=True)`, the caller's choice: the factorization it rests on corrected, "
               f"the same poses to rounding, not bit for bit): adding the pin "
               f"{r['add_update_s']:.3f} s, removing it again {r['remove_update_s']:.3f} s (back to the factored "
-              f"set), removing one of the factored pins instead {r['drop_update_s']:.3f} s; its iterations "
-              f"{r['iteration_updated_ms']:.2f} ms against {r['iteration_factored_ms']:.2f} ms factored anew, the "
-              f"poses after {r['iterations']} within {r['max_diff']:.1e} of the bar's length.",
+              f"set), removing one of the factored pins instead {r['drop_update_s']:.3f} s. An iteration after the "
+              f"update {r['iteration_updated_one_ms']:.2f} ms against {r['iteration_factored_one_ms']:.2f} ms "
+              f"factored anew (one pin added), {r['iteration_updated_most_ms']:.2f} ms against "
+              f"{r['iteration_factored_most_ms']:.2f} ms with {r['most_changed']} vertices changed (as many as "
+              f"an update may have, `UPDATE_MAX_VERTICES`); the poses after {r['iterations']} iterations within "
+              f"{max(r['max_diff_one'], r['max_diff_most']):.1e} of the bar's length.",
               "",
               "Targets: " + "; ".join(f"{text} ({'met' if ok else 'NOT met'})"
                                       for text, ok in targets(results, False)) + "."]

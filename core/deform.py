@@ -79,7 +79,8 @@ MAX_ITERATIONS = 1_000_000
 #: ``with_handles(..., update=True)`` corrects the factorization it started from
 #: while at most this many vertices have changed from held to free or back
 #: since (each costs a solve or two once and O(vertices) every solve after);
-#: beyond, it factors anew. Measured by ``benchmarks/bench_deform.py``.
+#: beyond, it factors anew. ``benchmarks/bench_deform.py`` measures an
+#: iteration at this many against one factored anew.
 UPDATE_MAX_VERTICES = 8
 
 
@@ -172,15 +173,15 @@ class _Corrected:
       ``S = M1_RR - B^T A^-1 B``, with ``B = M1_OR``;
     - those that M1 holds are the identity's rows.
 
-    Exact but for rounding: the same solutions as a factorization of M1 to
-    about 1e-15 relative, not bit for bit.
+    Exact but for rounding: the solutions of a factorization of M1 to
+    rounding, not bit for bit.
 
     Parameters
     ----------
     base : Factorization
         Of M0.
     N : (n, n) scipy.sparse.csr_matrix
-        The normal matrix without held rows.
+        The normal matrix, no vertex held.
     held0, held1 : (n,) bool arrays
         H0 and H1.
     """
@@ -303,7 +304,8 @@ class ARAPDeformer:
             other way round (adding or removing a pin changes one), that
             factorization is reused with a small dense correction, in
             milliseconds instead of a factorization: the same poses to
-            rounding (about 1e-15 relative per solve), not bit for bit.
+            rounding, not bit for bit (``benchmarks/bench_deform.py``
+            reports how far apart and how much dearer an iteration is).
             Beyond, it factors anew, and later updates rest on that.
 
         Returns
