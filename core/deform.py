@@ -11,6 +11,9 @@ Alexa (2007) and Liu et al. (2008):
 - the global step: one solve of the normal matrix (the one the interpolators
   factor), with the handle rows eliminated; it is factored once per set of
   handles, in the constructor, and every :meth:`ARAPDeformer.solve` reuses it.
+  ``with_handles(h, update=True)`` instead corrects the factorization of a
+  set a few held vertices away (a pin added or removed): milliseconds, not a
+  factorization, and the same solves but for rounding.
 
 Each step minimises the energy over its own unknowns, so the energy never
 increases from one iteration to the next. With ``weights="area"`` this is
@@ -53,6 +56,7 @@ from typing import Literal, NamedTuple
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike
+from scipy.linalg import cho_factor, cho_solve
 
 from .errors import ArrayError, InputWarning
 from .geometry import vertex_components
@@ -62,7 +66,8 @@ from .mesh import as_faces, as_integer, as_vertices, check_start_triangles, is_i
 from .solvers import factor
 from .system import gradient_matrix, hat_gradients, held_matrix, normal_matrix
 
-__all__ = ["ARAPDeformer", "DeformResult", "arap_deform", "DEFAULT_TOL", "DEFAULT_ITERATIONS", "MAX_ITERATIONS"]
+__all__ = ["ARAPDeformer", "DeformResult", "arap_deform", "DEFAULT_TOL", "DEFAULT_ITERATIONS", "MAX_ITERATIONS",
+           "UPDATE_MAX_VERTICES"]
 
 #: Convergence tolerance of :meth:`ARAPDeformer.solve`: the largest vertex
 #: move of the last iteration, relative to the rest mesh's diagonal.
@@ -71,6 +76,12 @@ DEFAULT_TOL = 1e-8
 DEFAULT_ITERATIONS = 1000
 #: Largest ``iterations`` accepted.
 MAX_ITERATIONS = 1_000_000
+#: ``with_handles(..., update=True)`` corrects the factorization it started from
+#: while at most this many vertices have changed from held to free or back
+#: since (each costs a solve or two once and O(vertices) every solve after);
+#: beyond, it factors anew. ``benchmarks/bench_deform.py`` measures an
+#: iteration at this many against one factored anew.
+UPDATE_MAX_VERTICES = 8
 
 
 class DeformResult(NamedTuple):
@@ -107,6 +118,25 @@ def _rotation_fit(src, dst, labels, count):
     return _unit(s), ms, md
 
 
+def _valid_region(handle, items, used, owner):
+    """A region's vertices as an int64 array, checked all at once, if every one is valid; else None.
+
+    Valid: integers (not bools), vertices that a triangle uses (``used``),
+    in no earlier handle (``owner`` -1) and not repeated. None leaves it to
+    the per-vertex checks, which name the first bad entry. Equivalent to
+    those checks, without a Python step per vertex of a large region.
+    """
+    if isinstance(handle, np.ndarray):
+        if handle.ndim != 1 or handle.dtype.kind not in "iu":
+            return None
+    elif not all(type(v) is int for v in items):  # bools (an int subclass), floats, numpy scalars: checked one by one
+        return None
+    verts = handle.astype(np.int64) if isinstance(handle, np.ndarray) else np.array(items, dtype=np.int64)
+    if verts.min() < 0 or verts.max() >= len(used) or not used[verts].all() or (owner[verts] >= 0).any():
+        return None
+    return verts if len(np.unique(verts)) == len(verts) else None
+
+
 def _group_sum(values, labels, count):
     """Sums of complex values per group."""
     return (np.bincount(labels, values.real, minlength=count)
@@ -121,6 +151,77 @@ def _unit(q, fallback=None):
     u = q / r
     u[zero] = 1.0 if fallback is None else fallback[zero]
     return u
+
+
+def _times_transposed(a, Bt):
+    """``Bt.T @ a`` for a (k,) or (k, c) and Bt (k, n) C-contiguous: as ``(a.T @ Bt).T``, which measured
+    2x faster than the (n, k) product for tall, thin B."""
+    return (a.T @ Bt).T
+
+
+class _Corrected:
+    """Solves of one held set's matrix with the factorization of another's (a ``core.solvers.Factorization``).
+
+    ``held_matrix`` M1 of held set H1 from a factorization of M0, of H0:
+    the two agree outside the rows and columns of the few vertices U whose
+    held state differs; O are the others, A the block O x O of both.
+
+    - ``A^-1 r`` (r zero on U): ``z - W C^-1 z_U`` with ``z = M0^-1 r``,
+      ``W = M0^-1 E_U`` and ``C = W_U`` (the multipliers that hold z at 0
+      on U);
+    - the vertices R of U that M1 frees join through their Schur complement
+      ``S = M1_RR - B^T A^-1 B``, with ``B = M1_OR``;
+    - those that M1 holds are the identity's rows.
+
+    Exact but for rounding: the solutions of a factorization of M1 to
+    rounding, not bit for bit.
+
+    Parameters
+    ----------
+    base : Factorization
+        Of M0.
+    N : (n, n) scipy.sparse.csr_matrix
+        The normal matrix, no vertex held.
+    held0, held1 : (n,) bool arrays
+        H0 and H1.
+    """
+
+    def __init__(self, base, N, held0, held1):
+        self.n, self._base = base.n, base
+        U = np.flatnonzero(held0 != held1)
+        E = np.zeros((self.n, len(U)))
+        E[U, np.arange(len(U))] = 1.0
+        W = base.solve(E)
+        # The multipliers' correction W C^-1 z_U as one product with (C^-1 W^T), C^-1 applied once here.
+        self._U, self._Gt = U, np.ascontiguousarray(cho_solve(cho_factor(W[U]), W.T))
+        self._R, self._S_new = U[~held1[U]], U[held1[U]]
+        if len(self._R):
+            rows = N[self._R]
+            outside = ~held1
+            outside[U] = False  # O's free vertices: B's rows
+            self._Bt = sp.csr_matrix(rows.multiply(outside[None, :]))
+            Z = self._solve_outside(self._Bt.T.toarray())
+            S = rows[:, self._R].toarray() - self._Bt @ Z
+            self._Zt, self._S_inv = np.ascontiguousarray(Z.T), cho_solve(cho_factor(S), np.eye(len(S)))
+
+    def _solve_outside(self, r):
+        """``A^-1 r`` for r (n, c) zero on U; zero on U."""
+        z = self._base.solve(r)
+        z -= _times_transposed(z[self._U], self._Gt)
+        z[self._U] = 0.0
+        return z
+
+    def solve(self, b):
+        b = np.asarray(b, dtype=np.float64)
+        r = b.copy()
+        r[self._U] = 0.0
+        y = self._solve_outside(r)
+        if len(self._R):
+            y_R = self._S_inv @ (b[self._R] - self._Bt @ y)
+            y -= _times_transposed(y_R, self._Zt)
+            y[self._R] = y_R
+        y[self._S_new] = b[self._S_new]
+        return y
 
 
 class ARAPDeformer:
@@ -185,17 +286,27 @@ class ARAPDeformer:
         self._build_rest(areas)
         self._set_handles(handles)
 
-    def with_handles(self, handles: Sequence[int | Sequence[int]]) -> ARAPDeformer:
+    def with_handles(self, handles: Sequence[int | Sequence[int]], update: bool = False) -> ARAPDeformer:
         """A deformer of the same rest mesh and weights with other handles.
 
         Shares everything that depends on the rest mesh alone (and is never
-        changed) with this one; only the handles' system is factored anew.
-        This deformer is left as it is.
+        changed) with this one. This deformer is left as it is.
 
         Parameters
         ----------
         handles : sequence of int or of sequences of int
             As in the constructor.
+        update : bool
+            False: the handles' system is factored anew, and the result is
+            bit for bit a fresh ``ARAPDeformer`` with these handles. True:
+            while at most ``UPDATE_MAX_VERTICES`` vertices are held where
+            the factorization this deformer rests on frees them, or the
+            other way round (adding or removing a pin changes one), that
+            factorization is reused with a small dense correction, in
+            milliseconds instead of a factorization: the same poses to
+            rounding, not bit for bit (``benchmarks/bench_deform.py``
+            reports how far apart and how much dearer an iteration is).
+            Beyond, it factors anew, and later updates rest on that.
 
         Returns
         -------
@@ -203,7 +314,7 @@ class ARAPDeformer:
         """
         other = object.__new__(ARAPDeformer)
         other.__dict__.update({k: v for k, v in self.__dict__.items() if k in self._REST})
-        other._set_handles(handles)
+        other._set_handles(handles, self._base if update else None)
         return other
 
     #: Attributes that depend on the rest mesh and weights only (shared by ``with_handles``).
@@ -212,10 +323,10 @@ class ARAPDeformer:
 
     # -- construction ---------------------------------------------------------------------------------
 
-    def _set_handles(self, handles):
+    def _set_handles(self, handles, base=None):
         self.handles, members = self._parse_handles(handles)
         self._classify(members)
-        self._build_handles()
+        self._build_handles(base)
 
     def _parse_handles(self, handles):
         if isinstance(handles, (str, bytes)) or not isinstance(handles, (Sequence, np.ndarray)):
@@ -233,30 +344,38 @@ class ARAPDeformer:
             items = list(handle) if region else [handle]
             if region and not items:
                 raise ArrayError(f"handles[{k}] is an empty region: expected at least one vertex index")
-            verts = []
-            for j, v in enumerate(items):
-                where = f"handles[{k}][{j}]" if region else f"handles[{k}]"
-                if not is_integer(v):
-                    raise ArrayError(f"{where} must be a vertex index (an integer), got {v!r}")
-                v = int(v)
-                if not 0 <= v < n:
-                    raise ArrayError(f"{where} = {v} is not a vertex: expected 0..{n - 1}")
-                if not used[v]:
-                    raise ArrayError(f"{where} = {v} is a vertex that no triangle uses: it cannot hold the mesh")
-                if owner[v] >= 0:
-                    first = "an earlier entry of the same region" if owner[v] == k else f"handles[{owner[v]}]"
-                    raise ArrayError(f"{where} = {v} repeats vertex {v} of {first}: each vertex may be in "
-                                     f"one handle, once")
-                owner[v] = k
-                verts.append(v)
+            verts = _valid_region(handle, items, used, owner) if region else None
+            if verts is None:  # a pin, or a region with a bad entry to name
+                verts = self._checked_vertices(k, items, region, used, owner)
+            owner[verts] = k
             pieces = np.unique(self.labels[verts])
             if len(pieces) > 1:
                 raise ArrayError(f"handles[{k}] is a region across {len(pieces)} components (vertices "
                                  f"{verts[0]} and {verts[int(np.argmax(self.labels[verts] != self.labels[verts[0]]))]}"
                                  f"): a region must lie in one component")
-            parsed.append(tuple(verts) if region else verts[0])
-            members.append(np.array(verts, np.int64))
+            parsed.append(tuple(verts.tolist()) if region else int(verts[0]))
+            members.append(verts)
         return tuple(parsed), members
+
+    def _checked_vertices(self, k, items, region, used, owner):
+        """handles[k]'s vertices, checked one by one: the first bad one raises, by name."""
+        n, verts = len(self.P), []
+        for j, v in enumerate(items):
+            where = f"handles[{k}][{j}]" if region else f"handles[{k}]"
+            if not is_integer(v):
+                raise ArrayError(f"{where} must be a vertex index (an integer), got {v!r}")
+            v = int(v)
+            if not 0 <= v < n:
+                raise ArrayError(f"{where} = {v} is not a vertex: expected 0..{n - 1}")
+            if not used[v]:
+                raise ArrayError(f"{where} = {v} is a vertex that no triangle uses: it cannot hold the mesh")
+            if owner[v] >= 0:
+                first = "an earlier entry of the same region" if owner[v] == k else f"handles[{owner[v]}]"
+                raise ArrayError(f"{where} = {v} repeats vertex {v} of {first}: each vertex may be in "
+                                 f"one handle, once")
+            owner[v] = k
+            verts.append(v)
+        return np.array(verts, np.int64)
 
     def _classify(self, members):
         """Components by number of handles; handle vertices, anchor points and offsets."""
@@ -299,19 +418,29 @@ class ARAPDeformer:
         self._D, self._Dg = G.conj().tocsr(), G.tocsr()
         # Global step: N x = K z with z = exp(i theta) per triangle (built in the unit box, x in P's units).
         self._K = gradient_matrix(n, F, Gx, Gy, self._w, length=1.0 / s).tocsr()
-        self._lower = normal_matrix(n, F, Gx, Gy, None if self.weights == "uniform" else self._w,
-                                    np.empty(0, np.int64))
-        lower = self._lower
-        self._N = (lower + lower.T - sp.diags(lower.diagonal())).tocsr()  # coo: diagonal() sums duplicates
+        # The lower triangle with its duplicates (one entry per pair of corners of every triangle) added
+        # up once here: each handle set's matrix is then a third as many triplets for cholespy to sort.
+        lower = normal_matrix(n, F, Gx, Gy, None if self.weights == "uniform" else self._w, np.empty(0, np.int64))
+        lower.sum_duplicates()
+        self._lower = lower
+        self._N = (lower + lower.T - sp.diags(lower.diagonal())).tocsr()
 
-    def _build_handles(self):
+    def _build_handles(self, base=None):
+        """The global step's system; ``base`` (factorization, held mask): correct that one if it is near."""
         n, N, lower = len(self.P), self._N, self._lower
         # Held: handle vertices of solved components, every vertex of the others, unused vertices.
         free = self._solved[self.labels] & (self.labels >= 0)
         free[self._hv] = False
         self._free = np.flatnonzero(free)
         self._held = np.flatnonzero(~free)
-        self._factor = factor(held_matrix(n, lower.row, lower.col, lower.data, self._held), self.solver, lower=True)
+        changed = None if base is None else int(np.count_nonzero(base[1] == free))
+        if changed is not None and changed <= UPDATE_MAX_VERTICES:
+            self._base = base
+            self._factor = base[0] if changed == 0 else _Corrected(base[0], N, base[1], ~free)
+        else:
+            self._factor = factor(held_matrix(n, lower.row, lower.col, lower.data, self._held), self.solver,
+                                  lower=True)
+            self._base = (self._factor, ~free)  # what updates from this deformer correct
         self._coupling = N[self._free][:, self._hv].tocsr()  # free rows' entries at handle vertices
         self._rv = np.flatnonzero(self._region_vertex)  # positions in _hv of region vertices
         if len(self._regions):
