@@ -294,8 +294,8 @@ class PoseEditor:
         cached = self._deformers.pop(handles, None)
         if cached is None:
             with collected_warnings("app") as notes:
-                if self._deformers:
-                    deformer = next(iter(self._deformers.values()))[0].with_handles(handles)
+                if self._deformers:  # from the last one used: a pin more or less is an update, not a factoring
+                    deformer = next(reversed(self._deformers.values()))[0].with_handles(handles, update=True)
                 else:
                     deformer = ARAPDeformer(self.mesh.vertices, self.mesh.faces, handles, self.weights)
             cached = deformer, tuple(notes)

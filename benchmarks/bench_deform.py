@@ -11,8 +11,9 @@ Three measurements, on bars meshed by ``meshes.bent_bar`` (Triangle, 4 x 1):
    handle dragged in steps along the arc a quarter-circle bend would take,
    each step warm-started from the last one's pose with a fixed iteration
    budget. The budget is set by measurement: as many iterations as fit in
-   ``SOLVE_SHARE_MS`` (half of a 16 ms frame; the other half is left for
-   the redraw). Each step's energy is compared with 200 iterations from the
+   ``SOLVE_SHARE_MS`` (what a 16 ms frame leaves beside the redraw, which
+   ``bench_app_frame.py`` measures with the solve in a whole Pose-mode
+   drag frame: about 11 ms at 10k triangles). Each step's energy is compared with 200 iterations from the
    same start (``E_budget / E_200``).
 3. **Re-factoring** at 100k triangles when a handle is added or removed:
    ``with_handles`` (factoring anew) and ``with_handles(..., update=True)``
@@ -38,22 +39,19 @@ import os
 import sys
 import time
 import warnings
-from pathlib import Path
 
 import numpy as np
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-
-from common import command_line, machine, machine_line, median, publish  # noqa: E402
-from meshes import bent_bar, size_label  # noqa: E402
+from common import command_line, machine, machine_line, median, publish  # beside this script (its folder is on sys.path)
+from meshes import bent_bar, size_label
 
 from shapeinterp.app.posing import drag_budget  # noqa: E402
 from shapeinterp.core.deform import UPDATE_MAX_VERTICES, ARAPDeformer  # noqa: E402
 
 FRAME_MS = 16.0
-#: Share of a frame the drag's solve may take; the rest is the redraw's.
-SOLVE_SHARE_MS = 8.0
+#: Share of a frame the drag's solve may take; the rest (about 11 ms at 10k triangles, bench_app_frame.py's
+#: pose drag) is the redraw's.
+SOLVE_SHARE_MS = 5.0
 REFERENCE_ITERATIONS = 200
 TOLERANCE = 1e-6  # ours and libigl must agree to this, relative to the bar's length
 
@@ -242,7 +240,7 @@ def markdown(results, info, command):
     lines += ["",
               f"Drag at {d['triangles']:,} triangles ({d['steps']} steps through a 90° bend, each warm-started "
               f"from the last): one iteration {d['per_iteration_ms']:.2f} ms plus {d['fixed_ms']:.2f} ms a solve, "
-              f"so {SOLVE_SHARE_MS:g} ms (half of the {FRAME_MS:g} ms frame, the rest for the redraw) holds "
+              f"so {SOLVE_SHARE_MS:g} ms (what the {FRAME_MS:g} ms frame leaves beside the redraw) holds "
               f"{max(run['iterations'] for run in d['runs'] if run['measured'])} iterations. Energy is against "
               f"{REFERENCE_ITERATIONS} iterations from the same start:",
               "",

@@ -326,8 +326,8 @@ def test_a_region_as_a_list_a_tuple_or_an_array_is_the_same_handle():
     region = [int(v) for v in right[::-1]]  # not sorted: the order is kept
     T = np.array([[0.0, 0.0], [3.5, 2.0]])
     results = []
-    for given in (region, tuple(region), np.array(region), np.array(region, np.int32), [np.int64(v) for v in region]):
-        deformer = quiet(P, F, [int(left[0]), given])
+    for as_given in (region, tuple(region), np.array(region), np.array(region, np.int32), [np.int64(v) for v in region]):
+        deformer = quiet(P, F, [int(left[0]), as_given])
         assert deformer.handles == (int(left[0]), tuple(region))
         assert all(type(v) is int for v in deformer.handles[1])
         results.append(deformer.solve(T, iterations=4, tol=0).X)

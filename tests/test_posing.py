@@ -73,9 +73,9 @@ def test_drag_steps_are_warm_started_with_the_budget_and_refactor_only_on_new_ha
     factored = []
     real = posing.ARAPDeformer.with_handles
 
-    def counting(self, handles):
+    def counting(self, handles, update=False):
         factored.append(handles)
-        return real(self, handles)
+        return real(self, handles, update)
 
     monkeypatch.setattr(posing.ARAPDeformer, "with_handles", counting)
     editor = PoseEditor(bar)
@@ -222,3 +222,25 @@ def test_undo_or_a_new_handle_during_a_drag_ends_the_drag_first(bar):
     assert np.array_equal(editor.pose, moved)
     assert editor.undo() and len(editor.handles) == 2 and np.array_equal(editor.pose, moved)
     assert editor.undo() and np.array_equal(editor.pose, bar.vertices)
+
+
+def test_a_pin_added_or_removed_updates_the_last_factorization(bar):
+    """A third pin corrects the two-pin factorization (milliseconds at 100k triangles, not a factoring)."""
+    from shapeinterp.core import deform
+
+    editor = PoseEditor(bar)
+    ends = [int(np.argmin(bar.vertices[:, 0])), int(np.argmax(bar.vertices[:, 0]))]
+    for v in ends:
+        editor.add_vertex_handle(v)
+    two = editor._deformer(editor.handles)[0]
+    middle = int(np.argmin(np.abs(bar.vertices[:, 0]) + np.abs(bar.vertices[:, 1])))
+    editor.add_vertex_handle(middle)
+    three = editor._deformer(editor.handles)[0]
+    assert isinstance(three._factor, deform._Corrected) and three._factor is not two._factor
+    editor.begin_drag(2)
+    X = editor.drag_to(editor.targets[2] + [0.0, 0.5])
+    fresh = ARAPDeformer(bar.vertices, bar.faces, editor.handles)
+    T = editor.targets
+    expected = fresh.solve(T, x0=editor._drag[1].pose, iterations=editor.drag_iterations, tol=0).X
+    assert np.abs(X - expected).max() < 1e-10  # the same poses, to rounding
+    editor.end_drag()
