@@ -10,6 +10,7 @@ Usage::
 
     .venv/bin/python benchmarks/bench_app_frame.py                 # gingerbread man, ~5k grid, large.obj
     .venv/bin/python benchmarks/bench_app_frame.py --frames 200 --json
+    .venv/bin/python benchmarks/bench_app_frame.py --rounds 3     # the median of three interleaved rounds
     .venv/bin/python benchmarks/bench_app_frame.py --calibrate     # fit the canvas's cost model
 
 Each case is measured in the views of :data:`VIEWS`: plain colours,
@@ -260,14 +261,24 @@ def _print(result, name, view, as_json):
         print(json.dumps(dict(case=name, view=view, **result)))
         return
     mode = " (outline only)" if result["outline_only"] else " (rastered)" if result["rastered"] else ""
+    spread = "" if len(result.get("round_medians", ())) < 2 else \
+        f"  (rounds {min(result['round_medians']):.2f}-{max(result['round_medians']):.2f})"
     print(f"{name:40s} {view:12s} mean {result['mean_ms']:6.2f} ms  median "
-          f"{result['median_ms']:6.2f} ms  max {result['max_ms']:6.2f} ms{mode}")
+          f"{result['median_ms']:6.2f} ms  max {result['max_ms']:6.2f} ms{mode}{spread}")
+
+
+def _rounds(runs):
+    """One result of several rounds of a case: the median round's, with every round's median."""
+    runs = sorted(runs, key=lambda r: r["median_ms"])
+    return dict(runs[len(runs) // 2], round_medians=[r["median_ms"] for r in runs])
 
 
 def main(argv=None):
     """Print per-frame times of each benchmark case; returns 0."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=120)
+    parser.add_argument("--rounds", type=int, default=1,
+                        help="measure every case this many times, interleaved; report the median round")
     parser.add_argument("--json", action="store_true", help="print one JSON object per case")
     parser.add_argument("--skip-large", action="store_true", help="leave out assets/large.obj")
     parser.add_argument("--canvas", type=int, nargs=2, default=(800, 800), metavar=("W", "H"),
@@ -277,20 +288,27 @@ def main(argv=None):
     if args.calibrate:
         calibrate(min(args.frames, 40), tuple(args.canvas), args.skip_large)
         return 0
-    for name, make in _cases():
-        if args.skip_large and name == "large.obj":
-            continue
-        for view, (color, both, ghosts) in VIEWS.items():
-            measured = measure_frames(make(), args.frames, color, both, ghosts, tuple(args.canvas))
-            if measured is None:  # a view the mesh has not (no texture)
+    results = {}
+    for _ in range(max(args.rounds, 1)):  # rounds outside: each sees the machine as the others do
+        for name, make in _cases():
+            if args.skip_large and name == "large.obj":
                 continue
-            _print(measured, name, view, args.json)
-            gc.unfreeze()  # App froze the garbage collector's view; let this case's objects go
-            gc.collect()
-    drag = measure_drag(min(args.frames, 60), canvas=tuple(args.canvas))
-    _print(drag, f"pose drag, bar ({drag['triangles']} triangles)", f"{drag['iterations']} it/frame", args.json)
-    if not args.json:
-        print(f"{'':40s} {'':12s} of which the solve: median {drag['solve_median_ms']:.2f} ms")
+            for view, (color, both, ghosts) in VIEWS.items():
+                measured = measure_frames(make(), args.frames, color, both, ghosts, tuple(args.canvas))
+                gc.unfreeze()  # App froze the garbage collector's view; let this case's objects go
+                gc.collect()
+                if measured is not None:  # None: a view the mesh has not (no texture)
+                    results.setdefault((name, view), []).append(measured)
+        drag = measure_drag(min(args.frames, 60), canvas=tuple(args.canvas))
+        gc.unfreeze()
+        gc.collect()
+        results.setdefault((f"pose drag, bar ({drag['triangles']} triangles)", f"{drag['iterations']} it/frame"),
+                           []).append(drag)
+    for (name, view), runs in results.items():
+        result = _rounds(runs)
+        _print(result, name, view, args.json)
+        if "solve_median_ms" in result and not args.json:
+            print(f"{'':40s} {'':12s} of which the solve: median {result['solve_median_ms']:.2f} ms")
     return 0
 
 
