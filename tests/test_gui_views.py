@@ -67,6 +67,30 @@ def test_side_by_side_shows_both_methods_at_one_t(fresh, tmp_path):
     fresh.wait_state(lambda s: not s["side_by_side"], what="one method again")
 
 
+def test_side_by_side_draws_the_texture_on_both_meshes(fresh, tmp_path):
+    """The twin was drawn with clear triangles over a texture painted for the current method alone."""
+    fresh.command(f"open_scene {ASSETS / 'man_textured.json'}", "t 0.5", "color texture")
+    fresh.wait_state(lambda s: s["mesh"].endswith("man_textured.obj") and s["texture_shown"], 30, "the textured man")
+    fresh.key("s")
+    fresh.wait_state(lambda s: s["side_by_side"] and s["texture_shown"], what="side by side, textured")
+    for drawing in ("items", "raster"):  # both ways of drawing a frame
+        fresh.command(f"drawing {drawing}")
+        fresh.wait_state(lambda s: s["rastered"] == (drawing == "raster"), what=f"drawn as {drawing}")
+        img = canvas(fresh, fresh.screenshot(tmp_path / f"both_{drawing}.png")).astype(int)
+        ginger = np.abs(img - [200, 120, 56]).max(axis=2) < 40  # the picture's main brown
+        cols = np.flatnonzero(ginger.sum(axis=0) > 0)
+        gaps = np.flatnonzero(np.diff(cols) > 5)
+        assert len(gaps) >= 1, f"{drawing}: the texture on one mesh only"
+        left, right = ginger[:, cols[: gaps[0] + 1]].sum(), ginger[:, cols[gaps[0] + 1:]].sum()
+        assert min(left, right) > 0.5 * max(left, right), (drawing, left, right)
+    fresh.command("drawing auto", "color distortion")
+    fresh.key("s")
+    fresh.wait_state(lambda s: not s["side_by_side"], what="one method again")
+    mesh, pose = ASSETS / "man.obj", ASSETS / "keyframe.txt"
+    fresh.command(f"open {mesh} {pose}")
+    fresh.wait_state(lambda s: s["n_faces"] == 642, 20, "the man again")
+
+
 def test_onion_ghosts_of_neighbouring_frames(fresh, tmp_path):
     fresh.command("onion 1")
     s = fresh.wait_state(lambda s: s["onion"], what="onion on")
