@@ -9,12 +9,13 @@ meshes counted side by side):
   edge); a frame resends its three corners, and its fill only when the
   triangle's color level changed. An item update costs about 2 us,
   whatever it changes;
-* rasterised: the fill (flat colors or the texture) and the outline are
-  rasterised with numpy into one texture (:class:`RasterFill`), and the
-  wireframe is a few long polylines along the mesh's edges
-  (:class:`WireLines`), for meshes of at most ``wire_budget`` triangles;
-  larger ones show no wireframe (``outline_only``). Its cost grows with
-  the pixels covered.
+* rasterised: the fill (flat colors or the texture) is rasterised with
+  numpy into one texture (:class:`RasterFill`), and the wireframe is a
+  few long polylines along the mesh's edges (:class:`WireLines`), for
+  meshes of at most ``wire_budget`` triangles; without the wireframe, or
+  for larger meshes (``outline_only``), polylines along its outline. The
+  lines cover the fill's pixel edge. Its cost grows with the pixels
+  covered. A texture without the wireframe is always drawn this way.
 
 :func:`raster_saves` compares the two from the triangle count and the
 covered pixels (a cost model fitted by ``benchmarks/bench_app_frame.py
@@ -45,7 +46,7 @@ DRAWINGS = ("auto", "items", "raster")
 #: The cost model of :func:`raster_saves`, in microseconds, fitted by ``benchmarks/bench_app_frame.py
 #: --calibrate`` (which prints the fit and how often it picks the faster way): what a triangle costs more as an
 #: item than rasterised, and the raster's extra cost, fixed and per covered pixel.
-ITEM_US, RASTER_FIXED_US, RASTER_PIXEL_US = 2.87, 3750.0, 0.0196
+ITEM_US, RASTER_FIXED_US, RASTER_PIXEL_US = 2.26, 85.0, 0.0187
 
 
 def raster_saves(triangles, pixels):
@@ -108,14 +109,13 @@ def _rgba_lists(lut):
 
 
 class RasterFill:
-    """A large mesh's fill and outline, rasterised with numpy (:class:`app.raster.CanvasFill`), shown as a texture.
+    """A mesh's fill, rasterised with numpy (:class:`app.raster.CanvasFill`), shown as a texture.
 
-    Pixel-centre rasterisation puts the fill where the mesh is, with
-    anti-aliased edges. The outline is drawn into the same texture rather
-    than as draw items: a texture's new pixels reach the screen one frame
-    after draw items do (measured under Xvfb, raw and dynamic textures
-    alike), so separate items would run a frame ahead of the fill while
-    playing.
+    Pixel-centre rasterisation puts the fill where the mesh is; its edge is
+    not anti-aliased, as the lines drawn over it (:class:`WireLines`: the
+    wireframe or the outline) cover it. A texture's new pixels reach the
+    screen one frame after draw items do (measured under Xvfb, raw and
+    dynamic textures alike), so those lines are sent a frame late.
 
     Parameters
     ----------
@@ -125,13 +125,10 @@ class RasterFill:
         Canvas size in pixels.
     downscale : int
         Canvas pixels per texture pixel.
-    outline : (4,) int, optional
-        RGBA of the outline (0-255); None draws none.
     """
 
-    def __init__(self, parent, width, height, downscale=1, outline=OUTLINE):
+    def __init__(self, parent, width, height, downscale=1):
         self.parent, self.downscale = parent, int(downscale)
-        self.outline = None if outline is None else np.asarray(outline, dtype=np.float32) / 255
         self._registry = dpg.add_texture_registry()
         self._texture = self._image = None
         self._picture = None
@@ -142,7 +139,8 @@ class RasterFill:
         for item in (self._image, self._texture):
             if item is not None:
                 dpg.delete_item(item)
-        self.fill = CanvasFill(width, height, self.downscale, outline=self.outline, outline_width=OUTLINE_WIDTH)
+        # no outline, no anti-aliased edge: the lines drawn over the fill (its wireframe or outline) cover its edge
+        self.fill = CanvasFill(width, height, self.downscale, antialias=False)
         if self._picture is not None:
             self.fill.set_texture(self._picture)
         w, h, d = self.fill.w, self.fill.h, self.fill.downscale
@@ -173,15 +171,6 @@ class RasterFill:
         """Paint the texture of :meth:`set_texture` mapped by per-vertex ``uv`` (n, 2), OBJ convention."""
         self.fill.paint_texture(screen_points, faces, uv)
 
-    def lined(self, on):
-        """Whether the wireframe's lines are drawn over the fill, outline included (:class:`WireLines`).
-
-        They cover its edge, so the texture then needs neither its outline
-        nor an anti-aliased edge (the most of a frame after the triangles).
-        """
-        self.fill.outline = None if on else self.outline
-        self.fill.antialias = not on
-
     def show(self, on):
         """Show or hide the fill."""
         dpg.configure_item(self._image, show=bool(on))
@@ -200,16 +189,18 @@ class WireLines:
     parent : int or str
         Draw node (world coordinates) the lines are added to.
     trails : list of (k,) int arrays
-        Vertex paths covering every edge once.
+        Vertex paths: covering every edge (the wireframe), or the boundary loops (the outline).
     color : (4,) int
+    thickness : float
+        Pixels.
     """
 
-    def __init__(self, parent, trails, color=EDGE_LINE):
+    def __init__(self, parent, trails, color=EDGE_LINE, thickness=1):
         self.node = dpg.add_draw_node(parent=parent)
         self._order = np.concatenate(trails) if trails else np.zeros(0, np.int64)
         ends = np.cumsum([len(t) for t in trails]).tolist()
         self._spans = list(zip([0, *ends[:-1]], ends))
-        self.items = [dpg.draw_polyline([(0, 0), (0, 0)], color=color, thickness=1, parent=self.node)
+        self.items = [dpg.draw_polyline([(0, 0), (0, 0)], color=color, thickness=thickness, parent=self.node)
                       for _ in trails]
         self._pending = None
 
@@ -267,7 +258,7 @@ class MeshCanvas:
         self._mesh_node = None
         self._faces = None
         self._loops = []
-        self._wires = None
+        self._lines = {}  # "wireframe" or "outline": WireLines of the current method and of the twin, when needed
         self._mode = None
         self._anchor_path = dpg.draw_polyline([(0, 0), (0, 0)], color=ANCHOR_PATH, thickness=2, parent=self.world)
         self._path_shown = None
@@ -320,12 +311,13 @@ class MeshCanvas:
         self._pair_faces = np.concatenate([self._faces, self._faces + n])  # side by side: the twin's vertices follow
         self._area = float(np.abs(signed_areas(state.mesh.vertices, self._faces)).sum())  # world units
         self._loops = boundary_loops(self._faces)
+        self._rest = state.mesh.vertices
         self._mesh_node = dpg.add_draw_node(parent=self.world, before=self._anchor_path)
         self._onion = [self._polylines(state.mesh.vertices, ONION_START), self._polylines(state.Q, ONION_END)]
         self._ghosts = [self._polylines(state.mesh.vertices, GHOST) for _ in range(2 * MAX_GHOSTS)]
         self._ghost_key = None
         self._items = [None, None]  # (node, draw_triangle items) of the current method and of the twin, when needed
-        self._wires = None  # WireLines of both, when needed
+        self._lines = {}
         self._mode = None
         self._shown = [None, None]  # what each item set shows: (key, levels)
         self._raster_key = self._wire_key = None
@@ -427,7 +419,7 @@ class MeshCanvas:
 
     def flush(self):
         """Start of a frame: send what the last one deferred (the wireframe lines of a rasterised frame)."""
-        return 0 if self._wires is None else sum(w.flush() for w in self._wires)
+        return sum(line.flush() for lines in self._lines.values() for line in lines)
 
     def update(self, state, frame, scale, twin=None):
         """Show ``frame`` of ``state`` with colors on ``scale``.
@@ -458,13 +450,14 @@ class MeshCanvas:
         levels = [self._levels_for(state, f, scale) for f in frames]
         keys = [(f.t, f.mode, id(f.X), tuple(np.atleast_1d(d))) for f, d in zip(frames, shifts)]
         texture = state.texture() if state.display.color == "texture" else None
-        raster = self._rasterise(len(frames))
-        self._set_mode("raster" if raster else "items", len(frames), texture is not None, state.display.wireframe)
+        wireframe = state.display.wireframe
+        raster = self._rasterise(len(frames)) or (texture is not None and not wireframe)  # (items would be hidden)
+        self._set_mode("raster" if raster else "items", len(frames), texture is not None, wireframe)
         if raster:
-            return self._update_raster(frames, shifts, levels, keys, texture, state.display.wireframe)
-        count = self._update_texture(frames, shifts, keys, texture, state.display.wireframe)
+            return self._update_raster(frames, shifts, levels, keys, texture)
+        count = self._update_texture(frames, shifts, keys, texture)
         for which, (f, d, lv, key) in enumerate(zip(frames, shifts, levels, keys)):
-            count += self._update_items(which, f.X + d, lv, key, shown=texture is None or state.display.wireframe)
+            count += self._update_items(which, f.X + d, lv, key)
         return count
 
     def _rasterise(self, count):
@@ -490,15 +483,31 @@ class MeshCanvas:
             self._splat.show(raster or textured)
         for which, item_set in enumerate(self._items):
             if item_set is not None:
-                on = not raster and which < count and (wireframe or not textured)
+                on = not raster and which < count
                 dpg.configure_item(item_set[0], show=on)
                 if not on:
                     self._shown[which] = None  # positions are sent again when they show
         self._set_wireframe(wireframe)
-        if self._wires is not None:
-            for which, wire in enumerate(self._wires):
-                wire.show(raster and wireframe and which < count)
-        self._raster_key = self._wire_key = None
+        for kind, lines in self._lines.items():
+            for which, line in enumerate(lines):
+                line.show(raster and kind == self._line_kind(wireframe) and which < count)
+        self._raster_key = None
+
+    def _line_kind(self, wireframe):
+        """The lines over a rasterised fill: its wireframe, or (without, or too many triangles) its outline."""
+        return "wireframe" if wireframe and not self.outline_only else "outline"
+
+    def _line_set(self, kind, count):
+        """The :class:`WireLines` of ``kind`` for the current method and the twin, made when first needed."""
+        if kind not in self._lines:
+            if kind == "wireframe":
+                trails, style = edge_trails(self._faces, self._rest), {}
+            else:
+                trails, style = self._loops, dict(color=OUTLINE, thickness=OUTLINE_WIDTH)
+            self._lines[kind] = [WireLines(self._mesh_node, trails, **style) for _ in range(2)]
+            for which, line in enumerate(self._lines[kind]):
+                line.show(which < count)
+        return self._lines[kind]
 
     def _levels_for(self, state, frame, scale):
         if state.display.color in ("plain", "texture"):  # plain fill or none; inverted triangles stay marked
@@ -527,39 +536,30 @@ class MeshCanvas:
         P, F = self._scene(frames, shifts)
         fill.update_texture(P, F, texture.uv if len(frames) == 1 else np.concatenate([texture.uv] * len(frames)))
 
-    def _update_texture(self, frames, shifts, keys, texture, wireframe):
-        """Items drawn: the texture (if shown) painted under them, their fill clear."""
+    def _update_texture(self, frames, shifts, keys, texture):
+        """Items drawn (with their edges): the texture (if shown) painted under them, their fill clear."""
         if texture is None:
             return 0
         view = ("texture", self._view_key(keys))
         if view == self._raster_key:
             return 0
         self._raster_key = view
-        self._fill().lined(wireframe)  # the items' edges, outline included, are drawn over it
         self._paint_texture(frames, shifts, texture)
         return 1
 
-    def _update_raster(self, frames, shifts, levels, keys, texture, wireframe):
-        """Too many triangles for items: the fill and outline rasterised, the wireframe as lines."""
+    def _update_raster(self, frames, shifts, levels, keys, texture):
+        """The fill rasterised, with its wireframe or outline as lines over it (a frame late, as the fill)."""
         view = ("raster", texture is not None, self._view_key(keys))
         if view == self._raster_key and all(np.array_equal(a, b) for a, b in zip(levels, self._raster_levels)):
             return 0
         self._raster_key, self._raster_levels = view, levels
-        lined = wireframe and not self.outline_only
-        self._fill().lined(lined)
         if texture is not None:
             self._paint_texture(frames, shifts, texture)
         else:
             P, F = self._scene(frames, shifts)
             self._fill().update(P, F, self._colors[np.concatenate(levels)])
-        if lined:
-            if self._wires is None:
-                trails = edge_trails(self._faces, frames[0].X)
-                self._wires = [WireLines(self._mesh_node, trails) for _ in range(2)]
-                for which, wire in enumerate(self._wires):
-                    wire.show(which < len(frames))
-            for wire, f, d in zip(self._wires, frames, shifts):
-                wire.set(f.X + d)
+        for line, f, d in zip(self._line_set(self._line_kind(self._mode[3]), len(frames)), frames, shifts):
+            line.set(f.X + d)
         return 1
 
     def _set_wireframe(self, on):
@@ -572,10 +572,8 @@ class MeshCanvas:
             for item in (() if item_set is None else item_set[1]):
                 _configure(item, color=color)
 
-    def _update_items(self, which, X, levels, key, shown):
+    def _update_items(self, which, X, levels, key):
         """Send the corners of pose X and the fills whose level changed to item set ``which``."""
-        if not shown:
-            return 0
         node, items = self._item_set(which, X)
         last = self._shown[which]
         if last is not None and last[0] == key and np.array_equal(levels, last[1]):
