@@ -251,10 +251,13 @@ def calibrate(frames, canvas, skip_large=True, zooms=(0.5, 1.0, 2.0)):
     A = np.column_stack([R[:, 0], -np.ones(len(R)), -R[:, 1]])
     fit, *_ = np.linalg.lstsq(A, R[:, 2], rcond=None)
     current = np.array([canvas_module.ITEM_US, canvas_module.RASTER_FIXED_US, canvas_module.RASTER_PIXEL_US])
+    margin = canvas_module.RASTER_MARGIN_US
     for label, coef in (("fitted", fit), ("canvas", current)):
-        picks = (A @ coef > 0) == (R[:, 2] > 0)
-        print(f"{label}: ITEM_US, RASTER_FIXED_US, RASTER_PIXEL_US = {coef[0]:.3g}, {coef[1]:.4g}, {coef[2]:.3g}; "
-              f"picks the faster way in {picks.sum()} of {len(R)} cases")
+        picked = A @ coef > margin  # rasterised
+        lost = np.where(picked, -R[:, 2], R[:, 2]).clip(min=0) / 1000.0  # ms lost against the faster way
+        print(f"{label}: ITEM_US, RASTER_FIXED_US, RASTER_PIXEL_US = {coef[0]:.3g}, {coef[1]:.4g}, {coef[2]:.3g} "
+              f"(rasterised above a saving of {margin:g} us); picks the faster way in {(lost == 0).sum()} of "
+              f"{len(R)} cases, losing at most {lost.max():.2f} ms")
     return fit
 
 

@@ -47,10 +47,16 @@ DRAWINGS = ("auto", "items", "raster")
 #: --calibrate`` (which prints the fit and how often it picks the faster way): what a triangle costs more as an
 #: item than rasterised, and the raster's extra cost, fixed and per covered pixel.
 ITEM_US, RASTER_FIXED_US, RASTER_PIXEL_US = 2.26, 85.0, 0.0187
+#: A frame is rasterised only when the model predicts it saves more than this (microseconds): near a tie
+#: the model errs both ways by about as much (the gingerbread man side by side: 0.4 ms saved predicted,
+#: 0.5-1 ms lost measured), and the items' anti-aliased triangles look better up close.
+RASTER_MARGIN_US = 1000.0
 
 
 def raster_saves(triangles, pixels):
     """Microseconds a frame saves by being rasterised instead of drawn as items (negative: items are cheaper).
+
+    The canvas rasterises when this exceeds :data:`RASTER_MARGIN_US`.
 
     Parameters
     ----------
@@ -466,7 +472,7 @@ class MeshCanvas:
             raise ValueError(f"drawing must be one of {DRAWINGS}, got {self.drawing!r}")
         if self.outline_only or self.drawing != "auto":
             return self.outline_only or self.drawing == "raster"
-        return raster_saves(len(self._faces) * count, self.covered_pixels(count)) > 0
+        return raster_saves(len(self._faces) * count, self.covered_pixels(count)) > RASTER_MARGIN_US
 
     def covered_pixels(self, count=1):
         """float : canvas pixels ``count`` copies of the rest mesh cover at the current zoom (at most the canvas)."""
