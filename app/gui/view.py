@@ -226,6 +226,7 @@ class App:
         self._pose_settled = True
         self._edge_cache = None
         self._modifier_seen = {}
+        self._synced = None  # the settings the controls show
         dpg.create_context()
         self._build()
 
@@ -663,6 +664,24 @@ class App:
         dpg.set_value(self.t_text, st.time_text())
         self.key_strip.update(st)
         self.key_panel.update()
+        pb, d = st.playback, st.display
+        settings = (st.mode, st.posing is not None, pb.playing, pb.loop_mode, pb.speed, pb.effective_fps, pb.frames,
+                    d.onion, d.ghosts, d.side_by_side, d.wireframe, d.color, d.measure, d.plot_axis, st.anchor,
+                    st.mirror, st.history.can_undo, st.history.can_redo, st.undo_hint(), st.redo_hint(),
+                    tuple(self._editing()))
+        if settings != self._synced:  # while playing only t moves: the controls are left as they are
+            self._synced = settings
+            self._sync_controls()
+        self._sync_frame_text()
+
+    def _editing(self):
+        """The controls being edited now (they keep the user's value until let go)."""
+        items = (self.loop_radio, self.speed, self.frames, self.onion, self.ghosts, self.side_by_side, self.wireframe,
+                 self.color, self.measure, self.plots.axis_radio, self.anchor_input, self.mirror)
+        return (item for item in items if dpg.is_item_active(item))
+
+    def _sync_controls(self):
+        st = self.state
         for mode, button in self.mode_buttons.items():
             dpg.bind_item_theme(button, self.active_theme if mode == st.mode else 0)
         dpg.bind_item_theme(self.pose_button, self.active_theme if st.posing is not None else 0)
@@ -684,6 +703,9 @@ class App:
         dpg.configure_item(self.redo_button, enabled=st.history.can_redo)
         dpg.set_value(self.undo_tip, st.undo_hint())
         dpg.set_value(self.redo_tip, st.redo_hint())
+
+    def _sync_frame_text(self):
+        st = self.state
         dpg.set_value(self.status, st.status_line(self.timer.mean))
         outline = self.canvas.outline_only
         notes = [st.warning_line()] + ([f"{st.n_faces} triangles (over {self.canvas.wire_budget}): "
