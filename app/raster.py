@@ -127,16 +127,20 @@ def _pairs(x, y, width, height):
     -------
     index, rank : (k,) int64 arrays
         Flat sample index (row-major, ``width`` per row) and triangle of each pair.
-    spans : tuple of (s,) int64 arrays
-        Triangle, row, first column and length of each span; the pairs are
-        the spans' samples in order.
+    spans : tuple
+        Triangle, row, first column and length of each span ((s,) int64
+        arrays; the pairs are the spans' samples in order), and the span of
+        each pair ((k,) int32: one ``repeat``, then gathers, which are
+        cheaper than a ``repeat`` of each per-span array over spans a few
+        samples long).
     """
     face, row, i0, i1 = _spans(x, y, width, height)
     length = i1 - i0
     total = int(length.sum())
     start = np.cumsum(length) - length
-    index = np.arange(total) - np.repeat(start - (row * width + i0), length)
-    return index, np.repeat(face, length), (face, row, i0, length)
+    span = np.repeat(np.arange(len(length), dtype=np.int32), length)
+    index = np.arange(total) - np.take(start - (row * width + i0), span)
+    return index, np.take(face, span), (face, row, i0, length, span)
 
 
 class Raster:
@@ -163,7 +167,7 @@ class Raster:
         self.width, self.height, self.samples = int(width), int(height), int(samples)
         self.index, self.face, self.points, self.faces = index, face, points, faces
         self._ranks, self._drawn = ranks, drawn  # flat image of drawing ranks (-1: none); rank -> face
-        self._spans = spans  # (face, row, first column, length) when index lists the spans' samples in order
+        self._spans = spans  # (face, row, first column, length, span of each sample) when index lists the spans' samples in order
 
     @property
     def grid_shape(self):
@@ -212,15 +216,18 @@ class Raster:
         if self._spans is None:
             out = _evaluate(G, self.index, self.face, self.grid_shape[1], dtype)
         else:
-            face, row, i0, length = self._spans
-            g = G[face]  # (s, d, 3): value = gx x + gy y + g0
-            first = g[..., 0] * (i0 + 0.5)[:, None] + g[..., 1] * (row + 0.5)[:, None] + g[..., 2]
-            step = np.arange(len(self.index), dtype=dtype)
-            step -= np.repeat((np.cumsum(length) - length).astype(dtype), length)
+            face, row, i0, length, span = self._spans
+            x0, y0 = (i0 + 0.5).astype(dtype), (row + 0.5).astype(dtype)  # each span's first sample centre
+            step = np.arange(len(self.index), dtype=dtype)  # samples along its span
+            step -= np.take((np.cumsum(length) - length).astype(dtype), span)
             planes = np.empty((G.shape[1], len(self.index)), dtype=dtype)  # one contiguous row per value
-            for c, plane in enumerate(planes):
-                np.multiply(np.repeat(g[:, c, 0].astype(dtype), length), step, out=plane)
-                plane += np.repeat(first[:, c].astype(dtype), length)
+            for c, plane in enumerate(planes):  # value = gx x + gy y + g0, from each span's first sample on
+                gx, gy, g0 = (np.take(np.ascontiguousarray(G[:, c, k], dtype=dtype), face) for k in range(3))
+                first = gx * x0
+                first += gy * y0
+                first += g0
+                np.multiply(np.take(gx, span), step, out=plane)
+                plane += np.take(first, span)
             out = planes.T
         return out.reshape((len(self.index),) + values.shape[1:])
 
@@ -540,10 +547,10 @@ def _rasterize(S, F, width, height, samples, drawn, scratch=None):
         np.maximum.at(image, index[lost], rank[lost])
         index = np.flatnonzero(image >= 0)
         return Raster(width, height, samples, index, drawn[image[index]], S, F, image, drawn)
-    face, row, i0, length = spans
+    face, row, i0, length, span = spans
     if len(drawn) < len(F) or not _is_identity(drawn):  # ranks are face indices already in face order
         rank, face = drawn[rank], drawn[face]
-    return Raster(width, height, samples, index, rank, S, F, image, drawn, spans=(face, row, i0, length))
+    return Raster(width, height, samples, index, rank, S, F, image, drawn, spans=(face, row, i0, length, span))
 
 
 def _is_identity(order):
