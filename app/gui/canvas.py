@@ -326,7 +326,7 @@ class MeshCanvas:
         self._lines = {}
         self._mode = None
         self._shown = [None, None]  # what each item set shows: (key, levels)
-        self._raster_key = self._wire_key = None
+        self._raster_key = None
         self._texture_image = None
         self._wire_shown = True
         if self._splat is not None:
