@@ -41,10 +41,10 @@ __all__ = ["PoseEditor", "PoseSnapshot", "drag_budget", "DRAG_WORK", "MAX_DRAG_I
 
 #: Triangles times iterations of one drag step: what fits in a 16 ms frame
 #: beside its redraw on a 2-core machine. ``benchmarks/bench_app_frame.py``
-#: measures a whole drag frame at 10k triangles (about 11 ms of redraw and
-#: 0.5 ms an iteration there: 6 iterations leave a margin for a busy
-#: machine); a pin held still goes on converging, a step a frame.
-DRAG_WORK = 60_000
+#: measures a whole drag frame at 10k triangles: 11-12 ms of redraw and
+#: 0.6-0.7 ms an iteration when the machine is busy, so 5 iterations; a pin
+#: held still goes on converging, a step a frame.
+DRAG_WORK = 50_000
 #: Most iterations of a drag step, however small the mesh.
 MAX_DRAG_ITERATIONS = 64
 #: Iterations at the most, and the tolerance, of the settling solve when a handle is released.

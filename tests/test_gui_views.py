@@ -280,7 +280,7 @@ def test_a_pose_goes_on_converging_while_the_dragged_pin_rests(fresh, tmp_path):
     from shapeinterp.core import write_obj, write_pose
     from tests.meshgen import grid_mesh
 
-    V, F = grid_mesh(60, 20, width=6.0, height=1.0)  # 2,400 triangles: a drag step of 25 iterations
+    V, F = grid_mesh(60, 20, width=6.0, height=1.0)  # 2,400 triangles: a drag step of 20 iterations
     write_obj(tmp_path / "long.obj", V, F)
     write_pose(tmp_path / "long_pose.txt", V + [0.0, 1.0])
     fresh.command(f"open {tmp_path / 'long.obj'} {tmp_path / 'long_pose.txt'}", "t 0")
