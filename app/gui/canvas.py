@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import gc
 from contextlib import contextmanager
+from typing import NamedTuple
 
 import numpy as np
 
@@ -108,6 +109,15 @@ def _lists_untracked():
     finally:
         if enabled:
             gc.enable()
+
+
+class _Mode(NamedTuple):
+    """How the last frame was drawn (the canvas shows and hides its items by it)."""
+
+    raster: bool
+    count: int  # meshes shown: 2 side by side
+    textured: bool
+    wireframe: bool
 
 
 def _rgba_lists(lut):
@@ -247,10 +257,9 @@ class MeshCanvas:
     """
 
     def __init__(self, parent, width, height, wire_budget=WIREFRAME_MAX_TRIANGLES, drawing="auto"):
-        if drawing not in DRAWINGS:
-            raise ValueError(f"drawing must be one of {DRAWINGS}, got {drawing!r}")
         self.width, self.height = int(width), int(height)
-        self.wire_budget, self.drawing = int(wire_budget), drawing
+        self.wire_budget = int(wire_budget)
+        self.drawing = drawing
         self.transform = CanvasTransform()
         self._table_color = None
         self._set_table("deviation")
@@ -294,14 +303,25 @@ class MeshCanvas:
         return self._faces is not None and len(self._faces) > self.wire_budget
 
     @property
+    def drawing(self):
+        """str : how frames are drawn, one of :data:`DRAWINGS`."""
+        return self._drawing
+
+    @drawing.setter
+    def drawing(self, drawing):
+        if drawing not in DRAWINGS:
+            raise ValueError(f"drawing must be one of {DRAWINGS}, got {drawing!r}")
+        self._drawing = drawing
+
+    @property
     def rastered(self):
         """bool : the last frame was rasterised (:class:`RasterFill`), not drawn as an item per triangle."""
-        return self._mode is not None and self._mode[0] == "raster"
+        return self._mode is not None and self._mode.raster
 
     @property
     def texture_shown(self):
         """bool : the last frame showed the mesh's texture."""
-        return self._mode is not None and self._mode[2]
+        return self._mode is not None and self._mode.textured
 
     def build(self, state):
         """(Re)create the items of the state's mesh (once per loaded mesh).
@@ -452,59 +472,58 @@ class MeshCanvas:
             self._shown = [None, None]  # every fill is resent in the new colours
             self._raster_key = None
         frames = [frame] if twin is None else [frame, twin.frame]
-        shifts = [0.0] if twin is None else [0.0, twin.offset]
+        poses = [frame.X] if twin is None else [frame.X, twin.frame.X + twin.offset]  # world, as drawn
         levels = [self._levels_for(state, f, scale) for f in frames]
-        keys = [(f.t, f.mode, id(f.X), tuple(np.atleast_1d(d))) for f, d in zip(frames, shifts)]
+        keys = [(frame.t, frame.mode, id(frame.X))]  # what each pose shows, the twin's offset included
+        if twin is not None:
+            keys.append((twin.frame.t, twin.frame.mode, id(twin.frame.X), tuple(twin.offset)))
         texture = state.texture() if state.display.color == "texture" else None
         wireframe = state.display.wireframe
         raster = self._rasterise(len(frames)) or (texture is not None and not wireframe)  # (items would be hidden)
-        self._set_mode("raster" if raster else "items", len(frames), texture is not None, wireframe)
+        self._set_mode(_Mode(raster, len(frames), texture is not None, wireframe))
         if raster:
-            return self._update_raster(frames, shifts, levels, keys, texture)
-        count = self._update_texture(frames, shifts, keys, texture)
-        for which, (f, d, lv, key) in enumerate(zip(frames, shifts, levels, keys)):
-            count += self._update_items(which, f.X + d, lv, key)
+            return self._update_raster(poses, levels, keys, texture)
+        count = self._update_texture(poses, keys, texture)
+        for which, (X, lv, key) in enumerate(zip(poses, levels, keys)):
+            count += self._update_items(which, X, lv, key)
         return count
 
     def _rasterise(self, count):
         """Whether to rasterise ``count`` copies of the mesh at the current zoom (:attr:`drawing`)."""
-        if self.drawing not in DRAWINGS:
-            raise ValueError(f"drawing must be one of {DRAWINGS}, got {self.drawing!r}")
-        if self.outline_only or self.drawing != "auto":
-            return self.outline_only or self.drawing == "raster"
-        return raster_saves(len(self._faces) * count, self.covered_pixels(count)) > RASTER_MARGIN_US
+        if self.outline_only or self.drawing == "raster":
+            return True
+        return self.drawing == "auto" and raster_saves(len(self._faces) * count, self.covered_pixels(count)) > RASTER_MARGIN_US
 
     def covered_pixels(self, count=1):
         """float : canvas pixels ``count`` copies of the rest mesh cover at the current zoom (at most the canvas)."""
         return min(self._area * self.transform.scale ** 2 * count, float(self.width * self.height))
 
-    def _set_mode(self, mode, count, textured, wireframe):
+    def _set_mode(self, mode):
         """Show the items (or the raster and the lines) of the frame's drawing mode, hide the rest."""
-        state = (mode, count, textured, wireframe)
-        if state == self._mode:
+        if mode == self._mode:
             return
-        self._mode = state
-        raster = mode == "raster"
+        self._mode = mode
         if self._splat is not None:
-            self._splat.show(raster or textured)
+            self._splat.show(mode.raster or mode.textured)
         for which, item_set in enumerate(self._items):
             if item_set is not None:
-                on = not raster and which < count
+                on = not mode.raster and which < mode.count
                 dpg.configure_item(item_set[0], show=on)
                 if not on:
                     self._shown[which] = None  # positions are sent again when they show
-        self._set_wireframe(wireframe)
+        self._set_wireframe(mode.wireframe)
         for kind, lines in self._lines.items():
             for which, line in enumerate(lines):
-                line.show(raster and kind == self._line_kind(wireframe) and which < count)
+                line.show(mode.raster and kind == self._line_kind() and which < mode.count)
         self._raster_key = None
 
-    def _line_kind(self, wireframe):
+    def _line_kind(self):
         """The lines over a rasterised fill: its wireframe, or (without, or too many triangles) its outline."""
-        return "wireframe" if wireframe and not self.outline_only else "outline"
+        return "wireframe" if self._mode.wireframe and not self.outline_only else "outline"
 
-    def _line_set(self, kind, count):
-        """The :class:`WireLines` of ``kind`` for the current method and the twin, made when first needed."""
+    def _line_set(self):
+        """The :class:`WireLines` of the current kind for the current method and the twin, made when first needed."""
+        kind = self._line_kind()
         if kind not in self._lines:
             if kind == "wireframe":
                 trails, style = edge_trails(self._faces, self._rest), {}
@@ -512,7 +531,7 @@ class MeshCanvas:
                 trails, style = self._loops, dict(color=OUTLINE, thickness=OUTLINE_WIDTH)
             self._lines[kind] = [WireLines(self._mesh_node, trails, **style) for _ in range(2)]
             for which, line in enumerate(self._lines[kind]):
-                line.show(which < count)
+                line.show(which < self._mode.count)
         return self._lines[kind]
 
     def _levels_for(self, state, frame, scale):
@@ -526,23 +545,23 @@ class MeshCanvas:
             self._splat = RasterFill(self._fill_node, self.width, self.height)
         return self._splat
 
-    def _scene(self, frames, shifts):
+    def _scene(self, poses):
         """Screen points and faces of every mesh shown (the twin's vertices after the current one's)."""
-        X = frames[0].X if len(frames) == 1 else np.concatenate([f.X + d for f, d in zip(frames, shifts)])
-        return self.transform.world_to_screen(X), self._faces if len(frames) == 1 else self._pair_faces
+        X = poses[0] if len(poses) == 1 else np.concatenate(poses)
+        return self.transform.world_to_screen(X), self._faces if len(poses) == 1 else self._pair_faces
 
     def _view_key(self, keys):
         return (tuple(keys), self.transform.scale, tuple(self.transform.offset), self.width, self.height)
 
-    def _paint_texture(self, frames, shifts, texture):
+    def _paint_texture(self, poses, texture):
         fill = self._fill()
         if self._texture_image is not texture.image:
             self._texture_image = texture.image
             fill.set_texture(np.ascontiguousarray(texture.image))
-        P, F = self._scene(frames, shifts)
-        fill.update_texture(P, F, texture.uv if len(frames) == 1 else np.concatenate([texture.uv] * len(frames)))
+        P, F = self._scene(poses)
+        fill.update_texture(P, F, texture.uv if len(poses) == 1 else np.concatenate([texture.uv] * len(poses)))
 
-    def _update_texture(self, frames, shifts, keys, texture):
+    def _update_texture(self, poses, keys, texture):
         """Items drawn (with their edges): the texture (if shown) painted under them, their fill clear."""
         if texture is None:
             return 0
@@ -550,22 +569,22 @@ class MeshCanvas:
         if view == self._raster_key:
             return 0
         self._raster_key = view
-        self._paint_texture(frames, shifts, texture)
+        self._paint_texture(poses, texture)
         return 1
 
-    def _update_raster(self, frames, shifts, levels, keys, texture):
+    def _update_raster(self, poses, levels, keys, texture):
         """The fill rasterised, with its wireframe or outline as lines over it (a frame late, as the fill)."""
         view = ("raster", texture is not None, self._view_key(keys))
         if view == self._raster_key and all(np.array_equal(a, b) for a, b in zip(levels, self._raster_levels)):
             return 0
         self._raster_key, self._raster_levels = view, levels
         if texture is not None:
-            self._paint_texture(frames, shifts, texture)
+            self._paint_texture(poses, texture)
         else:
-            P, F = self._scene(frames, shifts)
+            P, F = self._scene(poses)
             self._fill().update(P, F, self._colors[np.concatenate(levels)])
-        for line, f, d in zip(self._line_set(self._line_kind(self._mode[3]), len(frames)), frames, shifts):
-            line.set(f.X + d)
+        for line, X in zip(self._line_set(), poses):
+            line.set(X)
         return 1
 
     def _set_wireframe(self, on):
