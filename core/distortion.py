@@ -171,7 +171,11 @@ def frame_distortion(J: np.ndarray, A: np.ndarray) -> Distortion:
     """
     norm_a = np.sqrt(np.einsum("mij,mij->m", A, A))
     diff = J - A
-    deviation = np.sqrt(np.einsum("mij,mij->m", diff, diff)) / np.maximum(norm_a, 1e-12)
+    return _with_deviation(J, np.sqrt(np.einsum("mij,mij->m", diff, diff)) / np.maximum(norm_a, 1e-12))
+
+
+def _with_deviation(J, deviation):
+    """The :class:`Distortion` of maps J with the given deviation: the other measures are J's own."""
     s1, s2 = singular_values_2x2(J)
     with np.errstate(divide="ignore", invalid="ignore"):
         conformal = np.where(s2 > 1e-12 * np.maximum(s1, 1e-300), s1 / s2, np.inf)
@@ -205,13 +209,7 @@ def rigidity_distortion(J: np.ndarray) -> Distortion:
     sin = np.divide(r, q, out=np.zeros_like(q), where=turned)
     s11, s12 = cos * a + sin * c - 1.0, cos * b + sin * d  # R^T J - I
     s21, s22 = cos * c - sin * a, cos * d - sin * b - 1.0
-    deviation = np.sqrt(s11 * s11 + s12 * s12 + s21 * s21 + s22 * s22) / np.sqrt(2.0)
-    spread = np.hypot(a - d, c + b)  # singular values (q + spread) / 2 and |q - spread| / 2
-    s1, s2 = (q + spread) / 2, np.abs(q - spread) / 2
-    with np.errstate(divide="ignore", invalid="ignore"):
-        conformal = np.where(s2 > 1e-12 * np.maximum(s1, 1e-300), s1 / s2, np.inf)
-    det = a * d - b * c
-    return Distortion(deviation, conformal, det, det <= 0)
+    return _with_deviation(J, np.sqrt(s11 * s11 + s12 * s12 + s21 * s21 + s22 * s22) / np.sqrt(2.0))
 
 
 def summarize(frames):
