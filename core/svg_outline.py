@@ -89,13 +89,25 @@ def svg_outline(path, tolerance=FLATTEN_TOLERANCE):
     MissingDependencyError
         svgelements is not installed.
     """
+    path, svg, width, height = _parse(path)
+    return _outline(path, svg, width, height, tolerance)
+
+
+def _parse(path):
+    """The path, the parsed SVG and its viewport's width and height."""
     svgelements = require("svgelements", "svgelements", "outlines of SVG drawings")
     path = as_path(path)
     try:
         svg = svgelements.SVG.parse(path)
-        width, height = float(svg.width), float(svg.height)
+        return path, svg, float(svg.width), float(svg.height)
     except Exception as exc:  # noqa: BLE001  (an XML or SVG error of any kind: named with the file)
         raise ParseError(f"cannot read the SVG: {type(exc).__name__}: {exc}; expected an SVG file", path) from None
+
+
+def _outline(path, svg, width, height, tolerance):
+    """:func:`svg_outline` of a parsed SVG."""
+    import svgelements
+
     groups, skipped = [], 0
     for element in svg.elements():
         if not isinstance(element, svgelements.Shape):
@@ -170,9 +182,9 @@ def svg_picture(path, longest_side=PICTURE_SIDE, supersample=PICTURE_SUPERSAMPLE
     """
     from PIL import Image, ImageDraw
 
-    size = svg_outline(path)  # the viewport (the cheap way: flattened coarsely)
-    scale = float(longest_side) / max(size.width, size.height)
-    outline = svg_outline(path, tolerance=0.25 / scale)
+    path, svg, width, height = _parse(path)
+    scale = float(longest_side) / max(width, height)
+    outline = _outline(path, svg, width, height, tolerance=0.25 / scale)
     W, H = max(int(round(outline.width * scale)), 1), max(int(round(outline.height * scale)), 1)
     ss = int(supersample)
     color = np.zeros((H, W, 3), np.float32)  # premultiplied
