@@ -28,7 +28,7 @@ import numpy as np
 from ..core import Mesh, ShapeInterpError, write_obj, write_pose
 from ..core.deform import ARAPDeformer
 from ..core.distortion import Distortion, rigidity_distortion
-from ..core.geometry import edge_matrices, inverse_2x2
+from ..core.ideal import RestTriangles
 from ..core.mesh import as_vertices, is_integer
 from .atomic import atomic_file
 from .history import History
@@ -117,7 +117,7 @@ class PoseEditor:
         self._drag = None  # (handle index, snapshot before the drag) while dragging
         self._converged = True  # the last solve settled
         self._measured = None  # (snapshot, its distortion)
-        self._rest_inverse = None
+        self._rest = None  # core.ideal.RestTriangles of the mesh, when first measured
         if len(handles):
             handles = tuple(int(h) if is_integer(h) else tuple(int(v) for v in h) for h in handles)
             self._deformer(handles)  # refused handles raise the solver's error here
@@ -175,10 +175,9 @@ class PoseEditor:
         the map J from the rest triangle.
         """
         if self._measured is None or self._measured[0] is not self._state:  # once per pose
-            if self._rest_inverse is None:  # the rest triangles' part of the maps, once
-                self._rest_inverse = inverse_2x2(edge_matrices(self.mesh.vertices, self.mesh.faces))
-            J = edge_matrices(self._state.pose, self.mesh.faces) @ self._rest_inverse
-            self._measured = (self._state, rigidity_distortion(J))
+            if self._rest is None:  # the rest triangles' part of the maps, once
+                self._rest = RestTriangles(self.mesh.vertices, self.mesh.faces)
+            self._measured = (self._state, rigidity_distortion(self._rest.maps_to(self._state.pose)))
         return self._measured[1]
 
     def handle_vertices(self) -> np.ndarray:
