@@ -681,6 +681,8 @@ class App:
         return (item for item in items if dpg.is_item_active(item))
 
     def _sync_controls(self):
+        """The side panel's controls from the state: only what ``settings`` in :meth:`_sync_widgets` lists
+        (a value read here and missing there would show late)."""
         st = self.state
         for mode, button in self.mode_buttons.items():
             dpg.bind_item_theme(button, self.active_theme if mode == st.mode else 0)
