@@ -314,30 +314,6 @@ class Raster:
         face = np.where(inside, covering, boundary.face[kept][edge])
         return Fringe(index[keep], face[keep], alpha[keep], inside[keep])
 
-    def outline(self, boundary, width):
-        """An anti-aliased line of ``width`` samples along the mesh's outline, centred on it.
-
-        Parameters
-        ----------
-        boundary : Boundary
-        width : float
-
-        Returns
-        -------
-        index : (e,) int64 array
-            Flat sample indices, each once.
-        alpha : (e,) float32 array
-            Coverage by the line in (0, 1]: 1 within ``width / 2`` of the
-            outline, fading to 0 half a sample further.
-        """
-        rows, cols = self.grid_shape
-        a, u, length, _ = _segments(self.points, boundary.edges)
-        reach = 0.5 * float(width) + 0.5
-        index, _, d, _ = _nearest_segment(a, u, length, reach, cols, rows)
-        alpha = np.clip(reach - d, 0.0, 1.0).astype(np.float32)
-        keep = alpha > 0
-        return index[keep], alpha[keep]
-
 
 def _segments(P, edges):
     """Segments ``P[edges[:, 0]] -> P[edges[:, 1]]``: start, unit direction, length, and which edges were kept
@@ -609,19 +585,6 @@ def _compose(out, raster, shade, boundary):
     return np.concatenate([raster.index, rows])
 
 
-def _over(pixels, index, rgba, coverage):
-    """Composite the color ``rgba`` ((4,) floats) with ``coverage`` over straight-alpha float ``pixels[index]``."""
-    below = pixels[index]
-    top = rgba[3] * coverage
-    under = below[:, 3] * (1 - top)
-    alpha = top + under
-    out = np.empty_like(below)
-    out[:, :3] = top[:, None] * rgba[:3] + under[:, None] * below[:, :3]
-    np.divide(out[:, :3], alpha[:, None], out=out[:, :3], where=alpha[:, None] > 0)
-    out[:, 3] = alpha
-    pixels[index] = out
-
-
 def _items(rgba):
     """A C-contiguous (k, 4) uint8 or float32 array as (k,) items of 4 or 16 bytes (fast 1-D take and put)."""
     return rgba.view(np.uint32 if rgba.dtype == np.uint8 else np.complex128).reshape(-1)
@@ -843,12 +806,11 @@ def _uv(uv, n):
 class CanvasFill:
     """The pixels of a canvas covered by a mesh, kept as a float RGBA buffer for a GPU texture.
 
-    The app's fill of large meshes: flat colors per face or a texture,
-    rasterised at pixel centres, with an anti-aliased edge and optionally
-    the mesh's outline drawn over it in the same pixels (so that fill and
-    outline always show the same frame). The buffer has
-    ``(height // downscale, width // downscale)`` texels, shown stretched
-    over the canvas.
+    The app's rasterised fill: flat colors per face or a texture,
+    rasterised at pixel centres; its edge is left to the lines the app
+    draws over it (the wireframe or the outline), or anti-aliased. The
+    buffer has ``(height // downscale, width // downscale)`` texels, shown
+    stretched over the canvas.
 
     Parameters
     ----------
@@ -857,18 +819,12 @@ class CanvasFill:
     downscale : int
         Canvas pixels per buffer pixel along each axis.
     antialias : bool
-        Smooth the fill's edge (:meth:`Raster.fringe`).
-    outline : (4,) float array, optional
-        Straight-alpha RGBA in [0, 1] of a line along the outline (:meth:`Raster.outline`).
-    outline_width : float
-        Its width in canvas pixels.
+        Smooth the fill's edge (:meth:`Raster.fringe`); the app draws lines over it instead.
     """
 
-    def __init__(self, width, height, downscale=1, antialias=True, outline=None, outline_width=2.0):
+    def __init__(self, width, height, downscale=1, antialias=False):
         self.downscale = max(int(downscale), 1)
         self.antialias = bool(antialias)
-        self.outline = None if outline is None else np.asarray(outline, dtype=np.float32).reshape(4)
-        self.outline_width = float(outline_width) / self.downscale
         self.size = (int(width), int(height))
         self.w = max(self.size[0] // self.downscale, 1)
         self.h = max(self.size[1] // self.downscale, 1)
@@ -894,14 +850,7 @@ class CanvasFill:
         raster = _rasterize(S, F, self.w, self.h, 1, np.arange(len(F)), self._ranks)
         pixels = self.buffer.reshape(-1, 4)
         _items(pixels)[self._painted] = 0  # clear what the last paint covered, not the whole buffer
-        # an opaque outline at least a pixel wide covers the fill's edge, whose fringe is then not needed
-        hidden = self.outline is not None and self.outline[3] >= 1 and self.outline_width >= 1
-        painted = _compose(pixels, raster, shader(raster), self._boundary if self.antialias and not hidden else None)
-        if self.outline is not None:
-            index, alpha = raster.outline(self._boundary, self.outline_width)
-            _over(pixels, index, self.outline, alpha)
-            painted = np.concatenate([painted, index])
-        self._painted = painted
+        self._painted = _compose(pixels, raster, shader(raster), self._boundary if self.antialias else None)
         self._ranks[raster.index] = -1  # the scratch image is all -1 again for the next paint
 
     def paint_faces(self, screen_points, F, face_rgba):

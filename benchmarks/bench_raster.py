@@ -8,7 +8,8 @@ Cases, each beside its baseline in the same run (interleaved rounds, medians):
   triangle, supersampled 2x); target: at most 50 ms (issue 14).
 - **app textured fill**: the Python work of one frame of the app's texture fill of that mesh
   on an 800x800 canvas (``app.raster.CanvasFill.paint_texture``: rasterise, sample the
-  texture, anti-alias, outline, into the float buffer Dear PyGui shows), against drawing
+  texture, into the float buffer Dear PyGui shows; the app draws its outline or wireframe
+  as lines over it), against drawing
   the same triangles flat with Pillow polygons into an 800x800 image and converting it to
   that buffer; target: at most 16 ms (issue 14), with the texel under each pixel (the
   app's default); bilinear filtering is measured beside it.
@@ -114,7 +115,7 @@ def cases():
     yield "textured frame", len(F), lambda: textured.render([Panel(X)]), lambda: coloured.render([Panel(X)])
 
     S = fitted(X, *size, box)
-    fill = CanvasFill(*size, outline=[0.15, 0.15, 0.15, 1.0])
+    fill = CanvasFill(*size)  # as the app's: no outline nor anti-aliased edge (it draws lines over the edge)
     fill.set_texture(texture.image)
     rng = np.random.default_rng(0)
     flat = rng.integers(0, 256, (len(F), 4)).astype(np.uint8)
@@ -133,7 +134,7 @@ def cases():
     large = read_mesh(assets / "large.obj")
     canvas = (758, 705)  # the app's canvas in its default 1280x820 window
     SL = fitted(large.vertices, *canvas, bounds_of([large.vertices]))
-    large_fill = CanvasFill(*canvas, outline=[0.15, 0.15, 0.15, 1.0])
+    large_fill = CanvasFill(*canvas)
     large_flat = rng.integers(0, 256, (large.n_faces, 4)).astype(np.uint8)
     large_flat[:, 3] = 255
     large_list = list(map(tuple, large_flat.tolist()))

@@ -274,17 +274,17 @@ def test_the_canvas_fill_paints_each_frame_without_leftovers():
     assert np.array_equal(pixels[..., 3] > 0, centres_inside(7, 10, 5, 7, 12, 9))
 
 
-@pytest.mark.parametrize("outline", [None, [0.1, 0.1, 0.1, 1.0]])
-def test_a_canvas_fill_repainted_equals_a_fresh_one(outline):
+@pytest.mark.parametrize("antialias", [False, True])
+def test_a_canvas_fill_repainted_equals_a_fresh_one(antialias):
     """One fill painting frame after frame (its buffers reused) gives what a new fill paints, bit for bit."""
     V, F = jittered_grid(12, 8, (3, 2, 57, 31), 0.3)
     colors = np.random.default_rng(1).uniform(0.2, 1, (len(F), 4)).astype(np.float32)
-    reused = CanvasFill(64, 40, outline=outline)
+    reused = CanvasFill(64, 40, antialias=antialias)
     for k, (shift, turn) in enumerate([((0, 0), 0.0), ((2.3, 1.7), 0.2), ((-1.1, 3.2), -0.3), ((0.4, 0.2), 0.1)]):
         c, s = np.cos(turn), np.sin(turn)
         P = (V - [30, 16]) @ np.array([[c, -s], [s, c]]).T * 0.9 + [30, 18] + shift
         reused.paint_faces(P, F, colors)
-        fresh = CanvasFill(64, 40, outline=outline)
+        fresh = CanvasFill(64, 40, antialias=antialias)
         fresh.paint_faces(P, F, colors)
         assert np.array_equal(reused.buffer, fresh.buffer), f"frame {k}"
 
@@ -330,17 +330,6 @@ def test_a_bad_texture_or_uv_is_refused_clearly():
         render_texture(SQUARE, [[0, 1, 2]], np.zeros((3, 2)), np.zeros((4, 4, 4), np.uint8), (8, 8))
     with pytest.raises(ArrayError, match="uv row 1 is not finite"):
         render_texture(SQUARE, HALVES, [[0, 0], [np.nan, 0], [0, 0], [0, 0]], np.zeros((4, 4, 4), np.uint8), (8, 8))
-
-
-def test_the_canvas_fill_draws_the_outline_over_the_fill():
-    fill = CanvasFill(12, 9, antialias=False, outline=[0, 0, 0, 1], outline_width=1.0)
-    fill.paint_faces(SQUARE * 2, HALVES, np.array([[1, 0, 0, 1], [1, 0, 0, 1]], np.float32))
-    pixels = fill.buffer.reshape(9, 12, 4)
-    # the square [2, 8] x [2, 6]: a 1 px line centred on its edges covers half of the pixels along them
-    assert np.allclose(pixels[4, 1], [0, 0, 0, 0.5])  # outside: the line alone, half covered
-    assert np.allclose(pixels[4, 2], [0.5, 0, 0, 1])  # inside: half line over the red fill
-    assert np.allclose(pixels[4, 4], [1, 0, 0, 1])  # the fill, away from the edge
-    assert (pixels[4, 0] == 0).all()
 
 
 def test_a_mesh_of_only_degenerate_triangles_has_no_fringe():

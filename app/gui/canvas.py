@@ -155,8 +155,8 @@ class RasterFill:
         for item in (self._image, self._texture):
             if item is not None:
                 dpg.delete_item(item)
-        # no outline, no anti-aliased edge: the lines drawn over the fill (its wireframe or outline) cover its edge
-        self.fill = CanvasFill(width, height, self.downscale, antialias=False)
+        # no anti-aliased edge (CanvasFill's default): the lines drawn over the fill (wireframe or outline) cover it
+        self.fill = CanvasFill(width, height, self.downscale)
         if self._picture is not None:
             self.fill.set_texture(self._picture)
         w, h, d = self.fill.w, self.fill.h, self.fill.downscale
