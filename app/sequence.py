@@ -111,8 +111,8 @@ class Sequence:
     def from_scene(cls, loaded, anchor=None):
         """The sequence of a loaded scene file (:class:`core.LoadedScene`)."""
         scene = loaded.scene
-        keys = [AppKey(k.time, pose, k.easing, None if k.pose is None else str(k.pose), k.pose is None, k.mirror)
-                for k, pose in zip(scene.keys, loaded.poses)]
+        keys = [AppKey(k.time, pose, k.easing, None if k.pose is None else str(k.pose), k.pose is None, k.mirror,
+                       k.handles) for k, pose in zip(scene.keys, loaded.poses)]
         return cls(loaded.mesh, keys, scene.interpolation, scene.anchor if anchor is None else anchor, scene.fps,
                    None if scene.path is None else str(scene.path))
 
@@ -247,7 +247,8 @@ class Sequence:
         keys = []
         for k, key in enumerate(self.keys):
             pose = None if key.is_rest else Path(pose_paths.get(k, key.source))
-            keys.append(SceneKey(key.time, pose, key.easing, key.mirror if key.source else "never"))
+            keys.append(SceneKey(key.time, pose, key.easing, key.mirror if key.source else "never",
+                                 handles=key.handles))
         image = None if not self.mesh.image else Path(self.mesh.image).resolve()  # the texture, named as well
         return Scene(Path(mesh_path).resolve(), tuple(keys), self.fps, "arap", self.interpolation,
                      self.arap.anchor, image=image, path=Path(path))

@@ -5,7 +5,7 @@
     {"format": "shapeinterp-scene", "version": 1, "mesh": "man.obj", "image": "man.png", "fps": 30,
      "method": "arap", "interpolation": "smooth", "anchor": 0, "weights": "uniform",
      "keys": [{"time": 0.0, "pose": null},
-              {"time": 1.0, "pose": "arm_up.txt", "easing": "easeInOutSine"},
+              {"time": 1.0, "pose": "arm_up.txt", "easing": "easeInOutSine", "handles": [12, [40, 41, 42]]},
               {"time": 2.0, "pose": null, "easing": [0.42, 0, 0.58, 1]}]}
 
 Fields (``format``, ``version``, ``mesh`` and ``keys`` are required, the
@@ -26,7 +26,10 @@ others have the defaults of :data:`DEFAULTS`):
   ``"linear"``, :mod:`core.easing`) and ``turns`` (default 0, whole turns
   added to the segment's rotation) belong to the segment that starts at
   the key, so the last key takes no turns; ``mirror`` (default ``"auto"``,
-  ``core.MIRROR_CHOICES``) is how its pose file is read.
+  ``core.MIRROR_CHOICES``) is how its pose file is read; ``handles``
+  (default none) are the app's Pose mode handles the key was posed with,
+  each a 0-based vertex index (a pin) or a list of them (a region held
+  rigid), so that posing the key again starts from them.
 
 Unknown fields are refused (a misspelt field would otherwise be silently
 ignored), and every error names the file and the JSON location:
@@ -67,7 +70,7 @@ VERSION = 1
 DEFAULTS = {"fps": 30.0, "method": "arap", "interpolation": "piecewise", "anchor": None,
             "weights": "uniform", "stretch": "linear"}
 _TOP = ("format", "version", "mesh", "image", *DEFAULTS, "keys")
-_KEY = ("time", "pose", "easing", "mirror", "turns")
+_KEY = ("time", "pose", "easing", "mirror", "turns", "handles")
 
 
 class SceneError(InputError):
@@ -107,6 +110,8 @@ class SceneKey:
     easing : Easing
     mirror : str
     turns : int
+    handles : tuple of (int or tuple of int)
+        Pose mode handles: vertices, or tuples of them (rigid regions).
     """
 
     time: float
@@ -114,6 +119,7 @@ class SceneKey:
     easing: Easing = field(default_factory=lambda: Easing("linear"))
     mirror: str = "auto"
     turns: int = 0
+    handles: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -387,7 +393,21 @@ class _Checker:
             self.fail(f"{where}.turns", f"expected a whole number of turns within +-{MAX_TURNS:,}, got {_what(turns)}")
         if turns and k == count - 1:
             self.fail(f"{where}.turns", f"the last key starts no segment, so it takes no turns, got {turns}")
-        return SceneKey(float(time), pose, easing, mirror, int(turns))
+        return SceneKey(float(time), pose, easing, mirror, int(turns), self.handles(key.get("handles", []), where))
+
+    def handles(self, value, where):
+        if not isinstance(value, list):
+            self.fail(f"{where}.handles", f"expected a list of handles, got {_what(value)}")
+        handles = []
+        for j, handle in enumerate(value):
+            if is_integer(handle) and handle >= 0:
+                handles.append(int(handle))
+            elif isinstance(handle, list) and handle and all(is_integer(v) and v >= 0 for v in handle):
+                handles.append(tuple(int(v) for v in handle))
+            else:
+                self.fail(f"{where}.handles[{j}]", "expected a 0-based vertex index (a pin) or a non-empty list of "
+                          f"them (a rigid region), got {_what(handle)}")
+        return tuple(handles)
 
 
 # --- writing ---------------------------------------------------------------------------
@@ -407,7 +427,7 @@ def format_scene(scene: Scene, path: str | os.PathLike) -> str:
     str
         JSON with a field per line and a key per line, LF line ends, a
         final LF. Defaults are written too, except no image, and a key's
-        linear easing, auto mirror and 0 turns.
+        linear easing, auto mirror, 0 turns and no handles.
     """
     folder = os.path.dirname(os.path.abspath(os.fspath(path)))
 
@@ -432,6 +452,8 @@ def format_scene(scene: Scene, path: str | os.PathLike) -> str:
             entry["mirror"] = key.mirror
         if key.turns:
             entry["turns"] = key.turns
+        if key.handles:
+            entry["handles"] = [h if isinstance(h, int) else list(h) for h in key.handles]
         lines.append("    " + json.dumps(entry) + ("," if k < len(scene.keys) - 1 else ""))
     lines += ["  ]", "}"]
     return "\n".join(lines) + "\n"
@@ -472,8 +494,9 @@ def load_scene(scene: Scene | str | os.PathLike) -> LoadedScene:
     ------
     InputError
         The reader's error for a bad mesh or pose file (naming that file
-        and line); a ``SceneError`` for an anchor the mesh does not have,
-        or an image for a mesh without texture coordinates.
+        and line); a ``SceneError`` for an anchor or a handle's vertex the
+        mesh does not have, or an image for a mesh without texture
+        coordinates.
     """
     if not isinstance(scene, Scene):
         scene = read_scene(scene)
@@ -495,6 +518,13 @@ def load_scene(scene: Scene | str | os.PathLike) -> LoadedScene:
             pose = load_pose(key.pose, mesh, key.mirror)
         poses.append(pose.positions)
         mirrored.append(pose.mirrored)
+    for k, key in enumerate(scene.keys):
+        for j, handle in enumerate(key.handles):
+            outside = [v for v in ((handle,) if isinstance(handle, int) else handle) if v >= mesh.n_vertices]
+            if outside:
+                raise SceneError(f"vertex {outside[0]} is not in the mesh, which has {mesh.n_vertices} vertices "
+                                 f"(0..{mesh.n_vertices - 1})", None if scene.path is None else str(scene.path),
+                                 f"keys[{k}].handles[{j}]")
     if scene.anchor is not None:
         try:
             resolve_anchor(scene.anchor, mesh.components()[0])

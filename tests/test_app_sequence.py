@@ -109,7 +109,7 @@ def test_export_of_an_edited_scene(state, tmp_path):
     assert gif.stat().st_size > 0
 
 
-def test_pose_mode_sets_and_replaces_keys(man):
+def test_pose_mode_sets_and_replaces_keys(man, tmp_path):
     from shapeinterp.app.loading import load_input
     bar = load_input(ASSETS / "bar.obj", ASSETS / "bar_bent.txt")
     state = AppState(bar, ASSETS / "bar.obj", ASSETS / "bar_bent.txt")
@@ -138,6 +138,15 @@ def test_pose_mode_sets_and_replaces_keys(man):
     assert state.posing is None
     np.testing.assert_array_equal(state.frame().X, state.seq.keys[1].pose)  # the key is in place at t = 0.5
     state.toggle_pose_mode()  # Pose mode on that key again: its handles are back, the pose unmoved
+    assert state.posing.handles == (left, right)
+    np.testing.assert_array_equal(state.posing.pose, state.seq.keys[1].pose)
+    state.leave_pose_mode()
+    saved = tmp_path / "posed.json"
+    assert state.save_scene(saved)
+    assert json.loads(saved.read_text())["keys"][1]["handles"] == [left, right]
+    assert state.open_scene(saved)
+    state.playback.set_t(0.5)
+    state.toggle_pose_mode()  # the saved scene's key: its handles came back from the file
     assert state.posing.handles == (left, right)
     np.testing.assert_array_equal(state.posing.pose, state.seq.keys[1].pose)
     state.leave_pose_mode()

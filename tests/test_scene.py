@@ -50,11 +50,15 @@ EXPECTED = {
     'scene_empty.json': (EmptyFileError, 'scene_empty.json: file is empty, expected text data'),
     'scene_fps_zero.json': (SceneError, 'scene_fps_zero.json: fps: expected a positive number of frames per second, got 0'),
     'scene_good.json': LOADS,
+    'scene_handles_empty_region.json': (SceneError, 'scene_handles_empty_region.json: keys[0].handles[1]: expected a 0-based vertex index (a pin) or a non-empty list of them (a rigid region), got a list of 0'),
+    'scene_handles_float.json': (SceneError, 'scene_handles_float.json: keys[1].handles[0]: expected a 0-based vertex index (a pin) or a non-empty list of them (a rigid region), got 1.5'),
+    'scene_handles_object.json': (SceneError, 'scene_handles_object.json: keys[1].handles: expected a list of handles, got an object'),
+    'scene_handles_range.json': (SceneError, 'scene_handles_range.json: keys[1].handles[1]: vertex 99 is not in the mesh, which has 5 vertices (0..4)'),
     'scene_image_no_uv.json': (SceneError, "scene_image_no_uv.json: image: ../mesh_good.obj has no texture coordinates (OBJ 'vt' lines, faces 'f v/vt') to map the image with; give a mesh made by 'shapeinterp mesh', or no image"),
     'scene_image_number.json': (SceneError, "scene_image_number.json: image: expected the mesh's texture image (PNG) or null (a path relative to the scene file), got 12"),
     'scene_interpolation.json': (SceneError, 'scene_interpolation.json: interpolation: expected one of piecewise, smooth, got "cubic"'),
     'scene_key_not_object.json': (SceneError, 'scene_key_not_object.json: keys[0]: expected an object with a time and a pose, got 0'),
-    'scene_key_unknown_field.json': (SceneError, 'scene_key_unknown_field.json: keys[1].tme: unknown field; expected one of time, pose, easing, mirror, turns'),
+    'scene_key_unknown_field.json': (SceneError, 'scene_key_unknown_field.json: keys[1].tme: unknown field; expected one of time, pose, easing, mirror, turns, handles'),
     'scene_keys_object.json': (SceneError, 'scene_keys_object.json: keys: expected a list of at least 2 keys, got an object'),
     'scene_list.json': (SceneError, 'scene_list.json: expected a JSON object (the scene), got a list of 2'),
     'scene_mesh_number.json': (SceneError, 'scene_mesh_number.json: mesh: expected the mesh file (OBJ) (a path relative to the scene file), got 3'),
@@ -117,7 +121,7 @@ def test_the_good_scene_reads_as_written(monkeypatch):
     assert (scene.fps, scene.method, scene.interpolation, scene.anchor, scene.weights, scene.stretch) == (
         24.0, "arap", "smooth", 4, "area", "log")
     assert scene.keys[0] == SceneKey(0.0, None, Easing("linear"), "auto", 1)
-    assert scene.keys[1] == SceneKey(1.0, Path("../pose_good.txt"), Easing("easeInOutSine"), "never", 0)
+    assert scene.keys[1] == SceneKey(1.0, Path("../pose_good.txt"), Easing("easeInOutSine"), "never", 0, (0, (2, 3)))
     assert scene.keys[2].easing == Easing("bezier", (0.42, 0.0, 0.58, 1.0))
     loaded = load_scene(scene)
     mesh = read_mesh("../mesh_good.obj")
@@ -154,7 +158,7 @@ def test_round_trip_into_another_folder(tmp_path, monkeypatch):
     text = json.loads(same.read_text())
     assert text["mesh"] == os.path.relpath(SCENES.parent / "mesh_good.obj", same.parent)
     assert text["keys"][1] == {"time": 1.0, "pose": os.path.relpath(SCENES.parent / "pose_good.txt", same.parent),
-                               "easing": "easeInOutSine", "mirror": "never"}
+                               "easing": "easeInOutSine", "mirror": "never", "handles": [0, [2, 3]]}
     assert format_scene(again, same) == same.read_text()  # writing what was read gives the same text
     loaded, reloaded = load_scene(scene), load_scene(again)
     for a, b in zip(loaded.poses, reloaded.poses):
