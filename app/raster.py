@@ -37,14 +37,17 @@ one in the drawing order wins.
 
 from __future__ import annotations
 
+import importlib.util
+
 import numpy as np
 
 from ..core.errors import ArrayError
 from ..core.geometry import triangle_edges
 from ..core.mesh import as_faces
+from ..core.optional import require
 
 __all__ = ["Raster", "Fringe", "Boundary", "rasterize", "fill_faces", "sample_bilinear", "premultiplied",
-           "TexturePainter", "render_texture", "CanvasFill"]
+           "TexturePainter", "render_texture", "CanvasFill", "ENGINES", "fill_engine", "warm_fill"]
 
 
 def _first_centre(v, limit):
@@ -820,9 +823,22 @@ class CanvasFill:
         Canvas pixels per buffer pixel along each axis.
     antialias : bool
         Smooth the fill's edge (:meth:`Raster.fringe`); the app draws lines over it instead.
+    engine : {"auto", "numba", "numpy"}
+        Who paints (:data:`ENGINES`): the compiled loop of :mod:`app.fastfill`
+        (same pixels, several times faster) or this module's numpy passes.
+        ``"auto"`` takes numba where it is installed (:func:`fill_engine`); the
+        compiled loop paints flat colors and the nearest texel, without the
+        anti-aliased edge, and the numpy passes the rest.
+
+    Raises
+    ------
+    core.optional.MissingDependencyError
+        ``engine="numba"`` without numba.
     """
 
-    def __init__(self, width, height, downscale=1, antialias=False):
+    def __init__(self, width, height, downscale=1, antialias=False, engine="auto"):
+        #: str : "numba" or "numpy", who paints flat colors and nearest texels (:func:`fill_engine`).
+        self.engine = fill_engine(engine)
         self.downscale = max(int(downscale), 1)
         self.antialias = bool(antialias)
         self.size = (int(width), int(height))
@@ -830,8 +846,14 @@ class CanvasFill:
         self.h = max(self.size[1] // self.downscale, 1)
         #: (h * w * 4,) float32 : straight-alpha RGBA in [0, 1], rows top to bottom.
         self.buffer = np.zeros(self.h * self.w * 4, dtype=np.float32)
-        self._painted = np.empty(0, np.int64)
+        self._painted = np.empty(0, np.int64)  # what the numpy passes painted last
         self._ranks = np.full(self.h * self.w, -1, dtype=np.int32)  # scratch of _rasterize, kept all -1
+        self._fast = None  # the compiled loop's module
+        if self.engine == "numba":
+            from . import fastfill
+
+            self._fast = fastfill
+        self._rows = (np.full(self.h, self.w, np.int64), np.zeros(self.h, np.int64))  # extent the compiled loop painted
         self._texture = None
         self._faces = self._boundary = None
 
@@ -842,14 +864,22 @@ class CanvasFill:
             self._boundary = Boundary.of(self._checked_faces)
         return self._checked_faces
 
-    def _paint(self, screen_points, F, shader):
+    def _paint(self, screen_points, F, shader, compiled=None):
+        """Clear the last paint, then paint with ``compiled(S, F, pixels)`` (the fast engine) or the numpy
+        passes and ``shader(raster)``."""
         P = _points(screen_points)
         F = self._checked(F, len(P))
         # buffer pixel (i, j) covers canvas [i d, (i + 1) d) x [j d, (j + 1) d): its centre is canvas (i + 0.5) d
         S = P / self.downscale if self.downscale > 1 else P
-        raster = _rasterize(S, F, self.w, self.h, 1, np.arange(len(F)), self._ranks)
         pixels = self.buffer.reshape(-1, 4)
         _items(pixels)[self._painted] = 0  # clear what the last paint covered, not the whole buffer
+        self._painted = np.empty(0, np.int64)
+        if self._fast is not None:
+            self._fast.clear(pixels, *self._rows)
+        if compiled is not None and self._fast is not None and not self.antialias:
+            compiled(S, F, pixels)
+            return
+        raster = _rasterize(S, F, self.w, self.h, 1, np.arange(len(F)), self._ranks)
         self._painted = _compose(pixels, raster, shader(raster), self._boundary if self.antialias else None)
         self._ranks[raster.index] = -1  # the scratch image is all -1 again for the next paint
 
@@ -866,13 +896,16 @@ class CanvasFill:
             Straight-alpha RGBA in [0, 1] of each face.
         """
         colors = np.ascontiguousarray(face_rgba, dtype=np.float32)
-        self._paint(screen_points, F, lambda raster: (lambda face, index: _take_rows(colors, face)))
+        if colors.shape != (len(np.asarray(F)), 4):
+            raise ArrayError(f"face colors must have shape ({len(np.asarray(F))}, 4), got {colors.shape}")
+        self._paint(screen_points, F, lambda raster: (lambda face, index: _take_rows(colors, face)),
+                    lambda S, F, pixels: self._fast.paint(S, F, self.w, self.h, pixels, *self._rows, colors=colors))
 
     def set_texture(self, texture):
         """Use ``texture`` ((H, W, 4) uint8 RGBA, straight alpha) for :meth:`paint_texture`."""
         texture = _texture(texture)
         self._texture = {"nearest": np.ascontiguousarray(texture, dtype=np.float32) * np.float32(1 / 255),
-                         "bilinear": premultiplied(texture)}
+                         "bilinear": premultiplied(texture), "bytes": np.ascontiguousarray(texture)}
 
     def paint_texture(self, screen_points, F, uv, filter="nearest"):
         """Paint the texture of :meth:`set_texture` mapped by per-vertex ``uv`` (n, 2) (see the module).
@@ -886,5 +919,50 @@ class CanvasFill:
             The texel under each pixel (fastest), or bilinear filtering.
         """
         texture = self._texture[filter]
+
+        def compiled(S, F, pixels):
+            maps = _affine(S, F, _uv(uv, len(S))[F])
+            self._fast.paint(S, F, self.w, self.h, pixels, *self._rows, maps=maps, texture=self._texture["bytes"])
+
         self._paint(screen_points, F,
-                    lambda raster: _texture_shader(raster, texture, uv, np.float32, nearest=filter == "nearest"))
+                    lambda raster: _texture_shader(raster, texture, uv, np.float32, nearest=filter == "nearest"),
+                    compiled if filter == "nearest" else None)
+
+
+#: Who paints a :class:`CanvasFill`.
+ENGINES = ("auto", "numba", "numpy")
+
+
+def fill_engine(engine="auto"):
+    """The engine a ``CanvasFill(engine=engine)`` paints with: ``"numba"`` where it is installed, or ``"numpy"``.
+
+    Parameters
+    ----------
+    engine : {"auto", "numba", "numpy"}
+
+    Raises
+    ------
+    core.ArrayError
+        An engine not in :data:`ENGINES`.
+    core.optional.MissingDependencyError
+        ``"numba"`` without numba: one line saying how to install it.
+    """
+    if engine not in ENGINES:
+        raise ArrayError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+    if engine == "numba":
+        require("numba", "numba", "the compiled canvas fill", extra="fast")
+        return "numba"
+    return "numba" if engine == "auto" and importlib.util.find_spec("numba") is not None else "numpy"
+
+
+def warm_fill(engine="auto"):
+    """Make the compiled fill ready now (:func:`app.fastfill.warm`), where :func:`fill_engine` picks it.
+
+    Importing numba and loading the compiled kernels takes about half a
+    second: the app does it in a thread at start, not in the first frame
+    that it rasterises.
+    """
+    if fill_engine(engine) == "numba":
+        from . import fastfill
+
+        fastfill.warm()

@@ -38,6 +38,7 @@ import numpy as np
 
 from shapeinterp.app.loading import default_files, load_input
 from shapeinterp.app.loading import loaded_from_arrays
+from shapeinterp.app.raster import ENGINES, fill_engine
 from shapeinterp.app.state import AppState
 from shapeinterp.core import Mesh
 
@@ -83,17 +84,18 @@ VIEWS = {
 #: (The texture view is measured on the meshes that have one: the grid gets a striped picture.)
 
 
-def _app(state, canvas):
+def _app(state, canvas, engine="auto"):
     from shapeinterp.app.gui.view import App  # Dear PyGui is imported only when measuring
 
     app = App(state, hooks=None, headless=True)
+    app.canvas.engine = fill_engine(engine)
     app.canvas.resize(*canvas)
     state.fit()
     return app
 
 
 def measure_frames(state, frames=120, color="distortion", side_by_side=False, ghosts=0, canvas=(800, 800),
-                   drawing="auto", zoom=1.0):
+                   drawing="auto", zoom=1.0, engine="auto"):
     """Milliseconds of :meth:`App.update` per frame while t sweeps [0, 1].
 
     Parameters
@@ -111,13 +113,15 @@ def measure_frames(state, frames=120, color="distortion", side_by_side=False, gh
         The canvas's way of drawing (``MeshCanvas.drawing``).
     zoom : float
         Zoom in by this factor after fitting the mesh.
+    engine : {"auto", "numba", "numpy"}
+        Who rasterises the fill (``app.raster.fill_engine``).
 
     Returns
     -------
     dict
         ``{"mean_ms", "median_ms", "max_ms", "frames", "triangles", "outline_only", "rastered", "pixels"}``.
     """
-    app = _app(state, canvas)
+    app = _app(state, canvas, engine)
     app.canvas.drawing = drawing
     try:
         if color == "texture":  # the image alone, without the wireframe
@@ -149,10 +153,10 @@ def measure_frames(state, frames=120, color="distortion", side_by_side=False, gh
     return {"triangles": state.n_faces, "frames": len(ms), "mean_ms": float(ms.mean()),
             "median_ms": float(np.median(ms)), "max_ms": float(ms.max()), "outline_only": bool(outline), "rastered": bool(rastered),
             "color": color, "side_by_side": bool(side_by_side), "ghosts": int(ghosts), "pixels": pixels,
-            "drawing": drawing, "zoom": zoom}
+            "drawing": drawing, "zoom": zoom, "engine": app.canvas.engine}
 
 
-def measure_drag(frames=60, triangles=10_000, canvas=(800, 800)):
+def measure_drag(frames=60, triangles=10_000, canvas=(800, 800), engine="auto"):
     """Milliseconds per frame of a Pose-mode drag: the warm-started solve and the redraw.
 
     A bar of about ``triangles`` triangles (``meshes.bent_bar``) with its
@@ -168,7 +172,7 @@ def measure_drag(frames=60, triangles=10_000, canvas=(800, 800)):
 
     P, Q, F = bent_bar(triangles)
     state = AppState(loaded_from_arrays(Mesh.from_arrays(P, F, path="<bar>"), Q), "bar", "bent")
-    app = _app(state, canvas)
+    app = _app(state, canvas, engine)
     try:
         state.enter_pose_mode()
         editor = state.posing
@@ -198,7 +202,8 @@ def measure_drag(frames=60, triangles=10_000, canvas=(800, 800)):
     ms = np.array(times)
     return {"triangles": len(F), "frames": len(ms), "mean_ms": float(ms.mean()), "median_ms": float(np.median(ms)),
             "max_ms": float(ms.max()), "solve_median_ms": float(np.median(solves)),
-            "iterations": editor.drag_iterations, "rastered": bool(rastered), "outline_only": False}
+            "iterations": editor.drag_iterations, "rastered": bool(rastered), "outline_only": False,
+            "engine": app.canvas.engine}
 
 
 def _grid_picture(size=(512, 256)):
@@ -226,7 +231,7 @@ def _cases():
     yield "large.obj", lambda: AppState(load_input(*large), *large)
 
 
-def calibrate(frames, canvas, skip_large=True, zooms=(0.5, 1.0, 2.0)):
+def calibrate(frames, canvas, skip_large=True, zooms=(0.5, 1.0, 2.0), engine="auto"):
     """Fit :func:`canvas.raster_saves` to both ways of drawing every case, view and zoom; print the result."""
     from shapeinterp.app.gui import canvas as canvas_module
 
@@ -238,7 +243,7 @@ def calibrate(frames, canvas, skip_large=True, zooms=(0.5, 1.0, 2.0)):
             if color == "texture":  # without the wireframe both ways paint the same texture
                 continue
             for zoom in zooms:
-                items, raster = (measure_frames(make(), frames, color, both, ghosts, canvas, drawing, zoom)
+                items, raster = (measure_frames(make(), frames, color, both, ghosts, canvas, drawing, zoom, engine)
                                  for drawing in ("items", "raster"))
                 if items is None or items["outline_only"]:
                     continue
@@ -250,12 +255,12 @@ def calibrate(frames, canvas, skip_large=True, zooms=(0.5, 1.0, 2.0)):
     R = np.array(rows)
     A = np.column_stack([R[:, 0], -np.ones(len(R)), -R[:, 1]])
     fit, *_ = np.linalg.lstsq(A, R[:, 2], rcond=None)
-    current = np.array([canvas_module.ITEM_US, canvas_module.RASTER_FIXED_US, canvas_module.RASTER_PIXEL_US])
+    current = np.array(canvas_module.COST_US[fill_engine(engine)])
     margin = canvas_module.RASTER_MARGIN_US
     for label, coef in (("fitted", fit), ("canvas", current)):
         picked = A @ coef > margin  # rasterised
         lost = np.where(picked, -R[:, 2], R[:, 2]).clip(min=0) / 1000.0  # ms lost against the faster way
-        print(f"{label}: ITEM_US, RASTER_FIXED_US, RASTER_PIXEL_US = {coef[0]:.3g}, {coef[1]:.4g}, {coef[2]:.3g} "
+        print(f"{label}: COST_US[{fill_engine(engine)!r}] = ({coef[0]:.3g}, {coef[1]:.4g}, {coef[2]:.3g}) "
               f"(rasterised above a saving of {margin:g} us); picks the faster way in {(lost == 0).sum()} of "
               f"{len(R)} cases, losing at most {lost.max():.2f} ms")
     return fit
@@ -278,6 +283,11 @@ def _rounds(runs):
     return dict(runs[len(runs) // 2], round_medians=[r["median_ms"] for r in runs])
 
 
+def _named(name, result, engines):
+    """A case's name, with the fill's engine when several are compared."""
+    return name if len(engines) < 2 else f"{name} [{result['engine']}]"
+
+
 def main(argv=None):
     """Print per-frame times of each benchmark case; returns 0."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -289,9 +299,11 @@ def main(argv=None):
     parser.add_argument("--canvas", type=int, nargs=2, default=(800, 800), metavar=("W", "H"),
                         help="canvas size in pixels (default 800 800)")
     parser.add_argument("--calibrate", action="store_true", help="fit the canvas's cost model of drawing")
+    parser.add_argument("--engine", nargs="+", choices=ENGINES, default=["auto"],
+                        help="who rasterises the fill; several: each case with each, interleaved (e.g. numba numpy)")
     args = parser.parse_args(argv)
     if args.calibrate:
-        calibrate(min(args.frames, 40), tuple(args.canvas), args.skip_large)
+        calibrate(min(args.frames, 40), tuple(args.canvas), args.skip_large, engine=args.engine[0])
         return 0
     results = {}
     for _ in range(max(args.rounds, 1)):  # rounds outside: each sees the machine as the others do
@@ -299,16 +311,19 @@ def main(argv=None):
             if args.skip_large and name == "large.obj":
                 continue
             for view, (color, both, ghosts) in VIEWS.items():
-                measured = measure_frames(make(), args.frames, color, both, ghosts, tuple(args.canvas))
-                gc.unfreeze()  # App froze the garbage collector's view; let this case's objects go
-                gc.collect()
-                if measured is not None:  # None: a view the mesh has not (no texture)
-                    results.setdefault((name, view), []).append(measured)
-        drag = measure_drag(min(args.frames, 60), canvas=tuple(args.canvas))
-        gc.unfreeze()
-        gc.collect()
-        results.setdefault((f"pose drag, bar ({drag['triangles']} triangles)", f"{drag['iterations']} it/frame"),
-                           []).append(drag)
+                for engine in args.engine:
+                    measured = measure_frames(make(), args.frames, color, both, ghosts, tuple(args.canvas),
+                                              engine=engine)
+                    gc.unfreeze()  # App froze the garbage collector's view; let this case's objects go
+                    gc.collect()
+                    if measured is not None:  # None: a view the mesh has not (no texture)
+                        results.setdefault((_named(name, measured, args.engine), view), []).append(measured)
+        for engine in args.engine:
+            drag = measure_drag(min(args.frames, 60), canvas=tuple(args.canvas), engine=engine)
+            gc.unfreeze()
+            gc.collect()
+            name = f"pose drag, bar ({drag['triangles']} triangles)"
+            results.setdefault((_named(name, drag, args.engine), f"{drag['iterations']} it/frame"), []).append(drag)
     for (name, view), runs in results.items():
         result = _rounds(runs)
         _print(result, name, view, args.json)

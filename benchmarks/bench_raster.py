@@ -20,6 +20,9 @@ Cases, each beside its baseline in the same run (interleaved rounds, medians):
 - **app flat fill**: ``CanvasFill.paint_faces`` (the large-mesh fill of issue 11) on the
   5k grid and on ``assets/large.obj`` (49k triangles, the app's default canvas of
   758x705), against the same Pillow baseline.
+- **numba vs numpy**: the app's textured and flat fills painted by the compiled loop
+  (``app/fastfill.py``, the default where numba is installed; the cases above use it)
+  against the numpy passes of ``app/raster.py`` (``CanvasFill(engine="numpy")``).
 
 Usage (from the repository root)::
 
@@ -129,6 +132,13 @@ def cases():
     floats = flat.astype(np.float32) / 255
     yield ("app flat fill", len(F), lambda: fill.paint_faces(S, F, floats),
            lambda: polygons_into_buffer(S, F, flat_list, *size))
+    if fill.engine == "numba":
+        numpy_fill = CanvasFill(*size, engine="numpy")
+        numpy_fill.set_texture(texture.image)
+        yield ("app textured fill, numba vs numpy", len(F), lambda: fill.paint_texture(S, F, uv),
+               lambda: numpy_fill.paint_texture(S, F, uv))
+        yield ("app flat fill, numba vs numpy", len(F), lambda: fill.paint_faces(S, F, floats),
+               lambda: numpy_fill.paint_faces(S, F, floats))
 
     assets = Path(default_files()[0]).parent
     large = read_mesh(assets / "large.obj")

@@ -3,7 +3,9 @@
 Meshing drawings (``shapeinterp mesh``) needs packages that the rest of the
 tool does not: scikit-image (outlines of PNG images), svgelements (SVG
 paths) and triangle (the quality mesher). They come with the ``mesh``
-extra, ``pip install 'shapeinterp[mesh]'``.
+extra, ``pip install 'shapeinterp[mesh]'``. The ``fast`` extra installs
+numba, which the app's canvas fill uses where it is installed
+(``app/fastfill.py``).
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ class MissingDependencyError(ShapeInterpError, ImportError):
     """An optional package that a feature needs is not installed; the message says how to install it."""
 
 
-def require(module: str, package: str, purpose: str):
+def require(module: str, package: str, purpose: str, extra: str = EXTRA):
     """Import an optional module.
 
     Parameters
@@ -33,6 +35,8 @@ def require(module: str, package: str, purpose: str):
         Its package on PyPI, e.g. ``"scikit-image"``.
     purpose : str
         What needs it, e.g. ``"outlines of PNG images"``.
+    extra : str
+        The extra of the package that installs it.
 
     Returns
     -------
@@ -48,5 +52,5 @@ def require(module: str, package: str, purpose: str):
     except ImportError:
         raise MissingDependencyError(
             f"{purpose} needs the {package} package, which is not installed: "
-            f"pip install 'shapeinterp[{EXTRA}]' (or pip install {package})"
+            f"pip install 'shapeinterp[{extra}]' (or pip install {package})"
         ) from None

@@ -8,6 +8,7 @@ import pytest
 from shapeinterp.app.raster import (
     Boundary,
     CanvasFill,
+    fill_engine,
     fill_faces,
     premultiplied,
     rasterize,
@@ -15,6 +16,7 @@ from shapeinterp.app.raster import (
     sample_bilinear,
 )
 from shapeinterp.core.errors import ArrayError
+from tests.conftest import skip_or_fail
 
 SQUARE = np.array([[1.0, 1.0], [4.0, 1.0], [4.0, 3.0], [1.0, 3.0]])
 HALVES = np.array([[0, 1, 2], [0, 2, 3]])
@@ -264,8 +266,16 @@ def test_premultiplied_colors():
 # ----------------------------------------------------------------------------- the app's canvas fill
 
 
-def test_the_canvas_fill_paints_each_frame_without_leftovers():
-    fill = CanvasFill(12, 9, antialias=False)
+@pytest.fixture(params=["numba", "numpy"])
+def engine(request):
+    """Each engine of CanvasFill: the compiled loop (app/fastfill.py) and the numpy passes."""
+    if request.param == "numba" and fill_engine() != "numba":
+        skip_or_fail("numba is not installed (the fast extra)")
+    return request.param
+
+
+def test_the_canvas_fill_paints_each_frame_without_leftovers(engine):
+    fill = CanvasFill(12, 9, antialias=False, engine=engine)
     colors = np.array([[1, 0, 0, 1], [0, 0, 1, 1]], np.float32)
     fill.paint_faces(SQUARE, HALVES, colors)
     pixels = fill.buffer.reshape(9, 12, 4)
@@ -275,32 +285,32 @@ def test_the_canvas_fill_paints_each_frame_without_leftovers():
 
 
 @pytest.mark.parametrize("antialias", [False, True])
-def test_a_canvas_fill_repainted_equals_a_fresh_one(antialias):
+def test_a_canvas_fill_repainted_equals_a_fresh_one(antialias, engine):
     """One fill painting frame after frame (its buffers reused) gives what a new fill paints, bit for bit."""
     V, F = jittered_grid(12, 8, (3, 2, 57, 31), 0.3)
     colors = np.random.default_rng(1).uniform(0.2, 1, (len(F), 4)).astype(np.float32)
-    reused = CanvasFill(64, 40, antialias=antialias)
+    reused = CanvasFill(64, 40, antialias=antialias, engine=engine)
     for k, (shift, turn) in enumerate([((0, 0), 0.0), ((2.3, 1.7), 0.2), ((-1.1, 3.2), -0.3), ((0.4, 0.2), 0.1)]):
         c, s = np.cos(turn), np.sin(turn)
         P = (V - [30, 16]) @ np.array([[c, -s], [s, c]]).T * 0.9 + [30, 18] + shift
         reused.paint_faces(P, F, colors)
-        fresh = CanvasFill(64, 40, antialias=antialias)
+        fresh = CanvasFill(64, 40, antialias=antialias, engine=engine)
         fresh.paint_faces(P, F, colors)
         assert np.array_equal(reused.buffer, fresh.buffer), f"frame {k}"
 
 
-def test_the_canvas_fill_downscaled_covers_the_same_area():
-    fill = CanvasFill(24, 18, downscale=2, antialias=False)
+def test_the_canvas_fill_downscaled_covers_the_same_area(engine):
+    fill = CanvasFill(24, 18, downscale=2, antialias=False, engine=engine)
     fill.paint_faces(SQUARE * 2, HALVES, np.ones((2, 4), np.float32))
     assert np.array_equal(fill.buffer.reshape(9, 12, 4)[..., 3] > 0, centres_inside(1, 4, 1, 3, 12, 9))
 
 
-def test_the_canvas_fill_samples_a_texture():
+def test_the_canvas_fill_samples_a_texture(engine):
     tex = np.zeros((2, 2, 4), np.uint8)
     tex[..., 3] = 255
     tex[0, 0, 0] = 255  # top-left red
     tex[1, 1, 2] = 255  # bottom-right blue
-    fill = CanvasFill(8, 8, antialias=False)
+    fill = CanvasFill(8, 8, antialias=False, engine=engine)
     fill.set_texture(tex)
     square = np.array([[0.0, 0.0], [8.0, 0.0], [8.0, 8.0], [0.0, 8.0]])
     uv = np.array([[0, 1], [1, 1], [1, 0], [0, 0]], float)

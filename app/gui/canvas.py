@@ -9,8 +9,9 @@ meshes counted side by side):
   edge); a frame resends its three corners, and its fill only when the
   triangle's color level changed. An item update costs about 2 us,
   whatever it changes;
-* rasterised: the fill (flat colors or the texture) is rasterised with
-  numpy into one texture (:class:`RasterFill`), and the wireframe is a
+* rasterised: the fill (flat colors or the texture) is rasterised into
+  one texture (:class:`RasterFill`: compiled with numba where it is
+  installed, else with numpy passes), and the wireframe is a
   few long polylines along the mesh's edges (:class:`WireLines`), for
   meshes of at most ``wire_budget`` triangles; without the wireframe, or
   for larger meshes (``outline_only``), polylines along its outline. The
@@ -36,7 +37,7 @@ from dearpygui import _dearpygui as _dpg_internal
 
 from ..colors import END_RGB, GHOST_RGB, PLAIN_RGB, START_RGB, color_table
 from ..limits import GHOSTS, WIREFRAME_MAX_TRIANGLES
-from ..raster import CanvasFill
+from ..raster import CanvasFill, fill_engine
 from ...core.geometry import signed_areas
 from .canvas_math import LEVELS, CanvasTransform, boundary_loops, edge_trails
 
@@ -44,17 +45,18 @@ __all__ = ["MeshCanvas", "RasterFill", "WireLines", "DRAWINGS", "raster_saves"]
 
 #: How a frame is drawn: chosen by :func:`raster_saves`, or always one way.
 DRAWINGS = ("auto", "items", "raster")
-#: The cost model of :func:`raster_saves`, in microseconds, fitted by ``benchmarks/bench_app_frame.py
-#: --calibrate`` (which prints the fit and how often it picks the faster way): what a triangle costs more as an
-#: item than rasterised, and the raster's extra cost, fixed and per covered pixel.
-ITEM_US, RASTER_FIXED_US, RASTER_PIXEL_US = 2.26, 85.0, 0.0187
+#: The cost model of :func:`raster_saves`, in microseconds, by the fill's engine (``app.raster.fill_engine``),
+#: fitted by ``benchmarks/bench_app_frame.py --calibrate [--engine E]`` (which prints the fit and how often it
+#: picks the faster way): what a triangle costs more as an item than rasterised, and the raster's extra cost,
+#: fixed and per covered pixel.
+COST_US = {"numba": (2.66, 724.0, 0.00292), "numpy": (2.26, 85.0, 0.0187)}
 #: A frame is rasterised only when the model predicts it saves more than this (microseconds): near a tie
 #: the model errs both ways by about as much (the gingerbread man side by side: 0.4 ms saved predicted,
 #: 0.5-1 ms lost measured), and the items' anti-aliased triangles look better up close.
 RASTER_MARGIN_US = 1000.0
 
 
-def raster_saves(triangles, pixels):
+def raster_saves(triangles, pixels, engine):
     """Microseconds a frame saves by being rasterised instead of drawn as items (negative: items are cheaper).
 
     The canvas rasterises when this exceeds :data:`RASTER_MARGIN_US`.
@@ -65,8 +67,11 @@ def raster_saves(triangles, pixels):
         Triangles drawn (both meshes side by side).
     pixels : float
         Canvas pixels they cover.
+    engine : {"numba", "numpy"}
+        Who rasterises (:data:`COST_US`).
     """
-    return ITEM_US * triangles - RASTER_FIXED_US - RASTER_PIXEL_US * pixels
+    item, fixed, per_pixel = COST_US[engine]
+    return item * triangles - fixed - per_pixel * pixels
 BACKGROUND = (250, 250, 247, 255)
 EDGE = (60, 50, 40, 200)
 #: The wireframe lines' color: an item per triangle draws an inner edge twice (once per side), so a line
@@ -125,7 +130,7 @@ def _rgba_lists(lut):
 
 
 class RasterFill:
-    """A mesh's fill, rasterised with numpy (:class:`app.raster.CanvasFill`), shown as a texture.
+    """A mesh's fill, rasterised by :class:`app.raster.CanvasFill`, shown as a texture.
 
     Pixel-centre rasterisation puts the fill where the mesh is; its edge is
     not anti-aliased, as the lines drawn over it (:class:`WireLines`: the
@@ -141,10 +146,12 @@ class RasterFill:
         Canvas size in pixels.
     downscale : int
         Canvas pixels per texture pixel.
+    engine : {"auto", "numba", "numpy"}
+        Who paints (``app.raster.CanvasFill``).
     """
 
-    def __init__(self, parent, width, height, downscale=1):
-        self.parent, self.downscale = parent, int(downscale)
+    def __init__(self, parent, width, height, downscale=1, engine="auto"):
+        self.parent, self.downscale, self.engine = parent, int(downscale), engine
         self._registry = dpg.add_texture_registry()
         self._texture = self._image = None
         self._picture = None
@@ -156,7 +163,7 @@ class RasterFill:
             if item is not None:
                 dpg.delete_item(item)
         # no anti-aliased edge (CanvasFill's default): the lines drawn over the fill (wireframe or outline) cover it
-        self.fill = CanvasFill(width, height, self.downscale)
+        self.fill = CanvasFill(width, height, self.downscale, engine=self.engine)
         if self._picture is not None:
             self.fill.set_texture(self._picture)
         w, h, d = self.fill.w, self.fill.h, self.fill.downscale
@@ -260,6 +267,9 @@ class MeshCanvas:
         self.width, self.height = int(width), int(height)
         self.wire_budget = int(wire_budget)
         self.drawing = drawing
+        #: str : who rasterises the fill, "numba" or "numpy" (``app.raster.fill_engine``); may be set before
+        #: the first rasterised frame.
+        self.engine = fill_engine()
         self.transform = CanvasTransform()
         self._table_color = None
         self._set_table("deviation")
@@ -492,7 +502,8 @@ class MeshCanvas:
         """Whether to rasterise ``count`` copies of the mesh at the current zoom (:attr:`drawing`)."""
         if self.outline_only or self.drawing == "raster":
             return True
-        return self.drawing == "auto" and raster_saves(len(self._faces) * count, self.covered_pixels(count)) > RASTER_MARGIN_US
+        saved = raster_saves(len(self._faces) * count, self.covered_pixels(count), self.engine)
+        return self.drawing == "auto" and saved > RASTER_MARGIN_US
 
     def covered_pixels(self, count=1):
         """float : canvas pixels ``count`` copies of the rest mesh cover at the current zoom (at most the canvas)."""
@@ -542,7 +553,7 @@ class MeshCanvas:
 
     def _fill(self):
         if self._splat is None:
-            self._splat = RasterFill(self._fill_node, self.width, self.height)
+            self._splat = RasterFill(self._fill_node, self.width, self.height, engine=self.engine)
         return self._splat
 
     def _scene(self, poses):

@@ -11,6 +11,7 @@ from __future__ import annotations
 import gc
 import hashlib
 import logging
+import threading
 import time
 from collections import deque
 from pathlib import Path
@@ -25,6 +26,7 @@ from ..keys import MENUS, resolve, shortcut_for
 from ..limits import FRAMES, GHOSTS, PICK_RADIUS_PX, SPEED
 from ..picking import triangle_at
 from ..playback import LOOP_MODES
+from ..raster import warm_fill
 from ..display import COLOR_MODES, PLOT_AXES
 from ..recent import RecentFiles
 from ..state import AppState
@@ -838,6 +840,8 @@ class App:
         dpg.setup_dearpygui()
         dpg.show_viewport()
         dpg.set_primary_window(self.window, True)
+        warming = threading.Thread(target=warm_fill, name="shapeinterp-warm-fill", daemon=True)
+        warming.start()  # the compiled fill, loaded beside the first frames instead of in the first rasterised one
         last = time.perf_counter()
         try:
             while dpg.is_dearpygui_running() and not st.quit_requested:
@@ -865,6 +869,7 @@ class App:
             st.cancel_export()
             if st.export_task is not None:
                 st.export_task.wait(2.0)
+            warming.join(10.0)  # not in compiled code while the interpreter shuts down
             self.close()
         LOG.info("closed")
         return 0

@@ -1,0 +1,167 @@
+"""The canvas fill compiled with numba: one pass over each triangle's pixels, no per-pixel arrays.
+
+:class:`app.raster.CanvasFill` paints the app's large meshes into a float
+RGBA buffer every frame. Its numpy path builds arrays of spans and of
+pixels and passes over them a dozen times; this module does the same in
+one compiled loop per triangle, about six times faster at 5k triangles
+on 800 x 800 (``benchmarks/bench_raster.py`` measures both). It covers
+exactly the pixels the numpy path covers: the same sorting network, the
+same edge crossings in the same floating-point operations, the same
+top-left rule (``app/raster.py``), later triangles over earlier ones; the
+texture is looked up at the texel under each pixel centre ("nearest").
+
+numba is optional (the ``fast`` extra): this module imports it, and
+``app.raster.CanvasFill`` imports this module only where numba is
+installed (:func:`app.raster.fill_engine`; else it uses its numpy path). The kernels compile on
+first use and numba caches them on disk.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+__all__ = ["paint", "clear", "warm"]
+
+_jit = numba.njit(cache=True, nogil=True)
+
+
+def clear(pixels, lo, hi):
+    """Zero the pixels that earlier paints touched, row by row (``lo[r]:hi[r]`` of row ``r``), and forget them.
+
+    Parameters
+    ----------
+    pixels : (h * w, 4) float32 array
+    lo, hi : (h,) int64 arrays
+        Per row, the first column painted and the end column; ``lo = w``,
+        ``hi = 0`` on return.
+    """
+    _clear_rows(pixels, lo, hi)
+
+
+def paint(S, F, width, height, pixels, lo, hi, colors=None, maps=None, texture=None):
+    """Paint triangles in face order, each in its color or with a texture, over a cleared buffer.
+
+    Parameters
+    ----------
+    S : (n, 2) float64 array
+        Corners in buffer pixels (x right, y down).
+    F : (m, 3) int64 array
+        Checked faces.
+    width, height : int
+        Buffer size.
+    pixels : (height * width, 4) float32 array
+        Straight-alpha RGBA, written where triangles cover pixel centres.
+    lo, hi : (height,) int64 arrays
+        Painted extent of each row (see :func:`clear`), widened by this paint.
+    colors : (m, 4) float32 array, optional
+        Color of each face.
+    maps : (m, 2, 3) float64 array, optional
+        With ``texture``: each face's affine map from buffer pixels to
+        texture coordinates, ``(u, v) = g[:, 0] x + g[:, 1] y + g[:, 2]``.
+    texture : (th, tw, 4) uint8 array, optional
+        Straight-alpha RGBA texels, row 0 at the top (v = 1); painted as
+        ``float32(texel) * float32(1 / 255)``. Bytes, not floats: a big
+        image's texels are looked up all over it, and four times fewer
+        bytes miss the cache four times less often.
+    """
+    if (colors is None) == (texture is None):
+        raise ValueError("give colors or a texture with its maps")
+    if texture is None:
+        maps, texels, tw, th = np.zeros((0, 2, 3)), np.zeros((0, 4), np.uint8), 0, 0
+        colors = np.ascontiguousarray(colors, dtype=np.float32)
+    else:
+        th, tw = texture.shape[:2]
+        texels = np.ascontiguousarray(texture, dtype=np.uint8).reshape(-1, 4)
+        maps = np.ascontiguousarray(maps, dtype=np.float64)
+        colors = np.zeros((0, 4), np.float32)
+    _paint_triangles(np.ascontiguousarray(S, dtype=np.float64), np.ascontiguousarray(F, dtype=np.int64),
+                   int(width), int(height), pixels, lo, hi, colors, maps, texels, int(tw), int(th))
+
+
+def warm():
+    """Compile the kernels, or load them from numba's cache, by painting one triangle each way (about 0.2 s
+    from the cache, a second or two without)."""
+    pixels = np.zeros((4, 4), np.float32)
+    lo, hi = np.full(2, 2, np.int64), np.zeros(2, np.int64)
+    S, F = np.array([[0.0, 0.0], [2.0, 0.0], [0.0, 2.0]]), np.array([[0, 1, 2]])
+    paint(S, F, 2, 2, pixels, lo, hi, colors=np.ones((1, 4), np.float32))
+    paint(S, F, 2, 2, pixels, lo, hi, maps=np.zeros((1, 2, 3)), texture=np.zeros((1, 1, 4), np.uint8))
+    clear(pixels, lo, hi)
+
+
+# --- the kernels ---------------------------------------------------------------------------
+
+@_jit
+def _clear_rows(pixels, lo, hi):
+    w = pixels.shape[0] // len(lo) if len(lo) else 0
+    for r in range(len(lo)):
+        base = r * w
+        for p in range(base + lo[r], base + hi[r]):
+            for c in range(4):
+                pixels[p, c] = 0.0
+        lo[r] = w
+        hi[r] = 0
+
+
+@_jit
+def _first_centre(v, limit):
+    """Smallest k with k + 0.5 >= v, clipped to 0..limit (as ``app.raster._first_centre``)."""
+    k = np.ceil(v - 0.5)
+    return int(min(max(k, 0.0), float(limit)))
+
+
+@_jit
+def _slope(xa, ya, xb, yb):
+    dy = yb - ya
+    return (xb - xa) / (1.0 if dy == 0 else dy)
+
+
+@_jit
+def _paint_triangles(S, F, width, height, pixels, lo, hi, colors, maps, texels, tw, th):
+    textured = texels.shape[0] > 0
+    for f in range(F.shape[0]):
+        x0, y0 = S[F[f, 0], 0], S[F[f, 0], 1]
+        x1, y1 = S[F[f, 1], 0], S[F[f, 1], 1]
+        x2, y2 = S[F[f, 2], 0], S[F[f, 2], 1]
+        area2 = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0)
+        if not np.isfinite(area2) or area2 == 0:
+            continue
+        if y0 > y1:  # the sorting network of app.raster._sorted_by_y: (0, 1), (1, 2), (0, 1)
+            x0, x1, y0, y1 = x1, x0, y1, y0
+        if y1 > y2:
+            x1, x2, y1, y2 = x2, x1, y2, y1
+        if y0 > y1:
+            x0, x1, y0, y1 = x1, x0, y1, y0
+        r0, r1, r2 = _first_centre(y0, height), _first_centre(y1, height), _first_centre(y2, height)
+        long_slope = _slope(x0, y0, x2, y2)
+        for half in range(2):
+            if half == 0:
+                sx, sy, first, end, short_slope = x0, y0, r0, r1, _slope(x0, y0, x1, y1)
+            else:
+                sx, sy, first, end, short_slope = x1, y1, r1, r2, _slope(x1, y1, x2, y2)
+            for row in range(first, end):
+                yc = row + 0.5
+                a = x0 + (yc - y0) * long_slope
+                b = sx + (yc - sy) * short_slope
+                i0 = _first_centre(min(a, b), width)
+                i1 = max(_first_centre(max(a, b), width), i0)
+                if i1 == i0:
+                    continue
+                lo[row] = min(lo[row], i0)
+                hi[row] = max(hi[row], i1)
+                base = row * width
+                if not textured:
+                    for p in range(base + i0, base + i1):
+                        for c in range(4):
+                            pixels[p, c] = colors[f, c]
+                    continue
+                gu, gv = maps[f, 0], maps[f, 1]
+                u_row, v_row = gu[1] * yc + gu[2], gv[1] * yc + gv[2]
+                for i in range(i0, i1):
+                    xc = i + 0.5
+                    col = min(max((gu[0] * xc + u_row) * tw, 0.0), tw - 1.0)
+                    top = min(max(th - (gv[0] * xc + v_row) * th, 0.0), th - 1.0)
+                    t = int(top) * tw + int(col)
+                    for c in range(4):
+                        pixels[base + i, c] = np.float32(texels[t, c]) * np.float32(1 / 255)

@@ -1,0 +1,135 @@
+"""The compiled canvas fill (app/fastfill.py) paints the pixels the numpy passes of app/raster.py paint."""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+import pytest
+
+from shapeinterp.app.raster import CanvasFill, fill_engine
+from shapeinterp.core.errors import ArrayError
+from shapeinterp.core.optional import MissingDependencyError
+from tests.conftest import skip_or_fail
+from tests.test_raster import HALVES, SQUARE, jittered_grid
+
+
+@pytest.fixture(autouse=True)
+def _numba():
+    if fill_engine() != "numba":
+        skip_or_fail("numba is not installed (the fast extra)")
+
+
+def folded_strip(n=40):
+    """A strip of triangles bent a full turn and more, so that it lies over itself (later triangles win)."""
+    V, F = jittered_grid(n, 4, (0.0, 0.0, 1.0, 0.08), 0.0)
+    angle = V[:, 0] * 2.4 * np.pi
+    radius = 20 + 80 * V[:, 1] / 0.08 + 6 * V[:, 0]
+    return np.column_stack([60 + radius * np.cos(angle), 55 + radius * np.sin(angle)]), F
+
+
+def soup(count=300, seed=3):
+    """Random overlapping triangles of all sizes and orientations, some reaching beyond a 120 x 110 canvas."""
+    rng = np.random.default_rng(seed)
+    centres = rng.uniform(-20, 140, (count, 1, 2))
+    P = (centres + rng.normal(0, 1, (count, 3, 2)) * rng.uniform(0.3, 25, (count, 1, 1))).reshape(-1, 2)
+    return P, np.arange(3 * count).reshape(-1, 3)
+
+
+def on_centres():
+    """A grid whose vertices and edges lie exactly on pixel centres and rows (the top-left rule decides)."""
+    V, F = jittered_grid(9, 7, (10.5, 20.5, 90.5, 80.5), 0.0)
+    return V, F
+
+
+def with_bad_corners():
+    """The soup with a non-finite corner and triangles of zero area (both skipped)."""
+    P, F = soup(60, seed=4)
+    P[5] = np.nan
+    P[7] = np.inf
+    P[F[10, 1]] = P[F[10, 0]]  # a degenerate edge
+    P[F[11, 2]] = (P[F[11, 0]] + P[F[11, 1]]) / 2  # collinear corners
+    return P, F
+
+
+CASES = {"folded strip": folded_strip, "triangle soup": soup, "edges on pixel centres": on_centres,
+         "non-finite and zero-area triangles": with_bad_corners}
+
+
+def painted(engine, P, F, colors, size=(120, 110), downscale=1):
+    fill = CanvasFill(*size, downscale=downscale, engine=engine)
+    fill.paint_faces(P, F, colors)
+    return fill.buffer.copy()
+
+
+@pytest.mark.parametrize("case", CASES)
+@pytest.mark.parametrize("downscale", [1, 2])
+def test_flat_colors_are_the_numpy_passes_bit_for_bit(case, downscale):
+    P, F = CASES[case]()
+    colors = np.random.default_rng(0).uniform(0.1, 1, (len(F), 4)).astype(np.float32)  # a color per face
+    fast, slow = (painted(engine, P, F, colors, downscale=downscale) for engine in ("numba", "numpy"))
+    assert (fast.reshape(-1, 4)[:, 3] > 0).sum() > 100  # the case covers something
+    assert np.array_equal(fast, slow)
+
+
+def test_the_texture_is_the_numpy_passes_up_to_rounding_at_texel_edges():
+    """The same coverage; the texel under a pixel centre differs only where u or v lands within rounding of a
+    texel's edge (the numpy passes interpolate in float32, the compiled loop in float64)."""
+    V, F = jittered_grid(30, 20, (0.0, 0.0, 1.0, 1.0), 0.3, seed=2)
+    P = V @ np.array([[90.0, 25.0], [-20.0, 80.0]]) + [20, 10]
+    rng = np.random.default_rng(5)
+    texture = rng.integers(0, 256, (37, 53, 4), dtype=np.uint8)
+    texture[..., 3] = rng.integers(1, 256, (37, 53))
+    buffers = []
+    for engine in ("numba", "numpy"):
+        fill = CanvasFill(140, 120, engine=engine)
+        fill.set_texture(texture)
+        fill.paint_texture(P, F, V)
+        buffers.append(fill.buffer.reshape(-1, 4))
+    fast, slow = buffers
+    covered = slow[:, 3] > 0
+    assert np.array_equal(fast[:, 3] > 0, covered) and covered.sum() > 5000
+    differ = (fast != slow).any(axis=1)
+    assert differ.sum() <= 0.002 * covered.sum()
+
+
+def test_a_texture_shown_texel_for_pixel_is_copied_exactly():
+    """A 16 x 12 texture on a 16 x 12 pixel rectangle: each pixel centre is a texel centre."""
+    texture = np.random.default_rng(6).integers(1, 256, (12, 16, 4), dtype=np.uint8)
+    fill = CanvasFill(20, 15, engine="numba")
+    fill.set_texture(texture)
+    rect = np.array([[2.0, 1.0], [18.0, 1.0], [18.0, 13.0], [2.0, 13.0]])
+    fill.paint_texture(rect, HALVES, np.array([[0, 1], [1, 1], [1, 0], [0, 0]], float))
+    shown = fill.buffer.reshape(15, 20, 4)[1:13, 2:18]
+    assert np.array_equal(shown, texture.astype(np.float32) * np.float32(1 / 255))
+
+
+def test_switching_between_flat_colors_and_the_bilinear_texture_leaves_nothing_behind():
+    """The compiled loop (flat colors) and the numpy passes (bilinear texture) clear each other's pixels."""
+    texture = np.full((4, 4, 4), 255, np.uint8)
+    uv = np.array([[0, 1], [1, 1], [1, 0], [0, 0]], float)
+    fill = CanvasFill(12, 9, engine="numba")
+    fill.set_texture(texture)
+    fill.paint_faces(SQUARE, HALVES, np.ones((2, 4), np.float32))
+    fill.paint_texture(SQUARE + [6, 4], HALVES, uv, "bilinear")
+    fill.paint_faces(SQUARE + [3, 5], HALVES, np.ones((2, 4), np.float32))
+    fresh = CanvasFill(12, 9, engine="numpy")
+    fresh.paint_faces(SQUARE + [3, 5], HALVES, np.ones((2, 4), np.float32))
+    assert np.array_equal(fill.buffer, fresh.buffer)
+
+
+def test_face_colors_of_the_wrong_shape_are_refused_not_read_past():
+    fill = CanvasFill(12, 9, engine="numba")
+    with pytest.raises(ArrayError, match=r"face colors must have shape \(2, 4\)"):
+        fill.paint_faces(SQUARE, HALVES, np.ones((1, 4), np.float32))
+
+
+def test_engines_are_checked_and_numba_asked_for_without_it_says_how_to_install_it(monkeypatch):
+    with pytest.raises(ArrayError, match="engine must be one of auto, numba, numpy"):
+        CanvasFill(8, 8, engine="gpu")
+    assert CanvasFill(8, 8, engine="numpy").engine == "numpy"
+    assert CanvasFill(8, 8).engine == "numba"
+    monkeypatch.setitem(sys.modules, "numba", None)  # as if it were not installed
+    assert CanvasFill(8, 8).engine == "numpy"
+    with pytest.raises(MissingDependencyError, match=r"pip install 'shapeinterp\[fast\]'"):
+        CanvasFill(8, 8, engine="numba")
