@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import subprocess
 import sys
 
 import numpy as np
@@ -133,3 +134,25 @@ def test_engines_are_checked_and_numba_asked_for_without_it_says_how_to_install_
     assert CanvasFill(8, 8).engine == "numpy"
     with pytest.raises(MissingDependencyError, match=r"pip install 'shapeinterp\[fast\]'"):
         CanvasFill(8, 8, engine="numba")
+
+
+def test_warming_up_compiles_what_the_canvas_fill_then_calls():
+    """The app's warm-up thread leaves nothing to compile for the first rasterised frame (a fresh process)."""
+    code = """if True:
+        import numpy as np
+        from shapeinterp.app import fastfill
+        from shapeinterp.app.raster import CanvasFill, warm_fill
+        kernels = (fastfill._paint_triangles, fastfill._clear_rows)
+        assert not any(k.signatures for k in kernels)
+        warm_fill()
+        warmed = [len(k.signatures) for k in kernels]
+        fill = CanvasFill(16, 16)
+        fill.set_texture(np.zeros((3, 5, 4), np.uint8))
+        P, F, uv = np.array([[1.0, 1.0], [9.0, 2.0], [3.0, 12.0]]), np.array([[0, 1, 2]]), np.zeros((3, 2))
+        fill.paint_faces(P, F, np.ones((1, 4), np.float32))
+        fill.paint_texture(P, F.astype(np.int32), uv)
+        print(warmed, [len(k.signatures) for k in kernels])
+    """
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["[1,", "1]", "[1,", "1]"]  # one signature each, compiled by the warm-up
