@@ -35,16 +35,19 @@ from .history import History
 from .limits import PICK_RADIUS_PX
 from .loading import collected_warnings
 from .picking import nearest_vertex
+from .raster import fill_engine
 
 __all__ = ["PoseEditor", "PoseSnapshot", "drag_budget", "DRAG_WORK", "MAX_DRAG_ITERATIONS",
            "SETTLE_ITERATIONS", "SETTLE_TOL"]
 
-#: Triangles times iterations of one drag step: what fits in a 16 ms frame
-#: beside its redraw on a 2-core machine. ``benchmarks/bench_app_frame.py``
-#: measures a whole drag frame at 10k triangles: 11-12 ms of redraw and
-#: 0.6-0.7 ms an iteration when the machine is busy, so 5 iterations; a pin
-#: held still goes on converging, a step a frame.
-DRAG_WORK = 50_000
+#: Triangles times iterations of one drag step, by who rasterises the redraw
+#: (``app.raster.fill_engine``): what fits in a 16 ms frame beside the redraw
+#: on a 2-core machine. ``benchmarks/bench_app_frame.py --engine numba numpy``
+#: measures a whole drag frame at 10k triangles: about 7 ms of redraw with
+#: the compiled fill and 11 ms with numpy's, and 0.55-0.9 ms an iteration
+#: (quiet to busy machine), so 7 and 5 iterations; a pin held still goes on
+#: converging, a step a frame.
+DRAG_WORK = {"numba": 70_000, "numpy": 50_000}
 #: Most iterations of a drag step, however small the mesh.
 MAX_DRAG_ITERATIONS = 64
 #: Iterations at the most, and the tolerance, of the settling solve when a handle is released.
@@ -54,9 +57,13 @@ SETTLE_TOL = 1e-7
 CACHED_HANDLE_SETS = 4
 
 
-def drag_budget(triangles: int) -> int:
-    """Iterations of a drag step on a mesh of ``triangles`` triangles: ``DRAG_WORK / triangles``, 1 to 64."""
-    return int(np.clip(DRAG_WORK // max(int(triangles), 1), 1, MAX_DRAG_ITERATIONS))
+def drag_budget(triangles: int, engine: str | None = None) -> int:
+    """Iterations of a drag step on a mesh of ``triangles`` triangles: ``DRAG_WORK[engine] / triangles``, 1 to 64.
+
+    ``engine`` is the canvas fill's (default: ``app.raster.fill_engine()``).
+    """
+    work = DRAG_WORK[fill_engine() if engine is None else engine]
+    return int(np.clip(work // max(int(triangles), 1), 1, MAX_DRAG_ITERATIONS))
 
 
 @dataclass(frozen=True, eq=False)

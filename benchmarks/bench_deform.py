@@ -13,8 +13,9 @@ Three measurements, on bars meshed by ``meshes.bent_bar`` (Triangle, 4 x 1):
    budget. The budget is set by measurement: as many iterations as fit in
    ``SOLVE_SHARE_MS`` (what a 16 ms frame leaves beside the redraw, which
    ``bench_app_frame.py`` measures with the solve in a whole Pose-mode
-   drag frame: about 11 ms at 10k triangles). Each step's energy is compared with 200 iterations from the
-   same start (``E_budget / E_200``).
+   drag frame: about 7 ms at 10k triangles with the compiled fill, 11 ms
+   with numpy's). Each step's energy is compared with 200 iterations from
+   the same start (``E_budget / E_200``).
 3. **Re-factoring** at 100k triangles when a handle is added or removed:
    ``with_handles`` (factoring anew) and ``with_handles(..., update=True)``
    (correcting the factorization it rests on) against a fresh
@@ -49,9 +50,9 @@ from shapeinterp.app.posing import drag_budget  # noqa: E402
 from shapeinterp.core.deform import UPDATE_MAX_VERTICES, ARAPDeformer  # noqa: E402
 
 FRAME_MS = 16.0
-#: Share of a frame the drag's solve may take; the rest (about 11 ms at 10k triangles, bench_app_frame.py's
-#: pose drag) is the redraw's.
-SOLVE_SHARE_MS = 5.0
+#: Share of a frame the drag's solve may take; the rest (about 7 ms at 10k triangles with the compiled fill,
+#: bench_app_frame.py's pose drag, and a third more when the machine is busy) is the redraw's.
+SOLVE_SHARE_MS = 6.0
 REFERENCE_ITERATIONS = 200
 TOLERANCE = 1e-6  # ours and libigl must agree to this, relative to the bar's length
 

@@ -177,7 +177,8 @@ def test_posing_state_imports_no_dear_pygui():
 
 
 def test_drag_budget_scales_with_the_mesh_and_refine_settles_a_paused_drag(bar):
-    assert drag_budget(10_000) == 5 and drag_budget(100) == 64 and drag_budget(10**7) == 1
+    assert drag_budget(10_000, "numpy") == 5 and drag_budget(10_000, "numba") == 7
+    assert drag_budget(100) == 64 and drag_budget(10**7) == 1
     editor = PoseEditor(bar, drag_iterations=2)
     editor.add_vertex_handle(int(np.argmin(bar.vertices[:, 0])))
     editor.add_vertex_handle(int(np.argmax(bar.vertices[:, 0])))
