@@ -104,6 +104,23 @@ def test_onion_ghosts_of_neighbouring_frames(fresh, tmp_path):
     fresh.wait_state(lambda s: s["ghosts_shown"] == 0, what="ghosts hidden with the onion skin")
 
 
+def test_onion_ghosts_lie_under_the_mesh_drawn_either_way(fresh, tmp_path):
+    """Items and the raster fill hide the ghosts' outlines where they cross the mesh (they were over the raster)."""
+    fresh.command("onion 1", "t 0.5")
+    fresh.wait_state(lambda s: s["t"] == 0.5 and s["ghosts_shown"] == 4, what="two ghosts on each side")
+    shots = {}
+    for drawing in ("items", "raster"):
+        fresh.command(f"drawing {drawing}")
+        fresh.wait_state(lambda s: s["rastered"] == (drawing == "raster"), what=f"drawn as {drawing}")
+        after_all_input(fresh, f"drawing {drawing}")  # (toggles the onion skin: twice, so it is on again)
+        after_all_input(fresh, f"drawing {drawing}")
+        shots[drawing] = canvas(fresh, fresh.screenshot(tmp_path / f"ghosts_{drawing}.png")).astype(int)
+    fresh.command("drawing auto", "onion 0")
+    differ = np.abs(shots["items"] - shots["raster"]).max(axis=2) > 60
+    covered = mesh_pixels(shots["items"].astype(np.uint8))
+    assert differ.sum() < 0.01 * covered.sum(), (differ.sum(), covered.sum())
+
+
 def test_clicking_the_plot_over_t_sets_t(fresh):
     box = fresh.state()["boxes"]["summary_plot"]
     x = box[0] + 0.55 * (box[2] - box[0])

@@ -276,6 +276,8 @@ class MeshCanvas:
         self.drawlist = dpg.add_drawlist(self.width, self.height, parent=parent)
         self._background = dpg.draw_rectangle((0, 0), (self.width, self.height), fill=BACKGROUND,
                                               color=BACKGROUND, parent=self.drawlist)
+        # world space under the fill (the onion skin), the raster fill, world space over it (the mesh's items)
+        self._under = dpg.add_draw_node(parent=self.drawlist)
         self._fill_node = dpg.add_draw_node(parent=self.drawlist)
         self._splat = None
         self.world = dpg.add_draw_node(parent=self.drawlist)
@@ -342,6 +344,7 @@ class MeshCanvas:
         """
         if self._mesh_node is not None:
             dpg.delete_item(self._mesh_node)
+            dpg.delete_item(self._onion_node)
         self._faces = state.mesh.faces
         n = len(state.mesh.vertices)
         self._pair_faces = np.concatenate([self._faces, self._faces + n])  # side by side: the twin's vertices follow
@@ -349,6 +352,7 @@ class MeshCanvas:
         self._loops = boundary_loops(self._faces)
         self._rest = state.mesh.vertices
         self._mesh_node = dpg.add_draw_node(parent=self.world, before=self._anchor_path)
+        self._onion_node = dpg.add_draw_node(parent=self._under)  # under the fill, items or raster alike
         self._onion = [self._polylines(state.mesh.vertices, ONION_START), self._polylines(state.Q, ONION_END)]
         self._ghosts = [self._polylines(state.mesh.vertices, GHOST) for _ in range(2 * MAX_GHOSTS)]
         self._ghost_key = None
@@ -383,7 +387,7 @@ class MeshCanvas:
         return True
 
     def _polylines(self, V, color):
-        node = dpg.add_draw_node(parent=self._mesh_node, show=False)
+        node = dpg.add_draw_node(parent=self._onion_node, show=False)
         for loop in self._loops:
             dpg.draw_polyline(np.ascontiguousarray(V[loop]).tolist(), color=color, thickness=2, parent=node)
         return node
@@ -447,11 +451,12 @@ class MeshCanvas:
         self.apply_transform()
 
     def apply_transform(self):
-        """Send the world-to-canvas matrix to the world node."""
+        """Send the world-to-canvas matrix to the world nodes."""
         tr = self.transform
         matrix = dpg.create_translation_matrix([float(tr.offset[0]), float(tr.offset[1])]) * \
             dpg.create_scale_matrix([tr.scale, -tr.scale])
-        dpg.apply_transform(self.world, matrix)
+        for node in (self._under, self.world):
+            dpg.apply_transform(node, matrix)
 
     def flush(self):
         """Start of a frame: send what the last one deferred (the wireframe lines of a rasterised frame)."""
