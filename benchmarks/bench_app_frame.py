@@ -38,6 +38,7 @@ import numpy as np
 
 from shapeinterp.app.loading import default_files, load_input
 from shapeinterp.app.loading import loaded_from_arrays
+from shapeinterp.app.posing import drag_budget
 from shapeinterp.app.raster import ENGINES, fill_engine
 from shapeinterp.app.state import AppState
 from shapeinterp.core import Mesh
@@ -176,6 +177,7 @@ def measure_drag(frames=60, triangles=10_000, canvas=(800, 800), engine="auto"):
     try:
         state.enter_pose_mode()
         editor = state.posing
+        editor.drag_iterations = drag_budget(len(F), app.canvas.engine)  # the budget of this engine's redraw
         left, right = np.flatnonzero(P[:, 0] < 1e-9), np.flatnonzero(P[:, 0] > P[:, 0].max() - 1e-9)
         editor.add_region(left)
         k = editor.add_region(right)
