@@ -37,14 +37,18 @@ one in the drawing order wins.
 
 from __future__ import annotations
 
+import functools
 import importlib.util
+import logging
 
 import numpy as np
 
 from ..core.errors import ArrayError
 from ..core.geometry import triangle_edges
 from ..core.mesh import as_faces
-from ..core.optional import require
+from ..core.optional import missing
+
+LOG = logging.getLogger(__name__)
 
 __all__ = ["Raster", "Fringe", "Boundary", "rasterize", "fill_faces", "sample_bilinear", "premultiplied",
            "TexturePainter", "render_texture", "CanvasFill", "ENGINES", "fill_engine", "warm_fill"]
@@ -848,11 +852,9 @@ class CanvasFill:
         self.buffer = np.zeros(self.h * self.w * 4, dtype=np.float32)
         self._painted = np.empty(0, np.int64)  # what the numpy passes painted last
         self._ranks = np.full(self.h * self.w, -1, dtype=np.int32)  # scratch of _rasterize, kept all -1
-        self._fast = None  # the compiled loop's module
-        if self.engine == "numba":
-            from . import fastfill
-
-            self._fast = fastfill
+        self._fast = _compiled_fill() if self.engine == "numba" else None  # the compiled loop's module
+        if self._fast is None:
+            self.engine = "numpy"
         self._rows = (np.full(self.h, self.w, np.int64), np.zeros(self.h, np.int64))  # extent the compiled loop painted
         self._texture = None
         self._faces = self._boundary = None
@@ -936,6 +938,9 @@ ENGINES = ("auto", "numba", "numpy")
 def fill_engine(engine="auto"):
     """The engine a ``CanvasFill(engine=engine)`` paints with: ``"numba"`` where it is installed, or ``"numpy"``.
 
+    (Where numba is installed but does not import, the fill finds out when
+    it is made, logs it and paints with numpy: ``CanvasFill.engine``.)
+
     Parameters
     ----------
     engine : {"auto", "numba", "numpy"}
@@ -949,10 +954,10 @@ def fill_engine(engine="auto"):
     """
     if engine not in ENGINES:
         raise ArrayError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
-    if engine == "numba":
-        require("numba", "numba", "the compiled canvas fill", extra="fast")
-        return "numba"
-    return "numba" if engine == "auto" and importlib.util.find_spec("numba") is not None else "numpy"
+    installed = engine != "numpy" and importlib.util.find_spec("numba") is not None
+    if engine == "numba" and not installed:
+        raise missing("numba", "the compiled canvas fill", extra="fast")
+    return "numba" if installed else "numpy"
 
 
 def warm_fill(engine="auto"):
@@ -962,7 +967,17 @@ def warm_fill(engine="auto"):
     second: the app does it in a thread at start, not in the first frame
     that it rasterises.
     """
-    if fill_engine(engine) == "numba":
-        from . import fastfill
+    if fill_engine(engine) == "numba" and _compiled_fill() is not None:
+        _compiled_fill().warm()
 
-        fastfill.warm()
+
+@functools.cache
+def _compiled_fill():
+    """:mod:`app.fastfill`, or None where numba is installed but does not import (built for another numpy
+    release, say): said once in the log, and fills paint with their numpy passes instead."""
+    try:
+        from . import fastfill
+    except ImportError as exc:
+        LOG.warning("numba is installed but does not import (%s): the canvas fill uses numpy instead", exc)
+        return None
+    return fastfill

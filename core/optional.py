@@ -14,7 +14,7 @@ import importlib
 
 from .errors import ShapeInterpError
 
-__all__ = ["EXTRA", "MissingDependencyError", "require"]
+__all__ = ["EXTRA", "MissingDependencyError", "missing", "require"]
 
 #: The extra of the package that installs every optional dependency of meshing.
 EXTRA = "mesh"
@@ -22,6 +22,12 @@ EXTRA = "mesh"
 
 class MissingDependencyError(ShapeInterpError, ImportError):
     """An optional package that a feature needs is not installed; the message says how to install it."""
+
+
+def missing(package: str, purpose: str, extra: str = EXTRA) -> MissingDependencyError:
+    """The error for an optional package that is not installed (see :func:`require`)."""
+    return MissingDependencyError(f"{purpose} needs the {package} package, which is not installed: "
+                                  f"pip install 'shapeinterp[{extra}]' (or pip install {package})")
 
 
 def require(module: str, package: str, purpose: str, extra: str = EXTRA):
@@ -50,7 +56,4 @@ def require(module: str, package: str, purpose: str, extra: str = EXTRA):
     try:
         return importlib.import_module(module)
     except ImportError:
-        raise MissingDependencyError(
-            f"{purpose} needs the {package} package, which is not installed: "
-            f"pip install 'shapeinterp[{extra}]' (or pip install {package})"
-        ) from None
+        raise missing(package, purpose, extra) from None

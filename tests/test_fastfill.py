@@ -8,6 +8,7 @@ import sys
 import numpy as np
 import pytest
 
+from shapeinterp.app import raster
 from shapeinterp.app.raster import CanvasFill, fill_engine
 from shapeinterp.core.errors import ArrayError
 from shapeinterp.core.optional import MissingDependencyError
@@ -156,3 +157,22 @@ def test_warming_up_compiles_what_the_canvas_fill_then_calls():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["[1,", "1]", "[1,", "1]"]  # one signature each, compiled by the warm-up
+
+
+def test_numba_installed_but_broken_falls_back_to_numpy_and_says_so(monkeypatch, caplog):
+    """numba present but failing to import (e.g. built for another numpy): the fill paints with numpy, logged."""
+    import shapeinterp.app
+    monkeypatch.setitem(sys.modules, "shapeinterp.app.fastfill", None)  # importing it now raises ImportError
+    monkeypatch.delattr(shapeinterp.app, "fastfill", raising=False)  # (not found as the package's attribute)
+    raster._compiled_fill.cache_clear()
+    try:
+        with caplog.at_level("WARNING", logger="shapeinterp.app.raster"):
+            for engine in ("auto", "numba"):
+                fill = CanvasFill(12, 9, engine=engine)
+                assert fill.engine == "numpy"
+                fill.paint_faces(SQUARE, HALVES, np.ones((2, 4), np.float32))
+                assert (fill.buffer.reshape(9, 12, 4)[..., 3] > 0).sum() == 6
+            raster.warm_fill()  # the app's warm-up thread does not fail either
+        assert caplog.text.count("numba is installed but does not import") == 1
+    finally:
+        raster._compiled_fill.cache_clear()

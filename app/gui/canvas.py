@@ -559,6 +559,7 @@ class MeshCanvas:
     def _fill(self):
         if self._splat is None:
             self._splat = RasterFill(self._fill_node, self.width, self.height, engine=self.engine)
+            self.engine = self._splat.fill.engine  # numpy's, where numba is installed but does not import
         return self._splat
 
     def _scene(self, poses):
