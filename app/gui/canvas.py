@@ -200,12 +200,15 @@ class RasterFill:
 
 
 class WireLines:
-    """A mesh's wireframe as a few long polylines (:func:`canvas_math.edge_trails`), not an item per triangle.
+    """Polylines along vertex paths of a mesh: its wireframe as a few long lines (:func:`canvas_math.edge_trails`,
+    not an item per triangle), or its outline (the boundary loops; the onion skin's too).
 
-    Drawn with the raster fill, whose texture reaches the screen one frame
-    after draw items do (see :class:`RasterFill`): :meth:`set` keeps a
+    The wireframe and outline drawn with the raster fill, whose texture
+    reaches the screen one frame after draw items do (see
+    :class:`RasterFill`), are sent a frame late: :meth:`set` keeps a
     frame's points and :meth:`flush`, called at the start of the next
     frame, sends them, so that lines and fill show the same frame.
+    :meth:`draw` sends them at once.
 
     Parameters
     ----------
@@ -233,6 +236,14 @@ class WireLines:
             points = X[self._order].tolist()
             self._pending = [points[a:b] for a, b in self._spans]
 
+    def draw(self, X, color=None):
+        """Show pose X now, in ``color`` ((4,) int; default: as it is)."""
+        self.set(X)
+        pending, self._pending = self._pending, None
+        style = {} if color is None else {"color": color}
+        for item, points in zip(self.items, pending):
+            _configure(item, points=points, **style)
+
     def flush(self):
         """Send the points of the last :meth:`set`, if any; the number of items updated."""
         pending, self._pending = self._pending, None
@@ -245,6 +256,11 @@ class WireLines:
     def show(self, on):
         """Show or hide the lines."""
         _configure(self.node, show=bool(on))
+
+    @property
+    def shown(self):
+        """bool : whether the lines are shown."""
+        return bool(dpg.get_item_configuration(self.node)["show"])
 
 
 class MeshCanvas:
@@ -353,8 +369,8 @@ class MeshCanvas:
         self._rest = state.mesh.vertices
         self._mesh_node = dpg.add_draw_node(parent=self.world, before=self._anchor_path)
         self._onion_node = dpg.add_draw_node(parent=self._under)  # under the fill, items or raster alike
-        self._onion = [self._polylines(state.mesh.vertices, ONION_START), self._polylines(state.Q, ONION_END)]
-        self._ghosts = [self._polylines(state.mesh.vertices, GHOST) for _ in range(2 * MAX_GHOSTS)]
+        self._onion = [self._outline(state.mesh.vertices, ONION_START), self._outline(state.Q, ONION_END)]
+        self._ghosts = [self._outline(state.mesh.vertices, GHOST) for _ in range(2 * MAX_GHOSTS)]
         self._ghost_key = None
         self._items = [None, None]  # (node, draw_triangle items) of the current method and of the twin, when needed
         self._lines = {}
@@ -386,11 +402,12 @@ class MeshCanvas:
         self._colors = np.vstack([self.lut, [CLEAR, (*PLAIN_RGB, 255)]]).astype(np.float32) / np.float32(255)
         return True
 
-    def _polylines(self, V, color):
-        node = dpg.add_draw_node(parent=self._onion_node, show=False)
-        for loop in self._loops:
-            dpg.draw_polyline(np.ascontiguousarray(V[loop]).tolist(), color=color, thickness=2, parent=node)
-        return node
+    def _outline(self, V, color):
+        """The onion skin's outline of pose V, hidden."""
+        lines = WireLines(self._onion_node, self._loops, color=color, thickness=2)
+        lines.draw(V)
+        lines.show(False)
+        return lines
 
     def _update_ghosts(self, state):
         """Outlines of the neighbouring frames, fading with distance (onion skin on)."""
@@ -399,15 +416,11 @@ class MeshCanvas:
         if key == self._ghost_key:
             return
         self._ghost_key = key
-        for i, node in enumerate(self._ghosts):
-            if i >= len(ghosts):
-                dpg.configure_item(node, show=False)
-                continue
-            X, fade = ghosts[i]
-            color = (*GHOST[:3], int(GHOST[3] * fade))
-            for item, loop in zip(dpg.get_item_children(node, 2), self._loops):
-                _configure(item, points=X[loop].tolist(), color=color)
-            dpg.configure_item(node, show=True)
+        for i, lines in enumerate(self._ghosts):
+            if i < len(ghosts):
+                X, fade = ghosts[i]
+                lines.draw(X, (*GHOST[:3], int(GHOST[3] * fade)))
+            lines.show(i < len(ghosts))
 
     def update_pins(self, editor):
         """Pose mode: a pin at each handle's target (a region's at its first vertex), hidden otherwise."""
@@ -431,7 +444,7 @@ class MeshCanvas:
 
     def ghosts_shown(self):
         """int : ghost outlines drawn now."""
-        return sum(bool(dpg.get_item_configuration(node)["show"]) for node in getattr(self, "_ghosts", ()))
+        return sum(lines.shown for lines in getattr(self, "_ghosts", ()))
 
     # ------------------------------------------------------------------ per frame
 
@@ -479,8 +492,8 @@ class MeshCanvas:
         int
             Number of draw items or textures updated.
         """
-        for node in self._onion:
-            dpg.configure_item(node, show=state.display.onion)
+        for lines in self._onion:
+            lines.show(state.display.onion)
         self._update_ghosts(state)
         self._update_anchor(state, twin)
         if self._set_table(scale.color):
