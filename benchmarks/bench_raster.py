@@ -16,7 +16,8 @@ Cases, each beside its baseline in the same run (interleaved rounds, medians):
 - **app textured fill vs image quads**: the same fill against the other way to show a texture
   in Dear PyGui, one degenerate ``draw_image_quad`` per triangle (fourth corner on the third;
   texture coordinates fixed), moved each frame with ``configure_item`` (headless context: the
-  Python-side cost only, as in ``bench_app_frame.py``).
+  Python-side cost only, as in ``bench_app_frame.py``); also on a small mesh, the bundled
+  textured gingerbread man (``assets/man_textured.obj``, fitted to 800x800).
 - **app flat fill**: ``CanvasFill.paint_faces`` (the large-mesh fill of issue 11) on the
   5k grid and on ``assets/large.obj`` (49k triangles, the app's default canvas of
   758x705), against the same Pillow baseline.
@@ -80,16 +81,24 @@ def polygons_into_buffer(S, F, colors, width, height):
     return np.asarray(image, dtype=np.float32).reshape(-1) * np.float32(1 / 255)
 
 
-def image_quads(S, F, uv):
-    """The Dear PyGui alternative: one degenerate draw_image_quad per triangle, moved each frame."""
+def quad_canvas():
+    """A headless Dear PyGui context with an 800x800 drawlist and a texture, for :func:`image_quads`."""
     import dearpygui.dearpygui as dpg
-    from dearpygui import _dearpygui as internal
 
     dpg.create_context()
     with dpg.texture_registry():
         texture = dpg.add_raw_texture(64, 64, np.zeros(64 * 64 * 4, np.float32), format=dpg.mvFormat_Float_rgba)
     with dpg.window():
         drawlist = dpg.add_drawlist(800, 800)
+    return drawlist, texture
+
+
+def image_quads(S, F, uv, canvas):
+    """The Dear PyGui alternative: one degenerate draw_image_quad per triangle, moved each frame."""
+    import dearpygui.dearpygui as dpg
+    from dearpygui import _dearpygui as internal
+
+    drawlist, texture = canvas
     corners, coords = S[F].tolist(), uv[F].tolist()
     items = [dpg.draw_image_quad(texture, p[0], p[1], p[2], p[2], uv1=u[0], uv2=u[1], uv3=u[2], uv4=u[2],
                                  parent=drawlist) for p, u in zip(corners, coords)]
@@ -126,7 +135,15 @@ def cases():
     flat_list = list(map(tuple, flat.tolist()))
     yield ("app textured fill", len(F), lambda: fill.paint_texture(S, F, uv),
            lambda: polygons_into_buffer(S, F, flat_list, *size))
-    yield ("app textured fill vs image quads", len(F), lambda: fill.paint_texture(S, F, uv), image_quads(S, F, uv))
+    quads = quad_canvas()
+    yield ("app textured fill vs image quads", len(F), lambda: fill.paint_texture(S, F, uv),
+           image_quads(S, F, uv, quads))
+    man = read_mesh(Path(default_files()[0]).parent / "man_textured.obj")  # a small mesh: 1,567 triangles
+    SM = fitted(man.vertices, *size, bounds_of([man.vertices]))
+    man_fill = CanvasFill(*size)
+    man_fill.set_texture(texture.image)
+    yield ("... on the textured man", man.n_faces, lambda: man_fill.paint_texture(SM, man.faces, man.uv),
+           image_quads(SM, man.faces, man.uv, quads))
     yield ("app textured fill, bilinear", len(F), lambda: fill.paint_texture(S, F, uv, "bilinear"),
            lambda: polygons_into_buffer(S, F, flat_list, *size))
     floats = flat.astype(np.float32) / 255
