@@ -13,7 +13,7 @@ texture is looked up at the texel under each pixel centre ("nearest").
 numba is optional (the ``fast`` extra): this module imports it, and
 ``app.raster.CanvasFill`` imports this module only where numba is
 installed (:func:`app.raster.fill_engine`; else it uses its numpy path). The kernels compile on
-first use and numba caches them on disk.
+first use and numba caches them on disk where it can.
 """
 
 from __future__ import annotations
@@ -23,7 +23,16 @@ import numpy as np
 
 __all__ = ["paint", "clear", "warm"]
 
-_jit = numba.njit(cache=True, nogil=True)
+
+
+def _jit(function):
+    """``numba.njit`` with numba's on-disk cache, or without it where numba finds nowhere to write one (a
+    read-only install and no writable home: it refuses ``cache=True`` then, and the kernels are compiled
+    anew in each process)."""
+    try:
+        return numba.njit(cache=True, nogil=True)(function)
+    except RuntimeError:  # "cannot cache function ...: no locator available for file ..."
+        return numba.njit(nogil=True)(function)
 
 
 def clear(pixels, lo, hi):

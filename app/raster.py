@@ -977,7 +977,7 @@ def _compiled_fill():
     release, say): said once in the log, and fills paint with their numpy passes instead."""
     try:
         from . import fastfill
-    except ImportError as exc:
+    except (ImportError, OSError, RuntimeError) as exc:  # numba's and llvmlite's ways of failing to load
         LOG.warning("numba is installed but does not import (%s): the canvas fill uses numpy instead", exc)
         return None
     return fastfill

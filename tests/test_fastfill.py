@@ -176,3 +176,20 @@ def test_numba_installed_but_broken_falls_back_to_numpy_and_says_so(monkeypatch,
         assert caplog.text.count("numba is installed but does not import") == 1
     finally:
         raster._compiled_fill.cache_clear()
+
+
+def test_the_kernels_work_where_numba_has_nowhere_to_cache_them():
+    """A read-only install and no writable home: numba refuses cache=True there; compiled in each process."""
+    code = """if True:
+        import numpy as np
+        from numba.core import caching
+        caching.CacheImpl._locator_classes = []  # as when no folder can be written: "no locator available"
+        from shapeinterp.app.raster import CanvasFill
+        fill = CanvasFill(12, 9)
+        fill.paint_faces(np.array([[1.0, 1.0], [4.0, 1.0], [4.0, 3.0], [1.0, 3.0]]), np.array([[0, 1, 2], [0, 2, 3]]),
+                         np.ones((2, 4), np.float32))
+        print(fill.engine, int((fill.buffer.reshape(9, 12, 4)[..., 3] > 0).sum()))
+    """
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["numba", "6"]
