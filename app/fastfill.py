@@ -115,9 +115,14 @@ def _clear_rows(pixels, lo, hi):
 
 @_jit
 def _first_centre(v, limit):
-    """Smallest k with k + 0.5 >= v, clipped to 0..limit (as ``app.raster._first_centre``)."""
+    """Smallest k with k + 0.5 >= v, clipped to 0..limit, 0 for NaN (as ``app.raster._first_centre``):
+    never an index outside the picture, whatever the corners."""
     k = np.ceil(v - 0.5)
-    return int(min(max(k, 0.0), float(limit)))
+    if k >= limit:
+        return limit
+    if k > 0.0:
+        return int(k)
+    return 0
 
 
 @_jit

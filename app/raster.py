@@ -55,14 +55,17 @@ __all__ = ["Raster", "Fringe", "Boundary", "rasterize", "fill_faces", "sample_bi
 
 
 def _first_centre(v, limit):
-    """Smallest integer k with ``k + 0.5 >= v``, clipped to ``0..limit`` (int64; v not NaN).
+    """Smallest integer k with ``k + 0.5 >= v``, clipped to ``0..limit`` (int64; 0 for NaN).
 
     ``v - 0.5`` is exact for ``v > 0.5`` (same binade, or Sterbenz), so the
-    ceiling is exact wherever the result is not clipped to 0.
+    ceiling is exact wherever the result is not clipped to 0. NaN comes from
+    an edge whose slope overflows (x spanning 1e300 over a pixel row, say)
+    where a row crosses it at its end (0 * inf): clipped like the rest.
     """
     k = np.subtract(v, 0.5)
     np.ceil(k, out=k)
-    np.clip(k, 0, limit, out=k)
+    np.fmax(k, 0, out=k)  # (fmax, unlike clip, takes 0 over NaN)
+    np.minimum(k, limit, out=k)
     return k.astype(np.int64)
 
 
@@ -105,25 +108,26 @@ def _spans(x, y, width, height):
         Triangle (index into the arrays given), pixel row, first column and
         end column (exclusive) of each span; some spans are empty.
     """
-    (x0, x1, x2), (y0, y1, y2) = _sorted_by_y(x, y)
-    r0, r1, r2 = (_first_centre(v, height) for v in (y0, y1, y2))
-    m = len(x0)
-    counts = np.concatenate([r1 - r0, r2 - r1])  # top halves, then bottom halves
-    rows = int(counts.sum())
-    if rows == 0:
-        return (np.empty(0, np.int64),) * 4
-    long_slope = _slope(x0, y0, x2, y2)
-    short_x, short_y = np.concatenate([x0, x1]), np.concatenate([y0, y1])
-    short_slope = np.concatenate([_slope(x0, y0, x1, y1), _slope(x1, y1, x2, y2)])
-    half = np.repeat(np.arange(2 * m), counts)
-    first = np.concatenate([r0, r1])
-    row = np.arange(rows) - np.repeat(np.cumsum(counts) - counts - first, counts)
-    face = half % m if m else half
-    yc = row + 0.5
-    a = np.take(x0, face) + (yc - np.take(y0, face)) * np.take(long_slope, face)
-    b = np.take(short_x, half) + (yc - np.take(short_y, half)) * np.take(short_slope, half)
-    i0 = _first_centre(np.minimum(a, b), width)
-    i1 = np.maximum(_first_centre(np.maximum(a, b), width), i0)
+    with np.errstate(over="ignore", invalid="ignore"):  # overflowing slopes: see _first_centre
+        (x0, x1, x2), (y0, y1, y2) = _sorted_by_y(x, y)
+        r0, r1, r2 = (_first_centre(v, height) for v in (y0, y1, y2))
+        m = len(x0)
+        counts = np.concatenate([r1 - r0, r2 - r1])  # top halves, then bottom halves
+        rows = int(counts.sum())
+        if rows == 0:
+            return (np.empty(0, np.int64),) * 4
+        long_slope = _slope(x0, y0, x2, y2)
+        short_x, short_y = np.concatenate([x0, x1]), np.concatenate([y0, y1])
+        short_slope = np.concatenate([_slope(x0, y0, x1, y1), _slope(x1, y1, x2, y2)])
+        half = np.repeat(np.arange(2 * m), counts)
+        first = np.concatenate([r0, r1])
+        row = np.arange(rows) - np.repeat(np.cumsum(counts) - counts - first, counts)
+        face = half % m if m else half
+        yc = row + 0.5
+        a = np.take(x0, face) + (yc - np.take(y0, face)) * np.take(long_slope, face)
+        b = np.take(short_x, half) + (yc - np.take(short_y, half)) * np.take(short_slope, half)
+        i0 = _first_centre(np.minimum(a, b), width)
+        i1 = np.maximum(_first_centre(np.maximum(a, b), width), i0)
     return face, row, i0, i1
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -54,13 +55,22 @@ def with_bad_corners():
     return P, F
 
 
+def overflowing_slope():
+    """An edge whose slope overflows (x spans 1e300 over 1e-10 in y), crossed by a pixel row at its end: 0 * inf
+    is NaN there, which must clip like any other crossing, not become an index."""
+    P = np.array([[0.0, 10.5], [1e300, 10.5 + 1e-10], [0.0, 30.0], [20.0, 20.0], [60.0, 25.0], [30.0, 70.0]])
+    return P, np.array([[0, 1, 2], [3, 4, 5]])
+
+
 CASES = {"folded strip": folded_strip, "triangle soup": soup, "edges on pixel centres": on_centres,
-         "non-finite and zero-area triangles": with_bad_corners}
+         "non-finite and zero-area triangles": with_bad_corners, "an overflowing slope": overflowing_slope}
 
 
 def painted(engine, P, F, colors, size=(120, 110), downscale=1):
     fill = CanvasFill(*size, downscale=downscale, engine=engine)
-    fill.paint_faces(P, F, colors)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # (numpy's overflow and invalid-value warnings among them)
+        fill.paint_faces(P, F, colors)
     return fill.buffer.copy()
 
 
