@@ -7,6 +7,8 @@ import sys
 import warnings
 
 import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import pytest
 
 from shapeinterp.app import raster
@@ -203,3 +205,23 @@ def test_the_kernels_work_where_numba_has_nowhere_to_cache_them():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["numba", "6"]
+
+
+coordinate = st.one_of(
+    st.floats(-40, 60),  # on and around a 16 x 12 canvas
+    st.integers(-3, 20).map(lambda k: k + 0.5),  # on pixel centres
+    st.floats(-1e150, 1e150),  # the largest coordinates a mesh may have (core.mesh.MAX_COORDINATE)
+    st.sampled_from([0.5 + 1e-12, -1e-300, 1e-300, 5e-324]),
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(coordinate, coordinate), min_size=3, max_size=18).filter(lambda c: len(c) % 3 == 0))
+def test_any_finite_corners_paint_as_the_numpy_passes_do(corners):
+    """Whatever the corners (huge, tiny, on centres, overflowing slopes), the compiled loop writes only inside
+    the buffer and exactly the numpy passes' pixels."""
+    P = np.array(corners, dtype=np.float64)
+    F = np.arange(len(P)).reshape(-1, 3)
+    colors = np.linspace(0.1, 1.0, 4 * len(F), dtype=np.float32).reshape(-1, 4)
+    fast, slow = (painted(engine, P, F, colors, size=(16, 12)) for engine in ("numba", "numpy"))
+    assert np.array_equal(fast, slow)
