@@ -45,6 +45,10 @@ def clear(pixels, lo, hi):
         Per row, the first column painted and the end column; ``lo = w``,
         ``hi = 0`` on return.
     """
+    height = len(lo) if isinstance(lo, np.ndarray) else -1
+    width = len(pixels) // height if height > 0 and isinstance(pixels, np.ndarray) else 0
+    if height < 0 or not _is_buffer(pixels, lo, hi, width, height):
+        raise ValueError("fastfill.clear: a buffer and row extents that do not fit each other")
     _clear_rows(pixels, lo, hi)
 
 
@@ -74,18 +78,33 @@ def paint(S, F, width, height, pixels, lo, hi, colors=None, maps=None, texture=N
         image's texels are looked up all over it, and four times fewer
         bytes miss the cache four times less often.
     """
-    if (colors is None) == (texture is None):
-        raise ValueError("give colors or a texture with its maps")
+    if (colors is None) == (texture is None) or (texture is None) != (maps is None):
+        raise ValueError("give colors, or a texture with its maps")
+    S = np.ascontiguousarray(S, dtype=np.float64)
+    F = np.ascontiguousarray(F, dtype=np.int64)
+    width, height, m = int(width), int(height), len(F)
     if texture is None:
-        maps, texels, tw, th = np.zeros((0, 2, 3)), np.zeros((0, 4), np.uint8), 0, 0
         colors = np.ascontiguousarray(colors, dtype=np.float32)
+        maps, texels, tw, th = np.zeros((m, 2, 3)), np.zeros((1, 4), np.uint8), 0, 0
     else:
         th, tw = texture.shape[:2]
         texels = np.ascontiguousarray(texture, dtype=np.uint8).reshape(-1, 4)
-        maps = np.ascontiguousarray(maps, dtype=np.float64)
-        colors = np.zeros((0, 4), np.float32)
-    _paint_triangles(np.ascontiguousarray(S, dtype=np.float64), np.ascontiguousarray(F, dtype=np.int64),
-                   int(width), int(height), pixels, lo, hi, colors, maps, texels, int(tw), int(th))
+        maps, colors = np.ascontiguousarray(maps, dtype=np.float64), np.zeros((m, 4), np.float32)
+    # the kernel checks no index: each array it reads or writes is checked against the others here
+    fits = (S.ndim == 2 and S.shape[1] == 2 and F.ndim == 2 and F.shape[1] == 3 and colors.shape == (m, 4)
+            and maps.shape == (m, 2, 3) and len(texels) == max(tw * th, 1) and _is_buffer(pixels, lo, hi, width, height))
+    if not fits or (m and (F.min() < 0 or F.max() >= len(S))):
+        raise ValueError("fastfill.paint: arrays whose shapes, types or indices do not fit each other")
+    _paint_triangles(S, F, width, height, pixels, lo, hi, colors, maps, texels, int(tw), int(th))
+
+
+def _is_buffer(pixels, lo, hi, width, height):
+    """Whether ``pixels``, ``lo`` and ``hi`` are a (height * width, 4) float32 buffer and its row extents."""
+    return (isinstance(pixels, np.ndarray) and pixels.shape == (width * height, 4) and pixels.dtype == np.float32
+            and pixels.flags.c_contiguous and pixels.flags.writeable
+            and all(isinstance(a, np.ndarray) and a.shape == (height,) and a.dtype == np.int64 and a.flags.writeable
+                    for a in (lo, hi))
+            and (height == 0 or (lo.min() >= 0 and hi.max() <= width)))
 
 
 def warm():
@@ -126,6 +145,16 @@ def _first_centre(v, limit):
 
 
 @_jit
+def _clamped(v, high):
+    """v clipped to [0, high], 0 for NaN (a texture map that overflowed): as ``app.raster._texel``."""
+    if v >= high:
+        return high
+    if v > 0.0:
+        return v
+    return 0.0
+
+
+@_jit
 def _slope(xa, ya, xb, yb):
     dy = yb - ya
     return (xb - xa) / (1.0 if dy == 0 else dy)
@@ -133,7 +162,7 @@ def _slope(xa, ya, xb, yb):
 
 @_jit
 def _paint_triangles(S, F, width, height, pixels, lo, hi, colors, maps, texels, tw, th):
-    textured = texels.shape[0] > 0
+    textured = tw > 0
     for f in range(F.shape[0]):
         x0, y0 = S[F[f, 0], 0], S[F[f, 0], 1]
         x1, y1 = S[F[f, 1], 0], S[F[f, 1], 1]
@@ -174,8 +203,8 @@ def _paint_triangles(S, F, width, height, pixels, lo, hi, colors, maps, texels, 
                 u_row, v_row = gu[1] * yc + gu[2], gv[1] * yc + gv[2]
                 for i in range(i0, i1):
                     xc = i + 0.5
-                    col = min(max((gu[0] * xc + u_row) * tw, 0.0), tw - 1.0)
-                    top = min(max(th - (gv[0] * xc + v_row) * th, 0.0), th - 1.0)
+                    col = _clamped((gu[0] * xc + u_row) * tw, tw - 1.0)
+                    top = _clamped(th - (gv[0] * xc + v_row) * th, th - 1.0)
                     t = int(top) * tw + int(col)
                     for c in range(4):
                         pixels[base + i, c] = np.float32(texels[t, c]) * np.float32(1 / 255)

@@ -786,12 +786,15 @@ def _texture_shader(raster, texture, uv, dtype, nearest=False):
 
 
 def _texel(uv, width, height):
-    """Flat index of the texel under each (u, v) (clamped to the image)."""
+    """Flat index of the texel under each (u, v) (clamped to the image; NaN, from a texture map that
+    overflowed, to its first row or column)."""
     col = np.multiply(uv[:, 0], np.float32(width))
-    np.clip(col, 0, width - 1, out=col)
+    np.fmax(col, 0, out=col)  # (fmax, unlike clip, takes 0 over NaN)
+    np.minimum(col, width - 1, out=col)
     row = np.multiply(uv[:, 1], np.float32(-height))
     row += np.float32(height)
-    np.clip(row, 0, height - 1, out=row)
+    np.fmax(row, 0, out=row)
+    np.minimum(row, height - 1, out=row)
     index = row.astype(np.int32)
     index *= width
     index += col.astype(np.int32)
@@ -861,11 +864,11 @@ class CanvasFill:
             self.engine = "numpy"
         self._rows = (np.full(self.h, self.w, np.int64), np.zeros(self.h, np.int64))  # extent the compiled loop painted
         self._texture = None
-        self._faces = self._boundary = None
+        self._faces = self._boundary = self._points = None
 
     def _checked(self, F, n):
-        if F is not self._faces:  # validated once per mesh, not per frame
-            self._faces = F
+        if F is not self._faces or n != self._points:  # validated once per mesh and point count, not per frame
+            self._faces, self._points = F, n
             self._checked_faces = as_faces(F, n)
             self._boundary = Boundary.of(self._checked_faces)
         return self._checked_faces
@@ -886,8 +889,10 @@ class CanvasFill:
             compiled(S, F, pixels)
             return
         raster = _rasterize(S, F, self.w, self.h, 1, np.arange(len(F)), self._ranks)
-        self._painted = _compose(pixels, raster, shader(raster), self._boundary if self.antialias else None)
-        self._ranks[raster.index] = -1  # the scratch image is all -1 again for the next paint
+        try:
+            self._painted = _compose(pixels, raster, shader(raster), self._boundary if self.antialias else None)
+        finally:
+            self._ranks[raster.index] = -1  # the scratch image is all -1 again for the next paint, come what may
 
     def paint_faces(self, screen_points, F, face_rgba):
         """Paint each face in its color.

@@ -225,3 +225,70 @@ def test_any_finite_corners_paint_as_the_numpy_passes_do(corners):
     colors = np.linspace(0.1, 1.0, 4 * len(F), dtype=np.float32).reshape(-1, 4)
     fast, slow = (painted(engine, P, F, colors, size=(16, 12)) for engine in ("numba", "numpy"))
     assert np.array_equal(fast, slow)
+
+
+@pytest.mark.parametrize("engine", ["numba", "numpy"])
+def test_the_same_faces_with_fewer_points_are_checked_again(engine):
+    """The face check is kept per faces array and point count: fewer points than an index names is refused
+    (the compiled loop would read past the points' end)."""
+    V, F = jittered_grid(4, 3, (1.0, 1.0, 10.0, 7.0), 0.0)
+    fill = CanvasFill(12, 9, engine=engine)
+    fill.paint_faces(V, F, np.ones((len(F), 4), np.float32))
+    with pytest.raises(ArrayError, match="outside"):
+        fill.paint_faces(V[:5], F, np.ones((len(F), 4), np.float32))
+
+
+def test_texture_maps_that_overflow_paint_texels_of_the_image_in_both_engines():
+    """Finite but huge texture coordinates overflow the affine maps (inf, NaN): every pixel still shows one of
+    the image's texels (it read garbage past the texture, or raised in the numpy passes)."""
+    texture = np.arange(4 * 5 * 4, dtype=np.uint8).reshape(4, 5, 4) * 3 + 1
+    texels = {tuple(t) for t in texture.reshape(-1, 4).astype(np.float32) * np.float32(1 / 255)}
+    P = np.array([[1.0, 1.0], [15.0, 1.0], [1.0, 15.0]])
+    uv = np.array([[0.0, 0.0], [1.7e308, 0.0], [-1.7e308, 1.0]])
+    coverage = []
+    for engine in ("numba", "numpy"):
+        fill = CanvasFill(16, 16, engine=engine)
+        fill.set_texture(texture)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # the overflow itself, in the maps
+            fill.paint_texture(P, [[0, 1, 2]], uv)
+        pixels = fill.buffer.reshape(-1, 4)
+        covered = pixels[:, 3] > 0
+        assert covered.sum() > 50 and all(tuple(p) in texels for p in pixels[covered]), engine
+        coverage.append(covered)
+    assert np.array_equal(*coverage)
+
+
+def test_a_paint_that_fails_leaves_no_stale_pixels_behind():
+    """The numpy passes' scratch image is reset when shading raises (it kept ranks that later paints took
+    as their own pixels)."""
+    texture = np.full((4, 4, 4), 255, np.uint8)
+    fill = CanvasFill(12, 9, engine="numpy")
+    fill.set_texture(texture)
+    with pytest.raises(ArrayError, match="uv must have shape"):
+        fill.paint_texture(SQUARE, HALVES, np.zeros((3, 2)))
+    twice = np.array([[0, 1, 2], [0, 1, 2]])
+    fill.paint_faces(SQUARE, twice, np.ones((2, 4), np.float32))
+    fresh = CanvasFill(12, 9, engine="numpy")
+    fresh.paint_faces(SQUARE, twice, np.ones((2, 4), np.float32))
+    assert np.array_equal(fill.buffer, fresh.buffer)
+
+
+def test_the_kernels_refuse_arrays_that_do_not_fit_each_other():
+    from shapeinterp.app import fastfill
+    S, F = np.array([[0.0, 0.0], [4.0, 0.0], [0.0, 4.0]]), np.array([[0, 1, 2]])
+    pixels, lo, hi = np.zeros((16, 4), np.float32), np.full(4, 4, np.int64), np.zeros(4, np.int64)
+    colors = np.ones((1, 4), np.float32)
+    fastfill.paint(S, F, 4, 4, pixels, lo, hi, colors=colors)
+    assert (pixels[:, 3] > 0).sum() == 6  # the centres with x + y < 4
+    bad = [dict(width=3000, height=3000), dict(F=np.array([[0, 1, 3]])), dict(colors=np.ones((2, 4), np.float32)),
+           dict(lo=np.full(4, 4, np.int32)), dict(hi=np.full(4, 9, np.int64)), dict(pixels=np.zeros((16, 4)))]
+    for change in bad:
+        args = dict(S=S, F=F, width=4, height=4, pixels=pixels, lo=lo, hi=hi, colors=colors)
+        args.update(change)
+        with pytest.raises(ValueError, match="do not fit"):
+            fastfill.paint(**args)
+    with pytest.raises(ValueError, match="do not fit"):
+        fastfill.clear(pixels, lo, np.full(4, 5, np.int64))
+    fastfill.clear(pixels, lo, hi)
+    assert not pixels.any()
