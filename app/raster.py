@@ -860,8 +860,6 @@ class CanvasFill:
         self._painted = np.empty(0, np.int64)  # what the numpy passes painted last
         self._ranks = np.full(self.h * self.w, -1, dtype=np.int32)  # scratch of _rasterize, kept all -1
         self._fast = _compiled_fill() if self.engine == "numba" else None  # the compiled loop's module
-        if self._fast is None:
-            self.engine = "numpy"
         self._rows = (np.full(self.h, self.w, np.int64), np.zeros(self.h, np.int64))  # extent the compiled loop painted
         self._texture = None
         self._faces = self._boundary = self._points = None
@@ -944,15 +942,18 @@ class CanvasFill:
 ENGINES = ("auto", "numba", "numpy")
 
 
-def fill_engine(engine="auto"):
-    """The engine a ``CanvasFill(engine=engine)`` paints with: ``"numba"`` where it is installed, or ``"numpy"``.
-
-    (Where numba is installed but does not import, the fill finds out when
-    it is made, logs it and paints with numpy: ``CanvasFill.engine``.)
+def fill_engine(engine="auto", load=True):
+    """The engine a ``CanvasFill(engine=engine)`` paints with: ``"numba"`` where it works, else ``"numpy"``.
 
     Parameters
     ----------
     engine : {"auto", "numba", "numpy"}
+    load : bool
+        Make sure the compiled fill works: import numba and compile the
+        kernels, or load them from numba's cache (once per process, about
+        half a second; :func:`warm_fill`). Without, the answer only says
+        whether numba is installed, and is taken back by a fill made later
+        where it does not work.
 
     Raises
     ------
@@ -966,27 +967,29 @@ def fill_engine(engine="auto"):
     installed = engine != "numpy" and importlib.util.find_spec("numba") is not None
     if engine == "numba" and not installed:
         raise missing("numba", "the compiled canvas fill", extra="fast")
-    return "numba" if installed else "numpy"
+    return "numba" if installed and (not load or _compiled_fill() is not None) else "numpy"
 
 
 def warm_fill(engine="auto"):
-    """Make the compiled fill ready now (:func:`app.fastfill.warm`), where :func:`fill_engine` picks it.
+    """Make the compiled fill ready now, where it is used (:func:`fill_engine` with ``load``).
 
-    Importing numba and loading the compiled kernels takes about half a
-    second: the app does it in a thread at start, not in the first frame
-    that it rasterises.
+    The app does it in a thread at start, not in the first frame that it
+    rasterises.
     """
-    if fill_engine(engine) == "numba" and _compiled_fill() is not None:
-        _compiled_fill().warm()
+    fill_engine(engine)
 
 
 @functools.cache
 def _compiled_fill():
-    """:mod:`app.fastfill`, or None where numba is installed but does not import (built for another numpy
-    release, say): said once in the log, and fills paint with their numpy passes instead."""
+    """:mod:`app.fastfill` with its kernels compiled (or loaded from numba's cache), or None where numba is
+    installed but does not work (built for another numpy release, llvmlite unable to compile, say): said once
+    in the log, and fills paint with their numpy passes instead."""
     try:
         from . import fastfill
-    except (ImportError, OSError, RuntimeError) as exc:  # numba's and llvmlite's ways of failing to load
-        LOG.warning("numba is installed but does not import (%s): the canvas fill uses numpy instead", exc)
+
+        fastfill.warm()
+    except Exception as exc:  # an optional accelerator: whatever stops it, the numpy passes paint the same
+        LOG.warning("numba is installed but does not work here (%s: %s): the canvas fill uses numpy instead",
+                    type(exc).__name__, exc)
         return None
     return fastfill

@@ -171,21 +171,39 @@ def test_warming_up_compiles_what_the_canvas_fill_then_calls():
     assert out.stdout.split() == ["[1,", "1]", "[1,", "1]"]  # one signature each, compiled by the warm-up
 
 
-def test_numba_installed_but_broken_falls_back_to_numpy_and_says_so(monkeypatch, caplog):
-    """numba present but failing to import (e.g. built for another numpy): the fill paints with numpy, logged."""
+def _import_fails(monkeypatch):
     import shapeinterp.app
     monkeypatch.setitem(sys.modules, "shapeinterp.app.fastfill", None)  # importing it now raises ImportError
     monkeypatch.delattr(shapeinterp.app, "fastfill", raising=False)  # (not found as the package's attribute)
+
+
+def _compile_fails(monkeypatch):
+    from shapeinterp.app import fastfill
+
+    def fail():
+        raise RuntimeError("LLVM ERROR: cannot compile here")
+
+    monkeypatch.setattr(fastfill, "warm", fail)
+
+
+@pytest.mark.parametrize("breaks", [_import_fails, _compile_fails])
+def test_numba_installed_but_broken_falls_back_to_numpy_and_says_so(breaks, monkeypatch, caplog):
+    """numba present but failing to import (built for another numpy) or to compile: the fill paints with numpy,
+    logged once, and Pose mode's drag budget is numpy's."""
+    from shapeinterp.app.posing import drag_budget
+    breaks(monkeypatch)
     raster._compiled_fill.cache_clear()
     try:
         with caplog.at_level("WARNING", logger="shapeinterp.app.raster"):
+            raster.warm_fill()  # the app's warm-up thread does not fail
+            assert fill_engine() == "numpy" and fill_engine(load=False) == "numba"
             for engine in ("auto", "numba"):
                 fill = CanvasFill(12, 9, engine=engine)
                 assert fill.engine == "numpy"
                 fill.paint_faces(SQUARE, HALVES, np.ones((2, 4), np.float32))
                 assert (fill.buffer.reshape(9, 12, 4)[..., 3] > 0).sum() == 6
-            raster.warm_fill()  # the app's warm-up thread does not fail either
-        assert caplog.text.count("numba is installed but does not import") == 1
+            assert drag_budget(10_000) == drag_budget(10_000, "numpy")
+        assert caplog.text.count("numba is installed but does not work here") == 1
     finally:
         raster._compiled_fill.cache_clear()
 

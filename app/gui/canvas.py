@@ -283,9 +283,10 @@ class MeshCanvas:
         self.width, self.height = int(width), int(height)
         self.wire_budget = int(wire_budget)
         self.drawing = drawing
-        #: str : who rasterises the fill, "numba" or "numpy" (``app.raster.fill_engine``); may be set before
-        #: the first rasterised frame.
-        self.engine = fill_engine()
+        #: str : who rasterises the fill, "numba" or "numpy" (``app.raster.fill_engine``): numba where it is
+        #: installed until the fill is made and says (the app checks that numba works in a thread at start);
+        #: may be set before the first rasterised frame.
+        self.engine = fill_engine(load=False)
         self.transform = CanvasTransform()
         self._table_color = None
         self._set_table("deviation")
