@@ -440,8 +440,9 @@ class AppState:
         handles = self.seq.keys[k].handles if k is not None else ()
         try:
             self.posing = PoseEditor(self.mesh, start=self.frame().X, handles=handles)
-        except ShapeInterpError:  # handles the solver no longer takes: start without
+        except ShapeInterpError as exc:  # handles the solver does not take (from a scene file): start without
             self.posing = PoseEditor(self.mesh, start=self.frame().X)
+            self._notice_text(f"key {k + 1}'s handles are not used: {exc}")
         self._frame = None
         LOG.info("pose mode at t=%.3f", self.time)
         self._changed()

@@ -398,7 +398,7 @@ class _Checker:
     def handles(self, value, where):
         if not isinstance(value, list):
             self.fail(f"{where}.handles", f"expected a list of handles, got {_what(value)}")
-        handles = []
+        handles, seen = [], {}
         for j, handle in enumerate(value):
             if is_integer(handle) and handle >= 0:
                 handles.append(int(handle))
@@ -407,6 +407,11 @@ class _Checker:
             else:
                 self.fail(f"{where}.handles[{j}]", "expected a 0-based vertex index (a pin) or a non-empty list of "
                           f"them (a rigid region), got {_what(handle)}")
+            for v in (handles[-1],) if isinstance(handles[-1], int) else handles[-1]:
+                if v in seen:
+                    self.fail(f"{where}.handles[{j}]", f"vertex {v} is in handles[{seen[v]}] already: each vertex "
+                              "may be in one handle, once")
+                seen[v] = j
         return tuple(handles)
 
 

@@ -194,3 +194,26 @@ def test_obj_frames_keep_texture_coordinates(tmp_path):
     out = export_animation(state.export_job(tmp_path / "frames", "obj", "arap", 30, (64, 64), False))
     frame = read_mesh(sorted(out.glob("*.obj"))[1])
     np.testing.assert_allclose(frame.uv, loaded.mesh.uv, atol=1e-9)
+
+
+def test_saved_handles_the_solver_refuses_are_dropped_with_a_notice(tmp_path):
+    """A scene's handles that pass the file's checks but not the solver's (two rigid regions sharing a triangle)
+    leave Pose mode without handles, and the status line says why (they vanished silently)."""
+    from shapeinterp.app.loading import load_input
+    from shapeinterp.core import read_mesh
+    mesh = read_mesh(ASSETS / "bar.obj")
+    a, b, c = (int(v) for v in mesh.faces[0])
+    other = int(next(v for v in mesh.faces[1] if v not in (a, b, c)))
+    scene = tmp_path / "bar.json"
+    scene.write_text(json.dumps({"format": "shapeinterp-scene", "version": 1, "mesh": str(ASSETS / "bar.obj"),
+                                 "keys": [{"time": 0, "pose": None},
+                                          {"time": 1, "pose": str(ASSETS / "bar_bent.txt"),
+                                           "handles": [[a, b], [c, other]]}]}))
+    state = AppState(load_input(ASSETS / "bar.obj", ASSETS / "bar_bent.txt"), ASSETS / "bar.obj",
+                     ASSETS / "bar_bent.txt")
+    assert state.open_scene(scene)
+    state.playback.set_t(1.0)
+    state.toggle_pose_mode()
+    assert state.posing is not None and state.posing.handles == ()
+    assert "key 2's handles are not used: handles[0] and handles[1] are regions that share triangle" in \
+        state.status_message

@@ -53,6 +53,7 @@ EXPECTED = {
     'scene_handles_empty_region.json': (SceneError, 'scene_handles_empty_region.json: keys[0].handles[1]: expected a 0-based vertex index (a pin) or a non-empty list of them (a rigid region), got a list of 0'),
     'scene_handles_float.json': (SceneError, 'scene_handles_float.json: keys[1].handles[0]: expected a 0-based vertex index (a pin) or a non-empty list of them (a rigid region), got 1.5'),
     'scene_handles_object.json': (SceneError, 'scene_handles_object.json: keys[1].handles: expected a list of handles, got an object'),
+    'scene_handles_repeated.json': (SceneError, 'scene_handles_repeated.json: keys[1].handles[2]: vertex 1 is in handles[1] already: each vertex may be in one handle, once'),
     'scene_handles_range.json': (SceneError, 'scene_handles_range.json: keys[1].handles[1]: vertex 99 is not in the mesh, which has 5 vertices (0..4)'),
     'scene_image_no_uv.json': (SceneError, "scene_image_no_uv.json: image: ../mesh_good.obj has no texture coordinates (OBJ 'vt' lines, faces 'f v/vt') to map the image with; give a mesh made by 'shapeinterp mesh', or no image"),
     'scene_image_number.json': (SceneError, "scene_image_number.json: image: expected the mesh's texture image (PNG) or null (a path relative to the scene file), got 12"),
