@@ -458,7 +458,7 @@ def format_scene(scene: Scene, path: str | os.PathLike) -> str:
         if key.turns:
             entry["turns"] = key.turns
         if key.handles:
-            entry["handles"] = [h if isinstance(h, int) else list(h) for h in key.handles]
+            entry["handles"] = [int(h) if is_integer(h) else [int(v) for v in h] for h in key.handles]
         lines.append("    " + json.dumps(entry) + ("," if k < len(scene.keys) - 1 else ""))
     lines += ["  ]", "}"]
     return "\n".join(lines) + "\n"

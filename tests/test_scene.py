@@ -194,6 +194,14 @@ def test_scene_of_builds_the_command_line_scene():
         scene_of("m.obj", ["a", "b"], times=[0, 1])
 
 
+def test_handles_given_as_numpy_integers_are_written_as_json_numbers(tmp_path):
+    keys = (SceneKey(0.0), SceneKey(1.0, handles=(np.int64(2), (np.int32(0), np.int64(1)))))
+    path = tmp_path / "h.json"
+    write_scene(path, Scene(mesh=CORPUS / "mesh_good.obj", keys=keys))
+    assert json.loads(path.read_text())["keys"][1]["handles"] == [2, [0, 1]]
+    assert read_scene(path).keys[1].handles == (2, (0, 1))
+
+
 def test_a_scene_written_from_a_scene_object(tmp_path):
     scene = Scene(mesh=CORPUS / "mesh_good.obj", keys=(SceneKey(0.0), SceneKey(0.5, CORPUS / "pose_good.txt",
                                                                                Easing("hold"))), anchor=(2,))
