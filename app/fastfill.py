@@ -21,7 +21,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["paint", "clear", "warm"]
+__all__ = ["paint", "clear", "shade_bilinear", "warm"]
 
 
 
@@ -107,6 +107,42 @@ def _is_buffer(pixels, lo, hi, width, height):
             and (height == 0 or (lo.min() >= 0 and hi.max() <= width)))
 
 
+def shade_bilinear(index, face, maps, columns, texture):
+    """Bilinearly filtered texture colors of pixels, as ``app.raster.sample_bilinear`` then straight alpha.
+
+    The textured pictures of ``render --texture`` (:class:`app.raster.TexturePainter`): the numpy
+    rasteriser says which face covers each pixel, this colors them, in float64 where numpy's passes work in
+    float32 (so a channel may differ by a level).
+
+    Parameters
+    ----------
+    index, face : (k,) int64 arrays
+        Flat pixel (or sample) indices, ``columns`` per row, and the face covering each.
+    maps : (m, 2, 3) float64 array
+        Each face's affine map from pixel coordinates to texture coordinates (OBJ ``vt``: v up).
+    columns : int
+    texture : (th, tw, 4) float32 array
+        Premultiplied RGBA in [0, 1] (``app.raster.premultiplied``).
+
+    Returns
+    -------
+    (k, 4) uint8 array
+        Straight-alpha RGBA.
+    """
+    index = np.ascontiguousarray(index, dtype=np.int64)
+    face = np.ascontiguousarray(face, dtype=np.int64)
+    maps = np.ascontiguousarray(maps, dtype=np.float64)
+    th, tw = texture.shape[:2]
+    texels = np.ascontiguousarray(texture, dtype=np.float32).reshape(-1, 4)
+    fits = (index.shape == face.shape and index.ndim == 1 and maps.ndim == 3 and maps.shape[1:] == (2, 3)
+            and tw * th > 0 and int(columns) > 0)
+    if not fits or (len(face) and (face.min() < 0 or face.max() >= len(maps))):
+        raise ValueError("fastfill.shade_bilinear: arrays whose shapes or indices do not fit each other")
+    out = np.empty((len(index), 4), np.uint8)
+    _shade_bilinear(index, face, maps, int(columns), texels, int(tw), int(th), out)
+    return out
+
+
 def warm():
     """Compile the kernels, or load them from numba's cache, by painting one triangle each way (about 0.2 s
     from the cache, a second or two without)."""
@@ -116,6 +152,7 @@ def warm():
     paint(S, F, 2, 2, pixels, lo, hi, colors=np.ones((1, 4), np.float32))
     paint(S, F, 2, 2, pixels, lo, hi, maps=np.zeros((1, 2, 3)), texture=np.zeros((1, 1, 4), np.uint8))
     clear(pixels, lo, hi)
+    shade_bilinear(np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros((1, 2, 3)), 2, np.zeros((1, 1, 4), np.float32))
 
 
 # --- the kernels ---------------------------------------------------------------------------
@@ -208,3 +245,31 @@ def _paint_triangles(S, F, width, height, pixels, lo, hi, colors, maps, texels, 
                     t = int(top) * tw + int(col)
                     for c in range(4):
                         pixels[base + i, c] = np.float32(texels[t, c]) * np.float32(1 / 255)
+
+
+@_jit
+def _lerp(a, b, f):
+    return a + (b - a) * f
+
+
+@_jit
+def _shade_bilinear(index, face, maps, columns, texels, tw, th, out):
+    dx = 1 if tw > 1 else 0
+    dy = tw if th > 1 else 0
+    for k in range(len(index)):
+        f = face[k]
+        row = index[k] // columns
+        x, y = index[k] - row * columns + 0.5, row + 0.5
+        u = maps[f, 0, 0] * x + maps[f, 0, 1] * y + maps[f, 0, 2]
+        v = maps[f, 1, 0] * x + maps[f, 1, 1] * y + maps[f, 1, 2]
+        sx = _clamped(u * tw - 0.5, tw - 1.0)  # as sample_bilinear: texel centres, the border repeated
+        sy = _clamped((1.0 - v) * th - 0.5, th - 1.0)
+        x0, y0 = min(int(sx), max(tw - 2, 0)), min(int(sy), max(th - 2, 0))
+        fx, fy = sx - x0, sy - y0
+        i = y0 * tw + x0
+        alpha = _lerp(_lerp(texels[i, 3], texels[i + dx, 3], fx), _lerp(texels[i + dy, 3], texels[i + dy + dx, 3], fx), fy)
+        scale = 255.0 / alpha if alpha > 0 else 0.0  # premultiplied to straight, as app.raster._straight
+        for c in range(3):
+            value = _lerp(_lerp(texels[i, c], texels[i + dx, c], fx), _lerp(texels[i + dy, c], texels[i + dy + dx, c], fx), fy)
+            out[k, c] = np.uint8(min(value * scale + 0.5, 255.0))
+        out[k, 3] = np.uint8(min(alpha * 255.0 + 0.5, 255.0))

@@ -697,14 +697,22 @@ class TexturePainter:
         RGBA image, straight alpha (as Pillow gives it).
     antialias : bool
         Smooth the outline (:meth:`Raster.fringe`).
+    engine : {"auto", "numba", "numpy"}
+        Who colors the covered pixels (:func:`fill_engine`): the compiled
+        bilinear lookup of :mod:`app.fastfill` (a channel may differ by a
+        level from numpy's float32 passes), or numpy; coverage and the
+        outline's fringe are numpy's either way.
     """
 
-    def __init__(self, F, uv, texture, antialias=True):
+    def __init__(self, F, uv, texture, antialias=True, engine="auto"):
         uv = np.asarray(uv, dtype=np.float64)
         self.faces = as_faces(F, len(uv))
         self.uv = _uv(uv, len(uv))
         self.texture = premultiplied(_texture(texture))
         self.boundary = Boundary.of(self.faces) if antialias else None
+        #: str : "numba" or "numpy" (:func:`fill_engine`).
+        self.engine = fill_engine(engine)
+        self._fast = _compiled_fill() if self.engine == "numba" else None
 
     def render(self, P, size, order=None, samples=1):
         """The mesh at screen positions ``P`` on a transparent ``size`` (width, height) picture.
@@ -729,7 +737,8 @@ class TexturePainter:
         if len(P) != len(self.uv):
             raise ArrayError(f"uv must have shape ({len(P)}, 2), one (u, v) per point, got {self.uv.shape}")
         raster = rasterize(P, self.faces, size[0], size[1], samples=samples, order=order)
-        return _picture(raster, _texture_shader(raster, self.texture, self.uv, np.uint8), self.boundary)
+        return _picture(raster, _texture_shader(raster, self.texture, self.uv, np.uint8, compiled=self._fast),
+                        self.boundary)
 
 
 def render_texture(P, F, uv, texture, size, samples=1, order=None, antialias=True):
@@ -764,16 +773,20 @@ def render_texture(P, F, uv, texture, size, samples=1, order=None, antialias=Tru
     return TexturePainter(F, uv, texture, antialias).render(P, size, order, samples)
 
 
-def _texture_shader(raster, texture, uv, dtype, nearest=False):
+def _texture_shader(raster, texture, uv, dtype, nearest=False, compiled=None):
     """``shade(face, index)``: straight-alpha colors of ``texture`` mapped by ``uv``.
 
     ``texture`` is premultiplied float32 for bilinear filtering, straight
     float32 for ``nearest`` (the texel under each sample, no filtering).
+    ``compiled`` (:mod:`app.fastfill`) colors the covered samples bilinearly
+    into uint8 instead of numpy's passes.
     """
     uv = _uv(uv, len(raster.points))
     G = _affine(raster.points, raster.faces, uv[raster.faces])
 
     def shade(face, index):
+        if index is raster.index and compiled is not None and not nearest and dtype == np.uint8:
+            return compiled.shade_bilinear(index, face, G, raster.grid_shape[1], texture)
         if index is raster.index:
             at = raster.interpolate(uv, _maps=G)
         else:

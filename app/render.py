@@ -196,12 +196,15 @@ class FrameRenderer:
         Draw the triangles textured (the color scale then only labels the
         legend, if any), on a transparent background: :meth:`render`
         returns RGBA.
+    engine : {"auto", "numba", "numpy"}
+        Who colors a texture's pixels (:class:`app.raster.TexturePainter`).
     """
 
     def __init__(self, faces, bounds, size, panels=1, scale=None, outlines=(), legend=None, supersample=SUPERSAMPLE,
-                 wireframe=None, texture=None):
+                 wireframe=None, texture=None, engine="auto"):
         self.faces = np.ascontiguousarray(faces, dtype=np.int64)
-        self._painter = None if texture is None else TexturePainter(self.faces, texture.uv, texture.image)
+        self._painter = None if texture is None else TexturePainter(self.faces, texture.uv, texture.image,
+                                                                    engine=engine)
         wireframe = wireframe_default(len(self.faces)) if wireframe is None else wireframe
         self.wireframe = texture is None and bool(wireframe)
         self.size = (int(size[0]), int(size[1]))

@@ -21,9 +21,10 @@ Cases, each beside its baseline in the same run (interleaved rounds, medians):
 - **app flat fill**: ``CanvasFill.paint_faces`` (the large-mesh fill of issue 11) on the
   5k grid and on ``assets/large.obj`` (49k triangles, the app's default canvas of
   758x705), against the same Pillow baseline.
-- **numba vs numpy**: the app's textured and flat fills painted by the compiled loop
-  (``app/fastfill.py``, the default where numba is installed; the cases above use it)
-  against the numpy passes of ``app/raster.py`` (``CanvasFill(engine="numpy")``).
+- **numba vs numpy**: the textured frame colored by the compiled bilinear lookup and the
+  app's textured and flat fills painted by the compiled loop (``app/fastfill.py``, the
+  default where numba is installed; the cases above use it) against the numpy passes of
+  ``app/raster.py`` (``engine="numpy"``).
 
 Usage (from the repository root)::
 
@@ -125,6 +126,10 @@ def cases():
     textured = FrameRenderer(F, box, size, texture=texture, legend=False)
     coloured = FrameRenderer(F, box, size, legend=False)
     yield "textured frame", len(F), lambda: textured.render([Panel(X)]), lambda: coloured.render([Panel(X)])
+    if textured._painter.engine == "numba":
+        numpy_textured = FrameRenderer(F, box, size, texture=texture, legend=False, engine="numpy")
+        yield ("textured frame, numba vs numpy", len(F), lambda: textured.render([Panel(X)]),
+               lambda: numpy_textured.render([Panel(X)]))
 
     S = fitted(X, *size, box)
     fill = CanvasFill(*size)  # as the app's: no outline nor anti-aliased edge (it draws lines over the edge)

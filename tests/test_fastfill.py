@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 import pytest
 
 from shapeinterp.app import raster
-from shapeinterp.app.raster import CanvasFill, fill_engine
+from shapeinterp.app.raster import CanvasFill, TexturePainter, fill_engine
 from shapeinterp.core.errors import ArrayError
 from shapeinterp.core.optional import MissingDependencyError
 from tests.conftest import skip_or_fail
@@ -154,8 +154,8 @@ def test_warming_up_compiles_what_the_canvas_fill_then_calls():
     code = """if True:
         import numpy as np
         from shapeinterp.app import fastfill
-        from shapeinterp.app.raster import CanvasFill, warm_fill
-        kernels = (fastfill._paint_triangles, fastfill._clear_rows)
+        from shapeinterp.app.raster import CanvasFill, TexturePainter, warm_fill
+        kernels = (fastfill._paint_triangles, fastfill._clear_rows, fastfill._shade_bilinear)
         assert not any(k.signatures for k in kernels)
         warm_fill()
         warmed = [len(k.signatures) for k in kernels]
@@ -164,11 +164,12 @@ def test_warming_up_compiles_what_the_canvas_fill_then_calls():
         P, F, uv = np.array([[1.0, 1.0], [9.0, 2.0], [3.0, 12.0]]), np.array([[0, 1, 2]]), np.zeros((3, 2))
         fill.paint_faces(P, F, np.ones((1, 4), np.float32))
         fill.paint_texture(P, F.astype(np.int32), uv)
+        TexturePainter(F, uv, np.zeros((3, 5, 4), np.uint8)).render(P, (16, 16))
         print(warmed, [len(k.signatures) for k in kernels])
     """
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
-    assert out.stdout.split() == ["[1,", "1]", "[1,", "1]"]  # one signature each, compiled by the warm-up
+    assert out.stdout.split() == ["[1,", "1,", "1]"] * 2  # one signature each, compiled by the warm-up
 
 
 def _import_fails(monkeypatch):
@@ -310,3 +311,31 @@ def test_the_kernels_refuse_arrays_that_do_not_fit_each_other():
         fastfill.clear(pixels, lo, np.full(4, 5, np.int64))
     fastfill.clear(pixels, lo, hi)
     assert not pixels.any()
+
+
+@pytest.mark.parametrize("samples", [1, 2])
+def test_textured_pictures_colored_by_the_compiled_lookup_are_numpys_to_a_level(samples):
+    """render --texture's pixels: the same coverage and fringe, colors within one level of numpy's float32
+    passes, in a few pixels in a thousand."""
+    V, F = jittered_grid(30, 20, (0.0, 0.0, 1.0, 1.0), 0.3, seed=7)
+    P = V @ np.array([[90.0, 25.0], [-20.0, 80.0]]) + [20, 10]
+    rng = np.random.default_rng(8)
+    texture = rng.integers(0, 256, (37, 53, 4), dtype=np.uint8)
+    texture[..., 3] = rng.integers(0, 256, (37, 53))  # transparent texels too
+    fast, slow = (TexturePainter(F, V, texture, engine=engine).render(P, (140, 120), samples=samples).astype(int)
+                  for engine in ("numba", "numpy"))
+    covered = slow[..., 3] > 0
+    assert covered.sum() > 5000
+    assert np.abs(fast - slow).max() <= 1 and (fast != slow).any(axis=2).sum() <= 0.005 * covered.sum()
+
+
+def test_the_compiled_lookup_is_the_texture_at_texel_centres():
+    """A texture shown texel for pixel (each pixel centre on a texel centre) comes back exactly, straight alpha."""
+    texture = np.random.default_rng(9).integers(1, 256, (12, 16, 4), dtype=np.uint8)
+    texture[..., 3] = 255
+    rect = np.array([[2.0, 1.0], [18.0, 1.0], [18.0, 13.0], [2.0, 13.0]])
+    uv = np.array([[0, 1], [1, 1], [1, 0], [0, 0]], float)
+    painter = TexturePainter(HALVES, uv, texture, antialias=False, engine="numba")
+    assert painter.engine == "numba"
+    picture = painter.render(rect, (20, 15))
+    assert np.array_equal(picture[1:13, 2:18], texture)
