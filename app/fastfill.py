@@ -2,18 +2,21 @@
 
 :class:`app.raster.CanvasFill` paints the app's large meshes into a float
 RGBA buffer every frame. Its numpy path builds arrays of spans and of
-pixels and passes over them a dozen times; this module does the same in
-one compiled loop per triangle, about six times faster at 5k triangles
+pixels and passes over them a dozen times; :func:`paint` does the same in
+one compiled loop per triangle, two to four times faster at 5k triangles
 on 800 x 800 (``benchmarks/bench_raster.py`` measures both). It covers
 exactly the pixels the numpy path covers: the same sorting network, the
 same edge crossings in the same floating-point operations, the same
 top-left rule (``app/raster.py``), later triangles over earlier ones; the
 texture is looked up at the texel under each pixel centre ("nearest").
+:func:`shade_bilinear` colors the pixels of ``render --texture``'s
+pictures (:class:`app.raster.TexturePainter`) with bilinear filtering.
 
 numba is optional (the ``fast`` extra): this module imports it, and
-``app.raster.CanvasFill`` imports this module only where numba is
-installed (:func:`app.raster.fill_engine`; else it uses its numpy path). The kernels compile on
-first use and numba caches them on disk where it can.
+``app.raster`` imports this module only where numba is installed and
+works (:func:`app.raster.fill_engine`; else it uses its numpy passes).
+The kernels compile on first use (:func:`warm`) and numba caches them on
+disk where it can.
 """
 
 from __future__ import annotations
