@@ -27,7 +27,6 @@ import numpy as np
 __all__ = ["paint", "clear", "shade_bilinear", "warm"]
 
 
-
 def _jit(function):
     """``numba.njit`` with numba's on-disk cache, or without it where numba finds nowhere to write one (a
     read-only install and no writable home: it refuses ``cache=True`` then, and the kernels are compiled
@@ -86,19 +85,25 @@ def paint(S, F, width, height, pixels, lo, hi, colors=None, maps=None, texture=N
     S = np.ascontiguousarray(S, dtype=np.float64)
     F = np.ascontiguousarray(F, dtype=np.int64)
     width, height, m = int(width), int(height), len(F)
+    # the kernel reads colors or maps and texels, whichever is given; the other is an empty stand-in
     if texture is None:
         colors = np.ascontiguousarray(colors, dtype=np.float32)
-        maps, texels, tw, th = np.zeros((m, 2, 3)), np.zeros((1, 4), np.uint8), 0, 0
+        maps, texels, tw, th = _NO_MAPS, _NO_TEXELS, 0, 0
+        read = colors.shape == (m, 4)
     else:
         th, tw = texture.shape[:2]
         texels = np.ascontiguousarray(texture, dtype=np.uint8).reshape(-1, 4)
-        maps, colors = np.ascontiguousarray(maps, dtype=np.float64), np.zeros((m, 4), np.float32)
+        maps, colors = np.ascontiguousarray(maps, dtype=np.float64), _NO_COLORS
+        read = maps.shape == (m, 2, 3) and tw * th > 0 and len(texels) == tw * th
     # the kernel checks no index: each array it reads or writes is checked against the others here
-    fits = (S.ndim == 2 and S.shape[1] == 2 and F.ndim == 2 and F.shape[1] == 3 and colors.shape == (m, 4)
-            and maps.shape == (m, 2, 3) and len(texels) == max(tw * th, 1) and _is_buffer(pixels, lo, hi, width, height))
+    fits = (S.ndim == 2 and S.shape[1] == 2 and F.ndim == 2 and F.shape[1] == 3 and read
+            and _is_buffer(pixels, lo, hi, width, height))
     if not fits or (m and (F.min() < 0 or F.max() >= len(S))):
         raise ValueError("fastfill.paint: arrays whose shapes, types or indices do not fit each other")
     _paint_triangles(S, F, width, height, pixels, lo, hi, colors, maps, texels, int(tw), int(th))
+
+
+_NO_COLORS, _NO_MAPS, _NO_TEXELS = np.zeros((0, 4), np.float32), np.zeros((0, 2, 3)), np.zeros((0, 4), np.uint8)
 
 
 def _is_buffer(pixels, lo, hi, width, height):

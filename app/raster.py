@@ -917,9 +917,9 @@ class CanvasFill:
         face_rgba : (m, 4) float32 array
             Straight-alpha RGBA in [0, 1] of each face.
         """
-        colors = np.ascontiguousarray(face_rgba, dtype=np.float32)
-        if colors.shape != (len(np.asarray(F)), 4):
-            raise ArrayError(f"face colors must have shape ({len(np.asarray(F))}, 4), got {colors.shape}")
+        colors, m = np.ascontiguousarray(face_rgba, dtype=np.float32), len(F)
+        if colors.shape != (m, 4):
+            raise ArrayError(f"face colors must have shape ({m}, 4), got {colors.shape}")
         self._paint(screen_points, F, lambda raster: (lambda face, index: _take_rows(colors, face)),
                     lambda S, F, pixels: self._fast.paint(S, F, self.w, self.h, pixels, *self._rows, colors=colors))
 

@@ -230,18 +230,20 @@ class WireLines:
                       for _ in trails]
         self._pending = None
 
-    def set(self, X):
-        """Show pose X ((n, 2) world coordinates) from the next :meth:`flush` on."""
+    def _points(self, X):
+        """Each line's points of pose X, as lists."""
         with _lists_untracked():
             points = X[self._order].tolist()
-            self._pending = [points[a:b] for a, b in self._spans]
+            return [points[a:b] for a, b in self._spans]
+
+    def set(self, X):
+        """Show pose X ((n, 2) world coordinates) from the next :meth:`flush` on."""
+        self._pending = self._points(X)
 
     def draw(self, X, color=None):
         """Show pose X now, in ``color`` ((4,) int; default: as it is)."""
-        self.set(X)
-        pending, self._pending = self._pending, None
         style = {} if color is None else {"color": color}
-        for item, points in zip(self.items, pending):
+        for item, points in zip(self.items, self._points(X)):
             _configure(item, points=points, **style)
 
     def flush(self):
@@ -573,7 +575,7 @@ class MeshCanvas:
     def _fill(self):
         if self._splat is None:
             self._splat = RasterFill(self._fill_node, self.width, self.height, engine=self.engine)
-            self.engine = self._splat.fill.engine  # numpy's, where numba is installed but does not import
+            self.engine = self._splat.fill.engine  # numpy's, where numba is installed but does not work
         return self._splat
 
     def _scene(self, poses):
