@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core import Mesh, ShapeInterpError, write_obj, write_pose
-from ..core.deform import ARAPDeformer
+from ..core.deform import ARAPDeformer, handle_members
 from ..core.distortion import Distortion, rigidity_distortion
 from ..core.ideal import RestTriangles
 from ..core.mesh import as_vertices, is_integer
@@ -189,7 +189,7 @@ class PoseEditor:
 
     def handle_vertices(self) -> np.ndarray:
         """(k,) int64 array : every vertex in a handle."""
-        verts = [v for h in self.handles for v in ((h,) if isinstance(h, int) else h)]
+        verts = [v for h in self.handles for v in handle_members(h)]
         return np.array(verts, np.int64)
 
     def handle_at(self, screen_xy, world_to_screen, radius_px=PICK_RADIUS_PX) -> int | None:

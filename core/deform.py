@@ -67,7 +67,7 @@ from .solvers import factor
 from .system import gradient_matrix, hat_gradients, held_matrix, normal_matrix
 
 __all__ = ["ARAPDeformer", "DeformResult", "arap_deform", "DEFAULT_TOL", "DEFAULT_ITERATIONS", "MAX_ITERATIONS",
-           "UPDATE_MAX_VERTICES"]
+           "UPDATE_MAX_VERTICES", "handle_members"]
 
 #: Convergence tolerance of :meth:`ARAPDeformer.solve`: the largest vertex
 #: move of the last iteration, relative to the rest mesh's diagonal.
@@ -223,6 +223,20 @@ class _Corrected:
         y[self._S_new] = b[self._S_new]
         return y
 
+
+
+def handle_members(handle) -> tuple:
+    """The vertices of one handle: ``(v,)`` for a pin ``v``, a region's own vertices as they are.
+
+    Parameters
+    ----------
+    handle : int or sequence of int
+
+    Returns
+    -------
+    tuple of int
+    """
+    return (handle,) if is_integer(handle) else tuple(handle)
 
 class ARAPDeformer:
     """As-rigid-as-possible posing of a mesh by handles; factors once per handle set.
@@ -595,8 +609,7 @@ class ARAPDeformer:
         X[part] += shift[self.labels[part]]
 
     def _members(self, k):
-        h = self.handles[k]
-        return (h,) if is_integer(h) else h
+        return handle_members(self.handles[k])
 
     def _rigid_start(self, x, t):
         """The rest pose moved, per solved component, by the rigid motion best fitting its handles."""

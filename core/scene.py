@@ -52,6 +52,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .anchor import CENTROID, resolve_anchor
+from .deform import handle_members
 from .easing import Easing, parse_easing
 from .errors import AnchorError, ArrayError, InputError, display_path
 from .interpolate import MAX_TURNS, METHODS, WEIGHTS
@@ -407,7 +408,7 @@ class _Checker:
             else:
                 self.fail(f"{where}.handles[{j}]", "expected a 0-based vertex index (a pin) or a non-empty list of "
                           f"them (a rigid region), got {_what(handle)}")
-            for v in (handles[-1],) if isinstance(handles[-1], int) else handles[-1]:
+            for v in handle_members(handles[-1]):
                 if v in seen:
                     self.fail(f"{where}.handles[{j}]", f"vertex {v} is in handles[{seen[v]}] already: each vertex "
                               "may be in one handle, once")
@@ -525,7 +526,7 @@ def load_scene(scene: Scene | str | os.PathLike) -> LoadedScene:
         mirrored.append(pose.mirrored)
     for k, key in enumerate(scene.keys):
         for j, handle in enumerate(key.handles):
-            outside = [v for v in ((handle,) if isinstance(handle, int) else handle) if v >= mesh.n_vertices]
+            outside = [v for v in handle_members(handle) if v >= mesh.n_vertices]
             if outside:
                 raise SceneError(f"vertex {outside[0]} is not in the mesh, which has {mesh.n_vertices} vertices "
                                  f"(0..{mesh.n_vertices - 1})", None if scene.path is None else str(scene.path),
