@@ -85,10 +85,16 @@ def test_every_frame_uses_wholly_one_anchor_while_another_thread_flips_it(anchor
     done = threading.Event()
 
     def draw():
+        # 400 frames, and on until both anchors have shown (waits on state, not on how a busy machine
+        # happens to schedule the two threads: with the flipper starved, 400 frames could all use one)
         try:
-            for i in range(400):
+            seen, i = set(), 0
+            while i < 400 or (len(seen) < 2 and i < 40_000):
                 t = TIMES[i % len(TIMES)]
-                frames.append((t, arap.at(t)))
+                X = arap.at(t)
+                frames.append((t, X))
+                seen.update(a for a in anchors if same(X, refs[a][t]))
+                i += 1
         finally:
             done.set()
 
