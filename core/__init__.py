@@ -19,7 +19,9 @@ from .drawing import DrawingMesher, mesh_drawing
 from .distortion import MEASURE_INFO, MEASURES, Distortion, DistortionSummary, Measure, measure_info
 from .errors import (
     AnchorError,
+    ArgumentError,
     ArrayError,
+    OptionError,
     BinaryFileError,
     ConditionWarning,
     DegenerateTriangleError,
@@ -58,7 +60,7 @@ __all__ = [
     "Distortion", "DistortionSummary", "Measure", "MEASURE_INFO", "MEASURES", "measure_info", "MIRROR_CHOICES",
     "ShapeInterpError", "InputError", "ParseError", "EmptyFileError", "BinaryFileError",
     "FaceIndexError", "DegenerateTriangleError", "VertexCountError", "FaceMismatchError",
-    "LimitError", "ArrayError", "AnchorError", "InputWarning", "MirrorWarning", "MIRROR_OPTION_WORDS",
+    "LimitError", "ArgumentError", "ArrayError", "OptionError", "AnchorError", "InputWarning", "MirrorWarning", "MIRROR_OPTION_WORDS",
     "ConditionWarning", "MAX_COORDINATE",
     "display_path",
     "KeyframeInterpolator", "INTERPOLATIONS", "STRETCHES", "EASINGS", "Easing", "ease", "parse_easing",

@@ -21,7 +21,9 @@ __all__ = [
     "VertexCountError",
     "FaceMismatchError",
     "LimitError",
+    "ArgumentError",
     "ArrayError",
+    "OptionError",
     "AnchorError",
     "InputWarning",
     "MirrorWarning",
@@ -118,8 +120,23 @@ class LimitError(InputError):
     """An input larger than the documented limits (``MAX_*`` in :mod:`core.textio`)."""
 
 
-class ArrayError(ShapeInterpError, ValueError):
+class ArgumentError(ShapeInterpError, ValueError):
+    """A bad argument passed to the API (not a file: those raise :class:`InputError`).
+
+    Every message names the parameter, the value given and what is allowed.
+    """
+
+
+class ArrayError(ArgumentError):
     """An array passed to the API has the wrong shape, type or values."""
+
+
+class OptionError(ArrayError):
+    """An option outside its choices or its range (see :mod:`core.options`).
+
+    A subclass of :class:`ArrayError`, which such options raised before, so
+    code catching that keeps working.
+    """
 
 
 class AnchorError(ArrayError):

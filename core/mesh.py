@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import numbers
 import warnings
 from dataclasses import dataclass, field
 
@@ -11,6 +10,7 @@ from numpy.typing import ArrayLike
 
 from .errors import ArrayError, DegenerateTriangleError
 from .geometry import signed_areas, vertex_components
+from .options import check_integer, is_integer
 
 __all__ = ["Mesh", "as_vertices", "as_faces", "as_integer", "is_integer", "check_start_triangles", "mesh_scale",
            "unit_scale", "MAX_COORDINATE", "first_bad_row", "coordinate_problem"]
@@ -130,11 +130,6 @@ def as_faces(F, n):
     return arr
 
 
-def is_integer(value) -> bool:
-    """True for a Python or numpy integer (not a bool, not an integer-valued float)."""
-    return isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))
-
-
 def as_integer(value, name, minimum=None, maximum=None):
     """Validate an integer argument of the API.
 
@@ -153,17 +148,10 @@ def as_integer(value, name, minimum=None, maximum=None):
 
     Raises
     ------
-    ArrayError
-        Not an integer, or outside the bounds.
+    OptionError
+        Not an integer, or outside the bounds (an :class:`ArrayError`).
     """
-    if not is_integer(value):
-        raise ArrayError(f"{name} must be an integer, got {value!r}")
-    value = int(value)
-    if minimum is not None and value < minimum:
-        raise ArrayError(f"{name} must be at least {minimum}, got {value}")
-    if maximum is not None and value > maximum:
-        raise ArrayError(f"{name} must be at most {maximum}, got {value}")
-    return value
+    return check_integer(name, value, minimum=minimum, maximum=maximum)
 
 
 def unit_scale(V):

@@ -252,7 +252,7 @@ def test_bad_options(small):
         ARAPDeformer(P, F, [0, 14], weights="cotan")
     deformer = ARAPDeformer(P, F, [0, 14])
     T = deformer.anchors + 1
-    with pytest.raises(ArrayError, match="iterations must be at least 0"):
+    with pytest.raises(ArrayError, match="iterations must be an integer >= 0 and <= [0-9]+; got -1"):
         deformer.solve(T, iterations=-1)
     with pytest.raises(ArrayError, match="iterations must be an integer"):
         deformer.solve(T, iterations=2.0)

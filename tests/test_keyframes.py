@@ -337,7 +337,7 @@ def test_bad_keys_name_the_key(keys, message):
     ({"stretch": "exp"}, "stretch must be one of linear, log, got 'exp'"),
     ({"method": "spline"}, "method must be one of linear, arap, got 'spline'"),
     ({"turns": [1, 2]}, "turns must be one integer or one per segment (1), got 2"),
-    ({"turns": 1.5}, "turns must be an integer, got 1.5"),
+    ({"turns": 1.5}, "turns must be an integer >= -1000000 and <= 1000000; got 1.5"),
 ])
 def test_bad_options(options, message):
     P, F = grid_mesh(2, 2)
