@@ -1,63 +1,139 @@
-"""Undo and redo of the user's changes, as a plain value history."""
+"""Undo and redo as a stack of commands (in the manner of Qt's QUndoStack).
+
+A command is an object with ``do()``, ``undo()`` and a ``label``; doing
+it again after an undo is ``do()`` once more. :class:`History` applies
+commands, keeps the undo and redo stacks, and knows which state the
+document is in: every state reached by a new command gets a new number
+(:attr:`History.state`), undo and redo return to the numbers they left, so
+"unsaved changes" is ``state != saved state`` whatever path led there,
+and caches keyed on the state stay valid across undo and redo.
+"""
 
 from __future__ import annotations
 
 from collections import deque
+from dataclasses import dataclass
+from typing import Protocol
 
-__all__ = ["History"]
+__all__ = ["Command", "History", "HISTORY_LIMIT"]
+
+#: Undo steps kept by default.
+HISTORY_LIMIT = 100
+
+
+class Command(Protocol):
+    """One user edit: ``do`` applies it, ``undo`` takes it back exactly."""
+
+    label: str
+
+    def do(self) -> None:
+        """Apply the edit (again, after an undo)."""
+
+    def undo(self) -> None:
+        """Restore the state from before :meth:`do`."""
+
+
+@dataclass
+class _Step:
+    command: Command
+    before: int  # History.state before the command
+    after: int  # and after it
 
 
 class History:
-    """Undo and redo of a value that the user changes step by step (the anchor).
+    """Commands done and undone, with a state number for "modified" and caches.
 
     Parameters
     ----------
     limit : int
-        Number of undo steps kept.
+        Undo steps kept; the oldest are forgotten beyond it.
+
+    Attributes
+    ----------
+    state : int
+        The number of the state the commands have led to (0 at the start).
     """
 
-    def __init__(self, limit=100):
-        self._undo = deque(maxlen=limit)
-        self._redo = []
+    def __init__(self, limit: int = HISTORY_LIMIT):
+        self._undo: deque[_Step] = deque(maxlen=limit)
+        self._redo: list[_Step] = []
+        self._next = 1
+        self.state = 0
+        self._saved: int | None = 0
 
-    def record(self, previous):
-        """Remember the value that a change replaces; clears the redo list."""
-        self._undo.append(previous)
+    def push(self, command: Command, done: bool = False) -> None:
+        """Apply ``command`` (unless ``done``) and make it undoable; the redo stack is cleared.
+
+        Parameters
+        ----------
+        command : Command
+        done : bool
+            The command's effect is in place already (e.g. a drag applied as
+            it happened); only record it.
+        """
+        if not done:
+            command.do()
+        step = _Step(command, self.state, self._next)
+        self._next += 1
+        self._undo.append(step)
         self._redo.clear()
+        self.state = step.after
 
-    def undo(self, current):
-        """The value to go back to, or None; ``current`` becomes redoable."""
+    def undo(self) -> Command | None:
+        """Take back the last command; returns it, or None with nothing to undo."""
         if not self._undo:
             return None
-        self._redo.append(current)
-        return self._undo.pop()
+        step = self._undo.pop()
+        step.command.undo()
+        self._redo.append(step)
+        self.state = step.before
+        return step.command
 
-    def redo(self, current):
-        """The value to go forward to, or None; ``current`` becomes undoable."""
+    def redo(self) -> Command | None:
+        """Apply the last undone command again; returns it, or None with nothing to redo."""
         if not self._redo:
             return None
-        self._undo.append(current)
-        return self._redo.pop()
+        step = self._redo.pop()
+        step.command.do()
+        self._undo.append(step)
+        self.state = step.after
+        return step.command
 
-    def clear(self):
-        """Forget all history (e.g. a new mesh)."""
+    def clear(self) -> None:
+        """Forget every step (a new document); the current state counts as saved."""
         self._undo.clear()
         self._redo.clear()
+        self.state = self._next
+        self._next += 1
+        self._saved = self.state
 
-    def peek_undo(self):
-        """The value an undo would go back to, or None."""
-        return self._undo[-1] if self._undo else None
+    def mark_saved(self) -> None:
+        """The current state is the one on disk."""
+        self._saved = self.state
 
-    def peek_redo(self):
-        """The value a redo would go forward to, or None."""
-        return self._redo[-1] if self._redo else None
+    def mark_unsaved(self) -> None:
+        """No state is on disk (a document made in the app, never saved)."""
+        self._saved = None
 
     @property
-    def can_undo(self):
+    def modified(self) -> bool:
+        """bool : the current state is not the one last saved."""
+        return self.state != self._saved
+
+    @property
+    def can_undo(self) -> bool:
         """bool : an undo step exists."""
         return bool(self._undo)
 
     @property
-    def can_redo(self):
+    def can_redo(self) -> bool:
         """bool : a redo step exists."""
         return bool(self._redo)
+
+    def peek_undo(self) -> Command | None:
+        """The command an undo would take back, or None."""
+        return self._undo[-1].command if self._undo else None
+
+    def peek_redo(self) -> Command | None:
+        """The command a redo would apply again, or None."""
+        return self._redo[-1].command if self._redo else None

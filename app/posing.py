@@ -37,7 +37,7 @@ from .loading import collected_warnings
 from .picking import nearest_vertex
 from .raster import fill_engine
 
-__all__ = ["PoseEditor", "PoseSnapshot", "drag_budget", "DRAG_WORK", "MAX_DRAG_ITERATIONS",
+__all__ = ["PoseEditor", "PoseSnapshot", "PoseChange", "drag_budget", "DRAG_WORK", "MAX_DRAG_ITERATIONS",
            "SETTLE_ITERATIONS", "SETTLE_TOL"]
 
 #: Triangles times iterations of one drag step, by who rasterises the redraw
@@ -64,6 +64,29 @@ def drag_budget(triangles: int, engine: str | None = None) -> int:
     """
     work = DRAG_WORK[fill_engine() if engine is None else engine]
     return int(np.clip(work // max(int(triangles), 1), 1, MAX_DRAG_ITERATIONS))
+
+
+@dataclass(frozen=True, eq=False)
+class PoseChange:
+    """A command of :class:`app.history.History`: one handle added or removed, or one whole drag.
+
+    Attributes
+    ----------
+    editor : PoseEditor
+    before, after : PoseSnapshot
+    label : str
+    """
+
+    editor: "PoseEditor"
+    before: "PoseSnapshot"
+    after: "PoseSnapshot"
+    label: str
+
+    def do(self) -> None:
+        self.editor.restore(self.after)
+
+    def undo(self) -> None:
+        self.editor.restore(self.before)
 
 
 @dataclass(frozen=True, eq=False)
@@ -118,6 +141,7 @@ class PoseEditor:
         self.drag_iterations = drag_budget(mesh.n_faces) if drag_iterations is None else int(drag_iterations)
         X = mesh.vertices.copy() if start is None else as_vertices(start, "start", n=mesh.n_vertices)
         self._state = PoseSnapshot((), np.zeros((0, 2)), X)
+        self.revision = 0  # increases whenever the snapshot changes (the frame cache's key)
         self._deformers: dict[tuple, tuple[ARAPDeformer, tuple]] = {}
         self.history = History(history_limit)
         self.message, self.notes = "", ()
@@ -288,9 +312,12 @@ class PoseEditor:
             return False
         if targets is None:
             targets = np.zeros((0, 2)) if deformer is None else deformer.handle_points(self._state.pose)
+        before = self._state
+        self._set_state(PoseSnapshot(handles, targets, before.pose))
         if record:
-            self.history.record(self._state)
-        self._state = PoseSnapshot(handles, targets, self._state.pose)
+            added = len(handles) > len(before.handles)
+            self.history.push(PoseChange(self, before, self._state, "add handle" if added else "remove handle"),
+                              done=True)
         self.message, self.notes = "", notes
         return True
 
@@ -367,7 +394,7 @@ class PoseEditor:
         if settle:
             self._solve(self._state.targets[k], SETTLE_ITERATIONS, SETTLE_TOL)
         self._drag = None
-        self.history.record(before)
+        self.history.push(PoseChange(self, before, self._state, "drag handle"), done=True)
 
     def move_handle(self, k: int, world_xy, settle: bool = True) -> bool:
         """Move handle k to a target in one step (a drag of one move); one undo step."""
@@ -387,7 +414,7 @@ class PoseEditor:
         except ShapeInterpError as exc:  # a non-finite target
             self.message = str(exc)
             return self.pose
-        self._state = PoseSnapshot(self.handles, targets, result.X)
+        self._set_state(PoseSnapshot(self.handles, targets, result.X))
         self._converged = result.converged
         return self.pose
 
@@ -396,19 +423,21 @@ class PoseEditor:
     def undo(self) -> bool:
         """Go back one step (a handle added or removed, a drag; a drag in progress ends first)."""
         self.end_drag(settle=False)
-        return self._restore(self.history.undo(self._state))
+        return self.history.undo() is not None
 
     def redo(self) -> bool:
         """Redo an undone step."""
         self.end_drag(settle=False)
-        return self._restore(self.history.redo(self._state))
+        return self.history.redo() is not None
 
-    def _restore(self, snapshot):
-        if snapshot is None:
-            return False
+    def restore(self, snapshot: PoseSnapshot) -> None:
+        """Make ``snapshot`` the current state (what undo and redo of a :class:`PoseChange` do)."""
         _, self.notes = self._deformer(snapshot.handles)
+        self._set_state(snapshot)
+
+    def _set_state(self, snapshot):
         self._state = snapshot
-        return True
+        self.revision += 1
 
     # -- output -------------------------------------------------------------------------------------------
 

@@ -11,9 +11,11 @@ import os
 
 import pytest
 
-from shapeinterp.app.loading import default_files, load_input
+from shapeinterp.app.loading import default_files, load_input, loaded_from_arrays
+from shapeinterp.app.state import AppState
 from tests.support.gui import driver
 from tests.support.paths import ASSETS, SEED
+from tests.support.states import square
 
 
 def in_ci():
@@ -56,3 +58,16 @@ def display():
         skip_or_fail(f"GUI tests need Xvfb and xdotool ({missing})")
     with driver.VirtualDisplay() as d:
         yield d
+
+
+@pytest.fixture
+def state(man):
+    """An app state on the bundled man (a fresh one per test)."""
+    return AppState(man, *default_files())
+
+
+@pytest.fixture
+def small():
+    """An app state on a 3 x 3 grid (:func:`tests.support.states.square`)."""
+    mesh, Q = square()
+    return AppState(loaded_from_arrays(mesh, Q), "grid.obj", "grid.txt")

@@ -375,10 +375,10 @@ class App:
             with dpg.tooltip(self.anchor_input):
                 dpg.add_text("a vertex (12), several (3,40: one per part) or centroid; Enter pins it")
             dpg.add_button(label="centroid", callback=lambda *a: st.set_anchor_centroid())
-            self.undo_button = dpg.add_button(label="undo (U)", callback=lambda *a: st.undo_anchor())
+            self.undo_button = dpg.add_button(label="undo (U)", callback=lambda *a: st.undo())
             with dpg.tooltip(self.undo_button):
                 self.undo_tip = dpg.add_text("")
-            self.redo_button = dpg.add_button(label="redo", callback=lambda *a: st.redo_anchor())
+            self.redo_button = dpg.add_button(label="redo", callback=lambda *a: st.redo())
             with dpg.tooltip(self.redo_button):
                 self.redo_tip = dpg.add_text("")
         with dpg.group(horizontal=True):

@@ -1,0 +1,261 @@
+"""The app's file actions: opening meshes, poses and scenes into a new document, saving, the texture.
+
+A mixin of :class:`app.state.AppState`; every action keeps everything as it
+was when it fails, and says why (:attr:`AppState.error` for a file that
+cannot be opened, the status line for a refused action).
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+from ..core import MIRROR_CHOICES, ShapeInterpError, format_scene, load_scene, read_scene, write_pose
+from ..core.mtl import mtl_path_for
+from ..core.options import check_choice
+from .atomic import OutputError, atomic_file
+from .document import Document
+from .loading import collected_warnings, load_mesh, load_pose_for
+from .mesh_cli import mesh_to_files
+from .sequence import Sequence
+
+__all__ = ["FileActions"]
+
+LOG = logging.getLogger(__name__)
+
+
+class FileActions:
+    """Opening and saving (mixed into :class:`app.state.AppState`)."""
+
+    def open_scene(self, path):
+        """Open a scene file (its mesh, keys, fps and interpolation) as a new document; on error keep everything.
+
+        Returns
+        -------
+        bool
+            True if opened; otherwise :attr:`error` holds the message.
+        """
+        try:
+            scene = read_scene(path)
+            with collected_warnings("app") as notes:
+                loaded = load_scene(scene)
+                seq = Sequence.from_scene(loaded)
+        except (ShapeInterpError, OSError) as exc:
+            return self._fail(exc)
+        self.playback.t = 0.0
+        self._install_document(Document(seq, scene.mesh, path, self.mirror), notes, frames=seq.frame_count())
+        self.error = None
+        LOG.info("opened scene %s (%d keys, %g s)", Path(path).name, len(seq.keys), seq.duration)
+        return True
+
+    def save_scene(self, path=None):
+        """Ctrl+S: write the scene file (atomically), and a pose file for each key made in the app.
+
+        Parameters
+        ----------
+        path : str or os.PathLike, optional
+            Default: the file the scene was opened from or saved to last.
+
+        Returns
+        -------
+        bool
+            False (and the status line says why) if it could not be written.
+        """
+        doc = self.document
+        path = path or doc.path
+        if path is None:
+            self.request_open("save_scene")
+            return False
+        path = Path(path)
+        if path.suffix.lower() != ".json":  # a name typed without its extension
+            path = path.with_name(path.name + ".json")
+        try:
+            written = {}
+            for k in doc.seq.unsaved_keys():
+                pose_path = path.with_name(f"{path.stem}.key{k}.txt")
+                with atomic_file(pose_path) as tmp:
+                    write_pose(tmp, doc.seq.keys[k].pose, comments=f"key {k} of {path.name}")
+                written[k] = pose_path
+            with atomic_file(path) as tmp:
+                tmp.write_text(format_scene(doc.scene(path, written), path), encoding="utf-8")  # paths relative to it
+        except (ShapeInterpError, OSError, OutputError) as exc:
+            return self._notice(exc)
+        doc.saved_as(path, written)
+        if self.recent is not None:
+            self.recent.add(str(path), "")
+        self.status_message = f"saved {path.name}" + (f" and {len(written)} pose file(s) beside it" if written else "")
+        LOG.info("%s", self.status_message)
+        self._changed()
+        return True
+
+    # ------------------------------------------------------------------ texture
+
+    def texture(self):
+        """The mesh's texture (its image through its texture coordinates), or None without one.
+
+        Read once per document; an image that cannot be read is said once in
+        the status line and the mesh has no texture.
+
+        Returns
+        -------
+        app.render.Texture or None
+        """
+        try:
+            return self.document.texture()
+        except ShapeInterpError as exc:
+            self._notice(exc)
+            return None
+
+    def new_mesh_from_image(self, image):
+        """File > New mesh from image: mesh a drawing, write it beside the image, open it textured.
+
+        The OBJ (with texture coordinates) and its ``.mtl`` go next to the
+        image as ``NAME_mesh.obj`` (``NAME_mesh2.obj``, ... if taken), so a
+        scene can refer to them; the end pose is the mesh itself, ready for
+        Pose mode. On any error everything stays as it was.
+
+        Returns
+        -------
+        bool
+        """
+        image = Path(image)
+        out = next(p for p in (image.with_name(f"{image.stem}_mesh{k or ''}.obj") for k in range(1000))
+                   if not p.exists() and not mtl_path_for(p).exists())
+        try:
+            with collected_warnings("app") as notes:
+                mesh_to_files(image, out)
+        except (ShapeInterpError, OSError, OutputError) as exc:
+            return self._fail(exc)
+        if not self.load_files(out, out):
+            return False
+        self.warnings = tuple(dict.fromkeys((*self.warnings, *notes)))
+        self.show_texture()
+        self.status_message = f"meshed {image.name}: {self.n_faces} triangles, written to {out.name}"
+        LOG.info("%s", self.status_message)
+        return True
+
+    def show_texture(self):
+        """T: draw the mesh's texture image on it; refused (in words) for a mesh without one."""
+        if self.texture() is None:
+            return self._notice_text(f"{Path(self.mesh_path).name} has no texture: mesh a drawing with "
+                                     "'shapeinterp mesh IMAGE' (or File > New mesh from image)") or False
+        self.display.set_color("texture")
+        return True
+
+    # ------------------------------------------------------------------ meshes and poses
+
+    def read_mesh(self, mesh_path):
+        """Read and check a mesh before its pose is asked for; shows the error if it fails.
+
+        Parameters
+        ----------
+        mesh_path : str or os.PathLike
+
+        Returns
+        -------
+        (core.Mesh, tuple of str) or None
+            The mesh and its warnings, for :meth:`load_files`; None (and
+            :attr:`error` holds the message) if it cannot be used.
+        """
+        try:
+            return load_mesh(mesh_path, interface="app")
+        except (ShapeInterpError, OSError) as exc:
+            self._fail(exc)
+            return None
+
+    def load_files(self, mesh_path, pose_path, mesh=None):
+        """Load a new mesh and end pose as a new document; on any error keep everything as it was.
+
+        Parameters
+        ----------
+        mesh_path, pose_path : str or os.PathLike
+        mesh : (core.Mesh, tuple of str), optional
+            The mesh already read by :meth:`read_mesh` from ``mesh_path``.
+
+        Returns
+        -------
+        bool
+            True if loaded; otherwise :attr:`error` holds the message.
+        """
+        try:
+            mesh = load_mesh(mesh_path, interface="app") if mesh is None else mesh
+            loaded = load_pose_for(mesh[0], pose_path, self.mirror, interface="app", mesh_warnings=mesh[1])
+            self._install(loaded, mesh_path, pose_path, anchor=None, mirror=self.mirror)
+        except (ShapeInterpError, OSError) as exc:
+            return self._fail(exc)
+        self.error = None
+        LOG.info("loaded %s", self.describe_files())
+        return True
+
+    def open_recent(self, index):
+        """Load the ``index``-th entry of :attr:`recent` (File > Open recent): a mesh and pose, or a scene.
+
+        Returns
+        -------
+        bool
+            As :meth:`load_files`.
+        """
+        first, pose = self.recent.entries[int(index)]
+        return self.open_scene(first) if not pose else self.load_files(first, pose)
+
+    def set_mirror(self, mirror):
+        """Choose how the end pose's mirroring is handled, and reload the pose with it.
+
+        Parameters
+        ----------
+        mirror : {"auto", "never", "flip-y", "flip-x"}
+            One of :data:`core.MIRROR_CHOICES`.
+
+        Returns
+        -------
+        bool
+            False (and :attr:`error` says why) if the pose cannot be reloaded;
+            the previous choice is kept then.
+        """
+        check_choice("mirror", mirror, MIRROR_CHOICES)
+        if not self.seq_is_two_pose():
+            return self._notice_text("a scene's keys keep the mirror choice they were read with "
+                                     "(\"mirror\" per key in the scene file)") or False
+        if self.load_pose(self.pose_path, mirror):
+            LOG.info("mirror %s", mirror)
+            return True
+        return False
+
+    def load_pose(self, pose_path, mirror=None):
+        """Load a new end pose for the current mesh; on error keep everything.
+
+        Parameters
+        ----------
+        pose_path : str or os.PathLike
+        mirror : str, optional
+            How to read it (default: the current choice, :attr:`mirror`).
+
+        Returns
+        -------
+        bool
+        """
+        mirror = self.mirror if mirror is None else mirror
+        try:
+            loaded = load_pose_for(self.mesh, pose_path, mirror, interface="app")
+            if self.seq_is_two_pose():
+                self._install(loaded, self.mesh_path, pose_path, anchor=self.anchor, mirror=mirror)
+            elif not self._edit(f"pose of key {len(self.seq.keys)} from {Path(pose_path).name}",
+                                lambda seq: seq.with_pose(len(seq.keys) - 1, loaded.pose.positions, str(pose_path),
+                                                          mirror)):
+                return False  # a sequence's other keys are kept: the pose replaces its last key's
+        except (ShapeInterpError, OSError) as exc:
+            return self._fail(exc)
+        self.error = None
+        LOG.info("loaded pose %s", Path(pose_path).name)
+        return True
+
+    def _fail(self, exc):
+        self.error = str(exc) or type(exc).__name__
+        LOG.error("%s", self.error)
+        self._changed()
+        return False
+
+    def dismiss_error(self):
+        """Close the error message."""
+        self.error = None
+        self._changed()

@@ -1,0 +1,22 @@
+"""Small app states for tests: a grid mesh with a rotated, stretched end pose."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from shapeinterp.core import Mesh
+
+__all__ = ["square"]
+
+
+def square(n=3):
+    """A small n x n grid mesh and a rotated, stretched end pose: ``(core.Mesh, (n*n, 2) array)``."""
+    x, y = np.meshgrid(np.arange(n, dtype=float), np.arange(n, dtype=float))
+    V = np.column_stack([x.ravel(), y.ravel()])
+    idx = np.arange(n * n).reshape(n, n)
+    a, b, c, d = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()
+    F = np.concatenate([np.column_stack([a, b, c]), np.column_stack([a, c, d])])
+    angle = 0.8
+    R = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+    Q = (V * [1.5, 1.0]) @ R.T + [3.0, 1.0]
+    return Mesh.from_arrays(V, F), Q
