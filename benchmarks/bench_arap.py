@@ -5,7 +5,7 @@ method runs in a fresh worker process (so that its peak memory can be read
 from the kernel): its setup is timed, then frames at 10 times in (0, 1) and
 3 times outside [0, 1], each solved. The methods' frames are compared with ours. Runs are
 repeated (``--rounds``) interleaved and the medians reported; ratios are
-within the same run. The table goes into README.md between
+within the same run. The table goes into docs/performance.md between
 ``<!-- bench:arap:start -->`` and ``<!-- bench:arap:end -->``.
 
 Methods (see ``baselines.py``):
@@ -20,7 +20,7 @@ Usage (from the repository root)::
 
     .venv/bin/python benchmarks/bench_arap.py                      # 1k,10k,100k,1m
     .venv/bin/python benchmarks/bench_arap.py --sizes 1k,100k
-    .venv/bin/python benchmarks/bench_arap.py --quick --no-readme  # CI: small sizes
+    .venv/bin/python benchmarks/bench_arap.py --quick --no-docs  # CI: small sizes
 """
 
 from __future__ import annotations
@@ -240,7 +240,7 @@ def evaluate(results):
 
 
 def targets_line(results, quick=False):
-    """The README's line on the targets.
+    """The line on the targets, under the table.
 
     Parameters
     ----------
@@ -343,12 +343,13 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sizes", default="1k,10k,100k,1m", help="triangle counts, e.g. 1k,10k,100k,1m")
     parser.add_argument("--quick", action="store_true", help="small sizes for CI (about half a minute)")
-    parser.add_argument("--no-readme", action="store_true", help="print the table, leave README.md alone")
+    parser.add_argument("--no-docs", "--no-readme", dest="no_docs", action="store_true",
+                        help="print the table, leave docs/performance.md alone (--no-readme: the old name)")
     parser.add_argument("--rounds", type=int, default=None, help="runs per method (default 5; 1 with --quick)")
     parser.add_argument("--dense-max-vertices", type=int, default=None,
                         help="largest mesh for baseline (a) (default 6000, 1200 with --quick)")
     parser.add_argument("--json", default=None, help="also write the results as JSON here "
-                        "(default benchmarks/results/arap.json unless --no-readme)")
+                        "(default benchmarks/results/arap.json unless --no-docs)")
     parser.add_argument("--worker", help=argparse.SUPPRESS)
     parser.add_argument("--mesh", help=argparse.SUPPRESS)
     parser.add_argument("--out", help=argparse.SUPPRESS)
@@ -373,7 +374,7 @@ def main(argv=None):
         shutil.rmtree(tmp, ignore_errors=True)
     text = markdown(results, info, command, args.rounds, quick=args.quick)
     print(text)
-    publish("arap", text, command, info, results, args.json, args.no_readme)
+    publish("arap", text, command, info, results, args.json, args.no_docs)
     bad = [(kind, res["size_label"], row["max_diff"]) for res in results
            for kind, row in res["rows"].items() if row["max_diff"] > TOLERANCE]
     if bad:

@@ -24,13 +24,13 @@ Three measurements, on bars meshed by ``meshes.bent_bar`` (Triangle, 4 x 1):
    factored anew (time, and how far apart the poses end).
 
 Times are medians over ``--rounds`` interleaved rounds; ratios are within
-the run. The table goes into README.md between ``<!-- bench:deform:start -->``
-and ``<!-- bench:deform:end -->`` (unless ``--no-readme``).
+the run. The table goes into docs/performance.md between ``<!-- bench:deform:start -->``
+and ``<!-- bench:deform:end -->`` (unless ``--no-docs``).
 
 Usage (from the repository root)::
 
     .venv/bin/python benchmarks/bench_deform.py
-    .venv/bin/python benchmarks/bench_deform.py --quick --no-readme   # CI: smaller, one round
+    .venv/bin/python benchmarks/bench_deform.py --quick --no-docs   # CI: smaller, one round
 """
 
 from __future__ import annotations
@@ -275,10 +275,11 @@ def markdown(results, info, command):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="smaller sizes, one round (CI)")
-    parser.add_argument("--no-readme", action="store_true", help="print the table, leave README.md alone")
+    parser.add_argument("--no-docs", "--no-readme", dest="no_docs", action="store_true",
+                        help="print the table, leave docs/performance.md alone (--no-readme: the old name)")
     parser.add_argument("--rounds", type=int, default=None, help="rounds (default 5; 1 with --quick)")
     parser.add_argument("--json", default=None, help="also write the results as JSON here "
-                        "(default benchmarks/results/deform.json unless --no-readme)")
+                        "(default benchmarks/results/deform.json unless --no-docs)")
     args = parser.parse_args(argv)
     rounds = args.rounds or (1 if args.quick else 5)
     sizes = (13_000,) if args.quick else (13_000, 130_000)
@@ -291,7 +292,7 @@ def main(argv=None):
     info, command = machine(), command_line(__file__)
     text = markdown(results, info, command)
     print(text)
-    publish("deform", text, command, info, results, args.json, args.no_readme)
+    publish("deform", text, command, info, results, args.json, args.no_docs)
     bad = [row for row in results["iterations"] if not row["max_diff"] <= TOLERANCE]
     if bad:
         print(f"ours and libigl disagree beyond {TOLERANCE:g}: {bad}", file=sys.stderr)

@@ -5,13 +5,13 @@ to a temporary folder by ``core.write_obj`` (``v x y 0`` with 6 decimals,
 ``f a b c``); the 1.3-million-triangle file is about 44 MB. Both readers
 run alternately in this one process (``--rounds`` times, medians reported)
 and must return the same vertices and faces; each one's peak memory is read in a fresh process.
-The table goes into README.md between ``<!-- bench:io:start -->`` and
+The table goes into docs/performance.md between ``<!-- bench:io:start -->`` and
 ``<!-- bench:io:end -->``.
 
 Usage (from the repository root)::
 
     .venv/bin/python benchmarks/bench_io.py                      # 100k and 1.3M triangles
-    .venv/bin/python benchmarks/bench_io.py --quick --no-readme  # CI: small sizes
+    .venv/bin/python benchmarks/bench_io.py --quick --no-docs  # CI: small sizes
 """
 
 from __future__ import annotations
@@ -145,10 +145,11 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sizes", default="100k,1.3m", help="triangle counts, e.g. 100k,1.3m")
     parser.add_argument("--quick", action="store_true", help="small sizes for CI (a few seconds)")
-    parser.add_argument("--no-readme", action="store_true", help="print the table, leave README.md alone")
+    parser.add_argument("--no-docs", "--no-readme", dest="no_docs", action="store_true",
+                        help="print the table, leave docs/performance.md alone (--no-readme: the old name)")
     parser.add_argument("--rounds", type=int, default=None, help="runs per reader (default 3; 1 with --quick)")
     parser.add_argument("--json", default=None, help="also write the results as JSON here "
-                        "(default benchmarks/results/io.json unless --no-readme)")
+                        "(default benchmarks/results/io.json unless --no-docs)")
     parser.add_argument("--worker", help=argparse.SUPPRESS)
     parser.add_argument("--path", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
@@ -167,7 +168,7 @@ def main(argv=None):
         shutil.rmtree(tmp, ignore_errors=True)
     text = markdown(results, info, command, rounds)
     print(text)
-    publish("io", text, command, info, results, args.json, args.no_readme)
+    publish("io", text, command, info, results, args.json, args.no_docs)
     if not all(r["same_result"] for r in results):
         print("read_mesh and the line-by-line parser disagree", file=sys.stderr)
         return 1

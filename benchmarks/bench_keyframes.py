@@ -18,14 +18,14 @@ Runs are repeated (``--rounds``) interleaved, two-key and the sequences back
 to back in alternating order, and each ratio is the median of the rounds'
 ratios. The frame targets are judged in one more worker per round that
 builds all three and times their frames in turn (the load of the shared
-machine changes from one process to the next). The table goes into README.md between ``<!-- bench:keyframes:start -->``
+machine changes from one process to the next). The table goes into docs/performance.md between ``<!-- bench:keyframes:start -->``
 and ``<!-- bench:keyframes:end -->``.
 
 Usage (from the repository root)::
 
     .venv/bin/python benchmarks/bench_keyframes.py                      # 100k and 1M triangles
     .venv/bin/python benchmarks/bench_keyframes.py --sizes 100k
-    .venv/bin/python benchmarks/bench_keyframes.py --quick --no-readme  # CI: small sizes, one round
+    .venv/bin/python benchmarks/bench_keyframes.py --quick --no-docs  # CI: small sizes, one round
 """
 
 from __future__ import annotations
@@ -232,10 +232,11 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sizes", default="100k,1m", help="triangle counts, e.g. 100k,1m")
     parser.add_argument("--quick", action="store_true", help="small sizes for CI (a few seconds)")
-    parser.add_argument("--no-readme", action="store_true", help="print the table, leave README.md alone")
+    parser.add_argument("--no-docs", "--no-readme", dest="no_docs", action="store_true",
+                        help="print the table, leave docs/performance.md alone (--no-readme: the old name)")
     parser.add_argument("--rounds", type=int, default=None, help="runs per method (default 5; 1 with --quick)")
     parser.add_argument("--json", default=None, help="also write the results as JSON here "
-                        "(default benchmarks/results/keyframes.json unless --no-readme)")
+                        "(default benchmarks/results/keyframes.json unless --no-docs)")
     parser.add_argument("--worker", help=argparse.SUPPRESS)
     parser.add_argument("--mesh", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
@@ -254,7 +255,7 @@ def main(argv=None):
         shutil.rmtree(tmp, ignore_errors=True)
     text = markdown(results, info, command, args.rounds, quick=args.quick)
     print(text)
-    publish("keyframes", text, command, info, results, args.json, args.no_readme)
+    publish("keyframes", text, command, info, results, args.json, args.no_docs)
     bad = [res["size_label"] for res in results if res["two_key_max_diff"] > TOLERANCE]
     if bad:
         print(f"two-key sequences differ from ARAPInterpolator by more than {TOLERANCE:g}: {bad}", file=sys.stderr)

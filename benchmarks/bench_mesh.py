@@ -13,13 +13,13 @@ costs and what it saves in boundary edges (and so in triangles).
 Each is run ``--rounds`` times, alternating, medians reported.
 
 The target of issue 14 (a 1000 x 1000 image at 5,000 triangles in at most
-2 s) is judged on the full run. The table goes into README.md between
+2 s) is judged on the full run. The table goes into docs/performance.md between
 ``<!-- bench:mesh:start -->`` and ``<!-- bench:mesh:end -->``.
 
 Usage (from the repository root)::
 
     .venv/bin/python benchmarks/bench_mesh.py                      # 1000 px at 5k, 2000 px at 20k
-    .venv/bin/python benchmarks/bench_mesh.py --quick --no-readme  # CI: 300 px at 1k, one round
+    .venv/bin/python benchmarks/bench_mesh.py --quick --no-docs  # CI: 300 px at 1k, one round
 """
 
 from __future__ import annotations
@@ -149,10 +149,11 @@ def markdown(results, info, command, rounds, quick):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="a small image for CI (a second or two)")
-    parser.add_argument("--no-readme", action="store_true", help="print the table, leave README.md alone")
+    parser.add_argument("--no-docs", "--no-readme", dest="no_docs", action="store_true",
+                        help="print the table, leave docs/performance.md alone (--no-readme: the old name)")
     parser.add_argument("--rounds", type=int, default=None, help="runs per method (default 5; 1 with --quick)")
     parser.add_argument("--json", default=None, help="also write the results as JSON here "
-                        "(default benchmarks/results/mesh.json unless --no-readme)")
+                        "(default benchmarks/results/mesh.json unless --no-docs)")
     args = parser.parse_args(argv)
     sizes = QUICK if args.quick else FULL
     rounds = args.rounds or (1 if args.quick else 5)
@@ -165,7 +166,7 @@ def main(argv=None):
         shutil.rmtree(tmp, ignore_errors=True)
     text = markdown(results, info, command, rounds, args.quick)
     print(text)
-    publish("mesh", text, command, info, results, args.json, args.no_readme)
+    publish("mesh", text, command, info, results, args.json, args.no_docs)
     return 0
 
 

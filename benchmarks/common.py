@@ -1,5 +1,6 @@
 """Shared by the benchmark scripts: machine description, peak-memory probes,
-fresh worker processes, and writing a table between README markers."""
+fresh worker processes, and writing a table between the markers of
+docs/performance.md."""
 
 from __future__ import annotations
 
@@ -13,16 +14,19 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-README = ROOT / "README.md"
+#: The page the benchmark tables are written into.
+PERFORMANCE = ROOT / "docs" / "performance.md"
 
 __all__ = [
     "ROOT",
+    "PERFORMANCE",
     "machine",
     "machine_line",
     "command_line",
     "PeakMemory",
     "run_worker",
-    "write_readme_block",
+    "write_doc_block",
+    "publish",
     "median",
 ]
 
@@ -143,32 +147,32 @@ def run_worker(script, args, timeout=None):
     return json.loads(lines[-1])
 
 
-def write_readme_block(name, text, readme=README):
-    """Put ``text`` between ``<!-- bench:NAME:start -->`` and ``<!-- bench:NAME:end -->``.
+def write_doc_block(name, text, page=PERFORMANCE):
+    """Put ``text`` between ``<!-- bench:NAME:start -->`` and ``<!-- bench:NAME:end -->`` in ``page``.
 
-    A README without them gets the pair appended at the end, under a
-    "## Performance" heading (added if missing).
+    A page without them gets the pair appended at the end, under a
+    "## Other benchmarks" heading (added if missing).
     """
     start, end = f"<!-- bench:{name}:start -->", f"<!-- bench:{name}:end -->"
-    content = readme.read_text() if readme.exists() else ""
+    content = page.read_text() if page.exists() else "# Performance\n"
     if start not in content or end not in content:
         content = content.rstrip("\n") + "\n\n"
-        if "## Performance" not in content:
-            content += "## Performance\n\n"
+        if "## Other benchmarks" not in content:
+            content += "## Other benchmarks\n\n"
         content += f"{start}\n{end}\n"
     pattern = re.compile(re.escape(start) + r".*?" + re.escape(end), re.S)
     content = pattern.sub(lambda _: f"{start}\n{text.strip()}\n{end}", content, count=1)
-    readme.write_text(content)
+    page.write_text(content)
 
 
-def publish(name, text, command, info, results, json_path=None, no_readme=False):
-    """Write a benchmark's results: JSON (``json_path``, else ``results/NAME.json``) and the README block.
+def publish(name, text, command, info, results, json_path=None, no_docs=False):
+    """Write a benchmark's results: JSON (``json_path``, else ``results/NAME.json``) and its block in docs/performance.md.
 
-    With ``no_readme`` (and no ``json_path``) nothing is written: quick runs only print.
+    With ``no_docs`` (and no ``json_path``) nothing is written: quick runs only print.
     """
-    path = json_path or (None if no_readme else str(Path(__file__).resolve().parent / "results" / f"{name}.json"))
+    path = json_path or (None if no_docs else str(Path(__file__).resolve().parent / "results" / f"{name}.json"))
     if path:
         Path(path).parent.mkdir(parents=True, exist_ok=True)
         Path(path).write_text(json.dumps({"command": command, "machine": info, "results": results}, indent=1))
-    if not no_readme:
-        write_readme_block(name, text)
+    if not no_docs:
+        write_doc_block(name, text)
