@@ -42,7 +42,7 @@ from .atomic import OutputError, atomic_file
 from .loading import collected_warnings, load_mesh, load_pose_for
 from .picking import nearest_vertex
 from .posing import PoseEditor
-from .mesh_cli import mesh_to_files
+from .meshing import mesh_to_files
 from .render import Texture
 from ..core.mtl import mtl_path_for
 from .playback import Playback

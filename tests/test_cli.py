@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from shapeinterp.app import cli
+from shapeinterp.app.cli import jobs
 from shapeinterp.app.loading import default_files, load_input
 from shapeinterp.app.state import AppState
 from shapeinterp.core import read_mesh, read_pose
@@ -195,7 +195,7 @@ def test_unexpected_error_is_one_line_unless_debugging(capsys, tmp_path, monkeyp
     def boom(job, progress=None, cancelled=None):
         raise RuntimeError("something broke\nsecond line")
 
-    monkeypatch.setattr(cli, "export_animation", boom)
+    monkeypatch.setattr(jobs, "export_animation", boom)
     code, _, err = run(capsys, "render", MAN, POSE, "--out", tmp_path / "a.gif")
     assert code == 1
     one_error(err, "RuntimeError: something broke", "--log-level debug")
@@ -208,7 +208,7 @@ def test_interrupt_exits_130(capsys, tmp_path, monkeypatch):
     def interrupted(job, progress=None, cancelled=None):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli, "export_animation", interrupted)
+    monkeypatch.setattr(jobs, "export_animation", interrupted)
     code, _, err = run(capsys, "export", MAN, POSE, "--out", tmp_path / "d")
     assert code == 130
     one_error(err, "interrupted")

@@ -190,8 +190,8 @@ def render_with_stderr(tmp_path, pty, *extra, delay=None):
     Returns (seconds, stdout, what reached stderr): stderr is a pseudo-terminal with ``pty``, else a pipe.
     """
     start_cli = ["-m", "shapeinterp"] if delay is None else [
-        "-c", f"import sys, shapeinterp.app.cli as c; c.PROGRESS_DELAY_S = {float(delay)!r}; "
-              "sys.exit(c.main(sys.argv[1:]))"]
+        "-c", f"import sys, shapeinterp.app.cli as c, shapeinterp.app.cli.jobs as j; "
+              f"j.PROGRESS_DELAY_S = {float(delay)!r}; sys.exit(c.main(sys.argv[1:]))"]
     argv = [sys.executable, *start_cli, "render", LARGE, LARGE_POSE, "--frames", "6", "--size", "160x160",
             "--out", str(tmp_path / "a.gif"), *extra]
     if not pty:

@@ -558,7 +558,7 @@ def test_the_pslg_has_no_repeated_vertex_nor_overlapping_segment():
 
 def test_an_svg_mesh_is_textured_with_its_painting(tmp_path, capsys):
     """The .mtl names a PNG painted from the SVG's shapes in their colors (Pillow cannot read an SVG)."""
-    from shapeinterp.app.mesh_cli import mesh_to_files
+    from shapeinterp.app.meshing import mesh_to_files
     from shapeinterp.core.svg_outline import PICTURE_SIDE, svg_picture
 
     path = tmp_path / "abutting.svg"

@@ -9,7 +9,7 @@ import pytest
 from PIL import Image
 from scipy.ndimage import binary_dilation, map_coordinates
 
-from shapeinterp.app import cli
+from shapeinterp.app.cli import jobs
 from shapeinterp.app.export import ExportJob, ExportOptionError, export_animation
 from shapeinterp.app.loading import default_files, load_input
 from shapeinterp.app.render import FrameRenderer, Panel, Texture
@@ -128,7 +128,7 @@ def test_render_texture_needs_texture_coordinates(capsys, tmp_path):
 def test_render_texture_writes_a_transparent_picture(capsys, tmp_path, monkeypatch, textured_man):
     man, uv, image = textured_man
     mesh = dataclasses.replace(man.mesh, uv=uv)  # the man with texture coordinates
-    monkeypatch.setattr(cli, "load_input", lambda *args: dataclasses.replace(load_input(*args), mesh=mesh))
+    monkeypatch.setattr(jobs, "load_input", lambda *args: dataclasses.replace(load_input(*args), mesh=mesh))
     mesh_path, pose = default_files()
     code, out, err = run(capsys, "render", mesh_path, pose, "--texture", image, "--t", "0,1",
                          "--size", "100x100", "--out", tmp_path / "sheet.png")

@@ -22,31 +22,30 @@ Needs the ``mesh`` extra: ``pip install 'shapeinterp[mesh]'``.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import logging
 import math
 import os
 from pathlib import Path
 
-from ..core import display_path, textio
-from ..core.drawing import AUTO_SIMPLIFY_MAX_PX, DrawingMesher, is_vector_drawing
-from ..core.image_outline import ALPHA_THRESHOLD, MIN_PART_PX, SIMPLIFY_PX
-from ..core.mtl import format_mtl, mtl_path_for
-from ..core.obj import format_obj
-from ..core.svg_outline import FLATTEN_TOLERANCE, svg_picture
-from ..core.triangulate import MAX_MIN_ANGLE_DEG, MAX_TRIANGLES, MIN_ANGLE_DEG
-from .atomic import OutputError, atomic_file, check_file_target
-from .limits import Range
-from .loading import collected_warnings
-from .logs import PREFIX
+from ...core import display_path
+from ...core.drawing import AUTO_SIMPLIFY_MAX_PX
+from ...core.image_outline import ALPHA_THRESHOLD, MIN_PART_PX, SIMPLIFY_PX
+from ...core.svg_outline import FLATTEN_TOLERANCE
+from ...core.triangulate import MAX_MIN_ANGLE_DEG, MAX_TRIANGLES, MIN_ANGLE_DEG
+from ..atomic import OutputError
+from ..limits import Range
+from ..loading import collected_warnings
+from ..logs import PREFIX
+from ..meshing import DEFAULT_TRIANGLES, mesh_to_files
+from .arguments import add_globals, whole
 
 __all__ = ["add_parser", "run", "TRIANGLES", "DEFAULT_TRIANGLES"]
 
 _LOG = logging.getLogger(__name__)
 
-#: Triangle counts that ``--triangles`` accepts, and the count without ``--triangles`` or ``--max-area``.
+#: Triangle counts that ``--triangles`` accepts (without ``--triangles`` or ``--max-area``:
+#: :data:`app.meshing.DEFAULT_TRIANGLES`).
 TRIANGLES = Range(1, MAX_TRIANGLES, integer=True)
-DEFAULT_TRIANGLES = 2000
 #: ``--min-angle`` in degrees.
 MIN_ANGLE = Range(0, MAX_MIN_ANGLE_DEG)
 #: ``--alpha-threshold``: a fraction of full opacity.
@@ -73,9 +72,7 @@ def _simplify(text):
 
 
 def _triangles(text):
-    from .cli import _whole  # the command line's whole-number option type (cli imports this module)
-
-    return _whole(text, "triangles", TRIANGLES)
+    return whole(text, "triangles", TRIANGLES)
 
 
 def _area(text):
@@ -134,62 +131,8 @@ def add_parser(sub):
     parser.add_argument("--flatten", type=lambda t: _number(t, "SVG units", TOLERANCE), default=FLATTEN_TOLERANCE,
                         metavar="TOL", help=f"SVG: largest distance between a curve and its straight pieces "
                         f"(default: {FLATTEN_TOLERANCE:g})")
+    add_globals(parser, suppress=True)
     return parser
-
-
-def mesh_to_files(image, out, triangles=DEFAULT_TRIANGLES, max_area=None, min_angle=MIN_ANGLE_DEG, **outline):
-    """Mesh a drawing and write the OBJ (with ``vt``) and its ``.mtl`` beside it, each atomically.
-
-    An SVG drawing's picture is painted into a PNG of the OBJ's name
-    (:func:`core.svg_outline.svg_picture`), the texture the ``.mtl`` names.
-
-    Parameters
-    ----------
-    image : pathlib.Path
-        The drawing (PNG or SVG).
-    out : pathlib.Path
-        The ``.obj`` to write; the ``.mtl`` gets its name (:func:`core.mtl.mtl_path_for`).
-    triangles, max_area, min_angle
-        As in :meth:`core.drawing.DrawingMesher.mesh`.
-    **outline
-        ``alpha_threshold``, ``simplify``, ``min_part``, ``background``, ``flatten`` of
-        :class:`core.drawing.DrawingMesher` (default: its own).
-
-    Returns
-    -------
-    mesh : core.Mesh
-        Its ``image`` is the texture the ``.mtl`` names.
-    mtl : pathlib.Path
-
-    Raises
-    ------
-    InputError, OutputError, MissingDependencyError
-    """
-    out, image = Path(out), Path(image)
-    mtl = mtl_path_for(out)
-    picture = out.with_suffix(".png") if is_vector_drawing(image) else image  # an SVG is not a texture: its painting is
-    for target in (out, mtl, *([picture] if picture != image else [])):
-        check_file_target(target)
-    mesher = DrawingMesher(image, **outline)
-    mesh = mesher.mesh(triangles, max_area, min_angle)
-    if mesh.n_faces > textio.MAX_FACES:
-        raise OutputError(f"{mesh.n_faces} triangles, more than the readers' limit of {textio.MAX_FACES}")
-    size = mesher.outline
-    comments = [f"shapeinterp mesh of {display_path(image.name)}: {mesh.n_vertices} vertices, "
-                f"{mesh.n_faces} triangles, min angle {min_angle:g} deg",
-                f"coordinates: pixels of the {size.width:g} x {size.height:g} picture, y up; "
-                f"vt = (x / {size.width:g}, y / {size.height:g})"]
-    if picture != image:
-        from PIL import Image
-
-        with atomic_file(picture) as tmp:
-            Image.fromarray(svg_picture(image), "RGBA").save(tmp, format="PNG")
-    with atomic_file(mtl) as tmp:
-        tmp.write_text(format_mtl(picture, mtl), encoding="utf-8", newline="\n")
-    with atomic_file(out) as tmp:
-        tmp.write_text(format_obj(mesh.vertices, mesh.faces, comments, uv=mesh.uv, mtllib=mtl.name),
-                       encoding="utf-8", newline="\n")
-    return dataclasses.replace(mesh, image=str(picture)), mtl
 
 
 def run(args):
