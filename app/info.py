@@ -12,7 +12,7 @@ from ..core import MEASURES, display_path
 from .export import make_interpolator
 from .loading import collected_warnings
 
-__all__ = ["info_report", "format_info", "distortion_lines"]
+__all__ = ["info_report", "format_info", "distortion_lines", "distortion_summary"]
 
 
 def info_report(loaded, mirror="auto", anchor=None, weights="uniform", samples=101, turns=0):
@@ -52,12 +52,26 @@ def info_report(loaded, mirror="auto", anchor=None, weights="uniform", samples=1
         "max_rotation": {"degrees": float(theta[worst]), "triangle": worst},
         "turns": int(turns),
         "distortion": {"samples": int(samples), "anchor": arap.anchor, "weights": weights,
-                       "linear": _summary(linear, samples), "arap": _summary(arap, samples)},
+                       "linear": distortion_summary(linear, samples), "arap": distortion_summary(arap, samples)},
         "warnings": list(loaded.warnings) + notes,
     }
 
 
-def _summary(interp, samples):
+def distortion_summary(interp, samples):
+    """The max and mean of each distortion measure over ``samples`` times, as the ``info`` report gives them.
+
+    Parameters
+    ----------
+    interp : Interpolator
+        Anything with ``distortion_summary(samples)`` (a two-pose or a key interpolator).
+    samples : int
+
+    Returns
+    -------
+    dict
+        ``{measure: {"max": float or None, "mean": float or None}, "inverted_max": int}``; None
+        stands for a value that is not finite (JSON has no infinity).
+    """
     summary = interp.distortion_summary(samples)
     out = {name: {"max": _finite(np.max(summary.max[name])), "mean": _finite(np.mean(summary.mean[name]))}
            for name in MEASURES}

@@ -18,7 +18,7 @@ from ..core.keyframes import frame_count
 from ..core import ArrayError, parse_easing
 from ..core import LoadedScene, Scene, display_path, format_scene, load_scene, read_scene, scene_of
 from .atomic import atomic_file
-from .info import _summary, distortion_lines
+from .info import distortion_lines, distortion_summary
 from .loading import collected_warnings
 
 __all__ = ["SCENE_SUFFIX", "is_scene_file", "wants_scene", "scene_from_inputs", "load_scene_input",
@@ -198,7 +198,8 @@ def scene_info_report(loaded: LoadedScene, warnings=(), samples=101, **options) 
         "keys": [{"time": key.time, "pose": None if key.pose is None else str(key.pose),
                   "easing": key.easing.spec, "mirrored": mirrored, "turns": turn}
                  for key, mirrored, turn in zip(scene.keys, loaded.mirrored, (*arap.turns, 0))],
-        "distortion": {"samples": int(samples), "linear": _summary(linear, samples), "arap": _summary(arap, samples)},
+        "distortion": {"samples": int(samples), "linear": distortion_summary(linear, samples),
+                       "arap": distortion_summary(arap, samples)},
         "warnings": list(warnings) + notes,
     }
 
