@@ -7,7 +7,7 @@ one compiled loop per triangle, two to four times faster at 5k triangles
 on 800 x 800 (``benchmarks/bench_raster.py`` measures both). It covers
 exactly the pixels the numpy path covers: the same sorting network, the
 same edge crossings in the same floating-point operations, the same
-top-left rule (``app/raster.py``), later triangles over earlier ones; the
+top-left rule (``app/raster/``), later triangles over earlier ones; the
 texture is looked up at the texel under each pixel centre ("nearest").
 :func:`shade_bilinear` colors the pixels of ``render --texture``'s
 pictures (:class:`app.raster.TexturePainter`) with bilinear filtering.
@@ -179,7 +179,7 @@ def _clear_rows(pixels, lo, hi):
 
 @_jit
 def _first_centre(v, limit):
-    """Smallest k with k + 0.5 >= v, clipped to 0..limit, 0 for NaN (as ``app.raster._first_centre``):
+    """Smallest k with k + 0.5 >= v, clipped to 0..limit, 0 for NaN (as the scan conversion of ``app.raster.spans``):
     never an index outside the picture, whatever the corners."""
     k = np.ceil(v - 0.5)
     if k >= limit:
@@ -191,7 +191,7 @@ def _first_centre(v, limit):
 
 @_jit
 def _clamped(v, high):
-    """v clipped to [0, high], 0 for NaN (a texture map that overflowed): as ``app.raster._texel``."""
+    """v clipped to [0, high], 0 for NaN (a texture map that overflowed): as the texel lookup of ``app.raster.texture``."""
     if v >= high:
         return high
     if v > 0.0:
@@ -215,7 +215,7 @@ def _paint_triangles(S, F, width, height, pixels, lo, hi, colors, maps, texels, 
         area2 = (x1 - x0) * (y2 - y0) - (y1 - y0) * (x2 - x0)
         if not np.isfinite(area2) or area2 == 0:
             continue
-        if y0 > y1:  # the sorting network of app.raster._sorted_by_y: (0, 1), (1, 2), (0, 1)
+        if y0 > y1:  # the sorting network of app.raster.spans: (0, 1), (1, 2), (0, 1)
             x0, x1, y0, y1 = x1, x0, y1, y0
         if y1 > y2:
             x1, x2, y1, y2 = x2, x1, y2, y1
@@ -276,7 +276,7 @@ def _shade_bilinear(index, face, maps, columns, texels, tw, th, out):
         fx, fy = sx - x0, sy - y0
         i = y0 * tw + x0
         alpha = _lerp(_lerp(texels[i, 3], texels[i + dx, 3], fx), _lerp(texels[i + dy, 3], texels[i + dy + dx, 3], fx), fy)
-        scale = 255.0 / alpha if alpha > 0 else 0.0  # premultiplied to straight, as app.raster._straight
+        scale = 255.0 / alpha if alpha > 0 else 0.0  # premultiplied to straight, as app.raster.draw.straight
         for c in range(3):
             value = _lerp(_lerp(texels[i, c], texels[i + dx, c], fx), _lerp(texels[i + dy, c], texels[i + dy + dx, c], fx), fy)
             out[k, c] = np.uint8(min(value * scale + 0.5, 255.0))

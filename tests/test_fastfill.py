@@ -1,4 +1,4 @@
-"""The compiled canvas fill (app/fastfill.py) paints the pixels the numpy passes of app/raster.py paint."""
+"""The compiled canvas fill (app/fastfill.py) paints the pixels the numpy passes of app/raster/ paint."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 import pytest
 
 from shapeinterp.app import raster
+from shapeinterp.app.raster import engines
 from shapeinterp.app.raster import CanvasFill, TexturePainter, fill_engine
 from shapeinterp.core.errors import ArrayError
 from shapeinterp.core.optional import MissingDependencyError
@@ -193,7 +194,7 @@ def test_numba_installed_but_broken_falls_back_to_numpy_and_says_so(breaks, monk
     logged once, and Pose mode's drag budget is numpy's."""
     from shapeinterp.app.posing import drag_budget
     breaks(monkeypatch)
-    raster._compiled_fill.cache_clear()
+    engines.compiled_fill.cache_clear()
     try:
         with caplog.at_level("WARNING", logger="shapeinterp.app.raster"):
             raster.warm_fill()  # the app's warm-up thread does not fail
@@ -206,7 +207,7 @@ def test_numba_installed_but_broken_falls_back_to_numpy_and_says_so(breaks, monk
             assert drag_budget(10_000) == drag_budget(10_000, "numpy")
         assert caplog.text.count("numba is installed but does not work here") == 1
     finally:
-        raster._compiled_fill.cache_clear()
+        engines.compiled_fill.cache_clear()
 
 
 def test_the_kernels_work_where_numba_has_nowhere_to_cache_them():

@@ -1,4 +1,4 @@
-"""The numpy triangle rasteriser (app/raster.py) on tiny analytic cases."""
+"""The numpy triangle rasteriser (app/raster/) on tiny analytic cases."""
 
 from __future__ import annotations
 
@@ -326,7 +326,8 @@ def test_the_canvas_fill_samples_a_texture(engine):
 @pytest.mark.parametrize("args, words", [
     ((np.zeros((3, 3)), [[0, 1, 2]], 4, 4), "shape (n, 2)"),
     ((np.zeros((3, 2)), [[0, 1, 3]], 4, 4), "outside 0..2"),
-    ((np.zeros((3, 2)), [[0, 1, 2]], 0, 4), "at least 1"),
+    ((np.zeros((3, 2)), [[0, 1, 2]], 0, 4), "width must be an integer >= 1; got 0"),
+    ((np.zeros((3, 2)), [[0, 1, 2]], 4, 4, 0), "samples must be an integer >= 1; got 0"),
 ])
 def test_bad_input_is_refused_clearly(args, words):
     with pytest.raises(ArrayError, match=words.replace("(", r"\(").replace(")", r"\)")):
