@@ -44,14 +44,14 @@ from .interpolate import METHOD_LABELS, METHODS, WEIGHTS, ARAPInterpolator, Line
 from .keyframes import INTERPOLATIONS, STRETCHES, KeyframeInterpolator
 from .mesh import MAX_COORDINATE, Mesh
 from .mtl import format_mtl
-from .obj import ObjFrames, format_obj, parse_obj, read_mesh, write_obj
+from .obj import ObjFrames, format_obj, parse_obj, read_mesh, write_mesh, write_obj
 from .optional import MissingDependencyError
 from .outline import EmptyDrawingError
 from .pose import MIRROR_CHOICES, Pose, format_pose, load_pose, parse_keyframe, read_pose, write_pose
 from .scene import LoadedScene, Scene, SceneError, SceneKey, format_scene, load_scene, read_scene, scene_of, write_scene
 
 __all__ = [
-    "read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames", "format_mtl",
+    "read_mesh", "write_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames", "format_mtl",
     "mesh_drawing", "DrawingMesher", "EmptyDrawingError", "MissingDependencyError",
     "read_pose", "load_pose", "parse_keyframe", "format_pose", "write_pose", "Mesh", "Pose",
     "ARAPDeformer", "DeformResult", "arap_deform",

@@ -24,9 +24,10 @@ anything it does not handle (mixed polygon sizes, relative indices, a line
 it cannot convert), the exact line-by-line parser takes over, so every error
 still names its line.
 
-:func:`format_obj` / :func:`write_obj` write what :func:`read_mesh` reads:
-``#`` comment lines, then ``v x y 0`` per vertex, then ``f a b c``
-(1-based) per triangle.
+This module reads, with the fast parser; the line-by-line parser is
+:mod:`core.objlines`, the writing :mod:`core.objwrite` (:func:`format_obj`,
+:func:`write_obj`, :func:`write_mesh`, :class:`ObjFrames`, importable from
+here too) and the materials :mod:`core.mtl`.
 """
 
 from __future__ import annotations
@@ -34,27 +35,19 @@ from __future__ import annotations
 import io
 import os
 import warnings
-from collections.abc import Iterable
 
 import numpy as np
-from numpy.typing import ArrayLike
 
-from .errors import ArrayError, EmptyFileError, FaceIndexError, InputWarning, LimitError, ParseError, display_path
-from .mesh import (
-    MAX_COORDINATE,
-    Mesh,
-    as_faces,
-    as_vertices,
-    check_start_triangles,
-    coordinate_problem,
-    first_bad_row,
-    mesh_scale,
-)
 from . import textio
-from .mtl import MATERIAL, MaterialRefs, format_mtl, image_of, material_refs, mtl_path_for
-from .textio import as_path, comment_lines, join_lines, read_bytes, to_text, write_text, xy_lines
+from .errors import EmptyFileError, InputWarning, LimitError, display_path
+from .mesh import Mesh, check_start_triangles, first_bad_row, mesh_scale
+from .mtl import image_of, material_refs
+from .objlines import bad_vertex, parse_lines, resolve_corners, triangulate_corners, vertex_uv
+from .objwrite import ObjFrames, format_obj, write_mesh, write_obj
+from .textio import as_path, read_bytes, to_text
 
-__all__ = ["read_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames", "ObjData"]
+__all__ = ["read_mesh", "parse_obj", "parse_obj_data", "ObjData", "format_obj", "write_obj", "write_mesh", "ObjFrames",
+           "LOADTXT_ONLY_BLANKS"]
 
 _SPACE, _TAB, _NL, _HASH, _SLASH = 32, 9, 10, 35, 47
 _VT, _FF = 11, 12  # vertical tab, form feed: whitespace to bytes.split() (9..12 are TAB, LF, VT, FF)
@@ -215,147 +208,17 @@ def parse_obj_data(data: bytes | str, path: str = "<string>") -> ObjData:
     if triangles > textio.MAX_FACES:
         raise LimitError(f"{triangles} triangles, more than the limit of {textio.MAX_FACES}", path)
     _check_finite(coords, vlines, path)
-    corners = _resolve(corners, counts, flines, nv_before, len(coords), path)
-    faces, face_lines = _triangulate(corners, counts, flines)
-    uv, uv_note = (None, None) if texture is None else _vertex_uv(texture, faces, face_lines, counts, flines,
+    corners = resolve_corners(corners, counts, flines, nv_before, len(coords), path)
+    faces, face_lines = triangulate_corners(corners, counts, flines)
+    uv, uv_note = (None, None) if texture is None else vertex_uv(texture, faces, face_lines, counts, flines,
                                                                               len(coords), path)
     return ObjData(coords, vlines, faces, face_lines, int(np.count_nonzero(counts > 3)), uv, uv_note, materials)
 
 
-class ObjFrames:
-    """OBJ text of many poses of one mesh: the faces are checked and formatted once.
 
-    Parameters
-    ----------
-    F : (m, 3) int array_like
-        0-based triangle corners, written 1-based as ``f a b c``.
-    n : int
-        Number of vertices of every pose.
-    uv : (n, 2) float64 array_like, optional
-        Texture coordinates per vertex, written as ``vt u v`` (one per
-        vertex, in vertex order) with faces ``f a/a b/b c/c``.
-    mtllib : str, optional
-        An MTL file name (see :mod:`core.mtl`) written as ``mtllib NAME``,
-        with ``usemtl`` of its material before the faces.
-
-    Raises
-    ------
-    ArrayError
-        ``F`` or ``uv`` invalid (see :func:`core.mesh.as_faces`,
-        :func:`core.mesh.as_vertices`), an ``mtllib`` that is not one line.
-
-    Examples
-    --------
-    >>> frames = ObjFrames(mesh.faces, mesh.n_vertices)    # doctest: +SKIP
-    >>> text = frames.format(X, comments="frame 3")         # doctest: +SKIP
-    """
-
-    def __init__(self, F: ArrayLike, n: int, uv: ArrayLike | None = None, mtllib: str | None = None):
-        self.n = int(n)
-        F1 = (as_faces(F, self.n) + 1).tolist()
-        self.uv = None if uv is None else as_vertices(uv, "uv", n=self.n)
-        if mtllib is not None and (not isinstance(mtllib, str) or not mtllib.strip()
-                                   or any(c in mtllib for c in "#\n\r\0")):
-            raise ArrayError(f"mtllib must be a file name on one line without '#', got {mtllib!r}")
-        self._head = [] if mtllib is None else [f"mtllib {mtllib}"]
-        self._use = [] if mtllib is None else [f"usemtl {MATERIAL}"]
-        if self.uv is None:
-            faces = [f"f {a} {b} {c}" for a, b, c in F1]
-        else:
-            faces = [f"f {a}/{a} {b}/{b} {c}/{c}" for a, b, c in F1]
-        self._faces = join_lines(self._use + faces)
-
-    def format(self, V: ArrayLike, comments: str | Iterable[str] = (), precision: int | None = None) -> str:
-        """The OBJ text of pose V (see :func:`format_obj`)."""
-        V = as_vertices(V, n=self.n)
-        lines = comment_lines(comments) + self._head + [f"v {xy} 0" for xy in xy_lines(V, precision)]
-        if self.uv is not None:
-            lines += [f"vt {uv}" for uv in xy_lines(self.uv, precision)]
-        return join_lines(lines) + self._faces
-
-    def write(self, path: str | os.PathLike[str], V: ArrayLike, comments: str | Iterable[str] = (),
-              precision: int | None = None) -> None:
-        """Write pose V as an OBJ file (see :func:`write_obj`)."""
-        write_text(path, self.format(V, comments, precision))
-
-
-def format_obj(V: ArrayLike, F: ArrayLike, comments: str | Iterable[str] = (),
-               precision: int | None = None, uv: ArrayLike | None = None, mtllib: str | None = None) -> str:
-    """The OBJ text of a 2D triangle mesh, as :func:`read_mesh` reads it.
-
-    Parameters
-    ----------
-    V : (n, 2) float64 array_like
-        Vertex positions, written as ``v x y 0``.
-    F : (m, 3) int array_like
-        0-based triangle corners, written 1-based as ``f a b c``.
-    comments : str or iterable of str
-        Header lines, written first as ``# text``.
-    precision : int, optional
-        None: reading the text gives ``V`` (and ``uv``) bit for bit; N: N
-        fixed decimals (see :func:`core.textio.xy_lines`).
-    uv : (n, 2) float64 array_like, optional
-        Texture coordinates per vertex: ``vt u v`` lines (the i-th is vertex
-        i's) and faces ``f a/a b/b c/c``.
-    mtllib : str, optional
-        Material library to name (``mtllib NAME`` and ``usemtl image``); the
-        file itself is :func:`core.mtl.format_mtl`'s.
-
-    Returns
-    -------
-    str
-        The file's text, every line ended by LF.
-
-    Raises
-    ------
-    ArrayError
-        ``V``, ``F`` or ``uv`` invalid (see :func:`core.mesh.as_vertices`,
-        :func:`core.mesh.as_faces`), a comment that is not text, or a bad
-        ``precision`` or ``mtllib``.
-    """
-    V = as_vertices(V)
-    return ObjFrames(F, len(V), uv, mtllib).format(V, comments, precision)
-
-
-def write_obj(path: str | os.PathLike[str], V: ArrayLike, F: ArrayLike,
-              comments: str | Iterable[str] = (), precision: int | None = None, uv: ArrayLike | None = None,
-              image: str | os.PathLike[str] | None = None) -> None:
-    """Write a 2D triangle mesh as an OBJ file (UTF-8, LF line ends).
-
-    Not atomic (see :func:`core.textio.write_text`): replacing a file
-    safely is the caller's job (the app uses ``app/atomic.py``).
-
-    Parameters
-    ----------
-    path : str or os.PathLike
-    V : (n, 2) float64 array_like
-    F : (m, 3) int array_like
-        0-based.
-    comments : str or iterable of str
-    precision : int, optional
-        See :func:`format_obj`.
-    uv : (n, 2) float64 array_like, optional
-        Texture coordinates per vertex (see :func:`format_obj`).
-    image : str or os.PathLike, optional
-        The image ``uv`` refers to: an MTL file naming it is written beside
-        (``path`` with suffix ``.mtl``, see :func:`core.mtl.mtl_path_for`)
-        and named by the OBJ. Needs ``uv``.
-
-    Raises
-    ------
-    ArrayError
-        As :func:`format_obj`, or ``image`` without ``uv``; nothing is
-        written then.
-    OSError
-        The file cannot be written.
-    """
-    if image is not None and uv is None:
-        raise ArrayError("an image needs texture coordinates: give uv too")
-    mtl = None if image is None else mtl_path_for(path)
-    text = format_obj(V, F, comments, precision, uv, None if mtl is None else mtl.name)
-    if mtl is not None:
-        write_text(mtl, format_mtl(image, mtl))
-    write_text(path, text)
+def _parse_slow(lines, path):
+    """The exact line-by-line parser, for what the fast one does not handle (:func:`core.objlines.parse_lines`)."""
+    return parse_lines(lines, path)
 
 
 def _check_counts(buf, path):
@@ -602,317 +465,7 @@ def _xyz(table):
     return out
 
 
-def _parse_slow(lines, path):
-    """Exact line-by-line parser: every problem is reported with its line."""
-    coords, vlines = [], []
-    corners, counts, flines, nv_before = [], [], [], []
-    tex = _SlowTexture(path)
-    materials = []
-    for number, line in enumerate(lines, 1):
-        parts = line.split(b"#", 1)[0].split()
-        if not parts:
-            continue
-        key = parts[0]
-        if key == b"vt":
-            tex.add_vt(parts, number)
-        elif key in (b"mtllib", b"usemtl"):
-            value = line.split(b"#", 1)[0].strip()[len(key):].strip()
-            materials.append((key.decode(), number, value.decode("utf-8", "replace")))
-        elif key == b"v":
-            coords.append(_vertex(parts, path, number, len(coords) + 1))
-            vlines.append(number)
-            if len(coords) > textio.MAX_VERTICES:
-                raise LimitError(f"more than the limit of {textio.MAX_VERTICES} vertices", path, number)
-        elif key == b"f":
-            if len(parts) < 4:
-                raise FaceIndexError(
-                    f"face has {len(parts) - 1} corners, expected at least 3 vertex indices", path, number
-                )
-            corners.extend(_corner(tok, path, number, i) for i, tok in enumerate(parts[1:], 1))
-            tex.add_face(parts, number)
-            counts.append(len(parts) - 1)
-            flines.append(number)
-            nv_before.append(len(coords))
-            if len(corners) > 3 * textio.MAX_FACES:
-                raise LimitError(f"more than the limit of {textio.MAX_FACES} triangles", path, number)
-    return (
-        np.array(coords, dtype=np.float64).reshape(-1, 3),
-        np.array(vlines, dtype=np.int64),
-        np.array(corners, dtype=np.int64),
-        np.array(counts, dtype=np.int64),
-        np.array(flines, dtype=np.int64),
-        np.array(nv_before, dtype=np.int64),
-        tex.result(),
-        MaterialRefs.from_lines(materials),
-    )
-
-
-class _SlowTexture:
-    """The texture coordinates that the exact parser collects line by line.
-
-    Problems are not errors: the first one is kept as a note, and the
-    texture coordinates are then dropped (see the module's text).
-    """
-
-    def __init__(self, path):
-        self.path = path
-        self.uvt, self.lines, self.corners, self.before = [], [], [], []
-        self.note = None
-
-    def _problem(self, number, what):
-        if self.note is None:
-            self.note = f"{display_path(self.path)}:{number}: {what}; {_DROPPED}"
-
-    def add_vt(self, parts, number):
-        row = [float("nan"), float("nan")]
-        values = []
-        for tok in parts[1:3]:
-            try:
-                if b"_" in tok:
-                    raise ValueError
-                values.append(float(tok))
-            except ValueError:
-                self._problem(number, f"expected a number in 'vt u v', found {_show(tok)}")
-                break
-        else:
-            if values:
-                row = values + [0.0] * (2 - len(values))  # 'vt u': v is 0
-            else:
-                self._problem(number, "'vt' without coordinates, expected 'vt u v'")
-        self.uvt.append(row)
-        self.lines.append(number)
-        if len(self.uvt) > textio.MAX_VERTICES:
-            raise LimitError(f"more than the limit of {textio.MAX_VERTICES} texture coordinates", self.path,
-                             number)
-
-    def add_face(self, parts, number):
-        self.before.append(len(self.uvt))
-        for i, tok in enumerate(parts[1:], 1):
-            fields = tok.split(b"/")
-            index = 0  # none
-            if len(fields) > 1 and fields[1]:
-                try:
-                    if b"_" in fields[1]:
-                        raise ValueError
-                    index = int(fields[1])
-                except ValueError:
-                    self._problem(number, f"expected an integer texture index for corner {i} ('f a/t ...'), "
-                                          f"found {_show(tok)}")
-                if index == 0 or not -(2**62) < index < 2**62:
-                    self._problem(number, f"corner {i} has texture index {fields[1].decode(errors='replace')}, "
-                                          f"expected 1..{max(1, len(self.uvt))} (a 'vt' line) or a negative "
-                                          f"index counting back")
-                    index = 0
-            self.corners.append(index)
-
-    def result(self):
-        """``(uvt, vt lines, texture corners, texture coordinates before each face, note)``, or None."""
-        if not self.uvt:
-            return None
-        return (np.array(self.uvt, dtype=np.float64).reshape(-1, 2), np.array(self.lines, dtype=np.int64),
-                np.array(self.corners, dtype=np.int64), np.array(self.before, dtype=np.int64), self.note)
-
-
-_DROPPED = "the texture coordinates are dropped (the mesh is read without them)"
-
-
-def _vertex_uv(texture, faces, face_lines, counts, flines, n, path):
-    """One texture coordinate per vertex from the corners' texture indices.
-
-    Parameters
-    ----------
-    texture : tuple
-        ``(uvt (k, 2), vt lines (k,), texture index per corner (0: none),
-        vt count before each face line or None, note or None)``.
-    faces : (m, 3) int64 array
-        The resolved, fan-triangulated vertex corners.
-    face_lines : (m,) int64 array
-        Line of each triangle.
-    counts, flines : (p,) int64 arrays
-        Corners and line of each ``f`` line.
-    n : int
-        Number of vertices.
-    path : str
-
-    Returns
-    -------
-    uv : (n, 2) float64 array or None
-        (0, 0) for vertices that no face uses.
-    note : str or None
-        Why there are none, if the file has texture coordinates.
-    """
-    uvt, vt_lines, tex, before, note = texture
-    if note is not None:
-        return None, note
-    if not tex.any():
-        return None, None  # 'vt' lines that no face uses: nothing to keep, nothing lost
-    where = display_path(path)
-    line_of = np.repeat(flines, counts)
-    corner_no = np.arange(len(tex)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
-    if not tex.all():
-        k = int(np.flatnonzero(tex == 0)[0])
-        return None, (f"{where}:{line_of[k]}: corner {corner_no[k]} has no texture index ('f a/t ...') while "
-                      f"other corners have one; {_DROPPED}")
-    limit = np.full(len(tex), len(uvt)) if before is None else np.where(tex < 0, np.repeat(before, counts),
-                                                                         len(uvt))
-    resolved = np.where(tex < 0, limit + tex, tex - 1)
-    bad = (resolved < 0) | (resolved >= limit)
-    if bad.any():
-        k = int(np.flatnonzero(bad)[0])
-        return None, (f"{where}:{line_of[k]}: corner {corner_no[k]} refers to texture coordinate {tex[k]}, "
-                      f"but {'only ' * bool(tex[k] < 0)}{limit[k]} 'vt' lines "
-                      f"{'precede it' if tex[k] < 0 else 'are in the file'}; {_DROPPED}")
-    tex_faces, _ = _triangulate(resolved, counts, flines)
-    tex = tex_faces.ravel()
-    used_vt = np.zeros(len(uvt), bool)
-    used_vt[tex] = True
-    bad = used_vt & ~(np.abs(uvt) <= MAX_COORDINATE).all(axis=1)  # NaN compares False
-    if bad.any():
-        t = int(np.flatnonzero(bad)[0])
-        return None, (f"{where}:{vt_lines[t]}: texture coordinate {t + 1} is ({uvt[t, 0]:g}, {uvt[t, 1]:g}), "
-                      f"expected finite numbers; {_DROPPED}")
-    vertex = faces.ravel()
-    chosen = np.zeros(n, np.int64)
-    chosen[vertex] = tex  # one of each vertex's texture indices: their values agree unless there is a seam
-    differ = np.flatnonzero(chosen[vertex] != tex)
-    used = np.zeros(n, bool)
-    used[vertex] = True
-    uv = np.zeros((n, 2))
-    uv[used] = uvt[chosen[used]]
-    if len(differ) and (uvt[chosen[vertex[differ]]] != uvt[tex[differ]]).any():
-        values = uvt[tex]
-        used, first = np.unique(vertex, return_index=True)
-        uv[used] = values[first]
-        seam = np.flatnonzero((uv[vertex] != values).any(axis=1))
-        k = int(seam[0])  # the first corner, in the file's order, that disagrees with an earlier one
-        v = int(vertex[k])
-        j = int(first[np.searchsorted(used, v)])
-        a, b = tex_faces.ravel()[j], tex_faces.ravel()[k]
-        return None, (f"{where}:{face_lines[k // 3]}: vertex {v + 1} has texture coordinate {b + 1} "
-                      f"({uvt[b, 0]:g}, {uvt[b, 1]:g}) here but {a + 1} ({uvt[a, 0]:g}, {uvt[a, 1]:g}) at line "
-                      f"{face_lines[j // 3]} (a texture seam): one texture coordinate per vertex is needed, since "
-                      f"poses move vertices; {_DROPPED}")
-    return uv, None
-
-
-_AXES = ("x", "y", "z", "w")
-
-
-def _vertex(parts, path, number, vertex):
-    values = []
-    for i, tok in enumerate(parts[1:]):
-        axis = _AXES[i] if i < len(_AXES) else f"value {i + 1}"
-        values.append(_number(tok, path, number, f"a number for the {axis} coordinate"))
-    if len(values) < 2:
-        found = "only 1 coordinate" if values else "no coordinates"
-        raise ParseError(f"vertex has {found}, expected at least 2 numbers ('v x y [z]')", path, number)
-    row = values + [0.0] * (3 - len(values))
-    if not all(abs(value) <= MAX_COORDINATE for value in row):  # NaN compares False; w, colours too
-        _bad_vertex(row, vertex, path, number)
-    return row[:3]
-
-
-def _number(tok, path, number, what):
-    try:
-        if b"_" in tok:
-            raise ValueError
-        return float(tok)
-    except ValueError:
-        raise ParseError(f"expected {what}, found {_show(tok)}", path, number) from None
-
-
-def _corner(tok, path, number, i):
-    head = tok.split(b"/", 1)[0]
-    if tok == b"\\":
-        raise ParseError(
-            f"found '\\' at corner {i}: line continuations are not supported, expected all the "
-            f"face's vertex indices on one line",
-            path,
-            number,
-        )
-    try:
-        if b"_" in head:
-            raise ValueError
-        index = int(head)
-    except ValueError:
-        raise ParseError(
-            f"expected an integer vertex index for corner {i} ('f a b c' or 'f a/t/n ...'), "
-            f"found {_show(tok)}",
-            path,
-            number,
-        ) from None
-    if not -(2**63) < index < 2**63:  # smaller ones are range-checked with the others
-        raise FaceIndexError(
-            f"corner {i} refers to vertex {head.decode()}, beyond the limit of "
-            f"{textio.MAX_VERTICES} vertices (expected 1..n or -n..-1, n the number of vertices)",
-            path,
-            number,
-        )
-    return index
-
-
-def _show(tok):
-    text = tok.decode("utf-8", "replace")
-    return repr(text if len(text) <= 40 else text[:37] + "...")
-
-
 def _check_finite(coords, vlines, path):
     i = first_bad_row(coords)
     if i is not None:
-        _bad_vertex(coords[i].tolist(), i + 1, path, int(vlines[i]))
-
-
-def _bad_vertex(row, vertex, path, number):
-    raise ParseError(
-        f"vertex {vertex} has {coordinate_problem(row)} ({', '.join(map(str, row))}), "
-        f"expected finite numbers of magnitude at most {MAX_COORDINATE:g}",
-        path,
-        number,
-    )
-
-
-def _resolve(corners, counts, flines, nv_before, n, path):
-    """0-based vertex indices from OBJ's 1-based and negative (relative) ones."""
-    line_of = np.repeat(flines, counts)
-    corner_no = np.arange(len(corners)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
-    if nv_before is None:
-        resolved = corners - 1
-        limit = np.full(len(corners), n)
-    else:
-        before = np.repeat(nv_before, counts)
-        resolved = np.where(corners < 0, before + corners, corners - 1)
-        limit = np.where(corners < 0, before, n)
-    bad = (corners == 0) | (resolved < 0) | (resolved >= limit)
-    if bad.any():
-        k = int(np.flatnonzero(bad)[0])  # the first problem in the file
-        if corners[k] == 0:
-            msg = (
-                f"corner {corner_no[k]} has vertex index 0, expected 1..{n} (or -1 and below, "
-                f"counting back from the last vertex): OBJ indices start at 1"
-            )
-        elif corners[k] < 0:
-            expect = f"expected -1..-{limit[k]}" if limit[k] else "expected 'v' lines before it"
-            msg = (
-                f"corner {corner_no[k]} has relative index {corners[k]}, but only {limit[k]} "
-                f"vertices precede this line ({expect})"
-            )
-        else:
-            msg = (
-                f"corner {corner_no[k]} refers to vertex {corners[k]}, but the file has {n} "
-                f"vertices (expected 1..{n})"
-            )
-        raise FaceIndexError(msg, path, int(line_of[k]))
-    return resolved
-
-
-def _triangulate(corners, counts, flines):
-    """Fan-triangulate polygons; triangles keep the order of their lines."""
-    if len(counts) == 0:
-        return np.zeros((0, 3), np.int64), np.zeros(0, np.int64)
-    offsets = np.cumsum(counts) - counts
-    fans = counts - 2
-    owner = np.repeat(np.arange(len(counts)), fans)
-    k = np.arange(len(owner)) - np.repeat(np.cumsum(fans) - fans, fans)
-    base = offsets[owner]
-    faces = np.stack([corners[base], corners[base + k + 1], corners[base + k + 2]], axis=1)
-    return np.ascontiguousarray(faces), flines[owner]
+        bad_vertex(coords[i].tolist(), i + 1, path, int(vlines[i]))

@@ -7,12 +7,13 @@ line-by-line one (``both``) and checks that they agree.
 from __future__ import annotations
 
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from shapeinterp import core
-from shapeinterp.core import Mesh, format_obj, parse_obj, read_mesh, write_obj
+from shapeinterp.core import Mesh, format_obj, parse_obj, read_mesh, write_mesh, write_obj
 from shapeinterp.core import obj as objmod
 from shapeinterp.core.mtl import MATERIAL, format_mtl, mtl_path_for
 
@@ -192,6 +193,29 @@ def test_write_obj_with_an_image_writes_the_mtl_beside_and_read_mesh_finds_the_i
         mesh = read_mesh(out)
     assert mesh.image is not None and (tmp_path / "out" / mesh.image).resolve() == image.resolve()
     assert np.array_equal(mesh.uv, uv)
+
+
+def test_write_mesh_is_the_pair_of_read_mesh(tmp_path):
+    image = tmp_path / "drawing.png"
+    image.write_bytes(b"not read by the mesh reader")
+    V, F, uv = quad_with_uv()
+    V = V + np.array([1 / 3, -2 / 7])  # digits that a rounded writer would lose
+    write_obj(tmp_path / "a.obj", V, F, uv=uv, image=image)
+    first = read_mesh(tmp_path / "a.obj")
+    (tmp_path / "copy").mkdir()
+    write_mesh(tmp_path / "copy" / "b.obj", first, "a copy")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        second = read_mesh(tmp_path / "copy" / "b.obj")
+    assert np.array_equal(second.vertices, V) and np.array_equal(second.faces, F)
+    assert np.array_equal(second.uv, uv) and Path(second.image).resolve() == image.resolve()
+    assert (tmp_path / "copy" / "b.obj").read_text().startswith("# a copy\n")
+    plain = Mesh.from_arrays(V, F)
+    write_mesh(tmp_path / "plain.obj", plain)
+    assert read_mesh(tmp_path / "plain.obj").uv is None and not (tmp_path / "plain.mtl").exists()
+    with pytest.raises(core.ArrayError, match="mesh must be a Mesh"):
+        write_mesh(tmp_path / "never.obj", (V, F))
+    assert not (tmp_path / "never.obj").exists()
 
 
 def test_both_parsers_find_the_material_lines(tmp_path):

@@ -20,7 +20,7 @@ from shapeinterp.app.render import (
     bounds_of,
 )
 from shapeinterp.core import AnchorError, ARAPInterpolator, read_mesh, read_pose
-from shapeinterp.core import obj as core_obj
+from shapeinterp.core import objwrite as core_obj_writer
 from shapeinterp.core.geometry import boundary_edges
 
 SMALL = (160, 120)
@@ -224,7 +224,7 @@ def test_failing_frame_writer_keeps_the_old_dir(man, tmp_path, monkeypatch):
     out.mkdir()
     (out / "frame_0000.obj").write_text("old")
     calls = []
-    real = core_obj.write_text
+    real = core_obj_writer.write_text
 
     def flaky(path, text):
         calls.append(path)
@@ -232,7 +232,7 @@ def test_failing_frame_writer_keeps_the_old_dir(man, tmp_path, monkeypatch):
             raise OSError("disk full")
         return real(path, text)
 
-    monkeypatch.setattr(core_obj, "write_text", flaky)
+    monkeypatch.setattr(core_obj_writer, "write_text", flaky)
     with pytest.raises(OSError, match="disk full"):
         export_animation(job_for(man, out, format="obj"))
     assert listing(tmp_path) == ["objs"] and listing(out) == ["frame_0000.obj"]
