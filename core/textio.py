@@ -27,7 +27,6 @@ place cannot hang the reader.
 
 from __future__ import annotations
 
-import operator
 import os
 import stat
 from collections.abc import Iterable
@@ -35,6 +34,7 @@ from collections.abc import Iterable
 import numpy as np
 
 from .errors import ArrayError, BinaryFileError, EmptyFileError, LimitError, ParseError
+from .options import check_integer
 
 __all__ = [
     "MAX_FILE_BYTES",
@@ -385,19 +385,12 @@ def xy_lines(X: np.ndarray, precision: int | None = None) -> list[str]:
 
     Raises
     ------
-    ArrayError
-        ``precision`` neither None nor an int >= 0.
+    OptionError
+        ``precision`` neither None nor an int >= 0 (an ``ArrayError``).
     """
     if precision is None:
         return [f"{x!r} {y!r}" for x, y in X.tolist()]
-    try:
-        if isinstance(precision, bool):
-            raise TypeError
-        digits = operator.index(precision)
-    except TypeError:
-        raise ArrayError(f"precision must be None or an int >= 0, got {precision!r}") from None
-    if digits < 0:
-        raise ArrayError(f"precision must be None or an int >= 0, got {digits}")
+    digits = check_integer("precision", precision, minimum=0)
     rounded = np.round(X, digits) + 0.0  # + 0.0 turns -0.0 into 0.0
     return [f"{x:.{digits}f} {y:.{digits}f}" for x, y in rounded.tolist()]
 

@@ -27,9 +27,10 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from .errors import ArrayError
+from .errors import ArrayError, OptionError
 from .geometry import signed_areas
 from .optional import require
+from .options import check_integer, check_number
 
 __all__ = ["triangulate_outline", "MIN_ANGLE_DEG", "MAX_MIN_ANGLE_DEG", "COUNT_TOLERANCE", "MAX_TRIANGLES",
            "Triangulation"]
@@ -197,14 +198,14 @@ def triangulate_outline(outline, triangles=None, max_area=None, min_angle=MIN_AN
     """
     if triangles is not None and max_area is not None:
         raise ArrayError("give a triangle count or a largest triangle area, not both")
-    if not (isinstance(min_angle, (int, float)) and 0 <= min_angle <= MAX_MIN_ANGLE_DEG):
-        raise ArrayError(f"min_angle must be 0..{MAX_MIN_ANGLE_DEG} degrees (Triangle's refinement is proven "
-                         f"to finish up to about 33.8), got {min_angle!r}")
-    if max_area is not None and not (isinstance(max_area, (int, float)) and math.isfinite(max_area)
-                                     and max_area > 0):
-        raise ArrayError(f"max_area must be a positive number, got {max_area!r}")
-    if triangles is not None and not (isinstance(triangles, int) and 1 <= triangles <= MAX_TRIANGLES):
-        raise ArrayError(f"triangles must be a whole number 1..{MAX_TRIANGLES:,}, got {triangles!r}")
+    try:  # degrees; Triangle's refinement is proven to finish up to about 33.8
+        min_angle = check_number("min_angle", min_angle, minimum=0, maximum=MAX_MIN_ANGLE_DEG)
+    except OptionError as exc:
+        raise OptionError(f"{exc} (degrees; Triangle's refinement is proven to finish up to about 33.8)") from None
+    if max_area is not None:
+        max_area = check_number("max_area", max_area, above=0)
+    if triangles is not None:
+        triangles = check_integer("triangles", triangles, minimum=1, maximum=MAX_TRIANGLES)
     tri = _triangle()
     vertices, segments = _pslg(outline.rings)
     holes, area = _hole_points(tri, vertices, segments, outline.inside)

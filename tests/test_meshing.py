@@ -154,10 +154,15 @@ def test_area_and_angle_targets(tmp_path):
     loose = mesher.mesh(max_area=20.0, min_angle=15.0)
     assert min_angles(loose.vertices, loose.faces).min() >= 15.0 - 1e-9
     assert loose.n_faces < fine.n_faces
-    with pytest.raises(core.ArrayError, match=r"min_angle must be 0..33.8 degrees"):
+    with pytest.raises(core.ArrayError, match=r"min_angle must be a finite number >= 0 and <= 33\.8; got 40\.0 \(degrees"):
         mesher.mesh(min_angle=40.0)
     with pytest.raises(core.ArrayError, match="not both"):
         mesher.mesh(triangles=100, max_area=5.0)
+    for bad, words in [({"max_area": -1}, "max_area must be a finite number > 0; got -1"),
+                       ({"triangles": 0}, r"triangles must be an integer >= 1 and <= \d+; got 0"),
+                       ({"triangles": 2.5}, r"triangles must be an integer >= 1 and <= \d+; got 2\.5")]:
+        with pytest.raises(core.OptionError, match=words):
+            mesher.mesh(**bad)
     with pytest.raises(core.ArrayError, match=r"a largest triangle area of 1e-06 gives about [\d,]+ triangles for "
                        r"the [\d,]+ square units of the drawing, more than the limit of 5,000,000"):
         mesher.mesh(max_area=1e-6)  # refused at once, before Triangle would make 10^10 triangles

@@ -161,6 +161,12 @@ def test_bad_options_raise(kwargs):
         format_pose(TRIANGLE, **kwargs)
 
 
+@pytest.mark.parametrize("precision, got", [(-1, "-1"), (1.5, "1.5"), (True, "True"), ("6", "'6'")])
+def test_a_bad_precision_is_named_with_its_value_and_what_is_allowed(precision, got):
+    with pytest.raises(core.OptionError, match=f"^precision must be an integer >= 0; got {got}$"):
+        format_obj(TRIANGLE, [[0, 1, 2]], precision=precision)
+
+
 # --- properties ------------------------------------------------------------------------------
 
 coordinate = st.floats(-core.mesh.MAX_COORDINATE, core.mesh.MAX_COORDINATE, allow_nan=False)
