@@ -39,6 +39,7 @@ from .errors import (
     display_path,
 )
 from .easing import EASINGS, Easing, ease, parse_easing
+from .frames import read_frames, write_frames
 from .ideal import IdealMaps
 from .interpolate import METHOD_LABELS, METHODS, WEIGHTS, ARAPInterpolator, LinearInterpolator, interpolate_frame
 from .keyframes import INTERPOLATIONS, STRETCHES, KeyframeInterpolator
@@ -51,7 +52,8 @@ from .pose import MIRROR_CHOICES, Pose, format_pose, load_pose, parse_keyframe, 
 from .scene import LoadedScene, Scene, SceneError, SceneKey, format_scene, load_scene, read_scene, scene_of, write_scene
 
 __all__ = [
-    "read_mesh", "write_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames", "format_mtl",
+    "read_mesh", "write_mesh", "parse_obj", "format_obj", "write_obj", "ObjFrames", "read_frames", "write_frames",
+    "format_mtl",
     "mesh_drawing", "DrawingMesher", "EmptyDrawingError", "MissingDependencyError",
     "read_pose", "load_pose", "parse_keyframe", "format_pose", "write_pose", "Mesh", "Pose",
     "ARAPDeformer", "DeformResult", "arap_deform",
