@@ -16,8 +16,9 @@ import os
 import warnings
 
 from .errors import InputWarning, display_path
-from .image_outline import ALPHA_THRESHOLD, KEY_TOLERANCE, MIN_PART_PX, SIMPLIFY_PX, trace_image
+from .image_outline import ALPHA_THRESHOLD, KEY_TOLERANCE, MIN_PART_PX, SIMPLIFY_PX, parse_colour, trace_image
 from .mesh import Mesh, as_faces, as_vertices
+from .options import check_number
 from .svg_outline import FLATTEN_TOLERANCE, svg_outline
 from .textio import as_path
 from .triangulate import COUNT_TOLERANCE, MIN_ANGLE_DEG, triangulate_outline
@@ -68,12 +69,21 @@ class DrawingMesher:
     ------
     InputError
         An unreadable file (named), or nothing to mesh (:class:`EmptyDrawingError`).
+    OptionError
+        An option outside what it allows (named with its value), checked before the file is read.
     MissingDependencyError
         A package of the ``mesh`` extra is missing.
     """
 
     def __init__(self, path, alpha_threshold=ALPHA_THRESHOLD, simplify=None, min_part=MIN_PART_PX,
                  background="auto", flatten=FLATTEN_TOLERANCE, key_tolerance=KEY_TOLERANCE):
+        check_number("alpha_threshold", alpha_threshold, above=0, maximum=1)
+        simplify = None if simplify is None else check_number("simplify", simplify, minimum=0)
+        check_number("min_part", min_part, minimum=0)
+        check_number("flatten", flatten, minimum=0)
+        check_number("key_tolerance", key_tolerance, minimum=0, below=1)
+        if background != "auto":
+            parse_colour(background)
         self.path = as_path(path)
         self.simplify = simplify
         self._traced = None

@@ -30,12 +30,13 @@ import os
 
 import numpy as np
 
-from .errors import InputError, ParseError, display_path
+from .errors import OptionError, ParseError, display_path
 from .optional import require
 from .outline import EmptyDrawingError, Outline, RingGroup, signed_area
 from .textio import as_path
 
 __all__ = ["image_outline", "trace_image", "trace_mask", "TracedImage", "load_mask", "mask_outline", "simplify_ring",
+           "parse_colour",
            "ALPHA_THRESHOLD", "SIMPLIFY_PX",
            "MIN_PART_PX", "KEY_TOLERANCE", "INSIDE_MARGIN_PX"]
 
@@ -77,12 +78,14 @@ def load_mask(path, alpha_threshold=ALPHA_THRESHOLD, background="auto", key_tole
     Raises
     ------
     InputError
-        The file is not an image Pillow can read (named with its path), or
-        a bad ``background``.
+        The file is not an image Pillow can read (named with its path).
+    core.OptionError
+        A bad ``background``.
     """
     from PIL import Image, UnidentifiedImageError
 
     path = as_path(path)
+    key = None if background == "auto" else parse_colour(background)  # a bad option before the file is read
     try:
         with Image.open(path) as image:
             image.load()
@@ -95,10 +98,7 @@ def load_mask(path, alpha_threshold=ALPHA_THRESHOLD, background="auto", key_tole
     notes = []
     where = display_path(path)
     alpha = rgba[..., 3].astype(np.float64) / 255.0
-    key = None
-    if background != "auto":
-        key = _colour(background, path)
-    elif not has_alpha:
+    if key is None and not has_alpha:
         key = _border_colour(rgba[..., :3])
         notes.append(f"{where}: no alpha channel: the background is the colour of the border, "
                      f"#{key[0]:02x}{key[1]:02x}{key[2]:02x}")
@@ -112,8 +112,15 @@ def load_mask(path, alpha_threshold=ALPHA_THRESHOLD, background="auto", key_tole
     return mask, notes
 
 
-def _colour(text, path):
-    value = text.strip().lstrip("#")
+def parse_colour(text):
+    """A colour ``"#rrggbb"`` (or ``"#rgb"``, the ``#`` optional) as three ints 0..255.
+
+    Raises
+    ------
+    core.OptionError
+        Anything else, named as the ``background`` option.
+    """
+    value = text.strip().lstrip("#") if isinstance(text, str) else ""
     if len(value) == 3:
         value = "".join(ch * 2 for ch in value)
     try:
@@ -121,7 +128,7 @@ def _colour(text, path):
             raise ValueError
         return tuple(int(value[i:i + 2], 16) for i in (0, 2, 4))
     except ValueError:
-        raise InputError(f"background must be 'auto' or a colour '#rrggbb', got {text!r}", path) from None
+        raise OptionError(f"background must be 'auto' or a colour '#rrggbb'; got {text!r}") from None
 
 
 def _border_colour(rgb):

@@ -41,6 +41,7 @@ def test_mesh_command_writes_a_textured_obj_and_its_mtl(tmp_path, capsys):
     (["--min-angle", "40"], 2, ["expected degrees in 0..33.8"]),
     (["--triangles", "many"], 2, ["expected a whole number of triangles"]),
     (["--max-area", "1e-9"], 2, ["a largest triangle area of 1e-09 gives about", "more than the limit"]),
+    (["--background", "#12345"], 2, ["argument --background: expected auto or a colour #rrggbb, got '#12345'"]),
 ])
 def test_mesh_command_refuses_bad_options_in_one_line(args, code, fragments, tmp_path, capsys):
     from tests.support.cli import one_error, run

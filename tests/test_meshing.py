@@ -9,6 +9,7 @@ and separate parts are kept.
 
 from __future__ import annotations
 
+import re
 import sys
 import warnings
 
@@ -104,6 +105,21 @@ def test_alpha_threshold_decides_which_pixels_belong(tmp_path):
     path = save(image, tmp_path)
     assert mesh_quietly(path, max_area=50.0).components()[1] == 1
     assert mesh_quietly(path, max_area=50.0, alpha_threshold=0.3).components()[1] == 2
+
+
+@pytest.mark.parametrize("option, value, words", [
+    ("alpha_threshold", 0, "alpha_threshold must be a finite number > 0 and <= 1; got 0"),
+    ("alpha_threshold", 1.5, "alpha_threshold must be a finite number > 0 and <= 1; got 1.5"),
+    ("simplify", -1, "simplify must be a finite number >= 0; got -1"),
+    ("min_part", float("nan"), "min_part must be a finite number >= 0; got nan"),
+    ("flatten", "0.5", "flatten must be a finite number >= 0; got '0.5'"),
+    ("key_tolerance", 1, "key_tolerance must be a finite number >= 0 and < 1; got 1"),
+    ("background", "#12345", "background must be 'auto' or a colour '#rrggbb'; got '#12345'"),
+    ("background", None, "background must be 'auto' or a colour '#rrggbb'; got None"),
+])
+def test_bad_outline_options_are_named_before_the_file_is_read(option, value, words, tmp_path):
+    with pytest.raises(core.OptionError, match=f"^{re.escape(words)}$"):
+        DrawingMesher(tmp_path / "not there.png", **{option: value})
 
 
 def test_an_image_without_alpha_is_keyed_by_its_border_colour(tmp_path):

@@ -27,9 +27,9 @@ import math
 import os
 from pathlib import Path
 
-from ...core import display_path
+from ...core import OptionError, display_path
 from ...core.drawing import AUTO_SIMPLIFY_MAX_PX
-from ...core.image_outline import ALPHA_THRESHOLD, MIN_PART_PX, SIMPLIFY_PX
+from ...core.image_outline import ALPHA_THRESHOLD, MIN_PART_PX, SIMPLIFY_PX, parse_colour
 from ...core.svg_outline import FLATTEN_TOLERANCE
 from ...core.triangulate import MAX_MIN_ANGLE_DEG, MAX_TRIANGLES, MIN_ANGLE_DEG
 from ..atomic import OutputError
@@ -73,6 +73,17 @@ def _simplify(text):
 
 def _triangles(text):
     return whole(text, "triangles", TRIANGLES)
+
+
+def _background(text):
+    """``--background``: ``auto``, or a colour ``#rrggbb`` to key out."""
+    if text.strip().lower() == "auto":
+        return "auto"
+    try:
+        parse_colour(text)
+    except OptionError:
+        raise argparse.ArgumentTypeError(f"expected auto or a colour #rrggbb, got {text!r}") from None
+    return text
 
 
 def _area(text):
@@ -125,7 +136,7 @@ def add_parser(sub):
     parser.add_argument("--min-part", type=lambda t: _number(t, "square pixels", MIN_PART), default=MIN_PART_PX,
                         metavar="PX2", help=f"drop parts and fill holes smaller than this (default: "
                         f"{MIN_PART_PX:g} square pixels)")
-    parser.add_argument("--background", default="auto", metavar="auto|#rrggbb",
+    parser.add_argument("--background", type=_background, default="auto", metavar="auto|#rrggbb",
                         help="auto: the alpha channel, or the border's colour for an image without alpha; "
                         "or a colour to key out (default: auto)")
     parser.add_argument("--flatten", type=lambda t: _number(t, "SVG units", TOLERANCE), default=FLATTEN_TOLERANCE,
