@@ -274,6 +274,7 @@ def _show(tok):
 
 
 def bad_vertex(row, vertex, path, number):
+    """Raise the :class:`ParseError` of vertex ``vertex`` (1-based), whose ``row`` is not finite or too large."""
     raise ParseError(
         f"vertex {vertex} has {coordinate_problem(row)} ({', '.join(map(str, row))}), "
         f"expected finite numbers of magnitude at most {MAX_COORDINATE:g}",

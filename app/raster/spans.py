@@ -29,6 +29,7 @@ def _first_centre(v, limit):
 
 
 def as_points(P):
+    """Screen points as an (n, 2) float64 array; :class:`core.ArrayError` for another shape."""
     P = np.asarray(P, dtype=np.float64)
     if P.ndim != 2 or P.shape[1] != 2:
         raise ArrayError(f"screen points must have shape (n, 2), got {P.shape}")

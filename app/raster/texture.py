@@ -187,6 +187,7 @@ def _texel(uv, width, height):
 
 
 def checked_texture(texture):
+    """``texture`` if it is an (H, W, 4) uint8 RGBA image, else :class:`core.ArrayError`."""
     texture = np.asarray(texture)
     if texture.ndim != 3 or texture.shape[2] != 4 or texture.dtype != np.uint8 or 0 in texture.shape:
         raise ArrayError(f"the texture must be an (H, W, 4) uint8 RGBA image, got {texture.dtype} {texture.shape}")
@@ -194,6 +195,7 @@ def checked_texture(texture):
 
 
 def checked_uv(uv, n):
+    """``uv`` as an (n, 2) float64 array of finite texture coordinates, else :class:`core.ArrayError`."""
     uv = np.asarray(uv, dtype=np.float64)
     if uv.shape != (n, 2):
         raise ArrayError(f"uv must have shape ({n}, 2), one (u, v) per vertex, got {uv.shape}")
