@@ -16,7 +16,7 @@ from ..core.options import check_choice
 from .atomic import OutputError, atomic_file
 from .document import Document
 from .loading import collected_warnings, load_mesh, load_pose_for
-from .mesh_cli import mesh_to_files
+from .meshing import mesh_to_files
 from .sequence import Sequence
 
 __all__ = ["FileActions"]
