@@ -21,7 +21,7 @@ import time
 import numpy as np
 
 from shapeinterp.core import ARAPInterpolator
-from shapeinterp.core.interpolate import PARALLEL_MIN_TRIANGLES, _free_cpus
+from shapeinterp.core.arap_system import PARALLEL_MIN_TRIANGLES, free_cpus as _free_cpus
 from meshes import bent_bar, parse_sizes, size_label
 
 

@@ -41,12 +41,13 @@ from .errors import (
 from .easing import EASINGS, Easing, ease, parse_easing
 from .ideal import IdealMaps
 from .interpolate import METHOD_LABELS, METHODS, WEIGHTS, ARAPInterpolator, LinearInterpolator, interpolate_frame
-from .keyframes import INTERPOLATIONS, STRETCHES, KeyframeInterpolator
+from .keyframes import INTERPOLATIONS, STRETCHES, KeyframeInterpolator, PiecewiseSequence, SmoothSequence
 from .mesh import MAX_COORDINATE, Mesh
 from .mtl import format_mtl
 from .obj import ObjFrames, format_obj, parse_obj, read_mesh, write_obj
 from .optional import MissingDependencyError
 from .outline import EmptyDrawingError
+from .protocol import Interpolator
 from .pose import MIRROR_CHOICES, Pose, format_pose, load_pose, parse_keyframe, read_pose, write_pose
 from .scene import LoadedScene, Scene, SceneError, SceneKey, format_scene, load_scene, read_scene, scene_of, write_scene
 
@@ -63,7 +64,7 @@ __all__ = [
     "LimitError", "ArgumentError", "ArrayError", "OptionError", "AnchorError", "InputWarning", "MirrorWarning", "MIRROR_OPTION_WORDS",
     "ConditionWarning", "MAX_COORDINATE",
     "display_path",
-    "KeyframeInterpolator", "INTERPOLATIONS", "STRETCHES", "EASINGS", "Easing", "ease", "parse_easing",
+    "KeyframeInterpolator", "PiecewiseSequence", "SmoothSequence", "Interpolator", "INTERPOLATIONS", "STRETCHES", "EASINGS", "Easing", "ease", "parse_easing",
     "Scene", "SceneKey", "LoadedScene", "SceneError", "read_scene", "write_scene", "format_scene", "load_scene",
     "scene_of",
 ]

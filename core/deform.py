@@ -56,18 +56,20 @@ from typing import Literal, NamedTuple
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike
-from scipy.linalg import cho_factor, cho_solve
 
+from .arap_system import check_arap_options
+from .deform_update import CorrectedFactor
 from .errors import ArrayError, InputWarning
-from .geometry import vertex_components
+from .handles import check_regions_apart, handle_members, parse_handles
 from .ideal import RestTriangles
-from .interpolate import check_arap_options
-from .mesh import as_faces, as_integer, as_vertices, check_start_triangles, is_integer, mesh_scale
+from .mesh import Mesh, as_integer, as_mesh, as_vertices
+from .options import check_number, is_integer
+from .rotation_fit import group_sum, rotation_fit, unit_rotation
 from .solvers import factor
 from .system import gradient_matrix, hat_gradients, held_matrix, normal_matrix
 
 __all__ = ["ARAPDeformer", "DeformResult", "arap_deform", "DEFAULT_TOL", "DEFAULT_ITERATIONS", "MAX_ITERATIONS",
-           "UPDATE_MAX_VERTICES", "handle_members"]
+           "UPDATE_MAX_VERTICES", "handle_members", "CorrectedFactor"]
 
 #: Convergence tolerance of :meth:`ARAPDeformer.solve`: the largest vertex
 #: move of the last iteration, relative to the rest mesh's diagonal.
@@ -107,146 +109,17 @@ class DeformResult(NamedTuple):
     converged: bool
 
 
-def _rotation_fit(src, dst, labels, count):
-    """Unit complex u per group minimising ``sum |u (src - mean) - (dst - mean)|^2`` (1 where undetermined).
-
-    src, dst : (k,) complex arrays; labels : (k,) int array of groups 0..count-1.
-    """
-    size = np.maximum(np.bincount(labels, minlength=count), 1)
-    ms, md = _group_sum(src, labels, count) / size, _group_sum(dst, labels, count) / size
-    s = _group_sum(np.conj(src - ms[labels]) * (dst - md[labels]), labels, count)
-    return _unit(s), ms, md
-
-
-def _valid_region(handle, items, used, owner):
-    """A region's vertices as an int64 array, checked all at once, if every one is valid; else None.
-
-    Valid: integers (not bools), vertices that a triangle uses (``used``),
-    in no earlier handle (``owner`` -1) and not repeated. None leaves it to
-    the per-vertex checks, which name the first bad entry. Equivalent to
-    those checks, without a Python step per vertex of a large region.
-    """
-    if isinstance(handle, np.ndarray):
-        if handle.ndim != 1 or handle.dtype.kind not in "iu":
-            return None
-    elif not all(type(v) is int for v in items):  # bools (an int subclass), floats, numpy scalars: checked one by one
-        return None
-    verts = handle.astype(np.int64) if isinstance(handle, np.ndarray) else np.array(items, dtype=np.int64)
-    if verts.min() < 0 or verts.max() >= len(used) or not used[verts].all() or (owner[verts] >= 0).any():
-        return None
-    return verts if len(np.unique(verts)) == len(verts) else None
-
-
-def _group_sum(values, labels, count):
-    """Sums of complex values per group."""
-    return (np.bincount(labels, values.real, minlength=count)
-            + 1j * np.bincount(labels, values.imag, minlength=count))
-
-
-def _unit(q, fallback=None):
-    """q / |q|, with ``fallback`` (default 1) where q is 0: any rotation is as good there."""
-    r = np.abs(q)
-    zero = r == 0
-    r[zero] = 1.0
-    u = q / r
-    u[zero] = 1.0 if fallback is None else fallback[zero]
-    return u
-
-
-def _times_transposed(a, Bt):
-    """``Bt.T @ a`` for a (k,) or (k, c) and Bt (k, n) C-contiguous: as ``(a.T @ Bt).T``, which measured
-    2x faster than the (n, k) product for tall, thin B."""
-    return (a.T @ Bt).T
-
-
-class _Corrected:
-    """Solves of one held set's matrix with the factorization of another's (a ``core.solvers.Factorization``).
-
-    ``held_matrix`` M1 of held set H1 from a factorization of M0, of H0:
-    the two agree outside the rows and columns of the few vertices U whose
-    held state differs; O are the others, A the block O x O of both.
-
-    - ``A^-1 r`` (r zero on U): ``z - W C^-1 z_U`` with ``z = M0^-1 r``,
-      ``W = M0^-1 E_U`` and ``C = W_U`` (the multipliers that hold z at 0
-      on U);
-    - the vertices R of U that M1 frees join through their Schur complement
-      ``S = M1_RR - B^T A^-1 B``, with ``B = M1_OR``;
-    - those that M1 holds are the identity's rows.
-
-    Exact but for rounding: the solutions of a factorization of M1 to
-    rounding, not bit for bit.
-
-    Parameters
-    ----------
-    base : Factorization
-        Of M0.
-    N : (n, n) scipy.sparse.csr_matrix
-        The normal matrix, no vertex held.
-    held0, held1 : (n,) bool arrays
-        H0 and H1.
-    """
-
-    def __init__(self, base, N, held0, held1):
-        self.n, self._base = base.n, base
-        U = np.flatnonzero(held0 != held1)
-        E = np.zeros((self.n, len(U)))
-        E[U, np.arange(len(U))] = 1.0
-        W = base.solve(E)
-        # The multipliers' correction W C^-1 z_U as one product with (C^-1 W^T), C^-1 applied once here.
-        self._U, self._Gt = U, np.ascontiguousarray(cho_solve(cho_factor(W[U]), W.T))
-        self._R, self._S_new = U[~held1[U]], U[held1[U]]
-        if len(self._R):
-            rows = N[self._R]
-            outside = ~held1
-            outside[U] = False  # O's free vertices: B's rows
-            self._Bt = sp.csr_matrix(rows.multiply(outside[None, :]))
-            Z = self._solve_outside(self._Bt.T.toarray())
-            S = rows[:, self._R].toarray() - self._Bt @ Z
-            self._Zt, self._S_inv = np.ascontiguousarray(Z.T), cho_solve(cho_factor(S), np.eye(len(S)))
-
-    def _solve_outside(self, r):
-        """``A^-1 r`` for r (n, c) zero on U; zero on U."""
-        z = self._base.solve(r)
-        z -= _times_transposed(z[self._U], self._Gt)
-        z[self._U] = 0.0
-        return z
-
-    def solve(self, b):
-        b = np.asarray(b, dtype=np.float64)
-        r = b.copy()
-        r[self._U] = 0.0
-        y = self._solve_outside(r)
-        if len(self._R):
-            y_R = self._S_inv @ (b[self._R] - self._Bt @ y)
-            y -= _times_transposed(y_R, self._Zt)
-            y[self._R] = y_R
-        y[self._S_new] = b[self._S_new]
-        return y
-
-
-
-def handle_members(handle) -> tuple:
-    """The vertices of one handle: ``(v,)`` for a pin ``v``, a region's own vertices as they are.
-
-    Parameters
-    ----------
-    handle : int or sequence of int
-
-    Returns
-    -------
-    tuple of int
-    """
-    return (handle,) if is_integer(handle) else tuple(handle)
-
 class ARAPDeformer:
     """As-rigid-as-possible posing of a mesh by handles; factors once per handle set.
 
     Parameters
     ----------
-    P : (n, 2) array_like
-        Rest pose.
-    F : (m, 3) array_like
-        Triangles (0-based); none may have zero area at rest.
+    P : (n, 2) array_like or Mesh
+        Rest pose, or the rest mesh (:class:`core.mesh.Mesh`: trusted, not
+        checked again; then F is None).
+    F : (m, 3) array_like or None
+        Triangles (0-based); none may have zero area at rest. None with a
+        Mesh: ``ARAPDeformer(mesh, handles=[...])``.
     handles : sequence of int or of sequences of int
         Each entry a vertex (a pin) or a set of vertices held rigid (a
         region, see the module docstring). A vertex may be in one handle
@@ -261,6 +134,7 @@ class ARAPDeformer:
 
     Attributes
     ----------
+    mesh : Mesh
     P : (n, 2) float64 array
     F : (m, 3) int64 array
     handles : tuple of (int or tuple of int)
@@ -286,18 +160,16 @@ class ARAPDeformer:
     >>> result = deformer.solve(new_targets, x0=result.X, iterations=8)  # a drag step  # doctest: +SKIP
     """
 
-    def __init__(self, P: ArrayLike, F: ArrayLike, handles: Sequence[int | Sequence[int]],
+    def __init__(self, P: ArrayLike | Mesh, F: ArrayLike | None = None, handles: Sequence[int | Sequence[int]] = (),
                  weights: Literal["uniform", "area"] = "uniform",
                  solver: Literal["cholespy", "auto", "splu"] = "cholespy"):
-        check_arap_options("ARAPDeformer", F, weights, None)
-        self.P = as_vertices(P, "P")
-        n = len(self.P)
-        self.F = as_faces(F, n)
-        areas = check_start_triangles(self.P, self.F)
+        check_arap_options(weights, None)
+        self.mesh = as_mesh(P, F, "ARAPDeformer")  # arrays are checked once here, a Mesh not again
+        self.P, self.F = self.mesh.vertices, self.mesh.faces
         self.weights, self.solver = weights, solver
-        self.labels, self.n_components = vertex_components(n, self.F)
-        self._size = mesh_scale(self.P)
-        self._build_rest(areas)
+        self.labels, self.n_components = self.mesh.components()
+        self._size = self.mesh.scale
+        self._build_rest(self.mesh.areas)
         self._set_handles(handles)
 
     def with_handles(self, handles: Sequence[int | Sequence[int]], update: bool = False) -> ARAPDeformer:
@@ -326,70 +198,21 @@ class ARAPDeformer:
         -------
         ARAPDeformer
         """
-        other = object.__new__(ARAPDeformer)
+        other = object.__new__(type(self))
         other.__dict__.update({k: v for k, v in self.__dict__.items() if k in self._REST})
         other._set_handles(handles, self._base if update else None)
         return other
 
     #: Attributes that depend on the rest mesh and weights only (shared by ``with_handles``).
-    _REST = frozenset(("P", "F", "weights", "solver", "labels", "n_components", "_size", "_w", "_D", "_Dg", "_K",
+    _REST = frozenset(("mesh", "P", "F", "weights", "solver", "labels", "n_components", "_size", "_w", "_D", "_Dg", "_K",
                        "_N", "_lower"))
 
     # -- construction ---------------------------------------------------------------------------------
 
     def _set_handles(self, handles, base=None):
-        self.handles, members = self._parse_handles(handles)
+        self.handles, members = parse_handles(handles, self.labels)
         self._classify(members)
         self._build_handles(base)
-
-    def _parse_handles(self, handles):
-        if isinstance(handles, (str, bytes)) or not isinstance(handles, (Sequence, np.ndarray)):
-            raise ArrayError(f"handles must be a sequence of vertex indices or of vertex sets, got {handles!r}")
-        n, used = len(self.P), self.labels >= 0
-        parsed, members, owner = [], [], np.full(n, -1, np.int64)
-        if len(handles) == 0:
-            raise ArrayError("handles is empty: expected at least one handle (a vertex index, or a sequence of "
-                             "vertex indices held rigid)")
-        for k, handle in enumerate(handles):
-            region = not is_integer(handle)
-            if region and (isinstance(handle, (str, bytes)) or not isinstance(handle, (Sequence, np.ndarray))):
-                raise ArrayError(f"handles[{k}] must be a vertex index (an integer) or a sequence of them, "
-                                 f"got {handle!r}")
-            items = list(handle) if region else [handle]
-            if region and not items:
-                raise ArrayError(f"handles[{k}] is an empty region: expected at least one vertex index")
-            verts = _valid_region(handle, items, used, owner) if region else None
-            if verts is None:  # a pin, or a region with a bad entry to name
-                verts = self._checked_vertices(k, items, region, used, owner)
-            owner[verts] = k
-            pieces = np.unique(self.labels[verts])
-            if len(pieces) > 1:
-                raise ArrayError(f"handles[{k}] is a region across {len(pieces)} components (vertices "
-                                 f"{verts[0]} and {verts[int(np.argmax(self.labels[verts] != self.labels[verts[0]]))]}"
-                                 f"): a region must lie in one component")
-            parsed.append(tuple(verts.tolist()) if region else int(verts[0]))
-            members.append(verts)
-        return tuple(parsed), members
-
-    def _checked_vertices(self, k, items, region, used, owner):
-        """handles[k]'s vertices, checked one by one: the first bad one raises, by name."""
-        n, verts = len(self.P), []
-        for j, v in enumerate(items):
-            where = f"handles[{k}][{j}]" if region else f"handles[{k}]"
-            if not is_integer(v):
-                raise ArrayError(f"{where} must be a vertex index (an integer), got {v!r}")
-            v = int(v)
-            if not 0 <= v < n:
-                raise ArrayError(f"{where} = {v} is not a vertex: expected 0..{n - 1}")
-            if not used[v]:
-                raise ArrayError(f"{where} = {v} is a vertex that no triangle uses: it cannot hold the mesh")
-            if owner[v] >= 0:
-                first = "an earlier entry of the same region" if owner[v] == k else f"handles[{owner[v]}]"
-                raise ArrayError(f"{where} = {v} repeats vertex {v} of {first}: each vertex may be in "
-                                 f"one handle, once")
-            owner[v] = k
-            verts.append(v)
-        return np.array(verts, np.int64)
 
     def _classify(self, members):
         """Components by number of handles; handle vertices, anchor points and offsets."""
@@ -450,7 +273,7 @@ class ARAPDeformer:
         changed = None if base is None else int(np.count_nonzero(base[1] == free))
         if changed is not None and changed <= UPDATE_MAX_VERTICES:
             self._base = base
-            self._factor = base[0] if changed == 0 else _Corrected(base[0], N, base[1], ~free)
+            self._factor = base[0] if changed == 0 else CorrectedFactor(base[0], N, base[1], ~free)
         else:
             self._factor = factor(held_matrix(n, lower.row, lower.col, lower.data, self._held), self.solver,
                                   lower=True)
@@ -458,7 +281,8 @@ class ARAPDeformer:
         self._coupling = N[self._free][:, self._hv].tocsr()  # free rows' entries at handle vertices
         self._rv = np.flatnonzero(self._region_vertex)  # positions in _hv of region vertices
         if len(self._regions):
-            self._check_regions_apart()
+            region = np.isin(self._hk, self._regions)
+            check_regions_apart(self.F, len(self.P), self._hv[region], self._hk[region])
             rows = self._hv[self._rv]
             self._region_rows = N[rows].tocsr()
             block = N[rows][:, rows].tocoo()
@@ -467,19 +291,6 @@ class ARAPDeformer:
             off = self._hoff[self._rv]
             kappa = np.conj(off[block.row[same]]) * block.data[same] * off[block.col[same]]
             self._kappa = np.bincount(rk[block.row[same]], kappa.real, minlength=len(self.handles))
-
-    def _check_regions_apart(self):
-        rid = np.full(len(self.P), -1, np.int64)
-        region = np.isin(self._hk, self._regions)
-        rid[self._hv[region]] = self._hk[region]
-        r = rid[self.F]
-        for a, b in ((0, 1), (1, 2), (0, 2)):
-            clash = (r[:, a] >= 0) & (r[:, b] >= 0) & (r[:, a] != r[:, b])
-            if clash.any():
-                f = int(np.flatnonzero(clash)[0])
-                j, k = sorted((int(r[f, a]), int(r[f, b])))
-                raise ArrayError(f"handles[{j}] and handles[{k}] are regions that share triangle {f} (0-based): "
-                                 f"merge them into one region, or leave a vertex between them")
 
     @staticmethod
     def _complex(XY):
@@ -572,9 +383,7 @@ class ARAPDeformer:
         n = len(self.P)
         iterations = DEFAULT_ITERATIONS if iterations is None else as_integer(iterations, "iterations", 0,
                                                                                   MAX_ITERATIONS)
-        if not (isinstance(tol, (int, float, np.floating, np.integer)) and not isinstance(tol, bool)
-                and np.isfinite(tol) and tol >= 0):
-            raise ArrayError(f"tol must be a finite number >= 0, got {tol!r}")
+        check_number("tol", tol, minimum=0)
         X = self.P.copy() if x0 is None else as_vertices(x0, "x0", n=n)
         self._translate(X, T)
         if not self._solved.any():
@@ -617,7 +426,7 @@ class ARAPDeformer:
         if not len(solved):
             return
         comp = self._handle_comp[solved]
-        u, ms, md = _rotation_fit(self._complex(self.anchors)[solved], t[solved], comp, self.n_components)
+        u, ms, md = rotation_fit(self._complex(self.anchors)[solved], t[solved], comp, self.n_components)
         part = np.flatnonzero(self._solved[self.labels] & (self.labels >= 0))
         c = self.labels[part]
         x[part] = md[c] + u[c] * (self._complex(self.P)[part] - ms[c])
@@ -627,20 +436,20 @@ class ARAPDeformer:
         u = np.ones(len(self.handles), np.complex128)
         if len(self._regions):
             rv = self._rv
-            fit, _, _ = _rotation_fit(self._hoff[rv], x[self._hv[rv]], self._hk[rv], len(self.handles))
+            fit, _, _ = rotation_fit(self._hoff[rv], x[self._hv[rv]], self._hk[rv], len(self.handles))
             u[self._regions] = fit[self._regions]
         return u
 
     def _iterate(self, x, t, u):
         """One local/global iteration from x (handles at their targets); u, the regions' rotations, is updated."""
-        z = _unit(self._D @ x)  # local step: each triangle's rotation
+        z = unit_rotation(self._D @ x)  # local step: each triangle's rotation
         b = self._K @ z
         if len(self._regions):  # each region's rotation, the other unknowns held
             rv, rk = self._rv, self._hk[self._rv]
             off = self._hoff[rv]
             grad = np.conj(off) * (self._region_rows @ x - b[self._hv[rv]])
-            h = _group_sum(grad, rk, len(self.handles)) - u * self._kappa
-            fit = _unit(-h, fallback=u)
+            h = group_sum(grad, rk, len(self.handles)) - u * self._kappa
+            fit = unit_rotation(-h, fallback=u)
             u[self._regions] = fit[self._regions]
             x = x.copy()
             x[self._hv] = t[self._hk] + u[self._hk] * self._hoff
@@ -673,3 +482,7 @@ def arap_deform(P: ArrayLike, F: ArrayLike, handles: Sequence[int | Sequence[int
     (n, 2) float64 array
     """
     return ARAPDeformer(P, F, handles, weights).solve(targets, x0, iterations, tol).X
+
+
+#: The former name of :class:`core.deform_update.CorrectedFactor`, kept for code that looked it up here.
+_Corrected = CorrectedFactor

@@ -10,7 +10,7 @@ from typing import Literal
 
 import numpy as np
 
-from .errors import ArrayError
+from .options import check_choice
 from .geometry import singular_values_2x2
 
 __all__ = ["Distortion", "DistortionSummary", "Measure", "MEASURE_INFO", "MEASURES", "SCALES", "measure_info",
@@ -51,8 +51,7 @@ class Measure:
     description: str
 
     def __post_init__(self):
-        if self.scale not in SCALES:
-            raise ArrayError(f"scale must be one of {', '.join(SCALES)}, got {self.scale!r}")
+        check_choice("scale", self.scale, SCALES)
 
     @property
     def title(self) -> str:
@@ -91,13 +90,10 @@ def measure_info(name: str) -> Measure:
 
     Raises
     ------
-    ArrayError
+    OptionError
         An unknown name; the message lists the known ones.
     """
-    try:
-        return MEASURE_INFO[name]
-    except (KeyError, TypeError):  # TypeError: an unhashable name
-        raise ArrayError(f"unknown measure {name!r}, expected one of {', '.join(MEASURES)}") from None
+    return MEASURE_INFO[check_choice("measure", name, MEASURES)]
 
 
 @dataclass(frozen=True)

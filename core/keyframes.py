@@ -16,10 +16,11 @@ Between keys, at local time ``u = (time - t_k) / (t_{k+1} - t_k)`` and
 parameter ``s = ease_k(u)`` (the easing of the key that starts the
 segment, :mod:`core.easing`):
 
-- ``interpolation="piecewise"``: ``theta = (1 - s) theta_k + s theta_{k+1}``,
-  and the same for S; for two keys [P, Q] with linear easing, the frames of
-  ``ARAPInterpolator(P, Q, F)``;
-- ``interpolation="smooth"``: the C1 cubic Hermite spline through the keys,
+- ``interpolation="piecewise"`` (:class:`PiecewiseSequence`):
+  ``theta = (1 - s) theta_k + s theta_{k+1}``, and the same for S; for two
+  keys [P, Q] with linear easing, the frames of ``ARAPInterpolator(P, Q, F)``;
+- ``interpolation="smooth"`` (:class:`SmoothSequence`): the C1 cubic Hermite
+  spline through the keys,
   with the three-point finite-difference tangent (exact for parabolas, for
   non-uniform times) at interior keys and the one-sided one at the ends,
   evaluated at s.
@@ -32,38 +33,49 @@ times and easing. At a key's time a frame is that key's pose, bit for bit.
 Before the first key and after the last, frames continue the end
 segments' straight lines (easing is not applied there).
 
+``KeyframeInterpolator(P, F, keys, interpolation=...)`` is the one factory:
+it makes the class of that interpolation, a subclass of
+:class:`KeyframeInterpolator` (so ``isinstance`` holds); the two differ only
+in the weights of the keys a frame blends (``_eased_basis``). Both follow
+the protocol :class:`core.protocol.Interpolator` (``at``, ``distortion``,
+``max_time`` ...), as the two-pose interpolators do. ``with_keys`` may
+change the interpolation, and so the class, keeping the factorization.
+
 Every frame is a weighted sum of at most four keys' per-triangle values,
 ``sum_j w_j(time) v_j``, one small matrix product; the values of all keys are
 kept in one ``(K, 4 m)`` float64 array (angle, isotropic and deviatoric
-stretch), O(m) memory per key.
+stretch, :mod:`core.key_values`), O(m) memory per key.
 """
 
 from __future__ import annotations
 
 import bisect
-import copy
 import threading
 import warnings
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .anchor import Anchor
-from .distortion import Distortion, DistortionSummary, frame_distortion, summarize
+from .arap_system import ARAPSystem, check_arap_options
 from .easing import Easing, parse_easing
 from .errors import ArrayError, MirrorWarning
-from .angles import angle_forest
-from .geometry import unit_complex, vertex_components
-from .ideal import IdealMaps, RestTriangles
-from .interpolate import MAX_SAMPLES, MAX_TURNS, METHODS, _ARAPSystem, _as_time, check_arap_options
-from .mesh import MAX_COORDINATE, as_faces, as_integer, as_vertices, check_start_triangles, mesh_scale
+from .geometry import unit_complex
+from .ideal import RestTriangles
+from .interpolate import METHODS
+from .key_values import blend, exp_stretch, key_values, tangent_matrix
+from .mesh import MAX_COORDINATE, Mesh, as_integer, as_mesh, as_vertices
+from .options import check_choice
 from .pose import detect_mirror
+from .sequence_anchor import SequenceAnchor, SequenceAnchoring
+from .sequence_measures import SequenceMeasures
 from .system import gradient_matrix
+from .times import MAX_TURNS, as_time, check_key_times, frame_count
 
-__all__ = ["KeyframeInterpolator", "Key", "INTERPOLATIONS", "STRETCHES", "check_key_times", "frame_count"]
+__all__ = ["KeyframeInterpolator", "PiecewiseSequence", "SmoothSequence", "Key", "SequenceAnchor", "INTERPOLATIONS",
+           "STRETCHES", "check_key_times", "frame_count", "sequence_class"]
 
 #: How keys are joined, in display order.
 INTERPOLATIONS = ("piecewise", "smooth")
@@ -79,81 +91,29 @@ class Key(NamedTuple):
     easing: Easing
 
 
-def check_key_times(times: Sequence[float]) -> tuple[float, ...]:
-    """Check key times: at least two, finite, strictly increasing.
-
-    Parameters
-    ----------
-    times : sequence of float
-
-    Returns
-    -------
-    tuple of float
+def sequence_class(interpolation: str) -> type[KeyframeInterpolator]:
+    """The class of a sequence with this interpolation: :class:`PiecewiseSequence` or :class:`SmoothSequence`.
 
     Raises
     ------
-    ArrayError
-        Naming the key as ``keys[2].time: must be greater than keys[1].time
-        (1.0), got 0.5``, the words the scene reader uses too.
+    OptionError
+        Not one of ``INTERPOLATIONS``.
     """
-    checked = []
-    for k, t in enumerate(times):
-        try:
-            value = _as_time(t)
-        except ArrayError as exc:
-            raise ArrayError(f"keys[{k}].time: {_after_t(exc)}") from None
-        if checked and not value > checked[-1]:
-            raise ArrayError(f"keys[{k}].time: must be greater than keys[{k - 1}].time ({checked[-1]!r}), "
-                             f"got {value!r}")
-        checked.append(value)
-    if len(checked) < 2:
-        raise ArrayError(f"a sequence needs at least 2 keys, got {len(checked)}")
-    return tuple(checked)
+    check_choice("interpolation", interpolation, INTERPOLATIONS)
+    return PiecewiseSequence if interpolation == "piecewise" else SmoothSequence
 
 
-def _after_t(exc):
-    """``t must be finite, got inf`` -> ``must be finite, got inf``."""
-    text = str(exc)
-    return text[2:] if text.startswith("t ") else text
-
-
-@dataclass(frozen=True, eq=False)
-class SequenceAnchor:
-    """An anchor resolved against a sequence (cf. :class:`core.anchor.AnchorSnapshot`).
-
-    Attributes
-    ----------
-    anchor, pinned, weights, pin
-        As in :class:`~core.anchor.AnchorSnapshot`.
-    keys : (K, c, 2) float64 array
-        Each component's anchor point in each key.
-    """
-
-    anchor: Anchor
-    pinned: tuple
-    weights: np.ndarray
-    pin: int | None
-    keys: np.ndarray
-
-    def __post_init__(self):
-        for array in (self.weights, self.keys):
-            array.setflags(write=False)
-
-    def points(self, first: int, w: np.ndarray) -> np.ndarray:
-        """(c, 2): the anchor points blended by weights ``w`` of keys ``first, first + 1, ...``."""
-        keys = self.keys[first:first + len(w)]
-        return (w @ keys.reshape(len(w), -1)).reshape(keys.shape[1:])
-
-
-class KeyframeInterpolator(_ARAPSystem):
+class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
     """Interpolation through a sequence of key poses of one mesh.
 
     Parameters
     ----------
-    P : (n, 2) array_like
-        The rest pose: its triangles define the maps and the system.
-    F : (m, 3) array_like
-        Triangles (0-based); no rest triangle may have zero area.
+    P : (n, 2) array_like or Mesh
+        The rest pose: its triangles define the maps and the system. A
+        :class:`core.mesh.Mesh` (then F is None) is trusted, not checked again.
+    F : (m, 3) array_like or None
+        Triangles (0-based); no rest triangle may have zero area. None with
+        a Mesh.
     keys : sequence of (time, pose) or (time, pose, easing)
         At least 2 keys at strictly increasing, finite times (seconds).
         ``pose`` is an (n, 2) array (P itself may be a key, and key 0 need
@@ -162,6 +122,7 @@ class KeyframeInterpolator(_ARAPSystem):
         key's easing is kept but unused.
     method : {"arap", "linear"}
     interpolation : {"piecewise", "smooth"}
+        Picks the class made: :class:`PiecewiseSequence` or :class:`SmoothSequence`.
     anchor : int, "centroid", sequence of int, or None
         As in :class:`~core.interpolate.ARAPInterpolator`; None is the
         default anchor. Unused by ``method="linear"``.
@@ -177,6 +138,8 @@ class KeyframeInterpolator(_ARAPSystem):
 
     Attributes
     ----------
+    mesh : Mesh
+        The rest mesh.
     P : (n, 2) float64 array
     F : (m, 3) int64 array
     keys : tuple of Key
@@ -186,6 +149,10 @@ class KeyframeInterpolator(_ARAPSystem):
     start_time, end_time, duration : float
     turns : tuple of int
         Per segment.
+    max_time, min_time : float
+        The latest and earliest times whose frames stay within
+        ``MAX_COORDINATE`` (the end segments' lines continued); inf and
+        -inf when no key moves.
     labels, n_components, condition
         As in :class:`~core.interpolate.ARAPInterpolator` (``condition`` is
         1.0 for ``method="linear"``).
@@ -210,22 +177,35 @@ class KeyframeInterpolator(_ARAPSystem):
     >>> X = seq.at(1.7); d = seq.distortion(X, 1.7)                                      # doctest: +SKIP
     """
 
-    def __init__(self, P: ArrayLike, F: ArrayLike, keys: Sequence, method: Literal["arap", "linear"] = "arap",
-                 interpolation: Literal["piecewise", "smooth"] = "piecewise",
+
+    #: The interpolation of the class ("piecewise" or "smooth"), set by each subclass.
+    interpolation: str = ""
+
+    def __new__(cls, *args, **kwargs):
+        # The factory: KeyframeInterpolator(...) makes the subclass of its interpolation (the fifth
+        # argument). A subclass named directly, and copy or pickle (which pass no arguments), make themselves.
+        if cls is KeyframeInterpolator:
+            cls = sequence_class(kwargs.get("interpolation", args[4] if len(args) > 4 else "piecewise"))
+        return super().__new__(cls)
+
+    def __init__(self, P: ArrayLike | Mesh, F: ArrayLike | None = None, keys: Sequence = (),
+                 method: Literal["arap", "linear"] = "arap", interpolation: Literal["piecewise", "smooth"] | None = None,
                  anchor: Anchor | Sequence[int] | None = None, weights: Literal["uniform", "area"] = "uniform",
                  stretch: Literal["linear", "log"] = "linear", turns: int | Sequence[int] = 0,
                  solver: Literal["auto", "cholespy", "splu"] = "auto", threads: Literal[1, 2] | None = None):
-        if method not in METHODS:
-            raise ArrayError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
-        check_arap_options("KeyframeInterpolator", F, weights, threads)
-        self.method = method
-        self.P = as_vertices(P, "P")
-        self.F = as_faces(F, len(self.P))
-        self._areas = check_start_triangles(self.P, self.F)
-        self._rest = RestTriangles(self.P, self.F, self._areas)
+        self.method = check_choice("method", method, METHODS)
+        if interpolation is not None and interpolation != self.interpolation:
+            check_choice("interpolation", interpolation, INTERPOLATIONS)
+            raise ArrayError(f"{type(self).__name__} is the {self.interpolation!r} interpolation, got "
+                             f"interpolation={interpolation!r}; use KeyframeInterpolator(...) to choose")
+        check_arap_options(weights, threads)
+        self.mesh = as_mesh(P, F, "KeyframeInterpolator")  # arrays are checked once here, a Mesh not again
+        self.P, self.F, self._areas = self.mesh.vertices, self.mesh.faces, self.mesh.areas
+        self._rest = RestTriangles(self.P, self.F, self._areas, self.mesh.unit_scale)
         self._lazy_lock = threading.Lock()
+        self._linear_values = None
         if method == "arap":
-            Gx, Gy, w = self._build_system(self._rest, None, weights, solver, threads)
+            Gx, Gy, w = self._build_system(self._rest, self.mesh.components(), weights, solver, threads)
             # Built in the unit box; the right-hand side carries the length unit back.
             Kg = gradient_matrix(len(self.P), self.F, Gx, Gy, w, length=1.0 / self._rest.scale)
             del Gx, Gy
@@ -237,17 +217,14 @@ class KeyframeInterpolator(_ARAPSystem):
             del Kg
         else:
             self.weights, self.solver, self.threads, self.condition = weights, solver, 1, 1.0
-            self.labels, self.n_components = vertex_components(len(self.P), self.F)
-        self._set_keys(keys, interpolation, stretch, turns)
+            self.labels, self.n_components = self.mesh.components()
+        self._set_keys(keys, stretch, turns)
         self._anchoring = self._snapshot(anchor) if method == "arap" else None
 
     # --- keys --------------------------------------------------------------------
 
-    def _set_keys(self, keys, interpolation, stretch, turns):
-        if interpolation not in INTERPOLATIONS:
-            raise ArrayError(f"interpolation must be one of {', '.join(INTERPOLATIONS)}, got {interpolation!r}")
-        if stretch not in STRETCHES:
-            raise ArrayError(f"stretch must be one of {', '.join(STRETCHES)}, got {stretch!r}")
+    def _set_keys(self, keys, stretch, turns):
+        check_choice("stretch", stretch, STRETCHES)
         if isinstance(keys, (str, bytes)) or not isinstance(keys, Sequence):
             raise ArrayError(f"keys must be a sequence of (time, pose[, easing]), got {type(keys).__name__}")
         checked = []
@@ -268,16 +245,18 @@ class KeyframeInterpolator(_ARAPSystem):
         self._key_times = times
         self.start_time, self.end_time = times[0], times[-1]
         self.duration = times[-1] - times[0]
-        self.interpolation, self.stretch = interpolation, stretch
+        self.stretch = stretch
         self.turns = self._segment_turns(turns, len(times) - 1)
-        self._tangents = _tangent_matrix(self.times) if interpolation == "smooth" else None
+        self._prepare_times()
         self._poses = np.stack([key.pose for key in self.keys]).reshape(len(times), -1)
         self._poses.setflags(write=False)
         self._values = None
         if self.method == "arap":
             self._warn_if_mirrored()
-            self._values = self._key_values()
+            self._values = key_values(self.P, self.F, [key.pose for key in self.keys], self._rest,
+                                      self.mesh.angle_forest, self.turns, self.stretch)
         self._rate = self._max_rate()
+        self.min_time, self.max_time = self._time_limits()
 
     @staticmethod
     def _segment_turns(turns, segments):
@@ -300,15 +279,17 @@ class KeyframeInterpolator(_ARAPSystem):
         Returns
         -------
         KeyframeInterpolator
-            A new sequence (this one is not changed): O(K m) work, no new
-            factorization. Its anchor is this one's, checked again.
+            A new sequence (this one is not changed), of the class of its
+            interpolation: O(K m) work, no new factorization. Its anchor is
+            this one's, checked again.
         """
-        new = copy.copy(self)
+        new = object.__new__(type(self) if interpolation is None else sequence_class(interpolation))
+        new.__dict__.update(self.__dict__)
         new._lazy_lock, new._linear_values = threading.Lock(), None
         keys = self.keys if keys is None else keys
         if turns is None:
             turns = self.turns if len(keys) == len(self.keys) else 0
-        new._set_keys(keys, interpolation or self.interpolation, stretch or self.stretch, turns)
+        new._set_keys(keys, stretch or self.stretch, turns)
         if self.method == "arap":
             new._anchoring = new._snapshot(self.anchor)
         return new
@@ -316,56 +297,12 @@ class KeyframeInterpolator(_ARAPSystem):
     def _warn_if_mirrored(self):
         s = self._rest.scale
         for k, key in enumerate(self.keys):
-            flip, fraction = detect_mirror(self.P * s, key.pose * s, self.F)
+            flip, fraction = detect_mirror(self.P * s, key.pose * s, self.F, rest_areas=self._areas)
             if flip:
                 warnings.warn(MirrorWarning(
                     f"key {k}'s pose is a mirror image of the rest pose ({100 * fraction:.0f}% of the rest area "
                     f"maps with a negative determinant): the rotation of a reflection is undefined; read the "
                     f"pose with {{mirror:auto}} (read_pose / load_pose) to reflect it back"), stacklevel=4)
-
-    def _key_values(self):
-        """(K, 4 m) float64: each key's angles, then p, then rho (re, im interleaved).
-
-        The stretch ``S = [[p + a, b], [b, p - a]]`` is kept as p and
-        ``rho = a + i b``; with ``stretch="log"``, those of ``log S``.
-        """
-        K, m = len(self.keys), len(self.F)
-        values = np.empty((K, 4 * m))
-        w = np.abs(self._areas)
-        face_labels = None
-        forest = self._forest()
-        for k, key in enumerate(self.keys):
-            maps = IdealMaps(self.P, key.pose, self.F, rest=self._rest, forest=forest)
-            theta = maps.theta
-            if face_labels is None:
-                face_labels = maps.face_labels
-                count = int(face_labels.max()) + 1 if m else 0
-                total_w = np.maximum(np.bincount(face_labels, w, minlength=count), 1e-300)
-            if k > 0:  # continue from the previous key: mean change in (-pi, pi] + turns
-                change = np.bincount(face_labels, w * (theta - values[k - 1, :m]), minlength=count) / total_w
-                whole = np.round((_wrap(change) - change) / (2 * np.pi)) + self.turns[k - 1]
-                theta = theta + (2 * np.pi) * whole[face_labels]  # S = R^T A is the same for theta + 2 pi j
-            values[k, :m] = theta
-            S = maps.S
-            del maps
-            p, a, b = (S[:, 0, 0] + S[:, 1, 1]) / 2, (S[:, 0, 0] - S[:, 1, 1]) / 2, (S[:, 0, 1] + S[:, 1, 0]) / 2
-            if self.stretch == "log":
-                p, a, b = _log_stretch(p, a, b, k)
-            values[k, m:2 * m] = p
-            rho = values[k, 2 * m:].view(np.complex128)
-            rho.real, rho.imag = a, b
-        values.setflags(write=False)
-        return values
-
-    def _forest(self):
-        """The spanning forest of the angles, one for every key (and every ``with_keys``)."""
-        forest = getattr(self, "_angle_forest", None)
-        if forest is None:
-            with self._lazy_lock:
-                if getattr(self, "_angle_forest", None) is None:
-                    self._angle_forest = angle_forest(self.F)
-                forest = self._angle_forest
-        return forest
 
     def _max_rate(self):
         """Largest movement of a frame per unit of local time, for the extrapolation limit."""
@@ -377,12 +314,20 @@ class KeyframeInterpolator(_ARAPSystem):
         m = len(self.F)
         p, rho = self._values[:, m:2 * m], self._values[:, 2 * m:].view(np.complex128)
         size = float(np.sqrt(2 * (np.abs(p) + np.abs(rho)).max(initial=0.0) ** 2))
-        return max((1.0 + size) * mesh_scale(self.P), float(steps))
+        return max((1.0 + size) * self.mesh.scale, float(steps))
 
     # --- times -------------------------------------------------------------------
 
+    def _time_limits(self):
+        """(min_time, max_time): the times whose frames stay within MAX_COORDINATE."""
+        if not self._rate > 0:
+            return -np.inf, np.inf
+        reach = MAX_COORDINATE / self._rate
+        return (self.start_time - reach * (self.times[1] - self.times[0]),
+                self.end_time + reach * (self.times[-1] - self.times[-2]))
+
     def _time(self, time):
-        value = _as_time(time)
+        value = as_time(time)
         if self.start_time <= value <= self.end_time:
             return value
         span = self.times[1] - self.times[0] if value < self.start_time else self.times[-1] - self.times[-2]
@@ -409,11 +354,9 @@ class KeyframeInterpolator(_ARAPSystem):
         Returns
         -------
         k : int
-            The segment from key k to key k + 1 (0 before the first key,
-            K - 2 after the last).
+            The segment from key k to key k + 1 (0 before the first key, K - 2 after the last).
         u : float
-            ``(time - t_k) / (t_{k+1} - t_k)``: in [0, 1] within the
-            keys' times, outside it before and after them.
+            ``(time - t_k) / (t_{k+1} - t_k)``: in [0, 1] within the keys' times, outside it beyond them.
         """
         return self._segment(self._time(time))
 
@@ -428,16 +371,15 @@ class KeyframeInterpolator(_ARAPSystem):
         if not 0.0 <= u <= 1.0:  # the end segments' straight lines
             return k, np.array([1.0 - u, u])
         easing = self.keys[k].easing
-        s = u if easing.name == "linear" else float(easing(u))
-        if self._tangents is None:
-            return k, np.array([1.0 - s, s])
-        h = self.times[k + 1] - self.times[k]
-        s2, s3 = s * s, s * s * s
-        w = h * ((s3 - 2 * s2 + s) * self._tangents[k] + (s3 - s2) * self._tangents[k + 1])
-        w[k] += 2 * s3 - 3 * s2 + 1
-        w[k + 1] += 3 * s2 - 2 * s3
-        first, last = max(k - 1, 0), min(k + 3, len(w))
-        return first, w[first:last]
+        return self._eased_basis(k, u if easing.name == "linear" else float(easing(u)))
+
+    def _prepare_times(self):
+        """What the subclass derives from the key times (called whenever the keys are set)."""
+        raise NotImplementedError
+
+    def _eased_basis(self, k, s):
+        """(first, w) within segment k at eased local time s in [0, 1] (the subclass's blend)."""
+        raise NotImplementedError
 
     # --- frames ------------------------------------------------------------------
 
@@ -485,11 +427,11 @@ class KeyframeInterpolator(_ARAPSystem):
         m = len(self.F)
         hi = m if hi is None else hi
         V = (self._values if values is None else values)[first:first + len(w)]
-        theta = _blend(w, V, lo, hi)
-        p = _blend(w, V, m + lo, m + hi)
-        rho = _blend(w, V, 2 * (m + lo), 2 * (m + hi)).view(np.complex128)
+        theta = blend(w, V, lo, hi)
+        p = blend(w, V, m + lo, m + hi)
+        rho = blend(w, V, 2 * (m + lo), 2 * (m + hi)).view(np.complex128)
         if self.stretch == "log":
-            p, rho = _exp_stretch(p, rho)
+            p, rho = exp_stretch(p, rho)
         return theta, p, rho
 
     def _rhs(self, first, w):
@@ -518,213 +460,40 @@ class KeyframeInterpolator(_ARAPSystem):
         b += job.result()
         return b
 
-    # --- the anchor --------------------------------------------------------------
 
-    @property
-    def anchor(self) -> Anchor | None:
-        """int, "centroid", tuple of int, or None : the anchor (None for ``method="linear"``)."""
-        return None if self._anchoring is None else self._anchoring.anchor
+class PiecewiseSequence(KeyframeInterpolator):
+    """A sequence whose segments each blend their two keys: ``(1 - s) v_k + s v_{k+1}``.
 
-    def set_anchor(self, anchor: Anchor | Sequence[int] | None) -> None:
-        """Choose what follows the keys' anchor points; O(K n), no new factorization (ARAP).
-
-        Raises
-        ------
-        AnchorError
-            An anchor :func:`core.anchor.resolve_anchor` refuses (the old one is kept).
-        ArrayError
-            ``method="linear"``, which has no anchor.
-        """
-        if self.method != "arap":
-            raise ArrayError("set_anchor needs method='arap'; linear frames have no anchor")
-        super().set_anchor(anchor)
-
-    def _snapshot(self, anchor):
-        anchor, pinned, W, pin = self._anchor_weights(anchor)
-        poses = self._poses.reshape(len(self.keys), -1, 2)
-        points = np.stack([self._component_sum(W[:, None] * X) for X in poses])
-        return SequenceAnchor(anchor=anchor, pinned=pinned, weights=W, pin=pin, keys=points)
-
-    def anchor_points(self, time: float, anchor: Anchor | Sequence[int] | None = None) -> np.ndarray:
-        """Where each component's anchor point is at a time (ARAP).
-
-        Parameters
-        ----------
-        time : float
-        anchor : int, "centroid", sequence of int, or None
-
-        Returns
-        -------
-        (c, 2) float64 array
-        """
-        if self.method != "arap":
-            raise ArrayError("anchor_points needs method='arap'; linear frames have no anchor")
-        a = self._anchoring_for(anchor)
-        return a.points(*self._basis(self._time(time)))
-
-    # --- distortion --------------------------------------------------------------
-
-    def ideal_maps(self, time: float) -> np.ndarray:
-        """(m, 2, 2) float64: the ideal maps ``R(theta(time)) S(time)`` at a time."""
-        first, w = self._basis(self._time(time))
-        m = len(self.F)
-        theta, p, rho = self._maps_parts(first, w, self._ensure_values())
-        z = unit_complex(theta)
-        A = np.empty((m, 2, 2))
-        s00, s01, s11 = p + rho.real, rho.imag, p - rho.real
-        A[:, 0, 0] = z.real * s00 - z.imag * s01
-        A[:, 0, 1] = z.real * s01 - z.imag * s11
-        A[:, 1, 0] = z.imag * s00 + z.real * s01
-        A[:, 1, 1] = z.imag * s01 + z.real * s11
-        return A
-
-    def _ensure_values(self):
-        """The keys' values; for linear, built on first use (distortion only)."""
-        if self._values is not None:
-            return self._values
-        with self._lazy_lock:
-            if getattr(self, "_linear_values", None) is None:
-                arap_like = copy.copy(self)
-                arap_like.method, arap_like._lazy_lock = "arap", threading.Lock()
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore", MirrorWarning)
-                    self._linear_values = KeyframeInterpolator._key_values(arap_like)
-            return self._linear_values
-
-    def distortion(self, X: ArrayLike, time: float) -> Distortion:
-        """Per-triangle distortion of frame X against the ideal maps at a time.
-
-        Parameters
-        ----------
-        X : (n, 2) array_like
-            A frame, e.g. ``self.at(time)``.
-        time : float
-
-        Returns
-        -------
-        Distortion
-        """
-        time = self._time(time)
-        X = as_vertices(X, "X", n=len(self.P))
-        return frame_distortion(self._rest.maps_to(X), self.ideal_maps(time))
-
-    def distortion_summary(self, samples: int = 101) -> DistortionSummary:
-        """Maximum and mean of each distortion measure over the keys' times.
-
-        Parameters
-        ----------
-        samples : int
-            Equally spaced times from the first key to the last, 2 to
-            ``MAX_SAMPLES``.
-
-        Returns
-        -------
-        DistortionSummary
-        """
-        samples = as_integer(samples, "samples", 2, MAX_SAMPLES)
-        times = np.linspace(self.start_time, self.end_time, samples)
-        return summarize((t, self.distortion(self.at(t), t)) for t in times)
-
-    def frame_times(self, frames: int | None = None, fps: float | None = None) -> np.ndarray:
-        """Times of an animation of the whole sequence.
-
-        Parameters
-        ----------
-        frames : int, optional
-            N >= 2 frames: frame i at ``start + i (end - start) / (N - 1)``.
-        fps : float, optional
-            Without ``frames``: ``duration * fps + 1`` frames (rounded),
-            ``1 / fps`` apart, the last at the last key.
-
-        Returns
-        -------
-        (N,) float64 array
-            The first is the first key's time, the last the last key's.
-        """
-        if frames is None:
-            frames = frame_count(self.duration, fps)
-        frames = as_integer(frames, "frames", 2, MAX_SAMPLES)
-        times = self.start_time + np.arange(frames) * (self.duration / (frames - 1))
-        times[-1] = self.end_time
-        return times
-
-
-def frame_count(duration: float, fps: float) -> int:
-    """Frames of an animation of ``duration`` seconds at ``fps``: ``duration * fps + 1`` (rounded), at least 2."""
-    if fps is None or not fps > 0:
-        raise ArrayError(f"fps must be a positive number, got {fps!r}")
-    return max(2, int(round(duration * float(fps))) + 1)
-
-
-# --- helpers -----------------------------------------------------------------------
-
-def _wrap(x):
-    """x shifted by a multiple of 2 pi into (-pi, pi]."""
-    return x - 2 * np.pi * np.ceil((x - np.pi) / (2 * np.pi))
-
-
-#: Columns of one matrix-vector product of the blend (``_blend``): BLAS takes
-#: such a product in one thread, and the keys' rows stay in cache.
-BLEND_COLUMNS = 16384
-
-
-def _blend(w, V, lo, hi):
-    """``w @ V[:, lo:hi]``, in blocks of ``BLEND_COLUMNS`` columns.
-
-    OpenBLAS spreads a larger product over every core, which costs up to
-    40 times more on a loaded machine than the product itself
-    (``benchmarks/bench_keyframes.py``); the loop is over blocks of
-    thousands of triangles.
+    Made by ``KeyframeInterpolator(..., interpolation="piecewise")`` (the
+    default); the parameters are :class:`KeyframeInterpolator`'s.
     """
-    if hi - lo <= BLEND_COLUMNS:
-        return w @ V[:, lo:hi]
-    out = np.empty(hi - lo)
-    for a in range(lo, hi, BLEND_COLUMNS):
-        b = min(a + BLEND_COLUMNS, hi)
-        out[a - lo:b - lo] = w @ V[:, a:b]
-    return out
+
+    interpolation = "piecewise"
+
+    def _prepare_times(self):
+        pass  # two keys per segment: nothing to derive
+
+    def _eased_basis(self, k, s):
+        return k, np.array([1.0 - s, s])
 
 
-def _tangent_matrix(times):
-    """(K, K): row k gives key k's tangent (per second) as a combination of the keys' values.
+class SmoothSequence(KeyframeInterpolator):
+    """A sequence on the C1 cubic Hermite spline through its keys (see the module docstring).
 
-    Interior keys take the three-point derivative of the parabola through
-    the key and its neighbours (non-uniform spacing); the end keys the
-    slope of their segment.
+    Made by ``KeyframeInterpolator(..., interpolation="smooth")``; the
+    parameters are :class:`KeyframeInterpolator`'s.
     """
-    K = len(times)
-    D = np.zeros((K, K))
-    h = np.diff(times)
-    D[0, 0], D[0, 1] = -1 / h[0], 1 / h[0]
-    D[-1, -2], D[-1, -1] = -1 / h[-1], 1 / h[-1]
-    for k in range(1, K - 1):  # over keys, not triangles
-        before, after = h[k - 1], h[k]
-        D[k, k + 1] = before / (after * (before + after))
-        D[k, k - 1] = -after / (before * (before + after))
-        D[k, k] = -D[k, k + 1] - D[k, k - 1]
-    return D
 
+    interpolation = "smooth"
 
-def _log_stretch(p, a, b, k):
-    """(p, a, b) of log S for S = [[p + a, b], [b, p - a]]; S must be positive definite."""
-    d = np.hypot(a, b)
-    low = p - d
-    bad = np.flatnonzero(~(low > 0))
-    if len(bad):
-        raise ArrayError(f"stretch='log' needs every triangle un-inverted, but key {k} has {len(bad)} inverted "
-                         f"or collapsed triangles (the first is {int(bad[0])}); use stretch='linear'")
-    high = p + d
-    lp = (np.log(high) + np.log(low)) / 2
-    half = (np.log(high) - np.log(low)) / 2
-    with np.errstate(invalid="ignore", divide="ignore"):
-        scale = np.where(d > 0, half / d, 0.0)
-    return lp, a * scale, b * scale
+    def _prepare_times(self):
+        self._tangents = tangent_matrix(self.times)
 
-
-def _exp_stretch(lp, lrho):
-    """(p, rho) of exp(L) for the log-stretch L given as (lp, lrho)."""
-    size = np.abs(lrho)
-    grow = np.exp(lp)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ratio = np.where(size > 0, np.sinh(size) / size, 1.0)
-    return grow * np.cosh(size), lrho * (grow * ratio)
+    def _eased_basis(self, k, s):
+        h = self.times[k + 1] - self.times[k]
+        s2, s3 = s * s, s * s * s
+        w = h * ((s3 - 2 * s2 + s) * self._tangents[k] + (s3 - s2) * self._tangents[k + 1])
+        w[k] += 2 * s3 - 3 * s2 + 1
+        w[k + 1] += 3 * s2 - 2 * s3
+        first, last = max(k - 1, 0), min(k + 3, len(w))
+        return first, w[first:last]

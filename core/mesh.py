@@ -4,15 +4,17 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import ArrayError, DegenerateTriangleError
-from .geometry import signed_areas, vertex_components
+from .angles import angle_forest
+from .geometry import face_adjacency, signed_areas, vertex_components
 from .options import check_integer, is_integer
 
-__all__ = ["Mesh", "as_vertices", "as_faces", "as_integer", "is_integer", "check_start_triangles", "mesh_scale",
+__all__ = ["Mesh", "as_mesh", "as_vertices", "as_faces", "as_integer", "is_integer", "check_start_triangles", "mesh_scale",
            "unit_scale", "MAX_COORDINATE", "first_bad_row", "coordinate_problem"]
 
 #: Largest coordinate magnitude accepted anywhere: products of two coordinate
@@ -234,7 +236,16 @@ def check_start_triangles(P, F, path=None, face_lines=None):
 
 @dataclass(frozen=True, eq=False)
 class Mesh:
-    """A 2D triangle mesh as read from a file.
+    """A 2D triangle mesh, validated once where it is made and trusted downstream.
+
+    Build one with :meth:`from_arrays` (or a reader such as
+    :func:`core.read_mesh`): both check the arrays, and the interpolators
+    and :class:`~core.deform.ARAPDeformer` given a ``Mesh`` in place of
+    ``(P, F)`` do not check it again. What the solvers derive from the rest
+    mesh alone (areas, scale, components, adjacency) is computed on first
+    use and kept, so every solver built on one ``Mesh`` shares it. The
+    constructor itself checks only the arrays' types and shapes (O(1)); a
+    mesh is a value: its arrays must not be changed after it is made.
 
     Attributes
     ----------
@@ -266,9 +277,18 @@ class Mesh:
     uv: np.ndarray | None = None
     image: str | None = None
 
+    def __post_init__(self):
+        V, F = self.vertices, self.faces
+        if not (isinstance(V, np.ndarray) and V.dtype == np.float64 and V.ndim == 2 and V.shape[1] == 2):
+            raise ArrayError(f"Mesh.vertices must be an (n, 2) float64 array, got {_described(V)}; "
+                             f"use Mesh.from_arrays to check and convert arrays")
+        if not (isinstance(F, np.ndarray) and F.dtype == np.int64 and F.ndim == 2 and F.shape[1] == 3):
+            raise ArrayError(f"Mesh.faces must be an (m, 3) int64 array, got {_described(F)}; "
+                             f"use Mesh.from_arrays to check and convert arrays")
+
     @classmethod
     def from_arrays(cls, V: ArrayLike, F: ArrayLike, path: str | None = None, uv: ArrayLike | None = None,
-                    image: str | None = None) -> Mesh:
+                    image: str | None = None, name: str = "V") -> Mesh:
         """Build a validated mesh from arrays.
 
         Parameters
@@ -281,16 +301,28 @@ class Mesh:
             Texture coordinates per vertex.
         image : str, optional
             The image ``uv`` refers to.
+        name : str
+            What error messages call ``V`` (the interpolators say ``P``).
 
         Returns
         -------
         Mesh
+            Its :attr:`areas` already known (the check computes them).
+
+        Raises
+        ------
+        ArrayError
+            Arrays of the wrong shape or values (:func:`as_vertices`, :func:`as_faces`).
+        DegenerateTriangleError
+            A triangle of zero area (:func:`check_start_triangles`).
         """
-        V = as_vertices(V)
+        V = as_vertices(V, name)
         F = as_faces(F, len(V))
-        check_start_triangles(V, F, path)
+        areas = check_start_triangles(V, F, path)
         uv = None if uv is None else as_vertices(uv, "uv", n=len(V))
-        return cls(V, F, path, uv=uv, image=None if image is None else str(image))
+        mesh = cls(V, F, path, uv=uv, image=None if image is None else str(image))
+        mesh.__dict__["areas"] = areas  # what cached_property would store
+        return mesh
 
     @property
     def n_vertices(self) -> int:
@@ -302,8 +334,47 @@ class Mesh:
         """int : number of triangles m."""
         return len(self.faces)
 
-    def components(self) -> tuple[np.ndarray, int]:
-        """Vertex components through the triangles.
+    @cached_property
+    def areas(self) -> np.ndarray:
+        """(m,) float64 array : signed areas of the triangles of ``vertices * unit_scale`` (computed once).
+
+        Raises
+        ------
+        DegenerateTriangleError
+            A triangle of zero area (naming the file and line if known).
+        """
+        areas = check_start_triangles(self.vertices, self.faces, self.path, self.face_lines)
+        areas.setflags(write=False)
+        return areas
+
+    @cached_property
+    def scale(self) -> float:
+        """float : the length of the bounding-box diagonal (:func:`mesh_scale`)."""
+        return mesh_scale(self.vertices)
+
+    @cached_property
+    def unit_scale(self) -> float:
+        """float : the power of two that brings the mesh into the unit box (:func:`unit_scale`)."""
+        return unit_scale(self.vertices)
+
+    @cached_property
+    def adjacency(self) -> np.ndarray:
+        """(k, 2) int64 array : pairs of triangles sharing an edge (:func:`core.geometry.face_adjacency`)."""
+        return face_adjacency(self.faces)
+
+    @cached_property
+    def angle_forest(self) -> tuple:
+        """The spanning forest along which rotation angles are made consistent (:func:`core.angles.angle_forest`)."""
+        return angle_forest(self.faces)
+
+    def components(self, face_labels: np.ndarray | None = None) -> tuple[np.ndarray, int]:
+        """Vertex components through the triangles (computed once).
+
+        Parameters
+        ----------
+        face_labels : (m,) int64 array, optional
+            Each triangle's component if known (``IdealMaps.face_labels``),
+            which saves walking the mesh when they are first computed.
 
         Returns
         -------
@@ -312,8 +383,20 @@ class Mesh:
         count : int
         """
         if not self._components:
-            object.__setattr__(self, "_components", vertex_components(self.n_vertices, self.faces))
+            labels, count = vertex_components(self.n_vertices, self.faces, face_labels)
+            labels.setflags(write=False)
+            object.__setattr__(self, "_components", (labels, count))
         return self._components
+
+    @property
+    def labels(self) -> np.ndarray:
+        """(n,) int64 array : component of each vertex, -1 for unused ones (:meth:`components`)."""
+        return self.components()[0]
+
+    @property
+    def n_components(self) -> int:
+        """int : number of connected components (:meth:`components`)."""
+        return self.components()[1]
 
     @property
     def used(self) -> np.ndarray:
@@ -324,3 +407,42 @@ class Mesh:
     def unused_vertices(self) -> np.ndarray:
         """(k,) int64 array : vertices used by no triangle."""
         return np.flatnonzero(~self.used)
+
+
+def _described(value):
+    if isinstance(value, np.ndarray):
+        return f"a {value.dtype} array of shape {value.shape}"
+    return type(value).__name__
+
+
+def as_mesh(P: ArrayLike | Mesh, F: ArrayLike | None, who: str) -> Mesh:
+    """The rest mesh of a solver: a :class:`Mesh` as it is, or arrays checked once into one.
+
+    Parameters
+    ----------
+    P : Mesh or (n, 2) array_like
+        A mesh (trusted: it was validated when it was made) or the rest pose.
+    F : (m, 3) array_like or None
+        The triangles; None (or the mesh's own faces) with a Mesh.
+    who : str
+        The solver's name, for the messages.
+
+    Returns
+    -------
+    Mesh
+        With :attr:`Mesh.areas` known.
+
+    Raises
+    ------
+    ArrayError
+        No faces, faces given beside a Mesh, or arrays :meth:`Mesh.from_arrays` refuses.
+    DegenerateTriangleError
+        A rest triangle of zero area.
+    """
+    if isinstance(P, Mesh):
+        if F is not None and F is not P.faces:
+            raise ArrayError(f"{who} takes a Mesh or the arrays (P, F), not both: pass F=None with a Mesh")
+        return P
+    if F is None:
+        raise ArrayError(f"{who} needs the faces F, got None")
+    return Mesh.from_arrays(P, F, name="P")

@@ -33,11 +33,12 @@ from .errors import (
 from .geometry import flipped_triangles, polar_2x2, signed_areas, triangle_maps
 from .mesh import MAX_COORDINATE, Mesh, as_vertices, coordinate_problem, first_bad_row
 from .obj import LOADTXT_ONLY_BLANKS, parse_obj_data
+from .options import check_choice
 from . import textio
 from .textio import as_path, comment_lines, join_lines, read_bytes, to_text, write_text, xy_lines
 
 __all__ = ["read_pose", "load_pose", "parse_keyframe", "format_pose", "write_pose", "Pose", "MIRROR_CHOICES",
-           "detect_mirror"]
+           "MIRROR_FRACTION", "detect_mirror"]
 
 MIRROR_CHOICES = ("auto", "never", "flip-y", "flip-x")
 _FLIPS = {"flip-y": np.array([1.0, -1.0]), "flip-x": np.array([-1.0, 1.0])}
@@ -108,8 +109,7 @@ def load_pose(path: str | os.PathLike[str], mesh: Mesh, mirror: str = "auto") ->
     Pose
     """
     path = as_path(path)
-    if mirror not in MIRROR_CHOICES:
-        raise ArrayError(f"mirror must be one of {', '.join(MIRROR_CHOICES)}, got {mirror!r}")
+    check_choice("mirror", mirror, MIRROR_CHOICES)
     data = read_bytes(path)
     if path.lower().endswith(".obj") or _looks_like_obj(data):
         Q = _pose_from_obj(data, path, mesh)
@@ -357,27 +357,36 @@ def _pose_from_obj(data, path, mesh):
     return np.ascontiguousarray(raw.coords[:, :2])
 
 
-def detect_mirror(P, Q, F):
+#: Area-weighted fraction of inverted triangles above which a pose is taken for
+#: a mirror image (:func:`detect_mirror`): exactly half is not a mirror.
+MIRROR_FRACTION = 0.5
+
+
+def detect_mirror(P, Q, F, rest_areas=None):
     """Decide whether an end pose is a mirror image of the start.
 
     Parameters
     ----------
     P, Q : (n, 2) float64 arrays
     F : (m, 3) int64 array
+    rest_areas : (m,) float64 array, optional
+        ``signed_areas(P, F)`` if the caller has them (e.g. ``Mesh.areas``
+        when P is in the unit box): only their signs and ratios are used.
 
     Returns
     -------
     flip : str or None
-        ``"flip-y"`` or ``"flip-x"`` if more than half of the start area
-        maps with negative determinant (the reflection that leaves the
-        smaller area-weighted rotation), else None.
+        ``"flip-y"`` or ``"flip-x"`` if more than ``MIRROR_FRACTION`` (half)
+        of the start area maps with negative determinant (the reflection
+        that leaves the smaller area-weighted rotation), else None.
     inverted_fraction : float
         Area-weighted fraction of inverted triangles before correction.
     """
-    area = np.abs(signed_areas(P, F))
-    sign = np.sign(signed_areas(P, F)) * np.sign(signed_areas(Q, F))
+    signed = signed_areas(P, F) if rest_areas is None else rest_areas
+    area = np.abs(signed)
+    sign = np.sign(signed) * np.sign(signed_areas(Q, F))
     fraction = float(area[sign < 0].sum() / area.sum())
-    if fraction <= 0.5:
+    if fraction <= MIRROR_FRACTION:
         return None, fraction
     turn = {
         name: float(np.sum(area * np.abs(polar_2x2(triangle_maps(P, Q * s, F))[0])))

@@ -184,7 +184,7 @@ class Scene:
                          weights=self.weights, stretch=self.stretch,
                          turns=[key.turns for key in self.keys[:-1]])
         arguments.update(options)
-        return KeyframeInterpolator(mesh.vertices, mesh.faces, keys, **arguments)
+        return KeyframeInterpolator(mesh, None, keys, **arguments)  # the validated Mesh, not checked again
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
-from .errors import ArrayError
+from .options import check_choice
 
 __all__ = ["SOLVERS", "AUTO_CHOLESPY_MIN", "Factorization", "factor"]
 
@@ -125,8 +125,7 @@ def factor(L: sp.spmatrix | sp.sparray, solver: str = "auto", lower: bool = Fals
         Has ``solve(b)`` for b of shape (k,) or (k, r), returning x with
         ``L @ x == b``, and ``n == k``.
     """
-    if solver not in SOLVERS:
-        raise ArrayError(f"solver must be one of {', '.join(SOLVERS)}, got {solver!r}")
+    check_choice("solver", solver, SOLVERS)
     L = sp.coo_matrix(L)
     if solver == "auto":
         solver = "cholespy" if L.shape[0] >= AUTO_CHOLESPY_MIN else "splu-symmetric"

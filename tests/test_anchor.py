@@ -195,7 +195,7 @@ def test_a_frames_own_anchor_leaves_the_interpolators_anchor(two_pieces):
 
 
 def test_a_frames_own_anchor_needs_no_refactorization(two_pieces, monkeypatch):
-    import shapeinterp.core.interpolate as ci
+    import shapeinterp.core.arap_system as ci
 
     V, Q, F = two_pieces
     arap = ARAPInterpolator(V, Q, F)

@@ -49,7 +49,7 @@ BAD_CALLS = {
     "complex Q": (lambda: LinearInterpolator(P, Q.astype(np.complex64)), "Q must be real"),
     "complex X": (lambda: arap().distortion(P + 1j, 0.5), "X must be real"),
     "text P": (lambda: ARAPInterpolator(P.astype(str), Q, F), "P must be"),
-    "threads=1.0": (lambda: arap(threads=1.0), "threads must be None, 1 or 2"),
+    "threads=1.0": (lambda: arap(threads=1.0), "threads must be one of None, 1, 2; got 1.0"),
 }
 
 

@@ -173,7 +173,7 @@ def test_anchor_change_is_a_translation_and_needs_no_refactor(monkeypatch):
     Q[3] += 0.4
     arap = ARAPInterpolator(V, Q, F, anchor=0)
     X0 = arap.at(0.4)
-    import shapeinterp.core.interpolate as ci
+    import shapeinterp.core.arap_system as ci
     monkeypatch.setattr(ci, "factor", lambda *a, **k: pytest.fail("refactored"))
     for anchor in (7, "centroid", 35):
         arap.set_anchor(anchor)
@@ -306,7 +306,7 @@ def test_threads_default_to_one_on_small_meshes():
         (dict(anchor="middle"), "centroid"),
         (dict(weights="cot"), "uniform, area"),
         (dict(solver="dense"), "auto, cholespy, splu"),
-        (dict(threads=4), "None, 1 or 2"),
+        (dict(threads=4), "threads must be one of None, 1, 2; got 4"),
         (dict(Q=np.full((3, 2), np.nan)), "non-finite"),
         (dict(P=np.array([[0.0, 0.0], [1e200, 0.0], [0.0, 1.0]])), r"P row 1 has a coordinate beyond \+-1e\+150"),
     ],

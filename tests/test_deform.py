@@ -367,13 +367,13 @@ def corrected_cases(P, left, right):
 
 @pytest.mark.parametrize("case", range(5))
 def test_with_handles_update_solves_as_a_fresh_deformer_to_rounding(case):
-    from shapeinterp.core.deform import _Corrected
+    from shapeinterp.core.deform_update import CorrectedFactor
     P, F, left, right = bar()
     before, after = corrected_cases(P, left, right)[case]
     first = quiet(P, F, before, weights="area")
     other = first.with_handles(after, update=True)
     fresh = quiet(P, F, after, weights="area")
-    assert isinstance(other._factor, _Corrected)  # the correction, not a factorization
+    assert isinstance(other._factor, CorrectedFactor)  # the correction, not a factorization
     assert other.handles == fresh.handles and np.array_equal(other.anchors, fresh.anchors)
     rng = np.random.default_rng(case)
     T = fresh.anchors + rng.normal(scale=0.4, size=fresh.anchors.shape)
@@ -406,7 +406,7 @@ def test_with_handles_update_back_to_the_factored_set_is_that_factorization_and_
 
 
 def test_corrected_solves_are_the_held_matrix_solves():
-    from shapeinterp.core.deform import _Corrected
+    from shapeinterp.core.deform_update import CorrectedFactor
     from shapeinterp.core.solvers import factor
     from shapeinterp.core.system import held_matrix
     P, F, left, right = bar()
@@ -425,7 +425,7 @@ def test_corrected_solves_are_the_held_matrix_solves():
         held1[rng.choice(np.flatnonzero(held0), freed, replace=False)] = False
         held1[rng.choice(np.flatnonzero(~held0), held, replace=False)] = True
         direct = factor(matrix(held1), "cholespy", lower=True)
-        corrected = _Corrected(base, N, held0, held1)
+        corrected = CorrectedFactor(base, N, held0, held1)
         for b in (rng.normal(size=n), rng.normal(size=(n, 2))):
             x = corrected.solve(b)
             assert x.shape == b.shape

@@ -333,9 +333,9 @@ def test_bad_keys_name_the_key(keys, message):
 
 
 @pytest.mark.parametrize("options, message", [
-    ({"interpolation": "cubic"}, "interpolation must be one of piecewise, smooth, got 'cubic'"),
-    ({"stretch": "exp"}, "stretch must be one of linear, log, got 'exp'"),
-    ({"method": "spline"}, "method must be one of linear, arap, got 'spline'"),
+    ({"interpolation": "cubic"}, "interpolation must be one of piecewise, smooth; got 'cubic'"),
+    ({"stretch": "exp"}, "stretch must be one of linear, log; got 'exp'"),
+    ({"method": "spline"}, "method must be one of linear, arap; got 'spline'"),
     ({"turns": [1, 2]}, "turns must be one integer or one per segment (1), got 2"),
     ({"turns": 1.5}, "turns must be an integer >= -1000000 and <= 1000000; got 1.5"),
 ])

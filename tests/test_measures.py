@@ -76,7 +76,7 @@ def test_a_stretch_is_not_ideal():
 def test_unknown_names_raise(name):
     d = frame_distortion(np.eye(2)[None], np.eye(2)[None])
     for call in (measure_info, d.measure):
-        with pytest.raises(ArrayError, match="expected one of deviation, conformal, area_ratio") as info:
+        with pytest.raises(ArrayError, match="measure must be one of deviation, conformal, area_ratio; got ") as info:
             call(name)
         assert isinstance(info.value, ValueError)
     assert str(pytest.raises(ArrayError, measure_info, "area").value) == str(

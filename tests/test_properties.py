@@ -322,8 +322,8 @@ def test_bar_check_discriminates_without_angle_consistency(bar, monkeypatch):
     P, Q, F = bar
     real = core.ideal.consistent_angles
 
-    def raw_angles(theta, F, weights=None, turns=0, return_labels=False):
-        _, labels = real(theta, F, weights, turns, return_labels=True)
+    def raw_angles(theta, F, weights=None, turns=0, return_labels=False, forest=None):
+        _, labels = real(theta, F, weights, turns, return_labels=True, forest=forest)
         angles = theta + 2 * math.pi * turns
         return (angles, labels) if return_labels else angles
 

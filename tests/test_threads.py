@@ -14,6 +14,7 @@ import threading
 import numpy as np
 import pytest
 
+import shapeinterp.core.arap_system as arap_system
 import shapeinterp.core.interpolate as ci
 from shapeinterp.core import ARAPInterpolator, LinearInterpolator
 from shapeinterp.core.geometry import rotation_matrices
@@ -151,15 +152,15 @@ def test_summary_in_one_thread_and_frames_in_another_give_the_single_threaded_re
 
 # --- lazily built parts are built once ---------------------------------------------------------
 
-def count_calls(monkeypatch, name):
-    """Replace ``core.interpolate.<name>`` by a wrapper; returns the list it appends a call to."""
-    calls, real = [], getattr(ci, name)
+def count_calls(monkeypatch, name, module=ci):
+    """Replace ``<module>.<name>`` (``core.interpolate`` by default) by a wrapper; returns the list it appends a call to."""
+    calls, real = [], getattr(module, name)
 
     def counting(*args, **kwargs):
         calls.append(threading.get_ident())
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(ci, name, counting)
+    monkeypatch.setattr(module, name, counting)
     return calls
 
 
@@ -174,7 +175,7 @@ def test_the_ideal_maps_of_a_shared_linear_interpolator_are_built_once(monkeypat
 
 def test_the_helper_thread_of_a_shared_interpolator_is_made_once(monkeypatch):
     V, Q, F = bent_grid()
-    made = count_calls(monkeypatch, "ThreadPoolExecutor")
+    made = count_calls(monkeypatch, "ThreadPoolExecutor", arap_system)
     expected = ARAPInterpolator(V, Q, F, threads=1).at(0.5)
     for _ in range(10):  # each a fresh interpolator, whose first frames are drawn by six threads at once
         made.clear()
