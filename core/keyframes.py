@@ -53,23 +53,23 @@ import bisect
 import threading
 import warnings
 from collections.abc import Sequence
-from typing import Literal, NamedTuple
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .anchor import Anchor
 from .arap_system import ARAPSystem, check_arap_options
-from .easing import Easing, parse_easing
 from .errors import ArrayError, MirrorWarning
 from .geometry import unit_complex
 from .ideal import RestTriangles
 from .interpolate import METHODS
 from .key_values import blend, exp_stretch, key_values, tangent_matrix
-from .mesh import MAX_COORDINATE, Mesh, as_integer, as_mesh, as_vertices
+from .mesh import MAX_COORDINATE, Mesh, as_integer, as_mesh
 from .options import check_choice
 from .pose import detect_mirror
 from .sequence_anchor import SequenceAnchor, SequenceAnchoring
+from .sequence_keys import Key, check_keys
 from .sequence_measures import SequenceMeasures
 from .system import gradient_matrix
 from .times import MAX_TURNS, as_time, check_key_times, frame_count
@@ -83,16 +83,17 @@ INTERPOLATIONS = ("piecewise", "smooth")
 STRETCHES = ("linear", "log")
 
 
-class Key(NamedTuple):
-    """One key of a sequence: its time in seconds, its pose and its segment's easing."""
-
-    time: float
-    pose: np.ndarray
-    easing: Easing
-
-
 def sequence_class(interpolation: str) -> type[KeyframeInterpolator]:
-    """The class of a sequence with this interpolation: :class:`PiecewiseSequence` or :class:`SmoothSequence`.
+    """The class of a sequence with this interpolation.
+
+    Parameters
+    ----------
+    interpolation : {"piecewise", "smooth"}
+
+    Returns
+    -------
+    type
+        :class:`PiecewiseSequence` or :class:`SmoothSequence`.
 
     Raises
     ------
@@ -225,21 +226,8 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
 
     def _set_keys(self, keys, stretch, turns):
         check_choice("stretch", stretch, STRETCHES)
-        if isinstance(keys, (str, bytes)) or not isinstance(keys, Sequence):
-            raise ArrayError(f"keys must be a sequence of (time, pose[, easing]), got {type(keys).__name__}")
-        checked = []
-        for k, key in enumerate(keys):
-            if not isinstance(key, Sequence) or isinstance(key, (str, bytes)) or len(key) not in (2, 3):
-                raise ArrayError(f"keys[{k}]: expected (time, pose) or (time, pose, easing), got {key!r}")
-            try:
-                easing = parse_easing(key[2] if len(key) == 3 else None)
-            except ArrayError as exc:
-                raise ArrayError(f"keys[{k}].easing: {exc}") from None
-            pose = as_vertices(key[1], f"keys[{k}].pose", n=len(self.P))
-            pose.setflags(write=False)
-            checked.append((key[0], pose, easing))
-        times = check_key_times([key[0] for key in checked])
-        self.keys = tuple(Key(t, pose, easing) for t, (_, pose, easing) in zip(times, checked))
+        self.keys = check_keys(keys, len(self.P))
+        times = tuple(key.time for key in self.keys)
         self.times = np.array(times)
         self.times.setflags(write=False)
         self._key_times = times

@@ -83,6 +83,17 @@ def check_key_times(times: Sequence[float]) -> tuple[float, ...]:
 def frame_count(duration: float, fps: float) -> int:
     """Frames of an animation of ``duration`` seconds at ``fps``: ``duration * fps + 1`` (rounded), at least 2.
 
+    Parameters
+    ----------
+    duration : float
+        Seconds, from the first frame to the last.
+    fps : float
+        Frames per second, a finite number > 0.
+
+    Returns
+    -------
+    int
+
     Raises
     ------
     OptionError

@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-import ast
 import gc
-import inspect
 import math
 import threading
 import time
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,24 +16,7 @@ from shapeinterp.core import ARAPInterpolator, ArrayError, LinearInterpolator, r
 from shapeinterp.core.angles import consistent_angles
 from shapeinterp.core.geometry import polar_2x2, rotation_matrices, singular_values_2x2, triangle_maps, unit_complex
 
-ROOT = Path(__file__).resolve().parents[1]
-
-TRI_P = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
-TRI_F = np.array([[0, 1, 2]])
-
-
-def rot(deg):
-    return rotation_matrices(np.array([math.radians(deg)]))[0]
-
-
-def square_mesh(k=4):
-    """A k x k grid of unit squares split into triangles."""
-    xs, ys = np.meshgrid(np.arange(k + 1.0), np.arange(k + 1.0))
-    V = np.stack([xs.ravel(), ys.ravel()], 1)
-    idx = np.arange((k + 1) ** 2).reshape(k + 1, k + 1)
-    a, b, c, d = idx[:-1, :-1].ravel(), idx[:-1, 1:].ravel(), idx[1:, 1:].ravel(), idx[1:, :-1].ravel()
-    F = np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
-    return V, F
+from .support.shapes import TRI_F, TRI_P, rot, square_mesh
 
 
 # --- closed-form 2x2 algebra ------------------------------------------------
@@ -413,173 +393,3 @@ def test_seed_deform2d_copy_loads_with_z_warning(seed_dir):
     assert np.abs(mesh.vertices - ref.vertices).max() < 1e-5
     # same triangles, though this copy lists their corners clockwise
     assert np.array_equal(np.sort(mesh.faces, 1), np.sort(ref.faces, 1))
-
-
-# --- the package itself --------------------------------------------------------------
-
-def test_core_never_imports_a_gui():
-    for path in (ROOT / "core").glob("*.py"):
-        tree = ast.parse(path.read_text())
-        names = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
-        names |= {n.module or "" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
-        assert not any(name.split(".")[0] in {"dearpygui", "app", "tkinter"} for name in names), path
-
-
-def numpydoc_sections(doc):
-    """{header: body text} of a numpydoc docstring's sections."""
-    lines = inspect.cleandoc(doc or "").splitlines()
-    sections, current = {}, None
-    for i, line in enumerate(lines):
-        under = lines[i + 1].strip() if i + 1 < len(lines) else ""
-        if line.strip() and set(under) == {"-"} and len(under) == len(line.strip()):
-            current = line.strip()
-            sections[current] = []
-        elif current is not None and not set(line.strip()) == {"-"}:
-            sections[current].append(line)
-    return {k: "\n".join(v) for k, v in sections.items()}
-
-
-def documented_names(parameters_text):
-    """Parameter names of a numpydoc Parameters section (its unindented lines)."""
-    names = set()
-    for line in parameters_text.splitlines():
-        if line and not line[0].isspace():
-            names.update(n.strip().lstrip("*") for n in line.split(" : ")[0].split(","))
-    return names
-
-
-PUBLIC_FUNCTIONS = [
-    core.read_mesh, core.read_pose, core.load_pose, core.interpolate_frame, core.Mesh.from_arrays,
-    core.Mesh.components, core.parse_anchor, core.default_anchor, core.resolve_anchor,
-    core.solvers.factor, core.IdealMaps.at, core.IdealMaps.maps_to,
-    *[getattr(cls, name) for cls in (ARAPInterpolator, LinearInterpolator)
-      for name in ("at", "distortion", "distortion_summary")],
-    ARAPInterpolator.set_anchor, ARAPInterpolator.anchor_points,
-]
-
-
-@pytest.mark.parametrize("func", PUBLIC_FUNCTIONS, ids=lambda f: f.__qualname__)
-def test_core_public_functions_have_numpydoc_docstrings(func):
-    """Each function's own docstring documents each of its parameters and what it returns."""
-    sections = numpydoc_sections(func.__doc__)
-    signature = inspect.signature(func)
-    params = [p for p in signature.parameters if p not in ("self", "cls")]
-    if params:
-        assert "Parameters" in sections, func.__qualname__
-        assert set(params) <= documented_names(sections["Parameters"]), func.__qualname__
-    if signature.return_annotation not in ("None", None):
-        assert "Returns" in sections and sections["Returns"].strip(), func.__qualname__
-
-
-@pytest.mark.parametrize("cls", [core.LinearInterpolator, core.ARAPInterpolator, core.IdealMaps])
-def test_core_classes_document_their_constructor(cls):
-    sections = numpydoc_sections(cls.__doc__)
-    params = [p for p in inspect.signature(cls.__init__).parameters if p != "self"]
-    assert set(params) <= documented_names(sections["Parameters"]), cls.__name__
-
-
-def test_frame_docstrings_give_their_shapes():
-    for cls in (ARAPInterpolator, LinearInterpolator):
-        assert "(n, 2)" in numpydoc_sections(cls.at.__doc__)["Returns"], cls.__name__
-        assert "(n, 2)" in numpydoc_sections(cls.distortion.__doc__)["Parameters"], cls.__name__
-    assert "(c, 2)" in numpydoc_sections(ARAPInterpolator.anchor_points.__doc__)["Returns"]
-
-
-# --- exact ends, ill-conditioned systems, mirror images ------------------------------
-
-def sliver_strip(aspect, k=20):
-    """A 1-high row of k cells of width 1 and height 1 / aspect, and the row bent gently."""
-    xs = np.arange(k + 1.0)
-    P = np.concatenate([np.stack([xs, np.zeros_like(xs)], 1), np.stack([xs, np.full_like(xs, 1 / aspect)], 1)])
-    a, b = np.arange(k), np.arange(k) + 1
-    F = np.concatenate([np.stack([a, b, b + k + 1], 1), np.stack([a, b + k + 1, a + k + 1], 1)])
-    angle = 0.05 * P[:, 0]
-    Q = np.stack([np.cos(angle) * P[:, 0] - np.sin(angle) * P[:, 1],
-                  np.sin(angle) * P[:, 0] + np.cos(angle) * P[:, 1]], 1)
-    return P, Q, F
-
-
-@pytest.mark.filterwarnings("ignore::shapeinterp.core.InputWarning")
-@pytest.mark.parametrize("aspect", [1.0, 1e4, 1e7])
-@pytest.mark.parametrize("anchor", [None, "centroid", 7])
-def test_end_frames_are_the_input_poses_bit_for_bit(aspect, anchor):
-    # Before: frame 0 of the 1e7 strip was off by 0.37 of the mesh size, and
-    # linear frame 1 (P + (Q - P)) was not Q to the last bit.
-    P, Q, F = sliver_strip(aspect)
-    Q[3] = [0.321403, 0.5]
-    arap = ARAPInterpolator(P, Q, F, anchor=anchor)
-    for interp in (arap, LinearInterpolator(P, Q, F)):
-        assert np.array_equal(interp.at(0), P) and np.array_equal(interp.at(1.0), Q)
-        assert np.array_equal(interp.at(np.float64(1)), Q) and np.array_equal(interp.at(0), P)
-    assert np.array_equal(arap.at(1, anchor="centroid"), Q)
-    assert arap.at(1)[3, 0] == 0.321403
-    X = arap.at(1)
-    X[0] = 99.0  # a new array each time
-    assert np.array_equal(arap.at(1), Q)
-
-
-def test_ill_conditioned_system_warns_naming_the_worst_triangles():
-    P, Q, F = sliver_strip(1e7)
-    with pytest.warns(core.ConditionWarning) as record:
-        arap = ARAPInterpolator(P, Q, F)
-    message = str(record[0].message)
-    assert "ill-conditioned" in message and "condition number about" in message
-    assert f"{arap.condition:.1e}" in message
-    assert arap.condition > 1e12
-    assert record[0].message.triangles == tuple(int(f) for f in record[0].message.triangles)
-    assert set(record[0].message.triangles) <= set(range(len(F)))
-    assert "triangles " in message and str(record[0].message.triangles[0]) in message
-    assert isinstance(record[0].message, core.InputWarning)
-
-
-@pytest.mark.parametrize("aspect", [1.0, 10.0, 1e3])
-def test_well_conditioned_system_does_not_warn(aspect):
-    P, Q, F = sliver_strip(aspect)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        arap = ARAPInterpolator(P, Q, F)
-    assert 1.0 <= arap.condition < 1e10
-
-
-def test_condition_estimate_grows_with_the_aspect_ratio():
-    conditions = []
-    for aspect in (10.0, 100.0, 1000.0):
-        conditions.append(ARAPInterpolator(*sliver_strip(aspect)).condition)
-    assert conditions[0] < conditions[1] < conditions[2]
-    assert conditions[2] > 1e4 * conditions[0] / 10  # about the square of the aspect ratio
-
-
-def test_mirror_image_end_pose_warns_and_points_to_the_mirror_option():
-    V, F = square_mesh(3)
-    V = V @ rot(20).T
-    Q = V * [1.0, -1.0]  # an exact reflection
-    with pytest.warns(core.MirrorWarning) as record:
-        ARAPInterpolator(V, Q, F)
-    warning = record[0].message
-    assert "mirror image" in str(warning) and "undefined" in str(warning)
-    assert "mirror='auto'" in str(warning) and "read_pose" in str(warning)
-    assert "--mirror auto" in warning.worded("cli")
-
-
-def test_normal_end_pose_does_not_warn_about_mirrors():
-    V, F = square_mesh(3)
-    Q = V @ rot(170).T * 1.5
-    Q[0] = [3.0, 3.0]  # one folded corner is not a mirror image
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", core.MirrorWarning)
-        ARAPInterpolator(V, Q, F)
-
-
-@pytest.mark.seed
-def test_seed_keyframe_read_with_mirror_never_warns_when_interpolated(seed_dir):
-    # Before: no warning, and frames that moved by 0.35-0.54 under a rigid motion of both poses.
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", core.InputWarning)
-        mesh = read_mesh(seed_dir / "man.obj")
-        raw = core.load_pose(seed_dir / "keyframe.txt", mesh, mirror="never")
-        fixed = core.load_pose(seed_dir / "keyframe.txt", mesh)
-    with pytest.warns(core.MirrorWarning, match=r"mirror image.*mirror='auto'"):
-        ARAPInterpolator(mesh.vertices, raw.positions, mesh.faces)
-    with warnings.catch_warnings():
-        warnings.simplefilter("error", core.MirrorWarning)
-        ARAPInterpolator(mesh.vertices, fixed.positions, mesh.faces)
