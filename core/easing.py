@@ -30,7 +30,7 @@ from typing import Union
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .errors import ArrayError
+from .errors import ArrayError, OptionError
 
 __all__ = ["EASINGS", "PENNER", "BEZIER_PRESETS", "Easing", "EasingSpec", "parse_easing", "ease"]
 
@@ -254,13 +254,13 @@ def parse_easing(spec: EasingSpec | Easing | None) -> Easing:
             return Easing("bezier", BEZIER_PRESETS[spec])
         close = [name for name in EASINGS if name.lower() == spec.lower()]
         hint = f" (did you mean {close[0]!r}?)" if close else ""
-        raise ArrayError(f"unknown easing {spec!r}{hint}; {_EXPECTED}")
+        raise OptionError(f"unknown easing {spec!r}{hint}; {_EXPECTED}")
     if isinstance(spec, (list, tuple)) and len(spec) == 4 and all(_real(v) for v in spec):
         x1, y1, x2, y2 = (float(v) for v in spec)
         if not all(math.isfinite(v) for v in (x1, y1, x2, y2)):
             raise ArrayError(f"a cubic Bezier easing needs finite numbers, got {list(spec)!r}")
         if not (0.0 <= x1 <= 1.0 and 0.0 <= x2 <= 1.0):
-            raise ArrayError(f"a cubic Bezier easing needs x1 and x2 in [0, 1] (so that it is a function of "
+            raise OptionError(f"a cubic Bezier easing needs x1 and x2 in [0, 1] (so that it is a function of "
                              f"time), got [{x1:g}, {y1:g}, {x2:g}, {y2:g}]")
         return Easing("bezier", (x1, y1, x2, y2))
     raise ArrayError(f"{_EXPECTED}, got {spec!r}")

@@ -60,7 +60,7 @@ from numpy.typing import ArrayLike
 
 from .anchor import Anchor
 from .arap_system import ARAPSystem, check_arap_options
-from .errors import ArrayError, MirrorWarning
+from .errors import ArrayError, MirrorWarning, OptionError
 from .geometry import unit_complex
 from .ideal import RestTriangles
 from .interpolate import METHODS
@@ -197,7 +197,7 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
         self.method = check_choice("method", method, METHODS)
         if interpolation is not None and interpolation != self.interpolation:
             check_choice("interpolation", interpolation, INTERPOLATIONS)
-            raise ArrayError(f"{type(self).__name__} is the {self.interpolation!r} interpolation, got "
+            raise OptionError(f"{type(self).__name__} is the {self.interpolation!r} interpolation, got "
                              f"interpolation={interpolation!r}; use KeyframeInterpolator(...) to choose")
         check_arap_options(weights, threads)
         self.mesh = as_mesh(P, F, "KeyframeInterpolator")  # arrays are checked once here, a Mesh not again
