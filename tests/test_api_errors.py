@@ -62,6 +62,46 @@ def test_bad_argument_raises_a_core_error(name):
     assert info.value.__cause__ is None or isinstance(info.value.__cause__, core.ShapeInterpError)
 
 
+def _sequence(**options):
+    return core.KeyframeInterpolator(P, F, [(0.0, P), (1.0, Q)], **options)
+
+
+#: One message for every bad option of the solvers: the parameter, what is allowed, the value given.
+BAD_OPTIONS = {
+    "weights": (lambda: arap(weights="cot"), "weights must be one of uniform, area; got 'cot'"),
+    "threads": (lambda: arap(threads=3), "threads must be one of None, 1, 2; got 3"),
+    "threads=True": (lambda: arap(threads=True), "threads must be one of None, 1, 2; got True"),
+    "solver": (lambda: arap(solver="dense"), "solver must be one of auto, cholespy, splu; got 'dense'"),
+    "method": (lambda: core.interpolate_frame(P, Q, F, 0.5, method="rigid"),
+               "method must be one of linear, arap; got 'rigid'"),
+    "sequence method": (lambda: _sequence(method="rigid"), "method must be one of linear, arap; got 'rigid'"),
+    "interpolation": (lambda: _sequence(interpolation="cubic"),
+                      "interpolation must be one of piecewise, smooth; got 'cubic'"),
+    "stretch": (lambda: _sequence(stretch="exp"), "stretch must be one of linear, log; got 'exp'"),
+    "fps": (lambda: _sequence().frame_times(fps=0), "fps must be a finite number > 0; got 0"),
+    "frames": (lambda: _sequence().frame_times(frames=1), "frames must be an integer >= 2 and <= 1000000; got 1"),
+    "deformer weights": (lambda: core.ARAPDeformer(P, F, [0, 3], weights="cot"),
+                         "weights must be one of uniform, area; got 'cot'"),
+    "tol": (lambda: core.ARAPDeformer(P, F, [0, 3]).solve(P[[0, 3]], tol=-1.0),
+            "tol must be a finite number >= 0; got -1.0"),
+    "iterations": (lambda: core.ARAPDeformer(P, F, [0, 3]).solve(P[[0, 3]], iterations=-1),
+                   "iterations must be an integer >= 0 and <= 1000000; got -1"),
+    "mirror": (lambda: core.load_pose("never-read.txt", core.Mesh.from_arrays(P, F), mirror="up"),
+               "mirror must be one of auto, never, flip-y, flip-x; got 'up'"),
+    "measure": (lambda: core.measure_info("size"), "measure must be one of deviation, conformal, area_ratio; "
+                                                   "got 'size'"),
+}
+
+
+@pytest.mark.parametrize("name", BAD_OPTIONS)
+def test_a_bad_option_names_the_parameter_the_value_and_what_is_allowed(name):
+    call, message = BAD_OPTIONS[name]
+    with pytest.raises(core.OptionError) as info:
+        call()
+    assert str(info.value) == message
+    assert isinstance(info.value, ArrayError) and isinstance(info.value, ValueError)
+
+
 def test_none_anchor_is_the_default_anchor():
     interp = arap(anchor=None)
     assert interp.anchor == 0
