@@ -330,7 +330,7 @@ class PoseEditor:
                 if self._deformers:  # from the last one used: a pin more or less is an update, not a factoring
                     deformer = next(reversed(self._deformers.values()))[0].with_handles(handles, update=True)
                 else:
-                    deformer = ARAPDeformer(self.mesh.vertices, self.mesh.faces, handles, self.weights)
+                    deformer = ARAPDeformer(self.mesh, None, handles, self.weights)
             cached = deformer, tuple(notes)
         self._deformers[handles] = cached  # most recent last
         while len(self._deformers) > CACHED_HANDLE_SETS:

@@ -89,10 +89,9 @@ class Sequence:
         self.interpolation, self.fps, self.path = interpolation, float(fps), path
         core_keys = [(k.time, k.pose, k.easing) for k in self.keys]
         if base is None:
-            P, F = mesh.vertices, mesh.faces
-            self.linear = KeyframeInterpolator(P, F, core_keys, method="linear", interpolation=interpolation)
-            self.arap = KeyframeInterpolator(P, F, core_keys, method="arap", interpolation=interpolation,
-                                             anchor=anchor)
+            self.linear = KeyframeInterpolator(mesh, None, core_keys, method="linear", interpolation=interpolation)
+            self.arap = KeyframeInterpolator(mesh, None, core_keys, method="arap", interpolation=interpolation,
+                                             anchor=anchor)  # the validated mesh, not checked again
         else:
             self.linear = base.linear.with_keys(core_keys, interpolation=interpolation)
             self.arap = base.arap.with_keys(core_keys, interpolation=interpolation)

@@ -483,6 +483,3 @@ def arap_deform(P: ArrayLike, F: ArrayLike, handles: Sequence[int | Sequence[int
     """
     return ARAPDeformer(P, F, handles, weights).solve(targets, x0, iterations, tol).X
 
-
-#: The former name of :class:`core.deform_update.CorrectedFactor`, kept for code that looked it up here.
-_Corrected = CorrectedFactor

@@ -13,6 +13,7 @@ from shapeinterp.app import posing
 from shapeinterp.app.posing import PoseEditor, drag_budget
 from shapeinterp.core import Mesh, read_mesh, read_pose
 from shapeinterp.core.deform import ARAPDeformer
+from shapeinterp.core.deform_update import CorrectedFactor
 from tests.meshgen import edge_lengths, edges, grid_mesh, signed_areas
 from tests.support.paths import ASSETS
 
@@ -227,7 +228,6 @@ def test_undo_or_a_new_handle_during_a_drag_ends_the_drag_first(bar):
 
 def test_a_pin_added_or_removed_updates_the_last_factorization(bar):
     """A third pin corrects the two-pin factorization (milliseconds at 100k triangles, not a factoring)."""
-    from shapeinterp.core import deform
 
     editor = PoseEditor(bar)
     ends = [int(np.argmin(bar.vertices[:, 0])), int(np.argmax(bar.vertices[:, 0]))]
@@ -237,7 +237,7 @@ def test_a_pin_added_or_removed_updates_the_last_factorization(bar):
     middle = int(np.argmin(np.abs(bar.vertices[:, 0]) + np.abs(bar.vertices[:, 1])))
     editor.add_vertex_handle(middle)
     three = editor._deformer(editor.handles)[0]
-    assert isinstance(three._factor, deform._Corrected) and three._factor is not two._factor
+    assert isinstance(three._factor, CorrectedFactor) and three._factor is not two._factor
     editor.begin_drag(2)
     X = editor.drag_to(editor.targets[2] + [0.0, 0.5])
     fresh = ARAPDeformer(bar.vertices, bar.faces, editor.handles)
