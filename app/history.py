@@ -24,7 +24,9 @@ HISTORY_LIMIT = 100
 class Command(Protocol):
     """One user edit: ``do`` applies it, ``undo`` takes it back exactly."""
 
-    label: str
+    @property
+    def label(self) -> str:
+        """What the edit does, in a few words ("move key 2 to 1.5 s")."""
 
     def do(self) -> None:
         """Apply the edit (again, after an undo)."""

@@ -145,10 +145,10 @@ class PoseEditor:
         self._deformers: dict[tuple, tuple[ARAPDeformer, tuple]] = {}
         self.history = History(history_limit)
         self.message, self.notes = "", ()
-        self._drag = None  # (handle index, snapshot before the drag) while dragging
+        self._drag: tuple[int, PoseSnapshot] | None = None  # (handle index, snapshot before the drag) while dragging
         self._converged = True  # the last solve settled
-        self._measured = None  # (snapshot, its distortion)
-        self._rest = None  # core.ideal.RestTriangles of the mesh, when first measured
+        self._measured: tuple[PoseSnapshot, Distortion] | None = None  # (snapshot, its distortion)
+        self._rest: RestTriangles | None = None  # the rest triangles' part of the maps, when first measured
         if len(handles):
             handles = tuple(int(h) if is_integer(h) else tuple(int(v) for v in h) for h in handles)
             self._deformer(handles)  # refused handles raise the solver's error here
