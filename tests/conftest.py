@@ -71,3 +71,11 @@ def small():
     """An app state on a 3 x 3 grid (:func:`tests.support.states.square`)."""
     mesh, Q = square()
     return AppState(loaded_from_arrays(mesh, Q), "grid.obj", "grid.txt")
+
+
+def pytest_collection_modifyitems(config, items):
+    """Every test that needs a display (the real app under Xvfb) is also ``slow``: ``-m "not slow"`` runs without one."""
+    slow = pytest.mark.slow
+    for item in items:
+        if "display" in getattr(item, "fixturenames", ()) or item.get_closest_marker("gui"):
+            item.add_marker(slow)

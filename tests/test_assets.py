@@ -129,6 +129,7 @@ def test_generator_is_deterministic():
     assert generate.generate_all()["man.obj"] == first
 
 
+@pytest.mark.slow  # runs the generator
 def test_check_mode(tmp_path):
     assert generate.main(["--out", str(tmp_path), "--check"]) == 1
     assert generate.main(["--out", str(tmp_path)]) == 0

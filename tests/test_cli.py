@@ -214,6 +214,7 @@ def test_interrupt_exits_130(capsys, tmp_path, monkeypatch):
     one_error(err, "interrupted")
 
 
+@pytest.mark.slow  # real processes
 def test_ctrl_c_in_a_real_process_leaves_nothing(tmp_path):
     """The child's SIGINT is reset to Python's default: a test runner started as a background job of a shell
     (``pytest & wait``) inherits it ignored, and the CLI keeps an inherited SIG_IGN."""
@@ -331,6 +332,7 @@ def test_a_mirror_image_kept_with_mirror_never_is_named_in_the_words_of_the_comm
     assert code == 0 and "mirror image" in notes and "--mirror auto" in notes and "mirror='auto'" not in notes
 
 
+@pytest.mark.slow  # real processes
 def test_odd_file_names_are_printed_escaped_and_never_fail_after_the_work(tmp_path):
     """A name with a non-UTF-8 byte and a newline: info and export exit 0 on a UTF-8 stdout."""
     folder = os.fsencode(tmp_path)

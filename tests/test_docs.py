@@ -152,6 +152,7 @@ def output_of(args):
 # --------------------------------------------------------------------------- the examples
 
 
+@pytest.mark.slow  # a real process per example line
 @pytest.mark.parametrize("block", runnable("sh"), ids=ids(runnable("sh")))
 def test_cli_example(block, workdir):
     commands = block.commands()

@@ -210,6 +210,7 @@ def test_numba_installed_but_broken_falls_back_to_numpy_and_says_so(breaks, monk
         engines.compiled_fill.cache_clear()
 
 
+@pytest.mark.slow  # compiles in a fresh process / 300 hypothesis cases
 def test_the_kernels_work_where_numba_has_nowhere_to_cache_them():
     """A read-only install and no writable home: numba refuses cache=True there; compiled in each process."""
     code = """if True:
@@ -235,6 +236,7 @@ coordinate = st.one_of(
 )
 
 
+@pytest.mark.slow  # compiles in a fresh process / 300 hypothesis cases
 @settings(max_examples=300, deadline=None)
 @given(st.lists(st.tuples(coordinate, coordinate), min_size=3, max_size=18).filter(lambda c: len(c) % 3 == 0))
 def test_any_finite_corners_paint_as_the_numpy_passes_do(corners):

@@ -30,7 +30,7 @@ import shapeinterp.core.pose  # noqa: F401  (loads core.pose)
 import shapeinterp.core.textio  # noqa: F401  (loads core.textio)
 from tests import meshgen as mg
 
-pytestmark = pytest.mark.timeout(120)
+pytestmark = [pytest.mark.timeout(120), pytest.mark.slow]  # hypothesis runs: many cases each
 
 CORPUS = Path(__file__).resolve().parent / "corpus"
 #: CPU seconds of one call (process time: other processes running beside the tests do not count);

@@ -164,6 +164,7 @@ MAIN = """
 """
 
 
+@pytest.mark.slow  # real processes or encoders
 @pytest.mark.parametrize("old", [False, True])
 def test_mp4_whose_encoder_fails_is_an_error_and_leaves_nothing(tmp_path, old):
     out = tmp_path / "a.mp4"
@@ -180,6 +181,7 @@ def test_mp4_whose_encoder_fails_is_an_error_and_leaves_nothing(tmp_path, old):
         assert out.read_bytes() == b"old"
 
 
+@pytest.mark.slow  # real processes or encoders
 def test_an_mp4_is_checked_before_it_is_moved_into_place(tmp_path):
     """A truncated file (no moov atom) or one with too few frames is refused."""
     from shapeinterp.app.export.writers import check_mp4
@@ -217,6 +219,7 @@ SWAPPER = """
 """
 
 
+@pytest.mark.slow  # real processes or encoders
 def test_parallel_swaps_of_one_directory_never_see_foreign_files(tmp_path):
     """Four processes replacing one frame directory again and again: each replaces it whole, none refuses."""
     out = tmp_path / "frames"
@@ -228,6 +231,7 @@ def test_parallel_swaps_of_one_directory_never_see_foreign_files(tmp_path):
     assert listing(tmp_path) == ["frames"] and listing(out) == [f"frame_{i:04d}.txt" for i in range(200)]
 
 
+@pytest.mark.slow  # real processes or encoders
 def test_parallel_exports_to_one_directory_all_succeed(tmp_path):
     out = tmp_path / "objs"
     for _ in range(3):
@@ -264,6 +268,7 @@ THREADED_MP4 = """
 """
 
 
+@pytest.mark.slow  # real processes or encoders
 def test_mp4_export_with_threads_running_starts_ffmpeg_without_fork(tmp_path):
     out = tmp_path / "a.mp4"
     result = run_limited(THREADED_MP4, "render", MAN, POSE, "--out", out, "--frames", "6", "--size", "64x64",

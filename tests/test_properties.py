@@ -21,7 +21,7 @@ import shapeinterp.core.ideal  # noqa: F401  (loads core.ideal)
 from tests import meshgen as mg
 from shapeinterp.core import WEIGHTS, ARAPInterpolator, LinearInterpolator
 
-pytestmark = pytest.mark.timeout(120)
+pytestmark = [pytest.mark.timeout(120), pytest.mark.slow]  # hypothesis runs: many cases each
 
 TOL = 1e-9  # relative to the mesh size (bounding-box diagonal)
 TIMES = (0.0, 0.25, 0.5, 0.8, 1.0)
