@@ -110,16 +110,115 @@ def man_landmarks():
 
 
 # --------------------------------------------------------------------------
-# (a) committed files are exactly the generator output
+# (a) committed files are what the generator makes (up to the mesher's choices)
 # --------------------------------------------------------------------------
 
 
+@functools.lru_cache(maxsize=None)
+def fresh_assets():
+    """The generator's meshes, made once (the fine man takes a few seconds)."""
+    return tuple(generate.mesh_assets())
+
+
+@functools.lru_cache(maxsize=None)
+def fresh_man():
+    """The generator's small gingerbread man alone."""
+    return generate.man_asset("man.obj", "keyframe.txt", "gingerbread man", generate.MAN_EDGE, generate.MAN_MAX_AREA)
+
+
+def committed(name):
+    path = ASSETS / name
+    return path.read_text(encoding="ascii") if path.is_file() else None
+
+
 def test_committed_files_match_generator():
-    files = generate.generate_all()
+    """Every file keeps what the generator decides: boundary, header, counts, quality, the pose of its vertices.
+
+    Not bytes: another Triangle, numpy or scipy places the interior points of
+    a quality mesh differently (``assetgen/compare.py``).
+    """
+    problems = generate.committed_problems(committed, fresh_assets())
     scene = {"wave.json", "wave_up.txt", "wave_down.txt"}  # the waving scene (tested in test_scene.py)
-    assert set(files) == {name for pair in PAIRS for name in pair[:2]} | scene
-    for name, text in files.items():
-        assert (ASSETS / name).read_bytes() == text.encode("ascii"), name
+    assert set(problems) == {name for pair in PAIRS for name in pair[:2]} | scene
+    assert {name: found for name, found in problems.items() if found} == {}
+
+
+def man_files(vertices, faces, asset=None):
+    """The texts of ``man.obj``, its pose and the waving scene for a man meshed as given."""
+    asset = asset or fresh_man()
+    asset = asset._replace(vertices=vertices, faces=faces, pose=asset.pose_of(vertices, faces))
+    return generate.asset_files([asset])
+
+
+def test_another_triangulation_of_the_same_man_is_accepted():
+    """A mesher that places other interior points (here: asked for 1% smaller triangles) makes a good man.obj."""
+    asset = fresh_man()
+    boundary = asset.boundaries[0]
+    vertices, faces = generate.quality_mesh(boundary, 0.99 * asset.max_area)
+    assert not (len(vertices) == len(asset.vertices) and np.array_equal(vertices, asset.vertices))
+    files = man_files(vertices, faces)
+    problems = generate.committed_problems(files.get, [asset])
+    assert {name: found for name, found in problems.items() if found} == {}
+
+
+def moved(text, line, dx):
+    """``text`` with the first number of its ``line``-th line (0-based) changed by ``dx``."""
+    lines = text.splitlines(keepends=True)
+    words = lines[line].split(" ")
+    index = 1 if words[0] == "v" else 0
+    words[index] = "%.6f" % (float(words[index]) + dx)
+    lines[line] = " ".join(words)
+    return "".join(lines)
+
+
+def first_vertex_line(text):
+    return next(k for k, line in enumerate(text.splitlines()) if line.startswith("v "))
+
+
+def interior_vertex_line(text, asset):
+    return first_vertex_line(text) + len(asset.boundaries[0]) + 5
+
+
+CHANGES = {
+    "a boundary vertex moved by 1e-4": ("man.obj", lambda files, a: moved(files["man.obj"],
+                                                                           first_vertex_line(files["man.obj"]) + 3, 1e-4)),
+    "an interior vertex moved, its pose not": ("keyframe.txt", lambda files, a: moved(
+        files["man.obj"], interior_vertex_line(files["man.obj"], a), 0.01)),
+    "a pose position moved by 1e-4": ("keyframe.txt", lambda files, a: moved(files["keyframe.txt"], 7, 1e-4)),
+    "a wave pose position moved by 1e-4": ("wave_up.txt", lambda files, a: moved(files["wave_up.txt"], 7, 1e-4)),
+    "five decimals": ("man.obj", lambda files, a: re.sub(r"(\d\.\d{5})\d", r"\1", files["man.obj"])),
+    "another header": ("man.obj", lambda files, a: files["man.obj"].replace("rotated 95 deg", "rotated 96 deg")),
+    "a triangle removed": ("man.obj", lambda files, a: man_files(a.vertices, a.faces[1:])["man.obj"]),
+    "triangles twice as large": ("man.obj", lambda files, a: man_files(
+        *generate.quality_mesh(a.boundaries[0], 2 * a.max_area))["man.obj"]),
+    "an angle under the minimum": ("man.obj", lambda files, a: man_files(
+        *generate.quality_mesh(a.boundaries[0], a.max_area, 20.0))["man.obj"]),
+    "the scene's fps": ("wave.json", lambda files, a: files["wave.json"].replace('"fps": 30.0', '"fps": 24.0')),
+}
+
+
+@pytest.mark.parametrize("change", CHANGES)
+def test_a_real_change_of_a_committed_file_is_refused(change):
+    """What the mesher does not decide is still compared: each change makes its file (only) out of date."""
+    asset = fresh_man()
+    files = generate.asset_files([asset])
+    assert {n for n, found in generate.committed_problems(files.get, [asset]).items() if found} == set()
+    name, change_of = CHANGES[change]
+    text = change_of(files, asset)
+    edited = "man.obj" if change == "an interior vertex moved, its pose not" else name
+    assert text != files[edited]
+    files[edited] = text
+    problems = generate.committed_problems(files.get, [asset])
+    assert problems[name], problems
+    posed = {"keyframe.txt", "wave_up.txt", "wave_down.txt"} if edited == "man.obj" else set()  # poses of the mesh
+    assert {n for n, found in problems.items() if found} <= {name, edited} | posed
+
+
+def test_a_missing_file_is_out_of_date():
+    asset = fresh_man()
+    files = generate.asset_files([asset])
+    del files["keyframe.txt"]
+    assert generate.committed_problems(files.get, [asset])["keyframe.txt"] == ["missing"]
 
 
 def test_generator_is_deterministic():
