@@ -40,8 +40,10 @@ LOADS = "loads"
 #: file -> LOADS or (exception class, exact message)
 EXPECTED = {
     'scene_anchor_float.json': (SceneError, "scene_anchor_float.json: anchor: expected a 0-based vertex index, a non-empty list of them, 'centroid' or null, got 1.5"),
+    'scene_anchor_huge.json': (SceneError, "scene_anchor_huge.json: anchor: expected a 0-based vertex index, a non-empty list of them, 'centroid' or null, got 10000000000000000000... (401 digits, beyond the largest number, 1.8e+308)"),
     'scene_anchor_range.json': (SceneError, 'scene_anchor_range.json: anchor: anchor vertex 99 is outside 0..4 (the mesh has 5 vertices)'),
     'scene_bezier_short.json': (SceneError, 'scene_bezier_short.json: keys[0].easing: expected an easing name (linear, hold, easeInSine, easeOutSine, ..., see core.easing.EASINGS) or a cubic Bezier [x1, y1, x2, y2] with x1 and x2 in [0, 1], got [0.5, 0, 0.5]'),
+    'scene_bezier_huge.json': (SceneError, 'scene_bezier_huge.json: keys[0].easing: expected an easing name (linear, hold, easeInSine, easeOutSine, ..., see core.easing.EASINGS) or a cubic Bezier [x1, y1, x2, y2] with x1 and x2 in [0, 1], got [0.5, 1e999 (beyond the largest number, 1.8e+308), 0.5, 1]'),
     'scene_bezier_x.json': (SceneError, 'scene_bezier_x.json: keys[0].easing: a cubic Bezier easing needs x1 and x2 in [0, 1] (so that it is a function of time), got [1.5, 0, 0.5, 1]'),
     'scene_binary.json': (BinaryFileError, 'scene_binary.json:2: byte 0x00 (NUL): the file is binary, expected text'),
     'scene_duplicate_field.json': (SceneError, "scene_duplicate_field.json: field 'time' appears twice in one object; give each field once"),
@@ -49,14 +51,18 @@ EXPECTED = {
     'scene_easing_unknown.json': (SceneError, "scene_easing_unknown.json: keys[0].easing: unknown easing 'easeInOutSin'; expected an easing name (linear, hold, easeInSine, easeOutSine, ..., see core.easing.EASINGS) or a cubic Bezier [x1, y1, x2, y2] with x1 and x2 in [0, 1]"),
     'scene_empty.json': (EmptyFileError, 'scene_empty.json: file is empty, expected text data'),
     'scene_fps_zero.json': (SceneError, 'scene_fps_zero.json: fps: expected a positive number of frames per second, got 0'),
+    'scene_fps_huge.json': (SceneError, 'scene_fps_huge.json: fps: expected at most 240 frames per second, got 1000000000.0'),
+    'scene_fps_inf.json': (SceneError, 'scene_fps_inf.json: fps: expected a positive number of frames per second, got 1e999 (beyond the largest number, 1.8e+308)'),
     'scene_good.json': LOADS,
     'scene_handles_empty_region.json': (SceneError, 'scene_handles_empty_region.json: keys[0].handles[1]: expected a 0-based vertex index (a pin) or a non-empty list of them (a rigid region), got a list of 0'),
     'scene_handles_float.json': (SceneError, 'scene_handles_float.json: keys[1].handles[0]: expected a 0-based vertex index (a pin) or a non-empty list of them (a rigid region), got 1.5'),
+    'scene_handles_huge.json': (SceneError, 'scene_handles_huge.json: keys[0].handles[1][1]: expected a 0-based vertex index (of a rigid region), got 1e999 (beyond the largest number, 1.8e+308)'),
     'scene_handles_object.json': (SceneError, 'scene_handles_object.json: keys[1].handles: expected a list of handles, got an object'),
     'scene_handles_repeated.json': (SceneError, 'scene_handles_repeated.json: keys[1].handles[2]: vertex 1 is in handles[1] already: each vertex may be in one handle, once'),
     'scene_handles_range.json': (SceneError, 'scene_handles_range.json: keys[1].handles[1]: vertex 99 is not in the mesh, which has 5 vertices (0..4)'),
     'scene_image_no_uv.json': (SceneError, "scene_image_no_uv.json: image: ../mesh_good.obj has no texture coordinates (OBJ 'vt' lines, faces 'f v/vt') to map the image with; give a mesh made by 'shapeinterp mesh', or no image"),
     'scene_image_number.json': (SceneError, "scene_image_number.json: image: expected the mesh's texture image (PNG) or null (a path relative to the scene file), got 12"),
+    'scene_integer_huge.json': (SceneError, 'scene_integer_huge.json: keys[1].time: expected a number of seconds, got 99999999999999999999... (5,000 digits, beyond the largest number, 1.8e+308)'),
     'scene_interpolation.json': (SceneError, 'scene_interpolation.json: interpolation: expected one of piecewise, smooth, got "cubic"'),
     'scene_key_not_object.json': (SceneError, 'scene_key_not_object.json: keys[0]: expected an object with a time and a pose, got 0'),
     'scene_key_unknown_field.json': (SceneError, 'scene_key_unknown_field.json: keys[1].tme: unknown field; expected one of time, pose, easing, mirror, turns, handles'),
@@ -68,6 +74,7 @@ EXPECTED = {
     'scene_mirror.json': (SceneError, 'scene_mirror.json: keys[1].mirror: expected one of auto, never, flip-y, flip-x, got "flip"'),
     'scene_missing_mesh.json': (ParseError, 'nowhere.obj: cannot read file: No such file or directory (mesh of scene_missing_mesh.json)'),
     'scene_missing_pose.json': (ParseError, 'arm_up.txt: cannot read file: No such file or directory (keys[1].pose of scene_missing_pose.json)'),
+    'scene_nested_deep.json': (SceneError, 'scene_nested_deep.json:2: lists and objects nested more than 32 deep (column 41); a scene nests 4 deep: the scene, its keys, a key, a region of its handles'),
     'scene_no_format.json': (SceneError, "scene_no_format.json: format: expected 'shapeinterp-scene', got nothing"),
     'scene_no_mesh.json': (SceneError, 'scene_no_mesh.json: mesh: missing; expected the mesh file (OBJ)'),
     'scene_not_json.json': (SceneError, 'scene_not_json.json:1: not valid JSON: Expecting property name enclosed in double quotes (column 2)'),
@@ -75,17 +82,21 @@ EXPECTED = {
     'scene_pose_count.json': (VertexCountError, "../pose_one_too_few.txt:4: pose has 4 vertices but the mesh ../mesh_good.obj has 5: expected one 'x y' line per mesh vertex (the file ends after vertex 4) (keys[1].pose of scene_pose_count.json)"),
     'scene_pose_number.json': (SceneError, 'scene_pose_number.json: keys[1].pose: expected a pose file or null (a path relative to the scene file), got 7'),
     'scene_time_equal.json': (SceneError, 'scene_time_equal.json: keys[1].time: must be greater than keys[0].time (0.0), got 0.0'),
-    'scene_time_huge.json': (SceneError, 'scene_time_huge.json: keys[1].time: must be finite, got inf'),
+    'scene_time_huge.json': (SceneError, 'scene_time_huge.json: keys[1].time: expected a number of seconds, got 1e999 (beyond the largest number, 1.8e+308)'),
+    'scene_time_long.json': LOADS,  # 1e300 s: it loads (``info`` reports it); rendering it needs --frames
+    'scene_time_span.json': (SceneError, 'scene_time_span.json: keys: keys[0].time to keys[1].time span inf s (-1e+308 to 1e+308); expected at most 3.7e+305 s, so that its frames at up to 240 fps can be counted'),
     'scene_time_missing.json': (SceneError, "scene_time_missing.json: keys[1].time: missing; expected the key's time in seconds"),
     'scene_time_nan.json': (SceneError, 'scene_time_nan.json: NaN is not a JSON number; expected finite numbers'),
     'scene_time_order.json': (SceneError, 'scene_time_order.json: keys[2].time: must be greater than keys[1].time (1.0), got 0.5'),
     'scene_time_string.json': (SceneError, 'scene_time_string.json: keys[1].time: expected a number of seconds, got "1"'),
     'scene_trailing_comma.json': (SceneError, 'scene_trailing_comma.json:3: not valid JSON: Expecting value (column 29)'),
     'scene_turns_float.json': (SceneError, 'scene_turns_float.json: keys[0].turns: expected a whole number of turns within +-1,000,000, got 0.5'),
+    'scene_turns_huge.json': (SceneError, 'scene_turns_huge.json: keys[0].turns: expected a whole number of turns within +-1,000,000, got -1e999 (beyond the largest number, 1.8e+308)'),
     'scene_turns_last.json': (SceneError, 'scene_turns_last.json: keys[2].turns: the last key starts no segment, so it takes no turns, got 1'),
     'scene_unknown_field.json': (SceneError, 'scene_unknown_field.json: fsp: unknown field; expected one of format, version, mesh, image, fps, method, interpolation, anchor, weights, stretch, keys'),
     'scene_version_2.json': (SceneError, 'scene_version_2.json: version: expected 1 (the version this reader knows), got 2'),
     'scene_version_float.json': (SceneError, 'scene_version_float.json: version: expected 1 (the version this reader knows), got 1.0'),
+    'scene_version_huge.json': (SceneError, 'scene_version_huge.json: version: expected 1 (the version this reader knows), got 10000000000000000000... (401 digits, beyond the largest number, 1.8e+308)'),
     'scene_wrong_format.json': (SceneError, 'scene_wrong_format.json: format: expected \'shapeinterp-scene\', got "shapeinterp"'),
 }
 
@@ -200,6 +211,17 @@ def test_handles_given_as_numpy_integers_are_written_as_json_numbers(tmp_path):
     write_scene(path, Scene(mesh=CORPUS / "mesh_good.obj", keys=keys))
     assert json.loads(path.read_text())["keys"][1]["handles"] == [2, [0, 1]]
     assert read_scene(path).keys[1].handles == (2, (0, 1))
+
+
+def test_negative_and_positive_turns_survive_a_write_and_a_read(tmp_path):
+    """A key's turns are written whenever they are not 0: negative ones too (not only ``turns > 0``)."""
+    keys = (SceneKey(0.0, turns=-2), SceneKey(1.0, turns=3), SceneKey(2.0, turns=0), SceneKey(3.0))
+    scene = Scene(mesh=CORPUS / "mesh_good.obj", keys=keys)
+    path = tmp_path / "turns.json"
+    write_scene(path, scene)
+    assert [key.get("turns") for key in json.loads(path.read_text())["keys"]] == [-2, 3, None, None]
+    assert [key.turns for key in read_scene(path).keys] == [-2, 3, 0, 0]
+    assert read_scene(path) == scene
 
 
 def test_a_scene_written_from_a_scene_object(tmp_path):
