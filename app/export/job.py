@@ -11,8 +11,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ...core import METHODS, WEIGHTS, Mesh
+from ...core import METHODS, WEIGHTS, Mesh, OptionError, SceneError
 from ...core.errors import display_path
+from ...core.keyframes import frame_count
+from ...core.options import check_choice, check_integer, check_number
 from ..atomic import check_dir_target, check_file_target
 from ..limits import FPS, FRAMES, SIDE, TIME, TIMES, TURNS, Range
 from ..render import COLORS
@@ -20,7 +22,7 @@ from ..render import COLORS
 __all__ = [
     "FORMATS", "IMAGE_FORMATS", "FRAME_FORMATS", "DIR_FORMATS", "JSON_NAME",
     "ExportError", "ExportOptionError", "ExportCancelled", "ExportJob",
-    "format_for_path", "frame_times", "validate_job", "target_path", "time_range",
+    "format_for_path", "frame_times", "validate_job", "target_path", "time_range", "too_many_frames",
 ]
 
 FORMATS = ("gif", "mp4", "png", "obj", "txt", "json")
@@ -191,18 +193,18 @@ def validate_job(job):
     _choice("method", job.method, METHODS)
     _choice("weights", job.weights, WEIGHTS)
     _choice("color", job.color, COLORS)
-    if job.frames not in FRAMES and not (job.frames is None and job.scene is not None):
-        raise ExportOptionError("frames", f"expected a whole number of frames in {FRAMES.describe()}, "
-                                f"got {job.frames!r}")
-    if job.fps not in FPS:
-        raise ExportOptionError("fps", f"expected frames per second in {FPS.describe()}, got {job.fps!r}")
+    _in_range("fps", job.fps, FPS)
+    if not (job.frames is None and job.scene is not None):
+        if job.scene is not None and job.frames not in FRAMES and job.frames == _scene_frames(job):
+            raise too_many_frames(job.scene.scene, job.fps, job.frames)  # the scene's times and fps make them
+        _in_range("frames", job.frames, FRAMES)
     size = tuple(job.size) if isinstance(job.size, (tuple, list)) else ()
-    if len(size) != 2 or not all(v in SIDE for v in size):
+    if len(size) != 2:
         raise ExportOptionError("size", f"expected (width, height) in pixels, each {SIDE.describe()}, "
                                 f"got {job.size!r}")
-    if isinstance(job.turns, bool) or job.turns not in TURNS:
-        raise ExportOptionError("turns", f"expected a whole number of turns in {TURNS.describe()}, "
-                                f"got {job.turns!r}")
+    for side in size:
+        _in_range("size", side, SIDE)
+    _in_range("turns", job.turns, TURNS)
     _check_positions(job.Q, job.mesh.n_vertices)
     if job.side_by_side and job.format not in IMAGE_FORMATS:
         raise ExportOptionError("method", f"linear and ARAP side by side need an image format "
@@ -256,7 +258,7 @@ def _check_times(times, allowed=TIME):
     if len(times) not in TIMES:
         raise ExportOptionError("t", f"expected {TIMES.describe()} times, got {len(times)}")
     for t in times:
-        if t not in allowed:
+        if t not in allowed:  # the scene's times, or TIME: the command line's --t words
             raise ExportOptionError("t", f"expected times in {allowed.describe()}, got {t!r}")
 
 
@@ -270,8 +272,55 @@ def _check_positions(Q, n):
 
 
 def _choice(option, value, choices):
-    if value not in choices:
-        raise ExportOptionError(option, f"expected one of {', '.join(choices)}, got {value!r}")
+    """``value`` if it is one of ``choices`` (:func:`core.options.check_choice`), else an ExportOptionError."""
+    try:
+        return check_choice(option, value, choices)
+    except OptionError as exc:
+        raise ExportOptionError(option, str(exc)) from None
+
+
+def _in_range(option, value, allowed):
+    """``value`` if it is in the :class:`app.limits.Range` ``allowed`` (:mod:`core.options`), else an ExportOptionError."""
+    try:
+        if allowed.integer:
+            return check_integer(option, value, minimum=int(allowed.low), maximum=int(allowed.high))
+        low = {"above": allowed.low} if allowed.open_low else {"minimum": allowed.low}
+        return check_number(option, value, maximum=allowed.high, **low)
+    except OptionError as exc:
+        raise ExportOptionError(option, str(exc)) from None
+
+
+def _scene_frames(job):
+    """The frames a scene job's times and fps make, ``duration * fps + 1`` (None if they make none)."""
+    try:
+        return frame_count(job.scene.scene.duration, job.fps)
+    except (ValueError, OverflowError):
+        return None
+
+
+def too_many_frames(scene, fps, count):
+    """The error for a scene whose duration at ``fps`` makes more frames than ``FRAMES`` allows.
+
+    Parameters
+    ----------
+    scene : core.Scene
+    fps : float
+        The frames per second used (the scene's, or one given instead).
+    count : int
+        The frames they make.
+
+    Returns
+    -------
+    core.SceneError or ExportOptionError
+        A SceneError naming the scene file and its keys when the scene has
+        a file; else an ExportOptionError of ``frames``.
+    """
+    made = f"{count:,}" if count < 10 ** 15 else f"{float(count):.3g}"
+    message = (f"{scene.duration:g} s (keys[0].time to keys[{len(scene.keys) - 1}].time) at {fps:g} fps make {made} "
+               f"frames, more than {FRAMES.high:,}; give fewer frames (--frames) or a lower fps")
+    if scene.path is None:
+        return ExportOptionError("frames", message)
+    return SceneError(message, str(scene.path), "keys")
 
 
 def target_path(job):

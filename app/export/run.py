@@ -10,12 +10,15 @@ import math
 
 import numpy as np
 
-from ...core import METHOD_LABELS, METHODS, ARAPInterpolator, LinearInterpolator
+from ...core import METHOD_LABELS, METHODS, ARAPInterpolator, LinearInterpolator, OptionError
+from ...core.keyframes import frame_count
+from ...core.options import check_choice
 from ..atomic import atomic_file
 from ..colors import ColorScale, frame_extents
 from ..limits import FRAMES
 from ..render import FrameRenderer, Panel, bounds_of, contact_sheet
-from .job import IMAGE_FORMATS, ExportCancelled, ExportOptionError, frame_times, target_path, validate_job
+from .job import (IMAGE_FORMATS, ExportCancelled, ExportOptionError, frame_times, target_path, too_many_frames,
+                  validate_job)
 from .writers import WRITERS
 
 __all__ = ["export_animation", "make_interpolator"]
@@ -48,10 +51,12 @@ def make_interpolator(mesh, Q, method="arap", anchor=None, weights="uniform", tu
     core.AnchorError
         An anchor that is not a vertex of a triangle or "centroid".
     """
+    try:
+        check_choice("method", method, METHODS)
+    except OptionError as exc:
+        raise ExportOptionError("method", str(exc)) from None
     if method == "linear":
         return LinearInterpolator(mesh.vertices, Q, mesh.faces, turns=turns)
-    if method != "arap":
-        raise ExportOptionError("method", f"expected one of {', '.join(METHODS)}, got {method!r}")
     return ARAPInterpolator(mesh.vertices, Q, mesh.faces, anchor=anchor, weights=weights, turns=turns)
 
 
@@ -139,11 +144,16 @@ def _sequence(job, method):
 
 
 def _scene_frames(job, sequence):
-    """The number of frames of a scene job: ``job.frames``, or ``duration * fps + 1``."""
-    count = len(sequence.frame_times(job.frames, job.fps)) if job.frames is None else job.frames
+    """The number of frames of a scene job: ``job.frames``, or ``duration * fps + 1``.
+
+    Too many of them are the scene's doing (its times and fps): the error
+    names the scene file, not an option the user may not have given.
+    """
+    if job.frames is not None:
+        return job.frames
+    count = frame_count(sequence.duration, job.fps)
     if count not in FRAMES:
-        raise ExportOptionError("frames", f"{sequence.duration:g} s at {job.fps:g} fps make {count:,} frames, "
-                                f"more than {FRAMES.describe()}; give --frames or a lower --fps")
+        raise too_many_frames(job.scene.scene, job.fps, count)
     return count
 
 
