@@ -257,6 +257,14 @@ def test_the_bundled_waving_scene():
             assert signed_areas(seq.at(t), mesh.faces).min() > 0
 
 
+def test_every_bundled_scene_opens():
+    scenes = sorted(ASSET_SCENE.parent.glob("*.json"))
+    assert len(scenes) >= 2
+    for path in scenes:
+        loaded = load_scene(path)
+        assert len(loaded.poses) == len(loaded.scene.keys) >= 2, path.name
+
+
 def test_the_bundled_scene_is_package_data():
     from importlib.resources import files
 
