@@ -213,6 +213,11 @@ class _Checker:
     def file(self, value, location, what):
         if not isinstance(value, str) or not value.strip():
             self.fail(location, f"expected {what} (a path relative to the scene file), got {_what(value)}")
+        try:
+            os.fsencode(value)
+        except UnicodeEncodeError as exc:  # a lone surrogate (JSON "\ud800"): no file can have that name
+            self.fail(location, f"expected {what}, got a name with {value[exc.start]!r} at character {exc.start + 1}, "
+                      "which no file name can hold")
         return Path(os.path.normpath(os.path.join(self.folder, value)))
 
     def scene(self, doc):

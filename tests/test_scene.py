@@ -68,6 +68,7 @@ EXPECTED = {
     'scene_key_unknown_field.json': (SceneError, 'scene_key_unknown_field.json: keys[1].tme: unknown field; expected one of time, pose, easing, mirror, turns, handles'),
     'scene_keys_object.json': (SceneError, 'scene_keys_object.json: keys: expected a list of at least 2 keys, got an object'),
     'scene_list.json': (SceneError, 'scene_list.json: expected a JSON object (the scene), got a list of 2'),
+    'scene_mesh_surrogate.json': (SceneError, "scene_mesh_surrogate.json: mesh: expected the mesh file (OBJ), got a name with '\\ud800' at character 9, which no file name can hold"),
     'scene_mesh_number.json': (SceneError, 'scene_mesh_number.json: mesh: expected the mesh file (OBJ) (a path relative to the scene file), got 3'),
     'scene_method.json': (SceneError, 'scene_method.json: method: expected one of linear, arap, got "spline"'),
     'scene_minimal.json': LOADS,

@@ -21,7 +21,7 @@ from .test_scene import EXPECTED, SCENES
 #: The corpus's scenes of odd shapes (their messages are in test_scene.EXPECTED).
 SHAPES = ("scene_nested_deep.json", "scene_fps_huge.json", "scene_fps_inf.json", "scene_integer_huge.json",
           "scene_version_huge.json", "scene_anchor_huge.json", "scene_handles_huge.json", "scene_bezier_huge.json",
-          "scene_turns_huge.json", "scene_time_huge.json", "scene_time_span.json")
+          "scene_turns_huge.json", "scene_time_huge.json", "scene_time_span.json", "scene_mesh_surrogate.json")
 
 
 def commands(tmp_path):
