@@ -13,8 +13,8 @@ compare what the generator decides instead of bytes (``assetgen/compare.py``).
 The package's modules: ``params`` (the constants), ``curves`` (splines and
 the outline), ``meshing`` (Triangle), ``posing`` (limbs, rigid motions, the
 bent bar), ``shapes`` (each mesh and its pose), ``files`` (their text and
-the waving scene), ``compare`` (the check of committed files) and
-``textured`` (the drawing and its mesh).
+the waving scene), ``compare`` (the check of committed files, the textured
+man's too) and ``textured`` (the drawing, its mesh and its keys).
 
 Files written (all y up, 1-based OBJ indices, counter-clockwise faces):
 
@@ -80,7 +80,7 @@ def load_package():
 
 load_package()
 
-from assetgen.compare import committed_problems, stale_files  # noqa: E402
+from assetgen.compare import committed_problems, stale_files, stale_textured, textured_problems  # noqa: E402
 from assetgen.curves import (catmull_rom_closed, man_boundary, man_outline_dense, resample_closed,  # noqa: E402
                              signed_area, snapped_limbs, subdivide_polygon)
 from assetgen.files import WAVE_KEYS, asset_files, generate_all, obj_text, pose_text, wave_files, write_all  # noqa: E402
@@ -89,8 +89,8 @@ from assetgen.params import *  # noqa: E402,F401,F403  (every parameter, by the 
 from assetgen.posing import bend_bar, limb_weights, pose_limbs, rigid_motion, rotation, smoothstep  # noqa: E402
 from assetgen.shapes import (MeshAsset, bar_asset, build_bar, build_man, build_two_parts, man_asset,  # noqa: E402
                              man_comments, mesh_assets, two_parts_asset)
-from assetgen.textured import (TEXTURED_FILES, draw_man, generate_textured, stale_textured,  # noqa: E402
-                               write_textured)
+from assetgen.textured import (TEXTURED_FILES, build_textured, draw_man, generate_textured,  # noqa: E402
+                               key_poses, write_textured)
 
 
 def main(argv=None):

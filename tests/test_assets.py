@@ -380,3 +380,89 @@ def test_two_parts_move_rigidly_and_differently():
         assert np.allclose(a @ np.array([[c, s], [-s, c]]), b, atol=2e-6), "rigid motion"
         turns.append(round(float(np.degrees(ang))))
     assert sorted(turns) == [-60, 120]
+
+
+# --------------------------------------------------------------------------
+# the textured man: meshed by `shapeinterp mesh`, compared as the others
+# --------------------------------------------------------------------------
+
+TEXTURED = ("man_textured.png", "man_textured.obj", "man_textured.mtl", "man_textured_key1.txt",
+            "man_textured_key2.txt", "man_textured_key3.txt", "man_textured.json")
+
+
+@functools.lru_cache(maxsize=None)
+def fresh_textured():
+    """The generator's textured man (drawn and meshed now), made once."""
+    return generate.build_textured()
+
+
+def committed_textured():
+    return {name: (ASSETS / name).read_bytes() for name in TEXTURED}
+
+
+def textured_problems(files):
+    found = generate.textured_problems(files.get, fresh_textured())
+    return {name: problems for name, problems in found.items() if problems}
+
+
+def test_committed_textured_man_is_what_the_generator_makes():
+    assert set(fresh_textured()[0]) == set(TEXTURED)
+    assert textured_problems(committed_textured()) == {}
+
+
+def test_the_textured_man_with_its_triangles_in_another_order_is_accepted():
+    """Another numbering of the same triangles (as another mesher's) is no change."""
+    files = committed_textured()
+    lines = files["man_textured.obj"].decode().splitlines(keepends=True)
+    faces = [k for k, line in enumerate(lines) if line.startswith("f ")]
+    turned = [" ".join([line.split()[0], *line.split()[2:], line.split()[1]]) + "\n" for line in
+              (lines[k] for k in faces)]
+    for k, line in zip(faces, turned[::-1]):
+        lines[k] = line
+    files["man_textured.obj"] = "".join(lines).encode()
+    assert files["man_textured.obj"] != committed_textured()["man_textured.obj"]
+    assert textured_problems(files) == {}
+
+
+def _edit(name, old, new, count=1):
+    def edit(files):
+        assert old in files[name]
+        files[name] = files[name].replace(old, new, count)
+    return edit
+
+
+def _png_pixel(files):
+    from io import BytesIO
+
+    from PIL import Image
+
+    with Image.open(BytesIO(files["man_textured.png"])) as image:
+        image = image.copy()
+    image.putpixel((200, 300), (0, 0, 0, 255))
+    out = BytesIO()
+    image.save(out, format="PNG")
+    files["man_textured.png"] = out.getvalue()
+
+
+TEXTURED_CHANGES = {
+    "a boundary vertex moved by half a pixel": ("man_textured.obj", _edit("man_textured.obj", b"v 290.5 17.0 0",
+                                                                          b"v 291.0 17.0 0")),
+    "a texture coordinate changed": ("man_textured.obj", _edit("man_textured.obj", b"vt 0.70169082",
+                                                               b"vt 0.71169082")),
+    "another header count": ("man_textured.obj", _edit("man_textured.obj", b"1020 vertices", b"1021 vertices")),
+    "a key pose moved by 1e-3 pixels": ("man_textured_key1.txt", _edit("man_textured_key1.txt", b"263.370515 ",
+                                                                        b"263.371515 ")),
+    "another material": ("man_textured.mtl", _edit("man_textured.mtl", b"Kd 1 1 1", b"Kd 1 1 0.9")),
+    "the scene's fps": ("man_textured.json", _edit("man_textured.json", b'"fps": 30.0', b'"fps": 25.0')),
+    "a pixel of the drawing": ("man_textured.png", _png_pixel),
+}
+
+
+@pytest.mark.parametrize("change", TEXTURED_CHANGES)
+def test_a_real_change_of_the_textured_man_is_refused(change):
+    name, edit = TEXTURED_CHANGES[change]
+    files = committed_textured()
+    edit(files)
+    found = textured_problems(files)
+    assert name in found, found
+    assert set(found) <= {name, *(k for k in TEXTURED if k.endswith(".txt") and name.endswith(".obj"))}

@@ -17,10 +17,18 @@ decides, which changes when the generator or the file really changes:
 - the end pose (and the waving scene's poses) being the generator's pose
   of the committed rest vertices, within ``POSE_TOLERANCE``.
 
-Files no mesher makes (``wave.json``) are compared byte for byte.
+Files no mesher makes (``wave.json``) are compared byte for byte. The
+textured man (:func:`textured_problems`) is meshed by ``shapeinterp mesh``:
+its PNG keeps its pixels, its OBJ the header, the texture coordinates of
+its vertices, the area and the boundary of a fresh mesh and about its
+counts, its key poses the generator's poses of the committed vertices.
 """
 
 from __future__ import annotations
+
+import io
+import re
+import warnings
 
 import numpy as np
 
@@ -89,9 +97,20 @@ def boundary_vertices(faces):
     return np.unique(unique[counts == 1])
 
 
+def boundary_edges(faces):
+    """The edges (k, 2) of one triangle only."""
+    edges = np.sort(np.vstack([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
+    unique, counts = np.unique(edges, axis=0, return_counts=True)
+    return unique[counts == 1]
+
+
 def distance_to_loop(points, loop):
     """The distance of each point to a closed polyline."""
-    a, b = loop, np.roll(loop, -1, axis=0)
+    return distance_to_segments(points, loop, np.roll(loop, -1, axis=0))
+
+
+def distance_to_segments(points, a, b):
+    """The distance of each point to the nearest of the segments ``a[k]``-``b[k]``."""
     d = b - a
     t = np.clip(np.einsum("pki,ki->pk", points[:, None] - a[None], d) / np.sum(d * d, axis=1), 0.0, 1.0)
     nearest = a[None] + t[..., None] * d[None]
@@ -218,4 +237,126 @@ def stale_files(out_dir, assets=None):
         return path.read_bytes().decode("ascii", "replace") if path.is_file() else None
 
     problems = committed_problems(read, mesh_assets() if assets is None else assets)
+    return [name for name, found in problems.items() if found]
+
+
+#: The header of an OBJ of ``shapeinterp mesh``: its counts and smallest angle.
+MESHED_HEADER = re.compile(r"# shapeinterp mesh of (\S+): (\d+) vertices, (\d+) triangles, min angle (\d+) deg")
+
+
+def textured_obj_problems(text, mesh, fresh_text, fresh):
+    """What a committed ``man_textured.obj`` does not keep of a fresh one (empty: nothing).
+
+    Parameters
+    ----------
+    text : str
+        The committed OBJ.
+    mesh : shapeinterp.core.Mesh
+        The committed OBJ, read.
+    fresh_text : str
+    fresh : shapeinterp.core.Mesh
+        A fresh OBJ of ``shapeinterp mesh`` on the drawing, and it read.
+    """
+    problems = []
+    lines, fresh_lines = text.splitlines(), fresh_text.splitlines()
+    header, fresh_header = MESHED_HEADER.fullmatch(lines[0]), MESHED_HEADER.fullmatch(fresh_lines[0])
+    if header is None or header.group(1) != fresh_header.group(1) \
+            or (int(header.group(2)), int(header.group(3))) != (mesh.n_vertices, mesh.n_faces):
+        problems.append("its first line is not the header of its own counts")
+    if lines[1:3] != fresh_lines[1:3]:
+        problems.append("its picture's size or material differ from the generator's")
+    for what, committed, made in (("vertices", mesh.n_vertices, fresh.n_vertices),
+                                  ("triangles", mesh.n_faces, fresh.n_faces)):
+        if abs(committed - made) > COUNT_SLACK * made:
+            problems.append(f"{committed} {what}, a fresh mesh has {made} (more than {COUNT_SLACK:.0%} apart)")
+    picture = re.search(r"(\d+) x (\d+) picture", fresh_lines[1])
+    size = np.array([int(picture.group(1)), int(picture.group(2))], dtype=float)
+    if mesh.uv is None or mesh.uv.shape != mesh.vertices.shape \
+            or np.abs(mesh.uv * size - mesh.vertices).max() > 1e-6 * size.max():
+        problems.append("its texture coordinates are not its vertices over the picture's size")
+    areas = triangle_areas(mesh.vertices, mesh.faces)
+    total = triangle_areas(fresh.vertices, fresh.faces).sum()
+    if areas.min() <= 0 or abs(areas.sum() - total) > 1e-6 * total:
+        problems.append(f"its triangles cover {areas.sum():.6g} pixels, a fresh mesh's {total:.6g}")
+    for name, (points, edges_of, other) in {"its": (mesh.vertices[boundary_vertices(mesh.faces)], fresh, fresh),
+                                            "a fresh mesh's": (fresh.vertices[boundary_vertices(fresh.faces)],
+                                                               mesh, mesh)}.items():
+        edges = boundary_edges(edges_of.faces)
+        far = distance_to_segments(points, other.vertices[edges[:, 0]], other.vertices[edges[:, 1]]).max()
+        if far > 1e-6 * size.max():
+            problems.append(f"{name} boundary is {far:.2g} pixels off the other's")
+    return problems
+
+
+def textured_problems(read, built):
+    """What is wrong with each committed file of the textured man.
+
+    Parameters
+    ----------
+    read : callable
+        ``read(name) -> bytes or None``: a committed file (None: missing).
+    built : tuple
+        :func:`.textured.build_textured`'s ``(files, mesh, key_poses)``.
+
+    Returns
+    -------
+    dict of str to list of str
+    """
+    from PIL import Image
+
+    from shapeinterp.core import InputError, parse_obj
+
+    files, fresh, key_poses = built
+    problems = {name: [] for name in files}
+    mesh = None
+    data = read("man_textured.obj")
+    if data is not None:
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                mesh = parse_obj(data, "man_textured.obj")
+        except InputError as exc:
+            problems["man_textured.obj"].append(f"not a mesh: {exc}")
+    for name, made in files.items():
+        data = read(name)
+        if data is None:
+            problems[name].append("missing")
+        elif name.endswith(".png"):
+            with Image.open(io.BytesIO(data)) as a, Image.open(io.BytesIO(made)) as b:
+                if not (a.mode == b.mode and a.size == b.size and np.array_equal(np.asarray(a), np.asarray(b))):
+                    problems[name].append("not the generator's pixels")
+        elif name == "man_textured.obj":
+            if mesh is not None:
+                problems[name] += textured_obj_problems(data.decode("utf-8", "replace"), mesh,
+                                                        made.decode("utf-8"), fresh)
+        elif name in key_poses(fresh.vertices):
+            if mesh is None:
+                problems[name].append("no mesh man_textured.obj to pose")
+            else:
+                problems[name] += pose_problems(key_poses(mesh.vertices)[name], data.decode("ascii", "replace"))
+        elif data != made:
+            problems[name].append("differs from the generator's")
+    return problems
+
+
+def stale_textured(out_dir, built=None):
+    """Names of the textured man's files that are missing or not what the generator makes.
+
+    Parameters
+    ----------
+    out_dir : pathlib.Path
+    built : tuple, optional
+        :func:`.textured.build_textured`'s output (default: made now).
+
+    Returns
+    -------
+    list of str
+    """
+    from .textured import build_textured
+
+    def read(name):
+        path = out_dir / name
+        return path.read_bytes() if path.is_file() else None
+
+    problems = textured_problems(read, build_textured() if built is None else built)
     return [name for name, found in problems.items() if found]

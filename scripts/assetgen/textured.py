@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import io
 import tempfile
 from pathlib import Path
 
@@ -144,7 +143,7 @@ def _icing_bands(loop, inset=0.05):
     return bands
 
 
-def generate_textured():
+def build_textured():
     """Draw the textured man, mesh it with ``shapeinterp mesh``, pose it into key poses and a scene.
 
     The key poses rotate the limbs of ``MAN_LIMBS`` (about the same pivots
@@ -153,10 +152,15 @@ def generate_textured():
 
     Returns
     -------
-    dict of str to bytes
+    files : dict of str to bytes
         File name to content: the PNG, the OBJ (with vt), its MTL, one
         pose file per key, and ``man_textured.json``, the scene of the
         rest pose, the keys in turn and the rest pose again.
+    mesh : shapeinterp.core.Mesh
+        The OBJ, read.
+    key_poses : callable
+        ``key_poses(vertices) -> dict`` of each key pose file's name to its
+        (n, 2) positions, for a mesh of these rest vertices (pixels, y up).
     """
     from shapeinterp.app.cli import main as shapeinterp_main
     from shapeinterp.core import read_mesh
@@ -170,33 +174,45 @@ def generate_textured():
             raise RuntimeError("shapeinterp mesh failed on the drawing")
         files = {name: (tmp / name).read_bytes() for name in TEXTURED_FILES[:3]}
         mesh = read_mesh(tmp / "man_textured.obj")
-    to_pixels, size = drawing_frame()
-    origin = to_pixels([(0.0, 0.0)])[0] * [1, -1] + [0, size[1]]  # outline (0, 0) in mesh pixels, y up
-    model = (mesh.vertices - origin) / DRAWING_SCALE
-    limbs = snapped_limbs(man_outline_dense())
-    for i, angles in enumerate(TEXTURED_KEYS):
-        posed = [limb._replace(rotation_deg=a) for limb, a in zip(limbs, angles)]
-        pose = pose_limbs(model, posed) * DRAWING_SCALE + origin
-        files["man_textured_key%d.txt" % (i + 1)] = format_pose(pose, precision=PRECISION).encode("ascii")
+    for name, pose in key_poses(mesh.vertices).items():
+        files[name] = format_pose(pose, precision=PRECISION).encode("ascii")
     poses = (None, *("man_textured_key%d.txt" % (i + 1) for i in range(len(TEXTURED_KEYS))), None)
     keys = tuple(SceneKey(t, None if name is None else Path(name), parse_easing("easeInOutSine"))
                  for t, name in zip(TEXTURED_TIMES, poses))
     scene = Scene(mesh=Path("man_textured.obj"), keys=keys, fps=30.0, interpolation="smooth",
                   image=Path("man_textured.png"))
     files["man_textured.json"] = format_scene(scene, "man_textured.json").encode("ascii")
-    return files
+    return files, mesh, key_poses
 
 
-def _same_file(path, data):
-    """True if ``path`` holds ``data`` (a PNG: the same pixels, however it was compressed)."""
-    if not path.is_file():
-        return False
-    if path.suffix != ".png":
-        return path.read_bytes() == data
-    from PIL import Image
+def key_poses(vertices):
+    """The key poses of the textured man for its mesh's rest vertices (pixels, y up).
 
-    with Image.open(path) as a, Image.open(io.BytesIO(data)) as b:
-        return a.mode == b.mode and a.size == b.size and np.array_equal(np.asarray(a), np.asarray(b))
+    Parameters
+    ----------
+    vertices : numpy.ndarray, shape (n, 2)
+
+    Returns
+    -------
+    dict of str to numpy.ndarray, shape (n, 2)
+        ``man_textured_key1.txt`` ... to its positions: the limbs of
+        ``MAN_LIMBS`` rotated by the angles of ``TEXTURED_KEYS``.
+    """
+    to_pixels, size = drawing_frame()
+    origin = to_pixels([(0.0, 0.0)])[0] * [1, -1] + [0, size[1]]  # outline (0, 0) in mesh pixels, y up
+    model = (np.asarray(vertices, dtype=float) - origin) / DRAWING_SCALE
+    limbs = snapped_limbs(man_outline_dense())
+    poses = {}
+    for i, angles in enumerate(TEXTURED_KEYS):
+        posed = [limb._replace(rotation_deg=a) for limb, a in zip(limbs, angles)]
+        poses["man_textured_key%d.txt" % (i + 1)] = pose_limbs(model, posed) * DRAWING_SCALE + origin
+    return poses
+
+
+def generate_textured():
+    """The textured man's files (the ``files`` of :func:`build_textured`): file name to bytes."""
+    return build_textured()[0]
+
 
 
 def write_textured(out_dir):
@@ -207,8 +223,3 @@ def write_textured(out_dir):
         (out_dir / name).write_bytes(data)
         written.append(out_dir / name)
     return written
-
-
-def stale_textured(out_dir):
-    """Names of the textured man's files that are missing or differ from the generator's."""
-    return [name for name, data in generate_textured().items() if not _same_file(out_dir / name, data)]
