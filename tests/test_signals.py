@@ -22,7 +22,8 @@ import pytest
 from shapeinterp.app.loading import default_files
 from tests.support.paths import ROOT
 
-pytestmark = pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc to see a stopped process")
+pytestmark = [pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc to see a stopped process"),
+              pytest.mark.slow]  # real processes, stopped and signalled
 
 MAN, POSE = (str(p) for p in default_files())
 
