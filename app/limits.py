@@ -11,7 +11,8 @@ import numbers
 from dataclasses import dataclass
 
 __all__ = [
-    "Range", "FRAMES", "SAMPLES", "SIDE", "FPS", "SPEED", "PICK_RADIUS_PX", "TIME", "TIMES", "TURNS",
+    "Range", "FRAMES", "SAMPLES", "SIDE", "FPS", "SPEED", "PICK_RADIUS_PX", "DRAG_START_PX", "MARKER_PICK_PX",
+    "ZOOM_STEP", "TIME", "TIMES", "TURNS",
     "WIREFRAME_MAX_TRIANGLES", "PROGRESS_DELAY_S", "NOISE_FLOOR", "GHOSTS", "GHOST_SPACING",
 ]
 
@@ -76,6 +77,13 @@ FPS = Range(0, 240, open_low=True)
 SPEED = Range(0.05, 20.0)
 #: How near a click must be to a vertex to pin it, in canvas pixels.
 PICK_RADIUS_PX = 10.0
+#: How far (canvas pixels) the pointer must move with a button down before a press becomes a drag
+#: (a pin moves, the canvas pans); a press released nearer is a click.
+DRAG_START_PX = 3.0
+#: A click this near a key's marker above the timeline (strip pixels) selects that key.
+MARKER_PICK_PX = 8.0
+#: Zoom factor of one step of the mouse wheel.
+ZOOM_STEP = 1.15
 #: A time t of a chosen frame (``render --t``); outside [0, 1] extrapolates.
 TIME = Range(-10, 10)
 #: Number of chosen times in one contact sheet (``render --t``).

@@ -1,14 +1,15 @@
-"""Picking: which vertex or triangle of a frame lies under a point.
+"""Picking: which vertex or triangle of a frame lies under a point, which points a lasso holds.
 
-Used by the app state (a click pins the nearest vertex) and the view
-(hovering names the triangle under the cursor). Plain numpy.
+Used by the app state (a click pins the nearest vertex), the gesture
+controllers (:mod:`app.gestures`: a lasso of vertices) and the hover
+(the triangle under the cursor). Plain numpy.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["nearest_vertex", "triangle_at"]
+__all__ = ["nearest_vertex", "triangle_at", "points_in_polygon"]
 
 
 def nearest_vertex(screen_points, xy, radius_px, mask=None):
@@ -66,3 +67,36 @@ def triangle_at(X, F, point, inverted=None):
     area = np.abs((b - a)[hits, 0] * (c - a)[hits, 1] - (b - a)[hits, 1] * (c - a)[hits, 0])
     flipped = np.zeros(len(hits), dtype=bool) if inverted is None else np.asarray(inverted, dtype=bool)[hits]
     return int(hits[np.lexsort((area, ~flipped))[0]])
+
+
+def points_in_polygon(points, polygon):
+    """Which points lie inside a closed polygon (even-odd rule; it may cross itself).
+
+    A point exactly on an edge may count either way; a lasso drawn by hand
+    does not meet a vertex's pixel exactly.
+
+    Parameters
+    ----------
+    points : (n, 2) array_like
+    polygon : (k, 2) array_like
+        Its corners in order; the last joins the first. Fewer than three
+        corners enclose nothing.
+
+    Returns
+    -------
+    (n,) bool array
+    """
+    P = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    C = np.asarray(polygon, dtype=np.float64).reshape(-1, 2)
+    inside = np.zeros(len(P), dtype=bool)
+    if len(C) < 3:
+        return inside
+    x, y = P[:, 0], P[:, 1]
+    for (ax, ay), (bx, by) in zip(C, np.roll(C, -1, axis=0)):  # a loop over the lasso's few corners
+        if ay == by:
+            continue  # a horizontal edge crosses no ray along x
+        crosses = (ay > y) != (by > y)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            at = ax + (y - ay) * (bx - ax) / (by - ay)
+        inside ^= crosses & (x < at)
+    return inside
