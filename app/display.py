@@ -9,6 +9,7 @@ from __future__ import annotations
 import logging
 
 from ..core import MEASURES
+from ..core.options import check_choice
 from .limits import GHOST_SPACING, GHOSTS
 
 __all__ = ["COLOR_MODES", "PLOT_AXES", "Display"]
@@ -73,9 +74,7 @@ class Display:
 
     def set_color(self, color):
         """Color triangles "plain" or by "distortion"."""
-        if color not in COLOR_MODES:
-            raise ValueError(f"color must be one of {COLOR_MODES}, got {color!r}")
-        self.color = color
+        self.color = check_choice("color", color, COLOR_MODES)
         LOG.info("color %s", color)
         self._on_change()
 
@@ -95,9 +94,7 @@ class Display:
 
     def set_measure(self, measure):
         """Select the distortion measure (one of core.MEASURES)."""
-        if measure not in MEASURES:
-            raise ValueError(f"measure must be one of {MEASURES}, got {measure!r}")
-        self.measure = measure
+        self.measure = check_choice("measure", measure, MEASURES)
         LOG.info("measure %s", measure)
         self._on_change()
 
@@ -125,9 +122,7 @@ class Display:
 
     def set_plot_axis(self, axis):
         """The over-t plot's y axis: one of :data:`PLOT_AXES`."""
-        if axis not in PLOT_AXES:
-            raise ValueError(f"plot axis must be one of {PLOT_AXES}, got {axis!r}")
-        self.plot_axis = axis
+        self.plot_axis = check_choice("plot axis", axis, PLOT_AXES)
         LOG.info("plot axis %s", axis)
         self._on_change()
 

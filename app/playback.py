@@ -12,6 +12,7 @@ import logging
 
 import numpy as np
 
+from ..core.options import check_choice
 from .limits import FRAMES, SPEED
 
 __all__ = ["LOOP_MODES", "Playback"]
@@ -146,9 +147,7 @@ class Playback:
 
     def set_loop_mode(self, mode):
         """Set the playback mode: "once", "loop" or "pingpong"."""
-        if mode not in LOOP_MODES:
-            raise ValueError(f"loop mode must be one of {LOOP_MODES}, got {mode!r}")
-        self.loop_mode = mode
+        self.loop_mode = check_choice("loop mode", mode, LOOP_MODES)
         if mode != "pingpong":
             self.direction = 1
         LOG.info("playback %s", mode)

@@ -26,22 +26,22 @@ or side-by-side one rasterised.
 
 from __future__ import annotations
 
-import gc
-from contextlib import contextmanager
 from typing import NamedTuple
 
 import numpy as np
 
 import dearpygui.dearpygui as dpg
-from dearpygui import _dearpygui as _dpg_internal
 
 from ..colors import END_RGB, GHOST_RGB, PLAIN_RGB, START_RGB, color_table
 from ..limits import GHOSTS, WIREFRAME_MAX_TRIANGLES
-from ..raster import CanvasFill, fill_engine
+from ..raster import fill_engine
 from ...core.geometry import signed_areas
+from ...core.options import check_choice
+from .canvas_layers import EDGE, EDGE_LINE, RasterFill, WireLines, configure as _configure, lists_untracked
 from .canvas_math import LEVELS, CanvasTransform, boundary_loops, edge_trails
+from .overlays import ANCHOR, Overlays
 
-__all__ = ["MeshCanvas", "RasterFill", "WireLines", "DRAWINGS", "raster_saves"]
+__all__ = ["MeshCanvas", "RasterFill", "WireLines", "DRAWINGS", "raster_saves", "ANCHOR", "EDGE", "EDGE_LINE"]
 
 #: How a frame is drawn: chosen by :func:`raster_saves`, or always one way.
 DRAWINGS = ("auto", "items", "raster")
@@ -73,10 +73,6 @@ def raster_saves(triangles, pixels, engine):
     item, fixed, per_pixel = COST_US[engine]
     return item * triangles - fixed - per_pixel * pixels
 BACKGROUND = (250, 250, 247, 255)
-EDGE = (60, 50, 40, 200)
-#: The wireframe lines' color: an item per triangle draws an inner edge twice (once per side), so a line
-#: drawn once has the opacity of EDGE twice over.
-EDGE_LINE = (*EDGE[:3], round(255 * (1 - (1 - EDGE[3] / 255) ** 2)))
 OUTLINE = (40, 40, 40, 255)
 OUTLINE_WIDTH = 2
 ONION_START = (*START_RGB, 110)
@@ -84,36 +80,8 @@ ONION_END = (*END_RGB, 110)
 GHOST = (*GHOST_RGB, 170)
 #: Ghosts of neighbouring frames on each side of t, at most.
 MAX_GHOSTS = int(GHOSTS.high)
-ANCHOR = (220, 20, 60, 255)
-ANCHOR_PATH = (220, 20, 60, 90)
-HOVER = (255, 255, 255, 255)
-#: A ring around the hovered or focused triangle, so that a sliver shows at any zoom.
-HOVER_RING = (20, 20, 20, 230)
-HOVER_RING_PX = 14
 #: A triangle's fill in texture mode: clear, so the painted image under it shows.
 CLEAR = (0, 0, 0, 0)
-#: Pose mode's handle pins.
-PIN, PIN_DRAGGED, PIN_EDGE, PIN_PX = (40, 200, 120, 230), (250, 220, 40, 255), (20, 60, 30, 255), 7
-
-_configure = _dpg_internal.configure_item
-
-
-@contextmanager
-def _lists_untracked():
-    """Build many small point lists without the garbage collector running over them.
-
-    ``tolist()`` of an (n, 2) array makes n lists that the collector tracks:
-    its young-generation passes then cost more than the lists (2.8 ms
-    against 1.3 ms for 16k points). They hold floats only, so no cycle is
-    missed.
-    """
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if enabled:
-            gc.enable()
 
 
 class _Mode(NamedTuple):
@@ -127,142 +95,6 @@ class _Mode(NamedTuple):
 
 def _rgba_lists(lut):
     return [tuple(int(c) for c in row) for row in lut]
-
-
-class RasterFill:
-    """A mesh's fill, rasterised by :class:`app.raster.CanvasFill`, shown as a texture.
-
-    Pixel-centre rasterisation puts the fill where the mesh is; its edge is
-    not anti-aliased, as the lines drawn over it (:class:`WireLines`: the
-    wireframe or the outline) cover it. A texture's new pixels reach the
-    screen one frame after draw items do (measured under Xvfb, raw and
-    dynamic textures alike), so those lines are sent a frame late.
-
-    Parameters
-    ----------
-    parent : int or str
-        Draw node the image is added to.
-    width, height : int
-        Canvas size in pixels.
-    downscale : int
-        Canvas pixels per texture pixel.
-    engine : {"auto", "numba", "numpy"}
-        Who paints (``app.raster.CanvasFill``).
-    """
-
-    def __init__(self, parent, width, height, downscale=1, engine="auto"):
-        self.parent, self.downscale, self.engine = parent, int(downscale), engine
-        self._registry = dpg.add_texture_registry()
-        self._texture = self._image = None
-        self._picture = None
-        self.resize(width, height)
-
-    def resize(self, width, height):
-        """Recreate the texture for a canvas of ``width`` x ``height``."""
-        for item in (self._image, self._texture):
-            if item is not None:
-                dpg.delete_item(item)
-        # no anti-aliased edge (CanvasFill's default): the lines drawn over the fill (wireframe or outline) cover it
-        self.fill = CanvasFill(width, height, self.downscale, engine=self.engine)
-        if self._picture is not None:
-            self.fill.set_texture(self._picture)
-        w, h, d = self.fill.w, self.fill.h, self.fill.downscale
-        self._texture = dpg.add_raw_texture(w, h, self.fill.buffer, format=dpg.mvFormat_Float_rgba,
-                                            parent=self._registry)
-        self._image = dpg.draw_image(self._texture, (0, 0), (w * d, h * d), parent=self.parent)
-
-    def update(self, screen_points, faces, colors):
-        """Paint each face in its color; the texture shows it from the next frame on.
-
-        Parameters
-        ----------
-        screen_points : (n, 2) float array
-            Canvas pixels of the vertices.
-        faces : (m, 3) int array
-            The same array from frame to frame.
-        colors : (m, 4) float32 array
-            Straight-alpha RGBA in [0, 1] of each face.
-        """
-        self.fill.paint_faces(screen_points, faces, colors)
-
-    def set_texture(self, rgba):
-        """Use the (H, W, 4) uint8 RGBA image ``rgba`` for :meth:`update_texture`."""
-        self._picture = rgba
-        self.fill.set_texture(rgba)
-
-    def update_texture(self, screen_points, faces, uv):
-        """Paint the texture of :meth:`set_texture` mapped by per-vertex ``uv`` (n, 2), OBJ convention."""
-        self.fill.paint_texture(screen_points, faces, uv)
-
-    def show(self, on):
-        """Show or hide the fill."""
-        dpg.configure_item(self._image, show=bool(on))
-
-
-class WireLines:
-    """Polylines along vertex paths of a mesh: its wireframe as a few long lines (:func:`canvas_math.edge_trails`,
-    not an item per triangle), or its outline (the boundary loops; the onion skin's too).
-
-    The wireframe and outline drawn with the raster fill, whose texture
-    reaches the screen one frame after draw items do (see
-    :class:`RasterFill`), are sent a frame late: :meth:`set` keeps a
-    frame's points and :meth:`flush`, called at the start of the next
-    frame, sends them, so that lines and fill show the same frame.
-    :meth:`draw` sends them at once.
-
-    Parameters
-    ----------
-    parent : int or str
-        Draw node (world coordinates) the lines are added to.
-    trails : list of (k,) int arrays
-        Vertex paths: covering every edge (the wireframe), or the boundary loops (the outline).
-    color : (4,) int
-    thickness : float
-        Pixels.
-    """
-
-    def __init__(self, parent, trails, color=EDGE_LINE, thickness=1):
-        self.node = dpg.add_draw_node(parent=parent)
-        self._order = np.concatenate(trails) if trails else np.zeros(0, np.int64)
-        ends = np.cumsum([len(t) for t in trails]).tolist()
-        self._spans = list(zip([0, *ends[:-1]], ends))
-        self.items = [dpg.draw_polyline([(0, 0), (0, 0)], color=color, thickness=thickness, parent=self.node)
-                      for _ in trails]
-        self._pending = None
-
-    def _points(self, X):
-        """Each line's points of pose X, as lists."""
-        with _lists_untracked():
-            points = X[self._order].tolist()
-            return [points[a:b] for a, b in self._spans]
-
-    def set(self, X):
-        """Show pose X ((n, 2) world coordinates) from the next :meth:`flush` on."""
-        self._pending = self._points(X)
-
-    def draw(self, X, color=None):
-        """Show pose X now, in ``color`` ((4,) int; default: as it is)."""
-        style = {} if color is None else {"color": color}
-        for item, points in zip(self.items, self._points(X)):
-            _configure(item, points=points, **style)
-
-    def flush(self):
-        """Send the points of the last :meth:`set`, if any; the number of items updated."""
-        pending, self._pending = self._pending, None
-        if pending is None:
-            return 0
-        for item, points in zip(self.items, pending):
-            _configure(item, points=points)
-        return len(pending)
-
-    def show(self, on):
-        """Show or hide the lines."""
-        _configure(self.node, show=bool(on))
-
-    @property
-    def shown(self):
-        """bool : whether the lines are shown."""
-        return bool(dpg.get_item_configuration(self.node)["show"])
 
 
 class MeshCanvas:
@@ -306,25 +138,7 @@ class MeshCanvas:
         self._loops = []
         self._lines = {}  # "wireframe" or "outline": WireLines of the current method and of the twin, when needed
         self._mode = None
-        self._anchor_path = dpg.draw_polyline([(0, 0), (0, 0)], color=ANCHOR_PATH, thickness=2, parent=self.world)
-        self._path_shown = None
-        self._hover_tri = dpg.draw_triangle((0, 0), (0, 0), (0, 0), color=HOVER, thickness=3,
-                                            parent=self.world, show=False)
-        self._anchor_marker = dpg.draw_circle((0, 0), 6, color=ANCHOR, fill=(255, 255, 255, 200), thickness=3,
-                                              parent=self.screen)
-        self._hover_ring = dpg.draw_circle((0, 0), HOVER_RING_PX, color=HOVER_RING, thickness=2, parent=self.screen,
-                                           show=False)
-        self._pins = []
-        self._box = dpg.draw_rectangle((0, 0), (0, 0), color=(30, 120, 220, 255), fill=(30, 120, 220, 40),
-                                       parent=self.screen, show=False)
-        self._twin_marker = dpg.draw_circle((0, 0), 6, color=ANCHOR, fill=(255, 255, 255, 200), thickness=3,
-                                            parent=self.screen, show=False)
-        self._panel_labels = [dpg.draw_text((0, 0), "", color=(30, 30, 30, 255), size=18, parent=self.screen,
-                                            show=False) for _ in range(2)]
-        self._hover_box = dpg.draw_rectangle((0, 0), (0, 0), fill=(255, 255, 240, 235), color=(90, 90, 90, 255),
-                                             parent=self.screen, show=False)
-        self._hover_text = dpg.draw_text((0, 0), "", color=(10, 10, 10, 255), size=14, parent=self.screen,
-                                         show=False)
+        self.overlays = Overlays(self.world, self.screen)
 
     # ------------------------------------------------------------------ building
 
@@ -340,9 +154,7 @@ class MeshCanvas:
 
     @drawing.setter
     def drawing(self, drawing):
-        if drawing not in DRAWINGS:
-            raise ValueError(f"drawing must be one of {DRAWINGS}, got {drawing!r}")
-        self._drawing = drawing
+        self._drawing = check_choice("drawing", drawing, DRAWINGS)
 
     @property
     def rastered(self):
@@ -370,7 +182,7 @@ class MeshCanvas:
         self._area = float(np.abs(signed_areas(state.mesh.vertices, self._faces)).sum())  # world units
         self._loops = boundary_loops(self._faces)
         self._rest = state.mesh.vertices
-        self._mesh_node = dpg.add_draw_node(parent=self.world, before=self._anchor_path)
+        self._mesh_node = dpg.add_draw_node(parent=self.world, before=self.overlays.anchor_path)
         self._onion_node = dpg.add_draw_node(parent=self._under)  # under the fill, items or raster alike
         self._onion = [self._outline(state.mesh.vertices, ONION_START), self._outline(state.Q, ONION_END)]
         self._ghosts = [self._outline(state.mesh.vertices, GHOST) for _ in range(2 * MAX_GHOSTS)]
@@ -425,26 +237,6 @@ class MeshCanvas:
                 lines.draw(X, (*GHOST[:3], int(GHOST[3] * fade)))
             lines.show(i < len(ghosts))
 
-    def update_pins(self, editor):
-        """Pose mode: a pin at each handle's target (a region's at its first vertex), hidden otherwise."""
-        targets = [] if editor is None else self.transform.world_to_screen(editor.targets).tolist()
-        dragging = None if editor is None else editor.dragging
-        while len(self._pins) < len(targets):
-            self._pins.append(dpg.draw_circle((0, 0), PIN_PX, color=PIN_EDGE, fill=PIN, thickness=2,
-                                              parent=self.screen))
-        for i, item in enumerate(self._pins):
-            if i < len(targets):
-                _configure(item, center=targets[i], show=True, fill=PIN_DRAGGED if i == dragging else PIN)
-            else:
-                _configure(item, show=False)
-
-    def show_box(self, a, b):
-        """The box of a Shift-drag selection (None hides it)."""
-        if a is None:
-            dpg.configure_item(self._box, show=False)
-        else:
-            dpg.configure_item(self._box, pmin=np.minimum(a, b).tolist(), pmax=np.maximum(a, b).tolist(), show=True)
-
     def ghosts_shown(self):
         """int : ghost outlines drawn now."""
         return sum(lines.shown for lines in getattr(self, "_ghosts", ()))
@@ -498,7 +290,7 @@ class MeshCanvas:
         for lines in self._onion:
             lines.show(state.display.onion)
         self._update_ghosts(state)
-        self._update_anchor(state, twin)
+        self.overlays.update_anchor(state, self.transform, twin)
         if self._set_table(scale.color):
             self._shown = [None, None]  # every fill is resent in the new colours
             self._raster_key = None
@@ -640,7 +432,7 @@ class MeshCanvas:
         fills = self._fills
         if last is None or last[0] != key:  # moved: every triangle's corners, and the fills that changed
             changed = (np.ones(len(levels), dtype=bool) if last is None else levels != last[1]).tolist()
-            with _lists_untracked():
+            with lists_untracked():
                 corners = X[self._faces].tolist()
             for item, c, level, ch in zip(items, corners, levels.tolist(), changed):
                 if ch:
@@ -653,53 +445,21 @@ class MeshCanvas:
             _configure(items[i], fill=fills[level])
         return len(idx)
 
-    def _update_anchor(self, state, twin=None):
-        path = state.anchor_path()
-        if path is not self._path_shown:  # a new path only when the anchor or the keys change
-            self._path_shown = path
-            _configure(self._anchor_path, points=path.tolist())
-        position = state.anchor_position()
-        centre = self.transform.world_to_screen(position)
-        dpg.configure_item(self._anchor_marker, center=centre.tolist())
-        if twin is not None:  # the twin's anchor is where the current one is: both move the same way
-            dpg.configure_item(self._twin_marker, center=self.transform.world_to_screen(position + twin.offset).tolist())
-        dpg.configure_item(self._twin_marker, show=twin is not None)
-        for label, item in zip(("" if twin is None else twin.labels[0], "" if twin is None else twin.labels[1]),
-                               self._panel_labels):
-            dpg.configure_item(item, text=label, show=bool(label))
-        if twin is not None:
-            lo, hi = twin.box
-            for x, item in zip((lo[0], lo[0] + twin.offset[0]), self._panel_labels):
-                screen = self.transform.world_to_screen(np.array([x, hi[1]]))
-                dpg.configure_item(item, pos=(float(screen[0]), max(float(screen[1]) - 24, 2.0)))
+    # ------------------------------------------------------------------ overlays
 
-    # ------------------------------------------------------------------ hover
+    def update_pins(self, editor):
+        """Pose mode: a pin at each handle's target of ``editor`` (None hides them)."""
+        self.overlays.update_pins(editor, self.transform)
+
+    def show_box(self, a, b):
+        """The box of a Shift-drag selection between canvas pixels a and b (None hides it)."""
+        self.overlays.show_box(a, b)
+
+    def show_selection(self, selection):
+        """The region being selected (:meth:`app.gestures.CanvasGestures.selection`; None hides it)."""
+        self.overlays.show_selection(selection)
 
     def show_hover(self, X, face, screen_xy, lines):
-        """Outline triangle ``face`` of frame X and label it near the cursor.
-
-        Parameters
-        ----------
-        X : (n, 2) float array
-        face : int or None
-            None hides the label.
-        screen_xy : (2,) array_like
-            Cursor in canvas pixels.
-        lines : list of str
-        """
-        if face is None:
-            for item in (self._hover_tri, self._hover_ring, self._hover_box, self._hover_text):
-                dpg.configure_item(item, show=False)
-            return
-        c = X[self._faces[face]].tolist()
-        dpg.configure_item(self._hover_tri, p1=c[0], p2=c[1], p3=c[2], show=True)
-        centre = self.transform.world_to_screen(X[self._faces[face]].mean(axis=0))
-        dpg.configure_item(self._hover_ring, center=centre.tolist(), show=True)
-        text = "\n".join(lines)
-        size = 14
-        w = size * 0.6 * max(len(s) for s in lines) + 10
-        h = size * 1.15 * len(lines) + 8
-        x = min(float(screen_xy[0]) + 16, self.width - w - 2)
-        y = min(float(screen_xy[1]) + 16, self.height - h - 2)
-        dpg.configure_item(self._hover_box, pmin=(x, y), pmax=(x + w, y + h), show=True)
-        dpg.configure_item(self._hover_text, pos=(x + 5, y + 4), text=text, size=size, show=True)
+        """Outline triangle ``face`` of frame X ((n, 2) world) and label it with ``lines`` near canvas pixel
+        ``screen_xy`` (None hides it)."""
+        self.overlays.show_hover(X, self._faces, face, screen_xy, lines, self.transform, (self.width, self.height))

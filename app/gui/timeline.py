@@ -2,7 +2,8 @@
 
 The strip shows a marker for every key at its time, the selected one
 filled, and a line at the current time; clicking near a marker selects that
-key (and goes to it). The panel edits the selected key through the state
+key and goes to it (:class:`app.gestures.KeyStripGestures`, along the
+strip's :attr:`KeyStrip.axis`). The panel edits the selected key through the state
 (:meth:`app.state.AppState.set_key_time`, ``set_key_easing``, ...), with a
 small drawing of the segment's easing curve.
 """
@@ -15,11 +16,11 @@ import dearpygui.dearpygui as dpg
 
 from ...core import EASINGS, INTERPOLATIONS
 from ...core.easing import parse_easing
+from ..gestures import StripAxis
+from ..limits import MARKER_PICK_PX
 
 __all__ = ["KeyStrip", "KeyPanel", "MARKER_PICK_PX"]
 
-#: A click this close to a marker (in pixels) selects its key.
-MARKER_PICK_PX = 8
 MARKER = (235, 190, 60, 255)
 SELECTED = (255, 120, 40, 255)
 NOW = (250, 250, 250, 200)
@@ -42,17 +43,18 @@ class KeyStrip:
         self._shown = None
         self._markers = []
         self._now = dpg.draw_line((0, 0), (0, self.height), color=NOW, thickness=1, parent=self.drawlist)
+        self.axis = StripAxis(width, MARKER_PICK_PX)
         self.resize(width)
 
     def resize(self, width):
         """A new width (the timeline's)."""
         self.width = max(int(width), 10)
+        self.axis.width = float(self.width)
         dpg.configure_item(self.drawlist, width=self.width)
         self._shown = None
 
     def _x(self, fraction):
-        pad = MARKER_PICK_PX
-        return pad + float(fraction) * (self.width - 2 * pad)
+        return float(self.axis.x_of(fraction))
 
     def update(self, state):
         """Markers at the keys, the selected one filled; the line at the current time."""
@@ -72,12 +74,6 @@ class KeyStrip:
                 for k, f in enumerate(fractions)]
         x = self._x(state.playback.t)
         dpg.configure_item(self._now, p1=(x, 0), p2=(x, self.height))
-
-    def key_under(self, state, x):
-        """The key whose marker is within :data:`MARKER_PICK_PX` of strip pixel ``x``, or None."""
-        xs = np.array([self._x(state.seq.fraction_of(t)) for t in state.seq.times])
-        k = int(np.argmin(np.abs(xs - x)))
-        return k if abs(xs[k] - x) <= MARKER_PICK_PX else None
 
 
 class KeyPanel:
