@@ -198,6 +198,23 @@ class RunningApp:
         time.sleep(0.1)
         self._xdotool("click", button)
 
+    def drag(self, path, button=1, step=None):
+        """Press ``button`` at the first window pixel of ``path``, move through the rest, release at the last.
+
+        ``step(i, x, y)``, if given, is called after each move (e.g. to wait until
+        the app has followed it); the button is released even if it raises.
+        """
+        (x, y), *rest = path
+        self._xdotool("mousemove", "--window", self.window, int(round(x)), int(round(y)))
+        self._xdotool("mousedown", button)
+        try:
+            for i, (x, y) in enumerate(rest):
+                self._xdotool("mousemove", "--window", self.window, int(round(x)), int(round(y)))
+                if step is not None:
+                    step(i, x, y)
+        finally:
+            self._xdotool("mouseup", button)
+
     def move(self, x, y):
         """Move the pointer to window pixel (x, y)."""
         self._xdotool("mousemove", "--window", self.window, int(round(x)), int(round(y)))

@@ -128,7 +128,7 @@ class Overlays:
 
 
 
-    def show_hover(self, X, faces, face, screen_xy, lines, transform, size):
+    def show_hover(self, X, faces, face, screen_xy, lines, transform, canvas_size):
         """Outline triangle ``face`` of frame X and label it near the cursor.
 
         Parameters
@@ -141,7 +141,7 @@ class Overlays:
             Cursor in canvas pixels.
         lines : list of str
         transform : app.gestures.CanvasTransform
-        size : (int, int)
+        canvas_size : (int, int)
             The canvas's width and height (the label stays inside).
         """
         if face is None:
@@ -156,7 +156,7 @@ class Overlays:
         size = 14
         w = size * 0.6 * max(len(s) for s in lines) + 10
         h = size * 1.15 * len(lines) + 8
-        x = min(float(screen_xy[0]) + 16, size[0] - w - 2)
-        y = min(float(screen_xy[1]) + 16, size[1] - h - 2)
+        x = min(float(screen_xy[0]) + 16, canvas_size[0] - w - 2)
+        y = min(float(screen_xy[1]) + 16, canvas_size[1] - h - 2)
         dpg.configure_item(self._hover_box, pmin=(x, y), pmax=(x + w, y + h), show=True)
         dpg.configure_item(self._hover_text, pos=(x + 5, y + 4), text=text, size=size, show=True)
