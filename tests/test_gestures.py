@@ -155,6 +155,19 @@ def test_a_resting_pin_refines_the_pose_each_tick_until_settled(gestures, posing
     gestures.release(pin + [-120.0, 80.0], LEFT)
 
 
+def test_the_release_position_counts_without_a_move_to_it(gestures, posing, view):
+    pin = screen([4.0, 4.0])
+    gestures.press(pin, LEFT)
+    gestures.move(pin + [-20.0, 0.0])
+    gestures.release(pin + [-70.0, 10.0], LEFT)  # a frame's events: the last motion arrives with the release
+    np.testing.assert_allclose(posing.targets[1], [3.3, 3.9], atol=1e-12)
+    offset = view.transform.offset.copy()
+    far = screen([2.0, 2.0]) + [50.0, 50.0]
+    gestures.press(far, MIDDLE)
+    gestures.release(far + [12.0, 0.0], MIDDLE)
+    np.testing.assert_allclose(view.transform.offset, offset + [12.0, 0.0], atol=1e-12)
+
+
 def test_a_drag_ends_quietly_when_pose_mode_is_left_during_it(gestures, posing, state):
     pin = screen([4.0, 4.0])
     gestures.press(pin, LEFT)
