@@ -35,8 +35,8 @@ SHORTCUTS = (
     ("M", "display.next_measure", "next distortion measure"),
     ("L", "playback.next_loop_mode", "playback: once / loop / ping-pong"),
     ("[ / ]", "playback.slower", "playback slower / faster"),
-    ("U / Shift+U", "undo", "undo / redo anchor change (in Pose mode: handle change)"),
-    ("P", "toggle_pose_mode", "Pose mode: click to pin handles, drag them to pose, Shift-drag a box for a region"),
+    ("U / Shift+U", "undo", "undo / redo the last edit: keys, anchor (in Pose mode: handle change)"),
+    ("P", "toggle_pose_mode", "Pose mode: click to pin handles, drag them to pose, Shift-drag a box or Ctrl-drag a lasso for a region"),
     ("K", "set_key_from_pose", "Pose mode: set the pose as the key at this time"),
     ("Delete", "delete_handle", "Pose mode: remove the last handle (or right-click a handle)"),
     ("F", "fit", "fit the mesh to the canvas"),
@@ -49,7 +49,7 @@ SHORTCUTS = (
     ("Esc", "close_help", "close the export dialog, this list or an error; else dismiss the warnings"),
     ("Left click", "", "pin the nearest vertex as anchor"),
     ("Wheel", "", "zoom about the cursor"),
-    ("Right / middle drag", "", "pan"),
+    ("Drag off the pins, or right / middle drag", "", "pan"),
 )
 
 #: Key name -> (action, arguments); "shift+" / "ctrl+" prefixes for chords.

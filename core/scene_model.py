@@ -22,7 +22,7 @@ VERSION = 1
 #: The optional top-level fields and their defaults.
 DEFAULTS = {"fps": 30.0, "method": "arap", "interpolation": "piecewise", "anchor": None,
             "weights": "uniform", "stretch": "linear"}
-#: The most frames per second a scene file may ask for (as many as ``app.limits.FPS`` allows an export).
+#: The most frames per second of an animation: what a scene file may ask for and ``app.limits.FPS`` allows an export.
 MAX_FPS = 240.0
 #: The top-level fields of a scene file, in the order they are written.
 FIELDS = ("format", "version", "mesh", "image", *DEFAULTS, "keys")

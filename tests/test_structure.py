@@ -266,3 +266,13 @@ def test_relative_imports_resolve_to_the_modules_they_name():
 ])
 def test_private_imports_are_found(code, bad):
     assert bool(private_imports("shapeinterp.app.scenes", ast.parse(code))) == bad
+
+
+def test_every_package_folder_is_installed():
+    """A folder with an ``__init__.py`` under core/ or app/ is in pyproject's package list (else the wheel lacks it)."""
+    import tomllib
+
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    folders = {"shapeinterp." + ".".join(init.parent.relative_to(ROOT).parts)
+               for top in ("core", "app") for init in (ROOT / top).rglob("__init__.py")}
+    assert folders - listed == set(), f"packages missing from pyproject.toml: {sorted(folders - listed)}"
