@@ -25,7 +25,6 @@ import time
 import warnings
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
 
 import numpy as np
 

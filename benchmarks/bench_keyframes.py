@@ -43,7 +43,6 @@ import numpy as np
 from common import PeakMemory, command_line, machine, machine_line, median, run_worker, publish
 from meshes import bent_bar, parse_sizes, size_label
 
-HERE = Path(__file__).resolve().parent
 BENDS = (0.0, 120.0, 240.0, 180.0, 60.0)
 KEY_TIMES = (0.0, 1.0, 2.0, 3.0, 4.0)
 KINDS = ("two-key", "piecewise", "smooth", "piecewise-3")

@@ -37,7 +37,6 @@ from PIL import Image, ImageDraw
 
 from common import command_line, machine, machine_line, median, publish
 
-HERE = Path(__file__).resolve().parent
 
 #: (image side in pixels, triangles) of the full run and of --quick.
 FULL = ((1000, 5000), (2000, 20000))
