@@ -43,7 +43,7 @@ except ImportError:  # pragma: no cover  (not POSIX: no lock, the swap is still 
     fcntl = None
 
 __all__ = ["OutputError", "WriteError", "FRAME_FILE", "atomic_file", "atomic_dir", "check_file_target",
-           "check_dir_target", "output_state", "remove_stale"]
+           "check_dir_target", "output_state", "remove_stale", "owner_tag", "owner_gone"]
 
 #: Names of frame files a directory target may already hold (it is then replaced).
 FRAME_FILE = re.compile(r"frame_\d{4,}\.(png|obj|txt)")
@@ -167,14 +167,14 @@ def _process_start(pid):
         return None
 
 
-def _owner_tag():
+def owner_tag():
     """``PID-START`` of this process, for the names of its temporaries."""
     pid = os.getpid()
     started = _process_start(pid)
     return f"{pid}-{started[0] if started else 0}"
 
 
-def _owner_gone(pid, start):
+def owner_gone(pid, start):
     """True if the process that recorded ``PID-START`` surely no longer runs."""
     if pid <= 0:
         return False
@@ -193,7 +193,7 @@ def _owner_gone(pid, start):
 
 
 def _temp_name(target, suffix=""):
-    return target.with_name(f".{target.name}.{_owner_tag()}.{secrets.token_hex(4)}.tmp{suffix}")
+    return target.with_name(f".{target.name}.{owner_tag()}.{secrets.token_hex(4)}.tmp{suffix}")
 
 
 def remove_stale(target):
@@ -214,7 +214,7 @@ def remove_stale(target):
     except OSError:
         return
     stale = [(name, m.group(3)) for name in names
-             if (m := pattern.fullmatch(name)) and _owner_gone(int(m.group(1)), int(m.group(2)))]
+             if (m := pattern.fullmatch(name)) and owner_gone(int(m.group(1)), int(m.group(2)))]
     if not stale:
         return
     with _locked(target.parent):

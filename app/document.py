@@ -145,6 +145,10 @@ class Document:
         """
         return self._seq.scene(self.mesh_path, path, pose_paths)
 
+    def retarget(self, path) -> None:
+        """The scene file a save goes to (None: ask for one); not an edit (a recovered document's own file)."""
+        self._seq.path = None if path is None else str(path)
+
     def saved_as(self, path, written) -> None:
         """The document was written to ``path`` (with pose files ``written``, key index -> path): not modified."""
         self._seq = self._seq.saved_as(str(path), written)

@@ -90,6 +90,18 @@ KEY_ACTIONS = {
     "escape": ("close_help", ()),
 }
 
+#: Keys answering "save the changes first?" (:attr:`AppState.prompt`); no other key acts while it is open.
+PROMPT_KEYS = {
+    "s": ("answer_prompt", ("save",)), "return": ("answer_prompt", ("save",)),
+    "d": ("answer_prompt", ("discard",)),
+    "escape": ("answer_prompt", ("cancel",)), "c": ("answer_prompt", ("cancel",)),
+}
+#: Keys answering the offer to recover an autosave (:attr:`AppState.recovery`).
+RECOVERY_KEYS = {
+    "r": ("recover", ()), "return": ("recover", ()),
+    "d": ("discard_recovery", ()), "escape": ("discard_recovery", ()),
+}
+
 #: The menu bar: (menu, entries), each entry (label, action, arguments) or
 #: "recent" (File's submenu of recent files) or "-" (a separator). Every
 #: key's action is in a menu too (tests/test_state.py checks it), so nothing
@@ -276,6 +288,10 @@ class Keyboard:
         if not self.latch.press(key) or typing:
             LOG.debug("key %s: %s", key, "typing" if typing else "held")
             return None
+        question = self._question()
+        if question is not None:  # a question is open: only its keys answer it, nothing else acts
+            action = question.get(key)
+            return None if action is None else self._act(action)
         action = KEY_ACTIONS.get(key)
         if action is None and key.startswith("shift+"):
             action = KEY_ACTIONS.get(key.removeprefix("shift+"))
@@ -284,6 +300,14 @@ class Keyboard:
         if key in REPEATING:
             self._holding[key] = [0.0, 0]
         return self._act(action)
+
+    def _question(self):
+        """The keys of the question the target shows (:data:`PROMPT_KEYS`, :data:`RECOVERY_KEYS`), or None."""
+        if getattr(self.target, "prompt", None) is not None:
+            return PROMPT_KEYS
+        if getattr(self.target, "recovery", None) is not None:
+            return RECOVERY_KEYS
+        return None
 
     def _act(self, action):
         name, args = action

@@ -38,6 +38,7 @@ from .sequence import Sequence
 from .state_anchor import AnchorActions
 from .state_files import FileActions
 from .state_keys import KeyActions
+from .state_safety import SafetyActions
 from .state_view import ViewActions
 from .tasks import SummaryTask, summary_samples
 from ..core import ShapeInterpError
@@ -50,7 +51,7 @@ SIDE_GAP = 0.12
 LOG = logging.getLogger(__name__)
 
 
-class AppState(FileActions, KeyActions, AnchorActions, ViewActions):
+class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewActions):
     """The whole app without its window.
 
     Parameters
@@ -69,6 +70,8 @@ class AppState(FileActions, KeyActions, AnchorActions, ViewActions):
         The mirror choice ``loaded`` was read with (:data:`core.MIRROR_CHOICES`).
     recent : app.recent.RecentFiles, optional
         Where opened files are remembered (the app's File > Open recent).
+    autosaver : app.autosave.Autosaver, optional
+        Where the document's unsaved changes are autosaved (the app); None: not at all.
 
     Attributes
     ----------
@@ -92,12 +95,16 @@ class AppState(FileActions, KeyActions, AnchorActions, ViewActions):
         The triangle outlined by :meth:`focus_inverted`.
     open_requested : str or None
         The file dialog the view should open (:meth:`request_open`).
+    prompt : app.state_safety.Prompt or None
+        The question asked before unsaved changes would be lost (:meth:`answer_prompt`).
+    recovery : app.autosave.Recovery or None
+        An autosave of an app that did not quit cleanly, offered (:meth:`recover`, :meth:`discard_recovery`).
     version : int
         Increases whenever what is displayed may have changed.
     """
 
     def __init__(self, loaded, mesh_path, pose_path, frames=100, fps=30.0, background=False, mirror="auto",
-                 recent=None):
+                 recent=None, autosaver=None):
         self.playback = Playback(frames, fps, on_change=self._changed, on_notice=self._notice_text)
         self.keyboard = Keyboard(self)
         self.mode = "arap"
@@ -119,6 +126,10 @@ class AppState(FileActions, KeyActions, AnchorActions, ViewActions):
         self.pose_sessions = 0  # Pose mode entered so often (with the editor's revision, the pose frame's key)
         self.derived = DerivedCache()
         self.recent = recent
+        self.autosaver = autosaver
+        self.prompt = None
+        self.recovery = None
+        self._after_save = None  # what a Save answer waits for while the Save as dialog is open
         self.document = None
         self._install(loaded, mesh_path, pose_path, anchor=None, mirror=mirror)
         LOG.info("loaded %s", self.describe_files())

@@ -86,6 +86,7 @@ class FileActions:
         self.status_message = f"saved {path.name}" + (f" and {len(written)} pose file(s) beside it" if written else "")
         LOG.info("%s", self.status_message)
         self._changed()
+        self.saved()  # an action that waited for this save (quit, open...) goes on
         return True
 
     # ------------------------------------------------------------------ texture
@@ -186,17 +187,6 @@ class FileActions:
         self.error = None
         LOG.info("loaded %s", self.describe_files())
         return True
-
-    def open_recent(self, index):
-        """Load the ``index``-th entry of :attr:`recent` (File > Open recent): a mesh and pose, or a scene.
-
-        Returns
-        -------
-        bool
-            As :meth:`load_files`.
-        """
-        first, pose = self.recent.entries[int(index)]
-        return self.open_scene(first) if not pose else self.load_files(first, pose)
 
     def set_mirror(self, mirror):
         """Choose how the end pose's mirroring is handled, and reload the pose with it.

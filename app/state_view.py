@@ -108,21 +108,11 @@ class ViewActions:
             LOG.info("export dialog closed")
             self._changed()
 
-    def request_open(self, kind):
-        """Ctrl+O / Ctrl+P / ...: ask the view for a file dialog.
-
-        Parameters
-        ----------
-        kind : str
-            One of :data:`OPEN_KINDS`.
-        """
+    def _open_dialog(self, kind):
+        """Ask the view for the file dialog ``kind`` (one of :data:`OPEN_KINDS`); True."""
         self.open_requested = check_choice("kind", kind, OPEN_KINDS)
         self._changed()
-
-    def quit(self):
-        """Q: ask the view to close."""
-        self.quit_requested = True
-        LOG.info("quit")
+        return True
 
     # ------------------------------------------------------------------ keys
 

@@ -124,9 +124,11 @@ class RunningApp:
     workdir : str or os.PathLike, optional
         Directory for the hook files and the log; a temporary one if None.
     startup_timeout : float
+    environ : dict, optional
+        More environment variables for the app (e.g. its own ``XDG_STATE_HOME`` to share autosaves between runs).
     """
 
-    def __init__(self, display, args=(), workdir=None, startup_timeout=20.0):
+    def __init__(self, display, args=(), workdir=None, startup_timeout=20.0, environ=None):
         self.display = display
         self.dir = Path(workdir or tempfile.mkdtemp(prefix="shapeinterp-gui-"))
         self.dir.mkdir(parents=True, exist_ok=True)
@@ -135,6 +137,8 @@ class RunningApp:
         env = display.env()
         env["SHAPEINTERP_TEST_DIR"] = str(self.hooks)
         env["XDG_CONFIG_HOME"] = str(self.dir / "config")  # recent files: never the user's own
+        env["XDG_STATE_HOME"] = str(self.dir / "state")  # autosaves: never the user's own
+        env.update(environ or {})
         self._log = open(self.log_path, "w")
         self._others = set(self._windows())  # of apps already on this display
         self.proc = subprocess.Popen([sys.executable, "-m", "shapeinterp", "--log-level", "info", *map(str, args)],

@@ -469,7 +469,11 @@ def test_a_chord_acts_as_a_chord_however_fast_its_keys_arrive(fresh):
 
 def test_q_quits_with_exit_code_0(app):
     app.focus()
+    modified = app.state()["modified"]  # the tests before pinned anchors: unsaved changes
     app.key("q")
+    if modified:
+        app.wait_state(lambda s: s["prompt"] == "quit", what="the question before quitting")
+        app.key("d")
     assert app.wait_exit(10) == 0
     assert "info: quit" in app.log()
 

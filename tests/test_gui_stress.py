@@ -446,7 +446,11 @@ def test_tiny_window_sizes_then_mesh_drawn_again(app, n_vertices, watch, tmp_pat
 def test_q_exits_with_code_0_and_no_traceback(app):
     assert_healthy(app)
     app.focus()
+    modified = app.state()["modified"]
     app.key("q")
+    if modified:  # the bursts before changed the anchor: Q asks first, D discards
+        app.wait_state(lambda s: s["prompt"] == "quit", what="the question before quitting")
+        app.key("d")
     assert app.wait_exit(10) == 0
     log = app.log()
     assert "info: quit" in log and "info: closed" in log

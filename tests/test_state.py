@@ -100,7 +100,8 @@ def test_logs_one_line_per_change(state, caplog):
         state.playback.toggle_play()
         state.quit()
     messages = [r.getMessage() for r in caplog.records]
-    assert messages == ["mode linear, t reset to 0", "anchor vertex 3", "play", "quit"]
+    assert messages == ["mode linear, t reset to 0", "anchor vertex 3", "play",
+                        "asked: save before quit?"]  # the anchor is an unsaved change
 
 
 def test_frame_timer_logs(caplog):

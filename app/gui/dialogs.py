@@ -48,7 +48,7 @@ class FileDialogs:
         self.key_dialog = self._dialog("Add a key from a pose file (.txt / .obj)",
                                        self._chosen(state.add_key_from_file), width, height, (".txt", ".obj", ".*"))
         self.save_dialog = self._dialog("Save scene as (.json)", self._chosen(state.save_scene), width, height,
-                                        (".json",))
+                                        (".json",), cancelled=state.save_dialog_cancelled)
         self.pose_save_dialog = self._dialog("Save pose as (.txt keyframe / .obj)", self._chosen(state.save_pose),
                                              width, height, (".txt", ".obj"))
         self.image_dialog = self._dialog("New mesh from image (.png / .svg)", self._chosen(state.new_mesh_from_image),
@@ -57,9 +57,9 @@ class FileDialogs:
                          "key_pose": self.key_dialog, "save_scene": self.save_dialog}
 
     @staticmethod
-    def _dialog(label, callback, width, height, extensions):
-        with dpg.file_dialog(label=label, show=False, modal=True, callback=callback, width=width,
-                             height=height, cancel_callback=lambda *a: None) as tag:
+    def _dialog(label, callback, width, height, extensions, cancelled=None):
+        with dpg.file_dialog(label=label, show=False, modal=True, callback=callback, width=width, height=height,
+                             cancel_callback=lambda *a: cancelled and cancelled()) as tag:
             for ext in extensions:
                 dpg.add_file_extension(ext)
         return tag
@@ -91,6 +91,8 @@ class FileDialogs:
     def close(self):
         """Cancel an open file dialog (Esc)."""
         self._mesh_choice = None
+        if dpg.is_item_shown(self.save_dialog):
+            self.state.save_dialog_cancelled()
         for dialog in self._dialogs.values():
             dpg.configure_item(dialog, show=False)
 

@@ -32,6 +32,7 @@ def _key_names():
         # Dear PyGui 2 has no constants for ImGui's PageUp / PageDown (its mvKey_Prior / mvKey_Next are
         # the old Win32 codes); in ImGuiKey they come just before Home.
         dpg.mvKey_Home - 2: "pageup", dpg.mvKey_Home - 1: "pagedown", dpg.mvKey_Delete: "delete",
+        dpg.mvKey_Return: "return", dpg.mvKey_NumPadEnter: "return",
     })
     return names
 

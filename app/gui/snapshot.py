@@ -57,6 +57,8 @@ def snapshot(app):
         "export_window": app.export.snapshot(),
         "texts": {"frames": str(dpg.get_value(app.panel.frames)), "anchor": str(dpg.get_value(app.panel.anchor_input)),
                   "export_out": str(dpg.get_value(app.export.out))},
+        "modified": st.modified, "prompt": None if st.prompt is None else st.prompt.action,
+        "recovery_offered": st.recovery is not None,
         "undo_enabled": st.history.can_undo, "undo_tip": st.undo_hint(), "mirror": st.mirror,
         "recent": [list(e) for e in st.recent.entries] if st.recent is not None else [],
         "keys": [[k.time, k.easing.name] for k in st.seq.keys], "selected_key": st.selected_key,

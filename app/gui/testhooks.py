@@ -4,7 +4,7 @@ Set ``SHAPEINTERP_TEST_DIR`` to a directory and the app
 
 - writes ``state.json`` there whenever the display changes: the canvas
   rectangle in window pixels, the world-to-canvas transform, mode, t,
-  anchor, onion, color, error and more, so a test can compute where a
+  anchor, onion, color, error, ``modified``, ``prompt``, ``recovery_offered`` and more, so a test can compute where a
   vertex is on screen;
 - executes the lines of a file ``commands`` put there (then deletes it
   and writes the number of commands run so far to ``ack``):

@@ -24,12 +24,14 @@ from ...core import MEASURE_INFO, METHOD_LABELS
 from ..display import PLOT_AXES
 from ..gestures import CanvasGestures, KeyStripGestures, PanZoom, TimeScrub, hover_at
 from ..raster import warm_fill
+from ..autosave import Autosaver, autosave_root, find_recoverable
 from ..recent import RecentFiles
 from ..state import AppState
 from .canvas import MeshCanvas
 from .canvas_math import Layout
 from .controls import HOVER_PROMPT, SidePanel
 from .dialogs import ErrorDialog, ExportDialog, FileDialogs, HelpOverlay
+from .prompts import PromptDialog, RecoveryDialog
 from .keyboard import KEY_NAMES, KeyInput
 from .legend import ColorLegend
 from .menus import MenuBar
@@ -135,9 +137,14 @@ def run(loaded, mesh_path, pose_path, size=None, mirror="auto", scene=None):
     if reason:
         raise NoDisplayError(reason)
     try:
-        state = AppState(loaded, mesh_path, pose_path, background=True, mirror=mirror, recent=RecentFiles())
+        root = autosave_root()
+        state = AppState(loaded, mesh_path, pose_path, background=True, mirror=mirror, recent=RecentFiles(),
+                         autosaver=Autosaver(root))
         if scene is not None:
             state.open_scene(scene)
+        recoverable = find_recoverable(root)
+        if recoverable:  # the newest; older ones stay for a later start
+            state.offer_recovery(recoverable[0])
         return App(state, TestHooks.from_env(), size or DEFAULT_SIZE).run()
     finally:
         state = None
@@ -227,6 +234,8 @@ class App:
         self.error_dialog = ErrorDialog(st, int(self.size[0] * 0.6))
         self.help = HelpOverlay(st)
         self.export = ExportDialog(st, EXPORT_WIDTH, self.line_h)
+        self.prompt = PromptDialog(st, int(self.size[0] * 0.5))
+        self.recovery = RecoveryDialog(st, int(self.size[0] * 0.5))
         self.panzoom = PanZoom(self.canvas.transform, self.canvas.width, self.canvas.height)
         self.gestures = CanvasGestures(st, self.panzoom)
         self.keys = KeyInput(self)
@@ -261,7 +270,9 @@ class App:
     def _poll_dialogs(self):
         """Open pending dialogs; clicks reach the canvas only a moment after every modal closed."""
         self.files.poll()
-        if self.files.visible() or self.error_dialog.visible:
+        self.prompt.update(*self.size)
+        self.recovery.update(*self.size)
+        if self.files.visible() or self.error_dialog.visible or self.prompt.visible or self.recovery.visible:
             self.mouse.ignore_for(DIALOG_GRACE_S)
 
     def view_changed(self):
@@ -425,9 +436,11 @@ class App:
     def run(self):
         """Show the viewport and loop until quit; returns the exit code 0."""
         st = self.state
-        dpg.create_viewport(title=st.title(), width=max(self.size[0], MIN_SIZE[0]), height=max(self.size[1], MIN_SIZE[1]),
+        dpg.create_viewport(title=st.title(), disable_close=True,  # the close button asks the state (st.quit)
+                            width=max(self.size[0], MIN_SIZE[0]), height=max(self.size[1], MIN_SIZE[1]),
                             min_width=MIN_SIZE[0], min_height=MIN_SIZE[1])
         dpg.set_viewport_resize_callback(self._on_resize)
+        dpg.set_exit_callback(lambda *a: st.quit())
         dpg.setup_dearpygui()
         dpg.show_viewport()
         dpg.set_primary_window(self.window, True)
@@ -443,6 +456,7 @@ class App:
                 self._poll_input()
                 self._poll_dialogs()
                 st.poll_export()
+                st.poll_autosave()
                 self.export.sync(self.size[0])
                 self.export.update()
                 if self.files.settled():
@@ -454,6 +468,8 @@ class App:
                 if self.hooks is not None:
                     self.hooks.after_frame(self)
                 dpg.render_dearpygui_frame()
+            if st.quit_requested:  # a clean quit (Q, or the close button answered): no autosave is left
+                st.close()
         finally:
             st.cancel_export()
             if st.export_task is not None:
