@@ -16,13 +16,22 @@ numba is optional (the ``fast`` extra): this module imports it, and
 ``app.raster`` imports this module only where numba is installed and
 works (:func:`app.raster.fill_engine`; else it uses its numpy passes).
 The kernels compile on first use (:func:`warm`) and numba caches them on
-disk where it can.
+disk where it can: in ``NUMBA_CACHE_DIR`` if set, else in the user cache
+directory (``platformdirs.user_cache_dir("shapeinterp")/numba``, so
+``XDG_CACHE_HOME`` is honoured), never in the installed package.
 """
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import numba
 import numpy as np
+import platformdirs
+
+if not os.environ.get("NUMBA_CACHE_DIR"):  # numba reads its cache folder when a kernel is decorated
+    numba.config.CACHE_DIR = str(Path(platformdirs.user_cache_dir("shapeinterp")) / "numba")
 
 __all__ = ["paint", "clear", "shade_bilinear", "warm"]
 

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
+from pathlib import Path
 import sys
 import warnings
 
@@ -226,6 +228,23 @@ def test_the_kernels_work_where_numba_has_nowhere_to_cache_them():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["numba", "6"]
+
+
+@pytest.mark.slow  # compiles in a fresh process
+def test_the_compiled_kernels_are_cached_in_the_user_cache_directory_not_the_package(tmp_path):
+    import shapeinterp.app.fastfill as module
+
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
+    env["XDG_CACHE_HOME"] = str(tmp_path)
+    package_cache = Path(module.__file__).parent / "__pycache__"
+    before = set(package_cache.glob("fastfill.*")) if package_cache.is_dir() else set()
+    out = subprocess.run([sys.executable, "-c", "from shapeinterp.app import fastfill; fastfill.warm()"],
+                         capture_output=True, text=True, timeout=120, env=env)
+    assert out.returncode == 0, out.stderr
+    cached = list((tmp_path / "shapeinterp" / "numba").rglob("fastfill.*.nbi"))
+    assert cached, "no kernel cached in the user cache directory"
+    after = set(package_cache.glob("fastfill.*")) if package_cache.is_dir() else set()
+    assert after == before, f"numba wrote into the package: {sorted(after - before)}"
 
 
 coordinate = st.one_of(
