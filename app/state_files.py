@@ -44,6 +44,8 @@ class FileActions:
             return self._fail(exc)
         self.playback.t = 0.0
         self._install_document(Document(seq, scene.mesh, path, self.mirror), notes, frames=seq.frame_count())
+        if scene.image is not None and self.texture() is not None:  # a scene naming its picture shows it
+            self.display.set_color("texture")
         self.error = None
         LOG.info("opened scene %s (%d keys, %g s)", Path(path).name, len(seq.keys), seq.duration)
         return True

@@ -178,3 +178,15 @@ def test_mirror_choice_reloads_the_pose(tmp_path, man):
     np.testing.assert_allclose(st.Q, flipped * [-1.0, 1.0])
     (tmp_path / "down.txt").write_text("garbage\n")
     assert not st.set_mirror("auto") and st.mirror == "flip-x" and st.error
+
+
+def test_a_scene_naming_its_image_opens_showing_its_texture(state, assets_dir):
+    assert state.display.color != "texture"
+    assert state.open_scene(assets_dir / "man_textured.json")
+    assert state.display.color == "texture" and state.texture() is not None
+
+
+def test_a_scene_without_an_image_keeps_the_colours(state, assets_dir):
+    color = state.display.color
+    assert state.open_scene(assets_dir / "wave.json")
+    assert state.display.color == color
