@@ -289,8 +289,8 @@ class Keyboard:
             LOG.debug("key %s: %s", key, "typing" if typing else "held")
             return None
         question = self._question()
-        if question is not None:  # a question is open: only its keys answer it, nothing else acts
-            action = question.get(key)
+        if question is not None:  # a question is open: only its keys answer it (modifiers or not), nothing else acts
+            action = question.get(key.rsplit("+", 1)[-1])
             return None if action is None else self._act(action)
         action = KEY_ACTIONS.get(key)
         if action is None and key.startswith("shift+"):

@@ -213,6 +213,15 @@ def choose_in_file_dialog(app, which, name):
     app.click(left + 18, bottom - 17)  # OK
 
 
+def open_discarding(app, key="o"):
+    """Ctrl+O (Ctrl+P); the anchor pinned is an unsaved change, so the app asks first: D discards, the dialog opens."""
+    app.chord("ctrl", key)
+    app.wait_state(lambda s: s["prompt"] or s["file_dialog"], what="the question or the dialog")
+    if app.state()["prompt"]:
+        app.key("d")
+        app.wait_state(lambda s: s["prompt"] is None, what="the changes discarded")
+
+
 def test_broken_file_opened_through_the_dialogs_shows_error_and_keeps_everything(display, tmp_path):
     for name in ("man.obj", "keyframe.txt"):
         (tmp_path / name).write_bytes((ASSETS / name).read_bytes())
@@ -225,7 +234,7 @@ def test_broken_file_opened_through_the_dialogs_shows_error_and_keeps_everything
         app.command("mode linear", "t 0.25", "anchor 7")
         app.focus()
         time.sleep(0.5)  # a key sent just as the window gets the focus can be lost (GLFW)
-        app.chord("ctrl", "o")  # the dialogs open in the current mesh's folder
+        open_discarding(app)  # the dialogs open in the current mesh's folder
         choose_in_file_dialog(app, "mesh", "broken.obj")
         # the mesh is read before a pose is asked for: its error at once, and no pose dialog
         s = app.wait_state(lambda s: s["error"], what="the error")
@@ -240,7 +249,7 @@ def test_broken_file_opened_through_the_dialogs_shows_error_and_keeps_everything
         app.wait_state(lambda s: s["error"] is None, what="the message closed")
         # a typed absolute path is used as it is, not glued onto the dialog's folder
         for _ in range(3):  # typing a long path into ImGui can lose keys on a busy machine: try again
-            app.chord("ctrl", "o")
+            open_discarding(app)
             choose_in_file_dialog(app, "mesh", str(elsewhere / "badnum.obj"))
             # a loaded machine can take seconds to work through 40 typed characters
             error = app.wait_state(lambda s: s["error"], 30, "the error of the typed path")["error"]
@@ -251,7 +260,7 @@ def test_broken_file_opened_through_the_dialogs_shows_error_and_keeps_everything
         assert error.startswith(f"{elsewhere / 'badnum.obj'}:2: "), error
         # the same through Ctrl+P with a pose of the wrong length
         (tmp_path / "short.txt").write_text("0 0\n1 0\n")
-        app.chord("ctrl", "p")
+        open_discarding(app, "p")
         choose_in_file_dialog(app, "pose", "short.txt")
         s = app.wait_state(lambda s: s["error"], what="the pose error")
         assert s["error"].startswith(f"{tmp_path / 'short.txt'}:") and "379" in s["error"]

@@ -226,3 +226,11 @@ def test_a_discarded_recovery_is_deleted(tmp_path, man):
     second.offer_recovery(find_recoverable(root)[0])
     second.key_down("d")
     assert second.recovery is None and not dead.exists() and second.anchor == 0
+
+
+def test_a_modifier_still_held_from_the_chord_does_not_lose_the_answer(state):
+    state.set_anchor(7)
+    state.key_down("ctrl+o")
+    assert state.prompt is not None
+    state.key_down("ctrl+d")  # Ctrl released a moment after d was pressed
+    assert state.prompt is None and state.open_requested == "mesh"
