@@ -9,10 +9,47 @@ from __future__ import annotations
 
 import dearpygui.dearpygui as dpg
 
-__all__ = ["PromptDialog", "RecoveryDialog"]
+__all__ = ["StateWindow", "PromptDialog", "RecoveryDialog"]
 
 
-class PromptDialog:
+class StateWindow:
+    """A modal window shown while a value of the state is set, filled from it when it changes.
+
+    Subclasses build :attr:`window` and implement :meth:`fill`; :meth:`value` reads the state.
+    """
+
+    window = None
+
+    def __init__(self):
+        self._shown = None
+
+    def value(self):
+        """The value shown (None: hidden)."""
+        raise NotImplementedError
+
+    def fill(self, value):
+        """Put ``value`` into the window's widgets."""
+        raise NotImplementedError
+
+    def update(self, viewport_w, viewport_h):
+        """Show or hide the window to match the state."""
+        value = self.value()
+        if value is self._shown:
+            return
+        self._shown = value
+        if value is None:
+            dpg.configure_item(self.window, show=False)
+            return
+        self.fill(value)
+        dpg.configure_item(self.window, show=True, pos=(viewport_w // 4, viewport_h // 3))
+
+    @property
+    def visible(self):
+        """bool : the window is shown."""
+        return self._shown is not None
+
+
+class PromptDialog(StateWindow):
     """Save / Discard / Cancel before unsaved changes would be lost (quit, open other files).
 
     Parameters
@@ -22,8 +59,8 @@ class PromptDialog:
     """
 
     def __init__(self, state, width):
+        super().__init__()
         self.state = state
-        self._shown = None
         with dpg.window(label="Unsaved changes", modal=True, show=False, autosize=True, no_collapse=True,
                         no_close=True) as self.window:
             self.text = dpg.add_text("", wrap=width - 20)
@@ -32,25 +69,14 @@ class PromptDialog:
                 self.discard = dpg.add_button(label="Discard (D)", callback=lambda *a: state.answer_prompt("discard"))
                 self.cancel = dpg.add_button(label="Cancel (Esc)", callback=lambda *a: state.answer_prompt("cancel"))
 
-    def update(self, viewport_w, viewport_h):
-        """Show or hide the window to match the state."""
-        prompt = self.state.prompt
-        if prompt is self._shown:
-            return
-        self._shown = prompt
-        if prompt is None:
-            dpg.configure_item(self.window, show=False)
-            return
+    def value(self):
+        return self.state.prompt
+
+    def fill(self, prompt):
         dpg.set_value(self.text, prompt.text(self.state.document_name()))
-        dpg.configure_item(self.window, show=True, pos=(viewport_w // 4, viewport_h // 3))
-
-    @property
-    def visible(self):
-        """bool : the question is shown."""
-        return self._shown is not None
 
 
-class RecoveryDialog:
+class RecoveryDialog(StateWindow):
     """Recover / Discard what an app that did not quit cleanly autosaved.
 
     Parameters
@@ -60,8 +86,8 @@ class RecoveryDialog:
     """
 
     def __init__(self, state, width):
+        super().__init__()
         self.state = state
-        self._shown = None
         with dpg.window(label="Recover unsaved work", modal=True, show=False, autosize=True, no_collapse=True,
                         no_close=True) as self.window:
             dpg.add_text("shapeinterp did not quit cleanly last time. Its unsaved work was autosaved:",
@@ -71,19 +97,8 @@ class RecoveryDialog:
                 self.recover = dpg.add_button(label="Recover (R, Enter)", callback=lambda *a: state.recover())
                 self.discard = dpg.add_button(label="Discard (D)", callback=lambda *a: state.discard_recovery())
 
-    def update(self, viewport_w, viewport_h):
-        """Show or hide the window to match the state."""
-        recovery = self.state.recovery
-        if recovery is self._shown:
-            return
-        self._shown = recovery
-        if recovery is None:
-            dpg.configure_item(self.window, show=False)
-            return
-        dpg.set_value(self.text, recovery.describe())
-        dpg.configure_item(self.window, show=True, pos=(viewport_w // 4, viewport_h // 3))
+    def value(self):
+        return self.state.recovery
 
-    @property
-    def visible(self):
-        """bool : the offer is shown."""
-        return self._shown is not None
+    def fill(self, recovery):
+        dpg.set_value(self.text, recovery.describe())
