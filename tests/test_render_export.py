@@ -294,3 +294,23 @@ def test_bad_anchor_is_refused_by_the_core_before_anything_is_written(man, tmp_p
     with pytest.raises(AnchorError, match="anchor"):
         export_animation(job_for(man, tmp_path / "a.gif", anchor=anchor))
     assert listing(tmp_path) == []
+
+
+def test_gif_delays_add_up_to_the_animations_length():
+    from shapeinterp.app.export.writers import gif_delays
+    delays = gif_delays(90, 30.0)
+    assert sum(delays) == 3000 and set(delays) == {30, 40}  # 3.0 s, not 90 x 30 ms = 2.7 s
+    assert gif_delays(4, 25.0) == [40, 40, 40, 40]
+    assert sum(gif_delays(7, 24.0)) == round(7 / 24 * 100) * 10
+    assert min(gif_delays(10, 240.0)) == 10  # faster than a GIF can show: 1 cs each
+
+
+def test_a_gif_lasts_frames_over_fps(man, tmp_path):
+    from PIL import Image
+    out = export_animation(job_for(man, tmp_path / "a.gif", format="gif", frames=30, fps=30.0, size=(48, 48)))
+    with Image.open(out) as gif:
+        total = 0
+        for k in range(gif.n_frames):
+            gif.seek(k)
+            total += gif.info["duration"]
+    assert total == 1000

@@ -22,7 +22,7 @@ from ...core import ObjFrames, display_path, write_pose
 from ..atomic import WriteError, atomic_dir, atomic_file
 from ..signals import signal_name
 
-__all__ = ["WRITERS", "MP4_CRF", "check_mp4", "frame_name"]
+__all__ = ["WRITERS", "MP4_CRF", "check_mp4", "frame_name", "gif_delays"]
 
 #: x264's constant rate factor of MP4s (0 best to 51 worst; imageio-ffmpeg's quality 8 of 10).
 MP4_CRF = 10
@@ -33,11 +33,29 @@ def _write_gif(target, images, job, steps):
     for image in images:
         frames.append(_gif_frame(image))
         steps.step()
-    duration = max(int(round(1000.0 / float(job.fps))), 10)
     extra = {"transparency": GIF_CLEAR, "disposal": 2} if "transparency" in frames[0].info else {}
     with atomic_file(target) as tmp:
-        frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:], duration=duration, loop=0,
-                       **extra)
+        frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:],
+                       duration=gif_delays(len(frames), job.fps), loop=0, **extra)
+
+
+def gif_delays(count, fps):
+    """Each frame's delay in milliseconds, whole centiseconds (a GIF's unit), accumulated so that frame k
+    starts at the centisecond nearest ``k / fps`` and ``count`` frames last ``count / fps`` seconds (a fixed
+    rounded delay drifts: 3 cs a frame plays 30 fps as 33.3). At most 100 fps keeps every frame; faster, each
+    frame lasts 1 cs at least.
+
+    Parameters
+    ----------
+    count : int
+    fps : float
+
+    Returns
+    -------
+    list of int
+    """
+    starts = [round(k * 100.0 / float(fps)) for k in range(count + 1)]
+    return [10 * max(b - a, 1) for a, b in zip(starts, starts[1:])]
 
 
 #: Palette index of the transparent pixels of a GIF made from RGBA frames.
