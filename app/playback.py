@@ -56,6 +56,7 @@ class Playback:
         self.fps = float(fps)
         self.t = 0.0
         self.playing = False
+        self.held = False  # the timeline is being dragged: playing leaves t to the drag
         self.loop_mode = "loop"
         self.direction = 1
         self.speed = 1.0
@@ -95,6 +96,19 @@ class Playback:
         """Jump to timeline frame ``index`` (clamped)."""
         index = int(np.clip(int(index), 0, self.frames - 1))
         self.set_t(index / (self.frames - 1))
+
+    def hold(self, held):
+        """The timeline is grabbed (``held``) or let go: while held, playing does not move t, the drag does;
+        let go, playing goes on from where it was dropped (scrubbing while playing, as video editors do).
+
+        Parameters
+        ----------
+        held : bool
+        """
+        held = bool(held)
+        if held != self.held:
+            self.held = held
+            LOG.debug("timeline %s", "held" if held else "let go")
 
     def step(self, delta):
         """Left / Right: move ``delta`` frames from the nearest frame; pauses playback."""
@@ -190,7 +204,7 @@ class Playback:
         bool
             True if t changed.
         """
-        if not self.playing or dt <= 0:
+        if not self.playing or self.held or dt <= 0:
             return False
         t = self.t + self.direction * self.speed * self.fps * float(dt) / (self.frames - 1)
         if self.loop_mode == "once":

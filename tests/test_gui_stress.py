@@ -391,6 +391,9 @@ def test_dragging_the_timeline_during_playback(app, n_vertices, watch):
             for f in np.concatenate([np.linspace(0, 1, 25), np.linspace(1, 0, 25)]):  # and fast
                 app.move(x_at(f), y)
             drag_to(0.5, (0.0, 1.0))
+            held = app.wait_state(lambda s: s["held"], KEY_TIMEOUT, "the timeline held")
+            time.sleep(0.3)  # the pointer held still: playback must not move t under it (it used to jump back)
+            assert abs(app.state()["t"] - held["t"]) < 0.011 and app.state()["playing"]
         finally:
             app._xdotool("mouseup", 1)
         time.sleep(0.1)

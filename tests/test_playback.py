@@ -111,3 +111,15 @@ def test_invalid_choices_raise(state):
                  lambda: state.display.set_measure("x"), lambda: state.display.set_color("x")):
         with pytest.raises(ValueError):
             call()
+
+
+def test_a_held_timeline_stops_the_clock_not_playback(state):
+    pb = state.playback
+    pb.toggle_play()
+    pb.hold(True)
+    pb.set_frame(40)
+    assert not pb.tick(0.5) and pb.frame_index == 40 and pb.playing  # the drag sets t, the clock does not
+    pb.set_frame(60)
+    assert pb.frame_index == 60
+    pb.hold(False)
+    assert pb.tick(1 / pb.fps) and pb.frame_index == 61  # let go: playing goes on from where it was dropped

@@ -45,7 +45,7 @@ def snapshot(app):
         "transform": app.canvas.transform.as_dict(), "viewport": list(app.size),
         "mode": st.mode, "t": st.playback.t, "frame": st.playback.frame_index, "frames": st.playback.frames,
         "anchor": st.anchor, "onion": st.display.onion, "color": st.display.color, "measure": st.display.measure,
-        "playing": st.playback.playing, "loop_mode": st.playback.loop_mode, "speed": st.playback.speed,
+        "playing": st.playback.playing, "held": st.playback.held, "loop_mode": st.playback.loop_mode, "speed": st.playback.speed,
         "error": st.error, "help": st.help_visible, "mesh": st.mesh_path, "pose": st.pose_path,
         "n_faces": st.n_faces, "title": st.title(), "warnings": st.warning_line(),
         "outline_only": app.canvas.outline_only, "rastered": app.canvas.rastered,

@@ -263,6 +263,7 @@ class App:
         """Per frame: the keyboard's modifiers, the mouse's gestures, the region being selected drawn."""
         self.keys.poll()
         self.mouse.poll()
+        self.state.playback.hold(dpg.is_item_active(self.timeline))  # a grabbed slider pauses the clock, not play
         self.canvas.show_selection(self.gestures.selection())
         if self.panzoom.changed:
             self._seen = None  # the new transform is applied with the next update (with any fill repaint)
