@@ -321,7 +321,8 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         return points.min(axis=0), points.max(axis=0)
 
     def bounds(self):
-        """World box to fit: the start, end and both methods' middle frames, twice as wide side by side.
+        """World box to fit: the start, end and both methods' middle frames, twice as wide side by side, and in
+        Pose mode the pose being edited with its pins.
 
         Returns
         -------
@@ -330,6 +331,9 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         lo, hi = self._box()
         if self.display.side_by_side:
             hi = hi + self._twin_offset(lo, hi)
+        if self.posing is not None:  # F fits what is shown: the pose being edited and its pins too
+            shown = np.concatenate([self.posing.snapshot.pose[self.mesh.used], self.posing.snapshot.targets])
+            lo, hi = np.minimum(lo, shown.min(axis=0)), np.maximum(hi, shown.max(axis=0))
         return lo, hi
 
     @staticmethod

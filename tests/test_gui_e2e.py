@@ -258,12 +258,12 @@ def test_broken_file_opened_through_the_dialogs_shows_error_and_keeps_everything
             if "elsewhere" in error and "badnum" in error:
                 break
         assert error.startswith(f"{elsewhere / 'badnum.obj'}:2: "), error
-        # the same through Ctrl+P with a pose of the wrong length
-        (tmp_path / "short.txt").write_text("0 0\n1 0\n")
+        # the same through Ctrl+P with a pose of the wrong length; the dialog starts where a file was chosen last
+        (elsewhere / "short.txt").write_text("0 0\n1 0\n")
         open_discarding(app, "p")
         choose_in_file_dialog(app, "pose", "short.txt")
         s = app.wait_state(lambda s: s["error"], what="the pose error")
-        assert s["error"].startswith(f"{tmp_path / 'short.txt'}:") and "379" in s["error"]
+        assert s["error"].startswith(f"{elsewhere / 'short.txt'}:") and "379" in s["error"]
         time.sleep(0.5)
         s = app.state()
         assert s["error"] and (s["pose"], s["n_faces"], s["t"]) == (str(tmp_path / "keyframe.txt"), 642, 0.25)

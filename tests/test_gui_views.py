@@ -386,3 +386,4 @@ def test_new_mesh_from_image_posed_played_and_exported(fresh, tmp_path):
     mesh, pose = ASSETS / "man.obj", ASSETS / "keyframe.txt"
     fresh.command(f"open {mesh} {pose}", "color distortion")
     fresh.wait_state(lambda s: s["n_faces"] == 642 and s["color"] == "distortion", 20, "the man again")
+

@@ -268,3 +268,14 @@ def test_ghost_frames_are_the_timeline_frames_around_t_and_one_is_solved_per_ste
         if step > 20:
             assert calls == [small.seq.time_of((30 + step + 10) / last)]
     assert d.ghosts == 2 and d.ghost_spacing == 5
+
+
+def test_fit_in_pose_mode_holds_the_posed_shape_and_its_pins(small):
+    small.toggle_pose_mode()
+    editor = small.posing
+    assert editor.add_vertex_handle(8) is not None
+    lo, hi = small.bounds()
+    editor.move_handle(0, hi + [10.0, 5.0])  # the pin dragged far outside the animation's box
+    lo2, hi2 = small.bounds()
+    assert np.all(hi2 >= editor.targets[0]) and np.all(hi2 >= editor.pose[8] - 1e-9)
+    assert np.all(lo2 <= lo)

@@ -190,3 +190,13 @@ def test_a_scene_without_an_image_keeps_the_colours(state, assets_dir):
     color = state.display.color
     assert state.open_scene(assets_dir / "wave.json")
     assert state.display.color == color
+
+
+def test_file_dialogs_start_in_the_last_folder_else_the_working_directory_not_the_bundled_assets(tmp_path,
+                                                                                                  monkeypatch):
+    from shapeinterp.app.gui.dialogs import start_folder
+    from tests.support.paths import ASSETS as ASSETS_DIR
+    monkeypatch.chdir(tmp_path)
+    assert start_folder(None, ASSETS_DIR / "man.obj") == tmp_path  # the bundled man: the working directory
+    assert start_folder(None, tmp_path / "sub" / "a.obj") == tmp_path / "sub"  # the user's file: its folder
+    assert start_folder(tmp_path / "last", ASSETS_DIR / "man.obj") == tmp_path / "last"  # a file chosen before

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import dearpygui.dearpygui as dpg
 
+from ... import assets
 from ...core import METHODS
 from ..export.job import DIR_FORMATS, FILE_SUFFIXES, FORMATS, IMAGE_FORMATS
 from ..keys import SHORTCUTS
@@ -25,6 +26,29 @@ __all__ = ["FileDialogs", "ErrorDialog", "HelpOverlay", "ExportDialog"]
 ERROR_COLOR = (255, 110, 110, 255)
 
 
+def start_folder(last, current):
+    """The folder a file dialog starts in.
+
+    The folder a file was chosen in last; before any, the current file's,
+    unless that is the bundled assets (the app's first start): then the
+    working directory, where the user's own files are.
+
+    Parameters
+    ----------
+    last : pathlib.Path or None
+    current : str or os.PathLike
+        The document's mesh, pose or scene file.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    if last is not None:
+        return Path(last)
+    folder = Path(current).resolve().parent
+    return Path.cwd() if folder == Path(assets.__file__).resolve().parent else folder
+
+
 class FileDialogs:
     """Open mesh (then its pose) and open pose, with .obj / .txt filters.
 
@@ -37,6 +61,7 @@ class FileDialogs:
 
     def __init__(self, state, width, height):
         self.state = state
+        self.last_folder = None  # where a file was chosen last: the next dialog starts there
         self._mesh_choice = None
         self._pose_pending = 0
         self._settle = 0  # frames since a file dialog was last open
@@ -69,6 +94,7 @@ class FileDialogs:
         def chosen(sender, app_data):
             path = self._selected(app_data)
             if path:
+                self._remember(path)
                 action(path)
         return chosen
 
@@ -109,7 +135,12 @@ class FileDialogs:
         return None
 
     def _directory(self, path):
-        return str(Path(path).resolve().parent)
+        """The folder a dialog starts in: the last one a file was chosen in, else that of ``path``
+        (:func:`start_folder`)."""
+        return str(start_folder(self.last_folder, path))
+
+    def _remember(self, path):
+        self.last_folder = Path(path).resolve().parent
 
     def open_mesh(self):
         """Ask for a mesh, then for its end pose; both load together."""
@@ -137,6 +168,7 @@ class FileDialogs:
         path = self._selected(app_data)
         if not path:
             return
+        self._remember(path)
         mesh = self.state.read_mesh(path)  # a bad mesh is reported now, before a pose is asked for
         if mesh is None:
             return
@@ -166,6 +198,7 @@ class FileDialogs:
         dpg.configure_item(self.pose_dialog, label="Open end pose (.txt / .obj)")
         if not path:
             return
+        self._remember(path)
         if self._mesh_choice is not None:
             mesh_path, mesh = self._mesh_choice
             self.state.load_files(mesh_path, path, mesh=mesh)
