@@ -102,6 +102,14 @@ def test_a_drag_on_a_pin_moves_its_target_by_the_drag_in_world_units(gestures, p
     assert posing.undo() and posing.handles == (vertex(0, 0),), "the step before it: the second pin added"
 
 
+def test_a_pin_dragged_past_the_canvas_edge_stays_on_the_canvas(gestures, posing, view):
+    pin = screen([4.0, 4.0])
+    drag(gestures, pin, [900.0, -300.0])  # far past the right and top edges of the 600 x 500 canvas
+    np.testing.assert_allclose(screen(posing.targets[1]), [599.0, 0.0], atol=1e-9)
+    drag(gestures, [599.0, 0.0], [300.0, 200.0])  # still reachable: grabbed where it stayed
+    np.testing.assert_allclose(screen(posing.targets[1]), [300.0, 200.0], atol=1e-9)
+
+
 @pytest.mark.parametrize("moved, follows", [(DRAG_START_PX - 0.1, False), (DRAG_START_PX + 0.1, True)])
 def test_a_pin_moves_only_once_the_drag_passes_its_start_distance(gestures, posing, moved, follows):
     pin = screen([4.0, 4.0])

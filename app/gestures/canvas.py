@@ -127,7 +127,7 @@ class CanvasGestures:
         if button == LEFT and editor is not None:
             k = editor.handle_at(xy, transform.world_to_screen, self.pick_radius)
             if k is not None:
-                gesture = PinDrag(self.state, transform, k, xy, self.drag_start)
+                gesture = PinDrag(self.state, transform, k, xy, self.drag_start, (self.view.width, self.view.height))
             elif modifiers.shift or modifiers.ctrl:
                 gesture = RegionSelect(self.state, transform, xy, "box" if modifiers.shift else "lasso")
         if gesture is None:

@@ -42,12 +42,16 @@ class PinDrag:
         The handle whose pin was pressed.
     xy : (2,) array_like
         The press, canvas pixels.
+    canvas : (width, height), optional
+        The canvas's size in pixels: the pin is kept on it (dragged past an edge, it follows along the edge).
     drag_start : float
         Pixels.
     """
 
-    def __init__(self, state, transform: CanvasTransform, handle: int, xy, drag_start: float = DRAG_START_PX):
+    def __init__(self, state, transform: CanvasTransform, handle: int, xy, drag_start: float = DRAG_START_PX,
+                 canvas=None):
         self.state, self.transform, self.handle = state, transform, int(handle)
+        self.canvas = None if canvas is None else tuple(canvas)  # the pin stays within (width, height) pixels
         self.editor = state.posing
         self.drag_start = float(drag_start)
         self.start = np.asarray(xy, dtype=np.float64)
@@ -75,6 +79,11 @@ class PinDrag:
                 return
             self.started = True
         target = self.transform.screen_to_world(xy) + self.offset
+        if self.canvas is not None:  # a pin dragged past the canvas's edge stays on it, reachable
+            pin = self.transform.world_to_screen(target)
+            inside = np.clip(pin, 0.0, np.maximum(np.asarray(self.canvas, dtype=np.float64) - 1.0, 0.0))
+            if not np.array_equal(pin, inside):
+                target = self.transform.screen_to_world(inside)
         if self._last is not None and np.array_equal(target, self._last):
             return
         self.editor.drag_to(target)
