@@ -11,16 +11,22 @@ loop over triangles.
 
 from __future__ import annotations
 
+from typing import Literal, cast, overload
+
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.csgraph import breadth_first_order, connected_components
 
+from .arraytypes import FloatArray, IntArray
 from .geometry import face_adjacency, wrap_angle
 
-__all__ = ["consistent_angles", "angle_forest"]
+__all__ = ["consistent_angles", "angle_forest", "AngleForest"]
+
+#: What :func:`angle_forest` returns: the parent, component and root arrays of a BFS forest of the faces.
+AngleForest = tuple[IntArray, IntArray, IntArray]
 
 
-def _links(F):
+def _links(F: IntArray) -> tuple[IntArray, IntArray | None]:
     """Pairs of faces to walk: shared edges, plus shared vertices between pieces.
 
     Faces that touch only at a vertex (a bow-tie) belong to one vertex
@@ -45,7 +51,7 @@ def _links(F):
     return np.concatenate([pairs, np.stack([first[joint], face[joint]], axis=1)]), None
 
 
-def _spanning_forest(m, pairs, labels=None):
+def _spanning_forest(m: int, pairs: IntArray, labels: IntArray | None = None) -> AngleForest:
     """Parent of each face in a BFS forest of the face links.
 
     A virtual node ``m`` is joined to one face of every component, so one
@@ -61,10 +67,10 @@ def _spanning_forest(m, pairs, labels=None):
     forest = sp.coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(m + 1, m + 1)).tocsr()
     _, parent = breadth_first_order(forest, m, directed=False, return_predecessors=True)
     parent[m] = m
-    return parent.astype(np.int64), labels, roots
+    return parent.astype(np.int64), cast(IntArray, labels), roots
 
 
-def angle_forest(F):
+def angle_forest(F: IntArray) -> AngleForest:
     """The spanning forest :func:`consistent_angles` walks, to reuse for many angle sets of one mesh.
 
     Parameters
@@ -79,7 +85,18 @@ def angle_forest(F):
     return _spanning_forest(len(F), *_links(F))
 
 
-def consistent_angles(theta, F, weights=None, turns=0, return_labels=False, forest=None):
+@overload
+def consistent_angles(theta: FloatArray, F: IntArray, weights: FloatArray | None = ..., turns: int = ...,
+                      return_labels: Literal[False] = ..., forest: AngleForest | None = ...) -> FloatArray: ...
+@overload
+def consistent_angles(theta: FloatArray, F: IntArray, weights: FloatArray | None, turns: int,
+                      return_labels: Literal[True], forest: AngleForest | None = ...) -> tuple[FloatArray, IntArray]: ...
+@overload
+def consistent_angles(theta: FloatArray, F: IntArray, weights: FloatArray | None = ..., turns: int = ..., *,
+                      return_labels: Literal[True], forest: AngleForest | None = ...) -> tuple[FloatArray, IntArray]: ...
+def consistent_angles(theta: FloatArray, F: IntArray, weights: FloatArray | None = None, turns: int = 0,
+                      return_labels: bool = False,
+                      forest: AngleForest | None = None) -> FloatArray | tuple[FloatArray, IntArray]:
     """Unwrap per-triangle angles so that neighbours differ by less than pi.
 
     Neighbours are faces sharing an edge; pieces of one vertex component that

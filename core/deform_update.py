@@ -2,17 +2,22 @@
 
 from __future__ import annotations
 
+from typing import Any, cast
+
 import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import cho_factor, cho_solve
 
+from .arraytypes import BoolArray, FloatArray
+from .solvers import Factorization
+
 __all__ = ["CorrectedFactor", "times_transposed"]
 
 
-def times_transposed(a, Bt):
+def times_transposed(a: FloatArray, Bt: Any) -> FloatArray:
     """``Bt.T @ a`` for a (k,) or (k, c) and Bt (k, n) C-contiguous: as ``(a.T @ Bt).T``, which measured
     2x faster than the (n, k) product for tall, thin B."""
-    return (a.T @ Bt).T
+    return cast(FloatArray, (a.T @ Bt).T)
 
 
 class CorrectedFactor:
@@ -42,7 +47,7 @@ class CorrectedFactor:
         H0 and H1.
     """
 
-    def __init__(self, base, N, held0, held1):
+    def __init__(self, base: Factorization, N: sp.csr_matrix, held0: BoolArray, held1: BoolArray) -> None:
         self.n, self._base = base.n, base
         U = np.flatnonzero(held0 != held1)
         E = np.zeros((self.n, len(U)))
@@ -60,14 +65,14 @@ class CorrectedFactor:
             S = rows[:, self._R].toarray() - self._Bt @ Z
             self._Zt, self._S_inv = np.ascontiguousarray(Z.T), cho_solve(cho_factor(S), np.eye(len(S)))
 
-    def _solve_outside(self, r):
+    def _solve_outside(self, r: FloatArray) -> FloatArray:
         """``A^-1 r`` for r (n, c) zero on U; zero on U."""
         z = self._base.solve(r)
         z -= times_transposed(z[self._U], self._Gt)
         z[self._U] = 0.0
         return z
 
-    def solve(self, b):
+    def solve(self, b: np.ndarray) -> FloatArray:
         b = np.asarray(b, dtype=np.float64)
         r = b.copy()
         r[self._U] = 0.0

@@ -8,6 +8,7 @@ so that a command line or a dialog can show it as is.
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable
 
 __all__ = [
     "display_path",
@@ -32,7 +33,7 @@ __all__ = [
 ]
 
 
-def display_path(path: str | bytes | os.PathLike) -> str:
+def display_path(path: str | bytes | os.PathLike[str] | os.PathLike[bytes]) -> str:
     """A file name as one printable line, for messages.
 
     Bytes that are not UTF-8 (kept by Python as surrogates in a ``str``
@@ -156,10 +157,10 @@ MIRROR_OPTION_WORDS = {"api": "mirror={!r}", "cli": "--mirror {}", "app": "mirro
 class _OptionWords:
     """Formats ``{mirror:never}`` in a template as one interface's words for that choice."""
 
-    def __init__(self, pattern):
+    def __init__(self, pattern: str) -> None:
         self.pattern = pattern
 
-    def __format__(self, choice):
+    def __format__(self, choice: str) -> str:
         return self.pattern.format(choice)
 
 
@@ -211,7 +212,7 @@ class ConditionWarning(InputWarning):
     aspect_ratios : tuple of float
     """
 
-    def __init__(self, condition: float, triangles, aspect_ratios):
+    def __init__(self, condition: float, triangles: Iterable[int], aspect_ratios: Iterable[float]) -> None:
         self.condition = float(condition)
         self.triangles = tuple(int(f) for f in triangles)
         self.aspect_ratios = tuple(float(a) for a in aspect_ratios)

@@ -14,10 +14,12 @@ import os
 import re
 from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .arraytypes import FloatArray, IntArray
 from .errors import ArrayError, EmptyFileError, FaceMismatchError, InputError, VertexCountError, display_path
 from .mesh import as_vertices
 from .obj import parse_obj_data
@@ -69,7 +71,7 @@ def write_frames(directory: str | os.PathLike[str], F: ArrayLike, frames: ArrayL
     """
     if isinstance(frames, np.ndarray) and frames.ndim != 3:
         raise ArrayError(f"frames must have shape (k, n, 2), got {frames.shape}")
-    poses = [as_vertices(X, f"frame {i}") for i, X in enumerate(frames)]
+    poses = [as_vertices(X, f"frame {i}") for i, X in enumerate(cast("Iterable[ArrayLike]", frames))]
     if not poses:
         raise ArrayError("frames must hold at least one pose, got none")
     objs = ObjFrames(F, len(poses[0]), uv=uv)
@@ -117,7 +119,8 @@ def read_frames(directory: str | os.PathLike[str]) -> tuple[np.ndarray, np.ndarr
     for expected, (number, name) in enumerate(numbered):
         if number != expected:
             raise InputError(f"frame {expected} is missing (the next file is {display_path(name)})", folder)
-    poses, faces = [], None
+    poses: list[FloatArray] = []
+    faces: IntArray | None = None
     for _, name in numbered:
         path = os.path.join(folder, name)
         data = parse_obj_data(read_bytes(path), path)
@@ -128,4 +131,4 @@ def read_frames(directory: str | os.PathLike[str]) -> tuple[np.ndarray, np.ndarr
         elif not np.array_equal(data.faces, faces):
             raise FaceMismatchError("the faces differ from frame 0's", path)
         poses.append(np.ascontiguousarray(data.coords[:, :2]))
-    return np.stack(poses), faces
+    return np.stack(poses), cast("IntArray", faces)  # not None: numbered is not empty

@@ -6,9 +6,14 @@ Every function works on all triangles at once; none loops in Python.
 
 from __future__ import annotations
 
+from typing import cast
+
 import numpy as np
+from numpy.typing import ArrayLike
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
+
+from .arraytypes import ComplexArray, FloatArray, IntArray
 
 __all__ = [
     "edge_matrices",
@@ -29,7 +34,7 @@ __all__ = [
 ]
 
 
-def edge_matrices(V, F):
+def edge_matrices(V: FloatArray, F: IntArray) -> FloatArray:
     """Edge matrices ``E = [v1 - v0, v2 - v0]`` (edges as columns).
 
     Parameters
@@ -54,7 +59,7 @@ def edge_matrices(V, F):
     return E
 
 
-def signed_areas(V, F):
+def signed_areas(V: FloatArray, F: IntArray) -> FloatArray:
     """Signed triangle areas, positive for counter-clockwise corners.
 
     Parameters
@@ -69,7 +74,7 @@ def signed_areas(V, F):
     return edge_areas(edge_matrices(V, F))
 
 
-def flipped_triangles(P, Q, F):
+def flipped_triangles(P: FloatArray, Q: FloatArray, F: IntArray) -> IntArray:
     """Triangles of pose Q inverted or degenerate against pose P (their areas' signs differ, or one is 0).
 
     Parameters
@@ -85,7 +90,7 @@ def flipped_triangles(P, Q, F):
     return np.flatnonzero(np.sign(signed_areas(P, F)) * np.sign(signed_areas(Q, F)) <= 0)
 
 
-def edge_areas(E):
+def edge_areas(E: FloatArray) -> FloatArray:
     """Signed areas of the triangles with edge matrices E (half their determinants).
 
     Parameters
@@ -100,7 +105,7 @@ def edge_areas(E):
     return 0.5 * (E[:, 0, 0] * E[:, 1, 1] - E[:, 0, 1] * E[:, 1, 0])
 
 
-def inverse_2x2(M):
+def inverse_2x2(M: FloatArray) -> FloatArray:
     """Closed-form inverse of a stack of invertible 2x2 matrices.
 
     Parameters
@@ -116,7 +121,7 @@ def inverse_2x2(M):
     return np.stack([np.stack([d, -b], -1), np.stack([-c, a], -1)], 1) / det[:, None, None]
 
 
-def triangle_maps(P, Q, F):
+def triangle_maps(P: FloatArray, Q: FloatArray, F: IntArray) -> FloatArray:
     """Linear part ``A`` of the affine map taking each triangle of P onto Q.
 
     ``A @ (p_j - p_0) = q_j - q_0`` for the corners j = 1, 2. The translation
@@ -137,7 +142,7 @@ def triangle_maps(P, Q, F):
     return edge_matrices(Q, F) @ inverse_2x2(edge_matrices(P, F))
 
 
-def rotation_matrices(theta):
+def rotation_matrices(theta: FloatArray) -> FloatArray:
     """Rotation matrices ``R(theta)``.
 
     Parameters
@@ -154,7 +159,7 @@ def rotation_matrices(theta):
     return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], 1)
 
 
-def unit_complex(theta, t=1.0, out=None):
+def unit_complex(theta: FloatArray, t: float = 1.0, out: ComplexArray | None = None) -> ComplexArray:
     """``exp(i t theta)``: cosine and sine of every angle, as complex numbers.
 
     Computed from ``u = tan(t theta / 2)`` as ``cos = (1 - u^2) / (1 + u^2)``
@@ -187,7 +192,7 @@ def unit_complex(theta, t=1.0, out=None):
     return z
 
 
-def polar_2x2(A):
+def polar_2x2(A: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Closed-form polar decomposition ``A = R(theta) S`` of 2x2 matrices.
 
     ``theta = atan2(c - b, a + d)`` is the angle of the rotation closest to A
@@ -211,7 +216,7 @@ def polar_2x2(A):
     return theta, S
 
 
-def singular_values_2x2(J):
+def singular_values_2x2(J: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Closed-form singular values of 2x2 matrices.
 
     Parameters
@@ -229,7 +234,7 @@ def singular_values_2x2(J):
     return q + r, np.abs(q - r)
 
 
-def wrap_angle(x):
+def wrap_angle(x: FloatArray) -> FloatArray:
     """Angles shifted by a multiple of 2*pi into [-pi, pi].
 
     Parameters
@@ -243,7 +248,7 @@ def wrap_angle(x):
     return x - 2 * np.pi * np.round(x / (2 * np.pi))
 
 
-def triangle_edges(F):
+def triangle_edges(F: ArrayLike) -> IntArray:
     """The three edges of every triangle, each as a sorted vertex pair.
 
     Parameters
@@ -260,7 +265,7 @@ def triangle_edges(F):
     return np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1)
 
 
-def boundary_edges(F):
+def boundary_edges(F: ArrayLike) -> IntArray:
     """Edges used by exactly one triangle: the outline of the mesh.
 
     Parameters
@@ -273,10 +278,10 @@ def boundary_edges(F):
         Sorted vertex pairs, in lexicographic order.
     """
     unique, counts = np.unique(triangle_edges(F), axis=0, return_counts=True)
-    return unique[counts == 1]
+    return cast(IntArray, unique[counts == 1])
 
 
-def face_adjacency(F):
+def face_adjacency(F: IntArray) -> IntArray:
     """Pairs of triangles that share an edge.
 
     Parameters
@@ -296,10 +301,10 @@ def face_adjacency(F):
     key, owner = key[order], np.tile(np.arange(m, dtype=np.int64), 3)[order]
     same = key[1:] == key[:-1]
     pairs = np.stack([owner[:-1][same], owner[1:][same]], axis=1)
-    return pairs[pairs[:, 0] != pairs[:, 1]]
+    return cast(IntArray, pairs[pairs[:, 0] != pairs[:, 1]])
 
 
-def vertex_components(n, F, face_labels=None):
+def vertex_components(n: int, F: IntArray, face_labels: IntArray | None = None) -> tuple[IntArray, int]:
     """Connected components of the vertices through the triangles.
 
     Parameters

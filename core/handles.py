@@ -8,17 +8,22 @@ share a triangle. Each check names the first bad entry.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
+from typing import Union, cast
 
 import numpy as np
 
+from .arraytypes import BoolArray, IntArray
 from .errors import ArrayError
 from .options import is_integer
 
-__all__ = ["handle_members", "parse_handles", "check_regions_apart"]
+__all__ = ["Handle", "handle_members", "parse_handles", "check_regions_apart"]
+
+#: A handle: a pinned vertex index, or the vertex indices of a region held rigid.
+Handle = Union[int, Sequence[int]]
 
 
-def handle_members(handle) -> tuple:
+def handle_members(handle: Handle) -> tuple[int, ...]:
     """The vertices of one handle: ``(v,)`` for a pin ``v``, a region's own vertices as they are.
 
     Parameters
@@ -29,10 +34,12 @@ def handle_members(handle) -> tuple:
     -------
     tuple of int
     """
-    return (handle,) if is_integer(handle) else tuple(handle)
+    if is_integer(handle):
+        return (cast(int, handle),)
+    return tuple(cast("Iterable[int]", handle))
 
 
-def parse_handles(handles: object, labels: np.ndarray) -> tuple[tuple, list[np.ndarray]]:
+def parse_handles(handles: object, labels: np.ndarray) -> tuple[tuple[Handle, ...], list[IntArray]]:
     """Check the handles of a deformer against its mesh's components.
 
     Parameters
@@ -57,7 +64,9 @@ def parse_handles(handles: object, labels: np.ndarray) -> tuple[tuple, list[np.n
     if isinstance(handles, (str, bytes)) or not isinstance(handles, (Sequence, np.ndarray)):
         raise ArrayError(f"handles must be a sequence of vertex indices or of vertex sets, got {handles!r}")
     n, used = len(labels), labels >= 0
-    parsed, members, owner = [], [], np.full(n, -1, np.int64)
+    parsed: list[Handle] = []
+    members: list[IntArray] = []
+    owner = np.full(n, -1, np.int64)
     if len(handles) == 0:
         raise ArrayError("handles is empty: expected at least one handle (a vertex index, or a sequence of "
                          "vertex indices held rigid)")
@@ -66,7 +75,7 @@ def parse_handles(handles: object, labels: np.ndarray) -> tuple[tuple, list[np.n
         if region and (isinstance(handle, (str, bytes)) or not isinstance(handle, (Sequence, np.ndarray))):
             raise ArrayError(f"handles[{k}] must be a vertex index (an integer) or a sequence of them, "
                              f"got {handle!r}")
-        items = list(handle) if region else [handle]
+        items: list[object] = list(cast("Iterable[object]", handle)) if region else [handle]
         if region and not items:
             raise ArrayError(f"handles[{k}] is an empty region: expected at least one vertex index")
         verts = _valid_region(handle, items, used, owner) if region else None
@@ -82,14 +91,15 @@ def parse_handles(handles: object, labels: np.ndarray) -> tuple[tuple, list[np.n
         members.append(verts)
     return tuple(parsed), members
 
-def _checked_vertices(k, items, region, used, owner):
+def _checked_vertices(k: int, items: list[object], region: bool, used: BoolArray, owner: IntArray) -> IntArray:
     """handles[k]'s vertices, checked one by one: the first bad one raises, by name."""
-    n, verts = len(used), []
-    for j, v in enumerate(items):
+    n = len(used)
+    verts: list[int] = []
+    for j, item in enumerate(items):
         where = f"handles[{k}][{j}]" if region else f"handles[{k}]"
-        if not is_integer(v):
-            raise ArrayError(f"{where} must be a vertex index (an integer), got {v!r}")
-        v = int(v)
+        if not is_integer(item):
+            raise ArrayError(f"{where} must be a vertex index (an integer), got {item!r}")
+        v = int(item)
         if not 0 <= v < n:
             raise ArrayError(f"{where} = {v} is not a vertex: expected 0..{n - 1}")
         if not used[v]:
@@ -103,7 +113,7 @@ def _checked_vertices(k, items, region, used, owner):
     return np.array(verts, np.int64)
 
 
-def _valid_region(handle, items, used, owner):
+def _valid_region(handle: object, items: list[object], used: BoolArray, owner: IntArray) -> IntArray | None:
     """A region's vertices as an int64 array, checked all at once, if every one is valid; else None.
 
     Valid: integers (not bools), vertices that a triangle uses (``used``),

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .angles import consistent_angles
+from .angles import AngleForest, consistent_angles
+from .arraytypes import FloatArray
 from .geometry import edge_areas, edge_matrices, inverse_2x2, polar_2x2, rotation_matrices, unit_complex
 from .mesh import unit_scale
 
@@ -43,7 +44,7 @@ class RestTriangles:
         Signed areas of the start triangles scaled by ``scale``.
     """
 
-    def __init__(self, P: np.ndarray, F: np.ndarray, areas: np.ndarray | None = None, scale: float | None = None):
+    def __init__(self, P: np.ndarray, F: np.ndarray, areas: np.ndarray | None = None, scale: float | None = None) -> None:
         self.F = F
         self.scale = unit_scale(P) if scale is None else float(scale)
         E = edge_matrices(P, F)
@@ -112,7 +113,7 @@ class IdealMaps(RestTriangles):
 
     def __init__(self, P: np.ndarray, Q: np.ndarray, F: np.ndarray, turns: int = 0,
                  areas: np.ndarray | None = None, scale: float | None = None, rest: RestTriangles | None = None,
-                 forest: tuple | None = None):
+                 forest: AngleForest | None = None) -> None:
         if rest is None:
             super().__init__(P, F, areas, scale)
         else:  # the start triangles are shared, e.g. by every key of a sequence
@@ -121,7 +122,7 @@ class IdealMaps(RestTriangles):
         raw, _ = polar_2x2(self.A)
         shared = {} if forest is None else {"forest": forest}
         self.theta, self.face_labels = consistent_angles(raw, F, self.areas, turns, return_labels=True, **shared)
-        self.S = np.swapaxes(rotation_matrices(self.theta), 1, 2) @ self.A
+        self.S: FloatArray = np.swapaxes(rotation_matrices(self.theta), 1, 2) @ self.A
 
     def at(self, t: float) -> np.ndarray:
         """Ideal maps at time t.

@@ -16,13 +16,15 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from .angles import AngleForest
+from .arraytypes import ComplexArray, FloatArray, IntArray
 from .errors import ArrayError
 from .ideal import IdealMaps, RestTriangles
 
 __all__ = ["key_values", "blend", "tangent_matrix", "log_stretch", "exp_stretch", "wrap_pi", "BLEND_COLUMNS"]
 
 
-def key_values(P: np.ndarray, F: np.ndarray, poses: Sequence[np.ndarray], rest: RestTriangles, forest: tuple,
+def key_values(P: np.ndarray, F: np.ndarray, poses: Sequence[np.ndarray], rest: RestTriangles, forest: AngleForest,
                turns: Sequence[int], stretch: str) -> np.ndarray:
     """(K, 4 m) float64, read-only: each key's angles, then p, then rho (re, im interleaved).
 
@@ -53,7 +55,7 @@ def key_values(P: np.ndarray, F: np.ndarray, poses: Sequence[np.ndarray], rest: 
     K, m = len(poses), len(F)
     values = np.empty((K, 4 * m))
     w = np.abs(rest.areas)
-    face_labels = None
+    face_labels: IntArray | None = None
     for k, pose in enumerate(poses):
         maps = IdealMaps(P, pose, F, rest=rest, forest=forest)
         theta = maps.theta
@@ -78,7 +80,7 @@ def key_values(P: np.ndarray, F: np.ndarray, poses: Sequence[np.ndarray], rest: 
     return values
 
 
-def wrap_pi(x):
+def wrap_pi(x: FloatArray) -> FloatArray:
     """x shifted by a multiple of 2 pi into (-pi, pi]."""
     return x - 2 * np.pi * np.ceil((x - np.pi) / (2 * np.pi))
 
@@ -88,7 +90,7 @@ def wrap_pi(x):
 BLEND_COLUMNS = 16384
 
 
-def blend(w, V, lo, hi):
+def blend(w: FloatArray, V: FloatArray, lo: int, hi: int) -> FloatArray:
     """``w @ V[:, lo:hi]``, in blocks of ``BLEND_COLUMNS`` columns.
 
     OpenBLAS spreads a larger product over every core, which costs up to
@@ -105,7 +107,7 @@ def blend(w, V, lo, hi):
     return out
 
 
-def tangent_matrix(times):
+def tangent_matrix(times: FloatArray) -> FloatArray:
     """(K, K): row k gives key k's tangent (per second) as a combination of the keys' values.
 
     Interior keys take the three-point derivative of the parabola through
@@ -125,7 +127,7 @@ def tangent_matrix(times):
     return D
 
 
-def log_stretch(p, a, b, k):
+def log_stretch(p: FloatArray, a: FloatArray, b: FloatArray, k: int) -> tuple[FloatArray, FloatArray, FloatArray]:
     """(p, a, b) of log S for S = [[p + a, b], [b, p - a]]; S must be positive definite."""
     d = np.hypot(a, b)
     low = p - d
@@ -141,7 +143,7 @@ def log_stretch(p, a, b, k):
     return lp, a * scale, b * scale
 
 
-def exp_stretch(lp, lrho):
+def exp_stretch(lp: FloatArray, lrho: ComplexArray) -> tuple[FloatArray, ComplexArray]:
     """(p, rho) of exp(L) for the log-stretch L given as (lp, lrho)."""
     size = np.abs(lrho)
     grow = np.exp(lp)

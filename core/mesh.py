@@ -5,12 +5,14 @@ from __future__ import annotations
 import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .errors import ArrayError, DegenerateTriangleError
-from .angles import angle_forest
+from .angles import AngleForest, angle_forest
+from .arraytypes import BoolArray, FloatArray, IntArray
 from .geometry import face_adjacency, signed_areas, vertex_components
 from .options import check_integer, is_integer
 
@@ -24,7 +26,7 @@ MAX_COORDINATE = 1e150
 _ComplexWarning = getattr(np, "exceptions", np).ComplexWarning  # numpy < 1.25 has it at the top
 
 
-def first_bad_row(table):
+def first_bad_row(table: FloatArray) -> int | None:
     """First row with a non-finite coordinate or one beyond ``MAX_COORDINATE``.
 
     Parameters
@@ -40,14 +42,14 @@ def first_bad_row(table):
     return int(np.flatnonzero(bad)[0]) if bad.any() else None
 
 
-def coordinate_problem(row):
+def coordinate_problem(row: FloatArray) -> str:
     """What is wrong with a row that ``first_bad_row`` picked, as words."""
     if not np.isfinite(row).all():
         return "a non-finite coordinate"
     return f"a coordinate beyond +-{MAX_COORDINATE:g}"
 
 
-def as_vertices(V, name="V", n=None):
+def as_vertices(V: ArrayLike, name: str = "V", n: int | None = None) -> FloatArray:
     """Validate and convert vertex positions.
 
     Parameters
@@ -96,7 +98,7 @@ def as_vertices(V, name="V", n=None):
     return arr
 
 
-def as_faces(F, n):
+def as_faces(F: ArrayLike, n: int) -> IntArray:
     """Validate and convert triangle indices.
 
     Parameters
@@ -132,7 +134,7 @@ def as_faces(F, n):
     return arr
 
 
-def as_integer(value, name, minimum=None, maximum=None):
+def as_integer(value: object, name: str, minimum: int | None = None, maximum: int | None = None) -> int:
     """Validate an integer argument of the API.
 
     Parameters
@@ -156,7 +158,7 @@ def as_integer(value, name, minimum=None, maximum=None):
     return check_integer(name, value, minimum=minimum, maximum=maximum)
 
 
-def unit_scale(V):
+def unit_scale(V: FloatArray) -> float:
     """A power of two s that brings V's bounding-box diagonal into [0.5, 1): ``V * s`` is exact.
 
     The interpolators build their systems on the start pose's edge vectors
@@ -177,7 +179,7 @@ def unit_scale(V):
     return float(np.ldexp(1.0, -np.frexp(mesh_scale(V))[1]))
 
 
-def mesh_scale(V):
+def mesh_scale(V: FloatArray) -> float:
     """Length of the bounding-box diagonal (1.0 for an empty or point set).
 
     Parameters
@@ -194,7 +196,8 @@ def mesh_scale(V):
     return diag if diag > 0 else 1.0
 
 
-def check_start_triangles(P, F, path=None, face_lines=None):
+def check_start_triangles(P: FloatArray, F: IntArray, path: str | None = None,
+                          face_lines: IntArray | None = None) -> FloatArray:
     """Refuse start triangles with zero area (their map is undefined).
 
     Parameters
@@ -268,16 +271,16 @@ class Mesh:
         resolved against its ``.mtl`` file's folder), or None.
     """
 
-    vertices: np.ndarray
-    faces: np.ndarray
+    vertices: FloatArray
+    faces: IntArray
     path: str | None = None
-    face_lines: np.ndarray | None = None
-    warnings: tuple = ()
-    _components: tuple = field(default=(), repr=False)
-    uv: np.ndarray | None = None
+    face_lines: IntArray | None = None
+    warnings: tuple[str, ...] = ()
+    _components: tuple[IntArray, int] | tuple[()] = field(default=(), repr=False)
+    uv: FloatArray | None = None
     image: str | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         V, F = self.vertices, self.faces
         if not (isinstance(V, np.ndarray) and V.dtype == np.float64 and V.ndim == 2 and V.shape[1] == 2):
             raise ArrayError(f"Mesh.vertices must be an (n, 2) float64 array, got {_described(V)}; "
@@ -335,7 +338,7 @@ class Mesh:
         return len(self.faces)
 
     @cached_property
-    def areas(self) -> np.ndarray:
+    def areas(self) -> FloatArray:
         """(m,) float64 array : signed areas of the triangles of ``vertices * unit_scale`` (computed once).
 
         Raises
@@ -358,16 +361,16 @@ class Mesh:
         return unit_scale(self.vertices)
 
     @cached_property
-    def adjacency(self) -> np.ndarray:
+    def adjacency(self) -> IntArray:
         """(k, 2) int64 array : pairs of triangles sharing an edge (:func:`core.geometry.face_adjacency`)."""
         return face_adjacency(self.faces)
 
     @cached_property
-    def angle_forest(self) -> tuple:
+    def angle_forest(self) -> AngleForest:
         """The spanning forest along which rotation angles are made consistent (:func:`core.angles.angle_forest`)."""
         return angle_forest(self.faces)
 
-    def components(self, face_labels: np.ndarray | None = None) -> tuple[np.ndarray, int]:
+    def components(self, face_labels: IntArray | None = None) -> tuple[IntArray, int]:
         """Vertex components through the triangles (computed once).
 
         Parameters
@@ -386,10 +389,10 @@ class Mesh:
             labels, count = vertex_components(self.n_vertices, self.faces, face_labels)
             labels.setflags(write=False)
             object.__setattr__(self, "_components", (labels, count))
-        return self._components
+        return cast("tuple[IntArray, int]", self._components)
 
     @property
-    def labels(self) -> np.ndarray:
+    def labels(self) -> IntArray:
         """(n,) int64 array : component of each vertex, -1 for unused ones (:meth:`components`)."""
         return self.components()[0]
 
@@ -399,17 +402,17 @@ class Mesh:
         return self.components()[1]
 
     @property
-    def used(self) -> np.ndarray:
+    def used(self) -> BoolArray:
         """(n,) bool array : True where some triangle uses the vertex (from :meth:`components`)."""
         return self.components()[0] >= 0
 
     @property
-    def unused_vertices(self) -> np.ndarray:
+    def unused_vertices(self) -> IntArray:
         """(k,) int64 array : vertices used by no triangle."""
         return np.flatnonzero(~self.used)
 
 
-def _described(value):
+def _described(value: object) -> str:
     if isinstance(value, np.ndarray):
         return f"a {value.dtype} array of shape {value.shape}"
     return type(value).__name__

@@ -11,6 +11,7 @@ numba, which the app's canvas fill uses where it is installed
 from __future__ import annotations
 
 import importlib
+from types import ModuleType
 
 from .errors import ShapeInterpError
 
@@ -30,7 +31,7 @@ def missing(package: str, purpose: str, extra: str = EXTRA) -> MissingDependency
                                   f"pip install 'shapeinterp[{extra}]' (or pip install {package})")
 
 
-def require(module: str, package: str, purpose: str, extra: str = EXTRA):
+def require(module: str, package: str, purpose: str, extra: str = EXTRA) -> ModuleType:
     """Import an optional module.
 
     Parameters

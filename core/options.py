@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 import numbers
 from collections.abc import Collection
-from typing import TypeVar
+from typing import TypeGuard, TypeVar
 
 import numpy as np
 
@@ -27,7 +27,7 @@ __all__ = ["check_choice", "check_number", "check_integer", "is_integer"]
 T = TypeVar("T")
 
 
-def is_integer(value: object) -> bool:
+def is_integer(value: object) -> TypeGuard[numbers.Integral]:
     """True for a Python or numpy integer (not a bool, not an integer-valued float)."""
     return isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))
 
@@ -133,7 +133,7 @@ def check_integer(name: str, value: object, *, minimum: int | None = None, maxim
     bounds = _bounds_text(minimum, maximum, None, None)
     if not is_integer(value):
         raise OptionError(f"{name} must be an integer{' ' + bounds if bounds else ''}; got {value!r}")
-    number = int(value)  # type: ignore[call-overload]
+    number = int(value)
     if (minimum is not None and number < minimum) or (maximum is not None and number > maximum):
         raise OptionError(f"{name} must be an integer {bounds}; got {number}")
     return number

@@ -19,9 +19,10 @@ dominates. ``"cholespy"`` and ``"splu"`` (default options) force one.
 from __future__ import annotations
 
 import threading
-from typing import Protocol
+from typing import Protocol, cast
 
 import numpy as np
+from numpy.typing import NDArray
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
@@ -70,10 +71,10 @@ class _Cholespy:
     under a microsecond against milliseconds of solve).
     """
 
-    def __init__(self, L):
+    def __init__(self, L: sp.coo_matrix) -> None:
         from cholespy import CholeskySolverD, MatrixType
 
-        self.n = L.shape[0]
+        self.n: int = L.shape[0]
         self._solver = CholeskySolverD(
             self.n,
             np.ascontiguousarray(L.row, dtype=np.int32),
@@ -83,7 +84,7 @@ class _Cholespy:
         )
         self._lock = threading.Lock()
 
-    def solve(self, b):
+    def solve(self, b: np.ndarray) -> NDArray[np.float64]:
         b = np.ascontiguousarray(b, dtype=np.float64)
         x = np.empty_like(b)
         with self._lock:
@@ -95,16 +96,16 @@ class _Splu:
     """scipy's SuperLU: default options (COLAMD ordering, partial pivoting), or
     symmetric mode with the minimum-degree ordering of ``L + L^T``."""
 
-    def __init__(self, L, symmetric=False):
-        self.n = L.shape[0]
+    def __init__(self, L: sp.csc_matrix, symmetric: bool = False) -> None:
+        self.n: int = L.shape[0]
         if symmetric:
             self._lu = splu(L, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
                             options={"SymmetricMode": True})
         else:
             self._lu = splu(L)
 
-    def solve(self, b):
-        return self._lu.solve(np.asarray(b, dtype=np.float64))
+    def solve(self, b: np.ndarray) -> NDArray[np.float64]:
+        return cast("NDArray[np.float64]", self._lu.solve(np.asarray(b, dtype=np.float64)))
 
 
 def factor(L: sp.spmatrix | sp.sparray, solver: str = "auto", lower: bool = False) -> Factorization:

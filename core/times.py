@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numbers
 from collections.abc import Sequence
+from typing import cast
 
 import numpy as np
 
@@ -42,7 +43,7 @@ def as_time(t: object, name: str = "t") -> float:
     try:
         value = float(t)  # type: ignore[arg-type]
     except OverflowError:  # an int beyond float64
-        raise ArrayError(f"{name} must be finite, got an integer of {len(str(abs(int(t))))} digits") from None
+        raise ArrayError(f"{name} must be finite, got an integer of {len(str(abs(int(cast(numbers.Integral, t)))))} digits") from None
     if not np.isfinite(value):
         raise ArrayError(f"{name} must be finite, got {value}")
     return value
