@@ -20,12 +20,14 @@ same message wherever it is found.
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Union
+from typing import Union, cast
 
 import numpy as np
 
+from .arraytypes import FloatArray, IntArray
 from .errors import AnchorError
 from .mesh import is_integer
 
@@ -94,7 +96,7 @@ def format_anchor(anchor: Anchor) -> str:
     return str(int(anchor))
 
 
-def _is_decimal(part):
+def _is_decimal(part: str) -> bool:
     digits = part[1:] if part[:1] in "+-" else part
     return digits.isascii() and digits.isdigit()
 
@@ -155,10 +157,12 @@ def resolve_anchor(anchor: Anchor | Sequence[int] | None, labels: np.ndarray) ->
     is_sequence = isinstance(anchor, Sequence) and not isinstance(anchor, (bytes, bytearray))
     if not (is_sequence or (isinstance(anchor, np.ndarray) and anchor.ndim == 1)):
         raise AnchorError(f"{_EXPECTED_VALUE}, got {anchor!r}")
-    if len(anchor) == 0:
+    items = cast("Sequence[object]", anchor)
+    if len(items) == 0:
         raise AnchorError(f"{_EXPECTED_VALUE}, got an empty sequence; give at least one vertex or 'centroid'")
-    pinned, seen = [], {}
-    for item in anchor:
+    pinned: list[int] = []
+    seen: dict[int, int] = {}
+    for item in items:
         if not is_integer(item):
             raise AnchorError(f"{_EXPECTED_VALUE}, got {item!r} in {anchor!r}")
         k = _check_vertex(item, labels)
@@ -170,7 +174,7 @@ def resolve_anchor(anchor: Anchor | Sequence[int] | None, labels: np.ndarray) ->
     return tuple(pinned), tuple(pinned)
 
 
-def _check_vertex(item, labels):
+def _check_vertex(item: numbers.Integral, labels: IntArray) -> int:
     k, n = int(item), len(labels)
     if not 0 <= k < n:
         raise AnchorError(f"anchor vertex {k} is outside 0..{n - 1} (the mesh has {n} vertices)")
@@ -206,13 +210,13 @@ class AnchorSnapshot:
     """
 
     anchor: Anchor
-    pinned: tuple
-    weights: np.ndarray
+    pinned: tuple[int, ...]
+    weights: FloatArray
     pin: int | None
-    start: np.ndarray
-    end: np.ndarray
+    start: FloatArray
+    end: FloatArray
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for array in (self.weights, self.start, self.end):
             array.setflags(write=False)
 

@@ -11,15 +11,20 @@ and the helper thread that shares a frame's right-hand side.
 from __future__ import annotations
 
 import os
+import threading
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
+from typing import cast
 
 import numpy as np
+import scipy.sparse as sp
 
-from .anchor import Anchor, resolve_anchor
+from .anchor import Anchor, AnchorSnapshot, resolve_anchor
+from .arraytypes import ComplexArray, FloatArray, IntArray
 from .errors import ConditionWarning, OptionError
 from .geometry import singular_values_2x2
+from .ideal import RestTriangles
 from .options import check_choice, is_integer
 from .solvers import factor
 from .system import hat_gradients, normal_matrix
@@ -74,7 +79,15 @@ class ARAPSystem:
     implements ``_snapshot(anchor)``.
     """
 
-    def _build_system(self, rest, components, weights, solver, threads):
+    # What the subclass provides (annotations only: no class attributes).
+    P: FloatArray
+    F: IntArray
+    _lazy_lock: threading.Lock
+    _anchoring: AnchorSnapshot
+    _snapshot: Callable[[Anchor | Sequence[int] | None], AnchorSnapshot]
+
+    def _build_system(self, rest: RestTriangles, components: tuple[IntArray, int], weights: str, solver: str,
+                      threads: int | None) -> tuple[FloatArray, FloatArray, FloatArray | None]:
         """Components, held vertices, the factored system and the centroid weights.
 
         Parameters
@@ -119,7 +132,8 @@ class ARAPSystem:
         if threads is None:
             threads = 2 if len(F) >= PARALLEL_MIN_TRIANGLES and free_cpus() >= 2 else 1
         self.threads = int(threads)
-        self._helper, self._helper_pid = None, None
+        self._helper: ThreadPoolExecutor | None = None
+        self._helper_pid: int | None = None
         # Area weight of each vertex within its component, for the centroid.
         vertex_area = np.bincount(F.ravel(), np.repeat(area, 3) / 3, minlength=n)
         comp_area = np.bincount(self.labels[used_idx], vertex_area[used_idx], minlength=self.n_components)
@@ -129,7 +143,7 @@ class ARAPSystem:
         self._one_piece = self.n_components == 1 and bool(self._used.all())
         return Gx, Gy, w
 
-    def _estimate_condition(self, N, scale):
+    def _estimate_condition(self, N: sp.coo_matrix, scale: float) -> float:
         """Condition estimate of the normal matrix N (lower triangle, coo), no dense matrix.
 
         Its largest eigenvalue is bounded by Gershgorin's row sums; its
@@ -156,7 +170,7 @@ class ARAPSystem:
         growth = float(np.linalg.norm(self._factor.solve(x), axis=0).max())
         return max(1.0, largest * growth) if np.isfinite(growth) and growth > 0 else np.inf
 
-    def _warn_if_ill_conditioned(self, start_inverse):
+    def _warn_if_ill_conditioned(self, start_inverse: FloatArray) -> None:
         if not self.condition > CONDITION_WARN:
             return
         s1, s2 = singular_values_2x2(start_inverse)
@@ -192,7 +206,8 @@ class ARAPSystem:
         """
         self._anchoring = self._snapshot(anchor)
 
-    def _anchor_weights(self, anchor):
+    def _anchor_weights(self, anchor: Anchor | Sequence[int] | None
+                        ) -> tuple[Anchor, tuple[int, ...], FloatArray, int | None]:
         """The canonical anchor, its pinned vertices, each vertex's weight in its
         component's anchor point (:class:`~core.anchor.AnchorSnapshot`) and the one pin."""
         anchor, pinned = resolve_anchor(anchor, self.labels)
@@ -204,21 +219,21 @@ class ARAPSystem:
             W[list(pinned)] = 1.0
         return anchor, pinned, W, pinned[0] if self._one_piece and pinned else None
 
-    def _anchoring_for(self, anchor):
+    def _anchoring_for(self, anchor: Anchor | Sequence[int] | None) -> AnchorSnapshot:
         return self._anchoring if anchor is None else self._snapshot(anchor)
 
-    def _component_sum(self, values):
+    def _component_sum(self, values: FloatArray) -> FloatArray:
         out = np.zeros((self.n_components, 2))
         out[:, 0] = np.bincount(self.labels[self._used], values[self._used, 0], minlength=self.n_components)
         out[:, 1] = np.bincount(self.labels[self._used], values[self._used, 1], minlength=self.n_components)
         return out
 
-    def _solve_system(self, b):
+    def _solve_system(self, b: ComplexArray) -> FloatArray:
         """(n, 2) float64: the solution of one complex right-hand side, held vertices at 0 (b is changed)."""
         b[self._held] = 0.0
         return self._factor.solve(b.view(np.float64).reshape(len(self.P), 2))
 
-    def _translate(self, X, a, target):
+    def _translate(self, X: FloatArray, a: AnchorSnapshot, target: FloatArray) -> FloatArray:
         """Move each component of a solved frame X so that its anchor point (by
         the weights of snapshot ``a``) is at ``target[c]``; unused vertices are
         left to the caller. X is changed and returned."""
@@ -229,7 +244,7 @@ class ARAPSystem:
         X[self._used] += offset[self.labels[self._used]]
         return X
 
-    def _helper_thread(self):
+    def _helper_thread(self) -> ThreadPoolExecutor:
         """The helper's executor, made once in this process (a forked child has no thread of its parent's)."""
         pid = os.getpid()
         if self._helper_pid != pid:
@@ -237,4 +252,4 @@ class ARAPSystem:
                 if self._helper_pid != pid:
                     self._helper = ThreadPoolExecutor(1, thread_name_prefix="arap-rhs")
                     self._helper_pid = pid  # after _helper: whoever sees this pid sees that executor
-        return self._helper
+        return cast(ThreadPoolExecutor, self._helper)  # made above, in this process

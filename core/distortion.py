@@ -6,10 +6,12 @@ measures for every user interface.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from collections.abc import Iterable
+from typing import Literal, cast
 
 import numpy as np
 
+from .arraytypes import BoolArray, FloatArray, IntArray
 from .options import check_choice
 from .geometry import singular_values_2x2
 
@@ -50,7 +52,7 @@ class Measure:
     ideal: float
     description: str
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         check_choice("scale", self.scale, SCALES)
 
     @property
@@ -114,12 +116,12 @@ class Distortion:
         ``det J <= 0``.
     """
 
-    deviation: np.ndarray
-    conformal: np.ndarray
-    area_ratio: np.ndarray
-    inverted: np.ndarray
+    deviation: FloatArray
+    conformal: FloatArray
+    area_ratio: FloatArray
+    inverted: BoolArray
 
-    def measure(self, name: str) -> np.ndarray:
+    def measure(self, name: str) -> FloatArray:
         """The per-triangle array called ``name`` (one of :data:`MEASURES`).
 
         Raises
@@ -127,7 +129,7 @@ class Distortion:
         ArrayError
             An unknown name (see :func:`measure_info`).
         """
-        return getattr(self, measure_info(name).name)
+        return cast(FloatArray, getattr(self, measure_info(name).name))
 
 
 @dataclass(frozen=True)
@@ -145,10 +147,10 @@ class DistortionSummary:
         Number of inverted triangles at each time.
     """
 
-    t: np.ndarray
-    max: dict
-    mean: dict
-    inverted: np.ndarray
+    t: FloatArray
+    max: dict[str, FloatArray]
+    mean: dict[str, FloatArray]
+    inverted: IntArray
 
 
 def frame_distortion(J: np.ndarray, A: np.ndarray) -> Distortion:
@@ -170,7 +172,7 @@ def frame_distortion(J: np.ndarray, A: np.ndarray) -> Distortion:
     return _with_deviation(J, np.sqrt(np.einsum("mij,mij->m", diff, diff)) / np.maximum(norm_a, 1e-12))
 
 
-def _with_deviation(J, deviation):
+def _with_deviation(J: FloatArray, deviation: FloatArray) -> Distortion:
     """The :class:`Distortion` of maps J with the given deviation: the other measures are J's own."""
     s1, s2 = singular_values_2x2(J)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -208,7 +210,7 @@ def rigidity_distortion(J: np.ndarray) -> Distortion:
     return _with_deviation(J, np.sqrt(s11 * s11 + s12 * s12 + s21 * s21 + s22 * s22) / np.sqrt(2.0))
 
 
-def summarize(frames):
+def summarize(frames: Iterable[tuple[float, Distortion]]) -> DistortionSummary:
     """Collect a :class:`DistortionSummary` from ``(t, Distortion)`` pairs.
 
     Parameters
@@ -219,7 +221,10 @@ def summarize(frames):
     -------
     DistortionSummary
     """
-    ts, maxima, means, inverted = [], {k: [] for k in MEASURES}, {k: [] for k in MEASURES}, []
+    ts: list[float] = []
+    inverted: list[int] = []
+    maxima: dict[str, list[float]] = {k: [] for k in MEASURES}
+    means: dict[str, list[float]] = {k: [] for k in MEASURES}
     for t, d in frames:
         ts.append(t)
         for name in MEASURES:

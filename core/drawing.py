@@ -14,9 +14,11 @@ from __future__ import annotations
 
 import os
 import warnings
+from typing import Any
 
 from .errors import InputWarning, display_path
-from .image_outline import ALPHA_THRESHOLD, KEY_TOLERANCE, MIN_PART_PX, SIMPLIFY_PX, parse_colour, trace_image
+from .image_outline import (ALPHA_THRESHOLD, KEY_TOLERANCE, MIN_PART_PX, SIMPLIFY_PX, TracedImage, parse_colour,
+                            trace_image)
 from .mesh import Mesh, as_faces, as_vertices
 from .options import check_number
 from .svg_outline import FLATTEN_TOLERANCE, svg_outline
@@ -29,7 +31,7 @@ __all__ = ["DrawingMesher", "mesh_drawing", "is_vector_drawing", "AUTO_SIMPLIFY_
 AUTO_SIMPLIFY_MAX_PX = 8.0
 
 
-def is_vector_drawing(path) -> bool:
+def is_vector_drawing(path: str | os.PathLike[str]) -> bool:
     """True for an SVG file name (``.svg``, any case): meshed from its paths, not its pixels."""
     return os.fspath(path).lower().endswith(".svg")
 
@@ -75,8 +77,9 @@ class DrawingMesher:
         A package of the ``mesh`` extra is missing.
     """
 
-    def __init__(self, path, alpha_threshold=ALPHA_THRESHOLD, simplify=None, min_part=MIN_PART_PX,
-                 background="auto", flatten=FLATTEN_TOLERANCE, key_tolerance=KEY_TOLERANCE):
+    def __init__(self, path: str | os.PathLike[str], alpha_threshold: float = ALPHA_THRESHOLD,
+                 simplify: float | None = None, min_part: float = MIN_PART_PX, background: str = "auto",
+                 flatten: float = FLATTEN_TOLERANCE, key_tolerance: float = KEY_TOLERANCE) -> None:
         check_number("alpha_threshold", alpha_threshold, above=0, maximum=1)
         simplify = None if simplify is None else check_number("simplify", simplify, minimum=0)
         check_number("min_part", min_part, minimum=0)
@@ -86,7 +89,7 @@ class DrawingMesher:
             parse_colour(background)
         self.path = as_path(path)
         self.simplify = simplify
-        self._traced = None
+        self._traced: TracedImage | None = None
         if is_vector_drawing(self.path):
             self.outline = svg_outline(self.path, flatten)
         else:
@@ -95,7 +98,8 @@ class DrawingMesher:
         for note in self.outline.notes:
             warnings.warn(note, InputWarning, stacklevel=2)
 
-    def mesh(self, triangles=None, max_area=None, min_angle=MIN_ANGLE_DEG) -> Mesh:
+    def mesh(self, triangles: int | None = None, max_area: float | None = None,
+             min_angle: float = MIN_ANGLE_DEG) -> Mesh:
         """The quality mesh of the drawing, with texture coordinates and the drawing as its image.
 
         Parameters
@@ -117,10 +121,11 @@ class DrawingMesher:
         outline, tolerance = self.outline, SIMPLIFY_PX
         result = triangulate_outline(outline, triangles, max_area, min_angle)
         notes = result.notes
-        auto = self._traced is not None and self.simplify is None and triangles is not None
-        while auto and len(result.faces) > triangles * (1 + COUNT_TOLERANCE) and tolerance < AUTO_SIMPLIFY_MAX_PX:
+        traced = self._traced if self.simplify is None and triangles is not None else None
+        while traced is not None and triangles is not None and len(result.faces) > triangles * (1 + COUNT_TOLERANCE) \
+                and tolerance < AUTO_SIMPLIFY_MAX_PX:
             tolerance *= 2
-            outline = self._traced.outline(tolerance)
+            outline = traced.outline(tolerance)
             result = triangulate_outline(outline, triangles, max_area, min_angle)
             notes = (f"{display_path(self.path)}: the outline was simplified to {tolerance:g} pixel{'s' * (tolerance != 1)} "
                      f"(from {SIMPLIFY_PX:g}) to come near {triangles} triangles; give a tolerance to keep "
@@ -132,7 +137,8 @@ class DrawingMesher:
         return Mesh(V, F, None, None, self.outline.notes + notes, uv=outline.uv(V), image=self.path)
 
 
-def mesh_drawing(path, triangles=None, max_area=None, min_angle=MIN_ANGLE_DEG, **outline_options) -> Mesh:
+def mesh_drawing(path: str | os.PathLike[str], triangles: int | None = None, max_area: float | None = None,
+                 min_angle: float = MIN_ANGLE_DEG, **outline_options: Any) -> Mesh:
     """Mesh a drawing in one call: ``DrawingMesher(path, **outline_options).mesh(...)``.
 
     Examples

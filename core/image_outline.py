@@ -27,9 +27,11 @@ centre of pixel (row i, column j) is ``(j + 0.5, height - i - 0.5)``.
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable
 
 import numpy as np
 
+from .arraytypes import AnyArray, BoolArray, FloatArray
 from .errors import OptionError, ParseError, display_path
 from .optional import require
 from .outline import EmptyDrawingError, Outline, RingGroup, signed_area
@@ -52,7 +54,8 @@ KEY_TOLERANCE = 0.1
 INSIDE_MARGIN_PX = 0.05
 
 
-def load_mask(path, alpha_threshold=ALPHA_THRESHOLD, background="auto", key_tolerance=KEY_TOLERANCE):
+def load_mask(path: str | os.PathLike[str], alpha_threshold: float = ALPHA_THRESHOLD, background: str = "auto",
+              key_tolerance: float = KEY_TOLERANCE) -> tuple[BoolArray, list[str]]:
     """Which pixels of an image belong to the drawing.
 
     Parameters
@@ -112,7 +115,7 @@ def load_mask(path, alpha_threshold=ALPHA_THRESHOLD, background="auto", key_tole
     return mask, notes
 
 
-def parse_colour(text):
+def parse_colour(text: object) -> tuple[int, int, int]:
     """A colour ``"#rrggbb"`` (or ``"#rgb"``, the ``#`` optional) as three ints 0..255.
 
     Raises
@@ -126,16 +129,17 @@ def parse_colour(text):
     try:
         if len(value) != 6:
             raise ValueError
-        return tuple(int(value[i:i + 2], 16) for i in (0, 2, 4))
+        return int(value[0:2], 16), int(value[2:4], 16), int(value[4:6], 16)
     except ValueError:
         raise OptionError(f"background must be 'auto' or a colour '#rrggbb'; got {text!r}") from None
 
 
-def _border_colour(rgb):
+def _border_colour(rgb: AnyArray) -> tuple[int, int, int]:
     """The most common colour of the image's outermost pixels."""
     border = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]])
     colours, counts = np.unique(border.reshape(-1, 3), axis=0, return_counts=True)
-    return tuple(int(c) for c in colours[np.argmax(counts)])
+    red, green, blue = (int(c) for c in colours[np.argmax(counts)])
+    return red, green, blue
 
 
 class TracedImage:
@@ -153,14 +157,15 @@ class TracedImage:
     notes : tuple of str
     """
 
-    def __init__(self, rings, width, height, source, notes):
+    def __init__(self, rings: list[tuple[FloatArray, FloatArray, FloatArray]], width: float, height: float,
+                 source: str | None, notes: Iterable[str]) -> None:
         self.rings = rings
         self.width, self.height = width, height
         self.source = source
         self.notes = tuple(notes)
-        self._outlines = {}
+        self._outlines: dict[float, Outline] = {}
 
-    def outline(self, simplify=SIMPLIFY_PX):
+    def outline(self, simplify: float = SIMPLIFY_PX) -> Outline:
         """The :class:`Outline` simplified to ``simplify`` pixels (0: as traced); computed once per tolerance."""
         simplify = float(simplify)
         if simplify not in self._outlines:
@@ -171,7 +176,7 @@ class TracedImage:
         return self._outlines[simplify]
 
 
-def trace_mask(mask, min_part=MIN_PART_PX, source=None):
+def trace_mask(mask: BoolArray, min_part: float = MIN_PART_PX, source: str | None = None) -> TracedImage:
     """Trace the boundary of the True pixels of a mask.
 
     Parameters
@@ -230,7 +235,8 @@ def trace_mask(mask, min_part=MIN_PART_PX, source=None):
     return TracedImage(rings, float(w), float(h), source, notes)
 
 
-def mask_outline(mask, simplify=SIMPLIFY_PX, min_part=MIN_PART_PX, source=None):
+def mask_outline(mask: BoolArray, simplify: float = SIMPLIFY_PX, min_part: float = MIN_PART_PX,
+                 source: str | None = None) -> Outline:
     """The outline of the True pixels of a mask: ``trace_mask(mask, min_part, source).outline(simplify)``.
 
     Returns
@@ -242,7 +248,7 @@ def mask_outline(mask, simplify=SIMPLIFY_PX, min_part=MIN_PART_PX, source=None):
     return trace_mask(mask, min_part, source).outline(simplify)
 
 
-def _neighbour_centres(ring_rc, padded, h):
+def _neighbour_centres(ring_rc: FloatArray, padded: FloatArray, h: int) -> tuple[FloatArray, FloatArray]:
     """The centres of the drawing pixel and of the background pixel next to each traced vertex.
 
     Each vertex lies halfway between two pixel centres along a row or a
@@ -265,7 +271,8 @@ def _neighbour_centres(ring_rc, padded, h):
     return np.column_stack([ci - 0.5, h - ri + 0.5]), np.column_stack([co - 0.5, h - ro + 0.5])
 
 
-def simplify_ring(ring, inner, outer, tolerance, margin=INSIDE_MARGIN_PX):
+def simplify_ring(ring: FloatArray, inner: FloatArray, outer: FloatArray, tolerance: float,
+                  margin: float = INSIDE_MARGIN_PX) -> FloatArray:
     """Douglas-Peucker simplification of a closed ring that never cuts into the drawing.
 
     A run of corners is replaced by the straight shortcut between its ends
@@ -301,7 +308,7 @@ def simplify_ring(ring, inner, outer, tolerance, margin=INSIDE_MARGIN_PX):
     R = np.vstack([outer, outer[:1]])
     cover = max(0.0, tolerance - 0.5) - margin  # how far left of a shortcut an outer point may be
 
-    def fits(i, j):
+    def fits(i: int, j: int) -> bool:
         """True if the shortcut from corner i to corner j may replace the corners between."""
         a, d = P[i], P[j] - P[i]
         length = float(np.hypot(*d))
@@ -331,8 +338,8 @@ def simplify_ring(ring, inner, outer, tolerance, margin=INSIDE_MARGIN_PX):
     return ring[keep[:n]]
 
 
-def trace_image(path, alpha_threshold=ALPHA_THRESHOLD, min_part=MIN_PART_PX, background="auto",
-                key_tolerance=KEY_TOLERANCE):
+def trace_image(path: str | os.PathLike[str], alpha_threshold: float = ALPHA_THRESHOLD, min_part: float = MIN_PART_PX,
+                background: str = "auto", key_tolerance: float = KEY_TOLERANCE) -> TracedImage:
     """Trace a raster drawing's boundary (see the module's text and :func:`load_mask`).
 
     Returns
@@ -353,8 +360,9 @@ def trace_image(path, alpha_threshold=ALPHA_THRESHOLD, min_part=MIN_PART_PX, bac
     return TracedImage(traced.rings, traced.width, traced.height, traced.source, tuple(notes) + traced.notes)
 
 
-def image_outline(path, alpha_threshold=ALPHA_THRESHOLD, simplify=SIMPLIFY_PX, min_part=MIN_PART_PX,
-                  background="auto", key_tolerance=KEY_TOLERANCE):
+def image_outline(path: str | os.PathLike[str], alpha_threshold: float = ALPHA_THRESHOLD, simplify: float = SIMPLIFY_PX,
+                  min_part: float = MIN_PART_PX, background: str = "auto",
+                  key_tolerance: float = KEY_TOLERANCE) -> Outline:
     """The outline of a raster drawing: :func:`trace_image` simplified to ``simplify`` pixels.
 
     Returns

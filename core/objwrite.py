@@ -152,7 +152,7 @@ def write_obj(path: str | os.PathLike[str], V: ArrayLike, F: ArrayLike,
         raise ArrayError("an image needs texture coordinates: give uv too")
     mtl = None if image is None else mtl_path_for(path)
     text = format_obj(V, F, comments, precision, uv, None if mtl is None else mtl.name)
-    if mtl is not None:
+    if mtl is not None and image is not None:  # both or neither
         write_text(mtl, format_mtl(image, mtl))
     write_text(path, text)
 

@@ -12,15 +12,17 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from .arraytypes import AnyArray, ComplexArray, FloatArray, IntArray
+
 __all__ = ["index_dtype", "hat_gradients", "normal_matrix", "rhs_matrices", "gradient_matrix", "held_matrix"]
 
 
-def index_dtype(n):
+def index_dtype(n: int) -> type[np.int32] | type[np.int64]:
     """32-bit sparse indices where they fit (half the memory, and what cholespy takes)."""
     return np.int32 if n < 2**31 - 1 else np.int64
 
 
-def hat_gradients(start_inverse):
+def hat_gradients(start_inverse: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Gradients of each triangle's three hat functions.
 
     Parameters
@@ -44,7 +46,8 @@ def hat_gradients(start_inverse):
     return Gx, Gy
 
 
-def normal_matrix(n, F, Gx, Gy, w, held):
+def normal_matrix(n: int, F: IntArray, Gx: FloatArray, Gy: FloatArray, w: FloatArray | None,
+                  held: IntArray) -> sp.coo_matrix:
     """Lower triangle of the ARAP normal matrix, as coordinate triplets.
 
     One entry per pair of corners of every triangle (duplicates add up). A
@@ -84,7 +87,7 @@ def normal_matrix(n, F, Gx, Gy, w, held):
     return held_matrix(n, rows, cols, vals, held)
 
 
-def held_matrix(n, rows, cols, vals, held):
+def held_matrix(n: int, rows: AnyArray, cols: AnyArray, vals: FloatArray, held: IntArray) -> sp.coo_matrix:
     """A matrix's coordinate triplets with the held rows and columns made the identity's.
 
     Parameters
@@ -111,7 +114,8 @@ def held_matrix(n, rows, cols, vals, held):
     return sp.coo_matrix((out_vals, (out_rows, out_cols)), shape=(n, n))
 
 
-def rhs_matrices(n, F, Gx, Gy, S, w, length=1.0):
+def rhs_matrices(n: int, F: IntArray, Gx: FloatArray, Gy: FloatArray, S: FloatArray, w: FloatArray | None,
+                 length: float = 1.0) -> tuple[sp.csc_matrix, sp.csc_matrix]:
     """The two (n, m) complex matrices of a frame's right-hand side.
 
     With the frame's x + iy as one complex number, corner c of triangle f
@@ -150,10 +154,11 @@ def rhs_matrices(n, F, Gx, Gy, S, w, length=1.0):
     weight = _weight(m, w, length)
     g *= weight[:, None]
     d *= weight[:, None]
-    return tuple(_corner_matrix(n, F, K) for K in (g, d))
+    return _corner_matrix(n, F, g), _corner_matrix(n, F, d)
 
 
-def gradient_matrix(n, F, Gx, Gy, w, length=1.0):
+def gradient_matrix(n: int, F: IntArray, Gx: FloatArray, Gy: FloatArray, w: FloatArray | None,
+                    length: float = 1.0) -> sp.csc_matrix:
     """The (n, m) complex matrix of the weighted hat gradients, ``Kg`` of :func:`rhs_matrices`.
 
     Column f holds ``w_f (Gx[c, f] + i Gy[c, f])`` at the rows of the
@@ -183,11 +188,11 @@ def gradient_matrix(n, F, Gx, Gy, w, length=1.0):
     return _corner_matrix(n, F, g)
 
 
-def _weight(m, w, length):
+def _weight(m: int, w: FloatArray | None, length: float) -> FloatArray:
     return np.full(m, float(length)) if w is None else w * length
 
 
-def _corner_matrix(n, F, K):
+def _corner_matrix(n: int, F: IntArray, K: ComplexArray) -> sp.csc_matrix:
     """(n, m) csc matrix with K[f, c] at row F[f, c] of column f."""
     m = len(F)
     index = index_dtype(n)
