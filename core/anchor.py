@@ -23,7 +23,7 @@ from __future__ import annotations
 import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Union, cast
+from typing import Protocol, Union, cast
 
 import numpy as np
 
@@ -31,7 +31,8 @@ from .arraytypes import FloatArray, IntArray
 from .errors import AnchorError
 from .mesh import is_integer
 
-__all__ = ["Anchor", "CENTROID", "parse_anchor", "format_anchor", "default_anchor", "resolve_anchor", "AnchorSnapshot"]
+__all__ = ["Anchor", "CENTROID", "parse_anchor", "format_anchor", "default_anchor", "resolve_anchor", "AnchorSnapshot",
+           "AnchorWeights"]
 
 #: The canonical anchor: a vertex index, ``"centroid"`` or a tuple of indices.
 Anchor = Union[int, str, tuple[int, ...]]
@@ -181,6 +182,23 @@ def _check_vertex(item: numbers.Integral, labels: IntArray) -> int:
     if labels[k] < 0:
         raise AnchorError(f"anchor vertex {k} is used by no triangle; pick a vertex of a triangle or 'centroid'")
     return k
+
+
+class AnchorWeights(Protocol):
+    """What a solver's frames read of a resolved anchor (:class:`AnchorSnapshot`, a sequence's own)."""
+
+    @property
+    def anchor(self) -> Anchor:
+        """The canonical anchor."""
+    @property
+    def pinned(self) -> tuple[int, ...]:
+        """The pinned vertices."""
+    @property
+    def weights(self) -> FloatArray:
+        """(n,) float64: each vertex's weight in its component's anchor point."""
+    @property
+    def pin(self) -> int | None:
+        """The one pinned vertex of a mesh of one component using every vertex, else None."""
 
 
 @dataclass(frozen=True, eq=False)

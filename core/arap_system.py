@@ -15,12 +15,12 @@ import threading
 import warnings
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from typing import cast
+from typing import Generic, TypeVar, cast
 
 import numpy as np
 import scipy.sparse as sp
 
-from .anchor import Anchor, AnchorSnapshot, resolve_anchor
+from .anchor import Anchor, AnchorWeights, resolve_anchor
 from .arraytypes import ComplexArray, FloatArray, IntArray
 from .errors import ConditionWarning, OptionError
 from .geometry import singular_values_2x2
@@ -31,6 +31,9 @@ from .system import hat_gradients, normal_matrix
 
 __all__ = ["ARAPSystem", "check_arap_options", "free_cpus", "WEIGHTS", "THREADS", "PARALLEL_MIN_TRIANGLES",
            "CONDITION_WARN", "CONDITION_NAMES"]
+
+#: The resolved anchor of a solver: an ``AnchorSnapshot``, or a sequence's ``SequenceAnchor``.
+SnapshotT = TypeVar("SnapshotT", bound=AnchorWeights)
 
 #: Triangle weights of the ARAP energy.
 WEIGHTS = ("uniform", "area")
@@ -68,7 +71,7 @@ def check_arap_options(weights: object, threads: object) -> None:
         raise OptionError(f"threads must be one of {', '.join(map(str, THREADS))}; got {threads!r}")
 
 
-class ARAPSystem:
+class ARAPSystem(Generic[SnapshotT]):
     """What an ARAP interpolator builds from the rest mesh alone, shared by
     :class:`core.interpolate.ARAPInterpolator` and :class:`core.keyframes.KeyframeInterpolator`.
 
@@ -83,8 +86,8 @@ class ARAPSystem:
     P: FloatArray
     F: IntArray
     _lazy_lock: threading.Lock
-    _anchoring: AnchorSnapshot
-    _snapshot: Callable[[Anchor | Sequence[int] | None], AnchorSnapshot]
+    _anchoring: SnapshotT
+    _snapshot: Callable[[Anchor | Sequence[int] | None], SnapshotT]
 
     def _build_system(self, rest: RestTriangles, components: tuple[IntArray, int], weights: str, solver: str,
                       threads: int | None) -> tuple[FloatArray, FloatArray, FloatArray | None]:
@@ -219,7 +222,7 @@ class ARAPSystem:
             W[list(pinned)] = 1.0
         return anchor, pinned, W, pinned[0] if self._one_piece and pinned else None
 
-    def _anchoring_for(self, anchor: Anchor | Sequence[int] | None) -> AnchorSnapshot:
+    def _anchoring_for(self, anchor: Anchor | Sequence[int] | None) -> SnapshotT:
         return self._anchoring if anchor is None else self._snapshot(anchor)
 
     def _component_sum(self, values: FloatArray) -> FloatArray:
@@ -233,7 +236,7 @@ class ARAPSystem:
         b[self._held] = 0.0
         return self._factor.solve(b.view(np.float64).reshape(len(self.P), 2))
 
-    def _translate(self, X: FloatArray, a: AnchorSnapshot, target: FloatArray) -> FloatArray:
+    def _translate(self, X: FloatArray, a: AnchorWeights, target: FloatArray) -> FloatArray:
         """Move each component of a solved frame X so that its anchor point (by
         the weights of snapshot ``a``) is at ``target[c]``; unused vertices are
         left to the caller. X is changed and returned."""

@@ -25,11 +25,13 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass
-from typing import Union
+from collections.abc import Callable
+from typing import Union, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .arraytypes import FloatArray
 from .errors import ArrayError, OptionError
 
 __all__ = ["EASINGS", "PENNER", "BEZIER_PRESETS", "Easing", "EasingSpec", "parse_easing", "ease"]
@@ -56,51 +58,55 @@ _ELASTIC_INOUT = 2 * math.pi / 4.5
 
 # --- the curves: u is a float64 array in [0, 1] ------------------------------------
 
-def _in_out(ease_in):
+#: A curve: the parameter s at local times u (float64 arrays).
+Curve = Callable[[FloatArray], FloatArray]
+
+
+def _in_out(ease_in: Curve) -> Curve:
     """The InOut form of a polynomial or circular ``ease_in``: each half scaled from it."""
     return lambda u: np.where(u < 0.5, ease_in(2 * u) / 2, 1 - ease_in(2 - 2 * u) / 2)
 
 
-def _power(k):
+def _power(k: int) -> Curve:
     return lambda u: u ** k
 
 
-def _circ_in(u):
+def _circ_in(u: FloatArray) -> FloatArray:
     return 1 - np.sqrt(np.maximum(1 - u * u, 0.0))
 
 
-def _sine_in(u):
+def _sine_in(u: FloatArray) -> FloatArray:
     return 1 - np.cos(u * (math.pi / 2))
 
 
-def _expo_in(u):
+def _expo_in(u: FloatArray) -> FloatArray:
     return np.where(u == 0.0, 0.0, 2.0 ** (10 * u - 10))
 
 
-def _expo_in_out(u):
+def _expo_in_out(u: FloatArray) -> FloatArray:
     return np.where(u < 0.5, 2.0 ** (20 * u - 10) / 2, (2 - 2.0 ** (10 - 20 * u)) / 2)
 
 
-def _back_in(u):
+def _back_in(u: FloatArray) -> FloatArray:
     return (_BACK + 1) * u ** 3 - _BACK * u ** 2
 
 
-def _back_in_out(u):
+def _back_in_out(u: FloatArray) -> FloatArray:
     a, b = 2 * u, 2 * u - 2
     c = _BACK_INOUT
     return np.where(u < 0.5, a * a * ((c + 1) * a - c) / 2, (b * b * ((c + 1) * b + c) + 2) / 2)
 
 
-def _elastic_in(u):
+def _elastic_in(u: FloatArray) -> FloatArray:
     return -(2.0 ** (10 * u - 10)) * np.sin((10 * u - 10.75) * _ELASTIC)
 
 
-def _elastic_in_out(u):
+def _elastic_in_out(u: FloatArray) -> FloatArray:
     wave = np.sin((20 * u - 11.125) * _ELASTIC_INOUT)
     return np.where(u < 0.5, -(2.0 ** (20 * u - 10)) * wave / 2, 2.0 ** (10 - 20 * u) * wave / 2 + 1)
 
 
-def _bounce_out(u):
+def _bounce_out(u: FloatArray) -> FloatArray:
     n, d = 7.5625, 2.75
     return np.select(
         [u < 1 / d, u < 2 / d, u < 2.5 / d],
@@ -108,21 +114,21 @@ def _bounce_out(u):
         n * (u - 2.625 / d) ** 2 + 0.984375)
 
 
-def _bounce_in_out(u):
+def _bounce_in_out(u: FloatArray) -> FloatArray:
     return np.where(u < 0.5, (1 - _bounce_out(1 - 2 * u)) / 2, (1 + _bounce_out(2 * u - 1)) / 2)
 
 
-def _out_of(ease_in):
+def _out_of(ease_in: Curve) -> Curve:
     """The Out form of ``ease_in``: the curve turned by 180 degrees."""
     return lambda u: 1 - ease_in(1 - u)
 
 
-_INS = {"Sine": _sine_in, "Quad": _power(2), "Cubic": _power(3), "Quart": _power(4), "Quint": _power(5),
+_INS: dict[str, Curve] = {"Sine": _sine_in, "Quad": _power(2), "Cubic": _power(3), "Quart": _power(4), "Quint": _power(5),
         "Expo": _expo_in, "Circ": _circ_in, "Back": _back_in, "Elastic": _elastic_in,
         "Bounce": lambda u: 1 - _bounce_out(1 - u)}
-_IN_OUTS = {"Sine": lambda u: (1 - np.cos(math.pi * u)) / 2, "Expo": _expo_in_out, "Back": _back_in_out,
+_IN_OUTS: dict[str, Curve] = {"Sine": lambda u: (1 - np.cos(math.pi * u)) / 2, "Expo": _expo_in_out, "Back": _back_in_out,
             "Elastic": _elastic_in_out, "Bounce": _bounce_in_out}
-_CURVES = {"linear": lambda u: u, "hold": lambda u: np.zeros_like(u)}
+_CURVES: dict[str, Curve] = {"linear": lambda u: u, "hold": lambda u: np.zeros_like(u)}
 for _family, _ease_in in _INS.items():
     _CURVES[f"easeIn{_family}"] = _ease_in
     _CURVES[f"easeOut{_family}"] = _bounce_out if _family == "Bounce" else _out_of(_ease_in)
@@ -136,14 +142,14 @@ for _family, _ease_in in _INS.items():
 _BEZIER_STEPS = 64
 
 
-def _bezier_coefficients(p1, p2):
+def _bezier_coefficients(p1: float, p2: float) -> tuple[float, float, float]:
     """Power-basis coefficients (a, b, c) of ``a s^3 + b s^2 + c s`` through 0, p1, p2, 1."""
     c = 3.0 * p1
     b = 3.0 * (p2 - p1) - c
     return 1.0 - c - b, b, c
 
 
-def _bezier(x1, y1, x2, y2, u):
+def _bezier(x1: float, y1: float, x2: float, y2: float, u: FloatArray) -> FloatArray:
     """y at the s where x(s) = u, for every u (vectorised safeguarded Newton)."""
     ax, bx, cx = _bezier_coefficients(x1, x2)
     ay, by, cy = _bezier_coefficients(y1, y2)
@@ -164,7 +170,7 @@ def _bezier(x1, y1, x2, y2, u):
         if np.array_equal(s_next, s):
             break
         s = s_next
-    return ((ay * s + by) * s + cy) * s
+    return cast(FloatArray, ((ay * s + by) * s + cy) * s)
 
 
 # --- the spec -----------------------------------------------------------------------
@@ -184,10 +190,10 @@ class Easing:
     """
 
     name: str
-    bezier: tuple | None = None
+    bezier: tuple[float, float, float, float] | None = None
 
     @property
-    def spec(self) -> str | list:
+    def spec(self) -> str | list[float]:
         """str or list of 4 float : the JSON-ready spec (a name, or ``[x1, y1, x2, y2]``)."""
         return list(self.bezier) if self.bezier is not None else self.name
 
@@ -220,7 +226,7 @@ class Easing:
         return float(s) if scalar else s
 
 
-def _real(value):
+def _real(value: object) -> bool:
     return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
 
 

@@ -16,14 +16,15 @@ from __future__ import annotations
 
 import threading
 import warnings
-from collections.abc import Sequence
-from typing import Literal
+from collections.abc import Callable, Sequence
+from typing import Any, Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .anchor import Anchor, AnchorSnapshot
 from .arap_system import CONDITION_WARN, PARALLEL_MIN_TRIANGLES, WEIGHTS, ARAPSystem, check_arap_options
+from .arraytypes import ComplexArray, FloatArray, IntArray
 from .distortion import Distortion, DistortionSummary, frame_distortion, summarize
 from .errors import ArrayError, MirrorWarning
 from .geometry import unit_complex
@@ -47,9 +48,15 @@ class _Interpolator:
     """Shared part: validated poses, distortion measures and summaries."""
 
     method = ""
+    #: A frame at a time other than 0 and 1 (each subclass's own, some take the anchoring too).
+    _solve: Callable[..., FloatArray]
 
-    def __init__(self, P, Q, F=None, turns=0):
+    def __init__(self, P: ArrayLike | Mesh, Q: ArrayLike, F: ArrayLike | None = None, turns: int = 0) -> None:
         self.turns = as_integer(turns, "turns", -MAX_TURNS, MAX_TURNS)
+        self.mesh: Mesh | None
+        self.P: FloatArray
+        self.F: IntArray | None
+        self._areas: FloatArray | None
         if isinstance(P, Mesh) or F is not None:
             self.mesh = as_mesh(P, F, type(self).__name__)  # arrays are checked (and copied) once, a Mesh not again
             self.P, self.F, self._areas = self.mesh.vertices, self.mesh.faces, self.mesh.areas
@@ -57,17 +64,17 @@ class _Interpolator:
             self.mesh, self.F, self._areas = None, None, None
             self.P = as_vertices(P, "P")  # copies: the caller's arrays may change later
         self.Q = as_vertices(Q, "Q", n=len(self.P))
-        self._ideal = None
+        self._ideal: IdealMaps | None = None
         self._lazy_lock = threading.Lock()  # for what is built on first use
         self.max_time = self._max_time(float(np.abs(self.Q - self.P).max(initial=0.0)))
 
     @staticmethod
-    def _max_time(rate):
+    def _max_time(rate: float) -> float:
         """Largest |t| whose frames stay within about MAX_COORDINATE, for frames
         that move at most ``rate`` per unit of t (1e158 below float64's limit)."""
         return MAX_COORDINATE / rate if rate > 0 else np.inf
 
-    def _time(self, t):
+    def _time(self, t: float) -> float:
         """t checked for this interpolator: finite, with finite frames."""
         value = as_time(t)
         if abs(value) > self.max_time:
@@ -75,13 +82,13 @@ class _Interpolator:
                              f"coordinate limit {MAX_COORDINATE:g}; use |t| <= {self.max_time:.6g}")
         return value
 
-    def _frame(self, t, *args):
+    def _frame(self, t: float, *args: AnchorSnapshot | None) -> FloatArray:
         # The ends are the exact minimizers (zero energy, anchor at its input
         # position): the input poses themselves, bit for bit.
         if t == 0.0:
-            return self.P.copy()
+            return cast(FloatArray, self.P.copy())
         if t == 1.0:
-            return self.Q.copy()
+            return cast(FloatArray, self.Q.copy())
         return self._solve(t, *args)
 
     @property
@@ -89,7 +96,7 @@ class _Interpolator:
         """IdealMaps : the ideal per-triangle maps (built once, on first use)."""
         ideal = self._ideal
         if ideal is None:
-            if self.F is None:
+            if self.F is None or self.mesh is None:  # both or neither
                 raise ArrayError("this interpolator has no faces F; pass F to measure distortion")
             with self._lazy_lock:
                 if self._ideal is None:
@@ -190,11 +197,11 @@ class LinearInterpolator(_Interpolator):
         super().__init__(P, Q, F, turns)
         self._delta = self.Q - self.P
 
-    def _solve(self, t):
+    def _solve(self, t: float) -> FloatArray:
         return self.P + t * self._delta
 
 
-class ARAPInterpolator(ARAPSystem, _Interpolator):
+class ARAPInterpolator(ARAPSystem[AnchorSnapshot], _Interpolator):
     """As-rigid-as-possible interpolation (Alexa et al. 2000; report sec. 4).
 
     Each frame minimizes ``sum_f w_f |B_f(t) - A_f(t)|_F^2`` over the vertex
@@ -277,6 +284,8 @@ class ARAPInterpolator(ARAPSystem, _Interpolator):
     """
 
     method = "arap"
+    mesh: Mesh  # F is required: the mesh is always there
+    F: IntArray
 
     def __init__(self, P: ArrayLike | Mesh, Q: ArrayLike, F: ArrayLike | None = None,
                  anchor: Anchor | Sequence[int] | None = None,
@@ -296,7 +305,7 @@ class ARAPInterpolator(ARAPSystem, _Interpolator):
         self.max_time = self._max_time(max(rate, float(np.abs(self.Q - self.P).max())))
         self._anchoring = self._snapshot(anchor)
 
-    def _warn_if_mirrored(self):
+    def _warn_if_mirrored(self) -> None:
         s = self.ideal.scale
         flip, fraction = detect_mirror(self.P * s, self.Q * s, self.F, rest_areas=self._areas)
         if flip:
@@ -306,7 +315,7 @@ class ARAPInterpolator(ARAPSystem, _Interpolator):
                 f"depend on where the poses are placed; read the pose with {{mirror:auto}} "
                 f"(read_pose / load_pose) to reflect it back"), stacklevel=3)
 
-    def _snapshot(self, anchor):
+    def _snapshot(self, anchor: Anchor | Sequence[int] | None) -> AnchorSnapshot:
         anchor, pinned, W, pin = self._anchor_weights(anchor)
         return AnchorSnapshot(
             anchor=anchor, pinned=pinned, weights=W, pin=pin,
@@ -359,7 +368,7 @@ class ARAPInterpolator(ARAPSystem, _Interpolator):
         t = self._time(t)
         return self._anchoring_for(anchor).points(t)
 
-    def _rhs(self, t):
+    def _rhs(self, t: float) -> ComplexArray:
         """(n,) complex128: the frame's right-hand side, x + iy per vertex."""
         theta = self.ideal.theta
         if self.threads == 1:
@@ -376,9 +385,9 @@ class ARAPInterpolator(ARAPSystem, _Interpolator):
             d = job.result()
         d *= t
         b += d
-        return b
+        return cast(ComplexArray, b)
 
-    def _solve(self, t, anchoring=None):
+    def _solve(self, t: float, anchoring: AnchorSnapshot | None = None) -> FloatArray:
         # One complex right-hand side (x + iy of every vertex), one two-column solve.
         a = self._anchoring if anchoring is None else anchoring  # read once: one anchor per frame
         X = self._translate(self._solve_system(self._rhs(t)), a, a.points(t))
@@ -389,7 +398,7 @@ class ARAPInterpolator(ARAPSystem, _Interpolator):
 
 
 def interpolate_frame(P: ArrayLike, Q: ArrayLike, F: ArrayLike, t: float,
-                      method: Literal["arap", "linear"] = "arap", **options) -> np.ndarray:
+                      method: Literal["arap", "linear"] = "arap", **options: Any) -> np.ndarray:
     """One-call interpolation at one time.
 
     Parameters

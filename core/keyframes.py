@@ -53,13 +53,14 @@ import bisect
 import threading
 import warnings
 from collections.abc import Sequence
-from typing import Literal
+from typing import Any, Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .anchor import Anchor
 from .arap_system import ARAPSystem, check_arap_options
+from .arraytypes import ComplexArray, FloatArray
 from .errors import ArrayError, MirrorWarning, OptionError
 from .geometry import unit_complex
 from .ideal import RestTriangles
@@ -69,7 +70,7 @@ from .mesh import MAX_COORDINATE, Mesh, as_integer, as_mesh
 from .options import check_choice
 from .pose import detect_mirror
 from .sequence_anchor import SequenceAnchor, SequenceAnchoring
-from .sequence_keys import Key, check_keys
+from .sequence_keys import Key, KeyLike, check_keys
 from .sequence_measures import SequenceMeasures
 from .system import gradient_matrix
 from .times import MAX_TURNS, as_time, check_key_times, frame_count
@@ -104,7 +105,8 @@ def sequence_class(interpolation: str) -> type[KeyframeInterpolator]:
     return PiecewiseSequence if interpolation == "piecewise" else SmoothSequence
 
 
-class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
+# The ARAP system's anchor is SequenceAnchoring's here, None for a linear sequence (no anchoring).
+class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem[SequenceAnchor]):  # type: ignore[misc]
     """Interpolation through a sequence of key poses of one mesh.
 
     Parameters
@@ -182,18 +184,18 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
     #: The interpolation of the class ("piecewise" or "smooth"), set by each subclass.
     interpolation: str = ""
 
-    def __new__(cls, *args, **kwargs):
+    def __new__(cls, *args: Any, **kwargs: Any) -> KeyframeInterpolator:
         # The factory: KeyframeInterpolator(...) makes the subclass of its interpolation (the fifth
         # argument). A subclass named directly, and copy or pickle (which pass no arguments), make themselves.
         if cls is KeyframeInterpolator:
             cls = sequence_class(kwargs.get("interpolation", args[4] if len(args) > 4 else "piecewise"))
         return super().__new__(cls)
 
-    def __init__(self, P: ArrayLike | Mesh, F: ArrayLike | None = None, keys: Sequence = (),
+    def __init__(self, P: ArrayLike | Mesh, F: ArrayLike | None = None, keys: Sequence[KeyLike] = (),
                  method: Literal["arap", "linear"] = "arap", interpolation: Literal["piecewise", "smooth"] | None = None,
                  anchor: Anchor | Sequence[int] | None = None, weights: Literal["uniform", "area"] = "uniform",
                  stretch: Literal["linear", "log"] = "linear", turns: int | Sequence[int] = 0,
-                 solver: Literal["auto", "cholespy", "splu"] = "auto", threads: Literal[1, 2] | None = None):
+                 solver: Literal["auto", "cholespy", "splu"] = "auto", threads: Literal[1, 2] | None = None) -> None:
         self.method = check_choice("method", method, METHODS)
         if interpolation is not None and interpolation != self.interpolation:
             check_choice("interpolation", interpolation, INTERPOLATIONS)
@@ -204,7 +206,7 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
         self.P, self.F, self._areas = self.mesh.vertices, self.mesh.faces, self.mesh.areas
         self._rest = RestTriangles(self.P, self.F, self._areas, self.mesh.unit_scale)
         self._lazy_lock = threading.Lock()
-        self._linear_values = None
+        self._linear_values: FloatArray | None = None
         if method == "arap":
             Gx, Gy, w = self._build_system(self._rest, self.mesh.components(), weights, solver, threads)
             # Built in the unit box; the right-hand side carries the length unit back.
@@ -224,7 +226,7 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
 
     # --- keys --------------------------------------------------------------------
 
-    def _set_keys(self, keys, stretch, turns):
+    def _set_keys(self, keys: Sequence[KeyLike], stretch: str, turns: int | Sequence[int]) -> None:
         check_choice("stretch", stretch, STRETCHES)
         self.keys = check_keys(keys, len(self.P))
         times = tuple(key.time for key in self.keys)
@@ -247,14 +249,14 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
         self.min_time, self.max_time = self._time_limits()
 
     @staticmethod
-    def _segment_turns(turns, segments):
+    def _segment_turns(turns: int | Sequence[int], segments: int) -> tuple[int, ...]:
         if isinstance(turns, Sequence) and not isinstance(turns, (str, bytes)):
             if len(turns) != segments:
                 raise ArrayError(f"turns must be one integer or one per segment ({segments}), got {len(turns)}")
             return tuple(as_integer(v, f"turns[{j}]", -MAX_TURNS, MAX_TURNS) for j, v in enumerate(turns))
         return (as_integer(turns, "turns", -MAX_TURNS, MAX_TURNS),) * segments
 
-    def with_keys(self, keys: Sequence | None = None, interpolation: str | None = None, stretch: str | None = None,
+    def with_keys(self, keys: Sequence[KeyLike] | None = None, interpolation: str | None = None, stretch: str | None = None,
                   turns: int | Sequence[int] | None = None) -> KeyframeInterpolator:
         """A sequence with other keys (or interpolation, stretch, turns) and this one's factorization.
 
@@ -282,7 +284,7 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
             new._anchoring = new._snapshot(self.anchor)
         return new
 
-    def _warn_if_mirrored(self):
+    def _warn_if_mirrored(self) -> None:
         s = self._rest.scale
         for k, key in enumerate(self.keys):
             flip, fraction = detect_mirror(self.P * s, key.pose * s, self.F, rest_areas=self._areas)
@@ -292,7 +294,7 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
                     f"maps with a negative determinant): the rotation of a reflection is undefined; read the "
                     f"pose with {{mirror:auto}} (read_pose / load_pose) to reflect it back"), stacklevel=4)
 
-    def _max_rate(self):
+    def _max_rate(self) -> float:
         """Largest movement of a frame per unit of local time, for the extrapolation limit."""
         if len(self.keys) < 2:
             return 0.0
@@ -306,7 +308,7 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
 
     # --- times -------------------------------------------------------------------
 
-    def _time_limits(self):
+    def _time_limits(self) -> tuple[float, float]:
         """(min_time, max_time): the times whose frames stay within MAX_COORDINATE."""
         if not self._rate > 0:
             return -np.inf, np.inf
@@ -314,7 +316,7 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
         return (self.start_time - reach * (self.times[1] - self.times[0]),
                 self.end_time + reach * (self.times[-1] - self.times[-2]))
 
-    def _time(self, time):
+    def _time(self, time: float) -> float:
         value = as_time(time)
         if self.start_time <= value <= self.end_time:
             return value
@@ -348,12 +350,12 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
         """
         return self._segment(self._time(time))
 
-    def _segment(self, time):
+    def _segment(self, time: float) -> tuple[int, float]:
         times = self._key_times
         k = min(max(bisect.bisect_right(times, time) - 1, 0), len(times) - 2)
         return k, (time - times[k]) / (times[k + 1] - times[k])
 
-    def _basis(self, time):
+    def _basis(self, time: float) -> tuple[int, FloatArray]:
         """(first, w): the frame at a checked ``time`` is ``sum_j w[j] v[first + j]`` over the keys' values v."""
         k, u = self._segment(time)
         if not 0.0 <= u <= 1.0:  # the end segments' straight lines
@@ -361,11 +363,11 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
         easing = self.keys[k].easing
         return self._eased_basis(k, u if easing.name == "linear" else float(easing(u)))
 
-    def _prepare_times(self):
+    def _prepare_times(self) -> None:
         """What the subclass derives from the key times (called whenever the keys are set)."""
         raise NotImplementedError
 
-    def _eased_basis(self, k, s):
+    def _eased_basis(self, k: int, s: float) -> tuple[int, FloatArray]:
         """(first, w) within segment k at eased local time s in [0, 1] (the subclass's blend)."""
         raise NotImplementedError
 
@@ -401,20 +403,22 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
         first, w = self._basis(time)
         if self.method == "linear":
             return self._blend_poses(first, w)
+        a = cast(SequenceAnchor, a)  # method="arap"
         X = self._translate(self._solve_system(self._rhs(first, w)), a, a.points(first, w))
         if not self._one_piece:
             unused = ~self._used
             X[unused] = self._blend_poses(first, w)[unused]
         return X
 
-    def _blend_poses(self, first, w):
+    def _blend_poses(self, first: int, w: FloatArray) -> FloatArray:
         return (w @ self._poses[first:first + len(w)]).reshape(-1, 2)
 
-    def _maps_parts(self, first, w, values=None, lo=0, hi=None):
+    def _maps_parts(self, first: int, w: FloatArray, values: FloatArray | None = None, lo: int = 0,
+                    hi: int | None = None) -> tuple[FloatArray, FloatArray, ComplexArray]:
         """theta, p and rho (complex) of the ideal maps blended by w, for triangles lo:hi (default all)."""
         m = len(self.F)
         hi = m if hi is None else hi
-        V = (self._values if values is None else values)[first:first + len(w)]
+        V = cast(FloatArray, self._values if values is None else values)[first:first + len(w)]  # ARAP: _values
         theta = blend(w, V, lo, hi)
         p = blend(w, V, m + lo, m + hi)
         rho = blend(w, V, 2 * (m + lo), 2 * (m + hi)).view(np.complex128)
@@ -422,7 +426,7 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
             p, rho = exp_stretch(p, rho)
         return theta, p, rho
 
-    def _rhs(self, first, w):
+    def _rhs(self, first: int, w: FloatArray) -> ComplexArray:
         """(n,) complex128: the frame's right-hand side, ``Kg (p z) + conj(Kg) (rho z)``.
 
         z is each triangle's rotation ``exp(i theta)``; the maps are
@@ -430,7 +434,7 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
         With two threads each takes half of the triangles, from the blend to
         the products.
         """
-        def part(i):
+        def part(i: int) -> ComplexArray:
             lo, hi = self._chunks[i]
             theta, p, rho = self._maps_parts(first, w, lo=lo, hi=hi)
             z = unit_complex(theta)
@@ -446,7 +450,7 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem):
         job = self._helper_thread().submit(part, 1)
         b = part(0)
         b += job.result()
-        return b
+        return cast(ComplexArray, b)
 
 
 class PiecewiseSequence(KeyframeInterpolator):
@@ -458,10 +462,10 @@ class PiecewiseSequence(KeyframeInterpolator):
 
     interpolation = "piecewise"
 
-    def _prepare_times(self):
+    def _prepare_times(self) -> None:
         pass  # two keys per segment: nothing to derive
 
-    def _eased_basis(self, k, s):
+    def _eased_basis(self, k: int, s: float) -> tuple[int, FloatArray]:
         return k, np.array([1.0 - s, s])
 
 
@@ -474,10 +478,10 @@ class SmoothSequence(KeyframeInterpolator):
 
     interpolation = "smooth"
 
-    def _prepare_times(self):
+    def _prepare_times(self) -> None:
         self._tangents = tangent_matrix(self.times)
 
-    def _eased_basis(self, k, s):
+    def _eased_basis(self, k: int, s: float) -> tuple[int, FloatArray]:
         h = self.times[k + 1] - self.times[k]
         s2, s3 = s * s, s * s * s
         w = h * ((s3 - 2 * s2 + s) * self._tangents[k] + (s3 - s2) * self._tangents[k + 1])

@@ -8,13 +8,16 @@ as the frame's of the keys' values; the solved frame is translated onto it.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
 from .anchor import Anchor
+from .arraytypes import FloatArray
 from .errors import ArrayError
+from .sequence_keys import Key
 
 __all__ = ["SequenceAnchor", "SequenceAnchoring"]
 
@@ -32,19 +35,19 @@ class SequenceAnchor:
     """
 
     anchor: Anchor
-    pinned: tuple
-    weights: np.ndarray
+    pinned: tuple[int, ...]
+    weights: FloatArray
     pin: int | None
-    keys: np.ndarray
+    keys: FloatArray
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for array in (self.weights, self.keys):
             array.setflags(write=False)
 
     def points(self, first: int, w: np.ndarray) -> np.ndarray:
         """(c, 2): the anchor points blended by weights ``w`` of keys ``first, first + 1, ...``."""
         keys = self.keys[first:first + len(w)]
-        return (w @ keys.reshape(len(w), -1)).reshape(keys.shape[1:])
+        return cast(FloatArray, (w @ keys.reshape(len(w), -1)).reshape(keys.shape[1:]))
 
 
 class SequenceAnchoring:
@@ -55,6 +58,18 @@ class SequenceAnchoring:
     ``_anchoring_for`` and ``_component_sum``; ``_basis(time)`` and
     ``_time(time)`` come from the sequence.
     """
+
+    # What the sequence provides (annotations only: no class attributes).
+    method: str
+    keys: tuple[Key, ...]
+    _poses: FloatArray
+    _anchoring: SequenceAnchor | None  # None for method="linear"
+    _anchor_weights: Callable[[Anchor | Sequence[int] | None],
+                              tuple[Anchor, tuple[int, ...], FloatArray, int | None]]
+    _anchoring_for: Callable[[Anchor | Sequence[int] | None], SequenceAnchor]
+    _component_sum: Callable[[FloatArray], FloatArray]
+    _time: Callable[[float], float]
+    _basis: Callable[[float], tuple[int, FloatArray]]
 
     @property
     def anchor(self) -> Anchor | None:
@@ -79,7 +94,7 @@ class SequenceAnchoring:
             raise ArrayError("set_anchor needs method='arap'; linear frames have no anchor")
         self._anchoring = self._snapshot(anchor)
 
-    def _snapshot(self, anchor):
+    def _snapshot(self, anchor: Anchor | Sequence[int] | None) -> SequenceAnchor:
         anchor, pinned, W, pin = self._anchor_weights(anchor)
         poses = self._poses.reshape(len(self.keys), -1, 2)
         points = np.stack([self._component_sum(W[:, None] * X) for X in poses])

@@ -3,16 +3,17 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import NamedTuple
+from typing import NamedTuple, Union
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .easing import Easing, parse_easing
+from .easing import Easing, EasingSpec, parse_easing
 from .errors import ArrayError
 from .mesh import as_vertices
 from .times import check_key_times
 
-__all__ = ["Key", "check_keys"]
+__all__ = ["Key", "KeyLike", "check_keys"]
 
 
 class Key(NamedTuple):
@@ -21,6 +22,10 @@ class Key(NamedTuple):
     time: float
     pose: np.ndarray
     easing: Easing
+
+
+#: A key as a sequence takes it: ``(time, pose)`` or ``(time, pose, easing)`` (a :class:`Key` is one).
+KeyLike = Union[Key, tuple[float, ArrayLike], tuple[float, ArrayLike, Union[EasingSpec, Easing, None]]]
 
 
 def check_keys(keys: object, n: int) -> tuple[Key, ...]:

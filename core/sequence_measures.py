@@ -8,16 +8,22 @@ builds those values on first use, for its measures alone.
 
 from __future__ import annotations
 
+import threading
 import warnings
+from collections.abc import Callable
+from typing import cast
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .arraytypes import ComplexArray, FloatArray, IntArray
 from .distortion import Distortion, DistortionSummary, frame_distortion, summarize
 from .errors import MirrorWarning
 from .geometry import unit_complex
+from .ideal import RestTriangles
 from .key_values import key_values
-from .mesh import as_integer, as_vertices
+from .mesh import Mesh, as_integer, as_vertices
+from .sequence_keys import Key
 from .times import MAX_SAMPLES, frame_count
 
 __all__ = ["SequenceMeasures"]
@@ -31,6 +37,25 @@ class SequenceMeasures:
     (None for linear), ``_lazy_lock``, ``_linear_values``, ``mesh``, and the
     methods ``_time``, ``_basis``, ``_maps_parts`` and ``at``.
     """
+
+    # What the sequence provides (annotations only: no class attributes).
+    P: FloatArray
+    F: IntArray
+    mesh: Mesh
+    keys: tuple[Key, ...]
+    turns: tuple[int, ...]
+    stretch: str
+    start_time: float
+    end_time: float
+    duration: float
+    _rest: RestTriangles
+    _values: FloatArray | None
+    _linear_values: FloatArray | None
+    _lazy_lock: threading.Lock
+    _time: Callable[[float], float]
+    _basis: Callable[[float], tuple[int, FloatArray]]
+    _maps_parts: Callable[..., tuple[FloatArray, FloatArray, ComplexArray]]
+    at: Callable[..., FloatArray]
 
     def ideal_maps(self, time: float) -> np.ndarray:
         """(m, 2, 2) float64: the ideal maps ``R(theta(time)) S(time)`` at a time."""
@@ -46,7 +71,7 @@ class SequenceMeasures:
         A[:, 1, 1] = z.imag * s01 + z.real * s11
         return A
 
-    def _ensure_values(self):
+    def _ensure_values(self) -> FloatArray:
         """The keys' values; for linear, built on first use (distortion only)."""
         if self._values is not None:
             return self._values
@@ -109,8 +134,8 @@ class SequenceMeasures:
             The first is the first key's time, the last the last key's.
         """
         if frames is None:
-            frames = frame_count(self.duration, fps)
+            frames = frame_count(self.duration, cast(float, fps))  # None is refused there, by name
         frames = as_integer(frames, "frames", 2, MAX_SAMPLES)
         times = self.start_time + np.arange(frames) * (self.duration / (frames - 1))
         times[-1] = self.end_time
-        return times
+        return cast(FloatArray, times)
