@@ -443,14 +443,14 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem[Seque
             Kg, Kc = self._K_parts[i]
             b = Kg @ z
             b += Kc @ rho
-            return b
+            return cast(ComplexArray, b)
 
         if self.threads == 1:
             return part(0)
         job = self._helper_thread().submit(part, 1)
         b = part(0)
         b += job.result()
-        return cast(ComplexArray, b)
+        return b
 
 
 class PiecewiseSequence(KeyframeInterpolator):

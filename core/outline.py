@@ -15,10 +15,14 @@ picture spanning 0..1).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from .arraytypes import BoolArray, FloatArray, IntArray
 from .errors import InputError
 
 __all__ = ["Outline", "RingGroup", "EmptyDrawingError", "signed_area", "winding_numbers", "FILL_RULES"]
@@ -31,7 +35,7 @@ class EmptyDrawingError(InputError):
     """A picture with nothing to mesh: no pixel at or above the alpha threshold, no filled path."""
 
 
-def signed_area(ring):
+def signed_area(ring: FloatArray) -> float:
     """Signed area of a closed polygon, positive if counter-clockwise (y up).
 
     Parameters
@@ -47,7 +51,7 @@ def signed_area(ring):
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
-def winding_numbers(points, rings):
+def winding_numbers(points: ArrayLike, rings: Iterable[FloatArray]) -> IntArray:
     """Winding number of every point with respect to a set of closed rings.
 
     Parameters
@@ -88,14 +92,14 @@ class RingGroup:
         The fill's color, straight alpha 0-255 (an SVG path's), if known.
     """
 
-    rings: tuple
+    rings: tuple[FloatArray, ...]
     rule: str = "nonzero"
-    rgba: tuple | None = None
+    rgba: tuple[int, int, int, int] | None = None
 
-    def inside(self, points):
+    def inside(self, points: ArrayLike) -> BoolArray:
         """(p,) bool array: which points the group fills."""
         w = winding_numbers(points, self.rings)
-        return w != 0 if self.rule == "nonzero" else (w % 2) == 1
+        return cast(BoolArray, w != 0 if self.rule == "nonzero" else (w % 2) == 1)
 
 
 @dataclass(frozen=True)
@@ -114,18 +118,18 @@ class Outline:
         What was dropped or assumed, as ``path: ...`` sentences.
     """
 
-    groups: tuple
+    groups: tuple[RingGroup, ...]
     width: float
     height: float
     source: str | None = None
-    notes: tuple = field(default=())
+    notes: tuple[str, ...] = field(default=())
 
     @property
-    def rings(self):
+    def rings(self) -> tuple[FloatArray, ...]:
         """tuple of (k, 2) float64 arrays : every ring of every group."""
         return tuple(ring for group in self.groups for ring in group.rings)
 
-    def inside(self, points):
+    def inside(self, points: ArrayLike) -> BoolArray:
         """(p,) bool array: which points the outline fills."""
         points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         result = np.zeros(len(points), bool)
@@ -133,6 +137,6 @@ class Outline:
             result |= group.inside(points)
         return result
 
-    def uv(self, V):
+    def uv(self, V: FloatArray) -> FloatArray:
         """(n, 2) float64 array: texture coordinates ``(x / width, y / height)`` of points V."""
-        return np.asarray(V, dtype=np.float64) / np.array([self.width, self.height])
+        return cast(FloatArray, np.asarray(V, dtype=np.float64) / np.array([self.width, self.height]))

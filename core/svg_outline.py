@@ -14,9 +14,12 @@ bottom-left corner at (0, 0); ``width`` and ``height`` are the viewport's.
 from __future__ import annotations
 
 import os
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
+from .arraytypes import FloatArray
 from .errors import ParseError, display_path
 from .optional import require
 from .outline import EmptyDrawingError, Outline, RingGroup, signed_area
@@ -30,7 +33,7 @@ FLATTEN_TOLERANCE = 0.25
 MAX_PIECES = 4096
 
 
-def flatten_segment(segment, tolerance):
+def flatten_segment(segment: Any, tolerance: float) -> FloatArray:
     """Points along one curve segment, its end included and its start left out.
 
     The number of pieces doubles until the curve's point halfway along
@@ -65,7 +68,7 @@ def flatten_segment(segment, tolerance):
         pieces *= 2
 
 
-def svg_outline(path, tolerance=FLATTEN_TOLERANCE):
+def svg_outline(path: str | os.PathLike[str], tolerance: float = FLATTEN_TOLERANCE) -> Outline:
     """The outline of an SVG file's filled shapes (see the module's text).
 
     Parameters
@@ -93,7 +96,7 @@ def svg_outline(path, tolerance=FLATTEN_TOLERANCE):
     return _outline(path, svg, width, height, tolerance)
 
 
-def _parse(path):
+def _parse(path: str | os.PathLike[str]) -> tuple[str, Any, float, float]:
     """The path, the parsed SVG and its viewport's width and height."""
     svgelements = require("svgelements", "svgelements", "outlines of SVG drawings")
     path = as_path(path)
@@ -104,7 +107,7 @@ def _parse(path):
         raise ParseError(f"cannot read the SVG: {type(exc).__name__}: {exc}; expected an SVG file", path) from None
 
 
-def _outline(path, svg, width, height, tolerance):
+def _outline(path: str, svg: Any, width: float, height: float, tolerance: float) -> Outline:
     """:func:`svg_outline` of a parsed SVG."""
     import svgelements
 
@@ -154,7 +157,8 @@ PICTURE_SIDE = 1024
 PICTURE_SUPERSAMPLE = 4
 
 
-def svg_picture(path, longest_side=PICTURE_SIDE, supersample=PICTURE_SUPERSAMPLE):
+def svg_picture(path: str | os.PathLike[str], longest_side: int = PICTURE_SIDE,
+                supersample: int = PICTURE_SUPERSAMPLE) -> NDArray[np.uint8]:
     """A raster picture of an SVG's filled shapes, each in its fill color, later ones over earlier ones.
 
     The texture of a mesh made from the SVG: it spans the viewport as the

@@ -29,11 +29,13 @@ from __future__ import annotations
 
 import os
 import stat
-from collections.abc import Iterable
+from typing import cast
+from collections.abc import Iterable, Iterator
 
 import numpy as np
+from numpy.typing import NDArray
 
-from .errors import ArrayError, BinaryFileError, EmptyFileError, LimitError, ParseError
+from .errors import ArrayError, BinaryFileError, EmptyFileError, InputError, LimitError, ParseError
 from .options import check_integer
 
 __all__ = [
@@ -59,8 +61,11 @@ MAX_LINE_BYTES = 1 << 20
 
 _BOM = b"\xef\xbb\xbf"
 
+#: Bytes of a text, as numpy sees them.
+UInt8Array = NDArray[np.uint8]
 
-def as_path(path) -> str:
+
+def as_path(path: object) -> str:
     """The file name of a path argument, as a ``str``.
 
     Parameters
@@ -78,7 +83,7 @@ def as_path(path) -> str:
         ``path`` is not a path (None, a number, a list, ...).
     """
     try:
-        return os.fsdecode(os.fspath(path))
+        return os.fsdecode(os.fspath(cast("str | os.PathLike[str]", path)))  # anything else: TypeError
     except TypeError:
         raise ArrayError(
             f"path must be a str, bytes or os.PathLike naming a file, got {type(path).__name__}"
@@ -95,7 +100,7 @@ _KINDS = (
 )
 
 
-def _refusal(info, path):
+def _refusal(info: os.stat_result, path: str) -> InputError | None:
     """Why a file of ``os.stat`` result ``info`` is not read, as an error; None if it is read."""
     if not stat.S_ISREG(info.st_mode):
         kind = next((words for test, words in _KINDS if test(info.st_mode)), "not a regular file")
@@ -109,7 +114,7 @@ def _refusal(info, path):
     return None
 
 
-def read_bytes(path):
+def read_bytes(path: str | bytes | os.PathLike[str] | os.PathLike[bytes]) -> bytes:
     """Read a whole regular file, refusing anything else and oversized files.
 
     Parameters
@@ -141,7 +146,7 @@ def read_bytes(path):
     raise problem
 
 
-def _read_regular(path):
+def _read_regular(path: str) -> bytes:
     """Read a file that ``os.stat`` found regular; it may have been replaced since.
 
     Opened without blocking (a FIFO put in its place then opens at once)
@@ -164,14 +169,14 @@ def _read_regular(path):
     return data
 
 
-def _size(n):
+def _size(n: int) -> str:
     for unit, step in (("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
         if n >= step:
             return f"{n / step:.3g} {unit}"
     return f"{n} bytes"
 
 
-def to_text(data, path):
+def to_text(data: bytes, path: str | None) -> bytes:
     """Check that data is text and normalize it to LF line ends.
 
     Parameters
@@ -231,7 +236,7 @@ def to_text(data, path):
     return data
 
 
-def _check_line_lengths(buf, path):
+def _check_line_lengths(buf: bytes, path: str | None) -> None:
     """Refuse a line longer than ``MAX_LINE_BYTES`` (without its LF) before any line is split.
 
     Looks for an LF in each block of ``MAX_LINE_BYTES // 2 + 1`` bytes (one
@@ -266,7 +271,7 @@ BLANK[[32, 9, 11, 12]] = True
 CHUNK_BYTES = 1 << 24
 
 
-def line_heads(buf):
+def line_heads(buf: bytes) -> Iterator[tuple[UInt8Array, UInt8Array]]:
     """The first byte of every line that is not a blank, and the byte after it.
 
     For counting lines by their keyword however they are indented, without
@@ -306,7 +311,7 @@ def line_heads(buf):
         start = stop
 
 
-def to_lines(data, path):
+def to_lines(data: bytes, path: str | None) -> list[bytes]:
     """Split text into lines (LF, CRLF or CR), checking that it is text.
 
     Parameters
@@ -323,7 +328,7 @@ def to_lines(data, path):
     return to_text(data, path)[:-1].split(b"\n")
 
 
-def _line_of(data, offset):
+def _line_of(data: bytes, offset: int) -> int:
     """1-based line of a byte offset, with LF, CRLF or CR line ends."""
     crlf = data.count(b"\r\n", 0, offset)
     return data.count(b"\n", 0, offset) + data.count(b"\r", 0, offset) - crlf + 1
@@ -351,7 +356,7 @@ def comment_lines(comments: str | Iterable[str]) -> list[str]:
     """
     if isinstance(comments, str):
         comments = (comments,)
-    lines = []
+    lines: list[str] = []
     for comment in comments:
         if not isinstance(comment, str):
             raise ArrayError(f"comments must be strings, got {type(comment).__name__}")

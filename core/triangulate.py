@@ -22,15 +22,19 @@ regions then become Triangle's holes for the refined triangulation.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterable, Sequence
+from types import ModuleType
 
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
+from .arraytypes import BoolArray, FloatArray, IntArray
 from .errors import ArrayError, OptionError
 from .geometry import signed_areas
 from .optional import require
 from .options import check_integer, check_number
+from .outline import Outline
 
 __all__ = ["triangulate_outline", "MIN_ANGLE_DEG", "MAX_MIN_ANGLE_DEG", "COUNT_TOLERANCE", "MAX_TRIANGLES",
            "Triangulation"]
@@ -60,18 +64,19 @@ class Triangulation:
     notes : tuple of str
     """
 
-    def __init__(self, vertices, faces, max_area, notes=()):
+    def __init__(self, vertices: FloatArray, faces: IntArray, max_area: float | None,
+                 notes: Iterable[str] = ()) -> None:
         self.vertices = vertices
         self.faces = faces
         self.max_area = max_area
         self.notes = tuple(notes)
 
 
-def _triangle():
+def _triangle() -> ModuleType:
     return require("triangle", "triangle", "meshing drawings (quality triangulation)")
 
 
-def _pslg(rings):
+def _pslg(rings: Sequence[FloatArray]) -> tuple[FloatArray, IntArray]:
     """Vertices and segments of closed rings, cleaned for Triangle (:func:`_cleaned`)."""
     vertices = np.vstack(rings)
     sizes = np.array([len(r) for r in rings])
@@ -81,7 +86,7 @@ def _pslg(rings):
     return _cleaned(vertices, np.column_stack([np.arange(len(vertices)), nxt]))
 
 
-def _cleaned(vertices, segments):
+def _cleaned(vertices: FloatArray, segments: IntArray) -> tuple[FloatArray, IntArray]:
     """A planar straight-line graph without repeated vertices or overlapping segments.
 
     Rings of different shapes (SVG paths side by side) share corners and
@@ -127,7 +132,8 @@ def _cleaned(vertices, segments):
     return vertices, segments
 
 
-def _hole_points(tri, vertices, segments, inside):
+def _hole_points(tri: ModuleType, vertices: FloatArray, segments: IntArray,
+                 inside: Callable[[FloatArray], BoolArray]) -> tuple[FloatArray, float]:
     """One point in each region outside the filled outline, and the filled area.
 
     From a triangulation of the rings without refinement: its triangles
@@ -157,7 +163,8 @@ def _hole_points(tri, vertices, segments, inside):
     return centroids[~filled], area
 
 
-def _refine(tri, vertices, segments, holes, min_angle, max_area):
+def _refine(tri: ModuleType, vertices: FloatArray, segments: IntArray, holes: FloatArray, min_angle: float,
+            max_area: float | None) -> tuple[FloatArray, IntArray]:
     opts = f"pq{min_angle:.6g}jQ" + ("" if max_area is None else f"a{max_area:.17g}")
     data = {"vertices": vertices, "segments": segments}
     if len(holes):
@@ -170,7 +177,8 @@ def _refine(tri, vertices, segments, holes, min_angle, max_area):
     return V, F
 
 
-def triangulate_outline(outline, triangles=None, max_area=None, min_angle=MIN_ANGLE_DEG):
+def triangulate_outline(outline: Outline, triangles: int | None = None, max_area: float | None = None,
+                        min_angle: float = MIN_ANGLE_DEG) -> Triangulation:
     """Quality-triangulate the filled region of an outline.
 
     Parameters
@@ -219,7 +227,8 @@ def triangulate_outline(outline, triangles=None, max_area=None, min_angle=MIN_AN
     return _aim_at_count(tri, vertices, segments, holes, min_angle, triangles)
 
 
-def _aim_at_count(tri, vertices, segments, holes, min_angle, target):
+def _aim_at_count(tri: ModuleType, vertices: FloatArray, segments: IntArray, holes: FloatArray, min_angle: float,
+                  target: int) -> Triangulation:
     """Refine with area bounds chosen so that the count comes within ``COUNT_TOLERANCE`` of ``target``."""
     V, F = _refine(tri, vertices, segments, holes, min_angle, None)
     coarsest = len(F)
@@ -230,8 +239,9 @@ def _aim_at_count(tri, vertices, segments, holes, min_angle, target):
         return Triangulation(V, F, None, note)
     total = float(np.abs(signed_areas(V, F)).sum())
     area = total / target * 1.6  # refined triangles average about 0.6 of the bound
-    best = (abs(len(F) - target), V, F, None)
-    low, high = None, None  # area bounds known to give too many / too few triangles
+    best: tuple[int, FloatArray, IntArray, float | None] = (abs(len(F) - target), V, F, None)
+    low: float | None = None
+    high: float | None = None  # area bounds known to give too many / too few triangles
     for _ in range(COUNT_TRIES):
         V, F = _refine(tri, vertices, segments, holes, min_angle, area)
         miss = abs(len(F) - target)
@@ -249,5 +259,5 @@ def _aim_at_count(tri, vertices, segments, holes, min_angle, target):
             if not low < guess < high:
                 guess = math.sqrt(low * high)
         area = guess
-    _, V, F, area = best
-    return Triangulation(V, F, area)
+    _, V, F, best_area = best
+    return Triangulation(V, F, best_area)
