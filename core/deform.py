@@ -51,13 +51,14 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Sequence
-from typing import Literal, NamedTuple
+from typing import Literal, NamedTuple, cast
 
 import numpy as np
 import scipy.sparse as sp
 from numpy.typing import ArrayLike
 
 from .arap_system import check_arap_options
+from .arraytypes import BoolArray, ComplexArray, FloatArray, IntArray
 from .deform_update import CorrectedFactor
 from .errors import ArrayError, InputWarning
 from .handles import check_regions_apart, handle_members, parse_handles
@@ -65,7 +66,7 @@ from .ideal import RestTriangles
 from .mesh import Mesh, as_integer, as_mesh, as_vertices
 from .options import check_number, is_integer
 from .rotation_fit import group_sum, rotation_fit, unit_rotation
-from .solvers import factor
+from .solvers import Factorization, factor
 from .system import gradient_matrix, hat_gradients, held_matrix, normal_matrix
 
 __all__ = ["ARAPDeformer", "DeformResult", "arap_deform", "DEFAULT_TOL", "DEFAULT_ITERATIONS", "MAX_ITERATIONS",
@@ -209,12 +210,12 @@ class ARAPDeformer:
 
     # -- construction ---------------------------------------------------------------------------------
 
-    def _set_handles(self, handles, base=None):
+    def _set_handles(self, handles: object, base: tuple[Factorization, BoolArray] | None = None) -> None:
         self.handles, members = parse_handles(handles, self.labels)
         self._classify(members)
         self._build_handles(base)
 
-    def _classify(self, members):
+    def _classify(self, members: list[IntArray]) -> None:
         """Components by number of handles; handle vertices, anchor points and offsets."""
         P, nc = self.P, self.n_components
         self.anchors = np.array([P[v].mean(axis=0) for v in members]).reshape(-1, 2)
@@ -238,11 +239,11 @@ class ARAPDeformer:
         keep = self._solved[self._handle_comp[hk]]
         self._hv, self._hk = hv[keep], hk[keep]
         self._hoff = self._complex(P[self._hv] - self.anchors[self._hk])
-        is_region = np.array([not is_integer(h) and len(h) > 1 for h in self.handles])
+        is_region = np.array([not is_integer(h) and len(cast("Sequence[int]", h)) > 1 for h in self.handles])
         self._regions = np.flatnonzero(is_region & self._solved[self._handle_comp])
         self._region_vertex = is_region[self._hk]  # which of _hv are region vertices
 
-    def _build_rest(self, areas):
+    def _build_rest(self, areas: FloatArray) -> None:
         n, F, P = len(self.P), self.F, self.P
         rest = RestTriangles(P, F, areas)
         s = rest.scale
@@ -262,7 +263,7 @@ class ARAPDeformer:
         self._lower = lower
         self._N = (lower + lower.T - sp.diags(lower.diagonal())).tocsr()
 
-    def _build_handles(self, base=None):
+    def _build_handles(self, base: tuple[Factorization, BoolArray] | None = None) -> None:
         """The global step's system; ``base`` (factorization, held mask): correct that one if it is near."""
         n, N, lower = len(self.P), self._N, self._lower
         # Held: handle vertices of solved components, every vertex of the others, unused vertices.
@@ -271,7 +272,7 @@ class ARAPDeformer:
         self._free = np.flatnonzero(free)
         self._held = np.flatnonzero(~free)
         changed = None if base is None else int(np.count_nonzero(base[1] == free))
-        if changed is not None and changed <= UPDATE_MAX_VERTICES:
+        if base is not None and changed is not None and changed <= UPDATE_MAX_VERTICES:  # both or neither None
             self._base = base
             self._factor = base[0] if changed == 0 else CorrectedFactor(base[0], N, base[1], ~free)
         else:
@@ -293,7 +294,7 @@ class ARAPDeformer:
             self._kappa = np.bincount(rk[block.row[same]], kappa.real, minlength=len(self.handles))
 
     @staticmethod
-    def _complex(XY):
+    def _complex(XY: ArrayLike) -> ComplexArray:
         return np.ascontiguousarray(XY, dtype=np.float64).view(np.complex128).ravel()
 
     # -- queries --------------------------------------------------------------------------------------
@@ -338,7 +339,7 @@ class ARAPDeformer:
 
     # -- solving --------------------------------------------------------------------------------------
 
-    def _targets(self, targets):
+    def _targets(self, targets: ArrayLike) -> FloatArray:
         h = len(self.handles)
         T = as_vertices(targets, "targets")
         if len(T) != h:
@@ -407,7 +408,7 @@ class ARAPDeformer:
         X = x.view(np.float64).reshape(n, 2)
         return DeformResult(X, done, change, done > 0 and change <= tol)
 
-    def _translate(self, X, T):
+    def _translate(self, X: FloatArray, T: FloatArray) -> None:
         """Components with one handle: translated as they are in X, the handle's anchor point onto its target."""
         if not self.translated_components:
             return
@@ -417,10 +418,10 @@ class ARAPDeformer:
         part = np.isin(self.labels, self.translated_components)
         X[part] += shift[self.labels[part]]
 
-    def _members(self, k):
+    def _members(self, k: int) -> tuple[int, ...]:
         return handle_members(self.handles[k])
 
-    def _rigid_start(self, x, t):
+    def _rigid_start(self, x: ComplexArray, t: ComplexArray) -> None:
         """The rest pose moved, per solved component, by the rigid motion best fitting its handles."""
         solved = np.flatnonzero(self._solved[self._handle_comp])
         if not len(solved):
@@ -431,7 +432,7 @@ class ARAPDeformer:
         c = self.labels[part]
         x[part] = md[c] + u[c] * (self._complex(self.P)[part] - ms[c])
 
-    def _region_rotations(self, x):
+    def _region_rotations(self, x: ComplexArray) -> ComplexArray:
         """Rotation of each region (unit complex, per handle; 1 for pins) best fitting its vertices in x."""
         u = np.ones(len(self.handles), np.complex128)
         if len(self._regions):
@@ -440,7 +441,7 @@ class ARAPDeformer:
             u[self._regions] = fit[self._regions]
         return u
 
-    def _iterate(self, x, t, u):
+    def _iterate(self, x: ComplexArray, t: ComplexArray, u: ComplexArray) -> ComplexArray:
         """One local/global iteration from x (handles at their targets); u, the regions' rotations, is updated."""
         z = unit_rotation(self._D @ x)  # local step: each triangle's rotation
         b = self._K @ z

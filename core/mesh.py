@@ -42,7 +42,7 @@ def first_bad_row(table: FloatArray) -> int | None:
     return int(np.flatnonzero(bad)[0]) if bad.any() else None
 
 
-def coordinate_problem(row: FloatArray) -> str:
+def coordinate_problem(row: ArrayLike) -> str:
     """What is wrong with a row that ``first_bad_row`` picked, as words."""
     if not np.isfinite(row).all():
         return "a non-finite coordinate"

@@ -20,6 +20,7 @@ import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -47,18 +48,18 @@ class MaterialRefs:
         1-based line and material name of each ``usemtl``, in order.
     """
 
-    libraries: tuple
-    used: tuple
+    libraries: tuple[tuple[int, str], ...]
+    used: tuple[tuple[int, str], ...]
 
     @classmethod
-    def from_lines(cls, found):
+    def from_lines(cls, found: list[tuple[str, int, str]]) -> MaterialRefs | None:
         """From ``(keyword, line, value)`` triples; None if there are none with a value."""
         libraries = tuple((line, value) for key, line, value in found if key == "mtllib" and value)
         used = tuple((line, value) for key, line, value in found if key == "usemtl" and value)
         return cls(libraries, used) if libraries or used else None
 
 
-def _lines(buf, pattern):
+def _lines(buf: bytes, pattern: re.Pattern[bytes]) -> list[tuple[str, int, str]]:
     """``(keyword, line, value)`` of the lines of ``buf`` that ``pattern`` matches."""
     found = [(m.start(), m.group(1).decode(), m.group(2).decode("utf-8", "replace").strip())
              for m in pattern.finditer(buf)]
@@ -106,7 +107,8 @@ def read_mtl(path: str | os.PathLike[str]) -> dict[str, str | None]:
         The file cannot be read or is not text.
     """
     buf = to_text(read_bytes(path), os.fspath(path))
-    images, current = {}, None
+    images: dict[str, str | None] = {}
+    current: str | None = None
     for key, _, value in _lines(buf, _MTL):
         if key == "newmtl":
             current = value
@@ -116,12 +118,12 @@ def read_mtl(path: str | os.PathLike[str]) -> dict[str, str | None]:
     return images
 
 
-def _map_file(value):
+def _map_file(value: str) -> str:
     """The file of a ``map_Kd`` value: the last word after options (``-s 1 1 1 file``), else all of it."""
     return value.split()[-1] if value.startswith("-") else value
 
 
-def _library_path(base, name):
+def _library_path(base: str, name: str) -> str | None:
     """The existing file an ``mtllib`` value names (one name with blanks, or the first of several), or None."""
     for candidate in (name, *name.split()):
         path = os.path.join(base, candidate)
@@ -154,7 +156,7 @@ def image_of(refs: MaterialRefs, obj_path: str) -> tuple[str | None, str | None]
     if not refs.libraries:
         line, name = refs.used[0]
         return None, f"{where}:{line}: material {name!r} is used but no 'mtllib' names its file: no image"
-    materials = {}
+    materials: dict[str, tuple[str, str | None]] = {}
     for line, name in refs.libraries:
         lib = _library_path(base, name)
         if lib is None:
@@ -176,7 +178,7 @@ def image_of(refs: MaterialRefs, obj_path: str) -> tuple[str | None, str | None]
         what = "is not defined" if names[0] not in materials else "has no 'map_Kd' image"
         return None, f"{where}:{line}: material {names[0]!r} {what}: no image"
     lib, image = materials[names[0]]
-    path = os.path.join(os.path.dirname(lib), image)
+    path = os.path.join(os.path.dirname(lib), cast(str, image))  # not None: refused above
     if not os.path.isfile(path):
         return None, f"{where}:{line}: image {display_path(path)} of material {names[0]!r} not found: no image"
     if len(names) > 1:

@@ -35,16 +35,19 @@ from __future__ import annotations
 import io
 import os
 import warnings
+from typing import Literal, cast, overload
 
 import numpy as np
 
 from . import textio
+from .arraytypes import AnyArray, BoolArray, FloatArray, IntArray
 from .errors import EmptyFileError, InputWarning, LimitError, display_path
 from .mesh import Mesh, check_start_triangles, first_bad_row, mesh_scale
-from .mtl import image_of, material_refs
-from .objlines import bad_vertex, parse_lines, resolve_corners, triangulate_corners, vertex_uv
+from .mtl import MaterialRefs, image_of, material_refs
+from .objlines import (ParsedObj, TextureLines, bad_vertex, parse_lines, resolve_corners, triangulate_corners,
+                       vertex_uv)
 from .objwrite import ObjFrames, format_obj, write_mesh, write_obj
-from .textio import as_path, read_bytes, to_text
+from .textio import UInt8Array, as_path, read_bytes, to_text
 
 __all__ = ["read_mesh", "parse_obj", "parse_obj_data", "ObjData", "format_obj", "write_obj", "write_mesh", "ObjFrames",
            "LOADTXT_ONLY_BLANKS"]
@@ -76,8 +79,9 @@ class ObjData:
         The file's ``mtllib`` and ``usemtl`` lines.
     """
 
-    def __init__(self, coords, vertex_lines, faces, face_lines, n_polygons, uv=None, uv_note=None,
-                 materials=None):
+    def __init__(self, coords: FloatArray, vertex_lines: IntArray, faces: IntArray, face_lines: IntArray,
+                 n_polygons: int, uv: FloatArray | None = None, uv_note: str | None = None,
+                 materials: MaterialRefs | None = None) -> None:
         self.coords = coords
         self.vertex_lines = vertex_lines
         self.faces = faces
@@ -119,6 +123,14 @@ def read_mesh(path: str | os.PathLike[str]) -> Mesh:
     return parse_obj(read_bytes(path), path)
 
 
+@overload
+def parse_obj(data: bytes | str, path: str = ..., require_faces: Literal[True] = ...) -> Mesh: ...
+@overload
+def parse_obj(data: bytes | str, path: str, require_faces: Literal[False]) -> ObjData: ...
+@overload
+def parse_obj(data: bytes | str, path: str = ..., *, require_faces: Literal[False]) -> ObjData: ...
+@overload
+def parse_obj(data: bytes | str, path: str = ..., require_faces: bool = ...) -> Mesh | ObjData: ...
 def parse_obj(data: bytes | str, path: str = "<string>", require_faces: bool = True) -> Mesh | ObjData:
     """Parse OBJ text into a :class:`Mesh`.
 
@@ -146,7 +158,7 @@ def parse_obj(data: bytes | str, path: str = "<string>", require_faces: bool = T
             f"(found {len(raw.coords)} vertices and no faces)",
             path,
         )
-    notes = []
+    notes: list[str] = []
     where = display_path(path)
     if raw.n_polygons:
         notes.append(f"{where}: triangulated {raw.n_polygons} polygons with more than three corners")
@@ -216,12 +228,12 @@ def parse_obj_data(data: bytes | str, path: str = "<string>") -> ObjData:
 
 
 
-def _parse_slow(lines, path):
+def _parse_slow(lines: list[bytes], path: str) -> ParsedObj:
     """The exact line-by-line parser, for what the fast one does not handle (:func:`core.objlines.parse_lines`)."""
     return parse_lines(lines, path)
 
 
-def _check_counts(buf, path):
+def _check_counts(buf: bytes, path: str) -> None:
     """Refuse too many ``v`` or ``f`` lines before converting any number.
 
     Counts the lines that start with the keyword and a blank, indented or
@@ -245,7 +257,7 @@ def _check_counts(buf, path):
             )
 
 
-def _line_table(buf):
+def _line_table(buf: bytes) -> tuple[UInt8Array, IntArray, IntArray, UInt8Array, UInt8Array]:
     """Start, end and the first two bytes of every line of ``buf``."""
     arr = np.frombuffer(buf, np.uint8)
     ends = np.flatnonzero(arr == _NL)
@@ -259,7 +271,7 @@ def _line_table(buf):
 LOADTXT_ONLY_BLANKS = (b"\x1c", b"\x1d", b"\x1e", b"\x1f")
 
 
-def _parse_fast(buf):
+def _parse_fast(buf: bytes) -> ParsedObj | None:
     """Whole-file numpy parser; None where the exact parser must decide."""
     if any(c in buf for c in LOADTXT_ONLY_BLANKS):
         return None
@@ -308,7 +320,8 @@ _BLANK_OR_LF = np.zeros(256, bool)
 _BLANK_OR_LF[[_TAB, _NL, _VT, _FF, _SPACE]] = True
 
 
-def _faces_with_texture(arr, starts, ends, keep):
+def _faces_with_texture(arr: UInt8Array, starts: IntArray, ends: IntArray,
+                        keep: BoolArray) -> tuple[IntArray, IntArray] | None:
     """Vertex and texture indices of face lines whose every corner is ``a/b`` (or every one ``a/b/c``).
 
     One pass for both: the slashes become blanks and the lines are read as
@@ -350,7 +363,8 @@ def _faces_with_texture(arr, starts, ends, keep):
     return np.ascontiguousarray(table[:, 0::k + 1]), np.ascontiguousarray(table[:, 1::k + 1])
 
 
-def _texture_fast(arr, starts, ends, is_vt, is_f, line_no, shape, tex=None):
+def _texture_fast(arr: UInt8Array, starts: IntArray, ends: IntArray, is_vt: BoolArray, is_f: BoolArray, line_no: IntArray,
+                  shape: tuple[int, ...], tex: IntArray | None = None) -> TextureLines | None:
     """``(uvt, vt lines, texture corners, None, None)`` of whole-file numpy parsing, or None.
 
     None (the exact parser decides) for anything but ``vt u v [w]`` lines
@@ -377,12 +391,13 @@ def _texture_fast(arr, starts, ends, is_vt, is_f, line_no, shape, tex=None):
     return uvt[:, :2].copy(), line_no[is_vt], tex.ravel(), None, None
 
 
-def _is_word(b):
-    return ((b >= ord("a")) & (b <= ord("z"))) | ((b >= ord("A")) & (b <= ord("Z"))) | (
-        (b >= ord("0")) & (b <= ord("9"))) | (b == ord("_"))
+def _is_word(b: UInt8Array) -> BoolArray:
+    return cast(BoolArray, ((b >= ord("a")) & (b <= ord("z"))) | ((b >= ord("A")) & (b <= ord("Z"))) | (
+        (b >= ord("0")) & (b <= ord("9"))) | (b == ord("_")))
 
 
-def _load_block(arr, starts, ends, keep, dtype, slashes=False, keyword=1, texture=False):
+def _load_block(arr: UInt8Array, starts: IntArray, ends: IntArray, keep: BoolArray, dtype: type[np.generic],
+                slashes: bool = False, keyword: int = 1, texture: bool = False) -> AnyArray | None:
     """Numbers of the selected lines (keyword of ``keyword`` bytes blanked) as a 2D array.
 
     ``slashes``: each corner's vertex index (``a`` of ``a/b/c``);
@@ -407,7 +422,7 @@ def _load_block(arr, starts, ends, keep, dtype, slashes=False, keyword=1, textur
     return table
 
 
-def _blank_after_slash(block):
+def _blank_after_slash(block: UInt8Array) -> bool:
     """Replace ``/b/c`` after each face index by spaces, in place.
 
     Returns False, leaving the block as it is, if a token starts with a
@@ -428,13 +443,13 @@ def _blank_after_slash(block):
     return True
 
 
-def _runs(values):
+def _runs(values: IntArray) -> tuple[IntArray, IntArray]:
     """The distinct values of a sorted array and where each first occurs (``np.unique`` without its sort)."""
     first = np.flatnonzero(np.concatenate([[True], values[1:] != values[:-1]]))
     return values[first], first
 
 
-def _keep_texture_index(block):
+def _keep_texture_index(block: UInt8Array) -> None:
     """Blank everything of each corner but its texture index (``b`` of ``a/b`` or ``a/b/c``), in place.
 
     A corner without one (``a``, ``a//c``) is left empty, so its line has
@@ -458,14 +473,14 @@ def _keep_texture_index(block):
     block[~sep] = _SPACE
 
 
-def _xyz(table):
+def _xyz(table: FloatArray) -> FloatArray:
     out = np.zeros((len(table), 3))
     k = min(table.shape[1], 3)
     out[:, :k] = table[:, :k]
     return out
 
 
-def _check_finite(coords, vlines, path):
+def _check_finite(coords: FloatArray, vlines: IntArray, path: str) -> None:
     i = first_bad_row(coords)
     if i is not None:
         bad_vertex(coords[i].tolist(), i + 1, path, int(vlines[i]))

@@ -9,22 +9,39 @@ parser found into triangles and per-vertex texture coordinates.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import NoReturn, Union
+
 import numpy as np
 
 from . import textio
+from .arraytypes import FloatArray, IntArray
 from .errors import FaceIndexError, LimitError, ParseError, display_path
 from .mesh import MAX_COORDINATE, coordinate_problem
 from .mtl import MaterialRefs
 
-__all__ = ["parse_lines", "LineTexture", "vertex_uv", "bad_vertex", "resolve_corners", "triangulate_corners"]
+__all__ = ["parse_lines", "LineTexture", "vertex_uv", "bad_vertex", "resolve_corners", "triangulate_corners",
+           "TextureLines", "ParsedObj"]
+
+#: Texture coordinates as parsed: ``(uvt, vt lines, texture corners, texture coordinates before each face
+#: or None, note or None)`` (:meth:`LineTexture.result`).
+TextureLines = tuple[FloatArray, IntArray, IntArray, Union[IntArray, None], Union[str, None]]
+#: An OBJ file as parsed: ``(coords, vertex lines, corners, corner counts, face lines, vertices before
+#: each face or None, texture or None, materials or None)`` (:func:`parse_lines`).
+ParsedObj = tuple[FloatArray, IntArray, IntArray, IntArray, IntArray, Union[IntArray, None],
+                  Union[TextureLines, None], Union[MaterialRefs, None]]
 
 
-def parse_lines(lines, path):
+def parse_lines(lines: Iterable[bytes], path: str) -> ParsedObj:
     """Exact line-by-line parser: every problem is reported with its line."""
-    coords, vlines = [], []
-    corners, counts, flines, nv_before = [], [], [], []
+    coords: list[list[float]] = []
+    vlines: list[int] = []
+    corners: list[int] = []
+    counts: list[int] = []
+    flines: list[int] = []
+    nv_before: list[int] = []
     tex = LineTexture(path)
-    materials = []
+    materials: list[tuple[str, int, str]] = []
     for number, line in enumerate(lines, 1):
         parts = line.split(b"#", 1)[0].split()
         if not parts:
@@ -71,18 +88,21 @@ class LineTexture:
     texture coordinates are then dropped (see the module's text).
     """
 
-    def __init__(self, path):
+    def __init__(self, path: str) -> None:
         self.path = path
-        self.uvt, self.lines, self.corners, self.before = [], [], [], []
-        self.note = None
+        self.uvt: list[list[float]] = []
+        self.lines: list[int] = []
+        self.corners: list[int] = []
+        self.before: list[int] = []
+        self.note: str | None = None
 
-    def _problem(self, number, what):
+    def _problem(self, number: int, what: str) -> None:
         if self.note is None:
             self.note = f"{display_path(self.path)}:{number}: {what}; {_DROPPED}"
 
-    def add_vt(self, parts, number):
+    def add_vt(self, parts: list[bytes], number: int) -> None:
         row = [float("nan"), float("nan")]
-        values = []
+        values: list[float] = []
         for tok in parts[1:3]:
             try:
                 if b"_" in tok:
@@ -102,7 +122,7 @@ class LineTexture:
             raise LimitError(f"more than the limit of {textio.MAX_VERTICES} texture coordinates", self.path,
                              number)
 
-    def add_face(self, parts, number):
+    def add_face(self, parts: list[bytes], number: int) -> None:
         self.before.append(len(self.uvt))
         for i, tok in enumerate(parts[1:], 1):
             fields = tok.split(b"/")
@@ -122,7 +142,7 @@ class LineTexture:
                     index = 0
             self.corners.append(index)
 
-    def result(self):
+    def result(self) -> TextureLines | None:
         """``(uvt, vt lines, texture corners, texture coordinates before each face, note)``, or None."""
         if not self.uvt:
             return None
@@ -133,7 +153,8 @@ class LineTexture:
 _DROPPED = "the texture coordinates are dropped (the mesh is read without them)"
 
 
-def vertex_uv(texture, faces, face_lines, counts, flines, n, path):
+def vertex_uv(texture: TextureLines, faces: IntArray, face_lines: IntArray, counts: IntArray, flines: IntArray,
+              n: int, path: str) -> tuple[FloatArray | None, str | None]:
     """One texture coordinate per vertex from the corners' texture indices.
 
     Parameters
@@ -215,8 +236,8 @@ def vertex_uv(texture, faces, face_lines, counts, flines, n, path):
 _AXES = ("x", "y", "z", "w")
 
 
-def _vertex(parts, path, number, vertex):
-    values = []
+def _vertex(parts: list[bytes], path: str, number: int, vertex: int) -> list[float]:
+    values: list[float] = []
     for i, tok in enumerate(parts[1:]):
         axis = _AXES[i] if i < len(_AXES) else f"value {i + 1}"
         values.append(_number(tok, path, number, f"a number for the {axis} coordinate"))
@@ -229,7 +250,7 @@ def _vertex(parts, path, number, vertex):
     return row[:3]
 
 
-def _number(tok, path, number, what):
+def _number(tok: bytes, path: str, number: int, what: str) -> float:
     try:
         if b"_" in tok:
             raise ValueError
@@ -238,7 +259,7 @@ def _number(tok, path, number, what):
         raise ParseError(f"expected {what}, found {_show(tok)}", path, number) from None
 
 
-def _corner(tok, path, number, i):
+def _corner(tok: bytes, path: str, number: int, i: int) -> int:
     head = tok.split(b"/", 1)[0]
     if tok == b"\\":
         raise ParseError(
@@ -268,12 +289,12 @@ def _corner(tok, path, number, i):
     return index
 
 
-def _show(tok):
+def _show(tok: bytes) -> str:
     text = tok.decode("utf-8", "replace")
     return repr(text if len(text) <= 40 else text[:37] + "...")
 
 
-def bad_vertex(row, vertex, path, number):
+def bad_vertex(row: list[float], vertex: int, path: str, number: int) -> NoReturn:
     """Raise the :class:`ParseError` of vertex ``vertex`` (1-based), whose ``row`` is not finite or too large."""
     raise ParseError(
         f"vertex {vertex} has {coordinate_problem(row)} ({', '.join(map(str, row))}), "
@@ -283,7 +304,8 @@ def bad_vertex(row, vertex, path, number):
     )
 
 
-def resolve_corners(corners, counts, flines, nv_before, n, path):
+def resolve_corners(corners: IntArray, counts: IntArray, flines: IntArray, nv_before: IntArray | None, n: int,
+                    path: str) -> IntArray:
     """0-based vertex indices from OBJ's 1-based and negative (relative) ones."""
     line_of = np.repeat(flines, counts)
     corner_no = np.arange(len(corners)) - np.repeat(np.cumsum(counts) - counts, counts) + 1
@@ -317,7 +339,7 @@ def resolve_corners(corners, counts, flines, nv_before, n, path):
     return resolved
 
 
-def triangulate_corners(corners, counts, flines):
+def triangulate_corners(corners: IntArray, counts: IntArray, flines: IntArray) -> tuple[IntArray, IntArray]:
     """Fan-triangulate polygons; triangles keep the order of their lines."""
     if len(counts) == 0:
         return np.zeros((0, 3), np.int64), np.zeros(0, np.int64)

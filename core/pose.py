@@ -35,6 +35,7 @@ from .mesh import MAX_COORDINATE, Mesh, as_vertices, coordinate_problem, first_b
 from .obj import LOADTXT_ONLY_BLANKS, parse_obj_data
 from .options import check_choice
 from . import textio
+from .arraytypes import FloatArray, IntArray
 from .textio import as_path, comment_lines, join_lines, read_bytes, to_text, write_text, xy_lines
 
 __all__ = ["read_pose", "load_pose", "parse_keyframe", "format_pose", "write_pose", "Pose", "MIRROR_CHOICES",
@@ -65,7 +66,7 @@ class Pose:
     path: str
     mirrored: str | None
     inverted: int
-    warnings: tuple
+    warnings: tuple[str, ...]
 
 
 def read_pose(path: str | os.PathLike[str], mesh: Mesh, mirror: str = "auto") -> np.ndarray:
@@ -119,7 +120,7 @@ def load_pose(path: str | os.PathLike[str], mesh: Mesh, mirror: str = "auto") ->
     return _apply_mirror(Q, mesh, path, mirror)
 
 
-def _looks_like_obj(data):
+def _looks_like_obj(data: bytes) -> bool:
     if data.startswith(b"\xef\xbb\xbf"):
         data = data[3:]
     for line in data[:65536].splitlines():
@@ -225,7 +226,7 @@ def write_pose(path: str | os.PathLike[str], X: ArrayLike, comments: str | Itera
     write_text(path, format_pose(X, comments, precision))
 
 
-def _check_count_early(buf, path):
+def _check_count_early(buf: bytes, path: str) -> None:
     """Refuse a file with too many positions before any per-line work.
 
     Only when the file has more lines than the limit, its data lines are
@@ -244,7 +245,7 @@ def _check_count_early(buf, path):
         )
 
 
-def _data_lines(buf):
+def _data_lines(buf: bytes) -> tuple[IntArray, None]:
     """0-based indices of the lines with something before any ``#``.
 
     Decided from each line's first byte, or for indented lines from their
@@ -265,7 +266,7 @@ def _data_lines(buf):
     return np.flatnonzero((first != 10) & (first != 35)), None
 
 
-def _load_fast(buf, keep):
+def _load_fast(buf: bytes, keep: IntArray) -> FloatArray | None:
     if any(c in buf for c in LOADTXT_ONLY_BLANKS):
         return None  # np.loadtxt would take them for blanks
     try:
@@ -279,8 +280,8 @@ def _load_fast(buf, keep):
     return table
 
 
-def _load_slow(lines, keep, path):
-    rows = []
+def _load_slow(lines: list[bytes], keep: IntArray, path: str) -> FloatArray:
+    rows: list[list[float]] = []
     for i in keep.tolist():
         parts = lines[i].split(b"#", 1)[0].split()
         if len(parts) not in (2, 3):
@@ -291,7 +292,7 @@ def _load_slow(lines, keep, path):
                 path,
                 i + 1,
             )
-        row = []
+        row: list[float] = []
         for axis, tok in zip("xyz", parts):
             try:
                 if b"_" in tok:
@@ -305,12 +306,12 @@ def _load_slow(lines, keep, path):
     return np.array(rows, dtype=np.float64)
 
 
-def _text(raw):
+def _text(raw: bytes) -> str:
     text = raw.decode("utf-8", "replace").strip()
     return repr(text if len(text) <= 60 else text[:57] + "...")
 
 
-def _check_count(k, lines, path, mesh):
+def _check_count(k: int, lines: IntArray, path: str, mesh: Mesh) -> None:
     n = mesh.n_vertices
     where = display_path(mesh.path) if mesh.path else "the mesh"
     if k < n:
@@ -330,7 +331,7 @@ def _check_count(k, lines, path, mesh):
         )
 
 
-def _pose_from_obj(data, path, mesh):
+def _pose_from_obj(data: bytes, path: str, mesh: Mesh) -> FloatArray:
     raw = parse_obj_data(data, path)
     _check_count(len(raw.coords), raw.vertex_lines, path, mesh)
     if len(raw.faces):
@@ -362,7 +363,8 @@ def _pose_from_obj(data, path, mesh):
 MIRROR_FRACTION = 0.5
 
 
-def detect_mirror(P, Q, F, rest_areas=None):
+def detect_mirror(P: FloatArray, Q: FloatArray, F: IntArray,
+                  rest_areas: FloatArray | None = None) -> tuple[str | None, float]:
     """Decide whether an end pose is a mirror image of the start.
 
     Parameters
@@ -399,9 +401,9 @@ def detect_mirror(P, Q, F, rest_areas=None):
 _NAMED_INVERTED = 10
 
 
-def _apply_mirror(Q, mesh, path, mirror):
+def _apply_mirror(Q: FloatArray, mesh: Mesh, path: str, mirror: str) -> Pose:
     P, F = mesh.vertices, mesh.faces
-    notes = []
+    notes: list[InputWarning] = []
     applied = None
     if mirror == "auto":
         applied, fraction = detect_mirror(P, Q, F)

@@ -176,7 +176,7 @@ def _size(n: int) -> str:
     return f"{n} bytes"
 
 
-def to_text(data: bytes, path: str | None) -> bytes:
+def to_text(data: bytes | str, path: str | None) -> bytes:
     """Check that data is text and normalize it to LF line ends.
 
     Parameters
@@ -196,10 +196,11 @@ def to_text(data: bytes, path: str | None) -> bytes:
     EmptyFileError, BinaryFileError
     """
     if isinstance(data, str):
+        text = data
         try:
-            data = data.encode("utf-8", "surrogateescape")
+            data = text.encode("utf-8", "surrogateescape")
         except UnicodeEncodeError:  # a lone surrogate: not text from a file
-            data = data.encode("utf-8", "surrogatepass")
+            data = text.encode("utf-8", "surrogatepass")
     data = bytes(data)
     if data.startswith(_BOM):
         data = data[len(_BOM):]
@@ -311,7 +312,7 @@ def line_heads(buf: bytes) -> Iterator[tuple[UInt8Array, UInt8Array]]:
         start = stop
 
 
-def to_lines(data: bytes, path: str | None) -> list[bytes]:
+def to_lines(data: bytes | str, path: str | None) -> list[bytes]:
     """Split text into lines (LF, CRLF or CR), checking that it is text.
 
     Parameters
