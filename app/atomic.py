@@ -40,7 +40,7 @@ from ..core import display_path
 try:
     import fcntl
 except ImportError:  # pragma: no cover  (not POSIX: no lock, the swap is still atomic)
-    fcntl = None
+    fcntl = None  # type: ignore[assignment]
 
 __all__ = ["OutputError", "WriteError", "FRAME_FILE", "atomic_file", "atomic_dir", "check_file_target",
            "check_dir_target", "output_state", "remove_stale"]
