@@ -65,6 +65,17 @@ def run_mypy(root: Path, target: str, flags: list[str]) -> subprocess.CompletedP
     return subprocess.run(command, cwd=root, env=env, capture_output=True, text=True)
 
 
+def repository_paths(output: str) -> str:
+    """mypy's messages with the repository's paths (``core/mesh.py``, not ``shapeinterp/core/mesh.py``)."""
+    lines = []
+    for line in output.splitlines():
+        for name in LINKED:
+            if line.startswith(f"shapeinterp/{name}/"):
+                line = line[len("shapeinterp/"):]
+        lines.append(line)
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the checks named on the command line (all by default); return the exit code."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -88,7 +99,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"== mypy shapeinterp.{target} ({' '.join(TARGETS[target]) or 'default'}): {status}")
             output = (result.stdout + result.stderr).strip()
             if output:
-                print(output)
+                print(repository_paths(output))
             failed = failed or result.returncode != 0
     return 1 if failed else 0
 
