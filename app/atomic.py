@@ -33,6 +33,7 @@ import os
 import re
 import secrets
 import shutil
+from collections.abc import Iterator
 from pathlib import Path
 
 from ..core import display_path
@@ -59,7 +60,7 @@ class WriteError(OSError):
     """Writing an output failed midway (a full disk, a failing encoder); the target was not changed."""
 
 
-def output_state(exc):
+def output_state(exc: BaseException) -> str:
     """What an exception that stopped a write left under the target's name.
 
     Parameters
@@ -76,13 +77,13 @@ def output_state(exc):
     return getattr(exc, _STATE, "none")
 
 
-def _note(exc, state):
+def _note(exc: BaseException, state: str) -> None:
     if not hasattr(exc, _STATE):
         with contextlib.suppress(AttributeError, TypeError):
             setattr(exc, _STATE, state)
 
 
-def check_file_target(target):
+def check_file_target(target: str | os.PathLike[str]) -> None:
     """Refuse a file target that cannot be replaced by a new file.
 
     Parameters
@@ -100,7 +101,7 @@ def check_file_target(target):
     _check_parent(target)
 
 
-def check_dir_target(target):
+def check_dir_target(target: str | os.PathLike[str]) -> None:
     """Refuse a directory target that holds anything but earlier frame files.
 
     Parameters
@@ -117,7 +118,7 @@ def check_dir_target(target):
         _check_dir(target)
 
 
-def _check_dir(target):
+def _check_dir(target: Path) -> None:
     """:func:`check_dir_target` for a caller that holds the lock."""
     if target.exists() or target.is_symlink():
         if not target.is_dir() or target.is_symlink():
@@ -131,14 +132,14 @@ def _check_dir(target):
             )
 
 
-def _check_parent(target):
+def _check_parent(target: Path) -> None:
     parent = target.parent
     if not parent.is_dir():
         raise OutputError(f"{target}: the directory {parent} does not exist")
 
 
 @contextlib.contextmanager
-def _locked(directory):
+def _locked(directory: str | os.PathLike[str]) -> Iterator[None]:
     """Hold an exclusive lock on ``directory`` (none where it cannot be taken)."""
     try:
         fd = os.open(directory, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
@@ -157,7 +158,7 @@ def _locked(directory):
 # ----------------------------------------------------------------------------- owners of temporaries
 
 
-def _process_start(pid):
+def _process_start(pid: int) -> tuple[int, bool] | None:
     """``(start time in clock ticks after boot, is a zombie)`` of a process, from /proc; None without."""
     try:
         with open(f"/proc/{pid}/stat", "rb") as fh:
@@ -167,14 +168,14 @@ def _process_start(pid):
         return None
 
 
-def _owner_tag():
+def _owner_tag() -> str:
     """``PID-START`` of this process, for the names of its temporaries."""
     pid = os.getpid()
     started = _process_start(pid)
     return f"{pid}-{started[0] if started else 0}"
 
 
-def _owner_gone(pid, start):
+def _owner_gone(pid: int, start: int) -> bool:
     """True if the process that recorded ``PID-START`` surely no longer runs."""
     if pid <= 0:
         return False
@@ -192,11 +193,11 @@ def _owner_gone(pid, start):
     return now[1] or now[0] != start  # a zombie, or another process with that PID
 
 
-def _temp_name(target, suffix=""):
+def _temp_name(target: Path, suffix: str = "") -> Path:
     return target.with_name(f".{target.name}.{_owner_tag()}.{secrets.token_hex(4)}.tmp{suffix}")
 
 
-def remove_stale(target):
+def remove_stale(target: str | os.PathLike[str]) -> None:
     """Remove the temporaries of ``target`` whose process is gone.
 
     A directory moved aside by a swap that was killed before the new one
@@ -227,7 +228,7 @@ def remove_stale(target):
             _remove(path)
 
 
-def _remove(path):
+def _remove(path: str | os.PathLike[str]) -> None:
     """Remove a temporary file or directory, if it is there."""
     if os.path.isdir(path) and not os.path.islink(path):
         shutil.rmtree(path, ignore_errors=True)
@@ -236,7 +237,7 @@ def _remove(path):
             os.unlink(path)
 
 
-def _new_temp_file(target):
+def _new_temp_file(target: Path) -> Path:
     for _ in range(_TRIES):
         path = _temp_name(target, target.suffix)
         try:
@@ -247,7 +248,7 @@ def _new_temp_file(target):
     raise OutputError(f"{target}: cannot create a temporary file beside it")
 
 
-def _new_temp_dir(target):
+def _new_temp_dir(target: Path) -> Path:
     for _ in range(_TRIES):
         path = _temp_name(target)
         try:
@@ -258,7 +259,7 @@ def _new_temp_dir(target):
     raise OutputError(f"{target}: cannot create a temporary directory beside it")
 
 
-def _failed(exc, target, tmp):
+def _failed(exc: BaseException, target: Path, tmp: Path) -> WriteError | None:
     """Note what ``exc`` left under ``target``; an OSError becomes a :class:`WriteError` (to raise)."""
     state = "new" if not os.path.lexists(tmp) else "old" if os.path.lexists(target) else "none"
     _note(exc, state)
@@ -270,7 +271,7 @@ def _failed(exc, target, tmp):
 
 
 @contextlib.contextmanager
-def atomic_file(target):
+def atomic_file(target: str | os.PathLike[str]) -> Iterator[Path]:
     """Write a file under a temporary name, then move it onto ``target``.
 
     Parameters
@@ -309,7 +310,7 @@ def atomic_file(target):
 
 
 @contextlib.contextmanager
-def atomic_dir(target):
+def atomic_dir(target: str | os.PathLike[str]) -> Iterator[Path]:
     """Fill a temporary directory, then move it onto ``target``.
 
     Parameters
@@ -347,7 +348,7 @@ def atomic_dir(target):
         raise
 
 
-def _swap_in(tmp, old, target):
+def _swap_in(tmp: Path, old: Path, target: Path) -> None:
     """Move ``target`` (if any) to ``old`` and ``tmp`` onto ``target``; on any exception, ``target`` is as it was."""
     try:
         _check_dir(target)  # it may have changed while the frames were made

@@ -12,7 +12,9 @@ from __future__ import annotations
 import logging
 import sys
 import warnings
+from collections.abc import Iterator
 from contextlib import contextmanager
+from typing import TextIO
 
 from ..core import InputWarning
 from .loading import worded
@@ -27,14 +29,15 @@ LEVELS = ("debug", "info", "warning", "error")
 class _Formatter(logging.Formatter):
     """``shapeinterp: info: message``: lower-case level names."""
 
-    def format(self, record):
+    def format(self, record: logging.LogRecord) -> str:
         record = logging.makeLogRecord(record.__dict__)
         record.levelname = record.levelname.lower()
         return super().format(record)
 
 
 @contextmanager
-def logging_to_stderr(level="warning", stream=None, interface="cli"):
+def logging_to_stderr(level: str = "warning", stream: TextIO | None = None,
+                      interface: str = "cli") -> Iterator[logging.Handler]:
     """Log the ``shapeinterp`` records at ``level`` and above to stderr while in the block.
 
     The core's warnings (:class:`core.InputWarning`: an ill-conditioned
@@ -63,7 +66,8 @@ def logging_to_stderr(level="warning", stream=None, interface="cli"):
     logger.propagate = False
     shown = warnings.showwarning
 
-    def show(message, category, filename, lineno, file=None, line=None):
+    def show(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+             file: TextIO | None = None, line: str | None = None) -> None:
         if issubclass(category, InputWarning):
             logger.warning("%s", worded(message, interface))
         else:

@@ -11,9 +11,11 @@ Needs the ``mesh`` extra: ``pip install 'shapeinterp[mesh]'``.
 from __future__ import annotations
 
 import dataclasses
+import os
+from typing import Any
 from pathlib import Path
 
-from ..core import display_path, textio
+from ..core import Mesh, display_path, textio
 from ..core.drawing import DrawingMesher, is_vector_drawing
 from ..core.mtl import format_mtl, mtl_path_for
 from ..core.obj import format_obj
@@ -27,7 +29,9 @@ __all__ = ["mesh_to_files", "DEFAULT_TRIANGLES"]
 DEFAULT_TRIANGLES = 2000
 
 
-def mesh_to_files(image, out, triangles=DEFAULT_TRIANGLES, max_area=None, min_angle=MIN_ANGLE_DEG, **outline):
+def mesh_to_files(image: str | os.PathLike[str], out: str | os.PathLike[str], triangles: int | None = DEFAULT_TRIANGLES,
+                  max_area: float | None = None, min_angle: float = MIN_ANGLE_DEG,
+                  **outline: Any) -> tuple[Mesh, Path]:
     """Mesh a drawing and write the OBJ (with ``vt``) and its ``.mtl`` beside it, each atomically.
 
     An SVG drawing's picture is painted into a PNG of the OBJ's name

@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import logging
 import os
+from collections.abc import Mapping
 from pathlib import Path
 
 from ..core.errors import display_path
@@ -25,7 +26,7 @@ LOG = logging.getLogger(__name__)
 RECENT_LIMIT = 8
 
 
-def default_recent_path(environ=None):
+def default_recent_path(environ: Mapping[str, str] | None = None) -> Path:
     """pathlib.Path : where the list is kept for this user."""
     env = os.environ if environ is None else environ
     base = env.get("XDG_CONFIG_HOME") or os.path.join(os.path.expanduser("~"), ".config")
@@ -42,12 +43,12 @@ class RecentFiles:
     limit : int
     """
 
-    def __init__(self, path=None, limit=RECENT_LIMIT):
+    def __init__(self, path: str | os.PathLike[str] | None = None, limit: int = RECENT_LIMIT) -> None:
         self.path = Path(path) if path is not None else default_recent_path()
         self.limit = int(limit)
         self.entries = self._read()
 
-    def _read(self):
+    def _read(self) -> list[tuple[str, str]]:
         try:
             data = json.loads(self.path.read_text(encoding="utf-8"))
         except FileNotFoundError:
@@ -63,7 +64,7 @@ class RecentFiles:
         return [(p[0], p[1]) for p in pairs
                 if isinstance(p, list) and len(p) == 2 and all(isinstance(x, str) for x in p)][: self.limit]
 
-    def add(self, mesh_path, pose_path):
+    def add(self, mesh_path: str | os.PathLike[str], pose_path: str | os.PathLike[str]) -> list[tuple[str, str]]:
         """Put a pair first (moving it if listed) and save; a failed save is logged, not raised.
 
         Parameters

@@ -14,6 +14,9 @@ from __future__ import annotations
 import contextlib
 import signal
 import threading
+from collections.abc import Iterator
+from types import FrameType
+from typing import Any
 
 __all__ = ["Interrupted", "SIGNALS", "exit_code", "signal_name", "signals_as_exceptions"]
 
@@ -24,12 +27,12 @@ SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP"
 class Interrupted(KeyboardInterrupt):
     """A termination signal arrived; ``signum`` is its number."""
 
-    def __init__(self, signum):
+    def __init__(self, signum: int) -> None:
         super().__init__(signal_name(signum))
         self.signum = signum
 
 
-def signal_name(signum):
+def signal_name(signum: int) -> str:
     """``"SIGTERM"`` for ``signal.SIGTERM``."""
     try:
         return signal.Signals(signum).name
@@ -37,25 +40,25 @@ def signal_name(signum):
         return f"signal {signum}"
 
 
-def exit_code(exc):
+def exit_code(exc: BaseException) -> int:
     """128 + the number of the signal that interrupted (SIGINT for a plain KeyboardInterrupt or a cancel)."""
     return 128 + int(getattr(exc, "signum", signal.SIGINT))
 
 
 @contextlib.contextmanager
-def signals_as_exceptions():
+def signals_as_exceptions() -> Iterator[None]:
     """Raise :class:`Interrupted` on the first SIGINT, SIGTERM or SIGHUP (only in the main thread)."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    fired = []
+    fired: list[int | None] = []
 
-    def handler(signum, frame):
+    def handler(signum: int, frame: FrameType | None) -> None:
         if not fired:
             fired.append(signum)
             raise Interrupted(signum)
 
-    previous = {}
+    previous: dict[int, Any] = {}
     try:
         for signum in SIGNALS:
             if signal.getsignal(signum) not in (signal.SIG_IGN, None):
