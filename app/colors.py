@@ -12,11 +12,12 @@ shown as a swatch in every legend. No GUI toolkit here.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..core import MEASURE_INFO, MEASURES
+from ..core import MEASURE_INFO, MEASURES, Distortion
 
 __all__ = [
     "COLORS",
@@ -64,7 +65,7 @@ COLOR_PERCENTILE = 99.0
 _MIN_EXTENT = 1e-6
 
 
-def _kind(color):
+def _kind(color: str) -> str | None:
     """The scale of a colour mode: None for plain, else the measure's ``scale``."""
     if color == "plain":
         return None
@@ -73,7 +74,7 @@ def _kind(color):
     return MEASURE_INFO[color].scale
 
 
-def color_table(color, n=256):
+def color_table(color: str, n: int = 256) -> np.ndarray:
     """The colour table of a colour mode, plus the inverted colour.
 
     Parameters
@@ -101,7 +102,7 @@ def color_table(color, n=256):
     return table
 
 
-def color_values(color, distortion):
+def color_values(color: str, distortion: Distortion) -> np.ndarray | None:
     """The measure's values on its scale's axis (before the extent divides them).
 
     Parameters
@@ -128,7 +129,7 @@ def color_values(color, distortion):
         return np.where(distortion.inverted, np.nan, np.log2(np.abs(values)))
 
 
-def measure_extent(color, distortion, percentile=100.0):
+def measure_extent(color: str, distortion: Distortion, percentile: float = 100.0) -> float:
     """The extent a colour needs to show one frame: the top of ``|color_values|``.
 
     Parameters
@@ -151,7 +152,7 @@ def measure_extent(color, distortion, percentile=100.0):
     return float(np.percentile(values, percentile)) if len(values) else 0.0
 
 
-def frame_extents(color, distortion, percentile=COLOR_PERCENTILE):
+def frame_extents(color: str, distortion: Distortion, percentile: float = COLOR_PERCENTILE) -> tuple[float, float]:
     """:func:`measure_extent` of one frame at ``percentile`` and at 100, from one pass over the values.
 
     Returns
@@ -187,12 +188,12 @@ class ColorScale:
     extent: float = 0.0
     clipped: bool = False
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         _kind(self.color)  # refuses an unknown colour
         object.__setattr__(self, "extent", max(float(self.extent), _MIN_EXTENT))
 
     @classmethod
-    def fitted(cls, color, extents, peaks):
+    def fitted(cls, color: str, extents: Iterable[float], peaks: Iterable[float]) -> ColorScale:
         """The scale for frames whose per-frame extents and peaks are known.
 
         Parameters
@@ -212,20 +213,20 @@ class ColorScale:
         return cls(color, extent, clipped=peak > max(extent, _MIN_EXTENT) * (1 + 1e-9))
 
     @property
-    def kind(self):
+    def kind(self) -> str | None:
         """str or None : the measure's scale (``"linear"``, ``"log"``, ``"log-diverging"``), None for plain."""
         return _kind(self.color)
 
     @property
-    def title(self):
+    def title(self) -> str:
         """str : what the colours show (empty for plain)."""
         return "" if self.color == "plain" else MEASURE_INFO[self.color].title
 
-    def table(self, n=256):
+    def table(self, n: int = 256) -> np.ndarray:
         """(n + 1, 4) uint8 array : :func:`color_table` of this scale's colour."""
         return color_table(self.color, n)
 
-    def normalize(self, distortion):
+    def normalize(self, distortion: Distortion) -> np.ndarray:
         """Position of each triangle on the scale.
 
         Parameters
@@ -243,7 +244,7 @@ class ColorScale:
             return np.clip(0.5 + 0.5 * values / self.extent, 0.0, 1.0)
         return np.clip(np.nan_to_num(values, nan=np.inf) / self.extent, 0.0, 1.0)
 
-    def levels(self, distortion, n=256):
+    def levels(self, distortion: Distortion | None, n: int = 256) -> np.ndarray | None:
         """Colour level of each triangle: 0..n-1, or ``n`` if inverted.
 
         Parameters
@@ -264,7 +265,7 @@ class ColorScale:
         index[np.asarray(distortion.inverted, dtype=bool)] = int(n)
         return index
 
-    def colors(self, distortion, n_faces, n=256):
+    def colors(self, distortion: Distortion | None, n_faces: int, n: int = 256) -> np.ndarray:
         """RGB fill of each triangle.
 
         Parameters
@@ -283,7 +284,7 @@ class ColorScale:
             return np.tile(np.array(PLAIN_RGB, dtype=np.uint8), (int(n_faces), 1))
         return self.table(n)[self.levels(distortion, n), :3]
 
-    def value_range(self):
+    def value_range(self) -> tuple[float, float]:
         """(float, float) : the measure's values at the two ends of the scale (plain: 0, 1)."""
         e, kind = self.extent, self.kind
         if kind == "linear":
@@ -294,7 +295,7 @@ class ColorScale:
             return float(2.0 ** -e), float(2.0 ** e)
         return 0.0, 1.0
 
-    def ticks(self):
+    def ticks(self) -> list[tuple[float, str]]:
         """Labels along the colour bar.
 
         Returns

@@ -6,16 +6,21 @@ lays it out as a table. Indices are 0-based.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import Any, SupportsFloat
+
 import numpy as np
 
-from ..core import MEASURES, display_path
+from ..core import MEASURES, Interpolator, display_path
+from ..core.anchor import Anchor
 from .export import make_interpolator
-from .loading import collected_warnings
+from .loading import LoadedInput, collected_warnings
 
 __all__ = ["info_report", "format_info", "distortion_lines", "distortion_summary"]
 
 
-def info_report(loaded, mirror="auto", anchor=None, weights="uniform", samples=101, turns=0):
+def info_report(loaded: LoadedInput, mirror: str = "auto", anchor: Anchor | Sequence[int] | None = None,
+                weights: str = "uniform", samples: int = 101, turns: int = 0) -> dict[str, Any]:
     """Everything ``shapeinterp info`` shows, as plain data.
 
     Parameters
@@ -57,7 +62,7 @@ def info_report(loaded, mirror="auto", anchor=None, weights="uniform", samples=1
     }
 
 
-def distortion_summary(interp, samples):
+def distortion_summary(interp: Interpolator, samples: int) -> dict[str, Any]:
     """The max and mean of each distortion measure over ``samples`` times, as the ``info`` report gives them.
 
     Parameters
@@ -73,18 +78,18 @@ def distortion_summary(interp, samples):
         stands for a value that is not finite (JSON has no infinity).
     """
     summary = interp.distortion_summary(samples)
-    out = {name: {"max": _finite(np.max(summary.max[name])), "mean": _finite(np.mean(summary.mean[name]))}
+    out: dict[str, Any] = {name: {"max": _finite(np.max(summary.max[name])), "mean": _finite(np.mean(summary.mean[name]))}
            for name in MEASURES}
     out["inverted_max"] = int(summary.inverted.max())
     return out
 
 
-def _finite(value):
+def _finite(value: SupportsFloat) -> float | None:
     value = float(value)
     return value if np.isfinite(value) else None
 
 
-def format_info(report):
+def format_info(report: dict[str, Any]) -> str:
     """The ``info`` report as a plain-text table.
 
     Parameters
@@ -114,7 +119,7 @@ def format_info(report):
     return "\n".join(lines + distortion_lines(report, "t in [0, 1]", "t"))
 
 
-def distortion_lines(report, span, over):
+def distortion_lines(report: dict[str, Any], span: str, over: str) -> list[str]:
     """The distortion table and the notes of a report, as lines.
 
     Parameters
@@ -141,7 +146,7 @@ def distortion_lines(report, span, over):
     return lines
 
 
-def _mirror_text(mirror):
+def _mirror_text(mirror: dict[str, Any]) -> str:
     axis = {"flip-y": "y -> -y", "flip-x": "x -> -x"}
     if mirror["detected"]:
         return f"yes: detected and corrected ({mirror['applied']}, {axis[mirror['applied']]})"
@@ -150,5 +155,5 @@ def _mirror_text(mirror):
     return "not checked (--mirror never)" if mirror["option"] == "never" else "no"
 
 
-def _num(value):
+def _num(value: float | None) -> str:
     return "inf" if value is None else f"{value:.4g}"
