@@ -6,12 +6,15 @@ show the same messages (the core's ``path:line: ...`` errors).
 
 from __future__ import annotations
 
+import os
 import warnings
+from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import assets
 from ..core import InputWarning, Mesh, MirrorWarning, Pose, load_pose, read_mesh
@@ -33,16 +36,16 @@ class LoadedInput:
 
     mesh: Mesh
     pose: Pose
-    warnings: tuple
+    warnings: tuple[str, ...]
 
 
-def default_files():
+def default_files() -> tuple[Path, Path]:
     """The bundled gingerbread man: ``(mesh_path, pose_path)``."""
     here = Path(assets.__file__).resolve().parent
     return here / "man.obj", here / "keyframe.txt"
 
 
-def load_input(mesh_path, pose_path, mirror="auto", interface="cli"):
+def load_input(mesh_path: str | os.PathLike[str], pose_path: str | os.PathLike[str], mirror: str = "auto", interface: str = "cli") -> LoadedInput:
     """Read a mesh and an end pose, collecting warnings instead of printing.
 
     Parameters
@@ -65,7 +68,7 @@ def load_input(mesh_path, pose_path, mirror="auto", interface="cli"):
     return load_pose_for(mesh, pose_path, mirror, interface, notes)
 
 
-def load_mesh(mesh_path, interface="cli"):
+def load_mesh(mesh_path: str | os.PathLike[str], interface: str = "cli") -> tuple[Mesh, tuple[str, ...]]:
     """Read and check a mesh alone (the app does, before it asks for the pose).
 
     Parameters
@@ -87,7 +90,8 @@ def load_mesh(mesh_path, interface="cli"):
     return mesh, tuple(notes)
 
 
-def load_pose_for(mesh, pose_path, mirror="auto", interface="cli", mesh_warnings=()):
+def load_pose_for(mesh: Mesh, pose_path: str | os.PathLike[str], mirror: str = "auto", interface: str = "cli",
+                  mesh_warnings: Iterable[str] = ()) -> LoadedInput:
     """Read only a new end pose for an already loaded mesh.
 
     Parameters
@@ -108,7 +112,7 @@ def load_pose_for(mesh, pose_path, mirror="auto", interface="cli", mesh_warnings
     return LoadedInput(mesh, pose, tuple(mesh_warnings) + tuple(notes))
 
 
-def typed_path(current_dir, typed):
+def typed_path(current_dir: str | os.PathLike[str], typed: str) -> Path:
     """The file a name typed into a file dialog means.
 
     An absolute path, or one starting with ``~``, is used as it is (after
@@ -129,7 +133,7 @@ def typed_path(current_dir, typed):
 
 
 @contextmanager
-def collected_warnings(interface="cli"):
+def collected_warnings(interface: str = "cli") -> Iterator[list[str]]:
     """Collect the core's InputWarnings raised in the block instead of printing them.
 
     Reading files, and building interpolators (an ill-conditioned system, a
@@ -145,19 +149,19 @@ def collected_warnings(interface="cli"):
     list of str
         Filled with the warnings' texts when the block ends.
     """
-    notes = []
+    notes: list[str] = []
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", InputWarning)
         yield notes
     notes.extend(worded(w.message, interface) for w in caught if issubclass(w.category, InputWarning))
 
 
-def worded(message, interface="cli"):
+def worded(message: Warning | str, interface: str = "cli") -> str:
     """A warning's text, mirror advice worded for ``interface``."""
     return message.worded(interface) if isinstance(message, MirrorWarning) else str(message)
 
 
-def loaded_from_arrays(mesh, Q, warnings=()):
+def loaded_from_arrays(mesh: Mesh, Q: ArrayLike, warnings: Iterable[str] = ()) -> LoadedInput:
     """A :class:`~app.loading.LoadedInput` for arrays (tests, benchmarks).
 
     Parameters

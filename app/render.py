@@ -28,12 +28,16 @@ bar under them (``shapeinterp render --t``).
 
 from __future__ import annotations
 
+import os
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
+from numpy.typing import ArrayLike
 from PIL import Image, ImageDraw, ImageFont
 
-from ..core import InputError, display_path
+from ..core import Distortion, InputError, display_path
 from ..core.geometry import boundary_edges
 from .colors import COLORS, EDGE_RGB, END_RGB, INVERTED_RGB, START_RGB, ColorScale, measure_extent
 from .limits import WIREFRAME_MAX_TRIANGLES
@@ -60,7 +64,7 @@ SEPARATOR = (200, 200, 200)
 SUPERSAMPLE = 2
 
 
-def _gradient(scale, width, height):
+def _gradient(scale: ColorScale, width: int, height: int) -> Image.Image:
     """The colour bar of ``scale`` as an RGB image, low values on the left."""
     table = scale.table()[:-1, :3]
     index = np.linspace(0, len(table) - 1, max(int(width), 1)).round().astype(np.intp)
@@ -82,7 +86,7 @@ class Panel:
 
     vertices: np.ndarray
     label: str = ""
-    distortion: object = None
+    distortion: Distortion | None = None
 
 
 @dataclass(frozen=True)
@@ -103,7 +107,7 @@ class Texture:
     uv: np.ndarray
 
     @classmethod
-    def read(cls, path, uv):
+    def read(cls, path: str | os.PathLike[str], uv: ArrayLike) -> Texture:
         """Read the image at ``path`` (any format Pillow reads) for coordinates ``uv``.
 
         Raises
@@ -120,7 +124,7 @@ class Texture:
         return cls(image, np.asarray(uv, dtype=np.float64))
 
 
-def wireframe_default(n_faces):
+def wireframe_default(n_faces: int) -> bool:
     """Whether a mesh's wireframe is drawn when the caller does not say.
 
     Parameters
@@ -136,7 +140,7 @@ def wireframe_default(n_faces):
     return int(n_faces) <= WIREFRAME_MAX_TRIANGLES
 
 
-def bounds_of(arrays):
+def bounds_of(arrays: Iterable[ArrayLike]) -> np.ndarray:
     """Joint bounding box of several (n, 2) arrays.
 
     Parameters
@@ -158,7 +162,7 @@ def bounds_of(arrays):
     return box
 
 
-def _font(size):
+def _font(size: float) -> ImageFont.ImageFont | ImageFont.FreeTypeFont:
     try:
         return ImageFont.load_default(size=max(int(size), 6))
     except (TypeError, OSError, ImportError):  # Pillow without FreeType
@@ -200,8 +204,10 @@ class FrameRenderer:
         Who colors a texture's pixels (:class:`app.raster.TexturePainter`).
     """
 
-    def __init__(self, faces, bounds, size, panels=1, scale=None, outlines=(), legend=None, supersample=SUPERSAMPLE,
-                 wireframe=None, texture=None, engine="auto"):
+    def __init__(self, faces: ArrayLike, bounds: ArrayLike, size: tuple[int, int], panels: int = 1,
+                 scale: ColorScale | None = None, outlines: Iterable[ArrayLike] = (), legend: bool | None = None,
+                 supersample: int = SUPERSAMPLE, wireframe: bool | None = None, texture: Texture | None = None,
+                 engine: str = "auto") -> None:
         self.faces = np.ascontiguousarray(faces, dtype=np.int64)
         self._painter = None if texture is None else TexturePainter(self.faces, texture.uv, texture.image,
                                                                     engine=engine)
@@ -224,11 +230,11 @@ class FrameRenderer:
         self._outlines = [self._edge_lines(np.asarray(X, dtype=np.float64), edges) for X in outlines]
 
     @property
-    def image_size(self):
+    def image_size(self) -> tuple[int, int]:
         """(int, int) : width and height of the rendered image."""
         return self.size[0] * self.panels, self.size[1]
 
-    def _fit(self, bounds):
+    def _fit(self, bounds: np.ndarray) -> tuple[float, float, float]:
         """Scale and offsets mapping world (x, y) to supersampled panel pixels, y up."""
         w, h = self.size[0] * self.ss, self.size[1] * self.ss
         margin = 0.04 * min(w, h)
@@ -239,17 +245,17 @@ class FrameRenderer:
         cx, cy = (bounds[:2] + bounds[2:]) / 2
         return s, (left + right) / 2 - s * cx, (top + bottom) / 2 + s * cy
 
-    def _pixels(self, X):
+    def _pixels(self, X: np.ndarray) -> np.ndarray:
         s, ox, oy = self._transform
         out = np.empty_like(X)
         out[:, 0] = ox + s * X[:, 0]
         out[:, 1] = oy - s * X[:, 1]
         return out
 
-    def _edge_lines(self, X, edges):
+    def _edge_lines(self, X: np.ndarray, edges: np.ndarray) -> np.ndarray:
         return self._pixels(X)[edges].reshape(-1, 4)
 
-    def render(self, panels, t=None):
+    def render(self, panels: Sequence[Panel], t: float | None = None) -> Image.Image:
         """Draw one frame.
 
         Parameters
@@ -285,15 +291,16 @@ class FrameRenderer:
                 self._paste_textured(image, panel, i)
         return image
 
-    def _paste_textured(self, image, panel, i):
+    def _paste_textured(self, image: Image.Image, panel: Panel, i: int) -> None:
         """Draw panel ``i`` textured over ``image`` (final size), at the pixels of the supersampled view."""
         w, h = self.size
         P = self._pixels(np.asarray(panel.vertices, dtype=np.float64)) / self.ss
-        layer = self._painter.render(P, (w, h), order=self._draw_order(panel.distortion))
+        painter = cast(TexturePainter, self._painter)  # a textured renderer's
+        layer = painter.render(P, (w, h), order=self._draw_order(panel.distortion))
         box = (i * w, 0, (i + 1) * w, h)
         image.paste(Image.alpha_composite(image.crop(box), Image.fromarray(layer, "RGBA")), box)
 
-    def legend_strip(self, width):
+    def legend_strip(self, width: int) -> Image.Image:
         """The color bar and the inverted swatch alone, to put under several pictures.
 
         Parameters
@@ -310,7 +317,7 @@ class FrameRenderer:
         self._draw_legend(image, ImageDraw.Draw(image), 0)
         return image.reduce(self.ss) if self.ss > 1 else image
 
-    def _draw_panel(self, draw, panel, x0, t):
+    def _draw_panel(self, draw: ImageDraw.ImageDraw, panel: Panel, x0: int, t: float | None) -> None:
         ss = self.ss
         width = max(1, int(round(1.5 * ss)))
         shift = np.array([x0, 0, x0, 0], dtype=np.float64)
@@ -328,7 +335,7 @@ class FrameRenderer:
             tw = draw.textlength(text, font=self._font)
             draw.text((x0 + self.size[0] * ss - pad - tw, pad), text, font=self._font, fill=TEXT_COLOR)
 
-    def _draw_triangles(self, draw, panel, x0):
+    def _draw_triangles(self, draw: ImageDraw.ImageDraw, panel: Panel, x0: int) -> None:
         P = self._pixels(np.asarray(panel.vertices, dtype=np.float64))
         P[:, 0] += x0
         order = self._draw_order(panel.distortion)
@@ -342,13 +349,13 @@ class FrameRenderer:
             for corners, fill in zip(triangles, fills):
                 polygon(corners, fill=fill, outline=fill)
 
-    def _draw_order(self, distortion):
+    def _draw_order(self, distortion: Distortion | None) -> np.ndarray:
         """Triangle indices in drawing order: inverted ones last, so that they stay visible."""
         if distortion is None or not distortion.inverted.any():
             return np.arange(len(self.faces))
         return np.argsort(distortion.inverted, kind="stable")
 
-    def _draw_legend(self, image, draw, top):
+    def _draw_legend(self, image: Image.Image, draw: ImageDraw.ImageDraw, top: int) -> None:
         ss = self.ss
         W = image.size[0]
         u = self._small.size if hasattr(self._small, "size") else 10 * ss
@@ -375,7 +382,7 @@ class FrameRenderer:
                   anchor="lm")
 
 
-def contact_sheet(pictures, columns, legend=None):
+def contact_sheet(pictures: Sequence[Image.Image], columns: int, legend: Image.Image | None = None) -> Image.Image:
     """Pictures of equal size in a grid, row by row, with an optional strip under them.
 
     Parameters
