@@ -78,8 +78,9 @@ def distortion_summary(interp: Interpolator, samples: int) -> dict[str, Any]:
         stands for a value that is not finite (JSON has no infinity).
     """
     summary = interp.distortion_summary(samples)
-    out: dict[str, Any] = {name: {"max": _finite(np.max(summary.max[name])), "mean": _finite(np.mean(summary.mean[name]))}
-           for name in MEASURES}
+    out: dict[str, Any] = {
+        name: {"max": _finite(np.max(summary.max[name])), "mean": _finite(np.mean(summary.mean[name]))}
+        for name in MEASURES}
     out["inverted_max"] = int(summary.inverted.max())
     return out
 

@@ -45,7 +45,8 @@ def default_files() -> tuple[Path, Path]:
     return here / "man.obj", here / "keyframe.txt"
 
 
-def load_input(mesh_path: str | os.PathLike[str], pose_path: str | os.PathLike[str], mirror: str = "auto", interface: str = "cli") -> LoadedInput:
+def load_input(mesh_path: str | os.PathLike[str], pose_path: str | os.PathLike[str], mirror: str = "auto",
+               interface: str = "cli") -> LoadedInput:
     """Read a mesh and an end pose, collecting warnings instead of printing.
 
     Parameters

@@ -8,8 +8,10 @@ from __future__ import annotations
 
 import logging
 import threading
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -25,7 +27,7 @@ LOG = logging.getLogger(__name__)
 SUMMARY_BUDGET = 3_000_000
 
 
-def summary_samples(n_faces, budget=SUMMARY_BUDGET):
+def summary_samples(n_faces: int, budget: int = SUMMARY_BUDGET) -> int:
     """Number of times sampled for a distortion summary of a mesh.
 
     Parameters
@@ -57,8 +59,8 @@ class ExportTask:
         Exception the exporter raises when cancelled.
     """
 
-    job: object
-    exporter: object
+    job: Any
+    exporter: Callable[..., Any]
     cancelled_type: type | None = None
     done: int = 0
     total: int = 0
@@ -70,13 +72,13 @@ class ExportTask:
     _cancel: threading.Event = field(default_factory=threading.Event, repr=False)
     _thread: threading.Thread | None = field(default=None, repr=False)
 
-    def start(self):
+    def start(self) -> ExportTask:
         """Start the worker thread."""
         self._thread = threading.Thread(target=self._run, name="shapeinterp-export", daemon=True)
         self._thread.start()
         return self
 
-    def _run(self):
+    def _run(self) -> None:
         try:
             self.result = Path(self.exporter(self.job, progress=_Progress(self), cancelled=self._cancel.is_set))
         except Exception as exc:  # noqa: BLE001  (any failure is shown to the user)
@@ -85,27 +87,27 @@ class ExportTask:
             else:
                 self.error = str(exc) or type(exc).__name__
 
-    def cancel(self):
+    def cancel(self) -> None:
         """Ask the exporter to stop at the next frame."""
         self._cancel.set()
 
-    def wait(self, timeout=None):
+    def wait(self, timeout: float | None = None) -> bool:
         """Wait for the worker; True if it finished."""
         if self._thread is not None:
             self._thread.join(timeout)
         return not self.running
 
     @property
-    def running(self):
+    def running(self) -> bool:
         """bool : the worker is still running."""
         return self._thread is not None and self._thread.is_alive()
 
     @property
-    def fraction(self):
+    def fraction(self) -> float:
         """float : progress in [0, 1]."""
         return self.done / self.total if self.total else 0.0
 
-    def message(self):
+    def message(self) -> str:
         """str : one line for the dialog."""
         if self.running and self.stage == "encoding":
             return f"encoding the {str(getattr(self.job, 'format', '')).upper()} ({self.total} frames drawn)..."
@@ -121,17 +123,17 @@ class ExportTask:
 class _Progress:
     """The exporter's progress callback for a task: ``(done, total)`` per frame, then ``stage("encoding")``."""
 
-    def __init__(self, task):
+    def __init__(self, task: ExportTask) -> None:
         self._task = task
 
-    def __call__(self, done, total):
+    def __call__(self, done: int, total: int) -> None:
         self._task.done, self._task.total = int(done), int(total)
 
-    def stage(self, name):
+    def stage(self, name: str) -> None:
         self._task.stage = str(name)
 
 
-def coarse_to_fine(n):
+def coarse_to_fine(n: int) -> list[list[int]]:
     """Indices 0..n-1 in rounds that halve the spacing: the ends, the middle, the quarters, ...
 
     Parameters
@@ -179,18 +181,18 @@ class SummaryProgress:
         and at 100, over both methods.
     """
 
-    summaries: dict
+    summaries: dict[str, DistortionSummary]
     done: int
     total: int
-    extents: dict
-    peaks: dict
+    extents: dict[str, np.ndarray]
+    peaks: dict[str, np.ndarray]
 
     @property
-    def complete(self):
+    def complete(self) -> bool:
         """bool : every time has been sampled."""
         return self.done >= self.total
 
-    def scale(self, color):
+    def scale(self, color: str) -> ColorScale:
         """The colour scale fitted to every sample so far (:meth:`app.colors.ColorScale.fitted`)."""
         if color == "plain":
             return ColorScale("plain")
@@ -213,18 +215,19 @@ class SummaryTask:
         Called with no arguments after each round of samples.
     """
 
-    def __init__(self, background=False, on_done=None):
+    def __init__(self, background: bool = False, on_done: Callable[[], object] | None = None) -> None:
         self.background = bool(background)
         self._on_done = on_done or (lambda: None)
-        self._samples = {}  # method -> {t index: (t, one-sample summary)}
-        self._extents = []  # (extent per colour, peak per colour) per sample and method
-        self._progress = None
+        self._samples: dict[str, dict[int, DistortionSummary]] = {}  # method -> {t index: one-sample summary}
+        # (extent per colour, peak per colour) per sample and method
+        self._extents: list[tuple[dict[str, float], dict[str, float]]] = []
+        self._progress: SummaryProgress | None = None
         self._total = 0
         self._generation = 0
         self._lock = threading.Lock()
         self._ready = threading.Condition(self._lock)
 
-    def start(self, interpolators, samples, span=(0.0, 1.0)):
+    def start(self, interpolators: Mapping[str, Any], samples: int, span: tuple[float, float] = (0.0, 1.0)) -> None:
         """(Re)compute the summaries.
 
         Parameters
@@ -247,7 +250,8 @@ class SummaryTask:
         else:
             self._compute(generation, interpolators, int(samples), span)
 
-    def _compute(self, generation, interpolators, samples, span):
+    def _compute(self, generation: int, interpolators: Mapping[str, Any], samples: int,
+                 span: tuple[float, float]) -> None:
         ts = np.linspace(float(span[0]), float(span[1]), samples)
         colors = [c for c in COLORS if c != "plain"]
         for batch in coarse_to_fine(samples):
@@ -273,7 +277,7 @@ class SummaryTask:
                 self._ready.notify_all()
             self._on_done()
 
-    def progress(self):
+    def progress(self) -> SummaryProgress | None:
         """The summaries so far, or None before the first round.
 
         Returns
@@ -285,7 +289,7 @@ class SummaryTask:
                 self._progress = self._snapshot()
             return self._progress
 
-    def _snapshot(self):
+    def _snapshot(self) -> SummaryProgress:
         summaries = {method: _joined([done[i] for i in sorted(done)]) for method, done in self._samples.items()}
         colors = self._extents[0][0].keys()
         return SummaryProgress(
@@ -294,7 +298,7 @@ class SummaryTask:
             {c: np.array([e[1][c] for e in self._extents]) for c in colors},
         )
 
-    def result(self, wait=0.0):
+    def result(self, wait: float = 0.0) -> dict[str, DistortionSummary] | None:
         """The complete summaries, or None while they are being computed.
 
         Parameters
@@ -306,7 +310,7 @@ class SummaryTask:
         -------
         dict of str to core.DistortionSummary or None
         """
-        def complete():
+        def complete() -> bool:
             return all(len(done) >= self._total for done in self._samples.values()) and bool(self._samples)
 
         with self._lock:
@@ -319,7 +323,7 @@ class SummaryTask:
             return self._progress.summaries
 
 
-def _joined(parts):
+def _joined(parts: Sequence[DistortionSummary]) -> DistortionSummary:
     """One DistortionSummary from one-sample summaries in order of t."""
     return DistortionSummary(
         np.concatenate([p.t for p in parts]),

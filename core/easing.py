@@ -123,11 +123,13 @@ def _out_of(ease_in: Curve) -> Curve:
     return lambda u: 1 - ease_in(1 - u)
 
 
-_INS: dict[str, Curve] = {"Sine": _sine_in, "Quad": _power(2), "Cubic": _power(3), "Quart": _power(4), "Quint": _power(5),
-        "Expo": _expo_in, "Circ": _circ_in, "Back": _back_in, "Elastic": _elastic_in,
-        "Bounce": lambda u: 1 - _bounce_out(1 - u)}
-_IN_OUTS: dict[str, Curve] = {"Sine": lambda u: (1 - np.cos(math.pi * u)) / 2, "Expo": _expo_in_out, "Back": _back_in_out,
-            "Elastic": _elastic_in_out, "Bounce": _bounce_in_out}
+_INS: dict[str, Curve] = {
+    "Sine": _sine_in, "Quad": _power(2), "Cubic": _power(3), "Quart": _power(4), "Quint": _power(5),
+    "Expo": _expo_in, "Circ": _circ_in, "Back": _back_in, "Elastic": _elastic_in,
+    "Bounce": lambda u: 1 - _bounce_out(1 - u)}
+_IN_OUTS: dict[str, Curve] = {
+    "Sine": lambda u: (1 - np.cos(math.pi * u)) / 2, "Expo": _expo_in_out, "Back": _back_in_out,
+    "Elastic": _elastic_in_out, "Bounce": _bounce_in_out}
 _CURVES: dict[str, Curve] = {"linear": lambda u: u, "hold": lambda u: np.zeros_like(u)}
 for _family, _ease_in in _INS.items():
     _CURVES[f"easeIn{_family}"] = _ease_in

@@ -44,7 +44,8 @@ class RestTriangles:
         Signed areas of the start triangles scaled by ``scale``.
     """
 
-    def __init__(self, P: np.ndarray, F: np.ndarray, areas: np.ndarray | None = None, scale: float | None = None) -> None:
+    def __init__(self, P: np.ndarray, F: np.ndarray, areas: np.ndarray | None = None,
+                 scale: float | None = None) -> None:
         self.F = F
         self.scale = unit_scale(P) if scale is None else float(scale)
         E = edge_matrices(P, F)

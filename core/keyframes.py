@@ -256,7 +256,8 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem[Seque
             return tuple(as_integer(v, f"turns[{j}]", -MAX_TURNS, MAX_TURNS) for j, v in enumerate(turns))
         return (as_integer(turns, "turns", -MAX_TURNS, MAX_TURNS),) * segments
 
-    def with_keys(self, keys: Sequence[KeyLike] | None = None, interpolation: str | None = None, stretch: str | None = None,
+    def with_keys(self, keys: Sequence[KeyLike] | None = None, interpolation: str | None = None,
+                  stretch: str | None = None,
                   turns: int | Sequence[int] | None = None) -> KeyframeInterpolator:
         """A sequence with other keys (or interpolation, stretch, turns) and this one's factorization.
 

@@ -363,8 +363,8 @@ def _faces_with_texture(arr: UInt8Array, starts: IntArray, ends: IntArray,
     return np.ascontiguousarray(table[:, 0::k + 1]), np.ascontiguousarray(table[:, 1::k + 1])
 
 
-def _texture_fast(arr: UInt8Array, starts: IntArray, ends: IntArray, is_vt: BoolArray, is_f: BoolArray, line_no: IntArray,
-                  shape: tuple[int, ...], tex: IntArray | None = None) -> TextureLines | None:
+def _texture_fast(arr: UInt8Array, starts: IntArray, ends: IntArray, is_vt: BoolArray, is_f: BoolArray,
+                  line_no: IntArray, shape: tuple[int, ...], tex: IntArray | None = None) -> TextureLines | None:
     """``(uvt, vt lines, texture corners, None, None)`` of whole-file numpy parsing, or None.
 
     None (the exact parser decides) for anything but ``vt u v [w]`` lines

@@ -43,7 +43,8 @@ def as_time(t: object, name: str = "t") -> float:
     try:
         value = float(t)  # type: ignore[arg-type]
     except OverflowError:  # an int beyond float64
-        raise ArrayError(f"{name} must be finite, got an integer of {len(str(abs(int(cast(numbers.Integral, t)))))} digits") from None
+        digits = len(str(abs(int(cast(numbers.Integral, t)))))
+        raise ArrayError(f"{name} must be finite, got an integer of {digits} digits") from None
     if not np.isfinite(value):
         raise ArrayError(f"{name} must be finite, got {value}")
     return value
