@@ -13,8 +13,10 @@ import math
 import re
 import sys
 from pathlib import Path
+from typing import NoReturn
 
 from ...core import INTERPOLATIONS, METHODS, MIRROR_CHOICES, WEIGHTS, AnchorError, parse_anchor
+from ...core.anchor import Anchor
 from ..limits import FPS, FRAMES, SAMPLES, SIDE, TURNS, Range
 from ..logs import LEVELS, PREFIX
 
@@ -37,11 +39,11 @@ class UsageError(Exception):
 class ArgumentParser(argparse.ArgumentParser):
     """An argument parser that raises :class:`UsageError` instead of printing usage and exiting."""
 
-    def error(self, message):
+    def error(self, message: str) -> NoReturn:
         raise UsageError(f"{message} (see '{self.prog} --help')")
 
 
-def fail(message, code):
+def fail(message: str, code: int) -> int:
     """Print ``shapeinterp: error: message`` on stderr; return ``code``."""
     print(f"{PROG}: error: {message}", file=sys.stderr)
     return code
@@ -50,7 +52,7 @@ def fail(message, code):
 # ----------------------------------------------------------------------------- option types
 
 
-def whole(text, what, limits):
+def whole(text: str, what: str, limits: Range) -> int:
     """A whole number of ``what`` within ``limits`` (an :class:`app.limits.Range`)."""
     try:
         value = int(text)
@@ -61,24 +63,24 @@ def whole(text, what, limits):
     return value
 
 
-def frames(text):
+def frames(text: str) -> int:
     """``--frames``."""
     return whole(text, "frames", FRAMES)
 
 
-def samples(text):
+def samples(text: str) -> int:
     """``--samples``."""
     return whole(text, "samples", SAMPLES)
 
 
-def turns(text):
+def turns(text: str) -> int:
     """``--turns``."""
     return whole(text, "turns", TURNS)
 
 
-def times(text):
+def times(text: str) -> list[float]:
     """One or more comma-separated times for ``--t`` (their range is checked with the inputs)."""
-    found = []
+    found: list[float] = []
     for part in text.split(","):
         try:
             t = float(part)
@@ -90,12 +92,12 @@ def times(text):
     return found
 
 
-def key_time(text):
+def key_time(text: str) -> float:
     """One of ``--times``: a key's time in seconds."""
     return number(text, FINITE, "a time in seconds")
 
 
-def size(text):
+def size(text: str) -> tuple[int, int]:
     """``--size WxH`` (or ``N`` for a square) in pixels."""
     match = re.fullmatch(r"\s*(\d+)\s*(?:[xX*]\s*(\d+))?\s*", text)
     if not match:
@@ -107,12 +109,12 @@ def size(text):
     return w, h
 
 
-def fps(text):
+def fps(text: str) -> float:
     """``--fps``."""
     return number(text, FPS, f"frames per second in {FPS.describe()}")
 
 
-def number(text, allowed, what):
+def number(text: str, allowed: Range, what: str) -> float:
     """A number within ``allowed`` (an :class:`app.limits.Range`), ``what`` describing it."""
     try:
         value = float(text)
@@ -123,12 +125,12 @@ def number(text, allowed, what):
     return value
 
 
-def color(text):
+def color(text: str) -> str:
     """``--color``: a colouring, ``area`` accepted for ``area_ratio``."""
     return {"area": "area_ratio"}.get(text, text)
 
 
-def anchor(text):
+def anchor(text: str) -> Anchor:
     """``--anchor K|centroid``."""
     try:
         return parse_anchor(text)
@@ -139,7 +141,7 @@ def anchor(text):
 # ----------------------------------------------------------------------------- shared options
 
 
-def add_globals(parser, suppress):
+def add_globals(parser: argparse.ArgumentParser, suppress: bool) -> None:
     """``--log-level`` and ``--mirror``; in subcommands they only override when given."""
     parser.add_argument("--log-level", choices=LEVELS, default=argparse.SUPPRESS if suppress else "warning",
                         help="messages to show on stderr (default: warning); debug also shows tracebacks")
@@ -148,7 +150,7 @@ def add_globals(parser, suppress):
                         "(default), never keeps it, flip-y / flip-x reflect it")
 
 
-def add_inputs(parser):
+def add_inputs(parser: argparse.ArgumentParser) -> None:
     """The input files (MESH POSE, a sequence, or a scene) and the options of a sequence."""
     parser.add_argument("inputs", metavar="FILE", type=Path, nargs="+",
                         help="MESH POSE: start mesh (OBJ) and end pose (keyframe .txt 'x y' per line, or OBJ); more poses, "
@@ -162,7 +164,7 @@ def add_inputs(parser):
                         help="how a sequence joins its keys (default: the scene's, else piecewise)")
 
 
-def add_interp(parser, method=True):
+def add_interp(parser: argparse.ArgumentParser, method: bool = True) -> None:
     """``--method`` (unless ``method`` is false), ``--anchor``, ``--weights``, ``--turns``."""
     if method:
         parser.add_argument("--method", choices=METHODS, default=None,
@@ -177,7 +179,7 @@ def add_interp(parser, method=True):
                         "(default: 0, angles in (-180, 180] degrees)")
 
 
-def add_output(parser, what, out_help):
+def add_output(parser: argparse.ArgumentParser, what: str, out_help: str) -> None:
     """The options that ``render`` and ``export`` share."""
     add_inputs(parser)
     add_globals(parser, suppress=True)
@@ -190,7 +192,7 @@ def add_output(parser, what, out_help):
                         help="no progress bar (it is shown only on a terminal, for runs longer than a second)")
 
 
-def add_version(parser):
+def add_version(parser: argparse.ArgumentParser) -> None:
     """``--version``: the installed version."""
     try:
         version = importlib.metadata.version("shapeinterp")

@@ -12,6 +12,7 @@ import argparse
 import logging
 import os
 import sys
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from ...core import AnchorError, ArrayError, InputError
@@ -37,7 +38,7 @@ _KEPT = {"none": "no output was written", "old": "the old output is kept"}
 _LOG = logging.getLogger(__name__)
 
 
-def build_parsers():
+def build_parsers() -> tuple[ArgumentParser, ArgumentParser]:
     """The parser of the commands and that of the app.
 
     Returns
@@ -70,7 +71,7 @@ def build_parsers():
     return commands, app
 
 
-def first_word(argv):
+def first_word(argv: Sequence[str]) -> str | None:
     """The first word that is not an option or an option's value, or None."""
     i = 0
     while i < len(argv):
@@ -86,19 +87,19 @@ def first_word(argv):
     return None
 
 
-def is_command(argv):
+def is_command(argv: Sequence[str]) -> bool:
     """True if the first word that is not an option names a command."""
     return first_word(argv) in SUBCOMMANDS
 
 
-def _unknown_command(word):
+def _unknown_command(word: str | None) -> str | None:
     """``word`` if it is neither a command nor the app's mesh (an existing file, or path-like: a '/' or a '.')."""
     if word is None or word in SUBCOMMANDS or Path(word).exists():
         return None
     return None if "/" in word or os.sep in word or "." in word else word
 
 
-def _parse_app(app, argv):
+def _parse_app(app: ArgumentParser, argv: Sequence[str]) -> argparse.Namespace:
     """The app's arguments; an unknown command word is refused first, whatever follows it."""
     word = _unknown_command(first_word(argv))
     if word is not None:
@@ -107,7 +108,7 @@ def _parse_app(app, argv):
     return app.parse_args(argv)
 
 
-def sort_inputs(args):
+def sort_inputs(args: argparse.Namespace) -> argparse.Namespace:
     """Sort the positional words: ``MESH POSE`` (today's two poses), or a sequence (``args.mesh`` None).
 
     For two poses ``args.mesh`` and ``args.pose`` are set, the options take
@@ -138,7 +139,7 @@ def sort_inputs(args):
     return args
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line.
 
     Parameters
@@ -172,7 +173,7 @@ def main(argv=None):
             return _guarded(handler, args, debug=args.log_level == "debug")
 
 
-def _guarded(handler, args, debug):
+def _guarded(handler: Callable[[argparse.Namespace], int], args: argparse.Namespace, debug: bool) -> int:
     """Run a command, turning every failure into one stderr line and an exit code."""
     try:
         return handler(args)
@@ -204,7 +205,7 @@ def _guarded(handler, args, debug):
         return fail(f"{type(exc).__name__}: {message}{hint}", EXIT_FAILURE)
 
 
-def _interrupted(exc):
+def _interrupted(exc: BaseException) -> str:
     """The message of an interrupted run: which output (none, the old, the new) is under the target's name."""
     signum = getattr(exc, "signum", None)
     said = "interrupted" if signum in (None, signals.signal.SIGINT) else f"interrupted by {signals.signal_name(signum)}"
@@ -212,7 +213,7 @@ def _interrupted(exc):
     return f"{said} after the new output was in place" if state == "new" else f"{said}; {_KEPT[state]}"
 
 
-def _silence_stdout():
+def _silence_stdout() -> None:
     """Point stdout at the null device so that the exit flush cannot fail again."""
     try:
         devnull = os.open(os.devnull, os.O_WRONLY)

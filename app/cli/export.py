@@ -7,6 +7,9 @@
 
 from __future__ import annotations
 
+import argparse
+from typing import Any
+
 from .arguments import add_output
 from .jobs import run_job
 
@@ -16,7 +19,7 @@ __all__ = ["add_parser", "run", "FRAME_FORMATS"]
 FRAME_FORMATS = ("obj", "txt", "json")
 
 
-def add_parser(sub):
+def add_parser(sub: Any) -> None:  # sub: the subcommands' argparse action
     """Add the ``export`` command to the command line's subparsers.
 
     Parameters
@@ -36,7 +39,7 @@ def add_parser(sub):
     return parser
 
 
-def run(args):
+def run(args: argparse.Namespace) -> int:
     """Run ``shapeinterp export``.
 
     Returns

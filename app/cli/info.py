@@ -8,7 +8,9 @@
 
 from __future__ import annotations
 
+import argparse
 import json
+from typing import Any
 
 from ..info import format_info, info_report
 from ..limits import SAMPLES
@@ -19,7 +21,7 @@ from .arguments import EXIT_OK, add_globals, add_inputs, add_interp, samples
 __all__ = ["add_parser", "run"]
 
 
-def add_parser(sub):
+def add_parser(sub: Any) -> None:  # sub: the subcommands' argparse action
     """Add the ``info`` command to the command line's subparsers.
 
     Parameters
@@ -42,7 +44,7 @@ def add_parser(sub):
     return parser
 
 
-def run(args):
+def run(args: argparse.Namespace) -> int:
     """Run ``shapeinterp info``: print the report (a table, or JSON with ``--json``).
 
     Returns

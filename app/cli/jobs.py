@@ -8,15 +8,18 @@ then the encoding of a GIF or MP4 as its own stage; nothing with
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import logging
 import sys
 import time
+from collections.abc import Iterable
 from pathlib import Path
+from typing import Any, Literal, TextIO
 
 from tqdm import tqdm
 
-from ...core import display_path
+from ...core import Mesh, display_path
 from ..export import ExportJob, export_animation
 from ..limits import PROGRESS_DELAY_S
 from ..loading import load_input
@@ -47,15 +50,15 @@ class Progress:
     enabled : bool
     """
 
-    def __init__(self, label, enabled):
+    def __init__(self, label: str, enabled: bool) -> None:
         self.label, self.enabled = label, enabled
         self._start = time.monotonic()
-        self._bars = []
+        self._bars: list[Any] = []  # tqdm bars
 
-    def _elapsed(self):
+    def _elapsed(self) -> float:
         return time.monotonic() - self._start
 
-    def __call__(self, done, total):
+    def __call__(self, done: int, total: int) -> None:
         """``progress(done, total)`` of :func:`app.export.export_animation`: frames done."""
         if not self.enabled:
             return
@@ -65,7 +68,7 @@ class Progress:
         bar = self._bars[0]
         bar.update(done - bar.n)
 
-    def stage(self, name):
+    def stage(self, name: str) -> None:
         """``progress.stage(name)`` of :func:`app.export.export_animation`: a stage after the frames."""
         if not self.enabled or self._elapsed() < PROGRESS_DELAY_S:
             return
@@ -73,33 +76,33 @@ class Progress:
         self._bars.append(tqdm(total=None, desc=f"{self.label}: {name}", file=sys.stderr, leave=False,
                                bar_format="{desc} (frames done, writing the file) {elapsed}"))
 
-    def close(self):
+    def close(self) -> None:
         """Erase the bars."""
         for bar in self._bars:
             bar.close()
 
-    def __enter__(self):
+    def __enter__(self) -> Progress:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> Literal[False]:
         self.close()
         return False
 
 
-def _isatty(stream):
+def _isatty(stream: TextIO) -> bool:
     try:
         return stream.isatty()
     except (AttributeError, ValueError):
         return False
 
 
-def log_warnings(messages):
+def log_warnings(messages: Iterable[str]) -> None:
     """Log each message as a warning (``shapeinterp: warning: ...`` on stderr)."""
     for message in messages:
         _LOG.warning("%s", message)
 
 
-def run_job(args, fmt, label):
+def run_job(args: argparse.Namespace, fmt: str, label: str) -> int:
     """Render or export what ``args`` (already sorted by :func:`app.cli.dispatch.sort_inputs`) describe.
 
     Parameters
@@ -143,7 +146,7 @@ def run_job(args, fmt, label):
     return EXIT_OK
 
 
-def texture(args, mesh):
+def texture(args: argparse.Namespace, mesh: Mesh) -> Texture | None:
     """The ``--texture`` image with the mesh's texture coordinates, or None without the option."""
     path = getattr(args, "texture", None)
     if path is None:

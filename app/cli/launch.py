@@ -6,6 +6,7 @@ window opens; Dear PyGui is imported only when the window is started.
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 from ...core import read_scene
@@ -16,14 +17,14 @@ from .arguments import EXIT_FAILURE, EXIT_OK, PROG, UsageError, fail
 __all__ = ["add_arguments", "run"]
 
 
-def add_arguments(parser):
+def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The app's positional words: ``MESH`` (or a scene file) and ``POSE``."""
     parser.add_argument("mesh", metavar="MESH", nargs="?", type=Path,
                         help="start mesh (OBJ), or a scene file (SCENE.json) alone")
     parser.add_argument("pose", metavar="POSE", nargs="?", type=Path, help="end pose (keyframe .txt or OBJ)")
 
 
-def run(args):
+def run(args: argparse.Namespace) -> int:
     """Open the app on ``args.mesh`` and ``args.pose``, a scene, or the bundled example.
 
     Returns

@@ -26,6 +26,7 @@ import logging
 import math
 import os
 from pathlib import Path
+from typing import Any, cast
 
 from ...core import OptionError, display_path
 from ...core.drawing import AUTO_SIMPLIFY_MAX_PX
@@ -56,7 +57,7 @@ TOLERANCE = Range(0, 1000)
 MIN_PART = Range(0, 1e12)
 
 
-def _number(text, what, limits):
+def _number(text: str, what: str, limits: Range) -> float:
     try:
         value = float(text)
     except ValueError:
@@ -66,16 +67,16 @@ def _number(text, what, limits):
     return value
 
 
-def _simplify(text):
+def _simplify(text: str) -> float | None:
     """``--simplify``: pixels, or ``auto`` (None)."""
     return None if text.strip().lower() == "auto" else _number(text, "pixels or 'auto'", TOLERANCE)
 
 
-def _triangles(text):
+def _triangles(text: str) -> int:
     return whole(text, "triangles", TRIANGLES)
 
 
-def _background(text):
+def _background(text: str) -> str:
     """``--background``: ``auto``, or a colour ``#rrggbb`` to key out."""
     if text.strip().lower() == "auto":
         return "auto"
@@ -86,7 +87,7 @@ def _background(text):
     return text
 
 
-def _area(text):
+def _area(text: str) -> float:
     try:
         value = float(text)
     except ValueError:
@@ -96,7 +97,7 @@ def _area(text):
     return value
 
 
-def add_parser(sub):
+def add_parser(sub: Any) -> None:  # sub: the subcommands' argparse action
     """Add the ``mesh`` command to the command line's subparsers.
 
     Parameters
@@ -146,7 +147,7 @@ def add_parser(sub):
     return parser
 
 
-def run(args):
+def run(args: argparse.Namespace) -> int:
     """Run ``shapeinterp mesh``: trace, mesh, write the OBJ and its MTL.
 
     Returns
@@ -173,8 +174,9 @@ def run(args):
                                   min_part=args.min_part, background=args.background, flatten=args.flatten)
     for note in notes:
         _LOG.warning("%s", note)
+    image = cast(str, mesh.image)  # mesh_to_files names the texture
     print(f"{PREFIX}: wrote {display_path(out)} ({mesh.n_vertices} vertices, {mesh.n_faces} triangles, "
           f"{mesh.components()[1]} part{'s' * (mesh.components()[1] > 1)}) and {display_path(mtl.name)} "
-          f"(image {display_path(mesh.image)}"
-          f"{', painted from the SVG' if os.fspath(mesh.image) != os.fspath(args.image) else ''})")
+          f"(image {display_path(image)}"
+          f"{', painted from the SVG' if os.fspath(image) != os.fspath(args.image) else ''})")
     return 0

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import Any
 
 from ..export import format_for_path
 from ..limits import FPS, SIDE, TIME, TIMES, WIREFRAME_MAX_TRIANGLES
@@ -20,7 +21,7 @@ from .jobs import MESH_IMAGE, run_job
 __all__ = ["add_parser", "run"]
 
 
-def add_parser(sub):
+def add_parser(sub: Any) -> None:  # sub: the subcommands' argparse action
     """Add the ``render`` command to the command line's subparsers.
 
     Parameters
@@ -63,7 +64,7 @@ def add_parser(sub):
     return parser
 
 
-def run(args):
+def run(args: argparse.Namespace) -> int:
     """Run ``shapeinterp render``.
 
     Returns
