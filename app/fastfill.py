@@ -21,23 +21,29 @@ disk where it can.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any, TypeVar, cast
+
 import numba
 import numpy as np
 
 __all__ = ["paint", "clear", "shade_bilinear", "warm"]
 
+#: A function compiled by :func:`_jit` (called as it is).
+Kernel = TypeVar("Kernel", bound=Callable[..., Any])
 
-def _jit(function):
+
+def _jit(function: Kernel) -> Kernel:
     """``numba.njit`` with numba's on-disk cache, or without it where numba finds nowhere to write one (a
     read-only install and no writable home: it refuses ``cache=True`` then, and the kernels are compiled
     anew in each process)."""
     try:
-        return numba.njit(cache=True, nogil=True)(function)
+        return cast(Kernel, numba.njit(cache=True, nogil=True)(function))
     except RuntimeError:  # "cannot cache function ...: no locator available for file ..."
-        return numba.njit(nogil=True)(function)
+        return cast(Kernel, numba.njit(nogil=True)(function))
 
 
-def clear(pixels, lo, hi):
+def clear(pixels: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> None:
     """Zero the pixels that earlier paints touched, row by row (``lo[r]:hi[r]`` of row ``r``), and forget them.
 
     Parameters
@@ -54,7 +60,8 @@ def clear(pixels, lo, hi):
     _clear_rows(pixels, lo, hi)
 
 
-def paint(S, F, width, height, pixels, lo, hi, colors=None, maps=None, texture=None):
+def paint(S: np.ndarray, F: np.ndarray, width: int, height: int, pixels: np.ndarray, lo: np.ndarray, hi: np.ndarray, colors: np.ndarray | None = None,
+          maps: np.ndarray | None = None, texture: np.ndarray | None = None) -> None:
     """Paint triangles in face order, each in its color or with a texture, over a cleared buffer.
 
     Parameters
@@ -106,7 +113,7 @@ def paint(S, F, width, height, pixels, lo, hi, colors=None, maps=None, texture=N
 _NO_COLORS, _NO_MAPS, _NO_TEXELS = np.zeros((0, 4), np.float32), np.zeros((0, 2, 3)), np.zeros((0, 4), np.uint8)
 
 
-def _is_buffer(pixels, lo, hi, width, height):
+def _is_buffer(pixels: object, lo: np.ndarray, hi: np.ndarray, width: int, height: int) -> bool:
     """Whether ``pixels``, ``lo`` and ``hi`` are a (height * width, 4) float32 buffer and its row extents."""
     return (isinstance(pixels, np.ndarray) and pixels.shape == (width * height, 4) and pixels.dtype == np.float32
             and pixels.flags.c_contiguous and pixels.flags.writeable
@@ -115,7 +122,8 @@ def _is_buffer(pixels, lo, hi, width, height):
             and (height == 0 or (lo.min() >= 0 and hi.max() <= width)))
 
 
-def shade_bilinear(index, face, maps, columns, texture):
+def shade_bilinear(index: np.ndarray, face: np.ndarray, maps: np.ndarray, columns: int,
+                   texture: np.ndarray) -> np.ndarray:
     """Bilinearly filtered texture colors of pixels, as ``app.raster.sample_bilinear`` then straight alpha.
 
     The textured pictures of ``render --texture`` (:class:`app.raster.TexturePainter`): the numpy
@@ -151,7 +159,7 @@ def shade_bilinear(index, face, maps, columns, texture):
     return out
 
 
-def warm():
+def warm() -> None:
     """Compile the kernels, or load them from numba's cache, by painting one triangle each way (about 0.2 s
     from the cache, a second or two without)."""
     pixels = np.zeros((4, 4), np.float32)

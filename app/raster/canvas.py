@@ -4,12 +4,16 @@ buffer that the window shows as a GPU texture.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any, cast
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ...core.errors import ArrayError
 from ...core.mesh import as_faces
-from .draw import as_items, compose_into, premultiplied, take_rows
-from .engine import Boundary, rasterize_checked
+from .draw import Shader, as_items, compose_into, premultiplied, take_rows
+from .engine import Boundary, Raster, rasterize_checked
 from .engines import compiled_fill, fill_engine
 from .spans import affine_maps, as_points
 from .texture import checked_texture, checked_uv, texture_shader
@@ -47,7 +51,8 @@ class CanvasFill:
         ``engine="numba"`` without numba.
     """
 
-    def __init__(self, width, height, downscale=1, antialias=False, engine="auto"):
+    def __init__(self, width: int, height: int, downscale: int = 1, antialias: bool = False,
+                 engine: str = "auto") -> None:
         #: str : "numba" or "numpy", who paints flat colors and nearest texels (:func:`fill_engine`).
         self.engine = fill_engine(engine)
         self.downscale = max(int(downscale), 1)
@@ -59,19 +64,22 @@ class CanvasFill:
         self.buffer = np.zeros(self.h * self.w * 4, dtype=np.float32)
         self._painted = np.empty(0, np.int64)  # what the numpy passes painted last
         self._ranks = np.full(self.h * self.w, -1, dtype=np.int32)  # scratch of rasterize_checked, kept all -1
-        self._fast = compiled_fill() if self.engine == "numba" else None  # the compiled loop's module
+        self._fast: Any = compiled_fill() if self.engine == "numba" else None  # the compiled loop's module
         self._rows = (np.full(self.h, self.w, np.int64), np.zeros(self.h, np.int64))  # extent the compiled loop painted
-        self._texture = None
-        self._faces = self._boundary = self._points = None
+        self._texture: dict[str, np.ndarray] | None = None
+        self._faces: object = None
+        self._boundary: Boundary | None = None
+        self._points: int | None = None
 
-    def _checked(self, F, n):
+    def _checked(self, F: np.ndarray, n: int) -> np.ndarray:
         if F is not self._faces or n != self._points:  # validated once per mesh and point count, not per frame
             self._faces, self._points = F, n
             self._checked_faces = as_faces(F, n)
             self._boundary = Boundary.of(self._checked_faces)
         return self._checked_faces
 
-    def _paint(self, screen_points, F, shader, compiled=None):
+    def _paint(self, screen_points: ArrayLike, F: np.ndarray, shader: Callable[[Raster], Shader],
+               compiled: Callable[[np.ndarray, np.ndarray, np.ndarray], None] | None = None) -> None:
         """Clear the last paint, then paint with ``compiled(S, F, pixels)`` (the fast engine) or the numpy
         passes and ``shader(raster)``."""
         P = as_points(screen_points)
@@ -92,7 +100,7 @@ class CanvasFill:
         finally:
             self._ranks[raster.index] = -1  # the scratch image is all -1 again for the next paint, come what may
 
-    def paint_faces(self, screen_points, F, face_rgba):
+    def paint_faces(self, screen_points: ArrayLike, F: np.ndarray, face_rgba: ArrayLike) -> None:
         """Paint each face in its color.
 
         Parameters
@@ -110,13 +118,13 @@ class CanvasFill:
         self._paint(screen_points, F, lambda raster: (lambda face, index: take_rows(colors, face)),
                     lambda S, F, pixels: self._fast.paint(S, F, self.w, self.h, pixels, *self._rows, colors=colors))
 
-    def set_texture(self, texture):
+    def set_texture(self, texture: ArrayLike) -> None:
         """Use ``texture`` ((H, W, 4) uint8 RGBA, straight alpha) for :meth:`paint_texture`."""
-        texture = checked_texture(texture)
-        self._texture = {"nearest": np.ascontiguousarray(texture, dtype=np.float32) * np.float32(1 / 255),
-                         "bilinear": premultiplied(texture), "bytes": np.ascontiguousarray(texture)}
+        image = checked_texture(texture)
+        self._texture = {"nearest": np.ascontiguousarray(image, dtype=np.float32) * np.float32(1 / 255),
+                         "bilinear": premultiplied(image), "bytes": np.ascontiguousarray(image)}
 
-    def paint_texture(self, screen_points, F, uv, filter="nearest"):
+    def paint_texture(self, screen_points: ArrayLike, F: np.ndarray, uv: ArrayLike, filter: str = "nearest") -> None:
         """Paint the texture of :meth:`set_texture` mapped by per-vertex ``uv`` (n, 2) (see the module).
 
         Parameters
@@ -127,11 +135,12 @@ class CanvasFill:
         filter : {"nearest", "bilinear"}
             The texel under each pixel (fastest), or bilinear filtering.
         """
-        texture = self._texture[filter]
+        textures = cast("dict[str, np.ndarray]", self._texture)  # set by set_texture (None: a TypeError here)
+        texture = textures[filter]
 
-        def compiled(S, F, pixels):
+        def compiled(S: np.ndarray, F: np.ndarray, pixels: np.ndarray) -> None:
             maps = affine_maps(S, F, checked_uv(uv, len(S))[F])
-            self._fast.paint(S, F, self.w, self.h, pixels, *self._rows, maps=maps, texture=self._texture["bytes"])
+            self._fast.paint(S, F, self.w, self.h, pixels, *self._rows, maps=maps, texture=textures["bytes"])
 
         self._paint(screen_points, F,
                     lambda raster: texture_shader(raster, texture, uv, np.float32, nearest=filter == "nearest"),

@@ -6,12 +6,20 @@ float32, which is what filtering and averaging need.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
+from numpy.typing import ArrayLike, DTypeLike
+
+from .engine import Boundary, Raster
+
+#: ``shade(face, index)``: the colors of the samples ``index`` covered by ``face``.
+Shader = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 __all__ = ["fill_faces", "shaded_picture", "compose_into", "as_items", "take_rows", "premultiplied", "straight"]
 
 
-def fill_faces(raster, face_rgba, boundary=None):
+def fill_faces(raster: Raster, face_rgba: ArrayLike, boundary: Boundary | None = None) -> np.ndarray:
     """A picture of flat-colored triangles.
 
     Parameters
@@ -32,7 +40,7 @@ def fill_faces(raster, face_rgba, boundary=None):
     return shaded_picture(raster, lambda face, index: take_rows(colors, face), boundary)
 
 
-def shaded_picture(raster, shade, boundary):
+def shaded_picture(raster: Raster, shade: Shader, boundary: Boundary | None) -> np.ndarray:
     """An RGBA uint8 picture from ``shade(face, index)``: straight-alpha uint8 colors of samples."""
     if raster.samples > 1:
         averaged = raster.resolve(premultiplied(shade(raster.face, raster.index)))
@@ -42,7 +50,7 @@ def shaded_picture(raster, shade, boundary):
     return out.reshape(raster.height, raster.width, 4)
 
 
-def compose_into(out, raster, shade, boundary):
+def compose_into(out: np.ndarray, raster: Raster, shade: Shader, boundary: Boundary | None) -> np.ndarray:
     """Write the colors ``shade(face, index)`` of the covered samples, and the fringe's, into ``out`` (k, 4).
 
     Straight alpha makes the edges cheap: a sample partly covered by one
@@ -62,24 +70,24 @@ def compose_into(out, raster, shade, boundary):
     return np.concatenate([raster.index, rows])
 
 
-def as_items(rgba):
+def as_items(rgba: np.ndarray) -> np.ndarray:
     """A C-contiguous (k, 4) uint8 or float32 array as (k,) items of 4 or 16 bytes (fast 1-D take and put)."""
     return rgba.view(np.uint32 if rgba.dtype == np.uint8 else np.complex128).reshape(-1)
 
 
-def take_rows(rgba, index):
+def take_rows(rgba: np.ndarray, index: np.ndarray) -> np.ndarray:
     """``rgba[index]`` for a C-contiguous (k, 4) array, through :func:`as_items`."""
     return as_items(rgba).take(index).view(rgba.dtype).reshape(-1, 4)
 
 
-def _scaled(alpha, coverage):
+def _scaled(alpha: np.ndarray, coverage: np.ndarray) -> np.ndarray:
     """Alpha values (uint8 or float) times coverage, in their own type."""
     if alpha.dtype == np.uint8:
         return (alpha * coverage + np.float32(0.5)).astype(np.uint8)
     return alpha * coverage
 
 
-def premultiplied(rgba):
+def premultiplied(rgba: ArrayLike) -> np.ndarray:
     """RGBA (uint8, straight alpha) as float32 in [0, 1] with color multiplied by alpha.
 
     Parameters
@@ -95,7 +103,7 @@ def premultiplied(rgba):
     return out
 
 
-def straight(premult, dtype=np.uint8):
+def straight(premult: np.ndarray, dtype: DTypeLike = np.uint8) -> np.ndarray:
     """Premultiplied RGBA floats in [0, 1] ((k, 4)) to straight alpha: uint8, or floats in [0, 1]."""
     premult = np.ascontiguousarray(premult, dtype=np.float32)
     alpha = premult[:, 3]

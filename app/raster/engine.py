@@ -5,6 +5,7 @@ and the outline's anti-aliasing fringe (:class:`Boundary`, :class:`Fringe`).
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike, DTypeLike
 
 from ...core.errors import ArrayError
 from ...core.geometry import triangle_edges
@@ -35,18 +36,19 @@ class Raster:
     faces : (m, 3) int64 array
     """
 
-    def __init__(self, width, height, samples, index, face, points, faces, ranks, drawn, spans=None):
+    def __init__(self, width: int, height: int, samples: int, index: np.ndarray, face: np.ndarray, points: np.ndarray, faces: np.ndarray,
+                 ranks: np.ndarray, drawn: np.ndarray, spans: tuple[np.ndarray, ...] | None = None) -> None:
         self.width, self.height, self.samples = int(width), int(height), int(samples)
         self.index, self.face, self.points, self.faces = index, face, points, faces
         self._ranks, self._drawn = ranks, drawn  # flat image of drawing ranks (-1: none); rank -> face
         self._spans = spans  # (face, row, first column, length, span of each sample) when index lists the spans' samples in order
 
     @property
-    def grid_shape(self):
+    def grid_shape(self) -> tuple[int, int]:
         """(int, int) : rows and columns of the sample grid."""
         return self.height * self.samples, self.width * self.samples
 
-    def face_image(self):
+    def face_image(self) -> np.ndarray:
         """The face of every sample, -1 where none.
 
         Returns
@@ -57,7 +59,7 @@ class Raster:
         out[self.index] = self.face
         return out.reshape(self.grid_shape)
 
-    def sample_xy(self):
+    def sample_xy(self) -> np.ndarray:
         """Positions of the covered samples in sample-grid pixels (sample centres are at +0.5).
 
         Returns
@@ -66,7 +68,7 @@ class Raster:
         """
         return sample_centres(self.index, self.grid_shape[1])
 
-    def interpolate(self, values, dtype=np.float32, _maps=None):
+    def interpolate(self, values: ArrayLike, dtype: DTypeLike = np.float32, _maps: np.ndarray | None = None) -> np.ndarray:
         """Per-vertex values interpolated linearly over each triangle, at each covered sample.
 
         Parameters
@@ -103,7 +105,7 @@ class Raster:
             out = planes.T
         return out.reshape((len(self.index),) + values.shape[1:])
 
-    def barycentric(self):
+    def barycentric(self) -> np.ndarray:
         """Barycentric coordinates of each covered sample in its face.
 
         Returns
@@ -114,7 +116,7 @@ class Raster:
         G = affine_maps(self.points, self.faces, np.broadcast_to(np.eye(3), (len(self.faces), 3, 3)))
         return evaluate_maps(G, self.index, self.face, self.grid_shape[1], np.float64)
 
-    def resolve(self, values, dtype=np.float32):
+    def resolve(self, values: np.ndarray, dtype: DTypeLike = np.float32) -> np.ndarray:
         """Average per-sample values over each pixel's samples (uncovered samples count as 0).
 
         Parameters
@@ -139,7 +141,7 @@ class Raster:
         grid *= 1.0 / (s * s)
         return grid
 
-    def coverage(self):
+    def coverage(self) -> np.ndarray:
         """Fraction of each pixel's samples that a triangle covers.
 
         Returns
@@ -148,7 +150,7 @@ class Raster:
         """
         return self.resolve(np.ones((len(self.index), 1), dtype=np.float32))[..., 0]
 
-    def fringe(self, boundary):
+    def fringe(self, boundary: Boundary) -> Fringe:
         """Anti-aliasing of the mesh's outline: coverage of the samples within half a sample of it.
 
         A covered sample whose centre lies ``d < 0.5`` inside the outline
@@ -187,7 +189,7 @@ class Raster:
         return Fringe(index[keep], face[keep], alpha[keep], inside[keep])
 
 
-def _segments(P, edges):
+def _segments(P: np.ndarray, edges: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Segments ``P[edges[:, 0]] -> P[edges[:, 1]]``: start, unit direction, length, and which edges were kept
     (not of zero length nor with a non-finite end)."""
     a, b = P[edges[:, 0]], P[edges[:, 1]]
@@ -197,7 +199,8 @@ def _segments(P, edges):
     return a[keep], along[keep] / length[keep, None], length[keep], keep
 
 
-def _nearest_segment(a, u, length, radius, cols, rows):
+def _nearest_segment(a: np.ndarray, u: np.ndarray, length: np.ndarray, radius: float, cols: int,
+                     rows: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The samples within ``radius`` of a segment, each once with its nearest segment.
 
     Each segment is widened to a rectangle ``radius`` beyond it on every
@@ -250,10 +253,10 @@ class Fringe:
         The sample is covered (it is in the raster).
     """
 
-    def __init__(self, index, face, alpha, inside):
+    def __init__(self, index: np.ndarray, face: np.ndarray, alpha: np.ndarray, inside: np.ndarray) -> None:
         self.index, self.face, self.alpha, self.inside = index, face, alpha, inside
 
-    def outside(self):
+    def outside(self) -> np.ndarray:
         """(e,) bool array : the samples that no triangle covers."""
         return ~self.inside
 
@@ -271,11 +274,11 @@ class Boundary:
         The face's vertex opposite the edge (tells which side is inside).
     """
 
-    def __init__(self, edges, face, third):
+    def __init__(self, edges: np.ndarray, face: np.ndarray, third: np.ndarray) -> None:
         self.edges, self.face, self.third = edges, face, third
 
     @classmethod
-    def of(cls, F):
+    def of(cls, F: ArrayLike) -> Boundary:
         """The outline of faces ``F`` ((m, 3) int array)."""
         F = np.asarray(F, dtype=np.int64)
         m = len(F)
@@ -286,7 +289,8 @@ class Boundary:
         return cls(np.column_stack([a, b]), face, c)
 
 
-def rasterize(P, F, width, height, samples=1, order=None):
+def rasterize(P: ArrayLike, F: ArrayLike, width: int, height: int, samples: int = 1,
+              order: ArrayLike | None = None) -> Raster:
     """Which triangle covers each pixel (or sample) of a ``width`` x ``height`` picture.
 
     Parameters
@@ -327,7 +331,8 @@ def rasterize(P, F, width, height, samples=1, order=None):
     return rasterize_checked(P * samples if samples > 1 else P, F, width, height, samples, drawn)
 
 
-def rasterize_checked(S, F, width, height, samples, drawn, scratch=None):
+def rasterize_checked(S: np.ndarray, F: np.ndarray, width: int, height: int, samples: int, drawn: np.ndarray,
+                      scratch: np.ndarray | None = None) -> Raster:
     """:func:`rasterize` on checked arrays: ``S`` in sample units, ``drawn`` the drawing order.
 
     ``scratch``, a flat int32 array of -1 covering the sample grid, is used
@@ -359,6 +364,6 @@ def rasterize_checked(S, F, width, height, samples, drawn, scratch=None):
     return Raster(width, height, samples, index, rank, S, F, image, drawn, spans=(face, row, i0, length, span))
 
 
-def _is_identity(order):
+def _is_identity(order: np.ndarray) -> bool:
     """True if ``order`` is 0, 1, 2, ... (cheaper to check than to apply)."""
     return len(order) == 0 or (order[0] == 0 and order[-1] == len(order) - 1 and bool((np.diff(order) == 1).all()))

@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 import importlib.util
 import logging
+from types import ModuleType
 
 from ...core.optional import missing
 from ...core.options import check_choice
@@ -18,7 +19,7 @@ __all__ = ["ENGINES", "fill_engine", "warm_fill", "compiled_fill"]
 ENGINES = ("auto", "numba", "numpy")
 
 
-def fill_engine(engine="auto", load=True):
+def fill_engine(engine: str = "auto", load: bool = True) -> str:
     """The engine a ``CanvasFill(engine=engine)`` paints with: ``"numba"`` where it works, else ``"numpy"``.
 
     Parameters
@@ -45,7 +46,7 @@ def fill_engine(engine="auto", load=True):
     return "numba" if installed and (not load or compiled_fill() is not None) else "numpy"
 
 
-def warm_fill(engine="auto"):
+def warm_fill(engine: str = "auto") -> None:
     """Make the compiled fill ready now, where it is used (:func:`fill_engine` with ``load``).
 
     The app does it in a thread at start, not in the first frame that it
@@ -55,7 +56,7 @@ def warm_fill(engine="auto"):
 
 
 @functools.cache
-def compiled_fill():
+def compiled_fill() -> ModuleType | None:
     """:mod:`app.fastfill` with its kernels compiled (or loaded from numba's cache), or None where numba is
     installed but does not work (built for another numpy release, llvmlite unable to compile, say): said once
     in the log, and fills paint with their numpy passes instead."""

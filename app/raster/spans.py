@@ -6,14 +6,17 @@ triangle's rows at once, with numpy array operations, never a Python loop over t
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import numpy as np
+from numpy.typing import ArrayLike, DTypeLike
 
 from ...core.errors import ArrayError
 
 __all__ = ["as_points", "span_pairs", "sample_centres", "affine_maps", "evaluate_maps"]
 
 
-def _first_centre(v, limit):
+def _first_centre(v: np.ndarray, limit: int) -> np.ndarray:
     """Smallest integer k with ``k + 0.5 >= v``, clipped to ``0..limit`` (int64; 0 for NaN).
 
     ``v - 0.5`` is exact for ``v > 0.5`` (same binade, or Sterbenz), so the
@@ -28,7 +31,7 @@ def _first_centre(v, limit):
     return k.astype(np.int64)
 
 
-def as_points(P):
+def as_points(P: ArrayLike) -> np.ndarray:
     """Screen points as an (n, 2) float64 array; :class:`core.ArrayError` for another shape."""
     P = np.asarray(P, dtype=np.float64)
     if P.ndim != 2 or P.shape[1] != 2:
@@ -36,23 +39,23 @@ def as_points(P):
     return P
 
 
-def _sorted_by_y(x, y):
+def _sorted_by_y(x: Iterable[np.ndarray], y: Iterable[np.ndarray]) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """Corners of each triangle ordered by y: three (x, y) pairs of 1-D arrays (a sorting network)."""
-    x, y = list(x), list(y)
+    xs, ys = list(x), list(y)
     for a, b in ((0, 1), (1, 2), (0, 1)):
-        swap = y[a] > y[b]
-        x[a], x[b] = np.where(swap, x[b], x[a]), np.where(swap, x[a], x[b])
-        y[a], y[b] = np.minimum(y[a], y[b]), np.maximum(y[a], y[b])
-    return x, y
+        swap = ys[a] > ys[b]
+        xs[a], xs[b] = np.where(swap, xs[b], xs[a]), np.where(swap, xs[a], xs[b])
+        ys[a], ys[b] = np.minimum(ys[a], ys[b]), np.maximum(ys[a], ys[b])
+    return xs, ys
 
 
-def _slope(xa, ya, xb, yb):
+def _slope(xa: np.ndarray, ya: np.ndarray, xb: np.ndarray, yb: np.ndarray) -> np.ndarray:
     """dx/dy of edges from (xa, ya) to (xb, yb) with ya <= yb; 0 for horizontal ones (never crossed)."""
     dy = yb - ya
     return (xb - xa) / np.where(dy == 0, 1.0, dy)
 
 
-def _spans(x, y, width, height):
+def _spans(x: np.ndarray, y: np.ndarray, width: int, height: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Pixel spans of triangles with corners ``x[k], y[k]`` (three (m,) arrays each).
 
     A triangle with corners sorted by y is cut at its middle corner into a
@@ -91,7 +94,7 @@ def _spans(x, y, width, height):
     return face, row, i0, i1
 
 
-def span_pairs(x, y, width, height):
+def span_pairs(x: np.ndarray, y: np.ndarray, width: int, height: int) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, ...]]:
     """Every (sample, triangle) pair of triangles with corners ``x, y`` ((3, m) arrays), with overlaps.
 
     Returns
@@ -114,13 +117,13 @@ def span_pairs(x, y, width, height):
     return index, np.take(face, span), (face, row, i0, length, span)
 
 
-def sample_centres(index, columns):
+def sample_centres(index: np.ndarray, columns: int) -> np.ndarray:
     """Sample centres (x, y) of flat indices, (k, 2) float64."""
     row, col = np.divmod(index, columns)
     return np.column_stack([col + 0.5, row + 0.5])
 
 
-def affine_maps(P, F, corner_values):
+def affine_maps(P: np.ndarray, F: np.ndarray, corner_values: np.ndarray) -> np.ndarray:
     """Per-face affine maps of values given at the corners: ``value = G[f] @ (x, y, 1)``.
 
     Parameters
@@ -148,7 +151,7 @@ def affine_maps(P, F, corner_values):
     return np.stack([gx, gy, g0], axis=-1)
 
 
-def evaluate_maps(G, index, face, columns, dtype):
+def evaluate_maps(G: np.ndarray, index: np.ndarray, face: np.ndarray, columns: int, dtype: DTypeLike) -> np.ndarray:
     """Affine maps ``G`` (m, d, 3) of ``face`` evaluated at samples ``index``: (k, d)."""
     xy = sample_centres(index, columns)
     g = G[face]

@@ -4,19 +4,22 @@ bilinear lookup (:func:`sample_bilinear`), in the texture conventions of :mod:`a
 
 from __future__ import annotations
 
+from types import ModuleType
+
 import numpy as np
+from numpy.typing import ArrayLike, DTypeLike
 
 from ...core.errors import ArrayError
 from ...core.mesh import as_faces
-from .draw import premultiplied, shaded_picture, straight, take_rows
-from .engine import Boundary, rasterize
+from .draw import Shader, premultiplied, shaded_picture, straight, take_rows
+from .engine import Boundary, Raster, rasterize
 from .engines import compiled_fill, fill_engine
 from .spans import affine_maps, as_points, evaluate_maps
 
 __all__ = ["sample_bilinear", "TexturePainter", "render_texture", "texture_shader", "checked_texture", "checked_uv"]
 
 
-def sample_bilinear(texture, uv):
+def sample_bilinear(texture: np.ndarray, uv: np.ndarray) -> np.ndarray:
     """Bilinear texture lookup at texture coordinates (OBJ convention: u right, v up).
 
     Parameters
@@ -43,13 +46,13 @@ def sample_bilinear(texture, uv):
     i = y0 * W + x0
     dx, dy = (1 if W > 1 else 0), (W if H > 1 else 0)
 
-    def lerp(a, b, f):  # in place: fresh temporaries of this size would cost more than the arithmetic
+    def lerp(a: np.ndarray, b: np.ndarray, f: np.ndarray) -> np.ndarray:  # in place: fresh temporaries of this size would cost more than the arithmetic
         b -= a
         b *= f
         a += b
         return a
 
-    def at(k):
+    def at(k: np.ndarray) -> np.ndarray:
         return texels.take(k).view(np.float32)
 
     top = lerp(at(i), at(i + dx), fx)
@@ -76,7 +79,8 @@ class TexturePainter:
         outline's fringe are numpy's either way.
     """
 
-    def __init__(self, F, uv, texture, antialias=True, engine="auto"):
+    def __init__(self, F: ArrayLike, uv: ArrayLike, texture: ArrayLike, antialias: bool = True,
+                 engine: str = "auto") -> None:
         uv = np.asarray(uv, dtype=np.float64)
         self.faces = as_faces(F, len(uv))
         self.uv = checked_uv(uv, len(uv))
@@ -86,7 +90,7 @@ class TexturePainter:
         self.engine = fill_engine(engine)
         self._fast = compiled_fill() if self.engine == "numba" else None
 
-    def render(self, P, size, order=None, samples=1):
+    def render(self, P: ArrayLike, size: tuple[int, int], order: ArrayLike | None = None, samples: int = 1) -> np.ndarray:
         """The mesh at screen positions ``P`` on a transparent ``size`` (width, height) picture.
 
         Parameters
@@ -113,7 +117,8 @@ class TexturePainter:
                         self.boundary)
 
 
-def render_texture(P, F, uv, texture, size, samples=1, order=None, antialias=True):
+def render_texture(P: ArrayLike, F: ArrayLike, uv: ArrayLike, texture: ArrayLike, size: tuple[int, int],
+                   samples: int = 1, order: ArrayLike | None = None, antialias: bool = True) -> np.ndarray:
     """A picture of the triangles with a texture mapped onto them, on a transparent background.
 
     One call of :class:`TexturePainter`; keep a painter to draw many frames.
@@ -145,7 +150,8 @@ def render_texture(P, F, uv, texture, size, samples=1, order=None, antialias=Tru
     return TexturePainter(F, uv, texture, antialias).render(P, size, order, samples)
 
 
-def texture_shader(raster, texture, uv, dtype, nearest=False, compiled=None):
+def texture_shader(raster: Raster, texture: np.ndarray, uv: ArrayLike, dtype: DTypeLike, nearest: bool = False,
+                   compiled: ModuleType | None = None) -> Shader:
     """``shade(face, index)``: straight-alpha colors of ``texture`` mapped by ``uv``.
 
     ``texture`` is premultiplied float32 for bilinear filtering, straight
@@ -156,7 +162,7 @@ def texture_shader(raster, texture, uv, dtype, nearest=False, compiled=None):
     uv = checked_uv(uv, len(raster.points))
     G = affine_maps(raster.points, raster.faces, uv[raster.faces])
 
-    def shade(face, index):
+    def shade(face: np.ndarray, index: np.ndarray) -> np.ndarray:
         if index is raster.index and compiled is not None and not nearest and dtype == np.uint8:
             return compiled.shade_bilinear(index, face, G, raster.grid_shape[1], texture)
         if index is raster.index:
@@ -170,7 +176,7 @@ def texture_shader(raster, texture, uv, dtype, nearest=False, compiled=None):
     return shade
 
 
-def _texel(uv, width, height):
+def _texel(uv: np.ndarray, width: int, height: int) -> np.ndarray:
     """Flat index of the texel under each (u, v) (clamped to the image; NaN, from a texture map that
     overflowed, to its first row or column)."""
     col = np.multiply(uv[:, 0], np.float32(width))
@@ -186,7 +192,7 @@ def _texel(uv, width, height):
     return index
 
 
-def checked_texture(texture):
+def checked_texture(texture: ArrayLike) -> np.ndarray:
     """``texture`` if it is an (H, W, 4) uint8 RGBA image, else :class:`core.ArrayError`."""
     texture = np.asarray(texture)
     if texture.ndim != 3 or texture.shape[2] != 4 or texture.dtype != np.uint8 or 0 in texture.shape:
@@ -194,7 +200,7 @@ def checked_texture(texture):
     return texture
 
 
-def checked_uv(uv, n):
+def checked_uv(uv: ArrayLike, n: int) -> np.ndarray:
     """``uv`` as an (n, 2) float64 array of finite texture coordinates, else :class:`core.ArrayError`."""
     uv = np.asarray(uv, dtype=np.float64)
     if uv.shape != (n, 2):
