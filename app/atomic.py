@@ -168,14 +168,14 @@ def _process_start(pid: int) -> tuple[int, bool] | None:
         return None
 
 
-def _owner_tag() -> str:
+def _owner_tag():
     """``PID-START`` of this process, for the names of its temporaries."""
     pid = os.getpid()
     started = _process_start(pid)
     return f"{pid}-{started[0] if started else 0}"
 
 
-def _owner_gone(pid: int, start: int) -> bool:
+def _owner_gone(pid, start):
     """True if the process that recorded ``PID-START`` surely no longer runs."""
     if pid <= 0:
         return False
@@ -193,7 +193,7 @@ def _owner_gone(pid: int, start: int) -> bool:
     return now[1] or now[0] != start  # a zombie, or another process with that PID
 
 
-def _temp_name(target: Path, suffix: str = "") -> Path:
+def _temp_name(target, suffix=""):
     return target.with_name(f".{target.name}.{_owner_tag()}.{secrets.token_hex(4)}.tmp{suffix}")
 
 

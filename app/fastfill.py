@@ -21,29 +21,23 @@ disk where it can.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any, TypeVar, cast
-
 import numba
 import numpy as np
 
 __all__ = ["paint", "clear", "shade_bilinear", "warm"]
 
-#: A function compiled by :func:`_jit` (called as it is).
-Kernel = TypeVar("Kernel", bound=Callable[..., Any])
 
-
-def _jit(function: Kernel) -> Kernel:
+def _jit(function):
     """``numba.njit`` with numba's on-disk cache, or without it where numba finds nowhere to write one (a
     read-only install and no writable home: it refuses ``cache=True`` then, and the kernels are compiled
     anew in each process)."""
     try:
-        return cast(Kernel, numba.njit(cache=True, nogil=True)(function))
+        return numba.njit(cache=True, nogil=True)(function)
     except RuntimeError:  # "cannot cache function ...: no locator available for file ..."
-        return cast(Kernel, numba.njit(nogil=True)(function))
+        return numba.njit(nogil=True)(function)
 
 
-def clear(pixels: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> None:
+def clear(pixels, lo, hi):
     """Zero the pixels that earlier paints touched, row by row (``lo[r]:hi[r]`` of row ``r``), and forget them.
 
     Parameters
@@ -60,8 +54,7 @@ def clear(pixels: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> None:
     _clear_rows(pixels, lo, hi)
 
 
-def paint(S: np.ndarray, F: np.ndarray, width: int, height: int, pixels: np.ndarray, lo: np.ndarray, hi: np.ndarray, colors: np.ndarray | None = None,
-          maps: np.ndarray | None = None, texture: np.ndarray | None = None) -> None:
+def paint(S, F, width, height, pixels, lo, hi, colors=None, maps=None, texture=None):
     """Paint triangles in face order, each in its color or with a texture, over a cleared buffer.
 
     Parameters
@@ -113,7 +106,7 @@ def paint(S: np.ndarray, F: np.ndarray, width: int, height: int, pixels: np.ndar
 _NO_COLORS, _NO_MAPS, _NO_TEXELS = np.zeros((0, 4), np.float32), np.zeros((0, 2, 3)), np.zeros((0, 4), np.uint8)
 
 
-def _is_buffer(pixels: object, lo: np.ndarray, hi: np.ndarray, width: int, height: int) -> bool:
+def _is_buffer(pixels, lo, hi, width, height):
     """Whether ``pixels``, ``lo`` and ``hi`` are a (height * width, 4) float32 buffer and its row extents."""
     return (isinstance(pixels, np.ndarray) and pixels.shape == (width * height, 4) and pixels.dtype == np.float32
             and pixels.flags.c_contiguous and pixels.flags.writeable
@@ -122,8 +115,7 @@ def _is_buffer(pixels: object, lo: np.ndarray, hi: np.ndarray, width: int, heigh
             and (height == 0 or (lo.min() >= 0 and hi.max() <= width)))
 
 
-def shade_bilinear(index: np.ndarray, face: np.ndarray, maps: np.ndarray, columns: int,
-                   texture: np.ndarray) -> np.ndarray:
+def shade_bilinear(index, face, maps, columns, texture):
     """Bilinearly filtered texture colors of pixels, as ``app.raster.sample_bilinear`` then straight alpha.
 
     The textured pictures of ``render --texture`` (:class:`app.raster.TexturePainter`): the numpy
@@ -159,7 +151,7 @@ def shade_bilinear(index: np.ndarray, face: np.ndarray, maps: np.ndarray, column
     return out
 
 
-def warm() -> None:
+def warm():
     """Compile the kernels, or load them from numba's cache, by painting one triangle each way (about 0.2 s
     from the cache, a second or two without)."""
     pixels = np.zeros((4, 4), np.float32)

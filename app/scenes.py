@@ -11,8 +11,12 @@ override the scene's fields.
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
+import os
+from collections.abc import Iterable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from ..core.keyframes import frame_count
 from ..core import ArrayError, parse_easing
@@ -21,18 +25,22 @@ from .atomic import atomic_file
 from .info import distortion_lines, distortion_summary
 from .loading import collected_warnings
 
+if TYPE_CHECKING:  # imported where used: app.export imports this module's users
+    from .export import ExportJob
+
 __all__ = ["SCENE_SUFFIX", "is_scene_file", "wants_scene", "scene_from_inputs", "load_scene_input",
            "scene_job_input", "scene_info_input", "scene_info_report", "format_scene_info", "save_scene"]
 
 SCENE_SUFFIX = ".json"
 
 
-def is_scene_file(path) -> bool:
+def is_scene_file(path: str | os.PathLike[str]) -> bool:
     """True for a path that names a scene file (its suffix is ``.json``)."""
     return Path(path).suffix.lower() == SCENE_SUFFIX
 
 
-def wants_scene(inputs, times=None, easing=None) -> bool:
+def wants_scene(inputs: Sequence[str | os.PathLike[str]], times: Sequence[float] | None = None,
+                easing: str | None = None) -> bool:
     """Whether the command line's inputs make a scene rather than today's two-pose interpolation.
 
     Parameters
@@ -54,7 +62,8 @@ def wants_scene(inputs, times=None, easing=None) -> bool:
         or easing is not None
 
 
-def scene_from_inputs(inputs, times=None, easing=None, mirror="auto") -> Scene:
+def scene_from_inputs(inputs: Sequence[str | os.PathLike[str]], times: Sequence[float] | None = None, easing: str | None = None,
+                      mirror: str = "auto") -> Scene:
     """The scene of the command line's inputs (see :func:`wants_scene`).
 
     Parameters
@@ -90,7 +99,7 @@ def scene_from_inputs(inputs, times=None, easing=None, mirror="auto") -> Scene:
                     mirror=mirror)
 
 
-def _easing_words(text):
+def _easing_words(text: str) -> str | list[float]:
     """``--easing``: a name, or ``x1,y1,x2,y2`` for a cubic Bezier."""
     parts = text.split(",")
     if len(parts) == 4:
@@ -101,7 +110,7 @@ def _easing_words(text):
     return text
 
 
-def _scene_of_args(args):
+def _scene_of_args(args: argparse.Namespace) -> Scene:
     """The scene of a command line, with the options given on it in place of its fields."""
     scene = scene_from_inputs(args.inputs, args.key_times, args.easing, args.mirror)
     given = {name: getattr(args, name, None) for name in ("method", "weights", "interpolation", "anchor")}
@@ -111,7 +120,7 @@ def _scene_of_args(args):
     return dataclasses.replace(scene, **{k: v for k, v in given.items() if v is not None})
 
 
-def scene_job_input(args, fmt):
+def scene_job_input(args: argparse.Namespace, fmt: str) -> tuple[ExportJob, tuple[str, ...]]:
     """The export job of ``render`` or ``export`` on a scene (``args.mesh`` None).
 
     Parameters
@@ -139,7 +148,7 @@ def scene_job_input(args, fmt):
     return job, notes
 
 
-def scene_info_input(args):
+def scene_info_input(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     """``info`` on a scene (``args.mesh`` None): the report and its table.
 
     Returns
@@ -154,7 +163,7 @@ def scene_info_input(args):
     return report, format_scene_info(report)
 
 
-def load_scene_input(scene: Scene, interface="cli") -> tuple[LoadedScene, tuple]:
+def load_scene_input(scene: Scene, interface: str = "cli") -> tuple[LoadedScene, tuple[str, ...]]:
     """Read a scene's mesh and poses, collecting warnings instead of printing them.
 
     Returns
@@ -167,7 +176,8 @@ def load_scene_input(scene: Scene, interface="cli") -> tuple[LoadedScene, tuple]
     return loaded, tuple(notes)
 
 
-def scene_info_report(loaded: LoadedScene, warnings=(), samples=101, **options) -> dict:
+def scene_info_report(loaded: LoadedScene, warnings: Iterable[str] = (), samples: int = 101,
+                      **options: Any) -> dict[str, Any]:
     """What ``shapeinterp info SCENE`` shows, as plain data.
 
     Parameters
@@ -204,9 +214,9 @@ def scene_info_report(loaded: LoadedScene, warnings=(), samples=101, **options) 
     }
 
 
-def format_scene_info(report: dict) -> str:
+def format_scene_info(report: dict[str, Any]) -> str:
     """The report of :func:`scene_info_report` as a table."""
-    def name(path):
+    def name(path: str | None) -> str:
         return "(the mesh)" if path is None else display_path(path)
 
     lines = [
@@ -226,7 +236,7 @@ def format_scene_info(report: dict) -> str:
     return "\n".join(lines + distortion_lines(report, "the keys' times", "time"))
 
 
-def save_scene(path, scene: Scene) -> Path:
+def save_scene(path: str | os.PathLike[str], scene: Scene) -> Path:
     """Write a scene file atomically (whole or not at all, :mod:`app.atomic`).
 
     Parameters

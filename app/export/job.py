@@ -6,20 +6,16 @@ written, so a bad job fails at once with the field it names.
 
 from __future__ import annotations
 
-import os
-from collections.abc import Collection, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from numpy.typing import ArrayLike
 
-from ...core import METHODS, WEIGHTS, LoadedScene, Mesh
+from ...core import METHODS, WEIGHTS, Mesh
 from ...core.errors import display_path
 from ..atomic import check_dir_target, check_file_target
 from ..limits import FPS, FRAMES, SIDE, TIME, TIMES, TURNS, Range
-from ..colors import ColorScale
-from ..render import COLORS, Texture
+from ..render import COLORS
 
 __all__ = [
     "FORMATS", "IMAGE_FORMATS", "FRAME_FORMATS", "DIR_FORMATS", "JSON_NAME",
@@ -48,7 +44,7 @@ class ExportOptionError(ExportError, ValueError):
     message : str
     """
 
-    def __init__(self, option: str, message: str) -> None:
+    def __init__(self, option, message):
         self.option = option
         super().__init__(message)
 
@@ -130,12 +126,12 @@ class ExportJob:
     turns: int = 0
     wireframe: bool | None = None
     times: tuple | None = None
-    scale: ColorScale | None = None
-    scene: LoadedScene | None = None
-    texture: Texture | None = None
+    scale: object = None
+    scene: object = None
+    texture: object = None
 
 
-def format_for_path(path: str | os.PathLike[str]) -> str:
+def format_for_path(path):
     """Guess the image format from an output path.
 
     Parameters
@@ -165,7 +161,7 @@ def format_for_path(path: str | os.PathLike[str]) -> str:
     )
 
 
-def frame_times(frames: int) -> np.ndarray:
+def frame_times(frames):
     """Times of the frames: ``t_i = i / (N - 1)``.
 
     Parameters
@@ -180,7 +176,7 @@ def frame_times(frames: int) -> np.ndarray:
     return np.arange(int(frames)) / (int(frames) - 1)
 
 
-def validate_job(job: ExportJob) -> None:
+def validate_job(job):
     """Check every field of a job before anything is computed or written.
 
     Parameters
@@ -235,7 +231,7 @@ def validate_job(job: ExportJob) -> None:
 FILE_SUFFIXES = {"gif": ".gif", "mp4": ".mp4", "json": ".json"}
 
 
-def _check_suffix(fmt: str, out: Path, sheet: bool) -> None:
+def _check_suffix(fmt, out, sheet):
     """Refuse an output name that says another format than the one written (a GIF as ``out.xyz``)."""
     suffix = out.suffix.lower()
     wanted = FILE_SUFFIXES.get(fmt, ".png" if sheet else None)
@@ -247,7 +243,7 @@ def _check_suffix(fmt: str, out: Path, sheet: bool) -> None:
                                 f"a name ending in {out.suffix} says another format")
 
 
-def time_range(job: ExportJob) -> Range:
+def time_range(job):
     """The times a job may ask for: ``TIME``, or for a scene ``TIME``'s margin around its keys' times."""
     if job.scene is None:
         return TIME
@@ -255,7 +251,7 @@ def time_range(job: ExportJob) -> Range:
     return Range(times[0] + TIME.low, times[-1] + TIME.high)
 
 
-def _check_times(times: Iterable[float], allowed: Range = TIME) -> None:
+def _check_times(times, allowed=TIME):
     times = tuple(times)
     if len(times) not in TIMES:
         raise ExportOptionError("t", f"expected {TIMES.describe()} times, got {len(times)}")
@@ -264,22 +260,21 @@ def _check_times(times: Iterable[float], allowed: Range = TIME) -> None:
             raise ExportOptionError("t", f"expected times in {allowed.describe()}, got {t!r}")
 
 
-def _check_positions(Q: ArrayLike, n: int) -> None:
-    positions: np.ndarray | None
+def _check_positions(Q, n):
     try:
-        positions = np.asarray(Q, dtype=np.float64)
+        Q = np.asarray(Q, dtype=np.float64)
     except (TypeError, ValueError):
-        positions = None
-    if positions is None or positions.shape != (n, 2) or not np.isfinite(positions).all():
+        Q = None
+    if Q is None or Q.shape != (n, 2) or not np.isfinite(Q).all():
         raise ExportOptionError("Q", f"expected finite ({n}, 2) end positions")
 
 
-def _choice(option: str, value: object, choices: Collection[str]) -> None:
+def _choice(option, value, choices):
     if value not in choices:
         raise ExportOptionError(option, f"expected one of {', '.join(choices)}, got {value!r}")
 
 
-def target_path(job: ExportJob) -> Path:
+def target_path(job):
     """The file or directory a job writes (``out/frames.json`` for a JSON job whose ``out`` is a folder)."""
     out = Path(job.out)
     if job.format == "json" and (out.is_dir() or out.suffix.lower() != ".json"):

@@ -14,21 +14,38 @@ import os
 import struct
 import subprocess
 import tempfile
+from collections.abc import Iterable
 from fractions import Fraction
+from pathlib import Path
+from typing import TYPE_CHECKING, NoReturn, Protocol, cast
 
 import numpy as np
 
 from ...core import ObjFrames, display_path, write_pose
 from ..atomic import WriteError, atomic_dir, atomic_file
 from ..signals import signal_name
+from .job import ExportJob
+
+if TYPE_CHECKING:
+    from PIL import Image
 
 __all__ = ["WRITERS", "MP4_CRF", "check_mp4", "frame_name"]
+
+
+class Steps(Protocol):
+    """The export's progress counter (``app.export.run``): a step after each frame, cancellation checks."""
+
+    def step(self) -> None:
+        """Count one frame done (and raise if the export was cancelled)."""
+
+    def check(self) -> None:
+        """Raise if the export was cancelled."""
 
 #: x264's constant rate factor of MP4s (0 best to 51 worst; imageio-ffmpeg's quality 8 of 10).
 MP4_CRF = 10
 
 
-def _write_gif(target, images, job, steps):
+def _write_gif(target: Path, images: Iterable[Image.Image], job: ExportJob, steps: Steps) -> None:
     frames = []
     for image in images:
         frames.append(_gif_frame(image))
@@ -44,7 +61,7 @@ def _write_gif(target, images, job, steps):
 GIF_CLEAR = 255
 
 
-def _gif_frame(image):
+def _gif_frame(image: Image.Image) -> Image.Image:
     """A palette frame: RGB quantized to 256 colors; RGBA to 255 over white, pixels under half alpha clear
     (a GIF pixel is opaque or transparent)."""
     from PIL import Image
@@ -55,13 +72,13 @@ def _gif_frame(image):
     index = np.asarray(frame).copy()
     index[np.asarray(image)[..., 3] < 128] = GIF_CLEAR
     clear = Image.fromarray(index, "P")
-    palette = frame.getpalette()[: 3 * GIF_CLEAR]
+    palette = cast("list[int]", frame.getpalette())[: 3 * GIF_CLEAR]  # a "P" image has one
     clear.putpalette(palette + [255, 255, 255] * (256 - len(palette) // 3))
     clear.info["transparency"] = GIF_CLEAR
     return clear
 
 
-def _opaque(image):
+def _opaque(image: Image.Image) -> Image.Image:
     """An RGBA picture over white, as RGB (formats without transparency); other pictures as they are."""
     if image.mode != "RGBA":
         return image
@@ -71,7 +88,7 @@ def _opaque(image):
     return Image.alpha_composite(white, image).convert("RGB")
 
 
-def _write_mp4(target, images, job, steps):
+def _write_mp4(target: Path, images: Iterable[Image.Image], job: ExportJob, steps: Steps) -> None:
     with atomic_file(target) as tmp:
         encoder = None
         try:
@@ -100,7 +117,7 @@ class _Encoder:
     to drain) and the last line of it is the message of a failure.
     """
 
-    def __init__(self, path, target, size, fps):
+    def __init__(self, path: str | os.PathLike[str], target: Path, size: tuple[int, int], fps: float) -> None:
         import imageio_ffmpeg
 
         self.target, self.frames = target, 0
@@ -118,24 +135,24 @@ class _Encoder:
             self._log.close()
             raise
 
-    def send(self, frame):
+    def send(self, frame: bytes) -> None:
         """Encode one frame (raw RGB bytes)."""
         try:
-            self._process.stdin.write(frame)
+            self._process.stdin.write(frame)  # type: ignore[union-attr]  # stdin=PIPE
         except OSError:  # ffmpeg stopped reading: it failed
             self._failed()
         self.frames += 1
 
-    def finish(self):
+    def finish(self) -> None:
         """End the input and wait for ffmpeg; raise :class:`WriteError` unless it succeeded."""
         try:
-            self._process.stdin.close()
+            self._process.stdin.close()  # type: ignore[union-attr]  # stdin=PIPE
         except OSError:
             self._failed()
         if self._process.wait() != 0:
             self._failed()
 
-    def _failed(self):
+    def _failed(self) -> NoReturn:
         code = self._stop()
         self._log.seek(0)
         lines = [line.strip() for line in self._log.read().decode("utf-8", "replace").splitlines() if line.strip()]
@@ -147,22 +164,22 @@ class _Encoder:
             reason = f"exit status {code}"
         raise WriteError(f"{display_path(self.target)}: the MP4 encoder (ffmpeg) failed: {reason}")
 
-    def _stop(self):
+    def _stop(self) -> int:
         process = self._process
         if process.poll() is None:
             with contextlib.suppress(OSError):
                 process.kill()
         with contextlib.suppress(OSError):
-            process.stdin.close()
+            process.stdin.close()  # type: ignore[union-attr]  # stdin=PIPE
         return process.wait()
 
-    def stop(self):
+    def stop(self) -> None:
         """Make sure ffmpeg has ended (killed if still running) and its files are closed."""
         self._stop()
         self._log.close()
 
 
-def check_mp4(path, frames, target):
+def check_mp4(path: str | os.PathLike[str], frames: int, target: Path) -> None:
     """Check that an MP4 file is complete: its boxes fill the file, the ``moov`` index is there, every frame too.
 
     Parameters
@@ -186,11 +203,13 @@ def check_mp4(path, frames, target):
         raise WriteError(f"{display_path(target)}: the MP4 written has {count} frames, expected {frames}")
 
 
-def _mp4_boxes(path, start=0, end=None):
+def _mp4_boxes(path: str | os.PathLike[str], start: int = 0,
+               end: int | None = None) -> dict[bytes, tuple[int, int]] | None:
     """``{type: (offset of the content, end)}`` of the boxes in ``path[start:end]``; None if they do not fill it."""
     if end is None:
         end = os.path.getsize(path)
-    boxes, position = {}, start
+    boxes: dict[bytes, tuple[int, int]] = {}
+    position = start
     with open(path, "rb") as fh:
         while position < end:
             fh.seek(position)
@@ -210,7 +229,7 @@ def _mp4_boxes(path, start=0, end=None):
     return boxes
 
 
-def _mp4_sample_count(path, box):
+def _mp4_sample_count(path: str | os.PathLike[str], box: tuple[int, int]) -> int | None:
     """The sample (frame) count of the first track of a ``moov`` box, or None."""
     for kind in (b"trak", b"mdia", b"minf", b"stbl", b"stsz"):
         inner = _mp4_boxes(path, *box)
@@ -223,7 +242,7 @@ def _mp4_sample_count(path, box):
     return struct.unpack(">I", data)[0] if len(data) == 4 else None
 
 
-def _even(image):
+def _even(image: Image.Image) -> Image.Image:
     """Pad an image to even width and height (required by yuv420p)."""
     w, h = image.size
     if w % 2 == 0 and h % 2 == 0:
@@ -235,18 +254,18 @@ def _even(image):
     return padded
 
 
-def frame_name(i, frames, suffix):
+def frame_name(i: int, frames: int, suffix: str) -> str:
     return f"frame_{i:0{max(4, len(str(frames - 1)))}d}.{suffix}"
 
 
-def _write_pngs(target, images, job, steps):
+def _write_pngs(target: Path, images: Iterable[Image.Image], job: ExportJob, steps: Steps) -> None:
     with atomic_dir(target) as tmp:
         for i, image in enumerate(images):
             image.save(tmp / frame_name(i, job.frames, "png"), format="PNG", compress_level=3)
             steps.step()
 
 
-def _write_objs(target, frames, job, steps):
+def _write_objs(target: Path, frames: Iterable[tuple[float, np.ndarray]], job: ExportJob, steps: Steps) -> None:
     objs = ObjFrames(job.mesh.faces, job.mesh.n_vertices, uv=job.mesh.uv)  # frames keep the texture coordinates
     with atomic_dir(target) as tmp:
         for i, (t, X) in enumerate(frames):
@@ -255,14 +274,14 @@ def _write_objs(target, frames, job, steps):
             steps.step()
 
 
-def _write_txts(target, frames, job, steps):
+def _write_txts(target: Path, frames: Iterable[tuple[float, np.ndarray]], job: ExportJob, steps: Steps) -> None:
     with atomic_dir(target) as tmp:
         for i, (t, X) in enumerate(frames):
             write_pose(tmp / frame_name(i, job.frames, "txt"), X)
             steps.step()
 
 
-def _write_json(target, frames, job, steps):
+def _write_json(target: Path, frames: Iterable[tuple[float, np.ndarray]], job: ExportJob, steps: Steps) -> None:
     records = []
     for t, X in frames:
         records.append({"t": t, "vertices": X.tolist()})
@@ -284,7 +303,7 @@ def _write_json(target, frames, job, steps):
             _dump_json(document, tmp / target.name)
 
 
-def _dump_json(document, path):
+def _dump_json(document: object, path: Path) -> None:
     with open(path, "w", encoding="utf-8") as fh:
         json.dump(document, fh, separators=(",", ":"))
 
