@@ -31,7 +31,7 @@ import numpy as np
 import platformdirs
 
 if not os.environ.get("NUMBA_CACHE_DIR"):  # numba reads its cache folder when a kernel is decorated
-    numba.config.CACHE_DIR = str(Path(platformdirs.user_cache_dir("shapeinterp")) / "numba")
+    numba.config.CACHE_DIR = str(Path(platformdirs.user_cache_dir("shapeinterp")) / "numba")  # type: ignore[attr-defined]
 
 __all__ = ["paint", "clear", "shade_bilinear", "warm"]
 
