@@ -210,7 +210,8 @@ class SummaryTask:
     Parameters
     ----------
     background : bool
-        Compute in a worker thread (the app) or at once (tests).
+        Compute in a worker thread (the app), or in the caller's thread when
+        first asked for (:meth:`progress`, :meth:`result`; tests and scripts).
     on_done : callable, optional
         Called with no arguments after each round of samples.
     """
@@ -226,6 +227,7 @@ class SummaryTask:
         self._generation = 0
         self._lock = threading.Lock()
         self._ready = threading.Condition(self._lock)
+        self._pending: tuple[int, Mapping[str, Any], int, tuple[float, float]] | None = None  # not computed yet
 
     def start(self, interpolators: Mapping[str, Any], samples: int, span: tuple[float, float] = (0.0, 1.0)) -> None:
         """(Re)compute the summaries.
@@ -245,10 +247,17 @@ class SummaryTask:
             self._extents, self._progress, self._total = [], None, int(samples)
             generation = self._generation
         if self.background:
+            self._pending = None
             threading.Thread(target=self._compute, args=(generation, dict(interpolators), int(samples), span),
                              name="shapeinterp-summary", daemon=True).start()
-        else:
-            self._compute(generation, interpolators, int(samples), span)
+        else:  # computed when first asked for: a state nobody asks never pays for it
+            self._pending = (generation, dict(interpolators), int(samples), span)
+
+    def _catch_up(self) -> None:
+        """Compute a summary left for when it is asked for (not in the background)."""
+        pending, self._pending = self._pending, None
+        if pending is not None:
+            self._compute(*pending)
 
     def _compute(self, generation: int, interpolators: Mapping[str, Any], samples: int,
                  span: tuple[float, float]) -> None:
@@ -284,6 +293,7 @@ class SummaryTask:
         -------
         SummaryProgress or None
         """
+        self._catch_up()
         with self._lock:
             if self._progress is None and self._extents:
                 self._progress = self._snapshot()
@@ -313,6 +323,7 @@ class SummaryTask:
         def complete() -> bool:
             return all(len(done) >= self._total for done in self._samples.values()) and bool(self._samples)
 
+        self._catch_up()
         with self._lock:
             if not complete() and wait > 0:
                 self._ready.wait_for(complete, timeout=wait)

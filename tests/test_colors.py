@@ -94,6 +94,8 @@ def test_summary_fills_in_round_by_round(man):
     seen = []
     task = SummaryTask(background=False, on_done=lambda: seen.append(task.progress()))
     task.start({"linear": state.linear, "arap": state.arap}, 21)
+    assert not seen, "not in the background: computed when first asked for"
+    assert task.result() is not None
     done = [p.done for p in seen]
     assert done == sorted(done) and done[0] < 21 and done[-1] == 21 and len(done) == len(coarse_to_fine(21))
     first = seen[0].summaries["arap"]
