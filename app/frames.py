@@ -78,18 +78,22 @@ class DerivedCache:
     Parameters
     ----------
     capacity : int
-        Frames kept (:attr:`capacity` can be raised, e.g. for the onion skin's reach).
+        Frames kept per group (:attr:`capacity` can be raised, e.g. for the onion skin's reach).
     """
 
     def __init__(self, capacity: int = FRAME_CAPACITY):
-        self._frames: OrderedDict[Hashable, Frame] = OrderedDict()
+        self._frames: dict[Hashable, OrderedDict[Hashable, Frame]] = {}  # group -> its frames, oldest first
         self._values: dict[str, tuple[Hashable, Any]] = {}
         self.capacity = capacity
         self.solves = 0  # frames computed (misses), for tests and logs
 
-    def frame(self, key: Hashable, compute: Callable[[], Frame]) -> Frame:
-        """The frame of ``key`` (``(revision, method, t, anchor)``), computed by ``compute()`` on a miss."""
-        frames = self._frames
+    def frame(self, key: Hashable, compute: Callable[[], Frame], group: Hashable = None) -> Frame:
+        """The frame of ``key`` (``(revision, method, t, anchor)``), computed by ``compute()`` on a miss.
+
+        Each ``group`` (the method) keeps :attr:`capacity` frames of its own, so the side-by-side twin's
+        frames never push out the onion skin's.
+        """
+        frames = self._frames.setdefault(group, OrderedDict())
         if key in frames:
             frames.move_to_end(key)
             return frames[key]

@@ -305,7 +305,7 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         def solve():
             interp, time = self.interpolator_for(mode), self.seq.time_of(t)
             return Frame(float(t), mode, interp.at(time), lambda X: interp.distortion(X, time))
-        return self.derived.frame(self._frame_key(mode, t), solve)
+        return self.derived.frame(self._frame_key(mode, t), solve, group=mode)
 
     def _box(self):
         """The box of the mesh, every key and both methods' frames halfway between keys (once per revision)."""
@@ -371,7 +371,8 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         d, pb = self.display, self.playback
         last = max(pb.frames - 1, 1)
         reach = d.ghosts * d.ghost_spacing
-        self.derived.capacity = FRAME_CAPACITY + (2 * reach + 1 if d.ghosts else 0)
+        # stepping on by one frame re-uses a frame after ``spacing`` steps, which touch 2 reach + spacing others
+        self.derived.capacity = FRAME_CAPACITY + (2 * reach + d.ghost_spacing + 1 if d.ghosts else 0)
         out = []
         for sign in (-1, 1):
             for k in range(1, d.ghosts + 1):

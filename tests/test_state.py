@@ -248,26 +248,34 @@ def test_esc_closes_the_export_dialog_first(state):
     assert not state.help_visible
 
 
-def test_ghost_frames_are_the_timeline_frames_around_t_and_one_is_solved_per_step(small):
+@pytest.mark.parametrize("spacing", [5, 12])
+@pytest.mark.parametrize("side_by_side", [False, True])
+def test_ghost_frames_are_the_timeline_frames_around_t_and_one_is_solved_per_step(small, spacing, side_by_side):
     small.display.set_onion(True)
+    small.display.set_ghosts(2, spacing)
+    if side_by_side:
+        small.display.toggle_side_by_side()
     pb, d, calls = small.playback, small.display, []
     solve = small.interpolator.at
     small.interpolator.at = lambda time: calls.append(time) or solve(time)  # counts the solves
+    small.playback.frames = 200
     last = pb.frames - 1
     small.playback.set_t(30 / last)
     ghosts = small.ghost_frames()
-    wanted = [30 - 5, 30 - 10, 30 + 5, 30 + 10]
+    wanted = [30 - spacing, 30 - 2 * spacing, 30 + spacing, 30 + 2 * spacing]
     assert [round(fade, 6) for _, fade in ghosts] == [1.0, 0.7, 1.0, 0.7]
     for (X, _), index in zip(ghosts, wanted):
         np.testing.assert_array_equal(X, solve(small.seq.time_of(index / last)))
-    for step in range(1, 30):  # one frame on at a time: once the window is filled only the farthest ghost is new
-        calls.clear()
+    for step in range(1, 60):  # one frame on at a time, as the app draws it (the frame, its twin, the ghosts):
+        calls.clear()           # once the window is filled only the farthest ghost ahead is new
         small.playback.set_t((30 + step) / last)
         assert pb.frame_index == 30 + step
+        small.frame()
+        small.twin()
         small.ghost_frames()
-        if step > 20:
-            assert calls == [small.seq.time_of((30 + step + 10) / last)]
-    assert d.ghosts == 2 and d.ghost_spacing == 5
+        if step > 4 * spacing:
+            assert calls == [small.seq.time_of((30 + step + 2 * spacing) / last)], (step, len(calls))
+    assert d.ghosts == 2 and d.ghost_spacing == spacing
 
 
 def test_fit_in_pose_mode_holds_the_posed_shape_and_its_pins(small):
