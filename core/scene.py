@@ -52,14 +52,18 @@ from __future__ import annotations
 import copy
 import dataclasses
 import os
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 from .anchor import resolve_anchor
 from .deform import handle_members
-from .easing import parse_easing
+from .arraytypes import FloatArray
+from .easing import Easing, EasingSpec, parse_easing
 from .errors import AnchorError, ArrayError, InputError, display_path
-from .keyframes import INTERPOLATIONS, check_key_times  # noqa: F401  (INTERPOLATIONS: given here too, as before)
+from .keyframes import INTERPOLATIONS as INTERPOLATIONS  # given here too, as before
+from .keyframes import check_key_times
 from .obj import read_mesh
 from .pose import load_pose
 from .scene_model import (DEFAULTS, FIELDS, FORMAT, KEY_FIELDS, MAX_FPS, VERSION, LoadedScene, Scene,  # noqa: F401
@@ -72,7 +76,7 @@ __all__ = ["FORMAT", "VERSION", "DEFAULTS", "MAX_FPS", "MAX_DEPTH", "SceneError"
 
 # --- loading the files -------------------------------------------------------------------
 
-def load_scene(scene: Scene | str | os.PathLike) -> LoadedScene:
+def load_scene(scene: Scene | str | os.PathLike[str]) -> LoadedScene:
     """Read a scene's mesh and poses, and check its anchor against the mesh.
 
     Parameters
@@ -101,7 +105,8 @@ def load_scene(scene: Scene | str | os.PathLike) -> LoadedScene:
                              "'f v/vt') to map the image with; give a mesh made by 'shapeinterp mesh', or no image",
                              None if scene.path is None else str(scene.path), "image")
         mesh = dataclasses.replace(mesh, image=str(scene.image))
-    poses, mirrored = [], []
+    poses: list[FloatArray] = []
+    mirrored: list[str | None] = []
     for k, key in enumerate(scene.keys):
         if key.pose is None:
             poses.append(mesh.vertices)
@@ -127,7 +132,7 @@ def load_scene(scene: Scene | str | os.PathLike) -> LoadedScene:
 
 
 @contextmanager
-def _naming(scene, location):
+def _naming(scene: Scene, location: str) -> Iterator[None]:
     """Add to a reader's error (which names its own file and line) where the scene refers to that file."""
     try:
         yield
@@ -140,7 +145,8 @@ def _naming(scene, location):
         raise error from None
 
 
-def scene_of(mesh_path: str | os.PathLike, poses, times=None, easing="linear", **fields) -> Scene:
+def scene_of(mesh_path: str | os.PathLike[str], poses: Sequence[str | os.PathLike[str]],
+             times: Sequence[float] | None = None, easing: EasingSpec | Easing = "linear", **fields: Any) -> Scene:
     """A scene made on the fly: key 0 is the mesh at its time, then one key per pose file.
 
     Parameters
@@ -166,13 +172,13 @@ def scene_of(mesh_path: str | os.PathLike, poses, times=None, easing="linear", *
         times that is not one per key, a bad easing.
     """
     count = len(poses) + 1
-    times = list(range(count)) if times is None else list(times)
-    if len(times) != count:
-        raise ArrayError(f"expected {count} times (the mesh's and one per pose), got {len(times)}")
-    times = check_key_times(times)
-    easing = parse_easing(easing)
+    given: list[float] = list(range(count)) if times is None else list(times)
+    if len(given) != count:
+        raise ArrayError(f"expected {count} times (the mesh's and one per pose), got {len(given)}")
+    checked = check_key_times(given)
+    segment = parse_easing(easing)
     mirror, turns = fields.pop("mirror", "auto"), fields.pop("turns", 0)
-    paths = [None] + [Path(p) for p in poses]
-    keys = tuple(SceneKey(t, p, easing, mirror if p is not None else "auto", turns if k < count - 1 else 0)
-                 for k, (t, p) in enumerate(zip(times, paths)))
+    paths: list[Path | None] = [None, *(Path(p) for p in poses)]
+    keys = tuple(SceneKey(t, p, segment, mirror if p is not None else "auto", turns if k < count - 1 else 0)
+                 for k, (t, p) in enumerate(zip(checked, paths)))
     return Scene(mesh=Path(mesh_path), keys=keys, **fields)

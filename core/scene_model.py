@@ -6,22 +6,41 @@ reads and checks it, :mod:`core.scene_write` writes it.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, TypedDict, Union
 
+from .anchor import Anchor
+from .arraytypes import FloatArray
 from .easing import Easing
 from .errors import InputError
 from .keyframes import KeyframeInterpolator
 from .mesh import Mesh
 
 __all__ = ["FORMAT", "VERSION", "DEFAULTS", "MAX_FPS", "FIELDS", "KEY_FIELDS", "SceneError", "SceneKey", "Scene",
-           "LoadedScene"]
+           "LoadedScene", "SceneHandle", "SceneDefaults"]
+
+#: A key's Pose mode handle: a vertex (a pin), or a tuple of them (a region held rigid).
+SceneHandle = Union[int, tuple[int, ...]]
+
+
+class SceneDefaults(TypedDict):
+    """The type of :data:`DEFAULTS`: each optional top-level field's default."""
+
+    fps: float
+    method: str
+    interpolation: str
+    anchor: Anchor | None
+    weights: str
+    stretch: str
+
 
 FORMAT = "shapeinterp-scene"
 VERSION = 1
 #: The optional top-level fields and their defaults.
-DEFAULTS = {"fps": 30.0, "method": "arap", "interpolation": "piecewise", "anchor": None,
-            "weights": "uniform", "stretch": "linear"}
+DEFAULTS: SceneDefaults = {"fps": 30.0, "method": "arap", "interpolation": "piecewise", "anchor": None,
+                           "weights": "uniform", "stretch": "linear"}
 #: The most frames per second of an animation: what a scene file may ask for and ``app.limits.FPS`` allows an export.
 MAX_FPS = 240.0
 #: The top-level fields of a scene file, in the order they are written.
@@ -76,7 +95,7 @@ class SceneKey:
     easing: Easing = field(default_factory=lambda: Easing("linear"))
     mirror: str = "auto"
     turns: int = 0
-    handles: tuple = ()
+    handles: tuple[SceneHandle, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -97,18 +116,18 @@ class Scene:
     """
 
     mesh: Path
-    keys: tuple
+    keys: tuple[SceneKey, ...]
     fps: float = DEFAULTS["fps"]
     method: str = DEFAULTS["method"]
     interpolation: str = DEFAULTS["interpolation"]
-    anchor: object = DEFAULTS["anchor"]
+    anchor: Anchor | None = DEFAULTS["anchor"]
     weights: str = DEFAULTS["weights"]
     stretch: str = DEFAULTS["stretch"]
     image: Path | None = None
     path: Path | None = field(default=None, compare=False)
 
     @property
-    def times(self) -> tuple:
+    def times(self) -> tuple[float, ...]:
         """tuple of float : the key times."""
         return tuple(key.time for key in self.keys)
 
@@ -117,7 +136,8 @@ class Scene:
         """float : from the first key to the last, in seconds."""
         return self.keys[-1].time - self.keys[0].time
 
-    def interpolator(self, mesh: Mesh, poses, method: str | None = None, **options) -> KeyframeInterpolator:
+    def interpolator(self, mesh: Mesh, poses: Sequence[FloatArray], method: str | None = None,
+                     **options: Any) -> KeyframeInterpolator:
         """The sequence of this scene for its loaded mesh and poses.
 
         Parameters
@@ -136,7 +156,7 @@ class Scene:
         KeyframeInterpolator
         """
         keys = [(key.time, pose, key.easing) for key, pose in zip(self.keys, poses)]
-        arguments = dict(method=method or self.method, interpolation=self.interpolation, anchor=self.anchor,
+        arguments: dict[str, Any] = dict(method=method or self.method, interpolation=self.interpolation, anchor=self.anchor,
                          weights=self.weights, stretch=self.stretch,
                          turns=[key.turns for key in self.keys[:-1]])
         arguments.update(options)
@@ -159,9 +179,9 @@ class LoadedScene:
 
     scene: Scene
     mesh: Mesh
-    poses: tuple
-    mirrored: tuple
+    poses: tuple[FloatArray, ...]
+    mirrored: tuple[str | None, ...]
 
-    def interpolator(self, method: str | None = None, **options) -> KeyframeInterpolator:
+    def interpolator(self, method: str | None = None, **options: Any) -> KeyframeInterpolator:
         """``scene.interpolator(mesh, poses, method, **options)``."""
         return self.scene.interpolator(self.mesh, self.poses, method, **options)

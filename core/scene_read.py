@@ -18,9 +18,11 @@ import numbers
 import os
 import re
 import sys
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Literal, NoReturn, TypeGuard
 
-from .anchor import CENTROID
+from .anchor import CENTROID, Anchor
 from .deform import handle_members
 from .easing import parse_easing
 from .errors import ArrayError
@@ -28,7 +30,8 @@ from .interpolate import MAX_TURNS, METHODS, WEIGHTS
 from .keyframes import INTERPOLATIONS, STRETCHES, check_key_times
 from .mesh import is_integer
 from .pose import MIRROR_CHOICES
-from .scene_model import DEFAULTS, FIELDS, FORMAT, KEY_FIELDS, MAX_FPS, VERSION, Scene, SceneError, SceneKey
+from .scene_model import (DEFAULTS, FIELDS, FORMAT, KEY_FIELDS, MAX_FPS, VERSION, Scene, SceneError, SceneHandle,
+                          SceneKey)
 from .textio import as_path, read_bytes, to_text
 
 __all__ = ["MAX_DEPTH", "MAX_DURATION", "HugeNumber", "read_scene", "parse_scene"]
@@ -44,7 +47,7 @@ MAX_DURATION = sys.float_info.max / MAX_FPS / 2
 _SHOWN = 20
 
 
-def read_scene(path: str | os.PathLike) -> Scene:
+def read_scene(path: str | os.PathLike[str]) -> Scene:
     """Read and check a scene file (not its mesh and poses: see :func:`load_scene`).
 
     Parameters
@@ -66,7 +69,7 @@ def read_scene(path: str | os.PathLike) -> Scene:
     return parse_scene(read_bytes(path), path)
 
 
-def parse_scene(data: bytes | str, path: str | os.PathLike = "<string>") -> Scene:
+def parse_scene(data: bytes | str, path: str | os.PathLike[str] = "<string>") -> Scene:
     """Check a scene given as JSON text.
 
     Parameters
@@ -97,7 +100,7 @@ def parse_scene(data: bytes | str, path: str | os.PathLike = "<string>") -> Scen
     return _Checker(path).scene(doc)
 
 
-def _check_depth(text, path):
+def _check_depth(text: str, path: str) -> None:
     """Refuse lists and objects nested deeper than MAX_DEPTH, naming the line and column where it happens."""
     depth = 0
     for match in _TOKEN.finditer(text):
@@ -126,7 +129,7 @@ class HugeNumber:
         The number as the file writes it.
     """
 
-    def __init__(self, text: str):
+    def __init__(self, text: str) -> None:
         self.text = text
 
     def __repr__(self) -> str:
@@ -137,12 +140,12 @@ class HugeNumber:
         return f"{self.text[:_SHOWN]}... ({digits:,} digits, {beyond})"
 
 
-def _float(text):
+def _float(text: str) -> float | HugeNumber:
     value = float(text)
     return value if math.isfinite(value) else HugeNumber(text)
 
 
-def _int(text):
+def _int(text: str) -> int | HugeNumber:
     try:
         value = int(text)
         float(value)
@@ -155,8 +158,8 @@ class _Refused(Exception):
     """Raised from the JSON parser's hooks."""
 
 
-def _no_duplicates(pairs):
-    seen = {}
+def _no_duplicates(pairs: list[tuple[str, object]]) -> dict[str, object]:
+    seen: dict[str, object] = {}
     for name, value in pairs:
         if name in seen:
             raise _Refused(f"field {name!r} appears twice in one object; give each field once")
@@ -164,15 +167,21 @@ def _no_duplicates(pairs):
     return seen
 
 
-def _no_constant(name):
+def _no_constant(name: str) -> NoReturn:
     raise _Refused(f"{name} is not a JSON number; expected finite numbers")
 
 
-def _number(value):
+def _number(value: object) -> TypeGuard[float]:
+    """A JSON number (an int or a float, not a bool)."""
     return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
-def _what(value):
+def _vertex(value: object) -> TypeGuard[int]:
+    """A 0-based vertex index: a JSON integer >= 0."""
+    return is_integer(value) and int(value) >= 0
+
+
+def _what(value: object) -> str:
     """A JSON value as the message names it."""
     if value is None:
         return "null"
@@ -191,26 +200,27 @@ def _what(value):
 class _Checker:
     """Checks a parsed document, raising SceneError at the first problem."""
 
-    def __init__(self, path):
+    def __init__(self, path: str) -> None:
         self.path = path
         self.folder = os.path.dirname(path)
 
-    def fail(self, location, message):
+    def fail(self, location: str | None, message: str) -> NoReturn:
         raise SceneError(message, self.path, location)
 
-    def fields(self, obj, allowed, location):
+    def fields(self, obj: dict[str, object], allowed: Sequence[str], location: str) -> None:
         unknown = [name for name in obj if name not in allowed]
         if unknown:
             where = f"{location}.{unknown[0]}" if location else unknown[0]
             self.fail(where, f"unknown field; expected one of {', '.join(allowed)}")
 
-    def choice(self, doc, name, choices):
+    def choice(self, doc: dict[str, object], name: Literal["method", "interpolation", "weights", "stretch"],
+               choices: Sequence[str]) -> str:
         value = doc.get(name, DEFAULTS[name])
         if value not in choices or not isinstance(value, str):
             self.fail(name, f"expected one of {', '.join(choices)}, got {_what(value)}")
         return value
 
-    def file(self, value, location, what):
+    def file(self, value: object, location: str, what: str) -> Path:
         if not isinstance(value, str) or not value.strip():
             self.fail(location, f"expected {what} (a path relative to the scene file), got {_what(value)}")
         try:
@@ -220,7 +230,7 @@ class _Checker:
                       "which no file name can hold")
         return Path(os.path.normpath(os.path.join(self.folder, value)))
 
-    def scene(self, doc):
+    def scene(self, doc: object) -> Scene:
         if not isinstance(doc, dict):
             self.fail(None, f"expected a JSON object (the scene), got {_what(doc)}")
         if doc.get("format") != FORMAT:
@@ -241,10 +251,10 @@ class _Checker:
             self.fail("fps", f"expected a positive number of frames per second, got {_what(fps)}")
         if fps > MAX_FPS:
             self.fail("fps", f"expected at most {MAX_FPS:g} frames per second, got {_what(fps)}")
-        scene = dict(mesh=mesh, fps=float(fps), method=self.choice(doc, "method", METHODS),
-                     interpolation=self.choice(doc, "interpolation", INTERPOLATIONS),
-                     weights=self.choice(doc, "weights", WEIGHTS), stretch=self.choice(doc, "stretch", STRETCHES),
-                     anchor=self.anchor(doc.get("anchor")), image=image)
+        method = self.choice(doc, "method", METHODS)
+        interpolation = self.choice(doc, "interpolation", INTERPOLATIONS)
+        weights, stretch = self.choice(doc, "weights", WEIGHTS), self.choice(doc, "stretch", STRETCHES)
+        anchor = self.anchor(doc.get("anchor"))
         keys = doc.get("keys")
         if not isinstance(keys, list) or len(keys) < 2:
             got = "nothing" if "keys" not in doc else _what(keys)
@@ -260,22 +270,25 @@ class _Checker:
             self.fail("keys", f"keys[0].time to keys[{len(times) - 1}].time span {span:g} s ({times[0]:g} to "
                       f"{times[-1]:g}); expected at most {MAX_DURATION:.1e} s, so that its frames at up to "
                       f"{MAX_FPS:g} fps can be counted")
-        return Scene(keys=tuple(checked), path=Path(self.path), **scene)
+        return Scene(keys=tuple(checked), path=Path(self.path), mesh=mesh, fps=float(fps), method=method,
+                     interpolation=interpolation, weights=weights, stretch=stretch, anchor=anchor, image=image)
 
-    def anchor(self, value):
-        if value is None or value == CENTROID:
-            return value
-        if is_integer(value) and value >= 0:
+    def anchor(self, value: object) -> Anchor | None:
+        if value is None:
+            return None
+        if value == CENTROID:
+            return CENTROID
+        if _vertex(value):
             return int(value)
-        if isinstance(value, list) and value and all(is_integer(v) and v >= 0 for v in value):
+        if isinstance(value, list) and value and all(_vertex(v) for v in value):
             return tuple(int(v) for v in value)
         if isinstance(value, list) and value:
-            i = next(i for i, v in enumerate(value) if not (is_integer(v) and v >= 0))
+            i = next(i for i, v in enumerate(value) if not _vertex(v))
             self.fail(f"anchor[{i}]", f"expected a 0-based vertex index, got {_what(value[i])}")
         self.fail("anchor", f"expected a 0-based vertex index, a non-empty list of them, 'centroid' or null, "
                   f"got {_what(value)}")
 
-    def key(self, key, k, count):
+    def key(self, key: object, k: int, count: int) -> SceneKey:
         where = f"keys[{k}]"
         if not isinstance(key, dict):
             self.fail(where, f"expected an object with a time and a pose, got {_what(key)}")
@@ -295,23 +308,24 @@ class _Checker:
         if mirror not in MIRROR_CHOICES or not isinstance(mirror, str):
             self.fail(f"{where}.mirror", f"expected one of {', '.join(MIRROR_CHOICES)}, got {_what(mirror)}")
         turns = key.get("turns", 0)
-        if not (is_integer(turns) and -MAX_TURNS <= turns <= MAX_TURNS):
+        if not (is_integer(turns) and -MAX_TURNS <= int(turns) <= MAX_TURNS):
             self.fail(f"{where}.turns", f"expected a whole number of turns within +-{MAX_TURNS:,}, got {_what(turns)}")
         if turns and k == count - 1:
             self.fail(f"{where}.turns", f"the last key starts no segment, so it takes no turns, got {turns}")
         return SceneKey(float(time), pose, easing, mirror, int(turns), self.handles(key.get("handles", []), where))
 
-    def handles(self, value, where):
+    def handles(self, value: object, where: str) -> tuple[SceneHandle, ...]:
         if not isinstance(value, list):
             self.fail(f"{where}.handles", f"expected a list of handles, got {_what(value)}")
-        handles, seen = [], {}
+        handles: list[SceneHandle] = []
+        seen: dict[int, int] = {}
         for j, handle in enumerate(value):
-            if is_integer(handle) and handle >= 0:
+            if _vertex(handle):
                 handles.append(int(handle))
-            elif isinstance(handle, list) and handle and all(is_integer(v) and v >= 0 for v in handle):
+            elif isinstance(handle, list) and handle and all(_vertex(v) for v in handle):
                 handles.append(tuple(int(v) for v in handle))
             elif isinstance(handle, list) and handle:
-                i = next(i for i, v in enumerate(handle) if not (is_integer(v) and v >= 0))
+                i = next(i for i, v in enumerate(handle) if not _vertex(v))
                 self.fail(f"{where}.handles[{j}][{i}]", "expected a 0-based vertex index (of a rigid region), got "
                           f"{_what(handle[i])}")
             else:
