@@ -18,6 +18,8 @@ No GUI toolkit here: ``app/gui/`` turns Dear PyGui's input into these calls.
 
 from __future__ import annotations
 
+from typing import Union
+
 import numpy as np
 
 from ..limits import DRAG_START_PX, PICK_RADIUS_PX
@@ -25,7 +27,7 @@ from .events import LEFT, NO_MODIFIERS, RIGHT, Modifiers
 from .panzoom import PanZoom
 from .pose import PinDrag, RegionSelect
 
-__all__ = ["CanvasGestures", "ClickOrPan"]
+__all__ = ["CanvasGestures", "ClickOrPan", "Gesture"]
 
 
 class ClickOrPan:
@@ -87,6 +89,10 @@ class ClickOrPan:
                 state.pose_changed()
 
 
+#: A gesture under way: what :meth:`CanvasGestures.press` starts.
+Gesture = Union[PinDrag, RegionSelect, "ClickOrPan"]
+
+
 class CanvasGestures:
     """Routes the canvas's events to the gesture under way.
 
@@ -109,8 +115,8 @@ class CanvasGestures:
     def __init__(self, state, view: PanZoom, pick_radius: float = PICK_RADIUS_PX, drag_start: float = DRAG_START_PX):
         self.state, self.view = state, view
         self.pick_radius, self.drag_start = float(pick_radius), float(drag_start)
-        self.active = None
-        self._button = None
+        self.active: Gesture | None = None
+        self._button: str | None = None
 
     @property
     def button(self) -> str | None:
@@ -123,7 +129,7 @@ class CanvasGestures:
             return
         xy = np.asarray(xy, dtype=np.float64)
         editor, transform = self.state.posing, self.view.transform
-        gesture = None
+        gesture: Gesture | None = None
         if button == LEFT and editor is not None:
             k = editor.handle_at(xy, transform.world_to_screen, self.pick_radius)
             if k is not None:

@@ -26,7 +26,7 @@ class CanvasTransform:
     """
 
     scale: float = 1.0
-    offset: np.ndarray = None
+    offset: np.ndarray | None = None
 
     def __post_init__(self):
         self.offset = np.zeros(2) if self.offset is None else np.asarray(self.offset, dtype=np.float64)
