@@ -88,7 +88,7 @@ class _Mode(NamedTuple):
     """How the last frame was drawn (the canvas shows and hides its items by it)."""
 
     raster: bool
-    count: int  # meshes shown: 2 side by side
+    meshes: int  # meshes shown: 2 side by side
     textured: bool
     wireframe: bool
 
@@ -331,14 +331,14 @@ class MeshCanvas:
             self._splat.show(mode.raster or mode.textured)
         for which, item_set in enumerate(self._items):
             if item_set is not None:
-                on = not mode.raster and which < mode.count
+                on = not mode.raster and which < mode.meshes
                 dpg.configure_item(item_set[0], show=on)
                 if not on:
                     self._shown[which] = None  # positions are sent again when they show
         self._set_wireframe(mode.wireframe)
         for kind, lines in self._lines.items():
             for which, line in enumerate(lines):
-                line.show(mode.raster and kind == self._line_kind() and which < mode.count)
+                line.show(mode.raster and kind == self._line_kind() and which < mode.meshes)
         self._raster_key = None
 
     def _line_kind(self):
@@ -355,7 +355,7 @@ class MeshCanvas:
                 trails, style = self._loops, dict(color=OUTLINE, thickness=OUTLINE_WIDTH)
             self._lines[kind] = [WireLines(self._mesh_node, trails, **style) for _ in range(2)]
             for which, line in enumerate(self._lines[kind]):
-                line.show(which < self._mode.count)
+                line.show(which < self._mode.meshes)
         return self._lines[kind]
 
     def _levels_for(self, state, frame, scale):
