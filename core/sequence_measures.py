@@ -18,7 +18,7 @@ from numpy.typing import ArrayLike
 
 from .arraytypes import ComplexArray, FloatArray, IntArray
 from .distortion import Distortion, DistortionSummary, frame_distortion, summarize
-from .errors import MirrorWarning
+from .errors import MirrorWarning, OptionError
 from .geometry import unit_complex
 from .ideal import RestTriangles
 from .key_values import key_values
@@ -132,9 +132,18 @@ class SequenceMeasures:
         -------
         (N,) float64 array
             The first is the first key's time, the last the last key's.
+
+        Raises
+        ------
+        OptionError
+            Neither ``frames`` nor ``fps`` given, or the one given out of
+            its range.
         """
         if frames is None:
-            frames = frame_count(self.duration, cast(float, fps))  # None is refused there, by name
+            if fps is None:
+                raise OptionError(f"frame_times needs frames or fps; got neither: give frames (an integer >= 2 and "
+                                  f"<= {MAX_SAMPLES}) or fps (a finite number > 0)")
+            frames = frame_count(self.duration, fps)
         frames = as_integer(frames, "frames", 2, MAX_SAMPLES)
         times = self.start_time + np.arange(frames) * (self.duration / (frames - 1))
         times[-1] = self.end_time
