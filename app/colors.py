@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import overload
 
 import numpy as np
 
@@ -244,19 +245,26 @@ class ColorScale:
             return np.clip(0.5 + 0.5 * values / self.extent, 0.0, 1.0)
         return np.clip(np.nan_to_num(values, nan=np.inf) / self.extent, 0.0, 1.0)
 
+    @overload
+    def levels(self, distortion: Distortion, n: int = 256) -> np.ndarray: ...
+
+    @overload
+    def levels(self, distortion: None, n: int = 256) -> None: ...
+
     def levels(self, distortion: Distortion | None, n: int = 256) -> np.ndarray | None:
         """Colour level of each triangle: 0..n-1, or ``n`` if inverted.
 
         Parameters
         ----------
         distortion : core.Distortion or None
-            None: every triangle at level 0.
+            None: a frame without a measure, which has no levels
+            (:meth:`colors` fills its triangles plain instead).
         n : int
 
         Returns
         -------
-        (m,) int64 array
-            Rows of :meth:`table`.
+        (m,) int64 array or None
+            Rows of :meth:`table`; None for no distortion.
         """
         if distortion is None:
             return None
