@@ -34,3 +34,16 @@ def test_package_ships_its_type_hints():
     assert (ROOT / "shapeinterp" / "py.typed").is_file()
     pyproject = (ROOT / "pyproject.toml").read_text(encoding="utf-8")
     assert '"shapeinterp" = ["py.typed"]' in pyproject
+
+
+def test_no_module_of_the_package_is_left_unchecked():
+    """No override switches mypy off for the project's own modules, so the check above covers all of them."""
+    import tomllib
+
+    overrides = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mypy"]["overrides"]
+    unchecked = [module for override in overrides if override.get("ignore_errors")
+                 for module in ([override["module"]] if isinstance(override["module"], str) else override["module"])]
+    assert [m for m in unchecked if m == "shapeinterp" or m.startswith("shapeinterp.")] == []
+    strict = [override for override in overrides if "shapeinterp.core.*" in override["module"]]
+    assert strict and all(strict[0].get(flag) for flag in ("disallow_untyped_defs", "disallow_any_generics",
+                                                            "warn_return_any", "no_implicit_reexport"))
