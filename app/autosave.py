@@ -10,8 +10,8 @@ folder is ``platformdirs.user_state_dir("shapeinterp")/autosave/PID-START``
 - ``scene.json``: the document as a scene file (its mesh named by its path),
 - ``key{k}.{revision}.txt``: the poses of keys made in the app (others are
   named by their files, as a saved scene names them),
-- the texture image, copied, so the scene can show it whatever happens to
-  the original, and
+- a copy of the texture's picture, put back at recovery if the original
+  has gone (the scene names the original), and
 - ``autosave.json``: what it is (the document's files, when it was written).
 
 Every file is written atomically (:mod:`app.atomic`), the scene last. A
@@ -22,7 +22,6 @@ crash, a kill): the next start offers to recover the newest.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import logging
 import shutil
@@ -70,6 +69,10 @@ class Recovery:
     written : float
         When it was written (seconds since the epoch).
     keys : int
+    image : str or None
+        The texture's picture, where the scene names it.
+    image_copy : pathlib.Path or None
+        Its copy in the autosave.
     """
 
     folder: Path
@@ -79,11 +82,31 @@ class Recovery:
     saved_path: str | None
     written: float
     keys: int
+    image: str | None = None
+    image_copy: Path | None = None
 
     def describe(self) -> str:
         """str : e.g. ``"man.obj + keyframe.txt, 3 keys, autosaved 14:02:11"``."""
         stamp = time.strftime("%H:%M:%S", time.localtime(self.written))
         return f"{Path(self.mesh_path).name} + {Path(self.source_path).name}, {self.keys} keys, autosaved {stamp}"
+
+    def restore_picture(self) -> str | None:
+        """Put the texture's picture back where the scene names it if it has gone (from the copy kept).
+
+        Returns
+        -------
+        str or None
+            What was done or could not be, in words; None when nothing was needed.
+        """
+        if self.image is None or self.image_copy is None or Path(self.image).exists():
+            return None
+        try:
+            Path(self.image).parent.mkdir(parents=True, exist_ok=True)
+            with atomic_file(Path(self.image)) as tmp:
+                shutil.copyfile(self.image_copy, tmp)
+        except (OSError, OutputError) as exc:
+            return f"the picture {Path(self.image).name} is gone and could not be put back: {exc}"
+        return f"the picture {Path(self.image).name} was gone: put back from the autosave"
 
     def discard(self) -> None:
         """Delete the autosave."""
@@ -95,9 +118,11 @@ def _read_recovery(folder: Path) -> Recovery | None:
         info = json.loads((folder / INFO).read_text(encoding="utf-8"))
         if not (folder / SCENE).is_file():
             return None
+        copy = info.get("image_copy")
         return Recovery(folder, folder / SCENE, str(info["mesh_path"]), str(info["source_path"]),
                         None if info.get("saved_path") is None else str(info["saved_path"]), float(info["written"]),
-                        int(info["keys"]))
+                        int(info["keys"]), None if info.get("image") is None else str(info["image"]),
+                        None if not copy else folder / str(copy))
     except (OSError, ValueError, KeyError, TypeError):
         return None  # half written or foreign: not offered
 
@@ -188,35 +213,43 @@ class Autosaver:
         folder.mkdir(parents=True, exist_ok=True)
         seq, scene_path = document.seq, folder / SCENE
         poses = {}
-        for k in seq.unsaved_keys():
+        for k in document.unsaved_keys():
             poses[k] = folder / f"key{k}.{document.revision}.txt"
             if not poses[k].exists():
                 with atomic_file(poses[k]) as tmp:
                     write_pose(tmp, seq.keys[k].pose, comments=f"key {k}, autosaved")
-        scene = document.scene(scene_path, poses)
-        image = self._copy_texture(document)
-        if image is not None:
-            scene = dataclasses.replace(scene, image=image)
+        scene = document.scene(scene_path, poses)  # names the picture where it is; a copy is kept beside
+        copy = self._copy_texture(document)
         info = {"mesh_path": document.mesh_path, "source_path": document.source_path, "saved_path": document.path,
-                "written": time.time(), "keys": len(seq.keys), "revision": document.revision}
+                "written": time.time(), "keys": len(seq.keys), "revision": document.revision,
+                "image": document.mesh.image if copy is not None else None,
+                "image_copy": None if copy is None else copy.name}
         with atomic_file(scene_path) as tmp:
             tmp.write_text(format_scene(scene, scene_path), encoding="utf-8")
         with atomic_file(folder / INFO) as tmp:
             tmp.write_text(json.dumps(info, indent=1), encoding="utf-8")
-        keep = {p.name for p in poses.values()} | {SCENE, INFO} | ({image.name} if image is not None else set())
+        keep = {p.name for p in poses.values()} | {SCENE, INFO} | ({copy.name} if copy is not None else set())
         for old in folder.iterdir():
             if old.name not in keep and not old.name.startswith("."):
                 old.unlink(missing_ok=True)
 
     def _copy_texture(self, document: Document) -> Path | None:
+        """A copy of the texture's picture beside the scene (once per picture), or None: no texture, or its
+        picture cannot be read (moved, deleted: the scene and the poses are autosaved all the same)."""
         image = document.mesh.image
         if not image or document.mesh.uv is None:
             return None
         source = Path(image)
         copy = self.folder / f"texture{source.suffix.lower()}"
         if self._texture != (str(source), copy.name) or not copy.exists():
-            with atomic_file(copy) as tmp:
-                shutil.copyfile(source, tmp)
+            try:
+                with atomic_file(copy) as tmp:
+                    shutil.copyfile(source, tmp)
+            except (OSError, OutputError) as exc:
+                if self._texture != (str(source), ""):
+                    LOG.warning("autosave: the picture %s is not copied: %s", source, exc)
+                self._texture = (str(source), "")
+                return None
             self._texture = (str(source), copy.name)
         return copy
 

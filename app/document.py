@@ -55,6 +55,8 @@ class Document:
         self.mesh_path, self.source_path = str(mesh_path), str(source_path)
         self.mirror = mirror
         self.history = History(history_limit)
+        self._path = seq.path  # the scene file a save goes to: the document's, never changed by undo
+        self._pose_files: dict[int, tuple[object, str]] = {}  # id(pose array) -> (the array, its file), by saves
         self._texture: tuple | None = None  # (texture or None, error message or None), read once
 
     # ------------------------------------------------------------------ what it holds
@@ -86,8 +88,28 @@ class Document:
 
     @property
     def path(self) -> str | None:
-        """str or None : the scene file it was read from or saved to."""
-        return self._seq.path
+        """str or None : the scene file it was read from or saved to last (where Ctrl+S saves)."""
+        return self._path
+
+    def pose_file(self, k: int) -> str | None:
+        """str or None : the file holding key ``k``'s pose: the one it was read from, or written for it by a
+        save (followed by the pose itself, so a key keeps its file whatever undo does); None for a pose made
+        in the app and not saved, or the mesh itself."""
+        key = self._seq.keys[k]
+        if key.is_rest:
+            return None
+        if key.source is not None:
+            return key.source
+        written = self._pose_files.get(id(key.pose))
+        return written[1] if written is not None and written[0] is key.pose else None
+
+    def unsaved_keys(self) -> list[int]:
+        """list of int : keys whose pose has no file yet: saving writes one for each."""
+        return [k for k, key in enumerate(self._seq.keys) if not key.is_rest and self.pose_file(k) is None]
+
+    def pose_files(self) -> set[str]:
+        """set of str : every file a key's pose is in (a save names a new one none of these)."""
+        return {f for k in range(len(self._seq.keys)) if (f := self.pose_file(k)) is not None}
 
     def texture(self) -> Texture | None:
         """The mesh's texture (its image through its texture coordinates), read once; None without one.
@@ -141,16 +163,20 @@ class Document:
         ----------
         path : str or os.PathLike
         pose_paths : dict of int to path, optional
-            Files written for keys made in the app.
+            Files just written for keys made in the app; those written by earlier saves are named too.
         """
-        return self._seq.scene(self.mesh_path, path, pose_paths)
+        known = {k: f for k, key in enumerate(self._seq.keys) if key.source is None and (f := self.pose_file(k))}
+        return self._seq.scene(self.mesh_path, path, {**known, **(pose_paths or {})})
 
     def retarget(self, path) -> None:
         """The scene file a save goes to (None: ask for one); not an edit (a recovered document's own file)."""
-        self._seq.path = None if path is None else str(path)
+        self._path = None if path is None else str(path)
 
     def saved_as(self, path, written) -> None:
         """The document was written to ``path`` (with pose files ``written``, key index -> path): not modified."""
-        self._seq = self._seq.saved_as(str(path), written)
+        for k, file in written.items():
+            pose = self._seq.keys[k].pose
+            self._pose_files[id(pose)] = (pose, str(file))
+        self._path = str(path)
         self.source_path = str(Path(path))
         self.history.mark_saved()

@@ -258,14 +258,10 @@ class Sequence:
                            {k: f"<key {k}>" for k, key in enumerate(self.keys) if key.source is None})
         return LoadedScene(scene, self.mesh, tuple(k.pose for k in self.keys), tuple(None for _ in self.keys))
 
-    def saved_as(self, path, written):
-        """This sequence after saving to ``path``: keys in ``written`` (index -> pose file) now have their file."""
-        keys = [replace(key, source=str(written[k]), mirror="never") if k in written else key
-                for k, key in enumerate(self.keys)]
-        seq = self._with(keys)
-        seq.path = str(path)
-        return seq
-
-    def unsaved_keys(self):
-        """list of int : keys whose pose has no file (made in the app): saving writes one for each."""
-        return [k for k, key in enumerate(self.keys) if key.source is None and not key.is_rest]
+    def forget_sources(self, inside):
+        """This sequence with the keys whose pose file lies in folder ``inside`` made in the app (no file):
+        a save writes theirs anew (a recovered autosave's poses, whose folder goes away)."""
+        inside = Path(inside).resolve()
+        keys = [replace(key, source=None) if key.source is not None and inside in Path(key.source).resolve().parents
+                else key for key in self.keys]
+        return self._with(keys)

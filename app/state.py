@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core import METHOD_LABELS
+from ..core import METHOD_LABELS, default_anchor
 from ..core.geometry import flipped_triangles
 from .colors import ColorScale
 from .commands import edit_sequence
@@ -228,10 +228,14 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         """A new two-key document of ``loaded`` (mesh at 0 s, pose at 1 s); raises before changing anything."""
         with collected_warnings("app") as notes:  # e.g. an ill-conditioned system or a mirror-image pose
             seq = Sequence.two_pose(loaded.mesh, loaded.pose.positions, pose_path, anchor, mirror)
-        self._install_document(Document(seq, mesh_path, pose_path, mirror), tuple(loaded.warnings) + tuple(notes))
+        document = Document(seq, mesh_path, pose_path, mirror)
+        if document.anchor != default_anchor(loaded.mesh.used):  # an anchor pinned before, carried over: unsaved
+            document.history.mark_unsaved()
+        self._install_document(document, tuple(loaded.warnings) + tuple(notes))
 
-    def _install_document(self, document, warnings, frames=None):
-        """Show a new document (built already); ``frames`` sets the timeline's frame count."""
+    def _install_document(self, document, warnings, frames=None, remember=True):
+        """Show a new document (built already); ``frames`` sets the timeline's frame count; ``remember`` adds
+        it to the recent files."""
         self.document = document
         self.derived = DerivedCache()
         self.posing = None
@@ -242,9 +246,8 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         self.status_message = ""  # a notice about the previous files is no longer true
         self.focus_face = None
         self.fit_requested = True
-        if self.recent is not None:
-            seq = document.seq
-            self.recent.add(*((seq.path, "") if seq.path else (self.mesh_path, self.pose_path)))
+        if self.recent is not None and remember:
+            self.recent.add(*((document.path, "") if document.path else (self.mesh_path, self.pose_path)))
         self._start_summaries()
         self._changed()
 
@@ -296,7 +299,8 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         """
         if self.posing is not None:  # the pose being edited, measured against the rest shape
             editor = self.posing
-            return self.derived.value("pose", (self.pose_sessions, editor.revision), lambda: Frame(
+            key = (self.pose_sessions, editor.revision, self.mode, self.playback.t)
+            return self.derived.value("pose", key, lambda: Frame(
                 self.playback.t, self.mode, editor.snapshot.pose, lambda X: editor.distortion()))
         return self.frame_at(self.mode, self.playback.t)
 
@@ -305,7 +309,16 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         def solve():
             interp, time = self.interpolator_for(mode), self.seq.time_of(t)
             return Frame(float(t), mode, interp.at(time), lambda X: interp.distortion(X, time))
+        self.derived.capacity = self._frame_capacity()
         return self.derived.frame(self._frame_key(mode, t), solve, group=mode)
+
+    def _frame_capacity(self):
+        """Frames kept per method: a few, and with the onion skin on every frame its ghosts reach, plus what
+        stepping one frame touches before a frame comes back (2 reach + spacing), so a step solves one."""
+        d = self.display
+        if not (d.onion and d.ghosts):
+            return FRAME_CAPACITY
+        return FRAME_CAPACITY + 2 * d.ghosts * d.ghost_spacing + d.ghost_spacing + 1
 
     def _box(self):
         """The box of the mesh, every key and both methods' frames halfway between keys (once per revision)."""
@@ -370,9 +383,6 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         """
         d, pb = self.display, self.playback
         last = max(pb.frames - 1, 1)
-        reach = d.ghosts * d.ghost_spacing
-        # stepping on by one frame re-uses a frame after ``spacing`` steps, which touch 2 reach + spacing others
-        self.derived.capacity = FRAME_CAPACITY + (2 * reach + d.ghost_spacing + 1 if d.ghosts else 0)
         out = []
         for sign in (-1, 1):
             for k in range(1, d.ghosts + 1):

@@ -24,11 +24,27 @@ __all__ = ["FileActions"]
 LOG = logging.getLogger(__name__)
 
 
+def _free_name(scene, k, taken):
+    """``SCENE.key{k}.txt`` beside the scene file, or ``SCENE.key{k}-2.txt``, ... when another key's pose is
+    in that file (keys move: key 1 saved before may be key 2 now)."""
+    for n in range(1, 10_000):
+        candidate = scene.with_name(f"{scene.stem}.key{k}{'' if n == 1 else f'-{n}'}.txt")
+        if str(candidate.resolve()) not in taken:
+            return candidate
+    raise OutputError(f"{scene.name}: no free name for key {k}'s pose file beside it")
+
+
 class FileActions:
     """Opening and saving (mixed into :class:`app.state.AppState`)."""
 
-    def open_scene(self, path):
+    def open_scene(self, path, remember=True):
         """Open a scene file (its mesh, keys, fps and interpolation) as a new document; on error keep everything.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+        remember : bool
+            Add it to the recent files (not an autosave being recovered).
 
         Returns
         -------
@@ -43,7 +59,8 @@ class FileActions:
         except (ShapeInterpError, OSError) as exc:
             return self._fail(exc)
         self.playback.t = 0.0
-        self._install_document(Document(seq, scene.mesh, path, self.mirror), notes, frames=seq.frame_count())
+        self._install_document(Document(seq, scene.mesh, path, self.mirror), notes, frames=seq.frame_count(),
+                               remember=remember)
         if scene.image is not None and self.texture() is not None:  # a scene naming its picture shows it
             self.display.set_color("texture")
         self.error = None
@@ -73,14 +90,19 @@ class FileActions:
             path = path.with_name(path.name + ".json")
         try:
             written = {}
-            for k in doc.seq.unsaved_keys():
-                pose_path = path.with_name(f"{path.stem}.key{k}.txt")
+            taken = {str(Path(f).resolve()) for f in doc.pose_files()}
+            for k in doc.unsaved_keys():
+                pose_path = _free_name(path, k, taken)
                 with atomic_file(pose_path) as tmp:
                     write_pose(tmp, doc.seq.keys[k].pose, comments=f"key {k} of {path.name}")
                 written[k] = pose_path
+                taken.add(str(pose_path.resolve()))
             with atomic_file(path) as tmp:
                 tmp.write_text(format_scene(doc.scene(path, written), path), encoding="utf-8")  # paths relative to it
         except (ShapeInterpError, OSError, OutputError) as exc:
+            if self._after_save is not None:  # what waited for this save does not happen
+                self._after_save = None
+                LOG.info("save failed: nothing done")
             return self._notice(exc)
         doc.saved_as(path, written)
         if self.recent is not None:
@@ -208,10 +230,13 @@ class FileActions:
         if not self.seq_is_two_pose():
             return self._notice_text("a scene's keys keep the mirror choice they were read with "
                                      "(\"mirror\" per key in the scene file)") or False
-        if self.load_pose(self.pose_path, mirror):
-            LOG.info("mirror %s", mirror)
-            return True
-        return False
+
+        def reload():
+            if self.load_pose(self.pose_path, mirror):
+                LOG.info("mirror %s", mirror)
+                return True
+            return False
+        return self._guarded("read the end pose again", reload)  # a new document: its history starts anew
 
     def load_pose(self, pose_path, mirror=None):
         """Load a new end pose for the current mesh; on error keep everything.

@@ -174,15 +174,21 @@ class SafetyActions:
     def recover(self):
         """Open the offered autosave as the document, with its changes unsaved; returns True if opened."""
         recovery, self.recovery = self.recovery, None
-        if recovery is None or not self.open_scene(recovery.scene):
+        if recovery is None:
+            return False
+        picture = recovery.restore_picture()
+        if not self.open_scene(recovery.scene, remember=False):
             self._changed()
             return False
         doc = self.document
+        doc.replace_sequence(doc.seq.forget_sources(recovery.folder))  # not an edit: the autosave's poses, kept
         doc.mesh_path, doc.source_path = recovery.mesh_path, recovery.source_path
         doc.retarget(recovery.saved_path)
         doc.history.mark_unsaved()
         recovery.discard()  # this app's own autosave takes over
-        self.status_message = f"recovered {recovery.describe()}"
+        if self.recent is not None and recovery.saved_path:
+            self.recent.add(recovery.saved_path, "")
+        self.status_message = f"recovered {recovery.describe()}" + (f"; {picture}" if picture else "")
         LOG.info("%s", self.status_message)
         self._changed()
         return True

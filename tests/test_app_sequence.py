@@ -71,7 +71,7 @@ def test_save_scene_writes_frame_keys_and_reopens_the_same_frames(state, tmp_pat
     out.parent.mkdir()
     assert state.save_scene(out)
     saved = out.with_name("mine.json")
-    assert saved.is_file() and state.seq.path == str(saved)
+    assert saved.is_file() and state.document.path == str(saved)
     doc = json.loads(saved.read_text())
     frame_keys = [k for k in doc["keys"] if k["pose"] and k["pose"].startswith("mine.key")]
     assert len(frame_keys) == 1 and (saved.parent / frame_keys[0]["pose"]).is_file()
@@ -90,7 +90,7 @@ def test_recent_lists_scenes(man, tmp_path):
     assert state.open_scene(WAVE)
     assert recent.entries[0] == (str(WAVE), "")
     assert state.load_files(*default_files()) and state.seq_is_two_pose()
-    assert state.open_recent(1) and state.seq.path == str(WAVE)
+    assert state.open_recent(1) and state.document.path == str(WAVE)
 
 
 def test_export_of_an_edited_scene(state, tmp_path):

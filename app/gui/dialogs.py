@@ -106,10 +106,10 @@ class FileDialogs:
             return self.open_pose()
         self._mesh_choice = None
         dialog = self._dialogs[kind]
-        near = self.state.seq.path or self.state.mesh_path
+        near = self.state.document.path or self.state.mesh_path
         dpg.configure_item(dialog, default_path=self._directory(near))
         if kind == "save_scene":
-            dpg.configure_item(dialog, default_filename=Path(self.state.seq.path or "scene.json").stem)
+            dpg.configure_item(dialog, default_filename=Path(self.state.document.path or "scene.json").stem)
         if kind == "save_pose":
             dpg.configure_item(dialog, default_filename="pose")
         dpg.show_item(dialog)

@@ -62,7 +62,7 @@ def snapshot(app):
         "undo_enabled": st.history.can_undo, "undo_tip": st.undo_hint(), "mirror": st.mirror,
         "recent": [list(e) for e in st.recent.entries] if st.recent is not None else [],
         "keys": [[k.time, k.easing.name] for k in st.seq.keys], "selected_key": st.selected_key,
-        "scene": st.seq.path, "interpolation": st.seq.interpolation,
+        "scene": st.document.path, "interpolation": st.seq.interpolation,
         "x_digest": hashlib.sha1(np.ascontiguousarray(st.frame().X).tobytes()).hexdigest(),
         "posing": st.posing is not None, "handles": [] if st.posing is None else list(map(str, st.posing.handles)),
         "pins": [] if st.posing is None else app.canvas.transform.world_to_screen(st.posing.targets).tolist(),
