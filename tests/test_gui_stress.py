@@ -391,9 +391,12 @@ def test_dragging_the_timeline_during_playback(app, n_vertices, watch):
             for f in np.concatenate([np.linspace(0, 1, 25), np.linspace(1, 0, 25)]):  # and fast
                 app.move(x_at(f), y)
             drag_to(0.5, (0.0, 1.0))
-            held = app.wait_state(lambda s: s["held"], KEY_TIMEOUT, "the timeline held")
-            time.sleep(0.3)  # the pointer held still: playback must not move t under it (it used to jump back)
-            assert abs(app.state()["t"] - held["t"]) < 0.011 and app.state()["playing"]
+            # the pointer held still at 0.5 (its queued moves all seen): playback does not move t under it
+            app.move(x_at(0.5), y)
+            app.wait_state(lambda s: s["held"] and abs(s["t"] - 0.5) <= 1.5 / 99, KEY_TIMEOUT, "t at the pointer")
+            time.sleep(0.3)
+            s = app.state()
+            assert abs(s["t"] - 0.5) <= 1.5 / 99 and s["playing"], s["t"]
         finally:
             app._xdotool("mouseup", 1)
         time.sleep(0.1)
