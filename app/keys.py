@@ -235,6 +235,11 @@ class KeyLatch:
         """Record a release of ``key``."""
         self._held.discard(key)
 
+    @property
+    def holding(self):
+        """bool : a repeating key is held (it acts again at its steady rate)."""
+        return bool(self._holding)
+
     def release_all(self):
         """Forget every held key (e.g. when the window loses focus)."""
         self._held.clear()
@@ -336,6 +341,11 @@ class Keyboard:
                 count += 1
                 self._act(KEY_ACTIONS[key])
         return count
+
+    @property
+    def holding(self):
+        """bool : a repeating key is held (it acts again at its steady rate)."""
+        return bool(self._holding)
 
     def release_all(self):
         """Forget every held key (the window lost focus)."""

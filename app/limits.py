@@ -106,3 +106,8 @@ NOISE_FLOOR = 1e-9
 #: keeps this many outlines ready), and the frames between two of them.
 GHOSTS = Range(0, 3, integer=True)
 GHOST_SPACING = Range(1, 50, integer=True)
+
+#: Seconds the app's loop rests between frames while nothing changes, nothing plays and no work runs in the
+#: background: an idle window draws at most 1 / IDLE_REST_S frames a second instead of as fast as it can,
+#: and answers input within that time.
+IDLE_REST_S = 0.05

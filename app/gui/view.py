@@ -22,6 +22,7 @@ import dearpygui.dearpygui as dpg
 
 from ...core import MEASURE_INFO, METHOD_LABELS
 from ..display import PLOT_AXES
+from ..limits import IDLE_REST_S
 from ..gestures import CanvasGestures, KeyStripGestures, PanZoom, TimeScrub, hover_at
 from ..raster import warm_fill
 from ..autosave import Autosaver, autosave_root, find_recoverable
@@ -430,6 +431,14 @@ class App:
 
     # ------------------------------------------------------------------ main loop
 
+    def _idle(self):
+        """bool : nothing plays, is dragged, exported, computed or typed: the loop may rest."""
+        st = self.state
+        busy = (st.playback.playing or st.playback.held or self.gestures.active is not None
+                or (st.export_task is not None and st.export_task.running) or st.summaries() is None
+                or st.keyboard.holding or self.keys.typing())  # typed keys reach ImGui one a frame
+        return not busy
+
     def close(self):
         """Destroy the Dear PyGui context (after :meth:`run` or headless use)."""
         dpg.destroy_context()
@@ -469,6 +478,8 @@ class App:
                 if self.hooks is not None:
                     self.hooks.after_frame(self)
                 dpg.render_dearpygui_frame()
+                if ms is None and self._idle():
+                    time.sleep(IDLE_REST_S)  # nothing to show: rest instead of drawing the same frame again
             if st.quit_requested:  # a clean quit (Q, or the close button answered): no autosave is left
                 st.close()
         finally:
