@@ -17,6 +17,7 @@ frames while idle.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import sys
 import tempfile
@@ -24,6 +25,15 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+
+
+def _appdriver():
+    """scripts/appdriver.py (how the project drives its real window), loaded by its path."""
+    spec = importlib.util.spec_from_file_location("_appdriver", ROOT / "scripts" / "appdriver.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # its dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
 
 
 def process_cpu(pid):
@@ -36,8 +46,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=5.0, help="how long to measure (default 5)")
     args = parser.parse_args(argv)
-    sys.path.insert(0, str(ROOT))
-    from tests.support.gui import RunningApp, VirtualDisplay
+    driver = _appdriver()
+    RunningApp, VirtualDisplay = driver.RunningApp, driver.VirtualDisplay
 
     with VirtualDisplay() as display, RunningApp(display, workdir=Path(tempfile.mkdtemp())) as app:
         app.wait_state(lambda s: s["summaries"], 60, "the distortion summaries")
