@@ -109,8 +109,3 @@ class DerivedCache:
         if cached is None or cached[0] != key:
             cached = self._values[name] = (key, compute())
         return cached[1]
-
-    def clear(self) -> None:
-        """Forget everything (a new document)."""
-        self._frames.clear()
-        self._values.clear()

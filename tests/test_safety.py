@@ -11,16 +11,7 @@ from shapeinterp.app.autosave import INFO, SCENE, Autosaver, find_recoverable
 from shapeinterp.app.loading import default_files, loaded_from_arrays
 from shapeinterp.app.state import AppState
 from shapeinterp.core import load_pose, read_scene
-from tests.support.states import square
-
-
-def dead_folder(root):
-    """An autosave folder name of a process that cannot run: a PID above the system's largest."""
-    try:
-        pid_max = int(open("/proc/sys/kernel/pid_max").read())
-    except OSError:
-        pid_max = 4_194_304
-    return root / f"{pid_max + 1}-1"
+from tests.support.states import dead_folder, square
 
 
 class Clock:

@@ -1,5 +1,6 @@
 """Saving and recovering keep every file a scene names: undo never moves the save target, keys keep their
 pose files, a recovered autosave names no file of its folder, a missing picture does not stop autosave."""
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -9,7 +10,7 @@ from shapeinterp.app.loading import loaded_from_arrays
 from shapeinterp.app.state import AppState
 from shapeinterp.core import read_scene, write_mesh, write_pose
 from tests.support.paths import ASSETS
-from tests.support.states import square
+from tests.support.states import dead_folder, square
 
 
 def make_state(tmp_path, autosaver=None):
@@ -41,15 +42,6 @@ def test_save_as_then_undo_saves_to_new_file(tmp_path):
     assert s.save_scene(tmp_path / "b.json")      # Save as b.json
     s.undo()                                      # back to what a.json... and b.json's previous state
     assert s.document.path == str(tmp_path / "b.json"), s.document.path
-
-
-def dead_folder(root):
-    """An autosave folder name of a process that cannot run (a PID above the system's largest)."""
-    try:
-        pid_max = int(open("/proc/sys/kernel/pid_max").read())
-    except OSError:
-        pid_max = 4_194_304
-    return root / f"{pid_max + 1}-1"
 
 
 def test_recovered_key_made_in_app_is_saved_with_its_pose(tmp_path):
@@ -88,14 +80,9 @@ def test_recovery_does_not_put_the_autosave_into_recent_files(tmp_path):
 
 
 def test_recovered_textured_scene_saves_a_texture_that_exists(tmp_path):
-    import shutil
-    assets = ASSETS
-    for name in ("man_textured.json", "man_textured.obj", "man_textured.mtl", "man_textured.png",
-                 "man_textured_key1.txt", "man_textured_key2.txt", "man_textured_key3.txt"):
-        shutil.copy(assets / name, tmp_path / name)
     root = tmp_path / "autosave"
     first = make_state(tmp_path, Autosaver(root))
-    assert first.open_scene(tmp_path / "man_textured.json"), first.error
+    assert first.open_scene(_textured(tmp_path)), first.error
     first.set_anchor(5)
     assert first.poll_autosave()
     first.autosaver.folder.rename(dead_folder(root))
@@ -127,11 +114,10 @@ def test_a_failed_save_as_from_the_question_does_not_quit_on_a_later_save(tmp_pa
 
 
 def _textured(tmp_path):
-    import shutil
-    assets = ASSETS
+    """The bundled textured man's scene, mesh, picture and poses copied into ``tmp_path``; its scene file."""
     for name in ("man_textured.json", "man_textured.obj", "man_textured.mtl", "man_textured.png",
                  "man_textured_key1.txt", "man_textured_key2.txt", "man_textured_key3.txt"):
-        shutil.copy(assets / name, tmp_path / name)
+        shutil.copy(ASSETS / name, tmp_path / name)
     return tmp_path / "man_textured.json"
 
 

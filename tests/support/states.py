@@ -6,7 +6,7 @@ import numpy as np
 
 from shapeinterp.core import Mesh
 
-__all__ = ["square"]
+__all__ = ["square", "dead_folder"]
 
 
 def square(n=3):
@@ -20,3 +20,12 @@ def square(n=3):
     R = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
     Q = (V * [1.5, 1.0]) @ R.T + [3.0, 1.0]
     return Mesh.from_arrays(V, F), Q
+
+
+def dead_folder(root):
+    """An autosave folder name (``PID-START``) of a process that cannot run: a PID above the system's largest."""
+    try:
+        pid_max = int(open("/proc/sys/kernel/pid_max").read())
+    except OSError:
+        pid_max = 4_194_304
+    return root / f"{pid_max + 1}-1"
