@@ -39,7 +39,8 @@ from PIL import Image, ImageDraw, ImageFont
 
 from ..core import Distortion, InputError, display_path
 from ..core.geometry import boundary_edges
-from .colors import COLORS, EDGE_RGB, END_RGB, INVERTED_RGB, START_RGB, ColorScale, measure_extent
+from .colors import COLORS, EDGE_RGB, END_RGB, GHOST_RGB, INVERTED_RGB, START_RGB, ColorScale, measure_extent
+from .ghosts import GHOST_ALPHA
 from .limits import WIREFRAME_MAX_TRIANGLES
 from .raster import TexturePainter
 
@@ -82,11 +83,16 @@ class Panel:
         Shown at the top left, e.g. ``"ARAP"``.
     distortion : core.Distortion or None
         Per-triangle measures for the color and inverted triangles.
+    ghosts : tuple of ((n, 2) float64 array, float)
+        Onion skin: neighbouring frames outlined under this one (in
+        :data:`app.colors.GHOST_RGB`) and the opacity of each, relative to
+        :data:`app.ghosts.GHOST_ALPHA` (:func:`app.ghosts.ghost_indices`).
     """
 
     vertices: np.ndarray
     label: str = ""
     distortion: Distortion | None = None
+    ghosts: tuple[tuple[np.ndarray, float], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -162,6 +168,15 @@ def bounds_of(arrays: Iterable[ArrayLike]) -> np.ndarray:
     return box
 
 
+def _ghost_color(fade: float, mode: str) -> tuple[int, ...]:
+    """A ghost's outline colour at opacity ``fade`` of :data:`app.ghosts.GHOST_ALPHA`, as the canvas blends it:
+    over the background (``mode`` "RGB"), or premultiplied on a transparent one ("RGBa")."""
+    alpha = GHOST_ALPHA * float(fade) / 255
+    if mode == "RGBa":
+        return (*(int(round(c * alpha)) for c in GHOST_RGB), int(round(255 * alpha)))
+    return tuple(int(round(b + (g - b) * alpha)) for g, b in zip(GHOST_RGB, BACKGROUND))
+
+
 def _font(size: float) -> ImageFont.ImageFont | ImageFont.FreeTypeFont:
     try:
         return ImageFont.load_default(size=max(int(size), 6))
@@ -187,7 +202,8 @@ class FrameRenderer:
         Defaults to plain.
     outlines : sequence of (n, 2) arrays, optional
         Onion skin: poses whose outlines are drawn under each frame
-        (the first in blue, the others in orange).
+        (the first in blue, the others in orange); a panel's
+        :attr:`Panel.ghosts` are drawn over them, fading.
     legend : bool, optional
         Draw the color bar (and the inverted swatch); default: when the
         scale is not plain.
@@ -226,8 +242,8 @@ class FrameRenderer:
         self._legend_full = int(round(small * 5.0))
         self._legend_h = self._legend_full if self.legend else 0
         self._transform = self._fit(np.asarray(bounds, dtype=np.float64))
-        edges = boundary_edges(self.faces)
-        self._outlines = [self._edge_lines(np.asarray(X, dtype=np.float64), edges) for X in outlines]
+        self._edges = boundary_edges(self.faces)
+        self._outlines = [self._edge_lines(np.asarray(X, dtype=np.float64), self._edges) for X in outlines]
 
     @property
     def image_size(self) -> tuple[int, int]:
@@ -325,6 +341,10 @@ class FrameRenderer:
             color = START_RGB if i == 0 else END_RGB
             for line in (lines + shift).tolist():
                 draw.line(line, fill=color, width=width)
+        for X, fade in panel.ghosts:  # over the key outlines, under the mesh, as on the canvas
+            ghost = _ghost_color(fade, draw.mode)
+            for line in (self._edge_lines(np.asarray(X, dtype=np.float64), self._edges) + shift).tolist():
+                draw.line(line, fill=ghost, width=width)
         pad = int(round(0.5 * self._header / 1.8))
         if self._painter is None:
             self._draw_triangles(draw, panel, x0)

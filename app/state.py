@@ -31,6 +31,7 @@ from .commands import edit_sequence
 from .display import Display
 from .document import Document
 from .frames import FRAME_CAPACITY, DerivedCache, Frame, Twin
+from .ghosts import ghost_indices
 from .keys import Keyboard
 from .loading import collected_warnings
 from .playback import Playback
@@ -372,8 +373,9 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
 
         :attr:`Display.ghosts` on each side, :attr:`Display.ghost_spacing`
         frames apart, on the timeline's frames (from the frame nearest t), in
-        the current mode; those outside the timeline are left out. The cache
-        keeps every frame within their reach of t, so that stepping on by one
+        the current mode; those outside the timeline are left out (the rule
+        exports share: :func:`app.ghosts.ghost_indices`). The cache keeps
+        every frame within their reach of t, so that stepping on by one
         frame solves one new frame (the farthest ghost ahead).
 
         Returns
@@ -383,13 +385,8 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         """
         d, pb = self.display, self.playback
         last = max(pb.frames - 1, 1)
-        out = []
-        for sign in (-1, 1):
-            for k in range(1, d.ghosts + 1):
-                index = pb.frame_index + sign * k * d.ghost_spacing
-                if 0 <= index <= last:
-                    out.append((self.frame_at(self.mode, index / last).X, 1.0 - 0.6 * (k - 1) / max(d.ghosts, 1)))
-        return out
+        return [(self.frame_at(self.mode, index / last).X, fade)
+                for index, fade in ghost_indices(pb.frame_index, pb.frames, d.ghosts, d.ghost_spacing)]
 
     def _start_summaries(self):
         """(Re)compute both methods' distortion summaries, maybe in a thread."""

@@ -127,7 +127,8 @@ class ViewActions:
     # ------------------------------------------------------------------ export
 
     def export_job(self, out, fmt, method, fps, size, onion):
-        """An export of the document as the app shows it: mesh, keys, anchor, frame count and colour.
+        """An export of the document as the app shows it: mesh, keys, anchor, frame count, colour and, with
+        ``onion``, the onion skin's ghosts the canvas draws (:attr:`app.display.Display.ghosts`).
 
         Parameters
         ----------
@@ -150,7 +151,8 @@ class ViewActions:
                          method="arap" if method == "both" else method, anchor=self.anchor,
                          frames=self.playback.frames, fps=float(fps), size=(int(size[0]), int(size[1])),
                          color=self.display.export_color(), onion=bool(onion), side_by_side=method == "both",
-                         scale=self.color_scale())
+                         scale=self.color_scale(), ghosts=self.display.ghosts,
+                         ghost_spacing=self.display.ghost_spacing)
 
     def start_export(self, job, exporter=export_animation, cancelled_type=ExportCancelled):
         """Run an export in a worker thread.

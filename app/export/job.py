@@ -16,7 +16,7 @@ from ...core.errors import display_path
 from ...core.keyframes import frame_count
 from ...core.options import check_choice, check_integer, check_number
 from ..atomic import check_dir_target, check_file_target
-from ..limits import FPS, FRAMES, SIDE, TIME, TIMES, TURNS, Range
+from ..limits import FPS, FRAMES, GHOST_SPACING, GHOSTS, SIDE, TIME, TIMES, TURNS, Range
 from ..render import COLORS
 
 __all__ = [
@@ -110,6 +110,13 @@ class ExportJob:
         Draw the image on the mesh instead of colors (gif, mp4, png; with
         color ``plain``), on a transparent background where the format
         has one.
+    ghosts : int
+        With ``onion``: outlines of this many neighbouring frames on each
+        side of every frame of an animation (not of a contact sheet), as
+        the app's canvas draws them (:func:`app.ghosts.ghost_indices`;
+        :data:`app.limits.GHOSTS` bounds it); 0: none.
+    ghost_spacing : int
+        Frames between neighbouring ghosts (:data:`app.limits.GHOST_SPACING`).
     """
 
     mesh: Mesh
@@ -131,6 +138,8 @@ class ExportJob:
     scale: object = None
     scene: object = None
     texture: object = None
+    ghosts: int = 0
+    ghost_spacing: int = 1
 
 
 def format_for_path(path):
@@ -205,6 +214,8 @@ def validate_job(job):
     for side in size:
         _in_range("size", side, SIDE)
     _in_range("turns", job.turns, TURNS)
+    _in_range("ghosts", job.ghosts, GHOSTS)
+    _in_range("ghost_spacing", job.ghost_spacing, GHOST_SPACING)
     _check_positions(job.Q, job.mesh.n_vertices)
     if job.side_by_side and job.format not in IMAGE_FORMATS:
         raise ExportOptionError("method", f"linear and ARAP side by side need an image format "

@@ -15,6 +15,7 @@ from ...core.keyframes import frame_count
 from ...core.options import check_choice
 from ..atomic import atomic_file
 from ..colors import ColorScale, frame_extents
+from ..ghosts import ghost_indices, ghost_reach
 from ..limits import FRAMES
 from ..render import FrameRenderer, Panel, bounds_of, contact_sheet
 from .job import (IMAGE_FORMATS, ExportCancelled, ExportOptionError, frame_times, target_path, too_many_frames,
@@ -129,7 +130,8 @@ def export_animation(job, progress=None, cancelled=None):
         _write_sheet(target, job, interps, times, steps)
     elif job.format in IMAGE_FORMATS:
         renderer, _ = _renderer(job, interps, times, steps)
-        images = (renderer.render(panels, t) for t, panels in _panels(interps, times))
+        ghosts = (job.ghosts, job.ghost_spacing) if job.onion else (0, 1)
+        images = (renderer.render(panels, t) for t, panels in _panels(interps, times, *ghosts))
         WRITERS[job.format](target, images, job, steps)
     else:
         frames = ((float(t), interps[0].at(t)) for t in times)
@@ -171,13 +173,31 @@ def _key_poses(job):
     return [job.mesh.vertices, np.asarray(job.Q, dtype=np.float64)]
 
 
-def _panels(interps, times):
-    """Yield ``(t, [Panel, ...])`` for each time, one panel per interpolator."""
-    for t in times:
+def _panels(interps, times, ghosts=0, spacing=1):
+    """Yield ``(t, [Panel, ...])`` for each time, one panel per interpolator.
+
+    With ``ghosts``, each panel carries the onion skin's ghosts of its
+    method, ``ghosts`` frames of ``times`` on each side ``spacing`` apart
+    (:func:`app.ghosts.ghost_indices`, the canvas's rule); the frames
+    within their reach are kept, so each is solved once.
+    """
+    reach = ghost_reach(ghosts, spacing)
+    solved = [{} for _ in interps]  # per method: frame index -> positions, within reach of the frame drawn
+
+    def at(m, i):
+        if i not in solved[m]:
+            solved[m][i] = interps[m].at(times[i])
+        return solved[m][i]
+
+    for j, t in enumerate(times):
+        for kept in solved:
+            for i in [i for i in kept if i < j - reach]:
+                del kept[i]
         panels = []
-        for interp in interps:
-            X = interp.at(t)
-            panels.append(Panel(X, METHOD_LABELS[interp.method], interp.distortion(X, t)))
+        for m, interp in enumerate(interps):
+            X = at(m, j)
+            around = tuple((at(m, i), fade) for i, fade in ghost_indices(j, len(times), ghosts, spacing))
+            panels.append(Panel(X, METHOD_LABELS[interp.method], interp.distortion(X, t), around))
         yield float(t), panels
 
 

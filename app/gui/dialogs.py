@@ -337,6 +337,7 @@ class ExportDialog:
             x = max((int(viewport_w) - self.width) // 2, 0)
             dpg.configure_item(self.window, show=True, pos=(x, int(1.6 * self.line_h)))
             dpg.focus_item(self.window)
+            dpg.set_value(self.onion, self.state.display.onion)  # the onion skin as the canvas shows it
             self._apply_format(dpg.get_value(self.format))
         elif not wanted and self._shown:
             dpg.configure_item(self.window, show=False)
