@@ -127,8 +127,9 @@ class ViewActions:
     # ------------------------------------------------------------------ export
 
     def export_job(self, out, fmt, method, fps, size, onion):
-        """An export of the document as the app shows it: mesh, keys, anchor, frame count, colour and, with
-        ``onion``, the onion skin's ghosts the canvas draws (:attr:`app.display.Display.ghosts`).
+        """An export of the document as the app shows it: mesh, keys, anchor, frame count, colour, the
+        wireframe switched off if it is and, with ``onion``, the onion skin's ghosts the canvas draws
+        (:attr:`app.display.Display.ghosts`).
 
         Parameters
         ----------
@@ -152,7 +153,7 @@ class ViewActions:
                          frames=self.playback.frames, fps=float(fps), size=(int(size[0]), int(size[1])),
                          color=self.display.export_color(), onion=bool(onion), side_by_side=method == "both",
                          scale=self.color_scale(), ghosts=self.display.ghosts,
-                         ghost_spacing=self.display.ghost_spacing)
+                         ghost_spacing=self.display.ghost_spacing, wireframe=None if self.display.wireframe else False)
 
     def start_export(self, job, exporter=export_animation, cancelled_type=ExportCancelled):
         """Run an export in a worker thread.

@@ -152,3 +152,9 @@ def test_ghosts_over_a_transparent_background_keep_their_colour_and_opacity():
     lines = np.abs(picture[..., 3].astype(int) - alpha) <= 2  # the ghost's outline, over nothing
     assert lines.sum() > 50
     np.testing.assert_allclose(picture[lines][:, :3].mean(axis=0), GHOST_RGB, atol=4)
+
+
+def test_the_export_draws_the_wireframe_only_where_the_canvas_does(grid, tmp_path):
+    assert grid.export_job(tmp_path / "a.gif", "gif", "arap", 30, (48, 48), False).wireframe is None  # the default
+    grid.display.set_wireframe(False)
+    assert grid.export_job(tmp_path / "a.gif", "gif", "arap", 30, (48, 48), False).wireframe is False
