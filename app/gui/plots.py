@@ -258,7 +258,7 @@ class DistortionPlots:
             series = denoised((s.max if stat == "max" else s.mean)[measure.name], measure.ideal, NOISE_FLOOR)
             if log:  # the ideal 0 of deviation has no log: it sits on the noise floor
                 series = np.maximum(series, floor)
-            dpg.configure_item(item, parent=self.sum_y2 if per_method and mode == "arap" else self.sum_y)
+            self._move(item, self.sum_y2 if per_method and mode == "arap" else self.sum_y)
             dpg.set_value(item, [s.t.tolist(), finite_for_plot(series, high * 1.5)])
             finite = series[np.isfinite(series)]
             tops[mode] = max(tops.get(mode, 0.0), float(finite.max()) if len(finite) else 0.0)
@@ -268,6 +268,25 @@ class DistortionPlots:
         self._fit_y(self.sum_y, tops.get("linear", 0.0) if per_method else max(tops.values()), measure, log)
         if per_method:
             self._fit_y(self.sum_y2, tops.get("arap", 0.0), measure, log)
+
+    @staticmethod
+    def _move(item, axis):
+        """Put a series on ``axis`` (moved, never re-created: Dear PyGui's configure_item cannot change a parent)."""
+        if dpg.get_item_parent(item) != axis:
+            dpg.move_item(item, parent=axis)
+
+    def snapshot(self):
+        """dict : what tests read: Dear PyGui's item count (constant as methods and measures change), the y axis
+        (1 or 2) each over-t series is on, and the window-pixel box of the y-axis choices (None if hidden)."""
+        axes = {self.sum_y: 1, self.sum_y2: 2}
+        radio = self.axis_radio
+        box = None
+        if radio is not None and dpg.is_item_visible(radio):
+            (x, y), (w, h) = dpg.get_item_rect_min(radio), dpg.get_item_rect_size(radio)
+            box = [x, y, x + w, y + h]
+        return {"items": len(dpg.get_all_items()), "axis_radio": box,
+                "series_axes": {f"{mode} {stat}": axes.get(dpg.get_item_parent(item))
+                                for (mode, stat), item in self.lines.items()}}
 
     @staticmethod
     def _fit_y(axis, top, measure, log):
