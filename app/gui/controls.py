@@ -44,7 +44,26 @@ class SidePanel:
         self.state, self.line_h, self.active_theme = state, int(line_h), active_theme
         self.axis_radio = None
         self._synced = None
+        self.container = dpg.top_container_stack()  # the rows' parent (the key panel's too, if built after)
         self._build()
+
+    def snapshot(self):
+        """dict : what tests read: the window-pixel box (x0, y0, x1, y1) of each row of controls in the
+        container and of the scrolling panel that shows them, the width of its content region (less the
+        scroll bar) and its scroll position and range (y)."""
+        def box(item):
+            state = dpg.get_item_state(item)
+            if "rect_min" not in state or "rect_size" not in state:  # (an item that is not drawn)
+                return None
+            (x, y), (w, h) = state["rect_min"], state["rect_size"]
+            return [x, y, x + w, y + h]
+
+        panel = dpg.get_item_state(dpg.get_item_parent(self.container))  # a child window: its pos, in the window
+        (x, y), (w, h) = panel.get("pos", (0, 0)), panel.get("rect_size", (0, 0))
+        rows = [box(item) for item in dpg.get_item_children(self.container, 1) if dpg.is_item_shown(item)]
+        return {"rows": [r for r in rows if r is not None], "panel": [x, y, x + w, y + h],
+                "content_w": panel.get("content_region_avail", (0, 0))[0],
+                "scroll": [panel.get("scroll_pos", (0, 0))[1], panel.get("scroll_max", (0, 0))[1]]}
 
     def _build(self):
         st = self.state
@@ -91,14 +110,14 @@ class SidePanel:
                                             max_clamped=True, callback=lambda s, v: st.display.set_ghosts(v))
             with dpg.tooltip(self.ghosts):
                 dpg.add_text("outlines of the frames before and after t, with the onion skin on")
+        with dpg.group(horizontal=True):  # (rows short enough for the narrowest side panel, MIN_SIZE's)
             self.wireframe = dpg.add_checkbox(label="wireframe (W)", default_value=st.display.wireframe,
                                               callback=lambda s, v: st.display.set_wireframe(v))
-        with dpg.group(horizontal=True):
-            self.color = dpg.add_radio_button(COLOR_MODES, horizontal=True, default_value=st.display.color,
-                                              callback=lambda s, v: st.show_texture() if v == "texture"
-                                              else st.display.set_color(v))
             self.side_by_side = dpg.add_checkbox(label="side by side (S)", default_value=st.display.side_by_side,
                                                  callback=lambda s, v: st.display.set_side_by_side(v))
+        self.color = dpg.add_radio_button(COLOR_MODES, horizontal=True, default_value=st.display.color,
+                                          callback=lambda s, v: st.show_texture() if v == "texture"
+                                          else st.display.set_color(v))
         self.measure = dpg.add_combo([m.label for m in MEASURE_INFO.values()], label="measure (M)",
                                      default_value=MEASURE_INFO[st.display.measure].label, width=width,
                                      callback=lambda s, v: st.display.set_measure(MEASURE_BY_LABEL[v]))

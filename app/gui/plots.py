@@ -224,7 +224,7 @@ class DistortionPlots:
             return
         self._limits_key = key
         dpg.configure_item(self.tri_y, label=measure.label if self.uses_bars else "triangles")
-        dpg.configure_item(self.triangle_plot, label=f"{measure.title} per triangle at t")
+        dpg.configure_item(self.triangle_plot, label=f"{measure.title} at t")  # (its x axis: per triangle)
         if self.uses_bars:
             dpg.set_axis_limits(self.tri_y, lo, hi)
             dpg.set_axis_limits(self.tri_x, -1.0, float(self._n_faces))

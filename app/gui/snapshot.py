@@ -51,7 +51,7 @@ def snapshot(app):
         "outline_only": app.canvas.outline_only, "rastered": app.canvas.rastered,
         "summaries": st.summaries() is not None, "frame_ms": app.timer.mean,
         "summary_title": dpg.get_item_configuration(app.plots.summary_plot)["label"],
-        "summary_points": app.plots.points_shown(), "plots": app.plots.snapshot(),
+        "summary_points": app.plots.points_shown(), "plots": app.plots.snapshot(), "side_panel": app.panel.snapshot(),
         "widgets": widget_rects(app), "boxes": boxes(app), "file_dialog": app.files.shown(),
         "export": None if st.export_task is None else st.export_task.message(),
         "export_window": app.export.snapshot(),

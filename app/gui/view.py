@@ -38,7 +38,7 @@ from .legend import ColorLegend
 from .menus import MenuBar
 from .mouse import CanvasMouse
 from .plots import DistortionPlots
-from .screen import NoDisplayError, no_display_reason
+from .screen import NoDisplayError, initial_viewport, no_display_reason
 from .snapshot import EdgeErrors, snapshot
 from .testhooks import TestHooks
 from .timeline import KeyPanel, KeyStrip
@@ -446,9 +446,9 @@ class App:
     def run(self):
         """Show the viewport and loop until quit; returns the exit code 0."""
         st = self.state
+        x, y, w, h = initial_viewport(self.size, MIN_SIZE)  # on the screen, fitted to it
         dpg.create_viewport(title=st.title(), disable_close=True,  # the close button asks the state (st.quit)
-                            width=max(self.size[0], MIN_SIZE[0]), height=max(self.size[1], MIN_SIZE[1]),
-                            min_width=MIN_SIZE[0], min_height=MIN_SIZE[1])
+                            x_pos=x, y_pos=y, width=w, height=h, min_width=MIN_SIZE[0], min_height=MIN_SIZE[1])
         dpg.set_viewport_resize_callback(self._on_resize)
         dpg.set_exit_callback(lambda *a: st.quit())
         dpg.setup_dearpygui()
