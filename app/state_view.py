@@ -127,7 +127,9 @@ class ViewActions:
     # ------------------------------------------------------------------ export
 
     def export_job(self, out, fmt, method, fps, size, onion):
-        """An export of the document as the app shows it: mesh, keys, anchor, frame count and colour.
+        """An export of the document as the app shows it: mesh, keys, anchor, frame count, colour, the
+        wireframe switched off if it is and, with ``onion``, the onion skin's ghosts the canvas draws
+        (:attr:`app.display.Display.ghosts`).
 
         Parameters
         ----------
@@ -150,7 +152,8 @@ class ViewActions:
                          method="arap" if method == "both" else method, anchor=self.anchor,
                          frames=self.playback.frames, fps=float(fps), size=(int(size[0]), int(size[1])),
                          color=self.display.export_color(), onion=bool(onion), side_by_side=method == "both",
-                         scale=self.color_scale())
+                         scale=self.color_scale(), ghosts=self.display.ghosts,
+                         ghost_spacing=self.display.ghost_spacing, wireframe=None if self.display.wireframe else False)
 
     def start_export(self, job, exporter=export_animation, cancelled_type=ExportCancelled):
         """Run an export in a worker thread.
