@@ -18,17 +18,22 @@ from ...core.options import check_choice, check_integer, check_number
 from ..atomic import check_dir_target, check_file_target
 from ..limits import FPS, FRAMES, SIDE, TIME, TIMES, TURNS, Range
 from ..render import COLORS
+from .sampling import DEFAULT_TOLERANCE
 
 __all__ = [
-    "FORMATS", "IMAGE_FORMATS", "FRAME_FORMATS", "DIR_FORMATS", "JSON_NAME",
+    "FORMATS", "IMAGE_FORMATS", "FRAME_FORMATS", "DIR_FORMATS", "TEXTURE_FORMATS", "GLTF_SUFFIXES", "JSON_NAME",
     "ExportError", "ExportOptionError", "ExportCancelled", "ExportJob",
     "format_for_path", "frame_times", "validate_job", "target_path", "time_range", "too_many_frames",
 ]
 
-FORMATS = ("gif", "mp4", "png", "obj", "txt", "json")
+FORMATS = ("gif", "mp4", "png", "obj", "txt", "json", "gltf")
 IMAGE_FORMATS = ("gif", "mp4", "png")
 DIR_FORMATS = ("png", "obj", "txt")
 FRAME_FORMATS = tuple(f for f in FORMATS if f not in IMAGE_FORMATS)
+#: The formats that carry a texture: the pictures, and glTF (embedded).
+TEXTURE_FORMATS = (*IMAGE_FORMATS, "gltf")
+#: The file names a glTF export may have: binary, or JSON with its buffer embedded.
+GLTF_SUFFIXES = (".glb", ".gltf")
 JSON_NAME = "frames.json"
 
 
@@ -109,7 +114,14 @@ class ExportJob:
     texture : app.render.Texture or None
         Draw the image on the mesh instead of colors (gif, mp4, png; with
         color ``plain``), on a transparent background where the format
-        has one.
+        has one; gltf embeds it.
+    tolerance : float
+        gltf: how far the blend of the samples may stray from the frames,
+        a fraction of the start pose's bounding-box diagonal
+        (:data:`app.export.sampling.DEFAULT_TOLERANCE`).
+    uniform : bool
+        gltf: sample at the frame times (``frames`` / the scene's fps) and
+        the key times instead of adaptively.
     """
 
     mesh: Mesh
@@ -131,6 +143,8 @@ class ExportJob:
     scale: object = None
     scene: object = None
     texture: object = None
+    tolerance: float = DEFAULT_TOLERANCE
+    uniform: bool = False
 
 
 def format_for_path(path):
@@ -210,9 +224,10 @@ def validate_job(job):
         raise ExportOptionError("method", f"linear and ARAP side by side need an image format "
                                 f"({', '.join(IMAGE_FORMATS)}); {job.format} frames hold one method: "
                                 "export linear and ARAP separately")
-    if job.texture is not None and (job.format not in IMAGE_FORMATS or job.color != "plain"):
-        raise ExportOptionError("texture", f"draws the image on the mesh in {', '.join(IMAGE_FORMATS)} pictures, "
-                                f"instead of colors: not with format {job.format} and color {job.color}")
+    if job.texture is not None and (job.format not in TEXTURE_FORMATS or job.color != "plain"):
+        raise ExportOptionError("texture", f"draws the image on the mesh in {', '.join(IMAGE_FORMATS)} pictures "
+                                f"and gltf, instead of colors: not with format {job.format} and color {job.color}")
+    _positive("tolerance", job.tolerance)
     out = target_path(job)
     _check_suffix(job.format, out, job.times is not None)
     if job.times is not None:
@@ -230,12 +245,14 @@ def validate_job(job):
 
 
 #: The file name ending each file format needs.
-FILE_SUFFIXES = {"gif": ".gif", "mp4": ".mp4", "json": ".json"}
+FILE_SUFFIXES = {"gif": ".gif", "mp4": ".mp4", "json": ".json", "gltf": ".glb"}
 
 
 def _check_suffix(fmt, out, sheet):
     """Refuse an output name that says another format than the one written (a GIF as ``out.xyz``)."""
     suffix = out.suffix.lower()
+    if fmt == "gltf" and suffix in GLTF_SUFFIXES:
+        return
     wanted = FILE_SUFFIXES.get(fmt, ".png" if sheet else None)
     if wanted is not None and suffix != wanted:
         raise ExportOptionError("out", f"{display_path(out)}: a {fmt} export is written as a {wanted} file, "
@@ -275,6 +292,14 @@ def _choice(option, value, choices):
     """``value`` if it is one of ``choices`` (:func:`core.options.check_choice`), else an ExportOptionError."""
     try:
         return check_choice(option, value, choices)
+    except OptionError as exc:
+        raise ExportOptionError(option, str(exc)) from None
+
+
+def _positive(option, value):
+    """``value`` if it is a finite number > 0 (:func:`core.options.check_number`), else an ExportOptionError."""
+    try:
+        return check_number(option, value, above=0)
     except OptionError as exc:
         raise ExportOptionError(option, str(exc)) from None
 

@@ -19,6 +19,7 @@ from ..limits import FRAMES
 from ..render import FrameRenderer, Panel, bounds_of, contact_sheet
 from .job import (IMAGE_FORMATS, ExportCancelled, ExportOptionError, frame_times, target_path, too_many_frames,
                   validate_job)
+from .gltf import write_gltf
 from .writers import WRITERS
 
 __all__ = ["export_animation", "make_interpolator"]
@@ -93,7 +94,8 @@ def export_animation(job, progress=None, cancelled=None):
         ``progress(done, total)``, called after each frame. If it has a
         ``stage`` method, ``progress.stage("encoding")`` is called after
         the last frame of a GIF or an MP4, whose file is then encoded and
-        written.
+        written. If it has a ``sampled`` method, a glTF export calls
+        ``progress.sampled(summary)`` (an :class:`app.export.gltf.GltfSummary`).
     cancelled : callable, optional
         ``cancelled() -> bool``, polled between frames.
 
@@ -127,6 +129,10 @@ def export_animation(job, progress=None, cancelled=None):
     target = target_path(job)
     if job.times is not None:
         _write_sheet(target, job, interps, times, steps)
+    elif job.format == "gltf":
+        summary = write_gltf(target, interps[0], times, job, steps)
+        if hasattr(progress, "sampled"):  # the command line prints it
+            progress.sampled(summary)
     elif job.format in IMAGE_FORMATS:
         renderer, _ = _renderer(job, interps, times, steps)
         images = (renderer.render(panels, t) for t, panels in _panels(interps, times))

@@ -1,0 +1,237 @@
+"""The glTF 2.0 export: samples of the animation (:mod:`.sampling`) as morph targets (:mod:`.gltf_build`).
+
+``.glb`` is one binary file; ``.gltf`` is one JSON file with its buffer
+embedded as a data URI (nothing beside it, so the write is one atomic file).
+The time axis is the project's: scene seconds, or t from 0 to 1 for two
+poses, the ``t`` that the JSON export writes for the same input.
+"""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ... import __version__
+from ...core import display_path
+from ..atomic import atomic_file
+from ..colors import PLAIN_RGB, ColorScale, frame_extents
+from .gltf_build import Contents, build_document, glb_bytes, gltf_text, srgb_to_linear
+from .job import GLTF_SUFFIXES, ExportError
+from .sampling import adaptive_samples, bbox_diagonal, frames_at, uniform_samples
+
+__all__ = ["GLTF_SUFFIXES", "GltfSummary", "write_gltf", "vertex_colors", "key_times", "MAX_GLB_BYTES"]
+
+#: A GLB's lengths are 32-bit.
+MAX_GLB_BYTES = 2 ** 32 - 1
+#: Levels of the colour table the vertex colours are taken from.
+COLOR_LEVELS = 256
+
+
+@dataclass(frozen=True)
+class GltfSummary:
+    """What a glTF export wrote.
+
+    Attributes
+    ----------
+    path : pathlib.Path
+    samples : int
+        Samples (the base mesh and one morph target per later sample).
+    deviation : float
+        Largest distance measured between the blend of the samples and the
+        project's frames, as a fraction of the start pose's bounding-box diagonal.
+    checked : int
+        Times between samples where it was measured.
+    uniform : bool
+        The job's frame times (``--fps`` / ``--frames``) instead of adaptive samples.
+    """
+
+    path: Path
+    samples: int
+    deviation: float
+    checked: int
+    uniform: bool
+
+    def describe(self) -> str:
+        """One line: samples and the largest deviation measured."""
+        how = "uniform" if self.uniform else "adaptive"
+        return (f"{self.samples} samples ({how}), largest deviation {self.deviation:.3g} of the bounding-box "
+                f"diagonal, measured at {self.checked} times between samples")
+
+
+def key_times(job, interpolator) -> tuple[float, ...]:
+    """The times that must be samples: a scene's key times, else 0 and 1."""
+    if job.scene is None:
+        return (0.0, 1.0)
+    return tuple(float(t) for t in interpolator.times)
+
+
+def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
+    """Sample the animation and write it as glTF.
+
+    Parameters
+    ----------
+    target : pathlib.Path
+        A ``.glb`` or ``.gltf`` file.
+    interpolator : object
+        The job's interpolator or sequence (``at``, ``distortion``).
+    times : (N,) array
+        The job's frame times, the samples when ``job.uniform``.
+    job : app.export.ExportJob
+    steps : object
+        ``steps.check()`` raises if the export was cancelled.
+
+    Returns
+    -------
+    GltfSummary
+
+    Raises
+    ------
+    ExportError
+        A texture that cannot be embedded, a file too large for GLB, sample
+        times that float32 cannot tell apart.
+    app.atomic.WriteError
+    """
+    keys = key_times(job, interpolator)
+    scale = bbox_diagonal(job.mesh.vertices)
+    evaluate = lambda ts: frames_at(interpolator, ts)  # noqa: E731
+    if job.uniform:
+        grid = np.union1d(np.asarray(times, dtype=np.float64), np.asarray(keys))
+        sampling = uniform_samples(evaluate, grid, scale, steps.check)
+    else:
+        sampling = adaptive_samples(evaluate, keys, scale, float(job.tolerance), steps.check)
+    sample_times, frames = _float32_distinct(sampling.times, sampling.frames, keys, target)
+    steps.check()
+    texture = job.texture
+    colors = vertex_colors(job, interpolator, sample_times, frames) if job.color != "plain" else None
+    contents = Contents(
+        faces=job.mesh.faces, times=sample_times, frames=frames,
+        uv=None if texture is None else np.asarray(texture.uv, dtype=np.float64),
+        png=None if texture is None else _png(texture, job),
+        colors=colors,
+        base_color=tuple(srgb_to_linear(np.array(PLAIN_RGB) / 255.0)) + (1.0,)
+        if colors is None and texture is None else (1.0, 1.0, 1.0, 1.0),
+        extras={"shapeinterp": _extras(job, keys, sampling, len(sample_times))},
+        name=Path(job.mesh.path).stem if getattr(job.mesh, "path", None) else "shapeinterp",
+    )
+    document, buffer = build_document(contents)
+    steps.check()
+    if target.suffix.lower() == ".gltf":
+        data = gltf_text(document, buffer).encode("utf-8")
+    else:
+        data = glb_bytes(document, buffer)
+        if len(data) > MAX_GLB_BYTES:
+            raise ExportError(f"{display_path(target)}: {len(data):,} bytes is more than a GLB holds "
+                              f"({MAX_GLB_BYTES:,}); raise --tolerance for fewer samples")
+    with atomic_file(target) as tmp:
+        with open(tmp, "wb") as fh:
+            fh.write(data)
+    return GltfSummary(Path(target), len(sample_times), sampling.deviation, sampling.checked, bool(job.uniform))
+
+
+def _float32_distinct(times, frames, keys, target):
+    """Drop samples (never a key) whose float32 time equals the one before; the file's times are float32."""
+    t32 = np.asarray(times, dtype=np.float32)
+    key32 = set(np.asarray(keys, dtype=np.float32).tolist())
+    keep, last = [], None
+    for i, t in enumerate(t32.tolist()):
+        if last is not None and t <= last:
+            if t in key32:
+                raise ExportError(f"{display_path(target)}: key times {times[i - 1]!r} and {times[i]!r} are the "
+                                  "same time in float32, glTF's time type")
+            continue
+        keep.append(i)
+        last = t
+    return np.asarray(times)[keep], np.asarray(frames)[keep]
+
+
+def _png(texture, job) -> bytes:
+    """The texture image as PNG bytes; an ExportError naming the image if it cannot be embedded."""
+    from PIL import Image
+
+    name = display_path(job.mesh.image) if getattr(job.mesh, "image", None) else "the texture image"
+    uv = np.asarray(texture.uv)
+    if uv.shape != (job.mesh.n_vertices, 2) or not np.isfinite(uv).all():
+        raise ExportError(f"{name}: cannot be embedded: expected finite texture coordinates for each of the "
+                          f"{job.mesh.n_vertices} vertices, got an array of shape {uv.shape}")
+    buffer = io.BytesIO()
+    try:
+        Image.fromarray(np.ascontiguousarray(texture.image, dtype=np.uint8), "RGBA").save(buffer, format="PNG")
+    except (OSError, ValueError, TypeError) as exc:
+        raise ExportError(f"{name}: cannot be embedded as PNG: {exc}") from None
+    return buffer.getvalue()
+
+
+def vertex_colors(job, interpolator, times, frames) -> np.ndarray:
+    """Linear RGB of each vertex: the project's colour scale at the worst distortion its triangles reach.
+
+    The scale is fitted to the samples as the picture exports fit theirs
+    (or the job's ``scale``, the app's); each triangle keeps the value
+    farthest from ideal over the samples, each vertex that of the worst of
+    its triangles; a vertex of a triangle that is ever inverted takes the
+    inverted colour.
+
+    Parameters
+    ----------
+    job : app.export.ExportJob
+    interpolator : object
+    times : (k,) array
+    frames : (k, n, 2) array
+
+    Returns
+    -------
+    (n, 3) float64 array in [0, 1]
+    """
+    distortions = [interpolator.distortion(X, float(t)) for t, X in zip(times, frames)]
+    if job.scale is not None and job.scale.color == job.color:
+        scale = job.scale
+    else:
+        pairs = [frame_extents(job.color, d) for d in distortions]
+        scale = ColorScale.fitted(job.color, [e for e, _ in pairs], [p for _, p in pairs])
+    ideal = 0.5 if scale.kind == "log-diverging" else 0.0
+    faces = np.asarray(job.mesh.faces)
+    worst = np.full(len(faces), ideal)
+    inverted = np.zeros(len(faces), dtype=bool)
+    for d in distortions:
+        u = np.nan_to_num(scale.normalize(d), nan=ideal)
+        worst = np.where(np.abs(u - ideal) > np.abs(worst - ideal), u, worst)
+        inverted |= np.asarray(d.inverted, dtype=bool)
+    n = job.mesh.n_vertices
+    key = np.abs(worst - ideal)
+    vertex_key = np.full(n, -1.0)
+    for corner in range(3):
+        np.maximum.at(vertex_key, faces[:, corner], key)
+    value = np.full(n, ideal)
+    for corner in range(3):
+        wins = key >= vertex_key[faces[:, corner]]
+        value[faces[wins, corner]] = worst[wins]
+    level = np.round(value * (COLOR_LEVELS - 1)).astype(np.int64)
+    level[np.unique(faces[inverted])] = COLOR_LEVELS
+    rgb = scale.table(COLOR_LEVELS)[level, :3] / 255.0
+    return srgb_to_linear(rgb)
+
+
+def _json_anchor(anchor):
+    if anchor is None or isinstance(anchor, str):
+        return anchor
+    if isinstance(anchor, (tuple, list, np.ndarray)):
+        return [int(a) for a in anchor]
+    return int(anchor)
+
+
+def _extras(job, keys, sampling, samples) -> dict:
+    """The document's metadata: version, method, anchor, key times, how it was sampled."""
+    return {
+        "version": __version__,
+        "method": job.method,
+        "anchor": _json_anchor(job.anchor) if job.method == "arap" else None,
+        "weights": job.weights if job.method == "arap" else None,
+        "key_times": [float(t) for t in keys],
+        "time_unit": "seconds" if job.scene is not None else "t",
+        "sampling": "uniform" if job.uniform else "adaptive",
+        "tolerance": None if job.uniform else float(job.tolerance),
+        "samples": int(samples),
+        "deviation": float(sampling.deviation),
+    }
