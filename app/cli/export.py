@@ -1,22 +1,55 @@
-"""``shapeinterp export``: the frames as mesh files (OBJ, keyframe text) or one JSON file.
+"""``shapeinterp export``: the frames as mesh files (OBJ, keyframe text), one JSON file, or a glTF animation.
 
 ::
 
     shapeinterp export MESH POSE --out DIR [--format obj|txt|json] [options]
+    shapeinterp export MESH POSE --format gltf --out anim.glb|anim.gltf [--tolerance F | --fps N] [options]
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import sys
+from pathlib import Path
 from typing import Any
 
-from .arguments import add_output
-from .jobs import run_job
+from ...core import MEASURES, OptionError, display_path
+from ...core.keyframes import frame_count
+from ...core.options import check_number
+from ..export import ExportJob, export_animation
+from ..export.sampling import DEFAULT_TOLERANCE
+from ..loading import load_input
+from ..scenes import scene_job_input
+from .arguments import EXIT_OK, PROG, UsageError, add_output, fps
+from .jobs import MESH_IMAGE, Progress, log_warnings, run_job, texture
 
-__all__ = ["add_parser", "run", "FRAME_FORMATS"]
+__all__ = ["add_parser", "run", "FRAME_FORMATS", "GLTF_COLORS", "tolerance"]
 
 #: What ``--format`` accepts.
-FRAME_FORMATS = ("obj", "txt", "json")
+FRAME_FORMATS = ("obj", "txt", "json", "gltf")
+#: What ``--color`` of a glTF export accepts: ``distortion`` is the first measure.
+GLTF_COLORS = ("plain", "distortion", *MEASURES)
+
+
+def tolerance(text: str) -> float:
+    """``--tolerance``: a finite number > 0 (:func:`core.options.check_number`)."""
+    try:
+        value: object = float(text)
+    except ValueError:
+        value = text
+    try:
+        return check_number("tolerance", value, above=0)
+    except OptionError as exc:
+        raise argparse.ArgumentTypeError(f"{exc} (a fraction of the start pose's bounding-box diagonal)") from None
+
+
+class _Uniform(argparse.Action):
+    """``--fps N``: stores N and asks for uniform samples (the two-pose default fps would hide that it was given)."""
+
+    def __call__(self, parser: Any, namespace: argparse.Namespace, values: Any, option_string: Any = None) -> None:
+        setattr(namespace, self.dest, values)
+        namespace.uniform = True
 
 
 def add_parser(sub: Any) -> None:  # sub: the subcommands' argparse action
@@ -30,12 +63,29 @@ def add_parser(sub: Any) -> None:  # sub: the subcommands' argparse action
     -------
     argparse.ArgumentParser
     """
-    parser = sub.add_parser("export", help="write the frames as mesh files", description="Write frame_0000.obj "
-                            "... or frame_0000.txt ... into DIR, or all frames into one JSON file (an existing "
-                            "DIR means DIR/frames.json). Frame i is at t = i / (N - 1).")
-    add_output(parser, "DIR", "a folder of frame files (obj, txt); for json, a .json file, or a folder that "
-               "gets frames.json")
+    parser = sub.add_parser("export", help="write the frames as mesh files or a glTF animation",
+                            description="Write frame_0000.obj ... or frame_0000.txt ... into DIR, or all frames "
+                            "into one JSON file (an existing DIR means DIR/frames.json). Frame i is at "
+                            "t = i / (N - 1). --format gltf writes a glTF 2.0 animation (.glb, or .gltf with "
+                            "its buffer embedded): the mesh at z = 0 and its motion as morph targets, sampled "
+                            "adaptively within --tolerance, or uniformly with --fps.")
+    add_output(parser, "DIR|anim.glb", "a folder of frame files (obj, txt); for json, a .json file, or a folder "
+               "that gets frames.json; for gltf, a .glb or .gltf file")
     parser.add_argument("--format", choices=FRAME_FORMATS, default="obj", help="(default: obj)")
+    parser.set_defaults(uniform=False)
+    parser.add_argument("--tolerance", type=tolerance, default=None, metavar="F",
+                        help="gltf: largest distance between the player's blend of the samples and the frames, "
+                        f"as a fraction of the start pose's bounding-box diagonal (default: {DEFAULT_TOLERANCE:g})")
+    parser.add_argument("--fps", type=fps, default=None, action=_Uniform,
+                        help="gltf: uniform samples instead, N a second (two poses: N + 1 from t = 0 to 1), "
+                        "plus every key time")
+    parser.add_argument("--color", choices=GLTF_COLORS, default="plain",
+                        help="gltf: plain, or vertex colours of a distortion measure ('distortion': "
+                        f"{MEASURES[0]}) (default: plain)")
+    parser.add_argument("--texture", type=Path, metavar="IMAGE", default=None, nargs="?",
+                        const=MESH_IMAGE, help="gltf: embed IMAGE as the mesh's texture (default: the image the "
+                        "mesh or scene names, if it has texture coordinates)")
+    parser.add_argument("--no-texture", action="store_true", help="gltf: no texture, even if the mesh names one")
     return parser
 
 
@@ -47,4 +97,54 @@ def run(args: argparse.Namespace) -> int:
     int
         0; failures are raised (the command line turns them into one line and an exit code).
     """
-    return run_job(args, args.format, "export")
+    if args.format != "gltf":
+        given = [flag for flag, value in (("--tolerance", args.tolerance), ("--fps", args.uniform or None),
+                                          ("--color", None if args.color == "plain" else args.color),
+                                          ("--texture", args.texture), ("--no-texture", args.no_texture or None))
+                 if value is not None]
+        if given:
+            raise UsageError(f"{', '.join(given)}: only for --format gltf")
+        return run_job(args, args.format, "export")
+    return _run_gltf(args)
+
+
+class _Sampled(Progress):
+    """The progress bar, and the glTF export's summary when it comes."""
+
+    summary: Any = None
+
+    def sampled(self, summary: Any) -> None:
+        self.summary = summary
+
+
+def _run_gltf(args: argparse.Namespace) -> int:
+    color = MEASURES[0] if args.color == "distortion" else args.color
+    if args.no_texture and args.texture is not None:
+        raise UsageError("--texture and --no-texture: give one of them")
+    if args.mesh is None:  # a scene: --fps has replaced its fps, so its frames are the uniform samples
+        job, notes = scene_job_input(args, "gltf")
+        log_warnings(notes)
+    else:
+        loaded = load_input(args.mesh, args.pose, args.mirror)
+        log_warnings(loaded.warnings)
+        frames = frame_count(1.0, args.fps) if args.uniform else args.frames
+        job = ExportJob(mesh=loaded.mesh, Q=loaded.pose.positions, out=args.out, format="gltf", method=args.method,
+                        anchor=args.anchor, weights=args.weights, frames=frames, fps=args.fps, turns=args.turns)
+    if args.texture is None and not args.no_texture and color == "plain" and job.mesh.uv is not None \
+            and job.mesh.image:
+        args.texture = MESH_IMAGE  # the image the mesh (or the scene) names
+    image = None if args.no_texture else texture(args, job.mesh)
+    job = dataclasses.replace(job, color=color, texture=image, uniform=bool(args.uniform),
+                              tolerance=DEFAULT_TOLERANCE if args.tolerance is None else args.tolerance)
+    with _Sampled("export", enabled=not args.quiet and _isatty()) as bar:
+        path = export_animation(job, progress=bar)
+    summary = bar.summary
+    print(f"{PROG}: wrote {display_path(path)} (gltf, {summary.describe() if summary else 'no summary'})")
+    return EXIT_OK
+
+
+def _isatty() -> bool:
+    try:
+        return sys.stderr.isatty()
+    except (AttributeError, ValueError):
+        return False

@@ -16,13 +16,13 @@ import numpy as np
 
 from ... import __version__
 from ...core import display_path
-from ..atomic import atomic_file
+from ..atomic import WriteError, atomic_file
 from ..colors import PLAIN_RGB, ColorScale, frame_extents
 from .gltf_build import Contents, build_document, glb_bytes, gltf_text, srgb_to_linear
-from .job import GLTF_SUFFIXES, ExportError
+from .job import ExportError, ExportOptionError
 from .sampling import adaptive_samples, bbox_diagonal, frames_at, uniform_samples
 
-__all__ = ["GLTF_SUFFIXES", "GltfSummary", "write_gltf", "vertex_colors", "key_times", "MAX_GLB_BYTES"]
+__all__ = ["GltfSummary", "write_gltf", "vertex_colors", "key_times", "MAX_GLB_BYTES"]
 
 #: A GLB's lengths are 32-bit.
 MAX_GLB_BYTES = 2 ** 32 - 1
@@ -98,21 +98,19 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
     scale = bbox_diagonal(job.mesh.vertices)
     evaluate = lambda ts: frames_at(interpolator, ts)  # noqa: E731
     if job.uniform:
-        grid = np.union1d(np.asarray(times, dtype=np.float64), np.asarray(keys))
+        grid = _with_keys(np.asarray(times, dtype=np.float64), keys)
         sampling = uniform_samples(evaluate, grid, scale, steps.check)
     else:
         sampling = adaptive_samples(evaluate, keys, scale, float(job.tolerance), steps.check)
     sample_times, frames = _float32_distinct(sampling.times, sampling.frames, keys, target)
     steps.check()
-    texture = job.texture
+    png, uv = _png(job.texture, job) if job.texture is not None else (None, None)
     colors = vertex_colors(job, interpolator, sample_times, frames) if job.color != "plain" else None
     contents = Contents(
-        faces=job.mesh.faces, times=sample_times, frames=frames,
-        uv=None if texture is None else np.asarray(texture.uv, dtype=np.float64),
-        png=None if texture is None else _png(texture, job),
+        faces=job.mesh.faces, times=sample_times, frames=frames, uv=uv, png=png,
         colors=colors,
         base_color=tuple(srgb_to_linear(np.array(PLAIN_RGB) / 255.0)) + (1.0,)
-        if colors is None and texture is None else (1.0, 1.0, 1.0, 1.0),
+        if colors is None and png is None else (1.0, 1.0, 1.0, 1.0),
         extras={"shapeinterp": _extras(job, keys, sampling, len(sample_times))},
         name=Path(job.mesh.path).stem if getattr(job.mesh, "path", None) else "shapeinterp",
     )
@@ -123,12 +121,19 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
     else:
         data = glb_bytes(document, buffer)
         if len(data) > MAX_GLB_BYTES:
-            raise ExportError(f"{display_path(target)}: {len(data):,} bytes is more than a GLB holds "
-                              f"({MAX_GLB_BYTES:,}); raise --tolerance for fewer samples")
+            raise WriteError(f"{display_path(target)}: {len(data):,} bytes is more than a GLB holds "
+                             f"({MAX_GLB_BYTES:,}); raise --tolerance for fewer samples")
     with atomic_file(target) as tmp:
         with open(tmp, "wb") as fh:
             fh.write(data)
     return GltfSummary(Path(target), len(sample_times), sampling.deviation, sampling.checked, bool(job.uniform))
+
+
+def _with_keys(times, keys):
+    """The frame times and the key times, a frame time that float32 cannot tell from a key's giving way to it."""
+    key32 = np.asarray(keys, dtype=np.float32)
+    apart = ~np.isin(times.astype(np.float32), key32)
+    return np.union1d(times[apart], np.asarray(keys, dtype=np.float64))
 
 
 def _float32_distinct(times, frames, keys, target):
@@ -139,7 +144,7 @@ def _float32_distinct(times, frames, keys, target):
     for i, t in enumerate(t32.tolist()):
         if last is not None and t <= last:
             if t in key32:
-                raise ExportError(f"{display_path(target)}: key times {times[i - 1]!r} and {times[i]!r} are the "
+                raise ExportError(f"{display_path(target)}: key times {float(times[i - 1])!r} and {float(times[i])!r} are the "
                                   "same time in float32, glTF's time type")
             continue
         keep.append(i)
@@ -147,21 +152,41 @@ def _float32_distinct(times, frames, keys, target):
     return np.asarray(times)[keep], np.asarray(frames)[keep]
 
 
-def _png(texture, job) -> bytes:
-    """The texture image as PNG bytes; an ExportError naming the image if it cannot be embedded."""
+def _png(texture, job) -> tuple[bytes, np.ndarray]:
+    """The texture image as PNG bytes, padded to powers of two, and the texture coordinates that fit it.
+
+    The picture is not resampled: it is put at the top left of a transparent
+    image whose sides are powers of two (what mipmaps want), and the
+    coordinates are scaled onto it.
+
+    Raises
+    ------
+    ExportOptionError
+        Naming the image if it cannot be embedded.
+    """
     from PIL import Image
 
     name = display_path(job.mesh.image) if getattr(job.mesh, "image", None) else "the texture image"
     uv = np.asarray(texture.uv)
     if uv.shape != (job.mesh.n_vertices, 2) or not np.isfinite(uv).all():
-        raise ExportError(f"{name}: cannot be embedded: expected finite texture coordinates for each of the "
+        raise ExportOptionError("texture", f"{name}: cannot be embedded: expected finite texture coordinates for each of the "
                           f"{job.mesh.n_vertices} vertices, got an array of shape {uv.shape}")
     buffer = io.BytesIO()
     try:
-        Image.fromarray(np.ascontiguousarray(texture.image, dtype=np.uint8), "RGBA").save(buffer, format="PNG")
+        picture = Image.fromarray(np.ascontiguousarray(texture.image, dtype=np.uint8), "RGBA")
+        w, h = picture.size
+        W, H = _power_of_two(w), _power_of_two(h)
+        padded = Image.new("RGBA", (W, H), (0, 0, 0, 0))
+        padded.paste(picture, (0, 0))
+        padded.save(buffer, format="PNG")
     except (OSError, ValueError, TypeError) as exc:
-        raise ExportError(f"{name}: cannot be embedded as PNG: {exc}") from None
-    return buffer.getvalue()
+        raise ExportOptionError("texture", f"{name}: cannot be embedded as PNG: {exc}") from None
+    scaled = np.column_stack([uv[:, 0] * (w / W), 1.0 - (1.0 - uv[:, 1]) * (h / H)])
+    return buffer.getvalue(), scaled
+
+
+def _power_of_two(side: int) -> int:
+    return 1 << max(int(side) - 1, 0).bit_length()
 
 
 def vertex_colors(job, interpolator, times, frames) -> np.ndarray:

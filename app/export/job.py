@@ -251,7 +251,11 @@ FILE_SUFFIXES = {"gif": ".gif", "mp4": ".mp4", "json": ".json", "gltf": ".glb"}
 def _check_suffix(fmt, out, sheet):
     """Refuse an output name that says another format than the one written (a GIF as ``out.xyz``)."""
     suffix = out.suffix.lower()
-    if fmt == "gltf" and suffix in GLTF_SUFFIXES:
+    if fmt == "gltf":
+        if suffix not in GLTF_SUFFIXES:
+            raise ExportOptionError("out", f"{display_path(out)}: a gltf export is written as a .glb file, or a "
+                                    f".gltf file with its buffer embedded; got "
+                                    f"{'no extension' if not suffix else repr(out.suffix)}")
         return
     wanted = FILE_SUFFIXES.get(fmt, ".png" if sheet else None)
     if wanted is not None and suffix != wanted:

@@ -8,7 +8,9 @@ points) and bisected while the blend misses one of them by more than the
 tolerance; last, neighbouring intervals are merged wherever the longer blend
 still meets the tolerance at every time evaluated inside it. "Every time" is
 therefore every time evaluated: at least :data:`PROBES` points inside each
-final interval, and more where the motion needed finer samples.
+final interval, and more where the motion needed finer samples. At those
+times the blend is held to :data:`MARGIN` of the tolerance, so that a smooth
+gap, peaking between them, stays within the tolerance too.
 
 An interval shorter than :data:`MIN_SPAN` of its key segment is not split
 further (a jump, as a ``hold`` easing makes, cannot be met by a linear blend):
@@ -25,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["DEFAULT_TOLERANCE", "PROBES", "MIN_SPAN", "Sampling", "frames_at", "bbox_diagonal", "adaptive_samples",
+__all__ = ["DEFAULT_TOLERANCE", "PROBES", "MIN_SPAN", "MARGIN", "Sampling", "frames_at", "bbox_diagonal", "adaptive_samples",
            "uniform_samples", "blend_deviation"]
 
 #: Default tolerance: a fraction of the start pose's bounding-box diagonal.
@@ -34,6 +36,10 @@ DEFAULT_TOLERANCE = 1e-3
 PROBES = 3
 #: Shortest interval split further, as a fraction of its key segment's length.
 MIN_SPAN = 2.0 ** -20
+#: The share of the tolerance the blend is held to at the times checked, so that between them (where a
+#: smooth gap peaks at most a few percent higher: 1 / (1 - 4 (1/8)^2) for a parabola probed every 1/4) it
+#: stays within the whole tolerance.
+MARGIN = 0.9
 
 Evaluate = Callable[[np.ndarray], np.ndarray]
 
@@ -167,6 +173,7 @@ def adaptive_samples(evaluate: Evaluate, key_times: Sequence[float], scale: floa
     Sampling
     """
     keys = [float(t) for t in key_times]
+    target = MARGIN * float(tolerance)
     segments = [_Segment(a, b) for a, b in zip(keys, keys[1:])]
     first = evaluate(np.array(keys))
     for k, segment in enumerate(segments):
@@ -187,7 +194,7 @@ def adaptive_samples(evaluate: Evaluate, key_times: Sequence[float], scale: floa
             evaluated += len(wanted)
         split = []
         for segment, lo, hi in pending:
-            bad = segment.deviation(lo, hi, scale) > tolerance
+            bad = segment.deviation(lo, hi, scale) > target
             if bad and hi - lo > MIN_SPAN and evaluated < limit:
                 mid = (lo + hi) / 2
                 split += [(segment, lo, mid), (segment, mid, hi)]
@@ -197,28 +204,37 @@ def adaptive_samples(evaluate: Evaluate, key_times: Sequence[float], scale: floa
     times, frames, deviation = [keys[0]], [first[0]], 0.0
     for segment in segments:
         cuts = sorted({lo for s, lo, _ in done if s is segment} | {1.0})
-        kept = _merged(segment, cuts, scale, tolerance)
+        kept = _merged(segment, cuts, scale, target, evaluate)
         deviation = max([deviation] + [segment.deviation(a, b, scale) for a, b in zip(kept, kept[1:])])
         for f in kept[1:]:
             times.append(segment.time(f))
             frames.append(segment.frames[f])
+    evaluated = sum(len(segment.frames) for segment in segments) - (len(segments) - 1)  # keys shared
     return Sampling(np.array(times), np.stack(frames), deviation, evaluated - len(times))
 
 
-def _merged(segment: _Segment, cuts: list[float], scale: float, tolerance: float) -> list[float]:
-    """Greedy farthest reach: from each kept sample, the farthest evaluated time whose blend meets the tolerance
-    at the :data:`PROBES` or more times evaluated inside; if none does, the next bisection cut."""
+def _merged(segment: _Segment, cuts: list[float], scale: float, target: float, evaluate: Evaluate) -> list[float]:
+    """Greedy farthest reach: from each kept sample, the farthest evaluated time whose blend meets ``target``
+    at the :data:`PROBES` or more times evaluated inside; if none does, the next bisection cut (checked at
+    :data:`PROBES` new times when the step starts between cuts)."""
     fs = [float(f) for f in segment.sorted()]
     kept, i = [0.0], 0
     while fs[i] < 1.0:
         best = None
         for j in range(i + PROBES + 1, len(fs)):
-            if segment.deviation(fs[i], fs[j], scale) <= tolerance:
+            if segment.deviation(fs[i], fs[j], scale) <= target:
                 best = j
             elif fs[j] > _next(cuts, fs[i]):
                 break  # past the checked interval and failing: farther ones are not tried
         if best is None:
-            best = fs.index(_next(cuts, fs[i]))
+            cut = _next(cuts, fs[i])
+            if fs[i] not in cuts:  # a step from a probe: check it
+                new = [f for f in _probes(fs[i], cut) if f not in segment.frames]
+                if new:
+                    for f, X in zip(new, evaluate(np.array([segment.time(f) for f in new]))):
+                        segment.frames[f] = X
+            fs = [float(f) for f in segment.sorted()]
+            best = fs.index(cut)
         kept.append(fs[best])
         i = best
     return kept
