@@ -105,7 +105,9 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
     sample_times, frames = _float32_distinct(sampling.times, sampling.frames, keys, target)
     steps.check()
     png, uv = _png(job.texture, job) if job.texture is not None else (None, None)
-    colors = vertex_colors(job, interpolator, sample_times, frames) if job.color != "plain" else None
+    colors = None
+    if job.color != "plain":  # over the frames a picture export would draw, not only the samples
+        colors = vertex_colors(job, interpolator, times, frames_at(interpolator, times))
     contents = Contents(
         faces=job.mesh.faces, times=sample_times, frames=frames, uv=uv, png=png,
         colors=colors,
@@ -192,9 +194,9 @@ def _power_of_two(side: int) -> int:
 def vertex_colors(job, interpolator, times, frames) -> np.ndarray:
     """Linear RGB of each vertex: the project's colour scale at the worst distortion its triangles reach.
 
-    The scale is fitted to the samples as the picture exports fit theirs
+    The scale is fitted to the frames as the picture exports fit theirs
     (or the job's ``scale``, the app's); each triangle keeps the value
-    farthest from ideal over the samples, each vertex that of the worst of
+    farthest from ideal over the frames, each vertex that of the worst of
     its triangles; a vertex of a triangle that is ever inverted takes the
     inverted colour.
 
@@ -203,7 +205,9 @@ def vertex_colors(job, interpolator, times, frames) -> np.ndarray:
     job : app.export.ExportJob
     interpolator : object
     times : (k,) array
+        The job's frame times.
     frames : (k, n, 2) array
+        The frames at them.
 
     Returns
     -------

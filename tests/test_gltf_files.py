@@ -1,0 +1,138 @@
+"""The glTF exports the tests check: made once per session by the command line, read back with pygltflib.
+
+Not a test module of its own (no tests here): :mod:`tests.test_gltf` and
+:mod:`tests.test_gltf_node` import it.
+"""
+
+from __future__ import annotations
+
+import base64
+import contextlib
+import io
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pygltflib
+
+from shapeinterp.app import cli
+from shapeinterp.app.export import make_interpolator
+from shapeinterp.app.export.sampling import DEFAULT_TOLERANCE, bbox_diagonal, frames_at
+from shapeinterp.app.loading import load_input
+from shapeinterp.app.scenes import load_scene_input
+from shapeinterp.core import read_scene
+from tests.support.paths import ASSETS
+
+__all__ = ["KINDS", "Export", "make_export", "read_gltf", "project_frames"]
+
+
+@dataclass(frozen=True)
+class Kind:
+    """One kind of export: its inputs, options and file name."""
+
+    inputs: tuple
+    options: tuple
+    name: str
+
+
+#: Every kind of file the export writes: binary and JSON, textured and plain, vertex colours, scenes, two poses.
+KINDS = {
+    "two_poses_glb": Kind(("man.obj", "keyframe.txt"), (), "man.glb"),
+    "two_poses_gltf": Kind(("man.obj", "keyframe.txt"), (), "man.gltf"),
+    "distortion": Kind(("man.obj", "keyframe.txt"), ("--color", "distortion", "--method", "linear"), "colors.glb"),
+    "scene": Kind(("wave.json",), (), "wave.glb"),
+    "uniform": Kind(("wave.json",), ("--fps", "10"), "wave_uniform.glb"),
+    "textured_scene": Kind(("man_textured.json",), (), "textured.glb"),
+    "textured_gltf": Kind(("man_textured.obj", "man_textured_key1.txt"), ("--tolerance", "0.002"),
+                          "textured.gltf"),
+}
+
+
+@dataclass(frozen=True)
+class Export:
+    """An exported file, what the command printed, and the project's animation it holds."""
+
+    kind: str
+    path: Path
+    printed: str
+    interpolator: object
+    scale: float
+    tolerance: float
+
+
+def make_export(kind, folder):
+    """Export one of :data:`KINDS` into ``folder`` with the command line."""
+    spec = KINDS[kind]
+    path = Path(folder) / spec.name
+    inputs = [str(ASSETS / name) for name in spec.inputs]
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        code = cli.main(["export", *inputs, "--format", "gltf", "--out", str(path), "--quiet", *spec.options])
+    assert code == 0, (kind, printed.getvalue())
+    interpolator, start = project_frames(spec)
+    tolerance = float(dict(zip(spec.options, spec.options[1:])).get("--tolerance", DEFAULT_TOLERANCE))
+    return Export(kind, path, printed.getvalue(), interpolator, bbox_diagonal(start), tolerance)
+
+
+def project_frames(spec):
+    """The project's own interpolator of a kind's inputs (built here, not by the exporter), and the start pose."""
+    options = dict(zip(spec.options, spec.options[1:]))
+    if len(spec.inputs) == 1:
+        loaded, _ = load_scene_input(read_scene(ASSETS / spec.inputs[0]))
+        sequence = loaded.interpolator(anchor=loaded.scene.anchor, weights=loaded.scene.weights)
+        return sequence, loaded.mesh.vertices
+    loaded = load_input(ASSETS / spec.inputs[0], ASSETS / spec.inputs[1])
+    interp = make_interpolator(loaded.mesh, loaded.pose.positions, options.get("--method", "arap"))
+    return interp, loaded.mesh.vertices
+
+
+def read_gltf(path):
+    """The file read back: ``(document, {accessor index: float64 array})`` with sparse accessors filled in."""
+    path = Path(path)
+    document = pygltflib.GLTF2.load(str(path))
+    if path.suffix == ".glb":
+        data = document.binary_blob()
+    else:
+        uri = document.buffers[0].uri
+        assert uri.startswith("data:application/octet-stream;base64,")
+        data = base64.b64decode(uri.split(",", 1)[1])
+    return document, {i: _accessor(document, data, a) for i, a in enumerate(document.accessors)}
+
+
+_TYPES = {pygltflib.FLOAT: np.float32, pygltflib.UNSIGNED_INT: np.uint32, pygltflib.UNSIGNED_SHORT: np.uint16,
+          pygltflib.UNSIGNED_BYTE: np.uint8}
+_WIDTH = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4}
+
+
+def _view(document, data, index, dtype, count, offset=0):
+    view = document.bufferViews[index]
+    start = (view.byteOffset or 0) + (offset or 0)
+    return np.frombuffer(data, dtype=dtype, count=count, offset=start)
+
+
+def _accessor(document, data, accessor):
+    width, dtype = _WIDTH[accessor.type], _TYPES[accessor.componentType]
+    if accessor.bufferView is None:
+        values = np.zeros(accessor.count * width, dtype=dtype)
+    else:
+        values = _view(document, data, accessor.bufferView, dtype, accessor.count * width, accessor.byteOffset).copy()
+    if accessor.sparse is not None:
+        s = accessor.sparse
+        at = _view(document, data, s.indices.bufferView, _TYPES[s.indices.componentType], s.count,
+                   s.indices.byteOffset)
+        put = _view(document, data, s.values.bufferView, dtype, s.count * width, s.values.byteOffset)
+        values.reshape(accessor.count, width)[at.astype(np.int64)] = put.reshape(s.count, width)
+    return values.reshape(accessor.count, width).astype(np.float64) if width > 1 else values.astype(np.float64)
+
+
+def extras(document):
+    """The project's metadata of a document."""
+    found = document.extras["shapeinterp"]
+    json.dumps(found)  # JSON values only
+    return found
+
+
+def frames_of(export, times):
+    """The project's frames at ``times``."""
+    return frames_at(export.interpolator, times)
