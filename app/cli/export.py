@@ -136,7 +136,8 @@ def _run_gltf(args: argparse.Namespace) -> int:
     image = None if args.no_texture else texture(args, job.mesh)
     job = dataclasses.replace(job, color=color, texture=image, uniform=bool(args.uniform),
                               tolerance=DEFAULT_TOLERANCE if args.tolerance is None else args.tolerance)
-    with _Sampled("export", enabled=not args.quiet and _isatty()) as bar:
+    bar = _Sampled("export", enabled=not args.quiet and _isatty())
+    with bar:
         path = export_animation(job, progress=bar)
     summary = bar.summary
     print(f"{PROG}: wrote {display_path(path)} (gltf, {summary.describe() if summary else 'no summary'})")

@@ -184,13 +184,13 @@ def adaptive_samples(evaluate: Evaluate, key_times: Sequence[float], scale: floa
     while pending:
         if check is not None:
             check()
-        wanted = [(s, f) for s, lo, hi in pending for f in _probes(lo, hi) if f not in s.frames]
-        wanted = list(dict.fromkeys((id(s), f) for s, f in wanted))
-        by_id = {id(s): s for s, _, _ in pending}
+        index = {id(s): k for k, s in enumerate(segments)}
+        wanted = list(dict.fromkeys((index[id(s)], f) for s, lo, hi in pending for f in _probes(lo, hi)
+                                    if f not in s.frames))
         if wanted:
-            new = evaluate(np.array([by_id[i].time(f) for i, f in wanted]))
-            for (i, f), X in zip(wanted, new):
-                by_id[i].frames[f] = X
+            new = evaluate(np.array([segments[k].time(f) for k, f in wanted]))
+            for (k, f), X in zip(wanted, new):
+                segments[k].frames[f] = X
             evaluated += len(wanted)
         split = []
         for segment, lo, hi in pending:

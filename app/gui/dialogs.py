@@ -7,6 +7,7 @@ thread and the window polls its progress.
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import dearpygui.dearpygui as dpg
@@ -14,12 +15,15 @@ import dearpygui.dearpygui as dpg
 from ... import assets
 from ...core import METHODS
 from ..export.job import DIR_FORMATS, FILE_SUFFIXES, FORMATS, IMAGE_FORMATS
+from ..export.sampling import DEFAULT_TOLERANCE
 from ..keys import SHORTCUTS
 from ..limits import FPS, SIDE
 from ..loading import typed_path
 
 #: The export dialog's methods for images: one, or both side by side.
 EXPORT_METHODS = (*METHODS, "both")
+#: The smallest tolerance the export dialog's field takes (it must be > 0).
+GLTF_TOLERANCE_MIN = 1e-6
 
 __all__ = ["FileDialogs", "ErrorDialog", "HelpOverlay", "ExportDialog"]
 
@@ -280,7 +284,8 @@ class ExportDialog:
     Opens below the menu bar at a fixed width (it does not change size while
     an export runs); Esc and Close hide it (:meth:`app.state.AppState.close_export`).
     Options that the chosen format does not use are hidden: fps, size,
-    onion skin and "both" (side by side) exist for images only.
+    onion skin and "both" (side by side) exist for images only, the
+    tolerance of the samples for glTF only.
 
     Parameters
     ----------
@@ -311,6 +316,10 @@ class ExportDialog:
                                                min_value=SIDE.low, min_clamped=True, max_value=SIDE.high,
                                                max_clamped=True)
                 self.onion = dpg.add_checkbox(label="onion skin", default_value=False)
+            with dpg.group(show=False) as self.gltf_options:
+                self.tolerance = dpg.add_input_float(label="tolerance (of the mesh's size)",
+                                                     default_value=DEFAULT_TOLERANCE, min_value=GLTF_TOLERANCE_MIN,
+                                                     min_clamped=True, step=0, format="%.4g")
             self.note = dpg.add_text("frames, anchor and colors are the app's current ones", wrap=self.width - 20)
             with dpg.group(horizontal=True):
                 self.start_button = dpg.add_button(label="Export", callback=self._start)
@@ -328,7 +337,7 @@ class ExportDialog:
             pass
         self._last_message = None
         self._shown = False
-        self.text_inputs = (self.out, self.fps, self.size)
+        self.text_inputs = (self.out, self.fps, self.size, self.tolerance)
 
     def sync(self, viewport_w):
         """Show or hide the window as the state says; placed below the menu bar when it opens."""
@@ -349,6 +358,7 @@ class ExportDialog:
                 "overlay": dpg.get_item_configuration(self.progress)["overlay"],
                 "methods": list(dpg.get_item_configuration(self.method)["items"]),
                 "image_options": dpg.is_item_shown(self.image_options), "out": dpg.get_value(self.out),
+                "gltf_options": dpg.is_item_shown(self.gltf_options),
                 "browsing": self.browsing(), "message": dpg.get_value(self.message)}
 
     def close_browser(self):
@@ -379,23 +389,28 @@ class ExportDialog:
     def _format_changed(self, sender, fmt):
         out = Path(dpg.get_value(self.out))
         stem = out.with_suffix("") if out.suffix else out
-        dpg.set_value(self.out, str(stem.with_suffix("." + fmt)) if fmt in FILE_SUFFIXES else str(stem))
+        dpg.set_value(self.out, str(stem.with_suffix(FILE_SUFFIXES[fmt])) if fmt in FILE_SUFFIXES else str(stem))
         self._apply_format(fmt)
 
     def _apply_format(self, fmt):
         image = fmt in IMAGE_FORMATS
         dpg.configure_item(self.image_options, show=image)
+        dpg.configure_item(self.gltf_options, show=fmt == "gltf")
         methods = EXPORT_METHODS if image else METHODS
         dpg.configure_item(self.method, items=methods)
         if dpg.get_value(self.method) not in methods:
             dpg.set_value(self.method, "arap")
         dpg.set_value(self.note, "frames, anchor and colors are the app's current ones" if image else
+                      "glTF: the mesh and its motion as morph targets, sampled so that a player's blend stays "
+                      "within the tolerance; the texture or distortion colours as shown" if fmt == "gltf" else
                       f"{fmt} frames hold one method's positions at the app's frame count")
 
     def _start(self, *args):
         size = dpg.get_value(self.size)[:2]
         job = self.state.export_job(dpg.get_value(self.out), dpg.get_value(self.format), dpg.get_value(self.method),
                                     dpg.get_value(self.fps), size, dpg.get_value(self.onion))
+        if job.format == "gltf":
+            job = dataclasses.replace(job, tolerance=float(dpg.get_value(self.tolerance)))
         self.state.start_export(job)
 
     def _cancel(self, *args):
