@@ -21,7 +21,7 @@ from ..export import ExportJob, export_animation
 from ..export.sampling import DEFAULT_TOLERANCE
 from ..loading import load_input
 from ..scenes import scene_job_input
-from .arguments import EXIT_OK, PROG, UsageError, add_output, fps
+from .arguments import EXIT_OK, PROG, UsageError, add_output, color, fps
 from .jobs import MESH_IMAGE, Progress, log_warnings, run_job, texture
 
 __all__ = ["add_parser", "run", "FRAME_FORMATS", "GLTF_COLORS", "tolerance"]
@@ -76,10 +76,10 @@ def add_parser(sub: Any) -> None:  # sub: the subcommands' argparse action
     parser.add_argument("--tolerance", type=tolerance, default=None, metavar="F",
                         help="gltf: largest distance between the player's blend of the samples and the frames, "
                         f"as a fraction of the start pose's bounding-box diagonal (default: {DEFAULT_TOLERANCE:g})")
-    parser.add_argument("--fps", type=fps, default=None, action=_Uniform,
+    parser.add_argument("--fps", type=fps, default=None, action=_Uniform, metavar="N",
                         help="gltf: uniform samples instead, N a second (two poses: N + 1 from t = 0 to 1), "
                         "plus every key time")
-    parser.add_argument("--color", choices=GLTF_COLORS, default="plain",
+    parser.add_argument("--color", type=color, choices=GLTF_COLORS, default="plain",
                         help="gltf: plain, or vertex colours of a distortion measure ('distortion': "
                         f"{MEASURES[0]}) (default: plain)")
     parser.add_argument("--texture", type=Path, metavar="IMAGE", default=None, nargs="?",
