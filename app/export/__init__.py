@@ -19,21 +19,28 @@ Formats (:data:`FORMATS`):
 - ``json``: one file ``{"faces": [[a, b, c], ...] (0-based), "frames":
   [{"t": t, "vertices": [[x, y], ...]}, ...], ...}``; an ``out`` that
   is a directory or has no ``.json`` suffix means ``out/frames.json``
-  (a missing directory is created).
+  (a missing directory is created);
+- ``gltf``: one glTF 2.0 file, ``.glb`` or ``.gltf`` (its buffer embedded):
+  the mesh at z = 0 and its motion as morph targets, sampled adaptively
+  within ``tolerance`` or, with ``uniform``, at the frame times
+  (:mod:`.gltf`, :mod:`.gltf_build`, :mod:`.sampling`); a texture is
+  embedded, a ``color`` other than plain becomes vertex colours.
 
-Only the image formats use ``fps``, ``size``, ``color``, ``onion`` and
-``side_by_side``; ``side_by_side`` draws linear (left) and ARAP (right)
+Only the image formats use ``fps``, ``size``, ``onion`` and
+``side_by_side`` (and ``color``, which glTF uses too); ``side_by_side`` draws linear (left) and ARAP (right)
 whatever ``method`` says.
 
 The job and its checks are in :mod:`.job`, the run in :mod:`.run`, the
-writers in :mod:`.writers`.
+writers in :mod:`.writers` (glTF's in :mod:`.gltf`).
 """
 
 from .job import (
     DIR_FORMATS,
     FORMATS,
     FRAME_FORMATS,
+    GLTF_SUFFIXES,
     IMAGE_FORMATS,
+    TEXTURE_FORMATS,
     ExportCancelled,
     ExportError,
     ExportJob,
@@ -45,7 +52,7 @@ from .job import (
 from .run import export_animation, make_interpolator
 
 __all__ = [
-    "FORMATS", "IMAGE_FORMATS", "FRAME_FORMATS", "DIR_FORMATS",
+    "FORMATS", "IMAGE_FORMATS", "FRAME_FORMATS", "DIR_FORMATS", "TEXTURE_FORMATS", "GLTF_SUFFIXES",
     "ExportJob", "ExportError", "ExportOptionError", "ExportCancelled",
     "export_animation", "format_for_path", "frame_times", "make_interpolator", "validate_job",
 ]
