@@ -141,7 +141,8 @@ def test_a_texture_is_embedded_with_its_picture_where_the_coordinates_say(export
     assert material.pbrMetallicRoughness.baseColorTexture.index == 0
     image = document.images[0]
     view = document.bufferViews[image.bufferView]
-    padded = np.asarray(Image.open(io.BytesIO(document.binary_blob()[view.byteOffset:view.byteOffset + view.byteLength])))
+    png = document.binary_blob()[view.byteOffset:view.byteOffset + view.byteLength]
+    padded = np.asarray(Image.open(io.BytesIO(png)))
     man = load_input(ASSETS / "man_textured.obj", ASSETS / "man_textured_key1.txt")
     original = Texture.read(ASSETS / "man_textured.png", man.mesh.uv)
     H, W = padded.shape[:2]

@@ -146,8 +146,8 @@ def _float32_distinct(times, frames, keys, target):
     for i, t in enumerate(t32.tolist()):
         if last is not None and t <= last:
             if t in key32:
-                raise ExportError(f"{display_path(target)}: key times {float(times[i - 1])!r} and {float(times[i])!r} are the "
-                                  "same time in float32, glTF's time type")
+                raise ExportError(f"{display_path(target)}: key times {float(times[i - 1])!r} and "
+                                  f"{float(times[i])!r} are the same time in float32, glTF's time type")
             continue
         keep.append(i)
         last = t
@@ -171,8 +171,8 @@ def _png(texture, job) -> tuple[bytes, np.ndarray]:
     name = display_path(job.mesh.image) if getattr(job.mesh, "image", None) else "the texture image"
     uv = np.asarray(texture.uv)
     if uv.shape != (job.mesh.n_vertices, 2) or not np.isfinite(uv).all():
-        raise ExportOptionError("texture", f"{name}: cannot be embedded: expected finite texture coordinates for each of the "
-                          f"{job.mesh.n_vertices} vertices, got an array of shape {uv.shape}")
+        raise ExportOptionError("texture", f"{name}: cannot be embedded: expected finite texture coordinates for "
+                                f"each of the {job.mesh.n_vertices} vertices, got an array of shape {uv.shape}")
     buffer = io.BytesIO()
     try:
         picture = Image.fromarray(np.ascontiguousarray(texture.image, dtype=np.uint8), "RGBA")

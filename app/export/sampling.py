@@ -27,8 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["DEFAULT_TOLERANCE", "PROBES", "MIN_SPAN", "MARGIN", "Sampling", "frames_at", "bbox_diagonal", "adaptive_samples",
-           "uniform_samples", "blend_deviation"]
+__all__ = ["DEFAULT_TOLERANCE", "PROBES", "MIN_SPAN", "MARGIN", "Sampling", "frames_at", "bbox_diagonal",
+           "adaptive_samples", "uniform_samples", "blend_deviation"]
 
 #: Default tolerance: a fraction of the start pose's bounding-box diagonal.
 DEFAULT_TOLERANCE = 1e-3
