@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import dataclasses
+import tempfile
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -50,11 +52,12 @@ def test_the_export_dialog_offers_gltf_with_its_tolerance(display, tmp_path):
         app.command("export_format gltf")
         w = app.wait_state(lambda s: s["export_window"]["gltf_options"], what="the glTF options")["export_window"]
         assert not w["image_options"] and w["out"].endswith(".glb") and w["methods"] == ["linear", "arap"], w
-        out = tmp_path / "dialog.glb"
-        type_into(app, "export_out", str(out))
-        app.click(*app.state()["widgets"]["export_start"])
-        app.wait_log("exported", timeout=30)
-        document, _ = read_gltf(out)
+        with tempfile.TemporaryDirectory(prefix="si", dir="/tmp") as short:  # typed at 25 characters a second
+            out = Path(short) / "a.glb"
+            type_into(app, "export_out", str(out))
+            app.click(*app.state()["widgets"]["export_start"])
+            app.wait_log("exported", timeout=30)
+            document, _ = read_gltf(out)
         assert document.extras["shapeinterp"]["tolerance"] == pytest.approx(0.001)
         app.command("export_format gif")
         app.wait_state(lambda s: not s["export_window"]["gltf_options"], what="the glTF options hidden for GIF")
