@@ -4,9 +4,11 @@ Both run with node from ``tools/gltf`` (its packages installed by ``npm ci --pre
 .ci/run). Without node or those packages the tests skip, saying why; in CI they fail instead.
 
 The validator must report 0 errors, 0 warnings, and no infos or hints either (the texture is padded to
-powers of two, which would otherwise be an IMAGE_NPOT_DIMENSIONS info). The replay reads the file with
-glTF Transform and blends the weights itself; its vertices must match the project's frames within 1e-5 of
-the start pose's bounding-box diagonal at the sample times, and within the tolerance between them.
+powers of two, which would otherwise be an IMAGE_NPOT_DIMENSIONS info). Two replays read each file without
+the exporter's code: glTF Transform's reader with the weights blended as the specification says, and
+three.js's GLTFLoader with its AnimationMixer playing the clip (a real player); the vertices of each must
+match the project's frames within 1e-5 of the start pose's bounding-box diagonal at the sample times, and
+within the tolerance between them.
 """
 
 from __future__ import annotations
@@ -23,7 +25,9 @@ from tests.support.paths import ROOT
 from tests.test_gltf_files import KINDS, frames_of, make_export
 
 TOOLS = ROOT / "tools" / "gltf"
-PACKAGES = ("gltf-validator", "@gltf-transform/core")
+PACKAGES = ("gltf-validator", "@gltf-transform/core", "three")
+#: The two independent replays: glTF Transform with the specification's blend, and three.js's AnimationMixer.
+REPLAYS = ("replay.mjs", "replay_three.mjs")
 NODE_TIMEOUT_S = 120
 
 
@@ -73,16 +77,17 @@ def test_the_validator_does_find_a_broken_file(node, exports, tmp_path):
     assert report["errors"] > 0
 
 
+@pytest.mark.parametrize("replay", REPLAYS)
 @pytest.mark.parametrize("kind", list(KINDS))
-def test_an_independent_replay_shows_the_project_frames(node, exports, kind, tmp_path):
+def test_an_independent_replay_shows_the_project_frames(node, exports, kind, replay, tmp_path):
     export = exports[kind]
     probe = tmp_path / "times.json"
     probe.write_text("[]")
-    (first,) = node_json(node, "replay.mjs", export.path, probe)
+    (first,) = node_json(node, replay, export.path, probe)
     times = np.array(first["times"], dtype=np.float64)  # float32 values, as the file holds them
     between = np.concatenate([times[:-1] + f * np.diff(times) for f in (0.25, 0.5, 0.8)])
     probe.write_text(json.dumps([*times.tolist(), *between.tolist()]))
-    (replayed,) = node_json(node, "replay.mjs", export.path, probe)
+    (replayed,) = node_json(node, replay, export.path, probe)
     shown = np.array(replayed["positions"])
     assert np.all(shown[..., 2] == 0)
     project = frames_of(export, np.concatenate([times, between]))
