@@ -125,6 +125,16 @@ def test_adaptive_samples_start_and_end_where_the_json_frames_do(exports, tmp_pa
     assert (times[0], times[-1]) == (np.float32(json_times[0]), np.float32(json_times[-1]))
 
 
+def test_a_jump_is_said_to_miss_the_tolerance(capsys, tmp_path):
+    code, out, err = run(capsys, "export", ASSETS / "man.obj", ASSETS / "keyframe.txt", ASSETS / "keyframe.txt",
+                         "--times", 0, 1, 2, "--easing", "hold", "--format", "gltf", "--out", tmp_path / "hold.glb")
+    assert code == 0 and "hold.glb" in out
+    assert len(err) == 1 and "warning" in err[0] and "more than --tolerance 0.001" in err[0]
+    document, arrays = read_gltf(tmp_path / "hold.glb")
+    times = sample_times(document, arrays)
+    assert 0 < 1 - times[1] < 1e-5 and times[2] == 1  # the jump at key 1, closed in on from before
+
+
 def test_a_plain_material_is_unlit_and_opaque_in_the_plain_colour(exports):
     document, _ = read_gltf(exports["two_poses_gltf"].path)
     material = document.materials[0]

@@ -140,6 +140,10 @@ def _run_gltf(args: argparse.Namespace) -> int:
     with bar:
         path = export_animation(job, progress=bar)
     summary = bar.summary
+    if summary is not None and not job.uniform and summary.deviation > job.tolerance:
+        log_warnings([f"the blend of the samples misses the frames by {summary.deviation:.3g} of the bounding-box "
+                      f"diagonal, more than --tolerance {job.tolerance:g}: the animation jumps (a hold easing?), "
+                      "which a linear blend cannot follow; the samples close in on it to 2^-20 of its segment"])
     print(f"{PROG}: wrote {display_path(path)} (gltf, {summary.describe() if summary else 'no summary'})")
     return EXIT_OK
 
