@@ -18,7 +18,7 @@ import pygltflib
 
 from shapeinterp.app import cli
 from shapeinterp.app.export import make_interpolator
-from shapeinterp.app.export.sampling import DEFAULT_TOLERANCE, bbox_diagonal, frames_at
+from shapeinterp.app.export.sampling import DEFAULT_TOLERANCE, bbox_diagonal
 from shapeinterp.app.loading import load_input
 from shapeinterp.app.scenes import load_scene_input
 from shapeinterp.core import read_scene
@@ -134,5 +134,6 @@ def extras(document):
 
 
 def frames_of(export, times):
-    """The project's frames at ``times``."""
-    return frames_at(export.interpolator, times)
+    """The project's frames at ``times``, one ``at(t)`` each: not through the exporter's ``frames_at``, so that
+    a faster way of computing many frames there (a block solve) is checked against the frames one by one."""
+    return np.stack([export.interpolator.at(float(t)) for t in times])
