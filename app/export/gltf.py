@@ -89,10 +89,12 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
 
     Raises
     ------
+    ExportOptionError
+        A texture that cannot be embedded (naming its image).
     ExportError
-        A texture that cannot be embedded, a file too large for GLB, sample
-        times that float32 cannot tell apart.
+        Key times that float32, glTF's time type, cannot tell apart.
     app.atomic.WriteError
+        A file too large for GLB; writing failed (nothing is left behind).
     """
     keys = key_times(job, interpolator)
     scale = bbox_diagonal(job.mesh.vertices)

@@ -70,6 +70,9 @@ class Sampling:
 def frames_at(interpolator, times) -> np.ndarray:
     """The frames of an interpolator at several times: the one place the exports' samples are computed.
 
+    One ``at(t)`` per time today; a solve of many right-hand sides at once
+    can take its place here without changing the callers.
+
     Parameters
     ----------
     interpolator : object
