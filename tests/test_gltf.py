@@ -13,7 +13,7 @@ import pygltflib
 import pytest
 from PIL import Image
 
-from shapeinterp.app.colors import PLAIN_RGB
+from shapeinterp.app.colors import PLAIN_RGB, color_table
 from shapeinterp.app.export import ExportJob, ExportOptionError, export_animation
 from shapeinterp.app.export.gltf_build import UNLIT, srgb_to_linear
 from shapeinterp.app.loading import load_input
@@ -172,9 +172,21 @@ def test_a_texture_is_embedded_with_its_picture_where_the_coordinates_say(export
 def test_distortion_colours_come_from_the_colour_scale(exports):
     document, arrays = read_gltf(exports["distortion"].path)
     colors = arrays[document.meshes[0].primitives[0].attributes.COLOR_0]
-    assert colors.shape[1] == 3 and np.all((0 <= colors) & (colors <= 1))
-    assert len(np.unique(colors.round(4), axis=0)) > 5  # the scale's levels, not one colour
     assert document.materials[0].pbrMetallicRoughness.baseColorFactor == [1.0, 1.0, 1.0, 1.0]
+    table = srgb_to_linear(color_table("deviation")[:, :3] / 255)  # glTF's vertex colours are linear
+    nearest = np.abs(colors[:, None, :] - table[None]).max(axis=2).min(axis=1)
+    assert nearest.max() < 1e-6  # every colour is one of the scale's
+    assert len(np.unique(colors.round(4), axis=0)) > 5
+    # the triangle that strays most over the frames (the 100 of t = i / 99) shows the top of the scale
+    interp = exports["distortion"].interpolator
+    worst = np.max([interp.distortion(interp.at(t), t).deviation for t in np.arange(100) / 99], axis=0)
+    faces = document.meshes[0].primitives[0].indices
+    corners = arrays[faces].reshape(-1, 3).astype(int)[np.argmax(worst)]
+    np.testing.assert_allclose(colors[corners], np.tile(table[255], (3, 1)), atol=1e-6)
+    moved = arrays[faces].reshape(-1, 3).astype(int)[worst > 1e-3 * worst.max()]
+    calm = np.setdiff1d(np.arange(len(colors)), moved.ravel())  # vertices whose triangles all stay undistorted
+    assert len(calm) > 0
+    np.testing.assert_allclose(colors[calm], np.tile(table[0], (len(calm), 1)), atol=1e-6)
 
 
 def test_a_tolerance_that_is_not_a_positive_number_is_refused(capsys, tmp_path):
