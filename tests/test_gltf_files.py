@@ -1,4 +1,4 @@
-"""The glTF exports the tests check: made once per session by the command line, read back with pygltflib.
+"""The glTF exports the tests check: made by the command line for each test module, read back with pygltflib.
 
 Not a test module of its own (no tests here): :mod:`tests.test_gltf` and
 :mod:`tests.test_gltf_node` import it.
