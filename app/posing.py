@@ -143,6 +143,7 @@ class PoseEditor:
         self._state = PoseSnapshot((), np.zeros((0, 2)), X)
         self.revision = 0  # increases whenever the snapshot changes (the frame cache's key)
         self._deformers: dict[tuple, tuple[ARAPDeformer, tuple]] = {}
+        self.history_limit = int(history_limit)
         self.history = History(history_limit)
         self.message, self.notes = "", ()
         self._drag: tuple[int, PoseSnapshot] | None = None  # (handle index, snapshot before the drag) while dragging
@@ -336,6 +337,30 @@ class PoseEditor:
         while len(self._deformers) > CACHED_HANDLE_SETS:
             del self._deformers[next(iter(self._deformers))]
         return cached
+
+    def rebase(self, start, handles=None) -> None:
+        """Edit from another pose (the frame at another time): the handles (``handles``, default the current
+        ones) pinned where ``start`` has them; the undo steps so far are forgotten (they were of another pose).
+
+        Raises
+        ------
+        core.ShapeInterpError
+            Handles the solver refuses (nothing changes then).
+        """
+        handles = self.handles if handles is None else tuple(
+            int(h) if is_integer(h) else tuple(int(v) for v in h) for h in handles)
+        X = as_vertices(start, "start", n=self.mesh.n_vertices)
+        deformer, notes = self._deformer(handles)  # raises before anything changes
+        self._drag = None  # a drag in progress ends, unrecorded: its pose was of another time
+        targets = np.zeros((0, 2)) if deformer is None else deformer.handle_points(X)
+        self._set_state(PoseSnapshot(handles, targets, X))
+        self.history = History(self.history_limit)
+        self.message, self.notes, self._converged = "", notes, True
+
+    def forget_history(self) -> None:
+        """Forget the undo steps so far (the pose was set as a key: the document's undo takes it back)."""
+        self.end_drag(settle=False)
+        self.history = History(self.history_limit)
 
     # -- dragging -----------------------------------------------------------------------------------------
 

@@ -218,6 +218,63 @@ class Sequence:
             raise SequenceEditError("a sequence needs at least two keys: add one before deleting this one")
         return self._with([key for i, key in enumerate(self.keys) if i != k])
 
+    def move_range(self, ks):
+        """The shifts (seconds) keys ``ks`` may move by together: (lo, hi), each key kept strictly between the
+        nearest keys not moved (a key keeps its place in the order: moving clamps, never reorders)."""
+        ks, times = set(int(k) for k in ks), self.times
+        lo, hi = -np.inf, np.inf
+        for k in ks:
+            before = [times[j] for j in range(k) if j not in ks]
+            after = [times[j] for j in range(k + 1, len(times)) if j not in ks]
+            if before:
+                lo = max(lo, before[-1] - times[k])
+            if after:
+                hi = min(hi, after[0] - times[k])
+        return lo, hi
+
+    def with_keys_moved(self, ks, delta):
+        """Keys ``ks`` all moved by ``delta`` seconds, each staying strictly between the keys not moved."""
+        delta = float(delta)
+        if not np.isfinite(delta):
+            raise SequenceEditError(f"keys must move by a finite number of seconds, got {delta!r}")
+        lo, hi = self.move_range(ks)
+        if not lo < delta < hi:
+            raise SequenceEditError(f"keys {', '.join(str(k + 1) for k in sorted(ks))}: a shift of {delta:g} s would "
+                                    "pass a neighbouring key (keys keep their order)")
+        moved = set(int(k) for k in ks)
+        keys = [replace(key, time=key.time + delta) if k in moved else key for k, key in enumerate(self.keys)]
+        return self._with(keys)
+
+    def with_keys_copied(self, ks, delta):
+        """Copies of keys ``ks`` (pose, easing, handles, source) added ``delta`` seconds later (earlier if < 0),
+        none at an existing key's time."""
+        delta = float(delta)
+        copies = [replace(self.keys[k], time=self.keys[k].time + delta) for k in sorted(set(ks))]
+        for key in copies:
+            if not np.isfinite(key.time):
+                raise SequenceEditError(f"a copy's time must be a finite number of seconds, got {key.time!r}")
+            at = self.key_at(key.time)
+            if at is not None:
+                raise SequenceEditError(f"key {at + 1} is already at {key.time:g} s: drop the copy elsewhere")
+        return self._with(sorted([*self.keys, *copies], key=lambda k: k.time))
+
+    def without_keys(self, ks):
+        """Keys ``ks`` deleted; a sequence keeps at least two keys."""
+        ks = set(int(k) for k in ks)
+        if len(self.keys) - len(ks) < 2:
+            raise SequenceEditError("a sequence needs at least two keys: "
+                                    f"deleting {len(ks)} of {len(self.keys)} would leave {len(self.keys) - len(ks)}")
+        return self._with([key for i, key in enumerate(self.keys) if i not in ks])
+
+    def with_easings(self, ks, easing):
+        """Keys ``ks`` with another easing (a name of core.easing.EASINGS or [x1, y1, x2, y2])."""
+        try:
+            parsed = parse_easing(easing)
+        except ShapeInterpError as exc:
+            raise SequenceEditError(f"easing: {exc}") from None
+        ks = set(int(k) for k in ks)
+        return self._with([replace(key, easing=parsed) if k in ks else key for k, key in enumerate(self.keys)])
+
     def with_interpolation(self, interpolation):
         """The same keys, interpolated ``"piecewise"`` or ``"smooth"``."""
         if interpolation not in INTERPOLATIONS:

@@ -38,6 +38,7 @@ from .sequence import Sequence
 from .state_anchor import AnchorActions
 from .state_files import FileActions
 from .state_keys import KeyActions
+from .state_posing import PoseActions
 from .state_safety import SafetyActions
 from .state_view import ViewActions
 from .tasks import SummaryTask, summary_samples
@@ -51,7 +52,7 @@ SIDE_GAP = 0.12
 LOG = logging.getLogger(__name__)
 
 
-class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewActions):
+class AppState(SafetyActions, FileActions, PoseActions, KeyActions, AnchorActions, ViewActions):
     """The whole app without its window.
 
     Parameters
@@ -122,7 +123,11 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         self.export_task = None
         self.summary = SummaryTask(background, on_done=self._changed)
         self.selected_key = 0
+        self.selected_keys = frozenset({0})  # the key strip's selection (selected_key is one of them)
+        self.keys_focused = False  # Delete acts on the selected keys even in Pose mode (the strip was clicked last)
+        self.auto_key = False  # K: a pin drag in Pose mode keys the pose at t
         self.posing = None
+        self._pose_base = self._pose_clean = None  # what the pose editor started from, and its pose then
         self.pose_sessions = 0  # Pose mode entered so often (with the editor's revision, the pose frame's key)
         self.derived = DerivedCache()
         self.recent = recent
@@ -243,6 +248,7 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         if frames is not None:
             self.playback.frames = frames
         self.selected_key = min(self.selected_key, len(document.seq.keys) - 1)
+        self.selected_keys = frozenset({self.selected_key})
         self.status_message = ""  # a notice about the previous files is no longer true
         self.focus_face = None
         self.fit_requested = True
@@ -278,7 +284,11 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         self.warnings = tuple(dict.fromkeys((*self.warnings, *notes)))
         self.playback.frames = max(self.playback.frames, 2)
         self.playback.t = self.seq.fraction_of(time)
-        self.selected_key = min(self.selected_key, len(self.seq.keys) - 1)
+        n = len(self.seq.keys)
+        self.selected_key = min(self.selected_key, n - 1)
+        self.selected_keys = frozenset(k for k in self.selected_keys if k < n) or frozenset({self.selected_key})
+        if self.selected_key not in self.selected_keys:
+            self.selected_key = min(self.selected_keys)
         self._start_summaries()
         self._changed()
 
@@ -291,13 +301,14 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         return (self.document.revision, mode, float(t), self.anchor)
 
     def frame(self):
-        """The current frame (solved once per change; in Pose mode the pose being edited).
+        """The current frame (solved once per change; in Pose mode the pose being edited, from the frame at t).
 
         Returns
         -------
         Frame
         """
         if self.posing is not None:  # the pose being edited, measured against the rest shape
+            self.sync_pose()
             editor = self.posing
             key = (self.pose_sessions, editor.revision, self.mode, self.playback.t)
             return self.derived.value("pose", key, lambda: Frame(
@@ -345,6 +356,7 @@ class AppState(SafetyActions, FileActions, KeyActions, AnchorActions, ViewAction
         if self.display.side_by_side:
             hi = hi + self._twin_offset(lo, hi)
         if self.posing is not None:  # F fits what is shown: the pose being edited and its pins too
+            self.sync_pose()
             shown = np.concatenate([self.posing.snapshot.pose[self.mesh.used], self.posing.snapshot.targets])
             lo, hi = np.minimum(lo, shown.min(axis=0)), np.maximum(hi, shown.max(axis=0))
         return lo, hi

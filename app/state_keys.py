@@ -1,9 +1,18 @@
-"""The app's edits of the keys, Pose mode, and undo and redo.
+"""The app's edits of the keys (one or a selection of several), and undo and redo.
 
 A mixin of :class:`app.state.AppState`. Every edit of the keys is one
 command on the document (:meth:`AppState._edit`), so undo and redo cover
-them all; Pose mode's handle edits are steps of the pose editor's own
-history until a key is set from the pose.
+them all: a key or a selection moved, copied, deleted, re-eased (the key
+strip, :class:`app.gestures.KeyStripGestures`), added or re-posed. Pose
+mode's handle edits are steps of the pose editor's own history until the
+pose is keyed (:mod:`app.state_posing`); undo in Pose mode takes those back
+first, then the document's edits.
+
+The key strip's selection is ``selected_keys`` (the key shown in the Keys
+panel, ``selected_key``, is one of them). Delete deletes the selected keys,
+except in Pose mode after a press on the canvas (or on entering Pose mode),
+when it removes the last handle: a click in the key strip gives Delete to
+the keys again (``keys_focused``).
 """
 
 from __future__ import annotations
@@ -16,8 +25,6 @@ import numpy as np
 from ..core import ShapeInterpError
 from .commands import EditSequence, SetAnchor
 from .loading import load_pose_for
-from .posing import PoseEditor
-from .atomic import OutputError
 
 __all__ = ["KeyActions"]
 
@@ -27,82 +34,6 @@ LOG = logging.getLogger(__name__)
 class KeyActions:
     """Keys, Pose mode, undo (mixed into :class:`app.state.AppState`)."""
 
-    # ------------------------------------------------------------------ pose mode
-
-    def toggle_pose_mode(self):
-        """P: pose the current shape by dragging handles, or go back to playback."""
-        if self.posing is None:
-            self.enter_pose_mode()
-        else:
-            self.leave_pose_mode()
-
-    def enter_pose_mode(self):
-        """Edit from the current frame (paused): handles pin vertices; dragging them poses the mesh."""
-        self.playback.playing = False
-        k = self.seq.key_at(self.time)  # on a key posed before: its handles again
-        handles = self.seq.keys[k].handles if k is not None else ()
-        start = self.frame().X
-        try:
-            self.posing = PoseEditor(self.mesh, start=start, handles=handles)
-        except ShapeInterpError as exc:  # handles the solver does not take (from a scene file): start without
-            self.posing = PoseEditor(self.mesh, start=start)
-            self._notice_text(f"key {k + 1}'s handles are not used: {exc}")
-        self.pose_sessions += 1
-        LOG.info("pose mode at t=%.3f", self.time)
-        self._changed()
-
-    def leave_pose_mode(self):
-        """Back to playback (keys set in Pose mode stay)."""
-        if self.posing is not None:
-            self.posing = None
-            LOG.info("pose mode off")
-            self._changed()
-
-    def pose_changed(self):
-        """The pose editor changed the pose or its handles: redraw."""
-        if self.posing is not None and self.posing.message:
-            self._notice_text(self.posing.message)
-            self.posing.message = ""
-        self._changed()
-
-    def set_key_from_pose(self):
-        """Set key: the pose being edited becomes the key at the current time (replacing one there)."""
-        if self.posing is None:
-            return self._notice_text("Set key works in Pose mode (P)") or False
-        pose, time, handles = self.posing.pose.copy(), self.time, self.posing.handles
-        k = self.seq.key_at(time)
-        if k is not None:
-            done = self._edit(f"pose key {k + 1}", lambda seq: seq.with_pose(k, pose, handles=handles))
-        else:
-            done = self._edit(f"add key at {time:.3f} s", lambda seq: seq.with_key(time, pose, handles=handles))
-        if not done:
-            return False
-        self.selected_key = self.seq.key_at(time)
-        self.status_message = f"key {self.selected_key + 1} set at {time:.3f} s"
-        LOG.info("%s", self.status_message)
-        return True
-
-    def save_pose(self, path):
-        """Save the pose being edited as a keyframe file (.txt) or an OBJ (atomic)."""
-        if self.posing is None:
-            return self._notice_text("Save pose works in Pose mode (P)") or False
-        try:
-            self.posing.save(path)
-        except (ShapeInterpError, OSError, OutputError) as exc:
-            return self._notice(exc)
-        self.status_message = f"saved pose {Path(path).name}"
-        LOG.info("%s", self.status_message)
-        self._changed()
-        return True
-
-    def delete_handle(self):
-        """Delete: remove the last handle added (Pose mode)."""
-        if self.posing is None or not self.posing.handles:
-            return False
-        done = self.posing.remove_handle(len(self.posing.handles) - 1)
-        self.pose_changed()
-        return done
-
     # ------------------------------------------------------------------ time and keys
 
     def set_time(self, time):
@@ -110,12 +41,72 @@ class KeyActions:
         self.playback.set_t(self.seq.fraction_of(time))
 
     def select_key(self, k):
-        """Select key ``k`` and go to its time."""
+        """Select key ``k`` (alone) and go to its time."""
         k = int(np.clip(int(k), 0, len(self.seq.keys) - 1))
-        self.selected_key = k
+        self.selected_key, self.selected_keys = k, frozenset({k})
         self.playback.playing = False
         self.playback.set_t(self.seq.fraction_of(self.seq.keys[k].time))
         self._changed()
+
+    def select_keys(self, ks, primary=None):
+        """The key strip's selection: keys ``ks`` (the time stays); ``primary`` (default the first) in the Keys panel."""
+        n = len(self.seq.keys)
+        ks = frozenset(int(k) for k in ks if 0 <= int(k) < n)
+        if not ks:
+            return
+        self.selected_keys = ks
+        self.selected_key = int(primary) if primary is not None and int(primary) in ks else min(ks)
+        self.keys_focused = True
+        self._changed()
+
+    def _keys(self, ks):
+        """Sorted key indices: ``ks``, or the selection."""
+        return sorted(self.selected_keys if ks is None else {int(k) for k in ks})
+
+    @staticmethod
+    def _which(ks):
+        return f"key {ks[0] + 1}" if len(ks) == 1 else f"{len(ks)} keys"
+
+    def move_keys(self, delta, ks=None):
+        """Move the selected keys (or keys ``ks``) by ``delta`` seconds, each kept between the keys not moved."""
+        ks = self._keys(ks)
+        if self._edit(f"move {self._which(ks)} by {float(delta):g} s", lambda seq: seq.with_keys_moved(ks, delta)):
+            self.select_keys(ks, self.selected_key)
+            return True
+        return False
+
+    def copy_keys(self, delta, ks=None):
+        """Copies of the selected keys (or keys ``ks``), ``delta`` seconds later; the copies become the selection."""
+        ks = self._keys(ks)
+        times = [self.seq.keys[k].time + float(delta) for k in ks]
+        label = (f"copy key {ks[0] + 1} to {times[0]:g} s" if len(ks) == 1 else
+                 f"copy {len(ks)} keys by {float(delta):g} s")
+        if self._edit(label, lambda seq: seq.with_keys_copied(ks, delta)):
+            copies = [self.seq.key_at(t) for t in times]
+            self.select_keys(copies, copies[0])
+            return True
+        return False
+
+    def delete_keys(self, ks=None):
+        """Delete the selected keys (or keys ``ks``); two keys at least remain."""
+        ks = self._keys(ks)
+        if self._edit(f"delete {self._which(ks)}", lambda seq: seq.without_keys(ks)):
+            k = min(ks[0], len(self.seq.keys) - 1)
+            self.selected_key, self.selected_keys = k, frozenset({k})
+            return True
+        return False
+
+    def set_keys_easing(self, easing, ks=None):
+        """The easing of the segments that start at the selected keys (or keys ``ks``): one edit."""
+        ks = self._keys(ks)
+        name = easing if isinstance(easing, str) else "bezier"
+        return self._edit(f"easing {name} on {self._which(ks)}", lambda seq: seq.with_easings(ks, easing))
+
+    def delete_selected(self):
+        """Delete: the keys selected in the strip, or in Pose mode after a press on the canvas the last handle."""
+        if self.posing is not None and not self.keys_focused:
+            return self.delete_handle()
+        return self.delete_keys()
 
     def next_key(self, direction=1):
         """Page Down / Page Up: go to the next (previous) key after (before) the current time."""
@@ -171,16 +162,16 @@ class KeyActions:
     # ------------------------------------------------------------------ undo and redo
 
     def undo(self):
-        """U: undo the last handle change in Pose mode, else the document's last edit (keys, anchor)."""
-        if self.posing is not None:
+        """U: undo Pose mode's last handle change not keyed yet, else the document's last edit (keys, anchor)."""
+        if self.posing is not None and self.posing.can_undo:
             done = self.posing.undo()
             self.pose_changed()
             return done
         return self._step(self.document.undo)
 
     def redo(self):
-        """Shift+U: redo in Pose mode, else redo the document's last undone edit."""
-        if self.posing is not None:
+        """Shift+U: redo Pose mode's last undone handle change, else the document's last undone edit."""
+        if self.posing is not None and self.posing.can_redo:
             done = self.posing.redo()
             self.pose_changed()
             return done
@@ -193,6 +184,7 @@ class KeyActions:
             return False
         if isinstance(command, EditSequence):
             self._sequence_changed(time)
+        self.sync_pose()  # Pose mode shows the frame at t as it is now (its own redo steps then go)
         LOG.info("%s: %s", step.__name__, command.label)
         self._changed()
         return True

@@ -152,7 +152,8 @@ def test_pose_mode_sets_and_replaces_keys(man, tmp_path):
     state.leave_pose_mode()
     state.playback.set_t(0.25)
     state.toggle_pose_mode()
-    assert state.posing.handles == (), "between keys Pose mode starts without handles"
+    assert state.posing.handles == (left, right), "between keys Pose mode starts with the nearest posed key's pins"
+    np.testing.assert_array_equal(state.posing.targets, state.frame_at("arap", 0.25).X[[left, right]])
 
 
 def _drawing(path):

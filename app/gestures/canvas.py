@@ -128,6 +128,8 @@ class CanvasGestures:
         if self.active is not None:
             return
         xy = np.asarray(xy, dtype=np.float64)
+        self.state.sync_pose()  # the pins grabbed are those of the frame at t
+        self.state.focus_canvas()  # Delete acts on the handles again
         editor, transform = self.state.posing, self.view.transform
         gesture: Gesture | None = None
         if button == LEFT and editor is not None:

@@ -31,7 +31,8 @@ class PinDrag:
     by the pointer's whole motion since the press, in world units. Each new
     position is one warm-started drag step (``PoseEditor.drag_to``); while
     the pointer rests, every :meth:`tick` refines the pose until it has
-    settled; the release settles it and makes the whole drag one undo step.
+    settled; the release settles it and makes the whole drag one undo step
+    (with auto-key on, one document command keying the pose at t).
 
     Parameters
     ----------
@@ -105,7 +106,7 @@ class PinDrag:
         self.move(xy)
         if self.state.posing is self.editor:
             self.editor.end_drag()
-            self.state.pose_changed()
+            self.state.pose_dragged()  # with auto-key on, the pose becomes the key at t
 
 
 class RegionSelect:

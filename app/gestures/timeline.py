@@ -1,4 +1,4 @@
-"""The timeline's gestures: a click on a key's marker selects it; the over-t plot's click and drag set the time.
+"""The timeline's gestures: the key strip as a small dopesheet; the over-t plot's click and drag set the time.
 
 :class:`StripAxis` maps the sequence's fractions (0 at the first key, 1
 at the last) to pixels of the key strip above the timeline and back;
@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..limits import MARKER_PICK_PX
+from ..limits import DRAG_START_PX, MARKER_PICK_PX
+from .events import LEFT, NO_MODIFIERS, RIGHT, Modifiers
 
-__all__ = ["StripAxis", "KeyStripGestures", "TimeScrub"]
+__all__ = ["StripAxis", "KeyStripGestures", "KeyDrag", "TimeScrub", "snapped_shift"]
 
 
 class StripAxis:
@@ -37,8 +38,73 @@ class StripAxis:
         return float(np.clip((float(x) - self.pad) / max(self.width - 2 * self.pad, 1e-12), 0.0, 1.0))
 
 
+def snapped_shift(seq, grabbed, raw, ks=None):
+    """The shift (seconds) of a drag of key ``grabbed`` by ``raw`` seconds: ``grabbed`` lands on a frame of the
+    scene (``seq.fps``), and with ``ks`` (keys moved, not copied) each of them stays strictly between the keys
+    not moved (clamped to the nearest frame inside; 0 when no frame is free).
+
+    Parameters
+    ----------
+    seq : app.sequence.Sequence
+    grabbed : int
+    raw : float
+    ks : collection of int, optional
+
+    Returns
+    -------
+    float
+    """
+    fps, t0 = seq.fps, seq.keys[grabbed].time
+    new = round((t0 + float(raw)) * fps) / fps
+    if ks is not None:
+        lo, hi = seq.move_range(ks)
+        first = -np.inf if not np.isfinite(lo) else (np.floor((t0 + lo) * fps + 1e-6) + 1) / fps
+        last = np.inf if not np.isfinite(hi) else (np.ceil((t0 + hi) * fps - 1e-6) - 1) / fps
+        if first > last:
+            return 0.0
+        new = float(np.clip(new, first, last))
+    return new - t0
+
+
+class KeyDrag:
+    """A press on a key marker, until its release: the keys dragged, and by how much so far.
+
+    Attributes
+    ----------
+    keys : tuple of int
+        The keys that move (or are copied).
+    grabbed : int
+        The key pressed (it snaps to frames).
+    copy : bool
+        Ctrl was held at the press: the release drops copies.
+    x : float
+        Strip pixel of the press.
+    moved : bool
+        The pointer went farther than the drag threshold.
+    shift : float
+        Seconds the keys move by (snapped, clamped), for drawing them while dragged.
+    """
+
+    def __init__(self, keys, grabbed, copy, x, seconds_per_px):
+        self.keys, self.grabbed, self.copy = tuple(sorted(keys)), int(grabbed), bool(copy)
+        self.x, self.seconds_per_px = float(x), float(seconds_per_px)
+        self.moved = False
+        self.shift = 0.0
+
+
 class KeyStripGestures:
-    """Clicks on the key strip: the key whose marker is within ``radius`` pixels is selected (and gone to).
+    """The key strip as a small dopesheet: select, Shift-select, drag to retime, Ctrl-drag to copy, right-click.
+
+    - a press on a marker selects its key (and goes to it) unless it is
+      selected already; Shift adds it to the selection (or takes it out);
+    - dragging it (farther than ``drag_start`` pixels) moves every selected
+      key by the same shift, the pressed key snapped to the scene's frames,
+      each key clamped between the keys not moved (keys never change order);
+      the release applies it as one edit (one undo step); with Ctrl the
+      release drops copies of them there instead;
+    - a click without a drag on a key of a selection of several selects it alone;
+    - a right press on a marker asks for the easing menu (:attr:`menu`) of
+      the selected keys (of that key alone if it is not selected).
 
     Parameters
     ----------
@@ -46,10 +112,23 @@ class KeyStripGestures:
     axis : StripAxis
     radius : float
         Pixels.
+    drag_start : float
+        Pixels.
+
+    Attributes
+    ----------
+    drag : KeyDrag or None
+        The drag under way.
+    menu : tuple of int or None
+        Keys whose easing menu the view is to open (it sets this back to None once open).
     """
 
-    def __init__(self, state, axis: StripAxis, radius: float = MARKER_PICK_PX):
+    def __init__(self, state, axis: StripAxis, radius: float = MARKER_PICK_PX, drag_start: float = DRAG_START_PX):
         self.state, self.axis, self.radius = state, axis, float(radius)
+        self.drag_start = float(drag_start)
+        self.drag: KeyDrag | None = None
+        self.menu: tuple[int, ...] | None = None
+        self._shift_click = False
 
     def key_under(self, x) -> int | None:
         """The key whose marker is nearest strip pixel ``x``, if within :attr:`radius`, else None."""
@@ -59,11 +138,77 @@ class KeyStripGestures:
         return k if abs(xs[k] - float(x)) <= self.radius else None
 
     def click(self, x) -> int | None:
-        """A click at strip pixel ``x``: selects the key under it; returns it (None: no key near)."""
-        k = self.key_under(x)
-        if k is not None:
-            self.state.select_key(k)
+        """A click (press and release, no modifier) at strip pixel ``x``: selects the key under it; returns it."""
+        k = self.press(x)
+        self.release(x)
         return k
+
+    def press(self, x, button: str = LEFT, modifiers: Modifiers = NO_MODIFIERS) -> int | None:
+        """A button went down at strip pixel ``x``; returns the key under it (None: no key near)."""
+        k = self.key_under(x)
+        st = self.state
+        if k is None or self.drag is not None:
+            return None
+        selected = set(st.selected_keys)
+        if button == RIGHT:
+            if k not in selected:
+                st.select_keys({k}, k)
+            self.menu = tuple(sorted(st.selected_keys))
+            return k
+        if button != LEFT:
+            return None
+        self._shift_click = modifiers.shift
+        if modifiers.shift:  # add to the selection, or take it out (one key stays)
+            selected = selected - {k} if k in selected and len(selected) > 1 else selected | {k}
+            st.select_keys(selected, k if k in selected else None)
+        elif k not in selected:
+            st.select_key(k)
+        else:
+            st.select_keys(selected, k)
+        st.keys_focused = True
+        if k in st.selected_keys:
+            seq = st.seq
+            self.drag = KeyDrag(st.selected_keys, k, modifiers.ctrl, x,
+                                seq.duration / max(self.axis.width - 2 * self.axis.pad, 1e-12))
+        return k
+
+    def move(self, x) -> None:
+        """The pointer moved to strip pixel ``x`` (button down): the keys follow, snapped and clamped."""
+        drag = self.drag
+        if drag is None:
+            return
+        if not drag.moved and abs(float(x) - drag.x) <= self.drag_start:
+            return
+        drag.moved = True
+        raw = (float(x) - drag.x) * drag.seconds_per_px
+        drag.shift = snapped_shift(self.state.seq, drag.grabbed, raw, None if drag.copy else drag.keys)
+
+    def release(self, x) -> None:
+        """The button went up at ``x``: the drag's move or copy is applied (one edit), or a click selects."""
+        drag, self.drag = self.drag, None
+        if drag is None:
+            return
+        st = self.state
+        if not drag.moved:
+            if not self._shift_click and len(drag.keys) > 1:
+                st.select_key(drag.grabbed)
+            return
+        if drag.copy:
+            st.copy_keys(drag.shift, drag.keys)
+        elif drag.shift != 0.0:
+            st.move_keys(drag.shift, drag.keys)
+
+    def cancel(self) -> None:
+        """Drop the drag under way (Esc, a new document)."""
+        self.drag = None
+
+    def dragged_times(self) -> dict[int, float] | None:
+        """Where the dragged keys are drawn now (key -> seconds), or None when no drag is under way."""
+        drag = self.drag
+        if drag is None or not drag.moved:
+            return None
+        seq = self.state.seq
+        return {k: seq.keys[k].time + drag.shift for k in drag.keys if k < len(seq.keys)}
 
 
 class TimeScrub:
