@@ -238,19 +238,24 @@ def test_scene_keys_edit_play_save_and_reopen(fresh, tmp_path):
 
 def test_pose_mode_bends_the_bar_sets_a_key_and_undoes(fresh, tmp_path):
     """Issue 13's test: handles at both ends of the bar, one dragged through 90 degrees, set as a key, played."""
-    from shapeinterp.core import read_mesh
+    from shapeinterp.core import read_mesh, write_pose
     bar = read_mesh(ASSETS / "bar.obj")
     V = bar.vertices
-    fresh.command(f"open {ASSETS / 'bar.obj'} {ASSETS / 'bar_bent.txt'}", "t 0")
-    fresh.wait_state(lambda s: s["n_faces"] == bar.n_faces and s["t"] == 0, 20, "the straight bar at t = 0")
-    fresh.key("p")
+    straight = tmp_path / "bar_straight.txt"  # an end pose that is the bar itself: straight at every t
+    write_pose(straight, V)
+    fresh.command(f"open {ASSETS / 'bar.obj'} {straight}", "t 0.5")
+    s = fresh.wait_state(lambda s: s["n_faces"] == bar.n_faces and s["t"] == 0.5, 20, "the straight bar at t = 0.5")
+    fitted = s["transform"]["scale"]
+    fresh.command("zoom 0.5")  # room on the canvas for the bar turned upright
+    fresh.wait_state(lambda s: s["transform"]["scale"] < 0.75 * fitted, what="zoomed out")
+    fresh.key("p")  # Pose mode halfway, where there is no key: posing starts from the frame at t
     fresh.wait_state(lambda s: s["posing"], what="Pose mode")
     s = fresh.state()
     pose0 = s["x_digest"]
     mid = (V[:, 1].min() + V[:, 1].max()) / 2
     left = int(np.argmin(V[:, 0] + np.abs(V[:, 1] - mid)))
     right = int(np.argmax(V[:, 0] - np.abs(V[:, 1] - mid)))
-    for vertex in (left, right):  # at t = 0 the frame is the rest bar
+    for vertex in (left, right):  # the frame is the rest bar
         fresh.click(*fresh.world_to_window(V[vertex]))
     s = fresh.wait_state(lambda s: len(s["handles"]) == 2, what="two handles")
     pin = np.array(s["pins"][1]) + s["canvas_min"]
@@ -275,10 +280,9 @@ def test_pose_mode_bends_the_bar_sets_a_key_and_undoes(fresh, tmp_path):
     fresh.chord("shift", "u")
     fresh.wait_state(lambda s: s["x_digest"] == bent, what="redo")
     keys = len(s["keys"])
-    fresh.command("t 0.5")  # the pose becomes a new key halfway
-    fresh.wait_state(lambda s: s["t"] == 0.5, what="t = 0.5 in Pose mode")
-    fresh.key("k")
+    fresh.chord("shift", "k")  # Set key: the pose becomes a new key halfway
     s = fresh.wait_state(lambda s: len(s["keys"]) == keys + 1, what="the key set")
+    assert s["keys"][1][0] == 0.5
     fresh.key("p")
     s = fresh.wait_state(lambda s: not s["posing"], what="playback again")
     assert s["x_digest"] == bent and s["edge_error"] < 0.02, "the new key is the posed bar"
@@ -363,7 +367,7 @@ def test_new_mesh_from_image_posed_played_and_exported(fresh, tmp_path):
                          10, f"the pin at step {step}")
     fresh._xdotool("mouseup", "1")
     after_all_input(fresh, "the drag")
-    fresh.key("k")
+    fresh.chord("shift", "k")  # Set key
     fresh.key("p")
     s = fresh.wait_state(lambda s: not s["posing"] and "set at" in s["warnings"], what="the key set")
     from shapeinterp.core import read_scene

@@ -58,7 +58,7 @@ class SidePanel:
             with dpg.tooltip(self.pose_button):
                 dpg.add_text("click a vertex to pin it, drag pins to pose, Shift-drag a box (Ctrl-drag a lasso) for a "
                              "rigid region, right-click a pin to remove it; drag elsewhere to pan")
-            dpg.add_button(label="Set key (K)", callback=lambda *a: st.set_key_from_pose())
+            dpg.add_button(label="Set key (Shift+K)", callback=lambda *a: st.set_key_from_pose())
             dpg.add_button(label="Save pose...", callback=lambda *a: st.request_open("save_pose"))
         with dpg.group(horizontal=True):
             dpg.add_button(label="Open...", callback=lambda *a: st.request_open("mesh"))

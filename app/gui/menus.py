@@ -1,4 +1,4 @@
-"""The menu bar: every menu entry of :data:`app.keys.MENUS`, and File > Open recent kept up to date."""
+"""The menu bar: every menu entry of :data:`app.keys.MENUS` (switches with a check mark), and File > Open recent kept up to date."""
 
 from __future__ import annotations
 
@@ -9,7 +9,10 @@ import dearpygui.dearpygui as dpg
 from ...core.errors import display_path
 from ..keys import MENUS, resolve, shortcut_for
 
-__all__ = ["MenuBar"]
+__all__ = ["MenuBar", "TOGGLES"]
+
+#: Menu actions that switch something on and off, shown with a check mark: action -> the state's attribute.
+TOGGLES = {"toggle_auto_key": "auto_key"}
 
 
 class MenuBar:
@@ -24,6 +27,7 @@ class MenuBar:
     def __init__(self, state):
         self.state = state
         self.recent_menu = None
+        self.toggles = {}  # check-mark entries -> the state attribute they show
         with dpg.menu_bar():
             for title, entries in MENUS:
                 with dpg.menu(label=title):
@@ -34,8 +38,11 @@ class MenuBar:
                             self.recent_menu = dpg.add_menu(label="Open recent")
                         else:
                             label, action, args = entry
-                            dpg.add_menu_item(label=label, shortcut=shortcut_for(action, args),
-                                              callback=self._chosen, user_data=(action, args))
+                            item = dpg.add_menu_item(label=label, shortcut=shortcut_for(action, args),
+                                                     callback=self._chosen, user_data=(action, args),
+                                                     check=action in TOGGLES)
+                            if action in TOGGLES:
+                                self.toggles[item] = TOGGLES[action]
         self._recent_shown = None
 
     def _chosen(self, sender, app_data, user_data):
@@ -43,7 +50,11 @@ class MenuBar:
         resolve(self.state, action)(*args)
 
     def update(self):
-        """Rebuild File > Open recent when the list changed."""
+        """Check marks as the state is; rebuild File > Open recent when the list changed."""
+        for item, attribute in self.toggles.items():
+            on = bool(getattr(self.state, attribute))
+            if dpg.get_value(item) != on:
+                dpg.set_value(item, on)
         recent = self.state.recent
         entries = tuple(recent.entries) if recent is not None else ()
         if entries == self._recent_shown or self.recent_menu is None:

@@ -41,7 +41,7 @@ from .plots import DistortionPlots
 from .screen import NoDisplayError, no_display_reason
 from .snapshot import EdgeErrors, snapshot
 from .testhooks import TestHooks
-from .timeline import KeyPanel, KeyStrip
+from .timeline import KeyPanel, KeyStrip, StripMouse
 
 __all__ = ["run", "App", "KEY_NAMES", "FrameTimer"]
 
@@ -217,7 +217,7 @@ class App:
                     self.plots = DistortionPlots(self.side, lay.plot_h, self.scrub.drag,
                                                  axis_choice=(PLOT_AXES, st.display.set_plot_axis))
                     self.panel.axis_radio = self.plots.axis_radio
-            self.key_strip = KeyStrip(self.window, self.size[0] - TIME_TEXT_W, KEY_STRIP_H)
+            self.key_strip = KeyStrip(self.window, self.size[0] - TIME_TEXT_W, KEY_STRIP_H, st)
             with dpg.group(horizontal=True):
                 self.timeline = dpg.add_slider_int(label="", min_value=0, max_value=st.playback.frames - 1,
                                                    width=-TIME_TEXT_W + 10, format="frame %d",
@@ -240,11 +240,13 @@ class App:
         self.panzoom = PanZoom(self.canvas.transform, self.canvas.width, self.canvas.height)
         self.gestures = CanvasGestures(st, self.panzoom)
         self.keys = KeyInput(self)
-        self.mouse = CanvasMouse(self.canvas.drawlist, self.gestures, self.key_strip.drawlist,
-                                 KeyStripGestures(st, self.key_strip.axis), self.keys.modifiers)
+        self.strip_mouse = StripMouse(self.key_strip, KeyStripGestures(st, self.key_strip.axis), self.keys.modifiers)
+        self.mouse = CanvasMouse(self.canvas.drawlist, self.gestures, self.key_strip.drawlist, self.strip_mouse,
+                                 self.keys.modifiers)
         with dpg.handler_registry():
             self.keys.bind()
             self.mouse.bind()
+            self.strip_mouse.bind()
 
     def _themes(self):
         with dpg.theme() as self.theme:  # disabled buttons (undo with nothing to undo) look disabled
@@ -264,6 +266,7 @@ class App:
         """Per frame: the keyboard's modifiers, the mouse's gestures, the region being selected drawn."""
         self.keys.poll()
         self.mouse.poll()
+        self.strip_mouse.poll()
         self.state.playback.hold(dpg.is_item_active(self.timeline))  # a grabbed slider pauses the clock, not play
         self.canvas.show_selection(self.gestures.selection())
         if self.panzoom.changed:
@@ -434,7 +437,7 @@ class App:
     def _idle(self):
         """bool : nothing plays, is dragged, exported, computed or typed: the loop may rest."""
         st = self.state
-        busy = (st.playback.playing or st.playback.held or self.gestures.active is not None
+        busy = (st.playback.playing or st.playback.held or self.gestures.active is not None or self.strip_mouse.busy
                 or (st.export_task is not None and st.export_task.running) or st.summaries() is None
                 or st.keyboard.holding or self.keys.typing())  # typed keys reach ImGui one a frame
         return not busy

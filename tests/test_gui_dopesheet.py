@@ -1,0 +1,183 @@
+"""The key strip as a dopesheet and Pose mode in time, through the real window under Xvfb.
+
+Drags, Ctrl-drags, Shift-clicks, Delete and right-clicks on the key markers
+of the bundled wave scene (keys at 0, 0.8, 1.3, 1.8 and 2.8 s, 30 fps), the
+auto-key toggle and a pin drag at a time without a key on the bar, and the
+undo of each, checked in the state file (and looked at in screenshots).
+Skipped without Xvfb or xdotool on a user's machine, failed in CI.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tests.support.gui import RunningApp, after_all_input
+from tests.support.paths import ASSETS
+
+pytestmark = [pytest.mark.gui, pytest.mark.timeout(120)]
+pytest.importorskip("dearpygui", reason="the app's window needs Dear PyGui")
+
+WAVE = (0.0, 0.8, 1.3, 1.8, 2.8)
+
+
+@pytest.fixture(scope="module")
+def app(display, tmp_path_factory):
+    with RunningApp(display, workdir=tmp_path_factory.mktemp("dopesheet")) as running:
+        running.wait_state(lambda s: s["summaries"], 60, "the summaries")
+        yield running
+
+
+def _reset(app):
+    s = app.state()
+    if s["posing"]:
+        app.key("p")
+        app.wait_state(lambda s: not s["posing"], what="Pose mode off")
+    if s["auto_key"]:
+        app.key("k")
+        app.wait_state(lambda s: not s["auto_key"], what="auto-key off")
+    if s["easing_menu"] is not None:
+        app.key("Escape")
+
+
+@pytest.fixture
+def wave(app):
+    _reset(app)
+    app.command("resize 1280 820", f"open_scene {ASSETS / 'wave.json'}", "t 0")
+    app.wait_state(lambda s: tuple(k[0] for k in s["keys"]) == WAVE and s["t"] == 0 and not s["modified"],
+                   20, "the wave scene at t = 0")
+    app.focus()
+    after_all_input(app, "the fixture's commands")
+    return app
+
+
+def marker(s, k):
+    """Window pixel of key k's marker."""
+    x0, y0, _, y1 = s["boxes"]["key_strip"]
+    return x0 + s["key_markers"][k], (y0 + y1) / 2
+
+
+def px_per_s(s):
+    xs = s["key_markers"]
+    return (xs[-1] - xs[0]) / (s["keys"][-1][0] - s["keys"][0][0])
+
+
+def times(s):
+    return [round(k[0], 6) for k in s["keys"]]
+
+
+def drag_marker(app, k, seconds):
+    s = app.state()
+    x, y = marker(s, k)
+    to = x + seconds * px_per_s(s)
+    app.drag([(x, y), (x + np.sign(seconds) * 6, y), ((x + to) / 2, y), (to, y)],
+             step=lambda i, *_: app.wait_state(lambda s: s["key_drag"], what=f"the drag at move {i}"))
+
+
+def test_drag_a_marker_retimes_its_key_snapped_and_undo_puts_it_back(wave, tmp_path):
+    drag_marker(wave, 1, 0.2)
+    s = wave.wait_state(lambda s: len(s["keys"]) == 5 and s["keys"][1][0] != 0.8, what="key 2 moved")
+    assert abs(s["keys"][1][0] - 1.0) <= 1 / 30 + 1e-9 and round(s["keys"][1][0] * 30, 6) % 1 == 0, s["keys"]
+    assert s["undo_tip"].startswith("undo: move key 2 by ") and s["modified"]
+    wave.screenshot(tmp_path / "retimed.png")
+    wave.key("u")
+    s = wave.wait_state(lambda s: times(s) == list(WAVE), what="the retime undone")
+    drag_marker(wave, 1, 0.9)  # past key 3 (1.3 s): clamped a frame before it
+    s = wave.wait_state(lambda s: s["keys"][1][0] != 0.8, what="key 2 clamped")
+    assert s["keys"][1][0] == pytest.approx(1.3 - 1 / 30) and times(s)[2:] == list(WAVE[2:])
+
+
+def test_ctrl_drag_copies_a_key_and_undo_removes_the_copy(wave):
+    wave._xdotool("keydown", "ctrl")
+    try:
+        drag_marker(wave, 1, 1.5)  # 0.8 s -> 2.3 s
+    finally:
+        wave._xdotool("keyup", "ctrl")
+    s = wave.wait_state(lambda s: len(s["keys"]) == 6, what="the copy")
+    assert times(s)[:4] == list(WAVE[:4]) and times(s)[5] == 2.8
+    assert abs(s["keys"][4][0] - 2.3) <= 1 / 30 + 1e-9 and s["selected_keys"] == [4]
+    assert s["undo_tip"].startswith("undo: copy key 2 to ")
+    wave.command("key u")  # (a U typed just after Ctrl's release could still read as Ctrl+U, no action)
+    wave.wait_state(lambda s: times(s) == list(WAVE), what="the copy undone")
+
+
+def test_shift_click_selects_two_keys_a_drag_moves_both_and_delete_removes_them(wave, tmp_path):
+    s = wave.state()
+    wave.click(*marker(s, 1))
+    wave.wait_state(lambda s: s["selected_keys"] == [1], what="key 2 selected")
+    wave._xdotool("keydown", "shift")
+    try:
+        wave.click(*marker(s, 3))
+        wave.wait_state(lambda s: s["selected_keys"] == [1, 3], what="keys 2 and 4 selected")
+    finally:
+        wave._xdotool("keyup", "shift")
+    wave.screenshot(tmp_path / "selected.png")
+    drag_marker(wave, 1, 0.1)
+    s = wave.wait_state(lambda s: s["keys"][1][0] != 0.8, what="both moved")
+    shift = s["keys"][1][0] - 0.8
+    assert shift > 0 and s["keys"][3][0] == pytest.approx(1.8 + shift) and s["keys"][2][0] == 1.3
+    assert s["undo_tip"].startswith("undo: move 2 keys by ") and s["selected_keys"] == [1, 3]
+    wave.key("Delete")
+    s = wave.wait_state(lambda s: len(s["keys"]) == 3, what="both deleted")
+    assert times(s) == [0.0, 1.3, 2.8] and s["undo_tip"] == "undo: delete 2 keys"
+    wave.key("u")
+    s = wave.wait_state(lambda s: len(s["keys"]) == 5, what="the delete undone")
+    wave.key("u")
+    wave.wait_state(lambda s: times(s) == list(WAVE), what="the move undone")
+
+
+def test_right_click_a_marker_opens_the_easing_menu_and_sets_its_easing(wave, tmp_path):
+    s = wave.state()
+    wave.click(*marker(s, 2), button=3)
+    s = wave.wait_state(lambda s: s["easing_menu"] is not None and "easeOutBack" in s["easing_menu"]["items"],
+                        what="the easing menu")
+    assert s["easing_menu"]["keys"] == [2] and s["selected_keys"] == [2]
+    wave.screenshot(tmp_path / "easing_menu.png")
+    wave.click(*s["easing_menu"]["items"]["easeOutBack"])
+    s = wave.wait_state(lambda s: s["keys"][2][1] == "easeOutBack", what="the easing set")
+    assert s["easing_menu"] is None and s["undo_tip"] == "undo: easing easeOutBack on key 3"
+    assert [k[1] for k in s["keys"][:2]] == ["easeInOutSine"] * 2
+    wave.key("u")
+    wave.wait_state(lambda s: s["keys"][2][1] == "easeInOutSine", what="the easing undone")
+
+
+def test_pose_mode_shows_the_pose_at_t_and_auto_key_keys_a_drag(app, tmp_path):
+    from shapeinterp.core import read_mesh
+    _reset(app)
+    V = read_mesh(ASSETS / "bar.obj").vertices
+    app.command("resize 1280 820", f"open {ASSETS / 'bar.obj'} {ASSETS / 'bar_bent.txt'}", "t 0.5")
+    s = app.wait_state(lambda s: len(s["keys"]) == 2 and s["t"] == 0.5 and not s["posing"], 20, "the bar at 0.5")
+    at_half = s["x_digest"]
+    app.command("t 0")
+    app.wait_state(lambda s: s["t"] == 0, what="t = 0")
+    app.focus()
+    app.key("p")
+    app.wait_state(lambda s: s["posing"], what="Pose mode")
+    mid = (V[:, 1].min() + V[:, 1].max()) / 2
+    left = int(np.argmin(V[:, 0] + np.abs(V[:, 1] - mid)))
+    right = int(np.argmax(V[:, 0] - np.abs(V[:, 1] - mid)))
+    for vertex in (left, right):
+        app.click(*app.world_to_window(V[vertex]))
+    s = app.wait_state(lambda s: len(s["handles"]) == 2, what="two pins")
+    pins0 = np.array(s["pins"])
+    app.key("Right")  # t changes in Pose mode: the frame at the new t, the pins on their vertices
+    s = app.wait_state(lambda s: s["frame"] == 1, what="one frame on")
+    app.command("t 0.5")
+    s = app.wait_state(lambda s: s["t"] == 0.5 and s["posing"], what="t = 0.5 in Pose mode")
+    assert s["x_digest"] == at_half, "Pose mode shows the animation's frame at t"
+    assert len(s["handles"]) == 2 and np.abs(np.array(s["pins"]) - pins0).max() > 5, "the pins followed"
+    app.screenshot(tmp_path / "pose_at_half.png")
+    app.key("k")
+    s = app.wait_state(lambda s: s["auto_key"], what="auto-key on")
+    assert "auto-key on" in s["warnings"]
+    x, y = np.array(s["pins"][1]) + s["canvas_min"]
+    app.drag([(x, y), (x, y - 10), (x, y - 40), (x, y - 60)], step=lambda i, *_: after_all_input(app, f"move {i}"))
+    s = app.wait_state(lambda s: len(s["keys"]) == 3, what="the key added by the drag")
+    assert s["keys"][1][0] == 0.5 and s["undo_tip"] == "undo: auto-key: add key at 0.500 s"
+    assert s["x_digest"] != at_half
+    app.screenshot(tmp_path / "auto_keyed.png")
+    app.key("u")
+    s = app.wait_state(lambda s: len(s["keys"]) == 2, what="the key undone")
+    assert s["x_digest"] == at_half and s["posing"] and len(s["handles"]) == 2
+    app.key("k")
+    app.wait_state(lambda s: not s["auto_key"], what="auto-key off")
