@@ -158,3 +158,19 @@ def test_leaving_pose_mode_with_a_pose_not_keyed_says_it_is_dropped(pinned):
     st.leave_pose_mode()
     assert "not keyed: dropped" in st.warning_line()
     assert st.seq.times == (0.0, 1.0)
+
+
+def test_an_auto_key_pin_drag_through_the_canvas_gestures_adds_one_key(pinned):
+    from shapeinterp.app.gestures import LEFT, CanvasGestures, CanvasTransform, PanZoom
+    st = pinned
+    st.toggle_auto_key()
+    st.playback.set_t(0.25)
+    view = PanZoom(CanvasTransform(100.0, [50.0, 450.0]), 600, 500)
+    gestures = CanvasGestures(st, view)
+    pin = view.transform.world_to_screen(st.frame_at("arap", 0.25).X[8])  # the pin is on vertex 8 at t
+    gestures.press(pin, LEFT)
+    for dy in (5, 20, 40):
+        gestures.move(pin - [0, dy])
+    gestures.release(pin - [0, 40], LEFT)
+    assert st.seq.times == (0.0, 0.25, 1.0) and st.history.peek_undo().label == "auto-key: add key at 0.250 s"
+    assert st.undo() and st.seq.times == (0.0, 1.0)
