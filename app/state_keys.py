@@ -191,6 +191,8 @@ class KeyActions:
 
     def undo_hint(self):
         """str : what undo would do, or that there is nothing to undo (the button's tooltip)."""
+        if self.posing is not None and self.posing.can_undo:  # Pose mode's own step first, as U takes it
+            return f"undo: {self.posing.history.peek_undo().label}"
         command = self.history.peek_undo()
         if command is None:
             return "nothing to undo"
@@ -200,6 +202,8 @@ class KeyActions:
 
     def redo_hint(self):
         """str : what redo would do, or that there is nothing to redo."""
+        if self.posing is not None and self.posing.can_redo:
+            return f"redo: {self.posing.history.peek_redo().label}"
         command = self.history.peek_redo()
         if command is None:
             return "nothing to redo"

@@ -160,3 +160,23 @@ def test_sequence_edits_of_several_keys_check_their_input(four):
     with pytest.raises(SequenceEditError, match="easing"):
         seq.with_easings([0], "wobbly")
     assert seq.with_keys_moved([0], -1.0).times == (-1.0, 1.0, 2.0, 3.0), "the first key may move earlier"
+
+
+def test_a_drag_whose_keys_change_under_it_ends_doing_nothing(four, strip):
+    four.move_keys(0.5, [2])
+    strip.press(px(1.0))
+    strip.move(px(1.3))
+    assert strip.dragged_times() is not None
+    four.undo()  # U while the button is down
+    assert strip.dragged_times() is None
+    strip.move(px(1.5))
+    strip.release(px(1.5))
+    assert four.seq.times == (0.0, 1.0, 2.0, 3.0) and not four.history.can_undo
+
+
+def test_the_undo_hint_in_pose_mode_names_the_step_u_takes_first(four):
+    four.enter_pose_mode()
+    four.posing.add_vertex_handle(0)
+    assert four.undo_hint() == "undo: add handle"
+    four.undo()
+    assert four.redo_hint() == "redo: add handle" and four.undo_hint() == "nothing to undo"

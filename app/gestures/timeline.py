@@ -71,6 +71,8 @@ class KeyDrag:
 
     Attributes
     ----------
+    seq : app.sequence.Sequence
+        The keys as they were at the press.
     keys : tuple of int
         The keys that move (or are copied).
     grabbed : int
@@ -85,7 +87,8 @@ class KeyDrag:
         Seconds the keys move by (snapped, clamped), for drawing them while dragged.
     """
 
-    def __init__(self, keys, grabbed, copy, x, seconds_per_px):
+    def __init__(self, seq, keys, grabbed, copy, x, seconds_per_px):
+        self.seq = seq  # the keys as pressed: if they change meanwhile (an undo), the drag ends
         self.keys, self.grabbed, self.copy = tuple(sorted(keys)), int(grabbed), bool(copy)
         self.x, self.seconds_per_px = float(x), float(seconds_per_px)
         self.moved = False
@@ -168,7 +171,7 @@ class KeyStripGestures:
         st.keys_focused = True
         if k in st.selected_keys:
             seq = st.seq
-            self.drag = KeyDrag(st.selected_keys, k, modifiers.ctrl, x,
+            self.drag = KeyDrag(seq, st.selected_keys, k, modifiers.ctrl, x,
                                 seq.duration / max(self.axis.width - 2 * self.axis.pad, 1e-12))
         return k
 
@@ -176,6 +179,9 @@ class KeyStripGestures:
         """The pointer moved to strip pixel ``x`` (button down): the keys follow, snapped and clamped."""
         drag = self.drag
         if drag is None:
+            return
+        if drag.seq is not self.state.seq:  # the keys changed under the drag (an undo): it ends, doing nothing
+            self.drag = None
             return
         if not drag.moved and abs(float(x) - drag.x) <= self.drag_start:
             return
@@ -186,9 +192,9 @@ class KeyStripGestures:
     def release(self, x) -> None:
         """The button went up at ``x``: the drag's move or copy is applied (one edit), or a click selects."""
         drag, self.drag = self.drag, None
-        if drag is None:
-            return
         st = self.state
+        if drag is None or drag.seq is not st.seq:
+            return
         if not drag.moved:
             if not self._shift_click and len(drag.keys) > 1:
                 st.select_key(drag.grabbed)
@@ -205,9 +211,9 @@ class KeyStripGestures:
     def dragged_times(self) -> dict[int, float] | None:
         """Where the dragged keys are drawn now (key -> seconds), or None when no drag is under way."""
         drag = self.drag
-        if drag is None or not drag.moved:
-            return None
         seq = self.state.seq
+        if drag is None or not drag.moved or drag.seq is not seq:
+            return None
         return {k: seq.keys[k].time + drag.shift for k in drag.keys if k < len(seq.keys)}
 
 

@@ -261,7 +261,7 @@ class KeyPanel:
             with dpg.group(horizontal=True):
                 dpg.add_button(label="add key from file...", callback=lambda *a: st.request_open("key_pose"))
                 dpg.add_button(label="add from frame", callback=lambda *a: st.add_key_from_frame())
-                self.delete = dpg.add_button(label="delete key", callback=lambda *a: st.delete_key())
+                self.delete = dpg.add_button(label="delete key", callback=lambda *a: st.delete_keys())
             self.interpolation = dpg.add_radio_button(INTERPOLATIONS, horizontal=True,
                                                       callback=lambda s, v: st.set_interpolation(v))
         self._shown = None
@@ -271,7 +271,7 @@ class KeyPanel:
         st = self.state
         seq, k = st.seq, st.selected_key
         key = seq.keys[k]
-        shown = (id(seq), k)
+        shown = (id(seq), k, st.selected_keys)
         if shown == self._shown:
             return
         if self._shown is None or seq.path != self._path:  # open for a scene, closed for two poses
@@ -284,7 +284,9 @@ class KeyPanel:
         last = k == len(seq.keys) - 1
         dpg.set_value(self.easing, key.easing.name if key.easing.bezier is None else "bezier")
         dpg.configure_item(self.easing, enabled=not last)  # the last key starts no segment
-        dpg.configure_item(self.delete, enabled=len(seq.keys) > 2)
+        chosen = len(st.selected_keys)
+        dpg.configure_item(self.delete, enabled=len(seq.keys) - chosen >= 2,
+                           label="delete key" if chosen == 1 else f"delete {chosen} keys")
         dpg.set_value(self.interpolation, seq.interpolation)
         u = np.linspace(0.0, 1.0, 33)
         s = parse_easing(key.easing.spec)(u)
