@@ -39,8 +39,7 @@ SHORTCUTS = (
     ("P", "toggle_pose_mode", "Pose mode: click to pin handles, drag them to pose, Shift-drag a box or Ctrl-drag a lasso for a region"),
     ("K", "toggle_auto_key", "auto-key on / off: in Pose mode each pin drag keys the pose at t"),
     ("Shift+K", "set_key_from_pose", "Pose mode: set the pose as the key at this time"),
-    ("Delete", "delete_selected", "delete the keys selected in the key strip (in Pose mode, after a click on the "
-     "canvas: remove the last handle; right-click removes a handle)"),
+    ("Delete", "delete_selected", "delete the selected keys (in Pose mode after a canvas click: the last handle)"),
     ("F", "fit", "fit the mesh to the canvas"),
     ("I", "focus_inverted", "zoom to the next inverted triangle"),
     ("E", "open_export", "export an animation (GIF, MP4, PNG / OBJ frames)"),
@@ -50,9 +49,8 @@ SHORTCUTS = (
     ("F1 or ?", "toggle_help", "show / hide this list"),
     ("Esc", "close_help", "close the export dialog, this list or an error; else dismiss the warnings"),
     ("Left click", "", "pin the nearest vertex as anchor"),
-    ("Key strip: click / Shift-click", "", "select a key / add it to the selection"),
+    ("Key strip: click / Shift-click / right-click", "", "select a key / add it to the selection / its easing"),
     ("Key strip: drag / Ctrl-drag", "", "move the selected keys (snapped to frames) / copy them"),
-    ("Key strip: right-click", "", "easing of the key (or the selected keys)"),
     ("Wheel", "", "zoom about the cursor"),
     ("Drag off the pins, or right / middle drag", "", "pan"),
 )

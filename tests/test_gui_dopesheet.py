@@ -66,12 +66,22 @@ def times(s):
     return [round(k[0], 6) for k in s["keys"]]
 
 
-def drag_marker(app, k, seconds):
+def drag_marker(app, k, seconds, shot=None):
+    """Drag key k's marker by ``seconds``; with ``shot``, a screenshot before the release (returns its state)."""
     s = app.state()
     x, y = marker(s, k)
     to = x + seconds * px_per_s(s)
-    app.drag([(x, y), (x + np.sign(seconds) * 6, y), ((x + to) / 2, y), (to, y)],
-             step=lambda i, *_: app.wait_state(lambda s: s["key_drag"], what=f"the drag at move {i}"))
+    seen = {}
+
+    def step(i, *_):
+        seen["s"] = app.wait_state(lambda s: s["key_drag"], what=f"the drag at move {i}")
+        if shot is not None and i == 2:  # the pointer at the drop: nothing edited yet, the markers shown there
+            seen["s"] = app.wait_state(lambda s: abs(next(iter(s["key_drag"].values())) - s["keys"][k][0] - seconds)
+                                       <= 1 / 30 + 1e-9, what="the marker at the drop")
+            app.screenshot(shot)
+
+    app.drag([(x, y), (x + np.sign(seconds) * 6, y), ((x + to) / 2, y), (to, y)], step=step)
+    return seen.get("s")
 
 
 def test_drag_a_marker_retimes_its_key_snapped_and_undo_puts_it_back(wave, tmp_path):
@@ -87,12 +97,13 @@ def test_drag_a_marker_retimes_its_key_snapped_and_undo_puts_it_back(wave, tmp_p
     assert s["keys"][1][0] == pytest.approx(1.3 - 1 / 30) and times(s)[2:] == list(WAVE[2:])
 
 
-def test_ctrl_drag_copies_a_key_and_undo_removes_the_copy(wave):
+def test_ctrl_drag_copies_a_key_and_undo_removes_the_copy(wave, tmp_path):
     wave._xdotool("keydown", "ctrl")
     try:
-        drag_marker(wave, 1, 1.5)  # 0.8 s -> 2.3 s
+        during = drag_marker(wave, 1, 1.5, shot=tmp_path / "copying.png")  # 0.8 s -> 2.3 s
     finally:
         wave._xdotool("keyup", "ctrl")
+    assert len(during["keys"]) == 5 and list(during["key_drag"]) == ["1"], "nothing edited before the release"
     s = wave.wait_state(lambda s: len(s["keys"]) == 6, what="the copy")
     assert times(s)[:4] == list(WAVE[:4]) and times(s)[5] == 2.8
     assert abs(s["keys"][4][0] - 2.3) <= 1 / 30 + 1e-9 and s["selected_keys"] == [4]
