@@ -149,7 +149,12 @@ def test_right_click_a_marker_opens_the_easing_menu_and_sets_its_easing(wave, tm
     assert s["easing_menu"] is None and s["undo_tip"] == "undo: easing easeOutBack on key 3"
     assert [k[1] for k in s["keys"][:2]] == ["easeInOutSine"] * 2
     wave.key("u")
-    wave.wait_state(lambda s: s["keys"][2][1] == "easeInOutSine", what="the easing undone")
+    s = wave.wait_state(lambda s: s["keys"][2][1] == "easeInOutSine", what="the easing undone")
+    wave.click(*marker(s, 1), button=3)
+    wave.wait_state(lambda s: s["easing_menu"] is not None and s["easing_menu"]["keys"] == [1], what="the menu again")
+    wave.key("Escape")
+    s = wave.wait_state(lambda s: s["easing_menu"] is None, what="Esc closes the menu")
+    assert [k[1] for k in s["keys"]] == ["easeInOutSine"] * 4 + ["linear"], "and changes nothing"
 
 
 def test_pose_mode_shows_the_pose_at_t_and_auto_key_keys_a_drag(app, tmp_path):

@@ -151,8 +151,12 @@ class EasingMenu:
         dpg.configure_item(self.window, pos=(int(pos[0]), max(int(pos[1]) - height, 0)), show=True)
 
     def _chosen(self, sender, app_data, name):
-        dpg.configure_item(self.window, show=False)
+        self.close()
         self.state.set_keys_easing(name, self.keys)
+
+    def close(self):
+        """Hide the menu (an easing chosen, Esc)."""
+        dpg.configure_item(self.window, show=False)
 
     @property
     def visible(self):
@@ -215,7 +219,9 @@ class StripMouse:
         return self._dragging
 
     def poll(self):
-        """Per frame: the dragged markers follow the pointer; the release applies the edit."""
+        """Per frame: the dragged markers follow the pointer; the release applies the edit; Esc closes the menu."""
+        if self.strip.menu.visible and dpg.is_key_pressed(dpg.mvKey_Escape):
+            self.strip.menu.close()
         if not self._dragging:
             return
         x = self._x()
