@@ -174,3 +174,13 @@ def test_an_auto_key_pin_drag_through_the_canvas_gestures_adds_one_key(pinned):
     gestures.release(pin - [0, 40], LEFT)
     assert st.seq.times == (0.0, 0.25, 1.0) and st.history.peek_undo().label == "auto-key: add key at 0.250 s"
     assert st.undo() and st.seq.times == (0.0, 1.0)
+
+
+def test_page_down_in_pose_mode_goes_to_the_next_key_showing_its_pose(pinned):
+    st = pinned
+    st.playback.set_t(0.5)
+    st.frame()
+    st.key_down("pagedown")
+    assert st.playback.t == 1.0
+    np.testing.assert_array_equal(st.frame().X, st.seq.keys[1].pose)  # the key's pose, exactly
+    np.testing.assert_array_equal(st.posing.targets, st.seq.keys[1].pose[[0, 8]])
