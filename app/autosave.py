@@ -208,6 +208,15 @@ class Autosaver:
         LOG.debug("autosaved revision %d to %s", document.revision, self.folder)
         return True
 
+    def due_in(self, document: Document) -> float | None:
+        """Seconds until :meth:`poll` would write ``document`` (0: now), or None if it would not (the
+        app's loop sleeps until then at most while nothing else happens)."""
+        written = self._written
+        if not document.modified or (written is not None and written[0] is document
+                                     and written[1] == document.revision):
+            return None
+        return max(self._last + self.interval - self.clock(), 0.0)
+
     def _write(self, document: Document) -> None:
         folder = self.folder
         folder.mkdir(parents=True, exist_ok=True)

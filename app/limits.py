@@ -16,6 +16,7 @@ __all__ = [
     "Range", "FRAMES", "SAMPLES", "SIDE", "FPS", "SPEED", "PICK_RADIUS_PX", "DRAG_START_PX", "MARKER_PICK_PX",
     "ZOOM_STEP", "TIME", "TIMES", "TURNS",
     "WIREFRAME_MAX_TRIANGLES", "PROGRESS_DELAY_S", "NOISE_FLOOR", "GHOSTS", "GHOST_SPACING",
+    "IDLE_REST_S", "IDLE_SETTLE_FRAMES", "IDLE_SLEEP_MAX_S",
 ]
 
 
@@ -107,7 +108,14 @@ NOISE_FLOOR = 1e-9
 GHOSTS = Range(0, 3, integer=True)
 GHOST_SPACING = Range(1, 50, integer=True)
 
-#: Seconds the app's loop rests between frames while nothing changes, nothing plays and no work runs in the
-#: background: an idle window draws at most 1 / IDLE_REST_S frames a second instead of as fast as it can,
-#: and answers input within that time.
+#: Seconds the app's loop rests at most between frames while nothing changes, nothing plays and no work runs in
+#: the background (input ends a rest at once): a window settling after a change draws at most 1 / IDLE_REST_S
+#: frames a second instead of as fast as it can.
 IDLE_REST_S = 0.05
+#: Frames drawn, resting, after the last change or input before the loop sleeps until the next input, wake-up
+#: (a test command) or deadline (an autosave): Dear PyGui needs a frame or two to settle (a popup appears the
+#: frame after the click that opens it, a texture's new pixels a frame after its draw items).
+IDLE_SETTLE_FRAMES = 4
+#: Seconds the loop sleeps at most while idle (with nothing due sooner): the one frame it then draws is the
+#: whole cost of an idle window.
+IDLE_SLEEP_MAX_S = 30.0

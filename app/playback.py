@@ -1,14 +1,16 @@
 """The timeline: time t in [0, 1], its frames, and playing them back.
 
 :class:`Playback` owns t, the frame count, speed, loop mode and the
-ping-pong direction, and advances t by wall time in :meth:`Playback.tick`.
-It tells its owner about every change through one callback. No GUI
-toolkit here.
+ping-pong direction, and advances t by wall time in :meth:`Playback.tick`:
+by the clock from the moment playing starts, so a scene of 3 s plays in 3 s
+whatever the frames cost (a slow frame is dropped, not stretched). It tells
+its owner about every change through one callback. No GUI toolkit here.
 """
 
 from __future__ import annotations
 
 import logging
+import time
 
 import numpy as np
 
@@ -36,6 +38,8 @@ class Playback:
     on_notice : callable, optional
         Called with a message when a request was changed to fit the limits
         (e.g. 1 frame became 2).
+    clock : callable
+        Seconds of a monotonic clock (:func:`time.perf_counter`; tests pass a fake).
 
     Attributes
     ----------
@@ -49,9 +53,13 @@ class Playback:
         Ping-pong direction.
     speed : float
         Playback speed multiplier.
+    started : float or None
+        The clock when playing last started (or resumed).
+    ended : float or None
+        The clock when a one-shot playback reached t = 1 (the tick that got there).
     """
 
-    def __init__(self, frames=100, fps=30.0, on_change=None, on_notice=None):
+    def __init__(self, frames=100, fps=30.0, on_change=None, on_notice=None, clock=time.perf_counter):
         self.frames = FRAMES.clamp(frames)
         self.fps = float(fps)
         self.t = 0.0
@@ -60,6 +68,9 @@ class Playback:
         self.loop_mode = "loop"
         self.direction = 1
         self.speed = 1.0
+        self.clock = clock
+        self.started = self.ended = None
+        self._ticked = None  # the clock at the last tick while playing (None: not playing)
         self._on_change = on_change or (lambda: None)
         self._on_notice = on_notice or (lambda message: None)
 
@@ -108,6 +119,7 @@ class Playback:
         held = bool(held)
         if held != self.held:
             self.held = held
+            self._ticked = self.clock() if self.playing else None  # the time held is not played
             LOG.debug("timeline %s", "held" if held else "let go")
 
     def step(self, delta):
@@ -143,12 +155,15 @@ class Playback:
         if self.loop_mode == "once" and self.t >= 1.0:
             self.t = 0.0
         self.playing = True
+        self.started = self._ticked = self.clock()
+        self.ended = None
         LOG.info("play")
         self._changed()
 
     def pause(self):
         """Stop playback."""
         self.playing = False
+        self._ticked = None
         LOG.info("pause at t=%.3f", self.t)
         self._changed()
 
@@ -190,26 +205,32 @@ class Playback:
         """[: halve the speed."""
         self.set_speed(self.speed / 2)
 
-    def tick(self, dt):
-        """Advance playback by ``dt`` seconds of wall time.
+    def tick(self, dt=None):
+        """Advance playback by ``dt`` seconds of wall time, or (``dt`` None) to the clock's now.
 
-        At speed 1, one timeline frame lasts ``1 / fps`` seconds.
+        At speed 1, one timeline frame lasts ``1 / fps`` seconds. Ticked by the
+        clock, the first tick after :meth:`play` counts from the moment play
+        started, and none is clamped: t follows the clock.
 
         Parameters
         ----------
-        dt : float
+        dt : float, optional
 
         Returns
         -------
         bool
             True if t changed.
         """
+        if dt is None:
+            now = self.clock()
+            dt, self._ticked = (0.0 if self._ticked is None else now - self._ticked), now
         if not self.playing or self.held or dt <= 0:
             return False
         t = self.t + self.direction * self.speed * self.fps * float(dt) / (self.frames - 1)
         if self.loop_mode == "once":
             if t >= 1.0:
-                t, self.playing = 1.0, False
+                t, self.playing, self._ticked = 1.0, False, None
+                self.ended = self.clock()
                 LOG.info("playback ended")
         elif self.loop_mode == "loop":
             t = t % 1.0 if t > 1.0 else t

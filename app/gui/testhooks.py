@@ -12,7 +12,16 @@ Set ``SHAPEINTERP_TEST_DIR`` to a directory and the app
   ``color plain|distortion``, ``measure NAME``, ``onion 0|1``,
   ``open MESH POSE``, ``open_pose POSE``, ``resize W H``, ``anchor K|centroid``, ``export_format FMT``,
   ``open_scene PATH``, ``new_mesh IMAGE``, ``export OUT FORMAT METHOD``, ``key_file POSE``, ``easing NAME``, ``save_scene PATH``,
-  ``key NAME``, ``drawing auto|items|raster``, ``zoom FACTOR``, ``frames N``.
+  ``key NAME``, ``drawing auto|items|raster``, ``zoom FACTOR``, ``frames N``, ``play``, ``loop_mode MODE``;
+- appends a line to ``frames.log`` for every frame drawn: the clock
+  (``time.perf_counter``, the system's monotonic clock, which other
+  processes share) when it was on screen, t, whether it played, whether
+  the frame changed anything, and the pointer in canvas pixels (``-``
+  off the canvas), so tests and benchmarks can time what the window
+  showed (playback against the clock, input to drawn frame).
+
+The app's loop sleeps while nothing changes: a thread watches for the
+commands file and wakes it (:meth:`TestHooks.watch`).
 
 Screenshots use ``dpg.output_frame_buffer``, which writes the PNG a
 frame or two later.
@@ -24,6 +33,8 @@ import json
 import logging
 import os
 import shlex
+import threading
+import time
 from pathlib import Path
 
 import dearpygui.dearpygui as dpg
@@ -35,6 +46,8 @@ __all__ = ["TestHooks", "ENV_VAR"]
 ENV_VAR = "SHAPEINTERP_TEST_DIR"
 #: Frames drawn after a screenshot command before the frame buffer is read.
 SHOT_DELAY_FRAMES = 3
+#: Seconds between two looks for the commands file while the app's loop may sleep.
+COMMAND_POLL_S = 0.02
 LOG = logging.getLogger(__name__)
 
 
@@ -56,6 +69,9 @@ class TestHooks:
         self.count = 0
         self._last = None
         self._shots = []  # [path, frames still to draw] of screenshots asked for
+        self._frames = open(self.dir / "frames.log", "a", encoding="utf-8")
+        self._stop = threading.Event()
+        self._watcher = None
 
     @classmethod
     def from_env(cls, environ=None):
@@ -63,13 +79,51 @@ class TestHooks:
         value = (os.environ if environ is None else environ).get(ENV_VAR)
         return cls(value) if value else None
 
+    def watch(self, wake):
+        """Call ``wake()`` (from a thread of its own) while a commands file waits to be run."""
+        def look():
+            while not self._stop.wait(COMMAND_POLL_S):
+                if self.commands.exists():
+                    wake()
+
+        self._watcher = threading.Thread(target=look, name="shapeinterp-test-hooks", daemon=True)
+        self._watcher.start()
+
+    def close(self):
+        """Stop watching; close the frame log."""
+        self._stop.set()
+        if self._watcher is not None:
+            self._watcher.join(1.0)
+        self._frames.close()
+
+    def frame_drawn(self, app, ms):
+        """A frame is on screen: one line of ``frames.log``.
+
+        Parameters
+        ----------
+        app : app.view.App
+        ms : float or None
+            Its Python work, None if it changed nothing.
+        """
+        st, mouse = app.state, app.mouse.mouse
+        where = "-" if mouse is None else f"{mouse[0]:.1f} {mouse[1]:.1f}"
+        self._frames.write(f"{time.perf_counter():.6f} {st.playback.t:.6f} {int(st.playback.playing)} "
+                           f"{int(ms is not None)} {where}\n")
+        self._frames.flush()
+
     def after_frame(self, app):
         """Write the state file if it changed and run pending commands.
 
         Parameters
         ----------
         app : app.view.App
+
+        Returns
+        -------
+        bool
+            Commands ran, or a screenshot is on its way (the loop does not sleep meanwhile).
         """
+        busy = bool(self._shots)
         for shot in list(self._shots):
             shot[1] -= 1
             if shot[1] <= 0:
@@ -82,6 +136,7 @@ class TestHooks:
             tmp.write_text(json.dumps(snapshot))
             os.replace(tmp, self.dir / "state.json")
         if self.commands.exists():
+            busy = True
             lines = self.commands.read_text().splitlines()
             self.commands.unlink()
             for line in lines:
@@ -90,6 +145,7 @@ class TestHooks:
             tmp = self.ack.with_suffix(".tmp")
             tmp.write_text(str(self.count))
             os.replace(tmp, self.ack)
+        return busy
 
     def _run(self, app, line):
         words = shlex.split(line)
@@ -140,6 +196,10 @@ class TestHooks:
             state.key_up(args[0])
         elif name == "frames":
             state.playback.set_frames(int(args[0]))
+        elif name == "play":
+            state.playback.play()
+        elif name == "loop_mode":
+            state.playback.set_loop_mode(args[0])
         elif name == "drawing" and args[0] in DRAWINGS:  # how the canvas draws frames: auto, items or raster
             app.canvas.drawing = args[0]
             app.view_changed()

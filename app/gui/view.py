@@ -14,15 +14,11 @@ import gc
 import logging
 import threading
 import time
-from collections import deque
-
-import numpy as np
 
 import dearpygui.dearpygui as dpg
 
 from ...core import MEASURE_INFO, METHOD_LABELS
 from ..display import PLOT_AXES
-from ..limits import IDLE_REST_S
 from ..gestures import CanvasGestures, KeyStripGestures, PanZoom, TimeScrub, hover_at
 from ..raster import warm_fill
 from ..autosave import Autosaver, autosave_root, find_recoverable
@@ -35,6 +31,7 @@ from .dialogs import ErrorDialog, ExportDialog, FileDialogs, HelpOverlay
 from .prompts import PromptDialog, RecoveryDialog
 from .keyboard import KEY_NAMES, KeyInput
 from .legend import ColorLegend
+from .loop import FrameTimer, Pacer, run_callbacks
 from .menus import MenuBar
 from .mouse import CanvasMouse
 from .plots import DistortionPlots
@@ -42,6 +39,7 @@ from .screen import NoDisplayError, no_display_reason
 from .snapshot import EdgeErrors, snapshot
 from .testhooks import TestHooks
 from .timeline import KeyPanel, KeyStrip
+from .waker import Waker
 
 __all__ = ["run", "App", "KEY_NAMES", "FrameTimer"]
 
@@ -65,45 +63,6 @@ KEY_STRIP_H = 14
 EXPORT_WIDTH = 520
 ACTIVE_BUTTON = (40, 110, 190, 255)
 DISABLED_BUTTON = (45, 45, 48, 255)
-
-
-class FrameTimer:
-    """Rolling statistics of the Python-side work per frame.
-
-    Parameters
-    ----------
-    window : int
-        Number of recent frames averaged.
-    log_every : int
-        Log the statistics at info level every this many frames (0: never).
-    """
-
-    def __init__(self, window=120, log_every=300):
-        self._ms = deque(maxlen=window)
-        self.log_every = int(log_every)
-        self.count = 0
-
-    def add(self, ms):
-        """Record one frame's work in milliseconds; logs every ``log_every`` frames."""
-        self._ms.append(float(ms))
-        self.count += 1
-        if self.log_every and self.count % self.log_every == 0:
-            LOG.info("frame time: %s", self.summary())
-
-    @property
-    def mean(self):
-        """float : mean milliseconds over the window (0 if empty)."""
-        return float(np.mean(self._ms)) if self._ms else 0.0
-
-    @property
-    def worst(self):
-        """float : largest milliseconds in the window (0 if empty)."""
-        return float(np.max(self._ms)) if self._ms else 0.0
-
-    def summary(self):
-        """str : e.g. ``"1.9 ms mean, 3.1 ms max over 120 frames"``."""
-        return f"{self.mean:.1f} ms mean, {self.worst:.1f} ms max over {len(self._ms)} frames"
-
 
 
 def run(loaded, mesh_path, pose_path, size=None, mirror="auto", scene=None):
@@ -187,6 +146,8 @@ class App:
         self.size = (int(size[0]), int(size[1]))
         self.layout = Layout.from_viewport(*self.size, self.line_h)
         self.timer = FrameTimer()
+        self.waker = Waker()  # resting until run() has a window to sleep on
+        self.pacer = Pacer(self.waker)
         self.edges = EdgeErrors()
         self.hover_face = None
         self._seen = None
@@ -443,9 +404,20 @@ class App:
         """Destroy the Dear PyGui context (after :meth:`run` or headless use)."""
         dpg.destroy_context()
 
-    def run(self):
-        """Show the viewport and loop until quit; returns the exit code 0."""
+    def _sleep_due(self):
+        """Seconds until something is due without input (the next autosave), or None."""
         st = self.state
+        return None if st.autosaver is None else st.autosaver.due_in(st.document)
+
+    def run(self):
+        """Show the viewport and loop until quit; returns the exit code 0.
+
+        While nothing changes the loop draws no frame: it sleeps until input,
+        a wake-up (:class:`app.gui.waker.Waker`: the test hooks' commands) or
+        the next autosave (:class:`app.gui.loop.Pacer`).
+        """
+        st = self.state
+        dpg.configure_app(manual_callback_management=True)  # callbacks run in the loop (run_callbacks)
         dpg.create_viewport(title=st.title(), disable_close=True,  # the close button asks the state (st.quit)
                             width=max(self.size[0], MIN_SIZE[0]), height=max(self.size[1], MIN_SIZE[1]),
                             min_width=MIN_SIZE[0], min_height=MIN_SIZE[1])
@@ -454,13 +426,18 @@ class App:
         dpg.setup_dearpygui()
         dpg.show_viewport()
         dpg.set_primary_window(self.window, True)
+        self.waker = Waker.for_dearpygui()
+        self.waker.start()
+        self.pacer = Pacer(self.waker)
+        if self.hooks is not None:
+            self.hooks.watch(self.waker.wake)
         warming = threading.Thread(target=warm_fill, name="shapeinterp-warm-fill", daemon=True)
         warming.start()  # the compiled fill, loaded beside the first frames instead of in the first rasterised one
         last = time.perf_counter()
         try:
             while dpg.is_dearpygui_running() and not st.quit_requested:
                 now = time.perf_counter()
-                st.playback.tick(min(now - last, 0.25))
+                st.playback.tick()  # by the clock: a slow frame is dropped, not played slower
                 st.keyboard.tick(min(now - last, 0.25))
                 last = now
                 self._poll_input()
@@ -475,14 +452,18 @@ class App:
                 ms = self.update()
                 if ms is not None:
                     self.timer.add(ms)
-                if self.hooks is not None:
-                    self.hooks.after_frame(self)
+                acted = self.hooks is not None and self.hooks.after_frame(self)
                 dpg.render_dearpygui_frame()
-                if ms is None and self._idle():
-                    time.sleep(IDLE_REST_S)  # nothing to show: rest instead of drawing the same frame again
+                if self.hooks is not None:
+                    self.hooks.frame_drawn(self, ms)
+                called = run_callbacks()
+                self.pacer.after_frame(ms is None and not acted and not called and self._idle(), self._sleep_due())
             if st.quit_requested:  # a clean quit (Q, or the close button answered): no autosave is left
                 st.close()
         finally:
+            self.waker.stop()
+            if self.hooks is not None:
+                self.hooks.close()
             st.cancel_export()
             if st.export_task is not None:
                 st.export_task.wait(2.0)
