@@ -232,6 +232,28 @@ class RunningApp:
         except (OSError, ValueError):
             return {}
 
+    def frames(self):
+        """The frames the app has drawn so far (its ``frames.log``, see app.gui.testhooks).
+
+        Returns
+        -------
+        list of (float, float, bool, bool, (float, float) or None)
+            Per frame: the clock when it was on screen (``time.perf_counter`` of
+            the app, the system's monotonic clock: :func:`time.monotonic` here),
+            t, playing, whether it changed anything, the pointer in canvas
+            pixels (None off the canvas).
+        """
+        try:
+            text = (self.hooks / "frames.log").read_text()
+        except OSError:
+            return []
+        rows = []
+        for line in text.split("\n")[:-1]:  # the last is empty, or a line still being written
+            words = line.split()
+            mouse = None if words[4] == "-" else (float(words[4]), float(words[5]))
+            rows.append((float(words[0]), float(words[1]), words[2] == "1", words[3] == "1", mouse))
+        return rows
+
     def wait_state(self, predicate, timeout=5.0, what="a state"):
         """Wait until ``predicate(state)`` holds; returns the state."""
         def check():

@@ -12,7 +12,8 @@ Set ``SHAPEINTERP_TEST_DIR`` to a directory and the app
   ``color plain|distortion``, ``measure NAME``, ``onion 0|1``,
   ``open MESH POSE``, ``open_pose POSE``, ``resize W H``, ``anchor K|centroid``, ``export_format FMT``,
   ``open_scene PATH``, ``new_mesh IMAGE``, ``export OUT FORMAT METHOD``, ``key_file POSE``, ``easing NAME``, ``save_scene PATH``,
-  ``key NAME``, ``drawing auto|items|raster``, ``zoom FACTOR``, ``frames N``, ``play``, ``loop_mode MODE``;
+  ``key NAME``, ``drawing auto|items|raster``, ``zoom FACTOR``, ``frames N``, ``play``, ``loop_mode MODE``,
+  ``stall SECONDS`` (one slow frame: the loop's thread sleeps);
 - appends a line to ``frames.log`` for every frame drawn: the clock
   (``time.perf_counter``, the system's monotonic clock, which other
   processes share) when it was on screen, t, whether it played, whether
@@ -200,6 +201,8 @@ class TestHooks:
             state.playback.play()
         elif name == "loop_mode":
             state.playback.set_loop_mode(args[0])
+        elif name == "stall":  # a frame as slow as opening a large mesh, to see what playing does meanwhile
+            time.sleep(float(args[0]))
         elif name == "drawing" and args[0] in DRAWINGS:  # how the canvas draws frames: auto, items or raster
             app.canvas.drawing = args[0]
             app.view_changed()
