@@ -106,6 +106,8 @@ class Pacer:
         Quiet frames (nothing changed, nothing busy) drawn, resting, before sleeping.
     rest, longest : float
         Seconds of a rest at most, and of a sleep at most.
+    on_sleep : callable, optional
+        Called with no arguments as a sleep begins (the test hooks write their state).
 
     Attributes
     ----------
@@ -113,13 +115,18 @@ class Pacer:
         Quiet frames in a row.
     sleeps : int
         Sleeps begun (waits longer than a rest).
+    asleep : bool
+        A sleep is going on.
     """
 
-    def __init__(self, waker, settle=IDLE_SETTLE_FRAMES, rest=IDLE_REST_S, longest=IDLE_SLEEP_MAX_S):
+    def __init__(self, waker, settle=IDLE_SETTLE_FRAMES, rest=IDLE_REST_S, longest=IDLE_SLEEP_MAX_S,
+                 on_sleep=None):
         self.waker = waker
         self.settle, self.rest, self.longest = int(settle), float(rest), float(longest)
+        self.on_sleep = on_sleep or (lambda: None)
         self.quiet = 0
         self.sleeps = 0
+        self.asleep = False
 
     def after_frame(self, quiet, due=None):
         """Pause the loop as the frame just drawn allows.
@@ -143,7 +150,12 @@ class Pacer:
             return self.waker.wait(self.rest)
         timeout = self.longest if due is None else min(max(float(due), 0.0), self.longest)
         self.sleeps += 1
-        slept = self.waker.wait(timeout)
+        self.asleep = True
+        self.on_sleep()
+        try:
+            slept = self.waker.wait(timeout)
+        finally:
+            self.asleep = False
         if self.waker.woken or slept < timeout * 0.99:  # input or a wake-up: let the window settle again
             self.quiet = 0
         return slept

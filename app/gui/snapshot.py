@@ -72,7 +72,8 @@ def snapshot(app):
         "focus": st.focus_face, "plot_axis": st.display.plot_axis,
         "hover": app.hover_face, "hover_text": dpg.get_value(app.panel.hover_text),
         "mouse": None if app.mouse.mouse is None else app.mouse.mouse.tolist(),
-        "loop": {"sleeps": app.pacer.sleeps, "wakes": app.waker.wakes, "blocking": app.waker.blocking},
+        "loop": {"asleep": app.pacer.asleep, "sleeps": app.pacer.sleeps, "wakes": app.waker.wakes,
+                 "blocking": app.waker.blocking},
         "play_started": st.playback.started, "play_ended": st.playback.ended,
     }
 

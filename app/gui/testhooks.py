@@ -130,12 +130,7 @@ class TestHooks:
             if shot[1] <= 0:
                 self._shots.remove(shot)
                 dpg.output_frame_buffer(file=shot[0])
-        snapshot = app.snapshot()
-        if snapshot != self._last:
-            self._last = snapshot
-            tmp = self.dir / "state.json.tmp"
-            tmp.write_text(json.dumps(snapshot))
-            os.replace(tmp, self.dir / "state.json")
+        self.write_state(app)
         if self.commands.exists():
             busy = True
             lines = self.commands.read_text().splitlines()
@@ -147,6 +142,15 @@ class TestHooks:
             tmp.write_text(str(self.count))
             os.replace(tmp, self.ack)
         return busy
+
+    def write_state(self, app):
+        """Write ``state.json`` if the app's snapshot changed (each frame, and as the loop falls asleep)."""
+        snapshot = app.snapshot()
+        if snapshot != self._last:
+            self._last = snapshot
+            tmp = self.dir / "state.json.tmp"
+            tmp.write_text(json.dumps(snapshot))
+            os.replace(tmp, self.dir / "state.json")
 
     def _run(self, app, line):
         words = shlex.split(line)

@@ -428,7 +428,7 @@ class App:
         dpg.set_primary_window(self.window, True)
         self.waker = Waker.for_dearpygui()
         self.waker.start()
-        self.pacer = Pacer(self.waker)
+        self.pacer = Pacer(self.waker, on_sleep=None if self.hooks is None else lambda: self.hooks.write_state(self))
         if self.hooks is not None:
             self.hooks.watch(self.waker.wake)
         warming = threading.Thread(target=warm_fill, name="shapeinterp-warm-fill", daemon=True)

@@ -1,0 +1,71 @@
+"""The idle window sleeps, and whatever must reach it without input wakes it: through the real window.
+
+While nothing changes the app's loop draws no frame: it sleeps until input,
+a wake-up or its next deadline (``app.limits.IDLE_SLEEP_MAX_S`` at most,
+longer than any wait here, so what each test sees is the wake-up, not the
+end of a sleep). The state's ``loop`` tells whether it sleeps (the test
+hooks write it as a sleep begins), how many sleeps began and how many
+ended by a wake-up.
+"""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from shapeinterp.app.limits import IDLE_SLEEP_MAX_S
+from shapeinterp.app.loading import default_files
+from tests.support.gui import RunningApp, after_all_input, wait_for
+
+pytestmark = [pytest.mark.gui, pytest.mark.timeout(90)]
+pytest.importorskip("dearpygui", reason="the app's window needs Dear PyGui")
+
+#: Seconds a test waits for what a wake-up brings: well inside a sleep.
+WAKE_TIMEOUT = 10.0
+assert WAKE_TIMEOUT < IDLE_SLEEP_MAX_S
+
+
+@pytest.fixture(scope="module")
+def app(display, tmp_path_factory):
+    with RunningApp(display, workdir=tmp_path_factory.mktemp("idle")) as running:
+        running.wait_state(lambda s: s["summaries"], 60, "the distortion summaries")
+        yield running
+
+
+def asleep(app, where=lambda s: True):
+    """Wait until the loop sleeps (in a state where ``where`` holds); returns that state."""
+    return app.wait_state(lambda s: s["loop"]["asleep"] and where(s), 20, "the idle loop asleep")
+
+
+def test_the_idle_loop_sleeps_and_a_command_wakes_it(app):
+    s = asleep(app)
+    assert s["loop"]["blocking"]  # it sleeps on the window's events, not in rests
+    drawn = len(app.frames())
+    app.command("t 0.25", timeout=WAKE_TIMEOUT)  # woken by the hooks' thread, not by the end of the sleep
+    s = app.wait_state(lambda s: s["t"] == 0.25 and not s["loop"]["asleep"], WAKE_TIMEOUT, "t = 0.25 drawn")
+    assert s["loop"]["wakes"] >= 1 and s["loop"]["sleeps"] >= 1
+    assert len(app.frames()) > drawn
+    asleep(app)  # and it falls asleep again
+
+
+def test_input_wakes_the_sleeping_loop(app):
+    sleeps = asleep(app)["loop"]["sleeps"]
+    s = after_all_input(app, "a key pressed while asleep", timeout=WAKE_TIMEOUT)  # O flips the onion skin
+    assert s["loop"]["sleeps"] >= sleeps
+    after_all_input(app, "the onion skin back")
+
+
+def test_an_autosave_due_wakes_the_sleeping_loop(app):
+    """The first change is autosaved at once, the next one when the interval has passed: the loop sleeps
+    until then, with no input."""
+    _, pose = default_files()
+    keys = len(asleep(app)["keys"])
+    app.command("t 0.3", f"key_file {pose}")
+    info = wait_for(lambda: next(iter(app.dir.glob("state/shapeinterp/autosave/*/autosave.json")), None),
+                    WAKE_TIMEOUT, "the first autosave")
+    first = json.loads(info.read_text())["revision"]
+    app.command("t 0.6", f"key_file {pose}")
+    asleep(app, lambda s: len(s["keys"]) == keys + 2)
+    assert json.loads(info.read_text())["revision"] == first  # not written yet: due later
+    wait_for(lambda: json.loads(info.read_text())["revision"] > first, 15, "the second autosave, while asleep")
