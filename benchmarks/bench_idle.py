@@ -33,7 +33,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SETTLE_S = 2.0
 
 
-def _appdriver():
+def load_appdriver():
     """scripts/appdriver.py (how the project drives its real window), loaded by its path."""
     spec = importlib.util.spec_from_file_location("_appdriver", ROOT / "scripts" / "appdriver.py")
     module = importlib.util.module_from_spec(spec)
@@ -68,7 +68,7 @@ def main(argv=None):
     parser.add_argument("--quick", action="store_true", help="3 s each way")
     args = parser.parse_args(argv)
     seconds = 3.0 if args.quick else args.seconds
-    driver = _appdriver()
+    driver = load_appdriver()
     with driver.VirtualDisplay() as display:
         for label, environ in (("sleeping until input (the app)", None),
                                ("resting 50 ms between frames (SHAPEINTERP_NO_WAIT, baseline)",

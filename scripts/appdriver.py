@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["missing_tools", "wait_for", "VirtualDisplay", "RunningApp", "HarnessError"]
+__all__ = ["missing_tools", "wait_for", "VirtualDisplay", "RunningApp", "HarnessError", "XTestPointer"]
 
 ROOT = Path(__file__).resolve().parents[1]
 TOOLS = ("Xvfb", "xdotool")
@@ -113,6 +113,62 @@ class VirtualDisplay:
         return False
 
 
+class XTestPointer:
+    """The pointer of a :class:`VirtualDisplay` moved through the XTest extension, without a process per move.
+
+    ``xdotool`` starts a process for each event (a few milliseconds before
+    the event is sent); benchmarks timing the app's answer to an event send
+    it here instead and take the clock just before it leaves.
+
+    Parameters
+    ----------
+    display : VirtualDisplay
+    """
+
+    def __init__(self, display):
+        import ctypes
+        import ctypes.util
+
+        self._x11 = ctypes.CDLL(ctypes.util.find_library("X11") or "libX11.so.6")
+        self._xtst = ctypes.CDLL(ctypes.util.find_library("Xtst") or "libXtst.so.6")
+        self._x11.XOpenDisplay.restype = ctypes.c_void_p
+        self._x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+        self._x11.XFlush.argtypes = self._x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
+        self._xtst.XTestFakeMotionEvent.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_int,
+                                                    ctypes.c_ulong]
+        self._xtst.XTestFakeButtonEvent.argtypes = [ctypes.c_void_p, ctypes.c_uint, ctypes.c_int, ctypes.c_ulong]
+        self._dpy = self._x11.XOpenDisplay(display.name.encode())
+        if not self._dpy:
+            raise HarnessError(f"cannot open display {display.name}")
+        self.origin = (0, 0)
+
+    def follow(self, app):
+        """Move in window pixels of ``app`` (a :class:`RunningApp`) from now on."""
+        out = app._xdotool("getwindowgeometry", "--shell", app.window).stdout
+        values = dict(line.split("=", 1) for line in out.split() if "=" in line)
+        self.origin = (int(values["X"]), int(values["Y"]))
+
+    def move(self, x, y):
+        """Move to window pixel (x, y); returns :func:`time.monotonic` just before the event left."""
+        self._xtst.XTestFakeMotionEvent(self._dpy, -1, int(round(x)) + self.origin[0],
+                                        int(round(y)) + self.origin[1], 0)
+        now = time.monotonic()
+        self._x11.XFlush(self._dpy)
+        return now
+
+    def button(self, down, button=1):
+        """Press (``down``) or release a button; returns the clock as :meth:`move` does."""
+        self._xtst.XTestFakeButtonEvent(self._dpy, int(button), int(bool(down)), 0)
+        now = time.monotonic()
+        self._x11.XFlush(self._dpy)
+        return now
+
+    def close(self):
+        if self._dpy:
+            self._x11.XCloseDisplay(self._dpy)
+            self._dpy = None
+
+
 class RunningApp:
     """The real app started on a :class:`VirtualDisplay`.
 
@@ -141,6 +197,7 @@ class RunningApp:
         env.update(environ or {})
         self._log = open(self.log_path, "w")
         self._others = set(self._windows())  # of apps already on this display
+        self.launched = time.monotonic()  # the app's time.perf_counter is the same clock (benchmarks compare them)
         self.proc = subprocess.Popen([sys.executable, "-m", "shapeinterp", "--log-level", "info", *map(str, args)],
                                      cwd=ROOT, env=env, stdin=subprocess.DEVNULL, stdout=self._log,
                                      stderr=subprocess.STDOUT)

@@ -97,19 +97,19 @@ class TestHooks:
             self._watcher.join(1.0)
         self._frames.close()
 
-    def frame_drawn(self, app, ms):
+    def frame_drawn(self, app, changed):
         """A frame is on screen: one line of ``frames.log``.
 
         Parameters
         ----------
         app : app.view.App
-        ms : float or None
-            Its Python work, None if it changed nothing.
+        changed : bool
+            It changed what is drawn.
         """
         st, mouse = app.state, app.mouse.mouse
         where = "-" if mouse is None else f"{mouse[0]:.1f} {mouse[1]:.1f}"
         self._frames.write(f"{time.perf_counter():.6f} {st.playback.t:.6f} {int(st.playback.playing)} "
-                           f"{int(ms is not None)} {where}\n")
+                           f"{int(changed)} {where}\n")
         self._frames.flush()
 
     def after_frame(self, app):

@@ -146,6 +146,7 @@ class App:
         self.size = (int(size[0]), int(size[1]))
         self.layout = Layout.from_viewport(*self.size, self.line_h)
         self.timer = FrameTimer()
+        self.changed = False  # the last update changed what is drawn
         self.waker = Waker()  # resting until run() has a window to sleep on
         self.pacer = Pacer(self.waker)
         self.edges = EdgeErrors()
@@ -295,7 +296,8 @@ class App:
             face = self.plots.hovered_triangle
             face = st.focus_face if face is None else face
             hover_key = None if face is None else (None, face, st.version)
-        if st.version == self._seen and hover_key == self._hover_key:
+        self.changed = not (st.version == self._seen and hover_key == self._hover_key)
+        if not self.changed:
             return None
         start = time.perf_counter()
         built = False
@@ -455,9 +457,9 @@ class App:
                 acted = self.hooks is not None and self.hooks.after_frame(self)
                 dpg.render_dearpygui_frame()
                 if self.hooks is not None:
-                    self.hooks.frame_drawn(self, ms)
+                    self.hooks.frame_drawn(self, self.changed)
                 called = run_callbacks()
-                self.pacer.after_frame(ms is None and not acted and not called and self._idle(), self._sleep_due())
+                self.pacer.after_frame(not (self.changed or acted or called) and self._idle(), self._sleep_due())
             if st.quit_requested:  # a clean quit (Q, or the close button answered): no autosave is left
                 st.close()
         finally:
