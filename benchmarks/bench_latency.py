@@ -26,6 +26,10 @@ shows a texture's new pixels one frame after its draw items
 timeline frame), each move sent once the last is drawn, after a pause of
 0-30 ms: its latency ends with the first frame showing the new t (plus the
 texture's frame).
+
+*Playback* (the man): a 3.0 s timeline (91 frames at 30 fps) played once,
+timed from the moment play started to the tick reaching t = 1 and to the
+frame showing it.
 """
 
 from __future__ import annotations
@@ -161,7 +165,22 @@ def scrub_latency(app, pointer, events):
     return latencies, rastered, app.state()["frame_ms"]
 
 
-def run_case(driver, display, folder, triangles, drag_events, scrub_events):
+def playback_length(app, driver):
+    """Seconds a 3.0 s timeline (91 frames at 30 fps) takes to play once: to the tick reaching t = 1, and to the
+    frame showing it on screen."""
+    app.command("frames 91", "loop_mode once", "t 0")
+    app.wait_state(lambda s: s["frames"] == 91 and s["t"] == 0 and s["loop_mode"] == "once", 10, "the timeline")
+    before = app.state()["play_started"]
+    app.command("play")
+    s = app.wait_state(lambda s: s["play_started"] not in (None, before) and s["play_ended"] is not None, 20,
+                       "the end of playback")
+    started = s["play_started"]
+    drawn = driver.wait_for(lambda: next((f[0] for f in app.frames() if f[0] >= started and f[1] == 1.0), None),
+                            10, "t = 1 drawn")
+    return s["play_ended"] - started, drawn - started
+
+
+def run_case(driver, display, folder, triangles, drag_events, scrub_events, plays=0):
     """One app on one mesh (None: the bundled man): its drag and scrub latencies."""
     args, rest, label = [], None, "gingerbread man (642 triangles)"
     if triangles is not None:
@@ -184,6 +203,9 @@ def run_case(driver, display, folder, triangles, drag_events, scrub_events):
                 rows.append((label, "timeline scrub", rastered, len(lat), None, work, *percentiles(lat)))
         finally:
             pointer.close()
+        for _ in range(plays):
+            ticked, drawn = playback_length(app, driver)
+            print(f"{label}: a 3.0 s timeline reached t = 1 after {ticked:.3f} s, shown after {drawn:.3f} s")
     return rows
 
 
@@ -194,13 +216,13 @@ def main(argv=None):
     args = parser.parse_args(argv)
     driver = load_appdriver()
     if args.quick:
-        cases = [(10_000, 20, 0), (None, 0, 8)]
+        cases = [(10_000, 20, 0, 0), (None, 0, 8, 1)]
     else:
-        cases = [(None, 0, 40), (10_000, args.events, 40), (100_000, args.events, 20)]
+        cases = [(None, 0, 40, 3), (10_000, args.events, 40, 0), (100_000, args.events, 20, 0)]
     rows, load = [], os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as folder, driver.VirtualDisplay(1600, 1000) as display:
-        for triangles, drag_events, scrub_events in cases:
-            rows += run_case(driver, display, folder, triangles, drag_events, scrub_events)
+        for triangles, drag_events, scrub_events, plays in cases:
+            rows += run_case(driver, display, folder, triangles, drag_events, scrub_events, plays)
             print(f"done: {size_label(triangles) if triangles else 'man'}", file=sys.stderr)
     print(f"load average (1 min) {load:.1f} before, {os.getloadavg()[0]:.1f} after, on {os.cpu_count()} cores")
     print("| mesh | gesture | canvas | events | frames drawn | Python work a frame (ms, mean) | "
