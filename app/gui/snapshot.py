@@ -15,24 +15,38 @@ import dearpygui.dearpygui as dpg
 __all__ = ["snapshot", "widget_rects", "boxes", "edge_error", "EdgeErrors"]
 
 
-def edge_error(mesh, X):
-    """float : largest relative change of an edge's length from the rest mesh (tests read it)."""
-    E = np.unique(np.sort(mesh.faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1), axis=0)
-    rest = np.linalg.norm(mesh.vertices[E[:, 0]] - mesh.vertices[E[:, 1]], axis=1)
+def mesh_edges(mesh):
+    """(k, 2) int64 array : the mesh's edges, each once."""
+    return np.unique(np.sort(mesh.faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1), axis=0)
+
+
+def edge_error(mesh, X, edges=None):
+    """float : largest relative change of an edge's length from the rest mesh (tests read it).
+
+    ``edges`` : (:func:`mesh_edges`, their rest lengths), if known.
+    """
+    E, rest = edges if edges is not None else (mesh_edges(mesh), None)
+    if rest is None:
+        rest = np.linalg.norm(mesh.vertices[E[:, 0]] - mesh.vertices[E[:, 1]], axis=1)
     now = np.linalg.norm(X[E[:, 0]] - X[E[:, 1]], axis=1)
     return float(np.max(np.abs(now / rest - 1.0)))
 
 
 class EdgeErrors:
-    """:func:`edge_error` of the last pose asked for, kept (the snapshot is taken every frame)."""
+    """:func:`edge_error` of the last pose asked for, kept, with the mesh's edges (the snapshot is taken every
+    frame: a pose changing every frame, playing or dragged, costs only the lengths)."""
 
     def __init__(self):
         self._cache = None
+        self._edges = None  # (mesh, edges, rest lengths)
 
     def of(self, mesh, X):
         """float : :func:`edge_error` of pose X of ``mesh``, computed once per pose array."""
         if self._cache is None or self._cache[0] is not X:
-            self._cache = (X, edge_error(mesh, X))
+            if self._edges is None or self._edges[0] is not mesh:
+                E = mesh_edges(mesh)
+                self._edges = (mesh, E, np.linalg.norm(mesh.vertices[E[:, 0]] - mesh.vertices[E[:, 1]], axis=1))
+            self._cache = (X, edge_error(mesh, X, self._edges[1:]))
         return self._cache[1]
 
 
