@@ -14,20 +14,49 @@ import json
 
 import pytest
 
+from shapeinterp.app.autosave import Autosaver
 from shapeinterp.app.limits import IDLE_SLEEP_MAX_S
-from shapeinterp.app.loading import default_files
+from shapeinterp.app.loading import default_files, loaded_from_arrays
+from shapeinterp.app.state import AppState
 from tests.support.gui import RunningApp, after_all_input, wait_for
+from tests.support.states import square
 
-pytestmark = [pytest.mark.gui, pytest.mark.timeout(90)]
-pytest.importorskip("dearpygui", reason="the app's window needs Dear PyGui")
+GUI = pytest.mark.gui
 
 #: Seconds a test waits for what a wake-up brings: well inside a sleep.
 WAKE_TIMEOUT = 10.0
 assert WAKE_TIMEOUT < IDLE_SLEEP_MAX_S
 
 
+class Clock:
+    def __init__(self):
+        self.now = 100.0
+
+    def __call__(self):
+        return self.now
+
+
+def test_the_autosave_says_when_it_is_due(tmp_path):
+    """What the sleeping loop's deadline is: None with nothing to write, else the seconds until the write."""
+    clock = Clock()
+    mesh, Q = square()
+    state = AppState(loaded_from_arrays(mesh, Q), "grid.obj", "grid.txt",
+                     autosaver=Autosaver(tmp_path, interval=10.0, clock=clock))
+    saver = state.autosaver
+    assert saver.due_in(state.document) is None  # nothing unsaved
+    state.set_anchor(4)
+    assert saver.due_in(state.document) == 0.0  # the first change: at once
+    assert state.poll_autosave() and saver.due_in(state.document) is None  # written
+    state.set_anchor(5)
+    clock.now += 4.0
+    assert saver.due_in(state.document) == pytest.approx(6.0)  # 10 s after the last write
+    clock.now += 6.0
+    assert saver.due_in(state.document) == 0.0 and state.poll_autosave()
+
+
 @pytest.fixture(scope="module")
 def app(display, tmp_path_factory):
+    pytest.importorskip("dearpygui", reason="the app's window needs Dear PyGui")
     with RunningApp(display, workdir=tmp_path_factory.mktemp("idle")) as running:
         running.wait_state(lambda s: s["summaries"], 60, "the distortion summaries")
         yield running
@@ -38,6 +67,8 @@ def asleep(app, where=lambda s: True):
     return app.wait_state(lambda s: s["loop"]["asleep"] and where(s), 20, "the idle loop asleep")
 
 
+@GUI
+@pytest.mark.timeout(90)
 def test_the_idle_loop_sleeps_and_a_command_wakes_it(app):
     s = asleep(app)
     assert s["loop"]["blocking"]  # it sleeps on the window's events, not in rests
@@ -49,6 +80,8 @@ def test_the_idle_loop_sleeps_and_a_command_wakes_it(app):
     asleep(app)  # and it falls asleep again
 
 
+@GUI
+@pytest.mark.timeout(90)
 def test_input_wakes_the_sleeping_loop(app):
     sleeps = asleep(app)["loop"]["sleeps"]
     s = after_all_input(app, "a key pressed while asleep", timeout=WAKE_TIMEOUT)  # O flips the onion skin
@@ -56,6 +89,8 @@ def test_input_wakes_the_sleeping_loop(app):
     after_all_input(app, "the onion skin back")
 
 
+@GUI
+@pytest.mark.timeout(90)
 def test_an_autosave_due_wakes_the_sleeping_loop(app):
     """The first change is autosaved at once, the next one when the interval has passed: the loop sleeps
     until then, with no input."""
