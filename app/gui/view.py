@@ -395,7 +395,7 @@ class App:
     # ------------------------------------------------------------------ main loop
 
     def _idle(self):
-        """bool : nothing plays, is dragged, exported, computed or typed: the loop may rest."""
+        """bool : nothing plays, is dragged, exported, computed or typed: the loop may rest, then sleep."""
         st = self.state
         busy = (st.playback.playing or st.playback.held or self.gestures.active is not None
                 or (st.export_task is not None and st.export_task.running) or st.summaries() is None
