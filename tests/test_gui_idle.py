@@ -54,6 +54,51 @@ def test_the_autosave_says_when_it_is_due(tmp_path):
     assert saver.due_in(state.document) == 0.0 and state.poll_autosave()
 
 
+class FakeWaker:
+    """A waker whose waits end as told: ``early`` waits end at once (input came), the others time out."""
+
+    blocking = True
+
+    def __init__(self):
+        self.timeouts, self.early, self.woken = [], False, False
+
+    def wait(self, timeout):
+        self.timeouts.append(timeout)
+        return 0.0 if self.early else timeout
+
+
+def test_the_loop_settles_then_sleeps_until_a_deadline():
+    Pacer = pytest.importorskip("shapeinterp.app.gui.loop", reason="needs Dear PyGui").Pacer
+    waker = FakeWaker()
+    pacer = Pacer(waker, settle=2, rest=0.05, longest=30.0)
+    assert pacer.after_frame(False) == 0.0 and waker.timeouts == []  # something changed: no pause
+    pacer.after_frame(True)
+    pacer.after_frame(True)
+    assert waker.timeouts == [0.05, 0.05] and pacer.sleeps == 0  # settling: rests
+    pacer.after_frame(True, due=7.0)
+    pacer.after_frame(True)
+    assert waker.timeouts[2:] == [7.0, 30.0] and pacer.sleeps == 2  # asleep until the autosave, then longest
+
+
+def test_input_during_a_rest_or_a_sleep_makes_the_loop_settle_again():
+    """A click's press and release take two frames: after input the loop must draw again before sleeping."""
+    Pacer = pytest.importorskip("shapeinterp.app.gui.loop", reason="needs Dear PyGui").Pacer
+    waker = FakeWaker()
+    pacer = Pacer(waker, settle=2, rest=0.05, longest=30.0)
+    pacer.after_frame(True)
+    waker.early = True
+    pacer.after_frame(True)  # the last rest, ended by input
+    waker.early = False
+    pacer.after_frame(True)
+    assert waker.timeouts == [0.05, 0.05, 0.05] and pacer.sleeps == 0  # settling again, not asleep
+    pacer.after_frame(True)
+    waker.early = True
+    pacer.after_frame(True)  # a sleep ended by input
+    waker.early = False
+    pacer.after_frame(True)
+    assert pacer.sleeps == 1 and waker.timeouts[-1] == 0.05
+
+
 @pytest.fixture(scope="module")
 def app(display, tmp_path_factory):
     pytest.importorskip("dearpygui", reason="the app's window needs Dear PyGui")

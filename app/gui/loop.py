@@ -147,15 +147,19 @@ class Pacer:
         if not self.quiet:
             return 0.0
         if self.quiet <= self.settle or not self.waker.blocking:
-            return self.waker.wait(self.rest)
-        timeout = self.longest if due is None else min(max(float(due), 0.0), self.longest)
-        self.sleeps += 1
-        self.asleep = True
-        self.on_sleep()
-        try:
+            timeout = self.rest
             slept = self.waker.wait(timeout)
-        finally:
-            self.asleep = False
-        if self.waker.woken or slept < timeout * 0.99:  # input or a wake-up: let the window settle again
+        else:
+            timeout = self.longest if due is None else min(max(float(due), 0.0), self.longest)
+            self.sleeps += 1
+            self.asleep = True
+            self.on_sleep()
+            try:
+                slept = self.waker.wait(timeout)
+            finally:
+                self.asleep = False
+        if self.waker.woken or slept < timeout * 0.99:
+            # input or a wake-up: settle again (Dear PyGui takes a press and its release in two frames, so
+            # the release of a click that came now is handled in the next frame, which must not sleep first)
             self.quiet = 0
         return slept
