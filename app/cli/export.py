@@ -4,6 +4,7 @@
 
     shapeinterp export MESH POSE --out DIR [--format obj|txt|json] [options]
     shapeinterp export MESH POSE --format gltf --out anim.glb|anim.gltf [--tolerance F | --fps N] [options]
+    shapeinterp export MESH POSE --format gltf --out anim.glb --bones N [--frames N | --fps N] [options]
 """
 
 from __future__ import annotations
@@ -24,12 +25,23 @@ from ..scenes import scene_job_input
 from .arguments import EXIT_OK, PROG, UsageError, add_output, color, fps
 from .jobs import MESH_IMAGE, Progress, log_warnings, run_job, texture
 
-__all__ = ["add_parser", "run", "FRAME_FORMATS", "GLTF_COLORS", "tolerance"]
+__all__ = ["add_parser", "run", "FRAME_FORMATS", "GLTF_COLORS", "tolerance", "bones"]
 
 #: What ``--format`` accepts.
 FRAME_FORMATS = ("obj", "txt", "json", "gltf")
 #: What ``--color`` of a glTF export accepts: ``distortion`` is the first measure.
 GLTF_COLORS = ("plain", "distortion", *MEASURES)
+
+
+def bones(text: str) -> int:
+    """``--bones``: a whole number > 0 (at most the mesh's vertices, checked with the mesh)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive whole number of bones, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive whole number of bones, got {value}")
+    return value
 
 
 def tolerance(text: str) -> float:
@@ -86,6 +98,10 @@ def add_parser(sub: Any) -> None:  # sub: the subcommands' argparse action
                         const=MESH_IMAGE, help="gltf: embed IMAGE as the mesh's texture (default: the image the "
                         "mesh or scene names, if it has texture coordinates)")
     parser.add_argument("--no-texture", action="store_true", help="gltf: no texture, even if the mesh names one")
+    parser.add_argument("--bones", type=bones, default=None, metavar="N",
+                        help="gltf: N bones fitted to the frames (a skin with joint animation, linear blend "
+                        "skinning by Dem Bones: pip install py-dem-bones) instead of morph targets; samples at "
+                        "the frame times (--frames / --fps) and the key times")
     return parser
 
 
@@ -100,7 +116,8 @@ def run(args: argparse.Namespace) -> int:
     if args.format != "gltf":
         given = [flag for flag, value in (("--tolerance", args.tolerance), ("--fps", args.uniform or None),
                                           ("--color", None if args.color == "plain" else args.color),
-                                          ("--texture", args.texture), ("--no-texture", args.no_texture or None))
+                                          ("--texture", args.texture), ("--no-texture", args.no_texture or None),
+                                          ("--bones", args.bones))
                  if value is not None]
         if given:
             raise UsageError(f"{', '.join(given)}: only for --format gltf")
@@ -121,6 +138,9 @@ def _run_gltf(args: argparse.Namespace) -> int:
     color = MEASURES[0] if args.color == "distortion" else args.color
     if args.no_texture and args.texture is not None:
         raise UsageError("--texture and --no-texture: give one of them")
+    if args.bones is not None and (args.tolerance is not None or color != "plain"):
+        raise UsageError(f"--bones with {'--tolerance' if args.tolerance is not None else '--color ' + args.color}: "
+                         "the bones are sampled at the frame times (--frames / --fps) and show plain or textured")
     if args.mesh is None:  # a scene: --fps has replaced its fps, so its frames are the uniform samples
         job, notes = scene_job_input(args, "gltf")
         log_warnings(notes)
@@ -134,7 +154,8 @@ def _run_gltf(args: argparse.Namespace) -> int:
             and job.mesh.image:
         args.texture = MESH_IMAGE  # the image the mesh (or the scene) names
     image = None if args.no_texture else texture(args, job.mesh)
-    job = dataclasses.replace(job, color=color, texture=image, uniform=bool(args.uniform),
+    job = dataclasses.replace(job, color=color, texture=image, uniform=bool(args.uniform) or args.bones is not None,
+                              bones=args.bones,
                               tolerance=DEFAULT_TOLERANCE if args.tolerance is None else args.tolerance)
     bar = _Sampled("export", enabled=not args.quiet and _isatty())
     with bar:

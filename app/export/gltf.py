@@ -19,8 +19,9 @@ from ...core import display_path
 from ..atomic import WriteError, atomic_file
 from ..colors import PLAIN_RGB, ColorScale, frame_extents
 from .gltf_build import Contents, build_document, glb_bytes, gltf_text, srgb_to_linear
+from .gltf_skin import SkinSummary, fit_skin, measure_skin, probe_times
 from .job import ExportError, ExportOptionError
-from .sampling import adaptive_samples, bbox_diagonal, frames_at, uniform_samples
+from .sampling import Sampling, adaptive_samples, bbox_diagonal, frames_at, uniform_samples
 
 __all__ = ["GltfSummary", "write_gltf", "vertex_colors", "key_times", "MAX_GLB_BYTES"]
 
@@ -99,13 +100,20 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
     keys = key_times(job, interpolator)
     scale = bbox_diagonal(job.mesh.vertices)
     evaluate = lambda ts: frames_at(interpolator, ts)  # noqa: E731
-    if job.uniform:
+    if job.bones is not None:  # bones follow the frames at the job's frame times and the keys
+        grid = _with_keys(np.asarray(times, dtype=np.float64), keys)
+        sampling = Sampling(grid, evaluate(grid), 0.0, 0)
+    elif job.uniform:
         grid = _with_keys(np.asarray(times, dtype=np.float64), keys)
         sampling = uniform_samples(evaluate, grid, scale, steps.check)
     else:
         sampling = adaptive_samples(evaluate, keys, scale, float(job.tolerance), steps.check)
     sample_times, frames = _float32_distinct(sampling.times, sampling.frames, keys, target)
     steps.check()
+    skin, fit = None, (0.0, 0.0)
+    if job.bones is not None:
+        skin = fit_skin(sample_times, frames, job.mesh.faces, int(job.bones))
+        fit = measure_skin(skin, frames, evaluate(probe_times(sample_times)), scale, steps.check)
     png, uv = _png(job.texture, job) if job.texture is not None else (None, None)
     colors = None
     if job.color != "plain":  # over the frames a picture export would draw, not only the samples
@@ -115,8 +123,8 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
         colors=colors,
         base_color=tuple(srgb_to_linear(np.array(PLAIN_RGB) / 255.0)) + (1.0,)
         if colors is None and png is None else (1.0, 1.0, 1.0, 1.0),
-        extras={"shapeinterp": _extras(job, keys, sampling, len(sample_times))},
-        name=Path(job.mesh.path).stem if getattr(job.mesh, "path", None) else "shapeinterp",
+        extras={"shapeinterp": _extras(job, keys, sampling, len(sample_times), skin, fit)},
+        name=Path(job.mesh.path).stem if getattr(job.mesh, "path", None) else "shapeinterp", skin=skin,
     )
     document, buffer = build_document(contents)
     steps.check()
@@ -130,6 +138,9 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
     with atomic_file(target) as tmp:
         with open(tmp, "wb") as fh:
             fh.write(data)
+    if skin is not None:
+        return SkinSummary(Path(target), len(sample_times), skin.bones, int(job.bones), fit[0], fit[1],
+                           len(probe_times(sample_times)))
     return GltfSummary(Path(target), len(sample_times), sampling.deviation, sampling.checked, bool(job.uniform))
 
 
@@ -252,8 +263,9 @@ def _json_anchor(anchor):
     return int(anchor)
 
 
-def _extras(job, keys, sampling, samples) -> dict:
-    """The document's metadata: version, method, anchor, key times, how it was sampled."""
+def _extras(job, keys, sampling, samples, skin=None, fit=(0.0, 0.0)) -> dict:
+    """The document's metadata: version, method, anchor, key times, how it was sampled (and the bones' fit)."""
+    bones = {} if skin is None else {"bones": skin.bones, "deviation": float(fit[0]), "rms": float(fit[1])}
     return {
         "version": __version__,
         "method": job.method,
@@ -261,8 +273,9 @@ def _extras(job, keys, sampling, samples) -> dict:
         "weights": job.weights if job.method == "arap" else None,
         "key_times": [float(t) for t in keys],
         "time_unit": "seconds" if job.scene is not None else "t",
-        "sampling": "uniform" if job.uniform else "adaptive",
-        "tolerance": None if job.uniform else float(job.tolerance),
+        "sampling": "uniform" if job.uniform or skin is not None else "adaptive",
+        "tolerance": None if job.uniform or skin is not None else float(job.tolerance),
         "samples": int(samples),
         "deviation": float(sampling.deviation),
+        **bones,
     }

@@ -19,6 +19,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import pygltflib as g
 
+from .gltf_skin_build import add_skin
+
 __all__ = ["UNLIT", "Contents", "build_document", "glb_bytes", "gltf_text", "srgb_to_linear"]
 
 #: The extension of the materials (no lighting: the colours as the project draws them).
@@ -48,6 +50,8 @@ class Contents:
     extras : dict
         The document's ``extras`` (JSON values).
     name : str
+    skin : app.export.gltf_skin.Skin or None
+        Bones instead of morph targets (:mod:`.gltf_skin_build`); ``frames`` then holds the rest pose first.
     """
 
     faces: np.ndarray
@@ -59,6 +63,7 @@ class Contents:
     base_color: tuple = (1.0, 1.0, 1.0, 1.0)
     extras: dict = field(default_factory=dict)
     name: str = "shapeinterp"
+    skin: object = None
 
 
 def srgb_to_linear(rgb):
@@ -92,7 +97,7 @@ class _Blob:
     def accessor(self, array: np.ndarray, kind: str, target: int | None = None, bounds: bool = False) -> int:
         """An accessor of a tightly packed float32 or unsigned integer array, with min and max if asked."""
         component = {np.dtype(np.float32): g.FLOAT, np.dtype(np.uint32): g.UNSIGNED_INT,
-                     np.dtype(np.uint16): g.UNSIGNED_SHORT}[array.dtype]
+                     np.dtype(np.uint16): g.UNSIGNED_SHORT, np.dtype(np.uint8): g.UNSIGNED_BYTE}[array.dtype]
         rows = array.reshape(len(array), -1)
         accessor = g.Accessor(bufferView=self.view(array.tobytes(), target), componentType=component,
                               count=len(rows), type=kind)
@@ -147,17 +152,20 @@ def build_document(contents: Contents) -> tuple[g.GLTF2, bytes]:
         attributes.COLOR_0 = blob.accessor(np.asarray(c.colors, dtype=np.float32), g.VEC3, g.ARRAY_BUFFER)
     document.materials.append(material)
     targets = []
-    for X in c.frames[1:]:
+    for X in c.frames[1:] if c.skin is None else ():
         delta = _positions(X) - base32
         targets.append(g.Attributes(POSITION=blob.accessor(delta, g.VEC3, g.ARRAY_BUFFER, bounds=True)))
     count = len(targets)
-    document.meshes.append(g.Mesh(name=c.name, weights=[0.0] * count, primitives=[
-        g.Primitive(attributes=attributes, indices=indices, material=0, mode=g.TRIANGLES, targets=targets)]))
+    document.meshes.append(g.Mesh(name=c.name, weights=[0.0] * count if count else None, primitives=[
+        g.Primitive(attributes=attributes, indices=indices, material=0, mode=g.TRIANGLES, targets=targets or None)]))
     document.nodes.append(g.Node(mesh=0, name=c.name))
     times = blob.accessor(np.asarray(c.times, dtype=np.float32), g.SCALAR, bounds=True)
-    document.animations.append(g.Animation(name="shapeinterp", samplers=[
-        g.AnimationSampler(input=times, interpolation=g.ANIM_LINEAR, output=_weights(blob, count))],
-        channels=[g.AnimationChannel(sampler=0, target=g.AnimationChannelTarget(node=0, path=g.WEIGHTS))]))
+    if c.skin is not None:
+        add_skin(document, blob, c.skin, times)
+    else:
+        document.animations.append(g.Animation(name="shapeinterp", samplers=[
+            g.AnimationSampler(input=times, interpolation=g.ANIM_LINEAR, output=_weights(blob, count))],
+            channels=[g.AnimationChannel(sampler=0, target=g.AnimationChannelTarget(node=0, path=g.WEIGHTS))]))
     blob.data += b"\0" * (-len(blob.data) % _ALIGN)
     document.buffers.append(g.Buffer(byteLength=len(blob.data)))
     return document, bytes(blob.data)

@@ -18,6 +18,7 @@ from ...core.options import check_choice, check_integer, check_number
 from ..atomic import check_dir_target, check_file_target
 from ..limits import FPS, FRAMES, GHOST_SPACING, GHOSTS, SIDE, TIME, TIMES, TURNS, Range
 from ..render import COLORS
+from .gltf_skin import bones_problem
 from .sampling import DEFAULT_TOLERANCE
 
 __all__ = [
@@ -129,6 +130,10 @@ class ExportJob:
     uniform : bool
         gltf: sample at the frame times (``frames`` / the scene's fps) and
         the key times instead of adaptively.
+    bones : int or None
+        gltf: this many bones fitted to the frames (a skin,
+        :mod:`app.export.gltf_skin`) instead of morph targets; the samples
+        are then the frame times and the key times, the colour plain.
     """
 
     mesh: Mesh
@@ -154,6 +159,7 @@ class ExportJob:
     ghost_spacing: int = 1
     tolerance: float = DEFAULT_TOLERANCE
     uniform: bool = False
+    bones: int | None = None
 
 
 def format_for_path(path):
@@ -239,6 +245,8 @@ def validate_job(job):
         raise ExportOptionError("texture", f"draws the image on the mesh in {', '.join(IMAGE_FORMATS)} pictures "
                                 f"and gltf, instead of colors: not with format {job.format} and color {job.color}")
     _positive("tolerance", job.tolerance)
+    if job.bones is not None:
+        _check_bones(job)
     out = target_path(job)
     _check_suffix(job.format, out, job.times is not None)
     if job.times is not None:
@@ -253,6 +261,16 @@ def validate_job(job):
         check_dir_target(out.parent)
     else:
         check_file_target(out)
+
+
+def _check_bones(job):
+    if job.format != "gltf" or job.color != "plain":
+        raise ExportOptionError("bones", f"bones are fitted for a gltf export with plain colour (vertex colours "
+                                f"would show the frames' distortion, not the skin's): not with format {job.format} "
+                                f"and color {job.color}")
+    problem = bones_problem(job.bones, job.mesh.n_vertices)
+    if problem is not None:
+        raise ExportOptionError("bones", problem)
 
 
 #: The file name ending each file format needs.

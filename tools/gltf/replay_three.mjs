@@ -3,6 +3,7 @@
 // times the targets (three.js's morphTargetsRelative rule, what its renderer draws).
 // Textures are not decoded (no DOM under node): a plugin hands the loader an empty texture.
 // The clip plays once and holds its last frame (LoopOnce, clampWhenFinished), as a cut-scene does.
+// A skinned mesh (the --bones export) is skinned by three.js itself, its joints posed by the mixer.
 // Usage: node replay_three.mjs FILE TIMES.json   (TIMES.json: [t, ...])
 // Prints {"times": [...], "positions": [[[x, y, z], ...] per time]} on stdout, like replay.mjs.
 import { readFile } from "node:fs/promises";
@@ -34,12 +35,31 @@ action.play();
 
 const base = mesh.geometry.getAttribute("position");
 const targets = mesh.geometry.morphAttributes.position;
-if (!mesh.geometry.morphTargetsRelative) throw new Error("expected relative morph targets (glTF's rule)");
+if (!mesh.isSkinnedMesh && !mesh.geometry.morphTargetsRelative) {
+  throw new Error("expected relative morph targets (glTF's rule)");
+}
 const input = clip.tracks[0].times;
+
+// A skinned mesh (--bones): the mixer moves the joints; three.js's own skinning of each vertex
+// (SkinnedMesh.applyBoneTransform, the CPU twin of its skinning shader) gives where it is drawn.
+function skinned() {
+  gltf.scene.updateMatrixWorld(true);
+  mesh.skeleton.update();
+  const rows = [];
+  const p = new THREE.Vector3();
+  for (let v = 0; v < base.count; v++) {
+    p.fromBufferAttribute(base, v);
+    mesh.applyBoneTransform(v, p);
+    p.applyMatrix4(mesh.matrixWorld);
+    rows.push([p.x, p.y, p.z]);
+  }
+  return rows;
+}
 
 const positions = times.map((t) => {
   action.reset().play(); // a finished LoopOnce action stays paused at its end: start it again for each time
   mixer.setTime(t);
+  if (mesh.isSkinnedMesh) return skinned();
   const influences = mesh.morphTargetInfluences;
   const rows = [];
   for (let v = 0; v < base.count; v++) {
