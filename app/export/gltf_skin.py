@@ -28,8 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["MAX_INFLUENCES", "ITERATIONS", "PACKAGE", "Skin", "SkinSummary", "bones_available", "bones_problem", "fit_skin",
-           "skin_positions", "probe_times", "measure_skin"]
+__all__ = ["MAX_INFLUENCES", "ITERATIONS", "PACKAGE", "PROBES", "Skin", "SkinSummary", "bones_available",
+           "bones_problem", "fit_skin", "skin_positions", "probe_times", "measure_skin"]
 
 #: Bones a vertex follows (glTF's JOINTS_0 / WEIGHTS_0 hold four).
 MAX_INFLUENCES = 4
