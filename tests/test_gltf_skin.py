@@ -177,12 +177,27 @@ def test_the_file_skins_the_two_parts_onto_the_project_frames(two_parts):
     assert gap <= found["deviation"] + 1e-6
 
 
-def test_weights_sum_to_one_in_float32_and_name_real_joints(two_parts):
-    document, arrays = read_gltf(two_parts[0])
+@pytest.fixture(scope="module")
+def blended(tmp_path_factory):
+    """man.obj with 6 bones: vertices between bones blend two or more of them."""
+    from shapeinterp.app import cli
+
+    out = tmp_path_factory.mktemp("skin") / "man.glb"
+    assert cli.main(["export", str(ASSETS / "man.obj"), str(ASSETS / "keyframe.txt"), "--format", "gltf",
+                     "--bones", "6", "--frames", "11", "--quiet", "--out", str(out)]) == 0
+    return out
+
+
+def test_weights_sum_to_one_in_float32_and_name_real_joints(two_parts, blended):
+    document, arrays = read_gltf(blended)
     primitive = document.meshes[0].primitives[0]
     weights = arrays[primitive.attributes.WEIGHTS_0].astype(np.float32)
-    assert np.all(weights >= 0) and np.all(weights.sum(axis=1, dtype=np.float32) == np.float32(1))
+    assert ((weights > 0).sum(axis=1) > 1).sum() > 10  # blended vertices
+    # the exact sum of the stored float32 values: 1 within half a unit in the last place of the heaviest
+    assert np.all(weights >= 0) and np.abs(weights.astype(np.float64).sum(axis=1) - 1).max() <= 2.0 ** -25
     assert arrays[primitive.attributes.JOINTS_0].max() < len(document.skins[0].joints)
+    document, arrays = read_gltf(two_parts[0])
+    primitive = document.meshes[0].primitives[0]
     assert not primitive.targets and document.nodes[0].skin == 0
     assert {document.animations[0].samplers[c.sampler].interpolation for c in document.animations[0].channels} \
         == {"LINEAR"}

@@ -54,7 +54,7 @@ class Skin:
     joints : (n, 4) int64 array
         The bones of each vertex (unused slots: 0, with weight 0).
     weights : (n, 4) float32 array
-        Their weights, each row summing to 1 in float32.
+        Their weights, each row summing to 1 (within 2^-25, what float32 allows).
     pivots : (b, 2) float64 array
         Each bone's pivot at rest (its joint node's translation).
     times : (k,) float64 array
@@ -195,10 +195,9 @@ def _influences(full: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     weights = np.zeros((n, MAX_INFLUENCES), dtype=np.float32)
     joints[:, :slots] = np.where(w > 0, order, 0)
     w32 = w.astype(np.float32)
-    rest = np.zeros(n, dtype=np.float32)  # the heaviest takes what float32 rounding leaves over
-    for s in range(1, slots):
-        rest += w32[:, s]
-    w32[:, 0] = np.float32(1.0) - rest
+    # the heaviest takes what float32 rounding leaves over: the exact sum of the stored weights is then 1
+    # within half a unit in the last place of the heaviest (at most 2^-25, as it is at least 1/4)
+    w32[:, 0] = (1.0 - w32[:, 1:].astype(np.float64).sum(axis=1)).astype(np.float32)
     weights[:, :slots] = w32
     return joints, weights
 
