@@ -138,9 +138,12 @@ def _run_gltf(args: argparse.Namespace) -> int:
     color = MEASURES[0] if args.color == "distortion" else args.color
     if args.no_texture and args.texture is not None:
         raise UsageError("--texture and --no-texture: give one of them")
-    if args.bones is not None and (args.tolerance is not None or color != "plain"):
-        raise UsageError(f"--bones with {'--tolerance' if args.tolerance is not None else '--color ' + args.color}: "
-                         "the bones are sampled at the frame times (--frames / --fps) and show plain or textured")
+    if args.bones is not None and args.tolerance is not None:
+        raise UsageError("--bones with --tolerance: the bones are sampled at the frame times (--frames / --fps) "
+                         "and the key times, not adaptively")
+    if args.bones is not None and color != "plain":
+        raise UsageError(f"--bones with --color {args.color}: vertex colours would show the frames' distortion, "
+                         "not the skin's; bones are plain or textured")
     if args.mesh is None:  # a scene: --fps has replaced its fps, so its frames are the uniform samples
         job, notes = scene_job_input(args, "gltf")
         log_warnings(notes)
