@@ -1,4 +1,5 @@
-"""The glTF 2.0 export: samples of the animation (:mod:`.sampling`) as morph targets (:mod:`.gltf_build`).
+"""The glTF 2.0 export: samples of the animation (:mod:`.sampling`) as morph targets (:mod:`.gltf_build`),
+or as bones fitted to them (``--bones``, :mod:`.gltf_skin`).
 
 ``.glb`` is one binary file; ``.gltf`` is one JSON file with its buffer
 embedded as a data URI (nothing beside it, so the write is one atomic file).
@@ -69,7 +70,7 @@ def key_times(job, interpolator) -> tuple[float, ...]:
     return tuple(float(t) for t in interpolator.times)
 
 
-def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
+def write_gltf(target, interpolator, times, job, steps) -> GltfSummary | SkinSummary:
     """Sample the animation and write it as glTF.
 
     Parameters
@@ -86,7 +87,8 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
 
     Returns
     -------
-    GltfSummary
+    GltfSummary or app.export.gltf_skin.SkinSummary
+        The latter with ``job.bones``: a skin fitted to the frames instead of morph targets.
 
     Raises
     ------
