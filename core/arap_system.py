@@ -22,7 +22,7 @@ import scipy.sparse as sp
 
 from .anchor import Anchor, AnchorWeights, resolve_anchor
 from .arraytypes import ComplexArray, FloatArray, IntArray
-from .errors import ConditionWarning, OptionError
+from .errors import ArrayError, ConditionWarning, OptionError
 from .geometry import singular_values_2x2
 from .ideal import RestTriangles
 from .options import check_choice, is_integer
@@ -30,10 +30,11 @@ from .solvers import factor
 from .system import hat_gradients, normal_matrix
 
 __all__ = ["ARAPSystem", "check_arap_options", "free_cpus", "WEIGHTS", "THREADS", "PARALLEL_MIN_TRIANGLES",
-           "CONDITION_WARN", "CONDITION_NAMES"]
+           "CONDITION_WARN", "CONDITION_NAMES", "FRAME_BLOCK", "as_times", "frame_blocks"]
 
 #: The resolved anchor of a solver: an ``AnchorSnapshot``, or a sequence's ``SequenceAnchor``.
 SnapshotT = TypeVar("SnapshotT", bound=AnchorWeights)
+T = TypeVar("T")
 
 #: Triangle weights of the ARAP energy.
 WEIGHTS = ("uniform", "area")
@@ -48,6 +49,32 @@ PARALLEL_MIN_TRIANGLES = 50_000
 CONDITION_WARN = 1e11
 #: Worst triangles a ConditionWarning names.
 CONDITION_NAMES = 3
+#: Frames whose systems ``frames(times)`` solves together, in one multi-column solve: the
+#: factor is read once for all of them (``benchmarks/bench_export.py``: from 10k to 130k
+#: triangles a frame's solve costs about 0.55x a lone one at 4 to 8 columns pairs, and more
+#: again beyond 8, where the right-hand sides leave the cache).
+FRAME_BLOCK = 8
+
+
+def as_times(times: object) -> list[object]:
+    """The times of a ``frames(times)`` call as a list, each still to be checked by the interpolator.
+
+    Raises
+    ------
+    ArrayError
+        Not a 1-D sequence (a list, tuple or 1-D array).
+    """
+    if isinstance(times, np.ndarray) and times.ndim == 1:
+        return list(times)
+    if isinstance(times, (list, tuple, range)):
+        return list(times)
+    shape = f"an array of shape {times.shape}" if isinstance(times, np.ndarray) else repr(times)
+    raise ArrayError(f"times must be a 1-D sequence of times, got {shape}")
+
+
+def frame_blocks(items: Sequence[T], size: int = FRAME_BLOCK) -> list[Sequence[T]]:
+    """``items`` cut into consecutive blocks of at most ``size``."""
+    return [items[i:i + size] for i in range(0, len(items), size)]
 
 
 def free_cpus() -> int:
@@ -235,6 +262,26 @@ class ARAPSystem(Generic[SnapshotT]):
         """(n, 2) float64: the solution of one complex right-hand side, held vertices at 0 (b is changed)."""
         b[self._held] = 0.0
         return self._factor.solve(b.view(np.float64).reshape(len(self.P), 2))
+
+    def _solve_systems(self, B: ComplexArray) -> FloatArray:
+        """(k, n, 2) float64: the solutions of k complex right-hand sides, the columns of the
+        C-ordered (n, k) B, in one multi-column solve; held vertices at 0 (B is changed)."""
+        B[self._held] = 0.0
+        n, k = B.shape
+        X = self._factor.solve(B.view(np.float64))  # (n, 2 k): x and y of frame j in columns 2 j, 2 j + 1
+        return cast(FloatArray, np.ascontiguousarray(X.reshape(n, k, 2).transpose(1, 0, 2)))
+
+    def _solve_blocks(self, out: FloatArray, frames: Sequence[tuple[int, T]], rhs: Callable[[T], ComplexArray],
+                      finish: Callable[[FloatArray, T], FloatArray]) -> None:
+        """Solve frames ``FRAME_BLOCK`` at a time: ``out[j] = finish(X, arg)`` for each ``(j, arg)`` of
+        ``frames``, X the solution of ``rhs(arg)`` (the one-frame path's right-hand side and finish)."""
+        for block in frame_blocks(frames):
+            B = np.empty((len(self.P), len(block)), np.complex128)
+            for c, (_, arg) in enumerate(block):
+                B[:, c] = rhs(arg)
+            X = self._solve_systems(B)
+            for c, (j, arg) in enumerate(block):
+                out[j] = finish(X[c], arg)
 
     def _translate(self, X: FloatArray, a: AnchorWeights, target: FloatArray) -> FloatArray:
         """Move each component of a solved frame X so that its anchor point (by

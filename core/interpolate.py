@@ -23,7 +23,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .anchor import Anchor, AnchorSnapshot
-from .arap_system import CONDITION_WARN, PARALLEL_MIN_TRIANGLES, WEIGHTS, ARAPSystem, check_arap_options
+from .arap_system import (CONDITION_WARN, FRAME_BLOCK, PARALLEL_MIN_TRIANGLES, WEIGHTS, ARAPSystem, as_times,
+                          check_arap_options)
 from .arraytypes import ComplexArray, FloatArray, IntArray
 from .distortion import Distortion, DistortionSummary, frame_distortion, summarize
 from .errors import ArrayError, MirrorWarning
@@ -36,7 +37,7 @@ from .system import rhs_matrices
 from .times import MAX_SAMPLES, MAX_TURNS, as_time
 
 __all__ = ["LinearInterpolator", "ARAPInterpolator", "interpolate_frame", "METHODS", "METHOD_LABELS", "WEIGHTS",
-           "MAX_TURNS", "MAX_SAMPLES", "CONDITION_WARN", "PARALLEL_MIN_TRIANGLES"]
+           "MAX_TURNS", "MAX_SAMPLES", "CONDITION_WARN", "PARALLEL_MIN_TRIANGLES", "FRAME_BLOCK"]
 
 #: The interpolation methods, in display order.
 METHODS = ("linear", "arap")
@@ -126,6 +127,32 @@ class _Interpolator:
         """
         return self._frame(self._time(t))
 
+    def frames(self, times: ArrayLike) -> np.ndarray:
+        """Vertex positions at several times at once: ``frames(times)[j]`` equals ``at(times[j])``.
+
+        Parameters
+        ----------
+        times : (k,) array_like of float
+
+        Returns
+        -------
+        (k, n, 2) float64 array
+            A new array; at t = 0 and 1 copies of P and of Q.
+
+        Raises
+        ------
+        ArrayError
+            ``times`` not a 1-D sequence, or a time that :meth:`at` refuses.
+        """
+        ts = [self._time(cast(float, t)) for t in as_times(times)]
+        return self._frames(ts)
+
+    def _frames(self, ts: list[float], *args: AnchorSnapshot | None) -> np.ndarray:
+        out = np.empty((len(ts), len(self.P), 2))
+        for j, t in enumerate(ts):
+            out[j] = self._frame(t, *args)
+        return out
+
     def distortion(self, X: ArrayLike, t: float) -> Distortion:
         """Per-triangle distortion of frame X against the ideal maps A(t).
 
@@ -199,6 +226,15 @@ class LinearInterpolator(_Interpolator):
 
     def _solve(self, t: float) -> FloatArray:
         return self.P + t * self._delta
+
+    def _frames(self, ts: list[float], *args: AnchorSnapshot | None) -> np.ndarray:
+        # The same sum as _solve's, for all frames in one broadcast (bit for bit the same numbers).
+        t = np.array(ts, dtype=np.float64)[:, None, None]
+        out = self.P + t * self._delta
+        for j, value in enumerate(ts):
+            if value == 0.0 or value == 1.0:
+                out[j] = self.P if value == 0.0 else self.Q
+        return cast(np.ndarray, out)
 
 
 class ARAPInterpolator(ARAPSystem[AnchorSnapshot], _Interpolator):
@@ -348,6 +384,29 @@ class ARAPInterpolator(ARAPSystem[AnchorSnapshot], _Interpolator):
         t = self._time(t)
         return self._frame(t, self._anchoring_for(anchor))
 
+    def frames(self, times: ArrayLike, anchor: Anchor | Sequence[int] | None = None) -> np.ndarray:
+        """Vertex positions at several times, the systems of ``FRAME_BLOCK`` frames solved together.
+
+        ``frames(times)[j]`` equals ``at(times[j])`` (within rounding, about
+        1e-16 of the mesh size: the same right-hand sides, solved in one
+        multi-column solve); at t = 0 and 1 it is P and Q exactly. ``times``
+        is a (k,) array_like of float, ``anchor`` as in :meth:`at`; returns a
+        (k, n, 2) float64 array; raises what :meth:`at` raises, and
+        ArrayError for ``times`` that are not a 1-D sequence.
+        """
+        ts = [self._time(cast(float, t)) for t in as_times(times)]
+        return self._frames(ts, self._anchoring_for(anchor))
+
+    def _frames(self, ts: list[float], *args: AnchorSnapshot | None) -> np.ndarray:
+        a = cast(AnchorSnapshot, args[0])  # read once: one anchor for every frame
+        out = np.empty((len(ts), len(self.P), 2))
+        for j, t in enumerate(ts):
+            if t == 0.0 or t == 1.0:
+                out[j] = self._frame(t)
+        inner = [(j, t) for j, t in enumerate(ts) if t != 0.0 and t != 1.0]
+        self._solve_blocks(out, inner, self._rhs, lambda X, t: self._finish(X, t, a))
+        return out
+
     def anchor_points(self, t: float, anchor: Anchor | Sequence[int] | None = None) -> np.ndarray:
         """Where each component's anchor point is at time t (on its straight line).
 
@@ -390,7 +449,11 @@ class ARAPInterpolator(ARAPSystem[AnchorSnapshot], _Interpolator):
     def _solve(self, t: float, anchoring: AnchorSnapshot | None = None) -> FloatArray:
         # One complex right-hand side (x + iy of every vertex), one two-column solve.
         a = self._anchoring if anchoring is None else anchoring  # read once: one anchor per frame
-        X = self._translate(self._solve_system(self._rhs(t)), a, a.points(t))
+        return self._finish(self._solve_system(self._rhs(t)), t, a)
+
+    def _finish(self, X: FloatArray, t: float, a: AnchorSnapshot) -> FloatArray:
+        """A solved frame X at t moved to its anchor's points, unused vertices on their lines (X is changed)."""
+        X = self._translate(X, a, a.points(t))
         if not self._one_piece:
             unused = ~self._used
             X[unused] = self.P[unused] + t * (self.Q[unused] - self.P[unused])

@@ -70,6 +70,7 @@ from .mesh import MAX_COORDINATE, Mesh, as_integer, as_mesh
 from .options import check_choice
 from .pose import detect_mirror
 from .sequence_anchor import SequenceAnchor, SequenceAnchoring
+from .sequence_frames import SequenceFrames
 from .sequence_keys import Key, KeyLike, check_keys
 from .sequence_measures import SequenceMeasures
 from .system import gradient_matrix
@@ -106,7 +107,7 @@ def sequence_class(interpolation: str) -> type[KeyframeInterpolator]:
 
 
 # The ARAP system's anchor is SequenceAnchoring's here, None for a linear sequence (no anchoring).
-class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem[SequenceAnchor]):  # type: ignore[misc]
+class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, SequenceFrames, ARAPSystem[SequenceAnchor]):  # type: ignore[misc]
     """Interpolation through a sequence of key poses of one mesh.
 
     Parameters
@@ -372,47 +373,7 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, ARAPSystem[Seque
         """(first, w) within segment k at eased local time s in [0, 1] (the subclass's blend)."""
         raise NotImplementedError
 
-    # --- frames ------------------------------------------------------------------
-
-    def at(self, time: float, anchor: Anchor | Sequence[int] | None = None) -> np.ndarray:
-        """Vertex positions at a time.
-
-        Parameters
-        ----------
-        time : float
-            Seconds, as the keys' times; outside them the end segments
-            continue on straight lines.
-        anchor : int, "centroid", sequence of int, or None
-            The anchor of this frame alone (ARAP; O(K n) more work).
-
-        Returns
-        -------
-        (n, 2) float64 array
-            A new array; at a key's time a copy of its pose.
-
-        Raises
-        ------
-        ArrayError
-            A time that is not a finite real number, or too far outside
-            the keys' times; a refused anchor (``AnchorError``).
-        """
-        time = self._time(time)
-        a = self._anchoring_for(anchor) if self.method == "arap" else None
-        k = self.key_index(time)
-        if k is not None:
-            return np.array(self.keys[k].pose)
-        first, w = self._basis(time)
-        if self.method == "linear":
-            return self._blend_poses(first, w)
-        a = cast(SequenceAnchor, a)  # method="arap"
-        X = self._translate(self._solve_system(self._rhs(first, w)), a, a.points(first, w))
-        if not self._one_piece:
-            unused = ~self._used
-            X[unused] = self._blend_poses(first, w)[unused]
-        return X
-
-    def _blend_poses(self, first: int, w: FloatArray) -> FloatArray:
-        return (w @ self._poses[first:first + len(w)]).reshape(-1, 2)
+    # --- frames (at and frames: core.sequence_frames) ---------------------------------
 
     def _maps_parts(self, first: int, w: FloatArray, values: FloatArray | None = None, lo: int = 0,
                     hi: int | None = None) -> tuple[FloatArray, FloatArray, ComplexArray]:

@@ -42,6 +42,11 @@ class Interpolator(Protocol):
         """(n, 2) float64: the frame at time t (a new array; the input pose itself at t = 0, 1 and key times)."""
         ...
 
+    def frames(self, times: ArrayLike) -> np.ndarray:
+        """(k, n, 2) float64: the frames at several times, ``frames(times)[j]`` equal to ``at(times[j])``
+        (within rounding; exactly at t = 0, 1 and key times), computed together where that is faster."""
+        ...
+
     def distortion(self, X: ArrayLike, t: float) -> Distortion:
         """Per-triangle distortion of frame X, made at time t, against the ideal maps there."""
         ...
