@@ -259,17 +259,24 @@ class ARAPSystem(Generic[SnapshotT]):
         return out
 
     def _solve_system(self, b: ComplexArray) -> FloatArray:
-        """(n, 2) float64: the solution of one complex right-hand side, held vertices at 0 (b is changed)."""
+        """(n, 2) float64, C order: the solution of one complex right-hand side, held vertices at 0 (b is
+        changed). C order whatever the solver gives (SuperLU: Fortran), as :meth:`_solve_systems` gives:
+        the anchor's weighted sums of a frame then round alike in both (BLAS sums by memory order)."""
         b[self._held] = 0.0
-        return self._factor.solve(b.view(np.float64).reshape(len(self.P), 2))
+        return np.ascontiguousarray(self._factor.solve(b.view(np.float64).reshape(len(self.P), 2)))
 
-    def _solve_systems(self, B: ComplexArray) -> FloatArray:
-        """(k, n, 2) float64: the solutions of k complex right-hand sides, the columns of the
-        C-ordered (n, k) B, in one multi-column solve; held vertices at 0 (B is changed)."""
+    def _solve_systems(self, B: ComplexArray) -> list[FloatArray]:
+        """k (n, 2) float64 arrays: the solutions of k complex right-hand sides, the columns of the
+        C-ordered (n, k) B, in one multi-column solve; held vertices at 0 (B is changed).
+
+        Each solution is a new C-ordered array of its own, as
+        :meth:`_solve_system`'s is: what is done with it next (the anchor's
+        weighted sums) then rounds as it does for a frame solved alone.
+        """
         B[self._held] = 0.0
         n, k = B.shape
-        X = self._factor.solve(B.view(np.float64))  # (n, 2 k): x and y of frame j in columns 2 j, 2 j + 1
-        return cast(FloatArray, np.ascontiguousarray(X.reshape(n, k, 2).transpose(1, 0, 2)))
+        X = self._factor.solve(B.view(np.float64)).reshape(n, k, 2)  # frame j: columns 2 j, 2 j + 1
+        return [np.ascontiguousarray(X[:, j]) for j in range(k)]
 
     def _solve_blocks(self, out: FloatArray, frames: Sequence[tuple[int, T]], rhs: Callable[[T], ComplexArray],
                       finish: Callable[[FloatArray, T], FloatArray]) -> None:

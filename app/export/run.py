@@ -7,16 +7,18 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from contextlib import closing
 
 import numpy as np
 
-from ...core import METHOD_LABELS, METHODS, ARAPInterpolator, LinearInterpolator, OptionError
+from ...core import METHODS, ARAPInterpolator, LinearInterpolator, OptionError
 from ...core.keyframes import frame_count
 from ...core.options import check_choice
 from ..atomic import atomic_file
 from ..colors import ColorScale, frame_extents
 from ..limits import FRAMES
-from ..render import FrameRenderer, Panel, bounds_of, contact_sheet
+from ..render import FrameRenderer, bounds_of, contact_sheet
+from .blocks import frame_stream
 from .job import (IMAGE_FORMATS, ExportCancelled, ExportOptionError, frame_times, target_path, too_many_frames,
                   validate_job)
 from .writers import WRITERS
@@ -83,7 +85,7 @@ class _Steps:
             self._stage("encoding")
 
 
-def export_animation(job, progress=None, cancelled=None):
+def export_animation(job, progress=None, cancelled=None, blocked=True):
     """Write the frames of an interpolation as ``job`` describes.
 
     Parameters
@@ -96,6 +98,10 @@ def export_animation(job, progress=None, cancelled=None):
         written.
     cancelled : callable, optional
         ``cancelled() -> bool``, polled between frames.
+    blocked : bool
+        Compute the frames in blocks ahead of the writer
+        (:func:`.blocks.frame_stream`); False: one at a time (the same
+        frames within rounding; the baseline of ``benchmarks/bench_export.py``).
 
     Returns
     -------
@@ -128,12 +134,12 @@ def export_animation(job, progress=None, cancelled=None):
     if job.times is not None:
         _write_sheet(target, job, interps, times, steps)
     elif job.format in IMAGE_FORMATS:
-        renderer, _ = _renderer(job, interps, times, steps)
-        images = (renderer.render(panels, t) for t, panels in _panels(interps, times))
-        WRITERS[job.format](target, images, job, steps)
+        renderer, _ = _renderer(job, interps, times, steps, blocked=blocked)
+        with closing(frame_stream(interps, times, True, blocked)) as stream:  # its producer stops with the writer
+            WRITERS[job.format](target, (renderer.render(panels, t) for t, panels in stream), job, steps)
     else:
-        frames = ((float(t), interps[0].at(t)) for t in times)
-        WRITERS[job.format](target, frames, job, steps)
+        with closing(frame_stream(interps[:1], times, blocked=blocked)) as stream:
+            WRITERS[job.format](target, ((t, X[0]) for t, X in stream), job, steps)
     return target
 
 
@@ -171,16 +177,6 @@ def _key_poses(job):
     return [job.mesh.vertices, np.asarray(job.Q, dtype=np.float64)]
 
 
-def _panels(interps, times):
-    """Yield ``(t, [Panel, ...])`` for each time, one panel per interpolator."""
-    for t in times:
-        panels = []
-        for interp in interps:
-            X = interp.at(t)
-            panels.append(Panel(X, METHOD_LABELS[interp.method], interp.distortion(X, t)))
-        yield float(t), panels
-
-
 def sheet_columns(pictures, rows=1):
     """Columns of a contact sheet.
 
@@ -210,8 +206,8 @@ def sheet_columns(pictures, rows=1):
 def _write_sheet(target, job, interps, times, steps):
     """One PNG of the frames at ``times``, each labelled with its method and t, one color bar under them."""
     renderer, legend = _renderer(job, interps, times, steps, sheet=True)
-    cells = [[renderer.render([panel], t) for panel in panels] for t, panels in _steps_of(_panels(interps, times),
-                                                                                        steps)]
+    with closing(frame_stream(interps, times, panels=True)) as stream:
+        cells = [[renderer.render([panel], t) for panel in panels] for t, panels in _steps_of(stream, steps)]
     pictures = [cells[c][r] for r in range(len(interps)) for c in range(len(times))]
     columns = sheet_columns(len(times), len(interps))
     strip = renderer.legend_strip(columns * renderer.size[0]) if legend else None
@@ -227,7 +223,7 @@ def _steps_of(items, steps):
         steps.step()
 
 
-def _renderer(job, interps, times, steps, sheet=False):
+def _renderer(job, interps, times, steps, sheet=False, blocked=True):
     """A renderer whose view and color scale fit every frame of the job, and whether a legend is wanted.
 
     With ``sheet`` the renderer draws no legend itself (the contact sheet
@@ -236,14 +232,15 @@ def _renderer(job, interps, times, steps, sheet=False):
     poses = _key_poses(job)
     box = bounds_of(poses)
     extents, peaks, inverted = [], [], False
-    for _, panels in _panels(interps, times):
-        box = bounds_of([box[:2][None], box[2:][None]] + [p.vertices for p in panels])
-        for p in panels:
-            extent, peak = frame_extents(job.color, p.distortion)
-            extents.append(extent)
-            peaks.append(peak)
-            inverted = inverted or bool(p.distortion.inverted.any())
-        steps.check()
+    with closing(frame_stream(interps, times, panels=True, blocked=blocked)) as stream:
+        for _, panels in stream:
+            box = bounds_of([box[:2][None], box[2:][None]] + [p.vertices for p in panels])
+            for p in panels:
+                extent, peak = frame_extents(job.color, p.distortion)
+                extents.append(extent)
+                peaks.append(peak)
+                inverted = inverted or bool(p.distortion.inverted.any())
+            steps.check()
     size = tuple(int(v) for v in job.size)
     scale = job.scale if job.scale is not None and job.scale.color == job.color else \
         ColorScale.fitted(job.color, extents, peaks)
