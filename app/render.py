@@ -202,13 +202,17 @@ class FrameRenderer:
         returns RGBA.
     engine : {"auto", "numba", "numpy"}
         Who colors a texture's pixels (:class:`app.raster.TexturePainter`).
+    transparent : bool
+        Draw on a transparent background (alpha 0 outside the mesh, its
+        outlines and labels): :meth:`render` returns RGBA, as with a texture.
     """
 
     def __init__(self, faces: ArrayLike, bounds: ArrayLike, size: tuple[int, int], panels: int = 1,
                  scale: ColorScale | None = None, outlines: Iterable[ArrayLike] = (), legend: bool | None = None,
                  supersample: int = SUPERSAMPLE, wireframe: bool | None = None, texture: Texture | None = None,
-                 engine: str = "auto") -> None:
+                 engine: str = "auto", transparent: bool = False) -> None:
         self.faces = np.ascontiguousarray(faces, dtype=np.int64)
+        self.transparent = bool(transparent) or texture is not None
         self._painter = None if texture is None else TexturePainter(self.faces, texture.uv, texture.image,
                                                                     engine=engine)
         wireframe = wireframe_default(len(self.faces)) if wireframe is None else wireframe
@@ -269,12 +273,12 @@ class FrameRenderer:
         -------
         PIL.Image.Image
             RGB, :attr:`image_size`; RGBA with a transparent background
-            when textured.
+            when textured or ``transparent``.
         """
         w, h = self.size[0] * self.ss, self.size[1] * self.ss
         textured = self._painter is not None
-        # textured: transparent, premultiplied ("RGBa": Pillow reduces it without two conversions of RGBA)
-        image = Image.new("RGBa", (w * self.panels, h), (0, 0, 0, 0)) if textured else \
+        # transparent: premultiplied ("RGBa": Pillow reduces it without two conversions of RGBA)
+        image = Image.new("RGBa", (w * self.panels, h), (0, 0, 0, 0)) if self.transparent else \
             Image.new("RGB", (w * self.panels, h), BACKGROUND)
         draw = ImageDraw.Draw(image)
         for i, panel in enumerate(panels[: self.panels]):
@@ -285,8 +289,9 @@ class FrameRenderer:
             self._draw_legend(image, draw, h - self._legend_h)
         if self.ss > 1:
             image = image.reduce(self.ss)
-        if textured:
+        if self.transparent:
             image = image.convert("RGBA")
+        if textured:
             for i, panel in enumerate(panels[: self.panels]):
                 self._paste_textured(image, panel, i)
         return image

@@ -1,8 +1,10 @@
-"""``shapeinterp render``: an animation (GIF, MP4, PNG frames) or a contact sheet of chosen times.
+"""``shapeinterp render``: an animation (GIF, MP4, animated PNG, WebM, PNG frames, a sprite sheet) or a
+contact sheet of chosen times.
 
 ::
 
-    shapeinterp render MESH POSE --out anim.gif|anim.mp4|DIR [options]
+    shapeinterp render MESH POSE --out anim.gif|anim.mp4|anim.apng|anim.webm|DIR [options]
+    shapeinterp render MESH POSE --sprite-sheet --out sheet.png [options]
     shapeinterp render MESH POSE --t 0,0.5,1 --out sheet.png [options]
 """
 
@@ -33,13 +35,18 @@ def add_parser(sub: Any) -> None:  # sub: the subcommands' argparse action
     argparse.ArgumentParser
     """
     parser = sub.add_parser("render", help="render an animation or frames at chosen times",
-                            description="Render the interpolation as a GIF, an MP4 or PNG frames "
-                            "(frame_0000.png ...) in a directory; with --t, the frames at those times as one "
+                            description="Render the interpolation as a GIF, an MP4, an animated PNG "
+                            "or a WebM (both transparent), PNG frames (frame_0000.png ...) in a directory or a "
+                            "sprite sheet (--sprite-sheet); with --t, the frames at those times as one "
                             "PNG contact sheet, each picture labelled with its method and t. An existing "
                             "directory is replaced only if it holds nothing but frame files.")
-    add_output(parser, "anim.gif|anim.mp4|DIR|sheet.png",
-               "a .gif or .mp4 file, else a folder of PNG frames (a name without a suffix, or an existing "
-               "directory); with --t, a .png file (the contact sheet)")
+    add_output(parser, "anim.gif|anim.mp4|anim.apng|anim.webm|DIR|sheet.png",
+               "a .gif or .mp4 file, an animated PNG (.apng) or a VP9 video with alpha (.webm) on a transparent "
+               "background, else a folder of PNG frames (a name without a suffix, or an existing directory); "
+               "with --t, a .png file (the contact sheet); with --sprite-sheet, a .png file (the atlas)")
+    parser.add_argument("--sprite-sheet", action="store_true",
+                        help="every frame in one transparent PNG atlas (--out sheet.png) and their rectangles and "
+                        "durations in sheet.json beside it (TexturePacker's JSON hash: Phaser, Godot, Unity)")
     parser.add_argument("--t", type=times, action="extend", metavar="T[,T...]", dest="times",
                         help=f"render only the frames at these times (repeat it or give a list; {TIMES.describe()} "
                         f"times in {TIME.describe()}, outside 0..1 extrapolates) into one .png; --frames is "
@@ -59,8 +66,8 @@ def add_parser(sub: Any) -> None:  # sub: the subcommands' argparse action
                         f"{WIREFRAME_MAX_TRIANGLES:,} triangles)")
     parser.add_argument("--texture", type=Path, metavar="IMAGE", default=None, nargs="?", const=MESH_IMAGE,
                         help="draw IMAGE on the mesh through its texture coordinates (OBJ 'vt', u right, v up), "
-                        "on a transparent background in PNG and GIF (MP4: white); without IMAGE, the mesh's own "
-                        "image (its .mtl map_Kd, as 'shapeinterp mesh' writes it)")
+                        "on a transparent background in PNG, GIF, APNG, WebM and sprite sheets (MP4: white); "
+                        "without IMAGE, the mesh's own image (its .mtl map_Kd, as 'shapeinterp mesh' writes it)")
     return parser
 
 
@@ -74,4 +81,11 @@ def run(args: argparse.Namespace) -> int:
     """
     if args.times is not None and args.out.suffix.lower() != ".png":
         raise UsageError(f"--out: with --t, give a .png file for the contact sheet, got {args.out}")
+    if args.sprite_sheet:
+        if args.times is not None:
+            raise UsageError("--sprite-sheet holds every frame of the animation; --t picks times for a contact "
+                             "sheet: give one of them")
+        if args.out.suffix.lower() != ".png":
+            raise UsageError(f"--out: with --sprite-sheet, give a .png file for the atlas, got {args.out}")
+        return run_job(args, "sprites", "render")
     return run_job(args, "png" if args.times is not None else format_for_path(args.out), "render")

@@ -1,4 +1,4 @@
-"""Exporting an interpolation: animations (GIF, MP4, PNG frames) and frame files.
+"""Exporting an interpolation: animations (GIF, MP4, APNG, WebM, PNG frames, sprite sheets) and frame files.
 
 Shared by the command line and the GUI app: describe the export with an
 :class:`ExportJob` and call :func:`export_animation`. Frame ``i`` of ``N``
@@ -11,6 +11,12 @@ Formats (:data:`FORMATS`):
 
 - ``gif``, ``mp4``: one file; MP4 is H.264 (yuv420p) written by the
   ffmpeg that comes with the ``imageio-ffmpeg`` wheel;
+- ``apng``, ``webm``: one file on a transparent background: an animated
+  PNG (each frame's whole milliseconds, accumulated) or VP9 with alpha
+  (yuva420p), by the same ffmpeg;
+- ``sprites``: one PNG atlas of every frame, transparent, and its
+  TexturePacker "JSON hash" beside it (``sheet.png``, ``sheet.json``;
+  :mod:`.sprites`);
 - ``png``: a directory of ``frame_0000.png`` ...;
 - ``obj``: a directory of ``frame_0000.obj`` ... (the mesh's faces, moved
   vertices, z = 0);
@@ -26,7 +32,8 @@ Only the image formats use ``fps``, ``size``, ``color``, ``onion`` and
 whatever ``method`` says.
 
 The job and its checks are in :mod:`.job`, the run in :mod:`.run`, the
-writers in :mod:`.writers`.
+frames computed in blocks ahead of the writer in :mod:`.blocks`, the
+writers in :mod:`.writers`, :mod:`.video` and :mod:`.sprites`.
 """
 
 from .job import (

@@ -20,13 +20,15 @@ from ..limits import FPS, FRAMES, SIDE, TIME, TIMES, TURNS, Range
 from ..render import COLORS
 
 __all__ = [
-    "FORMATS", "IMAGE_FORMATS", "FRAME_FORMATS", "DIR_FORMATS", "JSON_NAME",
+    "FORMATS", "IMAGE_FORMATS", "FRAME_FORMATS", "DIR_FORMATS", "JSON_NAME", "TRANSPARENT_FORMATS", "sprite_json_path",
     "ExportError", "ExportOptionError", "ExportCancelled", "ExportJob",
     "format_for_path", "frame_times", "validate_job", "target_path", "time_range", "too_many_frames",
 ]
 
-FORMATS = ("gif", "mp4", "png", "obj", "txt", "json")
-IMAGE_FORMATS = ("gif", "mp4", "png")
+FORMATS = ("gif", "mp4", "png", "obj", "txt", "json", "apng", "webm", "sprites")
+IMAGE_FORMATS = ("gif", "mp4", "png", "apng", "webm", "sprites")
+#: The picture formats drawn on a transparent background (the others stay opaque, on white).
+TRANSPARENT_FORMATS = ("apng", "webm", "sprites")
 DIR_FORMATS = ("png", "obj", "txt")
 FRAME_FORMATS = tuple(f for f in FORMATS if f not in IMAGE_FORMATS)
 JSON_NAME = "frames.json"
@@ -142,9 +144,9 @@ def format_for_path(path):
 
     Returns
     -------
-    {"gif", "mp4", "png"}
-        ``.gif`` and ``.mp4`` files; a directory or a name without a
-        suffix means PNG frames in that directory.
+    {"gif", "mp4", "apng", "webm", "png"}
+        ``.gif``, ``.mp4``, ``.apng`` and ``.webm`` files; a directory or a
+        name without a suffix means PNG frames in that directory.
 
     Raises
     ------
@@ -153,13 +155,13 @@ def format_for_path(path):
     """
     path = Path(path)
     suffix = path.suffix.lower()
-    if suffix in (".gif", ".mp4"):
+    if suffix in (".gif", ".mp4", ".apng", ".webm"):
         return suffix[1:]
     if path.is_dir() or not suffix:
         return "png"
     raise ExportOptionError(
-        "out", f"{path}: unsupported output type {suffix!r}; expected a .gif or .mp4 file, or a directory "
-        f"for PNG frames"
+        "out", f"{path}: unsupported output type {suffix!r}; expected a .gif, .mp4, .apng or .webm file, or a "
+        f"directory for PNG frames"
     )
 
 
@@ -227,10 +229,17 @@ def validate_job(job):
         check_dir_target(out.parent)
     else:
         check_file_target(out)
+    if job.format == "sprites":  # and its frames' rectangles beside it
+        check_file_target(sprite_json_path(out))
+
+
+def sprite_json_path(out):
+    """The JSON file beside a sprite sheet ``out``: ``sheet.png`` -> ``sheet.json``."""
+    return Path(out).with_suffix(".json")
 
 
 #: The file name ending each file format needs.
-FILE_SUFFIXES = {"gif": ".gif", "mp4": ".mp4", "json": ".json"}
+FILE_SUFFIXES = {"gif": ".gif", "mp4": ".mp4", "json": ".json", "apng": ".apng", "webm": ".webm", "sprites": ".png"}
 
 
 def _check_suffix(fmt, out, sheet):
@@ -240,7 +249,7 @@ def _check_suffix(fmt, out, sheet):
     if wanted is not None and suffix != wanted:
         raise ExportOptionError("out", f"{display_path(out)}: a {fmt} export is written as a {wanted} file, "
                                 f"got {'no extension' if not suffix else repr(out.suffix)}")
-    if wanted is None and suffix in (*FILE_SUFFIXES.values(), *((".png",) if fmt != "png" else ())):
+    if wanted is None and suffix in {*FILE_SUFFIXES.values(), ".png"} - ({".png"} if fmt == "png" else set()):
         raise ExportOptionError("out", f"{display_path(out)}: {fmt} frames are written into a folder; "
                                 f"a name ending in {out.suffix} says another format")
 

@@ -19,12 +19,17 @@ from ..colors import ColorScale, frame_extents
 from ..limits import FRAMES
 from ..render import FrameRenderer, bounds_of, contact_sheet
 from .blocks import frame_stream
-from .job import (IMAGE_FORMATS, ExportCancelled, ExportOptionError, frame_times, target_path, too_many_frames,
-                  validate_job)
+from .job import (IMAGE_FORMATS, TRANSPARENT_FORMATS, ExportCancelled, ExportOptionError, frame_times, target_path,
+                  too_many_frames, validate_job)
+from .sprites import check_sprite_sheet
 from .writers import WRITERS
 
 __all__ = ["export_animation", "make_interpolator"]
 
+
+
+#: The formats written after the last frame (a stage of its own in the progress: "encoding").
+ENCODED = ("gif", "mp4", "apng", "webm", "sprites")
 
 
 def make_interpolator(mesh, Q, method="arap", anchor=None, weights="uniform", turns=0):
@@ -123,7 +128,9 @@ def export_animation(job, progress=None, cancelled=None, blocked=True):
             job = dataclasses.replace(job, frames=_scene_frames(job, interps[0]))
     times = _frame_times(job, interps[0] if job.scene is not None else None)
     stage = getattr(progress, "stage", None)
-    steps = _Steps(len(times), progress, cancelled, stage, encodes=job.times is None and job.format in ("gif", "mp4"))
+    steps = _Steps(len(times), progress, cancelled, stage, encodes=job.times is None and job.format in ENCODED)
+    if job.format == "sprites":  # an atlas too large is refused before any work
+        check_sprite_sheet(len(times), (job.size[0] * len(methods), job.size[1]))
     steps.check()
     if job.scene is None:
         interps = [make_interpolator(job.mesh, job.Q, m, job.anchor, job.weights, job.turns) for m in methods]
@@ -248,7 +255,7 @@ def _renderer(job, interps, times, steps, sheet=False, blocked=True):
     renderer = FrameRenderer(
         job.mesh.faces, box, size, panels=1 if sheet else len(interps), scale=scale,
         outlines=poses if job.onion else (), legend=legend and not sheet, wireframe=job.wireframe,
-        texture=job.texture,
+        texture=job.texture, transparent=job.format in TRANSPARENT_FORMATS,
     )
     return renderer, legend
 
