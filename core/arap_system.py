@@ -26,11 +26,11 @@ from .errors import ArrayError, ConditionWarning, OptionError
 from .geometry import singular_values_2x2
 from .ideal import RestTriangles
 from .options import check_choice, is_integer
-from .solvers import factor
+from .solvers import AUTO_CHOLESPY_MIN, factor
 from .system import hat_gradients, normal_matrix
 
 __all__ = ["ARAPSystem", "check_arap_options", "free_cpus", "WEIGHTS", "THREADS", "PARALLEL_MIN_TRIANGLES",
-           "CONDITION_WARN", "CONDITION_NAMES", "FRAME_BLOCK", "as_times", "frame_blocks"]
+           "CONDITION_WARN", "CONDITION_NAMES", "FRAME_BLOCK", "as_times", "frame_blocks", "solves_in_blocks"]
 
 #: The resolved anchor of a solver: an ``AnchorSnapshot``, or a sequence's ``SequenceAnchor``.
 SnapshotT = TypeVar("SnapshotT", bound=AnchorWeights)
@@ -49,10 +49,10 @@ PARALLEL_MIN_TRIANGLES = 50_000
 CONDITION_WARN = 1e11
 #: Worst triangles a ConditionWarning names.
 CONDITION_NAMES = 3
-#: Frames whose systems ``frames(times)`` solves together, in one multi-column solve: the
-#: factor is read once for all of them (``benchmarks/bench_export.py``: from 10k to 130k
-#: triangles a frame's solve costs about 0.55x a lone one at 4 to 8 columns pairs, and more
-#: again beyond 8, where the right-hand sides leave the cache).
+#: Frames whose systems ``frames(times)`` solves together, in one multi-column cholespy solve:
+#: CHOLMOD reads its factor once for all of them. ``benchmarks/bench_export.py`` (docs/performance.md):
+#: from 10k to 129k triangles a frame's solve costs about half a lone one's with 2 to 8 frames a
+#: block, and more again from 16 on, where the right-hand sides no longer fit in the cache.
 FRAME_BLOCK = 8
 
 
@@ -70,6 +70,14 @@ def as_times(times: object) -> list[object]:
         return list(times)
     shape = f"an array of shape {times.shape}" if isinstance(times, np.ndarray) else repr(times)
     raise ArrayError(f"times must be a 1-D sequence of times, got {shape}")
+
+
+def solves_in_blocks(solver: str, unknowns: int) -> bool:
+    """Whether :func:`core.solvers.factor` with this ``solver`` and this many unknowns makes a factorization
+    that solves many frames at once faster than one by one: cholespy's does; SuperLU's multi-column solve
+    (BLAS level 3) was from 0.6x to 6x the time of the same frames one by one on a shared two-core machine,
+    so with it frames are solved one at a time (and are then those of ``at`` bit for bit)."""
+    return solver == "cholespy" or (solver == "auto" and unknowns >= AUTO_CHOLESPY_MIN)
 
 
 def frame_blocks(items: Sequence[T], size: int = FRAME_BLOCK) -> list[Sequence[T]]:
@@ -156,6 +164,7 @@ class ARAPSystem(Generic[SnapshotT]):
         Gx, Gy = hat_gradients(rest.start_inverse)
         N = normal_matrix(n, F, Gx, Gy, w, self._held)
         self._factor = factor(N, solver, lower=True)
+        self._block = FRAME_BLOCK if solves_in_blocks(solver, n) else 1
         self.condition = self._estimate_condition(N, rest.scale)
         del N
         self._warn_if_ill_conditioned(rest.start_inverse)
@@ -280,9 +289,10 @@ class ARAPSystem(Generic[SnapshotT]):
 
     def _solve_blocks(self, out: FloatArray, frames: Sequence[tuple[int, T]], rhs: Callable[[T], ComplexArray],
                       finish: Callable[[FloatArray, T], FloatArray]) -> None:
-        """Solve frames ``FRAME_BLOCK`` at a time: ``out[j] = finish(X, arg)`` for each ``(j, arg)`` of
-        ``frames``, X the solution of ``rhs(arg)`` (the one-frame path's right-hand side and finish)."""
-        for block in frame_blocks(frames):
+        """Solve frames ``FRAME_BLOCK`` at a time (one at a time where the solver does not gain from more,
+        :func:`solves_in_blocks`): ``out[j] = finish(X, arg)`` for each ``(j, arg)`` of ``frames``, X the
+        solution of ``rhs(arg)`` (the one-frame path's right-hand side and finish)."""
+        for block in frame_blocks(frames, self._block):
             B = np.empty((len(self.P), len(block)), np.complex128)
             for c, (_, arg) in enumerate(block):
                 B[:, c] = rhs(arg)

@@ -385,9 +385,10 @@ class ARAPInterpolator(ARAPSystem[AnchorSnapshot], _Interpolator):
         return self._frame(t, self._anchoring_for(anchor))
 
     def frames(self, times: ArrayLike, anchor: Anchor | Sequence[int] | None = None) -> np.ndarray:
-        """Vertex positions at several times, the systems of ``FRAME_BLOCK`` frames solved together.
+        """Vertex positions at several times, ``FRAME_BLOCK`` frames a solve where the solver gains from it.
 
-        ``frames(times)[j]`` equals ``at(times[j])`` (within rounding, about
+        ``frames(times)[j]`` equals ``at(times[j])``: bit for bit with
+        SuperLU (one frame a solve), within rounding with cholespy (about
         1e-16 of the mesh size: the same right-hand sides, solved in one
         multi-column solve); at t = 0 and 1 it is P and Q exactly. ``times``
         is a (k,) array_like of float, ``anchor`` as in :meth:`at`; returns a

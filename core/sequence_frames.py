@@ -2,7 +2,8 @@
 
 A mixin of :class:`core.keyframes.KeyframeInterpolator`. ``frames(times)``
 computes each frame's right-hand side as ``at`` does and solves the systems
-of ``FRAME_BLOCK`` frames in one multi-column solve
+of ``FRAME_BLOCK`` frames in one multi-column solve where the solver gains
+from it
 (:meth:`core.arap_system.ARAPSystem._solve_blocks`); at a key's time a frame
 is that key's pose, bit for bit, in both.
 """
@@ -85,9 +86,11 @@ class SequenceFrames:
     def frames(self, times: ArrayLike, anchor: Anchor | Sequence[int] | None = None) -> np.ndarray:
         """Vertex positions at several times: ``frames(times)[j]`` equals ``at(times[j], anchor)``.
 
-        ARAP frames are solved ``FRAME_BLOCK`` at a time in one multi-column
-        solve, so they may differ from :meth:`at`'s by rounding (about 1e-16
-        of the mesh size); at a key's time a frame is its pose exactly.
+        With cholespy, ARAP frames are solved ``FRAME_BLOCK`` at a time in one
+        multi-column solve, so they may differ from :meth:`at`'s by rounding
+        (about 1e-16 of the mesh size); with SuperLU they are solved one at a
+        time, bit for bit :meth:`at`'s. At a key's time a frame is its pose
+        exactly.
 
         Parameters
         ----------

@@ -1,8 +1,10 @@
 """Frames in blocks: ``frames(times)`` of every interpolator equals ``at(t)`` frame by frame.
 
-ARAP frames are solved FRAME_BLOCK at a time in one multi-column solve, so
-they may differ from the one-frame path by rounding (1e-12 of the mesh size
-allowed); at t = 0, t = 1 and key times they are the input poses exactly.
+With cholespy, ARAP frames are solved FRAME_BLOCK at a time in one
+multi-column solve, so they may differ from the one-frame path by rounding
+(1e-12 of the mesh size allowed); SuperLU solves them one at a time, bit for
+bit those of ``at``; at t = 0, t = 1 and key times they are the input poses
+exactly.
 """
 
 from __future__ import annotations
@@ -11,9 +13,11 @@ import math
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 from shapeinterp.core import ARAPInterpolator, ArrayError, LinearInterpolator
-from shapeinterp.core.arap_system import FRAME_BLOCK
+from shapeinterp.core.arap_system import FRAME_BLOCK, solves_in_blocks
+from shapeinterp.core.solvers import AUTO_CHOLESPY_MIN, factor
 from shapeinterp.core.keyframes import KeyframeInterpolator
 
 from .meshgen import grid_mesh, smooth_pose, union
@@ -96,6 +100,25 @@ def test_one_multi_column_solve_per_block(grid):
     assert inner % FRAME_BLOCK  # a last, shorter block
     assert counting.columns == [2 * FRAME_BLOCK] * (inner // FRAME_BLOCK) + [2 * (inner % FRAME_BLOCK)]
     assert len(counting.columns) == math.ceil(inner / FRAME_BLOCK)
+
+
+@pytest.mark.parametrize("solver", ["splu", "auto"])
+def test_superlu_solves_one_frame_at_a_time_bit_for_bit(grid, solver):
+    P, F, (Q, _, _) = grid
+    arap = ARAPInterpolator(P, Q, F, solver=solver, anchor="centroid")
+    assert not solves_in_blocks(solver, len(P)) and type(arap._factor).__name__ == "_Splu"
+    arap._factor = counting = _Counting(arap._factor)
+    frames = arap.frames(TIMES)
+    assert counting.columns == [2] * sum(t not in (0.0, 1.0) for t in TIMES)
+    for X, t in zip(frames, TIMES):
+        assert np.array_equal(X, arap.at(t)), t
+
+
+def test_solves_in_blocks_names_the_factorization_auto_makes():
+    assert solves_in_blocks("cholespy", 10) and not solves_in_blocks("splu", 10 ** 6)
+    assert solves_in_blocks("auto", AUTO_CHOLESPY_MIN) and not solves_in_blocks("auto", AUTO_CHOLESPY_MIN - 1)
+    assert factor(sp.eye(AUTO_CHOLESPY_MIN, format="coo"), "auto").__class__.__name__ == "_Cholespy"
+    assert factor(sp.eye(AUTO_CHOLESPY_MIN - 1, format="coo"), "auto").__class__.__name__ == "_Splu"
 
 
 def test_linear_frames_are_its_frames_bit_for_bit(grid):
