@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
 import shutil
 import sys
 import tempfile
@@ -176,7 +177,9 @@ def bench_exports(args, tmp):
 def markdown(blocks, exports, info, command, rounds, quick=False):
     from shapeinterp.core.arap_system import FRAME_BLOCK
 
-    lines = [f"Command: `{command}`", "", machine_line(info), "",
+    load = f" Load average when it started: {info['load']:.1f} (other processes slow absolute times)." \
+        if info.get("load") is not None else ""
+    lines = [f"Command: `{command}`", "", machine_line(info) + load, "",
              "Solve per frame of one multi-column solve of k frames (the disc of `benchmarks/bench_export.py`; "
              f"the best of {max(rounds, 5)} rounds), and against k = 1; `FRAME_BLOCK` = {FRAME_BLOCK} (used with "
              "cholespy; SuperLU solves one frame at a time):", "",
@@ -243,6 +246,7 @@ def main(argv=None):
     solve_sizes = parse_sizes("2k,10k") if args.quick else parse_sizes(args.solve_sizes)
     command = command_line(__file__)
     info = machine()
+    info["load"] = os.getloadavg()[0] if hasattr(os, "getloadavg") else None
     tmp = Path(tempfile.mkdtemp(prefix="bench_export_"))
     try:
         print("solve by block size", file=sys.stderr, flush=True)
