@@ -22,18 +22,19 @@ import scipy.sparse as sp
 
 from .anchor import Anchor, AnchorWeights, resolve_anchor
 from .arraytypes import ComplexArray, FloatArray, IntArray
-from .errors import ConditionWarning, OptionError
+from .errors import ArrayError, ConditionWarning, OptionError
 from .geometry import singular_values_2x2
 from .ideal import RestTriangles
 from .options import check_choice, is_integer
-from .solvers import factor
+from .solvers import AUTO_CHOLESPY_MIN, factor
 from .system import hat_gradients, normal_matrix
 
 __all__ = ["ARAPSystem", "check_arap_options", "free_cpus", "WEIGHTS", "THREADS", "PARALLEL_MIN_TRIANGLES",
-           "CONDITION_WARN", "CONDITION_NAMES"]
+           "CONDITION_WARN", "CONDITION_NAMES", "FRAME_BLOCK", "as_times", "frame_blocks", "solves_in_blocks"]
 
 #: The resolved anchor of a solver: an ``AnchorSnapshot``, or a sequence's ``SequenceAnchor``.
 SnapshotT = TypeVar("SnapshotT", bound=AnchorWeights)
+T = TypeVar("T")
 
 #: Triangle weights of the ARAP energy.
 WEIGHTS = ("uniform", "area")
@@ -48,6 +49,40 @@ PARALLEL_MIN_TRIANGLES = 50_000
 CONDITION_WARN = 1e11
 #: Worst triangles a ConditionWarning names.
 CONDITION_NAMES = 3
+#: Frames whose systems ``frames(times)`` solves together, in one multi-column cholespy solve:
+#: CHOLMOD reads its factor once for all of them. ``benchmarks/bench_export.py`` (docs/performance.md):
+#: from 10k to 129k triangles a frame's solve costs about half a lone one's with 2 to 8 frames a
+#: block, and more again from 16 on, where the right-hand sides no longer fit in the cache.
+FRAME_BLOCK = 8
+
+
+def as_times(times: object) -> list[object]:
+    """The times of a ``frames(times)`` call as a list, each still to be checked by the interpolator.
+
+    Raises
+    ------
+    ArrayError
+        Not a 1-D sequence (a list, tuple or 1-D array).
+    """
+    if isinstance(times, np.ndarray) and times.ndim == 1:
+        return list(times)
+    if isinstance(times, (list, tuple, range)):
+        return list(times)
+    shape = f"an array of shape {times.shape}" if isinstance(times, np.ndarray) else repr(times)
+    raise ArrayError(f"times must be a 1-D sequence of times, got {shape}")
+
+
+def solves_in_blocks(solver: str, unknowns: int) -> bool:
+    """Whether :func:`core.solvers.factor` with this ``solver`` and this many unknowns makes a factorization
+    that solves many frames at once faster than one by one: cholespy's does; SuperLU's multi-column solve
+    (BLAS level 3) was from 0.6x to 6x the time of the same frames one by one on a shared two-core machine,
+    so with it frames are solved one at a time (and are then those of ``at`` bit for bit)."""
+    return solver == "cholespy" or (solver == "auto" and unknowns >= AUTO_CHOLESPY_MIN)
+
+
+def frame_blocks(items: Sequence[T], size: int = FRAME_BLOCK) -> list[Sequence[T]]:
+    """``items`` cut into consecutive blocks of at most ``size``."""
+    return [items[i:i + size] for i in range(0, len(items), size)]
 
 
 def free_cpus() -> int:
@@ -129,6 +164,7 @@ class ARAPSystem(Generic[SnapshotT]):
         Gx, Gy = hat_gradients(rest.start_inverse)
         N = normal_matrix(n, F, Gx, Gy, w, self._held)
         self._factor = factor(N, solver, lower=True)
+        self._block = FRAME_BLOCK if solves_in_blocks(solver, n) else 1
         self.condition = self._estimate_condition(N, rest.scale)
         del N
         self._warn_if_ill_conditioned(rest.start_inverse)
@@ -232,9 +268,37 @@ class ARAPSystem(Generic[SnapshotT]):
         return out
 
     def _solve_system(self, b: ComplexArray) -> FloatArray:
-        """(n, 2) float64: the solution of one complex right-hand side, held vertices at 0 (b is changed)."""
+        """(n, 2) float64, C order: the solution of one complex right-hand side, held vertices at 0 (b is
+        changed). C order whatever the solver gives (SuperLU: Fortran), as :meth:`_solve_systems` gives:
+        the anchor's weighted sums of a frame then round alike in both (BLAS sums by memory order)."""
         b[self._held] = 0.0
-        return self._factor.solve(b.view(np.float64).reshape(len(self.P), 2))
+        return np.ascontiguousarray(self._factor.solve(b.view(np.float64).reshape(len(self.P), 2)))
+
+    def _solve_systems(self, B: ComplexArray) -> list[FloatArray]:
+        """k (n, 2) float64 arrays: the solutions of k complex right-hand sides, the columns of the
+        C-ordered (n, k) B, in one multi-column solve; held vertices at 0 (B is changed).
+
+        Each solution is a new C-ordered array of its own, as
+        :meth:`_solve_system`'s is: what is done with it next (the anchor's
+        weighted sums) then rounds as it does for a frame solved alone.
+        """
+        B[self._held] = 0.0
+        n, k = B.shape
+        X = self._factor.solve(B.view(np.float64)).reshape(n, k, 2)  # frame j: columns 2 j, 2 j + 1
+        return [np.ascontiguousarray(X[:, j]) for j in range(k)]
+
+    def _solve_blocks(self, out: FloatArray, frames: Sequence[tuple[int, T]], rhs: Callable[[T], ComplexArray],
+                      finish: Callable[[FloatArray, T], FloatArray]) -> None:
+        """Solve frames ``FRAME_BLOCK`` at a time (one at a time where the solver does not gain from more,
+        :func:`solves_in_blocks`): ``out[j] = finish(X, arg)`` for each ``(j, arg)`` of ``frames``, X the
+        solution of ``rhs(arg)`` (the one-frame path's right-hand side and finish)."""
+        for block in frame_blocks(frames, self._block):
+            B = np.empty((len(self.P), len(block)), np.complex128)
+            for c, (_, arg) in enumerate(block):
+                B[:, c] = rhs(arg)
+            X = self._solve_systems(B)
+            for c, (j, arg) in enumerate(block):
+                out[j] = finish(X[c], arg)
 
     def _translate(self, X: FloatArray, a: AnchorWeights, target: FloatArray) -> FloatArray:
         """Move each component of a solved frame X so that its anchor point (by

@@ -7,24 +7,31 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from contextlib import closing
 
 import numpy as np
 
-from ...core import METHOD_LABELS, METHODS, ARAPInterpolator, LinearInterpolator, OptionError
+from ...core import METHODS, ARAPInterpolator, LinearInterpolator, OptionError
 from ...core.keyframes import frame_count
 from ...core.options import check_choice
 from ..atomic import atomic_file
 from ..colors import ColorScale, frame_extents
 from ..ghosts import ghost_indices, ghost_reach
 from ..limits import FRAMES
-from ..render import FrameRenderer, Panel, bounds_of, contact_sheet
-from .job import (IMAGE_FORMATS, ExportCancelled, ExportOptionError, frame_times, target_path, too_many_frames,
-                  validate_job)
+from ..render import FrameRenderer, bounds_of, contact_sheet
+from .blocks import frame_stream
 from .gltf import write_gltf
+from .job import (IMAGE_FORMATS, TRANSPARENT_FORMATS, ExportCancelled, ExportOptionError, frame_times, target_path,
+                  too_many_frames, validate_job)
+from .sprites import check_sprite_sheet
 from .writers import WRITERS
 
 __all__ = ["export_animation", "make_interpolator"]
 
+
+
+#: The formats written after the last frame (a stage of its own in the progress: "encoding").
+ENCODED = ("gif", "mp4", "apng", "webm", "sprites")
 
 
 def make_interpolator(mesh, Q, method="arap", anchor=None, weights="uniform", turns=0):
@@ -85,7 +92,7 @@ class _Steps:
             self._stage("encoding")
 
 
-def export_animation(job, progress=None, cancelled=None):
+def export_animation(job, progress=None, cancelled=None, blocked=True):
     """Write the frames of an interpolation as ``job`` describes.
 
     Parameters
@@ -99,6 +106,10 @@ def export_animation(job, progress=None, cancelled=None):
         ``progress.sampled(summary)`` (an :class:`app.export.gltf.GltfSummary`).
     cancelled : callable, optional
         ``cancelled() -> bool``, polled between frames.
+    blocked : bool
+        Compute the frames in blocks ahead of the writer
+        (:func:`.blocks.frame_stream`); False: one at a time (the same
+        frames within rounding; the baseline of ``benchmarks/bench_export.py``).
 
     Returns
     -------
@@ -120,7 +131,9 @@ def export_animation(job, progress=None, cancelled=None):
             job = dataclasses.replace(job, frames=_scene_frames(job, interps[0]))
     times = _frame_times(job, interps[0] if job.scene is not None else None)
     stage = getattr(progress, "stage", None)
-    steps = _Steps(len(times), progress, cancelled, stage, encodes=job.times is None and job.format in ("gif", "mp4"))
+    steps = _Steps(len(times), progress, cancelled, stage, encodes=job.times is None and job.format in ENCODED)
+    if job.format == "sprites":  # an atlas too large is refused before any work
+        check_sprite_sheet(len(times), (job.size[0] * len(methods), job.size[1]))
     steps.check()
     if job.scene is None:
         interps = [make_interpolator(job.mesh, job.Q, m, job.anchor, job.weights, job.turns) for m in methods]
@@ -135,13 +148,14 @@ def export_animation(job, progress=None, cancelled=None):
         if hasattr(progress, "sampled"):  # the command line prints it
             progress.sampled(summary)
     elif job.format in IMAGE_FORMATS:
-        renderer, _ = _renderer(job, interps, times, steps)
+        renderer, _ = _renderer(job, interps, times, steps, blocked=blocked)
         ghosts = (job.ghosts, job.ghost_spacing) if job.onion else (0, 1)
-        images = (renderer.render(panels, t) for t, panels in _panels(interps, times, *ghosts))
-        WRITERS[job.format](target, images, job, steps)
+        with closing(frame_stream(interps, times, True, blocked)) as stream:  # its producer stops with the writer
+            images = (renderer.render(panels, t) for t, panels in _ghosted(stream, len(times), *ghosts))
+            WRITERS[job.format](target, images, job, steps)
     else:
-        frames = ((float(t), interps[0].at(t)) for t in times)
-        WRITERS[job.format](target, frames, job, steps)
+        with closing(frame_stream(interps[:1], times, blocked=blocked)) as stream:
+            WRITERS[job.format](target, ((t, X[0]) for t, X in stream), job, steps)
     return target
 
 
@@ -179,32 +193,36 @@ def _key_poses(job):
     return [job.mesh.vertices, np.asarray(job.Q, dtype=np.float64)]
 
 
-def _panels(interps, times, ghosts=0, spacing=1):
-    """Yield ``(t, [Panel, ...])`` for each time, one panel per interpolator.
+def _ghosted(stream, frames, ghosts=0, spacing=1):
+    """Yield the ``(t, panels)`` of ``stream`` with each panel's onion-skin ghosts.
 
-    With ``ghosts``, each panel carries the onion skin's ghosts of its
-    method, ``ghosts`` frames of ``times`` on each side ``spacing`` apart
-    (:func:`app.ghosts.ghost_indices`, the canvas's rule); the frames
-    within their reach are kept, so each is solved once.
+    Each panel gets the ghosts of its method, ``ghosts`` frames of the
+    ``frames`` on each side ``spacing`` apart (:func:`app.ghosts.ghost_indices`,
+    the canvas's rule). A frame is yielded once the farthest ghost after it
+    has arrived, and only the frames within the ghosts' reach are kept.
     """
+    if not ghosts:
+        yield from stream
+        return
     reach = ghost_reach(ghosts, spacing)
-    solved = [{} for _ in interps]  # per method: frame index -> positions, within reach of the frame drawn
+    kept = {}  # frame index -> (t, panels)
 
-    def at(m, i):
-        if i not in solved[m]:
-            solved[m][i] = interps[m].at(times[i])
-        return solved[m][i]
+    def ghosted(j):
+        t, panels = kept[j]
+        around = ghost_indices(j, frames, ghosts, spacing)
+        return t, [dataclasses.replace(p, ghosts=tuple((kept[i][1][m].vertices, fade)
+                                                       for i, fade in around if i in kept))
+                   for m, p in enumerate(panels)]
 
-    for j, t in enumerate(times):
-        for kept in solved:
-            for i in [i for i in kept if i < j - reach]:
-                del kept[i]
-        panels = []
-        for m, interp in enumerate(interps):
-            X = at(m, j)
-            around = tuple((at(m, i), fade) for i, fade in ghost_indices(j, len(times), ghosts, spacing))
-            panels.append(Panel(X, METHOD_LABELS[interp.method], interp.distortion(X, t), around))
-        yield float(t), panels
+    shown = seen = 0
+    for seen, item in enumerate(stream, 1):
+        kept[seen - 1] = item
+        while shown < seen - reach:  # every ghost after frame `shown` has arrived
+            yield ghosted(shown)
+            shown += 1
+            kept.pop(shown - 1 - reach, None)  # the next frame's farthest ghost before it is `shown - reach`
+    for j in range(shown, seen):  # the last frames: their ghosts after them run past the end
+        yield ghosted(j)
 
 
 def sheet_columns(pictures, rows=1):
@@ -236,8 +254,8 @@ def sheet_columns(pictures, rows=1):
 def _write_sheet(target, job, interps, times, steps):
     """One PNG of the frames at ``times``, each labelled with its method and t, one color bar under them."""
     renderer, legend = _renderer(job, interps, times, steps, sheet=True)
-    cells = [[renderer.render([panel], t) for panel in panels] for t, panels in _steps_of(_panels(interps, times),
-                                                                                        steps)]
+    with closing(frame_stream(interps, times, panels=True)) as stream:
+        cells = [[renderer.render([panel], t) for panel in panels] for t, panels in _steps_of(stream, steps)]
     pictures = [cells[c][r] for r in range(len(interps)) for c in range(len(times))]
     columns = sheet_columns(len(times), len(interps))
     strip = renderer.legend_strip(columns * renderer.size[0]) if legend else None
@@ -253,7 +271,7 @@ def _steps_of(items, steps):
         steps.step()
 
 
-def _renderer(job, interps, times, steps, sheet=False):
+def _renderer(job, interps, times, steps, sheet=False, blocked=True):
     """A renderer whose view and color scale fit every frame of the job, and whether a legend is wanted.
 
     With ``sheet`` the renderer draws no legend itself (the contact sheet
@@ -262,14 +280,15 @@ def _renderer(job, interps, times, steps, sheet=False):
     poses = _key_poses(job)
     box = bounds_of(poses)
     extents, peaks, inverted = [], [], False
-    for _, panels in _panels(interps, times):
-        box = bounds_of([box[:2][None], box[2:][None]] + [p.vertices for p in panels])
-        for p in panels:
-            extent, peak = frame_extents(job.color, p.distortion)
-            extents.append(extent)
-            peaks.append(peak)
-            inverted = inverted or bool(p.distortion.inverted.any())
-        steps.check()
+    with closing(frame_stream(interps, times, panels=True, blocked=blocked)) as stream:
+        for _, panels in stream:
+            box = bounds_of([box[:2][None], box[2:][None]] + [p.vertices for p in panels])
+            for p in panels:
+                extent, peak = frame_extents(job.color, p.distortion)
+                extents.append(extent)
+                peaks.append(peak)
+                inverted = inverted or bool(p.distortion.inverted.any())
+            steps.check()
     size = tuple(int(v) for v in job.size)
     scale = job.scale if job.scale is not None and job.scale.color == job.color else \
         ColorScale.fitted(job.color, extents, peaks)
@@ -277,7 +296,7 @@ def _renderer(job, interps, times, steps, sheet=False):
     renderer = FrameRenderer(
         job.mesh.faces, box, size, panels=1 if sheet else len(interps), scale=scale,
         outlines=poses if job.onion else (), legend=legend and not sheet, wireframe=job.wireframe,
-        texture=job.texture,
+        texture=job.texture, transparent=job.format in TRANSPARENT_FORMATS,
     )
     return renderer, legend
 
