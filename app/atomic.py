@@ -8,7 +8,8 @@ exception, including :class:`KeyboardInterrupt` (and the termination
 signals the command line turns into one), the temporaries are removed and
 the target holds either its old content or, when the interruption came
 after the move, the new one; :func:`output_state` tells which. A failure
-to write (a full disk, a failing encoder) is a :class:`WriteError`.
+to write (a full disk, a failing encoder, a directory that takes no new
+file, such as a read-only one or /proc) is a :class:`WriteError`.
 
 Temporaries of a run that was killed (``kill -9``, a crash, a power cut)
 are removed by the next run writing to the same target, once their
@@ -237,6 +238,15 @@ def _remove(path: str | os.PathLike[str]) -> None:
             os.unlink(path)
 
 
+def _no_temp(exc: OSError, target: Path, kind: str) -> WriteError:
+    """The :class:`WriteError` of a directory that takes no new file (read-only, /proc, gone since the check)."""
+    where = display_path(target.parent) if str(target.parent) else "."
+    error = WriteError(f"{display_path(target)}: cannot write it: cannot create a {kind} in {where} "
+                       f"({exc.strerror or exc})")
+    _note(error, "old" if os.path.lexists(target) else "none")
+    return error
+
+
 def _new_temp_file(target: Path) -> Path:
     for _ in range(_TRIES):
         path = _temp_name(target, target.suffix)
@@ -244,6 +254,8 @@ def _new_temp_file(target: Path) -> Path:
             os.close(os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
         except FileExistsError:
             continue
+        except OSError as exc:
+            raise _no_temp(exc, target, "file") from exc
         return path
     raise OutputError(f"{target}: cannot create a temporary file beside it")
 
@@ -255,6 +267,8 @@ def _new_temp_dir(target: Path) -> Path:
             os.mkdir(path, 0o777)
         except FileExistsError:
             continue
+        except OSError as exc:
+            raise _no_temp(exc, target, "directory") from exc
         return path
     raise OutputError(f"{target}: cannot create a temporary directory beside it")
 
@@ -287,7 +301,8 @@ def atomic_file(target: str | os.PathLike[str]) -> Iterator[Path]:
     Raises
     ------
     WriteError
-        Writing failed (an :class:`OSError` inside the block, e.g. a full disk).
+        Writing failed (an :class:`OSError` inside the block, e.g. a full disk),
+        or no temporary file can be created beside ``target``.
 
     Examples
     --------
@@ -327,7 +342,8 @@ def atomic_dir(target: str | os.PathLike[str]) -> Iterator[Path]:
     Raises
     ------
     WriteError
-        Writing failed (an :class:`OSError` inside the block, e.g. a full disk).
+        Writing failed (an :class:`OSError` inside the block, e.g. a full disk),
+        or no temporary directory can be created beside ``target``.
     """
     target = Path(target)
     remove_stale(target)
