@@ -48,7 +48,7 @@ def build_parsers() -> tuple[ArgumentParser, ArgumentParser]:
     epilog = (
         "commands:\n  info MESH POSE      counts, mirroring, rotation and distortion summary\n"
         "  render MESH POSE    animation as GIF, MP4 or PNG frames\n"
-        "  export MESH POSE    frames as OBJ, keyframe text or JSON\n"
+        "  export MESH POSE    frames as OBJ, keyframe text or JSON, or a glTF 2.0 animation\n"
         "  each also takes a scene file (SCENE.json) or MESH POSE1 POSE2 ... (a sequence of keys)\n"
         "  mesh IMAGE          a textured mesh of a drawing (PNG or SVG)\n"
         f"see '{PROG} COMMAND --help'. Exit codes: 0 ok, 2 bad input or option, 130 interrupted, 1 other error."
