@@ -248,34 +248,81 @@ class ErrorDialog:
 
 
 class HelpOverlay:
-    """A window listing every keyboard shortcut (F1 or ?).
+    """A window listing every keyboard shortcut (F1 or ?), fitted to the window.
+
+    The shortcuts stand in two pairs of columns (key, action), the first
+    half on the left; long texts wrap, so the list fits a 1280x720 window
+    whole. The overlay opens below the menu bar, centred; it never grows
+    past the window's edges (in a smaller window its content scrolls), and
+    it is fitted again when the window is resized while it shows.
 
     Parameters
     ----------
     state : app.state.AppState
+    line_h : int
+        Height of one widget line: the margin kept free around the overlay
+        (the top one is two, below the menu bar).
+    key_wrap : int
+        Width in pixels at which a key's name wraps.
+    action_wrap : int
+        Widest wrap of an action's text in pixels (narrower in a small window).
     """
 
-    def __init__(self, state):
+    def __init__(self, state, line_h=23, key_wrap=150, action_wrap=420):
         self.state = state
+        self.line_h, self.key_wrap, self.action_wrap = int(line_h), int(key_wrap), int(action_wrap)
         self._shown = None
+        self._fitted = None
         with dpg.window(label="Keyboard shortcuts (F1 / ? / Esc to close)", show=False, autosize=True,
                         no_collapse=True, on_close=lambda *a: state.close_help()) as self.window:
-            with dpg.table(header_row=True, borders_innerH=True, borders_outerV=True):
-                dpg.add_table_column(label="key")
-                dpg.add_table_column(label="action")
-                for key, _, text in SHORTCUTS:
+            with dpg.table(header_row=True, borders_innerH=True, borders_outerV=True, borders_innerV=True,
+                           policy=dpg.mvTable_SizingFixedFit, resizable=False):
+                for _ in range(2):
+                    dpg.add_table_column(label="key")
+                    dpg.add_table_column(label="action")
+                half = (len(SHORTCUTS) + 1) // 2
+                self.keys, self.actions = [], []
+                for row in range(half):
                     with dpg.table_row():
-                        dpg.add_text(key, color=(255, 220, 120, 255))
-                        dpg.add_text(text)
+                        for key, _, text in SHORTCUTS[row::half]:
+                            self.keys.append(dpg.add_text(key, color=(255, 220, 120, 255), wrap=self.key_wrap))
+                            self.actions.append(dpg.add_text(text, wrap=self.action_wrap))
+
+    def fit(self, viewport_w, viewport_h):
+        """(x, y, max_w, max_h, action_wrap): where the overlay goes in a window of this size, and how big it may be.
+
+        Parameters
+        ----------
+        viewport_w, viewport_h : int
+
+        Returns
+        -------
+        tuple of int
+        """
+        margin = self.line_h
+        top = 2 * self.line_h
+        max_w = max(int(viewport_w) - 2 * margin, 4 * margin)
+        max_h = max(int(viewport_h) - top - margin, 4 * margin)
+        chrome = 4 * margin  # the window's and the cells' padding and borders, and a scroll bar
+        wrap = max(min(self.action_wrap, (max_w - 2 * self.key_wrap - chrome) // 2), 4 * margin)
+        width = min(max_w, 2 * (self.key_wrap + wrap) + chrome)
+        return (max((int(viewport_w) - width) // 2, 0), top, max_w, max_h, wrap)
 
     def update(self, viewport_w, viewport_h):
-        """Show or hide the overlay to match the state."""
-        if self.state.help_visible == self._shown:
+        """Show or hide the overlay to match the state; fit it to the window while it shows."""
+        wanted = self.state.help_visible
+        if wanted == self._shown and (not wanted or self._fitted == (viewport_w, viewport_h)):
             return
-        self._shown = self.state.help_visible
-        dpg.configure_item(self.window, show=self._shown, pos=(viewport_w // 4, viewport_h // 8))
-        if self._shown:
+        if wanted:
+            x, y, max_w, max_h, wrap = self.fit(viewport_w, viewport_h)
+            for text in self.actions:
+                dpg.configure_item(text, wrap=wrap)
+            dpg.configure_item(self.window, pos=(x, y), max_size=(max_w, max_h))
+            self._fitted = (viewport_w, viewport_h)
+        dpg.configure_item(self.window, show=wanted)
+        if wanted and not self._shown:
             dpg.focus_item(self.window)
+        self._shown = wanted
 
 
 class ExportDialog:
