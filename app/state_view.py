@@ -126,6 +126,10 @@ class ViewActions:
 
     # ------------------------------------------------------------------ export
 
+    def export_method(self):
+        """str : the method an export starts with, the one the canvas shows: ``"both"`` side by side, else the mode."""
+        return "both" if self.display.side_by_side else self.mode
+
     def export_job(self, out, fmt, method, fps, size, onion):
         """An export of the document as the app shows it: mesh, keys, anchor, frame count, colour, the
         wireframe switched off if it is and, with ``onion``, the onion skin's ghosts the canvas draws

@@ -53,8 +53,11 @@ def test_an_export_from_the_dialog_has_the_app_s_frames_ghosts_and_colours(displ
         app.wait_state(lambda s: s["summaries"], 60, "the summaries")  # the colour scale is complete
         app.command(f"frames {FRAMES}", "mode arap", "t 0.5", "onion 1", "color distortion", "measure deviation")
         app.wait_state(lambda s: s["frames"] == FRAMES and s["onion"] and s["ghosts_shown"] == 4, 10, "the view")
+        app.key("s")  # side by side: the dialog starts with both methods, as the canvas shows them
+        app.wait_state(lambda s: s["side_by_side"], what="side by side")
         app.key("e")
-        app.wait_state(lambda s: s["export_window"]["shown"], what="the export dialog")
+        s = app.wait_state(lambda s: s["export_window"]["shown"], what="the export dialog")
+        assert s["export_window"]["method"] == "both"
         app.command("export_format png")
         out = short_tmp / "fr"
         type_into(app, "export_out", str(out))
@@ -69,7 +72,9 @@ def test_an_export_from_the_dialog_has_the_app_s_frames_ghosts_and_colours(displ
     # the same view without a window: the frames, in the timeline's order, with the canvas's ghosts
     state = AppState(man, *default_files(), frames=FRAMES)
     state.display.set_onion(True)
-    expected = _frames(export_animation(state.export_job(short_tmp / "ref", "png", "both", 30, (640, 640), True)))
+    state.display.set_side_by_side(True)
+    job = state.export_job(short_tmp / "ref", "png", state.export_method(), 30, (640, 640), True)
+    expected = _frames(export_animation(job))
     for index, (got, want) in enumerate(zip(shown, expected)):
         assert got.shape == want.shape == (640, 1280, 3), index
         differ = (np.abs(got - want).max(axis=2) > 24).mean()

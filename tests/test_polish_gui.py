@@ -89,3 +89,26 @@ def test_the_shortcut_overlay_fits_a_1280x720_window_whole(app720, tmp_path):
     assert 0 < x0 and x1 < w - 1 and 0 < y0 and y1 < h - 1, f"the overlay {found['box']} reaches the window's edge"
     app720.key("F1")
     app720.wait_state(lambda s: not s["help"], what="help hidden")
+
+
+def test_the_export_dialog_starts_with_the_canvas_method(app720):
+    def opened(method, what):
+        app720.key("e")
+        s = app720.wait_state(lambda s: s["export_window"]["shown"], what=f"the export dialog {what}")
+        assert s["export_window"]["method"] == method, (what, s["export_window"])
+        return s
+
+    opened("arap", "in ARAP mode")
+    app720.key("Escape")
+    app720.wait_state(lambda s: not s["export_window"]["shown"], what="the dialog closed")
+    app720.key("z")
+    app720.wait_state(lambda s: s["mode"] == "linear", what="linear mode")
+    opened("linear", "in linear mode")
+    app720.key("Escape")
+    app720.wait_state(lambda s: not s["export_window"]["shown"], what="the dialog closed")
+    app720.key("s")
+    app720.wait_state(lambda s: s["side_by_side"], what="side by side")
+    opened("both", "side by side")
+    app720.command("export_format obj")  # one method's positions: the canvas's mode
+    s = app720.wait_state(lambda s: s["export_window"]["methods"] == ["linear", "arap"], what="the obj format")
+    assert s["export_window"]["method"] == "linear"

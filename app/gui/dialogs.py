@@ -354,7 +354,7 @@ class ExportDialog:
                 self.out = dpg.add_input_text(label="output", width=self.width - 11 * self.line_h,
                                               default_value=str(Path.cwd() / "shapeinterp.gif"))
                 self.browse_button = dpg.add_button(label="Browse...", callback=self._browse)
-            self.method = dpg.add_combo(EXPORT_METHODS, default_value="both", label="method")
+            self.method = dpg.add_combo(EXPORT_METHODS, default_value=state.export_method(), label="method")
             with dpg.group() as self.image_options:
                 self.fps = dpg.add_input_float(label="fps", default_value=state.playback.fps, min_value=1,
                                                min_clamped=True, max_value=FPS.high, max_clamped=True, step=1,
@@ -394,17 +394,18 @@ class ExportDialog:
             dpg.configure_item(self.window, show=True, pos=(x, int(1.6 * self.line_h)))
             dpg.focus_item(self.window)
             dpg.set_value(self.onion, self.state.display.onion)  # the onion skin as the canvas shows it
+            dpg.set_value(self.method, self.state.export_method())  # and the method (side by side: both)
             self._apply_format(dpg.get_value(self.format))
         elif not wanted and self._shown:
             dpg.configure_item(self.window, show=False)
         self._shown = wanted
 
     def snapshot(self):
-        """dict : shown, position and size of the window, its progress overlay and the methods offered (tests)."""
+        """dict : shown, place and size of the window, its progress overlay, the methods offered and chosen (tests)."""
         return {"shown": dpg.is_item_shown(self.window), "pos": list(dpg.get_item_pos(self.window)),
                 "size": list(dpg.get_item_rect_size(self.window)),
                 "overlay": dpg.get_item_configuration(self.progress)["overlay"],
-                "methods": list(dpg.get_item_configuration(self.method)["items"]),
+                "methods": list(dpg.get_item_configuration(self.method)["items"]), "method": dpg.get_value(self.method),
                 "image_options": dpg.is_item_shown(self.image_options), "out": dpg.get_value(self.out),
                 "gltf_options": dpg.is_item_shown(self.gltf_options),
                 "browsing": self.browsing(), "message": dpg.get_value(self.message)}
@@ -446,8 +447,8 @@ class ExportDialog:
         dpg.configure_item(self.gltf_options, show=fmt == "gltf")
         methods = EXPORT_METHODS if image else METHODS
         dpg.configure_item(self.method, items=methods)
-        if dpg.get_value(self.method) not in methods:
-            dpg.set_value(self.method, "arap")
+        if dpg.get_value(self.method) not in methods:  # "both" for a format of one method: the canvas's mode
+            dpg.set_value(self.method, self.state.mode)
         dpg.set_value(self.note, "frames, anchor and colors are the app's current ones" if image else
                       "glTF: the mesh and its motion as morph targets, sampled so that a player's blend stays "
                       "within the tolerance; the texture or distortion colours as shown" if fmt == "gltf" else
