@@ -33,6 +33,7 @@ import numpy as np
 import dearpygui.dearpygui as dpg
 
 from ..colors import END_RGB, GHOST_RGB, PLAIN_RGB, START_RGB, color_table
+from ..ghosts import GHOST_ALPHA
 from ..limits import GHOSTS, WIREFRAME_MAX_TRIANGLES
 from ..raster import fill_engine
 from ...core.geometry import signed_areas
@@ -77,7 +78,8 @@ OUTLINE = (40, 40, 40, 255)
 OUTLINE_WIDTH = 2
 ONION_START = (*START_RGB, 110)
 ONION_END = (*END_RGB, 110)
-GHOST = (*GHOST_RGB, 170)
+#: A ghost's outline at full strength: the one opacity the exports use too (:data:`app.ghosts.GHOST_ALPHA`).
+GHOST = (*GHOST_RGB, GHOST_ALPHA)
 #: Ghosts of neighbouring frames on each side of t, at most.
 MAX_GHOSTS = int(GHOSTS.high)
 #: A triangle's fill in texture mode: clear, so the painted image under it shows.
