@@ -126,6 +126,11 @@ class ViewActions:
 
     # ------------------------------------------------------------------ export
 
+    def onion_poses(self):
+        """tuple of (n, 2) arrays : the poses the onion skin outlines, every key's (the first one in the start
+        colour, the others in the end colour), on the canvas and in the exports (:attr:`ExportJob.scene`'s poses)."""
+        return tuple(key.pose for key in self.seq.keys)
+
     def export_method(self):
         """str : the method an export starts with, the one the canvas shows: ``"both"`` side by side, else the mode."""
         return "both" if self.display.side_by_side else self.mode

@@ -112,3 +112,59 @@ def test_the_export_dialog_starts_with_the_canvas_method(app720):
     app720.command("export_format obj")  # one method's positions: the canvas's mode
     s = app720.wait_state(lambda s: s["export_window"]["methods"] == ["linear", "arap"], what="the obj format")
     assert s["export_window"]["method"] == "linear"
+
+
+def _outline_points(pose, loops, app):
+    """Window pixels along the boundary of ``pose`` (its vertices and 3 points on each edge), as a (k, 2) array."""
+    X = [pose[np.append(loop, loop[0])] for loop in loops]
+    X = np.concatenate([a + f * (b - a) for P in X for a, b in [(P[:-1], P[1:])] for f in (0.0, 0.25, 0.5, 0.75)])
+    return np.array([app.world_to_window(p) for p in X])
+
+
+def test_the_canvas_onion_skin_outlines_every_key_as_the_export_does(app720, tmp_path, man):
+    from shapeinterp.app.colors import END_RGB
+    from shapeinterp.app.gui.canvas_math import boundary_loops
+    from shapeinterp.app.loading import default_files
+    from shapeinterp.app.state import AppState
+    from tests.support.gui import BACKGROUND
+    from tests.support.paths import ASSETS
+
+    scene = ASSETS / "wave.json"
+    state = AppState(man, *default_files())
+    state.open_scene(scene)
+    poses = state.onion_poses()
+    assert len(poses) == len(state.seq.keys) > 2
+    job = state.export_job(tmp_path / "x", "png", "arap", 30, (64, 64), True)
+    assert job.onion and len(job.scene.poses) == len(poses)  # the export outlines the scene's poses: these
+    assert all(np.array_equal(a, b) for a, b in zip(job.scene.poses, poses))
+
+    app720.command(f"open_scene {scene}", "t 0", "onion 1")
+    app720.wait_state(lambda s: len(s["keys"]) == len(poses) and s["onion"] and s["t"] == 0.0, 20, "the scene")
+    after_all_input(app720, "the onion skin")
+    after_all_input(app720, "the onion skin")  # (twice: on again)
+    shot = app720.screenshot(tmp_path / "onion.png").astype(int)
+    alpha = 110 / 255  # ONION_END's opacity over the background
+    want = np.array(END_RGB) * alpha + BACKGROUND * (1 - alpha)
+    near_end = np.abs(shot - want).max(axis=2) <= 40
+    loops = boundary_loops(state.mesh.faces)
+    ends = np.concatenate([_outline_points(poses[k], loops, app720) for k in (0, len(poses) - 1)])
+    for k in range(1, len(poses) - 1):
+        points = _outline_points(poses[k], loops, app720)
+        apart = np.min(np.linalg.norm(points[:, None] - ends[None], axis=2), axis=1) > 12
+        assert apart.sum() > 20, f"key {k}'s outline is too near the start's and the end's to tell"
+        found = [near_end[int(y) - 2:int(y) + 3, int(x) - 2:int(x) + 3].any() for x, y in points[apart]]
+        assert np.mean(found) > 0.6, f"key {k}'s outline: {np.mean(found):.0%} of its points drawn"
+
+    # an edit changes the outlines: key 2 (the arm down, no other key's pose) deleted, its outline goes
+    others = np.concatenate([_outline_points(poses[k], loops, app720) for k in range(len(poses)) if k != 2])
+    points = _outline_points(poses[2], loops, app720)
+    apart = np.min(np.linalg.norm(points[:, None] - others[None], axis=2), axis=1) > 12
+    assert apart.sum() > 20
+    app720.command("key pagedown", "key pagedown", "key delete")
+    app720.wait_state(lambda s: len(s["keys"]) == len(poses) - 1, 10, "key 2 deleted")
+    app720.command("t 0")  # the rest pose again, where key 2's outline showed before
+    app720.wait_state(lambda s: s["t"] == 0.0, 10, "t = 0")  # (no O pressed: that would draw every outline anew)
+    shot = app720.screenshot(tmp_path / "deleted.png").astype(int)
+    near_end = np.abs(shot - want).max(axis=2) <= 40
+    found = [near_end[int(y) - 2:int(y) + 3, int(x) - 2:int(x) + 3].any() for x, y in points[apart]]
+    assert np.mean(found) < 0.2, f"the deleted key's outline: {np.mean(found):.0%} of its points still drawn"

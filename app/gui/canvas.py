@@ -186,7 +186,7 @@ class MeshCanvas:
         self._rest = state.mesh.vertices
         self._mesh_node = dpg.add_draw_node(parent=self.world, before=self.overlays.anchor_path)
         self._onion_node = dpg.add_draw_node(parent=self._under)  # under the fill, items or raster alike
-        self._onion = [self._outline(state.mesh.vertices, ONION_START), self._outline(state.Q, ONION_END)]
+        self._onion, self._onion_key = [], ()  # one outline per key, made when the onion skin first shows them
         self._ghosts = [self._outline(state.mesh.vertices, GHOST) for _ in range(2 * MAX_GHOSTS)]
         self._ghost_key = None
         self._items = [None, None]  # (node, draw_triangle items) of the current method and of the twin, when needed
@@ -225,6 +225,22 @@ class MeshCanvas:
         lines.draw(V)
         lines.show(False)
         return lines
+
+    def _update_onion(self, state):
+        """The onion skin's outlines of every key (:meth:`app.state.AppState.onion_poses`), as the exports draw.
+
+        Drawn again only while shown and when a key's pose changed (an edit, a key added or removed).
+        """
+        poses = state.onion_poses() if state.display.onion else ()
+        if len(poses) == len(self._onion_key) and all(a is b for a, b in zip(poses, self._onion_key)):
+            return  # (the poses drawn are kept: an edit's new array cannot take an old one's id)
+        self._onion_key = poses
+        while len(self._onion) < len(poses):
+            self._onion.append(self._outline(poses[0], ONION_END))
+        for i, lines in enumerate(self._onion):
+            if i < len(poses):
+                lines.draw(poses[i], ONION_START if i == 0 else ONION_END)
+            lines.show(i < len(poses))
 
     def _update_ghosts(self, state):
         """Outlines of the neighbouring frames, fading with distance (onion skin on)."""
@@ -289,8 +305,7 @@ class MeshCanvas:
         int
             Number of draw items or textures updated.
         """
-        for lines in self._onion:
-            lines.show(state.display.onion)
+        self._update_onion(state)
         self._update_ghosts(state)
         self.overlays.update_anchor(state, self.transform, twin)
         if self._set_table(scale.color):
