@@ -126,6 +126,14 @@ class ViewActions:
 
     # ------------------------------------------------------------------ export
 
+    def undo_available(self):
+        """bool : U would undo a step now: Pose mode's own first (as :meth:`undo_hint` names it), else an edit."""
+        return bool(self.posing is not None and self.posing.can_undo) or self.history.can_undo
+
+    def redo_available(self):
+        """bool : Shift+U would redo a step now: Pose mode's own first, else an edit."""
+        return bool(self.posing is not None and self.posing.can_redo) or self.history.can_redo
+
     def onion_poses(self):
         """tuple of (n, 2) arrays : the poses the onion skin outlines, every key's (the first one in the start
         colour, the others in the end colour), on the canvas and in the exports (:attr:`ExportJob.scene`'s poses)."""

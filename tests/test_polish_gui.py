@@ -168,3 +168,26 @@ def test_the_canvas_onion_skin_outlines_every_key_as_the_export_does(app720, tmp
     near_end = np.abs(shot - want).max(axis=2) <= 40
     found = [near_end[int(y) - 2:int(y) + 3, int(x) - 2:int(x) + 3].any() for x, y in points[apart]]
     assert np.mean(found) < 0.2, f"the deleted key's outline: {np.mean(found):.0%} of its points still drawn"
+
+
+def test_the_undo_button_follows_pose_mode_s_own_steps(app720):
+    s = app720.state()
+    assert s["side_panel"]["undo"] == [False, "nothing to undo"], s["side_panel"]["undo"]
+    app720.key("p")
+    app720.wait_state(lambda s: s["posing"], what="Pose mode")
+    app720.click(*app720.world_to_window(_a_vertex()))  # pins it: a step of the pose editor
+    s = app720.wait_state(lambda s: len(s["handles"]) == 1, what="a handle")
+    assert not s["undo_enabled"], "the document has no edit: the step is the pose editor's own"
+    s = app720.wait_state(lambda s: s["side_panel"]["undo"][0], what="the undo button enabled")
+    assert s["side_panel"]["undo"] == [True, "undo: add handle"]
+    app720.key("u")
+    s = app720.wait_state(lambda s: not s["handles"], what="the handle undone")
+    s = app720.wait_state(lambda s: not s["side_panel"]["undo"][0], what="the undo button disabled")
+    assert s["side_panel"]["redo"] == [True, "redo: add handle"]
+
+
+def _a_vertex():
+    """World position of vertex 0 of the bundled man (the app opens on it)."""
+    from shapeinterp.app.loading import default_files
+    from shapeinterp.core import read_mesh
+    return read_mesh(default_files()[0]).vertices[0]

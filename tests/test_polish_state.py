@@ -14,3 +14,18 @@ def test_the_export_starts_with_the_method_the_canvas_shows(state):
     state.display.set_side_by_side(False)
     state.set_mode("arap")
     assert state.export_method() == "arap"
+
+
+def test_undo_and_redo_are_available_for_pose_mode_s_own_steps(state):
+    assert not state.undo_available() and not state.redo_available()
+    state.enter_pose_mode()
+    assert not state.undo_available()
+    state.posing.add_vertex_handle(0)  # a step of the pose editor, not of the document
+    assert not state.history.can_undo
+    assert state.undo_available() and state.undo_hint() == "undo: add handle"
+    state.undo()
+    assert not state.undo_available() and state.redo_available() and state.redo_hint() == "redo: add handle"
+    state.redo()
+    assert state.undo_available() and not state.redo_available()
+    state.leave_pose_mode()
+    assert state.undo_available() == state.history.can_undo

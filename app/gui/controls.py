@@ -50,7 +50,7 @@ class SidePanel:
     def snapshot(self):
         """dict : what tests read: the window-pixel box (x0, y0, x1, y1) of each row of controls in the
         container and of the scrolling panel that shows them, the width of its content region (less the
-        scroll bar) and its scroll position and range (y)."""
+        scroll bar), its scroll position and range (y), and the undo and redo buttons (enabled, tooltip)."""
         def box(item):
             state = dpg.get_item_state(item)
             if "rect_min" not in state or "rect_size" not in state:  # (an item that is not drawn)
@@ -63,7 +63,10 @@ class SidePanel:
         rows = [box(item) for item in dpg.get_item_children(self.container, 1) if dpg.is_item_shown(item)]
         return {"rows": [r for r in rows if r is not None], "panel": [x, y, x + w, y + h],
                 "content_w": panel.get("content_region_avail", (0, 0))[0],
-                "scroll": [panel.get("scroll_pos", (0, 0))[1], panel.get("scroll_max", (0, 0))[1]]}
+                "scroll": [panel.get("scroll_pos", (0, 0))[1], panel.get("scroll_max", (0, 0))[1]],
+                **{name: [bool(dpg.get_item_configuration(button)["enabled"]), dpg.get_value(tip)]
+                   for name, button, tip in (("undo", self.undo_button, self.undo_tip),
+                                             ("redo", self.redo_button, self.redo_tip))}}
 
     def _build(self):
         st = self.state
@@ -152,7 +155,7 @@ class SidePanel:
         pb, d = st.playback, st.display
         settings = (st.mode, st.posing is not None, pb.playing, pb.loop_mode, pb.speed, pb.effective_fps, pb.frames,
                     d.onion, d.ghosts, d.side_by_side, d.wireframe, d.color, d.measure, d.plot_axis, st.anchor,
-                    st.mirror, st.history.can_undo, st.history.can_redo, st.undo_hint(), st.redo_hint(),
+                    st.mirror, st.undo_available(), st.redo_available(), st.undo_hint(), st.redo_hint(),
                     tuple(self._editing()))
         if settings != self._synced:
             self._synced = settings
@@ -196,8 +199,8 @@ class SidePanel:
         self._set(self.axis_radio, st.display.plot_axis)
         self._set(self.anchor_input, format_anchor(st.anchor))
         self._set(self.mirror, MIRROR_LABELS[st.mirror])
-        dpg.configure_item(self.undo_button, enabled=st.history.can_undo)
-        dpg.configure_item(self.redo_button, enabled=st.history.can_redo)
+        dpg.configure_item(self.undo_button, enabled=st.undo_available())  # Pose mode's own steps too
+        dpg.configure_item(self.redo_button, enabled=st.redo_available())
         dpg.set_value(self.undo_tip, st.undo_hint())
         dpg.set_value(self.redo_tip, st.redo_hint())
 
