@@ -217,7 +217,7 @@ class ViewActions:
     # ------------------------------------------------------------------ status
 
     def status_line(self, frame_ms=None):
-        """str : the status bar: mesh size, mode, t, anchor, frame time."""
+        """str : the status bar: mesh size, mode, t, anchor, playing or paused, auto-key when on, frame time."""
         parts = [
             f"{self.n_vertices} vertices, {self.n_faces} triangles",
             self.mode_label(),
@@ -229,6 +229,8 @@ class ViewActions:
         if self.posing is not None:
             parts[1] = f"POSE MODE ({len(self.posing.handles)} handles, "\
                 f"{len(self.posing.inverted_triangles())} inverted)"
+        if self.auto_key:  # K: a pin drag keys the pose at t (as Blender's record button shows)
+            parts.append("auto-key")
         if frame_ms is not None:
             parts.append(f"{frame_ms:.1f} ms/frame")
         return " | ".join(parts)

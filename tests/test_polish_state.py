@@ -29,3 +29,14 @@ def test_undo_and_redo_are_available_for_pose_mode_s_own_steps(state):
     assert state.undo_available() and not state.redo_available()
     state.leave_pose_mode()
     assert state.undo_available() == state.history.can_undo
+
+
+def test_the_status_line_says_auto_key_while_it_is_on(state):
+    assert "auto-key" not in state.status_line(12.5)
+    state.toggle_auto_key()
+    line = state.status_line(12.5)
+    assert line.split(" | ")[-2:] == ["auto-key", "12.5 ms/frame"], line
+    state.enter_pose_mode()
+    assert "auto-key" in state.status_line()
+    state.toggle_auto_key()
+    assert "auto-key" not in state.status_line() and "auto-key" not in state.status_line(3.0)
