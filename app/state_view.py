@@ -126,6 +126,23 @@ class ViewActions:
 
     # ------------------------------------------------------------------ export
 
+    def undo_available(self):
+        """bool : U would undo a step now: Pose mode's own first (as :meth:`undo_hint` names it), else an edit."""
+        return bool(self.posing is not None and self.posing.can_undo) or self.history.can_undo
+
+    def redo_available(self):
+        """bool : Shift+U would redo a step now: Pose mode's own first, else an edit."""
+        return bool(self.posing is not None and self.posing.can_redo) or self.history.can_redo
+
+    def onion_poses(self):
+        """tuple of (n, 2) arrays : the poses the onion skin outlines, every key's (the first one in the start
+        colour, the others in the end colour), on the canvas and in the exports (:attr:`ExportJob.scene`'s poses)."""
+        return tuple(key.pose for key in self.seq.keys)
+
+    def export_method(self):
+        """str : the method an export starts with, the one the canvas shows: ``"both"`` side by side, else the mode."""
+        return "both" if self.display.side_by_side else self.mode
+
     def export_job(self, out, fmt, method, fps, size, onion):
         """An export of the document as the app shows it: mesh, keys, anchor, frame count, colour, the
         wireframe switched off if it is and, with ``onion``, the onion skin's ghosts the canvas draws
@@ -200,7 +217,7 @@ class ViewActions:
     # ------------------------------------------------------------------ status
 
     def status_line(self, frame_ms=None):
-        """str : the status bar: mesh size, mode, t, anchor, frame time."""
+        """str : the status bar: mesh size, mode, t, anchor, playing or paused, auto-key when on, frame time."""
         parts = [
             f"{self.n_vertices} vertices, {self.n_faces} triangles",
             self.mode_label(),
@@ -212,6 +229,8 @@ class ViewActions:
         if self.posing is not None:
             parts[1] = f"POSE MODE ({len(self.posing.handles)} handles, "\
                 f"{len(self.posing.inverted_triangles())} inverted)"
+        if self.auto_key:  # K: a pin drag keys the pose at t (as Blender's record button shows)
+            parts.append("auto-key")
         if frame_ms is not None:
             parts.append(f"{frame_ms:.1f} ms/frame")
         return " | ".join(parts)
