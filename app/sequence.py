@@ -13,7 +13,7 @@ toolkit here.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -50,6 +50,11 @@ class AppKey:
     handles : tuple
         The Pose mode handles the key was posed with (vertices, or tuples of
         them for rigid regions); Pose mode on this key starts with them.
+    identity : object
+        Which key this is, kept through its edits (moved, re-eased, re-posed:
+        ``dataclasses.replace``) and new for a new key or a copy; the key
+        strip's selection follows keys by it across edits, undo and redo.
+        Not compared.
     """
 
     time: float
@@ -59,6 +64,7 @@ class AppKey:
     is_rest: bool = False
     mirror: str = "auto"
     handles: tuple = ()
+    identity: object = field(default_factory=object, compare=False, repr=False)
 
 
 class Sequence:
@@ -195,13 +201,20 @@ class Sequence:
         return self._with(keys)
 
     def with_key(self, time, pose, source=None, mirror="auto", handles=()):
-        """A new key at ``time`` (not at an existing key's time), with linear easing."""
+        """A new key at ``time`` (not at an existing key's time).
+
+        Inside a segment it takes that segment's easing (as Blender's inserted
+        key keeps the curve's interpolation), so both halves are shaped as the
+        segment was (a key added inside a hold segment holds too); before the
+        first key or after the last, linear easing.
+        """
         time = float(time)
         at = self.key_at(time)
         if at is not None:
             raise SequenceEditError(f"key {at} is already at {time:g} s: move or delete it first")
-        key = AppKey(time, np.array(pose, dtype=np.float64), parse_easing("linear"), source, False, mirror,
-                     tuple(handles))
+        inside = self.start < time < self.end
+        easing = self.keys[self.neighbour_key(time, -1)].easing if inside else parse_easing("linear")
+        key = AppKey(time, np.array(pose, dtype=np.float64), easing, source, False, mirror, tuple(handles))
         keys = sorted([*self.keys, key], key=lambda k: k.time)
         return self._with(keys)
 
@@ -249,7 +262,7 @@ class Sequence:
         """Copies of keys ``ks`` (pose, easing, handles, source) added ``delta`` seconds later (earlier if < 0),
         none at an existing key's time."""
         delta = float(delta)
-        copies = [replace(self.keys[k], time=self.keys[k].time + delta) for k in sorted(set(ks))]
+        copies = [replace(self.keys[k], time=self.keys[k].time + delta, identity=object()) for k in sorted(set(ks))]
         for key in copies:
             if not np.isfinite(key.time):
                 raise SequenceEditError(f"a copy's time must be a finite number of seconds, got {key.time!r}")

@@ -1,0 +1,68 @@
+"""The key strip and Pose mode in time, as Blender, Spine and After Effects users expect (a review's findings).
+
+On a 3 x 3 grid (tests/conftest.py ``small``); ``four`` has keys at 0, 1, 2 and 3 s (30 fps), on a strip
+316 pixels wide with 8 px pads: 100 pixels a second, key k at pixel 8 + 100 k.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from shapeinterp.app.gestures import LEFT, KeyStripGestures, Modifiers, StripAxis
+
+CTRL = Modifiers(ctrl=True)
+
+
+def px(seconds):
+    return 8.0 + 100.0 * seconds
+
+
+def pin_drag(state, handle, by):
+    """One whole pin drag, as app.gestures.PinDrag makes it."""
+    editor = state.posing
+    editor.begin_drag(handle)
+    editor.drag_to(editor.targets[handle] + np.asarray(by, dtype=float))
+    editor.end_drag()
+    state.pose_dragged()
+
+
+@pytest.fixture
+def four(small):
+    """Keys at 0, 1, 2, 3 s (the end pose copied), no undo steps, at t = 0."""
+    pose = small.seq.keys[1].pose
+    small.document.replace_sequence(small.seq.with_key_time(1, 3.0).with_key(1.0, pose).with_key(2.0, pose))
+    small.history.clear()
+    small.playback.set_t(0.0)
+    assert small.seq.times == (0.0, 1.0, 2.0, 3.0)
+    return small
+
+
+@pytest.fixture
+def strip(four):
+    return KeyStripGestures(four, StripAxis(316.0, 8.0))
+
+
+def drag(strip, start, end, modifiers=Modifiers()):
+    strip.press(px(start), LEFT, modifiers)
+    for x in np.linspace(px(start), px(end), 5)[1:]:
+        strip.move(x)
+    strip.release(px(end))
+
+
+def test_an_auto_key_inside_a_hold_segment_holds_too(small):
+    st = small
+    assert st.set_key_easing("hold", 0)
+    held = st.frame_at("arap", 0.25).X.copy()
+    st.enter_pose_mode()
+    st.posing.add_vertex_handle(0)
+    st.posing.add_vertex_handle(8)
+    st.toggle_auto_key()
+    st.playback.set_t(0.5)
+    st.frame()
+    pin_drag(st, 1, [0.0, 1.0])
+    assert st.seq.times == (0.0, 0.5, 1.0)
+    assert [k.easing.name for k in st.seq.keys[:2]] == ["hold", "hold"], "the new key takes its segment's easing"
+    np.testing.assert_allclose(st.frame_at("arap", 0.25).X, held, atol=1e-9)  # before the new key: still held
+    np.testing.assert_allclose(st.frame_at("arap", 0.75).X, st.seq.keys[1].pose, atol=1e-9)  # after it: its pose, held
+    assert st.seq.with_key(2.0, held).keys[-1].easing.name == "linear", "after the last key: linear"
