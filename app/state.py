@@ -123,8 +123,8 @@ class AppState(SafetyActions, FileActions, PoseActions, KeyActions, AnchorAction
         self.version = 0
         self.export_task = None
         self.summary = SummaryTask(background, on_done=self._changed)
-        self.selected_key = 0
-        self.selected_keys = frozenset({0})  # the key strip's selection (selected_key is one of them)
+        self._selection = frozenset()  # the key strip's selection: identities of keys (AppKey.identity)
+        self._current, self._current_at = None, 0  # the Keys panel's key: its identity, and its index last seen
         self.keys_focused = False  # Delete acts on the selected keys even in Pose mode (the strip was clicked last)
         self.auto_key = False  # K: a pin drag in Pose mode keys the pose at t
         self.posing = None
@@ -248,8 +248,8 @@ class AppState(SafetyActions, FileActions, PoseActions, KeyActions, AnchorAction
         self.warnings = tuple(warnings)
         if frames is not None:
             self.playback.frames = frames
-        self.selected_key = min(self.selected_key, len(document.seq.keys) - 1)
-        self.selected_keys = frozenset({self.selected_key})
+        self.selected_key = min(self._current_at, len(document.seq.keys) - 1)  # the Keys panel's; nothing selected
+        self._selection = frozenset()
         self.status_message = ""  # a notice about the previous files is no longer true
         self.focus_face = None
         self.fit_requested = True
@@ -285,11 +285,7 @@ class AppState(SafetyActions, FileActions, PoseActions, KeyActions, AnchorAction
         self.warnings = tuple(dict.fromkeys((*self.warnings, *notes)))
         self.playback.frames = max(self.playback.frames, 2)
         self.playback.t = self.seq.fraction_of(time)
-        n = len(self.seq.keys)
-        self.selected_key = min(self.selected_key, n - 1)
-        self.selected_keys = frozenset(k for k in self.selected_keys if k < n) or frozenset({self.selected_key})
-        if self.selected_key not in self.selected_keys:
-            self.selected_key = min(self.selected_keys)
+        self.selected_key = self.selected_key  # the selection follows its keys; the panel's key, gone, a neighbour
         self._start_summaries()
         self._changed()
 

@@ -8,8 +8,14 @@ mode's handle edits are steps of the pose editor's own history until the
 pose is keyed (:mod:`app.state_posing`); undo in Pose mode takes those back
 first, then the document's edits.
 
-The key strip's selection is ``selected_keys`` (the key shown in the Keys
-panel, ``selected_key``, is one of them). Delete deletes the selected keys,
+The key strip's selection is ``selected_keys``: keys chosen in the strip
+(a click, Shift-click, Page Up / Page Down), none in a document just
+opened. It follows its keys by identity (:attr:`app.sequence.AppKey.identity`)
+across edits, undo and redo: a key moved stays selected, a key an undo
+takes away leaves the selection (and comes back to it with the redo), and
+the selection never points at another key. The Keys panel shows one key,
+``selected_key`` (one of the selection when there is one). Delete deletes
+the selected keys only (with none selected it says so and does nothing),
 except in Pose mode after a press on the canvas (or on entering Pose mode),
 when it removes the last handle: a click in the key strip gives Delete to
 the keys again (``keys_focused``).
@@ -33,6 +39,33 @@ LOG = logging.getLogger(__name__)
 
 class KeyActions:
     """Keys, Pose mode, undo (mixed into :class:`app.state.AppState`)."""
+
+    # ------------------------------------------------------------------ the selection
+
+    @property
+    def selected_keys(self):
+        """frozenset of int : the keys selected in the key strip (maybe none), found by identity."""
+        chosen = self._selection
+        return frozenset(k for k, key in enumerate(self.seq.keys) if key.identity in chosen)
+
+    @selected_keys.setter
+    def selected_keys(self, ks):
+        keys = self.seq.keys
+        self._selection = frozenset(keys[int(k)].identity for k in ks)
+
+    @property
+    def selected_key(self):
+        """int : the key the Keys panel shows (a neighbour once it is gone)."""
+        for k, key in enumerate(self.seq.keys):
+            if key.identity is self._current:
+                self._current_at = k
+                return k
+        return min(self._current_at, len(self.seq.keys) - 1)
+
+    @selected_key.setter
+    def selected_key(self, k):
+        self._current_at = int(k)
+        self._current = self.seq.keys[self._current_at].identity
 
     # ------------------------------------------------------------------ time and keys
 
@@ -60,8 +93,11 @@ class KeyActions:
         self._changed()
 
     def _keys(self, ks):
-        """Sorted key indices: ``ks``, or the selection."""
-        return sorted(self.selected_keys if ks is None else {int(k) for k in ks})
+        """Sorted key indices: ``ks``, or the selection (empty: a notice says to select keys first)."""
+        ks = sorted(self.selected_keys if ks is None else {int(k) for k in ks})
+        if not ks:
+            self._notice_text("no key selected: click a key's marker in the strip above the timeline first")
+        return ks
 
     @staticmethod
     def _which(ks):
@@ -70,6 +106,8 @@ class KeyActions:
     def move_keys(self, delta, ks=None):
         """Move the selected keys (or keys ``ks``) by ``delta`` seconds, each kept between the keys not moved."""
         ks = self._keys(ks)
+        if not ks:
+            return False
         if self._edit(f"move {self._which(ks)} by {float(delta):g} s", lambda seq: seq.with_keys_moved(ks, delta)):
             self.select_keys(ks, self.selected_key)
             return True
@@ -78,6 +116,8 @@ class KeyActions:
     def copy_keys(self, delta, ks=None):
         """Copies of the selected keys (or keys ``ks``), ``delta`` seconds later; the copies become the selection."""
         ks = self._keys(ks)
+        if not ks:
+            return False
         times = [self.seq.keys[k].time + float(delta) for k in ks]
         label = (f"copy key {ks[0] + 1} to {times[0]:g} s" if len(ks) == 1 else
                  f"copy {len(ks)} keys by {float(delta):g} s")
@@ -90,15 +130,15 @@ class KeyActions:
     def delete_keys(self, ks=None):
         """Delete the selected keys (or keys ``ks``); two keys at least remain."""
         ks = self._keys(ks)
-        if self._edit(f"delete {self._which(ks)}", lambda seq: seq.without_keys(ks)):
-            k = min(ks[0], len(self.seq.keys) - 1)
-            self.selected_key, self.selected_keys = k, frozenset({k})
-            return True
-        return False
+        if not ks:
+            return False
+        return self._edit(f"delete {self._which(ks)}", lambda seq: seq.without_keys(ks))  # nothing selected after
 
     def set_keys_easing(self, easing, ks=None):
         """The easing of the segments that start at the selected keys (or keys ``ks``): one edit."""
         ks = self._keys(ks)
+        if not ks:
+            return False
         name = easing if isinstance(easing, str) else "bezier"
         return self._edit(f"easing {name} on {self._which(ks)}", lambda seq: seq.with_easings(ks, easing))
 

@@ -66,3 +66,34 @@ def test_an_auto_key_inside_a_hold_segment_holds_too(small):
     np.testing.assert_allclose(st.frame_at("arap", 0.25).X, held, atol=1e-9)  # before the new key: still held
     np.testing.assert_allclose(st.frame_at("arap", 0.75).X, st.seq.keys[1].pose, atol=1e-9)  # after it: its pose, held
     assert st.seq.with_key(2.0, held).keys[-1].easing.name == "linear", "after the last key: linear"
+
+
+def test_the_selection_follows_its_keys_through_undo_and_redo_never_another_key(four, strip):
+    drag(strip, 1.0, 2.5, CTRL)  # key 2 copied to 2.5 s: the copy (key 4 of 5) is selected
+    assert four.seq.times == pytest.approx((0.0, 1.0, 2.0, 2.5, 3.0)) and four.selected_keys == {3}
+    assert four.undo() and four.seq.times == (0.0, 1.0, 2.0, 3.0)
+    assert four.selected_keys == frozenset(), "the copy is gone: not the key now at its index (3 s)"
+    assert not four.delete_selected() and four.seq.times == (0.0, 1.0, 2.0, 3.0)
+    assert "no key selected" in four.warning_line()
+    assert four.redo() and four.selected_keys == {3}, "the redo brings the copy back, selected"
+    assert four.undo()
+    strip.click(px(2.0))
+    drag(strip, 2.0, 2.5)  # key 3 moved: still selected, by identity
+    four.select_keys({1, 2}, 2)
+    assert four.undo() and four.selected_keys == {1, 2} and four.selected_key == 2
+    assert four.delete_keys() and four.seq.times == (0.0, 3.0) and four.selected_keys == frozenset()
+    assert four.undo() and four.selected_keys == {1, 2}, "the deleted keys come back selected"
+
+
+def test_delete_in_a_scene_just_opened_deletes_nothing(small, tmp_path):
+    from pathlib import Path
+    scene = Path(__file__).resolve().parents[1] / "assets" / "wave.json"
+    assert small.open_scene(str(scene))
+    times = small.seq.times
+    assert len(times) > 2 and small.selected_keys == frozenset() and small.selected_key == 0
+    small.key_down("delete")
+    assert small.seq.times == times and not small.history.can_undo and "no key selected" in small.warning_line()
+    small.keyboard.key_up("delete")
+    small.next_key(1)  # Page Down selects the key it goes to (its marker is filled)
+    small.key_down("delete")
+    assert small.seq.times == times[:1] + times[2:]

@@ -267,7 +267,8 @@ class KeyPanel:
             with dpg.group(horizontal=True):
                 dpg.add_button(label="add key from file...", callback=lambda *a: st.request_open("key_pose"))
                 dpg.add_button(label="add from frame", callback=lambda *a: st.add_key_from_frame())
-                self.delete = dpg.add_button(label="delete key", callback=lambda *a: st.delete_keys())
+                self.delete = dpg.add_button(label="delete key", callback=lambda *a: st.delete_keys(
+                    st.selected_keys or (st.selected_key,)))  # the keys selected, or the one shown here
             self.interpolation = dpg.add_radio_button(INTERPOLATIONS, horizontal=True,
                                                       callback=lambda s, v: st.set_interpolation(v))
         self._shown = None
@@ -290,9 +291,9 @@ class KeyPanel:
         last = k == len(seq.keys) - 1
         dpg.set_value(self.easing, key.easing.name if key.easing.bezier is None else "bezier")
         dpg.configure_item(self.easing, enabled=not last)  # the last key starts no segment
-        chosen = len(st.selected_keys)
+        chosen = len(st.selected_keys) or 1  # none selected: the button deletes the key shown
         dpg.configure_item(self.delete, enabled=len(seq.keys) - chosen >= 2,
-                           label="delete key" if chosen == 1 else f"delete {chosen} keys")
+                           label=f"delete key {k + 1}" if chosen == 1 else f"delete {chosen} keys")
         dpg.set_value(self.interpolation, seq.interpolation)
         u = np.linspace(0.0, 1.0, 33)
         s = parse_easing(key.easing.spec)(u)
