@@ -97,3 +97,26 @@ def test_delete_in_a_scene_just_opened_deletes_nothing(small, tmp_path):
     small.next_key(1)  # Page Down selects the key it goes to (its marker is filled)
     small.key_down("delete")
     assert small.seq.times == times[:1] + times[2:]
+
+
+def test_dragging_an_unselected_marker_in_pose_mode_keeps_the_pose_not_keyed(four, strip):
+    st = four
+    st.playback.set_t(0.5)  # 1.5 s, between keys 2 and 3
+    st.enter_pose_mode()
+    st.posing.add_vertex_handle(0)
+    st.posing.add_vertex_handle(8)
+    pin_drag(st, 1, [0.0, 1.0])
+    bent = st.frame().X.copy()
+    assert st.pose_unkeyed()
+    st.status_message = ""
+    strip.press(px(2.0), LEFT)  # key 3, not selected: selected, the time stays
+    assert st.selected_keys == {2} and st.time == pytest.approx(1.5)
+    for x in np.linspace(px(2.0), px(2.4), 5)[1:]:
+        strip.move(x)
+    strip.release(px(2.4))
+    assert st.seq.times == pytest.approx((0.0, 1.0, 2.4, 3.0)) and st.time == pytest.approx(1.5)
+    np.testing.assert_array_equal(st.frame().X, bent)  # "editing the keys in the strip meanwhile keeps it"
+    assert st.pose_unkeyed() and "dropped" not in st.warning_line()
+    strip.click(px(1.0))  # a click goes to the key: the pose not keyed is dropped, saying so
+    st.frame()
+    assert st.time == pytest.approx(1.0) and not st.pose_unkeyed() and "dropped" in st.warning_line()

@@ -98,14 +98,15 @@ class KeyDrag:
 class KeyStripGestures:
     """The key strip as a small dopesheet: select, Shift-select, drag to retime, Ctrl-drag to copy, right-click.
 
-    - a press on a marker selects its key (and goes to it) unless it is
-      selected already; Shift adds it to the selection (or takes it out);
+    - a press on a marker selects its key unless it is selected already
+      (the time stays: a drag retimes without going there); Shift adds it
+      to the selection (or takes it out);
     - dragging it (farther than ``drag_start`` pixels) moves every selected
       key by the same shift, the pressed key snapped to the scene's frames,
       each key clamped between the keys not moved (keys never change order);
       the release applies it as one edit (one undo step); with Ctrl the
       release drops copies of them there instead;
-    - a click without a drag on a key of a selection of several selects it alone;
+    - a click (no Shift) without a drag selects the key alone and goes to its time;
     - a right press on a marker asks for the easing menu (:attr:`menu`) of
       the selected keys (of that key alone if it is not selected).
 
@@ -165,7 +166,7 @@ class KeyStripGestures:
             selected = selected - {k} if k in selected and len(selected) > 1 else selected | {k}
             st.select_keys(selected, k if k in selected else None)
         elif k not in selected:
-            st.select_key(k)
+            st.select_keys({k}, k)
         else:
             st.select_keys(selected, k)
         st.keys_focused = True
@@ -196,7 +197,7 @@ class KeyStripGestures:
         if drag is None or drag.seq is not st.seq:
             return
         if not drag.moved:
-            if not self._shift_click and len(drag.keys) > 1:
+            if not self._shift_click:  # a click: the key alone, and its time (in Pose mode: the pose there)
                 st.select_key(drag.grabbed)
             return
         if drag.copy:
