@@ -174,8 +174,8 @@ class AppState(SafetyActions, FileActions, PoseActions, KeyActions, AnchorAction
 
     @property
     def modified(self) -> bool:
-        """bool : the document has changes not saved."""
-        return self.document.modified
+        """bool : the document has changes not saved, or Pose mode a pose not keyed (the title's ``*``)."""
+        return self.document.modified or self.pose_unkeyed()
 
     @property
     def n_vertices(self):

@@ -5,7 +5,9 @@ A mixin of :class:`app.state.AppState`.
 - Quitting, or opening files that replace the document, while it has
   unsaved changes asks first (:attr:`AppState.prompt`): Save, Discard or
   Cancel (:meth:`AppState.answer_prompt`, keys S / Enter, D, Esc). Save
-  without a scene file asks for one, and goes on once saved.
+  without a scene file asks for one, and goes on once saved. A pose edited
+  in Pose mode and not keyed is unsaved work too: the question says so, and
+  Save keys it at its time first (as Set key does), then saves.
 - :meth:`AppState.poll_autosave`, every frame, hands the document to the
   :class:`app.autosave.Autosaver` (at most every 10 s while it has changes).
 - :meth:`AppState.offer_recovery` shows what a crashed or killed app left
@@ -47,10 +49,14 @@ class Prompt:
 
     action: str
     run: Callable[[], object]
+    pose_at: float | None = None  # the scene time of a pose edited in Pose mode and not keyed (Save keys it)
 
     def text(self, document_name: str) -> str:
         """str : the question, e.g. ``"Save the changes to wave.json before you quit?"``."""
-        return f"Save the changes to {document_name} before you {self.action}?"
+        if self.pose_at is None:
+            return f"Save the changes to {document_name} before you {self.action}?"
+        return (f"The pose edited at {self.pose_at:.3f} s is not keyed. Key it and save the changes to "
+                f"{document_name} before you {self.action}?")
 
 
 class SafetyActions:
@@ -64,10 +70,12 @@ class SafetyActions:
         return Path(path).name if path else "the animation"
 
     def _guarded(self, action, run):
-        """Run ``run`` now, or (with unsaved changes) ask first; returns what it returns, or False when asking."""
+        """Run ``run`` now, or (with unsaved changes, a pose not keyed among them) ask first; returns what it
+        returns, or False when asking."""
+        self.sync_pose()  # a pose left behind by a change of t is dropped (with its notice) before asking
         if not self.modified:
             return run()
-        self.prompt = Prompt(action, run)
+        self.prompt = Prompt(action, run, self.time if self.pose_unkeyed() else None)
         self._after_save = None
         LOG.info("asked: save before %s?", action)
         self._changed()
@@ -95,6 +103,8 @@ class SafetyActions:
             LOG.info("changes discarded to %s", prompt.action)
             prompt.run()
             return True
+        if prompt.pose_at is not None and self.pose_unkeyed() and not self.set_key_from_pose():
+            return False  # the pose could not be keyed (the status line says why): nothing goes
         if self.document.path is None:  # no scene file yet: Save as..., then go on
             self._after_save = prompt.run
             self.request_open("save_scene")

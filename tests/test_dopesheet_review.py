@@ -120,3 +120,41 @@ def test_dragging_an_unselected_marker_in_pose_mode_keeps_the_pose_not_keyed(fou
     strip.click(px(1.0))  # a click goes to the key: the pose not keyed is dropped, saying so
     st.frame()
     assert st.time == pytest.approx(1.0) and not st.pose_unkeyed() and "dropped" in st.warning_line()
+
+
+def test_a_pose_not_keyed_is_unsaved_work_q_and_opening_ask_and_save_keys_it(small, tmp_path):
+    from shapeinterp.core import read_scene
+    st = small
+    assert st.save_scene(tmp_path / "grid.json") and not st.modified
+    st.enter_pose_mode()
+    st.posing.add_vertex_handle(0)
+    st.posing.add_vertex_handle(8)
+    st.playback.set_t(0.5)
+    st.frame()
+    assert not st.modified and "*" not in st.title(), "pins alone change no pose"
+    pin_drag(st, 1, [0.0, 1.0])
+    posed = st.posing.pose.copy()
+    assert st.pose_unkeyed() and st.modified and " *" in st.title()
+    assert not st.history.can_undo, "not the document's edit yet"
+    for ask in (st.quit, lambda: st.request_open("scene")):
+        assert ask() is False and st.prompt is not None
+        assert "0.500 s is not keyed" in st.prompt.text(st.document_name())
+        st.key_down("escape")
+        st.keyboard.key_up("escape")
+        assert st.prompt is None and st.pose_unkeyed() and not st.quit_requested
+    st.key_down("q")
+    st.key_down("return")  # Save: the pose keyed at its time, then saved, then quit
+    assert st.quit_requested and not st.modified
+    assert st.seq.times == (0.0, 0.5, 1.0)
+    np.testing.assert_array_equal(st.seq.keys[1].pose, posed)
+    assert [k.time for k in read_scene(tmp_path / "grid.json").keys] == [0.0, 0.5, 1.0]
+
+
+def test_discard_drops_the_pose_not_keyed(small):
+    st = small
+    st.enter_pose_mode()
+    st.posing.add_vertex_handle(0)
+    st.posing.add_vertex_handle(8)
+    pin_drag(st, 1, [0.0, 1.0])
+    assert st.quit() is False and st.prompt.pose_at == 0.0
+    assert st.answer_prompt("discard") and st.quit_requested and st.seq.times == (0.0, 1.0)
