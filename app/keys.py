@@ -47,7 +47,7 @@ SHORTCUTS = (
     ("Ctrl+P", "request_open", "open another end pose for this mesh"),
     ("Ctrl+S", "save_scene", "save the scene: keys, times, easings"),
     ("F1 or ?", "toggle_help", "show / hide this list"),
-    ("Esc", "close_help", "close the export dialog, this list or an error; else dismiss the warnings"),
+    ("Esc", "close_help", "cancel a strip drag; close the export dialog, this list or an error; else dismiss the warnings"),
     ("Left click", "", "pin the nearest vertex as anchor"),
     ("Key strip: click / Shift-click / right-click", "", "select a key / add it to the selection / its easing"),
     ("Key strip: drag / Ctrl-drag", "", "move the selected keys (snapped to frames) / copy them"),
@@ -303,6 +303,8 @@ class Keyboard:
         if question is not None:  # a question is open: only its keys answer it (modifiers or not), nothing else acts
             action = question.get(key.rsplit("+", 1)[-1])
             return None if action is None else self._act(action)
+        if key.rsplit("+", 1)[-1] == "escape" and getattr(self.target, "cancel_gesture", bool)():
+            return "cancel_gesture"  # Esc during a drag (Ctrl held for a copy or not) cancels it, nothing else
         action = KEY_ACTIONS.get(key)
         if action is None and key.startswith("shift+"):
             action = KEY_ACTIONS.get(key.removeprefix("shift+"))

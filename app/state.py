@@ -125,6 +125,7 @@ class AppState(SafetyActions, FileActions, PoseActions, KeyActions, AnchorAction
         self.summary = SummaryTask(background, on_done=self._changed)
         self._selection = frozenset()  # the key strip's selection: identities of keys (AppKey.identity)
         self._current, self._current_at = None, 0  # the Keys panel's key: its identity, and its index last seen
+        self._gesture_cancel = None  # drops the mouse gesture under way (a key strip drag): Esc, a new document
         self.keys_focused = False  # Delete acts on the selected keys even in Pose mode (the strip was clicked last)
         self.auto_key = False  # K: a pin drag in Pose mode keys the pose at t
         self.posing = None
@@ -242,6 +243,7 @@ class AppState(SafetyActions, FileActions, PoseActions, KeyActions, AnchorAction
     def _install_document(self, document, warnings, frames=None, remember=True):
         """Show a new document (built already); ``frames`` sets the timeline's frame count; ``remember`` adds
         it to the recent files."""
+        self.cancel_gesture()  # a drag of the old document's keys ends, doing nothing
         self.document = document
         self.derived = DerivedCache()
         self.posing = None

@@ -67,6 +67,27 @@ class KeyActions:
         self._current_at = int(k)
         self._current = self.seq.keys[self._current_at].identity
 
+    # ------------------------------------------------------------------ a drag under way
+
+    def begin_gesture(self, cancel):
+        """A mouse gesture started (a key strip drag); ``cancel()`` drops it (:meth:`cancel_gesture`)."""
+        self._gesture_cancel = cancel
+
+    def end_gesture(self, cancel):
+        """The gesture ``cancel`` belongs to ended (released)."""
+        if self._gesture_cancel == cancel:
+            self._gesture_cancel = None
+
+    def cancel_gesture(self):
+        """Esc during a drag (or a new document): drop it, changing nothing; True if one was under way."""
+        cancel, self._gesture_cancel = self._gesture_cancel, None
+        if cancel is None:
+            return False
+        cancel()
+        LOG.info("drag cancelled")
+        self._changed()
+        return True
+
     # ------------------------------------------------------------------ time and keys
 
     def set_time(self, time):

@@ -158,3 +158,28 @@ def test_discard_drops_the_pose_not_keyed(small):
     pin_drag(st, 1, [0.0, 1.0])
     assert st.quit() is False and st.prompt.pose_at == 0.0
     assert st.answer_prompt("discard") and st.quit_requested and st.seq.times == (0.0, 1.0)
+
+
+@pytest.mark.parametrize("modifiers", [Modifiers(), CTRL], ids=["move", "copy"])
+def test_esc_during_a_strip_drag_cancels_it(four, strip, modifiers):
+    four.status_message = "a notice"
+    strip.press(px(1.0), LEFT, modifiers)
+    strip.move(px(1.6))
+    assert strip.dragged_times() == {1: pytest.approx(1.6)}
+    assert four.key_down("ctrl+escape" if modifiers.ctrl else "escape") == "cancel_gesture"
+    assert strip.drag is None and strip.dragged_times() is None, "the markers go back"
+    assert four.status_message == "a notice", "Esc did only that"
+    strip.move(px(1.8))
+    strip.release(px(1.8))
+    assert four.seq.times == (0.0, 1.0, 2.0, 3.0) and not four.history.can_undo
+    four.keyboard.key_up("escape")
+    assert four.key_down("escape") == "close_help", "no drag: Esc as before"
+
+
+def test_a_new_document_cancels_a_strip_drag(four, strip):
+    from pathlib import Path
+    strip.press(px(2.0), LEFT)
+    strip.move(px(2.5))
+    assert strip.dragged_times() is not None
+    assert four.open_scene(str(Path(__file__).resolve().parents[1] / "assets" / "wave.json"))
+    assert strip.drag is None and strip.dragged_times() is None

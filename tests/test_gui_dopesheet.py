@@ -112,6 +112,24 @@ def test_ctrl_drag_copies_a_key_and_undo_removes_the_copy(wave, tmp_path):
     wave.wait_state(lambda s: times(s) == list(WAVE), what="the copy undone")
 
 
+def test_esc_during_a_marker_drag_cancels_it(wave, tmp_path):
+    s = wave.state()
+    x, y = marker(s, 1)
+    to, before = x + 0.3 * px_per_s(s), s["key_markers"]
+
+    def step(i, *_):
+        if i == 2:  # the pointer at the drop, the button still down: Esc
+            wave.wait_state(lambda s: s["key_drag"], what="the drag")
+            wave.key("Escape")
+            wave.wait_state(lambda s: s["key_drag"] is None, what="Esc cancels the drag")
+
+    wave.drag([(x, y), (x + 6, y), ((x + to) / 2, y), (to, y)], step=step)
+    after_all_input(wave, "the release")
+    s = wave.state()
+    assert times(s) == list(WAVE) and s["undo_tip"] == "nothing to undo" and not s["modified"]
+    assert s["key_markers"] == before, "the markers back where they were"
+
+
 def test_shift_click_selects_two_keys_a_drag_moves_both_and_delete_removes_them(wave, tmp_path):
     s = wave.state()
     wave.click(*marker(s, 1))

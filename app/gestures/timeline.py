@@ -101,6 +101,8 @@ class KeyStripGestures:
     - a press on a marker selects its key unless it is selected already
       (the time stays: a drag retimes without going there); Shift adds it
       to the selection (or takes it out);
+    - Esc during a drag (:meth:`AppState.cancel_gesture`), or a new
+      document, cancels it: the markers go back, nothing is edited;
     - dragging it (farther than ``drag_start`` pixels) moves every selected
       key by the same shift, the pressed key snapped to the scene's frames,
       each key clamped between the keys not moved (keys never change order);
@@ -174,6 +176,7 @@ class KeyStripGestures:
             seq = st.seq
             self.drag = KeyDrag(seq, st.selected_keys, k, modifiers.ctrl, x,
                                 seq.duration / max(self.axis.width - 2 * self.axis.pad, 1e-12))
+            st.begin_gesture(self.cancel)
         return k
 
     def move(self, x) -> None:
@@ -194,6 +197,7 @@ class KeyStripGestures:
         """The button went up at ``x``: the drag's move or copy is applied (one edit), or a click selects."""
         drag, self.drag = self.drag, None
         st = self.state
+        st.end_gesture(self.cancel)
         if drag is None or drag.seq is not st.seq:
             return
         if not drag.moved:
@@ -206,7 +210,7 @@ class KeyStripGestures:
             st.move_keys(drag.shift, drag.keys)
 
     def cancel(self) -> None:
-        """Drop the drag under way (Esc, a new document)."""
+        """Drop the drag under way, editing nothing (Esc, a new document: :meth:`AppState.cancel_gesture`)."""
         self.drag = None
 
     def dragged_times(self) -> dict[int, float] | None:
