@@ -175,6 +175,18 @@ def test_right_click_a_marker_opens_the_easing_menu_and_sets_its_easing(wave, tm
     assert [k[1] for k in s["keys"]] == ["easeInOutSine"] * 4 + ["linear"], "and changes nothing"
 
 
+def test_an_edit_while_the_easing_menu_is_open_closes_it(wave):
+    s = wave.state()
+    wave.click(*marker(s, 2), button=3)
+    s = wave.wait_state(lambda s: s["easing_menu"] is not None and s["easing_menu"]["keys"] == [2], what="the menu")
+    wave.key("Delete")  # key 3, selected by the right-click, deleted: the menu's key is another one now
+    s = wave.wait_state(lambda s: len(s["keys"]) == 4, what="key 3 deleted")
+    s = wave.wait_state(lambda s: s["easing_menu"] is None, what="the menu closed by the edit")
+    wave.key("u")
+    s = wave.wait_state(lambda s: times(s) == list(WAVE), what="the delete undone")
+    assert [k[1] for k in s["keys"]] == ["easeInOutSine"] * 4 + ["linear"] and s["easing_menu"] is None
+
+
 def test_pose_mode_shows_the_pose_at_t_and_auto_key_keys_a_drag(app, tmp_path):
     from shapeinterp.core import read_mesh
     _reset(app)

@@ -125,6 +125,9 @@ class KeyStrip:
 class EasingMenu:
     """The right-click menu of a key's marker: the easings of ``core.EASINGS`` for the keys it was opened on.
 
+    The keys are those of the sequence it opened on: any edit meanwhile (an undo, a Delete) closes it
+    (:meth:`StripMouse.poll`), and a choice then changes nothing, so it never re-eases other keys.
+
     Parameters
     ----------
     state : app.state.AppState
@@ -133,6 +136,7 @@ class EasingMenu:
     def __init__(self, state):
         self.state = state
         self.keys = ()
+        self.seq = None  # the sequence the keys are of
         with dpg.window(popup=True, show=False, no_title_bar=True, autosize=True, no_move=True) as self.window:
             self.title = dpg.add_text("easing")
             self.items = {name: dpg.add_selectable(label=name, callback=self._chosen, user_data=name)
@@ -141,7 +145,7 @@ class EasingMenu:
     def open(self, keys, pos):
         """Show the menu at window pixel ``pos`` for ``keys``, the current easing of the first marked."""
         self.keys = tuple(keys)
-        seq = self.state.seq
+        seq = self.seq = self.state.seq
         current = seq.keys[self.keys[0]].easing.name if self.keys and self.keys[0] < len(seq.keys) else None
         for name, item in self.items.items():
             dpg.set_value(item, name == current)
@@ -152,7 +156,13 @@ class EasingMenu:
 
     def _chosen(self, sender, app_data, name):
         self.close()
-        self.state.set_keys_easing(name, self.keys)
+        if not self.stale:  # (an edit in the same frame as the click: nothing)
+            self.state.set_keys_easing(name, self.keys)
+
+    @property
+    def stale(self):
+        """bool : the keys were edited since the menu opened (its keys may be others now)."""
+        return self.state.seq is not self.seq
 
     def close(self):
         """Hide the menu (an easing chosen, Esc)."""
@@ -219,9 +229,11 @@ class StripMouse:
         return self._dragging
 
     def poll(self):
-        """Per frame: the dragged markers follow the pointer; the release applies the edit; Esc closes the menu."""
-        if self.strip.menu.visible and dpg.is_key_pressed(dpg.mvKey_Escape):
-            self.strip.menu.close()
+        """Per frame: the dragged markers follow the pointer; the release applies the edit; Esc, or an edit of
+        the keys (an undo, a Delete), closes the menu."""
+        menu = self.strip.menu
+        if menu.visible and (dpg.is_key_pressed(dpg.mvKey_Escape) or menu.stale):
+            menu.close()
         if not self._dragging:
             return
         x = self._x()
