@@ -42,7 +42,7 @@ SHORTCUTS = (
     ("Delete", "delete_selected", "delete the selected keys (in Pose mode after a canvas click: the last handle)"),
     ("F", "fit", "fit the mesh to the canvas"),
     ("I", "focus_inverted", "zoom to the next inverted triangle"),
-    ("E", "open_export", "export an animation (GIF, MP4, PNG / OBJ frames)"),
+    ("E", "open_export", "export an animation (GIF, MP4, PNG / OBJ frames, glTF)"),
     ("Ctrl+O", "request_open", "open a mesh, then its end pose"),
     ("Ctrl+P", "request_open", "open another end pose for this mesh"),
     ("Ctrl+S", "save_scene", "save the scene: keys, times, easings"),
