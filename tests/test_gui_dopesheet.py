@@ -227,3 +227,33 @@ def test_pose_mode_shows_the_pose_at_t_and_auto_key_keys_a_drag(app, tmp_path):
     assert s["x_digest"] == at_half and s["posing"] and len(s["handles"]) == 2
     app.key("k")
     app.wait_state(lambda s: not s["auto_key"], what="auto-key off")
+
+
+def test_a_pose_not_keyed_marks_the_title_and_q_asks(app):
+    from shapeinterp.core import read_mesh
+    _reset(app)
+    V = read_mesh(ASSETS / "bar.obj").vertices
+    app.command("resize 1280 820", f"open {ASSETS / 'bar.obj'} {ASSETS / 'bar_bent.txt'}", "t 0")
+    app.wait_state(lambda s: len(s["keys"]) == 2 and s["t"] == 0 and not s["modified"], 20, "the bar at 0")
+    app.focus()
+    app.key("p")
+    app.wait_state(lambda s: s["posing"], what="Pose mode")
+    mid = (V[:, 1].min() + V[:, 1].max()) / 2
+    for vertex in (int(np.argmin(V[:, 0] + np.abs(V[:, 1] - mid))), int(np.argmax(V[:, 0] - np.abs(V[:, 1] - mid)))):
+        app.click(*app.world_to_window(V[vertex]))
+    app.wait_state(lambda s: len(s["handles"]) == 2, what="two pins")
+    app.command("t 0.5")
+    s = app.wait_state(lambda s: s["t"] == 0.5 and s["posing"] and len(s["handles"]) == 2, what="t = 0.5, pinned")
+    assert not s["modified"] and not s["title"].endswith("*") and " * " not in s["title"], "pins alone: no change"
+    x, y = np.array(s["pins"][1]) + s["canvas_min"]
+    app.drag([(x, y), (x, y - 10), (x, y - 40), (x, y - 60)], step=lambda i, *_: after_all_input(app, f"move {i}"))
+    s = app.wait_state(lambda s: s["modified"], what="the pose not keyed counts as unsaved")
+    assert " * " in s["title"] and len(s["keys"]) == 2 and s["undo_tip"] == "nothing to undo"
+    app.key("q")
+    app.wait_state(lambda s: s["prompt"] == "quit", what="the question before quitting")
+    app.key("Escape")
+    s = app.wait_state(lambda s: s["prompt"] is None, what="cancelled")
+    assert s["posing"] and s["modified"], "the pose kept"
+    app.key("p")  # leaving Pose mode drops it, saying so
+    s = app.wait_state(lambda s: not s["posing"] and not s["modified"], what="the pose dropped")
+    assert "not keyed: dropped" in s["warnings"]
