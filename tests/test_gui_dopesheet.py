@@ -84,11 +84,19 @@ def drag_marker(app, k, seconds, shot=None):
     return seen.get("s")
 
 
+def test_delete_in_a_scene_just_opened_deletes_nothing(wave):
+    assert wave.state()["selected_keys"] == []
+    wave.key("Delete")
+    s = after_all_input(wave, "Delete")
+    assert times(s) == list(WAVE) and s["undo_tip"] == "nothing to undo" and "no key selected" in s["warnings"]
+
+
 def test_drag_a_marker_retimes_its_key_snapped_and_undo_puts_it_back(wave, tmp_path):
     drag_marker(wave, 1, 0.2)
     s = wave.wait_state(lambda s: len(s["keys"]) == 5 and s["keys"][1][0] != 0.8, what="key 2 moved")
     assert abs(s["keys"][1][0] - 1.0) <= 1 / 30 + 1e-9 and round(s["keys"][1][0] * 30, 6) % 1 == 0, s["keys"]
     assert s["undo_tip"].startswith("undo: move key 2 by ") and s["modified"]
+    assert s["t"] == 0, "a drag (of a key not selected) leaves the time where it was"
     wave.screenshot(tmp_path / "retimed.png")
     wave.key("u")
     s = wave.wait_state(lambda s: times(s) == list(WAVE), what="the retime undone")
