@@ -84,11 +84,19 @@ def drag_marker(app, k, seconds, shot=None):
     return seen.get("s")
 
 
+def test_delete_in_a_scene_just_opened_deletes_nothing(wave):
+    assert wave.state()["selected_keys"] == []
+    wave.key("Delete")
+    s = after_all_input(wave, "Delete")
+    assert times(s) == list(WAVE) and s["undo_tip"] == "nothing to undo" and "no key selected" in s["warnings"]
+
+
 def test_drag_a_marker_retimes_its_key_snapped_and_undo_puts_it_back(wave, tmp_path):
     drag_marker(wave, 1, 0.2)
     s = wave.wait_state(lambda s: len(s["keys"]) == 5 and s["keys"][1][0] != 0.8, what="key 2 moved")
     assert abs(s["keys"][1][0] - 1.0) <= 1 / 30 + 1e-9 and round(s["keys"][1][0] * 30, 6) % 1 == 0, s["keys"]
     assert s["undo_tip"].startswith("undo: move key 2 by ") and s["modified"]
+    assert s["t"] == 0, "a drag (of a key not selected) leaves the time where it was"
     wave.screenshot(tmp_path / "retimed.png")
     wave.key("u")
     s = wave.wait_state(lambda s: times(s) == list(WAVE), what="the retime undone")
@@ -110,6 +118,24 @@ def test_ctrl_drag_copies_a_key_and_undo_removes_the_copy(wave, tmp_path):
     assert s["undo_tip"].startswith("undo: copy key 2 to ")
     wave.command("key u")  # (a U typed just after Ctrl's release could still read as Ctrl+U, no action)
     wave.wait_state(lambda s: times(s) == list(WAVE), what="the copy undone")
+
+
+def test_esc_during_a_marker_drag_cancels_it(wave, tmp_path):
+    s = wave.state()
+    x, y = marker(s, 1)
+    to, before = x + 0.3 * px_per_s(s), s["key_markers"]
+
+    def step(i, *_):
+        if i == 2:  # the pointer at the drop, the button still down: Esc
+            wave.wait_state(lambda s: s["key_drag"], what="the drag")
+            wave.key("Escape")
+            wave.wait_state(lambda s: s["key_drag"] is None, what="Esc cancels the drag")
+
+    wave.drag([(x, y), (x + 6, y), ((x + to) / 2, y), (to, y)], step=step)
+    after_all_input(wave, "the release")
+    s = wave.state()
+    assert times(s) == list(WAVE) and s["undo_tip"] == "nothing to undo" and not s["modified"]
+    assert s["key_markers"] == before, "the markers back where they were"
 
 
 def test_shift_click_selects_two_keys_a_drag_moves_both_and_delete_removes_them(wave, tmp_path):
@@ -157,6 +183,18 @@ def test_right_click_a_marker_opens_the_easing_menu_and_sets_its_easing(wave, tm
     assert [k[1] for k in s["keys"]] == ["easeInOutSine"] * 4 + ["linear"], "and changes nothing"
 
 
+def test_an_edit_while_the_easing_menu_is_open_closes_it(wave):
+    s = wave.state()
+    wave.click(*marker(s, 2), button=3)
+    s = wave.wait_state(lambda s: s["easing_menu"] is not None and s["easing_menu"]["keys"] == [2], what="the menu")
+    wave.key("Delete")  # key 3, selected by the right-click, deleted: the menu's key is another one now
+    s = wave.wait_state(lambda s: len(s["keys"]) == 4, what="key 3 deleted")
+    s = wave.wait_state(lambda s: s["easing_menu"] is None, what="the menu closed by the edit")
+    wave.key("u")
+    s = wave.wait_state(lambda s: times(s) == list(WAVE), what="the delete undone")
+    assert [k[1] for k in s["keys"]] == ["easeInOutSine"] * 4 + ["linear"] and s["easing_menu"] is None
+
+
 def test_pose_mode_shows_the_pose_at_t_and_auto_key_keys_a_drag(app, tmp_path):
     from shapeinterp.core import read_mesh
     _reset(app)
@@ -197,3 +235,33 @@ def test_pose_mode_shows_the_pose_at_t_and_auto_key_keys_a_drag(app, tmp_path):
     assert s["x_digest"] == at_half and s["posing"] and len(s["handles"]) == 2
     app.key("k")
     app.wait_state(lambda s: not s["auto_key"], what="auto-key off")
+
+
+def test_a_pose_not_keyed_marks_the_title_and_q_asks(app):
+    from shapeinterp.core import read_mesh
+    _reset(app)
+    V = read_mesh(ASSETS / "bar.obj").vertices
+    app.command("resize 1280 820", f"open {ASSETS / 'bar.obj'} {ASSETS / 'bar_bent.txt'}", "t 0")
+    app.wait_state(lambda s: len(s["keys"]) == 2 and s["t"] == 0 and not s["modified"], 20, "the bar at 0")
+    app.focus()
+    app.key("p")
+    app.wait_state(lambda s: s["posing"], what="Pose mode")
+    mid = (V[:, 1].min() + V[:, 1].max()) / 2
+    for vertex in (int(np.argmin(V[:, 0] + np.abs(V[:, 1] - mid))), int(np.argmax(V[:, 0] - np.abs(V[:, 1] - mid)))):
+        app.click(*app.world_to_window(V[vertex]))
+    app.wait_state(lambda s: len(s["handles"]) == 2, what="two pins")
+    app.command("t 0.5")
+    s = app.wait_state(lambda s: s["t"] == 0.5 and s["posing"] and len(s["handles"]) == 2, what="t = 0.5, pinned")
+    assert not s["modified"] and not s["title"].endswith("*") and " * " not in s["title"], "pins alone: no change"
+    x, y = np.array(s["pins"][1]) + s["canvas_min"]
+    app.drag([(x, y), (x, y - 10), (x, y - 40), (x, y - 60)], step=lambda i, *_: after_all_input(app, f"move {i}"))
+    s = app.wait_state(lambda s: s["modified"], what="the pose not keyed counts as unsaved")
+    assert " * " in s["title"] and len(s["keys"]) == 2 and s["undo_tip"] == "nothing to undo"
+    app.key("q")
+    app.wait_state(lambda s: s["prompt"] == "quit", what="the question before quitting")
+    app.key("Escape")
+    s = app.wait_state(lambda s: s["prompt"] is None, what="cancelled")
+    assert s["posing"] and s["modified"], "the pose kept"
+    app.key("p")  # leaving Pose mode drops it, saying so
+    s = app.wait_state(lambda s: not s["posing"] and not s["modified"], what="the pose dropped")
+    assert "not keyed: dropped" in s["warnings"]
