@@ -248,8 +248,9 @@ class AppState(SafetyActions, FileActions, PoseActions, KeyActions, AnchorAction
         self.derived = DerivedCache()
         self.posing = None
         self.warnings = tuple(warnings)
-        if frames is not None:
+        if frames is not None:  # a scene: its timeline is its frames at its fps
             self.playback.frames = frames
+            self.playback.fps = document.seq.fps
         self.selected_key = min(self._current_at, len(document.seq.keys) - 1)  # the Keys panel's; nothing selected
         self._selection = frozenset()
         self.status_message = ""  # a notice about the previous files is no longer true

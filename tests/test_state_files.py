@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import logging
 from pathlib import Path
 
@@ -190,6 +191,22 @@ def test_a_scene_without_an_image_keeps_the_colours(state, assets_dir):
     color = state.display.color
     assert state.open_scene(assets_dir / "wave.json")
     assert state.display.color == color
+
+
+def test_a_scene_plays_at_its_own_fps_so_its_seconds_take_seconds(state, assets_dir, tmp_path):
+    scene = json.loads((assets_dir / "wave.json").read_text())
+    scene["fps"] = 10.0  # 2.8 s: 28 frame steps
+    scene["mesh"] = str(assets_dir / scene["mesh"])
+    for key in scene["keys"]:
+        if isinstance(key.get("pose"), str):
+            key["pose"] = str(assets_dir / key["pose"])
+    path = tmp_path / "slow.json"
+    path.write_text(json.dumps(scene))
+    assert state.open_scene(path), state.error
+    assert state.playback.frames == state.seq.frame_count() and state.playback.fps == 10.0
+    state.playback.playing = True
+    assert state.playback.tick(1.0)  # one second of the clock
+    assert state.time - state.seq.start == pytest.approx(1.0)
 
 
 def test_file_dialogs_start_in_the_last_folder_else_the_working_directory_not_the_bundled_assets(tmp_path,
