@@ -79,9 +79,9 @@ def play_once(app, *during):
     returns the moments play started and reached t = 1, and the frames drawn from then on."""
     app.command(f"frames {FRAMES}", "loop_mode once", "t 0")
     app.wait_state(lambda s: s["frames"] == FRAMES and s["t"] == 0.0 and s["loop_mode"] == "once")
+    before = app.state()["play_started"]  # read before Space: the app may start playing before a read after it
     app.focus()
     app.key("space")
-    before = app.state()["play_started"]
     started = app.wait_state(lambda s: s["play_started"] not in (None, before) and s["playing"], 5,
                              "playing")["play_started"]
     for line in during:
