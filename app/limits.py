@@ -14,7 +14,7 @@ from ..core.scene_model import MAX_FPS
 
 __all__ = [
     "Range", "FRAMES", "SAMPLES", "SIDE", "FPS", "SPEED", "PICK_RADIUS_PX", "DRAG_START_PX", "MARKER_PICK_PX",
-    "ZOOM_STEP", "TIME", "TIMES", "TURNS",
+    "ZOOM_STEP", "TIME", "TIMES", "TURNS", "GLTF_TOLERANCE",
     "WIREFRAME_MAX_TRIANGLES", "PROGRESS_DELAY_S", "NOISE_FLOOR", "GHOSTS", "GHOST_SPACING",
 ]
 
@@ -90,6 +90,9 @@ ZOOM_STEP = 1.15
 TIME = Range(-10, 10)
 #: Number of chosen times in one contact sheet (``render --t``).
 TIMES = Range(1, 64, integer=True)
+#: The tolerance of a glTF export's adaptive samples, a fraction of the start pose's bounding-box diagonal:
+#: below the low end the samples (morph targets of the whole mesh) and the frames computed grow without need.
+GLTF_TOLERANCE = Range(1e-6, 1.0)
 #: Extra whole turns of the rotation (``--turns``, the core's ``turns``).
 TURNS = Range(-100, 100, integer=True)
 #: Largest mesh drawn with its wireframe (the app draws it triangle by triangle up to

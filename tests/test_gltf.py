@@ -14,7 +14,9 @@ import pytest
 from PIL import Image
 
 from shapeinterp.app.colors import PLAIN_RGB, color_table
-from shapeinterp.app.export import ExportJob, ExportOptionError, export_animation
+from shapeinterp.app.export import ExportJob, ExportOptionError, export_animation, make_interpolator
+from shapeinterp.app.export.sampling import bbox_diagonal
+from shapeinterp.app.limits import GLTF_TOLERANCE
 from shapeinterp.app.export.gltf_build import UNLIT, srgb_to_linear
 from shapeinterp.app.loading import load_input
 from shapeinterp.app.render import Texture
@@ -133,6 +135,50 @@ def test_a_jump_is_said_to_miss_the_tolerance(capsys, tmp_path):
     document, arrays = read_gltf(tmp_path / "hold.glb")
     times = sample_times(document, arrays)
     assert 0 < 1 - times[1] < 1e-5 and times[2] == 1  # the jump at key 1, closed in on from before
+
+
+def test_a_spin_on_an_unchanged_pose_is_exported_within_the_tolerance(capsys, tmp_path):
+    man = load_input(ASSETS / "man.obj", ASSETS / "keyframe.txt")
+    same = tmp_path / "same.txt"
+    np.savetxt(same, man.mesh.vertices, fmt="%.17g")  # the rest pose again: the motion is the two turns alone
+    code, out, _ = run(capsys, "export", ASSETS / "man.obj", same, "--turns", 2, "--format", "gltf",
+                       "--tolerance", "0.01", "--out", tmp_path / "spin.glb")
+    assert code == 0
+    document, arrays = read_gltf(tmp_path / "spin.glb")
+    times = sample_times(document, arrays)
+    assert len(times) > 20 and extras(document)["turns"] == 2
+    between = np.concatenate([times[:-1] + f * np.diff(times) for f in np.linspace(0, 1, 12)[1:-1]])
+    shown = replay(document, arrays, between)[..., :2]
+    interp = make_interpolator(man.mesh, man.mesh.vertices, "arap", turns=2)
+    project = np.stack([interp.at(float(t)) for t in between])
+    gap = np.sqrt(((shown - project) ** 2).sum(axis=2)).max(axis=1) / bbox_diagonal(man.mesh.vertices)
+    assert gap.max() <= 0.01
+    assert float(out.split("largest deviation ")[1].split()[0]) >= 0.9 * gap.max()
+
+
+def test_hold_keys_late_in_a_scene_are_exported_and_their_jumps_said(capsys, tmp_path):
+    poses = [ASSETS / name for name in ("wave_up.txt", "wave_down.txt", "wave_up.txt", "wave_down.txt",
+                                        "wave_up.txt")]
+    code, out, err = run(capsys, "export", ASSETS / "man.obj", *poses, "--times", 0, 1, 2, 3, 4, 5,
+                         "--easing", "hold", "--format", "gltf", "--out", tmp_path / "late.glb")
+    assert code == 0 and "late.glb" in out
+    assert len(err) == 1 and "jumps" in err[0]
+    document, arrays = read_gltf(tmp_path / "late.glb")
+    times = sample_times(document, arrays)
+    assert np.all(np.diff(times) > 0) and set(range(6)) <= set(times.tolist())
+    assert 0 < 5 - times[-2] <= 8 * np.spacing(np.float32(5))  # closed in on to float32's resolution at 5 s
+
+
+def test_a_tolerance_below_the_limit_is_refused(capsys, tmp_path):
+    code, _, err = run(capsys, "export", ASSETS / "man.obj", ASSETS / "keyframe.txt", "--format", "gltf",
+                       "--tolerance", "1e-9", "--out", tmp_path / "a.glb")
+    assert code == 2
+    one_error(err, "--tolerance", GLTF_TOLERANCE.describe())
+    man = load_input(ASSETS / "man.obj", ASSETS / "keyframe.txt")
+    with pytest.raises(ExportOptionError, match="tolerance"):
+        export_animation(ExportJob(mesh=man.mesh, Q=man.pose.positions, out=tmp_path / "a.glb", format="gltf",
+                                   tolerance=1e-9))
+    assert not list(tmp_path.iterdir())
 
 
 def test_a_plain_material_is_unlit_and_opaque_in_the_plain_colour(exports):

@@ -7,8 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from shapeinterp.app.export.sampling import (DEFAULT_TOLERANCE, PROBES, adaptive_samples, bbox_diagonal,
-                                             blend_deviation, frames_at, uniform_samples)
+from shapeinterp.app.export.sampling import (CHECK_FRACTIONS, DEFAULT_TOLERANCE, PROBES, RESOLUTION_ULPS,
+                                             SampleLimitError, adaptive_samples, bbox_diagonal, blend_deviation,
+                                             frames_at, uniform_samples)
+from shapeinterp.app.export.sampling_bounds import MAX_ROTATION, easing_kinks, segment_steps
+from shapeinterp.core import ARAPInterpolator, KeyframeInterpolator
+from shapeinterp.core.easing import EASINGS
 
 #: Three points on the unit circle.
 RING = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]])
@@ -86,9 +90,96 @@ def test_a_jump_is_cut_short_and_reported_above_the_tolerance():
     assert np.min(np.abs(s.times - 0.5)) < 1e-5  # the samples close in on the jump
 
 
-def test_the_evaluation_limit_stops_splitting():
-    s = adaptive_samples(turning(40 * math.pi), [0.0, 1.0], 1.0, 1e-9, limit=50)
-    assert len(s.times) < 100
+def dense_gap(s, evaluate, scale, per_interval=40):
+    """The largest deviation of the samples' blend on a dense grid of each interval (``per_interval`` times)."""
+    worst = 0.0
+    for i in range(len(s.times) - 1):
+        ts = np.linspace(s.times[i], s.times[i + 1], per_interval + 2)[1:-1]
+        d = blend_deviation(s.times[i], s.frames[i], s.times[i + 1], s.frames[i + 1], ts, evaluate(ts))
+        worst = max(worst, float(d.max()) / scale)
+    return worst
+
+
+def test_a_spin_back_to_the_start_pose_is_sampled_not_taken_for_a_still():
+    # four whole turns: the frames at the quarter points (and at every dyadic time) are the start pose
+    evaluate = turning(8 * math.pi)
+    s = adaptive_samples(evaluate, [0.0, 1.0], 1.0, 1e-3)
+    assert len(s.times) > 50
+    assert dense_gap(s, evaluate, 1.0) <= 1e-3
+
+
+def test_a_late_jump_is_closed_in_on_to_the_float32_resolution_of_its_time():
+    jump = lambda ts: RING[None] + (np.asarray(ts) >= 5.0)[:, None, None] * 1.0  # noqa: E731
+    s = adaptive_samples(jump, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0], 1.0, 1e-3)
+    t32 = s.times.astype(np.float32)
+    assert np.all(np.diff(t32) > 0)  # every sample a distinct glTF time
+    assert 0 < t32[-1] - t32[-2] <= 2 * RESOLUTION_ULPS * np.spacing(np.float32(5.0))
+    assert s.deviation > 1e-3  # the jump said, not hidden
+
+
+def test_more_samples_than_the_limit_are_refused():
+    with pytest.raises(SampleLimitError, match="more than 50 samples"):
+        adaptive_samples(turning(40 * math.pi), [0.0, 1.0], 1.0, 1e-6, limit=50)
+    assert len(adaptive_samples(turning(40 * math.pi), [0.0, 1.0], 1.0, 1e-1, limit=500).times) <= 501
+
+
+def test_a_step_from_a_probe_is_checked_before_it_is_kept():
+    # a motion flat but for a narrow bump; whatever the merge tries, the reported deviation is the dense one
+    bump = lambda ts: RING[None] + np.exp(-((np.asarray(ts) - 0.3) / 0.05) ** 2)[:, None, None]  # noqa: E731
+    s = adaptive_samples(bump, [0.0, 1.0], 1.0, 1e-3)
+    assert dense_gap(s, bump, 1.0, 400) <= 1e-3
+
+
+def mesh_strip():
+    """A strip of six triangles, 3 x 1."""
+    P = np.array([[x, y] for y in (0.0, 1.0) for x in (0.0, 1.0, 2.0, 3.0)])
+    F = np.array([[0, 1, 5], [0, 5, 4], [1, 2, 6], [1, 6, 5], [2, 3, 7], [2, 7, 6]])
+    return P, F
+
+
+def turned(P, angle):
+    c, s = math.cos(angle), math.sin(angle)
+    return P @ np.array([[c, s], [-s, c]])
+
+
+@pytest.mark.parametrize("interpolation", ["piecewise", "smooth"])
+@pytest.mark.parametrize("easing", [e for e in EASINGS if e != "hold"])
+def test_every_easing_is_sampled_within_the_tolerance_on_a_dense_grid(easing, interpolation):
+    P, F = mesh_strip()
+    bent = P.copy()
+    bent[[3, 7]] += [[0.0, 1.5], [-0.5, 1.5]]
+    keys = [(0.0, P, easing), (1.0, turned(P, 1.2), easing), (1.7, bent, easing), (2.5, P)]
+    seq = KeyframeInterpolator(P, F, keys, interpolation=interpolation)
+    scale, tolerance = bbox_diagonal(P), 5e-3
+    evaluate = lambda ts: frames_at(seq, ts)  # noqa: E731
+    s = adaptive_samples(evaluate, seq.times, scale, tolerance, min_steps=segment_steps(seq, "arap"),
+                         kinks=easing_kinks(seq))
+    gap = dense_gap(s, evaluate, scale, 20)
+    # (the Expo easings jump by 2^-10 of their segment at a key: that jump, closed in on, is below this tolerance)
+    assert gap <= tolerance, (easing, interpolation, gap, s.deviation)
+    assert s.deviation <= tolerance
+    assert gap <= 1.05 * s.deviation + 1e-12  # what is reported is what a dense check finds
+
+
+def test_the_rotation_sets_the_fewest_parts_of_a_segment():
+    P, F = mesh_strip()
+    spin = ARAPInterpolator(P, P.copy(), F, turns=4)
+    assert segment_steps(spin, "arap") == [math.ceil(8 * math.pi / MAX_ROTATION)]
+    assert segment_steps(spin, "linear") == [1]  # a vertex blend turns nothing
+    keys = [(0.0, P, "linear"), (1.0, turned(P, 2.0), "easeInCubic"), (2.0, P)]
+    steps = segment_steps(KeyframeInterpolator(P, F, keys), "arap")
+    assert steps[0] == math.ceil(2.0 / MAX_ROTATION)
+    assert steps[1] > steps[0]  # the cubic turns faster than 2 rad a second near its end
+
+
+def test_the_kinks_of_a_bounce_are_found():
+    P, F = mesh_strip()
+    seq = KeyframeInterpolator(P, F, [(0.0, P, "easeOutBounce"), (2.0, turned(P, 1.0), "easeInOutSine"),
+                                      (3.0, P)])
+    np.testing.assert_allclose(easing_kinks(seq), [2 / 2.75, 4 / 2.75, 5 / 2.75], atol=1e-9)
+    hold = KeyframeInterpolator(P, F, [(0.0, P, "hold"), (5.0, turned(P, 1.0))])
+    (before,) = easing_kinks(hold)  # the jump at the key, closed in on at once
+    assert 0 < np.float32(5.0) - np.float32(before) <= RESOLUTION_ULPS * np.spacing(np.float32(5.0))
 
 
 def test_cancellation_is_checked_between_rounds():
@@ -107,8 +198,11 @@ def test_uniform_samples_measure_their_blend_between_samples():
     times = np.linspace(0, 1, 5)
     s = uniform_samples(turning(total), times, 1.0)
     assert s.times.tolist() == times.tolist()
-    assert s.deviation == pytest.approx(chord_gap(total / 4), rel=1e-12)  # the midpoint probe sees the full gap
-    assert s.checked == PROBES * 4
+    # on the unit circle, the blend at fraction f of a chord of angle a misses the arc by |1 - f + f e^ia - e^ifa|
+    a = total / 4
+    gaps = [abs(1 - f + f * np.exp(1j * a) - np.exp(1j * f * a)) for f in CHECK_FRACTIONS]
+    assert s.deviation == pytest.approx(max(gaps), rel=1e-12)
+    assert s.checked == len(CHECK_FRACTIONS) * 4
 
 
 def test_blend_deviation_is_the_largest_vertex_distance():

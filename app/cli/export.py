@@ -19,6 +19,7 @@ from ...core.keyframes import frame_count
 from ...core.options import check_number
 from ..export import ExportJob, export_animation
 from ..export.sampling import DEFAULT_TOLERANCE
+from ..limits import GLTF_TOLERANCE
 from ..loading import load_input
 from ..scenes import scene_job_input
 from .arguments import EXIT_OK, PROG, UsageError, add_output, color, fps
@@ -33,15 +34,19 @@ GLTF_COLORS = ("plain", "distortion", *MEASURES)
 
 
 def tolerance(text: str) -> float:
-    """``--tolerance``: a finite number > 0 (:func:`core.options.check_number`)."""
+    """``--tolerance``: a finite number > 0 (:func:`core.options.check_number`) in :data:`app.limits.GLTF_TOLERANCE`."""
     try:
         value: object = float(text)
     except ValueError:
         value = text
     try:
-        return check_number("tolerance", value, above=0)
+        number = check_number("tolerance", value, above=0)
     except OptionError as exc:
         raise argparse.ArgumentTypeError(f"{exc} (a fraction of the start pose's bounding-box diagonal)") from None
+    if number not in GLTF_TOLERANCE:
+        raise argparse.ArgumentTypeError(f"tolerance must be in {GLTF_TOLERANCE.describe()} (a fraction of the "
+                                         f"start pose's bounding-box diagonal); got {number:g}")
+    return number
 
 
 class _Uniform(argparse.Action):
@@ -143,7 +148,7 @@ def _run_gltf(args: argparse.Namespace) -> int:
     if summary is not None and not job.uniform and summary.deviation > job.tolerance:
         log_warnings([f"the blend of the samples misses the frames by {summary.deviation:.3g} of the bounding-box "
                       f"diagonal, more than --tolerance {job.tolerance:g}: the animation jumps (a hold easing?), "
-                      "which a linear blend cannot follow; the samples close in on it to 2^-20 of its segment"])
+                      "which a linear blend cannot follow; the samples close in on it to a few float32 steps of its time"])
     print(f"{PROG}: wrote {display_path(path)} (gltf, {summary.describe() if summary else 'no summary'})")
     return EXIT_OK
 

@@ -20,7 +20,9 @@ from ..atomic import WriteError, atomic_file
 from ..colors import PLAIN_RGB, ColorScale, frame_extents
 from .gltf_build import Contents, build_document, glb_bytes, gltf_text, srgb_to_linear
 from .job import ExportError, ExportOptionError
-from .sampling import adaptive_samples, bbox_diagonal, frames_at, uniform_samples
+from ..limits import GLTF_TOLERANCE
+from .sampling import SampleLimitError, adaptive_samples, bbox_diagonal, frames_at, uniform_samples
+from .sampling_bounds import easing_kinks, segment_steps
 
 __all__ = ["GltfSummary", "write_gltf", "vertex_colors", "key_times", "MAX_GLB_BYTES"]
 
@@ -45,7 +47,7 @@ class GltfSummary:
     checked : int
         Times between samples where it was measured.
     uniform : bool
-        The job's frame times (``--fps`` / ``--frames``) instead of adaptive samples.
+        The job's frame times (``--fps``) instead of adaptive samples.
     """
 
     path: Path
@@ -103,7 +105,7 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
         grid = _with_keys(np.asarray(times, dtype=np.float64), keys)
         sampling = uniform_samples(evaluate, grid, scale, steps.check)
     else:
-        sampling = adaptive_samples(evaluate, keys, scale, float(job.tolerance), steps.check)
+        sampling = _adaptive(evaluate, interpolator, keys, scale, job, steps)
     sample_times, frames = _float32_distinct(sampling.times, sampling.frames, keys, target)
     steps.check()
     png, uv = _png(job.texture, job) if job.texture is not None else (None, None)
@@ -131,6 +133,22 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
         with open(tmp, "wb") as fh:
             fh.write(data)
     return GltfSummary(Path(target), len(sample_times), sampling.deviation, sampling.checked, bool(job.uniform))
+
+
+def _adaptive(evaluate, interpolator, keys, scale, job, steps):
+    """Adaptive samples within the job's tolerance (:data:`app.limits.GLTF_TOLERANCE`), cut by the
+    interpolator's rotations and easing kinks (:mod:`.sampling_bounds`)."""
+    tolerance = float(job.tolerance)
+    if tolerance not in GLTF_TOLERANCE:
+        raise ExportOptionError("tolerance", f"tolerance must be in {GLTF_TOLERANCE.describe()} (a fraction of the start "
+                                f"pose's bounding-box diagonal), got {tolerance:g}")
+    bounds = segment_steps(interpolator, job.method) if len(keys) > 1 else None
+    kinks = easing_kinks(interpolator)
+    try:
+        return adaptive_samples(evaluate, keys, scale, tolerance, steps.check, min_steps=bounds, kinks=kinks)
+    except SampleLimitError as exc:
+        raise ExportOptionError("tolerance", f"{tolerance:g} needs {exc}: raise --tolerance for fewer "
+                                "samples") from None
 
 
 def _with_keys(times, keys):
@@ -244,6 +262,12 @@ def vertex_colors(job, interpolator, times, frames) -> np.ndarray:
     return srgb_to_linear(rgb)
 
 
+def _json_turns(turns):
+    if isinstance(turns, (tuple, list, np.ndarray)):
+        return [int(v) for v in turns]
+    return int(turns)
+
+
 def _json_anchor(anchor):
     if anchor is None or isinstance(anchor, str):
         return anchor
@@ -253,13 +277,14 @@ def _json_anchor(anchor):
 
 
 def _extras(job, keys, sampling, samples) -> dict:
-    """The document's metadata: version, method, anchor, key times, how it was sampled."""
+    """The document's metadata: version, method, anchor, key times, turns, how it was sampled."""
     return {
         "version": __version__,
         "method": job.method,
         "anchor": _json_anchor(job.anchor) if job.method == "arap" else None,
         "weights": job.weights if job.method == "arap" else None,
         "key_times": [float(t) for t in keys],
+        "turns": _json_turns(job.turns),
         "time_unit": "seconds" if job.scene is not None else "t",
         "sampling": "uniform" if job.uniform else "adaptive",
         "tolerance": None if job.uniform else float(job.tolerance),

@@ -1,23 +1,33 @@
 """Which frames a morph-target animation stores: adaptive (within a tolerance) or uniform samples.
 
 A glTF player blends linearly between consecutive samples. :func:`adaptive_samples`
-picks the fewest samples it can such that this blend stays within a tolerance
-of the project's own frame: every key time is a sample, then each interval
-between samples is checked at :data:`PROBES` interior times (its quarter
-points) and bisected while the blend misses one of them by more than the
-tolerance; last, neighbouring intervals are merged wherever the longer blend
-still meets the tolerance at every time evaluated inside it. "Every time" is
-therefore every time evaluated: at least :data:`PROBES` points inside each
-final interval, and more where the motion needed finer samples. At those
-times the blend is held to :data:`MARGIN` of the tolerance, so that a smooth
-gap, peaking between them, stays within the tolerance too.
+picks few samples such that this blend stays within a tolerance of the
+project's own frame. Every key time is a sample, and so is every kink of an
+easing (where the motion turns a corner, :mod:`.sampling_bounds`). Each key
+segment is first cut into equal parts, at least as many as keep every
+triangle's rotation within :data:`~.sampling_bounds.MAX_ROTATION` per part
+(so that a spin, whose frames at the cuts may all be the same pose, is seen).
+Each interval is then checked at :data:`PROBES` interior times (the
+golden-ratio fractions :data:`PROBE_FRACTIONS`, never on the dyadic grid of the
+cuts) and halved while the blend of its ends misses the frame at one of the
+times evaluated inside it by more than :data:`MARGIN` of the tolerance. Then
+neighbouring intervals are merged, greedily from the start, wherever the
+longer blend still meets that at every time evaluated inside it. Last, each
+final interval is checked independently at :data:`CHECK_FRACTIONS` of it
+(times not evaluated before); where the blend misses a check time by more
+than the tolerance, those times join the others and the interval is split or
+unmerged again. The deviation reported is the largest measured at all those
+times.
 
-An interval shorter than :data:`MIN_SPAN` of its key segment is not split
-further (a jump, as a ``hold`` easing makes, cannot be met by a linear blend):
-its deviation is then reported as measured, above the tolerance.
+An interval within :data:`RESOLUTION_ULPS` float32 steps of its time (glTF's
+time type) is not split further: a jump, as a ``hold`` easing makes, cannot
+be met by a linear blend, and its deviation is then reported as measured,
+above the tolerance.
 
-All frames are computed by :func:`frames_at`, given many times at once. Pure
-numpy: no file, no GUI.
+Only the frames of the samples are kept once a segment between two
+boundaries is done; more than :data:`MAX_SAMPLES` samples raise
+:class:`SampleLimitError`. All frames are computed by :func:`frames_at`, given
+many times at once. Pure numpy: no file, no GUI.
 """
 
 from __future__ import annotations
@@ -27,19 +37,30 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["DEFAULT_TOLERANCE", "PROBES", "MIN_SPAN", "MARGIN", "Sampling", "frames_at", "bbox_diagonal",
-           "adaptive_samples", "uniform_samples", "blend_deviation"]
+__all__ = ["DEFAULT_TOLERANCE", "PROBES", "PROBE_FRACTIONS", "CHECK_FRACTIONS", "RESOLUTION_ULPS", "MARGIN",
+           "MAX_SAMPLES", "Sampling", "SampleLimitError", "frames_at", "bbox_diagonal", "adaptive_samples",
+           "uniform_samples", "blend_deviation"]
 
 #: Default tolerance: a fraction of the start pose's bounding-box diagonal.
 DEFAULT_TOLERANCE = 1e-3
-#: Interior times checked in each interval (at ``j / (PROBES + 1)`` of it).
-PROBES = 3
-#: Shortest interval split further, as a fraction of its key segment's length.
-MIN_SPAN = 2.0 ** -20
-#: The share of the tolerance the blend is held to at the times checked, so that between them (where a
-#: smooth gap peaks at most a few percent higher: 1 / (1 - 4 (1/8)^2) for a parabola probed every 1/4) it
-#: stays within the whole tolerance.
+#: Interior times checked in each interval while it is bisected.
+PROBES = 5
+#: Where they lie, as fractions of the interval: ``frac(j / golden ratio)`` for j = 1..PROBES, sorted
+#: (spread evenly, and never on the dyadic grid that halving makes).
+PROBE_FRACTIONS = tuple(sorted((j * 0.6180339887498949) % 1.0 for j in range(1, PROBES + 1)))
+#: The independent check of each final interval, as fractions of it (fifths: neither dyadic nor golden).
+CHECK_FRACTIONS = (0.2, 0.4, 0.6, 0.8)
+#: An interval no longer than this many float32 steps of its time (glTF's time type) is not split.
+RESOLUTION_ULPS = 4
+#: The share of the tolerance the blend is held to at the probes, so that between them (where a smooth gap
+#: peaks a little higher) it stays within the whole tolerance.
 MARGIN = 0.9
+#: Leaves of the bisection allowed per sample still allowed, before they are merged into samples.
+LEAVES_PER_SAMPLE = 4
+#: Rounds of checking a segment's final intervals and cutting those that miss at most.
+MAX_ROUNDS = 20
+#: Most samples an adaptive export makes (each is a morph target of the whole mesh).
+MAX_SAMPLES = 4096
 
 Evaluate = Callable[[np.ndarray], np.ndarray]
 
@@ -120,40 +141,60 @@ def blend_deviation(t0, X0, t1, X1, times, frames) -> np.ndarray:
 
 
 def _probes(lo: float, hi: float) -> list[float]:
-    return [lo + (hi - lo) * j / (PROBES + 1) for j in range(1, PROBES + 1)]
+    return [lo + (hi - lo) * g for g in PROBE_FRACTIONS]
+
+
+class SampleLimitError(ValueError):
+    """More samples than :data:`MAX_SAMPLES` would be needed for the tolerance asked."""
 
 
 class _Segment:
-    """One key segment's evaluated frames, keyed by their dyadic fraction ``f`` of the segment (exact floats)."""
+    """The frames evaluated between two boundaries (keys or kinks), keyed by their fraction ``f`` of the segment."""
 
     def __init__(self, start: float, end: float) -> None:
         self.start, self.end = start, end
         self.frames: dict[float, np.ndarray] = {}
-        self._sorted: np.ndarray | None = None
+        self._sorted: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def sorted(self) -> np.ndarray:
         """The fractions evaluated, in order."""
-        if self._sorted is None or len(self._sorted) != len(self.frames):
-            self._sorted = np.array(sorted(self.frames))
+        return self._arrays()[0]
+
+    def _arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(fractions, times, frames) of everything evaluated, in order (rebuilt after new frames)."""
+        if self._sorted is None or len(self._sorted[0]) != len(self.frames):
+            fs = sorted(self.frames)
+            self._sorted = (np.array(fs), np.array([self.time(f) for f in fs]), np.stack([self.frames[f] for f in fs]))
         return self._sorted
 
     def time(self, f: float) -> float:
         return self.end if f == 1.0 else self.start + (self.end - self.start) * f
 
+    def shortest(self, lo: float, hi: float) -> bool:
+        """``[lo, hi]`` is too short to split: within :data:`RESOLUTION_ULPS` float32 steps of its end time."""
+        ulp = float(np.spacing(np.float32(max(abs(self.time(lo)), abs(self.time(hi))))))
+        return (hi - lo) * (self.end - self.start) <= 2 * RESOLUTION_ULPS * ulp
+
+    def add(self, fractions: list[float], evaluate: Evaluate) -> int:
+        new = [f for f in dict.fromkeys(fractions) if f not in self.frames]
+        if new:
+            for f, X in zip(new, evaluate(np.array([self.time(f) for f in new]))):
+                self.frames[f] = X
+        return len(new)
+
     def deviation(self, lo: float, hi: float, scale: float) -> float:
         """Largest deviation of the blend over ``[lo, hi]`` at the times evaluated strictly inside it."""
-        fs = self.sorted()
-        inside = fs[np.searchsorted(fs, lo, side="right"):np.searchsorted(fs, hi, side="left")]
-        if not len(inside):
+        fs, times, frames = self._arrays()
+        a, b = np.searchsorted(fs, lo, side="right"), np.searchsorted(fs, hi, side="left")
+        if a >= b:
             return 0.0
-        times = np.array([self.time(float(f)) for f in inside])
-        frames = np.stack([self.frames[float(f)] for f in inside])
-        d = blend_deviation(self.time(lo), self.frames[lo], self.time(hi), self.frames[hi], times, frames)
+        d = blend_deviation(self.time(lo), self.frames[lo], self.time(hi), self.frames[hi], times[a:b], frames[a:b])
         return float(d.max()) / scale
 
 
 def adaptive_samples(evaluate: Evaluate, key_times: Sequence[float], scale: float, tolerance: float,
-                     check: Callable[[], None] | None = None, limit: int = 100_000) -> Sampling:
+                     check: Callable[[], None] | None = None, limit: int = MAX_SAMPLES,
+                     min_steps: Sequence[int] | None = None, kinks: Sequence[float] = ()) -> Sampling:
     """The fewest samples (found as the module says) whose linear blend stays within ``tolerance``.
 
     Parameters
@@ -169,88 +210,132 @@ def adaptive_samples(evaluate: Evaluate, key_times: Sequence[float], scale: floa
     check : callable, optional
         Called between rounds of evaluation (raises to cancel).
     limit : int
-        Most times evaluated; beyond, intervals are no longer split.
+        Most samples; :class:`SampleLimitError` when the tolerance needs more.
+    min_steps : sequence of int, optional
+        For each key segment, the fewest equal parts it is first cut into
+        (:func:`app.export.sampling_bounds.segment_steps`); default 1.
+    kinks : sequence of float
+        Times inside key segments where the motion turns a corner (an easing's
+        breakpoints): samples too.
 
     Returns
     -------
     Sampling
+
+    Raises
+    ------
+    SampleLimitError
+        More than ``limit`` samples needed.
     """
     keys = [float(t) for t in key_times]
+    if len(keys) < 2:
+        raise ValueError("adaptive samples need two key times or more")
+    steps = [1] * (len(keys) - 1) if min_steps is None else [max(int(n), 1) for n in min_steps]
+    bounds = sorted(set(keys) | {float(t) for t in kinks if keys[0] < t < keys[-1]})
     target = MARGIN * float(tolerance)
-    segments = [_Segment(a, b) for a, b in zip(keys, keys[1:])]
-    first = evaluate(np.array(keys))
-    for k, segment in enumerate(segments):
-        segment.frames[0.0], segment.frames[1.0] = first[k], first[k + 1]
-    pending = [(segment, 0.0, 1.0) for segment in segments]
-    done: list[tuple[_Segment, float, float]] = []
-    evaluated = len(keys)
-    while pending:
-        if check is not None:
-            check()
-        index = {id(s): k for k, s in enumerate(segments)}
-        wanted = list(dict.fromkeys((index[id(s)], f) for s, lo, hi in pending for f in _probes(lo, hi)
-                                    if f not in s.frames))
-        if wanted:
-            new = evaluate(np.array([segments[k].time(f) for k, f in wanted]))
-            for (k, f), X in zip(wanted, new):
-                segments[k].frames[f] = X
-            evaluated += len(wanted)
-        split = []
-        for segment, lo, hi in pending:
-            bad = segment.deviation(lo, hi, scale) > target
-            if bad and hi - lo > MIN_SPAN and evaluated < limit:
-                mid = (lo + hi) / 2
-                split += [(segment, lo, mid), (segment, mid, hi)]
-            else:
-                done.append((segment, lo, hi))
-        pending = split
-    times, frames, deviation = [keys[0]], [first[0]], 0.0
-    for segment in segments:
-        cuts = sorted({lo for s, lo, _ in done if s is segment} | {1.0})
-        kept = _merged(segment, cuts, scale, target, evaluate)
-        deviation = max([deviation] + [segment.deviation(a, b, scale) for a, b in zip(kept, kept[1:])])
+    times, frames, deviation, checked = [bounds[0]], [], 0.0, 0
+    for a, b in zip(bounds, bounds[1:]):
+        k = min(max(int(np.searchsorted(keys, a, side="right")) - 1, 0), len(keys) - 2)
+        parts = max(1, int(np.ceil(steps[k] * (b - a) / (keys[k + 1] - keys[k]) - 1e-9)))
+        segment = _Segment(a, b)
+        if frames:  # the boundary frame is shared with the previous segment
+            segment.frames[0.0] = frames[-1]
+        kept, worst, seen = _sample_segment(segment, parts, scale, target, float(tolerance), evaluate, check,
+                                            limit - len(times), limit)
+        if not frames:
+            frames.append(segment.frames[0.0])
         for f in kept[1:]:
             times.append(segment.time(f))
             frames.append(segment.frames[f])
-    evaluated = sum(len(segment.frames) for segment in segments) - (len(segments) - 1)  # keys shared
-    return Sampling(np.array(times), np.stack(frames), deviation, evaluated - len(times))
+        deviation, checked = max(deviation, worst), checked + seen
+        del segment  # only the kept frames live on
+    return Sampling(np.array(times), np.stack(frames), deviation, checked)
 
 
-def _merged(segment: _Segment, cuts: list[float], scale: float, target: float, evaluate: Evaluate) -> list[float]:
-    """Greedy farthest reach: from each kept sample, the farthest evaluated time whose blend meets ``target``
-    at the :data:`PROBES` or more times evaluated inside; if none does, the next bisection cut (checked at
-    :data:`PROBES` new times when the step starts between cuts)."""
+def _sample_segment(segment: _Segment, parts: int, scale: float, target: float, tolerance: float,
+                    evaluate: Evaluate, check: Callable[[], None] | None,
+                    room: int, limit: int) -> tuple[list[float], float, int]:
+    """Bisect, merge and check one segment: (kept fractions, largest deviation measured, times checked)."""
+    cuts = [j / parts for j in range(parts + 1)]
+    pending = list(zip(cuts, cuts[1:]))
+    leaves: list[tuple[float, float]] = []
+    rounds = 0
+    while True:
+        while pending:
+            if check is not None:
+                check()
+            if len(leaves) + len(pending) > LEAVES_PER_SAMPLE * room:  # before the merge: leaves are more
+                raise SampleLimitError(f"more than {limit} samples")
+            segment.add([f for lo, hi in pending for f in (lo, hi, *_probes(lo, hi))], evaluate)
+            split = []
+            for lo, hi in pending:
+                if segment.deviation(lo, hi, scale) > target and not segment.shortest(lo, hi):
+                    mid = (lo + hi) / 2
+                    split += [(lo, mid), (mid, hi)]
+                else:
+                    leaves.append((lo, hi))
+            pending = split
+        leaves.sort()
+        kept = _merged(segment, sorted({lo for lo, _ in leaves} | {1.0}), scale, target)
+        worst, failing = _checked(segment, kept, scale, tolerance, evaluate)
+        seen = len(segment.frames) - len(kept) + len(CHECK_FRACTIONS) * (len(kept) - 1)
+        if len(kept) - 1 > room:
+            raise SampleLimitError(f"more than {limit} samples")
+        if not failing:
+            return kept, worst, seen
+        rounds += 1
+        if rounds > MAX_ROUNDS:  # said, not hidden: the deviation is reported as measured
+            return kept, worst, seen
+        for lo, hi, inside in failing:  # the check saw more than the probes: its times join them; the leaves
+            segment.add(inside, evaluate)  # are cut at the interval's ends and checked again
+            for leaf in [leaf for leaf in leaves if leaf[0] < hi and leaf[1] > lo]:
+                leaves.remove(leaf)
+                ends = sorted({leaf[0], leaf[1], *[c for c in (lo, hi) if leaf[0] < c < leaf[1]]})
+                pending += list(zip(ends, ends[1:]))
+
+
+def _checked(segment: _Segment, kept: list[float], scale: float, tolerance: float,
+             evaluate: Evaluate) -> tuple[float, list[tuple[float, float, list[float]]]]:
+    """The independent check of the final intervals at :data:`CHECK_FRACTIONS` (frames computed and dropped):
+    the largest deviation measured, and the intervals that miss ``tolerance`` (and may still be split)."""
+    inside = [[lo + (hi - lo) * g for g in CHECK_FRACTIONS] for lo, hi in zip(kept, kept[1:])]
+    frames = evaluate(np.array([segment.time(f) for fs in inside for f in fs]))
+    worst, failing, c = 0.0, [], len(CHECK_FRACTIONS)
+    for i, (lo, hi) in enumerate(zip(kept, kept[1:])):
+        d = blend_deviation(segment.time(lo), segment.frames[lo], segment.time(hi), segment.frames[hi],
+                            [segment.time(f) for f in inside[i]], frames[i * c:(i + 1) * c])
+        measured = max(float(d.max()) / scale, segment.deviation(lo, hi, scale))
+        if segment.shortest(lo, hi):  # a jump: its ends' distance, the most the blend can miss by so near it
+            measured = max(measured, float(np.sqrt(((segment.frames[hi] - segment.frames[lo]) ** 2).sum(axis=1))
+                                           .max()) / scale)
+        elif measured > tolerance:
+            failing.append((lo, hi, inside[i]))
+        worst = max(worst, measured)
+    return worst, failing
+
+
+def _merged(segment: _Segment, cuts: list[float], scale: float, target: float) -> list[float]:
+    """Greedy farthest reach: from each kept sample, the farthest evaluated time whose blend meets ``target`` at
+    every time evaluated inside (:data:`PROBES` or more); if none does, the next leaf's end (which the final
+    check verifies when the step starts at a probe)."""
     fs = [float(f) for f in segment.sorted()]
     kept, i = [0.0], 0
     while fs[i] < 1.0:
-        best = None
+        cut = next(c for c in cuts if c > fs[i])
+        best = fs.index(cut)
         for j in range(i + PROBES + 1, len(fs)):
             if segment.deviation(fs[i], fs[j], scale) <= target:
-                best = j
-            elif fs[j] > _next(cuts, fs[i]):
-                break  # past the checked interval and failing: farther ones are not tried
-        if best is None:
-            cut = _next(cuts, fs[i])
-            if fs[i] not in cuts:  # a step from a probe: check it
-                new = [f for f in _probes(fs[i], cut) if f not in segment.frames]
-                if new:
-                    for f, X in zip(new, evaluate(np.array([segment.time(f) for f in new]))):
-                        segment.frames[f] = X
-            fs = [float(f) for f in segment.sorted()]
-            best = fs.index(cut)
+                best = max(best, j)
+            elif fs[j] > cut:
+                break  # past the leaf and failing: farther ones are not tried
         kept.append(fs[best])
         i = best
     return kept
 
 
-def _next(cuts: list[float], f: float) -> float:
-    """The first bisection cut after ``f``."""
-    return next(c for c in cuts if c > f)
-
-
 def uniform_samples(evaluate: Evaluate, times: Sequence[float], scale: float,
                     check: Callable[[], None] | None = None) -> Sampling:
-    """Samples at given times, with the deviation of their blend measured at :data:`PROBES` times inside each interval.
+    """Samples at given times, with the deviation of their blend measured at :data:`CHECK_FRACTIONS` of each interval.
 
     Parameters
     ----------
@@ -267,14 +352,16 @@ def uniform_samples(evaluate: Evaluate, times: Sequence[float], scale: float,
     """
     samples = np.asarray(times, dtype=np.float64)
     frames = evaluate(samples)
-    if check is not None:
-        check()
-    probes = np.array([p for a, b in zip(samples, samples[1:]) for p in _probes(float(a), float(b))])
-    probe_frames = evaluate(probes)
-    index = np.repeat(np.arange(len(samples) - 1), PROBES)
-    worst = 0.0
-    for i in range(len(samples) - 1):
-        sel = index == i
-        d = blend_deviation(samples[i], frames[i], samples[i + 1], frames[i + 1], probes[sel], probe_frames[sel])
-        worst = max(worst, float(d.max()) / scale)
-    return Sampling(samples, frames, worst, len(probes))
+    worst, checked, chunk = 0.0, 0, 32
+    for first in range(0, len(samples) - 1, chunk):  # a few intervals' check frames at a time
+        if check is not None:
+            check()
+        ends = range(first, min(first + chunk, len(samples) - 1))
+        probes = np.array([samples[i] + (samples[i + 1] - samples[i]) * f for i in ends for f in CHECK_FRACTIONS])
+        probe_frames = evaluate(probes)
+        for j, i in enumerate(ends):
+            sel = slice(j * len(CHECK_FRACTIONS), (j + 1) * len(CHECK_FRACTIONS))
+            d = blend_deviation(samples[i], frames[i], samples[i + 1], frames[i + 1], probes[sel], probe_frames[sel])
+            worst = max(worst, float(d.max()) / scale)
+        checked += len(probes)
+    return Sampling(samples, frames, worst, checked)

@@ -17,13 +17,13 @@ from ...core import METHODS
 from ..export.job import DIR_FORMATS, FILE_SUFFIXES, FORMATS, IMAGE_FORMATS
 from ..export.sampling import DEFAULT_TOLERANCE
 from ..keys import SHORTCUTS
-from ..limits import FPS, SIDE
+from ..limits import FPS, GLTF_TOLERANCE, SIDE
 from ..loading import typed_path
 
 #: The export dialog's methods for images: one, or both side by side.
 EXPORT_METHODS = (*METHODS, "both")
 #: The smallest tolerance the export dialog's field takes (it must be > 0).
-GLTF_TOLERANCE_MIN = 1e-6
+GLTF_TOLERANCE_MIN = GLTF_TOLERANCE.low
 
 __all__ = ["FileDialogs", "ErrorDialog", "HelpOverlay", "ExportDialog"]
 
