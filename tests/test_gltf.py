@@ -22,7 +22,7 @@ from shapeinterp.app.loading import load_input
 from shapeinterp.app.render import Texture
 from tests.support.cli import one_error, run
 from tests.support.paths import ASSETS
-from tests.test_gltf_files import KINDS, extras, frames_of, make_export, read_gltf
+from tests.test_gltf_files import KINDS, away_from_jumps, between, extras, frames_of, make_export, read_gltf
 
 
 @pytest.fixture(scope="module")
@@ -58,16 +58,19 @@ def test_each_export_replays_the_project_frames(exports, kind):
     export = exports[kind]
     document, arrays = read_gltf(export.path)
     times = sample_times(document, arrays)
-    between = (times[:-1] + times[1:]) / 2
-    shown = replay(document, arrays, np.concatenate([times, between]))
+    inside, interval = between(times)
+    shown = replay(document, arrays, np.concatenate([times, inside]))
     assert np.all(shown[..., 2] == 0)  # z = 0
-    project = frames_of(export, np.concatenate([times.astype(np.float32).astype(np.float64), between]))
+    project = frames_of(export, np.concatenate([times.astype(np.float32).astype(np.float64), inside]))
     gap = np.sqrt(((shown[..., :2] - project) ** 2).sum(axis=2)).max(axis=1) / export.scale
     assert gap[: len(times)].max() <= 1e-5, kind
+    printed = float(export.printed.split("largest deviation ")[1].split()[0])
+    gap_between = gap[len(times):][away_from_jumps(times, interval)]
     if kind == "uniform":  # no tolerance asked: the deviation printed, measured at other times between samples
-        assert gap[len(times):].max() <= 1.05 * float(export.printed.split("largest deviation ")[1].split()[0])
+        assert gap_between.max() <= 1.05 * printed
     else:
-        assert gap[len(times):].max() <= export.tolerance, kind
+        assert gap_between.max() <= export.tolerance, kind
+        assert gap[len(times):].max() <= 1.05 * printed + 1e-6, kind  # the deviation printed, within float32
     assert f"{len(times)} samples" in export.printed
     assert extras(document)["samples"] == len(times)
 
@@ -98,6 +101,17 @@ def test_two_poses_run_from_t_0_to_1_and_a_scene_from_key_to_key_with_every_key_
     keys = extras(document)["key_times"]
     assert keys == [0.0, 0.8, 1.3, 1.8, 2.8] and extras(document)["time_unit"] == "seconds"
     assert set(np.float32(keys).tolist()) <= set(times.tolist())
+
+
+def test_a_first_key_before_0_is_shifted_to_0_and_the_offset_recorded(exports):
+    export = exports["negative"]
+    document, arrays = read_gltf(export.path)
+    times = sample_times(document, arrays)
+    info = extras(document)
+    assert times[0] == 0 and info["time_offset"] == 0.5 and info["key_times"][0] == -0.5
+    assert set(np.float32(np.array(info["key_times"]) + 0.5).tolist()) <= set(times.tolist())
+    assert "times shifted by +0.5 s to start at 0" in export.printed
+    assert extras(read_gltf(exports["scene"].path)[0])["time_offset"] == 0.0
 
 
 def test_uniform_samples_are_the_json_export_frame_times(exports, tmp_path, capsys):

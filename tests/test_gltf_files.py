@@ -24,7 +24,7 @@ from shapeinterp.app.scenes import load_scene_input
 from shapeinterp.core import read_scene
 from tests.support.paths import ASSETS
 
-__all__ = ["KINDS", "Export", "make_export", "read_gltf", "project_frames"]
+__all__ = ["KINDS", "Export", "make_export", "read_gltf", "project_frames", "frames_of", "away_from_jumps"]
 
 
 @dataclass(frozen=True)
@@ -34,6 +34,15 @@ class Kind:
     inputs: tuple
     options: tuple
     name: str
+    scene: dict | None = None  # written beside the file, its poses named in ASSETS; then inputs is ()
+
+
+def scene(*keys, interpolation="piecewise"):
+    """A scene of man.obj: keys ``(time, pose file or None, easing)``."""
+    return {"format": "shapeinterp-scene", "version": 1, "mesh": str(ASSETS / "man.obj"), "fps": 30.0,
+            "method": "arap", "interpolation": interpolation,
+            "keys": [{"time": t, "pose": None if pose is None else str(ASSETS / pose), "easing": easing}
+                     for t, pose, easing in keys]}
 
 
 #: Every kind of file the export writes: binary and JSON, textured and plain, vertex colours, scenes, two poses.
@@ -46,7 +55,18 @@ KINDS = {
     "textured_scene": Kind(("man_textured.json",), (), "textured.glb"),
     "textured_gltf": Kind(("man_textured.obj", "man_textured_key1.txt"), ("--tolerance", "0.002"),
                           "textured.gltf"),
+    "turns": Kind(("man.obj", "keyframe.txt"), ("--turns", "2", "--tolerance", "0.01"), "turns.glb"),
+    "bounce": Kind((), ("--tolerance", "0.005"), "bounce.glb",
+                   scene((0.0, None, "easeOutBounce"), (1.0, "wave_up.txt", "easeInOutElastic"),
+                         (1.7, "wave_down.txt", "easeInBounce"), (2.5, None, "linear"), interpolation="smooth")),
+    "late_holds": Kind((), (), "late.glb",
+                       scene(*[(float(t), ("wave_up.txt", "wave_down.txt")[t % 2], "hold") for t in range(6)])),
+    "negative": Kind((), (), "negative.glb",
+                     scene((-0.5, None, "easeInOutSine"), (0.8, "wave_up.txt", "easeInOutSine"),
+                           (1.8, "wave_down.txt", "linear"))),
 }
+#: Intervals between samples shorter than this (seconds) close in on a jump: a blend cannot follow it there.
+JUMP_SPAN = 1e-4
 
 
 @dataclass(frozen=True)
@@ -59,6 +79,7 @@ class Export:
     interpolator: object
     scale: float
     tolerance: float
+    offset: float  # the file's times minus the project's
 
 
 def make_export(kind, folder):
@@ -66,24 +87,29 @@ def make_export(kind, folder):
     spec = KINDS[kind]
     path = Path(folder) / spec.name
     inputs = [str(ASSETS / name) for name in spec.inputs]
+    if spec.scene is not None:
+        inputs = [str(path.with_suffix(".json"))]
+        Path(inputs[0]).write_text(json.dumps(spec.scene))
     printed = io.StringIO()
     with contextlib.redirect_stdout(printed):
         code = cli.main(["export", *inputs, "--format", "gltf", "--out", str(path), "--quiet", *spec.options])
     assert code == 0, (kind, printed.getvalue())
-    interpolator, start = project_frames(spec)
+    interpolator, start = project_frames(spec, inputs)
     tolerance = float(dict(zip(spec.options, spec.options[1:])).get("--tolerance", DEFAULT_TOLERANCE))
-    return Export(kind, path, printed.getvalue(), interpolator, bbox_diagonal(start), tolerance)
+    offset = extras(pygltflib.GLTF2.load(str(path)))["time_offset"]
+    return Export(kind, path, printed.getvalue(), interpolator, bbox_diagonal(start), tolerance, offset)
 
 
-def project_frames(spec):
+def project_frames(spec, inputs):
     """The project's own interpolator of a kind's inputs (built here, not by the exporter), and the start pose."""
     options = dict(zip(spec.options, spec.options[1:]))
-    if len(spec.inputs) == 1:
-        loaded, _ = load_scene_input(read_scene(ASSETS / spec.inputs[0]))
+    if len(inputs) == 1:
+        loaded, _ = load_scene_input(read_scene(inputs[0]))
         sequence = loaded.interpolator(anchor=loaded.scene.anchor, weights=loaded.scene.weights)
         return sequence, loaded.mesh.vertices
-    loaded = load_input(ASSETS / spec.inputs[0], ASSETS / spec.inputs[1])
-    interp = make_interpolator(loaded.mesh, loaded.pose.positions, options.get("--method", "arap"))
+    loaded = load_input(inputs[0], inputs[1])
+    interp = make_interpolator(loaded.mesh, loaded.pose.positions, options.get("--method", "arap"),
+                               turns=int(options.get("--turns", 0)))
     return interp, loaded.mesh.vertices
 
 
@@ -136,4 +162,16 @@ def extras(document):
 def frames_of(export, times):
     """The project's frames at ``times``, one ``at(t)`` each: not through the exporter's ``frames_at``, so that
     a faster way of computing many frames there (a block solve) is checked against the frames one by one."""
-    return np.stack([export.interpolator.at(float(t)) for t in times])
+    return np.stack([export.interpolator.at(float(t) - export.offset) for t in times])
+
+
+def between(times, per_interval=7):
+    """``per_interval`` times evenly inside each interval between samples, and the interval of each."""
+    fractions = np.arange(1, per_interval + 1) / (per_interval + 1)
+    inside = times[:-1, None] + fractions[None] * np.diff(times)[:, None]
+    return inside.reshape(-1), np.repeat(np.arange(len(times) - 1), per_interval)
+
+
+def away_from_jumps(times, interval):
+    """Which of the times between samples lie in an interval longer than :data:`JUMP_SPAN` (not a jump)."""
+    return np.diff(times)[interval] > JUMP_SPAN

@@ -22,7 +22,7 @@ import pytest
 
 from tests.conftest import skip_or_fail
 from tests.support.paths import ROOT
-from tests.test_gltf_files import KINDS, frames_of, make_export
+from tests.test_gltf_files import KINDS, away_from_jumps, between, frames_of, make_export
 
 TOOLS = ROOT / "tools" / "gltf"
 PACKAGES = ("gltf-validator", "@gltf-transform/core", "three")
@@ -85,15 +85,16 @@ def test_an_independent_replay_shows_the_project_frames(node, exports, kind, rep
     probe.write_text("[]")
     (first,) = node_json(node, replay, export.path, probe)
     times = np.array(first["times"], dtype=np.float64)  # float32 values, as the file holds them
-    between = np.concatenate([times[:-1] + f * np.diff(times) for f in (0.25, 0.5, 0.8)])
-    probe.write_text(json.dumps([*times.tolist(), *between.tolist()]))
+    inside, interval = between(times, 5)
+    probe.write_text(json.dumps([*times.tolist(), *inside.tolist()]))
     (replayed,) = node_json(node, replay, export.path, probe)
     shown = np.array(replayed["positions"])
     assert np.all(shown[..., 2] == 0)
-    project = frames_of(export, np.concatenate([times, between]))
+    project = frames_of(export, np.concatenate([times, inside]))
     gap = np.sqrt(((shown[..., :2] - project) ** 2).sum(axis=2)).max(axis=1) / export.scale
     assert gap[: len(times)].max() <= 1e-5
+    gap_between = gap[len(times):][away_from_jumps(times, interval)]
     if kind == "uniform":  # no tolerance asked: the deviation the export printed, measured between samples
-        assert gap[len(times):].max() <= 1.05 * float(export.printed.split("largest deviation ")[1].split()[0])
+        assert gap_between.max() <= 1.05 * float(export.printed.split("largest deviation ")[1].split()[0])
     else:
-        assert gap[len(times):].max() <= export.tolerance
+        assert gap_between.max() <= export.tolerance

@@ -3,7 +3,9 @@
 ``.glb`` is one binary file; ``.gltf`` is one JSON file with its buffer
 embedded as a data URI (nothing beside it, so the write is one atomic file).
 The time axis is the project's: scene seconds, or t from 0 to 1 for two
-poses, the ``t`` that the JSON export writes for the same input.
+poses, the ``t`` that the JSON export writes for the same input, plus the
+offset that makes a first key before 0 start at 0 (glTF's times cannot be
+negative; ``extras.time_offset``).
 """
 
 from __future__ import annotations
@@ -48,6 +50,9 @@ class GltfSummary:
         Times between samples where it was measured.
     uniform : bool
         The job's frame times (``--fps``) instead of adaptive samples.
+    offset : float
+        Added to the project's times to make the file's: non-zero when the first key is before 0, which
+        glTF does not allow (its times are then shifted to start at 0).
     """
 
     path: Path
@@ -55,12 +60,14 @@ class GltfSummary:
     deviation: float
     checked: int
     uniform: bool
+    offset: float = 0.0
 
     def describe(self) -> str:
-        """One line: samples and the largest deviation measured."""
+        """One line: samples, the largest deviation measured, and the time offset if there is one."""
         how = "uniform" if self.uniform else "adaptive"
+        shift = f"; times shifted by {self.offset:+g} s to start at 0" if self.offset else ""
         return (f"{self.samples} samples ({how}), largest deviation {self.deviation:.3g} of the bounding-box "
-                f"diagonal, measured at {self.checked} times between samples")
+                f"diagonal, measured at {self.checked} times between samples{shift}")
 
 
 def key_times(job, interpolator) -> tuple[float, ...]:
@@ -106,7 +113,9 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
         sampling = uniform_samples(evaluate, grid, scale, steps.check)
     else:
         sampling = _adaptive(evaluate, interpolator, keys, scale, job, steps)
-    sample_times, frames = _float32_distinct(sampling.times, sampling.frames, keys, target)
+    offset = -keys[0] if keys[0] < 0 else 0.0  # glTF's times start at 0 or later
+    sample_times, frames = _float32_distinct(sampling.times + offset, sampling.frames,
+                                             np.asarray(keys) + offset, target)
     steps.check()
     png, uv = _png(job.texture, job) if job.texture is not None else (None, None)
     colors = None
@@ -117,7 +126,7 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
         colors=colors,
         base_color=tuple(srgb_to_linear(np.array(PLAIN_RGB) / 255.0)) + (1.0,)
         if colors is None and png is None else (1.0, 1.0, 1.0, 1.0),
-        extras={"shapeinterp": _extras(job, keys, sampling, len(sample_times))},
+        extras={"shapeinterp": _extras(job, keys, sampling, len(sample_times), offset)},
         name=Path(job.mesh.path).stem if getattr(job.mesh, "path", None) else "shapeinterp",
     )
     document, buffer = build_document(contents)
@@ -132,7 +141,8 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary:
     with atomic_file(target) as tmp:
         with open(tmp, "wb") as fh:
             fh.write(data)
-    return GltfSummary(Path(target), len(sample_times), sampling.deviation, sampling.checked, bool(job.uniform))
+    return GltfSummary(Path(target), len(sample_times), sampling.deviation, sampling.checked, bool(job.uniform),
+                       offset)
 
 
 def _adaptive(evaluate, interpolator, keys, scale, job, steps):
@@ -276,14 +286,15 @@ def _json_anchor(anchor):
     return int(anchor)
 
 
-def _extras(job, keys, sampling, samples) -> dict:
-    """The document's metadata: version, method, anchor, key times, turns, how it was sampled."""
+def _extras(job, keys, sampling, samples, offset) -> dict:
+    """The document's metadata: version, method, anchor, key times, turns, how it was sampled, the time offset."""
     return {
         "version": __version__,
         "method": job.method,
         "anchor": _json_anchor(job.anchor) if job.method == "arap" else None,
         "weights": job.weights if job.method == "arap" else None,
         "key_times": [float(t) for t in keys],
+        "time_offset": float(offset),
         "turns": _json_turns(job.turns),
         "time_unit": "seconds" if job.scene is not None else "t",
         "sampling": "uniform" if job.uniform else "adaptive",
