@@ -273,6 +273,16 @@ def test_a_gltf_needs_a_glb_or_gltf_name_and_its_options_need_gltf(capsys, tmp_p
     one_error(err, "--tolerance", "only for --format gltf")
 
 
+@pytest.mark.parametrize("options", [("--fps", "10", "--tolerance", "0.01"), ("--frames", "5"),
+                                     ("--frames", "5", "--fps", "4")])
+def test_contradictory_sampling_options_are_refused(capsys, tmp_path, options):
+    code, _, err = run(capsys, "export", ASSETS / "man.obj", ASSETS / "keyframe.txt", "--format", "gltf",
+                       *options, "--out", tmp_path / "a.glb")
+    assert code == 2
+    one_error(err, options[0], "give one of")
+    assert not list(tmp_path.iterdir())
+
+
 def test_a_texture_that_cannot_be_embedded_is_named(capsys, tmp_path):
     broken = tmp_path / "broken.png"
     broken.write_bytes(b"not a picture")

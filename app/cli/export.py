@@ -126,6 +126,12 @@ def _run_gltf(args: argparse.Namespace) -> int:
     color = MEASURES[0] if args.color == "distortion" else args.color
     if args.no_texture and args.texture is not None:
         raise UsageError("--texture and --no-texture: give one of them")
+    if args.uniform and args.tolerance is not None:
+        raise UsageError("--fps and --tolerance: give one of them (--fps: uniform samples, N a second; "
+                         "--tolerance: adaptive samples within F)")
+    if args.frames is not None:
+        raise UsageError("--frames: not for --format gltf; give one of --tolerance (adaptive samples, the "
+                         "default) and --fps (uniform samples)")
     if args.mesh is None:  # a scene: --fps has replaced its fps, so its frames are the uniform samples
         job, notes = scene_job_input(args, "gltf")
         log_warnings(notes)
