@@ -19,10 +19,10 @@ from ...core.keyframes import frame_count
 from ...core.options import check_number
 from ..export import ExportJob, export_animation
 from ..export.sampling import DEFAULT_TOLERANCE
-from ..limits import GLTF_TOLERANCE
+from ..limits import FRAMES, GLTF_TOLERANCE
 from ..loading import load_input
 from ..scenes import scene_job_input
-from .arguments import EXIT_OK, PROG, UsageError, add_output, color, fps
+from .arguments import EXIT_OK, PROG, UsageError, add_output, color, fps, frames
 from .jobs import MESH_IMAGE, Progress, log_warnings, run_job, texture
 
 __all__ = ["add_parser", "run", "FRAME_FORMATS", "GLTF_COLORS", "tolerance"]
@@ -49,6 +49,14 @@ def tolerance(text: str) -> float:
     return number
 
 
+class _Given(argparse.Action):
+    """``--frames N``: stores N and that it was given (the two-pose default of 100 fills it in otherwise)."""
+
+    def __call__(self, parser: Any, namespace: argparse.Namespace, values: Any, option_string: Any = None) -> None:
+        setattr(namespace, self.dest, values)
+        namespace.frames_given = True
+
+
 class _Uniform(argparse.Action):
     """``--fps N``: stores N and asks for uniform samples (the two-pose default fps would hide that it was given)."""
 
@@ -73,11 +81,14 @@ def add_parser(sub: Any) -> None:  # sub: the subcommands' argparse action
                             "into one JSON file (an existing DIR means DIR/frames.json). Frame i is at "
                             "t = i / (N - 1). --format gltf writes a glTF 2.0 animation (.glb, or .gltf with "
                             "its buffer embedded): the mesh at z = 0 and its motion as morph targets, sampled "
-                            "adaptively within --tolerance, or uniformly with --fps.")
+                            "adaptively within --tolerance, or uniformly with --fps.", conflict_handler="resolve")
     add_output(parser, "DIR|anim.glb", "a folder of frame files (obj, txt); for json, a .json file, or a folder "
                "that gets frames.json; for gltf, a .glb or .gltf file")
     parser.add_argument("--format", choices=FRAME_FORMATS, default="obj", help="(default: obj)")
-    parser.set_defaults(uniform=False)
+    parser.set_defaults(uniform=False, frames_given=False)
+    parser.add_argument("--frames", type=frames, default=None, action=_Given,  # the shared one, told apart when given
+                        help=f"number of frames N, {FRAMES.describe()}, not for gltf (default: 100; for a sequence, "
+                        "duration x fps + 1)")
     parser.add_argument("--tolerance", type=tolerance, default=None, metavar="F",
                         help="gltf: largest distance between the player's blend of the samples and the frames, "
                         f"as a fraction of the start pose's bounding-box diagonal (default: {DEFAULT_TOLERANCE:g})")
@@ -129,7 +140,7 @@ def _run_gltf(args: argparse.Namespace) -> int:
     if args.uniform and args.tolerance is not None:
         raise UsageError("--fps and --tolerance: give one of them (--fps: uniform samples, N a second; "
                          "--tolerance: adaptive samples within F)")
-    if args.frames is not None:
+    if args.frames_given:
         raise UsageError("--frames: not for --format gltf; give one of --tolerance (adaptive samples, the "
                          "default) and --fps (uniform samples)")
     if args.mesh is None:  # a scene: --fps has replaced its fps, so its frames are the uniform samples
