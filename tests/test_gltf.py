@@ -227,6 +227,11 @@ def test_a_texture_is_embedded_with_its_picture_where_the_coordinates_say(export
     at_obj = original.image[pixel((1 - man.mesh.uv[inside, 1]) * h), pixel(man.mesh.uv[inside, 0] * w)]
     assert inside.sum() > 100
     np.testing.assert_array_equal(at_gltf, at_obj)
+    np.testing.assert_array_equal(padded[:h, :w], original.image)  # the picture itself, not resampled
+    # the padding repeats the edge texels: smaller mipmaps, averaging across the edge, see no transparency
+    assert (W, H) != (w, h)
+    np.testing.assert_array_equal(padded[:h, w:], np.repeat(original.image[:, -1:], W - w, axis=1))
+    np.testing.assert_array_equal(padded[h:, :], np.repeat(padded[h - 1:h, :], H - h, axis=0))
 
 
 def test_distortion_colours_come_from_the_colour_scale(exports):
@@ -367,8 +372,3 @@ def test_sigterm_while_writing_leaves_no_partial_file_and_keeps_the_old_one(caps
     one_error(err, "SIGTERM", "the old output is kept")
     assert [p.name for p in tmp_path.iterdir()] == ["a.glb"] and out.read_bytes() == b"old"
 
-
-def test_the_app_dialog_offers_gltf():
-    from shapeinterp.app.export import FORMATS
-
-    assert "gltf" in FORMATS

@@ -187,8 +187,10 @@ def _float32_distinct(times, frames, keys, target):
 def _png(texture, job) -> tuple[bytes, np.ndarray]:
     """The texture image as PNG bytes, padded to powers of two, and the texture coordinates that fit it.
 
-    The picture is not resampled: it is put at the top left of a transparent
-    image whose sides are powers of two (what mipmaps want), and the
+    The picture is not resampled: it is put at the top left of an image whose
+    sides are powers of two (what mipmaps want), the rest filled with copies
+    of its last column and row (so that the smaller mipmap levels, which
+    average across the edge, do not blend in transparency), and the
     coordinates are scaled onto it.
 
     Raises
@@ -205,12 +207,11 @@ def _png(texture, job) -> tuple[bytes, np.ndarray]:
                                 f"each of the {job.mesh.n_vertices} vertices, got an array of shape {uv.shape}")
     buffer = io.BytesIO()
     try:
-        picture = Image.fromarray(np.ascontiguousarray(texture.image, dtype=np.uint8), "RGBA")
-        w, h = picture.size
+        pixels = np.ascontiguousarray(texture.image, dtype=np.uint8)
+        h, w = pixels.shape[:2]
         W, H = _power_of_two(w), _power_of_two(h)
-        padded = Image.new("RGBA", (W, H), (0, 0, 0, 0))
-        padded.paste(picture, (0, 0))
-        padded.save(buffer, format="PNG")
+        padded = np.pad(pixels, ((0, H - h), (0, W - w), (0, 0)), mode="edge")
+        Image.fromarray(padded, "RGBA").save(buffer, format="PNG")
     except (OSError, ValueError, TypeError) as exc:
         raise ExportOptionError("texture", f"{name}: cannot be embedded as PNG: {exc}") from None
     scaled = np.column_stack([uv[:, 0] * (w / W), 1.0 - (1.0 - uv[:, 1]) * (h / H)])
