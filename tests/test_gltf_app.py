@@ -9,7 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from shapeinterp.app.export import export_animation
+from shapeinterp.app.export import ExportOptionError, export_animation
+from shapeinterp.app.limits import GLTF_TOLERANCE
 from shapeinterp.app.loading import load_input
 from shapeinterp.app.state import AppState
 from tests.support.gui import RunningApp, type_into
@@ -29,6 +30,16 @@ def test_the_app_exports_what_it_shows_with_the_dialog_tolerance(state, tmp_path
     export_animation(dataclasses.replace(job, tolerance=0.0005, out=tmp_path / "fine.glb"))
     document, arrays = read_gltf(tmp_path / "fine.glb")
     assert len(arrays[document.animations[0].samplers[0].input]) > coarse
+
+
+def test_the_app_refuses_a_tolerance_below_the_one_limit(state, tmp_path):
+    job = state.export_job(tmp_path / "fine.glb", "gltf", "arap", 30, (64, 64), False)
+    assert job.format == "gltf"
+    with pytest.raises(ExportOptionError, match=f"tolerance must be in {GLTF_TOLERANCE.describe()}"):
+        export_animation(dataclasses.replace(job, tolerance=GLTF_TOLERANCE.low / 2))
+    assert not (tmp_path / "fine.glb").exists()
+    export_animation(dataclasses.replace(job, tolerance=GLTF_TOLERANCE.low * 1000))  # the limit's side it allows
+    assert read_gltf(tmp_path / "fine.glb")[0].extras["shapeinterp"]["tolerance"] == GLTF_TOLERANCE.low * 1000
 
 
 def test_the_app_embeds_the_texture_it_shows(tmp_path):
