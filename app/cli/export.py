@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ...core import MEASURES, OptionError, display_path
+from ..colors import COLORS
 from ...core.keyframes import frame_count
 from ...core.options import check_number
 from ..export import ExportJob, export_animation
@@ -29,8 +30,9 @@ __all__ = ["add_parser", "run", "FRAME_FORMATS", "GLTF_COLORS", "tolerance"]
 
 #: What ``--format`` accepts.
 FRAME_FORMATS = ("obj", "txt", "json", "gltf")
-#: What ``--color`` of a glTF export accepts: ``distortion`` is the first measure.
-GLTF_COLORS = ("plain", "distortion", *MEASURES)
+#: What ``--color`` of a glTF export accepts: the app's colours (:data:`app.colors.COLORS`), and ``distortion``
+#: for the first measure.
+GLTF_COLORS = (*COLORS, "distortion")
 
 
 def tolerance(text: str) -> float:
@@ -91,7 +93,8 @@ def add_parser(sub: Any) -> None:  # sub: the subcommands' argparse action
                         "duration x fps + 1)")
     parser.add_argument("--tolerance", type=tolerance, default=None, metavar="F",
                         help="gltf: largest distance between the player's blend of the samples and the frames, "
-                        f"as a fraction of the start pose's bounding-box diagonal (default: {DEFAULT_TOLERANCE:g})")
+                        f"as a fraction of the start pose's bounding-box diagonal (a scene's rest mesh's), in "
+                        f"{GLTF_TOLERANCE.describe()} (default: {DEFAULT_TOLERANCE:g})")
     parser.add_argument("--fps", type=fps, default=None, action=_Uniform, metavar="N",
                         help="gltf: uniform samples instead, N a second (two poses: N + 1 from t = 0 to 1), "
                         "plus every key time")
