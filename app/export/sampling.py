@@ -233,7 +233,8 @@ def adaptive_samples(evaluate: Evaluate, key_times: Sequence[float], scale: floa
     steps = [1] * (len(keys) - 1) if min_steps is None else [max(int(n), 1) for n in min_steps]
     bounds = sorted(set(keys) | {float(t) for t in kinks if keys[0] < t < keys[-1]})
     target = MARGIN * float(tolerance)
-    times, frames, deviation, checked = [bounds[0]], [], 0.0, 0
+    times, deviation, checked = [bounds[0]], 0.0, 0
+    frames: list[np.ndarray] = []
     for a, b in zip(bounds, bounds[1:]):
         k = min(max(int(np.searchsorted(keys, a, side="right")) - 1, 0), len(keys) - 2)
         parts = max(1, int(np.ceil(steps[k] * (b - a) / (keys[k + 1] - keys[k]) - 1e-9)))

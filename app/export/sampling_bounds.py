@@ -143,7 +143,7 @@ def _kinks(easing) -> list[float]:
     slope = np.diff(np.asarray(easing(u), dtype=np.float64)) * EASING_GRID
     jump = np.abs(np.diff(slope))  # jump[i]: between cells i and i + 1, at u[i + 1]
     around = np.maximum(np.concatenate([[0, 0], jump[:-2]]), np.concatenate([jump[2:], [0, 0]]))
-    found = []
+    found: list[float] = []
     for i in np.flatnonzero((jump > KINK_JUMP) & (jump > 4 * around)):
         if 2 <= i < EASING_GRID - 3:
             u_kink = _refine(easing, float(u[i]), float(u[i + 2]))
