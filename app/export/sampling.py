@@ -44,7 +44,7 @@ __all__ = ["DEFAULT_TOLERANCE", "PROBES", "PROBE_FRACTIONS", "CHECK_FRACTIONS", 
 #: Default tolerance: a fraction of the start pose's bounding-box diagonal.
 DEFAULT_TOLERANCE = 1e-3
 #: Interior times checked in each interval while it is bisected.
-PROBES = 5
+PROBES = 3
 #: Where they lie, as fractions of the interval: ``frac(j / golden ratio)`` for j = 1..PROBES, sorted
 #: (spread evenly, and never on the dyadic grid that halving makes).
 PROBE_FRACTIONS = tuple(sorted((j * 0.6180339887498949) % 1.0 for j in range(1, PROBES + 1)))
@@ -300,11 +300,13 @@ def _checked(segment: _Segment, kept: list[float], scale: float, tolerance: floa
     """The independent check of the final intervals at :data:`CHECK_FRACTIONS` (frames computed and dropped):
     the largest deviation measured, and the intervals that miss ``tolerance`` (and may still be split)."""
     inside = [[lo + (hi - lo) * g for g in CHECK_FRACTIONS] for lo, hi in zip(kept, kept[1:])]
-    frames = evaluate(np.array([segment.time(f) for fs in inside for f in fs]))
-    worst, failing, c = 0.0, [], len(CHECK_FRACTIONS)
+    new = [f for fs in inside for f in fs if f not in segment.frames]  # (one already computed is not again)
+    computed = dict(zip(new, evaluate(np.array([segment.time(f) for f in new])))) if new else {}
+    worst, failing = 0.0, []
     for i, (lo, hi) in enumerate(zip(kept, kept[1:])):
+        frames = np.stack([computed[f] if f in computed else segment.frames[f] for f in inside[i]])
         d = blend_deviation(segment.time(lo), segment.frames[lo], segment.time(hi), segment.frames[hi],
-                            [segment.time(f) for f in inside[i]], frames[i * c:(i + 1) * c])
+                            [segment.time(f) for f in inside[i]], frames)
         measured = max(float(d.max()) / scale, segment.deviation(lo, hi, scale))
         if segment.shortest(lo, hi):  # a jump: its ends' distance, the most the blend can miss by so near it
             measured = max(measured, float(np.sqrt(((segment.frames[hi] - segment.frames[lo]) ** 2).sum(axis=1))
