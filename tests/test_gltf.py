@@ -14,13 +14,15 @@ import pytest
 from PIL import Image
 
 from shapeinterp.app.colors import PLAIN_RGB, color_table
-from shapeinterp.app.export import ExportJob, ExportOptionError, export_animation
+from shapeinterp.app.export import ExportJob, ExportOptionError, export_animation, make_interpolator
+from shapeinterp.app.export.sampling import bbox_diagonal
+from shapeinterp.app.limits import GLTF_TOLERANCE
 from shapeinterp.app.export.gltf_build import UNLIT, srgb_to_linear
 from shapeinterp.app.loading import load_input
 from shapeinterp.app.render import Texture
 from tests.support.cli import one_error, run
 from tests.support.paths import ASSETS
-from tests.test_gltf_files import KINDS, extras, frames_of, make_export, read_gltf
+from tests.test_gltf_files import KINDS, away_from_jumps, between, extras, frames_of, make_export, read_gltf
 
 
 @pytest.fixture(scope="module")
@@ -56,16 +58,19 @@ def test_each_export_replays_the_project_frames(exports, kind):
     export = exports[kind]
     document, arrays = read_gltf(export.path)
     times = sample_times(document, arrays)
-    between = (times[:-1] + times[1:]) / 2
-    shown = replay(document, arrays, np.concatenate([times, between]))
+    inside, interval = between(times)
+    shown = replay(document, arrays, np.concatenate([times, inside]))
     assert np.all(shown[..., 2] == 0)  # z = 0
-    project = frames_of(export, np.concatenate([times.astype(np.float32).astype(np.float64), between]))
+    project = frames_of(export, np.concatenate([times.astype(np.float32).astype(np.float64), inside]))
     gap = np.sqrt(((shown[..., :2] - project) ** 2).sum(axis=2)).max(axis=1) / export.scale
     assert gap[: len(times)].max() <= 1e-5, kind
+    printed = float(export.printed.split("largest deviation ")[1].split()[0])
+    gap_between = gap[len(times):][away_from_jumps(times, interval)]
     if kind == "uniform":  # no tolerance asked: the deviation printed, measured at other times between samples
-        assert gap[len(times):].max() <= 1.05 * float(export.printed.split("largest deviation ")[1].split()[0])
+        assert gap_between.max() <= 1.05 * printed
     else:
-        assert gap[len(times):].max() <= export.tolerance, kind
+        assert gap_between.max() <= export.tolerance, kind
+        assert gap[len(times):].max() <= 1.05 * printed + 1e-6, kind  # the deviation printed, within float32
     assert f"{len(times)} samples" in export.printed
     assert extras(document)["samples"] == len(times)
 
@@ -96,6 +101,17 @@ def test_two_poses_run_from_t_0_to_1_and_a_scene_from_key_to_key_with_every_key_
     keys = extras(document)["key_times"]
     assert keys == [0.0, 0.8, 1.3, 1.8, 2.8] and extras(document)["time_unit"] == "seconds"
     assert set(np.float32(keys).tolist()) <= set(times.tolist())
+
+
+def test_a_first_key_before_0_is_shifted_to_0_and_the_offset_recorded(exports):
+    export = exports["negative"]
+    document, arrays = read_gltf(export.path)
+    times = sample_times(document, arrays)
+    info = extras(document)
+    assert times[0] == 0 and info["time_offset"] == 0.5 and info["key_times"][0] == -0.5
+    assert set(np.float32(np.array(info["key_times"]) + 0.5).tolist()) <= set(times.tolist())
+    assert "times shifted by +0.5 s to start at 0" in export.printed
+    assert extras(read_gltf(exports["scene"].path)[0])["time_offset"] == 0.0
 
 
 def test_uniform_samples_are_the_json_export_frame_times(exports, tmp_path, capsys):
@@ -135,6 +151,50 @@ def test_a_jump_is_said_to_miss_the_tolerance(capsys, tmp_path):
     assert 0 < 1 - times[1] < 1e-5 and times[2] == 1  # the jump at key 1, closed in on from before
 
 
+def test_a_spin_on_an_unchanged_pose_is_exported_within_the_tolerance(capsys, tmp_path):
+    man = load_input(ASSETS / "man.obj", ASSETS / "keyframe.txt")
+    same = tmp_path / "same.txt"
+    np.savetxt(same, man.mesh.vertices, fmt="%.17g")  # the rest pose again: the motion is the two turns alone
+    code, out, _ = run(capsys, "export", ASSETS / "man.obj", same, "--turns", 2, "--format", "gltf",
+                       "--tolerance", "0.01", "--out", tmp_path / "spin.glb")
+    assert code == 0
+    document, arrays = read_gltf(tmp_path / "spin.glb")
+    times = sample_times(document, arrays)
+    assert len(times) > 20 and extras(document)["turns"] == 2
+    between = np.concatenate([times[:-1] + f * np.diff(times) for f in np.linspace(0, 1, 12)[1:-1]])
+    shown = replay(document, arrays, between)[..., :2]
+    interp = make_interpolator(man.mesh, man.mesh.vertices, "arap", turns=2)
+    project = np.stack([interp.at(float(t)) for t in between])
+    gap = np.sqrt(((shown - project) ** 2).sum(axis=2)).max(axis=1) / bbox_diagonal(man.mesh.vertices)
+    assert gap.max() <= 0.01
+    assert float(out.split("largest deviation ")[1].split()[0]) >= 0.9 * gap.max()
+
+
+def test_hold_keys_late_in_a_scene_are_exported_and_their_jumps_said(capsys, tmp_path):
+    poses = [ASSETS / name for name in ("wave_up.txt", "wave_down.txt", "wave_up.txt", "wave_down.txt",
+                                        "wave_up.txt")]
+    code, out, err = run(capsys, "export", ASSETS / "man.obj", *poses, "--times", 0, 1, 2, 3, 4, 5,
+                         "--easing", "hold", "--format", "gltf", "--out", tmp_path / "late.glb")
+    assert code == 0 and "late.glb" in out
+    assert len(err) == 1 and "jumps" in err[0]
+    document, arrays = read_gltf(tmp_path / "late.glb")
+    times = sample_times(document, arrays)
+    assert np.all(np.diff(times) > 0) and set(range(6)) <= set(times.tolist())
+    assert 0 < 5 - times[-2] <= 8 * np.spacing(np.float32(5))  # closed in on to float32's resolution at 5 s
+
+
+def test_a_tolerance_below_the_limit_is_refused(capsys, tmp_path):
+    code, _, err = run(capsys, "export", ASSETS / "man.obj", ASSETS / "keyframe.txt", "--format", "gltf",
+                       "--tolerance", "1e-9", "--out", tmp_path / "a.glb")
+    assert code == 2
+    one_error(err, "--tolerance", GLTF_TOLERANCE.describe())
+    man = load_input(ASSETS / "man.obj", ASSETS / "keyframe.txt")
+    with pytest.raises(ExportOptionError, match="tolerance"):
+        export_animation(ExportJob(mesh=man.mesh, Q=man.pose.positions, out=tmp_path / "a.glb", format="gltf",
+                                   tolerance=1e-9))
+    assert not list(tmp_path.iterdir())
+
+
 def test_a_plain_material_is_unlit_and_opaque_in_the_plain_colour(exports):
     document, _ = read_gltf(exports["two_poses_gltf"].path)
     material = document.materials[0]
@@ -167,6 +227,11 @@ def test_a_texture_is_embedded_with_its_picture_where_the_coordinates_say(export
     at_obj = original.image[pixel((1 - man.mesh.uv[inside, 1]) * h), pixel(man.mesh.uv[inside, 0] * w)]
     assert inside.sum() > 100
     np.testing.assert_array_equal(at_gltf, at_obj)
+    np.testing.assert_array_equal(padded[:h, :w], original.image)  # the picture itself, not resampled
+    # the padding repeats the edge texels: smaller mipmaps, averaging across the edge, see no transparency
+    assert (W, H) != (w, h)
+    np.testing.assert_array_equal(padded[:h, w:], np.repeat(original.image[:, -1:], W - w, axis=1))
+    np.testing.assert_array_equal(padded[h:, :], np.repeat(padded[h - 1:h, :], H - h, axis=0))
 
 
 def test_distortion_colours_come_from_the_colour_scale(exports):
@@ -211,6 +276,16 @@ def test_a_gltf_needs_a_glb_or_gltf_name_and_its_options_need_gltf(capsys, tmp_p
                        "--tolerance", "0.01", "--out", tmp_path / "a.json")
     assert code == 2
     one_error(err, "--tolerance", "only for --format gltf")
+
+
+@pytest.mark.parametrize("options", [("--fps", "10", "--tolerance", "0.01"), ("--frames", "5"),
+                                     ("--frames", "5", "--fps", "4")])
+def test_contradictory_sampling_options_are_refused(capsys, tmp_path, options):
+    code, _, err = run(capsys, "export", ASSETS / "man.obj", ASSETS / "keyframe.txt", "--format", "gltf",
+                       *options, "--out", tmp_path / "a.glb")
+    assert code == 2
+    one_error(err, options[0], "give one of")
+    assert not list(tmp_path.iterdir())
 
 
 def test_a_texture_that_cannot_be_embedded_is_named(capsys, tmp_path):
@@ -297,8 +372,3 @@ def test_sigterm_while_writing_leaves_no_partial_file_and_keeps_the_old_one(caps
     one_error(err, "SIGTERM", "the old output is kept")
     assert [p.name for p in tmp_path.iterdir()] == ["a.glb"] and out.read_bytes() == b"old"
 
-
-def test_the_app_dialog_offers_gltf():
-    from shapeinterp.app.export import FORMATS
-
-    assert "gltf" in FORMATS

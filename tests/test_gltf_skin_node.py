@@ -85,7 +85,7 @@ def test_three_js_skinning_shows_the_reported_error(node, exports, kind, tmp_pat
     assert np.all(np.abs(shown[..., 2]) < 1e-6)
     # at the samples, three.js and glTF's rule applied to the accessors in Python agree
     _, by_rule, document = skinned_at_samples(path)
-    interpolator, start = project_frames(SKINNED[kind])
+    interpolator, start = project_frames(SKINNED[kind], [str(ASSETS / name) for name in SKINNED[kind].inputs])
     scale = bbox_diagonal(start)
     assert np.abs(shown[: len(times)] - by_rule).max() / scale <= FLOAT32
     project = np.stack([interpolator.at(float(t)) for t in np.concatenate([times, between])])

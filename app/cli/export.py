@@ -16,21 +16,24 @@ from pathlib import Path
 from typing import Any
 
 from ...core import MEASURES, OptionError, display_path
+from ..colors import COLORS
 from ...core.keyframes import frame_count
 from ...core.options import check_number
 from ..export import ExportJob, export_animation
 from ..export.sampling import DEFAULT_TOLERANCE
+from ..limits import FRAMES, GLTF_TOLERANCE
 from ..loading import load_input
 from ..scenes import scene_job_input
-from .arguments import EXIT_OK, PROG, UsageError, add_output, color, fps
+from .arguments import EXIT_OK, PROG, UsageError, add_output, color, fps, frames
 from .jobs import MESH_IMAGE, Progress, log_warnings, run_job, texture
 
 __all__ = ["add_parser", "run", "FRAME_FORMATS", "GLTF_COLORS", "tolerance", "bones"]
 
 #: What ``--format`` accepts.
 FRAME_FORMATS = ("obj", "txt", "json", "gltf")
-#: What ``--color`` of a glTF export accepts: ``distortion`` is the first measure.
-GLTF_COLORS = ("plain", "distortion", *MEASURES)
+#: What ``--color`` of a glTF export accepts: the app's colours (:data:`app.colors.COLORS`), and ``distortion``
+#: for the first measure.
+GLTF_COLORS = (*COLORS, "distortion")
 
 
 def bones(text: str) -> int:
@@ -45,15 +48,27 @@ def bones(text: str) -> int:
 
 
 def tolerance(text: str) -> float:
-    """``--tolerance``: a finite number > 0 (:func:`core.options.check_number`)."""
+    """``--tolerance``: a finite number > 0 (:func:`core.options.check_number`) in :data:`app.limits.GLTF_TOLERANCE`."""
     try:
         value: object = float(text)
     except ValueError:
         value = text
     try:
-        return check_number("tolerance", value, above=0)
+        number = check_number("tolerance", value, above=0)
     except OptionError as exc:
         raise argparse.ArgumentTypeError(f"{exc} (a fraction of the start pose's bounding-box diagonal)") from None
+    if number not in GLTF_TOLERANCE:
+        raise argparse.ArgumentTypeError(f"tolerance must be in {GLTF_TOLERANCE.describe()} (a fraction of the "
+                                         f"start pose's bounding-box diagonal); got {number:g}")
+    return number
+
+
+class _Given(argparse.Action):
+    """``--frames N``: stores N and that it was given (the two-pose default of 100 fills it in otherwise)."""
+
+    def __call__(self, parser: Any, namespace: argparse.Namespace, values: Any, option_string: Any = None) -> None:
+        setattr(namespace, self.dest, values)
+        namespace.frames_given = True
 
 
 class _Uniform(argparse.Action):
@@ -80,14 +95,18 @@ def add_parser(sub: Any) -> None:  # sub: the subcommands' argparse action
                             "into one JSON file (an existing DIR means DIR/frames.json). Frame i is at "
                             "t = i / (N - 1). --format gltf writes a glTF 2.0 animation (.glb, or .gltf with "
                             "its buffer embedded): the mesh at z = 0 and its motion as morph targets, sampled "
-                            "adaptively within --tolerance, or uniformly with --fps.")
+                            "adaptively within --tolerance, or uniformly with --fps.", conflict_handler="resolve")
     add_output(parser, "DIR|anim.glb", "a folder of frame files (obj, txt); for json, a .json file, or a folder "
                "that gets frames.json; for gltf, a .glb or .gltf file")
     parser.add_argument("--format", choices=FRAME_FORMATS, default="obj", help="(default: obj)")
-    parser.set_defaults(uniform=False)
+    parser.set_defaults(uniform=False, frames_given=False)
+    parser.add_argument("--frames", type=frames, default=None, action=_Given,  # the shared one, told apart when given
+                        help=f"number of frames N, {FRAMES.describe()}, not for gltf (default: 100; for a sequence, "
+                        "duration x fps + 1)")
     parser.add_argument("--tolerance", type=tolerance, default=None, metavar="F",
                         help="gltf: largest distance between the player's blend of the samples and the frames, "
-                        f"as a fraction of the start pose's bounding-box diagonal (default: {DEFAULT_TOLERANCE:g})")
+                        f"as a fraction of the start pose's bounding-box diagonal (a scene's rest mesh's), in "
+                        f"{GLTF_TOLERANCE.describe()} (default: {DEFAULT_TOLERANCE:g})")
     parser.add_argument("--fps", type=fps, default=None, action=_Uniform, metavar="N",
                         help="gltf: uniform samples instead, N a second (two poses: N + 1 from t = 0 to 1), "
                         "plus every key time")
@@ -144,6 +163,12 @@ def _run_gltf(args: argparse.Namespace) -> int:
     if args.bones is not None and color != "plain":
         raise UsageError(f"--bones with --color {args.color}: vertex colours would show the frames' distortion, "
                          "not the skin's; bones are plain or textured")
+    if args.uniform and args.tolerance is not None:
+        raise UsageError("--fps and --tolerance: give one of them (--fps: uniform samples, N a second; "
+                         "--tolerance: adaptive samples within F)")
+    if args.frames_given and args.bones is None:  # bones are fitted at the frame times (--frames / --fps)
+        raise UsageError("--frames: not for --format gltf; give one of --tolerance (adaptive samples, the "
+                         "default) and --fps (uniform samples)")
     if args.mesh is None:  # a scene: --fps has replaced its fps, so its frames are the uniform samples
         job, notes = scene_job_input(args, "gltf")
         log_warnings(notes)
@@ -167,7 +192,7 @@ def _run_gltf(args: argparse.Namespace) -> int:
     if summary is not None and not job.uniform and summary.deviation > job.tolerance:
         log_warnings([f"the blend of the samples misses the frames by {summary.deviation:.3g} of the bounding-box "
                       f"diagonal, more than --tolerance {job.tolerance:g}: the animation jumps (a hold easing?), "
-                      "which a linear blend cannot follow; the samples close in on it to 2^-20 of its segment"])
+                      "which a linear blend cannot follow; the samples close in on it to a few float32 steps of its time"])
     print(f"{PROG}: wrote {display_path(path)} (gltf, {summary.describe() if summary else 'no summary'})")
     return EXIT_OK
 

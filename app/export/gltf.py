@@ -4,7 +4,9 @@ or as bones fitted to them (``--bones``, :mod:`.gltf_skin`).
 ``.glb`` is one binary file; ``.gltf`` is one JSON file with its buffer
 embedded as a data URI (nothing beside it, so the write is one atomic file).
 The time axis is the project's: scene seconds, or t from 0 to 1 for two
-poses, the ``t`` that the JSON export writes for the same input.
+poses, the ``t`` that the JSON export writes for the same input, plus the
+offset that makes a first key before 0 start at 0 (glTF's times cannot be
+negative; ``extras.time_offset``).
 """
 
 from __future__ import annotations
@@ -22,7 +24,9 @@ from ..colors import PLAIN_RGB, ColorScale, frame_extents
 from .gltf_build import Contents, build_document, glb_bytes, gltf_text, srgb_to_linear
 from .gltf_skin import SkinSummary, fit_skin, measure_skin, probe_times
 from .job import ExportError, ExportOptionError
-from .sampling import Sampling, adaptive_samples, bbox_diagonal, frames_at, uniform_samples
+from ..limits import GLTF_TOLERANCE
+from .sampling import Sampling, SampleLimitError, adaptive_samples, bbox_diagonal, frames_at, uniform_samples
+from .sampling_bounds import easing_kinks, segment_steps
 
 __all__ = ["GltfSummary", "write_gltf", "vertex_colors", "key_times", "MAX_GLB_BYTES"]
 
@@ -47,7 +51,10 @@ class GltfSummary:
     checked : int
         Times between samples where it was measured.
     uniform : bool
-        The job's frame times (``--fps`` / ``--frames``) instead of adaptive samples.
+        The job's frame times (``--fps``) instead of adaptive samples.
+    offset : float
+        Added to the project's times to make the file's: non-zero when the first key is before 0, which
+        glTF does not allow (its times are then shifted to start at 0).
     """
 
     path: Path
@@ -55,12 +62,14 @@ class GltfSummary:
     deviation: float
     checked: int
     uniform: bool
+    offset: float = 0.0
 
     def describe(self) -> str:
-        """One line: samples and the largest deviation measured."""
+        """One line: samples, the largest deviation measured, and the time offset if there is one."""
         how = "uniform" if self.uniform else "adaptive"
+        shift = f"; times shifted by {self.offset:+g} s to start at 0" if self.offset else ""
         return (f"{self.samples} samples ({how}), largest deviation {self.deviation:.3g} of the bounding-box "
-                f"diagonal, measured at {self.checked} times between samples")
+                f"diagonal, measured at {self.checked} times between samples{shift}")
 
 
 def key_times(job, interpolator) -> tuple[float, ...]:
@@ -109,8 +118,10 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary | SkinSum
         grid = _with_keys(np.asarray(times, dtype=np.float64), keys)
         sampling = uniform_samples(evaluate, grid, scale, steps.check)
     else:
-        sampling = adaptive_samples(evaluate, keys, scale, float(job.tolerance), steps.check)
-    sample_times, frames = _float32_distinct(sampling.times, sampling.frames, keys, target)
+        sampling = _adaptive(evaluate, interpolator, keys, scale, job, steps)
+    offset = -keys[0] if keys[0] < 0 else 0.0  # glTF's times start at 0 or later
+    sample_times, frames = _float32_distinct(sampling.times + offset, sampling.frames,
+                                             np.asarray(keys) + offset, target)
     steps.check()
     skin, fit = None, (0.0, 0.0)
     if job.bones is not None:
@@ -125,7 +136,7 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary | SkinSum
         colors=colors,
         base_color=tuple(srgb_to_linear(np.array(PLAIN_RGB) / 255.0)) + (1.0,)
         if colors is None and png is None else (1.0, 1.0, 1.0, 1.0),
-        extras={"shapeinterp": _extras(job, keys, sampling, len(sample_times), skin, fit)},
+        extras={"shapeinterp": _extras(job, keys, sampling, len(sample_times), offset, skin, fit)},
         name=Path(job.mesh.path).stem if getattr(job.mesh, "path", None) else "shapeinterp", skin=skin,
     )
     document, buffer = build_document(contents)
@@ -143,7 +154,24 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary | SkinSum
     if skin is not None:
         return SkinSummary(Path(target), len(sample_times), skin.bones, int(job.bones), fit[0], fit[1],
                            len(probe_times(sample_times)))
-    return GltfSummary(Path(target), len(sample_times), sampling.deviation, sampling.checked, bool(job.uniform))
+    return GltfSummary(Path(target), len(sample_times), sampling.deviation, sampling.checked, bool(job.uniform),
+                       offset)
+
+
+def _adaptive(evaluate, interpolator, keys, scale, job, steps):
+    """Adaptive samples within the job's tolerance (:data:`app.limits.GLTF_TOLERANCE`), cut by the
+    interpolator's rotations and easing kinks (:mod:`.sampling_bounds`)."""
+    tolerance = float(job.tolerance)
+    if tolerance not in GLTF_TOLERANCE:
+        raise ExportOptionError("tolerance", f"tolerance must be in {GLTF_TOLERANCE.describe()} (a fraction of the start "
+                                f"pose's bounding-box diagonal), got {tolerance:g}")
+    bounds = segment_steps(interpolator, job.method) if len(keys) > 1 else None
+    kinks = easing_kinks(interpolator)
+    try:
+        return adaptive_samples(evaluate, keys, scale, tolerance, steps.check, min_steps=bounds, kinks=kinks)
+    except SampleLimitError as exc:
+        raise ExportOptionError("tolerance", f"{tolerance:g} needs {exc}: raise --tolerance for fewer "
+                                "samples") from None
 
 
 def _with_keys(times, keys):
@@ -172,8 +200,10 @@ def _float32_distinct(times, frames, keys, target):
 def _png(texture, job) -> tuple[bytes, np.ndarray]:
     """The texture image as PNG bytes, padded to powers of two, and the texture coordinates that fit it.
 
-    The picture is not resampled: it is put at the top left of a transparent
-    image whose sides are powers of two (what mipmaps want), and the
+    The picture is not resampled: it is put at the top left of an image whose
+    sides are powers of two (what mipmaps want), the rest filled with copies
+    of its last column and row (so that the smaller mipmap levels, which
+    average across the edge, do not blend in transparency), and the
     coordinates are scaled onto it.
 
     Raises
@@ -190,12 +220,11 @@ def _png(texture, job) -> tuple[bytes, np.ndarray]:
                                 f"each of the {job.mesh.n_vertices} vertices, got an array of shape {uv.shape}")
     buffer = io.BytesIO()
     try:
-        picture = Image.fromarray(np.ascontiguousarray(texture.image, dtype=np.uint8), "RGBA")
-        w, h = picture.size
+        pixels = np.ascontiguousarray(texture.image, dtype=np.uint8)
+        h, w = pixels.shape[:2]
         W, H = _power_of_two(w), _power_of_two(h)
-        padded = Image.new("RGBA", (W, H), (0, 0, 0, 0))
-        padded.paste(picture, (0, 0))
-        padded.save(buffer, format="PNG")
+        padded = np.pad(pixels, ((0, H - h), (0, W - w), (0, 0)), mode="edge")
+        Image.fromarray(padded, "RGBA").save(buffer, format="PNG")
     except (OSError, ValueError, TypeError) as exc:
         raise ExportOptionError("texture", f"{name}: cannot be embedded as PNG: {exc}") from None
     scaled = np.column_stack([uv[:, 0] * (w / W), 1.0 - (1.0 - uv[:, 1]) * (h / H)])
@@ -257,6 +286,12 @@ def vertex_colors(job, interpolator, times, frames) -> np.ndarray:
     return srgb_to_linear(rgb)
 
 
+def _json_turns(turns):
+    if isinstance(turns, (tuple, list, np.ndarray)):
+        return [int(v) for v in turns]
+    return int(turns)
+
+
 def _json_anchor(anchor):
     if anchor is None or isinstance(anchor, str):
         return anchor
@@ -265,8 +300,9 @@ def _json_anchor(anchor):
     return int(anchor)
 
 
-def _extras(job, keys, sampling, samples, skin=None, fit=(0.0, 0.0)) -> dict:
-    """The document's metadata: version, method, anchor, key times, how it was sampled (and the bones' fit)."""
+def _extras(job, keys, sampling, samples, offset, skin=None, fit=(0.0, 0.0)) -> dict:
+    """The document's metadata: version, method, anchor, key times, turns, how it was sampled, the time offset
+    (and the bones' fit)."""
     bones = {} if skin is None else {"bones": skin.bones, "deviation": float(fit[0]), "rms": float(fit[1])}
     return {
         "version": __version__,
@@ -274,6 +310,8 @@ def _extras(job, keys, sampling, samples, skin=None, fit=(0.0, 0.0)) -> dict:
         "anchor": _json_anchor(job.anchor) if job.method == "arap" else None,
         "weights": job.weights if job.method == "arap" else None,
         "key_times": [float(t) for t in keys],
+        "time_offset": float(offset),
+        "turns": _json_turns(job.turns),
         "time_unit": "seconds" if job.scene is not None else "t",
         "sampling": "uniform" if job.uniform or skin is not None else "adaptive",
         "tolerance": None if job.uniform or skin is not None else float(job.tolerance),
