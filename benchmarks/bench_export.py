@@ -151,7 +151,7 @@ def bench_exports(args, tmp):
     results = {}
     for fmt in args.formats:
         job = ExportJob(mesh=mesh, Q=Q, out=tmp, format=fmt, anchor=0, frames=args.frames, size=args.size,
-                        fps=30.0)
+                        fps=30.0, uniform=fmt == "gltf")  # glTF: one sample per frame, the same frames
         runs = {"one_s": [], "blocked_s": [], "frames_one_s": [], "frames_blocked_s": []}
         for r in range(args.rounds):
             order = (False, True) if r % 2 == 0 else (True, False)

@@ -284,8 +284,8 @@ def _check_bones(job):
 
 
 #: The file name ending each file format needs.
-FILE_SUFFIXES = {"gif": ".gif", "mp4": ".mp4", "json": ".json", "gltf": ".glb", "apng": ".apng", "webm": ".webm",
-                 "sprites": ".png"}
+FILE_SUFFIXES = {"gif": ".gif", "mp4": ".mp4", "json": ".json", "gltf": GLTF_SUFFIXES[0], "apng": ".apng",
+                 "webm": ".webm", "sprites": ".png"}
 
 
 def _check_suffix(fmt, out, sheet):
