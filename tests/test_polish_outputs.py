@@ -16,6 +16,9 @@ FORMATS = [
     (("render",), "a.gif"),
     (("render",), "a.mp4"),
     (("render",), "pngs"),
+    (("render",), "a.apng"),
+    (("render",), "a.webm"),
+    (("render", "--sprite-sheet"), "sheet.png"),
     (("export", "--format", "obj"), "objs"),
     (("export", "--format", "txt"), "poses"),
     (("export", "--format", "json"), "a.json"),
@@ -25,7 +28,7 @@ FORMATS = [
 
 
 def _argv(command, target):
-    size = FAST if command[0] == "render" else FAST[:2]
+    size = FAST if command[0] == "render" else () if "gltf" in command else FAST[:2]  # glTF: its own samples
     return (*command, MAN, POSE, *size, "--out", target)
 
 
