@@ -7,6 +7,7 @@ show the same messages (the core's ``path:line: ...`` errors).
 from __future__ import annotations
 
 import os
+import threading
 import warnings
 from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
@@ -18,6 +19,10 @@ from numpy.typing import ArrayLike
 
 from .. import assets
 from ..core import InputWarning, Mesh, MirrorWarning, Pose, load_pose, read_mesh
+
+#: One collection of warnings at a time in the process: Python's warnings state is global (not per thread),
+#: so a file loading in a worker thread and an edit in the loop's thread would take each other's warnings.
+_COLLECTING = threading.RLock()
 
 __all__ = ["LoadedInput", "collected_warnings", "worded", "default_files", "load_mesh", "load_input", "load_pose_for", "loaded_from_arrays",
            "typed_path"]
@@ -138,7 +143,9 @@ def collected_warnings(interface: str = "cli") -> Iterator[list[str]]:
     """Collect the core's InputWarnings raised in the block instead of printing them.
 
     Reading files, and building interpolators (an ill-conditioned system, a
-    mirror-image pose), warn this way; the front ends show the texts.
+    mirror-image pose), warn this way; the front ends show the texts. The
+    warnings filters are the process's, so blocks in different threads
+    (a file loading beside the window) run one after the other.
 
     Parameters
     ----------
@@ -151,7 +158,7 @@ def collected_warnings(interface: str = "cli") -> Iterator[list[str]]:
         Filled with the warnings' texts when the block ends.
     """
     notes: list[str] = []
-    with warnings.catch_warnings(record=True) as caught:
+    with _COLLECTING, warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", InputWarning)
         yield notes
     notes.extend(worded(w.message, interface) for w in caught if issubclass(w.category, InputWarning))

@@ -6,8 +6,8 @@ only by commands, :mod:`app.commands`), the view and playback settings,
 the messages, and **one** cache of what is derived from the document
 (:class:`app.frames.DerivedCache`, keyed by the document's revision). It
 offers every user action as a method; the actions are grouped by what they
-act on in mixins beside this module (files, keys and Pose mode, the
-anchor, the view's requests). Beside it, each in its own module, are the
+act on in mixins beside this module (files and their loading in the
+background, keys and Pose mode, the anchor, the view's requests). Beside it, each in its own module, are the
 parts that change for their own reasons: the timeline
 (:class:`app.playback.Playback`, ``state.playback``), what the canvas shows
 (:class:`app.display.Display`, ``state.display``), the keyboard
@@ -24,21 +24,22 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core import METHOD_LABELS, default_anchor
+from ..core import METHOD_LABELS
 from ..core.geometry import flipped_triangles
 from .colors import ColorScale
 from .commands import edit_sequence
 from .display import Display
-from .document import Document
 from .frames import FRAME_CAPACITY, DerivedCache, Frame, Twin
 from .ghosts import ghost_indices
 from .keys import Keyboard
 from .loading import collected_warnings
+from .loading_task import two_pose_document
 from .playback import Playback
 from .sequence import Sequence
 from .state_anchor import AnchorActions
 from .state_files import FileActions
 from .state_keys import KeyActions
+from .state_loading import LoadActions
 from .state_posing import PoseActions
 from .state_safety import SafetyActions
 from .state_view import ViewActions
@@ -53,7 +54,7 @@ SIDE_GAP = 0.12
 LOG = logging.getLogger(__name__)
 
 
-class AppState(SafetyActions, FileActions, PoseActions, KeyActions, AnchorActions, ViewActions):
+class AppState(LoadActions, SafetyActions, FileActions, PoseActions, KeyActions, AnchorActions, ViewActions):
     """The whole app without its window.
 
     Parameters
@@ -66,8 +67,8 @@ class AppState(SafetyActions, FileActions, PoseActions, KeyActions, AnchorAction
     fps : float
         Frames per second at speed 1.
     background : bool
-        Compute distortion summaries in a worker thread (the app) or at
-        once (tests).
+        Compute distortion summaries and open files in worker threads (the
+        app), or at once (tests).
     mirror : str
         The mirror choice ``loaded`` was read with (:data:`core.MIRROR_CHOICES`).
     recent : app.recent.RecentFiles, optional
@@ -101,6 +102,8 @@ class AppState(SafetyActions, FileActions, PoseActions, KeyActions, AnchorAction
         The question asked before unsaved changes would be lost (:meth:`answer_prompt`).
     recovery : app.autosave.Recovery or None
         An autosave of an app that did not quit cleanly, offered (:meth:`recover`, :meth:`discard_recovery`).
+    load_task : app.loading_task.LoadTask or None
+        The file being opened in the background (:meth:`poll_load` shows it when built).
     version : int
         Increases whenever what is displayed may have changed.
     """
@@ -138,6 +141,9 @@ class AppState(SafetyActions, FileActions, PoseActions, KeyActions, AnchorAction
         self.recovery = None
         self._after_save = None  # what a Save answer waits for while the Save as dialog is open
         self.document = None
+        self.background = bool(background)  # files open in a worker thread (:meth:`_load`), as summaries compute
+        self.load_task = None  # the file being opened in the background (:attr:`loading`)
+        self._before_load = ("", None)  # the status line before "loading NAME...", and the document then
         self._install(loaded, mesh_path, pose_path, anchor=None, mirror=mirror)
         LOG.info("loaded %s", self.describe_files())
 
@@ -233,12 +239,7 @@ class AppState(SafetyActions, FileActions, PoseActions, KeyActions, AnchorAction
 
     def _install(self, loaded, mesh_path, pose_path, anchor, mirror):
         """A new two-key document of ``loaded`` (mesh at 0 s, pose at 1 s); raises before changing anything."""
-        with collected_warnings("app") as notes:  # e.g. an ill-conditioned system or a mirror-image pose
-            seq = Sequence.two_pose(loaded.mesh, loaded.pose.positions, pose_path, anchor, mirror)
-        document = Document(seq, mesh_path, pose_path, mirror)
-        if document.anchor != default_anchor(loaded.mesh.used):  # an anchor pinned before, carried over: unsaved
-            document.history.mark_unsaved()
-        self._install_document(document, tuple(loaded.warnings) + tuple(notes))
+        self._install_document(*two_pose_document(loaded, mesh_path, pose_path, anchor, mirror))
 
     def _install_document(self, document, warnings, frames=None, remember=True):
         """Show a new document (built already); ``frames`` sets the timeline's frame count; ``remember`` adds

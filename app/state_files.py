@@ -16,6 +16,7 @@ from ..core.options import check_choice
 from .atomic import OutputError, atomic_file
 from .document import Document
 from .loading import collected_warnings, load_mesh, load_pose_for
+from .loading_task import read_texture, two_pose_document
 from .meshing import mesh_to_files
 from .sequence import Sequence
 
@@ -37,35 +38,53 @@ def _free_name(scene, k, taken):
 class FileActions:
     """Opening and saving (mixed into :class:`app.state.AppState`)."""
 
-    def open_scene(self, path, remember=True):
+    def open_scene(self, path, remember=True, then=None):
         """Open a scene file (its mesh, keys, fps and interpolation) as a new document; on error keep everything.
+
+        In the app the file is read and its document built in a worker
+        thread (:meth:`app.state.AppState._load`), the document shown
+        staying usable meanwhile; tests open it at once.
 
         Parameters
         ----------
         path : str or os.PathLike
         remember : bool
             Add it to the recent files (not an autosave being recovered).
+        then : callable, optional
+            Called with no arguments once it is shown (a recovered autosave's own changes).
 
         Returns
         -------
         bool
-            True if opened; otherwise :attr:`error` holds the message.
+            True if opened (or, in the app, its loading started); otherwise
+            :attr:`error` holds the message.
         """
-        try:
+        read_picture = self.background
+
+        def build():
             scene = read_scene(path)
             with collected_warnings("app") as notes:
                 loaded = load_scene(scene)
                 seq = Sequence.from_scene(loaded)
-        except (ShapeInterpError, OSError) as exc:
-            return self._fail(exc)
-        self.playback.t = 0.0
-        self._install_document(Document(seq, scene.mesh, path, self.mirror), notes, frames=seq.frame_count(),
-                               remember=remember)
-        if scene.image is not None and self.texture() is not None:  # a scene naming its picture shows it
-            self.display.set_color("texture")
-        self.error = None
-        LOG.info("opened scene %s (%d keys, %g s)", Path(path).name, len(seq.keys), seq.duration)
-        return True
+            document = Document(seq, scene.mesh, path)
+            picture = read_texture(document) if read_picture and scene.image is not None else None
+            return scene, document, tuple(notes), picture
+
+        def install(built):
+            scene, document, notes, picture = built
+            document.mirror = self.mirror
+            self.playback.t = 0.0
+            self._install_document(document, notes, frames=document.seq.frame_count(), remember=remember)
+            if picture is not None:
+                self._notice(picture)
+            elif scene.image is not None and self.texture() is not None:  # a scene naming its picture shows it
+                self.display.set_color("texture")
+            self.error = None
+            LOG.info("opened scene %s (%d keys, %g s)", Path(path).name, len(document.seq.keys), document.seq.duration)
+            if then is not None:
+                then()
+            return True
+        return self._load(Path(path).name, build, install)
 
     def save_scene(self, path=None):
         """Ctrl+S: write the scene file (atomically), and a pose file for each key made in the app.
@@ -146,18 +165,27 @@ class FileActions:
         image = Path(image)
         out = next(p for p in (image.with_name(f"{image.stem}_mesh{k or ''}.obj") for k in range(1000))
                    if not p.exists() and not mtl_path_for(p).exists())
-        try:
+        mirror, read_picture = self.mirror, self.background
+
+        def build():
             with collected_warnings("app") as notes:
                 mesh_to_files(image, out)
-        except (ShapeInterpError, OSError, OutputError) as exc:
-            return self._fail(exc)
-        if not self.load_files(out, out):
-            return False
-        self.warnings = tuple(dict.fromkeys((*self.warnings, *notes)))
-        self.show_texture()
-        self.status_message = f"meshed {image.name}: {self.n_faces} triangles, written to {out.name}"
-        LOG.info("%s", self.status_message)
-        return True
+            document, warnings = self._two_pose_files(out, out, None, mirror)
+            return document, warnings, tuple(notes), read_texture(document) if read_picture else None
+
+        def install(built):
+            document, warnings, notes, picture = built
+            self._install_document(document, warnings)
+            self.error = None
+            LOG.info("loaded %s", self.describe_files())
+            self.warnings = tuple(dict.fromkeys((*self.warnings, *notes)))
+            if picture is not None:  # said as the canvas asking for it would say it
+                self._notice(picture)
+            self.show_texture()
+            self.status_message = f"meshed {image.name}: {self.n_faces} triangles, written to {out.name}"
+            LOG.info("%s", self.status_message)
+            return True
+        return self._load(image.name, build, install)
 
     def show_texture(self):
         """T: draw the mesh's texture image on it; refused (in words) for a mesh without one."""
@@ -191,6 +219,9 @@ class FileActions:
     def load_files(self, mesh_path, pose_path, mesh=None):
         """Load a new mesh and end pose as a new document; on any error keep everything as it was.
 
+        In the app they are read and the document built in a worker thread
+        (:meth:`app.state.AppState._load`); tests load them at once.
+
         Parameters
         ----------
         mesh_path, pose_path : str or os.PathLike
@@ -200,17 +231,25 @@ class FileActions:
         Returns
         -------
         bool
-            True if loaded; otherwise :attr:`error` holds the message.
+            True if loaded (or, in the app, its loading started); otherwise
+            :attr:`error` holds the message.
         """
-        try:
-            mesh = load_mesh(mesh_path, interface="app") if mesh is None else mesh
-            loaded = load_pose_for(mesh[0], pose_path, self.mirror, interface="app", mesh_warnings=mesh[1])
-            self._install(loaded, mesh_path, pose_path, anchor=None, mirror=self.mirror)
-        except (ShapeInterpError, OSError) as exc:
-            return self._fail(exc)
-        self.error = None
-        LOG.info("loaded %s", self.describe_files())
-        return True
+        mirror = self.mirror
+
+        def install(document_warnings):
+            self._install_document(*document_warnings)
+            self.error = None
+            LOG.info("loaded %s", self.describe_files())
+            return True
+        return self._load(Path(mesh_path).name, lambda: self._two_pose_files(mesh_path, pose_path, mesh, mirror),
+                          install)
+
+    @staticmethod
+    def _two_pose_files(mesh_path, pose_path, mesh, mirror):
+        """The two-key document of a mesh and pose file, and its warnings (in a worker: touches no state)."""
+        mesh = load_mesh(mesh_path, interface="app") if mesh is None else mesh
+        loaded = load_pose_for(mesh[0], pose_path, mirror, interface="app", mesh_warnings=mesh[1])
+        return two_pose_document(loaded, mesh_path, pose_path, None, mirror)
 
     def set_mirror(self, mirror):
         """Choose how the end pose's mirroring is handled, and reload the pose with it.

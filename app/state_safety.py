@@ -182,14 +182,19 @@ class SafetyActions:
         self._changed()
 
     def recover(self):
-        """Open the offered autosave as the document, with its changes unsaved; returns True if opened."""
+        """Open the offered autosave as the document, with its changes unsaved; returns True if opened (in the
+        app: its loading started, :meth:`app.state_files.FileActions.open_scene`)."""
         recovery, self.recovery = self.recovery, None
         if recovery is None:
             return False
         picture = recovery.restore_picture()
-        if not self.open_scene(recovery.scene, remember=False):
+        if not self.open_scene(recovery.scene, remember=False, then=lambda: self._recovered(recovery, picture)):
             self._changed()
             return False
+        return True
+
+    def _recovered(self, recovery, picture):
+        """The autosave is shown: it is the user's unsaved work, not a file opened."""
         doc = self.document
         doc.replace_sequence(doc.seq.forget_sources(recovery.folder))  # not an edit: the autosave's poses, kept
         doc.mesh_path, doc.source_path = recovery.mesh_path, recovery.source_path
@@ -201,7 +206,6 @@ class SafetyActions:
         self.status_message = f"recovered {recovery.describe()}" + (f"; {picture}" if picture else "")
         LOG.info("%s", self.status_message)
         self._changed()
-        return True
 
     def discard_recovery(self):
         """Delete the offered autosave."""

@@ -204,7 +204,8 @@ class RunningApp:
         self._acked = 0
         try:
             self.window = self._find_window(startup_timeout)
-            self.wait_state(lambda s: s["canvas_min"] != [0, 0], startup_timeout, "the first frame")
+            self.wait_state(lambda s: s["canvas_min"] != [0, 0] and not s.get("loading"), startup_timeout,
+                            "the first frame (and the scene asked for, opened beside it)")
         except Exception:
             self.close()
             raise
@@ -320,8 +321,13 @@ class RunningApp:
 
         return wait_for(check, timeout, what)
 
+    def wait_loaded(self, timeout=30.0):
+        """Wait until no file is loading in the background (one opened through a dialog or a key); returns
+        the state."""
+        return self.wait_state(lambda s: s.get("loading") is None, timeout, "the file being opened")
+
     def command(self, *lines, timeout=10.0):
-        """Run hook commands in the app and wait until they are done."""
+        """Run hook commands in the app and wait until they are done (a file opened: until it is shown)."""
         self._check_alive()
         tmp = self.hooks / "commands.tmp"
         tmp.write_text("\n".join(lines) + "\n")

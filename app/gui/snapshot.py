@@ -63,7 +63,7 @@ def snapshot(app):
         "error": st.error, "help": st.help_visible, "mesh": st.mesh_path, "pose": st.pose_path,
         "n_faces": st.n_faces, "title": st.title(), "warnings": st.warning_line(),
         "outline_only": app.canvas.outline_only, "rastered": app.canvas.rastered,
-        "summaries": st.summaries() is not None, "frame_ms": app.timer.mean,
+        "summaries": st.summaries() is not None, "loading": st.loading, "frame_ms": app.timer.mean,
         "summary_title": dpg.get_item_configuration(app.plots.summary_plot)["label"],
         "summary_points": app.plots.points_shown(), "plots": app.plots.snapshot(), "side_panel": app.panel.snapshot(),
         "widgets": widget_rects(app), "boxes": boxes(app), "file_dialog": app.files.shown(),

@@ -7,7 +7,9 @@ Set ``SHAPEINTERP_TEST_DIR`` to a directory and the app
   anchor, onion, color, error, ``modified``, ``prompt``, ``recovery_offered`` and more, so a test can compute where a
   vertex is on screen;
 - executes the lines of a file ``commands`` put there (then deletes it
-  and writes the number of commands run so far to ``ack``):
+  and writes the number of commands done so far to ``ack``; a command
+  that opens a file is done once the file, loading in a worker thread, is
+  shown or has failed, and the lines after it wait for it):
   ``screenshot PATH``, ``t VALUE``, ``mode linear|arap`` (t kept),
   ``color plain|distortion``, ``measure NAME``, ``onion 0|1``,
   ``open MESH POSE``, ``open_pose POSE``, ``resize W H``, ``anchor K|centroid``, ``export_format FMT``,
@@ -68,6 +70,9 @@ class TestHooks:
         self.commands = self.dir / "commands"
         self.ack = self.dir / "ack"
         self.count = 0
+        self.done = 0  # commands done (``ack``): one that opens a file, once it is shown or has failed
+        self._queue = []  # lines read, not run yet: those after a command that opens a file wait for it
+        self._opening = False  # the command run last opens a file, still loading in the background
         self._last = None
         self._shots = []  # [path, frames still to draw] of screenshots asked for
         self._frames = open(self.dir / "frames.log", "a", encoding="utf-8")
@@ -132,16 +137,31 @@ class TestHooks:
                 dpg.output_frame_buffer(file=shot[0])
         self.write_state(app)
         if self.commands.exists():
-            busy = True
             lines = self.commands.read_text().splitlines()
             self.commands.unlink()
-            for line in lines:
-                if line.strip():
-                    self._run(app, line)
-            tmp = self.ack.with_suffix(".tmp")
-            tmp.write_text(str(self.count))
-            os.replace(tmp, self.ack)
+            self._queue.extend(line for line in lines if line.strip())
+        if self._queue or self._opening:
+            busy = True
+            self._run_queued(app)
         return busy
+
+    def _run_queued(self, app):
+        """Run the lines read, in order; a command that opens a file (loading in the background) is done, and
+        the next one runs, once the file is shown or has failed, as when files opened in the loop's thread."""
+        done = self.done
+        if self._opening and app.state.loading is None:
+            self._opening = False
+            self.done += 1
+        while self._queue and not self._opening:
+            self._run(app, self._queue.pop(0))
+            if app.state.loading is not None:
+                self._opening = True
+            else:
+                self.done += 1
+        if self.done != done:
+            tmp = self.ack.with_suffix(".tmp")
+            tmp.write_text(str(self.done))
+            os.replace(tmp, self.ack)
 
     def write_state(self, app):
         """Write ``state.json`` if the app's snapshot changed (each frame, and as the loop falls asleep)."""

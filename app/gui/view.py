@@ -398,10 +398,11 @@ class App:
     # ------------------------------------------------------------------ main loop
 
     def _idle(self):
-        """bool : nothing plays, is dragged, exported, computed or typed: the loop may rest, then sleep."""
+        """bool : nothing plays, is dragged, exported, opened, computed or typed: the loop may rest, then sleep."""
         st = self.state
         busy = (st.playback.playing or st.playback.held or self.gestures.active is not None or self.strip_mouse.busy
-                or (st.export_task is not None and st.export_task.running) or st.summaries() is None
+                or (st.export_task is not None and st.export_task.running) or st.loading is not None
+                or st.summaries() is None
                 or st.keyboard.holding or self.keys.typing())  # typed keys reach ImGui one a frame
         return not busy
 
@@ -448,6 +449,7 @@ class App:
                 self._poll_input()
                 self._poll_dialogs()
                 st.poll_export()
+                st.poll_load()  # a file opened in a worker thread, built: shown now, between two frames
                 st.poll_autosave()
                 self.export.sync(self.size[0])
                 self.export.update()
