@@ -241,12 +241,12 @@ class AppState(LoadActions, SafetyActions, FileActions, PoseActions, KeyActions,
         """A new two-key document of ``loaded`` (mesh at 0 s, pose at 1 s); raises before changing anything."""
         self._install_document(*two_pose_document(loaded, mesh_path, pose_path, anchor, mirror))
 
-    def _install_document(self, document, warnings, frames=None, remember=True):
+    def _install_document(self, document, warnings, frames=None, remember=True, derived=None):
         """Show a new document (built already); ``frames`` sets the timeline's frame count; ``remember`` adds
-        it to the recent files."""
+        it to the recent files; ``derived`` is what :meth:`derived_for` computed of it already."""
         self.cancel_gesture()  # a drag of the old document's keys ends, doing nothing
         self.document = document
-        self.derived = DerivedCache()
+        self.derived = DerivedCache() if derived is None else derived
         self.posing = None
         self.warnings = tuple(warnings)
         if frames is not None:  # a scene: its timeline is its frames at its fps
@@ -334,16 +334,31 @@ class AppState(LoadActions, SafetyActions, FileActions, PoseActions, KeyActions,
 
     def _box(self):
         """The box of the mesh, every key and both methods' frames halfway between keys (once per revision)."""
-        return self.derived.value("box", (self.document.revision, self.anchor), self._solve_box)
+        doc = self.document
+        return self.derived.value("box", (doc.revision, doc.anchor), lambda: _solve_box(doc.seq))
 
-    def _solve_box(self):
-        seq, used = self.seq, self.mesh.used
-        times = np.asarray(seq.times)
-        middles = (times[:-1] + times[1:]) / 2
-        frames = [self.mesh.vertices, *(k.pose for k in seq.keys),
-                  *(interp.at(t) for t in middles for interp in (seq.arap, seq.linear))]
-        points = np.concatenate([X[used] for X in frames])
-        return points.min(axis=0), points.max(axis=0)
+    @staticmethod
+    def derived_for(document, mode, t):
+        """What the first frame of ``document`` needs, computed now (in a loading thread: touches no state).
+
+        The box to fit, the end pose's inverted triangles, and the frame of
+        ``mode`` at the timeline's ``t`` with its distortion, in a cache for
+        :meth:`_install_document` (a frame shown at another t or mode is
+        solved then, as it would be).
+
+        Returns
+        -------
+        app.frames.DerivedCache
+        """
+        derived, seq, t = DerivedCache(), document.seq, float(t)
+        derived.value("box", (document.revision, document.anchor), lambda: _solve_box(seq))
+        derived.value("end_inverted", document.revision, lambda: len(flipped_triangles(
+            seq.mesh.vertices, seq.keys[-1].pose, seq.mesh.faces)))
+        interp, time = (seq.arap if mode == "arap" else seq.linear), seq.time_of(t)
+        frame = derived.frame((document.revision, mode, t, document.anchor),
+                              lambda: Frame(t, mode, interp.at(time), lambda X: interp.distortion(X, time)), group=mode)
+        frame.distortion  # noqa: B018  (computed now, not in the first frame)
+        return derived
 
     def bounds(self):
         """World box to fit: the start, end and both methods' middle frames, twice as wide side by side, and in
@@ -428,3 +443,15 @@ class AppState(LoadActions, SafetyActions, FileActions, PoseActions, KeyActions,
         color = self.display.measure
         progress = self.summary.progress()
         return ColorScale(color, 1.0) if progress is None else progress.scale(color)
+
+
+def _solve_box(seq):
+    """The box of a sequence's mesh, keys and both methods' frames halfway between keys: ``(lo, hi)``."""
+    used = seq.mesh.used
+    times = np.asarray(seq.times)
+    middles = (times[:-1] + times[1:]) / 2
+    frames = [seq.mesh.vertices, *(k.pose for k in seq.keys),
+              *(interp.at(t) for t in middles for interp in (seq.arap, seq.linear))]
+    points = np.concatenate([X[used] for X in frames])
+    return points.min(axis=0), points.max(axis=0)
+

@@ -59,7 +59,7 @@ class FileActions:
             True if opened (or, in the app, its loading started); otherwise
             :attr:`error` holds the message.
         """
-        read_picture = self.background
+        background, mode = self.background, self.mode
 
         def build():
             scene = read_scene(path)
@@ -67,14 +67,17 @@ class FileActions:
                 loaded = load_scene(scene)
                 seq = Sequence.from_scene(loaded)
             document = Document(seq, scene.mesh, path)
-            picture = read_texture(document) if read_picture and scene.image is not None else None
-            return scene, document, tuple(notes), picture
+            if not background:  # the rest is what the window's first frame of it would compute
+                return scene, document, tuple(notes), None, None
+            picture = read_texture(document) if scene.image is not None else None
+            return scene, document, tuple(notes), picture, self.derived_for(document, mode, 0.0)
 
         def install(built):
-            scene, document, notes, picture = built
+            scene, document, notes, picture, derived = built
             document.mirror = self.mirror
             self.playback.t = 0.0
-            self._install_document(document, notes, frames=document.seq.frame_count(), remember=remember)
+            self._install_document(document, notes, frames=document.seq.frame_count(), remember=remember,
+                                   derived=derived)
             if picture is not None:
                 self._notice(picture)
             elif scene.image is not None and self.texture() is not None:  # a scene naming its picture shows it
@@ -165,17 +168,19 @@ class FileActions:
         image = Path(image)
         out = next(p for p in (image.with_name(f"{image.stem}_mesh{k or ''}.obj") for k in range(1000))
                    if not p.exists() and not mtl_path_for(p).exists())
-        mirror, read_picture = self.mirror, self.background
+        mirror, background, mode, t = self.mirror, self.background, self.mode, self.playback.t
 
         def build():
             with collected_warnings("app") as notes:
                 mesh_to_files(image, out)
             document, warnings = self._two_pose_files(out, out, None, mirror)
-            return document, warnings, tuple(notes), read_texture(document) if read_picture else None
+            if not background:
+                return document, warnings, tuple(notes), None, None
+            return document, warnings, tuple(notes), read_texture(document), self.derived_for(document, mode, t)
 
         def install(built):
-            document, warnings, notes, picture = built
-            self._install_document(document, warnings)
+            document, warnings, notes, picture, derived = built
+            self._install_document(document, warnings, derived=derived)
             self.error = None
             LOG.info("loaded %s", self.describe_files())
             self.warnings = tuple(dict.fromkeys((*self.warnings, *notes)))
@@ -234,15 +239,19 @@ class FileActions:
             True if loaded (or, in the app, its loading started); otherwise
             :attr:`error` holds the message.
         """
-        mirror = self.mirror
+        mirror, background, mode, t = self.mirror, self.background, self.mode, self.playback.t
 
-        def install(document_warnings):
-            self._install_document(*document_warnings)
+        def build():
+            document, warnings = self._two_pose_files(mesh_path, pose_path, mesh, mirror)
+            return document, warnings, self.derived_for(document, mode, t) if background else None
+
+        def install(built):
+            document, warnings, derived = built
+            self._install_document(document, warnings, derived=derived)
             self.error = None
             LOG.info("loaded %s", self.describe_files())
             return True
-        return self._load(Path(mesh_path).name, lambda: self._two_pose_files(mesh_path, pose_path, mesh, mirror),
-                          install)
+        return self._load(Path(mesh_path).name, build, install)
 
     @staticmethod
     def _two_pose_files(mesh_path, pose_path, mesh, mirror):

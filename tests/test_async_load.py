@@ -183,3 +183,23 @@ def test_an_autosave_recovered_in_the_background_is_unsaved_work(tmp_path, man):
 def test_headless_loads_stay_at_once(state, assets_dir):
     assert state.load_files(assets_dir / "bar.obj", assets_dir / "bar_bent.txt")
     assert state.loading is None and state.mesh_path.endswith("bar.obj")
+
+
+def test_what_the_first_frame_needs_is_computed_in_the_worker(app_state, assets_dir):
+    app_state.set_linear()
+    app_state.playback.set_t(0.25)
+    app_state.load_files(assets_dir / "bar.obj", assets_dir / "bar_bent.txt")
+    assert _finish(app_state)
+    warmed = app_state.derived.solves
+    assert warmed == 1  # the frame shown, solved beside the window with its distortion
+    X = app_state.frame().X
+    app_state.bounds(), app_state.end_inverted(), app_state.inverted_faces()
+    assert app_state.derived.solves == warmed  # nothing solved again in the loop's thread
+    at_once = AppState(load_input(assets_dir / "bar.obj", assets_dir / "bar_bent.txt", interface="app"),
+                       assets_dir / "bar.obj", assets_dir / "bar_bent.txt")
+    at_once.set_linear()
+    at_once.playback.set_t(0.25)
+    np.testing.assert_array_equal(X, at_once.frame().X)
+    for mine, theirs in zip(app_state.bounds(), at_once.bounds()):
+        np.testing.assert_array_equal(mine, theirs)
+    assert app_state.end_inverted() == at_once.end_inverted()
