@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from shapeinterp.app.export.sampling import (CHECK_FRACTIONS, DEFAULT_TOLERANCE, PROBES, RESOLUTION_ULPS,
-                                             SampleLimitError, adaptive_samples, bbox_diagonal, blend_deviation,
-                                             frames_at, uniform_samples)
+                                             MEASURED_GAPS, SampleLimitError, adaptive_samples, bbox_diagonal,
+                                             blend_deviation, frames_at, gap_bends, uniform_samples)
 from shapeinterp.app.export.sampling_bounds import MAX_ROTATION, easing_kinks, segment_steps
 from shapeinterp.core import ARAPInterpolator, KeyframeInterpolator
 from shapeinterp.core.easing import EASINGS
@@ -203,6 +203,29 @@ def test_uniform_samples_measure_their_blend_between_samples():
     gaps = [abs(1 - f + f * np.exp(1j * a) - np.exp(1j * f * a)) for f in CHECK_FRACTIONS]
     assert s.deviation == pytest.approx(max(gaps), rel=1e-12)
     assert s.checked == len(CHECK_FRACTIONS) * 4
+
+
+def test_uniform_samples_beyond_the_budget_measure_the_gap_that_bends_most():
+    # RING turned by an angle that is slow everywhere but in one short fast segment, [0.61, 0.63],
+    # where it turns by 1 radian; 40 uniform samples and two key times, unequal gaps, inserted there
+    def angle(t):
+        return 0.05 * t + np.clip((t - 0.61) / 0.02, 0.0, 1.0) ** 2 * (3 - 2 * np.clip((t - 0.61) / 0.02, 0.0, 1.0))
+
+    def evaluate(times):
+        return turning(1.0)(angle(np.asarray(times, dtype=np.float64)))
+
+    times = np.unique(np.concatenate([np.linspace(0, 1, 41), [0.61, 0.63]]))
+    gaps = len(times) - 1
+    assert gaps > MEASURED_GAPS
+    every = uniform_samples(evaluate, times, 1.0, budget=gaps)  # all gaps: the true worst
+    ranked = uniform_samples(Counting(evaluate), times, 1.0)
+    assert ranked.checked == MEASURED_GAPS * len(CHECK_FRACTIONS) < every.checked
+    assert ranked.deviation == every.deviation
+    alone = [uniform_samples(evaluate, times[i:i + 2], 1.0).deviation for i in range(gaps)]
+    worst = int(np.argmax(alone))
+    assert times[worst] == pytest.approx(0.61)  # the fast segment's first gap
+    ranking = np.argsort(-gap_bends(times, evaluate(times)))
+    assert worst in ranking[:MEASURED_GAPS].tolist()
 
 
 def test_blend_deviation_is_the_largest_vertex_distance():

@@ -24,6 +24,10 @@ time type) is not split further: a jump, as a ``hold`` easing makes, cannot
 be met by a linear blend, and its deviation is then reported as measured,
 above the tolerance.
 
+:func:`uniform_samples` measures its blend at :data:`CHECK_FRACTIONS` of every gap
+when there are at most :data:`MEASURED_GAPS`, else of the gaps where the
+samples' own second differences say the motion bends most (:func:`gap_bends`).
+
 Only the frames of the samples are kept once a segment between two
 boundaries is done; more than :data:`MAX_SAMPLES` samples raise
 :class:`SampleLimitError`. All frames are computed by :func:`frames_at`, given
@@ -38,8 +42,8 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["DEFAULT_TOLERANCE", "PROBES", "PROBE_FRACTIONS", "CHECK_FRACTIONS", "RESOLUTION_ULPS", "MARGIN",
-           "MAX_SAMPLES", "Sampling", "SampleLimitError", "frames_at", "bbox_diagonal", "adaptive_samples",
-           "uniform_samples", "blend_deviation"]
+           "MAX_SAMPLES", "MEASURED_GAPS", "Sampling", "SampleLimitError", "frames_at", "bbox_diagonal", "adaptive_samples",
+           "uniform_samples", "gap_bends", "blend_deviation"]
 
 #: Default tolerance: a fraction of the start pose's bounding-box diagonal.
 DEFAULT_TOLERANCE = 1e-3
@@ -61,6 +65,10 @@ LEAVES_PER_SAMPLE = 4
 MAX_ROUNDS = 20
 #: Most samples an adaptive export makes (each is a morph target of the whole mesh).
 MAX_SAMPLES = 4096
+#: Gaps between uniform samples whose blend is measured (at :data:`CHECK_FRACTIONS`): all when there are no
+#: more, else those where the motion bends most (:func:`gap_bends`), so that measuring costs a bounded
+#: number of frames however many samples there are.
+MEASURED_GAPS = 8
 
 Evaluate = Callable[[np.ndarray], np.ndarray]
 
@@ -336,9 +344,48 @@ def _merged(segment: _Segment, cuts: list[float], scale: float, target: float) -
     return kept
 
 
+def gap_bends(times, frames) -> np.ndarray:
+    """How far the blend over each gap between samples is expected to miss the motion, from the samples alone.
+
+    The blend over a gap of length ``h`` misses a motion of acceleration
+    ``a`` by about ``h**2 |a| / 8``; ``a`` is estimated at each inner sample
+    by the second divided difference of its neighbours (correct for unequal
+    gaps, as where a key time is inserted), the largest over the vertices,
+    and each gap takes the larger of its two ends' estimates.
+
+    Parameters
+    ----------
+    times : (k,) float64 array
+        Increasing sample times, k >= 2.
+    frames : (k, n, 2) float64 array
+
+    Returns
+    -------
+    (k - 1,) float64 array
+        The expected deviation of each gap (only its order is used).
+    """
+    t = np.asarray(times, dtype=np.float64)
+    h = np.diff(t)
+    if len(t) < 3:
+        return np.zeros(len(h))
+    accel = np.empty(len(t) - 2)  # at the inner samples, a few at a time (the frames may be large)
+    for a in range(0, len(accel), 16):
+        b = min(a + 16, len(accel))
+        slopes = np.diff(frames[a:b + 2], axis=0) / h[a:b + 1, None, None]
+        second = 2.0 * np.diff(slopes, axis=0) / (h[a + 1:b + 1] + h[a:b])[:, None, None]
+        accel[a:b] = np.sqrt((second ** 2).sum(axis=2)).max(axis=1)
+    ends = np.concatenate([[accel[0]], accel, [accel[-1]]])  # the end samples take their neighbour's
+    return h ** 2 / 8.0 * np.maximum(ends[:-1], ends[1:])
+
+
 def uniform_samples(evaluate: Evaluate, times: Sequence[float], scale: float,
-                    check: Callable[[], None] | None = None) -> Sampling:
-    """Samples at given times, with the deviation of their blend measured at :data:`CHECK_FRACTIONS` of each interval.
+                    check: Callable[[], None] | None = None, budget: int = MEASURED_GAPS) -> Sampling:
+    """Samples at given times, with the deviation of their blend measured at :data:`CHECK_FRACTIONS` of some gaps.
+
+    Every gap is measured when there are at most ``budget``; else the
+    ``budget`` gaps where the motion bends most (:func:`gap_bends`, from the
+    samples' frames, no frame more). ``checked`` says how many times were
+    measured.
 
     Parameters
     ----------
@@ -348,6 +395,8 @@ def uniform_samples(evaluate: Evaluate, times: Sequence[float], scale: float,
         Increasing sample times.
     scale : float
     check : callable, optional
+    budget : int
+        Most gaps measured (:data:`MEASURED_GAPS`).
 
     Returns
     -------
@@ -355,16 +404,17 @@ def uniform_samples(evaluate: Evaluate, times: Sequence[float], scale: float,
     """
     samples = np.asarray(times, dtype=np.float64)
     frames = evaluate(samples)
-    worst, checked, chunk = 0.0, 0, 32
-    for first in range(0, len(samples) - 1, chunk):  # a few intervals' check frames at a time
-        if check is not None:
-            check()
-        ends = range(first, min(first + chunk, len(samples) - 1))
-        probes = np.array([samples[i] + (samples[i + 1] - samples[i]) * f for i in ends for f in CHECK_FRACTIONS])
+    gaps = np.arange(len(samples) - 1)
+    if len(gaps) > budget:
+        gaps = np.sort(np.argsort(-gap_bends(samples, frames), kind="stable")[:budget])
+    if check is not None:
+        check()
+    probes = np.array([samples[i] + (samples[i + 1] - samples[i]) * f for i in gaps for f in CHECK_FRACTIONS])
+    worst = 0.0
+    if len(probes):
         probe_frames = evaluate(probes)
-        for j, i in enumerate(ends):
+        for j, i in enumerate(gaps):
             sel = slice(j * len(CHECK_FRACTIONS), (j + 1) * len(CHECK_FRACTIONS))
             d = blend_deviation(samples[i], frames[i], samples[i + 1], frames[i + 1], probes[sel], probe_frames[sel])
             worst = max(worst, float(d.max()) / scale)
-        checked += len(probes)
-    return Sampling(samples, frames, worst, checked)
+    return Sampling(samples, frames, worst, len(probes))
