@@ -21,7 +21,7 @@ from ... import __version__
 from ...core import display_path
 from ..atomic import WriteError, atomic_file
 from ..colors import PLAIN_RGB, ColorScale, frame_extents
-from .gltf_build import Contents, build_document, glb_bytes, gltf_text, srgb_to_linear
+from .gltf_build import Contents, build_document, glb_chunks, gltf_text, srgb_to_linear
 from .gltf_skin import SkinSummary, fit_skin, measure_skin, probe_times
 from .job import ExportError, ExportOptionError
 from ..limits import GLTF_TOLERANCE
@@ -142,15 +142,17 @@ def write_gltf(target, interpolator, times, job, steps) -> GltfSummary | SkinSum
     document, buffer = build_document(contents)
     steps.check()
     if target.suffix.lower() == ".gltf":
-        data = gltf_text(document, buffer).encode("utf-8")
+        pieces = [gltf_text(document, buffer).encode("utf-8")]
     else:
-        data = glb_bytes(document, buffer)
-        if len(data) > MAX_GLB_BYTES:
-            raise WriteError(f"{display_path(target)}: {len(data):,} bytes is more than a GLB holds "
+        pieces = glb_chunks(document, buffer)  # written in pieces: the buffer is not copied into one file image
+        size = sum(len(piece) for piece in pieces)
+        if size > MAX_GLB_BYTES:
+            raise WriteError(f"{display_path(target)}: {size:,} bytes is more than a GLB holds "
                              f"({MAX_GLB_BYTES:,}); raise --tolerance for fewer samples")
     with atomic_file(target) as tmp:
         with open(tmp, "wb") as fh:
-            fh.write(data)
+            for piece in pieces:
+                fh.write(piece)
     if skin is not None:
         return SkinSummary(Path(target), len(sample_times), skin.bones, int(job.bones), fit[0], fit[1],
                            len(probe_times(sample_times)))

@@ -14,6 +14,7 @@ as a ``.glb`` or as a ``.gltf`` with the buffer in a data URI.
 from __future__ import annotations
 
 import base64
+import struct
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,7 +22,7 @@ import pygltflib as g
 
 from .gltf_skin_build import add_skin
 
-__all__ = ["UNLIT", "Contents", "build_document", "glb_bytes", "gltf_text", "srgb_to_linear"]
+__all__ = ["UNLIT", "Contents", "build_document", "glb_chunks", "glb_bytes", "gltf_text", "srgb_to_linear"]
 
 #: The extension of the materials (no lighting: the colours as the project draws them).
 UNLIT = "KHR_materials_unlit"
@@ -82,28 +83,46 @@ def srgb_to_linear(rgb):
 
 
 class _Blob:
-    """The one buffer, filled view by view (each 4-byte aligned)."""
+    """The one buffer, filled view by view (each 4-byte aligned); the pieces are joined once, at the end."""
 
     def __init__(self, document: g.GLTF2) -> None:
-        self.document, self.data = document, bytearray()
+        self.document, self.length = document, 0
+        self.pieces: list[bytes | memoryview] = []
 
-    def view(self, data: bytes, target: int | None = None) -> int:
-        self.data += b"\0" * (-len(self.data) % _ALIGN)
-        self.document.bufferViews.append(g.BufferView(buffer=0, byteOffset=len(self.data), byteLength=len(data),
+    def view(self, data, target: int | None = None) -> int:
+        """A buffer view of ``data`` (bytes-like, kept as it is until :meth:`joined`)."""
+        self.pad()
+        data = memoryview(data).cast("B")
+        self.document.bufferViews.append(g.BufferView(buffer=0, byteOffset=self.length, byteLength=len(data),
                                                       target=target))
-        self.data += data
+        self.pieces.append(data)
+        self.length += len(data)
         return len(self.document.bufferViews) - 1
 
-    def accessor(self, array: np.ndarray, kind: str, target: int | None = None, bounds: bool = False) -> int:
-        """An accessor of a tightly packed float32 or unsigned integer array, with min and max if asked."""
+    def pad(self) -> None:
+        padding = -self.length % _ALIGN
+        if padding:
+            self.pieces.append(b"\0" * padding)
+            self.length += padding
+
+    def joined(self) -> bytes:
+        self.pad()
+        return b"".join(self.pieces)
+
+    def accessor(self, array: np.ndarray, kind: str, target: int | None = None, bounds: bool = False,
+                 extent: tuple[np.ndarray, np.ndarray] | None = None) -> int:
+        """An accessor of a tightly packed float32 or unsigned integer array, with min and max if asked
+        (computed here, or given as ``extent``, the per-component (min, max))."""
         component = {np.dtype(np.float32): g.FLOAT, np.dtype(np.uint32): g.UNSIGNED_INT,
                      np.dtype(np.uint16): g.UNSIGNED_SHORT, np.dtype(np.uint8): g.UNSIGNED_BYTE}[array.dtype]
         rows = array.reshape(len(array), -1)
-        accessor = g.Accessor(bufferView=self.view(array.tobytes(), target), componentType=component,
+        accessor = g.Accessor(bufferView=self.view(np.ascontiguousarray(array), target), componentType=component,
                               count=len(rows), type=kind)
-        if bounds:
-            accessor.min = [float(v) for v in rows.min(axis=0)]
-            accessor.max = [float(v) for v in rows.max(axis=0)]
+        if bounds and extent is None:
+            extent = (rows.min(axis=0), rows.max(axis=0))
+        if extent is not None:
+            accessor.min = [float(v) for v in extent[0]]
+            accessor.max = [float(v) for v in extent[1]]
         self.document.accessors.append(accessor)
         return len(self.document.accessors) - 1
 
@@ -152,9 +171,12 @@ def build_document(contents: Contents) -> tuple[g.GLTF2, bytes]:
         attributes.COLOR_0 = blob.accessor(np.asarray(c.colors, dtype=np.float32), g.VEC3, g.ARRAY_BUFFER)
     document.materials.append(material)
     targets = []
-    for X in c.frames[1:] if c.skin is None else ():
-        delta = _positions(X) - base32
-        targets.append(g.Attributes(POSITION=blob.accessor(delta, g.VEC3, g.ARRAY_BUFFER, bounds=True)))
+    if c.skin is None and len(c.frames) > 1:
+        deltas = _deltas(c.frames, base32)
+        low, high = deltas.min(axis=1), deltas.max(axis=1)  # (k - 1, 3): every target's bounds in one pass
+        for i, delta in enumerate(deltas):
+            targets.append(g.Attributes(POSITION=blob.accessor(delta, g.VEC3, g.ARRAY_BUFFER,
+                                                               extent=(low[i], high[i]))))
     count = len(targets)
     document.meshes.append(g.Mesh(name=c.name, weights=[0.0] * count if count else None, primitives=[
         g.Primitive(attributes=attributes, indices=indices, material=0, mode=g.TRIANGLES, targets=targets or None)]))
@@ -166,9 +188,17 @@ def build_document(contents: Contents) -> tuple[g.GLTF2, bytes]:
         document.animations.append(g.Animation(name="shapeinterp", samplers=[
             g.AnimationSampler(input=times, interpolation=g.ANIM_LINEAR, output=_weights(blob, count))],
             channels=[g.AnimationChannel(sampler=0, target=g.AnimationChannelTarget(node=0, path=g.WEIGHTS))]))
-    blob.data += b"\0" * (-len(blob.data) % _ALIGN)
-    document.buffers.append(g.Buffer(byteLength=len(blob.data)))
-    return document, bytes(blob.data)
+    data = blob.joined()
+    document.buffers.append(g.Buffer(byteLength=len(data)))
+    return document, data
+
+
+def _deltas(frames: np.ndarray, base32: np.ndarray) -> np.ndarray:
+    """(k - 1, n, 3) float32: each later frame at z = 0, as float32, minus the float32 base (``base32``)."""
+    deltas = np.zeros((len(frames) - 1, frames.shape[1], 3), dtype=np.float32)
+    for i, X in enumerate(frames[1:]):  # one frame at a time: no float32 copy of all the frames
+        np.subtract(X.astype(np.float32), base32[:, :2], out=deltas[i, :, :2])
+    return deltas
 
 
 def _weights(blob: _Blob, count: int) -> int:
@@ -185,13 +215,33 @@ def _weights(blob: _Blob, count: int) -> int:
     return len(blob.document.accessors) - 1
 
 
+def glb_chunks(document: g.GLTF2, buffer: bytes) -> list[bytes]:
+    """The ``.glb`` file in pieces, to be written in order: the header, the JSON chunk (pygltflib's JSON,
+    padded with spaces), then the buffer as the BIN chunk, itself and not a copy (it is 4-byte aligned).
+
+    Parameters
+    ----------
+    document : pygltflib.GLTF2
+        As :func:`build_document` made it (one buffer, no URI).
+    buffer : bytes
+        Its buffer.
+
+    Returns
+    -------
+    list of bytes
+        Their total length is the file's.
+    """
+    text = document.gltf_to_json(separators=(",", ":"), indent=None).encode("utf-8")
+    text += b" " * (-len(text) % _ALIGN)
+    binary = buffer if len(buffer) % _ALIGN == 0 else buffer + b"\0" * (-len(buffer) % _ALIGN)
+    length = 12 + 8 + len(text) + 8 + len(binary)
+    return [struct.pack("<4sII", b"glTF", 2, length), struct.pack("<I4s", len(text), b"JSON"), text,
+            struct.pack("<I4s", len(binary), b"BIN\0"), binary]
+
+
 def glb_bytes(document: g.GLTF2, buffer: bytes) -> bytes:
-    """The ``.glb`` file: the JSON chunk, then the buffer as the BIN chunk."""
-    document.set_binary_blob(buffer)
-    try:
-        return b"".join(document.save_to_bytes())
-    finally:
-        document.destroy_binary_blob()
+    """The ``.glb`` file as one bytes object (:func:`glb_chunks` joined)."""
+    return b"".join(glb_chunks(document, buffer))
 
 
 def gltf_text(document: g.GLTF2, buffer: bytes) -> str:
