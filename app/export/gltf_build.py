@@ -172,8 +172,7 @@ def build_document(contents: Contents) -> tuple[g.GLTF2, bytes]:
     document.materials.append(material)
     targets = []
     if c.skin is None and len(c.frames) > 1:
-        deltas = _deltas(c.frames, base32)
-        low, high = deltas.min(axis=1), deltas.max(axis=1)  # (k - 1, 3): every target's bounds in one pass
+        deltas, low, high = _deltas(c.frames, base32)
         for i, delta in enumerate(deltas):
             targets.append(g.Attributes(POSITION=blob.accessor(delta, g.VEC3, g.ARRAY_BUFFER,
                                                                extent=(low[i], high[i]))))
@@ -193,12 +192,25 @@ def build_document(contents: Contents) -> tuple[g.GLTF2, bytes]:
     return document, data
 
 
-def _deltas(frames: np.ndarray, base32: np.ndarray) -> np.ndarray:
-    """(k - 1, n, 3) float32: each later frame at z = 0, as float32, minus the float32 base (``base32``)."""
-    deltas = np.zeros((len(frames) - 1, frames.shape[1], 3), dtype=np.float32)
+def _deltas(frames: np.ndarray, base32: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each later frame at z = 0, as float32, minus the float32 base (``base32``), and the bounds of each.
+
+    Returns
+    -------
+    deltas : (k - 1, n, 3) float32 array
+    low, high : (k - 1, 3) float32 arrays
+        Per target and component, the least and greatest (z: 0).
+    """
+    count, n = len(frames) - 1, frames.shape[1]
+    deltas = np.zeros((count, n, 3), dtype=np.float32)
+    low, high = np.zeros((count, 3), dtype=np.float32), np.zeros((count, 3), dtype=np.float32)
+    base = np.ascontiguousarray(base32[:, :2].T)  # (2, n): each component contiguous, for fast reductions
     for i, X in enumerate(frames[1:]):  # one frame at a time: no float32 copy of all the frames
-        np.subtract(X.astype(np.float32), base32[:, :2], out=deltas[i, :, :2])
-    return deltas
+        d = np.ascontiguousarray(X.T, dtype=np.float32)
+        d -= base
+        low[i, :2], high[i, :2] = d.min(axis=1), d.max(axis=1)
+        deltas[i, :, :2] = d.T
+    return deltas, low, high
 
 
 def _weights(blob: _Blob, count: int) -> int:

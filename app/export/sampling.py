@@ -368,12 +368,13 @@ def gap_bends(times, frames) -> np.ndarray:
     h = np.diff(t)
     if len(t) < 3:
         return np.zeros(len(h))
-    accel = np.empty(len(t) - 2)  # at the inner samples, a few at a time (the frames may be large)
-    for a in range(0, len(accel), 16):
-        b = min(a + 16, len(accel))
-        slopes = np.diff(frames[a:b + 2], axis=0) / h[a:b + 1, None, None]
-        second = 2.0 * np.diff(slopes, axis=0) / (h[a + 1:b + 1] + h[a:b])[:, None, None]
-        accel[a:b] = np.sqrt((second ** 2).sum(axis=2)).max(axis=1)
+    span = h[1:] + h[:-1]
+    w_next, w_prev = 2.0 / (h[1:] * span), 2.0 / (h[:-1] * span)
+    accel = np.empty(len(t) - 2)  # at the inner samples, one at a time (the frames may be large)
+    for j in range(len(accel)):
+        second = w_next[j] * frames[j + 2] - (w_next[j] + w_prev[j]) * frames[j + 1] + w_prev[j] * frames[j]
+        second *= second
+        accel[j] = np.sqrt((second[:, 0] + second[:, 1]).max())
     ends = np.concatenate([[accel[0]], accel, [accel[-1]]])  # the end samples take their neighbour's
     return h ** 2 / 8.0 * np.maximum(ends[:-1], ends[1:])
 
