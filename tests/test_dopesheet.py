@@ -9,39 +9,23 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from shapeinterp.app.gestures import LEFT, RIGHT, KeyStripGestures, Modifiers, StripAxis
+from shapeinterp.app.gestures import LEFT, RIGHT, Modifiers
 from shapeinterp.app.gestures.timeline import snapped_shift
 from shapeinterp.app.sequence import SequenceEditError
 from shapeinterp.core import EASINGS
+from tests.support.dopesheet import px, strip_drag as drag, strip_of, with_four_keys
 
 SHIFT, CTRL = Modifiers(shift=True), Modifiers(ctrl=True)
 
 
-def px(seconds):
-    return 8.0 + 100.0 * seconds
-
-
 @pytest.fixture
 def four(small):
-    """Keys at 0, 1, 2, 3 s (the end pose copied), no undo steps, at t = 0."""
-    pose = small.seq.keys[1].pose
-    small.document.replace_sequence(small.seq.with_key_time(1, 3.0).with_key(1.0, pose).with_key(2.0, pose))
-    small.history.clear()
-    small.playback.set_t(0.0)
-    assert small.seq.times == (0.0, 1.0, 2.0, 3.0) and small.seq.fps == 30.0
-    return small
+    return with_four_keys(small)
 
 
 @pytest.fixture
 def strip(four):
-    return KeyStripGestures(four, StripAxis(316.0, 8.0))
-
-
-def drag(strip, start, end, modifiers=Modifiers()):
-    strip.press(px(start), LEFT, modifiers)
-    for x in np.linspace(px(start), px(end), 5)[1:]:
-        strip.move(x)
-    strip.release(px(end))
+    return strip_of(four)
 
 
 def test_drag_a_marker_retimes_its_key_snapped_to_frames_one_undo_step(four, strip):

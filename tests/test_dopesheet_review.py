@@ -9,45 +9,20 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from shapeinterp.app.gestures import LEFT, KeyStripGestures, Modifiers, StripAxis
+from shapeinterp.app.gestures import LEFT, Modifiers
+from tests.support.dopesheet import pin_drag, px, strip_drag as drag, strip_of, with_four_keys
 
 CTRL = Modifiers(ctrl=True)
 
 
-def px(seconds):
-    return 8.0 + 100.0 * seconds
-
-
-def pin_drag(state, handle, by):
-    """One whole pin drag, as app.gestures.PinDrag makes it."""
-    editor = state.posing
-    editor.begin_drag(handle)
-    editor.drag_to(editor.targets[handle] + np.asarray(by, dtype=float))
-    editor.end_drag()
-    state.pose_dragged()
-
-
 @pytest.fixture
 def four(small):
-    """Keys at 0, 1, 2, 3 s (the end pose copied), no undo steps, at t = 0."""
-    pose = small.seq.keys[1].pose
-    small.document.replace_sequence(small.seq.with_key_time(1, 3.0).with_key(1.0, pose).with_key(2.0, pose))
-    small.history.clear()
-    small.playback.set_t(0.0)
-    assert small.seq.times == (0.0, 1.0, 2.0, 3.0)
-    return small
+    return with_four_keys(small)
 
 
 @pytest.fixture
 def strip(four):
-    return KeyStripGestures(four, StripAxis(316.0, 8.0))
-
-
-def drag(strip, start, end, modifiers=Modifiers()):
-    strip.press(px(start), LEFT, modifiers)
-    for x in np.linspace(px(start), px(end), 5)[1:]:
-        strip.move(x)
-    strip.release(px(end))
+    return strip_of(four)
 
 
 def test_an_auto_key_inside_a_hold_segment_holds_too(small):

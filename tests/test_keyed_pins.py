@@ -6,15 +6,7 @@ import numpy as np
 import pytest
 
 from shapeinterp.app.keys import KEY_ACTIONS
-
-
-def drag(state, handle, by):
-    """One whole pin drag, as app.gestures.PinDrag makes it: begin, a step, release (which settles)."""
-    editor = state.posing
-    editor.begin_drag(handle)
-    editor.drag_to(editor.targets[handle] + np.asarray(by, dtype=float))
-    editor.end_drag()
-    state.pose_dragged()
+from tests.support.dopesheet import pin_drag as drag
 
 
 @pytest.fixture
