@@ -6,11 +6,8 @@ three.js skinning the file) are in :mod:`tests.test_gltf_skin_node`.
 
 from __future__ import annotations
 
-import base64
-from pathlib import Path
 
 import numpy as np
-import pygltflib
 import pytest
 
 from shapeinterp.app.export import ExportJob, ExportOptionError, export_animation, gltf_skin
@@ -19,11 +16,8 @@ from shapeinterp.app.export.sampling import bbox_diagonal
 from shapeinterp.app.loading import load_input
 from tests.support.cli import one_error, run
 from tests.support.paths import ASSETS
-from tests.test_gltf_files import extras
+from tests.test_gltf_files import extras, read_gltf as read_files_gltf
 
-_WIDTH = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT4": 16}
-_TYPES = {pygltflib.FLOAT: np.float32, pygltflib.UNSIGNED_INT: np.uint32, pygltflib.UNSIGNED_SHORT: np.uint16,
-          pygltflib.UNSIGNED_BYTE: np.uint8}
 
 
 def two_squares():
@@ -109,21 +103,10 @@ def two_parts(tmp_path_factory):
 
 
 def read_gltf(path):
-    """A skinned file read back with pygltflib: ``(document, {accessor index: float64 (count, width) array})``."""
-    path = Path(path)
-    document = pygltflib.GLTF2.load(str(path))
-    if path.suffix == ".glb":
-        data = document.binary_blob()
-    else:
-        data = base64.b64decode(document.buffers[0].uri.split(",", 1)[1])
-    arrays = {}
-    for i, a in enumerate(document.accessors):
-        assert a.sparse is None
-        view = document.bufferViews[a.bufferView]
-        width = _WIDTH[a.type]
-        values = np.frombuffer(data, dtype=_TYPES[a.componentType], count=a.count * width,
-                               offset=(view.byteOffset or 0) + (a.byteOffset or 0))
-        arrays[i] = values.reshape(a.count, width).astype(np.float64) if width > 1 else values.astype(np.float64)
+    """A skinned file read back with pygltflib: ``(document, {accessor index: float64 (count, width) array})``;
+    a skin's accessors are all dense."""
+    document, arrays = read_files_gltf(path)
+    assert all(a.sparse is None for a in document.accessors)
     return document, arrays
 
 
