@@ -6,7 +6,7 @@ Every function works on all triangles at once; none loops in Python.
 
 from __future__ import annotations
 
-from typing import cast
+from typing import NamedTuple, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -27,6 +27,8 @@ __all__ = [
     "unit_complex",
     "singular_values_2x2",
     "triangle_edges",
+    "EdgeTable",
+    "unique_edges",
     "boundary_edges",
     "face_adjacency",
     "vertex_components",
@@ -265,6 +267,50 @@ def triangle_edges(F: ArrayLike) -> IntArray:
     return np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1)
 
 
+class EdgeTable(NamedTuple):
+    """Every edge of a mesh once (:func:`unique_edges`; kept by :attr:`core.mesh.Mesh.edge_table`)."""
+
+    edges: IntArray
+    first: IntArray
+    counts: IntArray
+
+    @property
+    def boundary(self) -> IntArray:
+        """(b, 2) int64 array : the edges used by exactly one triangle, in lexicographic order."""
+        return cast(IntArray, self.edges[self.counts == 1])
+
+
+def unique_edges(F: ArrayLike) -> EdgeTable:
+    """Every edge of the triangles once, where it first occurs and how many triangles use it.
+
+    One integer per edge, sorted in one dimension: the same as
+    ``np.unique(triangle_edges(F), axis=0, return_index=True, return_counts=True)``,
+    tens of times faster (that sorts rows as structured records).
+
+    Parameters
+    ----------
+    F : (m, 3) int64 array
+
+    Returns
+    -------
+    EdgeTable
+        ``(edges, first, counts)``:
+    edges : (k, 2) int64 array
+        Sorted vertex pairs, in lexicographic order.
+    first : (k,) int64 array
+        Each edge's first row in :func:`triangle_edges` (edge ``(first // m)`` of triangle ``first % m``).
+    counts : (k,) int64 array
+        Triangles using each edge.
+    """
+    E = triangle_edges(F)
+    if not len(E):
+        empty = np.zeros(0, np.int64)
+        return EdgeTable(np.zeros((0, 2), np.int64), empty, empty)
+    n = int(E[:, 1].max()) + 1  # E[:, 0] <= E[:, 1]: a key below n * n, far inside int64 for any mesh in memory
+    key, first, counts = np.unique(E[:, 0] * n + E[:, 1], return_index=True, return_counts=True)
+    return EdgeTable(np.stack(np.divmod(key, n), axis=1), first.astype(np.int64), counts.astype(np.int64))
+
+
 def boundary_edges(F: ArrayLike) -> IntArray:
     """Edges used by exactly one triangle: the outline of the mesh.
 
@@ -277,8 +323,7 @@ def boundary_edges(F: ArrayLike) -> IntArray:
     (k, 2) int64 array
         Sorted vertex pairs, in lexicographic order.
     """
-    unique, counts = np.unique(triangle_edges(F), axis=0, return_counts=True)
-    return cast(IntArray, unique[counts == 1])
+    return unique_edges(F).boundary
 
 
 def face_adjacency(F: IntArray) -> IntArray:

@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike
 from .errors import ArrayError, DegenerateTriangleError
 from .angles import AngleForest, angle_forest
 from .arraytypes import BoolArray, FloatArray, IntArray
-from .geometry import face_adjacency, signed_areas, vertex_components
+from .geometry import EdgeTable, face_adjacency, signed_areas, unique_edges, vertex_components
 from .options import check_integer, is_integer
 
 __all__ = ["Mesh", "as_mesh", "as_vertices", "as_faces", "as_integer", "is_integer", "check_start_triangles", "mesh_scale",
@@ -364,6 +364,15 @@ class Mesh:
     def adjacency(self) -> IntArray:
         """(k, 2) int64 array : pairs of triangles sharing an edge (:func:`core.geometry.face_adjacency`)."""
         return face_adjacency(self.faces)
+
+    @cached_property
+    def edge_table(self) -> EdgeTable:
+        """Every edge once, where it first occurs and how many triangles use it (:func:`core.geometry.unique_edges`;
+        the outline is ``edge_table.boundary``), computed once."""
+        table = unique_edges(self.faces)
+        for array in table:
+            array.setflags(write=False)
+        return table
 
     @cached_property
     def angle_forest(self) -> AngleForest:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...core.geometry import boundary_edges, triangle_edges
+from ...core.geometry import boundary_edges, unique_edges
 from ..gestures.transform import CanvasTransform, focus_box
 
 __all__ = [
@@ -21,6 +21,7 @@ __all__ = [
     "boundary_loops",
     "denoised",
     "edge_trails",
+    "wire_trails",
     "focus_box",
 ]
 
@@ -92,12 +93,14 @@ class Layout:
         return cls(int(canvas_w), int(canvas_h), int(scale_w), int(side_w), int(plot_h))
 
 
-def boundary_loops(F):
+def boundary_loops(F, boundary=None):
     """Boundary edges of a triangle mesh chained into vertex loops.
 
     Parameters
     ----------
     F : (m, 3) int array
+    boundary : (b, 2) int64 array, optional
+        Its outline edges, if known (``Mesh.edge_table.boundary``).
 
     Returns
     -------
@@ -106,7 +109,7 @@ def boundary_loops(F):
         closed loop.
     """
     neighbours = {}
-    for a, b in boundary_edges(F).tolist():
+    for a, b in (boundary_edges(F) if boundary is None else boundary).tolist():
         neighbours.setdefault(a, []).append(b)
         neighbours.setdefault(b, []).append(a)
     loops, seen = [], set()
@@ -128,7 +131,7 @@ def boundary_loops(F):
     return loops
 
 
-def edge_trails(F, P=None, max_points=TRAIL_POINTS, min_angle=TRAIL_MIN_ANGLE):
+def edge_trails(F, P=None, max_points=TRAIL_POINTS, min_angle=TRAIL_MIN_ANGLE, edges=None):
     """Every edge of a triangle mesh chained into few vertex paths (wireframe polylines).
 
     An Euler decomposition (Hierholzer's algorithm) of the edge graph
@@ -147,6 +150,8 @@ def edge_trails(F, P=None, max_points=TRAIL_POINTS, min_angle=TRAIL_MIN_ANGLE):
     max_points : int
     min_angle : float
         Degrees.
+    edges : (k, 2) int64 array, optional
+        Every edge of F once, if known (``Mesh.edge_table.edges``).
 
     Returns
     -------
@@ -154,7 +159,7 @@ def edge_trails(F, P=None, max_points=TRAIL_POINTS, min_angle=TRAIL_MIN_ANGLE):
         Vertex indices of each path, k >= 2; consecutive vertices share an
         edge. Every edge is in them once, or twice where it was matched.
     """
-    edges = np.unique(triangle_edges(F), axis=0) if len(F) else np.zeros((0, 2), np.int64)
+    edges = unique_edges(F).edges if edges is None else edges
     if not len(edges):
         return []
     n = int(edges.max()) + 1
@@ -240,3 +245,9 @@ def denoised(values, ideal, floor):
     with np.errstate(invalid="ignore"):
         v[np.abs(v - ideal) < floor] = ideal
     return v
+
+
+def wire_trails(mesh):
+    """list of (k,) int64 arrays : the wireframe polylines of a :class:`core.Mesh` (:func:`edge_trails` of its
+    faces, split at joints of its rest shape, from its kept ``edge_table``)."""
+    return edge_trails(mesh.faces, mesh.vertices, edges=mesh.edge_table.edges)

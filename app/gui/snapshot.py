@@ -17,7 +17,7 @@ __all__ = ["snapshot", "widget_rects", "boxes", "edge_error", "EdgeErrors"]
 
 def mesh_edges(mesh):
     """(k, 2) int64 array : the mesh's edges, each once."""
-    return np.unique(np.sort(mesh.faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1), axis=0)
+    return mesh.edge_table.edges
 
 
 def edge_error(mesh, X, edges=None):

@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike, DTypeLike
 
 from ...core.errors import ArrayError
-from ...core.geometry import triangle_edges
+from ...core.geometry import unique_edges
 from ...core.mesh import as_faces
 from ...core.options import check_integer
 from .spans import affine_maps, as_points, evaluate_maps, sample_centres, span_pairs
@@ -282,7 +282,7 @@ class Boundary:
         """The outline of faces ``F`` ((m, 3) int array)."""
         F = np.asarray(F, dtype=np.int64)
         m = len(F)
-        _, first, counts = np.unique(triangle_edges(F), axis=0, return_index=True, return_counts=True)
+        _, first, counts = unique_edges(F)
         which = first[counts == 1]  # position in (edges (0, 1) of all faces, then (1, 2), then (2, 0))
         corner, face = np.divmod(which, m)
         a, b, c = F[face, corner], F[face, (corner + 1) % 3], F[face, (corner + 2) % 3]
