@@ -167,7 +167,10 @@ def warm():
     lo, hi = np.full(2, 2, np.int64), np.zeros(2, np.int64)
     S, F = np.array([[0.0, 0.0], [2.0, 0.0], [0.0, 2.0]]), np.array([[0, 1, 2]])
     paint(S, F, 2, 2, pixels, lo, hi, colors=np.ones((1, 4), np.float32))
-    paint(S, F, 2, 2, pixels, lo, hi, maps=np.zeros((1, 2, 3)), texture=np.zeros((1, 1, 4), np.uint8))
+    texture = np.zeros((1, 1, 4), np.uint8)
+    paint(S, F, 2, 2, pixels, lo, hi, maps=np.zeros((1, 2, 3)), texture=texture)
+    texture.setflags(write=False)  # a document's texture is read-only: numba compiles that type apart
+    paint(S, F, 2, 2, pixels, lo, hi, maps=np.zeros((1, 2, 3)), texture=texture)
     clear(pixels, lo, hi)
     shade_bilinear(np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros((1, 2, 3)), 2, np.zeros((1, 1, 4), np.float32))
 

@@ -11,6 +11,7 @@ what it built is dropped. No GUI toolkit here.
 
 from __future__ import annotations
 
+import gc
 import logging
 import threading
 from collections.abc import Callable
@@ -21,9 +22,14 @@ from .document import Document
 from .loading import LoadedInput, collected_warnings
 from .sequence import Sequence
 
-__all__ = ["LoadTask", "two_pose_document", "read_texture"]
+__all__ = ["LoadTask", "two_pose_document", "read_texture", "WORKER_SOLVER"]
 
 LOG = logging.getLogger(__name__)
+
+#: The ARAP factorization of documents built in a worker thread: SuperLU lets the window's thread run while it
+#: factors, cholespy holds Python's lock throughout, a stall of 0.16-0.25 s at 49k triangles; its solves are about
+#: 2 ms a frame slower there (docs/performance.md, "Stalls").
+WORKER_SOLVER = "splu-symmetric"
 
 
 class LoadTask:
@@ -71,6 +77,8 @@ class LoadTask:
     def _run(self) -> None:
         try:
             self.result = self._build()
+            if self._thread is not None:
+                gc.collect()  # the building's garbage, here: not in a frame of the window's
         except Exception as exc:  # noqa: BLE001  (every failure is the caller's to show; the old document stays)
             self.error = exc
         finally:
@@ -88,7 +96,7 @@ class LoadTask:
 
 
 def two_pose_document(loaded: LoadedInput, mesh_path, pose_path, anchor=None,
-                      mirror: str = "auto") -> tuple[Document, tuple[str, ...]]:
+                      mirror: str = "auto", solver: str = "auto") -> tuple[Document, tuple[str, ...]]:
     """A new two-key document of ``loaded`` (mesh at 0 s, pose at 1 s), and every warning of it.
 
     Parameters
@@ -99,6 +107,8 @@ def two_pose_document(loaded: LoadedInput, mesh_path, pose_path, anchor=None,
         An ARAP anchor carried over (None: the default); a pinned one makes the document unsaved.
     mirror : str
         How the pose was read (:data:`core.MIRROR_CHOICES`).
+    solver : str
+        The ARAP factorization (:data:`WORKER_SOLVER` in a worker thread).
 
     Returns
     -------
@@ -107,7 +117,7 @@ def two_pose_document(loaded: LoadedInput, mesh_path, pose_path, anchor=None,
         The files' warnings, then the interpolators' (an ill-conditioned system, a mirror-image pose).
     """
     with collected_warnings("app") as notes:
-        seq = Sequence.two_pose(loaded.mesh, loaded.pose.positions, pose_path, anchor, mirror)
+        seq = Sequence.two_pose(loaded.mesh, loaded.pose.positions, pose_path, anchor, mirror, solver)
     document = Document(seq, mesh_path, pose_path, mirror)
     if document.anchor != default_anchor(loaded.mesh.used):  # an anchor pinned before, carried over: unsaved
         document.history.mark_unsaved()

@@ -83,6 +83,9 @@ class Sequence:
         The scene file it was read from or saved to.
     base : Sequence, optional
         A sequence of the same mesh whose factorization is reused.
+    solver : str
+        The ARAP factorization without a ``base`` (:data:`core.solvers.SOLVERS`): a document built beside the
+        window takes :data:`app.loading_task.WORKER_SOLVER`.
 
     Raises
     ------
@@ -90,14 +93,15 @@ class Sequence:
         Keys the core refuses (times not increasing, a bad pose).
     """
 
-    def __init__(self, mesh, keys, interpolation="piecewise", anchor=None, fps=30.0, path=None, base=None):
+    def __init__(self, mesh, keys, interpolation="piecewise", anchor=None, fps=30.0, path=None, base=None,
+                 solver="auto"):
         self.mesh, self.keys = mesh, tuple(keys)
         self.interpolation, self.fps, self.path = interpolation, float(fps), path
         core_keys = [(k.time, k.pose, k.easing) for k in self.keys]
         if base is None:
             self.linear = KeyframeInterpolator(mesh, None, core_keys, method="linear", interpolation=interpolation)
             self.arap = KeyframeInterpolator(mesh, None, core_keys, method="arap", interpolation=interpolation,
-                                             anchor=anchor)  # the validated mesh, not checked again
+                                             anchor=anchor, solver=solver)  # the validated mesh, not checked again
         else:
             self.linear = base.linear.with_keys(core_keys, interpolation=interpolation)
             self.arap = base.arap.with_keys(core_keys, interpolation=interpolation)
@@ -105,21 +109,21 @@ class Sequence:
     # ------------------------------------------------------------------ making one
 
     @classmethod
-    def two_pose(cls, mesh, Q, pose_path, anchor=None, mirror="auto"):
+    def two_pose(cls, mesh, Q, pose_path, anchor=None, mirror="auto", solver="auto"):
         """The sequence [mesh at 0 s, pose at 1 s], linear easing (a mesh and a pose opened as before)."""
         linear = parse_easing("linear")
         keys = (AppKey(0.0, mesh.vertices, linear, None, True), AppKey(1.0, np.asarray(Q), linear,
                                                                         str(pose_path), False, mirror))
-        return cls(mesh, keys, anchor=anchor)
+        return cls(mesh, keys, anchor=anchor, solver=solver)
 
     @classmethod
-    def from_scene(cls, loaded, anchor=None):
+    def from_scene(cls, loaded, anchor=None, solver="auto"):
         """The sequence of a loaded scene file (:class:`core.LoadedScene`)."""
         scene = loaded.scene
         keys = [AppKey(k.time, pose, k.easing, None if k.pose is None else str(k.pose), k.pose is None, k.mirror,
                        k.handles) for k, pose in zip(scene.keys, loaded.poses)]
         return cls(loaded.mesh, keys, scene.interpolation, scene.anchor if anchor is None else anchor, scene.fps,
-                   None if scene.path is None else str(scene.path))
+                   None if scene.path is None else str(scene.path), solver=solver)
 
     # ------------------------------------------------------------------ time
 

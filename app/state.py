@@ -126,6 +126,9 @@ class AppState(LoadActions, SafetyActions, FileActions, PoseActions, KeyActions,
         self.version = 0
         self.export_task = None
         self.summary = SummaryTask(background, on_done=self._changed)
+        #: What a view computes of a new document's mesh before its first frame: callables
+        #: ``prepare(document, derived)`` that :meth:`derived_for` runs in the loading thread (the canvas's wireframe).
+        self.prepare = []
         self._selection = frozenset()  # the key strip's selection: identities of keys (AppKey.identity)
         self._current, self._current_at = None, 0  # the Keys panel's key: its identity, and its index last seen
         self._gesture_cancel = None  # drops the mouse gesture under way (a key strip drag): Esc, a new document
@@ -337,14 +340,15 @@ class AppState(LoadActions, SafetyActions, FileActions, PoseActions, KeyActions,
         doc = self.document
         return self.derived.value("box", (doc.revision, doc.anchor), lambda: _solve_box(doc.seq))
 
-    @staticmethod
-    def derived_for(document, mode, t):
+    def derived_for(self, document, mode, t):
         """What the first frame of ``document`` needs, computed now (in a loading thread: touches no state).
 
         The box to fit, the end pose's inverted triangles, and the frame of
         ``mode`` at the timeline's ``t`` with its distortion, in a cache for
         :meth:`_install_document` (a frame shown at another t or mode is
-        solved then, as it would be).
+        solved then, as it would be); the mesh's edges, which the canvas
+        outlines and draws as its wireframe (``Mesh.edge_table``, kept by
+        the mesh), and what the views ask for (:attr:`prepare`).
 
         Returns
         -------
@@ -358,6 +362,9 @@ class AppState(LoadActions, SafetyActions, FileActions, PoseActions, KeyActions,
         frame = derived.frame((document.revision, mode, t, document.anchor),
                               lambda: Frame(t, mode, interp.at(time), lambda X: interp.distortion(X, time)), group=mode)
         frame.distortion  # noqa: B018  (computed now, not in the first frame)
+        seq.mesh.edge_table  # noqa: B018  (the same)
+        for prepare in self.prepare:
+            prepare(document, derived)
         return derived
 
     def bounds(self):

@@ -16,7 +16,7 @@ from ..core.options import check_choice
 from .atomic import OutputError, atomic_file
 from .document import Document
 from .loading import collected_warnings, load_mesh, load_pose_for
-from .loading_task import read_texture, two_pose_document
+from .loading_task import WORKER_SOLVER, read_texture, two_pose_document
 from .meshing import mesh_to_files
 from .sequence import Sequence
 
@@ -65,7 +65,7 @@ class FileActions:
             scene = read_scene(path)
             with collected_warnings("app") as notes:
                 loaded = load_scene(scene)
-                seq = Sequence.from_scene(loaded)
+                seq = Sequence.from_scene(loaded, solver=WORKER_SOLVER if background else "auto")
             document = Document(seq, scene.mesh, path)
             if not background:  # the rest is what the window's first frame of it would compute
                 return scene, document, tuple(notes), None, None
@@ -173,7 +173,7 @@ class FileActions:
         def build():
             with collected_warnings("app") as notes:
                 mesh_to_files(image, out)
-            document, warnings = self._two_pose_files(out, out, None, mirror)
+            document, warnings = self._two_pose_files(out, out, None, mirror, background)
             if not background:
                 return document, warnings, tuple(notes), None, None
             return document, warnings, tuple(notes), read_texture(document), self.derived_for(document, mode, t)
@@ -242,7 +242,7 @@ class FileActions:
         mirror, background, mode, t = self.mirror, self.background, self.mode, self.playback.t
 
         def build():
-            document, warnings = self._two_pose_files(mesh_path, pose_path, mesh, mirror)
+            document, warnings = self._two_pose_files(mesh_path, pose_path, mesh, mirror, background)
             return document, warnings, self.derived_for(document, mode, t) if background else None
 
         def install(built):
@@ -254,11 +254,12 @@ class FileActions:
         return self._load(Path(mesh_path).name, build, install)
 
     @staticmethod
-    def _two_pose_files(mesh_path, pose_path, mesh, mirror):
-        """The two-key document of a mesh and pose file, and its warnings (in a worker: touches no state)."""
+    def _two_pose_files(mesh_path, pose_path, mesh, mirror, background):
+        """The two-key document of a mesh and pose file, and its warnings (in a worker if ``background``: touches
+        no state)."""
         mesh = load_mesh(mesh_path, interface="app") if mesh is None else mesh
         loaded = load_pose_for(mesh[0], pose_path, mirror, interface="app", mesh_warnings=mesh[1])
-        return two_pose_document(loaded, mesh_path, pose_path, None, mirror)
+        return two_pose_document(loaded, mesh_path, pose_path, None, mirror, WORKER_SOLVER if background else "auto")
 
     def set_mirror(self, mirror):
         """Choose how the end pose's mirroring is handled, and reload the pose with it.

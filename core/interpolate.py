@@ -271,7 +271,7 @@ class ARAPInterpolator(ARAPSystem[AnchorSnapshot], _Interpolator):
     turns : int
         Extra whole turns of the rotation (default: angles in (-pi, pi]);
         a Python or numpy integer within +-``MAX_TURNS``.
-    solver : {"auto", "cholespy", "splu"}
+    solver : {"auto", "cholespy", "splu", "splu-symmetric"}
         Sparse factorization: ``"auto"`` takes SuperLU (symmetric mode)
         for small meshes and cholespy for large ones (see
         :mod:`core.solvers`).
@@ -326,7 +326,8 @@ class ARAPInterpolator(ARAPSystem[AnchorSnapshot], _Interpolator):
     def __init__(self, P: ArrayLike | Mesh, Q: ArrayLike, F: ArrayLike | None = None,
                  anchor: Anchor | Sequence[int] | None = None,
                  weights: Literal["uniform", "area"] = "uniform", turns: int = 0,
-                 solver: Literal["auto", "cholespy", "splu"] = "auto", threads: Literal[1, 2] | None = None):
+                 solver: Literal["auto", "cholespy", "splu", "splu-symmetric"] = "auto",
+                 threads: Literal[1, 2] | None = None):
         check_arap_options(weights, threads)
         if F is None and not isinstance(P, Mesh):
             raise ArrayError("ARAPInterpolator needs the faces F, got None")

@@ -136,7 +136,7 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, SequenceFrames, 
         Whole turns added to each segment's mean angle change: one integer
         for every segment, or one per segment (K - 1), each within
         +-``MAX_TURNS``.
-    solver : {"auto", "cholespy", "splu"}
+    solver : {"auto", "cholespy", "splu", "splu-symmetric"}
     threads : {None, 1, 2}
         As in :class:`~core.interpolate.ARAPInterpolator`.
 
@@ -196,7 +196,8 @@ class KeyframeInterpolator(SequenceAnchoring, SequenceMeasures, SequenceFrames, 
                  method: Literal["arap", "linear"] = "arap", interpolation: Literal["piecewise", "smooth"] | None = None,
                  anchor: Anchor | Sequence[int] | None = None, weights: Literal["uniform", "area"] = "uniform",
                  stretch: Literal["linear", "log"] = "linear", turns: int | Sequence[int] = 0,
-                 solver: Literal["auto", "cholespy", "splu"] = "auto", threads: Literal[1, 2] | None = None) -> None:
+                 solver: Literal["auto", "cholespy", "splu", "splu-symmetric"] = "auto",
+                 threads: Literal[1, 2] | None = None) -> None:
         self.method = check_choice("method", method, METHODS)
         if interpolation is not None and interpolation != self.interpolation:
             check_choice("interpolation", interpolation, INTERPOLATIONS)

@@ -13,7 +13,14 @@ without symmetric mode that ordering takes minutes at 100k triangles.
 So ``"auto"`` (the default) takes SuperLU in symmetric mode with the MMD
 ordering below ``AUTO_CHOLESPY_MIN`` unknowns, where factoring dominates and
 frames cost microseconds, and ``cholespy`` above, where the per-frame solve
-dominates. ``"cholespy"`` and ``"splu"`` (default options) force one.
+dominates. ``"cholespy"``, ``"splu"`` (default options) and ``"splu-symmetric"``
+(symmetric mode and the MMD ordering at every size) force one.
+
+Threads: SuperLU releases Python's lock (the GIL) while it factors, and
+cholespy does not, so a cholespy factorization in a worker thread stops
+every other thread for its whole length (0.16-0.25 s at 25k unknowns).
+The app builds its documents beside the window with ``"splu-symmetric"``
+(:data:`app.loading_task.WORKER_SOLVER`).
 """
 
 from __future__ import annotations
@@ -30,7 +37,7 @@ from .options import check_choice
 
 __all__ = ["SOLVERS", "AUTO_CHOLESPY_MIN", "Factorization", "factor"]
 
-SOLVERS = ("auto", "cholespy", "splu")
+SOLVERS = ("auto", "cholespy", "splu", "splu-symmetric")
 #: Unknowns from which "auto" uses cholespy (about 40k triangles).
 AUTO_CHOLESPY_MIN = 20_000
 
@@ -115,7 +122,7 @@ def factor(L: sp.spmatrix | sp.sparray, solver: str = "auto", lower: bool = Fals
     ----------
     L : (k, k) scipy sparse matrix
         Symmetric positive definite.
-    solver : {"auto", "cholespy", "splu"}
+    solver : {"auto", "cholespy", "splu", "splu-symmetric"}
     lower : bool
         True if ``L`` holds only the lower triangle (diagonal included) of
         the symmetric matrix.

@@ -71,7 +71,7 @@ BAD_OPTIONS = {
     "weights": (lambda: arap(weights="cot"), "weights must be one of uniform, area; got 'cot'"),
     "threads": (lambda: arap(threads=3), "threads must be one of None, 1, 2; got 3"),
     "threads=True": (lambda: arap(threads=True), "threads must be one of None, 1, 2; got True"),
-    "solver": (lambda: arap(solver="dense"), "solver must be one of auto, cholespy, splu; got 'dense'"),
+    "solver": (lambda: arap(solver="dense"), "solver must be one of auto, cholespy, splu, splu-symmetric; got 'dense'"),
     "method": (lambda: core.interpolate_frame(P, Q, F, 0.5, method="rigid"),
                "method must be one of linear, arap; got 'rigid'"),
     "sequence method": (lambda: _sequence(method="rigid"), "method must be one of linear, arap; got 'rigid'"),

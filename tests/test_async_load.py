@@ -9,6 +9,7 @@ forgets it; changes made meanwhile are asked about before they go.
 from __future__ import annotations
 
 import threading
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -16,6 +17,7 @@ import pytest
 from shapeinterp.app import state_files
 from shapeinterp.app.autosave import Autosaver, find_recoverable
 from shapeinterp.app.loading import default_files, load_input
+from shapeinterp.app.loading_task import WORKER_SOLVER
 from shapeinterp.app.state import AppState
 from tests.support.states import dead_folder
 
@@ -203,3 +205,35 @@ def test_what_the_first_frame_needs_is_computed_in_the_worker(app_state, assets_
     for mine, theirs in zip(app_state.bounds(), at_once.bounds()):
         np.testing.assert_array_equal(mine, theirs)
     assert app_state.end_inverted() == at_once.end_inverted()
+
+
+def test_a_document_built_beside_the_window_factors_without_holding_the_lock(app_state, state, assets_dir):
+    """cholespy holds the GIL while it factors (a stall of the window); SuperLU lets the loop run."""
+    app_state.load_files(assets_dir / "bar.obj", assets_dir / "bar_bent.txt")
+    assert _finish(app_state)
+    assert app_state.document.seq.arap.solver == WORKER_SOLVER == "splu-symmetric"
+    app_state.open_scene(assets_dir / "wave.json")
+    assert _finish(app_state)
+    assert app_state.document.seq.arap.solver == WORKER_SOLVER
+    assert state.load_files(assets_dir / "bar.obj", assets_dir / "bar_bent.txt")
+    assert state.document.seq.arap.solver == "auto"  # headless: at once, the fastest solves
+
+
+def test_the_views_prepare_the_new_mesh_in_the_worker(app_state, assets_dir):
+    from shapeinterp.app.gui.canvas import MeshCanvas
+    from shapeinterp.app.gui.canvas_math import wire_trails
+
+    seen = []
+    canvas = SimpleNamespace(wire_budget=10**6, _trails_of=MeshCanvas._trails_of)
+    app_state.prepare.append(lambda document, derived: seen.append((threading.get_ident(), document, derived)))
+    app_state.prepare.append(lambda document, derived: MeshCanvas.prepare(canvas, document, derived))
+    app_state.load_files(assets_dir / "bar.obj", assets_dir / "bar_bent.txt")
+    assert _finish(app_state)
+    [(thread, document, derived)] = seen
+    assert thread != threading.get_ident()
+    assert document is app_state.document and derived is app_state.derived
+    mesh = document.mesh
+    assert "edge_table" in vars(mesh)  # the outline's and wireframe's edges, computed there too
+    kept = derived.value("wire_trails", mesh, lambda: pytest.fail("the wireframe was not prepared"))
+    for mine, theirs in zip(kept, wire_trails(mesh)):
+        np.testing.assert_array_equal(mine, theirs)

@@ -285,7 +285,7 @@ def test_threads_default_to_one_on_small_meshes():
         (dict(anchor=5), "outside 0..2"),
         (dict(anchor="middle"), "centroid"),
         (dict(weights="cot"), "uniform, area"),
-        (dict(solver="dense"), "auto, cholespy, splu"),
+        (dict(solver="dense"), "auto, cholespy, splu, splu-symmetric"),
         (dict(threads=4), "threads must be one of None, 1, 2; got 4"),
         (dict(Q=np.full((3, 2), np.nan)), "non-finite"),
         (dict(P=np.array([[0.0, 0.0], [1e200, 0.0], [0.0, 1.0]])), r"P row 1 has a coordinate beyond \+-1e\+150"),

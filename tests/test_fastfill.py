@@ -167,12 +167,17 @@ def test_warming_up_compiles_what_the_canvas_fill_then_calls():
         P, F, uv = np.array([[1.0, 1.0], [9.0, 2.0], [3.0, 12.0]]), np.array([[0, 1, 2]]), np.zeros((3, 2))
         fill.paint_faces(P, F, np.ones((1, 4), np.float32))
         fill.paint_texture(P, F.astype(np.int32), uv)
+        document_texture = np.zeros((3, 5, 4), np.uint8)
+        document_texture.setflags(write=False)  # as a document's texture is: numba compiles it apart
+        fill.set_texture(document_texture)
+        fill.paint_texture(P, F, uv)
         TexturePainter(F, uv, np.zeros((3, 5, 4), np.uint8)).render(P, (16, 16))
         print(warmed, [len(k.signatures) for k in kernels])
     """
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
-    assert out.stdout.split() == ["[1,", "1,", "1]"] * 2  # one signature each, compiled by the warm-up
+    # the fill's kernel for flat colours, writable and read-only textures; each other kernel once: all by the warm-up
+    assert out.stdout.split() == ["[2,", "1,", "1]"] * 2
 
 
 def _import_fails(monkeypatch):

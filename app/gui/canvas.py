@@ -39,7 +39,7 @@ from ..raster import fill_engine
 from ...core.geometry import signed_areas
 from ...core.options import check_choice
 from .canvas_layers import EDGE, EDGE_LINE, RasterFill, WireLines, configure as _configure, lists_untracked
-from .canvas_math import LEVELS, CanvasTransform, boundary_loops, edge_trails
+from .canvas_math import LEVELS, CanvasTransform, boundary_loops, wire_trails
 from .overlays import ANCHOR, Overlays
 
 __all__ = ["MeshCanvas", "RasterFill", "WireLines", "DRAWINGS", "raster_saves", "ANCHOR", "EDGE", "EDGE_LINE"]
@@ -182,8 +182,8 @@ class MeshCanvas:
         n = len(state.mesh.vertices)
         self._pair_faces = np.concatenate([self._faces, self._faces + n])  # side by side: the twin's vertices follow
         self._area = float(np.abs(signed_areas(state.mesh.vertices, self._faces)).sum())  # world units
-        self._loops = boundary_loops(self._faces)
-        self._rest = state.mesh.vertices
+        self._loops = boundary_loops(self._faces, state.mesh.edge_table.boundary)  # edges known since loading
+        self._wire_trails = lambda: self._trails_of(state.mesh, state.derived)
         self._mesh_node = dpg.add_draw_node(parent=self.world, before=self.overlays.anchor_path)
         self._onion_node = dpg.add_draw_node(parent=self._under)  # under the fill, items or raster alike
         self._onion, self._onion_key = [], ()  # one outline per key, made when the onion skin first shows them
@@ -198,6 +198,16 @@ class MeshCanvas:
         self._wire_shown = True
         if self._splat is not None:
             self._splat.show(False)
+
+    def prepare(self, document, derived):
+        """What the first frame of a new document will ask for, computed before it (in the loading thread:
+        :attr:`app.state.AppState.prepare`): the wireframe's polylines, of meshes that show it."""
+        if document.mesh.n_faces <= self.wire_budget:
+            self._trails_of(document.mesh, derived)
+
+    @staticmethod
+    def _trails_of(mesh, derived):
+        return derived.value("wire_trails", mesh, lambda: wire_trails(mesh))
 
     def _item_set(self, which, X):
         """The draw_triangle items of the current method (0) or the twin (1), made when first needed."""
@@ -367,7 +377,7 @@ class MeshCanvas:
         kind = self._line_kind()
         if kind not in self._lines:
             if kind == "wireframe":
-                trails, style = edge_trails(self._faces, self._rest), {}
+                trails, style = self._wire_trails(), {}
             else:
                 trails, style = self._loops, dict(color=OUTLINE, thickness=OUTLINE_WIDTH)
             self._lines[kind] = [WireLines(self._mesh_node, trails, **style) for _ in range(2)]

@@ -117,9 +117,12 @@ def _freeze_garbage():
 
     The draw items' many long-lived lists otherwise make full collections
     take ~20 ms in the middle of playback; frozen objects are not scanned.
-    :func:`run` unfreezes and collects at the end.
+    :func:`run` unfreezes and collects at the end. Only the young
+    generations are collected here: a full collection takes 20-30 ms after
+    a new document, which its loading thread has made already
+    (:class:`app.loading_task.LoadTask`).
     """
-    gc.collect()
+    gc.collect(1)
     gc.freeze()
 
 
@@ -153,6 +156,7 @@ class App:
         self.hover_face = None
         self._seen = None
         self._mesh_key = None
+        self._freeze_due = False  # the garbage collector's freeze (_freeze_garbage), due at the next update
         self._hover_key = None
         self._resized = not headless  # lay out from the real client size on the first frame
         self._title = None
@@ -171,6 +175,7 @@ class App:
             with dpg.group(horizontal=True) as row:
                 self.canvas_group = dpg.add_group()
                 self.canvas = MeshCanvas(self.canvas_group, lay.canvas_w, lay.canvas_h)
+                st.prepare.append(self.canvas.prepare)
                 self.legend = ColorLegend(row, lay.scale_w, lay.canvas_h, self.line_h)
                 with dpg.child_window(width=lay.side_w, height=lay.canvas_h, border=False) as self.side:
                     with dpg.group() as self.controls_group:
@@ -287,6 +292,9 @@ class App:
         """
         st = self.state
         self.canvas.flush()  # what the last frame deferred, whether or not this one changes
+        if self._freeze_due:  # a frame after a new mesh was built: not in the frame that built it
+            self._freeze_due = False
+            _freeze_garbage()
         if not self.headless and self._controls_height() != self._laid_out_controls:
             self._resized = True  # the controls' real height is known a frame after they are built
         if self._resized:
@@ -319,7 +327,7 @@ class App:
             self._mesh_key = mesh_key
             self.canvas.build(st)
             self.plots.build(st)
-            _freeze_garbage()
+            self._freeze_due = True
         if st.open_requested is not None:
             kind, st.open_requested = st.open_requested, None
             self.files.open(kind)

@@ -75,7 +75,7 @@ class CanvasFill:
         if F is not self._faces or n != self._points:  # validated once per mesh and point count, not per frame
             self._faces, self._points = F, n
             self._checked_faces = as_faces(F, n)
-            self._boundary = Boundary.of(self._checked_faces)
+            self._boundary = Boundary.of(self._checked_faces) if self.antialias else None  # only drawn anti-aliased
         return self._checked_faces
 
     def _paint(self, screen_points: ArrayLike, F: np.ndarray, shader: Callable[[Raster], Shader],
@@ -120,9 +120,18 @@ class CanvasFill:
 
     def set_texture(self, texture: ArrayLike) -> None:
         """Use ``texture`` ((H, W, 4) uint8 RGBA, straight alpha) for :meth:`paint_texture`."""
-        image = checked_texture(texture)
-        self._texture = {"nearest": np.ascontiguousarray(image, dtype=np.float32) * np.float32(1 / 255),
-                         "bilinear": premultiplied(image), "bytes": np.ascontiguousarray(image)}
+        self._texture = {"bytes": np.ascontiguousarray(checked_texture(texture))}  # the other forms when first used
+
+    def _texture_as(self, form: str) -> np.ndarray:
+        """The texture of :meth:`set_texture` as the painters read it, made once: ``"bytes"`` (the compiled fill),
+        ``"nearest"`` (float32 in [0, 1]) or ``"bilinear"`` (premultiplied)."""
+        textures = cast("dict[str, np.ndarray]", self._texture)  # set by set_texture (None: a TypeError here)
+        if form not in textures:
+            image = textures["bytes"]
+            makers = {"nearest": lambda: np.ascontiguousarray(image, dtype=np.float32) * np.float32(1 / 255),
+                      "bilinear": lambda: premultiplied(image)}
+            textures[form] = makers[form]()  # another form: a KeyError, as before
+        return textures[form]
 
     def paint_texture(self, screen_points: ArrayLike, F: np.ndarray, uv: ArrayLike, filter: str = "nearest") -> None:
         """Paint the texture of :meth:`set_texture` mapped by per-vertex ``uv`` (n, 2) (see the module).
@@ -135,13 +144,11 @@ class CanvasFill:
         filter : {"nearest", "bilinear"}
             The texel under each pixel (fastest), or bilinear filtering.
         """
-        textures = cast("dict[str, np.ndarray]", self._texture)  # set by set_texture (None: a TypeError here)
-        texture = textures[filter]
-
         def compiled(S: np.ndarray, F: np.ndarray, pixels: np.ndarray) -> None:
             maps = affine_maps(S, F, checked_uv(uv, len(S))[F])
-            self._fast.paint(S, F, self.w, self.h, pixels, *self._rows, maps=maps, texture=textures["bytes"])
+            self._fast.paint(S, F, self.w, self.h, pixels, *self._rows, maps=maps, texture=self._texture_as("bytes"))
 
         self._paint(screen_points, F,
-                    lambda raster: texture_shader(raster, texture, uv, np.float32, nearest=filter == "nearest"),
+                    lambda raster: texture_shader(raster, self._texture_as(filter), uv, np.float32,
+                                                  nearest=filter == "nearest"),
                     compiled if filter == "nearest" else None)
