@@ -126,6 +126,22 @@ def test_a_pin_moves_only_once_the_drag_passes_its_start_distance(gestures, posi
     assert len(posing.handles) == (2 if follows else 1), "a click on a pin is no undo step"
 
 
+@pytest.mark.parametrize("kind", ["pin", "pan", "box"])
+def test_only_a_drag_past_its_start_follows_the_pointer_where_it_is_now(gestures, posing, kind):
+    """The window reads a drag's motion live (GLFW) once it follows; a press not yet moved past its start is
+    judged on the frames' own positions, so a click whose release is seen after the pointer moved on stays a
+    click (the bench's second pin)."""
+    press = {"pin": screen([4.0, 4.0]), "pan": screen([2.0, 2.5]), "box": screen([2.0, 2.5])}[kind]
+    gestures.press(press, LEFT, Modifiers(shift=kind == "box"))
+    assert not gestures.following
+    gestures.move(press + [DRAG_START_PX - 0.1, 0.0])
+    assert not gestures.following
+    gestures.move(press + [DRAG_START_PX + 0.1, 0.0])
+    assert gestures.following == (kind != "box")  # a selection keeps the frames' positions throughout
+    gestures.release(press + [DRAG_START_PX + 0.1, 0.0], LEFT)
+    assert not gestures.following
+
+
 @pytest.mark.parametrize("off, grabbed", [(PICK_RADIUS_PX - 0.1, True), (PICK_RADIUS_PX + 0.1, False)])
 def test_a_press_grabs_a_pin_within_the_pick_radius(gestures, posing, view, off, grabbed):
     pin = screen([4.0, 4.0])

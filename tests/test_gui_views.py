@@ -391,3 +391,18 @@ def test_new_mesh_from_image_posed_played_and_exported(fresh, tmp_path):
     fresh.command(f"open {mesh} {pose}", "color distortion")
     fresh.wait_state(lambda s: s["n_faces"] == 642 and s["color"] == "distortion", 20, "the man again")
 
+
+
+def test_a_drag_reads_the_pointer_where_it_is_now_in_the_frames_own_pixels(fresh):
+    """The live pointer (GLFW, as the frame's work starts) and Dear PyGui's agree where the pointer rests."""
+    s = fresh.state()
+    x0, y0 = s["canvas_min"]
+    w, h = s["canvas_size"]
+    for fx, fy in ((0.3, 0.4), (0.7, 0.6)):
+        x, y = x0 + fx * w, y0 + fy * h
+        fresh.move(x, y)
+        s = fresh.wait_state(lambda s: s["mouse"] is not None and abs(s["mouse"][0] - fx * w) < 1.5
+                             and abs(s["mouse"][1] - fy * h) < 1.5, what="the hover there")
+        assert s["pointer_now"] is not None, "no live pointer: drags follow a frame behind"
+        np.testing.assert_allclose(s["pointer_now"], [x, y], atol=1.5)
+        np.testing.assert_allclose(np.subtract(s["pointer_now"], s["canvas_min"]), s["mouse"], atol=1.5)

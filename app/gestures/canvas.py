@@ -52,6 +52,11 @@ class ClickOrPan:
         self.start = self.last = np.asarray(xy, dtype=np.float64)
         self.panning = False
 
+    @property
+    def following(self) -> bool:
+        """bool : the canvas pans with the pointer (see :attr:`CanvasGestures.following`)."""
+        return self.panning
+
     def move(self, xy) -> None:
         """The pointer moved: past ``drag_start`` from the press the canvas follows it."""
         xy = np.asarray(xy, dtype=np.float64)
@@ -122,6 +127,13 @@ class CanvasGestures:
     def button(self) -> str | None:
         """str or None : the button of the gesture under way."""
         return self._button if self.active is not None else None
+
+    @property
+    def following(self) -> bool:
+        """bool : a drag is under way, past its start: its motion may be read where the pointer is now
+        (``app.gui.pointer``). Until then a press is judged on the positions of the frames that saw its events,
+        so that a click stays a click however the pointer moves on after its release."""
+        return self.active is not None and self.active.following
 
     def press(self, xy, button: str, modifiers: Modifiers = NO_MODIFIERS) -> None:
         """A button went down at canvas pixel ``xy``: start the gesture it begins."""

@@ -66,6 +66,11 @@ class PinDrag:
         state.pose_changed()  # the pin shows as dragged
 
     @property
+    def following(self) -> bool:
+        """bool : the pin follows the pointer (past ``drag_start``; see ``CanvasGestures.following``)."""
+        return self.started
+
+    @property
     def live(self) -> bool:
         """bool : Pose mode still edits with the editor this drag began in, and the drag goes on."""
         return self.state.posing is self.editor and self.editor.dragging == self.handle
@@ -128,6 +133,9 @@ class RegionSelect:
         self.editor = state.posing
         self.path = [np.asarray(xy, dtype=np.float64)]
         self.pointer = self.path[0]
+
+    #: A selection is judged on the frames' own positions throughout (see ``CanvasGestures.following``).
+    following = False
 
     def move(self, xy) -> None:
         """The pointer moved to canvas pixel ``xy``."""

@@ -51,6 +51,9 @@ class CanvasMouse:
         self.mouse = None
         self._last = None
         self._ignore_until = 0.0
+        #: app.gui.pointer.LivePointer or None : where the pointer is now (set once the window is shown); None,
+        #: or no position from it: Dear PyGui's, from the start of the last frame.
+        self.live = None
 
     def bind(self):
         """Add the mouse handlers (inside a handler registry)."""
@@ -62,9 +65,11 @@ class CanvasMouse:
         """Presses on the canvas are ignored for ``seconds`` from now (the click that closed a modal dialog)."""
         self._ignore_until = time.perf_counter() + float(seconds)
 
-    def local(self):
-        """The mouse in canvas pixels, and whether the canvas is under it."""
-        mouse = np.array(dpg.get_mouse_pos(local=False), dtype=np.float64)
+    def local(self, live=False):
+        """The mouse in canvas pixels, and whether the canvas is under it (as of Dear PyGui's last frame);
+        ``live``: where it is now if known (a drag under way; presses, clicks and the hover keep the frame's)."""
+        now = None if self.live is None or not live else self.live.position()
+        mouse = np.array(dpg.get_mouse_pos(local=False) if now is None else now, dtype=np.float64)
         origin = np.array(dpg.get_item_rect_min(self.canvas), dtype=np.float64)
         return mouse - origin, dpg.is_item_hovered(self.canvas)
 
@@ -86,9 +91,9 @@ class CanvasMouse:
 
     def poll(self):
         """Per frame: the pointer's motion, the release of the gesture's button, the gesture's tick; the hover."""
-        local, hovered = self.local()
         gestures = self.gestures
         button = gestures.button
+        local, hovered = self.local(live=gestures.following)
         if button is not None:
             if self._last is None or np.any(local != self._last):
                 gestures.move(local)

@@ -89,6 +89,7 @@ def snapshot(app):
         "focus": st.focus_face, "plot_axis": st.display.plot_axis,
         "hover": app.hover_face, "hover_text": dpg.get_value(app.panel.hover_text),
         "mouse": None if app.mouse.mouse is None else app.mouse.mouse.tolist(),
+        "pointer_now": None if app.mouse.live is None else app.mouse.live.position(),  # window pixels, from GLFW
         "loop": {"asleep": app.pacer.asleep, "sleeps": app.pacer.sleeps, "wakes": app.waker.wakes,
                  "blocking": app.waker.blocking},
         "play_started": st.playback.started, "play_ended": st.playback.ended,

@@ -39,6 +39,7 @@ from .screen import NoDisplayError, initial_viewport, no_display_reason
 from .snapshot import EdgeErrors, snapshot
 from .testhooks import TestHooks
 from .timeline import KeyPanel, KeyStrip, StripMouse
+from .pointer import LivePointer
 from .waker import Waker
 
 __all__ = ["run", "App", "KEY_NAMES", "FrameTimer"]
@@ -441,6 +442,7 @@ class App:
         dpg.show_viewport()
         dpg.set_primary_window(self.window, True)
         self.waker = Waker.for_dearpygui()
+        self.mouse.live = LivePointer.for_dearpygui()  # a drag follows the pointer as the frame starts
         self.waker.start()
         self.pacer = Pacer(self.waker, on_sleep=None if self.hooks is None else lambda: self.hooks.write_state(self))
         if self.hooks is not None:
