@@ -17,6 +17,8 @@ import ctypes
 import logging
 import os
 
+from .waker import glfw_library
+
 __all__ = ["LivePointer"]
 
 LOG = logging.getLogger(__name__)
@@ -52,9 +54,7 @@ class LivePointer:
     @classmethod
     def for_dearpygui(cls):
         """The live pointer of Dear PyGui's GLFW window."""
-        from dearpygui import _dearpygui
-
-        return cls(_dearpygui.__file__)
+        return cls(glfw_library())
 
     def position(self):
         """(x, y) floats in window pixels, or None (no window yet, or no GLFW).

@@ -30,11 +30,19 @@ import time
 
 from ..limits import IDLE_REST_S
 
-__all__ = ["Waker", "NO_WAIT_VAR"]
+__all__ = ["Waker", "NO_WAIT_VAR", "glfw_library"]
 
 #: Set (to anything but empty) to keep the loop resting instead of sleeping until input (benchmarks).
 NO_WAIT_VAR = "SHAPEINTERP_NO_WAIT"
 LOG = logging.getLogger(__name__)
+
+
+def glfw_library():
+    """str : the shared library that holds the GLFW Dear PyGui runs on (its extension module, which links it in;
+    :class:`Waker` and :class:`app.gui.pointer.LivePointer` open it with ctypes)."""
+    from dearpygui import _dearpygui
+
+    return _dearpygui.__file__
 
 
 class Waker:
@@ -81,9 +89,7 @@ class Waker:
         """The waker of Dear PyGui's GLFW, or a resting one (see the module's notes)."""
         if (os.environ if environ is None else environ).get(NO_WAIT_VAR):
             return cls(None)
-        from dearpygui import _dearpygui
-
-        return cls(_dearpygui.__file__)
+        return cls(glfw_library())
 
     @property
     def blocking(self):
