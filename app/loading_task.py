@@ -22,7 +22,7 @@ from .document import Document
 from .loading import LoadedInput, collected_warnings
 from .sequence import Sequence
 
-__all__ = ["LoadTask", "two_pose_document", "read_texture", "WORKER_SOLVER"]
+__all__ = ["LoadTask", "two_pose_document", "read_texture", "WORKER_SOLVER", "solver_for"]
 
 LOG = logging.getLogger(__name__)
 
@@ -30,6 +30,12 @@ LOG = logging.getLogger(__name__)
 #: factors, cholespy holds Python's lock throughout, a stall of 0.16-0.25 s at 49k triangles; its solves are about
 #: 2 ms a frame slower there (docs/performance.md, "Stalls").
 WORKER_SOLVER = "splu-symmetric"
+
+
+def solver_for(background: bool) -> str:
+    """The ARAP factorization of a document built now: :data:`WORKER_SOLVER` beside the window (``background``),
+    else the fastest solves (``"auto"``)."""
+    return WORKER_SOLVER if background else "auto"
 
 
 class LoadTask:

@@ -16,7 +16,7 @@ from ..core.options import check_choice
 from .atomic import OutputError, atomic_file
 from .document import Document
 from .loading import collected_warnings, load_mesh, load_pose_for
-from .loading_task import WORKER_SOLVER, read_texture, two_pose_document
+from .loading_task import read_texture, solver_for, two_pose_document
 from .meshing import mesh_to_files
 from .sequence import Sequence
 
@@ -65,7 +65,7 @@ class FileActions:
             scene = read_scene(path)
             with collected_warnings("app") as notes:
                 loaded = load_scene(scene)
-                seq = Sequence.from_scene(loaded, solver=WORKER_SOLVER if background else "auto")
+                seq = Sequence.from_scene(loaded, solver=solver_for(background))
             document = Document(seq, scene.mesh, path)
             if not background:  # the rest is what the window's first frame of it would compute
                 return scene, document, tuple(notes), None, None
@@ -259,7 +259,7 @@ class FileActions:
         no state)."""
         mesh = load_mesh(mesh_path, interface="app") if mesh is None else mesh
         loaded = load_pose_for(mesh[0], pose_path, mirror, interface="app", mesh_warnings=mesh[1])
-        return two_pose_document(loaded, mesh_path, pose_path, None, mirror, WORKER_SOLVER if background else "auto")
+        return two_pose_document(loaded, mesh_path, pose_path, None, mirror, solver_for(background))
 
     def set_mirror(self, mirror):
         """Choose how the end pose's mirroring is handled, and reload the pose with it.

@@ -35,11 +35,11 @@ from .loop import FrameTimer, Pacer, run_callbacks
 from .menus import MenuBar
 from .mouse import CanvasMouse
 from .plots import DistortionPlots
+from .pointer import LivePointer
 from .screen import NoDisplayError, initial_viewport, no_display_reason
 from .snapshot import EdgeErrors, snapshot
 from .testhooks import TestHooks
 from .timeline import KeyPanel, KeyStrip, StripMouse
-from .pointer import LivePointer
 from .waker import Waker
 
 __all__ = ["run", "App", "KEY_NAMES", "FrameTimer"]
