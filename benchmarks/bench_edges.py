@@ -19,7 +19,7 @@ import time
 import numpy as np
 
 from shapeinterp.core.geometry import triangle_edges, unique_edges
-from meshes import bent_bar, parse_sizes, size_label
+from meshes import add_size_options, bent_bar, chosen_sizes, size_label
 
 
 def rows_unique(F):
@@ -42,14 +42,11 @@ def bench(m, rounds):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sizes", default="10k,50k,100k,1m", help="triangle counts, e.g. 10k,100k")
-    parser.add_argument("--rounds", type=int, default=5)
-    parser.add_argument("--quick", action="store_true", help="10k triangles, one round")
-    args = parser.parse_args(argv)
-    sizes, rounds = ("10k", 1) if args.quick else (args.sizes, max(args.rounds, 1))
+    add_size_options(parser, "10k,50k,100k,1m", 5)
+    sizes, rounds = chosen_sizes(parser.parse_args(argv))
     print("| triangles | np.unique over rows (ms) | unique_edges (ms) | ratio | same result |")
     print("|---:|---:|---:|---:|---|")
-    for m in parse_sizes(sizes):
+    for m in sizes:
         count, t, same = bench(m, rounds)
         rows, ours = t["np.unique over rows"], t["unique_edges"]
         print(f"| {count:,} ({size_label(m)}) | {rows * 1e3:.1f} | {ours * 1e3:.1f} | {rows / ours:.1f}x | "

@@ -23,7 +23,7 @@ import time
 import numpy as np
 
 from shapeinterp.core import ARAPInterpolator
-from meshes import bent_bar, parse_sizes, size_label
+from meshes import add_size_options, bent_bar, chosen_sizes, size_label
 
 SOLVERS = ("cholespy", "splu-symmetric")
 
@@ -60,14 +60,11 @@ def bench(m, rounds, frames=10):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sizes", default="10k,50k,100k", help="triangle counts, e.g. 10k,100k")
-    parser.add_argument("--rounds", type=int, default=3)
-    parser.add_argument("--quick", action="store_true", help="10k triangles, one round")
-    args = parser.parse_args(argv)
-    sizes, rounds = (["10k"], 1) if args.quick else (args.sizes.split(","), max(args.rounds, 1))
+    add_size_options(parser, "10k,50k,100k", 3)
+    sizes, rounds = chosen_sizes(parser.parse_args(argv))
     print("| triangles | solver | build in a thread (ms) | longest stop of the main thread (ms) | frame (ms) |")
     print("|---:|---|---:|---:|---:|")
-    for m in parse_sizes(",".join(sizes)):
+    for m in sizes:
         count, rows = bench(m, rounds)
         for solver, row in rows.items():
             print(f"| {count:,} ({size_label(m)}) | {solver} | {row['build'] * 1e3:.0f} | {row['gap'] * 1e3:.0f} | "

@@ -38,6 +38,18 @@ def parse_sizes(text):
     return [parse_size(part) for part in text.split(",") if part.strip()]
 
 
+def add_size_options(parser, sizes, rounds):
+    """Add ``--sizes`` (default ``sizes``), ``--rounds`` (default ``rounds``) and ``--quick`` to ``parser``."""
+    parser.add_argument("--sizes", default=sizes, help="triangle counts, e.g. 10k,100k")
+    parser.add_argument("--rounds", type=int, default=rounds)
+    parser.add_argument("--quick", action="store_true", help="10k triangles, one round")
+
+
+def chosen_sizes(args):
+    """(list of int, int) : the triangle counts and rounds of :func:`add_size_options`' options."""
+    return (parse_sizes("10k"), 1) if args.quick else (parse_sizes(args.sizes), max(args.rounds, 1))
+
+
 def size_label(m):
     """1000 -> "1k", 1000000 -> "1M"."""
     for unit, value in (("M", 1_000_000), ("k", 1_000)):
