@@ -76,6 +76,11 @@ def scale(*poses):
     return float(np.hypot(*(V.max(0) - V.min(0)))) or 1.0
 
 
+def extent(V):
+    """Largest side of the bounding box of V (tolerances scaled to the mesh)."""
+    return float(np.ptp(V, axis=0).max())
+
+
 def rotation(angle):
     """2x2 counter-clockwise rotation matrix (exact for multiples of 90 degrees)."""
     quarter = angle / (math.pi / 2)
@@ -208,6 +213,13 @@ def bent_bar(nx=160, ny=10, length=4.0, width=0.25, turn=1.5 * math.pi):
 
 
 # --- poses -----------------------------------------------------------------------------
+
+def keyed_grid():
+    """A jittered 8 x 5 grid and three smooth poses of it: (P, F, [Q1, Q2, Q3]) for keyframe tests."""
+    P, F = grid_mesh(8, 5, 2.0, 1.0, jitter=0.2, rng=3)
+    keys = [smooth_pose(P, rng, angle=a, bend=0.6, shift=(a, -a)) for rng, a in ((1, 0.4), (2, 1.3), (3, 2.4))]
+    return P, F, keys
+
 
 def rigid_pose(V, angle, shift=(0.0, 0.0)):
     """V rotated by ``angle`` radians about the origin, then translated."""

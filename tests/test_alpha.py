@@ -10,7 +10,7 @@ import pytest
 from PIL import Image
 
 from shapeinterp.app.atomic import WriteError
-from shapeinterp.app.export import ExportCancelled, ExportJob, export_animation, format_for_path
+from shapeinterp.app.export import ExportJob, export_animation, format_for_path
 from shapeinterp.app.export.frames_io import frame_durations, gif_delays
 from shapeinterp.app.export.video import check_webm
 from shapeinterp.app.render import FrameRenderer, Panel, bounds_of
@@ -125,18 +125,6 @@ def test_format_for_path_knows_apng_and_webm(tmp_path):
     assert format_for_path(tmp_path / "a.apng") == "apng"
     assert format_for_path(tmp_path / "a.WEBM") == "webm"
 
-
-@pytest.mark.parametrize("fmt,name", [("apng", "a.apng"), ("webm", "a.webm")])
-def test_cancelled_transparent_export_leaves_nothing(man, tmp_path, fmt, name):
-    polls = []
-
-    def cancelled():
-        polls.append(1)
-        return len(polls) > 4
-
-    with pytest.raises(ExportCancelled):
-        export_animation(_job(man, tmp_path / name, format=fmt, frames=10), cancelled=cancelled)
-    assert list(tmp_path.iterdir()) == []
 
 
 def test_failing_webm_encoder_is_named_and_leaves_nothing(man, tmp_path, monkeypatch):

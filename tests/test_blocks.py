@@ -20,21 +20,15 @@ from shapeinterp.core.arap_system import FRAME_BLOCK, solves_in_blocks
 from shapeinterp.core.solvers import AUTO_CHOLESPY_MIN, factor
 from shapeinterp.core.keyframes import KeyframeInterpolator
 
-from .meshgen import grid_mesh, smooth_pose, union
+from .meshgen import extent, grid_mesh, keyed_grid, smooth_pose, union
 
 #: More times than two blocks, with the ends, repeats and extrapolation among them.
 TIMES = [0.0, 0.05, 1.0, 0.5, 0.5, -0.3, 1.4] + list(np.linspace(0.01, 0.99, 2 * FRAME_BLOCK + 2))
 
 
-def _size(V):
-    return float(np.ptp(V, axis=0).max())
-
-
 @pytest.fixture(scope="module")
 def grid():
-    P, F = grid_mesh(8, 5, 2.0, 1.0, jitter=0.2, rng=3)
-    keys = [smooth_pose(P, rng, angle=a, bend=0.6, shift=(a, -a)) for rng, a in ((1, 0.4), (2, 1.3), (3, 2.4))]
-    return P, F, keys
+    return keyed_grid()
 
 
 @pytest.fixture(scope="module")
@@ -63,7 +57,7 @@ def _check_equal(frames, at, times, P, exact):
         Y = at(t)
         if t in exact:
             assert np.array_equal(X, exact[t]), t
-        assert np.abs(X - Y).max() <= 1e-12 * _size(P), t
+        assert np.abs(X - Y).max() <= 1e-12 * extent(P), t
 
 
 @pytest.mark.parametrize("solver", ["splu", "cholespy"])
@@ -86,9 +80,9 @@ def test_arap_frames_of_pieces_follow_each_anchor(pieces, anchor):
     W = probe._anchoring.weights[:, None]
     for X, t in zip(frames, TIMES):  # the anchor's path: where its points are in the frame
         np.testing.assert_allclose(probe._component_sum(W * X), probe.anchor_points(t), rtol=0,
-                                   atol=1e-12 * _size(P))
+                                   atol=1e-12 * extent(P))
     line = P[-1] + np.array(TIMES)[:, None] * (Q[-1] - P[-1])  # the unused vertex: on its line
-    np.testing.assert_allclose(frames[:, -1], line, rtol=0, atol=1e-12 * _size(P))
+    np.testing.assert_allclose(frames[:, -1], line, rtol=0, atol=1e-12 * extent(P))
 
 
 def test_one_multi_column_solve_per_block(grid):

@@ -11,18 +11,12 @@ import pytest
 from shapeinterp.core import ARAPInterpolator, ArrayError, LinearInterpolator, MirrorWarning
 from shapeinterp.core.keyframes import KeyframeInterpolator
 
-from .meshgen import bent_bar, grid_mesh, rigid_pose, signed_areas, smooth_pose, union
-
-
-def _size(V):
-    return float(np.ptp(V, axis=0).max())
+from .meshgen import bent_bar, extent, grid_mesh, keyed_grid, rigid_pose, signed_areas, smooth_pose, union
 
 
 @pytest.fixture(scope="module")
 def grid():
-    P, F = grid_mesh(8, 5, 2.0, 1.0, jitter=0.2, rng=3)
-    keys = [smooth_pose(P, rng, angle=a, bend=0.6, shift=(a, -a)) for rng, a in ((1, 0.4), (2, 1.3), (3, 2.4))]
-    return P, F, keys
+    return keyed_grid()
 
 
 # --- two keys: today's classes ---------------------------------------------------------
@@ -36,8 +30,8 @@ def test_two_keys_are_the_two_pose_arap_interpolator(grid, weights, anchor, turn
     seq = KeyframeInterpolator(P, F, [(0.0, P), (1.0, Q)], anchor=anchor, weights=weights, turns=turns)
     for t in (0.1, 0.35, 0.5, 0.8, 0.999, -0.4, 1.6):
         X = seq.at(t)
-        assert np.abs(X - arap.at(t)).max() <= 1e-12 * _size(P)
-        np.testing.assert_allclose(seq.anchor_points(t), arap.anchor_points(t), rtol=0, atol=1e-12 * _size(P))
+        assert np.abs(X - arap.at(t)).max() <= 1e-12 * extent(P)
+        np.testing.assert_allclose(seq.anchor_points(t), arap.anchor_points(t), rtol=0, atol=1e-12 * extent(P))
         mine, theirs = seq.distortion(X, t), arap.distortion(X, t)
         for name in ("deviation", "conformal", "area_ratio"):
             np.testing.assert_allclose(mine.measure(name), theirs.measure(name), rtol=1e-9, atol=1e-12)
@@ -48,7 +42,7 @@ def test_two_keys_with_threads_match_one_thread(grid):
     one = KeyframeInterpolator(P, F, [(0, P), (1, Q)], threads=1)
     two = KeyframeInterpolator(P, F, [(0, P), (1, Q)], threads=2)
     for t in (0.3, 0.71):
-        assert np.abs(one.at(t) - two.at(t)).max() <= 1e-13 * _size(P)
+        assert np.abs(one.at(t) - two.at(t)).max() <= 1e-13 * extent(P)
 
 
 def test_two_keys_are_the_linear_interpolator(grid):
@@ -57,7 +51,7 @@ def test_two_keys_are_the_linear_interpolator(grid):
     seq = KeyframeInterpolator(P, F, [(0, P), (1, Q)], method="linear")
     for t in (0.2, 0.5, 0.77, -0.3, 1.2):
         X = seq.at(t)
-        assert np.abs(X - linear.at(t)).max() <= 1e-12 * _size(P)
+        assert np.abs(X - linear.at(t)).max() <= 1e-12 * extent(P)
         np.testing.assert_allclose(seq.distortion(X, t).measure("deviation"),
                                    linear.distortion(X, t).measure("deviation"), rtol=1e-9, atol=1e-12)
 
@@ -66,7 +60,7 @@ def test_key_times_scale_the_two_pose_time(grid):
     P, F, (Q, _, _) = grid
     arap = ARAPInterpolator(P, Q, F)
     seq = KeyframeInterpolator(P, F, [(2.0, P), (6.0, Q)])
-    assert np.abs(seq.at(3.0) - arap.at(0.25)).max() <= 1e-12 * _size(P)
+    assert np.abs(seq.at(3.0) - arap.at(0.25)).max() <= 1e-12 * extent(P)
 
 
 # --- exact keys ------------------------------------------------------------------------
@@ -190,8 +184,8 @@ def test_a_rigid_motion_of_every_key_moves_every_frame(grid, interpolation):
     whole = KeyframeInterpolator(move(P), F, list(zip(times, [move(X) for X in [P] + keys])),
                                  interpolation=interpolation, anchor=5)
     for t in (0.4, 1.2, 2.2):
-        np.testing.assert_allclose(moved.at(t), move(seq.at(t)), atol=1e-10 * _size(P))
-        np.testing.assert_allclose(whole.at(t), move(seq.at(t)), atol=1e-10 * _size(P))
+        np.testing.assert_allclose(moved.at(t), move(seq.at(t)), atol=1e-10 * extent(P))
+        np.testing.assert_allclose(whole.at(t), move(seq.at(t)), atol=1e-10 * extent(P))
 
 
 @pytest.mark.parametrize("interpolation", ["piecewise", "smooth"])
@@ -242,7 +236,7 @@ def test_easing_reparametrizes_its_segment(grid):
 def test_hold_keeps_the_key_until_the_next(grid):
     P, F, keys = grid
     seq = KeyframeInterpolator(P, F, [(0, keys[0], "hold"), (1, keys[1])])
-    np.testing.assert_allclose(seq.at(0.99), keys[0], atol=1e-12 * _size(P))
+    np.testing.assert_allclose(seq.at(0.99), keys[0], atol=1e-12 * extent(P))
 
 
 def test_log_stretch_blends_the_logarithm():

@@ -181,7 +181,7 @@ ALL = [("gif", "a.gif"), ("mp4", "a.mp4"), ("png", "pngs"), ("obj", "objs"), ("t
        ("json", "jsondir")]
 
 
-@pytest.mark.parametrize("fmt,name", ALL)
+@pytest.mark.parametrize("fmt,name", ALL + [("apng", "a.apng"), ("webm", "a.webm")])  # the transparent ones too
 def test_cancel_leaves_nothing(man, tmp_path, fmt, name):
     polls = []
 
