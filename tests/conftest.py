@@ -13,6 +13,7 @@ import pytest
 
 from shapeinterp.app.loading import default_files, load_input, loaded_from_arrays
 from shapeinterp.app.state import AppState
+from tests.support.dopesheet import strip_of, with_four_keys
 from tests.support.gui import driver
 from tests.support.paths import ASSETS, SEED
 from tests.support.states import square
@@ -71,6 +72,18 @@ def small():
     """An app state on a 3 x 3 grid (:func:`tests.support.states.square`)."""
     mesh, Q = square()
     return AppState(loaded_from_arrays(mesh, Q), "grid.obj", "grid.txt")
+
+
+@pytest.fixture
+def four(small):
+    """:func:`small` with keys at 0, 1, 2 and 3 s (:func:`tests.support.dopesheet.with_four_keys`)."""
+    return with_four_keys(small)
+
+
+@pytest.fixture
+def strip(four):
+    """The key strip's gestures on :func:`four` (:func:`tests.support.dopesheet.strip_of`)."""
+    return strip_of(four)
 
 
 def pytest_collection_modifyitems(config, items):

@@ -19,7 +19,7 @@ from shapeinterp.app.autosave import Autosaver, find_recoverable
 from shapeinterp.app.loading import default_files, load_input
 from shapeinterp.app.loading_task import WORKER_SOLVER
 from shapeinterp.app.state import AppState
-from tests.support.states import dead_folder
+from tests.support.states import as_if_killed
 
 WAIT_S = 30.0
 
@@ -171,8 +171,7 @@ def test_an_autosave_recovered_in_the_background_is_unsaved_work(tmp_path, man):
     first = AppState(man, *default_files(), autosaver=Autosaver(root))
     first.set_anchor(9)
     first.poll_autosave()
-    dead = dead_folder(root)
-    first.autosaver.folder.rename(dead)
+    dead = as_if_killed(first)
     second = AppState(man, *default_files(), background=True, autosaver=Autosaver(root))
     second.offer_recovery(find_recoverable(root)[0])
     assert second.recover() and second.loading is not None

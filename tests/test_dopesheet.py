@@ -13,19 +13,9 @@ from shapeinterp.app.gestures import LEFT, RIGHT, Modifiers
 from shapeinterp.app.gestures.timeline import snapped_shift
 from shapeinterp.app.sequence import SequenceEditError
 from shapeinterp.core import EASINGS
-from tests.support.dopesheet import px, strip_drag as drag, strip_of, with_four_keys
+from tests.support.dopesheet import px, strip_drag as drag
 
 SHIFT, CTRL = Modifiers(shift=True), Modifiers(ctrl=True)
-
-
-@pytest.fixture
-def four(small):
-    return with_four_keys(small)
-
-
-@pytest.fixture
-def strip(four):
-    return strip_of(four)
 
 
 def test_drag_a_marker_retimes_its_key_snapped_to_frames_one_undo_step(four, strip):

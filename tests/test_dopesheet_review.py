@@ -10,19 +10,9 @@ import numpy as np
 import pytest
 
 from shapeinterp.app.gestures import LEFT, Modifiers
-from tests.support.dopesheet import pin_drag, px, strip_drag as drag, strip_of, with_four_keys
+from tests.support.dopesheet import pin_drag, px, strip_drag as drag
 
 CTRL = Modifiers(ctrl=True)
-
-
-@pytest.fixture
-def four(small):
-    return with_four_keys(small)
-
-
-@pytest.fixture
-def strip(four):
-    return strip_of(four)
 
 
 def test_an_auto_key_inside_a_hold_segment_holds_too(small):

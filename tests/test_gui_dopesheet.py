@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tests.support.gui import RunningApp, after_all_input
+from tests.support.gui import after_all_input, summarised_app
 from tests.support.paths import ASSETS
 
 pytestmark = [pytest.mark.gui, pytest.mark.timeout(120)]
@@ -23,8 +23,7 @@ WAVE = (0.0, 0.8, 1.3, 1.8, 2.8)
 
 @pytest.fixture(scope="module")
 def app(display, tmp_path_factory):
-    with RunningApp(display, workdir=tmp_path_factory.mktemp("dopesheet")) as running:
-        running.wait_state(lambda s: s["summaries"], 60, "the summaries")
+    with summarised_app(display, tmp_path_factory.mktemp("dopesheet")) as running:
         yield running
 
 

@@ -18,7 +18,7 @@ from shapeinterp.app.autosave import Autosaver
 from shapeinterp.app.limits import IDLE_SLEEP_MAX_S
 from shapeinterp.app.loading import default_files, loaded_from_arrays
 from shapeinterp.app.state import AppState
-from tests.support.gui import RunningApp, after_all_input, wait_for
+from tests.support.gui import after_all_input, summarised_app, wait_for
 from tests.support.states import square
 
 GUI = pytest.mark.gui
@@ -102,8 +102,7 @@ def test_input_during_a_rest_or_a_sleep_makes_the_loop_settle_again():
 @pytest.fixture(scope="module")
 def app(display, tmp_path_factory):
     pytest.importorskip("dearpygui", reason="the app's window needs Dear PyGui")
-    with RunningApp(display, workdir=tmp_path_factory.mktemp("idle")) as running:
-        running.wait_state(lambda s: s["summaries"], 60, "the distortion summaries")
+    with summarised_app(display, tmp_path_factory.mktemp("idle")) as running:
         yield running
 
 

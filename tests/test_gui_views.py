@@ -14,7 +14,7 @@ import pytest
 
 from shapeinterp.app.gui.canvas_math import MIN_PLOT_LINES
 from shapeinterp.app.gui.view import LINE_H, MIN_SIZE
-from tests.support.gui import RunningApp, after_all_input, canvas, mesh_pixels, type_into
+from tests.support.gui import after_all_input, canvas, mesh_pixels, summarised_app, type_into
 from tests.support.paths import ASSETS
 
 pytestmark = [pytest.mark.gui, pytest.mark.timeout(90)]
@@ -23,8 +23,7 @@ pytest.importorskip("dearpygui", reason="the app's window needs Dear PyGui")
 
 @pytest.fixture(scope="module")
 def app(display, tmp_path_factory):
-    with RunningApp(display, workdir=tmp_path_factory.mktemp("views")) as running:
-        running.wait_state(lambda s: s["summaries"], 60, "the summaries")
+    with summarised_app(display, tmp_path_factory.mktemp("views")) as running:
         yield running
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import pytest
 
 from shapeinterp.app.playback import Playback
-from tests.support.gui import RunningApp, wait_for
+from tests.support.gui import summarised_app, wait_for
 
 
 #: Seconds the timeline lasts: 91 frames at 30 frames a second.
@@ -69,8 +69,7 @@ def test_a_paused_playback_resumes_from_the_moment_it_resumes():
 @pytest.fixture(scope="module")
 def app(display, tmp_path_factory):
     pytest.importorskip("dearpygui", reason="the app's window needs Dear PyGui")
-    with RunningApp(display, workdir=tmp_path_factory.mktemp("clock")) as running:
-        running.wait_state(lambda s: s["summaries"], 60, "the distortion summaries")
+    with summarised_app(display, tmp_path_factory.mktemp("clock")) as running:
         yield running
 
 

@@ -11,7 +11,7 @@ from shapeinterp.app.autosave import INFO, SCENE, Autosaver, find_recoverable
 from shapeinterp.app.loading import default_files, loaded_from_arrays
 from shapeinterp.app.state import AppState
 from shapeinterp.core import load_pose, read_scene
-from tests.support.states import dead_folder, square
+from tests.support.states import as_if_killed, dead_folder, square
 
 
 class Clock:
@@ -192,8 +192,7 @@ def test_recovery_opens_the_autosave_as_unsaved_work_and_deletes_it(tmp_path, ma
     first.set_anchor(9)
     first.set_key_easing("ease-in-out", 0)
     first.poll_autosave()
-    dead = dead_folder(root)
-    first.autosaver.folder.rename(dead)
+    dead = as_if_killed(first)
     second = AppState(man, *default_files(), autosaver=Autosaver(root))
     second.offer_recovery(find_recoverable(root)[0])
     second.key_down("z")  # keys answer the offer only
@@ -211,8 +210,7 @@ def test_a_discarded_recovery_is_deleted(tmp_path, man):
     first = AppState(man, *default_files(), autosaver=Autosaver(root))
     first.set_anchor(9)
     first.poll_autosave()
-    dead = dead_folder(root)
-    first.autosaver.folder.rename(dead)
+    dead = as_if_killed(first)
     second = AppState(man, *default_files())
     second.offer_recovery(find_recoverable(root)[0])
     second.key_down("d")

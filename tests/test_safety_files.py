@@ -10,7 +10,7 @@ from shapeinterp.app.loading import loaded_from_arrays
 from shapeinterp.app.state import AppState
 from shapeinterp.core import read_scene, write_mesh, write_pose
 from tests.support.paths import ASSETS
-from tests.support.states import dead_folder, square
+from tests.support.states import as_if_killed, square
 
 
 def make_state(tmp_path, autosaver=None):
@@ -50,7 +50,7 @@ def test_recovered_key_made_in_app_is_saved_with_its_pose(tmp_path):
     first.playback.set_t(0.5)
     assert first.add_key_from_frame()                 # a key made in the app: no pose file
     assert first.poll_autosave()
-    first.autosaver.folder.rename(dead_folder(root))
+    as_if_killed(first)
     second = make_state(tmp_path, Autosaver(root))
     second.offer_recovery(find_recoverable(root)[0])
     assert second.recover()
@@ -70,7 +70,7 @@ def test_recovery_does_not_put_the_autosave_into_recent_files(tmp_path):
     first = make_state(tmp_path, Autosaver(root))
     first.set_anchor(4)
     assert first.poll_autosave()
-    first.autosaver.folder.rename(dead_folder(root))
+    as_if_killed(first)
     second = make_state(tmp_path, Autosaver(root))
     second.recent = RecentFiles(tmp_path / "recent.json")
     second.offer_recovery(find_recoverable(root)[0])
@@ -85,7 +85,7 @@ def test_recovered_textured_scene_saves_a_texture_that_exists(tmp_path):
     assert first.open_scene(_textured(tmp_path)), first.error
     first.set_anchor(5)
     assert first.poll_autosave()
-    first.autosaver.folder.rename(dead_folder(root))
+    as_if_killed(first)
     second = make_state(tmp_path, Autosaver(root))
     second.offer_recovery(find_recoverable(root)[0])
     assert second.recover()
@@ -127,7 +127,7 @@ def test_a_recovered_textured_scene_is_autosaved_again(tmp_path):
     assert first.open_scene(_textured(tmp_path)), first.error
     first.set_anchor(5)
     assert first.poll_autosave()
-    first.autosaver.folder.rename(dead_folder(root))
+    as_if_killed(first)
     second = make_state(tmp_path, Autosaver(root))
     second.offer_recovery(find_recoverable(root)[0])
     assert second.recover()
@@ -179,7 +179,7 @@ def test_a_picture_gone_before_recovery_is_put_back_from_the_autosave(tmp_path):
     picture = (tmp_path / "man_textured.png").read_bytes()
     first.set_anchor(5)
     assert first.poll_autosave()
-    first.autosaver.folder.rename(dead_folder(root))
+    as_if_killed(first)
     (tmp_path / "man_textured.png").unlink()  # gone with the crash
     second = make_state(tmp_path, Autosaver(root))
     second.offer_recovery(find_recoverable(root)[0])

@@ -8,17 +8,26 @@ canvas, :func:`mesh_pixels` tells which of its pixels the mesh covers), and
 from __future__ import annotations
 
 import time
+from contextlib import contextmanager
 
 import numpy as np
 
 from .scripts import load_script
 
 __all__ = ["driver", "HarnessError", "RunningApp", "VirtualDisplay", "wait_for", "type_into",
-           "BACKGROUND", "after_all_input", "canvas", "mesh_pixels"]
+           "BACKGROUND", "after_all_input", "canvas", "mesh_pixels", "summarised_app"]
 
 driver = load_script("appdriver")
 HarnessError, RunningApp, VirtualDisplay, wait_for = (
     driver.HarnessError, driver.RunningApp, driver.VirtualDisplay, driver.wait_for)
+
+@contextmanager
+def summarised_app(display, workdir):
+    """The app on the bundled man in ``workdir``, once its distortion summaries are computed (a module's app)."""
+    with RunningApp(display, workdir=workdir) as running:
+        running.wait_state(lambda s: s["summaries"], 60, "the distortion summaries")
+        yield running
+
 
 #: The canvas background (``app/gui/canvas.py`` BACKGROUND, which needs Dear PyGui to import).
 BACKGROUND = np.array([250, 250, 247])

@@ -6,7 +6,7 @@ import numpy as np
 
 from shapeinterp.core import Mesh
 
-__all__ = ["square", "dead_folder"]
+__all__ = ["square", "dead_folder", "as_if_killed"]
 
 
 def square(n=3):
@@ -29,3 +29,12 @@ def dead_folder(root):
     except OSError:
         pid_max = 4_194_304
     return root / f"{pid_max + 1}-1"
+
+
+def as_if_killed(state):
+    """Leave ``state``'s autosave as a killed app leaves it: its folder renamed to :func:`dead_folder`'s, which
+    the next start offers to recover. Returns that folder."""
+    folder = state.autosaver.folder
+    dead = dead_folder(folder.parent)
+    folder.rename(dead)
+    return dead
